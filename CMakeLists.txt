@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled as well as C++: Debian's VTK 9.1 CMake package references MPI::MPI_C (design.md).
+project(tumble VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TUMBLE_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(TUMBLE_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings on for our own targets only.
+add_library(tumble_warnings INTERFACE)
+target_compile_options(tumble_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/tumble/version.h @ONLY)
+add_library(tumble_version INTERFACE)
+target_include_directories(tumble_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+
+add_subdirectory(sim)
+add_subdirectory(analysis)
+add_subdirectory(render)
+
+if(TUMBLE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,34 @@
+# Sourced by scripts/test, scripts/demo and scripts/bench: installs the Debian packages tumble
+# needs when they are missing, then configures and builds (incrementally) in build/.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${TUMBLE_BUILD_DIR:-$ROOT/build}"
+
+# Debian 12 packages. --no-install-recommends: libvtk9-dev's python3-vtk9 conflicts with
+# python3-paraview, which recommendations would pull in (design.md, platform notes).
+TUMBLE_PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libhdf5-dev libvtk9-dev
+  libosmesa6-dev catch2 libtomlplusplus-dev libcli11-dev clang libclang-rt-14-dev)
+
+tumble_install_packages() {
+  local missing=()
+  for p in "${TUMBLE_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "tumble: installing Debian packages: ${missing[*]}"
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "tumble: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo[@]}" apt-get update -q
+  "${sudo[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+tumble_build() {
+  if [ ! -f "$BUILD/build.ninja" ]; then
+    cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
+  fi
+  cmake --build "$BUILD" --parallel "$(nproc)"
+}

@@ -1,0 +1,8 @@
+# The case loader (lowest layer beside the log library).
+add_library(tumble_case STATIC case/case_loader.cpp case/case_report.cpp)
+target_include_directories(tumble_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tumble_case PUBLIC tomlplusplus::tomlplusplus Eigen3::Eigen tumble_version
+                      PRIVATE tumble_warnings)
+
+add_executable(tumble-sim main.cpp)
+target_link_libraries(tumble-sim PRIVATE tumble_case CLI11::CLI11 tumble_warnings)

@@ -1,0 +1,117 @@
+#pragma once
+// A case resolved and validated once at load (style.md): typed structs, SI units, kelvin inside.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "case/models.h"
+
+namespace tumble {
+
+struct Material {
+  std::string name;
+  double density_kg_m3;
+  double poisson_ratio;
+  double shear_modulus_pa;
+  double youngs_modulus_pa; // derived: E = 2 G (1 + nu) (design.md, Table 2 labels)
+  double thermal_conductivity_w_mk;
+  double heat_capacity_j_kgk; // NaN when not given (allowed for wall-only materials)
+  double rolling_friction;
+  double restitution;
+};
+
+// Per material pair (Table 3 frictions; restitution and rolling friction default to the mean of
+// the two materials' Table 2 values unless the interaction gives them).
+struct PairProperties {
+  double static_friction;
+  double rolling_friction;
+  double restitution;
+};
+
+struct Population {
+  std::string name;
+  std::size_t material;
+  double diameter_m;
+  std::size_t count;
+};
+
+struct WallSpec {
+  std::size_t material;
+  WallThermal thermal;
+  double temperature_k; // meaningful when thermal == fixed
+};
+
+struct Drum {
+  double inner_diameter_m;
+  double depth_m;
+  double speed_rpm;
+  int baffle_count;
+  double baffle_height_m;
+  double baffle_thickness_m;
+  double bulk_packing_fraction;
+  std::array<WallSpec, wall_part_count> walls; // indexed by WallPart
+};
+
+struct TimeSettings {
+  double rayleigh_fraction;
+  double duration_s;
+  double frame_interval_s;
+};
+
+struct SettlingSettings {
+  double max_time_s;
+  double kinetic_energy_per_bead_j;
+  double frame_interval_s;
+};
+
+struct HeatSettings {
+  bool enabled;
+  ConductanceModel conductance_model;
+  double initial_temperature_k;
+};
+
+struct ContactSettings {
+  bool clip_attractive_normal_force;
+  double neighbor_skin_m;
+};
+
+struct LogSettings {
+  LogMode mode;
+  double position_precision_m;
+  double temperature_precision_k;
+  bool write_velocities;
+};
+
+struct CheckpointSettings {
+  double interval_s;      // simulated time between checkpoints; 0 = off
+  double wall_interval_s; // wall-clock seconds between checkpoints; 0 = off
+};
+
+struct Case {
+  std::string source_path;
+  std::string name;
+  std::uint64_t seed;
+  double gravity_m_s2;
+  TimeSettings time;
+  SettlingSettings settling;
+  Drum drum;
+  HeatSettings heat;
+  ContactSettings contact;
+  LogSettings log;
+  CheckpointSettings checkpoint;
+  std::vector<Material> materials;
+  std::vector<Population> populations;
+  std::vector<PairProperties> pairs; // [a * materials.size() + b], symmetric
+  std::string effective_toml;        // the case after --set overrides, as TOML text
+
+  const PairProperties& pair(std::size_t a, std::size_t b) const {
+    return pairs[a * materials.size() + b];
+  }
+  const Material& material_of(const Population& p) const { return materials[p.material]; }
+  std::size_t bead_count() const;
+};
+
+inline constexpr double kelvin_offset = 273.15;
+
+} // namespace tumble

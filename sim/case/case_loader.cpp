@@ -1,0 +1,585 @@
+// Case-file loader: TOML -> validated Case. Every key read goes through TableReader, which
+// remembers what it was asked for, so unknown keys are caught with the nearest valid name.
+// This file is long (about 450 lines) because it holds the whole case schema in one place.
+#include "case/case_loader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "case/derived.h"
+#include "common/error.h"
+
+namespace tumble {
+namespace {
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+// Reads one TOML table; every accessor marks its key as known.
+class TableReader {
+public:
+  TableReader(const toml::table& table, std::string path, const std::string& file)
+      : table_(table), path_(std::move(path)), file_(file) {}
+
+  [[noreturn]] void fail(std::string_view key, const std::string& reason) const {
+    throw InputError(file_ + ": " + key_path(key) + ": " + reason);
+  }
+  std::string key_path(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+
+  const toml::node* find(std::string_view key) {
+    known_.insert(std::string(key));
+    return table_.get(key);
+  }
+  const toml::node& require(std::string_view key) {
+    const toml::node* n = find(key);
+    if (!n) {
+      // A misspelt key shows up as this one missing: name the misspelling instead.
+      for (const auto& [k, v] : table_) {
+        const std::string other(k.str());
+        if (!known_.count(other) && edit_distance(other, key) <= 2)
+          fail(other, "unknown key (did you mean '" + std::string(key) + "'?)");
+      }
+      fail(key, "missing key");
+    }
+    return *n;
+  }
+
+  double number(std::string_view key) { return as_number(key, require(key)); }
+  std::optional<double> optional_number(std::string_view key) {
+    const toml::node* n = find(key);
+    if (!n) return std::nullopt;
+    return as_number(key, *n);
+  }
+  double number_or(std::string_view key, double fallback) {
+    return optional_number(key).value_or(fallback);
+  }
+  std::int64_t integer(std::string_view key) {
+    const toml::node& n = require(key);
+    if (auto v = n.value_exact<std::int64_t>()) return *v;
+    if (auto d = n.value_exact<double>(); d && std::floor(*d) == *d && std::abs(*d) < 9e15)
+      return static_cast<std::int64_t>(*d);
+    fail(key, std::string("expected an integer, got ") + type_name(n));
+  }
+  std::int64_t integer_or(std::string_view key, std::int64_t fallback) {
+    return find(key) ? integer(key) : fallback;
+  }
+  std::string string(std::string_view key) { return as_string(key, require(key)); }
+  std::string string_or(std::string_view key, const std::string& fallback) {
+    const toml::node* n = find(key);
+    return n ? as_string(key, *n) : fallback;
+  }
+  bool boolean_or(std::string_view key, bool fallback) {
+    const toml::node* n = find(key);
+    if (!n) return fallback;
+    if (auto v = n->value_exact<bool>()) return *v;
+    fail(key, std::string("expected true or false, got ") + type_name(*n));
+  }
+  const toml::table& table(std::string_view key) {
+    const toml::node& n = require(key);
+    if (!n.is_table()) fail(key, std::string("expected a table, got ") + type_name(n));
+    return *n.as_table();
+  }
+  const toml::table* optional_table(std::string_view key) {
+    const toml::node* n = find(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(key, std::string("expected a table, got ") + type_name(*n));
+    return n->as_table();
+  }
+  const toml::array& array(std::string_view key) {
+    const toml::node& n = require(key);
+    if (!n.is_array()) fail(key, std::string("expected an array, got ") + type_name(n));
+    return *n.as_array();
+  }
+
+  // Named-model keys: the value must be one of the table's names.
+  template <class Enum, std::size_t N>
+  Enum model(std::string_view key, const std::array<NamedValue<Enum>, N>& names,
+             std::optional<Enum> fallback = std::nullopt) {
+    if (!find(key)) {
+      if (fallback) return *fallback;
+      require(key);
+    }
+    const std::string s = string(key);
+    if (auto v = value_of(names, s)) return *v;
+    fail(key, "unknown value '" + s + "' (choose one of: " + names_of(names) + ")");
+  }
+
+  // Unknown keys: an error naming the nearest known key.
+  void finish() const {
+    for (const auto& [k, v] : table_) {
+      const std::string key(k.str());
+      if (known_.count(key)) continue;
+      std::string best;
+      std::size_t best_d = std::numeric_limits<std::size_t>::max();
+      for (const auto& cand : known_) {
+        std::size_t d = edit_distance(key, cand);
+        if (d < best_d) best_d = d, best = cand;
+      }
+      std::string reason = "unknown key";
+      if (!best.empty() && best_d <= std::max<std::size_t>(3, key.size() / 2))
+        reason += " (did you mean '" + best + "'?)";
+      fail(key, reason);
+    }
+  }
+
+  // Range checks, each naming the key and the value.
+  double positive(std::string_view key, double v) const {
+    if (!(v > 0) || !std::isfinite(v)) fail(key, "must be positive (got " + fmt(v) + ")");
+    return v;
+  }
+  double non_negative(std::string_view key, double v) const {
+    if (!(v >= 0) || !std::isfinite(v)) fail(key, "must not be negative (got " + fmt(v) + ")");
+    return v;
+  }
+  double in_open_range(std::string_view key, double v, double lo, double hi) const {
+    if (!(v > lo && v < hi))
+      fail(key, "must lie in (" + fmt(lo) + ", " + fmt(hi) + ") (got " + fmt(v) + ")");
+    return v;
+  }
+  double in_half_open_range(std::string_view key, double v, double lo, double hi) const {
+    if (!(v > lo && v <= hi))
+      fail(key, "must lie in (" + fmt(lo) + ", " + fmt(hi) + "] (got " + fmt(v) + ")");
+    return v;
+  }
+  double celsius(std::string_view key, double v) const {
+    if (!(v > -kelvin_offset) || !std::isfinite(v))
+      fail(key, "must be above absolute zero, -273.15 (got " + fmt(v) + ")");
+    return v + kelvin_offset;
+  }
+
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+
+private:
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    default: return "a date or time";
+    }
+  }
+  double as_number(std::string_view key, const toml::node& n) const {
+    if (auto v = n.value_exact<double>()) return *v;
+    if (auto i = n.value_exact<std::int64_t>()) return static_cast<double>(*i);
+    fail(key, std::string("expected a number, got ") + type_name(n));
+  }
+  std::string as_string(std::string_view key, const toml::node& n) const {
+    if (auto v = n.value_exact<std::string>()) return *v;
+    fail(key, std::string("expected a string, got ") + type_name(n));
+  }
+
+  const toml::table& table_;
+  std::string path_;
+  const std::string& file_;
+  std::set<std::string> known_;
+};
+
+bool is_power_of_ten(double v) {
+  const double e = std::log10(v);
+  return std::abs(e - std::round(e)) < 1e-9;
+}
+
+// ---- --set KEY=VALUE -------------------------------------------------------------------------
+
+void apply_override(toml::table& root, const std::string& assignment, const std::string& file) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment + ": expected KEY=VALUE");
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+
+  // The value is TOML (a number, a quoted string, true/false, an array); a bare word is a string.
+  toml::table holder;
+  try {
+    holder = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    holder.insert_or_assign("v", text);
+  }
+
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw InputError("--set " + assignment + ": empty key segment");
+    parts.push_back(part);
+  }
+  toml::node* node = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    if (auto* t = node->as_table()) {
+      toml::node* child = t->get(part);
+      if (!child) child = &t->insert_or_assign(part, toml::table{}).first->second;
+      node = child;
+    } else if (auto* a = node->as_array()) {
+      toml::node* child = nullptr;
+      if (!part.empty() && std::all_of(part.begin(), part.end(), ::isdigit)) {
+        const std::size_t idx = std::stoul(part);
+        if (idx < a->size()) child = a->get(idx);
+      } else {
+        for (auto& elem : *a)
+          if (auto* et = elem.as_table(); et && et->get("name") &&
+                                         et->get("name")->value_or(std::string{}) == part)
+            child = &elem;
+      }
+      if (!child)
+        throw InputError(file + ": --set " + key + ": no element '" + part + "' in that array");
+      node = child;
+    } else {
+      throw InputError(file + ": --set " + key + ": '" + part + "' is not a table");
+    }
+  }
+  auto* t = node->as_table();
+  if (!t) throw InputError(file + ": --set " + key + ": parent is not a table");
+  t->insert_or_assign(parts.back(), std::move(*holder.get("v")));
+}
+
+// ---- the schema -------------------------------------------------------------------------------
+
+std::size_t material_index(const std::vector<Material>& materials, const std::string& name,
+                           TableReader& r, std::string_view key) {
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == name) return i;
+  std::string known;
+  for (const auto& m : materials) known += (known.empty() ? "" : ", ") + m.name;
+  r.fail(key, "unknown material '" + name + "' (defined: " + known + ")");
+}
+
+Case parse_case(toml::table& root, const std::string& file) {
+  Case c;
+  c.source_path = file;
+  TableReader top(root, "", file);
+
+  {
+    TableReader r(top.table("case"), "case", file);
+    c.name = r.string("name");
+    const std::int64_t seed = r.integer_or("seed", 1);
+    if (seed < 0) r.fail("seed", "must not be negative");
+    c.seed = static_cast<std::uint64_t>(seed);
+    c.gravity_m_s2 = r.non_negative("gravity_m_s2", r.number_or("gravity_m_s2", 9.81));
+    r.finish();
+  }
+  {
+    TableReader r(top.table("time"), "time", file);
+    c.time.rayleigh_fraction =
+        r.in_half_open_range("rayleigh_fraction", r.number_or("rayleigh_fraction", 0.4), 0, 1);
+    c.time.duration_s = r.non_negative("duration_s", r.number("duration_s"));
+    c.time.frame_interval_s = r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1));
+    r.finish();
+  }
+  {
+    static const toml::table empty;
+    const toml::table* t = top.optional_table("settling");
+    TableReader r(t ? *t : empty, "settling", file);
+    c.settling.max_time_s = r.positive("max_time_s", r.number_or("max_time_s", 3.0));
+    c.settling.kinetic_energy_per_bead_j =
+        r.positive("kinetic_energy_per_bead_j", r.number_or("kinetic_energy_per_bead_j", 1e-9));
+    c.settling.frame_interval_s =
+        r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1));
+    r.finish();
+  }
+
+  // Materials first: everything else refers to them by name.
+  {
+    const toml::table& mats = top.table("materials");
+    for (const auto& [k, v] : mats) {
+      const std::string name(k.str());
+      const std::string path = "materials." + name;
+      if (!v.is_table()) throw InputError(file + ": " + path + ": expected a table");
+      TableReader r(*v.as_table(), path, file);
+      Material m;
+      m.name = name;
+      m.density_kg_m3 = r.positive("density_kg_m3", r.number("density_kg_m3"));
+      m.poisson_ratio = r.in_open_range("poisson_ratio", r.number("poisson_ratio"), 0, 0.5);
+      m.shear_modulus_pa = r.positive("shear_modulus_pa", r.number("shear_modulus_pa"));
+      m.youngs_modulus_pa = 2 * m.shear_modulus_pa * (1 + m.poisson_ratio);
+      m.thermal_conductivity_w_mk =
+          r.positive("thermal_conductivity_w_mk", r.number("thermal_conductivity_w_mk"));
+      m.heat_capacity_j_kgk = std::numeric_limits<double>::quiet_NaN();
+      if (auto cp = r.optional_number("heat_capacity_j_kgk"))
+        m.heat_capacity_j_kgk = r.positive("heat_capacity_j_kgk", *cp);
+      m.rolling_friction = r.non_negative("rolling_friction", r.number("rolling_friction"));
+      m.restitution = r.in_half_open_range("restitution", r.number("restitution"), 0, 1);
+      r.finish();
+      c.materials.push_back(m);
+    }
+    if (c.materials.empty()) top.fail("materials", "no material defined");
+  }
+
+  {
+    const toml::array& pops = top.array("populations");
+    if (pops.empty()) top.fail("populations", "no population defined");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < pops.size(); ++i) {
+      const std::string path = "populations[" + std::to_string(i) + "]";
+      if (!pops[i].is_table()) throw InputError(file + ": " + path + ": expected a table");
+      TableReader r(*pops[i].as_table(), path, file);
+      Population p;
+      p.name = r.string("name");
+      if (p.name.empty()) r.fail("name", "must not be empty");
+      if (!names.insert(p.name).second) r.fail("name", "duplicate population '" + p.name + "'");
+      p.material = material_index(c.materials, r.string("material"), r, "material");
+      p.diameter_m = r.positive("diameter_m", r.number("diameter_m"));
+      const std::int64_t count = r.integer("count");
+      if (count < 1 || count > 100'000'000) r.fail("count", "must be in 1..1e8 (got " + std::to_string(count) + ")");
+      p.count = static_cast<std::size_t>(count);
+      r.finish();
+      c.populations.push_back(p);
+    }
+  }
+
+  {
+    TableReader r(top.table("drum"), "drum", file);
+    Drum& d = c.drum;
+    d.inner_diameter_m = r.positive("inner_diameter_m", r.number("inner_diameter_m"));
+    d.depth_m = r.positive("depth_m", r.number("depth_m"));
+    d.speed_rpm = r.non_negative("speed_rpm", r.number("speed_rpm"));
+    const std::int64_t baffles = r.integer("baffle_count");
+    if (baffles < 0 || baffles > 64) r.fail("baffle_count", "must be in 0..64");
+    d.baffle_count = static_cast<int>(baffles);
+    d.baffle_height_m = r.non_negative("baffle_height_m", r.number_or("baffle_height_m", 0.0));
+    d.baffle_thickness_m =
+        r.non_negative("baffle_thickness_m", r.number_or("baffle_thickness_m", 0.002));
+    if (d.baffle_count > 0) {
+      r.positive("baffle_height_m", d.baffle_height_m);
+      r.positive("baffle_thickness_m", d.baffle_thickness_m);
+      if (d.baffle_height_m >= d.inner_diameter_m / 2)
+        r.fail("baffle_height_m", "must be smaller than the drum radius");
+    }
+    d.bulk_packing_fraction = r.in_half_open_range(
+        "bulk_packing_fraction", r.number_or("bulk_packing_fraction", 0.6), 0, 0.74);
+    r.finish();
+  }
+
+  {
+    TableReader walls(top.table("walls"), "walls", file);
+    for (const auto& part : wall_parts) {
+      const std::string path = "walls." + std::string(part.name);
+      if (part.value == WallPart::baffles && c.drum.baffle_count == 0 &&
+          !walls.find(part.name)) {
+        c.drum.walls[static_cast<std::size_t>(part.value)] = {0, WallThermal::adiabatic, 0};
+        continue;
+      }
+      TableReader r(walls.table(part.name), path, file);
+      WallSpec w;
+      w.material = material_index(c.materials, r.string("material"), r, "material");
+      w.thermal = r.model("thermal", wall_thermal_modes);
+      const auto t = r.optional_number("temperature_c");
+      if (w.thermal == WallThermal::fixed) {
+        if (!t) r.fail("temperature_c", "missing key (needed for a fixed-temperature wall)");
+        w.temperature_k = r.celsius("temperature_c", *t);
+      } else {
+        if (t) r.fail("temperature_c", "given for an adiabatic wall");
+        w.temperature_k = std::numeric_limits<double>::quiet_NaN();
+      }
+      r.finish();
+      c.drum.walls[static_cast<std::size_t>(part.value)] = w;
+    }
+    walls.finish();
+  }
+
+  {
+    TableReader r(top.table("heat"), "heat", file);
+    c.heat.enabled = r.boolean_or("enabled", true);
+    c.heat.conductance_model =
+        r.model("conductance_model", conductance_models, std::optional{ConductanceModel::paper});
+    c.heat.initial_temperature_k = r.celsius("initial_temperature_c", r.number("initial_temperature_c"));
+    r.finish();
+  }
+  {
+    static const toml::table empty;
+    const toml::table* t = top.optional_table("contact");
+    TableReader r(t ? *t : empty, "contact", file);
+    c.contact.clip_attractive_normal_force = r.boolean_or("clip_attractive_normal_force", false);
+    double min_d = std::numeric_limits<double>::max();
+    for (const auto& p : c.populations) min_d = std::min(min_d, p.diameter_m);
+    c.contact.neighbor_skin_m =
+        r.positive("neighbor_skin_m", r.number_or("neighbor_skin_m", 0.1 * min_d));
+    r.finish();
+  }
+  {
+    static const toml::table empty;
+    const toml::table* t = top.optional_table("log");
+    TableReader r(t ? *t : empty, "log", file);
+    c.log.mode = r.model("mode", log_modes, std::optional{LogMode::quantized});
+    c.log.position_precision_m = r.positive("position_precision_m", r.number_or("position_precision_m", 1e-6));
+    c.log.temperature_precision_k =
+        r.positive("temperature_precision_k", r.number_or("temperature_precision_k", 1e-3));
+    for (auto [key, v] : {std::pair{"position_precision_m", c.log.position_precision_m},
+                          std::pair{"temperature_precision_k", c.log.temperature_precision_k}})
+      if (!is_power_of_ten(v) || v < 1e-9 || v > 1e-1)
+        r.fail(key, "must be a power of ten between 1e-9 and 0.1 (got " + fmt(v) + ")");
+    c.log.write_velocities = r.boolean_or("write_velocities", false);
+    r.finish();
+  }
+  {
+    static const toml::table empty;
+    const toml::table* t = top.optional_table("checkpoint");
+    TableReader r(t ? *t : empty, "checkpoint", file);
+    c.checkpoint.interval_s = r.non_negative("interval_s", r.number_or("interval_s", 1.0));
+    c.checkpoint.wall_interval_s =
+        r.non_negative("wall_interval_s", r.number_or("wall_interval_s", 600.0));
+    r.finish();
+  }
+
+  // Interactions: one per material pair that can touch (Table 3).
+  {
+    const std::size_t n = c.materials.size();
+    std::vector<bool> given(n * n, false);
+    c.pairs.assign(n * n, PairProperties{});
+    const toml::array& inter = top.array("interactions");
+    for (std::size_t i = 0; i < inter.size(); ++i) {
+      const std::string path = "interactions[" + std::to_string(i) + "]";
+      if (!inter[i].is_table()) throw InputError(file + ": " + path + ": expected a table");
+      TableReader r(*inter[i].as_table(), path, file);
+      const toml::array& names = r.array("materials");
+      if (names.size() != 2 || !names[0].is_string() || !names[1].is_string())
+        r.fail("materials", "expected two material names");
+      const std::size_t a = material_index(c.materials, *names[0].value<std::string>(), r, "materials");
+      const std::size_t b = material_index(c.materials, *names[1].value<std::string>(), r, "materials");
+      if (given[a * n + b])
+        r.fail("materials", "pair " + c.materials[a].name + "-" + c.materials[b].name + " given twice");
+      PairProperties p;
+      p.static_friction = r.non_negative("static_friction", r.number("static_friction"));
+      p.rolling_friction = r.non_negative(
+          "rolling_friction",
+          r.number_or("rolling_friction",
+                      0.5 * (c.materials[a].rolling_friction + c.materials[b].rolling_friction)));
+      p.restitution = r.in_half_open_range(
+          "restitution",
+          r.number_or("restitution", 0.5 * (c.materials[a].restitution + c.materials[b].restitution)),
+          0, 1);
+      r.finish();
+      c.pairs[a * n + b] = c.pairs[b * n + a] = p;
+      given[a * n + b] = given[b * n + a] = true;
+    }
+    // Every pair that can meet must be given.
+    std::set<std::size_t> bead_materials;
+    for (const auto& p : c.populations) bead_materials.insert(p.material);
+    std::set<std::size_t> wall_materials;
+    for (const auto& part : wall_parts) {
+      if (part.value == WallPart::baffles && c.drum.baffle_count == 0) continue;
+      wall_materials.insert(c.drum.walls[static_cast<std::size_t>(part.value)].material);
+    }
+    auto need = [&](std::size_t a, std::size_t b) {
+      if (!given[a * n + b])
+        throw InputError(file + ": interactions: no entry for materials " + c.materials[a].name +
+                         " and " + c.materials[b].name);
+    };
+    for (auto a : bead_materials) {
+      for (auto b : bead_materials) need(a, b);
+      for (auto w : wall_materials) need(a, w);
+    }
+  }
+  top.finish();
+
+  // Cross-checks.
+  for (std::size_t i = 0; i < c.populations.size(); ++i) {
+    const auto& p = c.populations[i];
+    const std::string path = "populations[" + std::to_string(i) + "]";
+    if (c.heat.enabled && std::isnan(c.material_of(p).heat_capacity_j_kgk))
+      throw InputError(file + ": materials." + c.material_of(p).name +
+                       ".heat_capacity_j_kgk: missing key (needed: population '" + p.name +
+                       "' is made of it and heat is enabled)");
+    if (p.diameter_m >= c.drum.depth_m ||
+        p.diameter_m >= c.drum.inner_diameter_m / 2 - c.drum.baffle_height_m)
+      throw InputError(file + ": " + path + ".diameter_m: bead of " + fmt(p.diameter_m) +
+                       " m does not fit between the drum's walls");
+  }
+  const DerivedCase d = derive(c);
+  if (d.fill_fraction >= 0.95)
+    throw InputError(file + ": populations: the beads cannot fit in the drum (bulk volume " +
+                     fmt(d.fill_fraction * 100) + " % of the drum at packing " +
+                     fmt(c.drum.bulk_packing_fraction) + ")");
+
+  c.effective_toml = [&] {
+    std::ostringstream s;
+    s << toml::toml_formatter(root, toml::format_flags::none);
+    return s.str() + "\n";
+  }();
+  return c;
+}
+
+} // namespace
+
+std::size_t Case::bead_count() const {
+  std::size_t n = 0;
+  for (const auto& p : populations) n += p.count;
+  return n;
+}
+
+DerivedCase derive(const Case& c) {
+  constexpr double pi = 3.14159265358979323846;
+  DerivedCase d{};
+  d.time_step_s = std::numeric_limits<double>::max();
+  for (const auto& p : c.populations) {
+    const Material& m = c.material_of(p);
+    const double tr = rayleigh_time_s(p.diameter_m / 2, m.density_kg_m3, m.shear_modulus_pa, m.poisson_ratio);
+    d.rayleigh_time_s.push_back(tr);
+    d.time_step_s = std::min(d.time_step_s, c.time.rayleigh_fraction * tr);
+    d.solid_volume_m3 += static_cast<double>(p.count) * pi / 6 * std::pow(p.diameter_m, 3);
+    d.bead_count += p.count;
+  }
+  const double r = c.drum.inner_diameter_m / 2;
+  d.drum_volume_m3 = (pi * r * r - c.drum.baffle_count * c.drum.baffle_height_m * c.drum.baffle_thickness_m) *
+                     c.drum.depth_m;
+  d.fill_fraction = d.solid_volume_m3 / c.drum.bulk_packing_fraction / d.drum_volume_m3;
+  d.steps_per_revolution = c.drum.speed_rpm > 0 ? 60.0 / c.drum.speed_rpm / d.time_step_s : 0.0;
+  return d;
+}
+
+Case load_case_text(const std::string& text, const std::string& origin,
+                    const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << origin << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+      << e.description();
+    throw InputError(s.str());
+  }
+  for (const auto& o : overrides) apply_override(root, o, origin);
+  return parse_case(root, origin);
+}
+
+Case load_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open case file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read case file");
+  return load_case_text(s.str(), path, overrides);
+}
+
+} // namespace tumble

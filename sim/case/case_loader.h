@@ -1,0 +1,17 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "case/case.h"
+
+namespace tumble {
+
+// Parses and validates a TOML case file, with `--set KEY=VALUE` overrides applied first. Any
+// problem throws InputError naming the file, the key and the reason; nothing is half-loaded.
+Case load_case_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Same from text in memory (a log's stored case); `origin` names it in error messages.
+Case load_case_text(const std::string& text, const std::string& origin,
+                    const std::vector<std::string>& overrides = {});
+
+} // namespace tumble

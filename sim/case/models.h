@@ -1,0 +1,37 @@
+#pragma once
+// The selectable models and modes of a case, each an enum class with its one name table.
+#include "common/named_table.h"
+
+namespace tumble {
+
+// design.md, Heat: three contact-conductance laws, so results can be compared across codes.
+enum class ConductanceModel { paper, edem, liggghts };
+inline constexpr std::array<NamedValue<ConductanceModel>, 3> conductance_models{{
+    {ConductanceModel::paper, "paper", "K = 2 lambda_ij sqrt(R_ij delta), harmonic means (paper eq. 3)"},
+    {ConductanceModel::edem, "edem", "h = 4 k_i k_j/(k_i+k_j) (3 F_n R*/(4 E*))^(1/3) (EDEM)"},
+    {ConductanceModel::liggghts, "liggghts", "h = 4 k_i k_j/(k_i+k_j) sqrt(A_c) (LIGGGHTS)"},
+}};
+
+enum class WallThermal { fixed, adiabatic };
+inline constexpr std::array<NamedValue<WallThermal>, 2> wall_thermal_modes{{
+    {WallThermal::fixed, "fixed", "held at temperature_c"},
+    {WallThermal::adiabatic, "adiabatic", "exchanges no heat"},
+}};
+
+enum class LogMode { lossless, quantized };
+inline constexpr std::array<NamedValue<LogMode>, 2> log_modes{{
+    {LogMode::lossless, "lossless", "float32 with shuffle + deflate"},
+    {LogMode::quantized, "quantized", "scale-offset at the stated precision, then deflate"},
+}};
+
+// The drum's wall parts, in the order used everywhere (log's wall-heat columns included).
+enum class WallPart { cylinder, baffles, front, rear };
+inline constexpr std::array<NamedValue<WallPart>, 4> wall_parts{{
+    {WallPart::cylinder, "cylinder", "peripheral wall, r = D/2"},
+    {WallPart::baffles, "baffles", "straight baffles on the cylinder"},
+    {WallPart::front, "front", "front plate, z = depth"},
+    {WallPart::rear, "rear", "rear plate, z = 0"},
+}};
+inline constexpr std::size_t wall_part_count = wall_parts.size();
+
+} // namespace tumble

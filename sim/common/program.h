@@ -1,0 +1,42 @@
+#pragma once
+// The shared shape of our three programs' main(): CLI11 parsing, `--version`, and one clear line
+// on stderr with a non-zero exit for every failure (command line 2, bad input 1, internal 3).
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <string>
+
+#include "common/error.h"
+#include "tumble/version.h"
+
+namespace tumble {
+
+inline int run_program(const std::string& name, CLI::App& app, int argc, char** argv,
+                       const std::function<int()>& body) {
+  app.set_version_flag("--version", name + " (tumble) " + version_string);
+  try {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+      return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+      std::cerr << name << ": " << e.what() << " (see " << name << " --help)\n";
+      return 2;
+    }
+    return body();
+  } catch (const InputError& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << name << ": internal error: " << e.what() << "\n";
+    return 3;
+  }
+}
+
+} // namespace tumble
