@@ -6,3 +6,8 @@ target_link_libraries(tumble_case PUBLIC tomlplusplus::tomlplusplus Eigen3::Eige
 
 add_executable(tumble-sim main.cpp)
 target_link_libraries(tumble-sim PRIVATE tumble_case CLI11::CLI11 tumble_warnings)
+
+# The log library: the lowest layer, linked by sim/, analysis/ and render/.
+add_library(tumble_log STATIC log/h5_handle.cpp log/log_writer.cpp log/log_reader.cpp log/xdmf.cpp)
+target_include_directories(tumble_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(tumble_log PUBLIC ${HDF5_C_LIBRARIES} PRIVATE tumble_warnings)

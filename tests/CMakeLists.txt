@@ -10,5 +10,25 @@ target_compile_definitions(tumble_test_main PUBLIC
 # Tier 1: unit tests (fractions of a second each).
 file(GLOB_RECURSE UNIT_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(tumble_unit_tests ${UNIT_SOURCES})
-target_link_libraries(tumble_unit_tests PRIVATE tumble_test_main tumble_case tumble_warnings)
+target_link_libraries(tumble_unit_tests PRIVATE tumble_test_main tumble_case tumble_log tumble_warnings)
 catch_discover_tests(tumble_unit_tests TEST_PREFIX "unit: ")
+
+# Tier 4: fuzzing. The fuzz targets need clang's libFuzzer; they are built as a project of
+# their own, and run for a bounded time (TUMBLE_FUZZ_SECONDS) as one CTest test.
+find_program(TUMBLE_CLANGXX clang++)
+find_program(TUMBLE_CLANG clang)
+set(TUMBLE_FUZZ_SECONDS 45 CACHE STRING "seconds of fuzzing in the test suite")
+if(TUMBLE_CLANGXX AND TUMBLE_CLANG)
+  include(ExternalProject)
+  ExternalProject_Add(tumble_fuzz
+    SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+    BINARY_DIR ${CMAKE_BINARY_DIR}/fuzz
+    CMAKE_ARGS -G Ninja -DCMAKE_C_COMPILER=${TUMBLE_CLANG} -DCMAKE_CXX_COMPILER=${TUMBLE_CLANGXX}
+               -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    BUILD_ALWAYS ON
+    INSTALL_COMMAND "")
+  add_test(NAME "fuzz: log reader" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh
+           ${CMAKE_BINARY_DIR}/fuzz ${TUMBLE_FUZZ_SECONDS})
+else()
+  message(WARNING "clang not found: the fuzz tests are not built")
+endif()

@@ -1,0 +1,316 @@
+#include "log/log_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "common/error.h"
+#include "log/h5_handle.h"
+#include "log/log_schema.h"
+
+namespace tumble {
+namespace fs = std::filesystem;
+namespace ls = log_schema;
+using h5::check;
+using h5::Handle;
+
+struct LogReader::Impl {
+  std::string path;
+  Handle file;
+  LogHeader header;
+  int format_version = 0;
+  bool finished = false;
+  std::size_t n = 0;
+  std::size_t run_frames = 0, settle_frames = 0;
+  std::vector<double> run_times, settle_times;
+  std::vector<std::int64_t> run_steps, settle_steps;
+  Handle position, temperature, velocity, angular_velocity, settle_position;
+
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(path + ": " + what); }
+
+  Handle open_dataset(const std::string& p) const {
+    if (!h5::has_link(file, p)) fail("not a tumble log: " + p + " is missing");
+    Handle d(H5Dopen2(file, p.c_str(), H5P_DEFAULT));
+    if (!d.valid()) fail("cannot open " + p + " (file truncated or corrupted)");
+    return d;
+  }
+
+  // A per-frame dataset must be [>= frames][inner...] of the expected class.
+  std::size_t check_series(hid_t d, const std::string& p, const std::vector<hsize_t>& inner,
+                           H5T_class_t cls) const {
+    std::vector<hsize_t> dims;
+    try {
+      dims = h5::dims_of(d);
+    } catch (const std::runtime_error&) {
+      fail(p + ": unreadable shape (file corrupted)");
+    }
+    if (dims.size() != inner.size() + 1) fail(p + ": has rank " + std::to_string(dims.size()) + ", expected " + std::to_string(inner.size() + 1));
+    for (std::size_t i = 0; i < inner.size(); ++i)
+      if (dims[i + 1] != inner[i])
+        fail(p + ": dimension " + std::to_string(i + 1) + " is " + std::to_string(dims[i + 1]) +
+             ", expected " + std::to_string(inner[i]));
+    Handle t(H5Dget_type(d));
+    if (!t.valid() || H5Tget_class(t) != cls) fail(p + ": has the wrong data type");
+    return static_cast<std::size_t>(dims[0]);
+  }
+
+  template <class T>
+  std::vector<T> read_all_1d(const std::string& p, hid_t mem_type, std::size_t count) const {
+    Handle d = open_dataset(p);
+    std::vector<T> out(count);
+    if (count == 0) return out;
+    hsize_t start = 0, cnt = count;
+    Handle fs_(H5Dget_space(d));
+    Handle ms(H5Screate_simple(1, &cnt, nullptr));
+    if (H5Sselect_hyperslab(fs_, H5S_SELECT_SET, &start, nullptr, &cnt, nullptr) < 0 ||
+        H5Dread(d, mem_type, ms, fs_, H5P_DEFAULT, out.data()) < 0)
+      fail("cannot read " + p + " (file truncated or corrupted)");
+    return out;
+  }
+
+  void read_frame(hid_t d, const char* what, std::size_t frame, std::size_t frames,
+                  std::size_t per_bead, std::vector<float>& out) const {
+    if (frame >= frames)
+      fail(std::string(what) + ": no frame " + std::to_string(frame) + " (the log has " + std::to_string(frames) + ")");
+    out.resize(n * per_bead);
+    std::vector<hsize_t> start{frame, 0}, count{1, n};
+    if (per_bead > 1) start.push_back(0), count.push_back(per_bead);
+    Handle fsp(H5Dget_space(d));
+    Handle ms(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
+    if (!fsp.valid() || !ms.valid() ||
+        H5Sselect_hyperslab(fsp, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0 ||
+        H5Dread(d, H5T_NATIVE_FLOAT, ms, fsp, H5P_DEFAULT, out.data()) < 0)
+      fail(std::string("cannot read frame ") + std::to_string(frame) + " of " + what +
+           " (data corrupted: checksum or decompression failed)");
+  }
+
+  void load() {
+    h5::silence_errors();
+    std::error_code ec;
+    if (!fs::exists(path, ec)) fail("no such file");
+    if (fs::is_directory(path, ec)) fail("is a directory, not a log");
+    if (H5Fis_hdf5(path.c_str()) <= 0) fail("not an HDF5 file (or truncated before its superblock)");
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+    // SWMR readers retry a metadata read whose checksum fails (it may be a write in flight),
+    // sleeping between tries; a few tries serve a live log, and a corrupted one fails fast.
+    H5Pset_metadata_read_attempts(fapl, 3);
+    file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl));
+    if (!file.valid()) file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl));
+    if (!file.valid()) fail("cannot open the HDF5 file (truncated or corrupted)");
+
+    if (!h5::has_link(file, ls::h5md) || !h5::has_link(file, ls::tumble))
+      fail("not a tumble log (no /h5md or /parameters/tumble group)");
+    Handle t(H5Gopen2(file, ls::tumble, H5P_DEFAULT));
+    if (!t.valid()) fail("cannot open /parameters/tumble (file corrupted)");
+    try {
+      format_version = static_cast<int>(h5::read_int_attr(t, ls::attr_format_version));
+      if (format_version < 1 || format_version > ls::format_version)
+        fail("log format version " + std::to_string(format_version) + " is not one this tumble reads (1.." +
+             std::to_string(ls::format_version) + ")");
+      LogHeader& h = header;
+      h.program_version = h5::read_string_attr(t, ls::attr_program_version);
+      h.command_line = h5::read_string_attr(t, ls::attr_command_line);
+      h.case_name = h5::read_string_attr(t, ls::attr_case_name);
+      const std::string mode = h5::read_string_attr(t, ls::attr_log_mode);
+      if (mode != "quantized" && mode != "lossless") fail("unknown log mode '" + mode + "'");
+      h.storage = mode == "quantized" ? LogStorage::quantized : LogStorage::lossless;
+      h.position_precision_m = h5::read_double_attr(t, ls::attr_position_precision);
+      h.temperature_precision_k = h5::read_double_attr(t, ls::attr_temperature_precision);
+      h.normal_force_model = h5::read_string_attr(t, ls::attr_normal_force);
+      h.conductance_model = h5::read_string_attr(t, ls::attr_conductance);
+      finished = h5::read_int_attr(t, ls::attr_finished) != 0;
+      h.initial_temperature_k = h5::read_double_attr(t, ls::initial_temperature);
+      h.wall_temperature_k = h5::read_double_attr(t, ls::wall_temperature);
+      h.case_text = h5::read_string_dataset(t, ls::case_text);
+      h.case_values = h5::read_string_list_dataset(t, ls::case_values);
+      const auto names = h5::read_string_list_dataset(t, ls::species_names);
+      const auto pops = h5::read_string_list_dataset(t, ls::species_population);
+      const auto mats = h5::read_string_list_dataset(t, ls::species_material);
+      if (pops.size() != names.size() || mats.size() != names.size())
+        fail("species tables have different lengths");
+      std::vector<double> dens = read_all_1d<double>(std::string(ls::tumble) + "/" + ls::species_density,
+                                                     H5T_NATIVE_DOUBLE, names.size());
+      for (std::size_t i = 0; i < names.size(); ++i) h.species.push_back({names[i], pops[i], mats[i], dens[i]});
+      h.wall_names = h5::read_string_list_dataset(t, ls::wall_names);
+      Handle d(H5Gopen2(t, ls::drum, H5P_DEFAULT));
+      if (!d.valid()) fail("cannot open /parameters/tumble/drum");
+      h.drum.inner_radius_m = h5::read_double_attr(d, ls::drum_radius);
+      h.drum.depth_m = h5::read_double_attr(d, ls::drum_depth);
+      h.drum.speed_rad_s = h5::read_double_attr(d, ls::drum_speed);
+      h.drum.baffle_count = static_cast<int>(h5::read_int_attr(d, ls::baffle_count));
+      h.drum.baffle_height_m = h5::read_double_attr(d, ls::baffle_height);
+      h.drum.baffle_thickness_m = h5::read_double_attr(d, ls::baffle_thickness);
+      if (!(h.drum.inner_radius_m > 0) || !(h.drum.depth_m > 0) || h.drum.baffle_count < 0 ||
+          h.drum.baffle_count > 64)
+        fail("drum geometry out of range");
+    } catch (const std::runtime_error& e) {
+      if (dynamic_cast<const InputError*>(&e)) throw;
+      fail(std::string("bad /parameters/tumble: ") + e.what());
+    }
+
+    const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
+    const std::string set = std::string(ls::particles) + "/" + ls::settling_group + "/";
+    {
+      Handle r = open_dataset(run + ls::radius);
+      std::vector<hsize_t> dims;
+      try {
+        dims = h5::dims_of(r);
+      } catch (const std::runtime_error&) {
+        fail("radius: unreadable shape");
+      }
+      if (dims.size() != 1 || dims[0] == 0 || dims[0] > (1ull << 31)) fail(run + ls::radius + ": bad shape");
+      n = dims[0];
+      header.radius_m = read_all_1d<double>(run + ls::radius, H5T_NATIVE_DOUBLE, n);
+      for (double rr : header.radius_m)
+        if (!(rr > 0 && rr < 1)) fail("radius: value out of range (file corrupted)");
+      Handle s = open_dataset(run + ls::species);
+      if (h5::dims_of(s) != std::vector<hsize_t>{n}) fail(run + ls::species + ": shape differs from radius");
+      header.species_of = read_all_1d<std::int32_t>(run + ls::species, H5T_NATIVE_INT32, n);
+      for (auto sp : header.species_of)
+        if (sp < 0 || static_cast<std::size_t>(sp) >= header.species.size())
+          fail("species: index " + std::to_string(sp) + " has no species name");
+    }
+    position = open_dataset(run + ls::position + "/value");
+    temperature = open_dataset(run + ls::temperature + "/value");
+    settle_position = open_dataset(set + ls::position + "/value");
+    header.write_velocities = h5::has_link(file, run + ls::velocity);
+    std::size_t frames = check_series(position, "position", {n, 3}, H5T_FLOAT);
+    frames = std::min(frames, check_series(temperature, "temperature", {n}, H5T_FLOAT));
+    if (header.write_velocities) {
+      velocity = open_dataset(run + ls::velocity + "/value");
+      angular_velocity = open_dataset(run + ls::angular_velocity + "/value");
+      frames = std::min(frames, check_series(velocity, "velocity", {n, 3}, H5T_FLOAT));
+      frames = std::min(frames, check_series(angular_velocity, "angular_velocity", {n, 3}, H5T_FLOAT));
+    }
+    const std::string obs = std::string(ls::observables) + "/";
+    const hsize_t walls = header.wall_names.size();
+    for (const char* o : {ls::drum_angle, ls::kinetic_energy, ls::mean_temperature, ls::energy_residual}) {
+      Handle d = open_dataset(obs + o + "/value");
+      frames = std::min(frames, check_series(d, o, {}, H5T_FLOAT));
+    }
+    {
+      Handle d = open_dataset(obs + ls::contacts + "/value");
+      frames = std::min(frames, check_series(d, ls::contacts, {}, H5T_INTEGER));
+      Handle w = open_dataset(obs + ls::wall_heat + "/value");
+      frames = std::min(frames, check_series(w, ls::wall_heat, {walls}, H5T_FLOAT));
+    }
+    {
+      Handle st = open_dataset(run + ls::position + "/step");
+      Handle tm = open_dataset(run + ls::position + "/time");
+      frames = std::min(frames, check_series(st, "step", {}, H5T_INTEGER));
+      frames = std::min(frames, check_series(tm, "time", {}, H5T_FLOAT));
+    }
+    run_frames = frames;
+    run_steps = read_all_1d<std::int64_t>(run + ls::position + "/step", H5T_NATIVE_INT64, run_frames);
+    run_times = read_all_1d<double>(run + ls::position + "/time", H5T_NATIVE_DOUBLE, run_frames);
+    for (std::size_t i = 0; i < run_frames; ++i)
+      if (!std::isfinite(run_times[i]) || (i > 0 && !(run_times[i] > run_times[i - 1])))
+        fail("frame times are not increasing (file corrupted)");
+    {
+      std::size_t sf = check_series(settle_position, "settling position", {n, 3}, H5T_FLOAT);
+      Handle st = open_dataset(set + ls::position + "/step");
+      Handle tm = open_dataset(set + ls::position + "/time");
+      sf = std::min(sf, check_series(st, "settling step", {}, H5T_INTEGER));
+      sf = std::min(sf, check_series(tm, "settling time", {}, H5T_FLOAT));
+      settle_frames = sf;
+      settle_steps = read_all_1d<std::int64_t>(set + ls::position + "/step", H5T_NATIVE_INT64, sf);
+      settle_times = read_all_1d<double>(set + ls::position + "/time", H5T_NATIVE_DOUBLE, sf);
+    }
+  }
+
+  std::vector<double> observable(const char* name) const {
+    return read_all_1d<double>(std::string(ls::observables) + "/" + name + "/value", H5T_NATIVE_DOUBLE, run_frames);
+  }
+};
+
+LogReader::LogReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->load();
+}
+LogReader::LogReader(LogReader&&) noexcept = default;
+LogReader::~LogReader() = default;
+
+const std::string& LogReader::path() const { return impl_->path; }
+const LogHeader& LogReader::header() const { return impl_->header; }
+std::size_t LogReader::particle_count() const { return impl_->n; }
+int LogReader::format_version() const { return impl_->format_version; }
+bool LogReader::finished() const { return impl_->finished; }
+std::size_t LogReader::frame_count(LogGroup g) const {
+  return g == LogGroup::run ? impl_->run_frames : impl_->settle_frames;
+}
+const std::vector<double>& LogReader::times(LogGroup g) const {
+  return g == LogGroup::run ? impl_->run_times : impl_->settle_times;
+}
+const std::vector<std::int64_t>& LogReader::steps(LogGroup g) const {
+  return g == LogGroup::run ? impl_->run_steps : impl_->settle_steps;
+}
+void LogReader::read_position(std::size_t frame, std::vector<float>& xyz, LogGroup g) const {
+  if (g == LogGroup::run)
+    impl_->read_frame(impl_->position, "position", frame, impl_->run_frames, 3, xyz);
+  else
+    impl_->read_frame(impl_->settle_position, "settling position", frame, impl_->settle_frames, 3, xyz);
+}
+void LogReader::read_temperature(std::size_t frame, std::vector<float>& t) const {
+  impl_->read_frame(impl_->temperature, "temperature", frame, impl_->run_frames, 1, t);
+}
+bool LogReader::has_velocities() const { return impl_->header.write_velocities; }
+void LogReader::read_velocity(std::size_t frame, std::vector<float>& xyz) const {
+  if (!has_velocities()) impl_->fail("velocities were not logged (log.write_velocities)");
+  impl_->read_frame(impl_->velocity, "velocity", frame, impl_->run_frames, 3, xyz);
+}
+void LogReader::read_angular_velocity(std::size_t frame, std::vector<float>& xyz) const {
+  if (!has_velocities()) impl_->fail("velocities were not logged (log.write_velocities)");
+  impl_->read_frame(impl_->angular_velocity, "angular_velocity", frame, impl_->run_frames, 3, xyz);
+}
+std::vector<double> LogReader::drum_angle() const { return impl_->observable(log_schema::drum_angle); }
+std::vector<double> LogReader::kinetic_energy() const { return impl_->observable(log_schema::kinetic_energy); }
+std::vector<double> LogReader::mean_temperature() const { return impl_->observable(log_schema::mean_temperature); }
+std::vector<double> LogReader::energy_residual() const { return impl_->observable(log_schema::energy_residual); }
+std::vector<std::int64_t> LogReader::contacts() const {
+  return impl_->read_all_1d<std::int64_t>(std::string(log_schema::observables) + "/" + log_schema::contacts + "/value",
+                                          H5T_NATIVE_INT64, impl_->run_frames);
+}
+std::vector<std::vector<double>> LogReader::wall_heat() const {
+  const std::size_t w = impl_->header.wall_names.size(), f = impl_->run_frames;
+  std::vector<double> flat(w * f);
+  const std::string p = std::string(log_schema::observables) + "/" + log_schema::wall_heat + "/value";
+  if (w > 0 && f > 0) {
+    Handle d = impl_->open_dataset(p);
+    hsize_t start[2] = {0, 0}, count[2] = {f, w};
+    Handle fsp(H5Dget_space(d));
+    Handle ms(H5Screate_simple(2, count, nullptr));
+    if (H5Sselect_hyperslab(fsp, H5S_SELECT_SET, start, nullptr, count, nullptr) < 0 ||
+        H5Dread(d, H5T_NATIVE_DOUBLE, ms, fsp, H5P_DEFAULT, flat.data()) < 0)
+      impl_->fail("cannot read " + p + " (file truncated or corrupted)");
+  }
+  std::vector<std::vector<double>> out(f);
+  for (std::size_t i = 0; i < f; ++i) out[i].assign(flat.begin() + i * w, flat.begin() + (i + 1) * w);
+  return out;
+}
+
+std::vector<DatasetSize> LogReader::dataset_sizes() const {
+  std::vector<DatasetSize> out;
+  auto add = [&](const char* label, hid_t d, std::size_t elem_bytes) {
+    if (!d || d < 0) return;
+    std::uint64_t raw = elem_bytes;
+    for (auto x : h5::dims_of(d)) raw *= x;
+    out.push_back({label, H5Dget_storage_size(d), raw});
+  };
+  add("position", impl_->position, 4);
+  add("temperature", impl_->temperature, 4);
+  if (has_velocities()) {
+    add("velocity", impl_->velocity, 4);
+    add("angular_velocity", impl_->angular_velocity, 4);
+  }
+  add("settling position", impl_->settle_position, 4);
+  return out;
+}
+
+std::uint64_t LogReader::file_bytes() const {
+  std::error_code ec;
+  auto s = fs::file_size(impl_->path, ec);
+  return ec ? 0 : s;
+}
+
+} // namespace tumble

@@ -1,0 +1,60 @@
+#pragma once
+// Reads a tumble log (written by LogWriter, possibly still being written, possibly cut short by a
+// kill). Everything it opens is checked: a file that is not a log, an unknown format version, a
+// truncated or corrupted file, mismatched shapes: each is an InputError naming the file and the
+// problem. Frames are read one at a time and one field at a time; nothing else is decompressed.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "log/log_types.h"
+
+namespace tumble {
+
+struct DatasetSize {
+  std::string name;
+  std::uint64_t stored_bytes;
+  std::uint64_t raw_bytes;
+};
+
+class LogReader {
+public:
+  explicit LogReader(const std::string& path);
+  LogReader(LogReader&&) noexcept;
+  ~LogReader();
+
+  const std::string& path() const;
+  const LogHeader& header() const; // radius, species, drum, case text...
+  std::size_t particle_count() const;
+  int format_version() const;
+  bool finished() const;
+
+  std::size_t frame_count(LogGroup group = LogGroup::run) const;
+  const std::vector<double>& times(LogGroup group = LogGroup::run) const;
+  const std::vector<std::int64_t>& steps(LogGroup group = LogGroup::run) const;
+
+  // One frame's field, xyz interleaved (3N) or per bead (N).
+  void read_position(std::size_t frame, std::vector<float>& xyz, LogGroup group = LogGroup::run) const;
+  void read_temperature(std::size_t frame, std::vector<float>& kelvin) const;
+  bool has_velocities() const;
+  void read_velocity(std::size_t frame, std::vector<float>& xyz) const;
+  void read_angular_velocity(std::size_t frame, std::vector<float>& xyz) const;
+
+  // Per-frame observables of the run.
+  std::vector<double> drum_angle() const;
+  std::vector<double> kinetic_energy() const;
+  std::vector<double> mean_temperature() const;
+  std::vector<double> energy_residual() const;
+  std::vector<std::int64_t> contacts() const;
+  std::vector<std::vector<double>> wall_heat() const; // [frame][wall]
+
+  std::vector<DatasetSize> dataset_sizes() const;
+  std::uint64_t file_bytes() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+} // namespace tumble

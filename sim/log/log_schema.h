@@ -1,0 +1,79 @@
+#pragma once
+// Every name in a tumble log, defined once. The layout is H5MD 1.1
+// (https://nongnu.org/h5md/h5md.html) with the DEM fields beside the standard ones:
+//
+//   /h5md                      version = [1, 1]; author/name; creator/{name, version}
+//   /particles/beads/          the run, t >= 0 (t = 0: rotation and heating start)
+//       box                    dimension = 3, boundary = none (the drum is not periodic)
+//       position/{step,time,value}      value float32 [frames][N][3], m
+//       temperature/{step,time,value}   value float32 [frames][N], K
+//       velocity/..., angular_velocity/...   optional, float32 [frames][N][3]
+//       radius                 float64 [N], m (time-independent)
+//       species                int32 [N], index into /parameters/tumble/species_names
+//   /particles/settling/position/...   the settling, time since insertion
+//   /observables/<name>/{step,time,value}   drum_angle (rad), kinetic_energy (J),
+//       mean_temperature (K), wall_heat ([frames][walls], J given to the bed since t = 0),
+//       contacts, energy_residual (J)
+//   /parameters/tumble         format_version, program_version, command_line, case_text, ...
+//
+// step and time of every element in a particles group or in observables are hard links to
+// the ones of position (or drum_angle): one copy on disk, and a frame exists once they grow.
+namespace tumble::log_schema {
+
+inline constexpr int format_version = 1;
+
+inline constexpr const char* h5md = "/h5md";
+inline constexpr const char* particles = "/particles";
+inline constexpr const char* run_group = "beads";
+inline constexpr const char* settling_group = "settling";
+inline constexpr const char* observables = "/observables";
+inline constexpr const char* parameters = "/parameters";
+inline constexpr const char* tumble = "/parameters/tumble";
+
+inline constexpr const char* position = "position";
+inline constexpr const char* temperature = "temperature";
+inline constexpr const char* velocity = "velocity";
+inline constexpr const char* angular_velocity = "angular_velocity";
+inline constexpr const char* radius = "radius";
+inline constexpr const char* species = "species";
+inline constexpr const char* box = "box";
+inline constexpr const char* step = "step";
+inline constexpr const char* time = "time";
+inline constexpr const char* value = "value";
+
+inline constexpr const char* drum_angle = "drum_angle";
+inline constexpr const char* kinetic_energy = "kinetic_energy";
+inline constexpr const char* mean_temperature = "mean_temperature";
+inline constexpr const char* wall_heat = "wall_heat";
+inline constexpr const char* contacts = "contacts";
+inline constexpr const char* energy_residual = "energy_residual";
+
+// /parameters/tumble attributes and datasets.
+inline constexpr const char* attr_format_version = "format_version";
+inline constexpr const char* attr_program_version = "program_version";
+inline constexpr const char* attr_command_line = "command_line";
+inline constexpr const char* attr_case_name = "case_name";
+inline constexpr const char* attr_log_mode = "log_mode";
+inline constexpr const char* attr_position_precision = "position_precision_m";
+inline constexpr const char* attr_temperature_precision = "temperature_precision_k";
+inline constexpr const char* attr_normal_force = "normal_force_model";
+inline constexpr const char* attr_conductance = "conductance_model";
+inline constexpr const char* attr_finished = "finished";
+inline constexpr const char* case_text = "case_text";
+inline constexpr const char* case_values = "case_values";
+inline constexpr const char* species_names = "species_names";
+inline constexpr const char* species_population = "species_population";
+inline constexpr const char* species_material = "species_material";
+inline constexpr const char* species_density = "species_density_kg_m3";
+inline constexpr const char* wall_names = "wall_names";
+inline constexpr const char* drum = "drum";  // group with the drum's geometry as attributes
+inline constexpr const char* drum_radius = "inner_radius_m";
+inline constexpr const char* drum_depth = "depth_m";
+inline constexpr const char* drum_speed = "speed_rad_s";
+inline constexpr const char* baffle_count = "baffle_count";
+inline constexpr const char* baffle_height = "baffle_height_m";
+inline constexpr const char* baffle_thickness = "baffle_thickness_m";
+inline constexpr const char* initial_temperature = "initial_temperature_k";
+inline constexpr const char* wall_temperature = "wall_temperature_k";
+
+} // namespace tumble::log_schema

@@ -1,0 +1,68 @@
+#pragma once
+// The plain data that crosses the log library's boundary: no HDF5 types here.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tumble {
+
+enum class LogStorage { lossless, quantized };
+
+struct DrumGeometry {
+  double inner_radius_m = 0;
+  double depth_m = 0;
+  double speed_rad_s = 0;
+  int baffle_count = 0;
+  double baffle_height_m = 0;
+  double baffle_thickness_m = 0;
+};
+
+struct SpeciesInfo {
+  std::string name;       // the population's name, e.g. "CA-3"
+  std::string population; // population it belongs to
+  std::string material;
+  double density_kg_m3 = 0;
+};
+
+// Everything written once, at creation.
+struct LogHeader {
+  std::string program_version;
+  std::string command_line;
+  std::string case_name;
+  std::string case_text;                 // the resolved case as TOML
+  std::vector<std::string> case_values;  // "key = value" lines, flattened
+  LogStorage storage = LogStorage::quantized;
+  double position_precision_m = 1e-6;
+  double temperature_precision_k = 1e-3;
+  bool write_velocities = false;
+  std::string normal_force_model;
+  std::string conductance_model;
+  DrumGeometry drum;
+  double initial_temperature_k = 0;
+  double wall_temperature_k = 0;         // the heated walls' temperature (for colour ranges)
+  std::vector<std::string> wall_names;
+  std::vector<SpeciesInfo> species;
+  std::vector<double> radius_m;          // per bead
+  std::vector<std::int32_t> species_of;  // per bead
+};
+
+// One frame as the writer takes it: views on the simulator's arrays (xyz interleaved).
+struct FrameView {
+  std::int64_t step = 0;
+  double time_s = 0;
+  double drum_angle_rad = 0;
+  const double* position = nullptr;         // 3N
+  const double* temperature_k = nullptr;    // N (run group)
+  const double* velocity = nullptr;         // 3N, when write_velocities
+  const double* angular_velocity = nullptr; // 3N, when write_velocities
+  double kinetic_energy_j = 0;
+  double mean_temperature_k = 0;
+  std::vector<double> wall_heat_j;          // one per wall name
+  std::int64_t contacts = 0;
+  double energy_residual_j = 0;
+};
+
+enum class LogGroup { run, settling };
+
+} // namespace tumble

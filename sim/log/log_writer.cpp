@@ -1,0 +1,369 @@
+// The log writer. Creation lays out every group and dataset first (SWMR forbids creating objects
+// later), then switches to SWMR-write; each append extends the value datasets, then step and
+// time (a frame exists once they grow), then flushes the file.
+#include "log/log_writer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "common/error.h"
+#include "log/h5_handle.h"
+#include "log/log_schema.h"
+
+namespace tumble {
+namespace fs = std::filesystem;
+namespace ls = log_schema;
+using h5::check;
+using h5::check_status;
+using h5::Handle;
+
+namespace {
+
+constexpr hsize_t particle_chunk_cap = 1u << 18;
+constexpr hsize_t scalar_chunk = 256;
+
+// A per-frame dataset: value [frames][inner...], appended one frame at a time.
+struct Series {
+  Handle value;
+  std::vector<hsize_t> inner; // dims after the frame axis
+};
+
+Handle file_access() {
+  Handle fapl = check(H5Pcreate(H5P_FILE_ACCESS), "fapl");
+  check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), "libver");
+  return fapl;
+}
+
+int decimal_digits(double precision) { return static_cast<int>(std::lround(-std::log10(precision))); }
+
+Handle create_series_dataset(hid_t group, const char* name, hid_t file_type,
+                             const std::vector<hsize_t>& inner, const std::vector<hsize_t>& chunk_inner,
+                             hsize_t frame_chunk, int filter_digits, bool compress) {
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{frame_chunk};
+  for (std::size_t i = 0; i < inner.size(); ++i) {
+    dims.push_back(inner[i]);
+    maxdims.push_back(inner[i]);
+    chunk.push_back(std::max<hsize_t>(1, chunk_inner[i]));
+  }
+  Handle space = check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()), "space");
+  Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
+  check_status(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "chunk");
+  H5Pset_obj_track_times(dcpl, false);
+  if (filter_digits >= 0) {
+    check_status(H5Pset_scaleoffset(dcpl, H5Z_SO_FLOAT_DSCALE, filter_digits), "scaleoffset");
+  } else if (compress) {
+    check_status(H5Pset_shuffle(dcpl), "shuffle");
+  }
+  if (compress) check_status(H5Pset_deflate(dcpl, 4), "deflate");
+  check_status(H5Pset_fletcher32(dcpl), "fletcher32");
+  return check(H5Dcreate2(group, name, file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+               std::string("create dataset ") + name);
+}
+
+void append_rows(Series& s, std::size_t frame, hid_t mem_type, const void* data) {
+  std::vector<hsize_t> dims{frame + 1}, start{frame}, count{1};
+  for (auto d : s.inner) dims.push_back(d), start.push_back(0), count.push_back(d);
+  check_status(H5Dset_extent(s.value, dims.data()), "extend dataset");
+  Handle fspace = check(H5Dget_space(s.value), "space");
+  check_status(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+               "select");
+  Handle mspace = check(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), "space");
+  check_status(H5Dwrite(s.value, mem_type, mspace, fspace, H5P_DEFAULT, data), "write frame");
+}
+
+} // namespace
+
+struct LogWriter::Impl {
+  std::string path;
+  Handle file;
+  std::size_t particles = 0;
+  std::size_t walls = 0;
+  bool velocities = false;
+  // run group
+  Series run_step, run_time, position, temperature, velocity, angular_velocity;
+  Series drum_angle, kinetic_energy, mean_temperature, wall_heat, contacts, energy_residual;
+  // settling group
+  Series settle_step, settle_time, settle_position;
+  std::size_t run_frames = 0, settle_frames = 0;
+
+  void open_datasets() {
+    auto open = [&](const std::string& p, std::vector<hsize_t> inner) {
+      Series s;
+      s.value = check(H5Dopen2(file, p.c_str(), H5P_DEFAULT), "open " + p);
+      s.inner = std::move(inner);
+      return s;
+    };
+    const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
+    const std::string set = std::string(ls::particles) + "/" + ls::settling_group + "/";
+    const std::string obs = std::string(ls::observables) + "/";
+    const hsize_t n = particles;
+    position = open(run + ls::position + "/value", {n, 3});
+    run_step = open(run + ls::position + "/step", {});
+    run_time = open(run + ls::position + "/time", {});
+    temperature = open(run + ls::temperature + "/value", {n});
+    if (velocities) {
+      velocity = open(run + ls::velocity + "/value", {n, 3});
+      angular_velocity = open(run + ls::angular_velocity + "/value", {n, 3});
+    }
+    drum_angle = open(obs + ls::drum_angle + "/value", {});
+    kinetic_energy = open(obs + ls::kinetic_energy + "/value", {});
+    mean_temperature = open(obs + ls::mean_temperature + "/value", {});
+    wall_heat = open(obs + ls::wall_heat + "/value", {static_cast<hsize_t>(walls)});
+    contacts = open(obs + ls::contacts + "/value", {});
+    energy_residual = open(obs + ls::energy_residual + "/value", {});
+    settle_position = open(set + ls::position + "/value", {n, 3});
+    settle_step = open(set + ls::position + "/step", {});
+    settle_time = open(set + ls::position + "/time", {});
+    run_frames = h5::dims_of(run_step.value)[0];
+    settle_frames = h5::dims_of(settle_step.value)[0];
+  }
+
+  void start_swmr() { check_status(H5Fstart_swmr_write(file), "start SWMR write"); }
+};
+
+LogWriter::LogWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+LogWriter::LogWriter(LogWriter&&) noexcept = default;
+LogWriter& LogWriter::operator=(LogWriter&&) noexcept = default;
+LogWriter::~LogWriter() {
+  if (impl_ && impl_->file.valid()) {
+    try {
+      close(false);
+    } catch (...) {
+    }
+  }
+}
+
+const std::string& LogWriter::path() const { return impl_->path; }
+std::size_t LogWriter::frame_count(LogGroup g) const {
+  return g == LogGroup::run ? impl_->run_frames : impl_->settle_frames;
+}
+
+LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool overwrite) {
+  h5::silence_errors();
+  std::error_code ec;
+  if (fs::exists(path, ec) && !overwrite)
+    throw InputError(path + ": exists already (use --force to overwrite)");
+  const std::size_t n = h.radius_m.size();
+  if (n == 0 || h.species_of.size() != n) throw std::invalid_argument("log header: radius/species size");
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->particles = n;
+  impl->walls = h.wall_names.size();
+  impl->velocities = h.write_velocities;
+
+  Handle fapl = file_access();
+  impl->file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
+  if (!impl->file.valid()) throw InputError(path + ": cannot create log file");
+  hid_t f = impl->file;
+
+  // /h5md
+  {
+    Handle g = check(H5Gcreate2(f, ls::h5md, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "h5md");
+    h5::write_int_array_attr(g, "version", {1, 1});
+    Handle author = check(H5Gcreate2(g, "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "author");
+    h5::write_string_attr(author, "name", "tumble user");
+    Handle creator = check(H5Gcreate2(g, "creator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creator");
+    h5::write_string_attr(creator, "name", "tumble-sim");
+    h5::write_string_attr(creator, "version", h.program_version);
+  }
+  // /parameters/tumble
+  {
+    Handle p = check(H5Gcreate2(f, ls::parameters, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "parameters");
+    Handle t = check(H5Gcreate2(p, "tumble", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "tumble");
+    h5::write_int_attr(t, ls::attr_format_version, ls::format_version);
+    h5::write_string_attr(t, ls::attr_program_version, h.program_version);
+    h5::write_string_attr(t, ls::attr_command_line, h.command_line);
+    h5::write_string_attr(t, ls::attr_case_name, h.case_name);
+    h5::write_string_attr(t, ls::attr_log_mode, h.storage == LogStorage::quantized ? "quantized" : "lossless");
+    h5::write_double_attr(t, ls::attr_position_precision, h.position_precision_m);
+    h5::write_double_attr(t, ls::attr_temperature_precision, h.temperature_precision_k);
+    h5::write_string_attr(t, ls::attr_normal_force, h.normal_force_model);
+    h5::write_string_attr(t, ls::attr_conductance, h.conductance_model);
+    h5::write_int_attr(t, ls::attr_finished, 0);
+    h5::write_double_attr(t, ls::initial_temperature, h.initial_temperature_k);
+    h5::write_double_attr(t, ls::wall_temperature, h.wall_temperature_k);
+    h5::write_string_dataset(t, ls::case_text, h.case_text);
+    h5::write_string_list_dataset(t, ls::case_values, h.case_values);
+    std::vector<std::string> names, pops, mats;
+    std::vector<double> dens;
+    for (const auto& s : h.species) {
+      names.push_back(s.name), pops.push_back(s.population), mats.push_back(s.material);
+      dens.push_back(s.density_kg_m3);
+    }
+    h5::write_string_list_dataset(t, ls::species_names, names);
+    h5::write_string_list_dataset(t, ls::species_population, pops);
+    h5::write_string_list_dataset(t, ls::species_material, mats);
+    {
+      hsize_t ns = dens.size();
+      Handle s = check(H5Screate_simple(1, &ns, nullptr), "space");
+      Handle d = check(H5Dcreate2(t, ls::species_density, H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "density");
+      if (ns) check_status(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, dens.data()), "density");
+    }
+    h5::write_string_list_dataset(t, ls::wall_names, h.wall_names);
+    Handle d = check(H5Gcreate2(t, ls::drum, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "drum");
+    h5::write_double_attr(d, ls::drum_radius, h.drum.inner_radius_m);
+    h5::write_double_attr(d, ls::drum_depth, h.drum.depth_m);
+    h5::write_double_attr(d, ls::drum_speed, h.drum.speed_rad_s);
+    h5::write_int_attr(d, ls::baffle_count, h.drum.baffle_count);
+    h5::write_double_attr(d, ls::baffle_height, h.drum.baffle_height_m);
+    h5::write_double_attr(d, ls::baffle_thickness, h.drum.baffle_thickness_m);
+  }
+
+  const bool quantized = h.storage == LogStorage::quantized;
+  const int pos_digits = quantized ? decimal_digits(h.position_precision_m) : -1;
+  const int temp_digits = quantized ? decimal_digits(h.temperature_precision_k) : -1;
+  const hsize_t nc = std::min<hsize_t>(n, particle_chunk_cap);
+
+  // /particles/<group>: box, position, (temperature, velocities), time-independent fields.
+  Handle particles = check(H5Gcreate2(f, ls::particles, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "particles");
+  auto make_group = [&](const char* name, bool run) {
+    Handle g = check(H5Gcreate2(particles, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
+    Handle box = check(H5Gcreate2(g, ls::box, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "box");
+    h5::write_int_attr(box, "dimension", 3);
+    h5::write_string_array_attr(box, "boundary", {"none", "none", "none"});
+    Handle pos = check(H5Gcreate2(g, ls::position, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "position");
+    Handle v = create_series_dataset(pos, ls::value, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, 1, pos_digits, true);
+    h5::write_string_attr(v, "unit", "m");
+    create_series_dataset(pos, ls::step, H5T_STD_I64LE, {}, {}, scalar_chunk, -1, false);
+    Handle tm = create_series_dataset(pos, ls::time, H5T_IEEE_F64LE, {}, {}, scalar_chunk, -1, false);
+    h5::write_string_attr(tm, "unit", "s");
+    auto linked_element = [&](const char* elem) {
+      Handle e = check(H5Gcreate2(g, elem, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), elem);
+      check_status(H5Lcreate_hard(pos, ls::step, e, ls::step, H5P_DEFAULT, H5P_DEFAULT), "link step");
+      check_status(H5Lcreate_hard(pos, ls::time, e, ls::time, H5P_DEFAULT, H5P_DEFAULT), "link time");
+      return e;
+    };
+    if (run) {
+      Handle te = linked_element(ls::temperature);
+      Handle tv = create_series_dataset(te, ls::value, H5T_IEEE_F32LE, {n}, {nc}, 1, temp_digits, true);
+      h5::write_string_attr(tv, "unit", "K");
+      if (h.write_velocities) {
+        Handle ve = linked_element(ls::velocity);
+        Handle vv = create_series_dataset(ve, ls::value, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, 1, -1, true);
+        h5::write_string_attr(vv, "unit", "m s-1");
+        Handle we = linked_element(ls::angular_velocity);
+        Handle wv = create_series_dataset(we, ls::value, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, 1, -1, true);
+        h5::write_string_attr(wv, "unit", "rad s-1");
+      }
+      hsize_t nn = n;
+      Handle s = check(H5Screate_simple(1, &nn, nullptr), "space");
+      Handle r = check(H5Dcreate2(g, ls::radius, H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "radius");
+      check_status(H5Dwrite(r, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, h.radius_m.data()), "radius");
+      h5::write_string_attr(r, "unit", "m");
+      Handle sp = check(H5Dcreate2(g, ls::species, H5T_STD_I32LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "species");
+      check_status(H5Dwrite(sp, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, h.species_of.data()), "species");
+    }
+    return pos;
+  };
+  Handle run_pos = make_group(ls::run_group, true);
+  { Handle settle_pos = make_group(ls::settling_group, false); }
+
+  // /observables: each an H5MD element whose step and time are the run's.
+  {
+    Handle obs = check(H5Gcreate2(f, ls::observables, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "observables");
+    auto element = [&](const char* name, hid_t type, std::vector<hsize_t> inner, const char* unit) {
+      Handle e = check(H5Gcreate2(obs, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
+      check_status(H5Lcreate_hard(run_pos, ls::step, e, ls::step, H5P_DEFAULT, H5P_DEFAULT), "link step");
+      check_status(H5Lcreate_hard(run_pos, ls::time, e, ls::time, H5P_DEFAULT, H5P_DEFAULT), "link time");
+      Handle v = create_series_dataset(e, ls::value, type, inner, inner, scalar_chunk, -1, false);
+      h5::write_string_attr(v, "unit", unit);
+    };
+    element(ls::drum_angle, H5T_IEEE_F64LE, {}, "rad");
+    element(ls::kinetic_energy, H5T_IEEE_F64LE, {}, "J");
+    element(ls::mean_temperature, H5T_IEEE_F64LE, {}, "K");
+    element(ls::wall_heat, H5T_IEEE_F64LE, {static_cast<hsize_t>(impl->walls)}, "J");
+    element(ls::contacts, H5T_STD_I64LE, {}, "1");
+    element(ls::energy_residual, H5T_IEEE_F64LE, {}, "J");
+  }
+  impl->open_datasets();
+  check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
+  impl->start_swmr();
+  return LogWriter(std::move(impl));
+}
+
+LogWriter LogWriter::reopen(const std::string& path) {
+  h5::silence_errors();
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  Handle fapl = file_access();
+  impl->file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl));
+  if (!impl->file.valid())
+    throw InputError(path + ": cannot open the log for appending (missing, not a log, or not closed cleanly)");
+  try {
+    const std::string run = std::string(ls::particles) + "/" + ls::run_group;
+    Handle radius = check(H5Dopen2(impl->file, (run + "/" + ls::radius).c_str(), H5P_DEFAULT), "radius");
+    impl->particles = h5::dims_of(radius)[0];
+    impl->velocities = h5::has_link(impl->file, run + "/" + ls::velocity);
+    Handle t = check(H5Gopen2(impl->file, ls::tumble, H5P_DEFAULT), "parameters");
+    impl->walls = h5::read_string_list_dataset(t, ls::wall_names).size();
+    impl->open_datasets();
+    // The run is going on again: no longer finished.
+    Handle a = check(H5Aopen(t, ls::attr_finished, H5P_DEFAULT), "finished");
+    long long zero = 0;
+    check_status(H5Awrite(a, H5T_NATIVE_LLONG, &zero), "finished");
+  } catch (const std::runtime_error& e) {
+    throw InputError(path + ": not a tumble log that can be appended to (" + e.what() + ")");
+  }
+  check_status(H5Fflush(impl->file, H5F_SCOPE_GLOBAL), "flush");
+  impl->start_swmr();
+  return LogWriter(std::move(impl));
+}
+
+void LogWriter::append(LogGroup group, const FrameView& fr) {
+  Impl& m = *impl_;
+  if (group == LogGroup::settling) {
+    const std::size_t k = m.settle_frames;
+    append_rows(m.settle_position, k, H5T_NATIVE_DOUBLE, fr.position);
+    append_rows(m.settle_step, k, H5T_NATIVE_INT64, &fr.step);
+    append_rows(m.settle_time, k, H5T_NATIVE_DOUBLE, &fr.time_s);
+    m.settle_frames = k + 1;
+  } else {
+    if (fr.wall_heat_j.size() != m.walls) throw std::invalid_argument("frame: wall heat count");
+    if (m.velocities && (!fr.velocity || !fr.angular_velocity))
+      throw std::invalid_argument("frame: velocities missing");
+    const std::size_t k = m.run_frames;
+    append_rows(m.position, k, H5T_NATIVE_DOUBLE, fr.position);
+    append_rows(m.temperature, k, H5T_NATIVE_DOUBLE, fr.temperature_k);
+    if (m.velocities) {
+      append_rows(m.velocity, k, H5T_NATIVE_DOUBLE, fr.velocity);
+      append_rows(m.angular_velocity, k, H5T_NATIVE_DOUBLE, fr.angular_velocity);
+    }
+    append_rows(m.drum_angle, k, H5T_NATIVE_DOUBLE, &fr.drum_angle_rad);
+    append_rows(m.kinetic_energy, k, H5T_NATIVE_DOUBLE, &fr.kinetic_energy_j);
+    append_rows(m.mean_temperature, k, H5T_NATIVE_DOUBLE, &fr.mean_temperature_k);
+    append_rows(m.wall_heat, k, H5T_NATIVE_DOUBLE, fr.wall_heat_j.data());
+    append_rows(m.contacts, k, H5T_NATIVE_INT64, &fr.contacts);
+    append_rows(m.energy_residual, k, H5T_NATIVE_DOUBLE, &fr.energy_residual_j);
+    // Last: step and time. A frame exists once they grow.
+    append_rows(m.run_step, k, H5T_NATIVE_INT64, &fr.step);
+    append_rows(m.run_time, k, H5T_NATIVE_DOUBLE, &fr.time_s);
+    m.run_frames = k + 1;
+  }
+  check_status(H5Fflush(m.file, H5F_SCOPE_GLOBAL), "flush log");
+}
+
+void LogWriter::close(bool finished) {
+  Impl& m = *impl_;
+  if (!m.file.valid()) return;
+  // Close every dataset, then the file, so nothing stays open when we reopen to mark it.
+  for (Series* s : {&m.run_step, &m.run_time, &m.position, &m.temperature, &m.velocity,
+                    &m.angular_velocity, &m.drum_angle, &m.kinetic_energy, &m.mean_temperature,
+                    &m.wall_heat, &m.contacts, &m.energy_residual, &m.settle_step, &m.settle_time,
+                    &m.settle_position})
+    s->value.reset();
+  m.file.reset();
+  if (finished) {
+    Handle fapl = file_access();
+    Handle f(H5Fopen(m.path.c_str(), H5F_ACC_RDWR, fapl));
+    if (!f.valid()) throw std::runtime_error(m.path + ": cannot reopen to mark finished");
+    Handle t = check(H5Gopen2(f, ls::tumble, H5P_DEFAULT), "parameters");
+    Handle a = check(H5Aopen(t, ls::attr_finished, H5P_DEFAULT), "finished");
+    long long one = 1;
+    check_status(H5Awrite(a, H5T_NATIVE_LLONG, &one), "finished");
+  }
+  write_xdmf(m.path);
+}
+
+} // namespace tumble

@@ -1,0 +1,41 @@
+#pragma once
+// Appends frames to a tumble log (HDF5, H5MD layout; see log_schema.h). Crash-safe: the file is
+// written in HDF5's SWMR mode and flushed after every frame, so a writer killed at any moment
+// leaves a log that opens and holds every frame flushed before the kill, and a reader may open
+// it while it is written.
+#include <memory>
+#include <string>
+
+#include "log/log_types.h"
+
+namespace tumble {
+
+class LogWriter {
+public:
+  // Creates a new log at `path`. Refuses an existing file unless `overwrite`.
+  static LogWriter create(const std::string& path, const LogHeader& header, bool overwrite);
+  // Reopens a log that was closed cleanly, to append more frames.
+  static LogWriter reopen(const std::string& path);
+
+  LogWriter(LogWriter&&) noexcept;
+  LogWriter& operator=(LogWriter&&) noexcept;
+  ~LogWriter(); // closes (without marking the run finished)
+
+  void append(LogGroup group, const FrameView& frame);
+  std::size_t frame_count(LogGroup group) const;
+  const std::string& path() const;
+
+  // Closes the file; `finished` records that the run reached its end.
+  void close(bool finished);
+
+private:
+  struct Impl;
+  explicit LogWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes PATH.xmf beside a log: the run's frames as a time series of points with their fields,
+// which ParaView opens with no converter.
+void write_xdmf(const std::string& log_path);
+
+} // namespace tumble

@@ -1,0 +1,62 @@
+// XDMF 3 description of a log's run frames: ParaView (Xdmf3 reader) opens the .xmf as a time
+// series of points with temperature, radius and species, reading the HDF5 datasets in place.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.h"
+#include "log/log_reader.h"
+#include "log/log_schema.h"
+#include "log/log_writer.h"
+
+namespace tumble {
+namespace fs = std::filesystem;
+namespace ls = log_schema;
+
+void write_xdmf(const std::string& log_path) {
+  const LogReader log(log_path);
+  const std::size_t n = log.particle_count(), frames = log.frame_count();
+  const std::string h5 = fs::path(log_path).filename().string();
+  const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
+  fs::path out = fs::path(log_path).replace_extension(".xmf");
+  const fs::path tmp = out.string() + ".tmp";
+  {
+    std::ofstream x(tmp);
+    if (!x) throw InputError(out.string() + ": cannot write XDMF file");
+    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+      << "  <Grid Name=\"beads\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    auto slab = [&](std::size_t f, const std::string& dataset, std::size_t comps) {
+      std::ostringstream s;
+      const std::string dims = comps > 1 ? std::to_string(n) + " " + std::to_string(comps) : std::to_string(n);
+      const std::string all = comps > 1 ? std::to_string(frames) + " " + std::to_string(n) + " 3"
+                                        : std::to_string(frames) + " " + std::to_string(n);
+      const int rank = comps > 1 ? 3 : 2;
+      s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << dims << "\">"
+        << "<DataItem Dimensions=\"3 " << rank << "\" Format=\"XML\">" << f << " 0" << (rank == 3 ? " 0" : "")
+        << "  1 1" << (rank == 3 ? " 1" : "") << "  1 " << n << (rank == 3 ? " 3" : "") << "</DataItem>"
+        << "<DataItem Dimensions=\"" << all << "\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">"
+        << h5 << ":" << dataset << "</DataItem></DataItem>";
+      return s.str();
+    };
+    for (std::size_t f = 0; f < frames; ++f) {
+      x << "   <Grid Name=\"frame_" << f << "\" GridType=\"Uniform\">\n"
+        << "    <Time Value=\"" << log.times()[f] << "\"/>\n"
+        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+        << "    <Geometry GeometryType=\"XYZ\">" << slab(f, run + ls::position + "/value", 3) << "</Geometry>\n"
+        << "    <Attribute Name=\"temperature_K\" AttributeType=\"Scalar\" Center=\"Node\">"
+        << slab(f, run + ls::temperature + "/value", 1) << "</Attribute>\n"
+        << "    <Attribute Name=\"radius_m\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"" << n
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << run << ls::radius
+        << "</DataItem></Attribute>\n"
+        << "    <Attribute Name=\"species\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"" << n
+        << "\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" << h5 << ":" << run << ls::species
+        << "</DataItem></Attribute>\n"
+        << "   </Grid>\n";
+    }
+    x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    if (!x) throw InputError(out.string() + ": cannot write XDMF file");
+  }
+  fs::rename(tmp, out);
+}
+
+} // namespace tumble

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Runs the log-reader fuzzer for a bounded time over fresh seeds, after replaying every kept
+# crashing input (tests/fuzz/regressions). Usage: run_fuzz.sh FUZZ_BUILD_DIR SECONDS
+set -euo pipefail
+bin="$1"; seconds="$2"
+here="$(cd "$(dirname "$0")" && pwd)"
+work="$(mktemp -d)"; trap 'rm -rf "$work" /tmp/tumble-fuzz-*.h5' EXIT
+mkdir -p "$work/corpus" "$work/artifacts"
+"$bin/make_log_seeds" "$work/corpus"
+export ASAN_OPTIONS=detect_leaks=0
+shopt -s nullglob
+regressions=("$here"/regressions/*)
+if [ ${#regressions[@]} -gt 0 ]; then
+  "$bin/fuzz_log_reader" -runs=1 "${regressions[@]}"
+fi
+set +e
+"$bin/fuzz_log_reader" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
+  -artifact_prefix="$work/artifacts/" -print_final_stats=1 "$work/corpus" > "$work/log" 2>&1
+status=$?
+set -e
+tail -n 40 "$work/log"
+if [ "$status" -ne 0 ]; then
+  echo "fuzzer found a failing input; artifacts:"; ls -l "$work/artifacts"
+  mkdir -p "$here/../../build-fuzz-findings" && cp "$work"/artifacts/* "$here/../../build-fuzz-findings/" || true
+  exit "$status"
+fi

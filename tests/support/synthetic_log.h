@@ -1,0 +1,82 @@
+#pragma once
+// Synthetic logs for tests: known beads at known places with known temperatures.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "log/log_types.h"
+#include "log/log_writer.h"
+
+namespace tumble::test {
+
+inline LogHeader synthetic_header(std::size_t n, LogStorage storage = LogStorage::lossless,
+                                  std::vector<SpeciesInfo> species = {{"A", "A", "CA", 1280}, {"B", "B", "PP", 910}}) {
+  LogHeader h;
+  h.program_version = "test";
+  h.command_line = "synthetic";
+  h.case_name = "synthetic";
+  h.case_text = "[case]\nname = \"synthetic\"\n";
+  h.case_values = {"case.name = synthetic"};
+  h.storage = storage;
+  h.normal_force_model = "hertz-mindlin, attractive damping kept";
+  h.conductance_model = "paper";
+  h.drum = {0.15, 0.042, 0.314159, 4, 0.015, 0.002};
+  h.initial_temperature_k = 298.15;
+  h.wall_temperature_k = 323.15;
+  h.wall_names = {"cylinder", "baffles", "front", "rear"};
+  h.species = std::move(species);
+  for (std::size_t i = 0; i < n; ++i) {
+    h.radius_m.push_back(i % 2 ? 0.0015 : 0.001);
+    h.species_of.push_back(static_cast<std::int32_t>(i % h.species.size()));
+  }
+  return h;
+}
+
+// Frame data that owns its arrays.
+struct OwnedFrame {
+  std::vector<double> position, temperature, velocity, angular_velocity;
+  FrameView view;
+  void bind() {
+    view.position = position.data();
+    view.temperature_k = temperature.data();
+    view.velocity = velocity.empty() ? nullptr : velocity.data();
+    view.angular_velocity = angular_velocity.empty() ? nullptr : angular_velocity.data();
+  }
+};
+
+// Deterministic, frame-dependent values inside the drum.
+inline OwnedFrame synthetic_frame(std::size_t n, std::size_t frame, bool velocities = false) {
+  OwnedFrame f;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 0.37 * static_cast<double>(i) + 0.05 * static_cast<double>(frame);
+    const double r = 0.12 * std::fmod(0.618 * static_cast<double>(i + 1), 1.0);
+    f.position.insert(f.position.end(), {r * std::cos(a), r * std::sin(a), 0.002 + 0.038 * std::fmod(0.31 * i, 1.0)});
+    f.temperature.push_back(298.15 + 20.0 * std::fmod(0.013 * static_cast<double>(i * (frame + 1)), 1.0));
+    if (velocities) {
+      f.velocity.insert(f.velocity.end(), {0.01 * i, -0.02, 0.003 * frame});
+      f.angular_velocity.insert(f.angular_velocity.end(), {1.0, 2.0, -3.0 * frame});
+    }
+  }
+  f.view.step = static_cast<std::int64_t>(frame * 100);
+  f.view.time_s = 0.1 * static_cast<double>(frame);
+  f.view.drum_angle_rad = 0.0314159 * static_cast<double>(frame);
+  f.view.kinetic_energy_j = 1e-3 * static_cast<double>(frame);
+  f.view.mean_temperature_k = 300.0 + static_cast<double>(frame);
+  f.view.wall_heat_j = {1.0 * frame, 0.5 * frame, 0.0, 0.0};
+  f.view.contacts = static_cast<std::int64_t>(3 * frame);
+  f.view.energy_residual_j = 0;
+  f.bind();
+  return f;
+}
+
+inline void write_synthetic_log(const std::string& path, std::size_t n, std::size_t frames,
+                                LogStorage storage = LogStorage::lossless) {
+  LogWriter w = LogWriter::create(path, synthetic_header(n, storage), true);
+  for (std::size_t k = 0; k < frames; ++k) {
+    OwnedFrame f = synthetic_frame(n, k);
+    w.append(LogGroup::run, f.view);
+  }
+  w.close(true);
+}
+
+} // namespace tumble::test

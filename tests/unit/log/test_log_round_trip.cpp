@@ -1,0 +1,229 @@
+// The particle log: round trips in both storage modes, append after reopen, a writer killed in a
+// child process, and every kind of bad file giving its own clear error.
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "common/error.h"
+#include "log/h5_handle.h"
+#include "log/log_reader.h"
+#include "log/log_writer.h"
+#include "support/synthetic_log.h"
+#include "support/temp_dir.h"
+
+using namespace tumble;
+using namespace tumble::test;
+
+namespace {
+void check_frame_matches(const LogReader& r, std::size_t frame, double pos_tol, double temp_tol) {
+  const std::size_t n = r.particle_count();
+  const OwnedFrame expect = synthetic_frame(n, frame);
+  std::vector<float> pos, temp;
+  r.read_position(frame, pos);
+  r.read_temperature(frame, temp);
+  REQUIRE(pos.size() == 3 * n);
+  REQUIRE(temp.size() == n);
+  double worst_p = 0, worst_t = 0;
+  for (std::size_t i = 0; i < 3 * n; ++i) worst_p = std::max(worst_p, std::abs(pos[i] - expect.position[i]));
+  for (std::size_t i = 0; i < n; ++i) worst_t = std::max(worst_t, std::abs(temp[i] - expect.temperature[i]));
+  CHECK(worst_p <= pos_tol);
+  CHECK(worst_t <= temp_tol);
+}
+} // namespace
+
+TEST_CASE("lossless log round trip: values, shapes, names, case text", "[log]") {
+  TempDir dir;
+  const std::string path = dir.file("run.h5");
+  const std::size_t n = 257, frames = 5;
+  write_synthetic_log(path, n, frames, LogStorage::lossless);
+  const LogReader r(path);
+  CHECK(r.particle_count() == n);
+  CHECK(r.frame_count() == frames);
+  CHECK(r.finished());
+  CHECK(r.format_version() == 1);
+  CHECK(r.header().case_text == synthetic_header(n).case_text);
+  CHECK(r.header().species.size() == 2);
+  CHECK(r.header().species[1].name == "B");
+  CHECK(r.header().species[1].material == "PP");
+  CHECK(r.header().wall_names.size() == 4);
+  CHECK(r.header().drum.baffle_count == 4);
+  CHECK(r.header().radius_m[1] == 0.0015);
+  CHECK(r.header().species_of[3] == 1);
+  CHECK(r.times()[4] == Approx(0.4));
+  CHECK(r.steps()[2] == 200);
+  CHECK(r.drum_angle()[3] == Approx(0.0942477));
+  CHECK(r.wall_heat()[4][1] == Approx(2.0));
+  CHECK(r.contacts()[2] == 6);
+  for (std::size_t f = 0; f < frames; ++f) check_frame_matches(r, f, 1e-8, 2e-5); // float32 rounding
+  // The XDMF file is written beside the log.
+  CHECK(std::filesystem::exists(dir.file("run.xmf")));
+}
+
+TEST_CASE("quantized log: values within the stated precision", "[log]") {
+  TempDir dir;
+  const std::string path = dir.file("q.h5");
+  write_synthetic_log(path, 1000, 3, LogStorage::quantized);
+  const LogReader r(path);
+  CHECK(r.header().storage == LogStorage::quantized);
+  // 1 um and 1 mK: rounding to the precision gives half of it, plus HDF5's float32 arithmetic in
+  // the scale-offset filter (a few hundredths of the precision); within the stated precision.
+  for (std::size_t f = 0; f < 3; ++f) check_frame_matches(r, f, 0.52e-6, 0.52e-3);
+}
+
+TEST_CASE("velocities are logged when asked", "[log]") {
+  TempDir dir;
+  const std::string path = dir.file("v.h5");
+  LogHeader h = synthetic_header(10);
+  h.write_velocities = true;
+  {
+    LogWriter w = LogWriter::create(path, h, false);
+    OwnedFrame f = synthetic_frame(10, 0, true);
+    w.append(LogGroup::run, f.view);
+    w.close(true);
+  }
+  const LogReader r(path);
+  REQUIRE(r.has_velocities());
+  std::vector<float> v;
+  r.read_angular_velocity(0, v);
+  CHECK(v[1] == 2.0f);
+}
+
+TEST_CASE("append after reopen continues the same series", "[log]") {
+  TempDir dir;
+  const std::string path = dir.file("a.h5");
+  const std::size_t n = 50;
+  {
+    LogWriter w = LogWriter::create(path, synthetic_header(n), false);
+    for (std::size_t k = 0; k < 2; ++k) {
+      OwnedFrame f = synthetic_frame(n, k);
+      w.append(LogGroup::run, f.view);
+    }
+    OwnedFrame s = synthetic_frame(n, 7);
+    w.append(LogGroup::settling, s.view);
+    w.close(false);
+  }
+  CHECK_FALSE(LogReader(path).finished());
+  {
+    LogWriter w = LogWriter::reopen(path);
+    CHECK(w.frame_count(LogGroup::run) == 2);
+    for (std::size_t k = 2; k < 4; ++k) {
+      OwnedFrame f = synthetic_frame(n, k);
+      w.append(LogGroup::run, f.view);
+    }
+    w.close(true);
+  }
+  const LogReader r(path);
+  CHECK(r.frame_count() == 4);
+  CHECK(r.frame_count(LogGroup::settling) == 1);
+  CHECK(r.finished());
+  for (std::size_t f = 0; f < 4; ++f) check_frame_matches(r, f, 1e-8, 2e-5);
+}
+
+TEST_CASE("the writer refuses to overwrite unless asked", "[log]") {
+  TempDir dir;
+  const std::string path = dir.file("x.h5");
+  write_synthetic_log(path, 10, 1);
+  CHECK_THROWS_WITH(LogWriter::create(path, synthetic_header(10), false),
+                    path + ": exists already (use --force to overwrite)");
+  CHECK_NOTHROW(LogWriter::create(path, synthetic_header(10), true));
+}
+
+TEST_CASE("a writer killed with SIGKILL leaves a readable log with every flushed frame", "[log]") {
+  TempDir dir;
+  const std::string path = dir.file("killed.h5");
+  const std::size_t n = 300;
+  int ready[2];
+  REQUIRE(pipe(ready) == 0);
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    close(ready[0]);
+    LogWriter w = LogWriter::create(path, synthetic_header(n), false);
+    for (std::size_t k = 0;; ++k) {
+      OwnedFrame f = synthetic_frame(n, k % 50);
+      f.view.step = static_cast<std::int64_t>(k);
+      f.view.time_s = 0.1 * static_cast<double>(k);
+      w.append(LogGroup::run, f.view);
+      const char c = 1;
+      if (k < 8 && write(ready[1], &c, 1) != 1) _exit(1); // tell the parent frame k is flushed
+    }
+  }
+  close(ready[1]);
+  char c;
+  for (int k = 0; k < 8; ++k) REQUIRE(read(ready[0], &c, 1) == 1);
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  close(ready[0]);
+  REQUIRE(WIFSIGNALED(status));
+
+  const LogReader r(path);
+  CHECK(r.frame_count() >= 8);
+  CHECK_FALSE(r.finished());
+  for (std::size_t f = 0; f < 8; ++f) {
+    CHECK(r.steps()[f] == static_cast<std::int64_t>(f));
+    check_frame_matches(r, f, 1e-8, 2e-5);
+  }
+  // Every frame the reader reports is whole.
+  std::vector<float> pos;
+  CHECK_NOTHROW(r.read_position(r.frame_count() - 1, pos));
+}
+
+TEST_CASE("bad files each get one clear error naming the file", "[log]") {
+  TempDir dir;
+  CHECK_THROWS_WITH(LogReader(dir.file("none.h5")), dir.file("none.h5") + ": no such file");
+  {
+    std::ofstream(dir.file("text.h5")) << "this is not hdf5\n";
+    CHECK_THROWS_WITH(LogReader(dir.file("text.h5")),
+                      dir.file("text.h5") + ": not an HDF5 file (or truncated before its superblock)");
+  }
+  const std::string good = dir.file("good.h5");
+  write_synthetic_log(good, 200, 4, LogStorage::quantized);
+  const auto size = std::filesystem::file_size(good);
+  // Truncated at several points: each is an InputError, never a crash.
+  for (double frac : {0.002, 0.3, 0.6, 0.9, 0.99}) {
+    const std::string cut = dir.file("cut.h5");
+    std::filesystem::copy_file(good, cut, std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::resize_file(cut, static_cast<std::uintmax_t>(size * frac));
+    INFO("truncated to " << frac);
+    try {
+      LogReader r(cut);
+      std::vector<float> v;
+      for (std::size_t f = 0; f < r.frame_count(); ++f) r.read_position(f, v), r.read_temperature(f, v);
+      r.wall_heat();
+    } catch (const InputError& e) {
+      CHECK_THAT(e.what(), Catch::Matchers::StartsWith(cut + ": "));
+    }
+  }
+  // A frame beyond the end.
+  const LogReader r(good);
+  std::vector<float> v;
+  CHECK_THROWS_WITH(r.read_position(9, v), good + ": position: no frame 9 (the log has 4)");
+  // An HDF5 file that is not a log.
+  {
+    h5::silence_errors();
+    hid_t f = H5Fcreate(dir.file("other.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(f);
+    CHECK_THROWS_WITH(LogReader(dir.file("other.h5")),
+                      dir.file("other.h5") + ": not a tumble log (no /h5md or /parameters/tumble group)");
+  }
+}
+
+TEST_CASE("a log of a newer format version is refused", "[log]") {
+  TempDir dir;
+  const std::string path = dir.file("v9.h5");
+  write_synthetic_log(path, 10, 1);
+  {
+    hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t g = H5Gopen2(f, "/parameters/tumble", H5P_DEFAULT);
+    hid_t a = H5Aopen(g, "format_version", H5P_DEFAULT);
+    long long v = 9;
+    H5Awrite(a, H5T_NATIVE_LLONG, &v);
+    H5Aclose(a), H5Gclose(g), H5Fclose(f);
+  }
+  CHECK_THROWS_WITH(LogReader(path), path + ": log format version 9 is not one this tumble reads (1..1)");
+}
