@@ -130,7 +130,7 @@ TEST_CASE("broken case files each get their own one-line error", "[case]") {
   CHECK(error_of(no_pair) == "broken.toml: interactions: no entry for materials PP and glass");
 }
 
-TEST_CASE("--set overrides any key, with the same checks", "[case]") {
+TEST_CASE("set overrides (--set KEY=VALUE) change any key under the same checks", "[case]") {
   const std::string path = test::source_path("cases/demo.toml");
   const Case c = load_case_file(path, {"drum.speed_rpm=6", "populations.PP-3.count=10",
                                        "heat.conductance_model=edem", "populations.0.diameter_m=0.002",
