@@ -4,21 +4,33 @@
 #include "case/case_loader.h"
 #include "case/case_report.h"
 #include "common/program.h"
+#include "core/run.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"tumble-sim: DEM of beads in a rotating, baffled, contact-heated drum"};
   std::string case_path;
   std::vector<std::string> overrides;
   bool check = false;
+  tumble::RunOptions options;
   app.add_option("case", case_path, "case file (TOML)")->required();
   app.add_option("--set", overrides, "override a case key, KEY=VALUE (repeatable)");
   app.add_flag("--check", check, "validate the case and print it resolved, with derived values");
+  app.add_option("--out", options.log_path, "log file to write (HDF5); an .xmf file is written beside it");
+  app.add_flag("--force", options.overwrite, "overwrite an existing log");
+  app.add_option("--duration", options.duration_s, "simulated seconds after settling (default: the case's)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", options.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  app.add_flag("--quiet", options.quiet, "no progress lines");
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  options.command_line = command_line;
   return tumble::run_program("tumble-sim", app, argc, argv, [&] {
     const tumble::Case c = tumble::load_case_file(case_path, overrides);
     if (check) {
       tumble::print_case_report(std::cout, c);
       return 0;
     }
-    throw tumble::InputError("running a case is not built yet; use --check");
+    if (options.log_path.empty()) throw tumble::InputError("--out LOG.h5 is required to run a case (or use --check)");
+    return tumble::run_case(c, options);
   });
 }

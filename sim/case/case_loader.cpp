@@ -573,6 +573,26 @@ Case load_case_text(const std::string& text, const std::string& origin,
   return parse_case(root, origin);
 }
 
+namespace {
+void flatten(const toml::node& node, const std::string& prefix, std::vector<std::string>& out) {
+  if (const auto* t = node.as_table()) {
+    for (const auto& [k, v] : *t) flatten(v, prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str()), out);
+  } else if (const auto* a = node.as_array(); a && !a->empty() && a->front().is_table()) {
+    for (std::size_t i = 0; i < a->size(); ++i) flatten(*a->get(i), prefix + "[" + std::to_string(i) + "]", out);
+  } else {
+    std::ostringstream s;
+    node.visit([&](const auto& v) { s << toml::toml_formatter(v, toml::format_flags::none); });
+    out.push_back(prefix + " = " + s.str());
+  }
+}
+} // namespace
+
+std::vector<std::string> flatten_case_values(const Case& c) {
+  std::vector<std::string> out;
+  flatten(toml::parse(c.effective_toml), "", out);
+  return out;
+}
+
 Case load_case_file(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open case file");

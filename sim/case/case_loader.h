@@ -14,4 +14,7 @@ Case load_case_file(const std::string& path, const std::vector<std::string>& ove
 Case load_case_text(const std::string& text, const std::string& origin,
                     const std::vector<std::string>& overrides = {});
 
+// The resolved case as "key = value" lines (arrays of tables indexed), for the log.
+std::vector<std::string> flatten_case_values(const Case& c);
+
 } // namespace tumble

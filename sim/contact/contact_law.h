@@ -1,0 +1,113 @@
+#pragma once
+// Hertz-Mindlin with EDEM's damping, the tangential spring with contact history and Coulomb cap,
+// and constant-directional-torque rolling friction, as pure functions. design.md, Physics; the
+// formulas are EDEM's (EDEM 2017 theory reference guide), as the paper used them.
+// Bead-wall contacts call the same functions with the wall's radius and mass infinite.
+#include <algorithm>
+#include <cmath>
+
+#include "common/vec3.h"
+
+namespace tumble {
+
+// design.md: effective quantities of a contact (for a wall, R_j = m_j = infinity).
+//   1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j
+//   1/G* = 2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j
+//   1/R* = 1/R_i + 1/R_j,  1/m* = 1/m_i + 1/m_j
+inline double effective_modulus(double e_i, double nu_i, double e_j, double nu_j) {
+  return 1.0 / ((1 - nu_i * nu_i) / e_i + (1 - nu_j * nu_j) / e_j);
+}
+inline double effective_shear_modulus(double e_i, double nu_i, double e_j, double nu_j) {
+  return 1.0 / (2 * (2 - nu_i) * (1 + nu_i) / e_i + 2 * (2 - nu_j) * (1 + nu_j) / e_j);
+}
+inline double effective_of(double a, double b) { // 1/x* = 1/a + 1/b, b may be infinite
+  return std::isinf(b) ? a : a * b / (a + b);
+}
+
+// design.md: beta = ln e / sqrt(ln^2 e + pi^2); 0 for e = 1 (no damping).
+inline double damping_ratio(double restitution) {
+  constexpr double pi = 3.14159265358979323846;
+  const double l = std::log(restitution);
+  return l / std::sqrt(l * l + pi * pi);
+}
+
+// Everything of a contact law that depends only on the two species: set up once per pair.
+//   F_n = 4/3 E* sqrt(R*) delta^(3/2)                    (Hertz)
+//   S_n = 2 E* sqrt(R* delta),  S_t = 8 G* sqrt(R* delta)
+//   F_n^d = -2 sqrt(5/6) beta sqrt(S_n m*) v_n  (and likewise tangential with S_t)
+// so per contact only powers of delta remain: F_n = hertz * delta^(3/2), S = coeff * delta^(1/2),
+// damping = coeff * delta^(1/4).
+struct ContactLaw {
+  double hertz = 0;              // 4/3 E* sqrt(R*)
+  double tangential_stiffness = 0; // 8 G* sqrt(R*)
+  double normal_damping = 0;     // -2 sqrt(5/6) beta sqrt(2 E* sqrt(R*) m*)  (>= 0)
+  double tangential_damping = 0; // -2 sqrt(5/6) beta sqrt(8 G* sqrt(R*) m*)  (>= 0)
+  double static_friction = 0;
+  double rolling_friction = 0;
+};
+
+inline ContactLaw make_contact_law(double e_star, double g_star, double r_star, double m_star,
+                                   double restitution, double static_friction, double rolling_friction) {
+  const double beta = damping_ratio(restitution);
+  const double sqrt_r = std::sqrt(r_star);
+  const double c = -2 * std::sqrt(5.0 / 6.0) * beta;
+  ContactLaw law;
+  law.hertz = 4.0 / 3.0 * e_star * sqrt_r;
+  law.tangential_stiffness = 8 * g_star * sqrt_r;
+  law.normal_damping = c * std::sqrt(2 * e_star * sqrt_r * m_star);
+  law.tangential_damping = c * std::sqrt(law.tangential_stiffness * m_star);
+  law.static_friction = static_friction;
+  law.rolling_friction = rolling_friction;
+  return law;
+}
+
+struct ContactForce {
+  Vec3 force;          // on bead i (the bead the normal points into)
+  double normal_force; // signed normal force (negative: the attractive end of a damped contact)
+};
+
+// One contact's force. `normal` points from j (or the wall) into i; `relative_velocity` is that of
+// i's surface relative to j's at the contact point; `tangential_overlap` is the contact's history
+// xi, updated in place: projected onto the tangent plane, advanced by v_t dt, and, when the
+// Coulomb cap |F_t| <= mu_s |F_n| is hit, reset to the spring that gives the capped force.
+inline ContactForce hertz_mindlin(const ContactLaw& law, double overlap, const Vec3& normal,
+                                  const Vec3& relative_velocity, Vec3& tangential_overlap, double dt,
+                                  bool clip_attractive) {
+  const double sqrt_overlap = std::sqrt(overlap);
+  const double quarter_overlap = std::sqrt(sqrt_overlap);
+  const double normal_speed = relative_velocity.dot(normal);
+  double fn = law.hertz * overlap * sqrt_overlap - law.normal_damping * quarter_overlap * normal_speed;
+  if (clip_attractive && fn < 0) fn = 0;
+
+  const Vec3 tangential_velocity = relative_velocity - normal_speed * normal;
+  // Keep the spring in the current tangent plane, with its length (the contact has turned).
+  const double before = tangential_overlap.squaredNorm();
+  tangential_overlap -= tangential_overlap.dot(normal) * normal;
+  if (before > 0) {
+    const double after = tangential_overlap.squaredNorm();
+    if (after > 0) tangential_overlap *= std::sqrt(before / after);
+  }
+  tangential_overlap += tangential_velocity * dt;
+  const double st = law.tangential_stiffness * sqrt_overlap;
+  const Vec3 damping = -law.tangential_damping * quarter_overlap * tangential_velocity;
+  Vec3 ft = -st * tangential_overlap + damping;
+  const double cap = law.static_friction * std::abs(fn);
+  const double ft2 = ft.squaredNorm();
+  if (ft2 > cap * cap) {
+    ft *= cap / std::sqrt(ft2);
+    tangential_overlap = (damping - ft) / st; // sliding: spring + damping = capped force
+  }
+  return {fn * normal + ft, fn};
+}
+
+// design.md: constant directional torque, tau_i = -mu_r F_n R_i omega_i/|omega_i|, limited so that
+// it stops a spin rather than reverse it within one step (|tau| dt / I <= |omega|).
+inline Vec3 rolling_torque(double rolling_friction, double normal_force, double lever,
+                           const Vec3& omega, double inverse_inertia, double dt) {
+  const double w = omega.norm();
+  if (w == 0 || rolling_friction == 0 || normal_force <= 0) return Vec3::Zero();
+  const double magnitude = std::min(rolling_friction * normal_force * lever, w / (inverse_inertia * dt));
+  return (-magnitude / w) * omega;
+}
+
+} // namespace tumble

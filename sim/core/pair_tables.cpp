@@ -1,0 +1,51 @@
+#include "core/pair_tables.h"
+
+#include <limits>
+
+#include "heat/conductance.h"
+
+namespace tumble {
+
+PairTables make_pair_tables(const Case& c) {
+  constexpr double pi = 3.14159265358979323846;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  PairTables t;
+  t.species = c.populations.size();
+  for (const auto& p : c.populations) {
+    const double r = p.diameter_m / 2;
+    t.radius.push_back(r);
+    t.mass.push_back(c.material_of(p).density_kg_m3 * 4.0 / 3.0 * pi * r * r * r);
+  }
+  const ConductanceModel model = c.heat.conductance_model;
+  for (std::size_t a = 0; a < t.species; ++a) {
+    const Material& ma = c.material_of(c.populations[a]);
+    for (std::size_t b = 0; b < t.species; ++b) {
+      const Material& mb = c.material_of(c.populations[b]);
+      const PairProperties& pp = c.pair(c.populations[a].material, c.populations[b].material);
+      t.bead_bead.push_back(make_contact_law(
+          effective_modulus(ma.youngs_modulus_pa, ma.poisson_ratio, mb.youngs_modulus_pa, mb.poisson_ratio),
+          effective_shear_modulus(ma.youngs_modulus_pa, ma.poisson_ratio, mb.youngs_modulus_pa, mb.poisson_ratio),
+          effective_of(t.radius[a], t.radius[b]), effective_of(t.mass[a], t.mass[b]), pp.restitution,
+          pp.static_friction, pp.rolling_friction));
+      t.bead_bead_conductance.push_back(conductance_coefficient(
+          model, ma.thermal_conductivity_w_mk, mb.thermal_conductivity_w_mk, t.radius[a], t.radius[b]));
+    }
+    for (const auto& part : wall_parts) {
+      const WallSpec& w = c.drum.walls[static_cast<std::size_t>(part.value)];
+      const Material& mw = c.materials[w.material];
+      const PairProperties& pp = c.pair(c.populations[a].material, w.material);
+      t.bead_wall.push_back(make_contact_law(
+          effective_modulus(ma.youngs_modulus_pa, ma.poisson_ratio, mw.youngs_modulus_pa, mw.poisson_ratio),
+          effective_shear_modulus(ma.youngs_modulus_pa, ma.poisson_ratio, mw.youngs_modulus_pa, mw.poisson_ratio),
+          t.radius[a], t.mass[a], pp.restitution > 0 ? pp.restitution : 1.0, pp.static_friction,
+          pp.rolling_friction));
+      t.bead_wall_conductance.push_back(
+          w.thermal == WallThermal::fixed
+              ? conductance_coefficient(model, ma.thermal_conductivity_w_mk, mw.thermal_conductivity_w_mk, t.radius[a], inf)
+              : 0.0);
+    }
+  }
+  return t;
+}
+
+} // namespace tumble

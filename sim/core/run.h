@@ -1,0 +1,23 @@
+#pragma once
+// A whole run of a case: insert, settle (drum still, heat off), then tumble and heat, appending a
+// frame to the log at the case's frame interval.
+#include <string>
+
+#include "case/case.h"
+
+namespace tumble {
+
+struct RunOptions {
+  std::string log_path;
+  bool overwrite = false;
+  double duration_s = -1; // < 0: the case's
+  int threads = 0;        // 0: OpenMP's default
+  std::string command_line;
+  bool quiet = false;     // no progress lines
+};
+
+// Returns the exit status: 0 finished, 130/143 interrupted by SIGINT/SIGTERM (log closed cleanly
+// after the current frame). Bad input and escaped beads throw InputError.
+int run_case(const Case& c, const RunOptions& options);
+
+} // namespace tumble

@@ -1,0 +1,284 @@
+// The time step and its phases. The contact loop runs over the half neighbour list in per-thread
+// row blocks; each thread adds into its own force/torque/heat arrays, summed in a fixed order,
+// so a given seed and thread count give bitwise identical runs.
+#include "core/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+
+#include "case/derived.h"
+#include "heat/conductance.h"
+
+namespace tumble {
+
+Simulation::Simulation(const Case& c, int threads)
+    : case_(c), threads_(std::max(1, threads)), dt_(derive(c).time_step_s), tables_(make_pair_tables(c)) {
+  drum_.radius = c.drum.inner_diameter_m / 2;
+  drum_.depth = c.drum.depth_m;
+  drum_.baffle_count = c.drum.baffle_count;
+  drum_.baffle_height = c.drum.baffle_height_m;
+  drum_.baffle_thickness = c.drum.baffle_thickness_m;
+  wall_slots_ = wall_slot_count(drum_);
+  for (const auto& part : wall_parts) {
+    const auto p = static_cast<std::size_t>(part.value);
+    wall_fixed_[p] = c.drum.walls[p].thermal == WallThermal::fixed;
+    wall_temperature_[p] = c.drum.walls[p].temperature_k;
+  }
+  gravity_ = Vec3(0, -c.gravity_m_s2, 0);
+  double max_d = 0;
+  for (const auto& p : c.populations) max_d = std::max(max_d, p.diameter_m);
+  neighbors_.configure(Vec3(-drum_.radius, -drum_.radius, 0), Vec3(drum_.radius, drum_.radius, drum_.depth),
+                       max_d, c.contact.neighbor_skin_m, threads_);
+  thread_force_.resize(threads_ - 1);
+  thread_torque_.resize(threads_ - 1);
+  thread_heat_.resize(threads_ - 1);
+}
+
+void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position) {
+  constexpr double pi = 3.14159265358979323846;
+  const std::size_t n = position.size();
+  particles_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int s = species[i];
+    const Population& pop = case_.populations[static_cast<std::size_t>(s)];
+    const Material& m = case_.material_of(pop);
+    const double r = pop.diameter_m / 2, mass = m.density_kg_m3 * 4.0 / 3.0 * pi * r * r * r;
+    particles_.species[i] = s;
+    particles_.position[i] = position[i];
+    particles_.radius[i] = r;
+    particles_.mass[i] = mass;
+    particles_.inverse_mass[i] = 1 / mass;
+    particles_.inverse_inertia[i] = 1 / (0.4 * mass * r * r);
+    particles_.thermal_mass[i] = std::isnan(m.heat_capacity_j_kgk) ? 0.0 : mass * m.heat_capacity_j_kgk;
+    particles_.temperature[i] = case_.heat.initial_temperature_k;
+  }
+  wall_history_.assign(n * static_cast<std::size_t>(wall_slots_), Vec3::Zero());
+  for (int t = 0; t < threads_ - 1; ++t) {
+    thread_force_[t].assign(n, Vec3::Zero());
+    thread_torque_[t].assign(n, Vec3::Zero());
+    thread_heat_[t].assign(n, 0.0);
+  }
+  neighbors_.row_offset.clear();
+  neighbors_.build(particles_.position, particles_.radius);
+  compute_forces_and_heat();
+}
+
+void Simulation::restore_counters(double time, std::int64_t step, double drum_angle,
+                                  const std::array<double, wall_part_count>& wall_heat) {
+  time_ = time, step_ = step, drum_angle_ = drum_angle, wall_heat_ = wall_heat;
+}
+
+// ---- the time step -----------------------------------------------------------------------------
+
+// Velocity Verlet: half kick, drift, forces at the new positions, half kick; then heat.
+void Simulation::step() {
+  kick(0.5 * dt_);
+  drift(dt_);
+  refresh_neighbors();
+  compute_forces_and_heat();
+  kick(0.5 * dt_);
+  if (heat_on_) conduct_heat(dt_);
+  time_ += dt_;
+  ++step_;
+}
+
+void Simulation::kick(double h) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
+  }
+}
+
+void Simulation::drift(double h) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) p.position[i] += h * p.velocity[i];
+  drum_angle_ += drum_speed_ * h;
+}
+
+void Simulation::refresh_neighbors() {
+  if (neighbors_.needs_rebuild(particles_.position)) neighbors_.build(particles_.position, particles_.radius);
+}
+
+void Simulation::compute_forces_and_heat() {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const bool clip = case_.contact.clip_attractive_normal_force;
+  const bool heat = heat_on_;
+  const ConductanceModel model = case_.heat.conductance_model;
+  const double dt = dt_, theta = drum_angle_, omega_d = drum_speed_;
+  const NeighborList& nl = neighbors_;
+  std::vector<std::array<double, wall_part_count>> rates(threads_);
+  std::vector<std::size_t> contact_counts(threads_, 0);
+
+#pragma omp parallel num_threads(threads_)
+  {
+    const int t = omp_get_thread_num();
+    Vec3* force = t == 0 ? p.force.data() : thread_force_[t - 1].data();
+    Vec3* torque = t == 0 ? p.torque.data() : thread_torque_[t - 1].data();
+    double* heat_flow = t == 0 ? p.heat_flow.data() : thread_heat_[t - 1].data();
+    std::fill(force, force + n, Vec3::Zero());
+    std::fill(torque, torque + n, Vec3::Zero());
+    if (heat) std::fill(heat_flow, heat_flow + n, 0.0);
+    std::array<double, wall_part_count> rate{};
+    std::size_t contacts = 0;
+    WallContact wall_contacts[3 + 64];
+    const std::size_t row_begin = nl.thread_row[t], row_end = nl.thread_row[t + 1];
+    // Cast away const for the history only: each entry belongs to exactly one row, one thread.
+    Vec3* history = const_cast<Vec3*>(nl.tangential_overlap.data());
+
+    for (std::size_t i = row_begin; i < row_end; ++i) {
+      const Vec3 xi = p.position[i];
+      const double ri = p.radius[i];
+      const int si = p.species[i];
+      const Vec3 vi = p.velocity[i], wi = p.angular_velocity[i];
+      Vec3 fi = p.mass[i] * gravity_, ti = Vec3::Zero();
+      double qi = 0;
+
+      // Bead-bead contacts (design.md: Hertz-Mindlin, rolling friction; paper eqs. 3-4).
+      for (std::size_t k = nl.row_offset[i]; k < nl.row_offset[i + 1]; ++k) {
+        const std::uint32_t j = nl.neighbor[k];
+        const Vec3 d = xi - p.position[j];
+        const double rj = p.radius[j], reach = ri + rj, dist2 = d.squaredNorm();
+        if (dist2 >= reach * reach) {
+          history[k].setZero();
+          continue;
+        }
+        const double dist = std::sqrt(dist2);
+        const double overlap = reach - dist;
+        const Vec3 normal = d / dist;
+        const double lever_i = ri - 0.5 * overlap, lever_j = rj - 0.5 * overlap;
+        const Vec3 vrel = vi - p.velocity[j] - (lever_i * wi + lever_j * p.angular_velocity[j]).cross(normal);
+        const int sj = p.species[j];
+        const ContactLaw& law = tables_.pair(si, sj);
+        const ContactForce cf = hertz_mindlin(law, overlap, normal, vrel, history[k], dt, clip);
+        const Vec3 ft = cf.force - cf.normal_force * normal;
+        const Vec3 nxft = normal.cross(ft);
+        fi += cf.force;
+        force[j] -= cf.force;
+        ti += -lever_i * nxft + rolling_torque(law.rolling_friction, cf.normal_force, ri, wi, p.inverse_inertia[i], dt);
+        torque[j] += -lever_j * nxft +
+                     rolling_torque(law.rolling_friction, cf.normal_force, rj, p.angular_velocity[j], p.inverse_inertia[j], dt);
+        if (heat) {
+          const double k_ij = contact_conductance(model, tables_.bead_bead_conductance[si * tables_.species + sj],
+                                                  std::sqrt(overlap), ri, rj, overlap);
+          const double q = k_ij * (p.temperature[j] - p.temperature[i]);
+          qi += q;
+          heat_flow[j] -= q;
+        }
+        ++contacts;
+      }
+
+      // Bead-wall contacts: the same laws with the wall's radius and mass infinite; the wall's
+      // velocity at the contact point (omega_d z x c) enters the relative velocity.
+      const int found = find_wall_contacts(drum_, theta, xi, ri, wall_contacts);
+      Vec3* slots = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
+      std::uint64_t touched = 0;
+      for (int c = 0; c < found; ++c) {
+        const WallContact& wc = wall_contacts[c];
+        touched |= std::uint64_t{1} << wc.slot;
+        const WallPart part = wall_part_of_slot(wc.slot);
+        const ContactLaw& law = tables_.wall(si, part);
+        const double lever = ri - 0.5 * wc.overlap;
+        const Vec3 wall_velocity(-omega_d * wc.point.y(), omega_d * wc.point.x(), 0);
+        const Vec3 vrel = vi - lever * wi.cross(wc.normal) - wall_velocity;
+        const ContactForce cf = hertz_mindlin(law, wc.overlap, wc.normal, vrel, slots[wc.slot], dt, clip);
+        const Vec3 ft = cf.force - cf.normal_force * wc.normal;
+        fi += cf.force;
+        ti += -lever * wc.normal.cross(ft) +
+              rolling_torque(law.rolling_friction, cf.normal_force, ri, wi, p.inverse_inertia[i], dt);
+        const auto pi = static_cast<std::size_t>(part);
+        if (heat && wall_fixed_[pi]) {
+          const double k_iw = contact_conductance(model, tables_.bead_wall_conductance[si * wall_part_count + pi],
+                                                  std::sqrt(wc.overlap), ri, HUGE_VAL, wc.overlap);
+          const double q = k_iw * (wall_temperature_[pi] - p.temperature[i]);
+          qi += q;
+          rate[pi] += q;
+        }
+        ++contacts;
+      }
+      for (int s = 0; s < wall_slots_; ++s)
+        if (!(touched >> s & 1)) slots[s].setZero();
+
+      force[i] += fi;
+      torque[i] += ti;
+      if (heat) heat_flow[i] += qi;
+    }
+    rates[t] = rate;
+    contact_counts[t] = contacts;
+
+    // Sum the threads' arrays into the particles', in thread order.
+#pragma omp barrier
+    if (threads_ > 1) {
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        for (int u = 0; u < threads_ - 1; ++u) {
+          p.force[i] += thread_force_[u][i];
+          p.torque[i] += thread_torque_[u][i];
+          if (heat) p.heat_flow[i] += thread_heat_[u][i];
+        }
+      }
+    }
+  }
+  contacts_ = 0;
+  wall_heat_rate_.fill(0);
+  for (int t = 0; t < threads_; ++t) {
+    contacts_ += contact_counts[t];
+    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_rate_[w] += rates[t][w];
+  }
+}
+
+// Paper eq. 5: m_i c_i dT_i/dt = sum_j Q_ij, explicit; the walls' counters get the same heat.
+void Simulation::conduct_heat(double h) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) p.temperature[i] += h * p.heat_flow[i] / p.thermal_mass[i];
+  for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_[w] += h * wall_heat_rate_[w];
+}
+
+// ---- observables -------------------------------------------------------------------------------
+
+double Simulation::kinetic_energy() const {
+  const Particles& p = particles_;
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    e += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() +
+         0.5 / p.inverse_inertia[i] * p.angular_velocity[i].squaredNorm();
+  return e;
+}
+
+double Simulation::mean_temperature() const {
+  const Particles& p = particles_;
+  double s = 0;
+  for (double t : p.temperature) s += t;
+  return p.size() ? s / static_cast<double>(p.size()) : 0.0;
+}
+
+double Simulation::bed_heat_content() const {
+  const Particles& p = particles_;
+  const double t0 = case_.heat.initial_temperature_k;
+  double s = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) s += p.thermal_mass[i] * (p.temperature[i] - t0);
+  return s;
+}
+
+double Simulation::energy_residual() const {
+  double given = 0;
+  for (double q : wall_heat_) given += q;
+  return bed_heat_content() - given;
+}
+
+std::ptrdiff_t Simulation::escaped_bead() const {
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!inside_drum(drum_, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(i);
+  return -1;
+}
+
+} // namespace tumble

@@ -1,0 +1,93 @@
+#pragma once
+// The DEM state of one run and its time step. Mechanics (Hertz-Mindlin, rolling friction, the
+// rotating baffled drum) and contact heat conduction are computed in one contact loop.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "case/case.h"
+#include "core/pair_tables.h"
+#include "core/particles.h"
+#include "neighbor/neighbor_list.h"
+#include "walls/drum_walls.h"
+
+namespace tumble {
+
+class Simulation {
+public:
+  Simulation(const Case& c, int threads);
+
+  // Places the case's populations at random, without overlap, randomly mixed, in the lower part
+  // of the still drum (seeded: the same seed gives the same beds).
+  void insert_beads();
+  // Places beads explicitly (tests): species per bead, positions; velocities zero.
+  void place_beads(const std::vector<int>& species, const std::vector<Vec3>& position);
+
+  void step(); // one time step: the phases in order, each a call
+
+  // Drum and heat switches: during settling the drum is still and heat is off.
+  void set_drum_speed(double rad_s) { drum_speed_ = rad_s; }
+  void set_heat(bool on) { heat_on_ = on; }
+  void set_time(double t) { time_ = t; }
+
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  double time_step() const { return dt_; }
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  double drum_angle() const { return drum_angle_; }
+  double drum_speed() const { return drum_speed_; }
+  const DrumShape& drum() const { return drum_; }
+  const PairTables& tables() const { return tables_; }
+  const std::array<double, wall_part_count>& wall_heat() const { return wall_heat_; }
+  std::size_t contact_count() const { return contacts_; }
+  std::size_t neighbor_builds() const { return neighbors_.builds(); }
+  int threads() const { return threads_; }
+
+  double kinetic_energy() const;   // translational + rotational, J
+  double mean_temperature() const; // K
+  // design.md, Heat: sum m c (T - T0) over the beads minus the heat the walls gave, J.
+  double energy_residual() const;
+  double bed_heat_content() const; // sum m c (T - T0), J
+
+  // A bead whose centre has left the drum, or -1.
+  std::ptrdiff_t escaped_bead() const;
+
+  // Checkpoint access (state that is not in Particles).
+  NeighborList& neighbors() { return neighbors_; }
+  std::vector<Vec3>& wall_history() { return wall_history_; }
+  void restore_counters(double time, std::int64_t step, double drum_angle,
+                        const std::array<double, wall_part_count>& wall_heat);
+
+private:
+  void kick(double h);              // v += F/m h, omega += tau/I h
+  void drift(double h);             // x += v h; the drum turns
+  void refresh_neighbors();         // rebuild when a bead moved half the skin
+  void compute_forces_and_heat();   // gravity, bead-bead, bead-wall contacts; heat flows
+  void conduct_heat(double h);      // T += Q/(m c) h; wall heat counters
+
+  const Case& case_;
+  int threads_;
+  double dt_;
+  DrumShape drum_;
+  PairTables tables_;
+  Particles particles_;
+  NeighborList neighbors_;
+  std::vector<Vec3> wall_history_;  // [bead * slots + slot]
+  int wall_slots_;
+  std::array<double, wall_part_count> wall_temperature_{};
+  std::array<bool, wall_part_count> wall_fixed_{};
+  std::array<double, wall_part_count> wall_heat_{};       // J given to the bed since t = 0
+  std::array<double, wall_part_count> wall_heat_rate_{};  // W this step
+  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
+  std::vector<std::vector<double>> thread_heat_;
+  double time_ = 0;
+  std::int64_t step_ = 0;
+  double drum_angle_ = 0;
+  double drum_speed_ = 0;
+  bool heat_on_ = false;
+  std::size_t contacts_ = 0;
+  Vec3 gravity_;
+};
+
+} // namespace tumble

@@ -1,0 +1,52 @@
+#pragma once
+// Contact conductance laws (design.md, Heat; paper eqs. 3-5). Heat flows dQ_ij = K_ij (T_j - T_i).
+#include <cmath>
+
+#include "case/models.h"
+
+namespace tumble {
+
+inline double harmonic_mean(double a, double b) { // 2ab/(a+b); b infinite gives 2a
+  return std::isinf(b) ? 2 * a : 2 * a * b / (a + b);
+}
+
+// Per species pair: K = coefficient * sqrt(delta) for the paper's and EDEM's laws.
+//   paper eq. 3:  K = 2 lambda_ij sqrt(R_ij delta), lambda_ij, R_ij harmonic means (R_ij = 2R on a
+//                 wall), i.e. the radius of the geometric overlap circle, twice the conductivity.
+//   EDEM:         h = 4 k_i k_j/(k_i+k_j) (3 F_n R*/(4 E*))^(1/3); for the Hertz elastic force the
+//                 cube root is the contact radius sqrt(R* delta) (Batchelor & O'Brien's 2 k a).
+//   LIGGGHTS:     h = 4 k_i k_j/(k_i+k_j) sqrt(A_c), A_c = pi a^2 the area of the geometric
+//                 overlap circle, a^2 = [distance-based exact formula] (see overlap_circle_area).
+inline double conductance_coefficient(ConductanceModel model, double lambda_i, double lambda_j,
+                                      double r_i, double r_j) {
+  const double lambda = harmonic_mean(lambda_i, lambda_j);
+  switch (model) {
+  case ConductanceModel::paper: return 2 * lambda * std::sqrt(harmonic_mean(r_i, r_j));
+  case ConductanceModel::edem: {
+    const double r_star = std::isinf(r_j) ? r_i : r_i * r_j / (r_i + r_j);
+    return 2 * lambda * std::sqrt(r_star);
+  }
+  case ConductanceModel::liggghts: return 2 * lambda * std::sqrt(3.14159265358979323846);
+  }
+  return 0;
+}
+
+// Radius^2 of the circle where two spheres' surfaces intersect, a^2 = R_i^2 - x^2 with
+// x = (d^2 + R_i^2 - R_j^2)/(2d), the distance from i's centre to the circle's plane; on a plane
+// wall (R_j infinite) a^2 = 2 R_i delta - delta^2.
+inline double overlap_circle_radius_squared(double r_i, double r_j, double overlap) {
+  if (std::isinf(r_j)) return std::max(0.0, 2 * r_i * overlap - overlap * overlap);
+  const double d = r_i + r_j - overlap;
+  const double x = (d * d + r_i * r_i - r_j * r_j) / (2 * d);
+  return std::max(0.0, r_i * r_i - x * x);
+}
+
+// K for one contact, given the pair's coefficient.
+inline double contact_conductance(ConductanceModel model, double coefficient, double sqrt_overlap,
+                                  double r_i, double r_j, double overlap) {
+  if (model == ConductanceModel::liggghts)
+    return coefficient * std::sqrt(overlap_circle_radius_squared(r_i, r_j, overlap));
+  return coefficient * sqrt_overlap;
+}
+
+} // namespace tumble

@@ -1,0 +1,102 @@
+#pragma once
+// The drum's walls as exact analytic shapes: the inner cylinder r = R_d about z, the rear plate
+// z = 0, the front plate z = depth, and straight baffles (thin boxes on the cylinder, radial,
+// spanning the depth) turning with the drum. A bead touching several walls gets every contact.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include "case/models.h"
+#include "common/vec3.h"
+
+namespace tumble {
+
+struct DrumShape {
+  double radius = 0;          // R_d
+  double depth = 0;
+  int baffle_count = 0;
+  double baffle_height = 0;
+  double baffle_thickness = 0;
+};
+
+// Wall slots of one bead: each can hold one contact and its tangential history.
+inline constexpr int slot_cylinder = 0, slot_front = 1, slot_rear = 2, slot_first_baffle = 3;
+inline int wall_slot_count(const DrumShape& d) { return slot_first_baffle + d.baffle_count; }
+inline WallPart wall_part_of_slot(int slot) {
+  switch (slot) {
+  case slot_cylinder: return WallPart::cylinder;
+  case slot_front: return WallPart::front;
+  case slot_rear: return WallPart::rear;
+  default: return WallPart::baffles;
+  }
+}
+
+struct WallContact {
+  int slot;
+  double overlap;   // delta > 0
+  Vec3 normal;      // from the wall into the bead
+  Vec3 point;       // contact point (middle of the overlap)
+};
+
+// Closest point of baffle k's box to a bead centre, in the baffle's frame: radial coordinate a
+// along u = (cos phi, sin phi, 0), tangential b along w = (-sin phi, cos phi, 0); the box spans
+// a in [R_d - h, R_d + h] (its outer part lies beyond the cylinder), b in [-t/2, t/2], all z.
+// Returns the overlap (<= 0: no contact) and fills the normal.
+inline double baffle_overlap(const DrumShape& d, double phi, const Vec3& p, double bead_radius, Vec3& normal) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  const double a = p.x() * c + p.y() * s;
+  const double b = -p.x() * s + p.y() * c;
+  const double a0 = d.radius - d.baffle_height, a1 = d.radius + d.baffle_height;
+  const double half = d.baffle_thickness / 2;
+  const double qa = std::clamp(a, a0, a1), qb = std::clamp(b, -half, half);
+  double da = a - qa, db = b - qb;
+  double dist = std::sqrt(da * da + db * db);
+  double overlap;
+  if (dist > 0) {
+    overlap = bead_radius - dist;
+    da /= dist, db /= dist;
+  } else { // centre inside the box: push out through the nearest face
+    const double to_inner = a - a0, to_side = half - std::abs(b);
+    if (to_inner < to_side) {
+      da = -1, db = 0, overlap = bead_radius + to_inner;
+    } else {
+      da = 0, db = b >= 0 ? 1 : -1, overlap = bead_radius + to_side;
+    }
+  }
+  normal = Vec3(da * c - db * s, da * s + db * c, 0);
+  return overlap;
+}
+
+// Every wall contact of a bead at p with radius R, the drum at angle theta. Returns the count
+// written to `out` (at most wall_slot_count).
+inline int find_wall_contacts(const DrumShape& d, double theta, const Vec3& p, double bead_radius,
+                              WallContact* out) {
+  int n = 0;
+  const double r = std::sqrt(p.x() * p.x() + p.y() * p.y());
+  auto add = [&](int slot, double overlap, const Vec3& normal) {
+    out[n++] = {slot, overlap, normal, p - (bead_radius - overlap / 2) * normal};
+  };
+  if (const double delta = r + bead_radius - d.radius; delta > 0 && r > 0)
+    add(slot_cylinder, delta, Vec3(-p.x() / r, -p.y() / r, 0));
+  if (const double delta = bead_radius - p.z(); delta > 0) add(slot_rear, delta, Vec3(0, 0, 1));
+  if (const double delta = p.z() + bead_radius - d.depth; delta > 0) add(slot_front, delta, Vec3(0, 0, -1));
+  if (d.baffle_count > 0 && r > d.radius - d.baffle_height - bead_radius) {
+    constexpr double two_pi = 6.28318530717958647692;
+    for (int k = 0; k < d.baffle_count; ++k) {
+      Vec3 normal;
+      const double phi = theta + two_pi * k / d.baffle_count;
+      if (const double delta = baffle_overlap(d, phi, p, bead_radius, normal); delta > 0)
+        add(slot_first_baffle + k, delta, normal);
+    }
+  }
+  return n;
+}
+
+// Whether a bead centre lies inside the drum's free volume (with a tolerance of `slack`).
+inline bool inside_drum(const DrumShape& d, const Vec3& p, double slack) {
+  const double r2 = p.x() * p.x() + p.y() * p.y();
+  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()) &&
+         r2 <= (d.radius + slack) * (d.radius + slack) && p.z() >= -slack && p.z() <= d.depth + slack;
+}
+
+} // namespace tumble
