@@ -70,7 +70,7 @@ struct ContactForce {
 // i's surface relative to j's at the contact point; `tangential_overlap` is the contact's history
 // xi, updated in place: projected onto the tangent plane, advanced by v_t dt, and, when the
 // Coulomb cap |F_t| <= mu_s |F_n| is hit, reset to the spring that gives the capped force.
-inline ContactForce hertz_mindlin(const ContactLaw& law, double overlap, const Vec3& normal,
+[[gnu::always_inline]] inline ContactForce hertz_mindlin(const ContactLaw& law, double overlap, const Vec3& normal,
                                   const Vec3& relative_velocity, Vec3& tangential_overlap, double dt,
                                   bool clip_attractive) {
   const double sqrt_overlap = std::sqrt(overlap);
@@ -101,13 +101,21 @@ inline ContactForce hertz_mindlin(const ContactLaw& law, double overlap, const V
 }
 
 // design.md: constant directional torque, tau_i = -mu_r F_n R_i omega_i/|omega_i|, limited so that
-// it stops a spin rather than reverse it within one step (|tau| dt / I <= |omega|).
-inline Vec3 rolling_torque(double rolling_friction, double normal_force, double lever,
-                           const Vec3& omega, double inverse_inertia, double dt) {
+// it stops a spin rather than reverse it within one step (|tau| dt / I <= |omega|). The bead's
+// spin direction and that limit are computed once a step (SpinState), not once a contact.
+struct SpinState {
+  Vec3 direction;   // omega/|omega|, zero when not spinning
+  double stop_torque; // I |omega| / dt
+};
+inline SpinState spin_state(const Vec3& omega, double inverse_inertia, double dt) {
   const double w = omega.norm();
-  if (w == 0 || rolling_friction == 0 || normal_force <= 0) return Vec3::Zero();
-  const double magnitude = std::min(rolling_friction * normal_force * lever, w / (inverse_inertia * dt));
-  return (-magnitude / w) * omega;
+  if (w == 0) return {Vec3::Zero(), 0.0};
+  return {omega / w, w / (inverse_inertia * dt)};
+}
+[[gnu::always_inline]] inline Vec3 rolling_torque(double rolling_friction, double normal_force, double lever,
+                                                  const SpinState& spin) {
+  if (normal_force <= 0) return Vec3::Zero();
+  return -std::min(rolling_friction * normal_force * lever, spin.stop_torque) * spin.direction;
 }
 
 } // namespace tumble

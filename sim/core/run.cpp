@@ -195,10 +195,11 @@ int run_case(const Case& c, const RunOptions& o) {
   const double n = static_cast<double>(sim.particles().size());
   std::fprintf(stderr,
                "tumble-sim: settled in %lld steps (%.1f s wall); simulated %.4g s in %lld steps of %.3g s, %.1f s wall: "
-               "%.3g particle-steps/s on %d thread%s; %zu frames in %s; energy balance residual %.2g (relative)\n",
+               "%.3g particle-steps/s on %d thread%s (%zu neighbour-list builds); %zu frames in %s; energy balance "
+               "residual %.2g (relative)\n",
                static_cast<long long>(settle_steps), settle_wall, duration, static_cast<long long>(total_steps), dt,
                run_wall, n * static_cast<double>(total_steps) / std::max(run_wall, 1e-9), threads,
-               threads == 1 ? "" : "s", log.frame_count(LogGroup::run), o.log_path.c_str(), worst_residual);
+               threads == 1 ? "" : "s", sim.neighbor_builds(), log.frame_count(LogGroup::run), o.log_path.c_str(), worst_residual);
   (void)derived;
   return 0;
 }

@@ -61,7 +61,14 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
   }
   neighbors_.row_offset.clear();
   neighbors_.build(particles_.position, particles_.radius);
+  refresh_spin();
   compute_forces_and_heat();
+}
+
+void Simulation::refresh_spin() {
+  const Particles& p = particles_;
+  spin_.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) spin_[i] = spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt_);
 }
 
 void Simulation::restore_counters(double time, std::int64_t step, double drum_angle,
@@ -71,34 +78,45 @@ void Simulation::restore_counters(double time, std::int64_t step, double drum_an
 
 // ---- the time step -----------------------------------------------------------------------------
 
-// Velocity Verlet: half kick, drift, forces at the new positions, half kick; then heat.
+// Velocity Verlet: half kick and drift, forces at the new positions, half kick; then heat.
 void Simulation::step() {
-  kick(0.5 * dt_);
-  drift(dt_);
+  kick_and_drift(0.5 * dt_, dt_);
   refresh_neighbors();
   compute_forces_and_heat();
-  kick(0.5 * dt_);
-  if (heat_on_) conduct_heat(dt_);
+  kick_and_conduct(0.5 * dt_, heat_on_ ? dt_ : 0.0);
   time_ += dt_;
   ++step_;
 }
 
-void Simulation::kick(double h) {
+// v += F/m h, omega += tau/I h, then x += v dt: one pass over the beads.
+void Simulation::kick_and_drift(double h, double dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
     p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
+    p.position[i] += dt * p.velocity[i];
   }
+  drum_angle_ += drum_speed_ * dt;
 }
 
-void Simulation::drift(double h) {
+// The second half kick; with heat on (dt_heat > 0), paper eq. 5 explicitly,
+// m_i c_i dT_i/dt = sum_j Q_ij, and the walls' counters get the same heat. Also the beads' spin
+// state for the next step's rolling friction.
+void Simulation::kick_and_conduct(double h, double dt_heat) {
   Particles& p = particles_;
   const std::size_t n = p.size();
+  spin_.resize(n);
 #pragma omp parallel for num_threads(threads_) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) p.position[i] += h * p.velocity[i];
-  drum_angle_ += drum_speed_ * h;
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
+    if (dt_heat > 0) p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
+    spin_[i] = spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt_);
+  }
+  if (dt_heat > 0)
+    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_[w] += dt_heat * wall_heat_rate_[w];
 }
 
 void Simulation::refresh_neighbors() {
@@ -111,7 +129,8 @@ void Simulation::compute_forces_and_heat() {
   const bool clip = case_.contact.clip_attractive_normal_force;
   const bool heat = heat_on_;
   const ConductanceModel model = case_.heat.conductance_model;
-  const double dt = dt_, theta = drum_angle_, omega_d = drum_speed_;
+  const double dt = dt_, omega_d = drum_speed_;
+  const BaffleDirections baffles(drum_, drum_angle_);
   const NeighborList& nl = neighbors_;
   std::vector<std::array<double, wall_part_count>> rates(threads_);
   std::vector<std::size_t> contact_counts(threads_, 0);
@@ -146,12 +165,13 @@ void Simulation::compute_forces_and_heat() {
         const Vec3 d = xi - p.position[j];
         const double rj = p.radius[j], reach = ri + rj, dist2 = d.squaredNorm();
         if (dist2 >= reach * reach) {
-          history[k].setZero();
+          Vec3& h = history[k]; // the contact (if any) has ended: forget its spring
+          if (h.x() != 0 || h.y() != 0 || h.z() != 0) h.setZero();
           continue;
         }
         const double dist = std::sqrt(dist2);
         const double overlap = reach - dist;
-        const Vec3 normal = d / dist;
+        const Vec3 normal = d * (1.0 / dist);
         const double lever_i = ri - 0.5 * overlap, lever_j = rj - 0.5 * overlap;
         const Vec3 vrel = vi - p.velocity[j] - (lever_i * wi + lever_j * p.angular_velocity[j]).cross(normal);
         const int sj = p.species[j];
@@ -161,9 +181,8 @@ void Simulation::compute_forces_and_heat() {
         const Vec3 nxft = normal.cross(ft);
         fi += cf.force;
         force[j] -= cf.force;
-        ti += -lever_i * nxft + rolling_torque(law.rolling_friction, cf.normal_force, ri, wi, p.inverse_inertia[i], dt);
-        torque[j] += -lever_j * nxft +
-                     rolling_torque(law.rolling_friction, cf.normal_force, rj, p.angular_velocity[j], p.inverse_inertia[j], dt);
+        ti += -lever_i * nxft + rolling_torque(law.rolling_friction, cf.normal_force, ri, spin_[i]);
+        torque[j] += -lever_j * nxft + rolling_torque(law.rolling_friction, cf.normal_force, rj, spin_[j]);
         if (heat) {
           const double k_ij = contact_conductance(model, tables_.bead_bead_conductance[si * tables_.species + sj],
                                                   std::sqrt(overlap), ri, rj, overlap);
@@ -176,7 +195,7 @@ void Simulation::compute_forces_and_heat() {
 
       // Bead-wall contacts: the same laws with the wall's radius and mass infinite; the wall's
       // velocity at the contact point (omega_d z x c) enters the relative velocity.
-      const int found = find_wall_contacts(drum_, theta, xi, ri, wall_contacts);
+      const int found = find_wall_contacts(drum_, baffles, xi, ri, wall_contacts);
       Vec3* slots = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
       std::uint64_t touched = 0;
       for (int c = 0; c < found; ++c) {
@@ -190,8 +209,7 @@ void Simulation::compute_forces_and_heat() {
         const ContactForce cf = hertz_mindlin(law, wc.overlap, wc.normal, vrel, slots[wc.slot], dt, clip);
         const Vec3 ft = cf.force - cf.normal_force * wc.normal;
         fi += cf.force;
-        ti += -lever * wc.normal.cross(ft) +
-              rolling_torque(law.rolling_friction, cf.normal_force, ri, wi, p.inverse_inertia[i], dt);
+        ti += -lever * wc.normal.cross(ft) + rolling_torque(law.rolling_friction, cf.normal_force, ri, spin_[i]);
         const auto pi = static_cast<std::size_t>(part);
         if (heat && wall_fixed_[pi]) {
           const double k_iw = contact_conductance(model, tables_.bead_wall_conductance[si * wall_part_count + pi],
@@ -203,7 +221,7 @@ void Simulation::compute_forces_and_heat() {
         ++contacts;
       }
       for (int s = 0; s < wall_slots_; ++s)
-        if (!(touched >> s & 1)) slots[s].setZero();
+        if (!(touched >> s & 1) && (slots[s].x() != 0 || slots[s].y() != 0 || slots[s].z() != 0)) slots[s].setZero();
 
       force[i] += fi;
       torque[i] += ti;
@@ -231,15 +249,6 @@ void Simulation::compute_forces_and_heat() {
     contacts_ += contact_counts[t];
     for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_rate_[w] += rates[t][w];
   }
-}
-
-// Paper eq. 5: m_i c_i dT_i/dt = sum_j Q_ij, explicit; the walls' counters get the same heat.
-void Simulation::conduct_heat(double h) {
-  Particles& p = particles_;
-  const std::size_t n = p.size();
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) p.temperature[i] += h * p.heat_flow[i] / p.thermal_mass[i];
-  for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_[w] += h * wall_heat_rate_[w];
 }
 
 // ---- observables -------------------------------------------------------------------------------

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "case/case.h"
+#include "contact/contact_law.h"
 #include "core/pair_tables.h"
 #include "core/particles.h"
 #include "neighbor/neighbor_list.h"
@@ -53,6 +54,13 @@ public:
   // A bead whose centre has left the drum, or -1.
   std::ptrdiff_t escaped_bead() const;
 
+  // After changing velocities or temperatures from outside (tests, restarts): recompute the
+  // derived per-bead state and this step's forces.
+  void refresh() {
+    refresh_spin();
+    compute_forces_and_heat();
+  }
+
   // Checkpoint access (state that is not in Particles).
   NeighborList& neighbors() { return neighbors_; }
   std::vector<Vec3>& wall_history() { return wall_history_; }
@@ -60,11 +68,11 @@ public:
                         const std::array<double, wall_part_count>& wall_heat);
 
 private:
-  void kick(double h);              // v += F/m h, omega += tau/I h
-  void drift(double h);             // x += v h; the drum turns
-  void refresh_neighbors();         // rebuild when a bead moved half the skin
-  void compute_forces_and_heat();   // gravity, bead-bead, bead-wall contacts; heat flows
-  void conduct_heat(double h);      // T += Q/(m c) h; wall heat counters
+  void kick_and_drift(double h, double dt); // v += F/m h, omega += tau/I h; x += v dt; drum turns
+  void refresh_neighbors();                 // rebuild when a bead moved half the skin
+  void compute_forces_and_heat();           // gravity, bead-bead, bead-wall contacts; heat flows
+  void kick_and_conduct(double h, double dt_heat); // v, omega += h ...; T += Q/(m c) dt_heat
+  void refresh_spin();                      // spin state from the angular velocities
 
   const Case& case_;
   int threads_;
@@ -81,6 +89,7 @@ private:
   std::array<double, wall_part_count> wall_heat_rate_{};  // W this step
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
   std::vector<std::vector<double>> thread_heat_;
+  std::vector<SpinState> spin_;     // per bead, for rolling friction
   double time_ = 0;
   std::int64_t step_ = 0;
   double drum_angle_ = 0;

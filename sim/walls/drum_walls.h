@@ -42,8 +42,8 @@ struct WallContact {
 // along u = (cos phi, sin phi, 0), tangential b along w = (-sin phi, cos phi, 0); the box spans
 // a in [R_d - h, R_d + h] (its outer part lies beyond the cylinder), b in [-t/2, t/2], all z.
 // Returns the overlap (<= 0: no contact) and fills the normal.
-inline double baffle_overlap(const DrumShape& d, double phi, const Vec3& p, double bead_radius, Vec3& normal) {
-  const double c = std::cos(phi), s = std::sin(phi);
+inline double baffle_overlap(const DrumShape& d, double c, double s, const Vec3& p, double bead_radius,
+                             Vec3& normal) {
   const double a = p.x() * c + p.y() * s;
   const double b = -p.x() * s + p.y() * c;
   const double a0 = d.radius - d.baffle_height, a1 = d.radius + d.baffle_height;
@@ -67,10 +67,22 @@ inline double baffle_overlap(const DrumShape& d, double phi, const Vec3& p, doub
   return overlap;
 }
 
-// Every wall contact of a bead at p with radius R, the drum at angle theta. Returns the count
-// written to `out` (at most wall_slot_count).
-inline int find_wall_contacts(const DrumShape& d, double theta, const Vec3& p, double bead_radius,
-                              WallContact* out) {
+// The baffles' directions (cos phi_k, sin phi_k) at drum angle theta, computed once a step.
+struct BaffleDirections {
+  double cos_phi[64], sin_phi[64];
+  BaffleDirections(const DrumShape& d, double theta) {
+    constexpr double two_pi = 6.28318530717958647692;
+    for (int k = 0; k < d.baffle_count; ++k) {
+      cos_phi[k] = std::cos(theta + two_pi * k / d.baffle_count);
+      sin_phi[k] = std::sin(theta + two_pi * k / d.baffle_count);
+    }
+  }
+};
+
+// Every wall contact of a bead at p with radius R. Returns the count written to `out` (at most
+// wall_slot_count).
+inline int find_wall_contacts(const DrumShape& d, const BaffleDirections& baffles, const Vec3& p,
+                              double bead_radius, WallContact* out) {
   int n = 0;
   const double r = std::sqrt(p.x() * p.x() + p.y() * p.y());
   auto add = [&](int slot, double overlap, const Vec3& normal) {
@@ -81,11 +93,10 @@ inline int find_wall_contacts(const DrumShape& d, double theta, const Vec3& p, d
   if (const double delta = bead_radius - p.z(); delta > 0) add(slot_rear, delta, Vec3(0, 0, 1));
   if (const double delta = p.z() + bead_radius - d.depth; delta > 0) add(slot_front, delta, Vec3(0, 0, -1));
   if (d.baffle_count > 0 && r > d.radius - d.baffle_height - bead_radius) {
-    constexpr double two_pi = 6.28318530717958647692;
     for (int k = 0; k < d.baffle_count; ++k) {
       Vec3 normal;
-      const double phi = theta + two_pi * k / d.baffle_count;
-      if (const double delta = baffle_overlap(d, phi, p, bead_radius, normal); delta > 0)
+      if (const double delta = baffle_overlap(d, baffles.cos_phi[k], baffles.sin_phi[k], p, bead_radius, normal);
+          delta > 0)
         add(slot_first_baffle + k, delta, normal);
     }
   }
