@@ -32,3 +32,10 @@ if(TUMBLE_CLANGXX AND TUMBLE_CLANG)
 else()
   message(WARNING "clang not found: the fuzz tests are not built")
 endif()
+
+# Tier 2: verification against analytic values (seconds each).
+file(GLOB VERIFICATION_SOURCES CONFIGURE_DEPENDS verification/*.cpp)
+add_executable(tumble_verification_tests ${VERIFICATION_SOURCES})
+target_link_libraries(tumble_verification_tests PRIVATE tumble_test_main tumble_core tumble_warnings)
+target_compile_options(tumble_verification_tests PRIVATE -march=x86-64-v3)
+catch_discover_tests(tumble_verification_tests TEST_PREFIX "verification: ")

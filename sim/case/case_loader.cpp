@@ -512,7 +512,7 @@ Case parse_case(toml::table& root, const std::string& file) {
                        ".heat_capacity_j_kgk: missing key (needed: population '" + p.name +
                        "' is made of it and heat is enabled)");
     if (p.diameter_m >= c.drum.depth_m ||
-        p.diameter_m >= c.drum.inner_diameter_m / 2 - c.drum.baffle_height_m)
+        p.diameter_m >= c.drum.inner_diameter_m / 2 - (c.drum.baffle_count > 0 ? c.drum.baffle_height_m : 0.0))
       throw InputError(file + ": " + path + ".diameter_m: bead of " + fmt(p.diameter_m) +
                        " m does not fit between the drum's walls");
   }

@@ -31,7 +31,8 @@ void Simulation::insert_beads() {
   double max_r = 0;
   for (const auto& p : case_.populations) max_r = std::max(max_r, p.diameter_m / 2);
   const double gap = 0.02 * max_r;
-  const double r_free = drum_.radius - drum_.baffle_height - gap; // clear of the baffles at any angle
+  const double baffle_reach = drum_.baffle_count > 0 ? drum_.baffle_height : 0.0;
+  const double r_free = drum_.radius - baffle_reach - gap; // clear of the baffles at any angle
   const double z0 = gap, z1 = drum_.depth - gap;
   // Insertion region: the part of the disc below y = top that holds the solid at a loose packing.
   constexpr double loose_packing = 0.25;

@@ -30,6 +30,8 @@ public:
   void set_drum_speed(double rad_s) { drum_speed_ = rad_s; }
   void set_heat(bool on) { heat_on_ = on; }
   void set_time(double t) { time_ = t; }
+  // Gravity as a vector (the case gives its magnitude along -y; verification tests turn it).
+  void set_gravity(const Vec3& g) { gravity_ = g; }
 
   Particles& particles() { return particles_; }
   const Particles& particles() const { return particles_; }

@@ -8,14 +8,10 @@ namespace tumble {
 
 void NeighborList::configure(const Vec3& lower, const Vec3& upper, double max_diameter, double skin,
                              int threads) {
-  lower_ = lower;
+  (void)lower, (void)upper;
   skin_ = skin;
-  cell_size_ = max_diameter + skin;
+  min_cell_size_ = max_diameter + skin;
   threads_ = std::max(1, threads);
-  for (int a = 0; a < 3; ++a)
-    dims_[a] = std::max(1, static_cast<int>(std::floor((upper[a] - lower[a]) / cell_size_)));
-  // Cells at least cell_size_ wide: stretch them to cover the box exactly.
-  cell_size_ = std::max(cell_size_, 0.0);
   builds_ = 0;
   position_at_build_.clear();
 }
@@ -39,6 +35,24 @@ bool NeighborList::needs_rebuild(const std::vector<Vec3>& position) const {
 
 void NeighborList::build(const std::vector<Vec3>& position, const std::vector<double>& radius) {
   const std::size_t n = position.size();
+  // Cells over the beads' bounding box (not the drum's: a huge test drum must not cost memory),
+  // widened when that would make more cells than a few per bead.
+  {
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    for (const auto& p : position) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    if (n == 0) lo = hi = Vec3::Zero();
+    lower_ = lo;
+    cell_size_ = min_cell_size_;
+    while (true) {
+      std::size_t cells = 1;
+      for (int a = 0; a < 3; ++a) {
+        dims_[a] = std::max(1, static_cast<int>(std::floor((hi[a] - lo[a]) / cell_size_)) + 1);
+        cells *= static_cast<std::size_t>(dims_[a]);
+      }
+      if (cells <= 8 * n + 64) break;
+      cell_size_ *= 1.25;
+    }
+  }
   const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   // Counting sort of beads into cells.
   std::vector<std::uint32_t> cell(n);

@@ -11,7 +11,8 @@ namespace tumble {
 
 class NeighborList {
 public:
-  // Cells cover [lower, upper]; beads outside are clamped into the edge cells.
+  // Cells are at least max_diameter + skin wide and cover the beads' bounding box at each build
+  // (lower/upper: the region the beads are expected in; kept for the interface).
   void configure(const Vec3& lower, const Vec3& upper, double max_diameter, double skin, int threads);
 
   void build(const std::vector<Vec3>& position, const std::vector<double>& radius);
@@ -29,7 +30,7 @@ public:
 private:
   int cell_of(const Vec3& p, int axis) const;
   Vec3 lower_;
-  double cell_size_ = 0, skin_ = 0;
+  double cell_size_ = 0, min_cell_size_ = 0, skin_ = 0;
   int dims_[3] = {1, 1, 1};
   int threads_ = 1;
   std::size_t builds_ = 0;

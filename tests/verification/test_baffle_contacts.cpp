@@ -1,0 +1,88 @@
+// A bead pressed against a baffle's edge and a bead in the corner between a baffle and the
+// cylinder get the right normals and forces (closest point on the box; one contact per wall).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/simulation.h"
+#include "support/test_case.h"
+
+using namespace tumble;
+using namespace tumble::test;
+
+TEST_CASE("a bead at a baffle's inner edge gets the normal from the edge to its centre", "[verification][walls]") {
+  TestCaseSpec spec;
+  spec.baffles = 4;
+  spec.count = 1;
+  const Case c = test_case(spec);
+  Simulation sim(c, 1);
+  const DrumShape& d = sim.drum();
+  const double r = 0.0015, overlap = 1e-5;
+  // Baffle 0 lies along +x; its inner edge (a = R - h) has corners at b = +-t/2. Put the bead
+  // beyond the corner (a < R - h, b > t/2) on the 45-degree diagonal.
+  const double a0 = d.radius - d.baffle_height, half = d.baffle_thickness / 2;
+  const double s = (r - overlap) / std::sqrt(2.0);
+  const Vec3 centre(a0 - s, half + s, 0.02);
+  WallContact contacts[8];
+  const int n = find_wall_contacts(d, BaffleDirections(d, 0.0), centre, r, contacts);
+  REQUIRE(n == 1);
+  CHECK(contacts[0].slot == slot_first_baffle);
+  CHECK(contacts[0].overlap == Approx(overlap).epsilon(1e-6));
+  CHECK(contacts[0].normal.x() == Approx(-1 / std::sqrt(2.0)).epsilon(1e-9));
+  CHECK(contacts[0].normal.y() == Approx(1 / std::sqrt(2.0)).epsilon(1e-9));
+  CHECK(contacts[0].normal.z() == Approx(0).margin(1e-12));
+
+  // The same through the simulator, the drum turned by 90 degrees: baffle 0 now lies along +y.
+  sim.place_beads({0}, {Vec3(-(half + s), a0 - s, 0.02)});
+  sim.set_drum_speed(0);
+  const double theta = M_PI / 2;
+  sim.restore_counters(0, 0, theta, {});
+  sim.refresh();
+  const Vec3 expected_normal = Vec3(-1, -1, 0).normalized();
+  const double hertz = sim.tables().wall(0, WallPart::baffles).hertz;
+  const Vec3 f = sim.particles().force[0]; // gravity 0 in this case: the contact alone
+  CHECK(f.norm() == Approx(hertz * std::pow(overlap, 1.5)).epsilon(1e-6));
+  CHECK(f.normalized().dot(expected_normal) == Approx(1.0).epsilon(1e-9));
+}
+
+TEST_CASE("a bead in the corner of baffle and cylinder gets both contacts", "[verification][walls]") {
+  TestCaseSpec spec;
+  spec.baffles = 4;
+  spec.count = 1;
+  const Case c = test_case(spec);
+  Simulation sim(c, 1);
+  const DrumShape& d = sim.drum();
+  const double r = 0.0015, overlap = 2e-5;
+  // Against baffle 0's +b face (b = t/2 + r - overlap) and the cylinder (r_c = R - r + overlap).
+  const double b = d.baffle_thickness / 2 + r - overlap;
+  const double rc = d.radius - r + overlap;
+  const double a = std::sqrt(rc * rc - b * b);
+  sim.place_beads({0}, {Vec3(a, b, 0.02)});
+  sim.refresh();
+  WallContact contacts[8];
+  const int n = find_wall_contacts(d, BaffleDirections(d, 0.0), Vec3(a, b, 0.02), r, contacts);
+  REQUIRE(n == 2);
+  const WallContact& cyl = contacts[0].slot == slot_cylinder ? contacts[0] : contacts[1];
+  const WallContact& baf = contacts[0].slot == slot_cylinder ? contacts[1] : contacts[0];
+  CHECK(cyl.slot == slot_cylinder);
+  CHECK(baf.slot == slot_first_baffle);
+  CHECK(cyl.overlap == Approx(overlap).epsilon(1e-6));
+  CHECK(baf.overlap == Approx(overlap).epsilon(1e-6));
+  CHECK(cyl.normal.dot(Vec3(-a, -b, 0).normalized()) == Approx(1.0).epsilon(1e-12));
+  CHECK(baf.normal.dot(Vec3(0, 1, 0)) == Approx(1.0).epsilon(1e-12));
+  // The force is the sum of the two Hertz forces along their normals.
+  const double f_cyl = sim.tables().wall(0, WallPart::cylinder).hertz * std::pow(overlap, 1.5);
+  const double f_baf = sim.tables().wall(0, WallPart::baffles).hertz * std::pow(overlap, 1.5);
+  const Vec3 expected = f_cyl * cyl.normal + f_baf * baf.normal;
+  CHECK((sim.particles().force[0] - expected).norm() < 1e-9 * expected.norm());
+  CHECK(sim.contact_count() == 2);
+}
+
+TEST_CASE("a bead centre inside a thin baffle is pushed out through the nearest face", "[verification][walls]") {
+  DrumShape d{0.15, 0.042, 4, 0.015, 0.002};
+  WallContact contacts[8];
+  const int n = find_wall_contacts(d, BaffleDirections(d, 0.0), Vec3(0.14, 0.0004, 0.02), 0.0015, contacts);
+  REQUIRE(n == 1);
+  CHECK(contacts[0].normal.y() == Approx(1.0));
+  CHECK(contacts[0].overlap == Approx(0.0015 + 0.0006).epsilon(1e-9));
+}
