@@ -169,7 +169,11 @@ int run_case(const Case& c, const RunOptions& o) {
   sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
   sim.set_heat(c.heat.enabled);
   const auto frame_steps = std::max<std::int64_t>(1, std::llround(c.time.frame_interval_s / dt));
-  const auto total_steps = std::llround(duration / dt);
+  // A duration of a whole number of frame intervals ends exactly on a frame.
+  const double intervals = duration / c.time.frame_interval_s;
+  const auto total_steps = std::abs(intervals - std::round(intervals)) < 1e-9 * std::max(1.0, intervals)
+                               ? std::llround(intervals) * frame_steps
+                               : std::llround(duration / dt);
   log.append(LogGroup::run, frame_of(sim, 0.0, c.log.write_velocities));
   const auto run_start = Clock::now();
   Progress progress(o.quiet, "tumbling", duration);

@@ -1,0 +1,126 @@
+// Contact heat conduction (paper eqs. 3-5) against analytic solutions.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/simulation.h"
+#include "heat/conductance.h"
+#include "support/test_case.h"
+
+using namespace tumble;
+using namespace tumble::test;
+
+TEST_CASE("two beads at a fixed overlap: the temperature difference decays at the analytic rate", "[verification][heat]") {
+  for (const char* model : {"paper", "edem", "liggghts"}) {
+    TestCaseSpec spec;
+    spec.conductance = model;
+    spec.count = 1;
+    spec.second_count = 1; // a 3 mm and a 2 mm bead
+    const Case c = test_case(spec);
+    Simulation sim(c, 1);
+    const double r1 = 0.0015, r2 = 0.001, overlap = 4e-5, z = 0.02;
+    sim.place_beads({0, 1}, {Vec3(0, 0, z), Vec3(r1 + r2 - overlap, 0, z)});
+    auto& p = sim.particles();
+    for (std::size_t i = 0; i < 2; ++i) p.inverse_mass[i] = p.inverse_inertia[i] = 0; // held in place
+    p.temperature[0] = 330.0;
+    p.temperature[1] = 290.0;
+    sim.set_heat(true);
+    sim.refresh();
+    const double lambda = 0.36;
+    double k = 0;
+    if (std::string(model) == "paper") k = 2 * lambda * std::sqrt(2 * r1 * r2 / (r1 + r2) * overlap);
+    if (std::string(model) == "edem") k = 2 * lambda * std::sqrt(r1 * r2 / (r1 + r2) * overlap);
+    if (std::string(model) == "liggghts") {
+      const double d = r1 + r2 - overlap, x = (d * d + r1 * r1 - r2 * r2) / (2 * d);
+      k = 2 * lambda * std::sqrt(M_PI * (r1 * r1 - x * x));
+    }
+    const double rate = k * (1 / p.thermal_mass[0] + 1 / p.thermal_mass[1]);
+    const double heat0 = p.thermal_mass[0] * p.temperature[0] + p.thermal_mass[1] * p.temperature[1];
+    const int steps = static_cast<int>(1.5 / (rate * sim.time_step())); // 1.5 decay times
+    for (int s = 0; s < steps; ++s) sim.step();
+    const double t = sim.time();
+    INFO(model << ": K = " << k << " W/K, decay time " << 1 / rate << " s");
+    CHECK((p.temperature[0] - p.temperature[1]) / 40.0 == Approx(std::exp(-rate * t)).epsilon(1e-3));
+    const double heat1 = p.thermal_mass[0] * p.temperature[0] + p.thermal_mass[1] * p.temperature[1];
+    CHECK(std::abs(heat1 - heat0) / heat0 < 1e-13); // the mean is conserved (to round-off)
+  }
+}
+
+TEST_CASE("a bead resting on a heated wall follows the analytic curve for its resting overlap", "[verification][heat]") {
+  TestCaseSpec spec;
+  spec.count = 1;
+  spec.gravity = 9.81;
+  spec.plate_thermal = "fixed";
+  spec.conductivity = 36.0;  // fast heating, so the test covers three time constants
+  spec.heat_capacity = 10.0;
+  spec.drum_diameter_m = 0.3;
+  spec.restitution = 0.3;
+  const Case c = test_case(spec);
+  Simulation sim(c, 1);
+  const double r = 0.0015;
+  sim.place_beads({0}, {Vec3(0, 0, r)});
+  sim.set_gravity(Vec3(0, 0, -9.81));
+  sim.refresh();
+  for (int s = 0; s < 20000; ++s) sim.step(); // come to rest on the rear plate (heat off)
+  auto& p = sim.particles();
+  const double weight = p.mass[0] * 9.81;
+  const double overlap = std::pow(weight / sim.tables().wall(0, WallPart::rear).hertz, 2.0 / 3.0); // Hertz
+  CHECK(r - p.position[0].z() == Approx(overlap).epsilon(1e-3));
+  const double lambda = harmonic_mean(36.0, 15.0);
+  const double k = 2 * lambda * std::sqrt(2 * r * overlap); // paper eq. 3, R_ij = 2R on a wall
+  const double tau = p.thermal_mass[0] / k, t_wall = 323.15, t0 = 298.15;
+  sim.set_heat(true);
+  sim.set_time(0);
+  double worst = 0;
+  while (sim.time() < 3 * tau) {
+    sim.step();
+    const double expected = t_wall - (t_wall - t0) * std::exp(-sim.time() / tau);
+    worst = std::max(worst, std::abs(p.temperature[0] - expected) / (t_wall - t0));
+  }
+  INFO("tau = " << tau << " s, resting overlap " << overlap << " m");
+  CHECK(worst < 2e-3);
+  CHECK(sim.wall_heat()[static_cast<int>(WallPart::rear)] ==
+        Approx(p.thermal_mass[0] * (p.temperature[0] - t0)).epsilon(1e-9));
+}
+
+TEST_CASE("a small packed bed between a hot and adiabatic walls: exact balance, maximum principle", "[verification][heat]") {
+  double previous_heat = -1;
+  for (const char* model : {"paper", "edem", "liggghts"}) {
+    TestCaseSpec spec;
+    spec.conductance = model;
+    spec.gravity = 9.81;
+    spec.drum_diameter_m = 0.06;
+    spec.depth_m = 0.012;
+    spec.count = 300;
+    spec.second_count = 150;
+    spec.conductivity = 30.0;
+    spec.heat_capacity = 20.0;
+    const Case c = test_case(spec);
+    Simulation sim(c, 2);
+    sim.insert_beads();
+    for (int s = 0; s < 8000; ++s) sim.step();
+    sim.set_heat(true);
+    double worst_residual = 0;
+    for (int s = 0; s < 6000; ++s) {
+      sim.step();
+      if (s % 500 == 499) {
+        double given = 0;
+        for (double q : sim.wall_heat()) given += q;
+        worst_residual = std::max(worst_residual, std::abs(sim.energy_residual()) / given);
+      }
+    }
+    const auto& t = sim.particles().temperature;
+    const double lo = *std::min_element(t.begin(), t.end()), hi = *std::max_element(t.begin(), t.end());
+    double given = 0;
+    for (double q : sim.wall_heat()) given += q;
+    INFO(model << ": heat given " << given << " J, residual " << worst_residual << ", T in [" << lo << ", " << hi << "]");
+    CHECK(given > 0);
+    CHECK(worst_residual < 1e-9);
+    CHECK(lo >= 298.15 - 1e-9);
+    CHECK(hi <= 323.15 + 1e-9);
+    CHECK(hi > 298.2);  // heat did flow in
+    CHECK(sim.wall_heat()[static_cast<int>(WallPart::front)] == 0); // adiabatic plates
+    CHECK(given != previous_heat); // the models differ: the selection takes effect
+    previous_heat = given;
+  }
+}
