@@ -19,6 +19,10 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(VTK 9.1 REQUIRED COMPONENTS RenderingOpenGL2 RenderingCore IOImage RenderingAnnotation
+             ChartsCore ViewsContext2D RenderingContextOpenGL2 RenderingFreeType InteractionStyle
+             FiltersSources CommonCore CommonDataModel)
+find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
 
 # Warnings on for our own targets only.
 add_library(tumble_warnings INTERFACE)
@@ -29,8 +33,8 @@ add_library(tumble_version INTERFACE)
 target_include_directories(tumble_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
 
 add_subdirectory(sim)
+add_subdirectory(render)   # before analysis: its offscreen module draws the plots too
 add_subdirectory(analysis)
-add_subdirectory(render)
 
 if(TUMBLE_BUILD_TESTS)
   enable_testing()

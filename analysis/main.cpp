@@ -1,13 +1,43 @@
-// tumble-analyze: reads logs (never the simulator) and recomputes MSI, TSI and TSI'.
+// tumble-analyze: reads logs (never the simulator) and recomputes MSI, TSI and TSI' over any
+// control-volume grid and population split; CSV tables and the paper's figures as PNG.
+#include <cstdio>
 #include <iostream>
+#include <unistd.h>
 
 #include "common/program.h"
+#include "grid/control_volumes.h"
 #include "info/log_info.h"
 #include "log/log_reader.h"
+#include "pipeline/analyze_logs.h"
+#include "plot/paper_figures.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"tumble-analyze: segregation indices (MSI, TSI, TSI') from tumble logs"};
-  app.require_subcommand(1);
+  CLI::App app{"tumble-analyze: segregation indices (MSI, TSI, TSI') from tumble logs.\n"
+               "  tumble-analyze LOG... [--grid SPEC] [--population NAME=RULE]... [--frames RANGE] [--csv FILE] [--plot PREFIX]\n"
+               "  tumble-analyze info LOG"};
+  std::vector<std::string> logs;
+  tumble::AnalysisOptions o;
+  std::string csv, plot, reference = "bed";
+  bool quiet = false;
+  app.add_option("logs", logs, "log files (HDF5)");
+  app.add_option("--grid", o.grid,
+                 "control volumes: cartesian:NXxNY[xNZ] | cartesian:10mm[x10mm[x14mm]] | cylindrical:NRxNT[xNZ] | "
+                 "cylindrical:10mmx30deg | cells:FILE")
+      ->capture_default_str();
+  app.add_option("--grid-frame", o.grid_frame, "lab, or drum (cells turn with the drum)")->capture_default_str();
+  app.add_option("--grid-box", o.grid_box, "cartesian grid extent X0:X1,Y0:Y1[,Z0:Z1] (default: the drum's box)");
+  app.add_option("--min-beads", o.min_beads, "a cell counts when it holds at least this many beads")->capture_default_str();
+  app.add_option("--population", o.populations,
+                 "NAME=RULE, e.g. small=diameter<2.5mm, heavy=density>1000, ca=material=CA, s=species=CA-3|PP-3, "
+                 "first=id=0..99 (repeatable; default: one per species)");
+  app.add_option("--frames", o.frames, "all | last | N | FROM:TO (frame indices, inclusive)")->capture_default_str();
+  app.add_option("--every", o.every, "every Nth frame of the range")->capture_default_str();
+  app.add_option("--tsi-reference", reference, "TSI' around the bed mean (paper eq. 8 literally) or the population mean")
+      ->check(CLI::IsMember({"bed", "population"}))
+      ->capture_default_str();
+  app.add_option("--csv", csv, "write the table here");
+  app.add_option("--plot", plot, "write PREFIX-indices.png, PREFIX-populations.png, PREFIX-temperatures.png");
+  app.add_flag("--quiet", quiet, "no progress line");
   std::string info_log;
   CLI::App* info = app.add_subcommand("info", "frames, time span, particles, populations, fields, sizes, case");
   info->add_option("log", info_log, "log file (HDF5)")->required();
@@ -17,6 +47,19 @@ int main(int argc, char** argv) {
       tumble::print_log_info(std::cout, log);
       return 0;
     }
-    return 2;
+    if (logs.empty()) throw tumble::InputError("no log given (tumble-analyze LOG... or tumble-analyze info LOG)");
+    o.tsi_around_population_mean = reference == "population";
+    const bool tty = isatty(2);
+    auto progress = [&](std::size_t done, std::size_t total) {
+      if (quiet || (done % 20 != 0 && done != total)) return;
+      std::fprintf(stderr, "%sanalysed %zu of %zu frames%s", tty ? "\r" : "", done, total, tty ? (done == total ? "\n" : "") : "\n");
+    };
+    const auto results = tumble::analyze_logs(logs, o, progress);
+    if (!csv.empty()) tumble::write_csv(csv, results, o);
+    if (!plot.empty())
+      for (const auto& p : tumble::write_paper_figures(plot, results, o.tsi_around_population_mean))
+        std::cerr << "tumble-analyze: wrote " << p << "\n";
+    if (csv.empty() && plot.empty()) tumble::write_csv("/dev/stdout", results, o);
+    return 0;
   });
 }

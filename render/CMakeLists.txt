@@ -1,7 +1,3 @@
-find_package(VTK 9.1 REQUIRED COMPONENTS RenderingOpenGL2 RenderingCore IOImage RenderingAnnotation
-             ChartsCore ViewsContext2D RenderingContextOpenGL2 RenderingFreeType InteractionStyle
-             FiltersSources CommonCore CommonDataModel)
-find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
 
 # The headless OpenGL module (OSMesa under VTK), shared by tumble-render and tumble-analyze's plots.
 add_library(tumble_offscreen STATIC offscreen/offscreen_context.cpp)

@@ -1,0 +1,14 @@
+#pragma once
+// Small parsers shared by the analysis options: numbers with units, ranges.
+#include <optional>
+#include <string>
+
+namespace tumble {
+
+// "3", "2.5mm", "0.01 m", "300um", "30deg": a length in metres (unit_kind "length"), an angle in
+// radians ("angle"), or a plain number ("none"). nullopt when it does not parse.
+std::optional<double> parse_quantity(const std::string& text, const std::string& unit_kind);
+std::optional<long long> parse_integer(const std::string& text);
+std::string trim(const std::string& s);
+
+} // namespace tumble

@@ -1,0 +1,175 @@
+#include "pipeline/analyze_logs.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "common/error.h"
+#include "common_parse.h"
+#include "grid/control_volumes.h"
+#include "indices/segregation_indices.h"
+#include "log/log_reader.h"
+#include "populations/population_rules.h"
+#include "tumble/version.h"
+
+namespace tumble {
+namespace {
+
+std::vector<std::size_t> choose_frames(const std::string& spec, std::size_t every, std::size_t frames, const std::string& log) {
+  if (frames == 0) throw InputError(log + ": the log holds no frame");
+  if (every == 0) throw InputError("--every 0: must be at least 1");
+  std::size_t first = 0, last = frames - 1;
+  auto index = [&](const std::string& s) -> std::size_t {
+    const auto v = parse_integer(s);
+    if (!v || *v < 0) throw InputError("--frames " + spec + ": '" + s + "' is not a frame index");
+    if (static_cast<std::size_t>(*v) >= frames)
+      throw InputError("--frames " + spec + ": frame " + s + " is outside " + log + " (frames 0.." + std::to_string(frames - 1) + ")");
+    return static_cast<std::size_t>(*v);
+  };
+  if (spec == "last") first = last;
+  else if (spec != "all") {
+    const auto colon = spec.find(':');
+    if (colon == std::string::npos) first = last = index(spec);
+    else {
+      const std::string a = spec.substr(0, colon), b = spec.substr(colon + 1);
+      if (!a.empty()) first = index(a);
+      if (!b.empty()) last = index(b);
+      if (last < first) throw InputError("--frames " + spec + ": the range is empty");
+    }
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t f = first; f <= last; f += every) out.push_back(f);
+  return out;
+}
+
+} // namespace
+
+std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, const AnalysisOptions& o, const ProgressFn& progress) {
+  if (o.min_beads == 0) throw InputError("--min-beads 0: must be at least 1");
+  std::vector<LogAnalysis> results;
+  struct Plan {
+    LogReader reader;
+    std::vector<std::size_t> frames;
+  };
+  std::vector<Plan> plans;
+  std::size_t total = 0, done = 0;
+  for (const auto& path : logs) { // check every log and option before the long work
+    LogReader r(path);
+    auto frames = choose_frames(o.frames, o.every, r.frame_count(), path);
+    total += frames.size();
+    plans.push_back({std::move(r), std::move(frames)});
+  }
+  for (auto& plan : plans) {
+    const LogReader& log = plan.reader;
+    const LogHeader& h = log.header();
+    const std::size_t n = log.particle_count();
+    const ControlVolumes grid = ControlVolumes::parse(o.grid, o.grid_frame, o.grid_box, h.drum);
+    const auto pops = select_populations(o.populations, h, log.path());
+    const bool partition = is_partition(pops, n);
+    const auto split_pops = partition ? pops : select_populations({}, h, log.path());
+    LogAnalysis a;
+    a.log = log.path();
+    a.grid_description = grid.description();
+    for (const auto& p : pops) a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
+    a.variance_split_over = partition ? "populations" : "species";
+    const auto angles = log.drum_angle();
+
+    std::vector<float> xyz, temp;
+    std::vector<int> cell(n);
+    std::vector<std::size_t> beads_in(grid.cell_count());
+    std::vector<std::vector<std::size_t>> pop_in(pops.size(), std::vector<std::size_t>(grid.cell_count()));
+    std::vector<double> all;
+    std::vector<std::vector<double>> pop_t(pops.size()), split_t(split_pops.size());
+    for (std::size_t f : plan.frames) {
+      log.read_position(f, xyz);
+      log.read_temperature(f, temp);
+      const double c = std::cos(angles[f]), s = std::sin(angles[f]);
+      std::fill(beads_in.begin(), beads_in.end(), 0);
+      for (auto& v : pop_in) std::fill(v.begin(), v.end(), 0);
+      for (std::size_t i = 0; i < n; ++i) {
+        const int k = grid.cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
+        cell[i] = k;
+        if (k >= 0) ++beads_in[static_cast<std::size_t>(k)];
+      }
+      for (std::size_t p = 0; p < pops.size(); ++p)
+        for (std::size_t i = 0; i < n; ++i)
+          if (pops[p].member[i] && cell[i] >= 0) ++pop_in[p][static_cast<std::size_t>(cell[i])];
+      all.assign(temp.begin(), temp.end());
+      const Spread bed = spread(all);
+      FrameRow row{};
+      row.frame = f;
+      row.time_s = log.times()[f];
+      row.beads = n;
+      row.t_mean_c = bed.mean - 273.15;
+      row.tsi_k = bed.std_dev;
+      for (std::size_t p = 0; p < pops.size(); ++p) {
+        pop_t[p].clear();
+        for (std::size_t i = 0; i < n; ++i)
+          if (pops[p].member[i]) pop_t[p].push_back(temp[i]);
+        const double fraction = static_cast<double>(pops[p].count) / static_cast<double>(n);
+        const MixingIndex mi = mixing_index(pop_in[p], beads_in, fraction, o.min_beads);
+        const Spread ps = spread(pop_t[p]);
+        const double ref = o.tsi_around_population_mean ? ps.mean : bed.mean;
+        row.populations.push_back({pops[p].count, fraction, mi.msi, mi.random_floor, ps.mean - 273.15, tsi_population(pop_t[p], ref)});
+        if (p == 0) row.cells_used = mi.cells_used, row.mean_beads_in_cell = mi.mean_beads, row.min_beads_in_cell = mi.min_beads;
+      }
+      for (std::size_t p = 0; p < split_pops.size(); ++p) {
+        split_t[p].clear();
+        for (std::size_t i = 0; i < n; ++i)
+          if (split_pops[p].member[i]) split_t[p].push_back(temp[i]);
+      }
+      const VarianceSplit vs = variance_split(split_t);
+      row.var_within_k2 = vs.within;
+      row.var_between_k2 = vs.between;
+      a.rows.push_back(std::move(row));
+      ++done;
+      if (progress) progress(done, total);
+    }
+    results.push_back(std::move(a));
+  }
+  return results;
+}
+
+void write_csv(const std::string& path, const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path + ": cannot write the CSV file");
+    out << "# tumble-analyze " << version_string << "\n";
+    for (const auto& a : results) {
+      out << "# log " << a.log << "\n#   grid: " << a.grid_description << "\n";
+      for (std::size_t p = 0; p < a.population_names.size(); ++p)
+        out << "#   population " << a.population_names[p] << ": " << a.population_rules[p] << "\n";
+      out << "#   temperature-variance split over the " << a.variance_split_over << "\n";
+    }
+    out << "# cells count with at least " << o.min_beads << " beads; MSI over those cells (paper eq. 6), <C> the bed's fraction\n";
+    out << "# tsi_<pop>_k: TSI' (paper eq. 8) around the " << (o.tsi_around_population_mean ? "population's own mean" : "bed's mean (eq. 8 read literally)") << "\n";
+    out << "# var_within_k2 + var_between_k2 = the bed's temperature variance (dividing by N)\n";
+    // Columns: the populations of the first log name them; every log must have the same names.
+    const auto& names = results.front().population_names;
+    for (const auto& a : results)
+      if (a.population_names != names)
+        throw InputError(a.log + ": its populations (" + std::to_string(a.population_names.size()) +
+                         ") differ from the first log's; give --population rules that fit every log");
+    out << "log,frame,time_s,beads,cells_used,beads_per_cell_mean,beads_per_cell_min,t_mean_c,tsi_k,var_within_k2,var_between_k2";
+    for (const auto& p : names)
+      out << ",count_" << p << ",fraction_" << p << ",msi_" << p << ",msi_floor_" << p << ",t_mean_" << p << "_c,tsi_" << p << "_k";
+    out << "\n" << std::setprecision(9);
+    for (const auto& a : results) {
+      for (const auto& r : a.rows) {
+        out << a.log << "," << r.frame << "," << r.time_s << "," << r.beads << "," << r.cells_used << "," << r.mean_beads_in_cell
+            << "," << r.min_beads_in_cell << "," << r.t_mean_c << "," << r.tsi_k << "," << r.var_within_k2 << "," << r.var_between_k2;
+        for (const auto& p : r.populations)
+          out << "," << p.count << "," << p.fraction << "," << p.msi << "," << p.msi_floor << "," << p.t_mean_c << "," << p.tsi_k;
+        out << "\n";
+      }
+    }
+    if (!out) throw InputError(path + ": cannot write the CSV file");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+} // namespace tumble

@@ -1,0 +1,50 @@
+#pragma once
+// The analysis pipeline: for each log and each chosen frame, bin the beads into the control
+// volumes and compute the indices per population. Only position and temperature are read.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tumble {
+
+struct AnalysisOptions {
+  std::string grid = "cartesian:10mm";
+  std::string grid_frame = "lab";
+  std::string grid_box;
+  std::size_t min_beads = 10;
+  std::vector<std::string> populations; // rules; empty: one per species
+  std::string frames = "all";           // all | last | N | A:B (inclusive)
+  std::size_t every = 1;
+  bool tsi_around_population_mean = false;
+};
+
+struct PopulationRow {
+  std::size_t count;
+  double fraction, msi, msi_floor, t_mean_c, tsi_k;
+};
+
+struct FrameRow {
+  std::size_t frame;
+  double time_s;
+  std::size_t beads, cells_used, min_beads_in_cell;
+  double mean_beads_in_cell, t_mean_c, tsi_k, var_within_k2, var_between_k2;
+  std::vector<PopulationRow> populations;
+};
+
+struct LogAnalysis {
+  std::string log;
+  std::string grid_description;
+  std::vector<std::string> population_names, population_rules;
+  std::string variance_split_over; // "populations" or "species"
+  std::vector<FrameRow> rows;
+};
+
+using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
+
+std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, const AnalysisOptions& options,
+                                      const ProgressFn& progress = {});
+
+// CSV with '#' header comments (tool version, logs, grid, populations, options) and named columns.
+void write_csv(const std::string& path, const std::vector<LogAnalysis>& results, const AnalysisOptions& options);
+
+} // namespace tumble

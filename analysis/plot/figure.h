@@ -1,0 +1,23 @@
+#pragma once
+// Line charts as PNG, headless: VTK's charts (vtkChartXY in a vtkContextView) rendered into the
+// same OSMesa context as the renderer's images. Axes labelled with units, a legend per panel.
+#include <string>
+#include <vector>
+
+namespace tumble {
+
+struct Series {
+  std::string name;
+  std::vector<double> x, y;
+  bool dashed = false;
+};
+
+struct Panel {
+  std::string title, x_label, y_label;
+  std::vector<Series> series;
+};
+
+// Panels stacked top to bottom in one image.
+void write_figure(const std::string& path, const std::vector<Panel>& panels, int width = 1200, int height_per_panel = 450);
+
+} // namespace tumble

@@ -1,0 +1,66 @@
+#include "plot/paper_figures.h"
+
+#include <filesystem>
+
+#include "plot/figure.h"
+
+namespace tumble {
+
+std::vector<std::string> write_paper_figures(const std::string& prefix, const std::vector<LogAnalysis>& results,
+                                             bool around_population) {
+  auto label = [](const LogAnalysis& a) { return std::filesystem::path(a.log).stem().string(); };
+  auto column = [](const LogAnalysis& a, auto get) {
+    std::vector<double> v;
+    for (const auto& r : a.rows) v.push_back(get(r));
+    return v;
+  };
+  auto times = [&](const LogAnalysis& a) { return column(a, [](const FrameRow& r) { return r.time_s; }); };
+  std::vector<std::string> written;
+
+  // Fig. 1: MSI (of each log's first population) and TSI against time, every log.
+  {
+    Panel msi{"Mechanical segregation index", "time (s)", "MSI (-)", {}};
+    Panel tsi{"Thermal segregation index", "time (s)", "TSI (K)", {}};
+    for (const auto& a : results) {
+      msi.series.push_back({label(a) + ": MSI " + a.population_names[0], times(a),
+                            column(a, [](const FrameRow& r) { return r.populations[0].msi; })});
+      msi.series.push_back({label(a) + ": random-mixture floor", times(a),
+                            column(a, [](const FrameRow& r) { return r.populations[0].msi_floor; }), true});
+      tsi.series.push_back({label(a) + ": TSI", times(a), column(a, [](const FrameRow& r) { return r.tsi_k; })});
+    }
+    written.push_back(prefix + "-indices.png");
+    write_figure(written.back(), {msi, tsi});
+  }
+  // Fig. 2: one bed (the first log): MSI, TSI and TSI' per population.
+  {
+    const LogAnalysis& a = results.front();
+    Panel msi{label(a) + ": mechanical segregation", "time (s)", "MSI (-)", {}};
+    Panel tsi{label(a) + ": thermal segregation (TSI' around the " + (around_population ? "population" : "bed") + " mean)",
+              "time (s)", "TSI, TSI' (K)", {}};
+    for (std::size_t p = 0; p < a.population_names.size(); ++p)
+      msi.series.push_back({"MSI " + a.population_names[p], times(a),
+                            column(a, [p](const FrameRow& r) { return r.populations[p].msi; })});
+    tsi.series.push_back({"TSI (bed)", times(a), column(a, [](const FrameRow& r) { return r.tsi_k; })});
+    for (std::size_t p = 0; p < a.population_names.size(); ++p)
+      tsi.series.push_back({"TSI' " + a.population_names[p], times(a),
+                            column(a, [p](const FrameRow& r) { return r.populations[p].tsi_k; }), true});
+    written.push_back(prefix + "-populations.png");
+    write_figure(written.back(), {msi, tsi});
+  }
+  // Fig. 3: mean temperatures of each bed (solid) and of its populations (dashed).
+  {
+    Panel t{"Mean bead temperature", "time (s)", "temperature (C)", {}};
+    for (const auto& a : results) {
+      t.series.push_back({label(a) + ": bed", times(a), column(a, [](const FrameRow& r) { return r.t_mean_c; })});
+      if (a.population_names.size() > 1)
+        for (std::size_t p = 0; p < a.population_names.size(); ++p)
+          t.series.push_back({label(a) + ": " + a.population_names[p], times(a),
+                              column(a, [p](const FrameRow& r) { return r.populations[p].t_mean_c; }), true});
+    }
+    written.push_back(prefix + "-temperatures.png");
+    write_figure(written.back(), {t});
+  }
+  return written;
+}
+
+} // namespace tumble

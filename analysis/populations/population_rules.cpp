@@ -1,0 +1,134 @@
+#include "populations/population_rules.h"
+
+#include <sstream>
+
+#include "common/error.h"
+#include "common_parse.h"
+
+namespace tumble {
+namespace {
+
+struct Condition {
+  std::string field, op, value;
+};
+
+Condition parse_condition(const std::string& text, const std::string& option) {
+  static const char* ops[] = {"<=", ">=", "!=", "<", ">", "="};
+  for (const char* op : ops) {
+    const auto at = text.find(op);
+    if (at != std::string::npos && at > 0) {
+      Condition c{trim(text.substr(0, at)), op, trim(text.substr(at + std::string(op).size()))};
+      if (c.value.empty()) break;
+      return c;
+    }
+  }
+  throw InputError("--population " + option + ": '" + text + "' is not FIELD OP VALUE (e.g. diameter<2.5mm)");
+}
+
+bool compare(double a, const std::string& op, double b) {
+  if (op == "<") return a < b;
+  if (op == "<=") return a <= b;
+  if (op == ">") return a > b;
+  if (op == ">=") return a >= b;
+  if (op == "=") return a == b;
+  return a != b;
+}
+
+} // namespace
+
+std::vector<Population> select_populations(const std::vector<std::string>& rules, const LogHeader& h,
+                                           const std::string& log_path) {
+  const std::size_t n = h.radius_m.size();
+  std::vector<Population> out;
+  if (rules.empty()) {
+    for (std::size_t s = 0; s < h.species.size(); ++s) {
+      Population p{h.species[s].name, "species = " + h.species[s].name, std::vector<char>(n, 0), 0};
+      for (std::size_t i = 0; i < n; ++i)
+        if (h.species_of[i] == static_cast<int>(s)) p.member[i] = 1, ++p.count;
+      if (p.count > 0) out.push_back(std::move(p));
+    }
+    return out;
+  }
+  for (const auto& rule : rules) {
+    const auto eq = rule.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--population " + rule + ": expected NAME=RULE (e.g. small=diameter<2.5mm)");
+    Population p;
+    p.name = trim(rule.substr(0, eq));
+    p.rule = trim(rule.substr(eq + 1));
+    for (char ch : p.name)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+        throw InputError("--population " + rule + ": the name may hold letters, digits, '_' and '-' only");
+    for (const auto& q : out)
+      if (q.name == p.name) throw InputError("--population " + rule + ": population '" + p.name + "' given twice");
+    std::vector<Condition> conds;
+    std::stringstream ss(p.rule);
+    for (std::string part; std::getline(ss, part, '&');) conds.push_back(parse_condition(trim(part), rule));
+    p.member.assign(n, 1);
+    for (const auto& c : conds) {
+      if (c.field == "diameter" || c.field == "radius" || c.field == "density") {
+        const auto v = parse_quantity(c.value, c.field == "density" ? "density" : "length");
+        if (!v) throw InputError("--population " + rule + ": '" + c.value + "' is not a " +
+                                 (c.field == "density" ? "density (kg/m3)" : "length (e.g. 2.5mm)"));
+        for (std::size_t i = 0; i < n; ++i) {
+          const double x = c.field == "diameter" ? 2 * h.radius_m[i]
+                         : c.field == "radius"   ? h.radius_m[i]
+                                                 : h.species[static_cast<std::size_t>(h.species_of[i])].density_kg_m3;
+          // Lengths from float logs: compare with a relative tolerance of 1e-9 on equality.
+          const bool hit = (c.op == "=" || c.op == "!=") ? ((std::abs(x - *v) <= 1e-9 * std::abs(*v)) == (c.op == "="))
+                                                         : compare(x, c.op, *v);
+          if (!hit) p.member[i] = 0;
+        }
+      } else if (c.field == "material" || c.field == "species") {
+        if (c.op != "=" && c.op != "!=") throw InputError("--population " + rule + ": " + c.field + " takes = or !=");
+        std::vector<std::string> names;
+        std::stringstream vs(c.value);
+        for (std::string name; std::getline(vs, name, '|');) names.push_back(trim(name));
+        for (const auto& name : names) {
+          bool known = false;
+          for (const auto& sp : h.species) known |= (c.field == "species" ? sp.name : sp.material) == name;
+          if (!known) throw InputError("--population " + rule + ": no " + c.field + " '" + name + "' in " + log_path);
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto& sp = h.species[static_cast<std::size_t>(h.species_of[i])];
+          bool in = false;
+          for (const auto& name : names) in |= (c.field == "species" ? sp.name : sp.material) == name;
+          if (in != (c.op == "=")) p.member[i] = 0;
+        }
+      } else if (c.field == "id") {
+        const auto dots = c.value.find("..");
+        long long lo, hi;
+        if (dots != std::string::npos) {
+          const auto a = parse_integer(c.value.substr(0, dots)), b = parse_integer(c.value.substr(dots + 2));
+          if (!a || !b || *b < *a || c.op != "=") throw InputError("--population " + rule + ": id=A..B needs integers A <= B");
+          lo = *a, hi = *b;
+        } else {
+          const auto a = parse_integer(c.value);
+          if (!a) throw InputError("--population " + rule + ": '" + c.value + "' is not a bead index");
+          lo = hi = *a;
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+          const long long id = static_cast<long long>(i);
+          const bool hit = dots != std::string::npos ? (id >= lo && id <= hi) : compare(static_cast<double>(id), c.op, static_cast<double>(lo));
+          if (!hit) p.member[i] = 0;
+        }
+      } else {
+        throw InputError("--population " + rule + ": unknown field '" + c.field + "' (diameter, radius, density, material, species, id)");
+      }
+    }
+    for (char m : p.member) p.count += m != 0;
+    if (p.count == 0) throw InputError("--population " + rule + ": selects no beads in " + log_path);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+bool is_partition(const std::vector<Population>& pops, std::size_t beads) {
+  for (std::size_t i = 0; i < beads; ++i) {
+    int k = 0;
+    for (const auto& p : pops) k += p.member[i] != 0;
+    if (k != 1) return false;
+  }
+  return true;
+}
+
+} // namespace tumble

@@ -1,0 +1,28 @@
+#pragma once
+// Populations: by default each species of the log; or named by the user with a rule,
+//   NAME=COND[&COND...],  COND = FIELD OP VALUE,  OP one of < <= > >= = !=
+//   FIELD: diameter, radius (lengths: 2.5mm, 0.001m), density (kg/m3), material, species
+//          (a name, or names separated by |), id (a bead index, or a range A..B inclusive)
+// e.g. small=diameter<2.5mm, heavy=density>1000, ca3=species=CA-3, first=id=0..999.
+#include <string>
+#include <vector>
+
+#include "log/log_types.h"
+
+namespace tumble {
+
+struct Population {
+  std::string name;
+  std::string rule;             // as given, or "species = NAME"
+  std::vector<char> member;     // per bead
+  std::size_t count = 0;
+};
+
+// Parses the rules against a log's header; throws InputError naming the option.
+std::vector<Population> select_populations(const std::vector<std::string>& rules, const LogHeader& header,
+                                           const std::string& log_path);
+
+// Whether the populations partition the bed (each bead in exactly one).
+bool is_partition(const std::vector<Population>& pops, std::size_t beads);
+
+} // namespace tumble
