@@ -1,11 +1,180 @@
-// tumble-render: headless images of a log's frames (VTK into an OSMesa context).
+// tumble-render: headless images of a log's frames (VTK into an OSMesa context, no X server).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+#include <vtkImageData.h>
+
 #include "common/program.h"
+#include "common_parse.h"
+#include "log/log_reader.h"
+#include "offscreen/offscreen_context.h"
+#include "populations/population_rules.h"
+#include "scene/drum_scene.h"
+
+namespace {
+using namespace tumble;
+
+std::vector<std::size_t> parse_frames(const std::string& spec, std::size_t frames, const std::string& log) {
+  if (frames == 0) throw InputError(log + ": the log holds no frame");
+  auto index = [&](const std::string& s) -> std::size_t {
+    const auto v = parse_integer(s);
+    if (!v || *v < 0) throw InputError("--frame " + spec + ": '" + s + "' is not a frame index");
+    if (static_cast<std::size_t>(*v) >= frames)
+      throw InputError("--frame " + spec + ": no frame " + s + " in " + log + " (frames 0.." + std::to_string(frames - 1) + ")");
+    return static_cast<std::size_t>(*v);
+  };
+  std::vector<std::size_t> out;
+  if (spec == "last") return {frames - 1};
+  if (spec == "all") {
+    for (std::size_t f = 0; f < frames; ++f) out.push_back(f);
+    return out;
+  }
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const auto c = spec.find(':', start);
+    parts.push_back(spec.substr(start, c == std::string::npos ? std::string::npos : c - start));
+    if (c == std::string::npos) break;
+    start = c + 1;
+  }
+  if (parts.size() == 1) return {index(parts[0])};
+  if (parts.size() > 3) throw InputError("--frame " + spec + ": expected N, last, all or FROM:TO[:STEP]");
+  const std::size_t a = parts[0].empty() ? 0 : index(parts[0]);
+  const std::size_t b = parts[1].empty() ? frames - 1 : index(parts[1]);
+  std::size_t step = 1;
+  if (parts.size() == 3) {
+    const auto s = parse_integer(parts[2]);
+    if (!s || *s < 1) throw InputError("--frame " + spec + ": the step must be a positive integer");
+    step = static_cast<std::size_t>(*s);
+  }
+  if (b < a) throw InputError("--frame " + spec + ": the range is empty");
+  for (std::size_t f = a; f <= b; f += step) out.push_back(f);
+  return out;
+}
+
+std::string output_name(const std::string& pattern, std::size_t frame) {
+  if (pattern.find('%') == std::string::npos) return pattern;
+  char buf[4096];
+  std::snprintf(buf, sizeof buf, pattern.c_str(), static_cast<int>(frame));
+  return buf;
+}
+
+bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
+} // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"tumble-render: headless images of the drum cross-section from a tumble log"};
-  std::string log;
-  app.add_option("log", log, "log file (HDF5)")->required();
-  return tumble::run_program("tumble-render", app, argc, argv, [&]() -> int {
-    throw tumble::InputError("rendering is not built yet");
+  std::string log_path, frame_spec = "last", colour = "temperature", view = "front", out, size = "1280x1024", range,
+                        slab, movie;
+  std::vector<std::string> populations;
+  bool quiet = false;
+  app.add_option("log", log_path, "log file (HDF5)")->required();
+  app.add_option("--frame", frame_spec, "N | last | all | FROM:TO[:STEP]")->capture_default_str();
+  app.add_option("--color", colour, "temperature | species | population")
+      ->check(CLI::IsMember({"temperature", "species", "population"}))
+      ->capture_default_str();
+  app.add_option("--view", view, "front (all beads through the glass) | slice (beads in a z slab)")
+      ->check(CLI::IsMember({"front", "slice"}))
+      ->capture_default_str();
+  app.add_option("--slab", slab, "slice view: Z0:Z1 (default: one bead diameter about mid-depth)");
+  app.add_option("--out", out, "PNG file, or a pattern with %d / %04d for several frames")->required();
+  app.add_option("--size", size, "WIDTHxHEIGHT in pixels")->capture_default_str();
+  app.add_option("--range", range, "temperature colour range T0:T1 in C (default: the case's initial and wall temperatures)");
+  app.add_option("--population", populations, "with --color population: NAME=RULE as in tumble-analyze (repeatable)");
+  app.add_option("--movie", movie, "also join the frames into FILE.mp4 or FILE.gif (needs ffmpeg)");
+  app.add_flag("--quiet", quiet, "no progress line");
+  return run_program("tumble-render", app, argc, argv, [&] {
+    // Everything is checked before the first image is written.
+    int width = 0, height = 0;
+    if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 || width > 16384 || height > 16384)
+      throw InputError("--size " + size + ": expected WIDTHxHEIGHT, each 16..16384");
+    if (!movie.empty()) {
+      const auto ext = std::filesystem::path(movie).extension().string();
+      if (ext != ".mp4" && ext != ".gif") throw InputError("--movie " + movie + ": the file must end in .mp4 or .gif");
+      if (!have_ffmpeg()) throw InputError("--movie " + movie + ": ffmpeg is not installed (apt-get install ffmpeg), so no movie can be made");
+    }
+    const LogReader log(log_path);
+    const LogHeader& h = log.header();
+    const auto frames = parse_frames(frame_spec, log.frame_count(), log_path);
+    if (frames.size() > 1 && out.find('%') == std::string::npos)
+      throw InputError("--out " + out + ": several frames need a pattern with %d, e.g. frame_%04d.png");
+    if (!movie.empty() && out.find('%') == std::string::npos)
+      throw InputError("--movie: --out must be a pattern with %d, e.g. frame_%04d.png");
+    {
+      const std::filesystem::path dir = std::filesystem::path(output_name(out, 0)).parent_path();
+      std::error_code ec;
+      if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) throw InputError(out + ": cannot write images (no such directory)");
+      if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0) throw InputError(out + ": cannot write images (permission denied)");
+    }
+    SceneOptions so;
+    so.width = width, so.height = height;
+    so.colouring = colour == "temperature" ? Colouring::temperature : colour == "species" ? Colouring::species : Colouring::population;
+    so.view = view == "slice" ? View::slice : View::front;
+    double max_r = 0;
+    for (double r : h.radius_m) max_r = std::max(max_r, r);
+    so.slab_z0 = h.drum.depth_m / 2 - max_r, so.slab_z1 = h.drum.depth_m / 2 + max_r;
+    if (!slab.empty()) {
+      const auto c = slab.find(':');
+      std::optional<double> a, b;
+      if (c != std::string::npos) a = parse_quantity(slab.substr(0, c), "length"), b = parse_quantity(slab.substr(c + 1), "length");
+      if (!a || !b || !(*b > *a)) throw InputError("--slab " + slab + ": expected Z0:Z1 with Z1 > Z0 (metres, or with mm)");
+      so.slab_z0 = *a, so.slab_z1 = *b;
+    } else if (so.view == View::front && !slab.empty()) {
+      throw InputError("--slab: only with --view slice");
+    }
+    so.t_min_k = h.initial_temperature_k, so.t_max_k = h.wall_temperature_k;
+    if (!range.empty()) {
+      const auto c = range.find(':');
+      std::optional<double> a, b;
+      if (c != std::string::npos) a = parse_quantity(range.substr(0, c), "none"), b = parse_quantity(range.substr(c + 1), "none");
+      if (!a || !b || !(*b > *a)) throw InputError("--range " + range + ": expected T0:T1 in C with T1 > T0");
+      so.t_min_k = *a + 273.15, so.t_max_k = *b + 273.15;
+    }
+    if (!(so.t_max_k > so.t_min_k)) so.t_max_k = so.t_min_k + 1; // an unheated run: any range will do
+    std::vector<int> category(log.particle_count(), -1);
+    if (so.colouring == Colouring::species) {
+      for (std::size_t i = 0; i < category.size(); ++i) category[i] = h.species_of[i];
+      for (const auto& s : h.species) so.category_names.push_back(s.name);
+    } else if (so.colouring == Colouring::population) {
+      const auto pops = select_populations(populations, h, log_path);
+      for (std::size_t p = 0; p < pops.size(); ++p) {
+        so.category_names.push_back(pops[p].name);
+        for (std::size_t i = 0; i < category.size(); ++i)
+          if (pops[p].member[i] && category[i] < 0) category[i] = static_cast<int>(p);
+      }
+    } else if (!populations.empty()) {
+      throw InputError("--population: only with --color population");
+    }
+
+    DrumScene scene(h, so);
+    const auto angles = log.drum_angle();
+    std::vector<float> xyz, temp;
+    const auto start = std::chrono::steady_clock::now();
+    const bool tty = isatty(2);
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const std::size_t f = frames[k];
+      log.read_position(f, xyz);
+      log.read_temperature(f, temp);
+      FrameData fd{log.times()[f], angles[f], xyz.data(), temp.data(), category.data()};
+      write_png(scene.render(fd), output_name(out, f));
+      if (!quiet && frames.size() > 1) {
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::fprintf(stderr, "%srendered %zu of %zu frames (%.2f s per image, %.0f s left)%s", tty ? "\r" : "", k + 1,
+                     frames.size(), el / (k + 1), el / (k + 1) * (frames.size() - k - 1), tty ? (k + 1 == frames.size() ? "\n" : "") : "\n");
+      }
+    }
+    if (!movie.empty()) {
+      const std::string cmd = "ffmpeg -loglevel error -y -framerate 10 -start_number " + std::to_string(frames.front()) +
+                              " -i '" + out + "' " + (movie.size() > 4 && movie.substr(movie.size() - 4) == ".mp4" ? "-pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' " : "") +
+                              "'" + movie + "'";
+      if (frames.size() > 1 && frames[1] - frames[0] != 1)
+        throw InputError("--movie: needs consecutive frames (FROM:TO without a step)");
+      if (std::system(cmd.c_str()) != 0) throw InputError("--movie " + movie + ": ffmpeg failed");
+    }
+    return 0;
   });
 }

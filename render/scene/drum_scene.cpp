@@ -1,0 +1,271 @@
+#include "scene/drum_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkFloatArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkPolyDataMapper2D.h>
+#include <vtkProperty2D.h>
+#include <vtkLookupTable.h>
+#include <vtkPointGaussianMapper.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+
+#include "offscreen/offscreen_context.h"
+
+namespace tumble {
+
+namespace {
+constexpr double view_margin = 1.06;   // the drum's circle with a small border
+constexpr double drum_viewport = 0.84; // the drum's share of the width; the bar or legend beside it
+constexpr unsigned char palette[][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40},
+                                        {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {188, 189, 34}};
+constexpr unsigned char no_category[3] = {160, 160, 160};
+} // namespace
+
+struct DrumScene::Impl {
+  LogHeader header;
+  SceneOptions options;
+  std::unique_ptr<OffscreenContext> context;
+  vtkSmartPointer<vtkRenderer> renderer;
+  vtkSmartPointer<vtkPolyData> beads;
+  vtkSmartPointer<vtkPolyData> baffles;
+  vtkSmartPointer<vtkTextActor> stamp;
+  vtkSmartPointer<vtkLookupTable> lut;
+  vtkSmartPointer<vtkImageData> image;
+  double scale = 1; // orthographic parallel scale (world half-height)
+};
+
+std::array<unsigned char, 3> DrumScene::category_colour(int index) {
+  const unsigned char* c = index < 0 ? no_category : palette[index % 8];
+  return {c[0], c[1], c[2]};
+}
+
+std::array<unsigned char, 3> DrumScene::temperature_colour(double kelvin) const {
+  double rgb[3];
+  impl_->lut->GetColor(kelvin, rgb);
+  return {static_cast<unsigned char>(std::lround(rgb[0] * 255)), static_cast<unsigned char>(std::lround(rgb[1] * 255)),
+          static_cast<unsigned char>(std::lround(rgb[2] * 255))};
+}
+
+std::array<double, 2> DrumScene::world_to_pixel(double x, double y) const {
+  const double per_metre = 0.5 * impl_->options.height / impl_->scale;
+  return {0.5 * impl_->options.width * drum_viewport + x * per_metre, 0.5 * impl_->options.height + y * per_metre};
+}
+
+DrumScene::DrumScene(const LogHeader& header, const SceneOptions& o) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.header = header;
+  m.options = o;
+  m.context = std::make_unique<OffscreenContext>(o.width, o.height);
+  m.renderer = vtkSmartPointer<vtkRenderer>::New();
+  m.renderer->SetBackground(0.97, 0.97, 0.97);
+  m.renderer->SetViewport(0, 0, drum_viewport, 1);
+  m.context->window()->AddRenderer(m.renderer);
+  auto side = vtkSmartPointer<vtkRenderer>::New(); // the colour bar or the legend
+  side->SetBackground(0.97, 0.97, 0.97);
+  side->SetViewport(drum_viewport, 0, 1, 1);
+  m.context->window()->AddRenderer(side);
+  const double radius = header.drum.inner_radius_m, depth = header.drum.depth_m;
+
+  // Beads: sphere imposters at their true radius (point splats whose fragment shader draws a
+  // sphere lit by the headlight: n = (x, y, sqrt(1 - x^2 - y^2)), diffuse ~ n_z).
+  m.beads = vtkSmartPointer<vtkPolyData>::New();
+  auto mapper = vtkSmartPointer<vtkPointGaussianMapper>::New();
+  mapper->SetInputData(m.beads);
+  mapper->SetScaleArray("radius");
+  mapper->SetScaleFactor(1.0);
+  mapper->SetTriangleScale(1.0);
+  mapper->EmissiveOff();
+  mapper->SetScalarModeToUsePointData();
+  mapper->SetColorModeToDirectScalars();
+  mapper->SetSplatShaderCode("//VTK::Color::Impl\n"
+                             "float dist2 = dot(offsetVCVSOutput.xy, offsetVCVSOutput.xy);\n"
+                             "if (dist2 > 1.0) { discard; }\n"
+                             "float nz = sqrt(1.0 - dist2);\n"
+                             "ambientColor *= nz; diffuseColor *= nz;\n");
+  auto bead_actor = vtkSmartPointer<vtkActor>::New();
+  bead_actor->SetMapper(mapper);
+  bead_actor->GetProperty()->SetAmbient(0.15);
+  bead_actor->GetProperty()->SetDiffuse(0.85);
+  m.renderer->AddActor(bead_actor);
+
+  // The drum's circle, in front of the beads.
+  {
+    auto pts = vtkSmartPointer<vtkPoints>::New();
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    const int sides = 360;
+    lines->InsertNextCell(sides + 1);
+    for (int k = 0; k <= sides; ++k) {
+      const double a = 2 * M_PI * k / sides;
+      if (k < sides) pts->InsertNextPoint(radius * std::cos(a), radius * std::sin(a), depth + 0.01);
+      lines->InsertCellPoint(k % sides);
+    }
+    auto circle = vtkSmartPointer<vtkPolyData>::New();
+    circle->SetPoints(pts);
+    circle->SetLines(lines);
+    auto cm = vtkSmartPointer<vtkPolyDataMapper>::New();
+    cm->SetInputData(circle);
+    auto ca = vtkSmartPointer<vtkActor>::New();
+    ca->SetMapper(cm);
+    ca->GetProperty()->SetColor(0.1, 0.1, 0.1);
+    ca->GetProperty()->SetLineWidth(3);
+    ca->GetProperty()->LightingOff();
+    m.renderer->AddActor(ca);
+  }
+  // Baffles: filled quads, updated with the angle.
+  m.baffles = vtkSmartPointer<vtkPolyData>::New();
+  {
+    auto bm = vtkSmartPointer<vtkPolyDataMapper>::New();
+    bm->SetInputData(m.baffles);
+    auto ba = vtkSmartPointer<vtkActor>::New();
+    ba->SetMapper(bm);
+    ba->GetProperty()->SetColor(0.35, 0.35, 0.4);
+    ba->GetProperty()->LightingOff();
+    m.renderer->AddActor(ba);
+  }
+  // Camera: orthographic, looking along -z from the front (glass) plate.
+  vtkCamera* cam = m.renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetPosition(0, 0, depth + 1.0);
+  cam->SetFocalPoint(0, 0, depth / 2);
+  cam->SetViewUp(0, 1, 0);
+  const double aspect = drum_viewport * o.width / o.height;
+  m.scale = radius * view_margin * std::max(1.0, 1.0 / aspect);
+  cam->SetParallelScale(m.scale);
+  cam->SetClippingRange(0.5, 2.0);
+
+  // Time stamp.
+  m.stamp = vtkSmartPointer<vtkTextActor>::New();
+  m.stamp->GetTextProperty()->SetFontSize(std::max(12, o.height / 40));
+  m.stamp->GetTextProperty()->SetColor(0.05, 0.05, 0.05);
+  m.stamp->SetDisplayPosition(o.width / 60, o.height - o.height / 40 - o.height / 60 - 4);
+  m.renderer->AddActor2D(m.stamp);
+
+  // Colour range and its bar, or the legend.
+  m.lut = vtkSmartPointer<vtkLookupTable>::New();
+  m.lut->SetHueRange(0.667, 0.0); // blue (cold) to red (hot)
+  m.lut->SetTableRange(o.t_min_k, o.t_max_k);
+  m.lut->SetNumberOfTableValues(256);
+  m.lut->Build();
+  if (o.colouring == Colouring::temperature) {
+    auto celsius = vtkSmartPointer<vtkLookupTable>::New(); // same colours, labelled in C
+    celsius->DeepCopy(m.lut);
+    celsius->SetTableRange(o.t_min_k - 273.15, o.t_max_k - 273.15);
+    auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
+    bar->SetLookupTable(celsius);
+    bar->SetTitle("temperature (C)");
+    bar->SetNumberOfLabels(6);
+    bar->SetLabelFormat("%.1f");
+    bar->GetTitleTextProperty()->SetColor(0.05, 0.05, 0.05);
+    bar->GetLabelTextProperty()->SetColor(0.05, 0.05, 0.05);
+    bar->SetPosition(0.1, 0.1);
+    bar->SetWidth(0.8);
+    bar->SetHeight(0.8);
+    bar->UnconstrainedFontSizeOn();
+    bar->GetTitleTextProperty()->SetFontSize(std::max(10, o.height / 50));
+    bar->GetLabelTextProperty()->SetFontSize(std::max(10, o.height / 55));
+    side->AddActor2D(bar);
+  } else {
+    // The legend: a colour swatch and the name of each category, in window pixels.
+    const int x0 = static_cast<int>(drum_viewport * o.width) + o.width / 100, font = std::max(12, o.height / 45);
+    for (std::size_t k = 0; k < o.category_names.size(); ++k) {
+      const int y = o.height - o.height / 8 - static_cast<int>(k) * (font * 3 / 2);
+      auto sp = vtkSmartPointer<vtkPoints>::New();
+      for (auto [dx, dy] : {std::pair{0, 0}, std::pair{font, 0}, std::pair{font, font}, std::pair{0, font}})
+        sp->InsertNextPoint(x0 - drum_viewport * o.width + dx, y + dy, 0); // the side viewport's pixels
+      auto cells = vtkSmartPointer<vtkCellArray>::New();
+      const vtkIdType q[4] = {0, 1, 2, 3};
+      cells->InsertNextCell(4, q);
+      auto swatch = vtkSmartPointer<vtkPolyData>::New();
+      swatch->SetPoints(sp);
+      swatch->SetPolys(cells);
+      auto sm = vtkSmartPointer<vtkPolyDataMapper2D>::New();
+      sm->SetInputData(swatch);
+      auto sa = vtkSmartPointer<vtkActor2D>::New();
+      sa->SetMapper(sm);
+      const auto c = category_colour(static_cast<int>(k));
+      sa->GetProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+      side->AddActor2D(sa);
+      auto label = vtkSmartPointer<vtkTextActor>::New();
+      label->SetInput(o.category_names[k].c_str());
+      label->GetTextProperty()->SetFontSize(font);
+      label->GetTextProperty()->SetColor(0.05, 0.05, 0.05);
+      label->SetDisplayPosition(x0 + font * 3 / 2, y);
+      side->AddActor2D(label);
+    }
+  }
+}
+
+DrumScene::~DrumScene() = default;
+
+vtkImageData* DrumScene::render(const FrameData& f) {
+  Impl& m = *impl_;
+  const std::size_t n = m.header.radius_m.size();
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToFloat();
+  auto radius = vtkSmartPointer<vtkFloatArray>::New();
+  radius->SetName("radius");
+  auto colour = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  colour->SetName("colour");
+  colour->SetNumberOfComponents(3);
+  pts->Allocate(static_cast<vtkIdType>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const float z = f.position[3 * i + 2];
+    if (m.options.view == View::slice && (z < m.options.slab_z0 || z > m.options.slab_z1)) continue;
+    pts->InsertNextPoint(f.position[3 * i], f.position[3 * i + 1], z);
+    radius->InsertNextValue(static_cast<float>(m.header.radius_m[i]));
+    const auto c = m.options.colouring == Colouring::temperature ? temperature_colour(f.temperature[i])
+                                                                 : category_colour(f.category[i]);
+    colour->InsertNextTypedTuple(c.data());
+  }
+  m.beads->Initialize();
+  m.beads->SetPoints(pts);
+  m.beads->GetPointData()->AddArray(radius);
+  m.beads->GetPointData()->SetScalars(colour);
+  m.beads->Modified();
+
+  // Baffles at this frame's angle: quads from r = R - h to R, half thickness t/2.
+  {
+    const DrumGeometry& d = m.header.drum;
+    auto bp = vtkSmartPointer<vtkPoints>::New();
+    auto polys = vtkSmartPointer<vtkCellArray>::New();
+    const double zf = d.depth_m + 0.005;
+    for (int k = 0; k < d.baffle_count; ++k) {
+      const double phi = f.drum_angle_rad + 2 * M_PI * k / d.baffle_count;
+      const double c = std::cos(phi), s = std::sin(phi), half = d.baffle_thickness_m / 2;
+      const double a0 = d.inner_radius_m - d.baffle_height_m, a1 = d.inner_radius_m;
+      const vtkIdType base = bp->GetNumberOfPoints();
+      for (auto [a, b] : {std::pair{a0, -half}, std::pair{a1, -half}, std::pair{a1, half}, std::pair{a0, half}})
+        bp->InsertNextPoint(a * c - b * s, a * s + b * c, zf);
+      const vtkIdType quad[4] = {base, base + 1, base + 2, base + 3};
+      polys->InsertNextCell(4, quad);
+    }
+    m.baffles->Initialize();
+    m.baffles->SetPoints(bp);
+    m.baffles->SetPolys(polys);
+    m.baffles->Modified();
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "t = %.2f s", f.time_s);
+  m.stamp->SetInput(text);
+  m.image = m.context->capture();
+  return m.image;
+}
+
+} // namespace tumble
