@@ -10,8 +10,9 @@ target_compile_definitions(tumble_test_main PUBLIC
 # Tier 1: unit tests (fractions of a second each).
 file(GLOB_RECURSE UNIT_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(tumble_unit_tests ${UNIT_SOURCES})
-target_link_libraries(tumble_unit_tests PRIVATE tumble_test_main tumble_case tumble_log tumble_analysis tumble_warnings)
+target_link_libraries(tumble_unit_tests PRIVATE tumble_test_main tumble_case tumble_log tumble_analysis tumble_scene tumble_warnings)
 catch_discover_tests(tumble_unit_tests TEST_PREFIX "unit: ")
+vtk_module_autoinit(TARGETS tumble_unit_tests MODULES ${VTK_LIBRARIES})
 
 # Tier 4: fuzzing. The fuzz targets need clang's libFuzzer; they are built as a project of
 # their own, and run for a bounded time (TUMBLE_FUZZ_SECONDS) as one CTest test.
