@@ -6,12 +6,12 @@ target_link_libraries(tumble_case PUBLIC tomlplusplus::tomlplusplus Eigen3::Eige
 
 
 # The log library: the lowest layer, linked by sim/, analysis/ and render/.
-add_library(tumble_log STATIC log/h5_handle.cpp log/log_writer.cpp log/log_reader.cpp log/xdmf.cpp)
+add_library(tumble_log STATIC log/h5_handle.cpp log/log_writer.cpp log/log_reader.cpp log/xdmf.cpp log/checkpoint_file.cpp)
 target_include_directories(tumble_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(tumble_log PUBLIC ${HDF5_C_LIBRARIES} PRIVATE tumble_warnings)
 
 # The DEM core: contact laws, walls, neighbour list, heat, the time step and the run driver.
-add_library(tumble_core STATIC core/pair_tables.cpp core/simulation.cpp core/insertion.cpp core/run.cpp
+add_library(tumble_core STATIC core/pair_tables.cpp core/simulation.cpp core/insertion.cpp core/run.cpp core/checkpoint.cpp
             neighbor/neighbor_list.cpp)
 target_include_directories(tumble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tumble_core PUBLIC tumble_case tumble_log OpenMP::OpenMP_CXX PRIVATE tumble_warnings)

@@ -12,7 +12,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   bool check = false;
   tumble::RunOptions options;
-  app.add_option("case", case_path, "case file (TOML)")->required();
+  std::string resume;
+  app.add_option("case", case_path, "case file (TOML)");
+  app.add_option("--resume", resume, "continue the run logged in LOG.h5 from its latest good checkpoint");
   app.add_option("--set", overrides, "override a case key, KEY=VALUE (repeatable)");
   app.add_flag("--check", check, "validate the case and print it resolved, with derived values");
   app.add_option("--out", options.log_path, "log file to write (HDF5); an .xmf file is written beside it");
@@ -25,6 +27,13 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   options.command_line = command_line;
   return tumble::run_program("tumble-sim", app, argc, argv, [&] {
+    if (!resume.empty()) {
+      if (!case_path.empty() || !overrides.empty() || check || !options.log_path.empty() || options.overwrite)
+        throw tumble::InputError("--resume LOG.h5 takes only --duration, --threads and --quiet (the case is the log's own)");
+      options.log_path = resume;
+      return tumble::resume_run(options);
+    }
+    if (case_path.empty()) throw tumble::InputError("a case file is required (tumble-sim CASE.toml ...), or --resume LOG.h5");
     const tumble::Case c = tumble::load_case_file(case_path, overrides);
     if (check) {
       tumble::print_case_report(std::cout, c);

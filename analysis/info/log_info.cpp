@@ -4,6 +4,8 @@
 #include <map>
 #include <sstream>
 
+#include "log/checkpoint_file.h"
+
 namespace tumble {
 
 void print_log_info(std::ostream& out, const LogReader& log) {
@@ -48,6 +50,10 @@ void print_log_info(std::ostream& out, const LogReader& log) {
     out << "  position + temperature: " << std::setprecision(4)
         << static_cast<double>(total) / static_cast<double>(frames * n) << " bytes per particle-frame\n";
   out << "  file: " << log.file_bytes() << " bytes\n";
+  const auto checkpoints = list_checkpoints(log.path());
+  out << "checkpoints: " << (checkpoints.empty() ? "none" : std::to_string(checkpoints.size())) << "\n";
+  for (const auto& c : checkpoints)
+    out << "  " << c.path << ": step " << c.step << (c.valid ? ", good" : ", damaged: " + c.problem) << "\n";
   out << "case text:\n";
   std::istringstream text(h.case_text);
   for (std::string line; std::getline(text, line);) out << "  | " << line << "\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <omp.h>
 #include <sstream>
@@ -12,7 +13,10 @@
 #include "case/case_loader.h"
 #include "case/derived.h"
 #include "common/error.h"
+#include "core/checkpoint.h"
 #include "core/simulation.h"
+#include "log/checkpoint_file.h"
+#include "log/log_reader.h"
 #include "log/log_writer.h"
 #include "tumble/version.h"
 
@@ -109,24 +113,135 @@ private:
   Clock::time_point start_ = Clock::now(), last_ = Clock::now();
 };
 
+
+std::int64_t total_steps_of(const Case& c, double duration, double dt) {
+  const auto frame_steps = std::max<std::int64_t>(1, std::llround(c.time.frame_interval_s / dt));
+  // A duration of a whole number of frame intervals ends exactly on a frame.
+  const double intervals = duration / c.time.frame_interval_s;
+  return std::abs(intervals - std::round(intervals)) < 1e-9 * std::max(1.0, intervals) ? std::llround(intervals) * frame_steps
+                                                                                      : std::llround(duration / dt);
+}
+
+// The rotating, heated phase from the simulation's current step to the duration's end: a frame
+// every frame interval, a checkpoint on the case's schedule (and on SIGINT/SIGTERM), the summary.
+int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOptions& o, double duration) {
+  const double dt = sim.time_step();
+  const auto frame_steps = std::max<std::int64_t>(1, std::llround(c.time.frame_interval_s / dt));
+  const auto total_steps = total_steps_of(c, duration, dt);
+  const std::int64_t first_step = sim.step_count();
+  const auto checkpoint_steps = c.checkpoint.interval_s > 0 ? std::max<std::int64_t>(1, std::llround(c.checkpoint.interval_s / dt)) : 0;
+  auto last_checkpoint_wall = Clock::now();
+  auto checkpoint = [&] {
+    write_checkpoint(log.path(), sim.step_count(), checkpoint_records(sim, c.effective_toml, log.frame_count(LogGroup::run), duration));
+    last_checkpoint_wall = Clock::now();
+  };
+  const auto run_start = Clock::now();
+  Progress progress(o.quiet, "tumbling", duration);
+  progress.start(first_step);
+  double worst_residual = 0;
+  stop_signal = 0;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  while (sim.step_count() < total_steps) {
+    sim.step();
+    if (stop_signal) {
+      checkpoint();
+      log.close(false);
+      std::fprintf(stderr, "tumble-sim: interrupted by signal %d at t = %.4f s; %s holds %zu frames; continue with --resume\n",
+                   static_cast<int>(stop_signal), sim.time(), o.log_path.c_str(), log.frame_count(LogGroup::run));
+      return 128 + static_cast<int>(stop_signal);
+    }
+    if (sim.step_count() % frame_steps == 0 || sim.step_count() == total_steps) {
+      const double t = static_cast<double>(sim.step_count()) * dt;
+      log.append(LogGroup::run, frame_of(sim, t, c.log.write_velocities));
+      check_inside(c, sim);
+      double given = 0;
+      for (double q : sim.wall_heat()) given += std::abs(q);
+      if (given > 0) worst_residual = std::max(worst_residual, std::abs(sim.energy_residual()) / given);
+      const bool by_time = checkpoint_steps > 0 && sim.step_count() % checkpoint_steps < frame_steps;
+      const bool by_wall = c.checkpoint.wall_interval_s > 0 && seconds_since(last_checkpoint_wall) >= c.checkpoint.wall_interval_s;
+      if (by_time || by_wall || sim.step_count() == total_steps) checkpoint();
+    }
+    progress.update(sim.time(), sim.step_count());
+  }
+  progress.finish();
+  const double run_wall = seconds_since(run_start);
+  log.close(true);
+  const double n = static_cast<double>(sim.particles().size());
+  const auto steps = total_steps - first_step;
+  std::fprintf(stderr,
+               "tumble-sim: simulated %.4g s in %lld steps of %.3g s, %.1f s wall: %.3g particle-steps/s on %d thread%s "
+               "(%zu neighbour-list builds); %zu frames in %s; energy balance residual %.2g (relative)\n",
+               static_cast<double>(steps) * dt, static_cast<long long>(steps), dt, run_wall,
+               n * static_cast<double>(steps) / std::max(run_wall, 1e-9), sim.threads(), sim.threads() == 1 ? "" : "s",
+               sim.neighbor_builds(), log.frame_count(LogGroup::run), o.log_path.c_str(), worst_residual);
+  return 0;
+}
+
+// Cuts a log back to its first `frames` run frames by copying them (and the settling frames) into a
+// new file that then replaces it: HDF5 cannot shrink a file, and a log whose writer was killed
+// cannot be reopened for writing in place.
+void cut_log_back(const std::string& path, std::size_t frames, const std::string& command_line) {
+  const std::string tmp = path + ".resume.tmp";
+  {
+    const LogReader old(path);
+    LogHeader h = old.header();
+    h.command_line += " ; resumed: " + command_line;
+    LogWriter w = LogWriter::create(tmp, h, true);
+    const std::size_t n = old.particle_count();
+    std::vector<float> buf;
+    std::vector<double> pos(3 * n), temp(n), vel, ang;
+    auto widen = [](const std::vector<float>& f, std::vector<double>& d) { d.assign(f.begin(), f.end()); };
+    for (std::size_t k = 0; k < old.frame_count(LogGroup::settling); ++k) {
+      old.read_position(k, buf, LogGroup::settling);
+      widen(buf, pos);
+      FrameView f;
+      f.step = old.steps(LogGroup::settling)[k];
+      f.time_s = old.times(LogGroup::settling)[k];
+      f.position = pos.data();
+      w.append(LogGroup::settling, f);
+    }
+    const auto angle = old.drum_angle(), ke = old.kinetic_energy(), mt = old.mean_temperature(), res = old.energy_residual();
+    const auto contacts = old.contacts();
+    const auto heat = old.wall_heat();
+    for (std::size_t k = 0; k < frames; ++k) {
+      old.read_position(k, buf), widen(buf, pos);
+      old.read_temperature(k, buf), widen(buf, temp);
+      FrameView f;
+      f.step = old.steps()[k], f.time_s = old.times()[k], f.drum_angle_rad = angle[k];
+      f.position = pos.data(), f.temperature_k = temp.data();
+      if (old.has_velocities()) {
+        old.read_velocity(k, buf), widen(buf, vel);
+        old.read_angular_velocity(k, buf), widen(buf, ang);
+        f.velocity = vel.data(), f.angular_velocity = ang.data();
+      }
+      f.kinetic_energy_j = ke[k], f.mean_temperature_k = mt[k], f.wall_heat_j = heat[k];
+      f.contacts = contacts[k], f.energy_residual_j = res[k];
+      w.append(LogGroup::run, f);
+    }
+    w.close(false, false);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 } // namespace
 
 int run_case(const Case& c, const RunOptions& o) {
   const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
   Simulation sim(c, threads);
-  const DerivedCase derived = derive(c);
   const double dt = sim.time_step();
   const double duration = o.duration_s >= 0 ? o.duration_s : c.time.duration_s;
 
   sim.insert_beads();
   LogWriter log = LogWriter::create(o.log_path, make_header(c, sim, o), o.overwrite);
+  remove_checkpoints(o.log_path); // a new run: no checkpoint of an older one may stay beside it
   stop_signal = 0;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
   auto interrupted = [&](const char* phase) {
     log.close(false);
-    std::fprintf(stderr, "tumble-sim: interrupted by signal %d during %s at t = %.4f s; %s holds %zu frames\n",
-                 static_cast<int>(stop_signal), phase, sim.time(), o.log_path.c_str(), log.frame_count(LogGroup::run));
+    std::fprintf(stderr, "tumble-sim: interrupted by signal %d during %s at t = %.4f s; %s holds no run frame yet\n",
+                 static_cast<int>(stop_signal), phase, sim.time(), o.log_path.c_str());
     return 128 + static_cast<int>(stop_signal);
   };
 
@@ -168,44 +283,62 @@ int run_case(const Case& c, const RunOptions& o) {
   sim.restore_counters(0.0, 0, 0.0, {});
   sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
   sim.set_heat(c.heat.enabled);
-  const auto frame_steps = std::max<std::int64_t>(1, std::llround(c.time.frame_interval_s / dt));
-  // A duration of a whole number of frame intervals ends exactly on a frame.
-  const double intervals = duration / c.time.frame_interval_s;
-  const auto total_steps = std::abs(intervals - std::round(intervals)) < 1e-9 * std::max(1.0, intervals)
-                               ? std::llround(intervals) * frame_steps
-                               : std::llround(duration / dt);
   log.append(LogGroup::run, frame_of(sim, 0.0, c.log.write_velocities));
-  const auto run_start = Clock::now();
-  Progress progress(o.quiet, "tumbling", duration);
-  progress.start(0);
-  double worst_residual = 0;
-  while (sim.step_count() < total_steps) {
-    sim.step();
-    if (stop_signal) return interrupted("tumbling");
-    if (sim.step_count() % frame_steps == 0 || sim.step_count() == total_steps) {
-      const double t = static_cast<double>(sim.step_count()) * dt;
-      log.append(LogGroup::run, frame_of(sim, t, c.log.write_velocities));
-      check_inside(c, sim);
-      double given = 0;
-      for (double q : sim.wall_heat()) given += std::abs(q);
-      if (given > 0) worst_residual = std::max(worst_residual, std::abs(sim.energy_residual()) / given);
-    }
-    progress.update(sim.time(), sim.step_count());
-  }
-  progress.finish();
-  const double run_wall = seconds_since(run_start);
-  log.close(true);
+  std::fprintf(stderr, "tumble-sim: settled in %lld steps (%.1f s wall)\n", static_cast<long long>(settle_steps), settle_wall);
+  return tumble_and_heat(c, sim, log, o, duration);
+}
 
-  const double n = static_cast<double>(sim.particles().size());
-  std::fprintf(stderr,
-               "tumble-sim: settled in %lld steps (%.1f s wall); simulated %.4g s in %lld steps of %.3g s, %.1f s wall: "
-               "%.3g particle-steps/s on %d thread%s (%zu neighbour-list builds); %zu frames in %s; energy balance "
-               "residual %.2g (relative)\n",
-               static_cast<long long>(settle_steps), settle_wall, duration, static_cast<long long>(total_steps), dt,
-               run_wall, n * static_cast<double>(total_steps) / std::max(run_wall, 1e-9), threads,
-               threads == 1 ? "" : "s", sim.neighbor_builds(), log.frame_count(LogGroup::run), o.log_path.c_str(), worst_residual);
-  (void)derived;
-  return 0;
+int resume_run(const RunOptions& o) {
+  const std::string& path = o.log_path;
+  std::string case_text;
+  std::size_t keep_frames = 0;
+  CheckpointRecords records;
+  std::string checkpoint_path;
+  {
+    const LogReader old(path);
+    const auto entries = list_checkpoints(path);
+    if (entries.empty())
+      throw InputError(path + ": no checkpoint beside this log (was checkpoint.interval_s 0?); it cannot be resumed");
+    for (const auto& e : entries) {
+      if (!e.valid) {
+        std::fprintf(stderr, "tumble-sim: skipping %s\n", e.problem.c_str());
+        continue;
+      }
+      records = read_checkpoint(e.path);
+      checkpoint_path = e.path;
+      break;
+    }
+    if (checkpoint_path.empty()) throw InputError(path + ": every checkpoint beside this log is damaged; it cannot be resumed");
+    const CheckpointInfo info = checkpoint_info(records, checkpoint_path);
+    if (info.case_text != old.header().case_text)
+      throw InputError(checkpoint_path + ": this checkpoint was made by a different case than " + path + "; refusing to resume");
+    case_text = info.case_text;
+    keep_frames = info.log_frames;
+    if (keep_frames > old.frame_count())
+      throw InputError(checkpoint_path + ": the checkpoint is newer than the log's last frame; the log is damaged");
+  }
+  const Case c = load_case_text(case_text, path + " (its stored case)");
+  const CheckpointInfo info = checkpoint_info(records, checkpoint_path);
+  const double duration = o.duration_s >= 0 ? o.duration_s : info.duration_s;
+  const double dt = derive(c).time_step_s;
+  if (info.step >= total_steps_of(c, duration, dt))
+    throw InputError(path + ": the run is finished (t = " + std::to_string(info.time_s) +
+                     " s); give a longer --duration to extend it");
+  RunOptions resumed = o;
+  resumed.threads = o.threads > 0 ? o.threads : info.threads;
+  Simulation sim(c, resumed.threads);
+  {
+    const auto species = record_as<std::int32_t>(records, "species", checkpoint_path);
+    sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", checkpoint_path));
+  }
+  restore_checkpoint(sim, records, checkpoint_path);
+  sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
+  sim.set_heat(c.heat.enabled);
+  cut_log_back(path, keep_frames, o.command_line);
+  LogWriter log = LogWriter::reopen(path);
+  std::fprintf(stderr, "tumble-sim: resuming %s from step %lld (t = %.4f s, %zu frames kept) on %d thread%s\n", path.c_str(),
+               static_cast<long long>(info.step), info.time_s, keep_frames, resumed.threads, resumed.threads == 1 ? "" : "s");
+  return tumble_and_heat(c, sim, log, resumed, duration);
 }
 
 } // namespace tumble

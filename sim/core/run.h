@@ -17,7 +17,12 @@ struct RunOptions {
 };
 
 // Returns the exit status: 0 finished, 130/143 interrupted by SIGINT/SIGTERM (log closed cleanly
-// after the current frame). Bad input and escaped beads throw InputError.
+// after the current frame, a checkpoint written). Bad input and escaped beads throw InputError.
 int run_case(const Case& c, const RunOptions& options);
+
+// Continues the run logged at options.log_path from its latest good checkpoint: the log is cut
+// back to the frames at or before it and appended to. options.duration_s (>= 0) may extend it;
+// options.threads 0 takes the checkpoint's thread count (the one that reproduces bit for bit).
+int resume_run(const RunOptions& options);
 
 } // namespace tumble

@@ -68,6 +68,11 @@ public:
   std::vector<Vec3>& wall_history() { return wall_history_; }
   void restore_counters(double time, std::int64_t step, double drum_angle,
                         const std::array<double, wall_part_count>& wall_heat);
+  // Takes back a checkpointed state whole (the particles' arrays set by the caller first).
+  void restore_contacts(std::size_t contacts) {
+    contacts_ = contacts;
+    refresh_spin();
+  }
 
 private:
   void kick_and_drift(double h, double dt); // v += F/m h, omega += tau/I h; x += v dt; drum turns

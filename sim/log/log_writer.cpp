@@ -344,7 +344,7 @@ void LogWriter::append(LogGroup group, const FrameView& fr) {
   check_status(H5Fflush(m.file, H5F_SCOPE_GLOBAL), "flush log");
 }
 
-void LogWriter::close(bool finished) {
+void LogWriter::close(bool finished, bool xdmf) {
   Impl& m = *impl_;
   if (!m.file.valid()) return;
   // Close every dataset, then the file, so nothing stays open when we reopen to mark it.
@@ -363,7 +363,7 @@ void LogWriter::close(bool finished) {
     long long one = 1;
     check_status(H5Awrite(a, H5T_NATIVE_LLONG, &one), "finished");
   }
-  write_xdmf(m.path);
+  if (xdmf) write_xdmf(m.path);
 }
 
 } // namespace tumble

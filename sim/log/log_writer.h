@@ -25,8 +25,9 @@ public:
   std::size_t frame_count(LogGroup group) const;
   const std::string& path() const;
 
-  // Closes the file; `finished` records that the run reached its end.
-  void close(bool finished);
+  // Closes the file; `finished` records that the run reached its end; the XDMF file beside the
+  // log is rewritten unless `xdmf` is false.
+  void close(bool finished, bool xdmf = true);
 
 private:
   struct Impl;

@@ -132,7 +132,24 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
   neighbor = std::move(new_neighbor);
   tangential_overlap = std::move(new_history);
 
-  // Balance the force loop: split rows so that each thread gets as many entries + beads.
+  balance_threads();
+  position_at_build_ = position;
+  ++builds_;
+}
+
+void NeighborList::restore(std::vector<std::size_t> offsets, std::vector<std::uint32_t> neighbors,
+                           std::vector<Vec3> history, std::vector<Vec3> build_positions, std::size_t builds) {
+  row_offset = std::move(offsets);
+  neighbor = std::move(neighbors);
+  tangential_overlap = std::move(history);
+  position_at_build_ = std::move(build_positions);
+  builds_ = builds;
+  balance_threads();
+}
+
+// Balance the force loop: split rows so that each thread gets as many entries + beads.
+void NeighborList::balance_threads() {
+  const std::size_t n = row_offset.empty() ? 0 : row_offset.size() - 1;
   thread_row.assign(threads_ + 1, n);
   thread_row[0] = 0;
   const double total = static_cast<double>(neighbor.size() + n);
@@ -145,8 +162,6 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
     }
     thread_row[t] = std::max(lo, thread_row[t - 1]);
   }
-  position_at_build_ = position;
-  ++builds_;
 }
 
 } // namespace tumble

@@ -20,6 +20,11 @@ public:
   bool needs_rebuild(const std::vector<Vec3>& position) const;
 
   std::size_t size() const { return neighbor.size(); }
+  // Checkpoints: the positions of the last build decide the next one; restore() takes a saved
+  // list back as it was, so that a resumed run rebuilds at the same steps.
+  const std::vector<Vec3>& build_positions() const { return position_at_build_; }
+  void restore(std::vector<std::size_t> offsets, std::vector<std::uint32_t> neighbors, std::vector<Vec3> history,
+               std::vector<Vec3> build_positions, std::size_t builds);
   std::size_t builds() const { return builds_; }
 
   std::vector<std::size_t> row_offset;   // N + 1
@@ -29,6 +34,7 @@ public:
 
 private:
   int cell_of(const Vec3& p, int axis) const;
+  void balance_threads();
   Vec3 lower_;
   double cell_size_ = 0, min_cell_size_ = 0, skin_ = 0;
   int dims_[3] = {1, 1, 1};

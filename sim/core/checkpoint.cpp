@@ -1,0 +1,76 @@
+#include "core/checkpoint.h"
+
+#include "common/error.h"
+
+namespace tumble {
+
+CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_text, std::size_t log_frames,
+                                     double duration_s) {
+  const Particles& p = sim.particles();
+  CheckpointRecords r;
+  r["case_text"] = std::vector<char>(case_text.begin(), case_text.end());
+  r["step"] = record_of_value(sim.step_count());
+  r["time"] = record_of_value(sim.time());
+  r["drum_angle"] = record_of_value(sim.drum_angle());
+  r["wall_heat"] = record_of_value(sim.wall_heat());
+  r["log_frames"] = record_of_value(static_cast<std::uint64_t>(log_frames));
+  r["threads"] = record_of_value(sim.threads());
+  r["duration"] = record_of_value(duration_s);
+  r["contacts"] = record_of_value(static_cast<std::uint64_t>(sim.contact_count()));
+  r["species"] = record_of(p.species);
+  r["position"] = record_of(p.position);
+  r["velocity"] = record_of(p.velocity);
+  r["angular_velocity"] = record_of(p.angular_velocity);
+  r["force"] = record_of(p.force);
+  r["torque"] = record_of(p.torque);
+  r["temperature"] = record_of(p.temperature);
+  r["wall_history"] = record_of(sim.wall_history());
+  const NeighborList& nl = sim.neighbors();
+  r["nl_row_offset"] = record_of(nl.row_offset);
+  r["nl_neighbor"] = record_of(nl.neighbor);
+  r["nl_history"] = record_of(nl.tangential_overlap);
+  r["nl_build_positions"] = record_of(nl.build_positions());
+  r["nl_builds"] = record_of_value(static_cast<std::uint64_t>(nl.builds()));
+  return r;
+}
+
+CheckpointInfo checkpoint_info(const CheckpointRecords& r, const std::string& path) {
+  return {record_value<std::int64_t>(r, "step", path), record_value<double>(r, "time", path),
+          static_cast<std::size_t>(record_value<std::uint64_t>(r, "log_frames", path)), record_value<int>(r, "threads", path),
+          record_value<double>(r, "duration", path), record_string(r, "case_text", path)};
+}
+
+void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::string& path) {
+  Particles& p = sim.particles();
+  const std::size_t n = p.size();
+  auto vec3s = [&](const char* name) {
+    auto v = record_as<Vec3>(r, name, path);
+    if (v.size() != n) throw InputError(path + ": checkpoint record '" + std::string(name) + "' holds " + std::to_string(v.size()) + " beads, the case " + std::to_string(n));
+    return v;
+  };
+  if (record_as<std::int32_t>(r, "species", path) != p.species)
+    throw InputError(path + ": the checkpoint's beads are not the case's (species differ)");
+  p.position = vec3s("position");
+  p.velocity = vec3s("velocity");
+  p.angular_velocity = vec3s("angular_velocity");
+  p.force = vec3s("force");
+  p.torque = vec3s("torque");
+  p.temperature = record_as<double>(r, "temperature", path);
+  if (p.temperature.size() != n) throw InputError(path + ": checkpoint temperatures do not match the beads");
+  auto wall = record_as<Vec3>(r, "wall_history", path);
+  if (wall.size() != sim.wall_history().size()) throw InputError(path + ": checkpoint wall contacts do not match the drum");
+  sim.wall_history() = std::move(wall);
+  auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
+  auto neighbors = record_as<std::uint32_t>(r, "nl_neighbor", path);
+  auto history = record_as<Vec3>(r, "nl_history", path);
+  if (offsets.size() != n + 1 || offsets.back() != neighbors.size() || history.size() != neighbors.size())
+    throw InputError(path + ": checkpoint neighbour list is inconsistent");
+  sim.neighbors().restore(std::move(offsets), std::move(neighbors), std::move(history), vec3s("nl_build_positions"),
+                          record_value<std::uint64_t>(r, "nl_builds", path));
+  const auto heat = record_value<std::array<double, wall_part_count>>(r, "wall_heat", path);
+  sim.restore_counters(record_value<double>(r, "time", path), record_value<std::int64_t>(r, "step", path),
+                       record_value<double>(r, "drum_angle", path), heat);
+  sim.restore_contacts(record_value<std::uint64_t>(r, "contacts", path));
+}
+
+} // namespace tumble

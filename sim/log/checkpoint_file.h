@@ -1,0 +1,57 @@
+#pragma once
+// Checkpoint files: named binary records with a checksum, written atomically (temporary name,
+// fsync, rename) beside a log as LOG.ckpt.<step>, the last two kept. A torn or corrupted file fails
+// its checksum and is passed over for the previous one. What the records hold is the simulator's
+// business (sim/core/checkpoint.cpp); this layer only stores and checks them.
+//
+//   "TUMBLECK" | u32 format | u64 payload bytes | payload | u64 FNV-1a of the payload
+//   payload: records of [u32 name bytes][name][u64 value bytes][value]
+#include <cstdint>
+#include <map>
+
+#include "common/error.h"
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tumble {
+
+using CheckpointRecords = std::map<std::string, std::vector<char>>;
+
+// Writes LOG.ckpt.<step> atomically and removes all but the newest `keep` checkpoints of the log.
+void write_checkpoint(const std::string& log_path, std::int64_t step, const CheckpointRecords& records, int keep = 2);
+
+struct CheckpointEntry {
+  std::string path;
+  std::int64_t step;
+  bool valid;          // checksum and layout good
+  std::string problem; // why not, when not
+};
+// Every checkpoint file of a log, newest first, each checked.
+std::vector<CheckpointEntry> list_checkpoints(const std::string& log_path);
+// Reads one (throws InputError when it is not valid).
+CheckpointRecords read_checkpoint(const std::string& path);
+// Removes every checkpoint of a log.
+void remove_checkpoints(const std::string& log_path);
+
+// Typed access to records.
+template <class T> std::vector<char> record_of(const std::vector<T>& v) {
+  const char* p = reinterpret_cast<const char*>(v.data());
+  return std::vector<char>(p, p + v.size() * sizeof(T));
+}
+template <class T> std::vector<char> record_of_value(const T& v) {
+  const char* p = reinterpret_cast<const char*>(&v);
+  return std::vector<char>(p, p + sizeof(T));
+}
+template <class T> std::vector<T> record_as(const CheckpointRecords& r, const std::string& name, const std::string& path);
+template <class T> T record_value(const CheckpointRecords& r, const std::string& name, const std::string& path) {
+  const auto v = record_as<T>(r, name, path);
+  if (v.size() != 1) throw InputError(path + ": checkpoint record " + name + " has the wrong size");
+  return v[0];
+}
+std::string record_string(const CheckpointRecords& r, const std::string& name, const std::string& path);
+
+} // namespace tumble
+
+#include "log/checkpoint_file_impl.h"
