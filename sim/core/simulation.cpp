@@ -88,17 +88,24 @@ void Simulation::step() {
   ++step_;
 }
 
-// v += F/m h, omega += tau/I h, then x += v dt: one pass over the beads.
+// v += F/m h, omega += tau/I h, then x += v dt, noting whether a bead has moved half the
+// neighbour skin since the list was built: one pass over the beads.
 void Simulation::kick_and_drift(double h, double dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
-#pragma omp parallel for num_threads(threads_) schedule(static)
+  const std::vector<Vec3>& built = neighbors_.build_positions();
+  const double limit = 0.25 * case_.contact.neighbor_skin_m * case_.contact.neighbor_skin_m;
+  const bool built_for_these = built.size() == n;
+  int moved = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(| : moved)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
     p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
     p.position[i] += dt * p.velocity[i];
+    if (built_for_these && !moved && (p.position[i] - built[i]).squaredNorm() > limit) moved = 1;
   }
   drum_angle_ += drum_speed_ * dt;
+  rebuild_due_ = !built_for_these || moved != 0;
 }
 
 // The second half kick; with heat on (dt_heat > 0), paper eq. 5 explicitly,
@@ -120,7 +127,7 @@ void Simulation::kick_and_conduct(double h, double dt_heat) {
 }
 
 void Simulation::refresh_neighbors() {
-  if (neighbors_.needs_rebuild(particles_.position)) neighbors_.build(particles_.position, particles_.radius);
+  if (rebuild_due_) neighbors_.build(particles_.position, particles_.radius);
 }
 
 void Simulation::compute_forces_and_heat() {
@@ -135,19 +142,30 @@ void Simulation::compute_forces_and_heat() {
   std::vector<std::array<double, wall_part_count>> rates(threads_);
   std::vector<std::size_t> contact_counts(threads_, 0);
 
+  // Each thread adds into the particles' arrays for the beads of its own rows, and into its own
+  // "foreign" arrays for beads beyond them (j > i, so only later rows); the foreign arrays are
+  // summed into the owners' after the loop, in thread order.
 #pragma omp parallel num_threads(threads_)
   {
     const int t = omp_get_thread_num();
-    Vec3* force = t == 0 ? p.force.data() : thread_force_[t - 1].data();
-    Vec3* torque = t == 0 ? p.torque.data() : thread_torque_[t - 1].data();
-    double* heat_flow = t == 0 ? p.heat_flow.data() : thread_heat_[t - 1].data();
-    std::fill(force, force + n, Vec3::Zero());
-    std::fill(torque, torque + n, Vec3::Zero());
-    if (heat) std::fill(heat_flow, heat_flow + n, 0.0);
+    const std::size_t row_begin = nl.thread_row[t], row_end = nl.thread_row[t + 1];
+    Vec3* const own_force = p.force.data();
+    Vec3* const own_torque = p.torque.data();
+    double* const own_heat = p.heat_flow.data();
+    Vec3* const far_force = t + 1 < threads_ ? thread_force_[t].data() : nullptr;
+    Vec3* const far_torque = t + 1 < threads_ ? thread_torque_[t].data() : nullptr;
+    double* const far_heat = t + 1 < threads_ ? thread_heat_[t].data() : nullptr;
+    std::fill(own_force + row_begin, own_force + row_end, Vec3::Zero());
+    std::fill(own_torque + row_begin, own_torque + row_end, Vec3::Zero());
+    if (heat) std::fill(own_heat + row_begin, own_heat + row_end, 0.0);
+    if (far_force) {
+      std::fill(far_force + row_end, far_force + n, Vec3::Zero());
+      std::fill(far_torque + row_end, far_torque + n, Vec3::Zero());
+      if (heat) std::fill(far_heat + row_end, far_heat + n, 0.0);
+    }
     std::array<double, wall_part_count> rate{};
     std::size_t contacts = 0;
     WallContact wall_contacts[3 + 64];
-    const std::size_t row_begin = nl.thread_row[t], row_end = nl.thread_row[t + 1];
     // Cast away const for the history only: each entry belongs to exactly one row, one thread.
     Vec3* history = const_cast<Vec3*>(nl.tangential_overlap.data());
 
@@ -179,16 +197,17 @@ void Simulation::compute_forces_and_heat() {
         const ContactForce cf = hertz_mindlin(law, overlap, normal, vrel, history[k], dt, clip);
         const Vec3 ft = cf.force - cf.normal_force * normal;
         const Vec3 nxft = normal.cross(ft);
+        const bool own = j < row_end;
         fi += cf.force;
-        force[j] -= cf.force;
+        (own ? own_force : far_force)[j] -= cf.force;
         ti += -lever_i * nxft + rolling_torque(law.rolling_friction, cf.normal_force, ri, spin_[i]);
-        torque[j] += -lever_j * nxft + rolling_torque(law.rolling_friction, cf.normal_force, rj, spin_[j]);
+        (own ? own_torque : far_torque)[j] += -lever_j * nxft + rolling_torque(law.rolling_friction, cf.normal_force, rj, spin_[j]);
         if (heat) {
           const double k_ij = contact_conductance(model, tables_.bead_bead_conductance[si * tables_.species + sj],
                                                   std::sqrt(overlap), ri, rj, overlap);
           const double q = k_ij * (p.temperature[j] - p.temperature[i]);
           qi += q;
-          heat_flow[j] -= q;
+          (own ? own_heat : far_heat)[j] -= q;
         }
         ++contacts;
       }
@@ -223,23 +242,20 @@ void Simulation::compute_forces_and_heat() {
       for (int s = 0; s < wall_slots_; ++s)
         if (!(touched >> s & 1) && (slots[s].x() != 0 || slots[s].y() != 0 || slots[s].z() != 0)) slots[s].setZero();
 
-      force[i] += fi;
-      torque[i] += ti;
-      if (heat) heat_flow[i] += qi;
+      own_force[i] += fi;
+      own_torque[i] += ti;
+      if (heat) own_heat[i] += qi;
     }
     rates[t] = rate;
     contact_counts[t] = contacts;
 
-    // Sum the threads' arrays into the particles', in thread order.
+    // Sum the earlier threads' foreign arrays into this thread's beads, in thread order.
 #pragma omp barrier
-    if (threads_ > 1) {
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        for (int u = 0; u < threads_ - 1; ++u) {
-          p.force[i] += thread_force_[u][i];
-          p.torque[i] += thread_torque_[u][i];
-          if (heat) p.heat_flow[i] += thread_heat_[u][i];
-        }
+    for (int u = 0; u < t; ++u) {
+      for (std::size_t i = row_begin; i < row_end; ++i) {
+        own_force[i] += thread_force_[u][i];
+        own_torque[i] += thread_torque_[u][i];
+        if (heat) own_heat[i] += thread_heat_[u][i];
       }
     }
   }
