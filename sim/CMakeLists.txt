@@ -15,7 +15,8 @@ add_library(tumble_core STATIC core/pair_tables.cpp core/simulation.cpp core/ins
             neighbor/neighbor_list.cpp)
 target_include_directories(tumble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tumble_core PUBLIC tumble_case tumble_log OpenMP::OpenMP_CXX PRIVATE tumble_warnings)
-target_compile_options(tumble_core PRIVATE -march=x86-64-v3)
+# AVX2 + FMA (x86-64-v3, 2013 and later): measured faster; -fno-math-errno lets sqrt stay inline.
+target_compile_options(tumble_core PRIVATE -march=x86-64-v3 -fno-math-errno)
 
 add_executable(tumble-sim main.cpp)
 target_link_libraries(tumble-sim PRIVATE tumble_core CLI11::CLI11 tumble_warnings)

@@ -424,7 +424,7 @@ Case parse_case(toml::table& root, const std::string& file) {
     double min_d = std::numeric_limits<double>::max();
     for (const auto& p : c.populations) min_d = std::min(min_d, p.diameter_m);
     c.contact.neighbor_skin_m =
-        r.positive("neighbor_skin_m", r.number_or("neighbor_skin_m", 0.1 * min_d));
+        r.positive("neighbor_skin_m", r.number_or("neighbor_skin_m", 0.2 * min_d));
     r.finish();
   }
   {

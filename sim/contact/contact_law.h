@@ -95,7 +95,7 @@ struct ContactForce {
   const double ft2 = ft.squaredNorm();
   if (ft2 > cap * cap) {
     ft *= cap / std::sqrt(ft2);
-    tangential_overlap = (damping - ft) / st; // sliding: spring + damping = capped force
+    tangential_overlap = (damping - ft) * (1.0 / st); // sliding: spring + damping = capped force
   }
   return {fn * normal + ft, fn};
 }
