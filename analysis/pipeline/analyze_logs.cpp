@@ -1,6 +1,10 @@
 #include "pipeline/analyze_logs.h"
 
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -45,6 +49,60 @@ std::vector<std::size_t> choose_frames(const std::string& spec, std::size_t ever
   return out;
 }
 
+// Reads the chosen frames' positions and temperatures one ahead, in a thread of its own. Errors
+// in the reader thread are handed over and rethrown by next().
+class FramePrefetcher {
+public:
+  FramePrefetcher(const LogReader& log, const std::vector<std::size_t>& frames)
+      : log_(log), frames_(frames), worker_([this] { run(); }) {}
+  ~FramePrefetcher() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    worker_.join();
+  }
+  void next(std::vector<float>& xyz, std::vector<float>& temp) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return ready_ || error_; });
+    if (error_) std::rethrow_exception(error_);
+    xyz.swap(xyz_), temp.swap(temp_);
+    ready_ = false;
+    changed_.notify_all();
+  }
+
+private:
+  void run() {
+    std::vector<float> xyz, temp;
+    for (std::size_t f : frames_) {
+      try {
+        log_.read_position(f, xyz);
+        log_.read_temperature(f, temp);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        error_ = std::current_exception();
+        changed_.notify_all();
+        return;
+      }
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return !ready_ || stop_; });
+      if (stop_) return;
+      xyz_.swap(xyz), temp_.swap(temp);
+      ready_ = true;
+      changed_.notify_all();
+    }
+  }
+  const LogReader& log_;
+  const std::vector<std::size_t>& frames_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<float> xyz_, temp_;
+  bool ready_ = false, stop_ = false;
+  std::exception_ptr error_;
+  std::thread worker_; // last: starts once the rest is set up
+};
+
 } // namespace
 
 std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, const AnalysisOptions& o, const ProgressFn& progress) {
@@ -83,9 +141,11 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
     std::vector<std::vector<std::size_t>> pop_in(pops.size(), std::vector<std::size_t>(grid.cell_count()));
     std::vector<double> all;
     std::vector<std::vector<double>> pop_t(pops.size()), split_t(split_pops.size());
+    // Two stages on two cores: a reader thread decompresses the next frame (HDF5 is serial)
+    // while this thread bins and computes the current one.
+    FramePrefetcher prefetch(log, plan.frames);
     for (std::size_t f : plan.frames) {
-      log.read_position(f, xyz);
-      log.read_temperature(f, temp);
+      prefetch.next(xyz, temp);
       const double c = std::cos(angles[f]), s = std::sin(angles[f]);
       std::fill(beads_in.begin(), beads_in.end(), 0);
       for (auto& v : pop_in) std::fill(v.begin(), v.end(), 0);
