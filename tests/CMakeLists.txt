@@ -47,3 +47,7 @@ add_executable(tumble_e2e_tests ${E2E_SOURCES})
 target_link_libraries(tumble_e2e_tests PRIVATE tumble_test_main tumble_log tumble_case tumble_warnings)
 add_dependencies(tumble_e2e_tests tumble-sim tumble-analyze tumble-render)
 catch_discover_tests(tumble_e2e_tests TEST_PREFIX "e2e: ")
+
+# Benchmarks (scripts/bench), not tests.
+add_executable(log_access_bench bench/log_access_bench.cpp)
+target_link_libraries(log_access_bench PRIVATE tumble_log tumble_warnings)

@@ -1,5 +1,6 @@
 #include "pipeline/analyze_logs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <exception>
@@ -120,12 +121,30 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
     total += frames.size();
     plans.push_back({std::move(r), std::move(frames)});
   }
+  // Several logs: the populations are the same in each (the species of all of them, or the
+  // rules), and may be empty in some; a rule that selects no bead in any log is an error.
+  const bool several = plans.size() > 1;
+  std::vector<std::string> all_species;
+  for (const auto& plan : plans)
+    for (const auto& sp : plan.reader.header().species)
+      if (std::find(all_species.begin(), all_species.end(), sp.name) == all_species.end()) all_species.push_back(sp.name);
+  if (several) {
+    std::vector<std::size_t> total_members;
+    for (const auto& plan : plans) {
+      const auto pops = select_populations(o.populations, plan.reader.header(), plan.reader.path(), true, all_species);
+      total_members.resize(pops.size(), 0);
+      for (std::size_t p = 0; p < pops.size(); ++p) total_members[p] += pops[p].count;
+    }
+    for (std::size_t p = 0; p < total_members.size(); ++p)
+      if (total_members[p] == 0)
+        throw InputError("--population " + o.populations.at(p) + ": selects no beads in any of the logs");
+  }
   for (auto& plan : plans) {
     const LogReader& log = plan.reader;
     const LogHeader& h = log.header();
     const std::size_t n = log.particle_count();
     const ControlVolumes grid = ControlVolumes::parse(o.grid, o.grid_frame, o.grid_box, h.drum);
-    const auto pops = select_populations(o.populations, h, log.path());
+    const auto pops = select_populations(o.populations, h, log.path(), several, several ? all_species : std::vector<std::string>{});
     const bool partition = is_partition(pops, n);
     const auto split_pops = partition ? pops : select_populations({}, h, log.path());
     LogAnalysis a;
@@ -170,7 +189,8 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
         for (std::size_t i = 0; i < n; ++i)
           if (pops[p].member[i]) pop_t[p].push_back(temp[i]);
         const double fraction = static_cast<double>(pops[p].count) / static_cast<double>(n);
-        const MixingIndex mi = mixing_index(pop_in[p], beads_in, fraction, o.min_beads);
+        MixingIndex mi = mixing_index(pop_in[p], beads_in, fraction, o.min_beads);
+        if (pops[p].count == 0) mi.msi = mi.random_floor = std::numeric_limits<double>::quiet_NaN(); // absent here
         const Spread ps = spread(pop_t[p]);
         const double ref = o.tsi_around_population_mean ? ps.mean : bed.mean;
         row.populations.push_back({pops[p].count, fraction, mi.msi, mi.random_floor, ps.mean - 273.15, tsi_population(pop_t[p], ref)});

@@ -37,15 +37,19 @@ bool compare(double a, const std::string& op, double b) {
 } // namespace
 
 std::vector<Population> select_populations(const std::vector<std::string>& rules, const LogHeader& h,
-                                           const std::string& log_path) {
+                                           const std::string& log_path, bool allow_empty,
+                                           const std::vector<std::string>& species_names) {
   const std::size_t n = h.radius_m.size();
   std::vector<Population> out;
   if (rules.empty()) {
-    for (std::size_t s = 0; s < h.species.size(); ++s) {
-      Population p{h.species[s].name, "species = " + h.species[s].name, std::vector<char>(n, 0), 0};
+    std::vector<std::string> names = species_names;
+    if (names.empty())
+      for (const auto& sp : h.species) names.push_back(sp.name);
+    for (const auto& name : names) {
+      Population p{name, "species = " + name, std::vector<char>(n, 0), 0};
       for (std::size_t i = 0; i < n; ++i)
-        if (h.species_of[i] == static_cast<int>(s)) p.member[i] = 1, ++p.count;
-      if (p.count > 0) out.push_back(std::move(p));
+        if (h.species[static_cast<std::size_t>(h.species_of[i])].name == name) p.member[i] = 1, ++p.count;
+      if (p.count > 0 || allow_empty) out.push_back(std::move(p));
     }
     return out;
   }
@@ -86,7 +90,7 @@ std::vector<Population> select_populations(const std::vector<std::string>& rules
         for (const auto& name : names) {
           bool known = false;
           for (const auto& sp : h.species) known |= (c.field == "species" ? sp.name : sp.material) == name;
-          if (!known) throw InputError("--population " + rule + ": no " + c.field + " '" + name + "' in " + log_path);
+          if (!known && !allow_empty) throw InputError("--population " + rule + ": no " + c.field + " '" + name + "' in " + log_path);
         }
         for (std::size_t i = 0; i < n; ++i) {
           const auto& sp = h.species[static_cast<std::size_t>(h.species_of[i])];
@@ -116,7 +120,7 @@ std::vector<Population> select_populations(const std::vector<std::string>& rules
       }
     }
     for (char m : p.member) p.count += m != 0;
-    if (p.count == 0) throw InputError("--population " + rule + ": selects no beads in " + log_path);
+    if (p.count == 0 && !allow_empty) throw InputError("--population " + rule + ": selects no beads in " + log_path);
     out.push_back(std::move(p));
   }
   return out;

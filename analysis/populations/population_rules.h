@@ -18,9 +18,12 @@ struct Population {
   std::size_t count = 0;
 };
 
-// Parses the rules against a log's header; throws InputError naming the option.
+// Parses the rules against a log's header; throws InputError naming the option. With
+// `allow_empty` (several logs analysed together) a rule may select no bead of this log, and the
+// default populations are the species named in `species_names` (all the logs' species).
 std::vector<Population> select_populations(const std::vector<std::string>& rules, const LogHeader& header,
-                                           const std::string& log_path);
+                                           const std::string& log_path, bool allow_empty = false,
+                                           const std::vector<std::string>& species_names = {});
 
 // Whether the populations partition the bed (each bead in exactly one).
 bool is_partition(const std::vector<Population>& pops, std::size_t beads);

@@ -122,3 +122,35 @@ TEST_CASE("a torn checkpoint is detected and the previous one used", "[e2e][resu
   CHECK(r.err.find("checkpoint is truncated") != std::string::npos);
   CHECK(LogReader(log).frame_count() == 22);
 }
+
+TEST_CASE("SIGTERM ends a run cleanly with a checkpoint, and the run resumes to its end", "[e2e][resume]") {
+  TempDir dir;
+  const std::string log = dir.file("term.h5");
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const auto args = run_args(log);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stderr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  for (int i = 0; i < 60000 && list_checkpoints(log).empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  kill(child, SIGTERM);
+  int status = 0;
+  waitpid(child, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
+  {
+    const LogReader stopped(log);
+    CHECK_FALSE(stopped.finished());
+    CHECK(stopped.frame_count() >= 3);
+  }
+  REQUIRE(run_command(sim + " --resume " + log + " --quiet").status == 0);
+  const LogReader done(log);
+  CHECK(done.finished());
+  CHECK(done.frame_count() == 21);
+  CHECK(done.times().back() == Approx(2.0).epsilon(1e-3));
+}
