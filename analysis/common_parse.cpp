@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "common/error.h"
+
 namespace tumble {
 
 std::string trim(const std::string& s) {
@@ -46,6 +48,43 @@ std::optional<double> parse_quantity(const std::string& text, const std::string&
     return std::nullopt;
   }
   return unit.empty() ? std::optional<double>(v) : std::nullopt;
+}
+
+std::vector<std::size_t> select_frames(const std::string& spec, const std::string& option, std::size_t frames,
+                                       const std::string& log) {
+  if (frames == 0) throw InputError(log + ": the log holds no frame");
+  auto index = [&](const std::string& s) -> std::size_t {
+    const auto v = parse_integer(s);
+    if (!v || *v < 0) throw InputError(option + " " + spec + ": '" + s + "' is not a frame index");
+    if (static_cast<std::size_t>(*v) >= frames)
+      throw InputError(option + " " + spec + ": no frame " + s + " in " + log + " (frames 0.." + std::to_string(frames - 1) + ")");
+    return static_cast<std::size_t>(*v);
+  };
+  std::vector<std::size_t> out;
+  if (spec == "last") return {frames - 1};
+  std::vector<std::string> parts;
+  if (spec != "all") {
+    std::size_t start = 0;
+    while (true) {
+      const auto c = spec.find(':', start);
+      parts.push_back(spec.substr(start, c == std::string::npos ? std::string::npos : c - start));
+      if (c == std::string::npos) break;
+      start = c + 1;
+    }
+    if (parts.size() == 1) return {index(parts[0])};
+    if (parts.size() > 3) throw InputError(option + " " + spec + ": expected N, last, all or FROM:TO[:STEP]");
+  }
+  const std::size_t a = parts.empty() || parts[0].empty() ? 0 : index(parts[0]);
+  const std::size_t b = parts.size() < 2 || parts[1].empty() ? frames - 1 : index(parts[1]);
+  std::size_t step = 1;
+  if (parts.size() == 3) {
+    const auto s = parse_integer(parts[2]);
+    if (!s || *s < 1) throw InputError(option + " " + spec + ": the step must be a positive integer");
+    step = static_cast<std::size_t>(*s);
+  }
+  if (b < a) throw InputError(option + " " + spec + ": the range is empty");
+  for (std::size_t f = a; f <= b; f += step) out.push_back(f);
+  return out;
 }
 
 } // namespace tumble

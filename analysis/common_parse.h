@@ -1,7 +1,9 @@
 #pragma once
 // Small parsers shared by the analysis options: numbers with units, ranges.
 #include <optional>
+#include <cstddef>
 #include <string>
+#include <vector>
 
 namespace tumble {
 
@@ -10,5 +12,10 @@ namespace tumble {
 std::optional<double> parse_quantity(const std::string& text, const std::string& unit_kind);
 std::optional<long long> parse_integer(const std::string& text);
 std::string trim(const std::string& s);
+
+// Frame indices chosen by "N", "last", "all" or "FROM:TO[:STEP]" (inclusive; FROM or TO may be
+// left out) among `frames`; InputError naming `option` (e.g. "--frames") and the log otherwise.
+std::vector<std::size_t> select_frames(const std::string& spec, const std::string& option, std::size_t frames,
+                                       const std::string& log);
 
 } // namespace tumble

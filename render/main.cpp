@@ -18,44 +18,6 @@
 namespace {
 using namespace tumble;
 
-std::vector<std::size_t> parse_frames(const std::string& spec, std::size_t frames, const std::string& log) {
-  if (frames == 0) throw InputError(log + ": the log holds no frame");
-  auto index = [&](const std::string& s) -> std::size_t {
-    const auto v = parse_integer(s);
-    if (!v || *v < 0) throw InputError("--frame " + spec + ": '" + s + "' is not a frame index");
-    if (static_cast<std::size_t>(*v) >= frames)
-      throw InputError("--frame " + spec + ": no frame " + s + " in " + log + " (frames 0.." + std::to_string(frames - 1) + ")");
-    return static_cast<std::size_t>(*v);
-  };
-  std::vector<std::size_t> out;
-  if (spec == "last") return {frames - 1};
-  if (spec == "all") {
-    for (std::size_t f = 0; f < frames; ++f) out.push_back(f);
-    return out;
-  }
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const auto c = spec.find(':', start);
-    parts.push_back(spec.substr(start, c == std::string::npos ? std::string::npos : c - start));
-    if (c == std::string::npos) break;
-    start = c + 1;
-  }
-  if (parts.size() == 1) return {index(parts[0])};
-  if (parts.size() > 3) throw InputError("--frame " + spec + ": expected N, last, all or FROM:TO[:STEP]");
-  const std::size_t a = parts[0].empty() ? 0 : index(parts[0]);
-  const std::size_t b = parts[1].empty() ? frames - 1 : index(parts[1]);
-  std::size_t step = 1;
-  if (parts.size() == 3) {
-    const auto s = parse_integer(parts[2]);
-    if (!s || *s < 1) throw InputError("--frame " + spec + ": the step must be a positive integer");
-    step = static_cast<std::size_t>(*s);
-  }
-  if (b < a) throw InputError("--frame " + spec + ": the range is empty");
-  for (std::size_t f = a; f <= b; f += step) out.push_back(f);
-  return out;
-}
-
 std::string output_name(const std::string& pattern, std::size_t frame) {
   if (pattern.find('%') == std::string::npos) return pattern;
   char buf[4096];
@@ -99,7 +61,7 @@ int main(int argc, char** argv) {
     }
     const LogReader log(log_path);
     const LogHeader& h = log.header();
-    const auto frames = parse_frames(frame_spec, log.frame_count(), log_path);
+    const auto frames = select_frames(frame_spec, "--frame", log.frame_count(), log_path);
     if (frames.size() > 1 && out.find('%') == std::string::npos)
       throw InputError("--out " + out + ": several frames need a pattern with %d, e.g. frame_%04d.png");
     if (!movie.empty() && out.find('%') == std::string::npos)

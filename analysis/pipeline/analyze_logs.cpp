@@ -24,29 +24,10 @@ namespace tumble {
 namespace {
 
 std::vector<std::size_t> choose_frames(const std::string& spec, std::size_t every, std::size_t frames, const std::string& log) {
-  if (frames == 0) throw InputError(log + ": the log holds no frame");
   if (every == 0) throw InputError("--every 0: must be at least 1");
-  std::size_t first = 0, last = frames - 1;
-  auto index = [&](const std::string& s) -> std::size_t {
-    const auto v = parse_integer(s);
-    if (!v || *v < 0) throw InputError("--frames " + spec + ": '" + s + "' is not a frame index");
-    if (static_cast<std::size_t>(*v) >= frames)
-      throw InputError("--frames " + spec + ": frame " + s + " is outside " + log + " (frames 0.." + std::to_string(frames - 1) + ")");
-    return static_cast<std::size_t>(*v);
-  };
-  if (spec == "last") first = last;
-  else if (spec != "all") {
-    const auto colon = spec.find(':');
-    if (colon == std::string::npos) first = last = index(spec);
-    else {
-      const std::string a = spec.substr(0, colon), b = spec.substr(colon + 1);
-      if (!a.empty()) first = index(a);
-      if (!b.empty()) last = index(b);
-      if (last < first) throw InputError("--frames " + spec + ": the range is empty");
-    }
-  }
   std::vector<std::size_t> out;
-  for (std::size_t f = first; f <= last; f += every) out.push_back(f);
+  const auto chosen = select_frames(spec, "--frames", frames, log);
+  for (std::size_t k = 0; k < chosen.size(); k += every) out.push_back(chosen[k]);
   return out;
 }
 

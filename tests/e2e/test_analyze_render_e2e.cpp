@@ -72,7 +72,7 @@ TEST_CASE("bad input to tumble-analyze and tumble-render: one line each, nothing
   const std::vector<Bad> table{
       {analyze + " " + log + " --grid polar:3 --csv " + csv, "tumble-analyze: --grid polar:3: unknown grid kind 'polar'"},
       {analyze + " " + log + " --population 'tiny=diameter<0.1mm' --csv " + csv, "tumble-analyze: --population tiny=diameter<0.1mm: selects no beads in " + log},
-      {analyze + " " + log + " --frames 7 --csv " + csv, "tumble-analyze: --frames 7: frame 7 is outside " + log + " (frames 0..2)"},
+      {analyze + " " + log + " --frames 7 --csv " + csv, "tumble-analyze: --frames 7: no frame 7 in " + log + " (frames 0..2)"},
       {analyze + " " + dir.file("none.h5") + " --csv " + csv, "tumble-analyze: " + dir.file("none.h5") + ": no such file"},
       {analyze + " info " + csv, "tumble-analyze: " + csv + ": no such file"},
       {render + " " + log + " --frame 9 --out " + png, "tumble-render: --frame 9: no frame 9 in " + log + " (frames 0..2)"},

@@ -198,7 +198,7 @@ TEST_CASE("one log under two grids: two MSIs, one TSI; frame ranges are checked"
   REQUIRE(sel.size() == 2);
   CHECK(sel[1].frame == 4);
   o.frames = "3:9";
-  CHECK_THROWS_WITH(analyze_logs({log}, o), "--frames 3:9: frame 9 is outside " + log + " (frames 0..5)");
+  CHECK_THROWS_WITH(analyze_logs({log}, o), "--frames 3:9: no frame 9 in " + log + " (frames 0..5)");
   o.frames = "last";
   o.every = 1;
   CHECK(analyze_logs({log}, o)[0].rows.at(0).frame == 5);
