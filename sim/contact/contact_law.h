@@ -100,11 +100,13 @@ struct ContactForce {
   return {fn * normal + ft, fn};
 }
 
-// design.md: constant directional torque, tau_i = -mu_r F_n R_i omega_i/|omega_i|, limited so that
-// it stops a spin rather than reverse it within one step (|tau| dt / I <= |omega|). The bead's
-// spin direction and that limit are computed once a step (SpinState), not once a contact.
+// design.md: constant directional torque, tau_i = -mu_r F_n R_i omega_i/|omega_i|. Every contact
+// of bead i pushes along the same -omega_i/|omega_i|, so the contacts' magnitudes
+// (rolling_torque_magnitude) are summed per bead and the sum is limited once, so that it stops a
+// spin rather than reverses it within a step: |tau| <= I |omega| / dt (SpinState::stop_torque).
+// (Limiting each contact alone lets k contacts turn omega into (1 - k) omega: unstable for k > 2.)
 struct SpinState {
-  Vec3 direction;   // omega/|omega|, zero when not spinning
+  Vec3 direction;     // omega/|omega|, zero when not spinning
   double stop_torque; // I |omega| / dt
 };
 inline SpinState spin_state(const Vec3& omega, double inverse_inertia, double dt) {
@@ -112,10 +114,11 @@ inline SpinState spin_state(const Vec3& omega, double inverse_inertia, double dt
   if (w == 0) return {Vec3::Zero(), 0.0};
   return {omega / w, w / (inverse_inertia * dt)};
 }
-[[gnu::always_inline]] inline Vec3 rolling_torque(double rolling_friction, double normal_force, double lever,
-                                                  const SpinState& spin) {
-  if (normal_force <= 0) return Vec3::Zero();
-  return -std::min(rolling_friction * normal_force * lever, spin.stop_torque) * spin.direction;
+[[gnu::always_inline]] inline double rolling_torque_magnitude(double rolling_friction, double normal_force, double lever) {
+  return normal_force > 0 ? rolling_friction * normal_force * lever : 0.0;
+}
+inline Vec3 rolling_torque(double summed_magnitude, const SpinState& spin) {
+  return -std::min(summed_magnitude, spin.stop_torque) * spin.direction;
 }
 
 } // namespace tumble

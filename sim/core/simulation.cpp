@@ -33,6 +33,7 @@ Simulation::Simulation(const Case& c, int threads)
   thread_force_.resize(threads_ - 1);
   thread_torque_.resize(threads_ - 1);
   thread_heat_.resize(threads_ - 1);
+  thread_rolling_.resize(threads_ - 1);
 }
 
 void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position) {
@@ -54,10 +55,12 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
     particles_.temperature[i] = case_.heat.initial_temperature_k;
   }
   wall_history_.assign(n * static_cast<std::size_t>(wall_slots_), Vec3::Zero());
+  rolling_.assign(n, 0.0);
   for (int t = 0; t < threads_ - 1; ++t) {
     thread_force_[t].assign(n, Vec3::Zero());
     thread_torque_[t].assign(n, Vec3::Zero());
     thread_heat_[t].assign(n, 0.0);
+    thread_rolling_[t].assign(n, 0.0);
   }
   neighbors_.row_offset.clear();
   neighbors_.build(particles_.position, particles_.radius);
@@ -152,13 +155,17 @@ void Simulation::compute_forces_and_heat() {
     Vec3* const own_force = p.force.data();
     Vec3* const own_torque = p.torque.data();
     double* const own_heat = p.heat_flow.data();
+    double* const own_roll = rolling_.data();
     Vec3* const far_force = t + 1 < threads_ ? thread_force_[t].data() : nullptr;
     Vec3* const far_torque = t + 1 < threads_ ? thread_torque_[t].data() : nullptr;
     double* const far_heat = t + 1 < threads_ ? thread_heat_[t].data() : nullptr;
+    double* const far_roll = t + 1 < threads_ ? thread_rolling_[t].data() : nullptr;
     std::fill(own_force + row_begin, own_force + row_end, Vec3::Zero());
     std::fill(own_torque + row_begin, own_torque + row_end, Vec3::Zero());
     if (heat) std::fill(own_heat + row_begin, own_heat + row_end, 0.0);
+    std::fill(own_roll + row_begin, own_roll + row_end, 0.0);
     if (far_force) {
+      std::fill(far_roll + row_end, far_roll + n, 0.0);
       std::fill(far_force + row_end, far_force + n, Vec3::Zero());
       std::fill(far_torque + row_end, far_torque + n, Vec3::Zero());
       if (heat) std::fill(far_heat + row_end, far_heat + n, 0.0);
@@ -175,7 +182,7 @@ void Simulation::compute_forces_and_heat() {
       const int si = p.species[i];
       const Vec3 vi = p.velocity[i], wi = p.angular_velocity[i];
       Vec3 fi = p.mass[i] * gravity_, ti = Vec3::Zero();
-      double qi = 0;
+      double qi = 0, roll_i = 0;
 
       // Bead-bead contacts (design.md: Hertz-Mindlin, rolling friction; paper eqs. 3-4).
       for (std::size_t k = nl.row_offset[i]; k < nl.row_offset[i + 1]; ++k) {
@@ -200,8 +207,10 @@ void Simulation::compute_forces_and_heat() {
         const bool own = j < row_end;
         fi += cf.force;
         (own ? own_force : far_force)[j] -= cf.force;
-        ti += -lever_i * nxft + rolling_torque(law.rolling_friction, cf.normal_force, ri, spin_[i]);
-        (own ? own_torque : far_torque)[j] += -lever_j * nxft + rolling_torque(law.rolling_friction, cf.normal_force, rj, spin_[j]);
+        ti += -lever_i * nxft;
+        (own ? own_torque : far_torque)[j] += -lever_j * nxft;
+        roll_i += rolling_torque_magnitude(law.rolling_friction, cf.normal_force, ri);
+        (own ? own_roll : far_roll)[j] += rolling_torque_magnitude(law.rolling_friction, cf.normal_force, rj);
         if (heat) {
           const double k_ij = contact_conductance(model, tables_.bead_bead_conductance[si * tables_.species + sj],
                                                   std::sqrt(overlap), ri, rj, overlap);
@@ -228,7 +237,8 @@ void Simulation::compute_forces_and_heat() {
         const ContactForce cf = hertz_mindlin(law, wc.overlap, wc.normal, vrel, slots[wc.slot], dt, clip);
         const Vec3 ft = cf.force - cf.normal_force * wc.normal;
         fi += cf.force;
-        ti += -lever * wc.normal.cross(ft) + rolling_torque(law.rolling_friction, cf.normal_force, ri, spin_[i]);
+        ti += -lever * wc.normal.cross(ft);
+        roll_i += rolling_torque_magnitude(law.rolling_friction, cf.normal_force, ri);
         const auto pi = static_cast<std::size_t>(part);
         if (heat && wall_fixed_[pi]) {
           const double k_iw = contact_conductance(model, tables_.bead_wall_conductance[si * wall_part_count + pi],
@@ -244,6 +254,7 @@ void Simulation::compute_forces_and_heat() {
 
       own_force[i] += fi;
       own_torque[i] += ti;
+      own_roll[i] += roll_i;
       if (heat) own_heat[i] += qi;
     }
     rates[t] = rate;
@@ -255,9 +266,13 @@ void Simulation::compute_forces_and_heat() {
       for (std::size_t i = row_begin; i < row_end; ++i) {
         own_force[i] += thread_force_[u][i];
         own_torque[i] += thread_torque_[u][i];
+        own_roll[i] += thread_rolling_[u][i];
         if (heat) own_heat[i] += thread_heat_[u][i];
       }
     }
+    // Rolling friction: each bead's summed magnitude along -omega, limited once.
+    for (std::size_t i = row_begin; i < row_end; ++i)
+      if (own_roll[i] > 0) own_torque[i] += rolling_torque(own_roll[i], spin_[i]);
   }
   contacts_ = 0;
   wall_heat_rate_.fill(0);

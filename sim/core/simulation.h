@@ -97,6 +97,8 @@ private:
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
   std::vector<std::vector<double>> thread_heat_;
   std::vector<SpinState> spin_;     // per bead, for rolling friction
+  std::vector<double> rolling_;     // per bead: summed rolling-torque magnitude this step
+  std::vector<std::vector<double>> thread_rolling_;
   double time_ = 0;
   std::int64_t step_ = 0;
   double drum_angle_ = 0;
