@@ -103,7 +103,9 @@ struct ContactForce {
 // design.md: constant directional torque, tau_i = -mu_r F_n R_i omega_i/|omega_i|. Every contact
 // of bead i pushes along the same -omega_i/|omega_i|, so the contacts' magnitudes
 // (rolling_torque_magnitude) are summed per bead and the sum is limited once, so that it stops a
-// spin rather than reverses it within a step: |tau| <= I |omega| / dt (SpinState::stop_torque).
+// spin rather than reverses it within a step: |tau| <= I |omega| / dt (SpinState::stop_torque),
+// omega taken when the torque is computed (mid-step in velocity Verlet: the torque then acts for
+// the half kicks on either side of it, dt in all).
 // (Limiting each contact alone lets k contacts turn omega into (1 - k) omega: unstable for k > 2.)
 struct SpinState {
   Vec3 direction;     // omega/|omega|, zero when not spinning

@@ -64,14 +64,7 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
   }
   neighbors_.row_offset.clear();
   neighbors_.build(particles_.position, particles_.radius);
-  refresh_spin();
   compute_forces_and_heat();
-}
-
-void Simulation::refresh_spin() {
-  const Particles& p = particles_;
-  spin_.resize(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) spin_[i] = spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt_);
 }
 
 void Simulation::restore_counters(double time, std::int64_t step, double drum_angle,
@@ -112,18 +105,15 @@ void Simulation::kick_and_drift(double h, double dt) {
 }
 
 // The second half kick; with heat on (dt_heat > 0), paper eq. 5 explicitly,
-// m_i c_i dT_i/dt = sum_j Q_ij, and the walls' counters get the same heat. Also the beads' spin
-// state for the next step's rolling friction.
+// m_i c_i dT_i/dt = sum_j Q_ij, and the walls' counters get the same heat.
 void Simulation::kick_and_conduct(double h, double dt_heat) {
   Particles& p = particles_;
   const std::size_t n = p.size();
-  spin_.resize(n);
 #pragma omp parallel for num_threads(threads_) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
     p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
     if (dt_heat > 0) p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
-    spin_[i] = spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt_);
   }
   if (dt_heat > 0)
     for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_[w] += dt_heat * wall_heat_rate_[w];
@@ -272,7 +262,8 @@ void Simulation::compute_forces_and_heat() {
     }
     // Rolling friction: each bead's summed magnitude along -omega, limited once.
     for (std::size_t i = row_begin; i < row_end; ++i)
-      if (own_roll[i] > 0) own_torque[i] += rolling_torque(own_roll[i], spin_[i]);
+      if (own_roll[i] > 0)
+        own_torque[i] += rolling_torque(own_roll[i], spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));
   }
   contacts_ = 0;
   wall_heat_rate_.fill(0);

@@ -56,12 +56,8 @@ public:
   // A bead whose centre has left the drum, or -1.
   std::ptrdiff_t escaped_bead() const;
 
-  // After changing velocities or temperatures from outside (tests, restarts): recompute the
-  // derived per-bead state and this step's forces.
-  void refresh() {
-    refresh_spin();
-    compute_forces_and_heat();
-  }
+  // After changing velocities or temperatures from outside (tests): recompute this step's forces.
+  void refresh() { compute_forces_and_heat(); }
 
   // Checkpoint access (state that is not in Particles).
   NeighborList& neighbors() { return neighbors_; }
@@ -69,17 +65,13 @@ public:
   void restore_counters(double time, std::int64_t step, double drum_angle,
                         const std::array<double, wall_part_count>& wall_heat);
   // Takes back a checkpointed state whole (the particles' arrays set by the caller first).
-  void restore_contacts(std::size_t contacts) {
-    contacts_ = contacts;
-    refresh_spin();
-  }
+  void restore_contacts(std::size_t contacts) { contacts_ = contacts; }
 
 private:
   void kick_and_drift(double h, double dt); // v += F/m h, omega += tau/I h; x += v dt; drum turns
   void refresh_neighbors();                 // rebuild when a bead moved half the skin
   void compute_forces_and_heat();           // gravity, bead-bead, bead-wall contacts; heat flows
   void kick_and_conduct(double h, double dt_heat); // v, omega += h ...; T += Q/(m c) dt_heat
-  void refresh_spin();                      // spin state from the angular velocities
 
   const Case& case_;
   int threads_;
@@ -96,7 +88,6 @@ private:
   std::array<double, wall_part_count> wall_heat_rate_{};  // W this step
   std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
   std::vector<std::vector<double>> thread_heat_;
-  std::vector<SpinState> spin_;     // per bead, for rolling friction
   std::vector<double> rolling_;     // per bead: summed rolling-torque magnitude this step
   std::vector<std::vector<double>> thread_rolling_;
   double time_ = 0;

@@ -68,3 +68,30 @@ TEST_CASE("a sliding sphere starts rolling at t* and decelerates at 5/7 mu_r g",
     }
   }
 }
+
+TEST_CASE("rolling friction from several contacts stops a spin without reversing it", "[verification][contact]") {
+  // A bead pressed by four held neighbours: four rolling torques along -omega. Limited once per
+  // bead, they bring omega to rest; limited per contact, k contacts would turn omega into (1-k) omega.
+  TestCaseSpec spec;
+  spec.count = 5;
+  spec.rolling_friction = 0.05;
+  spec.static_friction = 0; // no tangential spring: rolling friction alone acts on the spin
+  const Case c = test_case(spec);
+  Simulation sim(c, 1);
+  const double r = 0.0015, d = 2 * r - 2e-5, z = 0.021;
+  sim.place_beads({0, 0, 0, 0, 0}, {Vec3(0, 0, z), Vec3(d, 0, z), Vec3(-d, 0, z), Vec3(0, d, z), Vec3(0, -d, z)});
+  auto& p = sim.particles();
+  for (std::size_t i = 1; i < 5; ++i) p.inverse_mass[i] = p.inverse_inertia[i] = 0; // held
+  p.inverse_mass[0] = 0; // the centre bead may only spin
+  p.angular_velocity[0] = Vec3(0, 0, 1e-3);
+  sim.refresh();
+  double previous = p.angular_velocity[0].z();
+  for (int s = 0; s < 50; ++s) {
+    sim.step();
+    const double w = p.angular_velocity[0].z();
+    CHECK(w >= -1e-15);          // never spins backwards
+    CHECK(w <= previous + 1e-15); // never speeds up
+    previous = w;
+  }
+  CHECK(std::abs(previous) < 1e-12); // stopped
+}
