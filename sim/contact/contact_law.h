@@ -69,7 +69,7 @@ struct ContactForce {
 // One contact's force. `normal` points from j (or the wall) into i; `relative_velocity` is that of
 // i's surface relative to j's at the contact point; `tangential_overlap` is the contact's history
 // xi, updated in place: projected onto the tangent plane, advanced by v_t dt, and, when the
-// Coulomb cap |F_t| <= mu_s |F_n| is hit, reset to the spring that gives the capped force.
+// spring exceeds the Coulomb limit mu_s |F_n|, cut back to it.
 [[gnu::always_inline]] inline ContactForce hertz_mindlin(const ContactLaw& law, double overlap, const Vec3& normal,
                                   const Vec3& relative_velocity, Vec3& tangential_overlap, double dt,
                                   bool clip_attractive) {
@@ -89,13 +89,19 @@ struct ContactForce {
   }
   tangential_overlap += tangential_velocity * dt;
   const double st = law.tangential_stiffness * sqrt_overlap;
-  const Vec3 damping = -law.tangential_damping * quarter_overlap * tangential_velocity;
-  Vec3 ft = -st * tangential_overlap + damping;
+  // Coulomb: the spring alone is compared with mu_s |F_n| (LIGGGHTS's tangential history model).
+  // Sticking, the force is spring + damping; sliding, the spring is cut back to the limit and the
+  // force is the spring alone. (Storing the damping in the spring while sliding, as we first
+  // did, turns dissipation into a stored force that is released when the contact sticks again;
+  // with mu_s = 0.6 that made bead spins grow without bound.)
   const double cap = law.static_friction * std::abs(fn);
-  const double ft2 = ft.squaredNorm();
-  if (ft2 > cap * cap) {
-    ft *= cap / std::sqrt(ft2);
-    tangential_overlap = (damping - ft) * (1.0 / st); // sliding: spring + damping = capped force
+  const double spring2 = st * st * tangential_overlap.squaredNorm();
+  Vec3 ft;
+  if (spring2 > cap * cap) {
+    tangential_overlap *= cap / std::sqrt(spring2);
+    ft = -st * tangential_overlap;
+  } else {
+    ft = -st * tangential_overlap - law.tangential_damping * quarter_overlap * tangential_velocity;
   }
   return {fn * normal + ft, fn};
 }
