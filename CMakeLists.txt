@@ -16,7 +16,7 @@ option(TUMBLE_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS RenderingOpenGL2 RenderingCore IOImage RenderingAnnotation

@@ -12,9 +12,9 @@ target_link_libraries(tumble_log PUBLIC ${HDF5_C_LIBRARIES} PRIVATE tumble_warni
 
 # The DEM core: contact laws, walls, neighbour list, heat, the time step and the run driver.
 add_library(tumble_core STATIC core/pair_tables.cpp core/simulation.cpp core/insertion.cpp core/run.cpp core/checkpoint.cpp
-            neighbor/neighbor_list.cpp)
+            neighbor/neighbor_list.cpp common/thread_team.cpp)
 target_include_directories(tumble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tumble_core PUBLIC tumble_case tumble_log OpenMP::OpenMP_CXX PRIVATE tumble_warnings)
+target_link_libraries(tumble_core PUBLIC tumble_case tumble_log Threads::Threads PRIVATE tumble_warnings)
 # AVX2 + FMA (x86-64-v3, 2013 and later): measured faster; -fno-math-errno lets sqrt stay inline.
 target_compile_options(tumble_core PRIVATE -march=x86-64-v3 -fno-math-errno)
 

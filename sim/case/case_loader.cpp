@@ -425,6 +425,9 @@ Case parse_case(toml::table& root, const std::string& file) {
     for (const auto& p : c.populations) min_d = std::min(min_d, p.diameter_m);
     c.contact.neighbor_skin_m =
         r.positive("neighbor_skin_m", r.number_or("neighbor_skin_m", 0.2 * min_d));
+    c.contact.sort_interval_steps = r.integer_or("sort_interval_steps", 1000);
+    if (c.contact.sort_interval_steps < 0 || c.contact.sort_interval_steps > 1000000000)
+      r.fail("sort_interval_steps", "must be between 0 (never) and 1e9 steps");
     r.finish();
   }
   {

@@ -57,7 +57,9 @@ void print_case_report(std::ostream& out, const Case& c) {
       << g(c.heat.initial_temperature_k - kelvin_offset) << " C\n";
   out << "contact: attractive damped normal force "
       << (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept") << ", neighbour skin "
-      << g(c.contact.neighbor_skin_m) << " m\n";
+      << g(c.contact.neighbor_skin_m) << " m, beads re-sorted in cell order "
+      << (c.contact.sort_interval_steps > 0 ? "every " + std::to_string(c.contact.sort_interval_steps) + " steps" : std::string("never"))
+      << "\n";
   out << "log: " << name_of(log_modes, c.log.mode) << ", position precision "
       << g(c.log.position_precision_m) << " m, temperature precision "
       << g(c.log.temperature_precision_k) << " K, velocities "

@@ -18,6 +18,8 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
   r["duration"] = record_of_value(duration_s);
   r["contacts"] = record_of_value(static_cast<std::uint64_t>(sim.contact_count()));
   r["species"] = record_of(p.species);
+  r["bead_id"] = record_of(p.id);
+  r["next_sort_step"] = record_of_value(sim.next_sort_step());
   r["position"] = record_of(p.position);
   r["velocity"] = record_of(p.velocity);
   r["angular_velocity"] = record_of(p.angular_velocity);
@@ -31,6 +33,7 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
   r["nl_history"] = record_of(nl.tangential_overlap);
   r["nl_build_positions"] = record_of(nl.build_positions());
   r["nl_builds"] = record_of_value(static_cast<std::uint64_t>(nl.builds()));
+  r["nl_allowance"] = record_of(nl.allowances());
   return r;
 }
 
@@ -50,6 +53,16 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
   };
   if (record_as<std::int32_t>(r, "species", path) != p.species)
     throw InputError(path + ": the checkpoint's beads are not the case's (species differ)");
+  if (r.count("bead_id")) { // absent in checkpoints from before the beads were sorted: id order
+    auto id = record_as<std::uint32_t>(r, "bead_id", path);
+    std::vector<bool> seen(n, false);
+    for (auto b : id) {
+      if (b >= n || seen[b]) throw InputError(path + ": checkpoint bead ids are not a permutation of the beads");
+      seen[b] = true;
+    }
+    if (id.size() != n) throw InputError(path + ": checkpoint bead ids do not match the beads");
+    p.id = std::move(id);
+  }
   p.position = vec3s("position");
   p.velocity = vec3s("velocity");
   p.angular_velocity = vec3s("angular_velocity");
@@ -66,11 +79,13 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
   if (offsets.size() != n + 1 || offsets.back() != neighbors.size() || history.size() != neighbors.size())
     throw InputError(path + ": checkpoint neighbour list is inconsistent");
   sim.neighbors().restore(std::move(offsets), std::move(neighbors), std::move(history), vec3s("nl_build_positions"),
-                          record_value<std::uint64_t>(r, "nl_builds", path));
+                          record_value<std::uint64_t>(r, "nl_builds", path),
+                          r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{});
   const auto heat = record_value<std::array<double, wall_part_count>>(r, "wall_heat", path);
   sim.restore_counters(record_value<double>(r, "time", path), record_value<std::int64_t>(r, "step", path),
                        record_value<double>(r, "drum_angle", path), heat);
   sim.restore_contacts(record_value<std::uint64_t>(r, "contacts", path));
+  if (r.count("next_sort_step")) sim.restore_next_sort_step(record_value<std::int64_t>(r, "next_sort_step", path));
 }
 
 } // namespace tumble

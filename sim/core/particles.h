@@ -15,6 +15,9 @@ struct Particles {
   std::vector<double> heat_flow;         // W, sum of K_ij (T_j - T_i) this step
   std::vector<double> thermal_mass;      // m c, J/K
   std::vector<std::int32_t> species;     // population index
+  // The bead's number in the log (its place in every frame). The arrays are kept in spatial
+  // (cell) order for the contact loop's caches, so index i is not bead i once they are sorted.
+  std::vector<std::uint32_t> id;
 
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n) {
@@ -22,7 +25,32 @@ struct Particles {
     for (auto* v : {&radius, &mass, &inverse_mass, &inverse_inertia, &temperature, &heat_flow, &thermal_mass})
       v->assign(n, 0.0);
     species.assign(n, 0);
+    id.resize(n);
+    for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
   }
+
+  // Reorders every per-bead array: the bead at new index i is the one at old index order[i].
+  void permute(const std::vector<std::uint32_t>& order) {
+    for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) permute_one(*v, order);
+    for (auto* v : {&radius, &mass, &inverse_mass, &inverse_inertia, &temperature, &heat_flow, &thermal_mass})
+      permute_one(*v, order);
+    permute_one(species, order);
+    permute_one(id, order);
+  }
+
+  // Copies a per-bead array into bead-id order (the log's order).
+  template <class T> void in_id_order(const std::vector<T>& internal, std::vector<T>& out) const {
+    out.resize(internal.size());
+    for (std::size_t i = 0; i < internal.size(); ++i) out[id[i]] = internal[i];
+  }
+
+private:
+  template <class T> static void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+    std::vector<T> out(v.size());
+    for (std::size_t i = 0; i < order.size(); ++i) out[i] = v[order[i]];
+    v.swap(out);
+  }
+
 };
 
 } // namespace tumble

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <omp.h>
+#include <thread>
 #include <sstream>
 #include <unistd.h>
 
@@ -52,22 +52,33 @@ LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o)
   for (const auto& p : c.populations)
     h.species.push_back({p.name, p.name, c.material_of(p).name, c.material_of(p).density_kg_m3});
   const Particles& pa = sim.particles();
-  h.radius_m = pa.radius;
-  h.species_of = pa.species;
+  pa.in_id_order(pa.radius, h.radius_m);
+  pa.in_id_order(pa.species, h.species_of);
   return h;
 }
 
-FrameView frame_of(const Simulation& sim, double time, bool velocities) {
+// A frame in the log's order (bead id), gathered from the simulation's cell order; the view
+// points into `buffers`, which must outlive it.
+struct FrameBuffers {
+  std::vector<Vec3> position, velocity, angular_velocity;
+  std::vector<double> temperature;
+};
+
+FrameView frame_of(const Simulation& sim, double time, bool velocities, FrameBuffers& buffers) {
   const Particles& p = sim.particles();
   FrameView f;
   f.step = sim.step_count();
   f.time_s = time;
   f.drum_angle_rad = sim.drum_angle();
-  f.position = p.position.data()->data();
-  f.temperature_k = p.temperature.data();
+  p.in_id_order(p.position, buffers.position);
+  p.in_id_order(p.temperature, buffers.temperature);
+  f.position = buffers.position.data()->data();
+  f.temperature_k = buffers.temperature.data();
   if (velocities) {
-    f.velocity = p.velocity.data()->data();
-    f.angular_velocity = p.angular_velocity.data()->data();
+    p.in_id_order(p.velocity, buffers.velocity);
+    p.in_id_order(p.angular_velocity, buffers.angular_velocity);
+    f.velocity = buffers.velocity.data()->data();
+    f.angular_velocity = buffers.angular_velocity.data()->data();
   }
   f.kinetic_energy_j = sim.kinetic_energy();
   f.mean_temperature_k = sim.mean_temperature();
@@ -79,7 +90,9 @@ FrameView frame_of(const Simulation& sim, double time, bool velocities) {
 
 void check_inside(const Case& c, const Simulation& sim) {
   if (const auto b = sim.escaped_bead(); b >= 0) {
-    const Vec3& x = sim.particles().position[static_cast<std::size_t>(b)];
+    const Particles& p = sim.particles();
+    const auto at = static_cast<std::size_t>(std::find(p.id.begin(), p.id.end(), static_cast<std::uint32_t>(b)) - p.id.begin());
+    const Vec3& x = p.position[at];
     std::ostringstream s;
     s << c.source_path << ": bead " << b << " left the drum at t = " << sim.time() << " s (position " << x.x()
       << ", " << x.y() << ", " << x.z() << " m); the run is stopped (time step too large for the case?)";
@@ -136,6 +149,7 @@ int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOpt
     last_checkpoint_wall = Clock::now();
   };
   const auto run_start = Clock::now();
+  FrameBuffers frame_buffers;
   Progress progress(o.quiet, "tumbling", duration);
   progress.start(first_step);
   double worst_residual = 0;
@@ -153,7 +167,7 @@ int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOpt
     }
     if (sim.step_count() % frame_steps == 0 || sim.step_count() == total_steps) {
       const double t = static_cast<double>(sim.step_count()) * dt;
-      log.append(LogGroup::run, frame_of(sim, t, c.log.write_velocities));
+      log.append(LogGroup::run, frame_of(sim, t, c.log.write_velocities, frame_buffers));
       check_inside(c, sim);
       double given = 0;
       for (double q : sim.wall_heat()) given += std::abs(q);
@@ -227,12 +241,13 @@ void cut_log_back(const std::string& path, std::size_t frames, const std::string
 } // namespace
 
 int run_case(const Case& c, const RunOptions& o) {
-  const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   Simulation sim(c, threads);
   const double dt = sim.time_step();
   const double duration = o.duration_s >= 0 ? o.duration_s : c.time.duration_s;
 
   sim.insert_beads();
+  FrameBuffers frame_buffers;
   LogWriter log = LogWriter::create(o.log_path, make_header(c, sim, o), o.overwrite);
   remove_checkpoints(o.log_path); // a new run: no checkpoint of an older one may stay beside it
   stop_signal = 0;
@@ -256,12 +271,12 @@ int run_case(const Case& c, const RunOptions& o) {
     const double threshold = c.settling.kinetic_energy_per_bead_j * static_cast<double>(sim.particles().size());
     Progress progress(o.quiet, "settling", c.settling.max_time_s);
     progress.start(0);
-    log.append(LogGroup::settling, frame_of(sim, 0.0, false));
+    log.append(LogGroup::settling, frame_of(sim, 0.0, false, frame_buffers));
     while (true) {
       sim.step();
       if (stop_signal) return interrupted("settling");
       if (sim.step_count() % settle_frame_steps == 0) {
-        log.append(LogGroup::settling, frame_of(sim, sim.time(), false));
+        log.append(LogGroup::settling, frame_of(sim, sim.time(), false, frame_buffers));
         check_inside(c, sim);
       }
       progress.update(sim.time(), sim.step_count());
@@ -273,7 +288,7 @@ int run_case(const Case& c, const RunOptions& o) {
       if (sim.time() > fall_time && sim.step_count() % 50 == 0 && sim.kinetic_energy() < threshold) break;
     }
     progress.finish();
-    log.append(LogGroup::settling, frame_of(sim, sim.time(), false));
+    log.append(LogGroup::settling, frame_of(sim, sim.time(), false, frame_buffers));
     check_inside(c, sim);
   }
   const double settle_wall = seconds_since(wall_start);
@@ -283,7 +298,7 @@ int run_case(const Case& c, const RunOptions& o) {
   sim.restore_counters(0.0, 0, 0.0, {});
   sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
   sim.set_heat(c.heat.enabled);
-  log.append(LogGroup::run, frame_of(sim, 0.0, c.log.write_velocities));
+  log.append(LogGroup::run, frame_of(sim, 0.0, c.log.write_velocities, frame_buffers));
   std::fprintf(stderr, "tumble-sim: settled in %lld steps (%.1f s wall)\n", static_cast<long long>(settle_steps), settle_wall);
   return tumble_and_heat(c, sim, log, o, duration);
 }

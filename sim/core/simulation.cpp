@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <omp.h>
 
 #include "case/derived.h"
 #include "heat/conductance.h"
@@ -13,7 +12,8 @@
 namespace tumble {
 
 Simulation::Simulation(const Case& c, int threads)
-    : case_(c), threads_(std::max(1, threads)), dt_(derive(c).time_step_s), tables_(make_pair_tables(c)) {
+    : case_(c), threads_(std::max(1, threads)), team_(threads_), dt_(derive(c).time_step_s),
+      tables_(make_pair_tables(c)), sort_interval_(c.contact.sort_interval_steps) {
   drum_.radius = c.drum.inner_diameter_m / 2;
   drum_.depth = c.drum.depth_m;
   drum_.baffle_count = c.drum.baffle_count;
@@ -28,8 +28,10 @@ Simulation::Simulation(const Case& c, int threads)
   gravity_ = Vec3(0, -c.gravity_m_s2, 0);
   double max_d = 0;
   for (const auto& p : c.populations) max_d = std::max(max_d, p.diameter_m);
-  neighbors_.configure(Vec3(-drum_.radius, -drum_.radius, 0), Vec3(drum_.radius, drum_.radius, drum_.depth),
-                       max_d, c.contact.neighbor_skin_m, threads_);
+  neighbors_.configure(max_d, c.contact.neighbor_skin_m, &team_);
+  member_heat_rate_.resize(threads_);
+  member_contacts_.resize(threads_);
+  member_excess_.resize(threads_);
   thread_force_.resize(threads_ - 1);
   thread_torque_.resize(threads_ - 1);
   thread_heat_.resize(threads_ - 1);
@@ -64,12 +66,14 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
   }
   neighbors_.row_offset.clear();
   neighbors_.build(particles_.position, particles_.radius);
+  next_sort_step_ = 0; // the first rebuild sorts
   compute_forces_and_heat();
 }
 
 void Simulation::restore_counters(double time, std::int64_t step, double drum_angle,
                                   const std::array<double, wall_part_count>& wall_heat) {
   time_ = time, step_ = step, drum_angle_ = drum_angle, wall_heat_ = wall_heat;
+  next_sort_step_ = step; // the next build re-sorts (a checkpoint restores its own schedule after this)
 }
 
 // ---- the time step -----------------------------------------------------------------------------
@@ -84,24 +88,71 @@ void Simulation::step() {
   ++step_;
 }
 
-// v += F/m h, omega += tau/I h, then x += v dt, noting whether a bead has moved half the
-// neighbour skin since the list was built: one pass over the beads.
+// v += F/m h, omega += tau/I h, then x += v dt, noting each thread's two largest excesses
+// e_i = |x_i - x_i(build)| - a_i over the beads' allowances a_i: one pass over the beads.
 void Simulation::kick_and_drift(double h, double dt) {
   Particles& p = particles_;
   const std::size_t n = p.size();
   const std::vector<Vec3>& built = neighbors_.build_positions();
-  const double limit = 0.25 * case_.contact.neighbor_skin_m * case_.contact.neighbor_skin_m;
-  const bool built_for_these = built.size() == n;
-  int moved = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(| : moved)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
-    p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
-    p.position[i] += dt * p.velocity[i];
-    if (built_for_these && !moved && (p.position[i] - built[i]).squaredNorm() > limit) moved = 1;
-  }
+  const std::vector<double>& allowance = neighbors_.allowances();
+  const bool built_for_these = built.size() == n, uniform = allowance.size() != n;
+  const double base = neighbors_.base_allowance();
+  team_.run([&](int m) {
+    const std::size_t begin = ThreadTeam::block_begin(n, m, threads_), end = ThreadTeam::block_begin(n, m + 1, threads_);
+    // A bead within half its allowance has e <= -a/2 <= -base/2: counted as -base/2 without a root.
+    double first = -base / 2, second = -base / 2;
+    for (std::size_t i = begin; i < end; ++i) {
+      p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
+      p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
+      p.position[i] += dt * p.velocity[i];
+      if (built_for_these) {
+        const double d2 = (p.position[i] - built[i]).squaredNorm(), a = uniform ? base : allowance[i];
+        if (d2 <= 0.25 * a * a) continue;
+        const double e = std::sqrt(d2) - a;
+        if (e > second) {
+          if (e > first) second = first, first = e;
+          else second = e;
+        }
+      }
+    }
+    member_excess_[static_cast<std::size_t>(m)] = {first, second};
+  });
   drum_angle_ += drum_speed_ * dt;
-  rebuild_due_ = !built_for_these || moved != 0;
+  rebuild_due_ = !built_for_these || skin_may_be_closed();
+}
+
+// A pair that is not in the list was at least R_i + R_j + a_i + a_j apart at the build; it can
+// touch only once |d_i| + |d_j| > a_i + a_j, i.e. e_i + e_j > 0: the list holds while the two
+// largest excesses sum to at most zero.
+bool Simulation::skin_may_be_closed() const {
+  double first = -HUGE_VAL, second = -HUGE_VAL;
+  for (const auto& d : member_excess_)
+    for (double e : d) {
+      if (e > first) second = first, first = e;
+      else if (e > second) second = e;
+    }
+  return first + second > 0;
+}
+
+// design.md, neighbour list: the allowances of the next build. Beads up to the 99th percentile
+// of speed, v_99, get a = skin/2; a faster bead gets a = (skin/2) v / v_99 (capped), so that it
+// is expected to use up its allowance no sooner than the bulk uses up skin/2.
+void Simulation::neighbor_allowances(std::vector<double>& allowance) {
+  const Particles& p = particles_;
+  const std::size_t n = p.size();
+  const double base = neighbors_.base_allowance(), cap = neighbors_.max_allowance();
+  allowance.assign(n, base);
+  if (n < 100 || cap <= base) return;
+  speed_scratch_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) speed_scratch_[i] = p.velocity[i].squaredNorm();
+  const std::size_t k = n - n / 100;
+  std::nth_element(speed_scratch_.begin(), speed_scratch_.begin() + static_cast<std::ptrdiff_t>(k), speed_scratch_.end());
+  const double v_ref = std::sqrt(speed_scratch_[k]);
+  if (!(v_ref > 0)) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v2 = p.velocity[i].squaredNorm();
+    if (v2 > v_ref * v_ref) allowance[i] = std::min(cap, base * std::sqrt(v2) / v_ref);
+  }
 }
 
 // The second half kick; with heat on (dt_heat > 0), paper eq. 5 explicitly,
@@ -109,18 +160,47 @@ void Simulation::kick_and_drift(double h, double dt) {
 void Simulation::kick_and_conduct(double h, double dt_heat) {
   Particles& p = particles_;
   const std::size_t n = p.size();
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
-    p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
-    if (dt_heat > 0) p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
-  }
+  team_.run([&](int m) {
+    const std::size_t begin = ThreadTeam::block_begin(n, m, threads_), end = ThreadTeam::block_begin(n, m + 1, threads_);
+    for (std::size_t i = begin; i < end; ++i) {
+      p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
+      p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
+      if (dt_heat > 0) p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
+    }
+  });
   if (dt_heat > 0)
     for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_[w] += dt_heat * wall_heat_rate_[w];
 }
 
 void Simulation::refresh_neighbors() {
-  if (rebuild_due_) neighbors_.build(particles_.position, particles_.radius);
+  if (rebuild_due_) refresh_neighbors_now();
+}
+
+// A build; the first at or after next_sort_step_ puts the beads in cell order before it (LAMMPS's
+// atom_modify sort): neighbours then lie close in memory, and the mixing bed does not scatter them.
+void Simulation::refresh_neighbors_now() {
+  if (sort_interval_ > 0 && step_ >= next_sort_step_) {
+    sort_beads();
+    return;
+  }
+  neighbor_allowances(allowance_scratch_);
+  neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
+}
+
+void Simulation::sort_beads() {
+  const std::vector<std::uint32_t> order = neighbors_.spatial_order(particles_.position);
+  const std::size_t n = order.size(), slots = static_cast<std::size_t>(wall_slots_);
+  std::vector<std::uint32_t> new_of_old(n);
+  for (std::size_t i = 0; i < n; ++i) new_of_old[order[i]] = static_cast<std::uint32_t>(i);
+  particles_.permute(order);
+  std::vector<Vec3> springs(wall_history_.size());
+  for (std::size_t i = 0; i < n; ++i)
+    std::copy_n(&wall_history_[order[i] * slots], slots, &springs[i * slots]);
+  wall_history_.swap(springs);
+  neighbors_.renumber(new_of_old);
+  neighbor_allowances(allowance_scratch_);
+  neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
+  next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_);
 }
 
 void Simulation::compute_forces_and_heat() {
@@ -132,15 +212,13 @@ void Simulation::compute_forces_and_heat() {
   const double dt = dt_, omega_d = drum_speed_;
   const BaffleDirections baffles(drum_, drum_angle_);
   const NeighborList& nl = neighbors_;
-  std::vector<std::array<double, wall_part_count>> rates(threads_);
-  std::vector<std::size_t> contact_counts(threads_, 0);
+  std::vector<std::array<double, wall_part_count>>& rates = member_heat_rate_;
+  std::vector<std::size_t>& contact_counts = member_contacts_;
 
   // Each thread adds into the particles' arrays for the beads of its own rows, and into its own
   // "foreign" arrays for beads beyond them (j > i, so only later rows); the foreign arrays are
   // summed into the owners' after the loop, in thread order.
-#pragma omp parallel num_threads(threads_)
-  {
-    const int t = omp_get_thread_num();
+  team_.run([&](int t) {
     const std::size_t row_begin = nl.thread_row[t], row_end = nl.thread_row[t + 1];
     Vec3* const own_force = p.force.data();
     Vec3* const own_torque = p.torque.data();
@@ -251,7 +329,7 @@ void Simulation::compute_forces_and_heat() {
     contact_counts[t] = contacts;
 
     // Sum the earlier threads' foreign arrays into this thread's beads, in thread order.
-#pragma omp barrier
+    team_.barrier();
     for (int u = 0; u < t; ++u) {
       for (std::size_t i = row_begin; i < row_end; ++i) {
         own_force[i] += thread_force_[u][i];
@@ -264,7 +342,7 @@ void Simulation::compute_forces_and_heat() {
     for (std::size_t i = row_begin; i < row_end; ++i)
       if (own_roll[i] > 0)
         own_torque[i] += rolling_torque(own_roll[i], spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));
-  }
+  });
   contacts_ = 0;
   wall_heat_rate_.fill(0);
   for (int t = 0; t < threads_; ++t) {
@@ -308,7 +386,7 @@ double Simulation::energy_residual() const {
 std::ptrdiff_t Simulation::escaped_bead() const {
   const Particles& p = particles_;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (!inside_drum(drum_, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(i);
+    if (!inside_drum(drum_, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(p.id[i]);
   return -1;
 }
 

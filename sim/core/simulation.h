@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "case/case.h"
+#include "common/thread_team.h"
 #include "contact/contact_law.h"
 #include "core/pair_tables.h"
 #include "core/particles.h"
@@ -53,7 +54,7 @@ public:
   double energy_residual() const;
   double bed_heat_content() const; // sum m c (T - T0), J
 
-  // A bead whose centre has left the drum, or -1.
+  // The id (log number) of a bead whose centre has left the drum, or -1.
   std::ptrdiff_t escaped_bead() const;
 
   // After changing velocities or temperatures from outside (tests): recompute this step's forces.
@@ -66,15 +67,25 @@ public:
                         const std::array<double, wall_part_count>& wall_heat);
   // Takes back a checkpointed state whole (the particles' arrays set by the caller first).
   void restore_contacts(std::size_t contacts) { contacts_ = contacts; }
+  // The step at or after which the next neighbour build first re-sorts the beads in cell order.
+  std::int64_t next_sort_step() const { return next_sort_step_; }
+  void restore_next_sort_step(std::int64_t step) { next_sort_step_ = step; }
+  // Puts the beads in cell order now (every per-bead array, the wall springs and the contact
+  // history go with them) and rebuilds the neighbour list.
+  void sort_beads();
 
 private:
   void kick_and_drift(double h, double dt); // v += F/m h, omega += tau/I h; x += v dt; drum turns
-  void refresh_neighbors();                 // rebuild when a bead moved half the skin
+  void refresh_neighbors();                 // rebuild (and re-sort) when two beads may have closed the skin
+  void refresh_neighbors_now();
+  bool skin_may_be_closed() const;
+  void neighbor_allowances(std::vector<double>& allowance);
   void compute_forces_and_heat();           // gravity, bead-bead, bead-wall contacts; heat flows
   void kick_and_conduct(double h, double dt_heat); // v, omega += h ...; T += Q/(m c) dt_heat
 
   const Case& case_;
   int threads_;
+  ThreadTeam team_;
   double dt_;
   DrumShape drum_;
   PairTables tables_;
@@ -90,6 +101,12 @@ private:
   std::vector<std::vector<double>> thread_heat_;
   std::vector<double> rolling_;     // per bead: summed rolling-torque magnitude this step
   std::vector<std::vector<double>> thread_rolling_;
+  std::vector<std::array<double, wall_part_count>> member_heat_rate_; // per thread, this step
+  std::vector<std::size_t> member_contacts_;
+  std::vector<std::array<double, 2>> member_excess_; // per thread: the two largest |x - x_build| - a
+  std::vector<double> allowance_scratch_, speed_scratch_;
+  std::int64_t sort_interval_;
+  std::int64_t next_sort_step_ = 0;
   double time_ = 0;
   std::int64_t step_ = 0;
   double drum_angle_ = 0;

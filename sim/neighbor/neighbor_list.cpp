@@ -2,143 +2,238 @@
 
 #include <algorithm>
 #include <cmath>
-#include <omp.h>
 
 namespace tumble {
 
-void NeighborList::configure(const Vec3& lower, const Vec3& upper, double max_diameter, double skin,
-                             int threads) {
-  (void)lower, (void)upper;
+void NeighborList::configure(double max_diameter, double skin, ThreadTeam* team) {
   skin_ = skin;
   min_cell_size_ = max_diameter + skin;
-  threads_ = std::max(1, threads);
+  max_radius_ = max_diameter / 2;
+  team_ = team;
   builds_ = 0;
   position_at_build_.clear();
 }
 
 int NeighborList::cell_of(const Vec3& p, int axis) const {
-  const double width = cell_size_;
-  const int c = static_cast<int>(std::floor((p[axis] - lower_[axis]) / width));
+  const int c = static_cast<int>(std::floor((p[axis] - lower_[axis]) / cell_size_));
   return std::clamp(c, 0, dims_[axis] - 1);
 }
 
-bool NeighborList::needs_rebuild(const std::vector<Vec3>& position) const {
-  if (position_at_build_.size() != position.size()) return true;
-  const double limit = 0.25 * skin_ * skin_; // (skin/2)^2
-  const std::size_t n = position.size();
-  int moved = 0;
-#pragma omp parallel for num_threads(threads_) reduction(| : moved) schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
-    if ((position[i] - position_at_build_[i]).squaredNorm() > limit) moved = 1;
-  return moved != 0;
+std::uint32_t NeighborList::cell_index(const Vec3& p) const {
+  return static_cast<std::uint32_t>((cell_of(p, 2) * dims_[1] + cell_of(p, 1)) * dims_[0] + cell_of(p, 0));
 }
 
-void NeighborList::build(const std::vector<Vec3>& position, const std::vector<double>& radius) {
+// Cells over the beads' bounding box (not the drum's: a huge test drum must not cost memory),
+// widened when that would make more cells than a few per bead.
+void NeighborList::make_grid(const std::vector<Vec3>& position) {
   const std::size_t n = position.size();
-  // Cells over the beads' bounding box (not the drum's: a huge test drum must not cost memory),
-  // widened when that would make more cells than a few per bead.
-  {
-    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-    for (const auto& p : position) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    if (n == 0) lo = hi = Vec3::Zero();
-    lower_ = lo;
-    cell_size_ = min_cell_size_;
-    while (true) {
-      std::size_t cells = 1;
-      for (int a = 0; a < 3; ++a) {
-        dims_[a] = std::max(1, static_cast<int>(std::floor((hi[a] - lo[a]) / cell_size_)) + 1);
-        cells *= static_cast<std::size_t>(dims_[a]);
-      }
-      if (cells <= 8 * n + 64) break;
-      cell_size_ *= 1.25;
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const auto& p : position) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (n == 0) lo = hi = Vec3::Zero();
+  lower_ = lo;
+  cell_size_ = min_cell_size_;
+  while (true) {
+    std::size_t cells = 1;
+    for (int a = 0; a < 3; ++a) {
+      dims_[a] = std::max(1, static_cast<int>(std::floor((hi[a] - lo[a]) / cell_size_)) + 1);
+      cells *= static_cast<std::size_t>(dims_[a]);
     }
+    if (cells <= 8 * n + 64) break;
+    cell_size_ *= 1.25;
   }
+  // Counting sort of the beads into cells (stable: a cell's beads in index order).
   const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
-  // Counting sort of beads into cells.
-  std::vector<std::uint32_t> cell(n);
+  bead_cell_.resize(n);
   cell_start_.assign(cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& p = position[i];
-    cell[i] = static_cast<std::uint32_t>((cell_of(p, 2) * dims_[1] + cell_of(p, 1)) * dims_[0] + cell_of(p, 0));
-    ++cell_start_[cell[i] + 1];
+    bead_cell_[i] = cell_index(position[i]);
+    ++cell_start_[bead_cell_[i] + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_beads_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_beads_[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  std::vector<std::uint32_t>& fill = next_neighbor_; // scratch, rebuilt below
+  fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cell_beads_[fill[bead_cell_[i]]++] = static_cast<std::uint32_t>(i);
+}
 
-  // Rows in contiguous per-thread blocks of beads, so the result does not depend on scheduling.
-  thread_entries_.resize(threads_);
-  thread_row_counts_.resize(threads_);
-#pragma omp parallel num_threads(threads_)
-  {
-    const int t = omp_get_thread_num();
-    const std::size_t begin = n * t / threads_, end = n * (t + 1) / threads_;
-    auto& entries = thread_entries_[t];
-    auto& counts = thread_row_counts_[t];
+// The wide search spans two cells each way: a pair's reach R_i + R_j + a_i + a_j must stay
+// within 2 cells, R_i + R_j <= max diameter and a_j >= skin/2; and at most 8 times skin/2.
+double NeighborList::max_allowance() const {
+  return std::max(base_allowance(), std::min(8 * base_allowance(), 2 * min_cell_size_ - 2 * max_radius_ - base_allowance()));
+}
+
+// Every pair with a wide bead, as (row, partner) = (lower index, higher), each once.
+void NeighborList::find_wide_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius) {
+  const std::size_t n = position.size();
+  wide_pairs_.clear();
+  for (const std::uint32_t w : wide_beads_) {
+    const Vec3& p = position[w];
+    const double reach_w = radius[w] + allowance_[w];
+    const int cx = cell_of(p, 0), cy = cell_of(p, 1), cz = cell_of(p, 2);
+    for (int z = std::max(0, cz - 2); z <= std::min(dims_[2] - 1, cz + 2); ++z)
+      for (int y = std::max(0, cy - 2); y <= std::min(dims_[1] - 1, cy + 2); ++y) {
+        const std::size_t row = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0];
+        const std::size_t c0 = row + static_cast<std::size_t>(std::max(0, cx - 2));
+        const std::size_t c1 = row + static_cast<std::size_t>(std::min(dims_[0] - 1, cx + 2));
+        for (std::uint32_t k = cell_start_[c0]; k < cell_start_[c1 + 1]; ++k) {
+          const std::uint32_t j = cell_beads_[k];
+          if (j == w || (wide_[j] && j < w)) continue; // a pair of two wide beads: from the lower one
+          const double cutoff = reach_w + radius[j] + allowance_[j];
+          if ((p - position[j]).squaredNorm() < cutoff * cutoff) wide_pairs_.emplace_back(std::min(w, j), std::max(w, j));
+        }
+      }
+  }
+  std::sort(wide_pairs_.begin(), wide_pairs_.end());
+  wide_row_start_.assign(n + 1, 0);
+  for (const auto& e : wide_pairs_) ++wide_row_start_[e.first + 1];
+  for (std::size_t i = 0; i < n; ++i) wide_row_start_[i + 1] += wide_row_start_[i];
+}
+
+std::vector<std::uint32_t> NeighborList::spatial_order(const std::vector<Vec3>& position) {
+  make_grid(position);
+  return cell_beads_;
+}
+
+void NeighborList::renumber(const std::vector<std::uint32_t>& new_of_old) {
+  const std::size_t n = new_of_old.size();
+  const bool have_list = row_offset.size() == n + 1;
+  next_offset_.assign(n + 1, 0);
+  auto live = [](const Vec3& h) { return h.x() != 0 || h.y() != 0 || h.z() != 0; };
+  if (have_list)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k)
+        if (live(tangential_overlap[k])) ++next_offset_[std::min(new_of_old[i], new_of_old[neighbor[k]]) + 1];
+  for (std::size_t i = 0; i < n; ++i) next_offset_[i + 1] += next_offset_[i];
+  next_neighbor_.resize(next_offset_[n]);
+  next_history_.resize(next_offset_[n]);
+  if (have_list) {
+    std::vector<std::size_t> at(next_offset_.begin(), next_offset_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k) {
+        if (!live(tangential_overlap[k])) continue;
+        const std::uint32_t a = new_of_old[i], b = new_of_old[neighbor[k]];
+        // The history is i's surface displacement relative to j's: it changes sign with the roles.
+        const std::size_t slot = at[std::min(a, b)]++;
+        next_neighbor_[slot] = std::max(a, b);
+        next_history_[slot] = a < b ? tangential_overlap[k] : Vec3(-tangential_overlap[k]);
+      }
+  }
+  // Rows sorted by partner, as build() expects (rows hold a few contacts: insertion sort).
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = next_offset_[i] + 1; k < next_offset_[i + 1]; ++k)
+      for (std::size_t m = k; m > next_offset_[i] && next_neighbor_[m - 1] > next_neighbor_[m]; --m) {
+        std::swap(next_neighbor_[m - 1], next_neighbor_[m]);
+        std::swap(next_history_[m - 1], next_history_[m]);
+      }
+  row_offset.swap(next_offset_);
+  neighbor.swap(next_neighbor_);
+  tangential_overlap.swap(next_history_);
+  position_at_build_.clear();
+}
+
+void NeighborList::build(const std::vector<Vec3>& position, const std::vector<double>& radius,
+                         const std::vector<double>& allowance) {
+  const std::size_t n = position.size();
+  make_grid(position);
+  const double base = base_allowance();
+  if (allowance.size() == n) allowance_ = allowance; else allowance_.assign(n, base);
+  wide_.assign(n, 0);
+  wide_beads_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (allowance_[i] > base) wide_[i] = 1, wide_beads_.push_back(static_cast<std::uint32_t>(i));
+  find_wide_pairs(position, radius);
+  const int team = members();
+  thread_entries_.resize(team);
+  thread_row_counts_.resize(team);
+  const bool have_old = row_offset.size() == n + 1;
+  next_offset_.resize(n + 1);
+
+  auto task = [&](int m) {
+    // Rows in contiguous blocks of beads, so the result does not depend on scheduling. The 27
+    // cells are visited in increasing index: for beads in cell order the row comes out sorted.
+    const std::size_t begin = ThreadTeam::block_begin(n, m, team), end = ThreadTeam::block_begin(n, m + 1, team);
+    auto& entries = thread_entries_[m];
+    auto& counts = thread_row_counts_[m];
     entries.clear();
     counts.assign(end - begin, 0);
+    const Vec3* const x = position.data();
+    const double* const r = radius.data();
+    const std::uint32_t* const beads = cell_beads_.data();
+    const std::uint32_t* const start = cell_start_.data();
+    const std::uint8_t* const wide = wide_.data();
     for (std::size_t i = begin; i < end; ++i) {
-      const Vec3& p = position[i];
+      const Vec3 p = x[i];
+      const double reach_i = r[i] + skin_; // R_i + R_j + a_i + a_j with a = skin/2 for both
       const int cx = cell_of(p, 0), cy = cell_of(p, 1), cz = cell_of(p, 2);
       const std::size_t row_start = entries.size();
+      bool sorted = true;
+      const std::size_t wide_begin = wide_row_start_[i], wide_end = wide_row_start_[i + 1];
+      if (wide[i]) { // a wide bead's row is all wide pairs
+        for (std::size_t e = wide_begin; e < wide_end; ++e) entries.push_back(wide_pairs_[e].second);
+        counts[i - begin] = static_cast<std::uint32_t>(wide_end - wide_begin);
+        continue;
+      }
       for (int z = std::max(0, cz - 1); z <= std::min(dims_[2] - 1, cz + 1); ++z)
-        for (int y = std::max(0, cy - 1); y <= std::min(dims_[1] - 1, cy + 1); ++y)
-          for (int x = std::max(0, cx - 1); x <= std::min(dims_[0] - 1, cx + 1); ++x) {
-            const std::size_t c = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0] + x;
-            for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-              const std::uint32_t j = cell_beads_[k];
-              if (j <= i) continue;
-              const double cutoff = radius[i] + radius[j] + skin_;
-              if ((p - position[j]).squaredNorm() < cutoff * cutoff) entries.push_back(j);
+        for (int y = std::max(0, cy - 1); y <= std::min(dims_[1] - 1, cy + 1); ++y) {
+          const std::size_t row = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0];
+          const std::size_t c0 = row + static_cast<std::size_t>(std::max(0, cx - 1));
+          const std::size_t c1 = row + static_cast<std::size_t>(std::min(dims_[0] - 1, cx + 1));
+          for (std::uint32_t k = start[c0]; k < start[c1 + 1]; ++k) { // three adjacent cells
+            const std::uint32_t j = beads[k];
+            if (j <= i || wide[j]) continue;
+            const double cutoff = reach_i + r[j];
+            if ((p - x[j]).squaredNorm() < cutoff * cutoff) {
+              if (entries.size() > row_start && entries.back() > j) sorted = false;
+              entries.push_back(j);
             }
           }
-      std::sort(entries.begin() + static_cast<std::ptrdiff_t>(row_start), entries.end());
+        }
+      for (std::size_t e = wide_begin; e < wide_end; ++e) entries.push_back(wide_pairs_[e].second), sorted = false;
+      if (!sorted) std::sort(entries.begin() + static_cast<std::ptrdiff_t>(row_start), entries.end());
       counts[i - begin] = static_cast<std::uint32_t>(entries.size() - row_start);
     }
-  }
-
-  // New CSR, then carry history over from the old list by merging sorted rows.
-  std::vector<std::size_t> new_offset(n + 1, 0);
-  {
-    std::size_t i = 0;
-    for (int t = 0; t < threads_; ++t)
-      for (auto c : thread_row_counts_[t]) new_offset[i + 1] = new_offset[i] + c, ++i;
-  }
-  std::vector<std::uint32_t> new_neighbor(new_offset[n]);
-  {
-    std::size_t at = 0;
-    for (int t = 0; t < threads_; ++t) {
-      std::copy(thread_entries_[t].begin(), thread_entries_[t].end(), new_neighbor.begin() + static_cast<std::ptrdiff_t>(at));
-      at += thread_entries_[t].size();
+    if (team_) team_->barrier();
+    if (m == 0) { // the new CSR offsets
+      std::size_t i = 0;
+      next_offset_[0] = 0;
+      for (int t = 0; t < team; ++t)
+        for (auto c : thread_row_counts_[t]) next_offset_[i + 1] = next_offset_[i] + c, ++i;
+      next_neighbor_.resize(next_offset_[n]);
+      next_history_.resize(next_offset_[n]);
     }
-  }
-  std::vector<Vec3> new_history(new_neighbor.size(), Vec3::Zero());
-  if (row_offset.size() == n + 1) {
-#pragma omp parallel for num_threads(threads_) schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      std::size_t a = row_offset[i], b = new_offset[i];
-      const std::size_t a_end = row_offset[i + 1], b_end = new_offset[i + 1];
-      while (a < a_end && b < b_end) {
-        if (neighbor[a] < new_neighbor[b]) ++a;
-        else if (neighbor[a] > new_neighbor[b]) ++b;
-        else new_history[b++] = tangential_overlap[a++];
+    if (team_) team_->barrier();
+    // This block's entries, and the history carried over from the old list by merging sorted rows.
+    std::copy(entries.begin(), entries.end(), next_neighbor_.begin() + static_cast<std::ptrdiff_t>(next_offset_[begin]));
+    for (std::size_t i = begin; i < end; ++i) {
+      std::size_t b = next_offset_[i];
+      const std::size_t b_end = next_offset_[i + 1];
+      if (have_old) {
+        std::size_t a = row_offset[i];
+        const std::size_t a_end = row_offset[i + 1];
+        while (a < a_end && b < b_end) {
+          if (neighbor[a] < next_neighbor_[b]) ++a;
+          else if (neighbor[a] > next_neighbor_[b]) next_history_[b++] = Vec3::Zero();
+          else next_history_[b++] = tangential_overlap[a++];
+        }
       }
+      for (; b < b_end; ++b) next_history_[b] = Vec3::Zero();
     }
-  }
-  row_offset = std::move(new_offset);
-  neighbor = std::move(new_neighbor);
-  tangential_overlap = std::move(new_history);
+  };
+  if (team_) team_->run(task); else task(0);
 
+  row_offset.swap(next_offset_);
+  neighbor.swap(next_neighbor_);
+  tangential_overlap.swap(next_history_);
   balance_threads();
   position_at_build_ = position;
   ++builds_;
+  if (wide_beads_.empty()) allowance_.clear(); // uniform: skin/2 for all
 }
 
 void NeighborList::restore(std::vector<std::size_t> offsets, std::vector<std::uint32_t> neighbors,
-                           std::vector<Vec3> history, std::vector<Vec3> build_positions, std::size_t builds) {
+                           std::vector<Vec3> history, std::vector<Vec3> build_positions, std::size_t builds,
+                           std::vector<double> allowances) {
+  allowance_ = std::move(allowances);
   row_offset = std::move(offsets);
   neighbor = std::move(neighbors);
   tangential_overlap = std::move(history);
@@ -149,12 +244,13 @@ void NeighborList::restore(std::vector<std::size_t> offsets, std::vector<std::ui
 
 // Balance the force loop: split rows so that each thread gets as many entries + beads.
 void NeighborList::balance_threads() {
+  const int team = members();
   const std::size_t n = row_offset.empty() ? 0 : row_offset.size() - 1;
-  thread_row.assign(threads_ + 1, n);
+  thread_row.assign(team + 1, n);
   thread_row[0] = 0;
   const double total = static_cast<double>(neighbor.size() + n);
-  for (int t = 1; t < threads_; ++t) {
-    const double target = total * t / threads_;
+  for (int t = 1; t < team; ++t) {
+    const double target = total * t / team;
     std::size_t lo = 0, hi = n;
     while (lo < hi) { // first row whose cumulative work reaches the target
       const std::size_t mid = (lo + hi) / 2;

@@ -1,31 +1,53 @@
 #pragma once
 // Linked-cell neighbour search with a Verlet skin: a half list (j > i) in CSR form, each entry
-// carrying its contact's tangential history, rebuilt only when a bead has moved half the skin.
-// History follows a pair across rebuilds (rows are sorted by j and merged).
+// carrying its contact's tangential history. History follows a pair across rebuilds (rows are
+// sorted by j and merged) and across a spatial re-sort of the beads (renumber()).
+//
+// Per-bead allowances (the skin shared out per bead): the list holds every pair with
+//   |x_i - x_j| < R_i + R_j + a_i + a_j     at the build,
+// so no contact can be missing while every bead stays within its own allowance (|d_i| <= a_i),
+// and, more finely, while the two largest excesses e = |d| - a sum to at most zero. Most beads
+// get a = skin/2; a few fast ones (a cascade off a baffle) get more, up to max_allowance(), so
+// that they do not force everyone's list to be rebuilt every few steps. Their pairs are found by
+// a wider search around each of them.
 #include <cstdint>
 #include <vector>
 
+#include "common/thread_team.h"
 #include "common/vec3.h"
 
 namespace tumble {
 
 class NeighborList {
 public:
-  // Cells are at least max_diameter + skin wide and cover the beads' bounding box at each build
-  // (lower/upper: the region the beads are expected in; kept for the interface).
-  void configure(const Vec3& lower, const Vec3& upper, double max_diameter, double skin, int threads);
+  // Cells are at least max_diameter + skin wide and cover the beads' bounding box at each build.
+  void configure(double max_diameter, double skin, ThreadTeam* team);
 
-  void build(const std::vector<Vec3>& position, const std::vector<double>& radius);
-  // Largest displacement since the last build exceeds skin/2?
-  bool needs_rebuild(const std::vector<Vec3>& position) const;
+  // allowance: per bead, in [skin/2, max_allowance()]; empty: skin/2 for all.
+  void build(const std::vector<Vec3>& position, const std::vector<double>& radius,
+             const std::vector<double>& allowance = {});
+  double base_allowance() const { return skin_ / 2; }
+  double max_allowance() const;
+  // The allowances of the last build (empty: skin/2 for all).
+  const std::vector<double>& allowances() const { return allowance_; }
+
+  // The beads' order along the cells (x fastest, then y, then z) of a grid over their bounding
+  // box: order[new index] = old index. Beads in one cell stay in their present order.
+  std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& position);
+  // The beads were reordered (new_of_old[old index] = new index): the list keeps only its live
+  // contacts, renumbered, each in the row of its lower new index (history negated when the
+  // pair's roles swap), so the next build() carries their history over. Must be followed by
+  // build().
+  void renumber(const std::vector<std::uint32_t>& new_of_old);
 
   std::size_t size() const { return neighbor.size(); }
   // Checkpoints: the positions of the last build decide the next one; restore() takes a saved
   // list back as it was, so that a resumed run rebuilds at the same steps.
   const std::vector<Vec3>& build_positions() const { return position_at_build_; }
   void restore(std::vector<std::size_t> offsets, std::vector<std::uint32_t> neighbors, std::vector<Vec3> history,
-               std::vector<Vec3> build_positions, std::size_t builds);
+               std::vector<Vec3> build_positions, std::size_t builds, std::vector<double> allowances);
   std::size_t builds() const { return builds_; }
+  double skin() const { return skin_; }
 
   std::vector<std::size_t> row_offset;   // N + 1
   std::vector<std::uint32_t> neighbor;   // j of each entry (j > i), rows sorted
@@ -33,17 +55,32 @@ public:
   std::vector<std::size_t> thread_row;   // T + 1 row bounds, balanced by work
 
 private:
+  void make_grid(const std::vector<Vec3>& position);
+  void find_wide_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius);
+  std::uint32_t cell_index(const Vec3& p) const;
   int cell_of(const Vec3& p, int axis) const;
   void balance_threads();
+  int members() const { return team_ ? team_->size() : 1; }
+
+  ThreadTeam* team_ = nullptr;
   Vec3 lower_;
   double cell_size_ = 0, min_cell_size_ = 0, skin_ = 0;
   int dims_[3] = {1, 1, 1};
-  int threads_ = 1;
   std::size_t builds_ = 0;
   std::vector<Vec3> position_at_build_;
-  std::vector<std::uint32_t> cell_start_, cell_beads_;
+  std::vector<double> allowance_;
+  double max_radius_ = 0;
+  std::vector<std::uint8_t> wide_;                 // per bead: allowance above skin/2
+  std::vector<std::uint32_t> wide_beads_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> wide_pairs_; // (row, j), sorted
+  std::vector<std::uint32_t> wide_row_start_;      // N + 1 into wide_pairs_
+  std::vector<std::uint32_t> cell_start_, cell_beads_, bead_cell_;
   std::vector<std::vector<std::uint32_t>> thread_entries_;
   std::vector<std::vector<std::uint32_t>> thread_row_counts_;
+  // The next list is built into these and swapped in (no allocation once they have grown).
+  std::vector<std::size_t> next_offset_;
+  std::vector<std::uint32_t> next_neighbor_;
+  std::vector<Vec3> next_history_;
 };
 
 } // namespace tumble
