@@ -365,7 +365,7 @@ Case parse_case(toml::table& root, const std::string& file) {
     d.depth_m = r.positive("depth_m", r.number("depth_m"));
     d.speed_rpm = r.non_negative("speed_rpm", r.number("speed_rpm"));
     const std::int64_t baffles = r.integer("baffle_count");
-    if (baffles < 0 || baffles > 64) r.fail("baffle_count", "must be in 0..64");
+    if (baffles < 0 || baffles > max_baffles) r.fail("baffle_count", "must be in 0.." + std::to_string(max_baffles));
     d.baffle_count = static_cast<int>(baffles);
     d.baffle_height_m = r.non_negative("baffle_height_m", r.number_or("baffle_height_m", 0.0));
     d.baffle_thickness_m =

@@ -34,4 +34,8 @@ inline constexpr std::array<NamedValue<WallPart>, 4> wall_parts{{
 }};
 inline constexpr std::size_t wall_part_count = wall_parts.size();
 
+// The most baffles a drum may have (the case loader's limit; wall slots and baffle tables are
+// sized from it).
+inline constexpr int max_baffles = 64;
+
 } // namespace tumble

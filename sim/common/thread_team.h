@@ -41,6 +41,19 @@ public:
     barrier();
   }
 
+  // Runs work(chunk) for chunk = 0 .. chunks-1, each chunk once, taken by whichever member is
+  // free (a member slowed by another process takes fewer). Returns when all are done.
+  template <class Work> void run_chunks(std::size_t chunks, Work&& work) {
+    if (size_ == 1) {
+      for (std::size_t c = 0; c < chunks; ++c) work(c);
+      return;
+    }
+    next_chunk_.store(0, std::memory_order_relaxed);
+    run([&](int) {
+      for (std::size_t c; (c = next_chunk_.fetch_add(1, std::memory_order_relaxed)) < chunks;) work(c);
+    });
+  }
+
   // Every member waits here until all have arrived (only inside run()).
   void barrier();
 
@@ -62,6 +75,7 @@ private:
   alignas(64) std::atomic<std::uint32_t> arrived_{0};
   alignas(64) std::atomic<std::uint32_t> generation_{0};
   std::atomic<bool> stopping_{false};
+  alignas(64) std::atomic<std::size_t> next_chunk_{0};
 };
 
 } // namespace tumble

@@ -73,11 +73,15 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
   auto wall = record_as<Vec3>(r, "wall_history", path);
   if (wall.size() != sim.wall_history().size()) throw InputError(path + ": checkpoint wall contacts do not match the drum");
   sim.wall_history() = std::move(wall);
+  sim.refresh_wall_touch();
   auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
   auto neighbors = record_as<std::uint32_t>(r, "nl_neighbor", path);
   auto history = record_as<Vec3>(r, "nl_history", path);
   if (offsets.size() != n + 1 || offsets.back() != neighbors.size() || history.size() != neighbors.size())
     throw InputError(path + ": checkpoint neighbour list is inconsistent");
+  if (r.count("nl_allowance") && !record_as<double>(r, "nl_allowance", path).empty() &&
+      record_as<double>(r, "nl_allowance", path).size() != n)
+    throw InputError(path + ": checkpoint neighbour allowances do not match the beads");
   sim.neighbors().restore(std::move(offsets), std::move(neighbors), std::move(history), vec3s("nl_build_positions"),
                           record_value<std::uint64_t>(r, "nl_builds", path),
                           r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{});

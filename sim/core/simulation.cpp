@@ -29,13 +29,7 @@ Simulation::Simulation(const Case& c, int threads)
   double max_d = 0;
   for (const auto& p : c.populations) max_d = std::max(max_d, p.diameter_m);
   neighbors_.configure(max_d, c.contact.neighbor_skin_m, &team_);
-  member_heat_rate_.resize(threads_);
-  member_contacts_.resize(threads_);
   member_excess_.resize(threads_);
-  thread_force_.resize(threads_ - 1);
-  thread_torque_.resize(threads_ - 1);
-  thread_heat_.resize(threads_ - 1);
-  thread_rolling_.resize(threads_ - 1);
 }
 
 void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position) {
@@ -57,13 +51,8 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
     particles_.temperature[i] = case_.heat.initial_temperature_k;
   }
   wall_history_.assign(n * static_cast<std::size_t>(wall_slots_), Vec3::Zero());
+  wall_touch_.assign(n, 0);
   rolling_.assign(n, 0.0);
-  for (int t = 0; t < threads_ - 1; ++t) {
-    thread_force_[t].assign(n, Vec3::Zero());
-    thread_torque_[t].assign(n, Vec3::Zero());
-    thread_heat_[t].assign(n, 0.0);
-    thread_rolling_[t].assign(n, 0.0);
-  }
   neighbors_.row_offset.clear();
   neighbors_.build(particles_.position, particles_.radius);
   next_sort_step_ = 0; // the first rebuild sorts
@@ -187,6 +176,14 @@ void Simulation::refresh_neighbors_now() {
   neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
 }
 
+void Simulation::refresh_wall_touch() {
+  const std::size_t n = particles_.size(), slots = static_cast<std::size_t>(wall_slots_);
+  wall_touch_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t s = 0; s < slots; ++s)
+      if (!wall_history_[i * slots + s].isZero(0)) wall_touch_[i] = 1;
+}
+
 void Simulation::sort_beads() {
   const std::vector<std::uint32_t> order = neighbors_.spatial_order(particles_.position);
   const std::size_t n = order.size(), slots = static_cast<std::size_t>(wall_slots_);
@@ -197,6 +194,7 @@ void Simulation::sort_beads() {
   for (std::size_t i = 0; i < n; ++i)
     std::copy_n(&wall_history_[order[i] * slots], slots, &springs[i * slots]);
   wall_history_.swap(springs);
+  refresh_wall_touch();
   neighbors_.renumber(new_of_old);
   neighbor_allowances(allowance_scratch_);
   neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
@@ -205,44 +203,40 @@ void Simulation::sort_beads() {
 
 void Simulation::compute_forces_and_heat() {
   Particles& p = particles_;
-  const std::size_t n = p.size();
   const bool clip = case_.contact.clip_attractive_normal_force;
   const bool heat = heat_on_;
   const ConductanceModel model = case_.heat.conductance_model;
   const double dt = dt_, omega_d = drum_speed_;
   const BaffleDirections baffles(drum_, drum_angle_);
   const NeighborList& nl = neighbors_;
-  std::vector<std::array<double, wall_part_count>>& rates = member_heat_rate_;
-  std::vector<std::size_t>& contact_counts = member_contacts_;
+  const std::size_t blocks = nl.block_row.size() - 1;
+  block_heat_rate_.resize(blocks);
+  block_contacts_.resize(blocks);
+  if (foreign_.size() < blocks) foreign_.resize(blocks);
 
-  // Each thread adds into the particles' arrays for the beads of its own rows, and into its own
-  // "foreign" arrays for beads beyond them (j > i, so only later rows); the foreign arrays are
-  // summed into the owners' after the loop, in thread order.
-  team_.run([&](int t) {
-    const std::size_t row_begin = nl.thread_row[t], row_end = nl.thread_row[t + 1];
-    Vec3* const own_force = p.force.data();
-    Vec3* const own_torque = p.torque.data();
-    double* const own_heat = p.heat_flow.data();
-    double* const own_roll = rolling_.data();
-    Vec3* const far_force = t + 1 < threads_ ? thread_force_[t].data() : nullptr;
-    Vec3* const far_torque = t + 1 < threads_ ? thread_torque_[t].data() : nullptr;
-    double* const far_heat = t + 1 < threads_ ? thread_heat_[t].data() : nullptr;
-    double* const far_roll = t + 1 < threads_ ? thread_rolling_[t].data() : nullptr;
+  // The rows are cut into fixed blocks (more than threads), taken by whichever thread is free, so
+  // a thread slowed by another process on its core does not hold the step up. A block adds into
+  // the particles' arrays for the beads of its own rows, and into its own "foreign" window for
+  // beads beyond them (j > i: only later rows); after every block is done, each bead sums the
+  // windows that cover it in block order. The sums do not depend on which thread ran a block.
+  Vec3* const own_force = p.force.data();
+  Vec3* const own_torque = p.torque.data();
+  double* const own_heat = p.heat_flow.data();
+  double* const own_roll = rolling_.data();
+  // Cast away const for the history only: each entry belongs to exactly one row, one block.
+  Vec3* const history = const_cast<Vec3*>(nl.tangential_overlap.data());
+  auto contact_block = [&](std::size_t block) {
+    const std::size_t row_begin = nl.block_row[block], row_end = nl.block_row[block + 1];
+    ForeignWindow& far = foreign_[block];
+    const std::size_t far_begin = row_end;
+    far.reset(row_end, nl.block_window_end[block], heat);
     std::fill(own_force + row_begin, own_force + row_end, Vec3::Zero());
     std::fill(own_torque + row_begin, own_torque + row_end, Vec3::Zero());
     if (heat) std::fill(own_heat + row_begin, own_heat + row_end, 0.0);
     std::fill(own_roll + row_begin, own_roll + row_end, 0.0);
-    if (far_force) {
-      std::fill(far_roll + row_end, far_roll + n, 0.0);
-      std::fill(far_force + row_end, far_force + n, Vec3::Zero());
-      std::fill(far_torque + row_end, far_torque + n, Vec3::Zero());
-      if (heat) std::fill(far_heat + row_end, far_heat + n, 0.0);
-    }
     std::array<double, wall_part_count> rate{};
     std::size_t contacts = 0;
-    WallContact wall_contacts[3 + 64];
-    // Cast away const for the history only: each entry belongs to exactly one row, one thread.
-    Vec3* history = const_cast<Vec3*>(nl.tangential_overlap.data());
+    WallContact wall_contacts[max_wall_slots];
 
     for (std::size_t i = row_begin; i < row_end; ++i) {
       const Vec3 xi = p.position[i];
@@ -274,17 +268,18 @@ void Simulation::compute_forces_and_heat() {
         const Vec3 nxft = normal.cross(ft);
         const bool own = j < row_end;
         fi += cf.force;
-        (own ? own_force : far_force)[j] -= cf.force;
+        if (own) own_force[j] -= cf.force; else far.force[j - far_begin] -= cf.force;
         ti += -lever_i * nxft;
-        (own ? own_torque : far_torque)[j] += -lever_j * nxft;
+        if (own) own_torque[j] += -lever_j * nxft; else far.torque[j - far_begin] += -lever_j * nxft;
         roll_i += rolling_torque_magnitude(law.rolling_friction, cf.normal_force, ri);
-        (own ? own_roll : far_roll)[j] += rolling_torque_magnitude(law.rolling_friction, cf.normal_force, rj);
+        const double roll_j = rolling_torque_magnitude(law.rolling_friction, cf.normal_force, rj);
+        if (own) own_roll[j] += roll_j; else far.roll[j - far_begin] += roll_j;
         if (heat) {
           const double k_ij = contact_conductance(model, tables_.bead_bead_conductance[si * tables_.species + sj],
                                                   std::sqrt(overlap), ri, rj, overlap);
           const double q = k_ij * (p.temperature[j] - p.temperature[i]);
           qi += q;
-          (own ? own_heat : far_heat)[j] -= q;
+          if (own) own_heat[j] -= q; else far.heat[j - far_begin] -= q;
         }
         ++contacts;
       }
@@ -293,10 +288,10 @@ void Simulation::compute_forces_and_heat() {
       // velocity at the contact point (omega_d z x c) enters the relative velocity.
       const int found = find_wall_contacts(drum_, baffles, xi, ri, wall_contacts);
       Vec3* slots = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
-      std::uint64_t touched = 0;
+      bool touched[max_wall_slots] = {};
       for (int c = 0; c < found; ++c) {
         const WallContact& wc = wall_contacts[c];
-        touched |= std::uint64_t{1} << wc.slot;
+        touched[wc.slot] = true;
         const WallPart part = wall_part_of_slot(wc.slot);
         const ContactLaw& law = tables_.wall(si, part);
         const double lever = ri - 0.5 * wc.overlap;
@@ -317,37 +312,47 @@ void Simulation::compute_forces_and_heat() {
         }
         ++contacts;
       }
-      for (int s = 0; s < wall_slots_; ++s)
-        if (!(touched >> s & 1) && (slots[s].x() != 0 || slots[s].y() != 0 || slots[s].z() != 0)) slots[s].setZero();
+      // A contact that has ended forgets its spring; only a bead that touched a wall last step can
+      // hold one.
+      if (wall_touch_[i])
+        for (int s = 0; s < wall_slots_; ++s)
+          if (!touched[s]) slots[s].setZero();
+      wall_touch_[i] = found > 0;
 
       own_force[i] += fi;
       own_torque[i] += ti;
       own_roll[i] += roll_i;
       if (heat) own_heat[i] += qi;
     }
-    rates[t] = rate;
-    contact_counts[t] = contacts;
-
-    // Sum the earlier threads' foreign arrays into this thread's beads, in thread order.
-    team_.barrier();
-    for (int u = 0; u < t; ++u) {
-      for (std::size_t i = row_begin; i < row_end; ++i) {
-        own_force[i] += thread_force_[u][i];
-        own_torque[i] += thread_torque_[u][i];
-        own_roll[i] += thread_rolling_[u][i];
-        if (heat) own_heat[i] += thread_heat_[u][i];
+    block_heat_rate_[block] = rate;
+    block_contacts_[block] = contacts;
+  };
+  // Each bead: its own block's sums, then the earlier blocks' windows in order; then rolling
+  // friction, each bead's summed magnitude along -omega, limited once.
+  auto reduce_block = [&](std::size_t block) {
+    const std::size_t row_begin = nl.block_row[block], row_end = nl.block_row[block + 1];
+    for (std::size_t u = 0; u < block; ++u) {
+      const ForeignWindow& far = foreign_[u];
+      const std::size_t lo = std::max(row_begin, far.begin), hi = std::min(row_end, far.end);
+      for (std::size_t i = lo; i < hi; ++i) {
+        own_force[i] += far.force[i - far.begin];
+        own_torque[i] += far.torque[i - far.begin];
+        own_roll[i] += far.roll[i - far.begin];
+        if (heat) own_heat[i] += far.heat[i - far.begin];
       }
     }
-    // Rolling friction: each bead's summed magnitude along -omega, limited once.
     for (std::size_t i = row_begin; i < row_end; ++i)
       if (own_roll[i] > 0)
         own_torque[i] += rolling_torque(own_roll[i], spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));
-  });
+  };
+  team_.run_chunks(blocks, contact_block);
+  team_.run_chunks(blocks, reduce_block);
+
   contacts_ = 0;
   wall_heat_rate_.fill(0);
-  for (int t = 0; t < threads_; ++t) {
-    contacts_ += contact_counts[t];
-    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_rate_[w] += rates[t][w];
+  for (std::size_t b = 0; b < blocks; ++b) {
+    contacts_ += block_contacts_[b];
+    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_rate_[w] += block_heat_rate_[b][w];
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The DEM state of one run and its time step. Mechanics (Hertz-Mindlin, rolling friction, the
 // rotating baffled drum) and contact heat conduction are computed in one contact loop.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -63,6 +64,8 @@ public:
   // Checkpoint access (state that is not in Particles).
   NeighborList& neighbors() { return neighbors_; }
   std::vector<Vec3>& wall_history() { return wall_history_; }
+  // After the wall springs were set from outside (a checkpoint): which beads may hold one.
+  void refresh_wall_touch();
   void restore_counters(double time, std::int64_t step, double drum_angle,
                         const std::array<double, wall_part_count>& wall_heat);
   // Takes back a checkpointed state whole (the particles' arrays set by the caller first).
@@ -92,17 +95,30 @@ private:
   Particles particles_;
   NeighborList neighbors_;
   std::vector<Vec3> wall_history_;  // [bead * slots + slot]
+  std::vector<std::uint8_t> wall_touch_; // per bead: touched a wall last step (may hold a spring)
   int wall_slots_;
   std::array<double, wall_part_count> wall_temperature_{};
   std::array<bool, wall_part_count> wall_fixed_{};
   std::array<double, wall_part_count> wall_heat_{};       // J given to the bed since t = 0
   std::array<double, wall_part_count> wall_heat_rate_{};  // W this step
-  std::vector<std::vector<Vec3>> thread_force_, thread_torque_;
-  std::vector<std::vector<double>> thread_heat_;
+  // A block's sums for beads beyond its rows, [begin, end).
+  struct ForeignWindow {
+    std::size_t begin = 0, end = 0;
+    std::vector<Vec3> force, torque;
+    std::vector<double> heat, roll;
+    void reset(std::size_t from, std::size_t to, bool with_heat) {
+      begin = from, end = std::max(from, to);
+      const std::size_t size = end - begin;
+      force.assign(size, Vec3::Zero());
+      torque.assign(size, Vec3::Zero());
+      roll.assign(size, 0.0);
+      if (with_heat) heat.assign(size, 0.0);
+    }
+  };
+  std::vector<ForeignWindow> foreign_;
   std::vector<double> rolling_;     // per bead: summed rolling-torque magnitude this step
-  std::vector<std::vector<double>> thread_rolling_;
-  std::vector<std::array<double, wall_part_count>> member_heat_rate_; // per thread, this step
-  std::vector<std::size_t> member_contacts_;
+  std::vector<std::array<double, wall_part_count>> block_heat_rate_; // per block, this step
+  std::vector<std::size_t> block_contacts_;
   std::vector<std::array<double, 2>> member_excess_; // per thread: the two largest |x - x_build| - a
   std::vector<double> allowance_scratch_, speed_scratch_;
   std::int64_t sort_interval_;

@@ -242,21 +242,32 @@ void NeighborList::restore(std::vector<std::size_t> offsets, std::vector<std::ui
   balance_threads();
 }
 
-// Balance the force loop: split rows so that each thread gets as many entries + beads.
+// Balance the contact loop: split rows so that each block gets as much work, counted as
+// 2 per bead (integration, walls) + 1 per entry + 3 per entry in contact (its history is live):
+// measured costs of the contact loop, rounded.
 void NeighborList::balance_threads() {
   const int team = members();
+  const std::size_t blocks = team == 1 ? 1 : static_cast<std::size_t>(blocks_per_thread * team);
   const std::size_t n = row_offset.empty() ? 0 : row_offset.size() - 1;
-  thread_row.assign(team + 1, n);
-  thread_row[0] = 0;
-  const double total = static_cast<double>(neighbor.size() + n);
-  for (int t = 1; t < team; ++t) {
-    const double target = total * t / team;
-    std::size_t lo = 0, hi = n;
-    while (lo < hi) { // first row whose cumulative work reaches the target
-      const std::size_t mid = (lo + hi) / 2;
-      if (static_cast<double>(row_offset[mid] + mid) < target) lo = mid + 1; else hi = mid;
-    }
-    thread_row[t] = std::max(lo, thread_row[t - 1]);
+  block_row.assign(blocks + 1, n);
+  block_row[0] = 0;
+  row_work_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n && blocks > 1; ++i) {
+    std::size_t w = 2 + (row_offset[i + 1] - row_offset[i]);
+    for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k) w += tangential_overlap[k].isZero(0) ? 0 : 3;
+    row_work_[i + 1] = row_work_[i] + w;
+  }
+  for (std::size_t b = 1; b < blocks; ++b) {
+    const std::size_t target = row_work_[n] * b / blocks;
+    const auto at = std::lower_bound(row_work_.begin(), row_work_.end(), target) - row_work_.begin();
+    block_row[b] = std::clamp(static_cast<std::size_t>(at), block_row[b - 1], n);
+  }
+  block_window_end.assign(blocks, 0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::size_t end = block_row[b + 1];
+    for (std::size_t i = block_row[b]; i < block_row[b + 1]; ++i)
+      if (row_offset[i + 1] > row_offset[i]) end = std::max<std::size_t>(end, neighbor[row_offset[i + 1] - 1] + 1);
+    block_window_end[b] = end;
   }
 }
 

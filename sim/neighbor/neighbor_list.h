@@ -52,7 +52,11 @@ public:
   std::vector<std::size_t> row_offset;   // N + 1
   std::vector<std::uint32_t> neighbor;   // j of each entry (j > i), rows sorted
   std::vector<Vec3> tangential_overlap;  // history of each entry's contact
-  std::vector<std::size_t> thread_row;   // T + 1 row bounds, balanced by work
+  // The contact loop's blocks of rows (8 per thread; one for one thread), balanced by work, and
+  // for each block the end of the bead range its rows reach beyond it (its foreign window).
+  static constexpr int blocks_per_thread = 8;
+  std::vector<std::size_t> block_row;        // blocks + 1 row bounds
+  std::vector<std::size_t> block_window_end; // per block
 
 private:
   void make_grid(const std::vector<Vec3>& position);
@@ -74,6 +78,7 @@ private:
   std::vector<std::uint32_t> wide_beads_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> wide_pairs_; // (row, j), sorted
   std::vector<std::uint32_t> wide_row_start_;      // N + 1 into wide_pairs_
+  std::vector<std::size_t> row_work_;              // cumulative work of the rows (balance)
   std::vector<std::uint32_t> cell_start_, cell_beads_, bead_cell_;
   std::vector<std::vector<std::uint32_t>> thread_entries_;
   std::vector<std::vector<std::uint32_t>> thread_row_counts_;

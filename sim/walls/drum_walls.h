@@ -21,6 +21,7 @@ struct DrumShape {
 
 // Wall slots of one bead: each can hold one contact and its tangential history.
 inline constexpr int slot_cylinder = 0, slot_front = 1, slot_rear = 2, slot_first_baffle = 3;
+inline constexpr int max_wall_slots = slot_first_baffle + max_baffles;
 inline int wall_slot_count(const DrumShape& d) { return slot_first_baffle + d.baffle_count; }
 inline WallPart wall_part_of_slot(int slot) {
   switch (slot) {
@@ -69,7 +70,7 @@ inline double baffle_overlap(const DrumShape& d, double c, double s, const Vec3&
 
 // The baffles' directions (cos phi_k, sin phi_k) at drum angle theta, computed once a step.
 struct BaffleDirections {
-  double cos_phi[64], sin_phi[64];
+  double cos_phi[max_baffles], sin_phi[max_baffles];
   BaffleDirections(const DrumShape& d, double theta) {
     constexpr double two_pi = 6.28318530717958647692;
     for (int k = 0; k < d.baffle_count; ++k) {

@@ -25,6 +25,7 @@ struct TestCaseSpec {
   double wall_temperature_c = 50, initial_temperature_c = 25;
   bool clip = false;
   double skin_m = 0.0003;
+  long sort_interval_steps = -1; // -1: the case's default
   int second_count = 0; // a second population (same material), "B", of diameter second_diameter_m
   double second_diameter_m = 0.002;
 };
@@ -48,6 +49,7 @@ inline std::string test_case_text(const TestCaseSpec& s) {
   t << "[heat]\nenabled = true\nconductance_model = \"" << s.conductance << "\"\ninitial_temperature_c = "
     << s.initial_temperature_c << "\n"
     << "[contact]\nclip_attractive_normal_force = " << (s.clip ? "true" : "false") << "\nneighbor_skin_m = " << s.skin_m << "\n"
+    << (s.sort_interval_steps >= 0 ? "sort_interval_steps = " + std::to_string(s.sort_interval_steps) + "\n" : std::string())
     << "[materials.bead]\ndensity_kg_m3 = " << s.density << "\npoisson_ratio = " << s.poisson
     << "\nshear_modulus_pa = " << s.shear_modulus_pa << "\nthermal_conductivity_w_mk = " << s.conductivity
     << "\nheat_capacity_j_kgk = " << s.heat_capacity << "\nrolling_friction = " << s.rolling_friction
