@@ -19,7 +19,7 @@ ThreadTeam::ThreadTeam(int threads) : size_(std::max(1, threads)) {
 ThreadTeam::~ThreadTeam() {
   if (threads_.empty()) return;
   stopping_.store(true, std::memory_order_release);
-  start_.fetch_add(1, std::memory_order_release);
+  start_.fetch_add(2, std::memory_order_release);
   start_.notify_all();
   for (auto& t : threads_) t.join();
 }
@@ -43,12 +43,66 @@ void ThreadTeam::barrier() {
   wait_for_change(generation_, generation);
 }
 
+namespace {
+constexpr std::uint64_t job_closed = std::uint64_t{1} << 31;
+constexpr std::uint64_t job_inside_mask = job_closed - 1;
+} // namespace
+
+// Publishes the job (generation + 1, open) and wakes the members. start_ is the word they sleep on:
+// both run() and chunked jobs bump it; a member tells them apart by the job word.
+void ThreadTeam::open_job() {
+  const std::uint64_t generation = (job_.load(std::memory_order_relaxed) >> 32) + 1;
+  job_.store(generation << 32, std::memory_order_release);
+  start_.store(((start_.load(std::memory_order_relaxed) >> 1) + 1) << 1 | 1, std::memory_order_release);
+  start_.notify_all();
+}
+
+void ThreadTeam::take_chunks() {
+  for (std::size_t c; (c = next_chunk_.fetch_add(1, std::memory_order_acq_rel)) < job_chunks_;) {
+    job_work_(job_data_, c);
+    if (chunks_done_.fetch_add(1, std::memory_order_acq_rel) + 1 == job_chunks_) chunks_done_.notify_all();
+  }
+}
+
+// Waits for every chunk, then closes the job once no member is inside it (a member enters only an
+// open job, so after this none can touch the job's work again).
+void ThreadTeam::finish_job() {
+  for (std::uint32_t done; (done = chunks_done_.load(std::memory_order_acquire)) < job_chunks_;) {
+    bool changed = false;
+    for (int i = 0; i < spin_iterations && !changed; ++i) {
+      changed = chunks_done_.load(std::memory_order_acquire) != done;
+      TUMBLE_PAUSE();
+    }
+    if (!changed) chunks_done_.wait(done, std::memory_order_acquire);
+  }
+  for (std::uint64_t s = job_.load(std::memory_order_acquire);;) {
+    if ((s & job_inside_mask) == 0) {
+      if (job_.compare_exchange_weak(s, s | job_closed, std::memory_order_acq_rel)) break;
+    } else {
+      std::this_thread::yield();
+      s = job_.load(std::memory_order_acquire);
+    }
+  }
+}
+
 void ThreadTeam::worker(int member) {
   std::uint32_t seen = 0;
   while (true) {
     wait_for_change(start_, seen);
-    seen = start_.load(std::memory_order_acquire);
+    seen = start_.load(std::memory_order_acquire); // the latest job: a run() cannot pass us by
     if (stopping_.load(std::memory_order_acquire)) return;
+    if (seen & 1) {
+      // A chunked job: enter it if it is still open, take chunks, leave.
+      std::uint64_t s = job_.load(std::memory_order_acquire);
+      bool inside = false;
+      while (!(s & job_closed) && !(inside = job_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel))) {
+      }
+      if (inside) {
+        take_chunks();
+        job_.fetch_sub(1, std::memory_order_acq_rel);
+      }
+      continue;
+    }
     task_(task_data_, member);
     barrier();
   }

@@ -35,36 +35,46 @@ public:
     }
     task_ = [](void* f, int member) { (*static_cast<std::remove_reference_t<Task>*>(f))(member); };
     task_data_ = const_cast<void*>(static_cast<const void*>(&task));
-    start_.fetch_add(1, std::memory_order_release);
+    // start_ = 2 * jobs + (1 for a chunked job): members tell the two kinds apart by it.
+    start_.store(((start_.load(std::memory_order_relaxed) >> 1) + 1) << 1, std::memory_order_release);
     start_.notify_all();
     task(0);
     barrier();
   }
 
   // Runs work(chunk) for chunk = 0 .. chunks-1, each chunk once, taken by whichever member is
-  // free (a member slowed by another process takes fewer). Returns when all are done.
+  // free, and returns when every chunk is done. Unlike run(), it does not wait for members that
+  // are not running: a member descheduled by another process (a busy machine) is not waited
+  // for unless it holds a chunk, and a member that wakes late finds the job closed.
   template <class Work> void run_chunks(std::size_t chunks, Work&& work) {
-    if (size_ == 1) {
+    if (size_ == 1 || chunks <= 1) {
       for (std::size_t c = 0; c < chunks; ++c) work(c);
       return;
     }
+    job_work_ = [](void* f, std::size_t c) { (*static_cast<std::remove_reference_t<Work>*>(f))(c); };
+    job_data_ = const_cast<void*>(static_cast<const void*>(&work));
+    job_chunks_ = chunks;
     next_chunk_.store(0, std::memory_order_relaxed);
-    run([&](int) {
-      for (std::size_t c; (c = next_chunk_.fetch_add(1, std::memory_order_relaxed)) < chunks;) work(c);
-    });
+    chunks_done_.store(0, std::memory_order_relaxed);
+    open_job();
+    take_chunks();
+    finish_job();
   }
 
   // Every member waits here until all have arrived (only inside run()).
   void barrier();
 
   // Splits [0, n) into size() contiguous blocks: the block of `member`.
-  static std::size_t block_begin(std::size_t n, int member, int members) {
-    return n * static_cast<std::size_t>(member) / static_cast<std::size_t>(members);
+  static std::size_t block_begin(std::size_t n, std::size_t member, std::size_t members) {
+    return n * member / members;
   }
 
 private:
   static constexpr int spin_iterations = 20000;
   void worker(int member);
+  void open_job();
+  void take_chunks();
+  void finish_job();
   static void wait_for_change(const std::atomic<std::uint32_t>& word, std::uint32_t seen);
 
   int size_;
@@ -75,7 +85,13 @@ private:
   alignas(64) std::atomic<std::uint32_t> arrived_{0};
   alignas(64) std::atomic<std::uint32_t> generation_{0};
   std::atomic<bool> stopping_{false};
+  // Chunked jobs: the job word is [generation:32][closed:1][members inside:31].
+  void (*job_work_)(void*, std::size_t) = nullptr;
+  void* job_data_ = nullptr;
+  std::size_t job_chunks_ = 0;
+  alignas(64) std::atomic<std::uint64_t> job_{std::uint64_t{1} << 31}; // generation 0, closed
   alignas(64) std::atomic<std::size_t> next_chunk_{0};
+  alignas(64) std::atomic<std::uint32_t> chunks_done_{0};
 };
 
 } // namespace tumble

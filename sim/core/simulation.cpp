@@ -86,8 +86,10 @@ void Simulation::kick_and_drift(double h, double dt) {
   const std::vector<double>& allowance = neighbors_.allowances();
   const bool built_for_these = built.size() == n, uniform = allowance.size() != n;
   const double base = neighbors_.base_allowance();
-  team_.run([&](int m) {
-    const std::size_t begin = ThreadTeam::block_begin(n, m, threads_), end = ThreadTeam::block_begin(n, m + 1, threads_);
+  const std::size_t chunks = bead_chunks();
+  member_excess_.resize(chunks);
+  team_.run_chunks(chunks, [&](std::size_t m) {
+    const std::size_t begin = ThreadTeam::block_begin(n, m, chunks), end = ThreadTeam::block_begin(n, m + 1, chunks);
     // A bead within half its allowance has e <= -a/2 <= -base/2: counted as -base/2 without a root.
     double first = -base / 2, second = -base / 2;
     for (std::size_t i = begin; i < end; ++i) {
@@ -104,7 +106,7 @@ void Simulation::kick_and_drift(double h, double dt) {
         }
       }
     }
-    member_excess_[static_cast<std::size_t>(m)] = {first, second};
+    member_excess_[m] = {first, second};
   });
   drum_angle_ += drum_speed_ * dt;
   rebuild_due_ = !built_for_these || skin_may_be_closed();
@@ -149,8 +151,9 @@ void Simulation::neighbor_allowances(std::vector<double>& allowance) {
 void Simulation::kick_and_conduct(double h, double dt_heat) {
   Particles& p = particles_;
   const std::size_t n = p.size();
-  team_.run([&](int m) {
-    const std::size_t begin = ThreadTeam::block_begin(n, m, threads_), end = ThreadTeam::block_begin(n, m + 1, threads_);
+  const std::size_t chunks = bead_chunks();
+  team_.run_chunks(chunks, [&](std::size_t m) {
+    const std::size_t begin = ThreadTeam::block_begin(n, m, chunks), end = ThreadTeam::block_begin(n, m + 1, chunks);
     for (std::size_t i = begin; i < end; ++i) {
       p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
       p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];

@@ -82,6 +82,8 @@ private:
   void refresh_neighbors();                 // rebuild (and re-sort) when two beads may have closed the skin
   void refresh_neighbors_now();
   bool skin_may_be_closed() const;
+  // Per-bead passes are cut into this many chunks, taken by whichever thread is free.
+  std::size_t bead_chunks() const { return threads_ == 1 ? 1 : static_cast<std::size_t>(8 * threads_); }
   void neighbor_allowances(std::vector<double>& allowance);
   void compute_forces_and_heat();           // gravity, bead-bead, bead-wall contacts; heat flows
   void kick_and_conduct(double h, double dt_heat); // v, omega += h ...; T += Q/(m c) dt_heat
@@ -119,7 +121,7 @@ private:
   std::vector<double> rolling_;     // per bead: summed rolling-torque magnitude this step
   std::vector<std::array<double, wall_part_count>> block_heat_rate_; // per block, this step
   std::vector<std::size_t> block_contacts_;
-  std::vector<std::array<double, 2>> member_excess_; // per thread: the two largest |x - x_build| - a
+  std::vector<std::array<double, 2>> member_excess_; // per chunk: the two largest |x - x_build| - a
   std::vector<double> allowance_scratch_, speed_scratch_;
   std::int64_t sort_interval_;
   std::int64_t next_sort_step_ = 0;

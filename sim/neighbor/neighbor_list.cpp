@@ -151,7 +151,8 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
   auto task = [&](int m) {
     // Rows in contiguous blocks of beads, so the result does not depend on scheduling. The 27
     // cells are visited in increasing index: for beads in cell order the row comes out sorted.
-    const std::size_t begin = ThreadTeam::block_begin(n, m, team), end = ThreadTeam::block_begin(n, m + 1, team);
+    const std::size_t begin = ThreadTeam::block_begin(n, static_cast<std::size_t>(m), static_cast<std::size_t>(team)),
+                      end = ThreadTeam::block_begin(n, static_cast<std::size_t>(m) + 1, static_cast<std::size_t>(team));
     auto& entries = thread_entries_[m];
     auto& counts = thread_row_counts_[m];
     entries.clear();
