@@ -59,7 +59,11 @@ int main(int argc, char** argv) {
     if (!plot.empty())
       for (const auto& p : tumble::write_paper_figures(plot, results, o.tsi_around_population_mean))
         std::cerr << "tumble-analyze: wrote " << p << "\n";
-    if (csv.empty() && plot.empty()) tumble::write_csv("/dev/stdout", results, o);
+    if (csv.empty() && plot.empty()) {
+      tumble::write_csv(std::cout, results, o);
+      std::cout.flush();
+      if (!std::cout) throw tumble::InputError("standard output: cannot write the CSV");
+    }
     return 0;
   });
 }

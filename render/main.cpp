@@ -1,4 +1,5 @@
 // tumble-render: headless images of a log's frames (VTK into an OSMesa context, no X server).
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -18,11 +19,40 @@
 namespace {
 using namespace tumble;
 
-std::string output_name(const std::string& pattern, std::size_t frame) {
-  if (pattern.find('%') == std::string::npos) return pattern;
-  char buf[4096];
-  std::snprintf(buf, sizeof buf, pattern.c_str(), static_cast<int>(frame));
-  return buf;
+// An --out pattern: a file name with at most one frame-number field, %d or %0Nd / %Nd (N of one
+// or two digits). Any other use of '%' is refused: the pattern is never handed to printf.
+struct OutputPattern {
+  std::string before, after;
+  bool numbered = false, zero_pad = false;
+  int width = 0;
+};
+
+OutputPattern parse_output_pattern(const std::string& pattern) {
+  OutputPattern p;
+  const auto at = pattern.find('%');
+  if (at == std::string::npos) {
+    p.before = pattern;
+    return p;
+  }
+  std::size_t k = at + 1;
+  if (k < pattern.size() && pattern[k] == '0') p.zero_pad = true, ++k;
+  const std::size_t digits = k;
+  while (k < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[k])) && k - digits < 3) ++k;
+  if (k - digits > 2 || k >= pattern.size() || pattern[k] != 'd' || pattern.find('%', k) != std::string::npos)
+    throw InputError("--out " + pattern + ": a pattern takes exactly one frame-number field, %d or %04d (no other '%')");
+  p.width = k > digits ? std::stoi(pattern.substr(digits, k - digits)) : 0;
+  p.before = pattern.substr(0, at);
+  p.after = pattern.substr(k + 1);
+  p.numbered = true;
+  return p;
+}
+
+std::string output_name(const OutputPattern& p, std::size_t frame) {
+  if (!p.numbered) return p.before;
+  std::string number = std::to_string(frame);
+  if (static_cast<int>(number.size()) < p.width)
+    number.insert(0, static_cast<std::size_t>(p.width) - number.size(), p.zero_pad ? '0' : ' ');
+  return p.before + number + p.after;
 }
 
 bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
@@ -62,12 +92,13 @@ int main(int argc, char** argv) {
     const LogReader log(log_path);
     const LogHeader& h = log.header();
     const auto frames = select_frames(frame_spec, "--frame", log.frame_count(), log_path);
-    if (frames.size() > 1 && out.find('%') == std::string::npos)
+    const OutputPattern pattern = parse_output_pattern(out);
+    if (frames.size() > 1 && !pattern.numbered)
       throw InputError("--out " + out + ": several frames need a pattern with %d, e.g. frame_%04d.png");
-    if (!movie.empty() && out.find('%') == std::string::npos)
+    if (!movie.empty() && !pattern.numbered)
       throw InputError("--movie: --out must be a pattern with %d, e.g. frame_%04d.png");
     {
-      const std::filesystem::path dir = std::filesystem::path(output_name(out, 0)).parent_path();
+      const std::filesystem::path dir = std::filesystem::path(output_name(pattern, 0)).parent_path();
       std::error_code ec;
       if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) throw InputError(out + ": cannot write images (no such directory)");
       if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0) throw InputError(out + ": cannot write images (permission denied)");
@@ -122,7 +153,7 @@ int main(int argc, char** argv) {
       log.read_position(f, xyz);
       log.read_temperature(f, temp);
       FrameData fd{log.times()[f], angles[f], xyz.data(), temp.data(), category.data()};
-      write_png(scene.render(fd), output_name(out, f));
+      write_png(scene.render(fd), output_name(pattern, f));
       if (!quiet && frames.size() > 1) {
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::fprintf(stderr, "%srendered %zu of %zu frames (%.2f s per image, %.0f s left)%s", tty ? "\r" : "", k + 1,

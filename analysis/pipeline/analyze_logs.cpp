@@ -194,11 +194,8 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
   return results;
 }
 
-void write_csv(const std::string& path, const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
-  const std::string tmp = path + ".tmp";
+void write_csv(std::ostream& out, const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
   {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(path + ": cannot write the CSV file");
     out << "# tumble-analyze " << version_string << "\n";
     for (const auto& a : results) {
       out << "# log " << a.log << "\n#   grid: " << a.grid_description << "\n";
@@ -228,9 +225,27 @@ void write_csv(const std::string& path, const std::vector<LogAnalysis>& results,
         out << "\n";
       }
     }
-    if (!out) throw InputError(path + ": cannot write the CSV file");
   }
-  std::filesystem::rename(tmp, path);
+}
+
+// A file is written beside its target and renamed over it, so a failure leaves no half-CSV (and
+// removes the temporary).
+void write_csv(const std::string& path, const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
+  const std::string tmp = path + ".tmp";
+  try {
+    {
+      std::ofstream out(tmp);
+      if (!out) throw InputError(path + ": cannot write the CSV file");
+      write_csv(out, results, o);
+      out.flush();
+      if (!out) throw InputError(path + ": cannot write the CSV file (disk full?)");
+    }
+    std::filesystem::rename(tmp, path);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw;
+  }
 }
 
 } // namespace tumble

@@ -1,4 +1,5 @@
 #pragma once
+#include <ostream>
 // The analysis pipeline: for each log and each chosen frame, bin the beads into the control
 // volumes and compute the indices per population. Only position and temperature are read.
 #include <functional>
@@ -46,5 +47,7 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
 
 // CSV with '#' header comments (tool version, logs, grid, populations, options) and named columns.
 void write_csv(const std::string& path, const std::vector<LogAnalysis>& results, const AnalysisOptions& options);
+// The same to a stream (standard output: written as a stream, never renamed).
+void write_csv(std::ostream& out, const std::vector<LogAnalysis>& results, const AnalysisOptions& options);
 
 } // namespace tumble

@@ -91,3 +91,37 @@ TEST_CASE("bad input to tumble-analyze and tumble-render: one line each, nothing
     CHECK_FALSE(std::filesystem::exists(png));
   }
 }
+
+TEST_CASE("tumble-analyze streams its CSV to standard output, never renaming anything", "[e2e][analyze][bad-input]") {
+  TempDir dir;
+  const std::string log = dir.file("s.h5");
+  write_synthetic_log(log, 100, 3);
+  const auto r = run_command(analyze + " " + log + " --min-beads 2 --quiet");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.out.rfind("# tumble-analyze", 0) == 0);
+  CHECK(r.out.find("log,frame,time_s") != std::string::npos);
+  CHECK(!std::filesystem::exists("/dev/stdout.tmp"));
+}
+
+TEST_CASE("tumble-render refuses every --out pattern but one %d field, and never crashes on one", "[e2e][render][bad-input]") {
+  TempDir dir;
+  const std::string log = dir.file("s.h5");
+  write_synthetic_log(log, 100, 3);
+  for (const char* bad : {"x%s.png", "x%n.png", "x%%.png", "x%d%d.png", "x%5s.png", "x%123d.png", "x%.png", "x%d%.png"}) {
+    for (const char* frames : {"0", "0:1", "all"}) {
+      const auto r = run_command(render + " " + log + " --frame " + frames + " --out '" + dir.file(bad) + "' --quiet");
+      INFO(bad << " with --frame " << frames << ": " << r.err);
+      CHECK(r.status == 1);
+      CHECK(r.err.find("exactly one frame-number field") != std::string::npos);
+    }
+  }
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) files += e.path().extension() == ".png";
+  CHECK(files == 0);
+  const auto ok = run_command(render + " " + log + " --frame all --size 64x48 --out '" + dir.file("f_%03d.png") + "' --quiet");
+  INFO(ok.err);
+  CHECK(ok.status == 0);
+  CHECK(std::filesystem::exists(dir.file("f_000.png")));
+  CHECK(std::filesystem::exists(dir.file("f_002.png")));
+}
