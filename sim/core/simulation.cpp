@@ -125,7 +125,7 @@ bool Simulation::skin_may_be_closed() const {
   return first + second > 0;
 }
 
-// design.md, neighbour list: the allowances of the next build. Beads up to the 99th percentile
+// The allowances of the next build (docs/architecture.md, sim/neighbor). Beads up to the 99th percentile
 // of speed, v_99, get a = skin/2; a faster bead gets a = (skin/2) v / v_99 (capped), so that it
 // is expected to use up its allowance no sooner than the bulk uses up skin/2.
 void Simulation::neighbor_allowances(std::vector<double>& allowance) {
