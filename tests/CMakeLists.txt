@@ -51,3 +51,5 @@ catch_discover_tests(tumble_e2e_tests TEST_PREFIX "e2e: ")
 # Benchmarks (scripts/bench), not tests.
 add_executable(log_access_bench bench/log_access_bench.cpp)
 target_link_libraries(log_access_bench PRIVATE tumble_log tumble_warnings)
+add_executable(liggghts_inputs bench/liggghts_inputs.cpp)
+target_link_libraries(liggghts_inputs PRIVATE tumble_log tumble_case tumble_warnings)
