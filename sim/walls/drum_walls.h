@@ -85,10 +85,19 @@ struct BaffleDirections {
 inline int find_wall_contacts(const DrumShape& d, const BaffleDirections& baffles, const Vec3& p,
                               double bead_radius, WallContact* out) {
   int n = 0;
-  const double r = std::sqrt(p.x() * p.x() + p.y() * p.y());
   auto add = [&](int slot, double overlap, const Vec3& normal) {
     out[n++] = {slot, overlap, normal, p - (bead_radius - overlap / 2) * normal};
   };
+  // Most beads are far from the rim: no root for them. Within (R_d - h - R) of the axis a bead
+  // reaches neither the cylinder nor a baffle.
+  const double r2 = p.x() * p.x() + p.y() * p.y();
+  const double inner = d.radius - bead_radius - (d.baffle_count > 0 ? d.baffle_height : 0.0);
+  if (inner > 0 && r2 < inner * inner) {
+    if (const double delta = bead_radius - p.z(); delta > 0) add(slot_rear, delta, Vec3(0, 0, 1));
+    if (const double delta = p.z() + bead_radius - d.depth; delta > 0) add(slot_front, delta, Vec3(0, 0, -1));
+    return n;
+  }
+  const double r = std::sqrt(r2);
   if (const double delta = r + bead_radius - d.radius; delta > 0 && r > 0)
     add(slot_cylinder, delta, Vec3(-p.x() / r, -p.y() / r, 0));
   if (const double delta = bead_radius - p.z(); delta > 0) add(slot_rear, delta, Vec3(0, 0, 1));
