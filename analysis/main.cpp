@@ -4,6 +4,7 @@
 #include <iostream>
 #include <unistd.h>
 
+#include "common/output_path.h"
 #include "common/program.h"
 #include "grid/control_volumes.h"
 #include "info/log_info.h"
@@ -26,18 +27,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--grid-frame", o.grid_frame, "lab, or drum (cells turn with the drum)")->capture_default_str();
   app.add_option("--grid-box", o.grid_box, "cartesian grid extent X0:X1,Y0:Y1[,Z0:Z1] (default: the drum's box)");
-  app.add_option("--min-beads", o.min_beads, "a cell counts when it holds at least this many beads")->capture_default_str();
+  app.add_option("--min-beads", o.min_beads, "a cell counts when it holds at least this many beads")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))
+      ->capture_default_str();
   app.add_option("--population", o.populations,
                  "NAME=RULE, e.g. small=diameter<2.5mm, heavy=density>1000, ca=material=CA, s=species=CA-3|PP-3, "
                  "first=id=0..99 (repeatable; default: one per species)");
   app.add_option("--frames", o.frames, "all | last | N | FROM:TO (frame indices, inclusive)")->capture_default_str();
-  app.add_option("--every", o.every, "every Nth frame of the range")->capture_default_str();
+  app.add_option("--every", o.every, "every Nth frame of the range")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000000}))
+      ->capture_default_str();
   app.add_option("--tsi-reference", reference, "TSI' around the bed mean (paper eq. 8 literally) or the population mean")
       ->check(CLI::IsMember({"bed", "population"}))
       ->capture_default_str();
   app.add_option("--csv", csv, "write the table here");
   app.add_option("--plot", plot, "write PREFIX-indices.png, PREFIX-populations.png, PREFIX-temperatures.png");
   app.add_flag("--quiet", quiet, "no progress line");
+  bool force = false;
+  app.add_flag("--force", force, "replace existing output files");
   std::string info_log;
   CLI::App* info = app.add_subcommand("info", "frames, time span, particles, populations, fields, sizes, case");
   info->add_option("log", info_log, "log file (HDF5)")->required();
@@ -49,6 +56,14 @@ int main(int argc, char** argv) {
     }
     if (logs.empty()) throw tumble::InputError("no log given (tumble-analyze LOG... or tumble-analyze info LOG)");
     o.tsi_around_population_mean = reference == "population";
+    // Every output is checked before the analysis starts: none may be an input, none replaced
+    // without --force, every folder must exist.
+    std::vector<std::string> inputs = logs;
+    if (o.grid.rfind("cells:", 0) == 0) inputs.push_back(o.grid.substr(6));
+    if (!csv.empty()) tumble::check_output_path("--csv", csv, inputs, force);
+    if (!plot.empty())
+      for (const char* suffix : {"-indices.png", "-populations.png", "-temperatures.png"})
+        tumble::check_output_path("--plot", plot + suffix, inputs, force);
     const bool tty = isatty(2);
     auto progress = [&](std::size_t done, std::size_t total) {
       if (quiet || (done % 20 != 0 && done != total)) return;

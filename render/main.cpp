@@ -9,6 +9,8 @@
 
 #include <vtkImageData.h>
 
+#include "common/numbers.h"
+#include "common/output_path.h"
 #include "common/program.h"
 #include "common_parse.h"
 #include "log/log_reader.h"
@@ -79,11 +81,17 @@ int main(int argc, char** argv) {
   app.add_option("--population", populations, "with --color population: NAME=RULE as in tumble-analyze (repeatable)");
   app.add_option("--movie", movie, "also join the frames into FILE.mp4 or FILE.gif (needs ffmpeg)");
   app.add_flag("--quiet", quiet, "no progress line");
+  bool force = false;
+  app.add_flag("--force", force, "replace existing images and movies");
   return run_program("tumble-render", app, argc, argv, [&] {
     // Everything is checked before the first image is written.
     int width = 0, height = 0;
-    if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 || width > 16384 || height > 16384)
-      throw InputError("--size " + size + ": expected WIDTHxHEIGHT, each 16..16384");
+    {
+      const auto x = size.find('x');
+      if (x == std::string::npos) throw InputError("--size " + size + ": expected WIDTHxHEIGHT, each 16..16384");
+      width = static_cast<int>(parse_integer(size.substr(0, x), "--size (width)", 16, 16384));
+      height = static_cast<int>(parse_integer(size.substr(x + 1), "--size (height)", 16, 16384));
+    }
     if (!movie.empty()) {
       const auto ext = std::filesystem::path(movie).extension().string();
       if (ext != ".mp4" && ext != ".gif") throw InputError("--movie " + movie + ": the file must end in .mp4 or .gif");
@@ -98,9 +106,10 @@ int main(int argc, char** argv) {
     if (!movie.empty() && !pattern.numbered)
       throw InputError("--movie: --out must be a pattern with %d, e.g. frame_%04d.png");
     {
+      // Every image (and the movie) is checked before the first is written.
+      for (const auto f : frames) check_output_path("--out", output_name(pattern, f), {log_path}, force);
+      if (!movie.empty()) check_output_path("--movie", movie, {log_path}, force);
       const std::filesystem::path dir = std::filesystem::path(output_name(pattern, 0)).parent_path();
-      std::error_code ec;
-      if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) throw InputError(out + ": cannot write images (no such directory)");
       if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0) throw InputError(out + ": cannot write images (permission denied)");
     }
     SceneOptions so;
@@ -110,14 +119,13 @@ int main(int argc, char** argv) {
     double max_r = 0;
     for (double r : h.radius_m) max_r = std::max(max_r, r);
     so.slab_z0 = h.drum.depth_m / 2 - max_r, so.slab_z1 = h.drum.depth_m / 2 + max_r;
+    if (!slab.empty() && view != "slice") throw InputError("--slab " + slab + ": only with --view slice");
     if (!slab.empty()) {
       const auto c = slab.find(':');
       std::optional<double> a, b;
       if (c != std::string::npos) a = parse_quantity(slab.substr(0, c), "length"), b = parse_quantity(slab.substr(c + 1), "length");
       if (!a || !b || !(*b > *a)) throw InputError("--slab " + slab + ": expected Z0:Z1 with Z1 > Z0 (metres, or with mm)");
       so.slab_z0 = *a, so.slab_z1 = *b;
-    } else if (so.view == View::front && !slab.empty()) {
-      throw InputError("--slab: only with --view slice");
     }
     so.t_min_k = h.initial_temperature_k, so.t_max_k = h.wall_temperature_k;
     if (!range.empty()) {
@@ -125,6 +133,7 @@ int main(int argc, char** argv) {
       std::optional<double> a, b;
       if (c != std::string::npos) a = parse_quantity(range.substr(0, c), "none"), b = parse_quantity(range.substr(c + 1), "none");
       if (!a || !b || !(*b > *a)) throw InputError("--range " + range + ": expected T0:T1 in C with T1 > T0");
+      if (!(*a > -273.15)) throw InputError("--range " + range + ": T0 lies below absolute zero (-273.15 C)");
       so.t_min_k = *a + 273.15, so.t_max_k = *b + 273.15;
     }
     if (!(so.t_max_k > so.t_min_k)) so.t_max_k = so.t_min_k + 1; // an unheated run: any range will do

@@ -4,7 +4,10 @@
 #include "case/case_loader.h"
 #include "case/case_report.h"
 #include "common/program.h"
+#include "common/numbers.h"
+#include "common/output_path.h"
 #include "core/run.h"
+#include "log/log_writer.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"tumble-sim: DEM of beads in a rotating, baffled, contact-heated drum"};
@@ -19,14 +22,15 @@ int main(int argc, char** argv) {
   app.add_flag("--check", check, "validate the case and print it resolved, with derived values");
   app.add_option("--out", options.log_path, "log file to write (HDF5); an .xmf file is written beside it");
   app.add_flag("--force", options.overwrite, "overwrite an existing log");
-  app.add_option("--duration", options.duration_s, "simulated seconds after settling (default: the case's)")
-      ->check(CLI::NonNegativeNumber);
+  std::string duration;
+  app.add_option("--duration", duration, "simulated seconds after settling (default: the case's)");
   app.add_option("--threads", options.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
   app.add_flag("--quiet", options.quiet, "no progress lines");
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   options.command_line = command_line;
   return tumble::run_program("tumble-sim", app, argc, argv, [&] {
+    if (!duration.empty()) options.duration_s = tumble::parse_number(duration, "--duration", 0, 1e7);
     if (!resume.empty()) {
       if (!case_path.empty() || !overrides.empty() || check || !options.log_path.empty() || options.overwrite)
         throw tumble::InputError("--resume LOG.h5 takes only --duration, --threads and --quiet (the case is the log's own)");
@@ -40,6 +44,13 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (options.log_path.empty()) throw tumble::InputError("--out LOG.h5 is required to run a case (or use --check)");
+    // The log and its sidecar are outputs: neither may be the case, nor each other, and each
+    // replaces an existing file only with --force.
+    const std::string sidecar = tumble::xdmf_path_of(options.log_path);
+    if (tumble::same_file(sidecar, options.log_path))
+      throw tumble::InputError("--out " + options.log_path + ": a log cannot be named .xmf (its XDMF sidecar is " + sidecar + ")");
+    tumble::check_output_path("--out", options.log_path, {case_path}, options.overwrite);
+    tumble::check_output_path("--out (its XDMF sidecar)", sidecar, {case_path}, options.overwrite);
     return tumble::run_case(c, options);
   });
 }

@@ -5,11 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <unistd.h>
 
 #include <toml++/toml.h>
 
@@ -18,6 +20,14 @@
 
 namespace tumble {
 namespace {
+
+// The most any time key may hold (116 days of drum time) and the most steps a run may take:
+// beyond them a value is a typo, and step arithmetic would overflow.
+constexpr double max_time_s = 1e7;
+constexpr double max_steps = 1e12;
+// The largest case file read (a case is a few kB; /dev/zero is not one).
+constexpr std::size_t max_case_bytes = 16u << 20;
+void check_schedule(const Case& c, const DerivedCase& d, const std::string& file);
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -155,6 +165,11 @@ public:
     if (!(v > 0) || !std::isfinite(v)) fail(key, "must be positive (got " + fmt(v) + ")");
     return v;
   }
+  // Sane bounds: a value above them is a typo or an attack, never a case.
+  double at_most(std::string_view key, double v, double hi, const char* unit) const {
+    if (!(v <= hi)) fail(key, "must be at most " + fmt(hi) + " " + unit + " (got " + fmt(v) + ")");
+    return v;
+  }
   double non_negative(std::string_view key, double v) const {
     if (!(v >= 0) || !std::isfinite(v)) fail(key, "must not be negative (got " + fmt(v) + ")");
     return v;
@@ -244,7 +259,7 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
     } else if (auto* a = node->as_array()) {
       toml::node* child = nullptr;
       if (!part.empty() && std::all_of(part.begin(), part.end(), ::isdigit)) {
-        const std::size_t idx = std::stoul(part);
+        const std::size_t idx = part.size() > 9 ? a->size() : std::stoul(part);
         if (idx < a->size()) child = a->get(idx);
       } else {
         for (auto& elem : *a)
@@ -286,26 +301,27 @@ Case parse_case(toml::table& root, const std::string& file) {
     const std::int64_t seed = r.integer_or("seed", 1);
     if (seed < 0) r.fail("seed", "must not be negative");
     c.seed = static_cast<std::uint64_t>(seed);
-    c.gravity_m_s2 = r.non_negative("gravity_m_s2", r.number_or("gravity_m_s2", 9.81));
+    c.gravity_m_s2 = r.at_most("gravity_m_s2", r.non_negative("gravity_m_s2", r.number_or("gravity_m_s2", 9.81)), 1000, "m/s2");
     r.finish();
   }
   {
     TableReader r(top.table("time"), "time", file);
     c.time.rayleigh_fraction =
         r.in_half_open_range("rayleigh_fraction", r.number_or("rayleigh_fraction", 0.4), 0, 1);
-    c.time.duration_s = r.non_negative("duration_s", r.number("duration_s"));
-    c.time.frame_interval_s = r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1));
+    c.time.duration_s = r.at_most("duration_s", r.non_negative("duration_s", r.number("duration_s")), max_time_s, "s");
+    c.time.frame_interval_s =
+        r.at_most("frame_interval_s", r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1)), max_time_s, "s");
     r.finish();
   }
   {
     static const toml::table empty;
     const toml::table* t = top.optional_table("settling");
     TableReader r(t ? *t : empty, "settling", file);
-    c.settling.max_time_s = r.positive("max_time_s", r.number_or("max_time_s", 3.0));
+    c.settling.max_time_s = r.at_most("max_time_s", r.positive("max_time_s", r.number_or("max_time_s", 3.0)), max_time_s, "s");
     c.settling.kinetic_energy_per_bead_j =
         r.positive("kinetic_energy_per_bead_j", r.number_or("kinetic_energy_per_bead_j", 1e-9));
     c.settling.frame_interval_s =
-        r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1));
+        r.at_most("frame_interval_s", r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1)), max_time_s, "s");
     r.finish();
   }
 
@@ -319,9 +335,9 @@ Case parse_case(toml::table& root, const std::string& file) {
       TableReader r(*v.as_table(), path, file);
       Material m;
       m.name = name;
-      m.density_kg_m3 = r.positive("density_kg_m3", r.number("density_kg_m3"));
+      m.density_kg_m3 = r.at_most("density_kg_m3", r.positive("density_kg_m3", r.number("density_kg_m3")), 1e5, "kg/m3");
       m.poisson_ratio = r.in_open_range("poisson_ratio", r.number("poisson_ratio"), 0, 0.5);
-      m.shear_modulus_pa = r.positive("shear_modulus_pa", r.number("shear_modulus_pa"));
+      m.shear_modulus_pa = r.at_most("shear_modulus_pa", r.positive("shear_modulus_pa", r.number("shear_modulus_pa")), 1e13, "Pa");
       m.youngs_modulus_pa = 2 * m.shear_modulus_pa * (1 + m.poisson_ratio);
       m.thermal_conductivity_w_mk =
           r.positive("thermal_conductivity_w_mk", r.number("thermal_conductivity_w_mk"));
@@ -361,9 +377,9 @@ Case parse_case(toml::table& root, const std::string& file) {
   {
     TableReader r(top.table("drum"), "drum", file);
     Drum& d = c.drum;
-    d.inner_diameter_m = r.positive("inner_diameter_m", r.number("inner_diameter_m"));
-    d.depth_m = r.positive("depth_m", r.number("depth_m"));
-    d.speed_rpm = r.non_negative("speed_rpm", r.number("speed_rpm"));
+    d.inner_diameter_m = r.at_most("inner_diameter_m", r.positive("inner_diameter_m", r.number("inner_diameter_m")), 100, "m");
+    d.depth_m = r.at_most("depth_m", r.positive("depth_m", r.number("depth_m")), 100, "m");
+    d.speed_rpm = r.at_most("speed_rpm", r.non_negative("speed_rpm", r.number("speed_rpm")), 1e4, "rpm");
     const std::int64_t baffles = r.integer("baffle_count");
     if (baffles < 0 || baffles > max_baffles) r.fail("baffle_count", "must be in 0.." + std::to_string(max_baffles));
     d.baffle_count = static_cast<int>(baffles);
@@ -449,7 +465,7 @@ Case parse_case(toml::table& root, const std::string& file) {
     static const toml::table empty;
     const toml::table* t = top.optional_table("checkpoint");
     TableReader r(t ? *t : empty, "checkpoint", file);
-    c.checkpoint.interval_s = r.non_negative("interval_s", r.number_or("interval_s", 1.0));
+    c.checkpoint.interval_s = r.at_most("interval_s", r.non_negative("interval_s", r.number_or("interval_s", 1.0)), max_time_s, "s");
     c.checkpoint.wall_interval_s =
         r.non_negative("wall_interval_s", r.number_or("wall_interval_s", 600.0));
     r.finish();
@@ -520,6 +536,7 @@ Case parse_case(toml::table& root, const std::string& file) {
                        " m does not fit between the drum's walls");
   }
   const DerivedCase d = derive(c);
+  check_schedule(c, d, file);
   if (d.fill_fraction >= 0.95)
     throw InputError(file + ": populations: the beads cannot fit in the drum (bulk volume " +
                      fmt(d.fill_fraction * 100) + " % of the drum at packing " +
@@ -534,6 +551,37 @@ Case parse_case(toml::table& root, const std::string& file) {
 }
 
 } // namespace
+
+namespace {
+// Steps and frames are whole numbers of time steps: every interval at least one step, and no run
+// longer than max_steps (a typo such as 1e300 s, not a run anyone waits for); memory estimated from
+// the bead count and refused up front when the machine cannot hold it.
+void check_schedule(const Case& c, const DerivedCase& d, const std::string& file) {
+  const double dt = d.time_step_s;
+  auto at_least_a_step = [&](const char* key, double v) {
+    if (v > 0 && v < dt)
+      throw InputError(file + ": " + key + ": " + fmt(v) + " s is shorter than the time step " + fmt(dt) + " s");
+  };
+  at_least_a_step("time.frame_interval_s", c.time.frame_interval_s);
+  at_least_a_step("settling.frame_interval_s", c.settling.frame_interval_s);
+  at_least_a_step("checkpoint.interval_s", c.checkpoint.interval_s);
+  for (const auto& [key, v] : {std::pair{"time.duration_s", c.time.duration_s}, std::pair{"settling.max_time_s", c.settling.max_time_s}})
+    if (v / dt > max_steps)
+      throw InputError(file + ": " + key + ": " + fmt(v) + " s is " + fmt(v / dt) + " steps of " + fmt(dt) +
+                       " s, more than the " + fmt(max_steps) + " a run may take");
+  const double bytes = estimated_bytes_per_bead(c) * static_cast<double>(d.bead_count);
+  const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+  if (physical > 0 && bytes > 0.8 * physical)
+    throw InputError(file + ": populations: " + std::to_string(d.bead_count) + " beads need about " + fmt(bytes / 1e9) +
+                     " GB of memory; this machine has " + fmt(physical / 1e9) + " GB");
+}
+} // namespace
+
+// About 250 bytes of per-bead state, 24 per wall slot (its spring), ~30 neighbour entries of 28
+// bytes at most, log and checkpoint buffers: a bound, not a measurement.
+double estimated_bytes_per_bead(const Case& c) {
+  return 250.0 + 24.0 * (3 + c.drum.baffle_count) + 30 * 28.0 + 200.0;
+}
 
 std::size_t Case::bead_count() const {
   std::size_t n = 0;
@@ -597,11 +645,19 @@ std::vector<std::string> flatten_case_values(const Case& c) {
 }
 
 Case load_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a case file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open case file");
-  std::ostringstream s;
-  s << in.rdbuf();
+  std::string text(max_case_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw InputError(path + ": cannot read case file");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > max_case_bytes)
+    throw InputError(path + ": larger than " + std::to_string(max_case_bytes >> 20) + " MiB: not a case file");
+  if (text.find('\0') != std::string::npos) throw InputError(path + ": holds NUL bytes: not a TOML case file");
+  std::ostringstream s;
+  s << text;
   return load_case_text(s.str(), path, overrides);
 }
 

@@ -14,6 +14,9 @@ Case load_case_file(const std::string& path, const std::vector<std::string>& ove
 Case load_case_text(const std::string& text, const std::string& origin,
                     const std::vector<std::string>& overrides = {});
 
+// A bound on the memory a run of this case takes per bead (bytes), for the up-front check.
+double estimated_bytes_per_bead(const Case& c);
+
 // The resolved case as "key = value" lines (arrays of tables indexed), for the log.
 std::vector<std::string> flatten_case_values(const Case& c);
 

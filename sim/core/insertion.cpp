@@ -42,10 +42,13 @@ void Simulation::insert_beads() {
   while (top < r_free && segment_area(r_free - max_r, top) < area_needed) top += 0.001 * r_free;
 
   // A coarse grid of placed beads for the overlap test.
-  const double cell = 2 * max_r + gap;
+  // Cells at least a bead pair wide, and no more of them than a few per bead (tiny beads in a
+  // big drum must not cost memory): a wider cell only holds more candidates.
+  const double n_beads = static_cast<double>(species.size());
+  const double cell = std::max(2 * max_r + gap, std::cbrt(4 * drum_.radius * drum_.radius * drum_.depth / (4 * n_beads + 64)));
   const int nx = static_cast<int>(std::ceil(2 * drum_.radius / cell)) + 1;
   const int nz = static_cast<int>(std::ceil(drum_.depth / cell)) + 1;
-  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx * nx * nz));
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx) * static_cast<std::size_t>(nx) * static_cast<std::size_t>(nz));
   auto cell_index = [&](const Vec3& x, int& cx, int& cy, int& cz) {
     cx = std::clamp(static_cast<int>((x.x() + drum_.radius) / cell), 0, nx - 1);
     cy = std::clamp(static_cast<int>((x.y() + drum_.radius) / cell), 0, nx - 1);
@@ -70,7 +73,7 @@ void Simulation::insert_beads() {
       for (int k = std::max(0, cz - 1); k <= std::min(nz - 1, cz + 1) && free; ++k)
         for (int j = std::max(0, cy - 1); j <= std::min(nx - 1, cy + 1) && free; ++j)
           for (int i = std::max(0, cx - 1); i <= std::min(nx - 1, cx + 1) && free; ++i)
-            for (auto o : grid[static_cast<std::size_t>((k * nx + j) * nx + i)]) {
+            for (auto o : grid[(static_cast<std::size_t>(k) * nx + j) * nx + i]) {
               const double reach = r + radius[o] + gap;
               if ((position[o] - c).squaredNorm() < reach * reach) {
                 free = false;
@@ -78,7 +81,7 @@ void Simulation::insert_beads() {
               }
             }
       if (!free) continue;
-      grid[static_cast<std::size_t>((cz * nx + cy) * nx + cx)].push_back(static_cast<std::uint32_t>(position.size()));
+      grid[(static_cast<std::size_t>(cz) * nx + cy) * nx + cx].push_back(static_cast<std::uint32_t>(position.size()));
       position.push_back(c);
       radius.push_back(r);
       placed = true;

@@ -38,5 +38,12 @@ private:
 // Writes PATH.xmf beside a log: the run's frames as a time series of points with their fields,
 // which ParaView opens with no converter.
 void write_xdmf(const std::string& log_path);
+// The sidecar's name: the log's with its extension replaced by .xmf.
+inline std::string xdmf_path_of(const std::string& log_path) {
+  std::string p = log_path;
+  const auto slash = p.find_last_of('/'), dot = p.find_last_of('.');
+  if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) p.erase(dot);
+  return p + ".xmf";
+}
 
 } // namespace tumble

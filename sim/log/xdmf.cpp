@@ -18,7 +18,7 @@ void write_xdmf(const std::string& log_path) {
   const std::size_t n = log.particle_count(), frames = log.frame_count();
   const std::string h5 = fs::path(log_path).filename().string();
   const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
-  fs::path out = fs::path(log_path).replace_extension(".xmf");
+  fs::path out = xdmf_path_of(log_path);
   const fs::path tmp = out.string() + ".tmp";
   {
     std::ofstream x(tmp);

@@ -77,9 +77,9 @@ TEST_CASE("bad input to tumble-analyze and tumble-render: one line each, nothing
       {analyze + " info " + csv, "tumble-analyze: " + csv + ": no such file"},
       {render + " " + log + " --frame 9 --out " + png, "tumble-render: --frame 9: no frame 9 in " + log + " (frames 0..2)"},
       {render + " " + log + " --color rainbow --out " + png, "tumble-render: --color: rainbow not in {temperature,species,population}"},
-      {render + " " + log + " --out /no/such/dir/x.png", "tumble-render: /no/such/dir/x.png: cannot write images (no such directory)"},
+      {render + " " + log + " --out /no/such/dir/x.png", "tumble-render: --out /no/such/dir/x.png: the folder /no/such/dir does not exist"},
       {render + " " + log + " --frame all --out " + png, "tumble-render: --out " + png + ": several frames need a pattern with %d"},
-      {render + " " + log + " --size 10x10 --out " + png, "tumble-render: --size 10x10: expected WIDTHxHEIGHT, each 16..16384"},
+      {render + " " + log + " --size 10x10 --out " + png, "tumble-render: --size (width) 10: must lie in 16..16384"},
   };
   for (const auto& b : table) {
     const auto r = run_command(b.command);

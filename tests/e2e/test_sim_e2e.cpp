@@ -72,7 +72,7 @@ TEST_CASE("tumble-sim refuses bad input with one line and writes nothing", "[e2e
       {demo + " --threads 0 --out " + log, "tumble-sim: --threads: Value 0 not in range"},
       {demo, "tumble-sim: --out LOG.h5 is required to run a case (or use --check)"},
       {"no-such.toml --out " + log, "tumble-sim: no-such.toml: cannot open case file"},
-      {demo + " --duration -2 --out " + log, "tumble-sim: --duration: Value -2 not in range"},
+      {demo + " --duration -2 --out " + log, "tumble-sim: --duration -2: must lie in 0..1e+07"},
   };
   for (const auto& b : table) {
     const auto r = run_command(sim + " " + b.args);
@@ -86,7 +86,7 @@ TEST_CASE("tumble-sim refuses bad input with one line and writes nothing", "[e2e
   { std::ofstream(log) << "keep me"; }
   const auto r = run_command(sim + " " + demo + small + " --duration 0.1 --out " + log);
   CHECK(r.status == 1);
-  CHECK(r.err == "tumble-sim: " + log + ": exists already (use --force to overwrite)\n");
+  CHECK(r.err == "tumble-sim: --out " + log + ": exists already (use --force to replace it)\n");
   std::ifstream in(log);
   std::string kept;
   std::getline(in, kept);

@@ -1,0 +1,123 @@
+// Bad input, table-driven: each row a command line (or case mutation), the exit code, and a
+// substring of the one line the program must print; after every row no file in the working
+// folder has changed or appeared. (Issue "no input can destroy data or crash a program".)
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "support/paths.h"
+#include "support/run_command.h"
+#include "support/synthetic_log.h"
+
+using namespace tumble;
+using namespace tumble::test;
+
+namespace {
+const std::string sim = bin_path("tumble-sim");
+const std::string analyze = "env -u DISPLAY " + bin_path("tumble-analyze");
+const std::string render = "env -u DISPLAY " + bin_path("tumble-render");
+
+// Every file under the folder with its size and modification time.
+std::map<std::string, std::pair<std::uintmax_t, std::filesystem::file_time_type>> snapshot(const std::filesystem::path& dir) {
+  std::map<std::string, std::pair<std::uintmax_t, std::filesystem::file_time_type>> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    out[e.path().string()] = {e.is_regular_file() ? e.file_size() : 0, e.last_write_time()};
+  return out;
+}
+
+struct Row {
+  std::string command;
+  int status;
+  std::string expected; // a substring of the one line on stderr
+};
+
+void check_rows(const TempDir& dir, const std::vector<Row>& rows) {
+  for (const auto& row : rows) {
+    const auto before = snapshot(dir.path());
+    const auto r = run_command("cd " + dir.path().string() + " && " + row.command);
+    INFO(row.command << "\n  -> status " << r.status << ": " << r.err);
+    CHECK(r.status == row.status);
+    CHECK(line_count(r.err) == 1);
+    CHECK(r.err.find(row.expected) != std::string::npos);
+    CHECK(snapshot(dir.path()) == before);
+  }
+}
+} // namespace
+
+TEST_CASE("tumble-sim: bad case values, time arithmetic and outputs are refused with one line, nothing written",
+          "[e2e][sim][bad-input]") {
+  TempDir dir;
+  const std::string demo = dir.file("demo.toml");
+  std::filesystem::copy_file(source_path("cases/demo.toml"), demo);
+  { std::ofstream(dir.file("mine.xmf")) << "someone else's file"; }
+  std::filesystem::create_directory(dir.file("adir"));
+  const std::string run = sim + " " + demo + " --quiet ";
+  check_rows(dir, {
+      // Outputs never overwrite inputs, and the sidecar never clobbers what it was not asked to.
+      {run + "--out run.xmf", 1, "a log cannot be named .xmf"},
+      {run + "--out " + demo + " --force", 1, "is an input of this command"},
+      {run + "--out mine.hdf5", 1, "mine.xmf: exists already (use --force to replace it)"},
+      {run + "--out adir --force", 1, "adir: is a directory"},
+      {run + "--out no/such/folder/x.h5", 1, "the folder no/such/folder does not exist"},
+      // Time arithmetic: every interval at least a step, no overflowing step counts.
+      {run + "--out x.h5 --set time.frame_interval_s=1e-6", 1, "time.frame_interval_s: 1e-06 s is shorter than the time step"},
+      {run + "--out x.h5 --set time.frame_interval_s=1e300", 1, "time.frame_interval_s: must be at most 1e+07 s"},
+      {run + "--out x.h5 --set settling.frame_interval_s=1e300", 1, "settling.frame_interval_s: must be at most"},
+      {run + "--out x.h5 --set checkpoint.interval_s=1e300", 1, "checkpoint.interval_s: must be at most"},
+      {run + "--out x.h5 --set checkpoint.interval_s=1e-7", 1, "checkpoint.interval_s: 1e-07 s is shorter than the time step"},
+      {run + "--check --set time.duration_s=1e300", 1, "time.duration_s: must be at most 1e+07 s"},
+      {run + "--check --set time.duration_s=9e6 --set time.rayleigh_fraction=0.0001", 1, "more than the 1e+12 a run may take"},
+      {run + "--out x.h5 --duration nan", 1, "--duration nan: expected a finite number"},
+      {run + "--out x.h5 --duration abc", 1, "--duration abc: expected a number"},
+      {run + "--out x.h5 --duration 1e300", 1, "--duration 1e300: must lie in 0..1e+07"},
+      // Nonsense values pass no more.
+      {run + "--check --set materials.CA.density_kg_m3=1e308", 1, "materials.CA.density_kg_m3: must be at most"},
+      {run + "--check --set drum.speed_rpm=1e300", 1, "drum.speed_rpm: must be at most"},
+      {run + "--check --set case.gravity_m_s2=1e300", 1, "case.gravity_m_s2: must be at most"},
+      {run + "--check --set drum.inner_diameter_m=1000", 1, "drum.inner_diameter_m: must be at most 100 m"},
+      {run + "--check --set populations.99999999999999999999.count=1", 1, "no element '99999999999999999999'"},
+      {run + "--check --set populations.CA-3.count=20000000", 1, "GB of memory; this machine has"},
+      // Case files that are not case files.
+      {sim + " /dev/zero --check", 1, "/dev/zero: larger than 16 MiB: not a case file"},
+      {sim + " adir --check", 1, "adir: is a directory, not a case file"},
+  });
+}
+
+TEST_CASE("tumble-analyze and tumble-render: outputs never replace inputs or existing files, nonsense options refused",
+          "[e2e][analyze][render][bad-input]") {
+  TempDir dir;
+  const std::string log = dir.file("s.h5");
+  write_synthetic_log(log, 60, 3);
+  { std::ofstream(dir.file("old.csv")) << "an earlier table"; }
+  { std::ofstream(dir.file("old.png")) << "an earlier image"; }
+  std::filesystem::create_directory(dir.file("adir"));
+  const std::string a = analyze + " " + log + " --quiet --min-beads 2 ";
+  const std::string r = render + " " + log + " --quiet ";
+  check_rows(dir, {
+      {a + "--csv " + log, 1, "--csv " + log + ": is an input of this command"},
+      {a + "--csv ./s.h5 --force", 1, "is an input of this command"},
+      {a + "--csv adir --force", 1, "--csv adir: is a directory"},
+      {a + "--csv old.csv", 1, "--csv old.csv: exists already (use --force to replace it)"},
+      {a + "--csv new.csv --plot missing_dir/p", 1, "--plot missing_dir/p-indices.png: the folder missing_dir does not exist"},
+      {a + "--csv new.csv --min-beads 0", 2, "--min-beads"},
+      {a + "--csv new.csv --every 0", 2, "--every"},
+      {r + "--out " + log + " --force", 1, "is an input of this command"},
+      {r + "--out old.png", 1, "--out old.png: exists already (use --force to replace it)"},
+      {r + "--out x.png --size 100x100junk", 1, "--size (height) 100junk: expected a whole number"},
+      {r + "--out x.png --size 100x100x100", 1, "--size (height) 100x100: expected a whole number"},
+      {r + "--out x.png --range -300:-280", 1, "--range -300:-280: T0 lies below absolute zero"},
+      {r + "--out x.png --slab 0:1mm --view front", 1, "--slab 0:1mm: only with --view slice"},
+      {r + "--frame all --out 'x%%.png'", 1, "exactly one frame-number field"},
+      {r + "--frame all --out 'x%s.png'", 1, "exactly one frame-number field"},
+  });
+  // With --force an earlier output is replaced (and only then).
+  const auto ok = run_command(a + "--csv " + dir.file("old.csv") + " --force");
+  INFO(ok.err);
+  CHECK(ok.status == 0);
+  std::ifstream in(dir.file("old.csv"));
+  std::string first;
+  std::getline(in, first);
+  CHECK(first.rfind("# tumble-analyze", 0) == 0);
+}
