@@ -63,6 +63,8 @@ ControlVolumes ControlVolumes::parse(const std::string& spec, const std::string&
     g.kind_ = kind == "cartesian" ? Kind::cartesian : Kind::cylindrical;
     const auto parts = split(params, 'x');
     if (parts.size() < 1 || parts.size() > 3) bad(spec, "expected 1 to 3 values separated by 'x'");
+    if (params.empty() || params.front() == 'x' || params.back() == 'x' || params.find("xx") != std::string::npos)
+      bad(spec, "a value between the 'x's is missing");
     if (!box.empty()) {
       if (g.kind_ != Kind::cartesian) throw InputError("--grid-box: only for cartesian grids (use cells:FILE for sectors)");
       const auto ranges = split(box, ',');
@@ -72,6 +74,11 @@ ControlVolumes ControlVolumes::parse(const std::string& spec, const std::string&
         std::optional<double> lo, hi;
         if (ab.size() == 2) lo = parse_quantity(ab[0], "length"), hi = parse_quantity(ab[1], "length");
         if (!lo || !hi || !(*hi > *lo)) throw InputError("--grid-box " + box + ": '" + ranges[a] + "' is not LOW:HIGH with HIGH > LOW");
+        // Cells whose centre lies outside the drum never count: a box far beyond it is a mistake.
+        const double reach = a < 2 ? 2 * r : 2 * drum.depth_m, mid = a < 2 ? 0.0 : drum.depth_m / 2;
+        if (*lo < mid - reach || *hi > mid + reach)
+          throw InputError("--grid-box " + box + ": '" + ranges[a] + "' reaches far beyond the drum (radius " +
+                           std::to_string(r) + " m, depth " + std::to_string(drum.depth_m) + " m)");
         g.lo_[a] = *lo, g.hi_[a] = *hi;
       }
     }
@@ -90,7 +97,9 @@ ControlVolumes ControlVolumes::parse(const std::string& spec, const std::string&
         const bool angular = g.kind_ == Kind::cylindrical && a == 1;
         const auto size = parse_quantity(p, angular ? "angle" : "length");
         if (!size || !(*size > 0)) bad(spec, "'" + p + "' is neither a cell count nor a cell size" + (angular ? " (e.g. 30deg)" : " (e.g. 10mm)"));
-        g.n_[a] = std::max(1, static_cast<int>(std::lround((g.hi_[a] - g.lo_[a]) / *size)));
+        const double count = (g.hi_[a] - g.lo_[a]) / *size;
+        if (!(count <= 100000)) bad(spec, "cell size '" + p + "' makes more than 100000 cells along an axis");
+        g.n_[a] = std::max(1, static_cast<int>(std::lround(count)));
       }
     }
     std::ostringstream d;

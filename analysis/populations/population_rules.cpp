@@ -59,6 +59,9 @@ std::vector<Population> select_populations(const std::vector<std::string>& rules
     Population p;
     p.name = trim(rule.substr(0, eq));
     p.rule = trim(rule.substr(eq + 1));
+    if (p.rule.empty()) throw InputError("--population " + rule + ": the rule is empty (e.g. small=diameter<2.5mm)");
+    if (p.rule.front() == '&' || p.rule.back() == '&' || p.rule.find("&&") != std::string::npos)
+      throw InputError("--population " + rule + ": a condition between the '&'s is missing");
     for (char ch : p.name)
       if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
         throw InputError("--population " + rule + ": the name may hold letters, digits, '_' and '-' only");

@@ -1,5 +1,7 @@
 #include "offscreen/offscreen_context.h"
 
+#include "common/output_path.h"
+
 #include <GL/osmesa.h>
 
 #include <cstdio>
@@ -137,12 +139,13 @@ void write_png(vtkImageData* image, const std::string& path) {
   writer->Write();
   if (writer->GetErrorCode() != 0 || !std::filesystem::exists(tmp, ec)) {
     std::filesystem::remove(tmp, ec);
-    throw InputError(path + ": cannot write image (permission denied or disk full)");
+    throw InputError(write_failure(path, "image"));
   }
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
+    const std::string reason = ec.message(); // before remove() clears it
     std::filesystem::remove(tmp, ec);
-    throw InputError(path + ": cannot write image (" + ec.message() + ")");
+    throw InputError(path + ": cannot write image (" + reason + ")");
   }
 }
 

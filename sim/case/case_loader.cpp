@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -240,6 +241,11 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
   try {
     holder = toml::parse("v = " + text);
   } catch (const toml::parse_error&) {
+    // A bare word is a string, but what reads as a number must be one (1e999 is not).
+    char* end = nullptr;
+    std::strtod(text.c_str(), &end);
+    if (!text.empty() && end == text.c_str() + text.size())
+      throw InputError("--set " + assignment + ": " + text + " is not a finite number");
     holder.insert_or_assign("v", text);
   }
 

@@ -44,6 +44,16 @@ inline void check_output_path(const std::string& option, const std::string& path
   if (fs::exists(p, ec) && !force) throw InputError(option + " " + path + ": exists already (use --force to replace it)");
 }
 
+// Why a write failed, in one line: the disk full (said so), or the reason the system gives.
+inline std::string write_failure(const std::string& path, const std::string& what) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  const fs::space_info space = fs::space(dir, ec);
+  if (!ec && space.available < (1u << 20)) return path + ": the disk is full (" + what + ")";
+  return path + ": cannot write (" + what + ")";
+}
+
 // A file written whole: to PATH.tmp beside it, renamed over PATH by commit(); removed otherwise.
 class AtomicOutput {
 public:

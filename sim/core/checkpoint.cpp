@@ -34,6 +34,7 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
   r["nl_build_positions"] = record_of(nl.build_positions());
   r["nl_builds"] = record_of_value(static_cast<std::uint64_t>(nl.builds()));
   r["nl_allowance"] = record_of(nl.allowances());
+  r["nl_block_row"] = record_of(nl.block_row);
   return r;
 }
 
@@ -84,7 +85,8 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
     throw InputError(path + ": checkpoint neighbour allowances do not match the beads");
   sim.neighbors().restore(std::move(offsets), std::move(neighbors), std::move(history), vec3s("nl_build_positions"),
                           record_value<std::uint64_t>(r, "nl_builds", path),
-                          r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{});
+                          r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{},
+                          r.count("nl_block_row") ? record_as<std::size_t>(r, "nl_block_row", path) : std::vector<std::size_t>{});
   const auto heat = record_value<std::array<double, wall_part_count>>(r, "wall_heat", path);
   sim.restore_counters(record_value<double>(r, "time", path), record_value<std::int64_t>(r, "step", path),
                        record_value<double>(r, "drum_angle", path), heat);

@@ -148,6 +148,8 @@ int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOpt
     write_checkpoint(log.path(), sim.step_count(), checkpoint_records(sim, c.effective_toml, log.frame_count(LogGroup::run), duration));
     last_checkpoint_wall = Clock::now();
   };
+  // A fresh run checkpoints at t = 0, just after settling, so that settling is never lost.
+  if (first_step == 0 && (checkpoint_steps > 0 || c.checkpoint.wall_interval_s > 0)) checkpoint();
   const auto run_start = Clock::now();
   FrameBuffers frame_buffers;
   Progress progress(o.quiet, "tumbling", duration);
@@ -312,8 +314,14 @@ int resume_run(const RunOptions& o) {
   {
     const LogReader old(path);
     const auto entries = list_checkpoints(path);
-    if (entries.empty())
-      throw InputError(path + ": no checkpoint beside this log (was checkpoint.interval_s 0?); it cannot be resumed");
+    if (entries.empty()) {
+      const Case logged = load_case_text(old.header().case_text, path + " (its stored case)");
+      if (logged.checkpoint.interval_s == 0 && logged.checkpoint.wall_interval_s == 0)
+        throw InputError(path + ": no checkpoint beside this log: its case has checkpoint.interval_s and wall_interval_s 0; "
+                                "it cannot be resumed");
+      throw InputError(path + ": no checkpoint beside this log: the run stopped before its first one (written when "
+                              "settling ends, at t = 0); it cannot be resumed, run it again");
+    }
     for (const auto& e : entries) {
       if (!e.valid) {
         std::fprintf(stderr, "tumble-sim: skipping %s\n", e.problem.c_str());

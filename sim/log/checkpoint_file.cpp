@@ -1,5 +1,7 @@
 #include "log/checkpoint_file.h"
 
+#include "common/output_path.h"
+
 #include <algorithm>
 #include <cstring>
 #include <cstdio>
@@ -30,19 +32,26 @@ fs::path dir_of(const std::string& log_path) {
   return d.empty() ? fs::path(".") : d;
 }
 
+// Writes the file whole and syncs it; on any failure the partial file is removed.
 void write_all_and_sync(const std::string& path, const std::string& data) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw InputError(path + ": cannot write checkpoint");
+  if (fd < 0) throw InputError(write_failure(path, "checkpoint"));
+  auto fail = [&](const char* what) {
+    ::close(fd);
+    ::unlink(path.c_str());
+    throw InputError(write_failure(path, what));
+  };
   std::size_t done = 0;
   while (done < data.size()) {
     const ssize_t w = ::write(fd, data.data() + done, data.size() - done);
-    if (w <= 0) {
-      ::close(fd);
-      throw InputError(path + ": cannot write checkpoint (disk full?)");
-    }
+    if (w <= 0) fail("checkpoint");
     done += static_cast<std::size_t>(w);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) throw InputError(path + ": cannot write checkpoint (fsync failed)");
+  if (::fsync(fd) != 0) fail("checkpoint, fsync");
+  if (::close(fd) != 0) {
+    ::unlink(path.c_str());
+    throw InputError(write_failure(path, "checkpoint, close"));
+  }
 }
 
 } // namespace

@@ -22,9 +22,11 @@ void Handle::reset() {
   id_ = H5I_INVALID_HID;
 }
 
+// HDF5's error stack (and its automatic printing) is per thread in a thread-safe build: every
+// thread that calls HDF5 silences its own, once.
 void silence_errors() {
-  static std::once_flag once;
-  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+  thread_local bool silenced = false;
+  if (!silenced) H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr), silenced = true;
 }
 
 Handle check(hid_t id, const std::string& what) {

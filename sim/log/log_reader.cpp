@@ -71,6 +71,7 @@ struct LogReader::Impl {
 
   void read_frame(hid_t d, const char* what, std::size_t frame, std::size_t frames,
                   std::size_t per_bead, std::vector<float>& out) const {
+    h5::silence_errors(); // this may be another thread than the one that opened the log
     if (frame >= frames)
       fail(std::string(what) + ": no frame " + std::to_string(frame) + " (the log has " + std::to_string(frames) + ")");
     out.resize(n * per_bead);
@@ -295,7 +296,13 @@ std::vector<DatasetSize> LogReader::dataset_sizes() const {
     if (!d || d < 0) return;
     std::uint64_t raw = elem_bytes;
     for (auto x : h5::dims_of(d)) raw *= x;
-    out.push_back({label, H5Dget_storage_size(d), raw});
+    // A damaged chunk index reads as 0 bytes stored: say it is damaged instead.
+    const hsize_t stored = H5Dget_storage_size(d);
+    hsize_t chunks = 0;
+    const Handle space(H5Dget_space(d));
+    if (stored == 0 && raw > 0 && (!space.valid() || H5Dget_num_chunks(d, space, &chunks) < 0))
+      throw InputError(impl_->path + ": dataset " + label + " is damaged (its chunk index cannot be read)");
+    out.push_back({label, stored, raw});
   };
   add("position", impl_->position, 4);
   add("temperature", impl_->temperature, 4);

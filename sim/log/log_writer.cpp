@@ -3,6 +3,8 @@
 // time (a frame exists once they grow), then flushes the file.
 #include "log/log_writer.h"
 
+#include "common/output_path.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -198,7 +200,11 @@ LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool ov
     {
       hsize_t ns = dens.size();
       Handle s = check(H5Screate_simple(1, &ns, nullptr), "space");
-      Handle d = check(H5Dcreate2(t, ls::species_density, H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "density");
+      Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
+      const hsize_t chunk = std::max<hsize_t>(1, ns);
+      check_status(H5Pset_chunk(dcpl, 1, &chunk), "chunk");
+      check_status(H5Pset_fletcher32(dcpl), "fletcher32");
+      Handle d = check(H5Dcreate2(t, ls::species_density, H5T_IEEE_F64LE, s, H5P_DEFAULT, dcpl, H5P_DEFAULT), "density");
       if (ns) check_status(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, dens.data()), "density");
     }
     h5::write_string_list_dataset(t, ls::wall_names, h.wall_names);
@@ -249,10 +255,15 @@ LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool ov
       }
       hsize_t nn = n;
       Handle s = check(H5Screate_simple(1, &nn, nullptr), "space");
-      Handle r = check(H5Dcreate2(g, ls::radius, H5T_IEEE_F64LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "radius");
+      // Per-bead constants carry Fletcher-32 like every frame (a flipped byte must not change a bead).
+      Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
+      const hsize_t chunk = std::max<hsize_t>(1, n);
+      check_status(H5Pset_chunk(dcpl, 1, &chunk), "chunk");
+      check_status(H5Pset_fletcher32(dcpl), "fletcher32");
+      Handle r = check(H5Dcreate2(g, ls::radius, H5T_IEEE_F64LE, s, H5P_DEFAULT, dcpl, H5P_DEFAULT), "radius");
       check_status(H5Dwrite(r, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, h.radius_m.data()), "radius");
       h5::write_string_attr(r, "unit", "m");
-      Handle sp = check(H5Dcreate2(g, ls::species, H5T_STD_I32LE, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "species");
+      Handle sp = check(H5Dcreate2(g, ls::species, H5T_STD_I32LE, s, H5P_DEFAULT, dcpl, H5P_DEFAULT), "species");
       check_status(H5Dwrite(sp, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, h.species_of.data()), "species");
     }
     return pos;
@@ -312,6 +323,15 @@ LogWriter LogWriter::reopen(const std::string& path) {
 }
 
 void LogWriter::append(LogGroup group, const FrameView& fr) {
+  try {
+    append_frame(group, fr);
+  } catch (const std::runtime_error& e) { // an HDF5 write failed: the disk, not our code
+    if (dynamic_cast<const InputError*>(&e)) throw;
+    throw InputError(write_failure(impl_->path, std::string("log frame: ") + e.what()));
+  }
+}
+
+void LogWriter::append_frame(LogGroup group, const FrameView& fr) {
   Impl& m = *impl_;
   if (group == LogGroup::settling) {
     const std::size_t k = m.settle_frames;

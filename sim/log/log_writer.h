@@ -30,6 +30,7 @@ public:
   void close(bool finished, bool xdmf = true);
 
 private:
+  void append_frame(LogGroup group, const FrameView& frame);
   struct Impl;
   explicit LogWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

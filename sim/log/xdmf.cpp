@@ -8,6 +8,7 @@
 #include "log/log_reader.h"
 #include "log/log_schema.h"
 #include "log/log_writer.h"
+#include "common/output_path.h"
 
 namespace tumble {
 namespace fs = std::filesystem;
@@ -19,7 +20,8 @@ void write_xdmf(const std::string& log_path) {
   const std::string h5 = fs::path(log_path).filename().string();
   const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
   fs::path out = xdmf_path_of(log_path);
-  const fs::path tmp = out.string() + ".tmp";
+  AtomicOutput file(out.string());
+  const fs::path tmp = file.temp_path();
   {
     std::ofstream x(tmp);
     if (!x) throw InputError(out.string() + ": cannot write XDMF file");
@@ -54,9 +56,10 @@ void write_xdmf(const std::string& log_path) {
         << "   </Grid>\n";
     }
     x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-    if (!x) throw InputError(out.string() + ": cannot write XDMF file");
+    x.flush();
+    if (!x) throw InputError(write_failure(out.string(), "XDMF sidecar"));
   }
-  fs::rename(tmp, out);
+  file.commit();
 }
 
 } // namespace tumble

@@ -233,14 +233,21 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
 
 void NeighborList::restore(std::vector<std::size_t> offsets, std::vector<std::uint32_t> neighbors,
                            std::vector<Vec3> history, std::vector<Vec3> build_positions, std::size_t builds,
-                           std::vector<double> allowances) {
+                           std::vector<double> allowances, std::vector<std::size_t> block_rows) {
   allowance_ = std::move(allowances);
   row_offset = std::move(offsets);
   neighbor = std::move(neighbors);
   tangential_overlap = std::move(history);
   position_at_build_ = std::move(build_positions);
   builds_ = builds;
+  // The blocks were balanced by the contacts live at the build, which have changed since: take
+  // the saved blocks back, or the sums would be added in another order.
   balance_threads();
+  if (block_rows.size() == block_row.size() && block_rows.front() == 0 && block_rows.back() == row_offset.size() - 1 &&
+      std::is_sorted(block_rows.begin(), block_rows.end())) {
+    block_row = std::move(block_rows);
+    set_block_windows();
+  }
 }
 
 // Balance the contact loop: split rows so that each block gets as much work, counted as
@@ -263,6 +270,11 @@ void NeighborList::balance_threads() {
     const auto at = std::lower_bound(row_work_.begin(), row_work_.end(), target) - row_work_.begin();
     block_row[b] = std::clamp(static_cast<std::size_t>(at), block_row[b - 1], n);
   }
+  set_block_windows();
+}
+
+void NeighborList::set_block_windows() {
+  const std::size_t blocks = block_row.size() - 1;
   block_window_end.assign(blocks, 0);
   for (std::size_t b = 0; b < blocks; ++b) {
     std::size_t end = block_row[b + 1];

@@ -45,7 +45,8 @@ public:
   // list back as it was, so that a resumed run rebuilds at the same steps.
   const std::vector<Vec3>& build_positions() const { return position_at_build_; }
   void restore(std::vector<std::size_t> offsets, std::vector<std::uint32_t> neighbors, std::vector<Vec3> history,
-               std::vector<Vec3> build_positions, std::size_t builds, std::vector<double> allowances);
+               std::vector<Vec3> build_positions, std::size_t builds, std::vector<double> allowances,
+               std::vector<std::size_t> block_rows = {});
   std::size_t builds() const { return builds_; }
   double skin() const { return skin_; }
 
@@ -64,6 +65,7 @@ private:
   std::uint32_t cell_index(const Vec3& p) const;
   int cell_of(const Vec3& p, int axis) const;
   void balance_threads();
+  void set_block_windows();
   int members() const { return team_ ? team_->size() : 1; }
 
   ThreadTeam* team_ = nullptr;

@@ -78,6 +78,7 @@ TEST_CASE("tumble-sim: bad case values, time arithmetic and outputs are refused 
       {run + "--check --set case.gravity_m_s2=1e300", 1, "case.gravity_m_s2: must be at most"},
       {run + "--check --set drum.inner_diameter_m=1000", 1, "drum.inner_diameter_m: must be at most 100 m"},
       {run + "--check --set populations.99999999999999999999.count=1", 1, "no element '99999999999999999999'"},
+      {run + "--check --set time.duration_s=1e999", 1, "--set time.duration_s=1e999: 1e999 is not a finite number"},
       {run + "--check --set populations.CA-3.count=20000000", 1, "GB of memory; this machine has"},
       // Case files that are not case files.
       {sim + " /dev/zero --check", 1, "/dev/zero: larger than 16 MiB: not a case file"},
@@ -103,6 +104,11 @@ TEST_CASE("tumble-analyze and tumble-render: outputs never replace inputs or exi
       {a + "--csv new.csv --plot missing_dir/p", 1, "--plot missing_dir/p-indices.png: the folder missing_dir does not exist"},
       {a + "--csv new.csv --min-beads 0", 2, "--min-beads"},
       {a + "--csv new.csv --every 0", 2, "--every"},
+      {a + "--csv new.csv --grid cartesian:1e-12m", 1, "makes more than 100000 cells along an axis"},
+      {a + "--csv new.csv --grid cartesian:5x", 1, "a value between the 'x's is missing"},
+      {a + "--csv new.csv --grid-box -1e300:1e300,-1e300:1e300", 1, "reaches far beyond the drum"},
+      {a + "--csv new.csv --population a=", 1, "--population a=: the rule is empty"},
+      {a + "--csv new.csv --population 'a=diameter<2mm&'", 1, "a condition between the '&'s is missing"},
       {r + "--out " + log + " --force", 1, "is an input of this command"},
       {r + "--out old.png", 1, "--out old.png: exists already (use --force to replace it)"},
       {r + "--out x.png --size 100x100junk", 1, "--size (height) 100junk: expected a whole number"},
@@ -111,6 +117,7 @@ TEST_CASE("tumble-analyze and tumble-render: outputs never replace inputs or exi
       {r + "--out x.png --slab 0:1mm --view front", 1, "--slab 0:1mm: only with --view slice"},
       {r + "--frame all --out 'x%%.png'", 1, "exactly one frame-number field"},
       {r + "--frame all --out 'x%s.png'", 1, "exactly one frame-number field"},
+      {r + "--out " + std::string(300, 'n') + ".png", 1, "the file name is longer than 255 characters"},
   });
   // With --force an earlier output is replaced (and only then).
   const auto ok = run_command(a + "--csv " + dir.file("old.csv") + " --force");
@@ -120,4 +127,36 @@ TEST_CASE("tumble-analyze and tumble-render: outputs never replace inputs or exi
   std::string first;
   std::getline(in, first);
   CHECK(first.rfind("# tumble-analyze", 0) == 0);
+}
+
+TEST_CASE("damaged logs: one line from tumble-analyze, never HDF5's error stack (from any thread)", "[e2e][analyze][bad-input]") {
+  TempDir dir;
+  const std::string log = dir.file("s.h5");
+  write_synthetic_log(log, 400, 12);
+  const auto bytes = std::filesystem::file_size(log);
+  int refused = 0;
+  for (int k = 0; k < 24; ++k) {
+    const std::string bad = dir.file("bad" + std::to_string(k) + ".h5");
+    std::filesystem::copy_file(log, bad);
+    {
+      std::fstream io(bad, std::ios::in | std::ios::out | std::ios::binary);
+      const auto at = static_cast<std::streamoff>(bytes * static_cast<std::uintmax_t>(k + 1) / 25);
+      io.seekg(at);
+      char c = 0;
+      io.get(c);
+      io.seekp(at);
+      io.put(static_cast<char>(c ^ 0x5a));
+    }
+    const auto r = run_command(analyze + " " + bad + " --min-beads 2 --quiet --csv " + dir.file("out" + std::to_string(k) + ".csv"));
+    INFO("byte " << bytes * static_cast<std::uintmax_t>(k + 1) / 25 << " of " << bytes << ": status " << r.status << ": " << r.err);
+    CHECK(r.err.find("HDF5-DIAG") == std::string::npos);
+    CHECK(line_count(r.err) <= 1);
+    CHECK(r.status != 3); // never an "internal error"
+    if (r.status != 0) {
+      ++refused;
+      CHECK(r.err.find(bad) != std::string::npos);
+      CHECK_FALSE(std::filesystem::exists(dir.file("out" + std::to_string(k) + ".csv")));
+    }
+  }
+  CHECK(refused > 12); // most of a log is checksummed data
 }

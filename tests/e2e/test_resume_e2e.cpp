@@ -105,7 +105,8 @@ TEST_CASE("a run killed with SIGKILL and resumed is the uninterrupted run, bit f
   for (const auto& c : list_checkpoints(cut)) std::filesystem::remove(c.path);
   const auto none = run_command(sim + " --resume " + cut + " --duration 3");
   CHECK(none.status == 1);
-  CHECK(none.err == "tumble-sim: " + cut + ": no checkpoint beside this log (was checkpoint.interval_s 0?); it cannot be resumed\n");
+  CHECK(none.err == "tumble-sim: " + cut + ": no checkpoint beside this log: the run stopped before its first one "
+                    "(written when settling ends, at t = 0); it cannot be resumed, run it again\n");
   // analyze info lists checkpoints.
   CHECK(run_command(bin_path("tumble-analyze") + " info " + other).out.find("checkpoints: ") != std::string::npos);
 }
@@ -132,7 +133,8 @@ TEST_CASE("SIGTERM ends a run cleanly with a checkpoint, and the run resumes to 
   const std::string log = dir.file("term.h5");
   const pid_t child = spawn(run_args(log));
   REQUIRE(child > 0);
-  for (int i = 0; i < 60000 && list_checkpoints(log).empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  // The first checkpoint is written at t = 0 (settling is never lost); wait for the second, at 0.2 s.
+  for (int i = 0; i < 60000 && list_checkpoints(log).size() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   kill(child, SIGTERM);
   int status = 0;
   waitpid(child, &status, 0);

@@ -227,3 +227,46 @@ TEST_CASE("a log of a newer format version is refused", "[log]") {
   }
   CHECK_THROWS_WITH(LogReader(path), path + ": log format version 9 is not one this tumble reads (1..1)");
 }
+
+TEST_CASE("a flipped byte in the per-bead radius is caught by its checksum", "[log]") {
+  TempDir dir;
+  const std::string path = dir.file("r.h5");
+  write_synthetic_log(path, 200, 2);
+  // Find the radius chunk in the file and flip one byte of it.
+  haddr_t address = HADDR_UNDEF;
+  hsize_t size = 0;
+  {
+    h5::Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    h5::Handle d(H5Dopen2(f, "/particles/beads/radius", H5P_DEFAULT));
+    REQUIRE(d.valid());
+    h5::Handle dcpl(H5Dget_create_plist(d));
+    bool fletcher = false;
+    for (int k = 0; k < H5Pget_nfilters(dcpl); ++k) {
+      unsigned flags = 0;
+      size_t nelem = 0;
+      char name[64];
+      unsigned config = 0;
+      fletcher |= H5Pget_filter2(dcpl, static_cast<unsigned>(k), &flags, &nelem, nullptr, sizeof name, name, &config) ==
+                  H5Z_FILTER_FLETCHER32;
+    }
+    CHECK(fletcher);
+    hsize_t offset[1] = {0};
+    unsigned mask = 0;
+    REQUIRE(H5Dget_chunk_info_by_coord(d, offset, &mask, &address, &size) >= 0);
+  }
+  REQUIRE(size > 100);
+  {
+    std::fstream io(path, std::ios::in | std::ios::out | std::ios::binary);
+    io.seekg(static_cast<std::streamoff>(address + 37));
+    char c = 0;
+    io.get(c);
+    io.seekp(static_cast<std::streamoff>(address + 37));
+    io.put(static_cast<char>(c ^ 0x10));
+  }
+  try {
+    const LogReader log(path);
+    FAIL("a damaged radius was read");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find(path) == 0);
+  }
+}
