@@ -5,6 +5,8 @@
 #include <GL/osmesa.h>
 
 #include <cstdio>
+#include <fcntl.h>
+#include <unistd.h>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
@@ -136,7 +138,16 @@ void write_png(vtkImageData* image, const std::string& path) {
   auto writer = vtkSmartPointer<vtkPNGWriter>::New();
   writer->SetFileName(tmp.c_str());
   writer->SetInputData(image);
-  writer->Write();
+  {
+    // VTK and libpng print their own lines on a failed write (a full disk): ours is the one line.
+    std::fflush(stderr);
+    const int saved = ::dup(2), null = ::open("/dev/null", O_WRONLY);
+    if (saved >= 0 && null >= 0) ::dup2(null, 2);
+    writer->Write();
+    if (saved >= 0 && null >= 0) ::dup2(saved, 2);
+    if (null >= 0) ::close(null);
+    if (saved >= 0) ::close(saved);
+  }
   if (writer->GetErrorCode() != 0 || !std::filesystem::exists(tmp, ec)) {
     std::filesystem::remove(tmp, ec);
     throw InputError(write_failure(path, "image"));

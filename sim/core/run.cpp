@@ -301,7 +301,8 @@ int run_case(const Case& c, const RunOptions& o) {
   sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
   sim.set_heat(c.heat.enabled);
   log.append(LogGroup::run, frame_of(sim, 0.0, c.log.write_velocities, frame_buffers));
-  std::fprintf(stderr, "tumble-sim: settled in %lld steps (%.1f s wall)\n", static_cast<long long>(settle_steps), settle_wall);
+  if (!o.quiet)
+    std::fprintf(stderr, "tumble-sim: settled in %lld steps (%.1f s wall)\n", static_cast<long long>(settle_steps), settle_wall);
   return tumble_and_heat(c, sim, log, o, duration);
 }
 

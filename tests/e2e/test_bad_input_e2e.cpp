@@ -61,6 +61,7 @@ TEST_CASE("tumble-sim: bad case values, time arithmetic and outputs are refused 
       {run + "--out mine.hdf5", 1, "mine.xmf: exists already (use --force to replace it)"},
       {run + "--out adir --force", 1, "adir: is a directory"},
       {run + "--out no/such/folder/x.h5", 1, "the folder no/such/folder does not exist"},
+      {run + "--out " + std::string(260, 'l') + ".h5", 1, "the file name is longer than 255 characters"},
       // Time arithmetic: every interval at least a step, no overflowing step counts.
       {run + "--out x.h5 --set time.frame_interval_s=1e-6", 1, "time.frame_interval_s: 1e-06 s is shorter than the time step"},
       {run + "--out x.h5 --set time.frame_interval_s=1e300", 1, "time.frame_interval_s: must be at most 1e+07 s"},
@@ -103,7 +104,10 @@ TEST_CASE("tumble-analyze and tumble-render: outputs never replace inputs or exi
       {a + "--csv old.csv", 1, "--csv old.csv: exists already (use --force to replace it)"},
       {a + "--csv new.csv --plot missing_dir/p", 1, "--plot missing_dir/p-indices.png: the folder missing_dir does not exist"},
       {a + "--csv new.csv --min-beads 0", 2, "--min-beads"},
+      {a + "--csv new.csv --min-beads -1", 2, "--min-beads"},
       {a + "--csv new.csv --every 0", 2, "--every"},
+      {a + "--csv new.csv --every -1", 2, "--every"},
+      {a + "--csv " + std::string(260, 'c') + ".csv", 1, "the file name is longer than 255 characters"},
       {a + "--csv new.csv --grid cartesian:1e-12m", 1, "makes more than 100000 cells along an axis"},
       {a + "--csv new.csv --grid cartesian:5x", 1, "a value between the 'x's is missing"},
       {a + "--csv new.csv --grid-box -1e300:1e300,-1e300:1e300", 1, "reaches far beyond the drum"},
@@ -159,4 +163,47 @@ TEST_CASE("damaged logs: one line from tumble-analyze, never HDF5's error stack 
     }
   }
   CHECK(refused > 12); // most of a log is checksummed data
+}
+
+namespace {
+// A 600 kB tmpfs (needs root, as CI runs here); unmounted when it goes.
+struct TinyDisk {
+  std::string path;
+  bool mounted = false;
+  explicit TinyDisk(const TempDir& dir) : path(dir.file("tiny")) {
+    std::filesystem::create_directory(path);
+    mounted = run_command("mount -t tmpfs -o size=600k tmpfs " + path).status == 0;
+  }
+  ~TinyDisk() {
+    if (mounted) run_command("umount " + path);
+  }
+};
+} // namespace
+
+TEST_CASE("a full disk is named as such, and leaves no temporary behind", "[e2e][sim][bad-input]") {
+  TempDir dir;
+  const TinyDisk disk(dir);
+  if (!disk.mounted) {
+    WARN("cannot mount a tmpfs here (not root?): the full-disk check did not run");
+    return;
+  }
+  // The t = 0 checkpoint of 1 400 beads (~600 kB) does not fit beside the log.
+  const auto r = run_command(sim + " " + source_path("cases/demo.toml") + " --quiet --duration 0.2 --out " + disk.path + "/d.h5");
+  INFO(r.err);
+  CHECK(r.status == 1);
+  CHECK(line_count(r.err) == 1);
+  CHECK(r.err.find("the disk is full") != std::string::npos);
+  for (const auto& e : std::filesystem::directory_iterator(disk.path)) {
+    INFO(e.path());
+    CHECK(e.path().string().find(".tmp") == std::string::npos);
+  }
+  // The render and the analysis say the same of their outputs.
+  const std::string log = dir.file("s.h5");
+  write_synthetic_log(log, 4000, 3);
+  { std::ofstream(disk.path + "/filler") << std::string(560 * 1024, 'x'); }
+  const auto a = run_command(analyze + " " + log + " --min-beads 2 --quiet --plot " + disk.path + "/p");
+  INFO(a.err);
+  CHECK(a.status == 1);
+  CHECK(line_count(a.err) == 1);
+  for (const auto& e : std::filesystem::directory_iterator(disk.path)) CHECK(e.path().string().find(".tmp") == std::string::npos);
 }

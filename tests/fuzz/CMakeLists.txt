@@ -19,3 +19,11 @@ target_link_options(fuzz_log_reader PRIVATE -fsanitize=fuzzer)
 add_executable(make_log_seeds make_log_seeds.cpp)
 target_include_directories(make_log_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(make_log_seeds PRIVATE log_fuzz_lib)
+
+# The case loader (toml++ is header-only).
+find_path(TOMLPP_INCLUDE toml++/toml.h REQUIRED)
+find_path(EIGEN_INCLUDE Eigen/Core PATH_SUFFIXES eigen3 REQUIRED)
+add_executable(fuzz_case_loader fuzz_case_loader.cpp ${SIM}/case/case_loader.cpp ${SIM}/case/case_report.cpp)
+target_include_directories(fuzz_case_loader PRIVATE ${SIM} ${TOMLPP_INCLUDE} ${EIGEN_INCLUDE})
+target_compile_options(fuzz_case_loader PRIVATE -g -O1 -fsanitize=address,fuzzer-no-link)
+target_link_options(fuzz_case_loader PRIVATE -fsanitize=address,fuzzer)

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Runs the log-reader fuzzer for a bounded time over fresh seeds, after replaying every kept
-# crashing input (tests/fuzz/regressions). Usage: run_fuzz.sh FUZZ_BUILD_DIR SECONDS
+# Runs the log-reader fuzzer (two thirds of the time, over fresh seeds, after replaying every
+# kept crashing input in tests/fuzz/regressions) and the case-loader fuzzer (a third, seeded with
+# cases/*.toml) for a bounded time. Usage: run_fuzz.sh FUZZ_BUILD_DIR SECONDS
 set -euo pipefail
 bin="$1"; seconds="$2"
 here="$(cd "$(dirname "$0")" && pwd)"
 work="$(mktemp -d)"; trap 'rm -rf "$work" /tmp/tumble-fuzz-*.h5' EXIT
-mkdir -p "$work/corpus" "$work/artifacts"
+mkdir -p "$work/corpus" "$work/artifacts" "$work/cases"
+cp "$here"/../../cases/*.toml "$work/cases/"
 "$bin/make_log_seeds" "$work/corpus"
 export ASAN_OPTIONS=detect_leaks=0
 shopt -s nullglob
@@ -14,9 +16,15 @@ if [ ${#regressions[@]} -gt 0 ]; then
   "$bin/fuzz_log_reader" -runs=1 "${regressions[@]}"
 fi
 set +e
-"$bin/fuzz_log_reader" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
+"$bin/fuzz_log_reader" -max_total_time="$((seconds * 2 / 3))" -timeout=20 -rss_limit_mb=2048 \
   -artifact_prefix="$work/artifacts/" -print_final_stats=1 "$work/corpus" > "$work/log" 2>&1
 status=$?
+if [ "$status" -eq 0 ]; then
+  echo "== case loader"
+  "$bin/fuzz_case_loader" -max_total_time="$((seconds - seconds * 2 / 3))" -timeout=20 -rss_limit_mb=2048 \
+    -max_len=65536 -artifact_prefix="$work/artifacts/" -print_final_stats=1 "$work/cases" > "$work/log" 2>&1
+  status=$?
+fi
 set -e
 tail -n 40 "$work/log"
 if [ "$status" -ne 0 ]; then
