@@ -89,9 +89,24 @@ void NeighborList::find_wide_pairs(const std::vector<Vec3>& position, const std:
   for (std::size_t i = 0; i < n; ++i) wide_row_start_[i + 1] += wide_row_start_[i];
 }
 
+// Beads in the order of their cells with the depth (z) fastest, then x, then y: a drum is thin
+// along its axis, so a bead's neighbours across z are next to it in memory and those across x a
+// column of cells away (cell order with x fastest put the z neighbours a whole layer away: 1.5
+// times slower on a lattice of the mono bed's size). Within a cell the present order is kept.
+// (A Z-order curve over x and y measured no better on a 200 000-bead bed.)
 std::vector<std::uint32_t> NeighborList::spatial_order(const std::vector<Vec3>& position) {
   make_grid(position);
-  return cell_beads_;
+  const std::size_t n = position.size();
+  const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+  std::vector<std::uint32_t> key(n), start(cells + 1, 0), order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p = position[i];
+    key[i] = static_cast<std::uint32_t>((static_cast<std::size_t>(cell_of(p, 1)) * dims_[0] + cell_of(p, 0)) * dims_[2] + cell_of(p, 2));
+    ++start[key[i] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+  for (std::size_t i = 0; i < n; ++i) order[start[key[i]]++] = static_cast<std::uint32_t>(i);
+  return order;
 }
 
 void NeighborList::renumber(const std::vector<std::uint32_t>& new_of_old) {

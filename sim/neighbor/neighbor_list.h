@@ -31,7 +31,7 @@ public:
   // The allowances of the last build (empty: skin/2 for all).
   const std::vector<double>& allowances() const { return allowance_; }
 
-  // The beads' order along the cells (x fastest, then y, then z) of a grid over their bounding
+  // The beads' order along the cells (z fastest, then x, then y) of a grid over their bounding
   // box: order[new index] = old index. Beads in one cell stay in their present order.
   std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& position);
   // The beads were reordered (new_of_old[old index] = new index): the list keeps only its live
