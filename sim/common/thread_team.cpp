@@ -11,15 +11,20 @@
 
 namespace tumble {
 
+namespace {
+constexpr std::uint64_t job_closed = std::uint64_t{1} << 31;
+constexpr std::uint64_t job_inside_mask = job_closed - 1;
+} // namespace
+
 ThreadTeam::ThreadTeam(int threads) : size_(std::max(1, threads)) {
   threads_.reserve(static_cast<std::size_t>(size_ - 1));
-  for (int m = 1; m < size_; ++m) threads_.emplace_back([this, m] { worker(m); });
+  for (int m = 1; m < size_; ++m) threads_.emplace_back([this] { worker(); });
 }
 
 ThreadTeam::~ThreadTeam() {
   if (threads_.empty()) return;
   stopping_.store(true, std::memory_order_release);
-  start_.fetch_add(2, std::memory_order_release);
+  start_.fetch_add(1, std::memory_order_release);
   start_.notify_all();
   for (auto& t : threads_) t.join();
 }
@@ -32,28 +37,11 @@ void ThreadTeam::wait_for_change(const std::atomic<std::uint32_t>& word, std::ui
   while (word.load(std::memory_order_acquire) == seen) word.wait(seen, std::memory_order_acquire);
 }
 
-void ThreadTeam::barrier() {
-  const std::uint32_t generation = generation_.load(std::memory_order_acquire);
-  if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<std::uint32_t>(size_)) {
-    arrived_.store(0, std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
-    generation_.notify_all();
-    return;
-  }
-  wait_for_change(generation_, generation);
-}
-
-namespace {
-constexpr std::uint64_t job_closed = std::uint64_t{1} << 31;
-constexpr std::uint64_t job_inside_mask = job_closed - 1;
-} // namespace
-
-// Publishes the job (generation + 1, open) and wakes the members. start_ is the word they sleep on:
-// both run() and chunked jobs bump it; a member tells them apart by the job word.
+// Publishes the job (generation + 1, open) and wakes the members.
 void ThreadTeam::open_job() {
   const std::uint64_t generation = (job_.load(std::memory_order_relaxed) >> 32) + 1;
   job_.store(generation << 32, std::memory_order_release);
-  start_.store(((start_.load(std::memory_order_relaxed) >> 1) + 1) << 1 | 1, std::memory_order_release);
+  start_.fetch_add(1, std::memory_order_release);
   start_.notify_all();
 }
 
@@ -85,26 +73,21 @@ void ThreadTeam::finish_job() {
   }
 }
 
-void ThreadTeam::worker(int member) {
+void ThreadTeam::worker() {
   std::uint32_t seen = 0;
   while (true) {
     wait_for_change(start_, seen);
-    seen = start_.load(std::memory_order_acquire); // the latest job: a run() cannot pass us by
+    seen = start_.load(std::memory_order_acquire);
     if (stopping_.load(std::memory_order_acquire)) return;
-    if (seen & 1) {
-      // A chunked job: enter it if it is still open, take chunks, leave.
-      std::uint64_t s = job_.load(std::memory_order_acquire);
-      bool inside = false;
-      while (!(s & job_closed) && !(inside = job_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel))) {
-      }
-      if (inside) {
-        take_chunks();
-        job_.fetch_sub(1, std::memory_order_acq_rel);
-      }
-      continue;
+    // Enter the job if it is still open, take chunks, leave.
+    std::uint64_t s = job_.load(std::memory_order_acquire);
+    bool inside = false;
+    while (!(s & job_closed) && !(inside = job_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel))) {
     }
-    task_(task_data_, member);
-    barrier();
+    if (inside) {
+      take_chunks();
+      job_.fetch_sub(1, std::memory_order_acq_rel);
+    }
   }
 }
 

@@ -1,14 +1,18 @@
 #pragma once
-// A fixed team of threads that runs one task at a time on all its members, with barriers that
-// spin briefly and then sleep (futex, through C++20 atomic waits).
+// A fixed team of threads for the core's parallel phases. A phase is a job of fixed chunks (a
+// chunk's result does not depend on which thread ran it, so runs are bitwise reproducible for a
+// given thread count); whichever member is free takes the next chunk.
 //
 // Why not OpenMP: libgomp's threads spin at every barrier for up to ~300 000 iterations before
-// they sleep, and that policy (OMP_WAIT_POLICY) can only be chosen before the program starts.
-// On a busy machine a spinning thread burns the core that the thread it waits for needs, and a
-// time step has several barriers: a 2-thread run fell 20 times below the 1-thread rate with one
-// other process on a 2-core machine. Here a waiting member gives its core away after about
-// `spin_iterations` pause instructions (tens of microseconds), so a step never waits for a
-// scheduler time slice on a thread that is only spinning.
+// they sleep, that policy (OMP_WAIT_POLICY) can only be chosen before the program starts, and a
+// parallel region waits for every thread. On a busy machine a spinning thread burns the core
+// that the thread it waits for needs: a 2-thread run fell 20 times below the 1-thread rate with
+// one other process on a 2-core machine. Here
+//   - a waiting member sleeps (futex, through C++20 atomic waits) after a short spin;
+//   - a job never waits for a member that is not running, only for chunks being worked on.
+// (A "solo" mode, the caller taking every chunk while it kept waiting for parked members, was
+// tried and dropped: with another process on one core it never engaged, the caller itself being
+// the parked thread as often as not.)
 #include <atomic>
 #include <cstdint>
 #include <thread>
@@ -26,26 +30,8 @@ public:
 
   int size() const { return size_; }
 
-  // Runs task(member) for member = 0 .. size()-1, member 0 on the calling thread, and returns when
-  // every member has finished. Tasks may call barrier(); they must not throw.
-  template <class Task> void run(Task&& task) {
-    if (size_ == 1) {
-      task(0);
-      return;
-    }
-    task_ = [](void* f, int member) { (*static_cast<std::remove_reference_t<Task>*>(f))(member); };
-    task_data_ = const_cast<void*>(static_cast<const void*>(&task));
-    // start_ = 2 * jobs + (1 for a chunked job): members tell the two kinds apart by it.
-    start_.store(((start_.load(std::memory_order_relaxed) >> 1) + 1) << 1, std::memory_order_release);
-    start_.notify_all();
-    task(0);
-    barrier();
-  }
-
   // Runs work(chunk) for chunk = 0 .. chunks-1, each chunk once, taken by whichever member is
-  // free, and returns when every chunk is done. Unlike run(), it does not wait for members that
-  // are not running: a member descheduled by another process (a busy machine) is not waited
-  // for unless it holds a chunk, and a member that wakes late finds the job closed.
+  // free (the caller is one), and returns when every chunk is done. Work must not throw.
   template <class Work> void run_chunks(std::size_t chunks, Work&& work) {
     if (size_ == 1 || chunks <= 1) {
       for (std::size_t c = 0; c < chunks; ++c) work(c);
@@ -61,17 +47,14 @@ public:
     finish_job();
   }
 
-  // Every member waits here until all have arrived (only inside run()).
-  void barrier();
+  // Splits [0, n) into `members` contiguous blocks: the start of block `member`.
+  static std::size_t block_begin(std::size_t n, std::size_t member, std::size_t members) { return n * member / members; }
 
-  // Splits [0, n) into size() contiguous blocks: the block of `member`.
-  static std::size_t block_begin(std::size_t n, std::size_t member, std::size_t members) {
-    return n * member / members;
-  }
 
 private:
   static constexpr int spin_iterations = 20000;
-  void worker(int member);
+
+  void worker();
   void open_job();
   void take_chunks();
   void finish_job();
@@ -79,19 +62,15 @@ private:
 
   int size_;
   std::vector<std::thread> threads_;
-  void (*task_)(void*, int) = nullptr;
-  void* task_data_ = nullptr;
-  alignas(64) std::atomic<std::uint32_t> start_{0};
-  alignas(64) std::atomic<std::uint32_t> arrived_{0};
-  alignas(64) std::atomic<std::uint32_t> generation_{0};
-  std::atomic<bool> stopping_{false};
-  // Chunked jobs: the job word is [generation:32][closed:1][members inside:31].
+  // The job: its work, and the job word [generation:32][closed:1][members inside:31].
   void (*job_work_)(void*, std::size_t) = nullptr;
   void* job_data_ = nullptr;
   std::size_t job_chunks_ = 0;
+  alignas(64) std::atomic<std::uint32_t> start_{0}; // bumped per job: members sleep on it
   alignas(64) std::atomic<std::uint64_t> job_{std::uint64_t{1} << 31}; // generation 0, closed
   alignas(64) std::atomic<std::size_t> next_chunk_{0};
   alignas(64) std::atomic<std::uint32_t> chunks_done_{0};
+  std::atomic<bool> stopping_{false};
 };
 
 } // namespace tumble

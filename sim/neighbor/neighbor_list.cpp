@@ -157,13 +157,17 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
   for (std::size_t i = 0; i < n; ++i)
     if (allowance_[i] > base) wide_[i] = 1, wide_beads_.push_back(static_cast<std::uint32_t>(i));
   find_wide_pairs(position, radius);
-  const int team = members();
+  // Build blocks: 4 per thread (one for one thread), so that a slow thread holds up little.
+  const int team = members() == 1 ? 1 : 4 * members();
   thread_entries_.resize(team);
   thread_row_counts_.resize(team);
   const bool have_old = row_offset.size() == n + 1;
   next_offset_.resize(n + 1);
 
-  auto task = [&](int m) {
+  // Rows in fixed blocks (one per thread), each taken by whichever thread is free: the result
+  // does not depend on which thread built a block.
+  auto find_block = [&](std::size_t block) {
+    const int m = static_cast<int>(block);
     // Rows in contiguous blocks of beads, so the result does not depend on scheduling. The 27
     // cells are visited in increasing index: for beads in cell order the row comes out sorted.
     const std::size_t begin = ThreadTeam::block_begin(n, static_cast<std::size_t>(m), static_cast<std::size_t>(team)),
@@ -208,16 +212,22 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
       if (!sorted) std::sort(entries.begin() + static_cast<std::ptrdiff_t>(row_start), entries.end());
       counts[i - begin] = static_cast<std::uint32_t>(entries.size() - row_start);
     }
-    if (team_) team_->barrier();
-    if (m == 0) { // the new CSR offsets
-      std::size_t i = 0;
-      next_offset_[0] = 0;
-      for (int t = 0; t < team; ++t)
-        for (auto c : thread_row_counts_[t]) next_offset_[i + 1] = next_offset_[i] + c, ++i;
-      next_neighbor_.resize(next_offset_[n]);
-      next_history_.resize(next_offset_[n]);
-    }
-    if (team_) team_->barrier();
+  };
+  if (team_) team_->run_chunks(static_cast<std::size_t>(team), find_block);
+  else for (int b = 0; b < team; ++b) find_block(static_cast<std::size_t>(b));
+  { // the new CSR offsets
+    std::size_t i = 0;
+    next_offset_[0] = 0;
+    for (int t = 0; t < team; ++t)
+      for (auto c : thread_row_counts_[t]) next_offset_[i + 1] = next_offset_[i] + c, ++i;
+    next_neighbor_.resize(next_offset_[n]);
+    next_history_.resize(next_offset_[n]);
+  }
+  auto place_block = [&](std::size_t block) {
+    const int m = static_cast<int>(block);
+    const std::size_t begin = ThreadTeam::block_begin(n, block, static_cast<std::size_t>(team)),
+                      end = ThreadTeam::block_begin(n, block + 1, static_cast<std::size_t>(team));
+    const auto& entries = thread_entries_[m];
     // This block's entries, and the history carried over from the old list by merging sorted rows.
     std::copy(entries.begin(), entries.end(), next_neighbor_.begin() + static_cast<std::ptrdiff_t>(next_offset_[begin]));
     for (std::size_t i = begin; i < end; ++i) {
@@ -235,7 +245,8 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
       for (; b < b_end; ++b) next_history_[b] = Vec3::Zero();
     }
   };
-  if (team_) team_->run(task); else task(0);
+  if (team_) team_->run_chunks(static_cast<std::size_t>(team), place_block);
+  else for (int b = 0; b < team; ++b) place_block(static_cast<std::size_t>(b));
 
   row_offset.swap(next_offset_);
   neighbor.swap(next_neighbor_);
