@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "case/derived.h"
+#include "contact/contact_evaluator.h"
 #include "heat/conductance.h"
 
 namespace tumble {
@@ -241,90 +242,68 @@ void Simulation::compute_forces_and_heat() {
     std::size_t contacts = 0;
     WallContact wall_contacts[max_wall_slots];
 
+    // A contact's reaction on its partner: directly for a bead of this block, else into the window.
+    auto add_to_partner = [&](std::uint32_t j, const ContactResult& c, double q) {
+      if (j < row_end) {
+        own_force[j] -= c.force, own_torque[j] += c.torque_j, own_roll[j] += c.roll_j;
+        if (heat) own_heat[j] -= q;
+      } else {
+        const std::size_t w = j - far_begin;
+        far.force[w] -= c.force, far.torque[w] += c.torque_j, far.roll[w] += c.roll_j;
+        if (heat) far.heat[w] -= q;
+      }
+    };
+
     for (std::size_t i = row_begin; i < row_end; ++i) {
       const Vec3 xi = p.position[i];
-      const double ri = p.radius[i];
+      const BeadMotion bi{p.velocity[i], p.angular_velocity[i], p.radius[i]};
       const int si = p.species[i];
-      const Vec3 vi = p.velocity[i], wi = p.angular_velocity[i];
       Vec3 fi = p.mass[i] * gravity_, ti = Vec3::Zero();
       double qi = 0, roll_i = 0;
 
-      // Bead-bead contacts (design.md: Hertz-Mindlin, rolling friction; paper eqs. 3-4).
+      // Bead-bead contacts (paper eqs. 2-4): a pair that has come apart forgets its spring.
       for (std::size_t k = nl.row_offset[i]; k < nl.row_offset[i + 1]; ++k) {
         const std::uint32_t j = nl.neighbor[k];
-        const Vec3 d = xi - p.position[j];
-        const double rj = p.radius[j], reach = ri + rj, dist2 = d.squaredNorm();
-        if (dist2 >= reach * reach) {
-          Vec3& h = history[k]; // the contact (if any) has ended: forget its spring
-          if (h.x() != 0 || h.y() != 0 || h.z() != 0) h.setZero();
+        ContactGeometry g;
+        if (!pair_geometry(xi - p.position[j], bi.radius + p.radius[j], g)) {
+          if (!history[k].isZero(0)) history[k].setZero();
           continue;
         }
-        const double dist = std::sqrt(dist2);
-        const double overlap = reach - dist;
-        const Vec3 normal = d * (1.0 / dist);
-        const double lever_i = ri - 0.5 * overlap, lever_j = rj - 0.5 * overlap;
-        const Vec3 vrel = vi - p.velocity[j] - (lever_i * wi + lever_j * p.angular_velocity[j]).cross(normal);
         const int sj = p.species[j];
-        const ContactLaw& law = tables_.pair(si, sj);
-        const ContactForce cf = hertz_mindlin(law, overlap, normal, vrel, history[k], dt, clip);
-        const Vec3 ft = cf.force - cf.normal_force * normal;
-        const Vec3 nxft = normal.cross(ft);
-        const bool own = j < row_end;
-        fi += cf.force;
-        if (own) own_force[j] -= cf.force; else far.force[j - far_begin] -= cf.force;
-        ti += -lever_i * nxft;
-        if (own) own_torque[j] += -lever_j * nxft; else far.torque[j - far_begin] += -lever_j * nxft;
-        roll_i += rolling_torque_magnitude(law.rolling_friction, cf.normal_force, ri);
-        const double roll_j = rolling_torque_magnitude(law.rolling_friction, cf.normal_force, rj);
-        if (own) own_roll[j] += roll_j; else far.roll[j - far_begin] += roll_j;
-        if (heat) {
-          const double k_ij = contact_conductance(model, tables_.bead_bead_conductance[si * tables_.species + sj],
-                                                  std::sqrt(overlap), ri, rj, overlap);
-          const double q = k_ij * (p.temperature[j] - p.temperature[i]);
-          qi += q;
-          if (own) own_heat[j] -= q; else far.heat[j - far_begin] -= q;
-        }
+        const BeadMotion bj{p.velocity[j], p.angular_velocity[j], p.radius[j]};
+        const ContactResult c = bead_bead_contact(tables_.pair(si, sj), g, bi, bj, history[k], dt, clip);
+        const double q = heat ? contact_heat_flow(model, tables_.bead_bead_conductance[si * tables_.species + sj], g.overlap,
+                                                  bi.radius, bj.radius, p.temperature[i], p.temperature[j])
+                              : 0.0;
+        fi += c.force, ti += c.torque_i, roll_i += c.roll_i, qi += q;
+        add_to_partner(j, c, q);
         ++contacts;
       }
 
-      // Bead-wall contacts: the same laws with the wall's radius and mass infinite; the wall's
-      // velocity at the contact point (omega_d z x c) enters the relative velocity.
-      const int found = find_wall_contacts(drum_, baffles, xi, ri, wall_contacts);
-      Vec3* slots = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
+      // Bead-wall contacts, one spring slot per wall part; a heated wall gives heat.
+      const int found = find_wall_contacts(drum_, baffles, xi, bi.radius, wall_contacts);
+      Vec3* const springs = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
       bool touched[max_wall_slots] = {};
-      for (int c = 0; c < found; ++c) {
-        const WallContact& wc = wall_contacts[c];
-        touched[wc.slot] = true;
+      for (int w = 0; w < found; ++w) {
+        const WallContact& wc = wall_contacts[w];
         const WallPart part = wall_part_of_slot(wc.slot);
-        const ContactLaw& law = tables_.wall(si, part);
-        const double lever = ri - 0.5 * wc.overlap;
-        const Vec3 wall_velocity(-omega_d * wc.point.y(), omega_d * wc.point.x(), 0);
-        const Vec3 vrel = vi - lever * wi.cross(wc.normal) - wall_velocity;
-        const ContactForce cf = hertz_mindlin(law, wc.overlap, wc.normal, vrel, slots[wc.slot], dt, clip);
-        const Vec3 ft = cf.force - cf.normal_force * wc.normal;
-        fi += cf.force;
-        ti += -lever * wc.normal.cross(ft);
-        roll_i += rolling_torque_magnitude(law.rolling_friction, cf.normal_force, ri);
         const auto pi = static_cast<std::size_t>(part);
-        if (heat && wall_fixed_[pi]) {
-          const double k_iw = contact_conductance(model, tables_.bead_wall_conductance[si * wall_part_count + pi],
-                                                  std::sqrt(wc.overlap), ri, HUGE_VAL, wc.overlap);
-          const double q = k_iw * (wall_temperature_[pi] - p.temperature[i]);
-          qi += q;
-          rate[pi] += q;
-        }
+        touched[wc.slot] = true;
+        const ContactResult c = bead_wall_contact(tables_.wall(si, part), wc, bi, omega_d, springs[wc.slot], dt, clip);
+        const double q = heat && wall_fixed_[pi]
+                             ? contact_heat_flow(model, tables_.bead_wall_conductance[si * wall_part_count + pi], wc.overlap,
+                                                 bi.radius, HUGE_VAL, p.temperature[i], wall_temperature_[pi])
+                             : 0.0;
+        fi += c.force, ti += c.torque_i, roll_i += c.roll_i, qi += q, rate[pi] += q;
         ++contacts;
       }
-      // A contact that has ended forgets its spring; only a bead that touched a wall last step can
-      // hold one.
+      // A wall contact that has ended forgets its spring (only a bead that touched one can hold one).
       if (wall_touch_[i])
-        for (int s = 0; s < wall_slots_; ++s)
-          if (!touched[s]) slots[s].setZero();
+        for (int slot = 0; slot < wall_slots_; ++slot)
+          if (!touched[slot]) springs[slot].setZero();
       wall_touch_[i] = found > 0;
 
-      own_force[i] += fi;
-      own_torque[i] += ti;
-      own_roll[i] += roll_i;
+      own_force[i] += fi, own_torque[i] += ti, own_roll[i] += roll_i;
       if (heat) own_heat[i] += qi;
     }
     block_heat_rate_[block] = rate;

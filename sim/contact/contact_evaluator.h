@@ -1,0 +1,76 @@
+#pragma once
+// The pieces of the contact loop (HOOMD's evaluator pattern, style.md): contact geometry, the
+// bead-bead and bead-wall contacts, contact heat. Pure functions of one contact, each with its
+// equation; the loop in core/simulation.cpp only finds contacts and adds the results up.
+#include <cmath>
+
+#include "common/vec3.h"
+#include "contact/contact_law.h"
+#include "heat/conductance.h"
+#include "walls/drum_walls.h"
+
+namespace tumble {
+
+// A bead's motion as a contact sees it.
+struct BeadMotion {
+  Vec3 velocity, angular_velocity;
+  double radius;
+};
+
+// Two spheres apart by d = x_i - x_j touch when |d| < R_i + R_j:
+//   delta = R_i + R_j - |d|,  n = d/|d| (from j into i).
+struct ContactGeometry {
+  double overlap;
+  Vec3 normal;
+};
+[[gnu::always_inline]] inline bool pair_geometry(const Vec3& d, double reach, ContactGeometry& g) {
+  const double dist2 = d.squaredNorm();
+  if (dist2 >= reach * reach) return false;
+  const double dist = std::sqrt(dist2);
+  g.overlap = reach - dist;
+  g.normal = d * (1.0 / dist);
+  return true;
+}
+
+// One contact's effect on bead i (and the reaction on j for a pair).
+struct ContactResult {
+  Vec3 force;              // on i; j gets -force
+  Vec3 torque_i, torque_j; // tau = -l n x F_t with lever l = R - delta/2 (both along -n x F_t)
+  double roll_i, roll_j;   // rolling-torque magnitudes mu_r F_n R (design.md), summed per bead later
+};
+
+// design.md, bead-bead contact: the contact point's relative velocity
+//   v_rel = v_i - v_j - (l_i omega_i + l_j omega_j) x n,   l = R - delta/2,
+// then Hertz-Mindlin (contact_law.h) with the pair's history xi, updated in place.
+[[gnu::always_inline]] inline ContactResult bead_bead_contact(const ContactLaw& law, const ContactGeometry& g, const BeadMotion& i,
+                                                              const BeadMotion& j, Vec3& history, double dt, bool clip) {
+  const double lever_i = i.radius - 0.5 * g.overlap, lever_j = j.radius - 0.5 * g.overlap;
+  const Vec3 vrel = i.velocity - j.velocity - (lever_i * i.angular_velocity + lever_j * j.angular_velocity).cross(g.normal);
+  const ContactForce cf = hertz_mindlin(law, g.overlap, g.normal, vrel, history, dt, clip);
+  const Vec3 n_x_ft = g.normal.cross(cf.force - cf.normal_force * g.normal);
+  return {cf.force, -lever_i * n_x_ft, -lever_j * n_x_ft,
+          rolling_torque_magnitude(law.rolling_friction, cf.normal_force, i.radius),
+          rolling_torque_magnitude(law.rolling_friction, cf.normal_force, j.radius)};
+}
+
+// design.md, bead-wall contact: the same law with the wall's radius and mass infinite; the wall
+// turns with the drum, so its velocity at the contact point c, omega_d z x c, enters v_rel:
+//   v_rel = v_i - l omega_i x n - omega_d z x c.
+[[gnu::always_inline]] inline ContactResult bead_wall_contact(const ContactLaw& law, const WallContact& wc, const BeadMotion& i,
+                                                              double drum_speed, Vec3& history, double dt, bool clip) {
+  const double lever = i.radius - 0.5 * wc.overlap;
+  const Vec3 wall_velocity(-drum_speed * wc.point.y(), drum_speed * wc.point.x(), 0);
+  const Vec3 vrel = i.velocity - lever * i.angular_velocity.cross(wc.normal) - wall_velocity;
+  const ContactForce cf = hertz_mindlin(law, wc.overlap, wc.normal, vrel, history, dt, clip);
+  const Vec3 torque = -lever * wc.normal.cross(cf.force - cf.normal_force * wc.normal);
+  return {cf.force, torque, Vec3::Zero(), rolling_torque_magnitude(law.rolling_friction, cf.normal_force, i.radius), 0.0};
+}
+
+// Paper eq. 4: the heat flow into i through one contact, Q = K (T_j - T_i), K the case's
+// conductance law (heat/conductance.h) from the pair's coefficient; R_j infinite for a wall.
+[[gnu::always_inline]] inline double contact_heat_flow(ConductanceModel model, double coefficient, double overlap, double r_i,
+                                                       double r_j, double t_i, double t_j) {
+  return contact_conductance(model, coefficient, std::sqrt(overlap), r_i, r_j, overlap) * (t_j - t_i);
+}
+
+} // namespace tumble
