@@ -36,17 +36,17 @@ bool compare(double a, const std::string& op, double b) {
 
 } // namespace
 
-std::vector<Population> select_populations(const std::vector<std::string>& rules, const LogHeader& h,
+std::vector<PopulationSelection> select_populations(const std::vector<std::string>& rules, const LogHeader& h,
                                            const std::string& log_path, bool allow_empty,
                                            const std::vector<std::string>& species_names) {
   const std::size_t n = h.radius_m.size();
-  std::vector<Population> out;
+  std::vector<PopulationSelection> out;
   if (rules.empty()) {
     std::vector<std::string> names = species_names;
     if (names.empty())
       for (const auto& sp : h.species) names.push_back(sp.name);
     for (const auto& name : names) {
-      Population p{name, "species = " + name, std::vector<char>(n, 0), 0};
+      PopulationSelection p{name, "species = " + name, std::vector<char>(n, 0), 0};
       for (std::size_t i = 0; i < n; ++i)
         if (h.species[static_cast<std::size_t>(h.species_of[i])].name == name) p.member[i] = 1, ++p.count;
       if (p.count > 0 || allow_empty) out.push_back(std::move(p));
@@ -56,7 +56,7 @@ std::vector<Population> select_populations(const std::vector<std::string>& rules
   for (const auto& rule : rules) {
     const auto eq = rule.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("--population " + rule + ": expected NAME=RULE (e.g. small=diameter<2.5mm)");
-    Population p;
+    PopulationSelection p;
     p.name = trim(rule.substr(0, eq));
     p.rule = trim(rule.substr(eq + 1));
     if (p.rule.empty()) throw InputError("--population " + rule + ": the rule is empty (e.g. small=diameter<2.5mm)");
@@ -129,7 +129,7 @@ std::vector<Population> select_populations(const std::vector<std::string>& rules
   return out;
 }
 
-bool is_partition(const std::vector<Population>& pops, std::size_t beads) {
+bool is_partition(const std::vector<PopulationSelection>& pops, std::size_t beads) {
   for (std::size_t i = 0; i < beads; ++i) {
     int k = 0;
     for (const auto& p : pops) k += p.member[i] != 0;

@@ -11,7 +11,9 @@
 
 namespace tumble {
 
-struct Population {
+// A population chosen by a rule over a log's beads (not the case's tumble::Population, which is
+// what the simulator inserts; the two once shared a name, a one-definition-rule violation).
+struct PopulationSelection {
   std::string name;
   std::string rule;             // as given, or "species = NAME"
   std::vector<char> member;     // per bead
@@ -21,11 +23,11 @@ struct Population {
 // Parses the rules against a log's header; throws InputError naming the option. With
 // `allow_empty` (several logs analysed together) a rule may select no bead of this log, and the
 // default populations are the species named in `species_names` (all the logs' species).
-std::vector<Population> select_populations(const std::vector<std::string>& rules, const LogHeader& header,
+std::vector<PopulationSelection> select_populations(const std::vector<std::string>& rules, const LogHeader& header,
                                            const std::string& log_path, bool allow_empty = false,
                                            const std::vector<std::string>& species_names = {});
 
 // Whether the populations partition the bed (each bead in exactly one).
-bool is_partition(const std::vector<Population>& pops, std::size_t beads);
+bool is_partition(const std::vector<PopulationSelection>& pops, std::size_t beads);
 
 } // namespace tumble
