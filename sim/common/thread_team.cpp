@@ -73,6 +73,37 @@ void ThreadTeam::finish_job() {
   }
 }
 
+// Trial: 64 steps shared, 64 solo (the first step of each stage is not timed: it may carry a
+// neighbour build or a sort), then run the faster way. Sharing that wins by more than 30 %
+// (an idle machine) is tried again after 8192 steps, anything closer after 1024; a trial costs
+// at most 64 steps at the slower rate.
+void ThreadTeam::step_done() {
+  if (size_ == 1) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - last_step_).count();
+  last_step_ = now;
+  if (solo_) ++solo_steps_;
+  const bool timed = stage_steps_ > 0;
+  ++stage_steps_;
+  switch (stage_) {
+  case Stage::trial_shared:
+    if (timed) shared_s_ += seconds;
+    if (stage_steps_ > trial_steps) stage_ = Stage::trial_solo, solo_ = true, stage_steps_ = 0, solo_s_ = 0;
+    break;
+  case Stage::trial_solo:
+    if (timed) solo_s_ += seconds;
+    if (stage_steps_ > trial_steps) {
+      solo_ = solo_s_ < shared_s_;
+      run_steps_ = shared_s_ * 1.3 < solo_s_ ? 8192 : 1024;
+      stage_ = Stage::run, stage_steps_ = 0;
+    }
+    break;
+  case Stage::run:
+    if (stage_steps_ >= run_steps_) stage_ = Stage::trial_shared, solo_ = false, stage_steps_ = 0, shared_s_ = 0;
+    break;
+  }
+}
+
 void ThreadTeam::worker() {
   std::uint32_t seen = 0;
   while (true) {

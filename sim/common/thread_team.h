@@ -9,11 +9,13 @@
 // that the thread it waits for needs: a 2-thread run fell 20 times below the 1-thread rate with
 // one other process on a 2-core machine. Here
 //   - a waiting member sleeps (futex, through C++20 atomic waits) after a short spin;
-//   - a job never waits for a member that is not running, only for chunks being worked on.
-// (A "solo" mode, the caller taking every chunk while it kept waiting for parked members, was
-// tried and dropped: with another process on one core it never engaged, the caller itself being
-// the parked thread as often as not.)
+//   - a job never waits for a member that is not running, only for chunks being worked on;
+//   - the team times itself (step_done() after each time step): now and then it runs a few steps
+//     solo (the caller takes every chunk, the others sleep) and keeps whichever way was faster,
+//     so with another process on one core 2 threads do not run below 1. Chunks give the same
+//     sums either way, so this changes no result.
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <thread>
 #include <type_traits>
@@ -33,7 +35,7 @@ public:
   // Runs work(chunk) for chunk = 0 .. chunks-1, each chunk once, taken by whichever member is
   // free (the caller is one), and returns when every chunk is done. Work must not throw.
   template <class Work> void run_chunks(std::size_t chunks, Work&& work) {
-    if (size_ == 1 || chunks <= 1) {
+    if (size_ == 1 || chunks <= 1 || solo_) {
       for (std::size_t c = 0; c < chunks; ++c) work(c);
       return;
     }
@@ -46,6 +48,11 @@ public:
     take_chunks();
     finish_job();
   }
+
+  // Called once per time step: the self-timing that picks solo or shared running (below).
+  void step_done();
+  bool running_solo() const { return solo_; }
+  std::uint64_t solo_steps() const { return solo_steps_; }
 
   // Splits [0, n) into `members` contiguous blocks: the start of block `member`.
   static std::size_t block_begin(std::size_t n, std::size_t member, std::size_t members) { return n * member / members; }
@@ -71,6 +78,15 @@ private:
   alignas(64) std::atomic<std::size_t> next_chunk_{0};
   alignas(64) std::atomic<std::uint32_t> chunks_done_{0};
   std::atomic<bool> stopping_{false};
+  // Self-timing (the caller's only): a trial of `trial_steps` shared and as many solo, then
+  // `run_steps` the faster way; a clear win for sharing makes the next trial come later.
+  static constexpr int trial_steps = 64;
+  enum class Stage { trial_shared, trial_solo, run } stage_ = Stage::trial_shared;
+  bool solo_ = false;
+  int stage_steps_ = 0, run_steps_ = 2048;
+  double shared_s_ = 0, solo_s_ = 0;
+  std::chrono::steady_clock::time_point last_step_ = std::chrono::steady_clock::now();
+  std::uint64_t solo_steps_ = 0;
 };
 
 } // namespace tumble

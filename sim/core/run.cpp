@@ -135,6 +135,15 @@ std::int64_t total_steps_of(const Case& c, double duration, double dt) {
                                                                                       : std::llround(duration / dt);
 }
 
+// A busy machine: the share of steps the threads ran as one because that was faster.
+std::string busy_note(const Simulation& sim, std::uint64_t solo_steps, std::int64_t steps) {
+  const double share = steps > 0 ? static_cast<double>(solo_steps) / static_cast<double>(steps) : 0.0;
+  if (sim.threads() == 1 || share < 0.2) return "";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, ", %.0f %% of steps on one thread: the machine was busy", 100 * share);
+  return buf;
+}
+
 // The rotating, heated phase from the simulation's current step to the duration's end: a frame
 // every frame interval, a checkpoint on the case's schedule (and on SIGINT/SIGTERM), the summary.
 int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOptions& o, double duration) {
@@ -151,6 +160,7 @@ int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOpt
   // A fresh run checkpoints at t = 0, just after settling, so that settling is never lost.
   if (first_step == 0 && (checkpoint_steps > 0 || c.checkpoint.wall_interval_s > 0)) checkpoint();
   const auto run_start = Clock::now();
+  const std::uint64_t solo_steps_before = sim.solo_steps();
   FrameBuffers frame_buffers;
   Progress progress(o.quiet, "tumbling", duration);
   progress.start(first_step);
@@ -187,10 +197,10 @@ int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOpt
   const auto steps = total_steps - first_step;
   std::fprintf(stderr,
                "tumble-sim: simulated %.4g s in %lld steps of %.3g s, %.1f s wall: %.3g particle-steps/s on %d thread%s "
-               "(%zu neighbour-list builds); %zu frames in %s; energy balance residual %.2g (relative)\n",
+               "(%zu neighbour-list builds%s); %zu frames in %s; energy balance residual %.2g (relative)\n",
                static_cast<double>(steps) * dt, static_cast<long long>(steps), dt, run_wall,
                n * static_cast<double>(steps) / std::max(run_wall, 1e-9), sim.threads(), sim.threads() == 1 ? "" : "s",
-               sim.neighbor_builds(), log.frame_count(LogGroup::run), o.log_path.c_str(), worst_residual);
+               sim.neighbor_builds(), busy_note(sim, sim.solo_steps() - solo_steps_before, steps).c_str(), log.frame_count(LogGroup::run), o.log_path.c_str(), worst_residual);
   return 0;
 }
 

@@ -76,6 +76,7 @@ void Simulation::step() {
   kick_and_conduct(0.5 * dt_, heat_on_ ? dt_ : 0.0);
   time_ += dt_;
   ++step_;
+  team_.step_done(); // the team's self-timing (shared or solo); no effect on any result
 }
 
 // v += F/m h, omega += tau/I h, then x += v dt, noting each thread's two largest excesses

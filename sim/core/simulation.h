@@ -48,6 +48,8 @@ public:
   std::size_t contact_count() const { return contacts_; }
   std::size_t neighbor_builds() const { return neighbors_.builds(); }
   int threads() const { return threads_; }
+  // Steps the team ran on one thread because that was faster (another process had a core).
+  std::uint64_t solo_steps() const { return team_.solo_steps(); }
 
   double kinetic_energy() const;   // translational + rotational, J
   double mean_temperature() const; // K
