@@ -86,3 +86,33 @@ TEST_CASE("a bead centre inside a thin baffle is pushed out through the nearest 
   CHECK(contacts[0].normal.y() == Approx(1.0));
   CHECK(contacts[0].overlap == Approx(0.0015 + 0.0006).epsilon(1e-9));
 }
+
+TEST_CASE("64 baffles: the last baffle's contact keeps its spring in the last slot and forgets it after",
+          "[verification][walls]") {
+  TestCaseSpec spec;
+  spec.baffles = max_baffles;
+  spec.baffle_height_m = 0.01;
+  spec.baffle_thickness_m = 0.001;
+  spec.count = 1;
+  const Case c = test_case(spec);
+  Simulation sim(c, 1);
+  const DrumShape& d = sim.drum();
+  REQUIRE(wall_slot_count(d) == slot_first_baffle + max_baffles);
+  // A bead sliding along baffle 63's side, pressed into it.
+  const int k = max_baffles - 1;
+  const double phi = 2 * M_PI * k / max_baffles, r = 0.0015, overlap = 1e-5;
+  const Vec3 u(std::cos(phi), std::sin(phi), 0), w(-std::sin(phi), std::cos(phi), 0);
+  const Vec3 x = (d.radius - d.baffle_height / 2) * u + (d.baffle_thickness / 2 + r - overlap) * w + Vec3(0, 0, 0.02);
+  sim.place_beads({0}, {x});
+  sim.particles().velocity[0] = 0.01 * u; // along the baffle: a tangential spring builds up
+  sim.refresh();
+  for (int s = 0; s < 5; ++s) sim.step();
+  const std::size_t last = static_cast<std::size_t>(slot_first_baffle + k);
+  CHECK(sim.wall_history()[last].norm() > 0);
+  for (std::size_t s = 0; s < last; ++s) CHECK(sim.wall_history()[s].norm() == 0);
+  // Moved away from every wall, the bead forgets the spring.
+  sim.particles().position[0] = Vec3(0, 0, 0.02);
+  sim.particles().velocity[0] = Vec3::Zero();
+  sim.step();
+  CHECK(sim.wall_history()[last].norm() == 0);
+}
