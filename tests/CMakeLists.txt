@@ -28,7 +28,7 @@ if(TUMBLE_CLANGXX AND TUMBLE_CLANG)
                -DCMAKE_BUILD_TYPE=RelWithDebInfo
     BUILD_ALWAYS ON
     INSTALL_COMMAND "")
-  add_test(NAME "fuzz: log reader" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh
+  add_test(NAME "fuzz: log reader and case loader" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh
            ${CMAKE_BINARY_DIR}/fuzz ${TUMBLE_FUZZ_SECONDS})
 else()
   message(WARNING "clang not found: the fuzz tests are not built")
