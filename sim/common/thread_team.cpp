@@ -74,9 +74,9 @@ void ThreadTeam::finish_job() {
 }
 
 // Trial: 64 steps shared, 64 solo (the first step of each stage is not timed: it may carry a
-// neighbour build or a sort), then run the faster way. Sharing that wins by more than 30 %
-// (an idle machine) is tried again after 8192 steps, anything closer after 1024; a trial costs
-// at most 64 steps at the slower rate.
+// neighbour build or a sort), then run the faster way. A way that wins by more than 30 % (an
+// idle machine, or one with another process on a core) is tried again after 8192 steps,
+// anything closer after 1024; a trial costs at most 64 steps at the slower rate.
 void ThreadTeam::step_done() {
   if (size_ == 1) return;
   const auto now = std::chrono::steady_clock::now();
@@ -94,7 +94,7 @@ void ThreadTeam::step_done() {
     if (timed) solo_s_ += seconds;
     if (stage_steps_ > trial_steps) {
       solo_ = solo_s_ < shared_s_;
-      run_steps_ = shared_s_ * 1.3 < solo_s_ ? 8192 : 1024;
+      run_steps_ = shared_s_ * 1.3 < solo_s_ || solo_s_ * 1.3 < shared_s_ ? 8192 : 1024;
       stage_ = Stage::run, stage_steps_ = 0;
     }
     break;

@@ -22,7 +22,7 @@ int run_case(const Case& c, const RunOptions& options);
 
 // Continues the run logged at options.log_path from its latest good checkpoint: the log is cut
 // back to the frames at or before it and appended to. options.duration_s (>= 0) may extend it;
-// options.threads 0 takes the checkpoint's thread count (the one that reproduces bit for bit).
+// options.threads 0 takes the checkpoint's thread count (any count reproduces the run bit for bit).
 int resume_run(const RunOptions& options);
 
 } // namespace tumble

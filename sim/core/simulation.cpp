@@ -1,6 +1,7 @@
-// The time step and its phases. The contact loop runs over the half neighbour list in per-thread
-// row blocks; each thread adds into its own force/torque/heat arrays, summed in a fixed order,
-// so a given seed and thread count give bitwise identical runs.
+// The time step and its phases. The contact loop runs over the half neighbour list in a fixed
+// number of row blocks taken by whichever thread is free; each block adds into its own rows and
+// its own window for later beads, summed in block order, so a given seed gives bitwise identical
+// runs on any number of threads.
 #include "core/simulation.h"
 
 #include <algorithm>

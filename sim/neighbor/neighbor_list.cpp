@@ -280,8 +280,7 @@ void NeighborList::restore(std::vector<std::size_t> offsets, std::vector<std::ui
 // 2 per bead (integration, walls) + 1 per entry + 3 per entry in contact (its history is live):
 // measured costs of the contact loop, rounded.
 void NeighborList::balance_threads() {
-  const int team = members();
-  const std::size_t blocks = team == 1 ? 1 : static_cast<std::size_t>(blocks_per_thread * team);
+  const std::size_t blocks = contact_blocks;
   const std::size_t n = row_offset.empty() ? 0 : row_offset.size() - 1;
   block_row.assign(blocks + 1, n);
   block_row[0] = 0;

@@ -53,9 +53,11 @@ public:
   std::vector<std::size_t> row_offset;   // N + 1
   std::vector<std::uint32_t> neighbor;   // j of each entry (j > i), rows sorted
   std::vector<Vec3> tangential_overlap;  // history of each entry's contact
-  // The contact loop's blocks of rows (8 per thread; one for one thread), balanced by work, and
-  // for each block the end of the bead range its rows reach beyond it (its foreign window).
-  static constexpr int blocks_per_thread = 8;
+  // The contact loop's blocks of rows, balanced by work, and for each block the end of the bead
+  // range its rows reach beyond it (its foreign window). A fixed number, whatever the threads:
+  // the sums are then added in the same order on any thread count, so 1 and N threads give the
+  // same run bit for bit (one block for one thread measured no faster).
+  static constexpr std::size_t contact_blocks = 16;
   std::vector<std::size_t> block_row;        // blocks + 1 row bounds
   std::vector<std::size_t> block_window_end; // per block
 

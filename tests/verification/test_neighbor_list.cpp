@@ -143,7 +143,7 @@ std::vector<Vec3> by_id(const Particles& p, const std::vector<Vec3>& v) {
 }
 } // namespace
 
-TEST_CASE("re-sorting the beads and per-bead allowances change no physics beyond round-off; 1 and 2 threads agree",
+TEST_CASE("re-sorting the beads and per-bead allowances change no physics beyond round-off; 1 and 2 threads agree bit for bit",
           "[verification][neighbor]") {
   TestCaseSpec spec;
   spec.drum_diameter_m = 0.06;
@@ -176,7 +176,7 @@ TEST_CASE("re-sorting the beads and per-bead allowances change no physics beyond
   }
   INFO("largest position difference: sorting " << worst_sorting << " m, threads " << worst_threads << " m");
   CHECK(worst_sorting < 1e-9);
-  CHECK(worst_threads < 1e-9);
+  CHECK(worst_threads == 0.0); // the contact loop's blocks do not depend on the thread count: bit for bit
   CHECK(std::abs(sorted.kinetic_energy() - unsorted.kinetic_energy()) <= 1e-6 * unsorted.kinetic_energy());
   CHECK(std::abs(sorted.energy_residual()) < 1e-9 * std::max(1e-30, std::abs(sorted.bed_heat_content())) + 1e-15);
   CHECK(sorted.contact_count() == unsorted.contact_count());
