@@ -1,6 +1,8 @@
 // Case-file loader: TOML -> validated Case. Every key read goes through TableReader, which
 // remembers what it was asked for, so unknown keys are caught with the nearest valid name.
-// This file is long (about 450 lines) because it holds the whole case schema in one place.
+// This file is long (about 670 lines) because it holds the whole case schema in one place: the
+// readers, every section, the cross-checks (schedule, memory) and --set; splitting the schema by
+// section is issue 13's work (read_drum, read_materials, ... with one validate(Case)).
 #include "case/case_loader.h"
 
 #include <algorithm>

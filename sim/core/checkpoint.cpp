@@ -80,12 +80,13 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
   auto history = record_as<Vec3>(r, "nl_history", path);
   if (offsets.size() != n + 1 || offsets.back() != neighbors.size() || history.size() != neighbors.size())
     throw InputError(path + ": checkpoint neighbour list is inconsistent");
-  if (r.count("nl_allowance") && !record_as<double>(r, "nl_allowance", path).empty() &&
-      record_as<double>(r, "nl_allowance", path).size() != n)
+  // Absent (older checkpoints) or empty: skin/2 for every bead.
+  auto allowances = r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{};
+  if (!allowances.empty() && allowances.size() != n)
     throw InputError(path + ": checkpoint neighbour allowances do not match the beads");
   sim.neighbors().restore(std::move(offsets), std::move(neighbors), std::move(history), vec3s("nl_build_positions"),
                           record_value<std::uint64_t>(r, "nl_builds", path),
-                          r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{},
+                          std::move(allowances),
                           r.count("nl_block_row") ? record_as<std::size_t>(r, "nl_block_row", path) : std::vector<std::size_t>{});
   const auto heat = record_value<std::array<double, wall_part_count>>(r, "wall_heat", path);
   sim.restore_counters(record_value<double>(r, "time", path), record_value<std::int64_t>(r, "step", path),

@@ -13,6 +13,14 @@
 
 namespace tumble {
 
+namespace {
+// Keeps the two largest values seen (first >= second).
+inline void keep_two_largest(double e, double& first, double& second) {
+  if (e > first) second = first, first = e;
+  else if (e > second) second = e;
+}
+} // namespace
+
 Simulation::Simulation(const Case& c, int threads)
     : case_(c), threads_(std::max(1, threads)), team_(threads_), dt_(derive(c).time_step_s),
       tables_(make_pair_tables(c)), sort_interval_(c.contact.sort_interval_steps) {
@@ -31,7 +39,6 @@ Simulation::Simulation(const Case& c, int threads)
   double max_d = 0;
   for (const auto& p : c.populations) max_d = std::max(max_d, p.diameter_m);
   neighbors_.configure(max_d, c.contact.neighbor_skin_m, &team_);
-  member_excess_.resize(threads_);
 }
 
 void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position) {
@@ -102,11 +109,7 @@ void Simulation::kick_and_drift(double h, double dt) {
       if (built_for_these) {
         const double d2 = (p.position[i] - built[i]).squaredNorm(), a = uniform ? base : allowance[i];
         if (d2 <= 0.25 * a * a) continue;
-        const double e = std::sqrt(d2) - a;
-        if (e > second) {
-          if (e > first) second = first, first = e;
-          else second = e;
-        }
+        keep_two_largest(std::sqrt(d2) - a, first, second);
       }
     }
     member_excess_[m] = {first, second};
@@ -121,10 +124,7 @@ void Simulation::kick_and_drift(double h, double dt) {
 bool Simulation::skin_may_be_closed() const {
   double first = -HUGE_VAL, second = -HUGE_VAL;
   for (const auto& d : member_excess_)
-    for (double e : d) {
-      if (e > first) second = first, first = e;
-      else if (e > second) second = e;
-    }
+    for (double e : d) keep_two_largest(e, first, second);
   return first + second > 0;
 }
 
@@ -174,10 +174,7 @@ void Simulation::refresh_neighbors() {
 // A build; the first at or after next_sort_step_ puts the beads in cell order before it (LAMMPS's
 // atom_modify sort): neighbours then lie close in memory, and the mixing bed does not scatter them.
 void Simulation::refresh_neighbors_now() {
-  if (sort_interval_ > 0 && step_ >= next_sort_step_) {
-    sort_beads();
-    return;
-  }
+  if (sort_interval_ > 0 && step_ >= next_sort_step_) reorder_beads();
   neighbor_allowances(allowance_scratch_);
   neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
 }
@@ -191,6 +188,14 @@ void Simulation::refresh_wall_touch() {
 }
 
 void Simulation::sort_beads() {
+  reorder_beads();
+  neighbor_allowances(allowance_scratch_);
+  neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
+}
+
+// Cell order for every per-bead array, the wall springs and the list's live contacts; the caller
+// builds the list next.
+void Simulation::reorder_beads() {
   const std::vector<std::uint32_t> order = neighbors_.spatial_order(particles_.position);
   const std::size_t n = order.size(), slots = static_cast<std::size_t>(wall_slots_);
   std::vector<std::uint32_t> new_of_old(n);
@@ -202,8 +207,6 @@ void Simulation::sort_beads() {
   wall_history_.swap(springs);
   refresh_wall_touch();
   neighbors_.renumber(new_of_old);
-  neighbor_allowances(allowance_scratch_);
-  neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
   next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_);
 }
 

@@ -87,6 +87,7 @@ private:
   // Per-bead passes are cut into this many chunks, taken by whichever thread is free.
   std::size_t bead_chunks() const { return threads_ == 1 ? 1 : static_cast<std::size_t>(8 * threads_); }
   void neighbor_allowances(std::vector<double>& allowance);
+  void reorder_beads();
   void compute_forces_and_heat();           // gravity, bead-bead, bead-wall contacts; heat flows
   void kick_and_conduct(double h, double dt_heat); // v, omega += h ...; T += Q/(m c) dt_heat
 
