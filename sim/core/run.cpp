@@ -91,10 +91,9 @@ FrameView frame_of(const Simulation& sim, double time, bool velocities, FrameBuf
 void check_inside(const Case& c, const Simulation& sim) {
   if (const auto b = sim.escaped_bead(); b >= 0) {
     const Particles& p = sim.particles();
-    const auto at = static_cast<std::size_t>(std::find(p.id.begin(), p.id.end(), static_cast<std::uint32_t>(b)) - p.id.begin());
-    const Vec3& x = p.position[at];
+    const Vec3& x = p.position[static_cast<std::size_t>(b)];
     std::ostringstream s;
-    s << c.source_path << ": bead " << b << " left the drum at t = " << sim.time() << " s (position " << x.x()
+    s << c.source_path << ": bead " << p.id[static_cast<std::size_t>(b)] << " left the drum at t = " << sim.time() << " s (position " << x.x()
       << ", " << x.y() << ", " << x.z() << " m); the run is stopped (time step too large for the case?)";
     throw InputError(s.str());
   }

@@ -378,7 +378,7 @@ double Simulation::energy_residual() const {
 std::ptrdiff_t Simulation::escaped_bead() const {
   const Particles& p = particles_;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (!inside_drum(drum_, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(p.id[i]);
+    if (!inside_drum(drum_, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(i);
   return -1;
 }
 

@@ -57,7 +57,8 @@ public:
   double energy_residual() const;
   double bed_heat_content() const; // sum m c (T - T0), J
 
-  // The id (log number) of a bead whose centre has left the drum, or -1.
+  // The index (in particles(); its log number is particles().id of it) of a bead whose centre has
+  // left the drum, or -1.
   std::ptrdiff_t escaped_bead() const;
 
   // After changing velocities or temperatures from outside (tests): recompute this step's forces.

@@ -25,7 +25,7 @@ std::uint32_t NeighborList::cell_index(const Vec3& p) const {
 
 // Cells over the beads' bounding box (not the drum's: a huge test drum must not cost memory),
 // widened when that would make more cells than a few per bead.
-void NeighborList::make_grid(const std::vector<Vec3>& position) {
+void NeighborList::fit_grid(const std::vector<Vec3>& position) {
   const std::size_t n = position.size();
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (const auto& p : position) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
@@ -41,6 +41,11 @@ void NeighborList::make_grid(const std::vector<Vec3>& position) {
     if (cells <= 8 * n + 64) break;
     cell_size_ *= 1.25;
   }
+}
+
+void NeighborList::make_grid(const std::vector<Vec3>& position) {
+  fit_grid(position);
+  const std::size_t n = position.size();
   // Counting sort of the beads into cells (stable: a cell's beads in index order).
   const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   bead_cell_.resize(n);
@@ -95,7 +100,7 @@ void NeighborList::find_wide_pairs(const std::vector<Vec3>& position, const std:
 // times slower on a lattice of the mono bed's size). Within a cell the present order is kept.
 // (A Z-order curve over x and y measured no better on a 200 000-bead bed.)
 std::vector<std::uint32_t> NeighborList::spatial_order(const std::vector<Vec3>& position) {
-  make_grid(position);
+  fit_grid(position); // the grid's shape only: the build that follows bins the beads
   const std::size_t n = position.size();
   const std::size_t cells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
   std::vector<std::uint32_t> key(n), start(cells + 1, 0), order(n);

@@ -62,7 +62,8 @@ public:
   std::vector<std::size_t> block_window_end; // per block
 
 private:
-  void make_grid(const std::vector<Vec3>& position);
+  void fit_grid(const std::vector<Vec3>& position);  // cells over the beads' bounding box
+  void make_grid(const std::vector<Vec3>& position); // fit_grid, then the beads binned into cells
   void find_wide_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius);
   std::uint32_t cell_index(const Vec3& p) const;
   int cell_of(const Vec3& p, int axis) const;

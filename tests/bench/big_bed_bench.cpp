@@ -1,7 +1,7 @@
 // Benchmark (scripts/bench sim, never a test): cost per particle-step against bed size. The mono
 // case's beads and materials in a drum scaled so that the fill stays that of cases/mono.toml
 // (13 %), the bed generated as a simple cubic lattice of touching beads (spacing 0.9995 d: 3 contacts a bead in the half list, as the settled bed has 2.5) filling the drum from the bottom,
-// the drum turning and heat on; after 100 steps of warm-up, N steps are timed. The same generated
+// the drum turning and heat on; after 140 steps of warm-up, N steps are timed. The same generated
 // state at the mono bed's size (16 366 beads, 0.3 m) is the reference, so the two compare.
 //   big_bed_bench CASES/mono.toml BEADS THREADS STEPS
 // Prints beads, drum diameter, particle-steps/s and the resident memory per bead.
@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
     sim.sort_beads(); // as a run does every contact.sort_interval_steps
     sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
     sim.set_heat(true);
-    for (int s = 0; s < 100; ++s) sim.step();
+    // 140 steps: past the thread team's first self-timing trial (64 shared + 64 solo steps).
+    for (int s = 0; s < 140; ++s) sim.step();
     const double after = resident_bytes();
     const auto t0 = std::chrono::steady_clock::now();
     for (long s = 0; s < steps; ++s) sim.step();
