@@ -6,6 +6,7 @@
 #include "common/program.h"
 #include "common/numbers.h"
 #include "common/output_path.h"
+#include "core/pair_tables.h"
 #include "core/run.h"
 #include "log/log_writer.h"
 
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
     const tumble::Case c = tumble::load_case_file(case_path, overrides);
     if (check) {
       tumble::print_case_report(std::cout, c);
+      if (c.heat.enabled) tumble::print_softened_modulus_factors(std::cout, c);
       return 0;
     }
     if (options.log_path.empty()) throw tumble::InputError("--out LOG.h5 is required to run a case (or use --check)");

@@ -15,6 +15,10 @@ struct Material {
   double poisson_ratio;
   double shear_modulus_pa;
   double youngs_modulus_pa; // derived: E = 2 G (1 + nu) (design.md, Table 2 labels)
+  // The material's real shear modulus (beds are simulated softened, ~1000x below it); the
+  // softened-modulus correction of conductance uses it. Equal to shear_modulus_pa when not given.
+  double real_shear_modulus_pa;
+  double real_youngs_modulus_pa; // derived like E
   double thermal_conductivity_w_mk;
   double heat_capacity_j_kgk; // NaN when not given (allowed for wall-only materials)
   double rolling_friction;
@@ -69,6 +73,9 @@ struct HeatSettings {
   bool enabled;
   ConductanceModel conductance_model;
   double initial_temperature_k;
+  // Scale the contact radius used for heat from the simulated to the real modulus
+  // (heat/conductance.h, softened_modulus_factor); off as in the paper.
+  bool softened_modulus_correction;
 };
 
 struct ContactSettings {

@@ -347,6 +347,9 @@ Case parse_case(toml::table& root, const std::string& file) {
       m.poisson_ratio = r.in_open_range("poisson_ratio", r.number("poisson_ratio"), 0, 0.5);
       m.shear_modulus_pa = r.at_most("shear_modulus_pa", r.positive("shear_modulus_pa", r.number("shear_modulus_pa")), 1e13, "Pa");
       m.youngs_modulus_pa = 2 * m.shear_modulus_pa * (1 + m.poisson_ratio);
+      m.real_shear_modulus_pa = std::numeric_limits<double>::quiet_NaN(); // resolved in the cross-checks
+      if (auto g = r.optional_number("real_shear_modulus_pa"))
+        m.real_shear_modulus_pa = r.at_most("real_shear_modulus_pa", r.positive("real_shear_modulus_pa", *g), 1e13, "Pa");
       m.thermal_conductivity_w_mk =
           r.positive("thermal_conductivity_w_mk", r.number("thermal_conductivity_w_mk"));
       m.heat_capacity_j_kgk = std::numeric_limits<double>::quiet_NaN();
@@ -438,6 +441,7 @@ Case parse_case(toml::table& root, const std::string& file) {
     c.heat.conductance_model =
         r.model("conductance_model", conductance_models, std::optional{ConductanceModel::paper});
     c.heat.initial_temperature_k = r.celsius("initial_temperature_c", r.number("initial_temperature_c"));
+    c.heat.softened_modulus_correction = r.boolean_or("softened_modulus_correction", false);
     r.finish();
   }
   {
@@ -538,10 +542,19 @@ Case parse_case(toml::table& root, const std::string& file) {
       throw InputError(file + ": materials." + c.material_of(p).name +
                        ".heat_capacity_j_kgk: missing key (needed: population '" + p.name +
                        "' is made of it and heat is enabled)");
+    if (c.heat.softened_modulus_correction && std::isnan(c.material_of(p).real_shear_modulus_pa))
+      throw InputError(file + ": materials." + c.material_of(p).name +
+                       ".real_shear_modulus_pa: missing key (needed: heat.softened_modulus_correction is on and population '" +
+                       p.name + "' is made of it)");
     if (p.diameter_m >= c.drum.depth_m ||
         p.diameter_m >= c.drum.inner_diameter_m / 2 - (c.drum.baffle_count > 0 ? c.drum.baffle_height_m : 0.0))
       throw InputError(file + ": " + path + ".diameter_m: bead of " + fmt(p.diameter_m) +
                        " m does not fit between the drum's walls");
+  }
+  // A material without a real modulus is taken as simulated at its real stiffness (walls: steel, glass).
+  for (Material& m : c.materials) {
+    if (std::isnan(m.real_shear_modulus_pa)) m.real_shear_modulus_pa = m.shear_modulus_pa;
+    m.real_youngs_modulus_pa = 2 * m.real_shear_modulus_pa * (1 + m.poisson_ratio);
   }
   const DerivedCase d = derive(c);
   check_schedule(c, d, file);

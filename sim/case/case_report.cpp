@@ -21,7 +21,9 @@ void print_case_report(std::ostream& out, const Case& c) {
   for (const auto& m : c.materials) {
     out << "  " << std::left << std::setw(8) << m.name << std::right << " rho " << g(m.density_kg_m3)
         << " kg/m3, nu " << g(m.poisson_ratio) << ", G " << g(m.shear_modulus_pa) << " Pa, E "
-        << g(m.youngs_modulus_pa) << " Pa (derived), lambda " << g(m.thermal_conductivity_w_mk)
+        << g(m.youngs_modulus_pa) << " Pa (derived)"
+        << (m.real_shear_modulus_pa != m.shear_modulus_pa ? ", real G " + g(m.real_shear_modulus_pa) + " Pa" : std::string())
+        << ", lambda " << g(m.thermal_conductivity_w_mk)
         << " W/(m K), c " << (std::isnan(m.heat_capacity_j_kgk) ? std::string("-") : g(m.heat_capacity_j_kgk))
         << " J/(kg K), mu_r " << g(m.rolling_friction) << ", e " << g(m.restitution) << "\n";
   }

@@ -2,7 +2,9 @@
 // The pieces of the contact loop (HOOMD's evaluator pattern, style.md): contact geometry, the
 // bead-bead and bead-wall contacts, contact heat. Pure functions of one contact, each with its
 // equation; the loop in core/simulation.cpp only finds contacts and adds the results up.
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 #include "common/vec3.h"
 #include "contact/contact_law.h"
@@ -71,6 +73,22 @@ struct ContactResult {
 [[gnu::always_inline]] inline double contact_heat_flow(ConductanceModel model, double coefficient, double overlap, double r_i,
                                                        double r_j, double t_i, double t_j) {
   return contact_conductance(model, coefficient, std::sqrt(overlap), r_i, r_j, overlap) * (t_j - t_i);
+}
+
+// A bead's wall exposure (docs/notation.md: t_w, n_w): for each wall part p it touches this step,
+//   t_w,p += dt,
+// and an episode of p begins at a step where it touches p after a step where it did not,
+//   n_w,p += 1  when  p in touching  and  p not in touched_before.
+// Parts are bits of `touching` (bit p: WallPart p).
+inline void accumulate_wall_exposure(std::uint8_t touching, std::uint8_t touched_before, double dt,
+                                     std::array<double, wall_part_count>& contact_time,
+                                     std::array<std::uint32_t, wall_part_count>& episodes) {
+  for (std::size_t part = 0; part < wall_part_count; ++part) {
+    const std::uint8_t bit = static_cast<std::uint8_t>(1u << part);
+    if (!(touching & bit)) continue;
+    contact_time[part] += dt;
+    if (!(touched_before & bit)) ++episodes[part];
+  }
 }
 
 } // namespace tumble

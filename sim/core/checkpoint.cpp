@@ -27,6 +27,10 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
   r["torque"] = record_of(p.torque);
   r["temperature"] = record_of(p.temperature);
   r["wall_history"] = record_of(sim.wall_history());
+  r["wall_contact_time"] = record_of(p.wall_contact_time);
+  r["wall_contact_episodes"] = record_of(p.wall_contact_episodes);
+  r["wall_heat_received"] = record_of(p.wall_heat_received);
+  r["wall_parts_touching"] = record_of(p.wall_parts_touching);
   const NeighborList& nl = sim.neighbors();
   r["nl_row_offset"] = record_of(nl.row_offset);
   r["nl_neighbor"] = record_of(nl.neighbor);
@@ -75,6 +79,18 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
   if (wall.size() != sim.wall_history().size()) throw InputError(path + ": checkpoint wall contacts do not match the drum");
   sim.wall_history() = std::move(wall);
   sim.refresh_wall_touch();
+  if (r.count("wall_contact_time")) { // absent in checkpoints from before the wall exposure (1.0 logs)
+    auto time = record_as<std::array<double, wall_part_count>>(r, "wall_contact_time", path);
+    auto episodes = record_as<std::array<std::uint32_t, wall_part_count>>(r, "wall_contact_episodes", path);
+    auto heat = record_as<double>(r, "wall_heat_received", path);
+    auto touching = record_as<std::uint8_t>(r, "wall_parts_touching", path);
+    if (time.size() != n || episodes.size() != n || heat.size() != n || touching.size() != n)
+      throw InputError(path + ": checkpoint wall exposure does not match the beads");
+    p.wall_contact_time = std::move(time);
+    p.wall_contact_episodes = std::move(episodes);
+    p.wall_heat_received = std::move(heat);
+    p.wall_parts_touching = std::move(touching);
+  }
   auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
   auto neighbors = record_as<std::uint32_t>(r, "nl_neighbor", path);
   auto history = record_as<Vec3>(r, "nl_history", path);

@@ -1,10 +1,35 @@
 #include "core/pair_tables.h"
 
+#include <iomanip>
 #include <limits>
 
 #include "heat/conductance.h"
 
 namespace tumble {
+
+double softened_modulus_factor(const Material& a, const Material& b) {
+  return softened_modulus_factor(
+      effective_modulus(a.youngs_modulus_pa, a.poisson_ratio, b.youngs_modulus_pa, b.poisson_ratio),
+      effective_modulus(a.real_youngs_modulus_pa, a.poisson_ratio, b.real_youngs_modulus_pa, b.poisson_ratio));
+}
+
+void print_softened_modulus_factors(std::ostream& out, const Case& c) {
+  out << "softened-modulus correction of conductance (heat.softened_modulus_correction): "
+      << (c.heat.softened_modulus_correction ? "on" : "off, factors shown for reference") << "\n";
+  const std::size_t n = c.populations.size();
+  for (std::size_t a = 0; a < n; ++a) {
+    const Material& ma = c.material_of(c.populations[a]);
+    for (std::size_t b = a; b < n; ++b)
+      out << "  " << c.populations[a].name << "-" << c.populations[b].name << ": c = " << std::setprecision(4)
+          << softened_modulus_factor(ma, c.material_of(c.populations[b])) << "\n";
+    for (const auto& part : wall_parts) {
+      const WallSpec& w = c.drum.walls[static_cast<std::size_t>(part.value)];
+      if (w.thermal != WallThermal::fixed || (part.value == WallPart::baffles && c.drum.baffle_count == 0)) continue;
+      out << "  " << c.populations[a].name << "-" << part.name << ": c = " << std::setprecision(4)
+          << softened_modulus_factor(ma, c.materials[w.material]) << "\n";
+    }
+  }
+}
 
 PairTables make_pair_tables(const Case& c) {
   constexpr double pi = 3.14159265358979323846;
@@ -27,8 +52,9 @@ PairTables make_pair_tables(const Case& c) {
           effective_shear_modulus(ma.youngs_modulus_pa, ma.poisson_ratio, mb.youngs_modulus_pa, mb.poisson_ratio),
           effective_of(t.radius[a], t.radius[b]), effective_of(t.mass[a], t.mass[b]), pp.restitution,
           pp.static_friction, pp.rolling_friction));
-      t.bead_bead_conductance.push_back(conductance_coefficient(
-          model, ma.thermal_conductivity_w_mk, mb.thermal_conductivity_w_mk, t.radius[a], t.radius[b]));
+      t.bead_bead_conductance.push_back(
+          conductance_coefficient(model, ma.thermal_conductivity_w_mk, mb.thermal_conductivity_w_mk, t.radius[a], t.radius[b]) *
+          (c.heat.softened_modulus_correction ? softened_modulus_factor(ma, mb) : 1.0));
     }
     for (const auto& part : wall_parts) {
       const WallSpec& w = c.drum.walls[static_cast<std::size_t>(part.value)];
@@ -41,7 +67,8 @@ PairTables make_pair_tables(const Case& c) {
           pp.rolling_friction));
       t.bead_wall_conductance.push_back(
           w.thermal == WallThermal::fixed
-              ? conductance_coefficient(model, ma.thermal_conductivity_w_mk, mw.thermal_conductivity_w_mk, t.radius[a], inf)
+              ? conductance_coefficient(model, ma.thermal_conductivity_w_mk, mw.thermal_conductivity_w_mk, t.radius[a], inf) *
+                    (c.heat.softened_modulus_correction ? softened_modulus_factor(ma, mw) : 1.0)
               : 0.0);
     }
   }

@@ -1,8 +1,10 @@
 #pragma once
 // Bead state as arrays per field (style.md; Chrono DEM-Engine's layout), named as in the paper.
+#include <array>
 #include <cstdint>
 #include <vector>
 
+#include "case/models.h"
 #include "common/vec3.h"
 
 namespace tumble {
@@ -19,12 +21,24 @@ struct Particles {
   // (cell) order for the contact loop's caches, so index i is not bead i once they are sorted.
   std::vector<std::uint32_t> id;
 
+  // Wall exposure since t = 0, per wall part (WallPart order): why a bead is hot.
+  std::vector<std::array<double, wall_part_count>> wall_contact_time;          // s in contact
+  std::vector<std::array<std::uint32_t, wall_part_count>> wall_contact_episodes; // separate contacts
+  std::vector<double> wall_heat_received; // J from the walls (all parts)
+  std::vector<double> wall_heat_flow;     // W from the walls this step
+  std::vector<std::uint8_t> wall_parts_touching; // bit p: touched wall part p last step
+
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n) {
     for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) v->assign(n, Vec3::Zero());
     for (auto* v : {&radius, &mass, &inverse_mass, &inverse_inertia, &temperature, &heat_flow, &thermal_mass})
       v->assign(n, 0.0);
     species.assign(n, 0);
+    wall_contact_time.assign(n, {});
+    wall_contact_episodes.assign(n, {});
+    wall_heat_received.assign(n, 0.0);
+    wall_heat_flow.assign(n, 0.0);
+    wall_parts_touching.assign(n, 0);
     id.resize(n);
     for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
   }
@@ -36,6 +50,11 @@ struct Particles {
       permute_one(*v, order);
     permute_one(species, order);
     permute_one(id, order);
+    permute_one(wall_contact_time, order);
+    permute_one(wall_contact_episodes, order);
+    permute_one(wall_heat_received, order);
+    permute_one(wall_heat_flow, order);
+    permute_one(wall_parts_touching, order);
   }
 
   // Copies a per-bead array into bead-id order (the log's order).

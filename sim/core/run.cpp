@@ -40,6 +40,17 @@ LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o)
   h.position_precision_m = c.log.position_precision_m;
   h.temperature_precision_k = c.log.temperature_precision_k;
   h.write_velocities = c.log.write_velocities;
+  h.wall_exposure = true;
+  // Quantized exposure: contact time to a power of ten at or below the time step; wall heat to a
+  // power of ten at or below the temperature precision times the smallest bead's m c.
+  const double dt = sim.time_step();
+  double smallest_thermal_mass = HUGE_VAL;
+  for (double mc : sim.particles().thermal_mass)
+    if (mc > 0) smallest_thermal_mass = std::min(smallest_thermal_mass, mc);
+  if (!std::isfinite(smallest_thermal_mass)) smallest_thermal_mass = 1;
+  auto power_of_ten_below = [](double x) { return std::pow(10.0, std::floor(std::log10(x) + 1e-9)); };
+  h.wall_contact_time_precision_s = power_of_ten_below(dt);
+  h.wall_heat_precision_j = power_of_ten_below(c.log.temperature_precision_k * smallest_thermal_mass);
   h.normal_force_model = std::string("hertz-mindlin (EDEM damping); attractive damped normal force ") +
                          (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept");
   h.conductance_model = std::string(name_of(conductance_models, c.heat.conductance_model));
@@ -61,7 +72,9 @@ LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o)
 // points into `buffers`, which must outlive it.
 struct FrameBuffers {
   std::vector<Vec3> position, velocity, angular_velocity;
-  std::vector<double> temperature;
+  std::vector<double> temperature, wall_heat_received;
+  std::vector<std::array<double, wall_part_count>> wall_contact_time;
+  std::vector<std::array<std::uint32_t, wall_part_count>> wall_contact_episodes;
 };
 
 FrameView frame_of(const Simulation& sim, double time, bool velocities, FrameBuffers& buffers) {
@@ -80,6 +93,12 @@ FrameView frame_of(const Simulation& sim, double time, bool velocities, FrameBuf
     f.velocity = buffers.velocity.data()->data();
     f.angular_velocity = buffers.angular_velocity.data()->data();
   }
+  p.in_id_order(p.wall_contact_time, buffers.wall_contact_time);
+  p.in_id_order(p.wall_contact_episodes, buffers.wall_contact_episodes);
+  p.in_id_order(p.wall_heat_received, buffers.wall_heat_received);
+  f.wall_contact_time = buffers.wall_contact_time.data()->data();
+  f.wall_contact_episodes = buffers.wall_contact_episodes.data()->data();
+  f.wall_heat_received = buffers.wall_heat_received.data();
   f.kinetic_energy_j = sim.kinetic_energy();
   f.mean_temperature_k = sim.mean_temperature();
   f.wall_heat_j.assign(sim.wall_heat().begin(), sim.wall_heat().end());
@@ -215,7 +234,8 @@ void cut_log_back(const std::string& path, std::size_t frames, const std::string
     LogWriter w = LogWriter::create(tmp, h, true);
     const std::size_t n = old.particle_count();
     std::vector<float> buf;
-    std::vector<double> pos(3 * n), temp(n), vel, ang;
+    std::vector<double> pos(3 * n), temp(n), vel, ang, contact_time, wall_heat;
+    std::vector<std::uint32_t> episodes;
     auto widen = [](const std::vector<float>& f, std::vector<double>& d) { d.assign(f.begin(), f.end()); };
     for (std::size_t k = 0; k < old.frame_count(LogGroup::settling); ++k) {
       old.read_position(k, buf, LogGroup::settling);
@@ -239,6 +259,13 @@ void cut_log_back(const std::string& path, std::size_t frames, const std::string
         old.read_velocity(k, buf), widen(buf, vel);
         old.read_angular_velocity(k, buf), widen(buf, ang);
         f.velocity = vel.data(), f.angular_velocity = ang.data();
+      }
+      if (old.has_wall_exposure()) {
+        old.read_wall_contact_time(k, buf), widen(buf, contact_time);
+        old.read_wall_heat_received(k, buf), widen(buf, wall_heat);
+        old.read_wall_contact_episodes(k, episodes);
+        f.wall_contact_time = contact_time.data(), f.wall_heat_received = wall_heat.data();
+        f.wall_contact_episodes = episodes.data();
       }
       f.kinetic_energy_j = ke[k], f.mean_temperature_k = mt[k], f.wall_heat_j = heat[k];
       f.contacts = contacts[k], f.energy_residual_j = res[k];
@@ -307,6 +334,7 @@ int run_case(const Case& c, const RunOptions& o) {
 
   // t = 0: rotation and heating start.
   sim.restore_counters(0.0, 0, 0.0, {});
+  sim.start_wall_exposure();
   sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
   sim.set_heat(c.heat.enabled);
   log.append(LogGroup::run, frame_of(sim, 0.0, c.log.write_velocities, frame_buffers));

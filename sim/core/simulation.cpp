@@ -65,7 +65,7 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
   neighbors_.row_offset.clear();
   neighbors_.build(particles_.position, particles_.radius);
   next_sort_step_ = 0; // the first rebuild sorts
-  compute_forces_and_heat();
+  compute_forces_and_heat(false);
 }
 
 void Simulation::restore_counters(double time, std::int64_t step, double drum_angle,
@@ -80,7 +80,7 @@ void Simulation::restore_counters(double time, std::int64_t step, double drum_an
 void Simulation::step() {
   kick_and_drift(0.5 * dt_, dt_);
   refresh_neighbors();
-  compute_forces_and_heat();
+  compute_forces_and_heat(true);
   kick_and_conduct(0.5 * dt_, heat_on_ ? dt_ : 0.0);
   time_ += dt_;
   ++step_;
@@ -160,7 +160,10 @@ void Simulation::kick_and_conduct(double h, double dt_heat) {
     for (std::size_t i = begin; i < end; ++i) {
       p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
       p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
-      if (dt_heat > 0) p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
+      if (dt_heat > 0) {
+        p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
+        p.wall_heat_received[i] += dt_heat * p.wall_heat_flow[i];
+      }
     }
   });
   if (dt_heat > 0)
@@ -210,7 +213,17 @@ void Simulation::reorder_beads() {
   next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_);
 }
 
-void Simulation::compute_forces_and_heat() {
+void Simulation::start_wall_exposure() {
+  Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.wall_contact_time[i].fill(0.0);
+    for (std::size_t part = 0; part < wall_part_count; ++part)
+      p.wall_contact_episodes[i][part] = (p.wall_parts_touching[i] >> part) & 1u;
+    p.wall_heat_received[i] = 0;
+  }
+}
+
+void Simulation::compute_forces_and_heat(bool step_exposure) {
   Particles& p = particles_;
   const bool clip = case_.contact.clip_attractive_normal_force;
   const bool heat = heat_on_;
@@ -289,6 +302,8 @@ void Simulation::compute_forces_and_heat() {
       const int found = find_wall_contacts(drum_, baffles, xi, bi.radius, wall_contacts);
       Vec3* const springs = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
       bool touched[max_wall_slots] = {};
+      std::uint8_t parts = 0;
+      double q_walls = 0;
       for (int w = 0; w < found; ++w) {
         const WallContact& wc = wall_contacts[w];
         const WallPart part = wall_part_of_slot(wc.slot);
@@ -299,8 +314,14 @@ void Simulation::compute_forces_and_heat() {
                              ? contact_heat_flow(model, tables_.bead_wall_conductance[si * wall_part_count + pi], wc.overlap,
                                                  bi.radius, HUGE_VAL, p.temperature[i], wall_temperature_[pi])
                              : 0.0;
-        fi += c.force, ti += c.torque_i, roll_i += c.roll_i, qi += q, rate[pi] += q;
+        fi += c.force, ti += c.torque_i, roll_i += c.roll_i, qi += q, rate[pi] += q, q_walls += q;
+        parts |= static_cast<std::uint8_t>(1u << pi);
         ++contacts;
+      }
+      p.wall_heat_flow[i] = q_walls;
+      if (step_exposure) {
+        accumulate_wall_exposure(parts, p.wall_parts_touching[i], dt, p.wall_contact_time[i], p.wall_contact_episodes[i]);
+        p.wall_parts_touching[i] = parts;
       }
       // A wall contact that has ended forgets its spring (only a bead that touched one can hold one).
       if (wall_touch_[i])

@@ -62,7 +62,11 @@ public:
   std::ptrdiff_t escaped_bead() const;
 
   // After changing velocities or temperatures from outside (tests): recompute this step's forces.
-  void refresh() { compute_forces_and_heat(); }
+  void refresh() { compute_forces_and_heat(false); }
+
+  // t = 0: the wall exposure (contact time, episodes, heat from the walls) starts from zero; a
+  // contact in progress counts as an episode.
+  void start_wall_exposure();
 
   // Checkpoint access (state that is not in Particles).
   NeighborList& neighbors() { return neighbors_; }
@@ -89,7 +93,9 @@ private:
   std::size_t bead_chunks() const { return threads_ == 1 ? 1 : static_cast<std::size_t>(8 * threads_); }
   void neighbor_allowances(std::vector<double>& allowance);
   void reorder_beads();
-  void compute_forces_and_heat();           // gravity, bead-bead, bead-wall contacts; heat flows
+  // Gravity, bead-bead, bead-wall contacts; heat flows; with `step_exposure` (once per step) the
+  // beads' wall exposure advances by this step.
+  void compute_forces_and_heat(bool step_exposure);
   void kick_and_conduct(double h, double dt_heat); // v, omega += h ...; T += Q/(m c) dt_heat
 
   const Case& case_;

@@ -41,6 +41,20 @@ inline double overlap_circle_radius_squared(double r_i, double r_j, double overl
   return std::max(0.0, r_i * r_i - x * x);
 }
 
+// Softened-modulus correction of conductance (design.md, Heat). Beds are simulated with a shear
+// modulus far below the real one, and at a given contact force the Hertz contact radius
+//   a = (3 F R* / (4 E*))^(1/3)                      (Johnson, Contact Mechanics, 1985, eq. 4.22)
+// grows as E*^(-1/3). Every law here conducts in proportion to the contact radius (sqrt(R delta)
+// is a), so scaling a to the real stiffness multiplies K by
+//   c = a_real / a_sim = (E*_sim / E*_real)^(1/3).
+// LIGGGHTS's area_correction (fix heat/gran/conduction) scales the overlap by (E*_sim/E*_real)^(2/3)
+// for Hertz, which is the same c on a ~ sqrt(R delta). Morris et al. 2016 (AIChE J. 62, 4526) show
+// that for brief collisions, whose overlap is set by the impact speed, other exponents apply; a
+// drum's bed conducts mostly through enduring contacts, where this fixed-force form holds.
+inline double softened_modulus_factor(double e_star_simulated, double e_star_real) {
+  return std::cbrt(e_star_simulated / e_star_real);
+}
+
 // K for one contact, given the pair's coefficient.
 inline double contact_conductance(ConductanceModel model, double coefficient, double sqrt_overlap,
                                   double r_i, double r_j, double overlap) {

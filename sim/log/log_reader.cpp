@@ -26,6 +26,7 @@ struct LogReader::Impl {
   std::vector<double> run_times, settle_times;
   std::vector<std::int64_t> run_steps, settle_steps;
   Handle position, temperature, velocity, angular_velocity, settle_position;
+  Handle wall_contact_time, wall_contact_episodes, wall_heat_received;
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(path + ": " + what); }
 
@@ -69,8 +70,9 @@ struct LogReader::Impl {
     return out;
   }
 
+  template <class T>
   void read_frame(hid_t d, const char* what, std::size_t frame, std::size_t frames,
-                  std::size_t per_bead, std::vector<float>& out) const {
+                  std::size_t per_bead, std::vector<T>& out, hid_t mem_type = H5T_NATIVE_FLOAT) const {
     h5::silence_errors(); // this may be another thread than the one that opened the log
     if (frame >= frames)
       fail(std::string(what) + ": no frame " + std::to_string(frame) + " (the log has " + std::to_string(frames) + ")");
@@ -81,7 +83,7 @@ struct LogReader::Impl {
     Handle ms(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr));
     if (!fsp.valid() || !ms.valid() ||
         H5Sselect_hyperslab(fsp, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr) < 0 ||
-        H5Dread(d, H5T_NATIVE_FLOAT, ms, fsp, H5P_DEFAULT, out.data()) < 0)
+        H5Dread(d, mem_type, ms, fsp, H5P_DEFAULT, out.data()) < 0)
       fail(std::string("cannot read frame ") + std::to_string(frame) + " of " + what +
            " (data corrupted: checksum or decompression failed)");
   }
@@ -110,6 +112,14 @@ struct LogReader::Impl {
         fail("log format version " + std::to_string(format_version) + " is not one this tumble reads (1.." +
              std::to_string(ls::format_version) + ")");
       LogHeader& h = header;
+      h.format_minor_version = h5::has_attr(t, ls::attr_format_minor_version)
+                                   ? static_cast<int>(h5::read_int_attr(t, ls::attr_format_minor_version))
+                                   : 0;
+      if (h.format_minor_version < 0) fail("log format minor version " + std::to_string(h.format_minor_version) + " is not valid");
+      if (h5::has_attr(t, ls::attr_wall_contact_time_precision))
+        h.wall_contact_time_precision_s = h5::read_double_attr(t, ls::attr_wall_contact_time_precision);
+      if (h5::has_attr(t, ls::attr_wall_heat_precision))
+        h.wall_heat_precision_j = h5::read_double_attr(t, ls::attr_wall_heat_precision);
       h.program_version = h5::read_string_attr(t, ls::attr_program_version);
       h.command_line = h5::read_string_attr(t, ls::attr_command_line);
       h.case_name = h5::read_string_attr(t, ls::attr_case_name);
@@ -184,8 +194,21 @@ struct LogReader::Impl {
       frames = std::min(frames, check_series(velocity, "velocity", {n, 3}, H5T_FLOAT));
       frames = std::min(frames, check_series(angular_velocity, "angular_velocity", {n, 3}, H5T_FLOAT));
     }
-    const std::string obs = std::string(ls::observables) + "/";
     const hsize_t walls = header.wall_names.size();
+    // Format 1.1: the wall exposure; a 1.0 log has none, a newer minor version must have it.
+    header.wall_exposure = h5::has_link(file, run + ls::wall_contact_time);
+    if (header.format_minor_version >= 1 && !header.wall_exposure)
+      fail("not a tumble log: " + run + ls::wall_contact_time + " is missing (format 1." +
+           std::to_string(header.format_minor_version) + " has it)");
+    if (header.wall_exposure) {
+      wall_contact_time = open_dataset(run + ls::wall_contact_time + "/value");
+      wall_contact_episodes = open_dataset(run + ls::wall_contact_episodes + "/value");
+      wall_heat_received = open_dataset(run + ls::wall_heat_received + "/value");
+      frames = std::min(frames, check_series(wall_contact_time, ls::wall_contact_time, {n, walls}, H5T_FLOAT));
+      frames = std::min(frames, check_series(wall_contact_episodes, ls::wall_contact_episodes, {n, walls}, H5T_INTEGER));
+      frames = std::min(frames, check_series(wall_heat_received, ls::wall_heat_received, {n}, H5T_FLOAT));
+    }
+    const std::string obs = std::string(ls::observables) + "/";
     for (const char* o : {ls::drum_angle, ls::kinetic_energy, ls::mean_temperature, ls::energy_residual}) {
       Handle d = open_dataset(obs + o + "/value");
       frames = std::min(frames, check_series(d, o, {}, H5T_FLOAT));
@@ -264,6 +287,21 @@ void LogReader::read_angular_velocity(std::size_t frame, std::vector<float>& xyz
   if (!has_velocities()) impl_->fail("velocities were not logged (log.write_velocities)");
   impl_->read_frame(impl_->angular_velocity, "angular_velocity", frame, impl_->run_frames, 3, xyz);
 }
+bool LogReader::has_wall_exposure() const { return impl_->header.wall_exposure; }
+void LogReader::read_wall_contact_time(std::size_t frame, std::vector<float>& seconds) const {
+  if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
+  impl_->read_frame(impl_->wall_contact_time, "wall_contact_time", frame, impl_->run_frames,
+                    impl_->header.wall_names.size(), seconds);
+}
+void LogReader::read_wall_contact_episodes(std::size_t frame, std::vector<std::uint32_t>& count) const {
+  if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
+  impl_->read_frame(impl_->wall_contact_episodes, "wall_contact_episodes", frame, impl_->run_frames,
+                    impl_->header.wall_names.size(), count, H5T_NATIVE_UINT32);
+}
+void LogReader::read_wall_heat_received(std::size_t frame, std::vector<float>& joules) const {
+  if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
+  impl_->read_frame(impl_->wall_heat_received, "wall_heat_received", frame, impl_->run_frames, 1, joules);
+}
 std::vector<double> LogReader::drum_angle() const { return impl_->observable(log_schema::drum_angle); }
 std::vector<double> LogReader::kinetic_energy() const { return impl_->observable(log_schema::kinetic_energy); }
 std::vector<double> LogReader::mean_temperature() const { return impl_->observable(log_schema::mean_temperature); }
@@ -309,6 +347,11 @@ std::vector<DatasetSize> LogReader::dataset_sizes() const {
   if (has_velocities()) {
     add("velocity", impl_->velocity, 4);
     add("angular_velocity", impl_->angular_velocity, 4);
+  }
+  if (has_wall_exposure()) {
+    add("wall_contact_time", impl_->wall_contact_time, 4);
+    add("wall_contact_episodes", impl_->wall_contact_episodes, 4);
+    add("wall_heat_received", impl_->wall_heat_received, 4);
   }
   add("settling position", impl_->settle_position, 4);
   return out;

@@ -41,6 +41,13 @@ public:
   void read_velocity(std::size_t frame, std::vector<float>& xyz) const;
   void read_angular_velocity(std::size_t frame, std::vector<float>& xyz) const;
 
+  // Per-bead wall exposure since t = 0 (format 1.1): contact time per wall part [N][walls] (s),
+  // separate contact episodes per part [N][walls], heat from the walls [N] (J).
+  bool has_wall_exposure() const;
+  void read_wall_contact_time(std::size_t frame, std::vector<float>& seconds) const;
+  void read_wall_contact_episodes(std::size_t frame, std::vector<std::uint32_t>& count) const;
+  void read_wall_heat_received(std::size_t frame, std::vector<float>& joules) const;
+
   // Per-frame observables of the run.
   std::vector<double> drum_angle() const;
   std::vector<double> kinetic_energy() const;

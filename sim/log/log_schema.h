@@ -8,6 +8,10 @@
 //       position/{step,time,value}      value float32 [frames][N][3], m
 //       temperature/{step,time,value}   value float32 [frames][N], K
 //       velocity/..., angular_velocity/...   optional, float32 [frames][N][3]
+//       wall_contact_time/...      float32 [frames][N][walls], s in contact with each wall part
+//       wall_contact_episodes/...  uint32 [frames][N][walls], separate contacts with each part
+//       wall_heat_received/...     float32 [frames][N], J the bead got from the walls
+//           (the three since t = 0; format 1.1, absent in 1.0 logs)
 //       radius                 float64 [N], m (time-independent)
 //       species                int32 [N], index into /parameters/tumble/species_names
 //   /particles/settling/position/...   the settling, time since insertion
@@ -21,6 +25,9 @@
 namespace tumble::log_schema {
 
 inline constexpr int format_version = 1;
+// Minor versions add fields a reader of the same major version may ignore: 1 = wall exposure.
+// A log without the attribute is 1.0.
+inline constexpr int format_minor_version = 1;
 
 inline constexpr const char* h5md = "/h5md";
 inline constexpr const char* particles = "/particles";
@@ -34,6 +41,9 @@ inline constexpr const char* position = "position";
 inline constexpr const char* temperature = "temperature";
 inline constexpr const char* velocity = "velocity";
 inline constexpr const char* angular_velocity = "angular_velocity";
+inline constexpr const char* wall_contact_time = "wall_contact_time";
+inline constexpr const char* wall_contact_episodes = "wall_contact_episodes";
+inline constexpr const char* wall_heat_received = "wall_heat_received";
 inline constexpr const char* radius = "radius";
 inline constexpr const char* species = "species";
 inline constexpr const char* box = "box";
@@ -50,6 +60,9 @@ inline constexpr const char* energy_residual = "energy_residual";
 
 // /parameters/tumble attributes and datasets.
 inline constexpr const char* attr_format_version = "format_version";
+inline constexpr const char* attr_format_minor_version = "format_minor_version";
+inline constexpr const char* attr_wall_contact_time_precision = "wall_contact_time_precision_s";
+inline constexpr const char* attr_wall_heat_precision = "wall_heat_precision_j";
 inline constexpr const char* attr_program_version = "program_version";
 inline constexpr const char* attr_command_line = "command_line";
 inline constexpr const char* attr_case_name = "case_name";

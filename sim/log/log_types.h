@@ -36,6 +36,12 @@ struct LogHeader {
   double position_precision_m = 1e-6;
   double temperature_precision_k = 1e-3;
   bool write_velocities = false;
+  // Per-bead wall exposure (contact time and episodes per wall part, heat from the walls); false
+  // for a 1.0 log. Quantized at these precisions in quantized mode.
+  bool wall_exposure = true;
+  double wall_contact_time_precision_s = 1e-5;
+  double wall_heat_precision_j = 1e-6;
+  int format_minor_version = 0;          // as read (the writer writes the current one)
   std::string normal_force_model;
   std::string conductance_model;
   DrumGeometry drum;
@@ -56,6 +62,9 @@ struct FrameView {
   const double* temperature_k = nullptr;    // N (run group)
   const double* velocity = nullptr;         // 3N, when write_velocities
   const double* angular_velocity = nullptr; // 3N, when write_velocities
+  const double* wall_contact_time = nullptr;          // N * walls, when wall_exposure
+  const std::uint32_t* wall_contact_episodes = nullptr; // N * walls
+  const double* wall_heat_received = nullptr;         // N
   double kinetic_energy_j = 0;
   double mean_temperature_k = 0;
   std::vector<double> wall_heat_j;          // one per wall name

@@ -83,8 +83,10 @@ struct LogWriter::Impl {
   std::size_t particles = 0;
   std::size_t walls = 0;
   bool velocities = false;
+  bool exposure = false;
   // run group
   Series run_step, run_time, position, temperature, velocity, angular_velocity;
+  Series wall_contact_time, wall_contact_episodes, wall_heat_received;
   Series drum_angle, kinetic_energy, mean_temperature, wall_heat, contacts, energy_residual;
   // settling group
   Series settle_step, settle_time, settle_position;
@@ -108,6 +110,12 @@ struct LogWriter::Impl {
     if (velocities) {
       velocity = open(run + ls::velocity + "/value", {n, 3});
       angular_velocity = open(run + ls::angular_velocity + "/value", {n, 3});
+    }
+    if (exposure) {
+      const hsize_t w = walls;
+      wall_contact_time = open(run + ls::wall_contact_time + "/value", {n, w});
+      wall_contact_episodes = open(run + ls::wall_contact_episodes + "/value", {n, w});
+      wall_heat_received = open(run + ls::wall_heat_received + "/value", {n});
     }
     drum_angle = open(obs + ls::drum_angle + "/value", {});
     kinetic_energy = open(obs + ls::kinetic_energy + "/value", {});
@@ -154,6 +162,7 @@ LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool ov
   impl->particles = n;
   impl->walls = h.wall_names.size();
   impl->velocities = h.write_velocities;
+  impl->exposure = h.wall_exposure;
 
   Handle fapl = file_access();
   impl->file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
@@ -175,6 +184,11 @@ LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool ov
     Handle p = check(H5Gcreate2(f, ls::parameters, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "parameters");
     Handle t = check(H5Gcreate2(p, "tumble", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "tumble");
     h5::write_int_attr(t, ls::attr_format_version, ls::format_version);
+    if (h.wall_exposure) { // a log cut back from a 1.0 log stays 1.0: it has no exposure fields
+      h5::write_int_attr(t, ls::attr_format_minor_version, ls::format_minor_version);
+      h5::write_double_attr(t, ls::attr_wall_contact_time_precision, h.wall_contact_time_precision_s);
+      h5::write_double_attr(t, ls::attr_wall_heat_precision, h.wall_heat_precision_j);
+    }
     h5::write_string_attr(t, ls::attr_program_version, h.program_version);
     h5::write_string_attr(t, ls::attr_command_line, h.command_line);
     h5::write_string_attr(t, ls::attr_case_name, h.case_name);
@@ -253,6 +267,20 @@ LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool ov
         Handle wv = create_series_dataset(we, ls::value, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, 1, -1, true);
         h5::write_string_attr(wv, "unit", "rad s-1");
       }
+      if (h.wall_exposure) {
+        const hsize_t w = impl->walls;
+        Handle ce = linked_element(ls::wall_contact_time);
+        Handle cv = create_series_dataset(ce, ls::value, H5T_IEEE_F32LE, {n, w}, {nc, w}, 1,
+                                          quantized ? decimal_digits(h.wall_contact_time_precision_s) : -1, true);
+        h5::write_string_attr(cv, "unit", "s");
+        Handle ee = linked_element(ls::wall_contact_episodes);
+        Handle ev = create_series_dataset(ee, ls::value, H5T_STD_U32LE, {n, w}, {nc, w}, 1, -1, true);
+        h5::write_string_attr(ev, "unit", "1");
+        Handle he = linked_element(ls::wall_heat_received);
+        Handle hv = create_series_dataset(he, ls::value, H5T_IEEE_F32LE, {n}, {nc}, 1,
+                                          quantized ? decimal_digits(h.wall_heat_precision_j) : -1, true);
+        h5::write_string_attr(hv, "unit", "J");
+      }
       hsize_t nn = n;
       Handle s = check(H5Screate_simple(1, &nn, nullptr), "space");
       // Per-bead constants carry Fletcher-32 like every frame (a flipped byte must not change a bead).
@@ -307,6 +335,7 @@ LogWriter LogWriter::reopen(const std::string& path) {
     Handle radius = check(H5Dopen2(impl->file, (run + "/" + ls::radius).c_str(), H5P_DEFAULT), "radius");
     impl->particles = h5::dims_of(radius)[0];
     impl->velocities = h5::has_link(impl->file, run + "/" + ls::velocity);
+    impl->exposure = h5::has_link(impl->file, run + "/" + ls::wall_contact_time);
     Handle t = check(H5Gopen2(impl->file, ls::tumble, H5P_DEFAULT), "parameters");
     impl->walls = h5::read_string_list_dataset(t, ls::wall_names).size();
     impl->open_datasets();
@@ -343,12 +372,19 @@ void LogWriter::append_frame(LogGroup group, const FrameView& fr) {
     if (fr.wall_heat_j.size() != m.walls) throw std::invalid_argument("frame: wall heat count");
     if (m.velocities && (!fr.velocity || !fr.angular_velocity))
       throw std::invalid_argument("frame: velocities missing");
+    if (m.exposure && (!fr.wall_contact_time || !fr.wall_contact_episodes || !fr.wall_heat_received))
+      throw std::invalid_argument("frame: wall exposure missing");
     const std::size_t k = m.run_frames;
     append_rows(m.position, k, H5T_NATIVE_DOUBLE, fr.position);
     append_rows(m.temperature, k, H5T_NATIVE_DOUBLE, fr.temperature_k);
     if (m.velocities) {
       append_rows(m.velocity, k, H5T_NATIVE_DOUBLE, fr.velocity);
       append_rows(m.angular_velocity, k, H5T_NATIVE_DOUBLE, fr.angular_velocity);
+    }
+    if (m.exposure) {
+      append_rows(m.wall_contact_time, k, H5T_NATIVE_DOUBLE, fr.wall_contact_time);
+      append_rows(m.wall_contact_episodes, k, H5T_NATIVE_UINT32, fr.wall_contact_episodes);
+      append_rows(m.wall_heat_received, k, H5T_NATIVE_DOUBLE, fr.wall_heat_received);
     }
     append_rows(m.drum_angle, k, H5T_NATIVE_DOUBLE, &fr.drum_angle_rad);
     append_rows(m.kinetic_energy, k, H5T_NATIVE_DOUBLE, &fr.kinetic_energy_j);
@@ -369,7 +405,7 @@ void LogWriter::close(bool finished, bool xdmf) {
   if (!m.file.valid()) return;
   // Close every dataset, then the file, so nothing stays open when we reopen to mark it.
   for (Series* s : {&m.run_step, &m.run_time, &m.position, &m.temperature, &m.velocity,
-                    &m.angular_velocity, &m.drum_angle, &m.kinetic_energy, &m.mean_temperature,
+                    &m.angular_velocity, &m.wall_contact_time, &m.wall_contact_episodes, &m.wall_heat_received, &m.drum_angle, &m.kinetic_energy, &m.mean_temperature,
                     &m.wall_heat, &m.contacts, &m.energy_residual, &m.settle_step, &m.settle_time,
                     &m.settle_position})
     s->value.reset();

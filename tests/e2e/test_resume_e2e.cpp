@@ -78,6 +78,15 @@ TEST_CASE("a run killed with SIGKILL and resumed is the uninterrupted run, bit f
     CHECK(pa == pb);
     CHECK(ta == tb);
     CHECK(a.steps()[f] == b.steps()[f]);
+    // The wall exposure is resumed bit for bit too (it is checkpointed, not recomputed).
+    REQUIRE(b.has_wall_exposure());
+    a.read_wall_contact_time(f, pa), b.read_wall_contact_time(f, pb);
+    CHECK(pa == pb);
+    a.read_wall_heat_received(f, ta), b.read_wall_heat_received(f, tb);
+    CHECK(ta == tb);
+    std::vector<std::uint32_t> ea, eb;
+    a.read_wall_contact_episodes(f, ea), b.read_wall_contact_episodes(f, eb);
+    CHECK(ea == eb);
   }
   CHECK(a.wall_heat().back() == b.wall_heat().back());
   CHECK(a.energy_residual().back() == b.energy_residual().back());

@@ -35,9 +35,14 @@ inline LogHeader synthetic_header(std::size_t n, LogStorage storage = LogStorage
 // Frame data that owns its arrays.
 struct OwnedFrame {
   std::vector<double> position, temperature, velocity, angular_velocity;
+  std::vector<double> wall_contact_time, wall_heat_received; // N * 4, N
+  std::vector<std::uint32_t> wall_contact_episodes;         // N * 4
   FrameView view;
   void bind() {
     view.position = position.data();
+    view.wall_contact_time = wall_contact_time.data();
+    view.wall_contact_episodes = wall_contact_episodes.data();
+    view.wall_heat_received = wall_heat_received.data();
     view.temperature_k = temperature.data();
     view.velocity = velocity.empty() ? nullptr : velocity.data();
     view.angular_velocity = angular_velocity.empty() ? nullptr : angular_velocity.data();
@@ -52,6 +57,15 @@ inline OwnedFrame synthetic_frame(std::size_t n, std::size_t frame, bool velocit
     const double r = 0.12 * std::fmod(0.618 * static_cast<double>(i + 1), 1.0);
     f.position.insert(f.position.end(), {r * std::cos(a), r * std::sin(a), 0.002 + 0.038 * std::fmod(0.31 * i, 1.0)});
     f.temperature.push_back(298.15 + 20.0 * std::fmod(0.013 * static_cast<double>(i * (frame + 1)), 1.0));
+    // Exposure growing with the frame: contact time t_w = 0.01 s (i % 7) per frame on the
+    // cylinder, 0.002 s (i % 3) on the baffles; one episode per 3 frames; wall heat 1e-4 J per unit of t_w.
+    const double cyl = 0.01 * static_cast<double>(i % 7) * static_cast<double>(frame);
+    const double baf = 0.002 * static_cast<double>(i % 3) * static_cast<double>(frame);
+    f.wall_contact_time.insert(f.wall_contact_time.end(), {cyl, baf, 0.0, 0.0});
+    f.wall_contact_episodes.insert(f.wall_contact_episodes.end(),
+                                   {static_cast<std::uint32_t>((i % 7) ? frame / 3 + 1 : 0),
+                                    static_cast<std::uint32_t>((i % 3) ? frame / 3 + 1 : 0), 0u, 0u});
+    f.wall_heat_received.push_back(1e-2 * (cyl + baf));
     if (velocities) {
       f.velocity.insert(f.velocity.end(), {0.01 * i, -0.02, 0.003 * frame});
       f.angular_velocity.insert(f.angular_velocity.end(), {1.0, 2.0, -3.0 * frame});

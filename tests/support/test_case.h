@@ -19,6 +19,8 @@ struct TestCaseSpec {
   double gravity = 0.0;
   double rayleigh_fraction = 0.4;
   double shear_modulus_pa = 1.0e6, poisson = 0.4, density = 1280;
+  double real_shear_modulus_pa = 0;       // 0: not given
+  bool softened_modulus_correction = false;
   double conductivity = 0.36, heat_capacity = 1200;
   std::string conductance = "paper";
   std::string cylinder_thermal = "fixed", plate_thermal = "adiabatic";
@@ -47,11 +49,13 @@ inline std::string test_case_text(const TestCaseSpec& s) {
   wall("front", s.plate_thermal);
   wall("rear", s.plate_thermal);
   t << "[heat]\nenabled = true\nconductance_model = \"" << s.conductance << "\"\ninitial_temperature_c = "
-    << s.initial_temperature_c << "\n"
+    << s.initial_temperature_c << "\nsoftened_modulus_correction = " << (s.softened_modulus_correction ? "true" : "false") << "\n"
     << "[contact]\nclip_attractive_normal_force = " << (s.clip ? "true" : "false") << "\nneighbor_skin_m = " << s.skin_m << "\n"
     << (s.sort_interval_steps >= 0 ? "sort_interval_steps = " + std::to_string(s.sort_interval_steps) + "\n" : std::string())
     << "[materials.bead]\ndensity_kg_m3 = " << s.density << "\npoisson_ratio = " << s.poisson
-    << "\nshear_modulus_pa = " << s.shear_modulus_pa << "\nthermal_conductivity_w_mk = " << s.conductivity
+    << "\nshear_modulus_pa = " << s.shear_modulus_pa
+    << (s.real_shear_modulus_pa > 0 ? "\nreal_shear_modulus_pa = " + std::to_string(s.real_shear_modulus_pa) : std::string())
+    << "\nthermal_conductivity_w_mk = " << s.conductivity
     << "\nheat_capacity_j_kgk = " << s.heat_capacity << "\nrolling_friction = " << s.rolling_friction
     << "\nrestitution = " << s.restitution << "\n"
     << "[materials.steel]\ndensity_kg_m3 = 7800.0\npoisson_ratio = 0.3\nshear_modulus_pa = 70.0e9\n"

@@ -124,3 +124,31 @@ TEST_CASE("a small packed bed between a hot and adiabatic walls: exact balance, 
     previous_heat = given;
   }
 }
+
+TEST_CASE("the softened-modulus correction scales conductance by (E*_sim / E*_real)^(1/3)", "[verification][heat]") {
+  // Two equal beads at a fixed overlap: each explicit step multiplies T_0 - T_1 by (1 - a dt), a
+  // proportional to K, so the corrected and uncorrected runs' a differ by exactly c
+  // (E*_real = 1000 E*_sim gives c = 0.1).
+  auto decay_rate = [](bool corrected) {
+    TestCaseSpec spec;
+    spec.count = 2;
+    spec.real_shear_modulus_pa = 1.0e9;
+    spec.softened_modulus_correction = corrected;
+    const Case c = test_case(spec);
+    Simulation sim(c, 1);
+    const double r = 0.0015, overlap = 4e-5, z = 0.02;
+    sim.place_beads({0, 0}, {Vec3(0, 0, z), Vec3(2 * r - overlap, 0, z)});
+    auto& p = sim.particles();
+    for (std::size_t i = 0; i < 2; ++i) p.inverse_mass[i] = p.inverse_inertia[i] = 0;
+    p.temperature[0] = 330.0, p.temperature[1] = 290.0;
+    sim.set_heat(true);
+    sim.refresh();
+    const int steps = 2000;
+    for (int s = 0; s < steps; ++s) sim.step();
+    return (1 - std::pow((p.temperature[0] - p.temperature[1]) / 40.0, 1.0 / steps)) / sim.time_step();
+  };
+  const double plain = decay_rate(false), corrected = decay_rate(true);
+  CHECK(plain > 0);
+  CHECK(corrected / plain == Approx(0.1).epsilon(1e-6));
+  CHECK(softened_modulus_factor(1.0, 1000.0) == Approx(0.1).epsilon(1e-15));
+}

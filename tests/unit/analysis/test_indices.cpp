@@ -3,6 +3,8 @@
 // cells outside the drum, drum-frame grids, two grids on one log, fixtures of earlier formats.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+
 #include <cmath>
 #include <fstream>
 
@@ -214,7 +216,35 @@ TEST_CASE("logs of earlier format versions still read (kept fixtures)", "[analys
   r.read_temperature(1, t);
   const OwnedFrame expect = synthetic_frame(6, 1);
   for (std::size_t i = 0; i < 6; ++i) CHECK(std::abs(t[i] - expect.temperature[i]) < 0.52e-3);
+  CHECK_FALSE(r.has_wall_exposure()); // format 1.0: no wall exposure
+  CHECK(r.header().format_minor_version == 0);
+  CHECK_THROWS_WITH(r.read_wall_heat_received(1, t), Catch::Matchers::Contains("has no wall exposure (a log of format 1.0"));
   AnalysisOptions o;
   o.min_beads = 1;
   CHECK(analyze_logs({r.path()}, o)[0].rows.size() == 2);
+
+  // tests/fixtures/log-format-1.1.h5: the same by format 1.1 (wall exposure added), written by the
+  // hidden test "[make-fixture]" below.
+  const LogReader r11(source_path("tests/fixtures/log-format-1.1.h5"));
+  CHECK(r11.format_version() == 1);
+  CHECK(r11.header().format_minor_version == 1);
+  REQUIRE(r11.has_wall_exposure());
+  std::vector<float> time, heat;
+  std::vector<std::uint32_t> episodes;
+  r11.read_wall_contact_time(1, time);
+  r11.read_wall_contact_episodes(1, episodes);
+  r11.read_wall_heat_received(1, heat);
+  for (std::size_t i = 0; i < 6 * 4; ++i) {
+    CHECK(std::abs(time[i] - expect.wall_contact_time[i]) <= 0.52 * r11.header().wall_contact_time_precision_s);
+    CHECK(episodes[i] == expect.wall_contact_episodes[i]);
+  }
+  for (std::size_t i = 0; i < 6; ++i)
+    CHECK(std::abs(heat[i] - expect.wall_heat_received[i]) <= 0.52 * r11.header().wall_heat_precision_j);
+  CHECK(analyze_logs({r11.path()}, o)[0].rows.size() == 2);
+}
+
+TEST_CASE("write the current-format fixture (run by hand: TUMBLE_FIXTURE_OUT=PATH)", "[.][make-fixture]") {
+  const char* out = std::getenv("TUMBLE_FIXTURE_OUT");
+  REQUIRE(out != nullptr);
+  write_synthetic_log(out, 6, 2, LogStorage::quantized);
 }

@@ -116,6 +116,11 @@ TEST_CASE("broken case files each get their own one-line error", "[case]") {
       {"diameter_m = 0.003", "diameter_m = 0.05", "broken.toml: populations[0].diameter_m: bead of 0.05 m does not fit between the drum's walls"},
       {"[case]\n", "[case]\nname = 1\n", "broken.toml:7:8: Error while parsing key-value pair: cannot redefine existing"},
       {"name = \"PP-3\"", "name = \"CA-3\"", "broken.toml: populations[1].name: duplicate population 'CA-3'"},
+      {"initial_temperature_c = 25.0", "initial_temperature_c = 25.0\nsoftened_modulus_correction = true",
+       "broken.toml: materials.CA.real_shear_modulus_pa: missing key (needed: heat.softened_modulus_correction is on and population 'CA-3' is made of it)"},
+      {"initial_temperature_c = 25.0", "initial_temperature_c = 25.0\nsoftened_modulus_correction = 1",
+       "broken.toml: heat.softened_modulus_correction: expected true or false, got an integer"},
+      {"shear_modulus_pa = 1.0e6", "shear_modulus_pa = 1.0e6\nreal_shear_modulus_pa = -1.0", "broken.toml: materials.CA.real_shear_modulus_pa: must be positive (got -1)"},
   };
   for (const auto& b : table) {
     INFO("mutation: " << b.from << " -> " << b.to);

@@ -74,6 +74,36 @@ TEST_CASE("quantized log: values within the stated precision", "[log]") {
   for (std::size_t f = 0; f < 3; ++f) check_frame_matches(r, f, 0.52e-6, 0.52e-3);
 }
 
+TEST_CASE("wall exposure round trip: lossless exact to float32, quantized within its precision", "[log]") {
+  TempDir dir;
+  for (LogStorage storage : {LogStorage::lossless, LogStorage::quantized}) {
+    const std::string path = dir.file(storage == LogStorage::lossless ? "l.h5" : "q.h5");
+    const std::size_t n = 300, frames = 4;
+    write_synthetic_log(path, n, frames, storage);
+    const LogReader r(path);
+    REQUIRE(r.has_wall_exposure());
+    CHECK(r.header().format_minor_version == 1);
+    const double t_tol = storage == LogStorage::lossless ? 1e-7 : 0.52 * r.header().wall_contact_time_precision_s;
+    const double q_tol = storage == LogStorage::lossless ? 1e-9 : 0.52 * r.header().wall_heat_precision_j;
+    std::vector<float> time, heat;
+    std::vector<std::uint32_t> episodes;
+    for (std::size_t f = 0; f < frames; ++f) {
+      const OwnedFrame expect = synthetic_frame(n, f);
+      r.read_wall_contact_time(f, time);
+      r.read_wall_contact_episodes(f, episodes);
+      r.read_wall_heat_received(f, heat);
+      REQUIRE(time.size() == 4 * n);
+      REQUIRE(heat.size() == n);
+      double worst_t = 0, worst_q = 0;
+      for (std::size_t i = 0; i < 4 * n; ++i) worst_t = std::max(worst_t, std::abs(time[i] - expect.wall_contact_time[i]));
+      for (std::size_t i = 0; i < n; ++i) worst_q = std::max(worst_q, std::abs(heat[i] - expect.wall_heat_received[i]));
+      CHECK(worst_t <= t_tol);
+      CHECK(worst_q <= q_tol);
+      CHECK(episodes == expect.wall_contact_episodes);
+    }
+  }
+}
+
 TEST_CASE("velocities are logged when asked", "[log]") {
   TempDir dir;
   const std::string path = dir.file("v.h5");
