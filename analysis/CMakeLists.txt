@@ -1,9 +1,10 @@
 add_library(tumble_analysis STATIC info/log_info.cpp common_parse.cpp grid/control_volumes.cpp
-            populations/population_rules.cpp indices/segregation_indices.cpp pipeline/analyze_logs.cpp)
+            populations/population_rules.cpp indices/segregation_indices.cpp pipeline/analyze_logs.cpp
+            exposure/bead_stats.cpp profiles/radial_profile.cpp maps/field_map.cpp pipeline/bead_analyses.cpp)
 target_include_directories(tumble_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tumble_analysis PUBLIC tumble_log tumble_version PRIVATE tumble_warnings)
 
-add_library(tumble_plots STATIC plot/figure.cpp plot/paper_figures.cpp)
+add_library(tumble_plots STATIC plot/figure.cpp plot/paper_figures.cpp plot/bead_figures.cpp)
 target_link_libraries(tumble_plots PUBLIC tumble_analysis tumble_offscreen PRIVATE tumble_warnings)
 
 add_executable(tumble-analyze main.cpp)

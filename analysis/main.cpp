@@ -1,5 +1,6 @@
 // tumble-analyze: reads logs (never the simulator) and recomputes MSI, TSI and TSI' over any
 // control-volume grid and population split; CSV tables and the paper's figures as PNG.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <unistd.h>
@@ -9,7 +10,10 @@
 #include "grid/control_volumes.h"
 #include "info/log_info.h"
 #include "log/log_reader.h"
+#include "common_parse.h"
 #include "pipeline/analyze_logs.h"
+#include "pipeline/bead_analyses.h"
+#include "plot/bead_figures.h"
 #include "plot/paper_figures.h"
 
 int main(int argc, char** argv) {
@@ -42,6 +46,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--csv", csv, "write the table here");
   app.add_option("--plot", plot, "write PREFIX-indices.png, PREFIX-populations.png, PREFIX-temperatures.png");
+  std::string bead_stats, radial_profile, radial_bin = "5mm", field_map;
+  bool radial_per_frame = false;
+  app.add_option("--bead-stats", bead_stats,
+                 "wall exposure per population and frame: PREFIX.csv (contact time, episodes, wall heat, their correlation "
+                 "with the temperature rise) and PREFIX-last.png (2-D histogram of the rise against contact time)");
+  app.add_option("--radial-profile", radial_profile,
+                 "number fraction of each population and mean temperature against distance from the bed's centroid, pooled "
+                 "over the frames chosen: PREFIX.csv, PREFIX.png");
+  app.add_option("--radial-bin", radial_bin, "radial profile bin width")->capture_default_str();
+  app.add_flag("--per-frame", radial_per_frame, "a radial profile for every frame chosen instead of one over all of them");
+  app.add_option("--field-map", field_map,
+                 "per cell of --grid, C' of each population and the mean temperature pooled over the frames chosen: "
+                 "PREFIX.csv, PREFIX-fraction-<pop>.png, PREFIX-temperature.png");
   app.add_flag("--quiet", quiet, "no progress line");
   bool force = false;
   app.add_flag("--force", force, "replace existing output files");
@@ -69,6 +86,55 @@ int main(int argc, char** argv) {
       if (quiet || (done % 20 != 0 && done != total)) return;
       std::fprintf(stderr, "%sanalysed %zu of %zu frames%s", tty ? "\r" : "", done, total, tty ? (done == total ? "\n" : "") : "\n");
     };
+    const bool per_bead = !bead_stats.empty() || !radial_profile.empty() || !field_map.empty();
+    if (radial_per_frame && radial_profile.empty()) throw tumble::InputError("--per-frame: only with --radial-profile");
+    if (per_bead) {
+      // The per-bead analyses: one log, its outputs checked before the work.
+      if (logs.size() != 1)
+        throw tumble::InputError("--bead-stats, --radial-profile and --field-map take one log (got " + std::to_string(logs.size()) + ")");
+      tumble::BeadAnalysisRequest req;
+      req.bead_stats = !bead_stats.empty();
+      req.radial_profile = !radial_profile.empty();
+      req.radial_per_frame = radial_per_frame;
+      req.field_map = !field_map.empty();
+      const auto bin = tumble::parse_quantity(radial_bin, "length");
+      if (!bin || !(*bin > 0) || !std::isfinite(*bin)) throw tumble::InputError("--radial-bin " + radial_bin + ": expected a positive length, e.g. 5mm");
+      req.radial_bin_m = *bin;
+      std::vector<std::pair<std::string, std::string>> outputs; // option, path
+      if (req.bead_stats) outputs.push_back({"--bead-stats", bead_stats + ".csv"}), outputs.push_back({"--bead-stats", bead_stats + "-last.png"});
+      if (req.radial_profile)
+        outputs.push_back({"--radial-profile", radial_profile + ".csv"}), outputs.push_back({"--radial-profile", radial_profile + ".png"});
+      if (req.field_map) {
+        outputs.push_back({"--field-map", field_map + ".csv"});
+        for (const auto& p : tumble::field_map_paths(field_map, tumble::bead_analysis_population_names(logs[0], o)))
+          outputs.push_back({"--field-map", p});
+      }
+      for (const auto& [option, path] : outputs) tumble::check_output_path(option, path, inputs, force);
+      if (!csv.empty()) outputs.insert(outputs.begin(), {"--csv", csv});
+      if (!plot.empty())
+        for (const char* suffix : {"-indices.png", "-populations.png", "-temperatures.png"})
+          outputs.insert(outputs.begin(), {"--plot", plot + suffix});
+      for (std::size_t i = 0; i < outputs.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+          if (tumble::same_file(outputs[i].second, outputs[j].second))
+            throw tumble::InputError(outputs[i].first + ": " + outputs[i].second + " is also written by " + outputs[j].first);
+      const auto a = tumble::run_bead_analyses(logs[0], o, req, progress);
+      if (req.bead_stats) {
+        tumble::write_bead_stats_csv(bead_stats + ".csv", a);
+        tumble::write_exposure_histogram(bead_stats + "-last.png", a);
+      }
+      if (req.radial_profile) {
+        tumble::write_radial_profile_csv(radial_profile + ".csv", a);
+        tumble::write_radial_figure(radial_profile + ".png", a);
+      }
+      if (req.field_map) {
+        tumble::write_field_map_csv(field_map + ".csv", a);
+        tumble::write_field_maps(field_map, a);
+      }
+      for (const auto& [option, path] : outputs)
+        if (option != "--csv" && option != "--plot") std::cerr << "tumble-analyze: wrote " << path << "\n";
+      if (csv.empty() && plot.empty()) return 0;
+    }
     const auto results = tumble::analyze_logs(logs, o, progress);
     if (!csv.empty()) tumble::write_csv(csv, results, o);
     if (!plot.empty())

@@ -135,6 +135,13 @@ ControlVolumes ControlVolumes::parse(const std::string& spec, const std::string&
   return g;
 }
 
+bool ControlVolumes::cross_section() const {
+  if (kind_ != Kind::cells) return !three_d_;
+  for (const auto& c : cells_)
+    if (c.z0 > lo_[2] || c.z1 < hi_[2]) return false;
+  return true;
+}
+
 CellShape ControlVolumes::shape(std::size_t cell) const {
   if (kind_ == Kind::cells) return cells_[cell];
   const int nxy = n_[0] * n_[1];

@@ -35,6 +35,10 @@ public:
   bool drum_frame() const { return drum_frame_; }
   const std::string& description() const { return description_; }
   CellShape shape(std::size_t cell) const;
+  // Whether the cell's centre lies in the drum (only those cells count).
+  bool counted(std::size_t cell) const { return counted_[cell] != 0; }
+  // Whether every cell spans the drum's whole depth (a map of the cross-section can show them).
+  bool cross_section() const;
 
 private:
   enum class Kind { cartesian, cylindrical, cells };

@@ -11,7 +11,7 @@ namespace tumble {
 void print_log_info(std::ostream& out, const LogReader& log) {
   const LogHeader& h = log.header();
   const std::size_t n = log.particle_count(), frames = log.frame_count();
-  out << "log " << log.path() << " (format " << log.format_version() << ", "
+  out << "log " << log.path() << " (format " << log.format_version() << "." << log.header().format_minor_version << ", "
       << (log.finished() ? "finished" : "not finished: still being written, or cut short") << ")\n";
   out << "  made by tumble " << h.program_version << ": " << h.command_line << "\n";
   out << "  case " << h.case_name << "; normal force: " << h.normal_force_model
@@ -31,15 +31,19 @@ void print_log_info(std::ostream& out, const LogReader& log) {
         << sp.population << ", material " << sp.material << " (" << sp.density_kg_m3 << " kg/m3)\n";
   }
   out << "fields per frame: position, temperature" << (log.has_velocities() ? ", velocity, angular_velocity" : "")
+      << (log.has_wall_exposure() ? ", wall_contact_time, wall_contact_episodes, wall_heat_received" : "")
       << "; observables: drum_angle, kinetic_energy, mean_temperature, wall_heat (";
   for (std::size_t i = 0; i < h.wall_names.size(); ++i) out << (i ? ", " : "") << h.wall_names[i];
   out << "), contacts, energy_residual\n";
   out << "storage: " << (h.storage == LogStorage::quantized ? "quantized" : "lossless")
       << ", position precision " << h.position_precision_m << " m, temperature precision "
-      << h.temperature_precision_k << " K\n";
+      << h.temperature_precision_k << " K";
+  if (log.has_wall_exposure())
+    out << ", wall contact time " << h.wall_contact_time_precision_s << " s, wall heat " << h.wall_heat_precision_j << " J";
+  out << "\n";
   std::uint64_t total = 0;
   for (const auto& d : log.dataset_sizes()) {
-    out << "  " << std::left << std::setw(18) << d.name << std::right << " " << d.stored_bytes << " bytes stored";
+    out << "  " << std::left << std::setw(21) << d.name << std::right << " " << d.stored_bytes << " bytes stored";
     if (d.raw_bytes > 0)
       out << " (" << std::setprecision(3) << 100.0 * static_cast<double>(d.stored_bytes) / static_cast<double>(d.raw_bytes)
           << " % of float32)";

@@ -1,0 +1,211 @@
+#include "pipeline/bead_analyses.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+
+#include "common/error.h"
+#include "common/output_path.h"
+#include "common_parse.h"
+#include "log/log_reader.h"
+#include "populations/population_rules.h"
+#include "tumble/version.h"
+
+namespace tumble {
+namespace {
+
+std::vector<std::size_t> chosen_frames(const AnalysisOptions& o, const LogReader& log) {
+  if (o.every == 0) throw InputError("--every 0: must be at least 1");
+  std::vector<std::size_t> out;
+  const auto all = select_frames(o.frames, "--frames", log.frame_count(), log.path());
+  for (std::size_t k = 0; k < all.size(); k += o.every) out.push_back(all[k]);
+  return out;
+}
+
+// Writes a whole text file through `body`, or nothing (the temporary is removed on failure).
+template <class Body> void write_text_file(const std::string& path, const char* what, Body body) {
+  AtomicOutput file(path);
+  {
+    std::ofstream out(file.temp_path());
+    if (!out) throw InputError(write_failure(path, std::string("cannot open the ") + what));
+    body(out);
+    out.flush();
+    if (!out) throw InputError(write_failure(path, std::string("writing the ") + what));
+  }
+  file.commit();
+}
+
+void header_comments(std::ostream& out, const BeadAnalyses& a) {
+  out << "# tumble-analyze " << version_string << "\n# log " << a.log << "\n";
+  for (std::size_t p = 0; p < a.population_names.size(); ++p)
+    out << "#   population " << a.population_names[p] << ": " << a.population_rules[p] << "\n";
+}
+
+} // namespace
+
+std::vector<std::string> bead_analysis_population_names(const std::string& path, const AnalysisOptions& o) {
+  const LogReader log(path);
+  std::vector<std::string> names;
+  for (const auto& p : select_populations(o.populations, log.header(), log.path())) names.push_back(p.name);
+  return names;
+}
+
+BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o, const BeadAnalysisRequest& req,
+                               const ProgressFn& progress) {
+  const LogReader log(path);
+  const LogHeader& h = log.header();
+  const std::size_t n = log.particle_count();
+  BeadAnalyses a;
+  a.log = path;
+  const auto pops = select_populations(o.populations, h, log.path());
+  for (const auto& p : pops) {
+    a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
+    a.members.push_back(p.member);
+  }
+  const auto frames = chosen_frames(o, log);
+  if (req.bead_stats && !log.has_wall_exposure())
+    throw InputError("--bead-stats: " + path + " has no wall exposure (a log of format 1.0, written before tumble logged it); "
+                     "rerun its case");
+  if (req.radial_profile && !(req.radial_bin_m > 0 && std::isfinite(req.radial_bin_m)))
+    throw InputError("--radial-bin: must be a positive length");
+  if (req.radial_profile && 2 * h.drum.inner_radius_m / req.radial_bin_m > 100000)
+    throw InputError("--radial-bin: " + std::to_string(req.radial_bin_m) + " m gives more than 100000 bins across the drum");
+
+  ExposureSetup setup;
+  if (req.bead_stats) {
+    setup = exposure_setup(h);
+    a.bead_stats.emplace();
+    for (std::size_t p = 0; p < h.wall_names.size(); ++p)
+      if (setup.heated_part[p]) a.bead_stats->heated_parts.push_back(h.wall_names[p]);
+    a.bead_stats->heated_parts_from_case = setup.heated_parts_from_case;
+    for (double mc : setup.bead_thermal_mass) a.bead_stats->heat_capacity_known = a.bead_stats->heat_capacity_known && std::isfinite(mc);
+  }
+  const double max_distance = 2 * h.drum.inner_radius_m;
+  if (req.radial_profile) a.radial.emplace();
+  if (req.field_map) {
+    FieldMapResult m;
+    m.grid = ControlVolumes::parse(o.grid, o.grid_frame, o.grid_box, h.drum);
+    if (!m.grid.cross_section())
+      throw InputError("--field-map: the grid " + o.grid + " has cells in depth; a map needs cross-section cells (no Z division)");
+    m.drum = h.drum;
+    m.map = FieldMap(m.grid.cell_count(), pops.size(), o.min_beads);
+    a.field_map = std::move(m);
+  }
+  RadialProfile window(req.radial_bin_m, max_distance, pops.size());
+  const auto angles = log.drum_angle();
+  std::vector<float> xyz, temp, contact_time, wall_heat;
+  std::vector<std::uint32_t> episodes;
+  std::vector<int> cell(n);
+  std::size_t done = 0;
+  for (std::size_t f : frames) {
+    log.read_position(f, xyz);
+    log.read_temperature(f, temp);
+    const double t = log.times()[f];
+    if (a.bead_stats) {
+      log.read_wall_contact_time(f, contact_time);
+      log.read_wall_contact_episodes(f, episodes);
+      log.read_wall_heat_received(f, wall_heat);
+      BeadExposure beads = bead_exposure(setup, contact_time, episodes, wall_heat, temp);
+      BeadStatsResult::Frame row{f, t, direct_wall_share(beads.heat_content, beads.wall_heat), {}};
+      for (const auto& p : pops) row.populations.push_back(exposure_row(beads, p.member));
+      a.bead_stats->frames.push_back(std::move(row));
+      a.bead_stats->last = std::move(beads);
+    }
+    if (a.radial) {
+      if (req.radial_per_frame) window.clear();
+      window.add_frame(xyz, temp, a.members);
+      if (req.radial_per_frame) a.radial->profiles.push_back({f, f, t, t, window});
+    }
+    if (a.field_map) {
+      const double c = std::cos(angles[f]), s = std::sin(angles[f]);
+      for (std::size_t i = 0; i < n; ++i) cell[i] = a.field_map->grid.cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
+      a.field_map->map.add_frame(cell, temp, a.members);
+    }
+    ++done;
+    if (progress) progress(done, frames.size());
+  }
+  if (a.radial && !req.radial_per_frame)
+    a.radial->profiles.push_back({frames.front(), frames.back(), log.times()[frames.front()], log.times()[frames.back()], window});
+  if (a.field_map) {
+    a.field_map->from_s = log.times()[frames.front()], a.field_map->to_s = log.times()[frames.back()];
+    a.field_map->frames = frames.size();
+  }
+  return a;
+}
+
+void write_bead_stats_csv(const std::string& path, const BeadAnalyses& a) {
+  const BeadStatsResult& b = *a.bead_stats;
+  write_text_file(path, "bead statistics", [&](std::ostream& out) {
+    header_comments(out, a);
+    out << "# t_w: contact time with the heated walls (";
+    for (std::size_t i = 0; i < b.heated_parts.size(); ++i) out << (i ? ", " : "") << b.heated_parts[i];
+    out << (b.heated_parts_from_case ? ")" : "; the log's case does not say which walls are heated: all parts)")
+        << "; n_w: wall-contact episodes; Q_w: heat from the walls; dT = T - T0; H = m c dT\n";
+    out << "# mean and sd (N-1) per population; heat_from_beads = H - Q_w; wall_share = Q_w / H;"
+           " r, rho: Pearson, Spearman of dT against t_w; slope: least-squares dT per second of t_w\n";
+    out << "# direct_wall_share: sum max(0, min(H, Q_w)) / sum max(0, H) over the bed (docs/notation.md)\n";
+    if (!b.heat_capacity_known) out << "# the log's case values lack a heat capacity: H and the heat columns are NaN\n";
+    out << "frame,time_s,direct_wall_share";
+    for (const auto& p : a.population_names)
+      for (const char* col : {"count", "t_w_mean_s", "t_w_sd_s", "n_w_mean", "n_w_sd", "q_w_mean_j", "q_w_sd_j", "heat_content_j",
+                              "wall_heat_j", "heat_from_beads_j", "wall_share", "pearson_r", "spearman_rho", "slope_k_per_s",
+                              "intercept_k"})
+        out << "," << col << "_" << p;
+    out << "\n" << std::setprecision(9);
+    for (const auto& f : b.frames) {
+      out << f.frame << "," << f.time_s << "," << f.direct_wall_share;
+      for (const auto& r : f.populations)
+        out << "," << r.count << "," << r.contact_time_mean_s << "," << r.contact_time_sd_s << "," << r.episodes_mean << ","
+            << r.episodes_sd << "," << r.wall_heat_mean_j << "," << r.wall_heat_sd_j << "," << r.heat_content_j << ","
+            << r.wall_heat_j << "," << r.heat_from_beads_j << "," << r.wall_share << "," << r.pearson_r << "," << r.spearman_rho
+            << "," << r.slope_k_per_s << "," << r.intercept_k;
+      out << "\n";
+    }
+  });
+}
+
+void write_radial_profile_csv(const std::string& path, const BeadAnalyses& a) {
+  write_text_file(path, "radial profile", [&](std::ostream& out) {
+    header_comments(out, a);
+    out << "# r: distance from the bed's centroid in the cross-section (per frame); counts pooled over the frames of each row's"
+           " window; fraction_<pop> = n_pop / n in the bin\n";
+    out << "first_frame,last_frame,from_s,to_s,r_from_m,r_to_m,beads_per_frame,t_mean_c";
+    for (const auto& p : a.population_names) out << ",fraction_" << p << ",t_mean_" << p << "_c";
+    out << "\n" << std::setprecision(9);
+    for (const auto& pr : a.radial->profiles) {
+      const RadialProfile& rp = pr.profile;
+      std::size_t last = 0; // leave out the empty bins beyond the bed
+      for (std::size_t k = 0; k < rp.bins(); ++k)
+        if (rp.beads_per_frame(k) > 0) last = k + 1;
+      for (std::size_t k = 0; k < last; ++k) {
+        out << pr.first_frame << "," << pr.last_frame << "," << pr.from_s << "," << pr.to_s << "," << k * rp.bin_m() << ","
+            << (k + 1) * rp.bin_m() << "," << rp.beads_per_frame(k) << "," << rp.mean_temperature_k(k) - 273.15;
+        for (std::size_t p = 0; p < a.population_names.size(); ++p)
+          out << "," << rp.fraction(p, k) << "," << rp.mean_temperature_k(p, k) - 273.15;
+        out << "\n";
+      }
+    }
+  });
+}
+
+void write_field_map_csv(const std::string& path, const BeadAnalyses& a) {
+  const FieldMapResult& m = *a.field_map;
+  write_text_file(path, "field map", [&](std::ostream& out) {
+    header_comments(out, a);
+    out << "# grid: " << m.grid.description() << "; pooled over " << m.frames << " frames, t = " << m.from_s << " .. " << m.to_s
+        << " s; a cell without min-beads beads per frame on average has no value\n";
+    out << "# shape: box x0 x1 y0 y1 (m) or sector r0 r1 theta0 theta1 (m, rad); fraction_<pop> = C'_pop (pooled n_pop / n)\n";
+    out << "cell,shape,a0,a1,b0,b1,beads_per_frame,t_mean_c";
+    for (const auto& p : a.population_names) out << ",fraction_" << p;
+    out << "\n" << std::setprecision(9);
+    for (std::size_t k = 0; k < m.map.cells(); ++k) {
+      const CellShape s = m.grid.shape(k);
+      out << k << "," << (s.sector ? "sector" : "box") << "," << s.a0 << "," << s.a1 << "," << s.b0 << "," << s.b1 << ","
+          << m.map.beads_per_frame(k) << "," << m.map.mean_temperature_k(k) - 273.15;
+      for (std::size_t p = 0; p < a.population_names.size(); ++p) out << "," << m.map.fraction(p, k);
+      out << "\n";
+    }
+  });
+}
+
+} // namespace tumble

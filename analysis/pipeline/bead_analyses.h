@@ -1,0 +1,78 @@
+#pragma once
+// The per-bead analyses of one log, over the frames chosen by --frames/--every: wall-exposure
+// statistics (--bead-stats), the radial segregation profile (--radial-profile) and field maps
+// (--field-map). One pass over the frames serves all three.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "exposure/bead_stats.h"
+#include "grid/control_volumes.h"
+#include "maps/field_map.h"
+#include "pipeline/analyze_logs.h"
+#include "profiles/radial_profile.h"
+
+namespace tumble {
+
+struct BeadAnalysisRequest {
+  bool bead_stats = false;
+  bool radial_profile = false;
+  double radial_bin_m = 0.005;
+  bool radial_per_frame = false; // one profile per frame instead of one over the frames chosen
+  bool field_map = false;
+};
+
+struct BeadStatsResult {
+  std::vector<std::string> heated_parts;
+  bool heated_parts_from_case = true;
+  bool heat_capacity_known = true;
+  struct Frame {
+    std::size_t frame;
+    double time_s;
+    double direct_wall_share; // of the whole bed
+    std::vector<ExposureRow> populations;
+  };
+  std::vector<Frame> frames;
+  BeadExposure last; // the last frame's beads (the 2-D histogram)
+};
+
+struct RadialResult {
+  struct Profile {
+    std::size_t first_frame, last_frame;
+    double from_s, to_s;
+    RadialProfile profile;
+  };
+  std::vector<Profile> profiles;
+};
+
+struct FieldMapResult {
+  ControlVolumes grid;
+  DrumGeometry drum;
+  double from_s = 0, to_s = 0;
+  std::size_t frames = 0;
+  FieldMap map{0, 0, 1};
+};
+
+struct BeadAnalyses {
+  std::string log;
+  std::vector<std::string> population_names, population_rules;
+  std::vector<std::vector<char>> members;
+  std::optional<BeadStatsResult> bead_stats;
+  std::optional<RadialResult> radial;
+  std::optional<FieldMapResult> field_map;
+};
+
+// Checks the options against the log first (a log without wall exposure, a grid a map cannot
+// draw), then reads the frames once.
+BeadAnalyses run_bead_analyses(const std::string& log, const AnalysisOptions& options, const BeadAnalysisRequest& request,
+                               const ProgressFn& progress = {});
+
+// The population names the analyses of `log` will use (for naming output files before the work).
+std::vector<std::string> bead_analysis_population_names(const std::string& log, const AnalysisOptions& options);
+
+// CSV tables ('#' header comments, named columns), each written whole or not at all.
+void write_bead_stats_csv(const std::string& path, const BeadAnalyses& a);
+void write_radial_profile_csv(const std::string& path, const BeadAnalyses& a);
+void write_field_map_csv(const std::string& path, const BeadAnalyses& a);
+
+} // namespace tumble

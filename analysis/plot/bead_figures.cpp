@@ -1,0 +1,318 @@
+#include "plot/bead_figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <vtkActor.h>
+#include <vtkAxis.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkChartHistogram2D.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkDoubleArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkLookupTable.h>
+#include <vtkPlot.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTable.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+
+#include "offscreen/offscreen_context.h"
+#include "plot/figure.h"
+
+namespace tumble {
+namespace {
+
+std::string number(double v, int precision = 3) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+} // namespace
+
+void write_exposure_histogram(const std::string& path, const BeadAnalyses& a) {
+  const BeadStatsResult& b = *a.bead_stats;
+  const BeadExposure& beads = b.last;
+  const BeadStatsResult::Frame& last = b.frames.back();
+  const std::size_t pops = a.population_names.size();
+  const int width = 1100, panel_height = 520, height = panel_height * static_cast<int>(pops);
+  // One axis range for every panel, so that populations compare at a glance.
+  double t_max = 0, rise_lo = HUGE_VAL, rise_hi = -HUGE_VAL;
+  for (std::size_t i = 0; i < beads.contact_time.size(); ++i) {
+    t_max = std::max(t_max, beads.contact_time[i]);
+    rise_lo = std::min(rise_lo, beads.temperature_rise[i]), rise_hi = std::max(rise_hi, beads.temperature_rise[i]);
+  }
+  if (!(t_max > 0)) t_max = 1;
+  if (!(rise_hi > rise_lo)) rise_hi = rise_lo + 1;
+  const int nx = 60, ny = 40;
+  const double dx = t_max / nx, dy = (rise_hi - rise_lo) / ny;
+  OffscreenContext ctx(width, height);
+  auto view = vtkSmartPointer<vtkContextView>::New();
+  view->SetRenderWindow(ctx.window());
+  view->GetRenderer()->SetBackground(1, 1, 1);
+  for (std::size_t p = 0; p < pops; ++p) {
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->SetDimensions(nx, ny, 1);
+    image->SetOrigin(0.5 * dx, rise_lo + 0.5 * dy, 0);
+    image->SetSpacing(dx, dy, 1);
+    image->AllocateScalars(VTK_DOUBLE, 1);
+    auto* counts = static_cast<double*>(image->GetScalarPointer());
+    std::fill(counts, counts + nx * ny, 0.0);
+    double most = 1;
+    for (std::size_t i = 0; i < beads.contact_time.size(); ++i) {
+      if (!a.members[p][i]) continue;
+      const int ix = std::min(nx - 1, static_cast<int>(beads.contact_time[i] / dx));
+      const int iy = std::min(ny - 1, static_cast<int>((beads.temperature_rise[i] - rise_lo) / dy));
+      most = std::max(most, counts[iy * nx + ix] += 1);
+    }
+    auto chart = vtkSmartPointer<vtkChartHistogram2D>::New();
+    chart->SetAutoSize(false);
+    chart->SetSize(vtkRectf(0, static_cast<float>(height - (p + 1) * panel_height), width, panel_height));
+    chart->SetInputData(image);
+    auto colours = vtkSmartPointer<vtkColorTransferFunction>::New(); // white (none) to dark blue (most)
+    colours->AddRGBPoint(0, 1, 1, 1);
+    colours->AddRGBPoint(0.5, 0.85, 0.9, 1.0);
+    colours->AddRGBPoint(std::max(1.0, 0.25 * most), 0.3, 0.5, 0.9);
+    colours->AddRGBPoint(most, 0.05, 0.1, 0.4);
+    chart->SetTransferFunction(colours);
+    const ExposureRow& r = last.populations[p];
+    chart->SetTitle(a.population_names[p] + ": temperature rise against wall-contact time at t = " + number(last.time_s) +
+                    " s (" + std::to_string(r.count) + " beads; Pearson r " + number(r.pearson_r) + ", Spearman rho " +
+                    number(r.spearman_rho) + ", slope " + number(r.slope_k_per_s) + " K/s)");
+    chart->GetTitleProperties()->SetFontSize(15);
+    chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("contact time with the heated walls since t = 0 (s)");
+    chart->GetAxis(vtkAxis::LEFT)->SetTitle("T - T0 (K)");
+    for (int ax : {vtkAxis::BOTTOM, vtkAxis::LEFT}) {
+      chart->GetAxis(ax)->GetTitleProperties()->SetFontSize(14);
+      chart->GetAxis(ax)->GetLabelProperties()->SetFontSize(12);
+    }
+    if (std::isfinite(r.slope_k_per_s)) { // the least-squares line over the panel's range
+      auto table = vtkSmartPointer<vtkTable>::New();
+      auto xs = vtkSmartPointer<vtkDoubleArray>::New(), ys = vtkSmartPointer<vtkDoubleArray>::New();
+      xs->SetName("t_w");
+      ys->SetName("least-squares line");
+      for (double x : {0.0, t_max}) {
+        xs->InsertNextValue(x);
+        ys->InsertNextValue(std::clamp(r.intercept_k + r.slope_k_per_s * x, rise_lo, rise_hi));
+      }
+      table->AddColumn(xs);
+      table->AddColumn(ys);
+      vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+      line->SetInputData(table, 0, 1);
+      line->SetColor(214, 39, 40, 255);
+      line->SetWidth(2.5);
+    }
+    view->GetScene()->AddItem(chart);
+  }
+  write_png(ctx.capture(), path);
+}
+
+void write_radial_figure(const std::string& path, const BeadAnalyses& a) {
+  const auto& profiles = a.radial->profiles;
+  // Pooled over a window: that profile; per frame: the first and the last frame's (dashed).
+  std::vector<const RadialResult::Profile*> shown{&profiles.back()};
+  if (profiles.size() > 1) shown.insert(shown.begin(), &profiles.front());
+  Panel fractions{"number fraction against distance from the bed's centroid", "r (mm)", "number fraction", {}};
+  Panel temperatures{"mean temperature against distance from the bed's centroid", "r (mm)", "mean temperature (C)", {}};
+  for (const auto* pr : shown) {
+    const RadialProfile& rp = pr->profile;
+    const std::string when = pr->from_s == pr->to_s ? "t = " + number(pr->from_s) + " s"
+                                                    : "t = " + number(pr->from_s) + " .. " + number(pr->to_s) + " s";
+    const bool dashed = shown.size() > 1 && pr == shown.front();
+    std::vector<double> r_mm;
+    for (std::size_t k = 0; k < rp.bins(); ++k) r_mm.push_back((k + 0.5) * rp.bin_m() * 1e3);
+    for (std::size_t p = 0; p < a.population_names.size(); ++p) {
+      Series f{a.population_names[p] + ", " + when, r_mm, {}, dashed}, t{a.population_names[p] + ", " + when, r_mm, {}, dashed};
+      for (std::size_t k = 0; k < rp.bins(); ++k) {
+        f.y.push_back(rp.fraction(p, k));
+        t.y.push_back(rp.mean_temperature_k(p, k) - 273.15);
+      }
+      fractions.series.push_back(std::move(f));
+      temperatures.series.push_back(std::move(t));
+    }
+    Series all{"bed, " + when, r_mm, {}, dashed};
+    for (std::size_t k = 0; k < rp.bins(); ++k) all.y.push_back(rp.mean_temperature_k(k) - 273.15);
+    temperatures.series.push_back(std::move(all));
+  }
+  write_figure(path, {fractions, temperatures});
+}
+
+std::vector<std::string> field_map_paths(const std::string& prefix, const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const auto& n : names) out.push_back(prefix + "-fraction-" + n + ".png");
+  out.push_back(prefix + "-temperature.png");
+  return out;
+}
+
+namespace {
+
+// One map: every counted cell as a polygon coloured by `value` (NaN: light grey), the drum's
+// circle (and its baffles when the cells turn with the drum), a title and a colour bar.
+void write_one_map(const std::string& path, const FieldMapResult& m, const std::vector<double>& value, const std::string& title,
+                   const std::string& bar_title, double lo, double hi, bool viridis) {
+  const int width = 1000, height = 820;
+  OffscreenContext ctx(width, height);
+  auto renderer = vtkSmartPointer<vtkRenderer>::New();
+  renderer->SetBackground(1, 1, 1);
+  ctx.window()->AddRenderer(renderer);
+  const double radius = m.drum.inner_radius_m;
+
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  auto polys = vtkSmartPointer<vtkCellArray>::New();
+  auto scalars = vtkSmartPointer<vtkDoubleArray>::New();
+  for (std::size_t k = 0; k < m.map.cells(); ++k) {
+    if (!m.grid.counted(k)) continue;
+    const CellShape s = m.grid.shape(k);
+    std::vector<std::array<double, 2>> corners;
+    if (s.sector) {
+      const int arc = std::max(2, static_cast<int>(std::ceil((s.b1 - s.b0) / (M_PI / 90))));
+      for (int j = 0; j <= arc; ++j) {
+        const double t = s.b0 + (s.b1 - s.b0) * j / arc;
+        corners.push_back({s.a1 * std::cos(t), s.a1 * std::sin(t)});
+      }
+      for (int j = arc; j >= 0; --j) {
+        const double t = s.b0 + (s.b1 - s.b0) * j / arc;
+        corners.push_back({s.a0 * std::cos(t), s.a0 * std::sin(t)});
+      }
+    } else {
+      corners = {{s.a0, s.b0}, {s.a1, s.b0}, {s.a1, s.b1}, {s.a0, s.b1}};
+    }
+    polys->InsertNextCell(static_cast<vtkIdType>(corners.size()));
+    for (const auto& c : corners) polys->InsertCellPoint(points->InsertNextPoint(c[0], c[1], 0));
+    scalars->InsertNextValue(value[k]);
+  }
+  auto cells = vtkSmartPointer<vtkPolyData>::New();
+  cells->SetPoints(points);
+  cells->SetPolys(polys);
+  cells->GetCellData()->SetScalars(scalars);
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->SetNumberOfTableValues(256);
+  lut->SetTableRange(lo, hi);
+  if (viridis) { // perceptually uniform (viridis, anchor points): purple - teal - yellow
+    const double anchors[5][3] = {{0.267, 0.005, 0.329}, {0.229, 0.322, 0.546}, {0.128, 0.567, 0.551}, {0.369, 0.789, 0.383}, {0.993, 0.906, 0.144}};
+    for (int i = 0; i < 256; ++i) {
+      const double u = i / 255.0 * 4;
+      const int j = std::min(3, static_cast<int>(u));
+      const double f = u - j;
+      lut->SetTableValue(i, anchors[j][0] + f * (anchors[j + 1][0] - anchors[j][0]), anchors[j][1] + f * (anchors[j + 1][1] - anchors[j][1]),
+                         anchors[j][2] + f * (anchors[j + 1][2] - anchors[j][2]), 1.0);
+    }
+  } else { // inferno-like for temperature: black - purple - orange - pale yellow
+    const double anchors[5][3] = {{0.001, 0.000, 0.014}, {0.341, 0.062, 0.429}, {0.735, 0.216, 0.330}, {0.978, 0.557, 0.035}, {0.988, 0.998, 0.645}};
+    for (int i = 0; i < 256; ++i) {
+      const double u = i / 255.0 * 4;
+      const int j = std::min(3, static_cast<int>(u));
+      const double f = u - j;
+      lut->SetTableValue(i, anchors[j][0] + f * (anchors[j + 1][0] - anchors[j][0]), anchors[j][1] + f * (anchors[j + 1][1] - anchors[j][1]),
+                         anchors[j][2] + f * (anchors[j + 1][2] - anchors[j][2]), 1.0);
+    }
+  }
+  lut->SetNanColor(0.85, 0.85, 0.85, 1.0);
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(cells);
+  mapper->SetLookupTable(lut);
+  mapper->SetScalarRange(lo, hi);
+  mapper->SetScalarModeToUseCellData();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->LightingOff();
+  renderer->AddActor(actor);
+
+  // The drum's outline; its baffles too when the cells turn with it (fixed in that frame).
+  auto outline_points = vtkSmartPointer<vtkPoints>::New();
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  const int sides = 360;
+  lines->InsertNextCell(sides + 1);
+  for (int k = 0; k <= sides; ++k) {
+    const double t = 2 * M_PI * k / sides;
+    const vtkIdType id = k < sides ? outline_points->InsertNextPoint(radius * std::cos(t), radius * std::sin(t), 0.001) : 0;
+    lines->InsertCellPoint(id);
+  }
+  if (m.grid.drum_frame())
+    for (int k = 0; k < m.drum.baffle_count; ++k) {
+      const double t = 2 * M_PI * k / m.drum.baffle_count;
+      const vtkIdType a = outline_points->InsertNextPoint(radius * std::cos(t), radius * std::sin(t), 0.001);
+      const vtkIdType b = outline_points->InsertNextPoint((radius - m.drum.baffle_height_m) * std::cos(t),
+                                                          (radius - m.drum.baffle_height_m) * std::sin(t), 0.001);
+      const vtkIdType seg[2] = {a, b};
+      lines->InsertNextCell(2, seg);
+    }
+  auto outline = vtkSmartPointer<vtkPolyData>::New();
+  outline->SetPoints(outline_points);
+  outline->SetLines(lines);
+  auto om = vtkSmartPointer<vtkPolyDataMapper>::New();
+  om->SetInputData(outline);
+  auto oa = vtkSmartPointer<vtkActor>::New();
+  oa->SetMapper(om);
+  oa->GetProperty()->SetColor(0.1, 0.1, 0.1);
+  oa->GetProperty()->SetLineWidth(3);
+  oa->GetProperty()->LightingOff();
+  renderer->AddActor(oa);
+
+  auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
+  bar->SetLookupTable(lut);
+  bar->SetTitle(bar_title.c_str());
+  bar->SetNumberOfLabels(6);
+  bar->SetLabelFormat("%.2f");
+  bar->SetPosition(0.84, 0.1);
+  bar->SetWidth(0.14);
+  bar->SetHeight(0.78);
+  bar->UnconstrainedFontSizeOn();
+  bar->GetTitleTextProperty()->SetFontSize(16);
+  bar->GetLabelTextProperty()->SetFontSize(14);
+  bar->GetTitleTextProperty()->SetColor(0.05, 0.05, 0.05);
+  bar->GetLabelTextProperty()->SetColor(0.05, 0.05, 0.05);
+  renderer->AddActor2D(bar);
+  auto text = vtkSmartPointer<vtkTextActor>::New();
+  text->SetInput(title.c_str());
+  text->GetTextProperty()->SetFontSize(17);
+  text->GetTextProperty()->SetColor(0.05, 0.05, 0.05);
+  text->SetDisplayPosition(14, height - 34);
+  renderer->AddActor2D(text);
+
+  vtkCamera* cam = renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetPosition(0.08 * radius, 0, 1.0); // leave room for the bar on the right
+  cam->SetFocalPoint(0.08 * radius, 0, 0);
+  cam->SetViewUp(0, 1, 0);
+  cam->SetParallelScale(radius * 1.12);
+  cam->SetClippingRange(0.5, 2.0);
+  write_png(ctx.capture(), path);
+}
+
+} // namespace
+
+void write_field_maps(const std::string& prefix, const BeadAnalyses& a) {
+  const FieldMapResult& m = *a.field_map;
+  const auto paths = field_map_paths(prefix, a.population_names);
+  const std::string window = "t = " + number(m.from_s) + " .. " + number(m.to_s) + " s (" + std::to_string(m.frames) + " frames), " +
+                             (m.grid.drum_frame() ? "cells turning with the drum" : "lab frame");
+  std::vector<double> v(m.map.cells());
+  for (std::size_t p = 0; p < a.population_names.size(); ++p) {
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = m.map.fraction(p, k);
+    write_one_map(paths[p], m, v, "number fraction C' of " + a.population_names[p] + ", " + window, "C' " + a.population_names[p], 0.0,
+                  1.0, true);
+  }
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    v[k] = m.map.mean_temperature_k(k) - 273.15;
+    if (std::isfinite(v[k])) lo = std::min(lo, v[k]), hi = std::max(hi, v[k]);
+  }
+  if (!(hi > lo)) lo = std::isfinite(lo) ? lo - 0.5 : 0, hi = lo + 1;
+  write_one_map(paths.back(), m, v, "mean temperature, " + window, "T (C)", lo, hi, false);
+}
+
+} // namespace tumble
