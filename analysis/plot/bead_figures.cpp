@@ -71,29 +71,31 @@ void write_exposure_histogram(const std::string& path, const BeadAnalyses& a) {
     image->AllocateScalars(VTK_DOUBLE, 1);
     auto* counts = static_cast<double*>(image->GetScalarPointer());
     std::fill(counts, counts + nx * ny, 0.0);
-    double most = 1;
     for (std::size_t i = 0; i < beads.contact_time.size(); ++i) {
       if (!a.members[p][i]) continue;
       const int ix = std::min(nx - 1, static_cast<int>(beads.contact_time[i] / dx));
       const int iy = std::min(ny - 1, static_cast<int>((beads.temperature_rise[i] - rise_lo) / dy));
-      most = std::max(most, counts[iy * nx + ix] += 1);
+      counts[iy * nx + ix] += 1;
     }
+    // Colour by log10(1 + beads): the many beads that never touched a wall would wash out the rest.
+    double most = 1;
+    for (int k = 0; k < nx * ny; ++k) most = std::max(most, counts[k] = std::log10(1 + counts[k]));
     auto chart = vtkSmartPointer<vtkChartHistogram2D>::New();
     chart->SetAutoSize(false);
     chart->SetSize(vtkRectf(0, static_cast<float>(height - (p + 1) * panel_height), width, panel_height));
     chart->SetInputData(image);
     auto colours = vtkSmartPointer<vtkColorTransferFunction>::New(); // white (none) to dark blue (most)
     colours->AddRGBPoint(0, 1, 1, 1);
-    colours->AddRGBPoint(0.5, 0.85, 0.9, 1.0);
-    colours->AddRGBPoint(std::max(1.0, 0.25 * most), 0.3, 0.5, 0.9);
+    colours->AddRGBPoint(0.05 * most, 0.8, 0.87, 1.0);
+    colours->AddRGBPoint(0.5 * most, 0.3, 0.5, 0.9);
     colours->AddRGBPoint(most, 0.05, 0.1, 0.4);
     chart->SetTransferFunction(colours);
     const ExposureRow& r = last.populations[p];
-    chart->SetTitle(a.population_names[p] + ": temperature rise against wall-contact time at t = " + number(last.time_s) +
-                    " s (" + std::to_string(r.count) + " beads; Pearson r " + number(r.pearson_r) + ", Spearman rho " +
-                    number(r.spearman_rho) + ", slope " + number(r.slope_k_per_s) + " K/s)");
+    chart->SetTitle(a.population_names[p] + " at t = " + number(last.time_s) + " s: " + std::to_string(r.count) + " beads, Pearson r " +
+                    number(r.pearson_r) + ", Spearman rho " + number(r.spearman_rho) + ", slope " + number(r.slope_k_per_s) +
+                    " K/s (colour: log10(1 + beads))");
     chart->GetTitleProperties()->SetFontSize(15);
-    chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("contact time with the heated walls since t = 0 (s)");
+    chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("contact time with the heated walls since t = 0, summed over the parts (s)");
     chart->GetAxis(vtkAxis::LEFT)->SetTitle("T - T0 (K)");
     for (int ax : {vtkAxis::BOTTOM, vtkAxis::LEFT}) {
       chart->GetAxis(ax)->GetTitleProperties()->SetFontSize(14);
