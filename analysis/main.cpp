@@ -7,6 +7,7 @@
 
 #include "common/output_path.h"
 #include "common/program.h"
+#include "common/progress_line.h"
 #include "grid/control_volumes.h"
 #include "info/log_info.h"
 #include "log/log_reader.h"
@@ -81,10 +82,14 @@ int main(int argc, char** argv) {
     if (!plot.empty())
       for (const char* suffix : {"-indices.png", "-populations.png", "-temperatures.png"})
         tumble::check_output_path("--plot", plot + suffix, inputs, force);
-    const bool tty = isatty(2);
+    tumble::ProgressLine line(quiet);
     auto progress = [&](std::size_t done, std::size_t total) {
-      if (quiet || (done % 20 != 0 && done != total)) return;
-      std::fprintf(stderr, "%sanalysed %zu of %zu frames%s", tty ? "\r" : "", done, total, tty ? (done == total ? "\n" : "") : "\n");
+      if (!line.due(done == total)) return;
+      const double el = line.elapsed_s();
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "analysed %zu of %zu frames (%.0f s left)", done, total,
+                    done ? el / static_cast<double>(done) * static_cast<double>(total - done) : 0.0);
+      line.show(buf, done == total);
     };
     const bool per_bead = !bead_stats.empty() || !radial_profile.empty() || !field_map.empty();
     if (radial_per_frame && radial_profile.empty()) throw tumble::InputError("--per-frame: only with --radial-profile");

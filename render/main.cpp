@@ -12,6 +12,7 @@
 #include "common/numbers.h"
 #include "common/output_path.h"
 #include "common/program.h"
+#include "common/progress_line.h"
 #include "common_parse.h"
 #include "log/log_reader.h"
 #include "offscreen/offscreen_context.h"
@@ -156,17 +157,20 @@ int main(int argc, char** argv) {
     const auto angles = log.drum_angle();
     std::vector<float> xyz, temp;
     const auto start = std::chrono::steady_clock::now();
-    const bool tty = isatty(2);
+    ProgressLine line(quiet || frames.size() < 2);
     for (std::size_t k = 0; k < frames.size(); ++k) {
       const std::size_t f = frames[k];
       log.read_position(f, xyz);
       log.read_temperature(f, temp);
       FrameData fd{log.times()[f], angles[f], xyz.data(), temp.data(), category.data()};
       write_png(scene.render(fd), output_name(pattern, f));
-      if (!quiet && frames.size() > 1) {
+      const bool last = k + 1 == frames.size();
+      if (line.due(last)) {
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::fprintf(stderr, "%srendered %zu of %zu frames (%.2f s per image, %.0f s left)%s", tty ? "\r" : "", k + 1,
-                     frames.size(), el / (k + 1), el / (k + 1) * (frames.size() - k - 1), tty ? (k + 1 == frames.size() ? "\n" : "") : "\n");
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "rendered %zu of %zu frames (%.2f s per image, %.0f s left)", k + 1, frames.size(),
+                      el / static_cast<double>(k + 1), el / static_cast<double>(k + 1) * static_cast<double>(frames.size() - k - 1));
+        line.show(buf, last);
       }
     }
     if (!movie.empty()) {

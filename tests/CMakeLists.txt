@@ -48,6 +48,21 @@ target_link_libraries(tumble_e2e_tests PRIVATE tumble_test_main tumble_log tumbl
 add_dependencies(tumble_e2e_tests tumble-sim tumble-analyze tumble-render)
 catch_discover_tests(tumble_e2e_tests TEST_PREFIX "e2e: ")
 
+# The .xmf sidecar read by the reference XDMF 3 library (Debian's libxdmf-dev, serial build; its
+# headers need libxml2's). scripts/setup.sh installs it.
+find_library(TUMBLE_XDMF_LIBRARY Xdmf PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/xdmf/serial NO_DEFAULT_PATH)
+find_library(TUMBLE_XDMF_CORE_LIBRARY XdmfCore PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/xdmf/serial NO_DEFAULT_PATH)
+find_path(TUMBLE_XDMF_INCLUDE_DIR XdmfReader.hpp)
+find_path(TUMBLE_LIBXML2_INCLUDE_DIR libxml/tree.h PATH_SUFFIXES libxml2)
+if(NOT TUMBLE_XDMF_LIBRARY OR NOT TUMBLE_XDMF_CORE_LIBRARY OR NOT TUMBLE_XDMF_INCLUDE_DIR OR NOT TUMBLE_LIBXML2_INCLUDE_DIR)
+  message(FATAL_ERROR "libxdmf-dev (XDMF 3) is needed for the sidecar test: apt-get install libxdmf-dev (scripts/setup.sh does)")
+endif()
+add_executable(tumble_xdmf_tests xdmf/test_xdmf3_reads_sidecar.cpp)
+target_include_directories(tumble_xdmf_tests PRIVATE ${TUMBLE_XDMF_INCLUDE_DIR} ${TUMBLE_LIBXML2_INCLUDE_DIR})
+target_link_libraries(tumble_xdmf_tests PRIVATE tumble_test_main tumble_log ${TUMBLE_XDMF_LIBRARY} ${TUMBLE_XDMF_CORE_LIBRARY})
+set_target_properties(tumble_xdmf_tests PROPERTIES BUILD_RPATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/xdmf/serial)
+catch_discover_tests(tumble_xdmf_tests TEST_PREFIX "xdmf: ")
+
 # Benchmarks (scripts/bench), not tests.
 add_executable(log_access_bench bench/log_access_bench.cpp)
 target_link_libraries(log_access_bench PRIVATE tumble_log tumble_warnings)

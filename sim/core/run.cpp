@@ -13,6 +13,7 @@
 #include "case/case_loader.h"
 #include "case/derived.h"
 #include "common/error.h"
+#include "common/progress_line.h"
 #include "core/checkpoint.h"
 #include "core/simulation.h"
 #include "log/checkpoint_file.h"
@@ -118,30 +119,29 @@ void check_inside(const Case& c, const Simulation& sim) {
   }
 }
 
+// The run's progress: simulated time, rate and time left, on one line (common/progress_line.h).
 class Progress {
 public:
-  Progress(bool quiet, const char* phase, double total) : quiet_(quiet), phase_(phase), total_(total) {}
+  Progress(bool quiet, const char* phase, double total) : line_(quiet), phase_(phase), total_(total) {}
   void update(double done, std::int64_t steps) {
-    if (quiet_ || seconds_since(last_) < 2.0) return;
-    last_ = Clock::now();
+    if (!line_.due()) return;
     const double elapsed = seconds_since(start_);
     const double rate = static_cast<double>(steps - steps0_) / std::max(elapsed, 1e-9);
     const double left = done > 0 ? elapsed * (total_ - done) / done : 0;
-    std::fprintf(stderr, "%s%s t = %.3f s (%.1f %%), %.0f steps/s, %.0f s left%s", isatty(2) ? "\r" : "", phase_,
-                 done, 100 * done / std::max(total_, 1e-30), rate, left, isatty(2) ? "   " : "\n");
-    std::fflush(stderr);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s t = %.3f s (%.1f %%), %.0f steps/s, %.0f s left", phase_, done,
+                  100 * done / std::max(total_, 1e-30), rate, left);
+    line_.show(buf);
   }
-  void start(std::int64_t steps) { steps0_ = steps, start_ = last_ = Clock::now(); }
-  void finish() {
-    if (!quiet_ && isatty(2)) std::fprintf(stderr, "\n");
-  }
+  void start(std::int64_t steps) { steps0_ = steps, start_ = Clock::now(); }
+  void finish() { line_.finish(); }
 
 private:
-  bool quiet_;
+  ProgressLine line_;
   const char* phase_;
   double total_;
   std::int64_t steps0_ = 0;
-  Clock::time_point start_ = Clock::now(), last_ = Clock::now();
+  Clock::time_point start_ = Clock::now();
 };
 
 

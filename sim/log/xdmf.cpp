@@ -27,17 +27,15 @@ void write_xdmf(const std::string& log_path) {
     if (!x) throw InputError(out.string() + ": cannot write XDMF file");
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
       << "  <Grid Name=\"beads\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    // One frame of a [frames][N](x3) dataset in XDMF 3's HDF hyperslab form, PATH|START:STRIDE:COUNT:DIMS
+    // (what libxdmf3, under ParaView's Xdmf3 readers, reads; its ItemType="HyperSlab" DataItems
+    // read every frame as frame 0).
     auto slab = [&](std::size_t f, const std::string& dataset, std::size_t comps) {
       std::ostringstream s;
-      const std::string dims = comps > 1 ? std::to_string(n) + " " + std::to_string(comps) : std::to_string(n);
-      const std::string all = comps > 1 ? std::to_string(frames) + " " + std::to_string(n) + " 3"
-                                        : std::to_string(frames) + " " + std::to_string(n);
-      const int rank = comps > 1 ? 3 : 2;
-      s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << dims << "\">"
-        << "<DataItem Dimensions=\"3 " << rank << "\" Format=\"XML\">" << f << " 0" << (rank == 3 ? " 0" : "")
-        << "  1 1" << (rank == 3 ? " 1" : "") << "  1 " << n << (rank == 3 ? " 3" : "") << "</DataItem>"
-        << "<DataItem Dimensions=\"" << all << "\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">"
-        << h5 << ":" << dataset << "</DataItem></DataItem>";
+      const std::string c = comps > 1 ? " " + std::to_string(comps) : "";
+      const std::string zero = comps > 1 ? " 0" : "", one = comps > 1 ? " 1" : "";
+      s << "<DataItem Dimensions=\"" << n << c << "\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" << h5 << ":"
+        << dataset << "|" << f << " 0" << zero << ":1 1" << one << ":1 " << n << c << ":" << frames << " " << n << c << "</DataItem>";
       return s.str();
     };
     for (std::size_t f = 0; f < frames; ++f) {
@@ -46,7 +44,11 @@ void write_xdmf(const std::string& log_path) {
         << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
         << "    <Geometry GeometryType=\"XYZ\">" << slab(f, run + ls::position + "/value", 3) << "</Geometry>\n"
         << "    <Attribute Name=\"temperature_K\" AttributeType=\"Scalar\" Center=\"Node\">"
-        << slab(f, run + ls::temperature + "/value", 1) << "</Attribute>\n"
+        << slab(f, run + ls::temperature + "/value", 1) << "</Attribute>\n";
+      if (log.has_wall_exposure())
+        x << "    <Attribute Name=\"wall_heat_received_J\" AttributeType=\"Scalar\" Center=\"Node\">"
+          << slab(f, run + ls::wall_heat_received + "/value", 1) << "</Attribute>\n";
+      x
         << "    <Attribute Name=\"radius_m\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"" << n
         << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << run << ls::radius
         << "</DataItem></Attribute>\n"
