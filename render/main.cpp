@@ -1,14 +1,22 @@
 // tumble-render: headless images of a log's frames (VTK into an OSMesa context, no X server).
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <fcntl.h>
+#include <fstream>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+extern char** environ;
 
 #include <vtkImageData.h>
 
+#include "common/colormaps.h"
 #include "common/numbers.h"
 #include "common/output_path.h"
 #include "common/program.h"
@@ -58,6 +66,93 @@ std::string output_name(const OutputPattern& p, std::size_t frame) {
   return p.before + number + p.after;
 }
 
+// --range auto: the 1st and 99th percentiles of the temperatures of the frames shown (at most 64 of
+// them, evenly spread; one scale for the whole sequence), widened to 0.1 K when flatter.
+std::pair<double, double> robust_temperature_range(const LogReader& log, const std::vector<std::size_t>& frames) {
+  std::vector<float> all, t;
+  const std::size_t take = std::min<std::size_t>(frames.size(), 64);
+  for (std::size_t k = 0; k < take; ++k) {
+    log.read_temperature(frames[k * frames.size() / take], t);
+    all.insert(all.end(), t.begin(), t.end());
+  }
+  auto at = [&](double q) {
+    const auto i = static_cast<std::ptrdiff_t>(q * static_cast<double>(all.size() - 1));
+    std::nth_element(all.begin(), all.begin() + i, all.end());
+    return static_cast<double>(all[static_cast<std::size_t>(i)]);
+  };
+  double lo = at(0.01), hi = at(0.99);
+  if (hi - lo < 0.1) {
+    const double mid = 0.5 * (lo + hi);
+    lo = mid - 0.05, hi = mid + 0.05;
+  }
+  return {lo, hi};
+}
+
+// Runs a program with its arguments (no shell: names with quotes or spaces are safe); its stderr
+// goes to `log`. Returns the exit status (-1 when it could not start).
+int run_program_args(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Joins the rendered frames into an MP4 (H.264, yuv420p) or a GIF (its own palette) at `fps`
+// frames per second. The images are linked under consecutive numbers in a temporary folder, so
+// any frame selection and any file name work; the movie is written whole or not at all.
+void make_movie(const std::string& movie, const std::vector<std::size_t>& frames, const OutputPattern& pattern, int fps) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = fs::temp_directory_path(ec) / ("tumble-movie-" + std::to_string(getpid()));
+  fs::remove_all(dir, ec);
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError("--movie " + movie + ": cannot make a temporary folder (" + ec.message() + ")");
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code e;
+      fs::remove_all(dir, e);
+    }
+  } cleanup{dir};
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%08zu.png", k);
+    fs::create_symlink(fs::absolute(output_name(pattern, frames[k])), dir / name, ec);
+    if (ec) throw InputError("--movie " + movie + ": cannot link the frames (" + ec.message() + ")");
+  }
+  const bool gif = fs::path(movie).extension() == ".gif";
+  AtomicOutput file(movie);
+  const std::string temp = file.temp_path() + (gif ? ".gif" : ".mp4"); // ffmpeg picks the format by the name
+  std::vector<std::string> args{"ffmpeg", "-loglevel", "error", "-y", "-framerate", std::to_string(fps), "-i", (dir / "%08d.png").string()};
+  if (gif)
+    args.insert(args.end(), {"-vf", "split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer:bayer_scale=3"});
+  else
+    args.insert(args.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
+  args.push_back(temp);
+  const std::string log = (dir / "ffmpeg.log").string();
+  const int status = run_program_args(args, log);
+  if (status != 0) {
+    fs::remove(temp, ec);
+    std::ifstream in(log);
+    std::string first;
+    std::getline(in, first);
+    throw InputError("--movie " + movie + ": ffmpeg failed" + (first.empty() ? std::string() : " (" + first + ")"));
+  }
+  fs::rename(temp, file.temp_path(), ec);
+  if (ec) throw InputError(write_failure(movie, "movie: " + ec.message()));
+  file.commit();
+}
+
 bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
 } // namespace
 
@@ -78,9 +173,15 @@ int main(int argc, char** argv) {
   app.add_option("--slab", slab, "slice view: Z0:Z1 (default: one bead diameter about mid-depth)");
   app.add_option("--out", out, "PNG file, or a pattern with %d / %04d for several frames")->required();
   app.add_option("--size", size, "WIDTHxHEIGHT in pixels")->capture_default_str();
-  app.add_option("--range", range, "temperature colour range T0:T1 in C (default: the case's initial and wall temperatures)");
+  app.add_option("--range", range,
+                 "temperature colour range T0:T1 in C, or auto (the 1st to 99th percentile of the frames shown; default: the "
+                 "case's initial and wall temperatures)");
+  std::string colormap = "inferno";
+  app.add_option("--colormap", colormap, "temperature colours: " + std::string(names_of(colormaps)))->capture_default_str();
   app.add_option("--population", populations, "with --color population: NAME=RULE as in tumble-analyze (repeatable)");
   app.add_option("--movie", movie, "also join the frames into FILE.mp4 or FILE.gif (needs ffmpeg)");
+  int fps = 10;
+  app.add_option("--fps", fps, "movie frames per second")->check(CLI::Range(1, 120))->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress line");
   bool force = false;
   app.add_flag("--force", force, "replace existing images and movies");
@@ -106,6 +207,7 @@ int main(int argc, char** argv) {
       throw InputError("--out " + out + ": several frames need a pattern with %d, e.g. frame_%04d.png");
     if (!movie.empty() && !pattern.numbered)
       throw InputError("--movie: --out must be a pattern with %d, e.g. frame_%04d.png");
+    if (!movie.empty() && frames.size() < 2) throw InputError("--movie: needs at least two frames (--frame FROM:TO or all)");
     {
       // Every image (and the movie) is checked before the first is written.
       for (const auto f : frames) check_output_path("--out", output_name(pattern, f), {log_path}, force);
@@ -128,8 +230,16 @@ int main(int argc, char** argv) {
       if (!a || !b || !(*b > *a)) throw InputError("--slab " + slab + ": expected Z0:Z1 with Z1 > Z0 (metres, or with mm)");
       so.slab_z0 = *a, so.slab_z1 = *b;
     }
+    {
+      const auto map = value_of(colormaps, colormap);
+      if (!map) throw InputError("--colormap " + colormap + ": unknown map (choose one of: " + names_of(colormaps) + ")");
+      so.colormap = *map;
+    }
     so.t_min_k = h.initial_temperature_k, so.t_max_k = h.wall_temperature_k;
-    if (!range.empty()) {
+    if (range == "auto") {
+      const auto [lo, hi] = robust_temperature_range(log, frames);
+      so.t_min_k = lo, so.t_max_k = hi;
+    } else if (!range.empty()) {
       const auto c = range.find(':');
       std::optional<double> a, b;
       if (c != std::string::npos) a = parse_quantity(range.substr(0, c), "none"), b = parse_quantity(range.substr(c + 1), "none");
@@ -173,14 +283,7 @@ int main(int argc, char** argv) {
         line.show(buf, last);
       }
     }
-    if (!movie.empty()) {
-      const std::string cmd = "ffmpeg -loglevel error -y -framerate 10 -start_number " + std::to_string(frames.front()) +
-                              " -i '" + out + "' " + (movie.size() > 4 && movie.substr(movie.size() - 4) == ".mp4" ? "-pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' " : "") +
-                              "'" + movie + "'";
-      if (frames.size() > 1 && frames[1] - frames[0] != 1)
-        throw InputError("--movie: needs consecutive frames (FROM:TO without a step)");
-      if (std::system(cmd.c_str()) != 0) throw InputError("--movie " + movie + ": ffmpeg failed");
-    }
+    if (!movie.empty()) make_movie(movie, frames, pattern, fps);
     return 0;
   });
 }

@@ -28,6 +28,7 @@
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
+#include "common/colormaps.h"
 #include "offscreen/offscreen_context.h"
 #include "plot/figure.h"
 
@@ -203,24 +204,9 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
   auto lut = vtkSmartPointer<vtkLookupTable>::New();
   lut->SetNumberOfTableValues(256);
   lut->SetTableRange(lo, hi);
-  if (viridis) { // perceptually uniform (viridis, anchor points): purple - teal - yellow
-    const double anchors[5][3] = {{0.267, 0.005, 0.329}, {0.229, 0.322, 0.546}, {0.128, 0.567, 0.551}, {0.369, 0.789, 0.383}, {0.993, 0.906, 0.144}};
-    for (int i = 0; i < 256; ++i) {
-      const double u = i / 255.0 * 4;
-      const int j = std::min(3, static_cast<int>(u));
-      const double f = u - j;
-      lut->SetTableValue(i, anchors[j][0] + f * (anchors[j + 1][0] - anchors[j][0]), anchors[j][1] + f * (anchors[j + 1][1] - anchors[j][1]),
-                         anchors[j][2] + f * (anchors[j + 1][2] - anchors[j][2]), 1.0);
-    }
-  } else { // inferno-like for temperature: black - purple - orange - pale yellow
-    const double anchors[5][3] = {{0.001, 0.000, 0.014}, {0.341, 0.062, 0.429}, {0.735, 0.216, 0.330}, {0.978, 0.557, 0.035}, {0.988, 0.998, 0.645}};
-    for (int i = 0; i < 256; ++i) {
-      const double u = i / 255.0 * 4;
-      const int j = std::min(3, static_cast<int>(u));
-      const double f = u - j;
-      lut->SetTableValue(i, anchors[j][0] + f * (anchors[j + 1][0] - anchors[j][0]), anchors[j][1] + f * (anchors[j + 1][1] - anchors[j][1]),
-                         anchors[j][2] + f * (anchors[j + 1][2] - anchors[j][2]), 1.0);
-    }
+  for (int i = 0; i < 256; ++i) {
+    const auto c = colormap_rgb(viridis ? Colormap::viridis : Colormap::inferno, i / 255.0);
+    lut->SetTableValue(i, c[0], c[1], c[2], 1.0);
   }
   lut->SetNanColor(0.85, 0.85, 0.85, 1.0);
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();

@@ -26,6 +26,7 @@
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "common/colormaps.h"
 #include "offscreen/offscreen_context.h"
 
 namespace tumble {
@@ -33,8 +34,6 @@ namespace tumble {
 namespace {
 constexpr double view_margin = 1.06;   // the drum's circle with a small border
 constexpr double drum_viewport = 0.84; // the drum's share of the width; the bar or legend beside it
-constexpr unsigned char palette[][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 39, 40},
-                                        {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {188, 189, 34}};
 constexpr unsigned char no_category[3] = {160, 160, 160};
 } // namespace
 
@@ -52,7 +51,7 @@ struct DrumScene::Impl {
 };
 
 std::array<unsigned char, 3> DrumScene::category_colour(int index) {
-  const unsigned char* c = index < 0 ? no_category : palette[index % 8];
+  const unsigned char* c = index < 0 ? no_category : category_palette[index % 8];
   return {c[0], c[1], c[2]};
 }
 
@@ -159,10 +158,12 @@ DrumScene::DrumScene(const LogHeader& header, const SceneOptions& o) : impl_(std
 
   // Colour range and its bar, or the legend.
   m.lut = vtkSmartPointer<vtkLookupTable>::New();
-  m.lut->SetHueRange(0.667, 0.0); // blue (cold) to red (hot)
   m.lut->SetTableRange(o.t_min_k, o.t_max_k);
   m.lut->SetNumberOfTableValues(256);
-  m.lut->Build();
+  for (int i = 0; i < 256; ++i) {
+    const auto c = colormap_rgb(o.colormap, i / 255.0);
+    m.lut->SetTableValue(i, c[0], c[1], c[2], 1.0);
+  }
   if (o.colouring == Colouring::temperature) {
     auto celsius = vtkSmartPointer<vtkLookupTable>::New(); // same colours, labelled in C
     celsius->DeepCopy(m.lut);

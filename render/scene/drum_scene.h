@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/colormaps.h"
 #include "log/log_types.h"
 
 class vtkImageData;
@@ -24,6 +25,7 @@ struct SceneOptions {
   View view = View::front;
   double slab_z0 = 0, slab_z1 = 0;   // slice view: bead centres in [z0, z1]
   double t_min_k = 0, t_max_k = 0;   // colour range
+  Colormap colormap = Colormap::inferno;
   std::vector<std::string> category_names; // species or populations, in index order
 };
 

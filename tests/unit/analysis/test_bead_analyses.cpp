@@ -71,7 +71,7 @@ void write_known_log(const std::string& path, std::size_t n, std::size_t frames)
 }
 } // namespace
 
-TEST_CASE("--bead-stats on a log of known exposure: exact correlations, slopes, heat split", "[analysis][exposure]") {
+TEST_CASE("bead statistics on a log of known exposure: exact correlations, slopes, heat split", "[analysis][exposure]") {
   TempDir dir;
   const std::string log = dir.file("known.h5");
   const std::size_t n = 200;
