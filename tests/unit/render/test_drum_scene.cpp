@@ -70,18 +70,26 @@ TEST_CASE("species colours at the beads' pixels, background between them", "[ren
   CHECK(near(pixel(img, scene.world_to_pixel(0.0, 0.0)), {247, 247, 247}, 3));
 }
 
-TEST_CASE("temperature colours: both ends of the colour map", "[render]") {
+TEST_CASE("temperature colours: both ends of the colour map, inferno by default and rainbow on request", "[render]") {
   unsetenv("DISPLAY");
   Scene4 s = four_beads();
-  SceneOptions o;
-  o.width = 1280, o.height = 960;
-  o.t_min_k = 298.15, o.t_max_k = 323.15;
-  DrumScene scene(s.header, o);
-  vtkImageData* img = scene.render({2.5, 0.0, s.position.data(), s.temperature.data(), s.category.data()});
-  const auto cold = pixel(img, scene.world_to_pixel(-0.06, 0)), hot = pixel(img, scene.world_to_pixel(0.06, 0));
-  CHECK(near(cold, {0, 0, 255}, 8));  // 25 C: blue
-  CHECK(near(hot, {255, 0, 0}, 8));   // 50 C: red
-  CHECK(near(cold, scene.temperature_colour(298.15), 8));
+  for (Colormap map : {Colormap::inferno, Colormap::rainbow}) {
+    SceneOptions o;
+    o.width = 1280, o.height = 960;
+    o.t_min_k = 298.15, o.t_max_k = 323.15;
+    o.colormap = map;
+    DrumScene scene(s.header, o);
+    vtkImageData* img = scene.render({2.5, 0.0, s.position.data(), s.temperature.data(), s.category.data()});
+    const auto cold = pixel(img, scene.world_to_pixel(-0.06, 0)), hot = pixel(img, scene.world_to_pixel(0.06, 0));
+    if (map == Colormap::inferno) {
+      CHECK(near(cold, {0, 0, 4}, 8));       // 25 C: inferno's black end
+      CHECK(near(hot, {252, 254, 164}, 8));  // 50 C: its pale yellow end
+    } else {
+      CHECK(near(cold, {0, 0, 255}, 8));  // 25 C: blue
+      CHECK(near(hot, {255, 0, 0}, 8));   // 50 C: red
+    }
+    CHECK(near(cold, scene.temperature_colour(298.15), 8));
+  }
 }
 
 TEST_CASE("a baffle is drawn at the logged angle", "[render]") {
