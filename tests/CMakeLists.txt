@@ -63,6 +63,15 @@ target_link_libraries(tumble_xdmf_tests PRIVATE tumble_test_main tumble_log ${TU
 set_target_properties(tumble_xdmf_tests PROPERTIES BUILD_RPATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/xdmf/serial)
 catch_discover_tests(tumble_xdmf_tests TEST_PREFIX "xdmf: ")
 
+# The Python example (docs/python.md) with Debian's python3 (h5py and numpy from its packages;
+# a python3 earlier in PATH, e.g. pyenv's, may lack them).
+find_program(TUMBLE_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT TUMBLE_PYTHON3)
+  message(FATAL_ERROR "/usr/bin/python3 is needed for the Python example's test (scripts/setup.sh installs python3-h5py)")
+endif()
+add_test(NAME "python: docs/examples/read_log.py matches tumble-analyze to 1e-6 K"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_read_log.sh ${CMAKE_BINARY_DIR}/bin ${TUMBLE_PYTHON3} ${PROJECT_SOURCE_DIR})
+
 # Benchmarks (scripts/bench), not tests.
 add_executable(log_access_bench bench/log_access_bench.cpp)
 target_link_libraries(log_access_bench PRIVATE tumble_log tumble_warnings)
