@@ -1,6 +1,7 @@
 // tumble-analyze: reads logs (never the simulator) and recomputes MSI, TSI and TSI' over any
 // control-volume grid and population split; CSV tables and the paper's figures as PNG.
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include "pipeline/bead_analyses.h"
 #include "plot/bead_figures.h"
 #include "plot/paper_figures.h"
+#include "report/run_report.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"tumble-analyze: segregation indices (MSI, TSI, TSI') from tumble logs.\n"
@@ -60,6 +62,13 @@ int main(int argc, char** argv) {
   app.add_option("--field-map", field_map,
                  "per cell of --grid, C' of each population and the mean temperature pooled over the frames chosen: "
                  "PREFIX.csv, PREFIX-fraction-<pop>.png, PREFIX-temperature.png");
+  std::string report;
+  tumble::ReportInputs report_inputs;
+  app.add_option("--report", report,
+                 "write DIR/report.html (one self-contained page: the runs, indices, figures, field maps, images, movie) "
+                 "and DIR/indices.csv beside it");
+  app.add_option("--report-image", report_inputs.images, "with --report: a PNG to show on the page (repeatable)");
+  app.add_option("--report-movie", report_inputs.movie, "with --report: a GIF or MP4 to show on the page");
   app.add_flag("--quiet", quiet, "no progress line");
   bool force = false;
   app.add_flag("--force", force, "replace existing output files");
@@ -138,14 +147,44 @@ int main(int argc, char** argv) {
       }
       for (const auto& [option, path] : outputs)
         if (option != "--csv" && option != "--plot") std::cerr << "tumble-analyze: wrote " << path << "\n";
-      if (csv.empty() && plot.empty()) return 0;
+      if (csv.empty() && plot.empty() && report.empty()) return 0;
+    }
+    if (report.empty() && (!report_inputs.images.empty() || !report_inputs.movie.empty()))
+      throw tumble::InputError("--report-image and --report-movie: only with --report DIR");
+    if (!report.empty()) {
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      if (fs::exists(report, ec) && !fs::is_directory(report, ec))
+        throw tumble::InputError("--report " + report + ": is a file, not a folder");
+      const fs::path parent = fs::path(report).parent_path();
+      if (!fs::exists(report, ec) && !parent.empty() && !fs::is_directory(parent, ec))
+        throw tumble::InputError("--report " + report + ": the folder " + parent.string() + " does not exist");
+      for (const auto& img : report_inputs.images)
+        if (!fs::is_regular_file(img, ec)) throw tumble::InputError("--report-image " + img + ": no such file");
+      if (!report_inputs.movie.empty() && !fs::is_regular_file(report_inputs.movie, ec))
+        throw tumble::InputError("--report-movie " + report_inputs.movie + ": no such file");
+      std::vector<std::string> report_inputs_all = inputs;
+      report_inputs_all.insert(report_inputs_all.end(), report_inputs.images.begin(), report_inputs.images.end());
+      if (!report_inputs.movie.empty()) report_inputs_all.push_back(report_inputs.movie);
+      // A folder that does not exist yet is made once the analysis is done (nothing to replace in it).
+      if (fs::is_directory(report, ec))
+        for (const auto& p : tumble::report_paths(report)) {
+          tumble::check_output_path("--report", p, report_inputs_all, force);
+          if (!csv.empty() && tumble::same_file(p, csv)) throw tumble::InputError("--report: " + p + " is also written by --csv");
+        }
     }
     const auto results = tumble::analyze_logs(logs, o, progress);
+    if (!report.empty()) {
+      std::error_code ec;
+      if (!std::filesystem::is_directory(report, ec) && !std::filesystem::create_directory(report, ec))
+        throw tumble::InputError("--report " + report + ": cannot make the folder (" + ec.message() + ")");
+      std::cerr << "tumble-analyze: wrote " << tumble::write_report(report, results, o, report_inputs) << "\n";
+    }
     if (!csv.empty()) tumble::write_csv(csv, results, o);
     if (!plot.empty())
       for (const auto& p : tumble::write_paper_figures(plot, results, o.tsi_around_population_mean))
         std::cerr << "tumble-analyze: wrote " << p << "\n";
-    if (csv.empty() && plot.empty()) {
+    if (csv.empty() && plot.empty() && report.empty()) {
       tumble::write_csv(std::cout, results, o);
       std::cout.flush();
       if (!std::cout) throw tumble::InputError("standard output: cannot write the CSV");

@@ -1,0 +1,231 @@
+#include "report/run_report.h"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "common/error.h"
+#include "common/output_path.h"
+#include "log/log_reader.h"
+#include "pipeline/bead_analyses.h"
+#include "plot/bead_figures.h"
+#include "plot/paper_figures.h"
+#include "tumble/version.h"
+
+namespace tumble {
+namespace fs = std::filesystem;
+namespace {
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+    case '&': out += "&amp;"; break;
+    case '<': out += "&lt;"; break;
+    case '>': out += "&gt;"; break;
+    case '"': out += "&quot;"; break;
+    default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    for (int k = 18; k >= 0; k -= 6) out += table[(v >> k) & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += table[(v >> 18) & 63];
+    out += table[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string read_whole(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(what + " " + path + ": cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string data_uri(const std::string& path, const std::string& what) {
+  const std::string ext = fs::path(path).extension().string();
+  const std::string type = ext == ".png" ? "image/png" : ext == ".gif" ? "image/gif" : ext == ".mp4" ? "video/mp4" : "";
+  if (type.empty()) throw InputError(what + " " + path + ": only .png, .gif and .mp4 can be shown");
+  return "data:" + type + ";base64," + base64(read_whole(path, what));
+}
+
+// A value of the log's resolved case ("KEY = VALUE"), or "-".
+std::string case_value(const LogHeader& h, const std::string& key) {
+  for (const auto& line : h.case_values)
+    if (line.rfind(key + " = ", 0) == 0) {
+      std::string v = line.substr(key.size() + 3);
+      if (v.size() >= 2 && v.front() == '"') v = v.substr(1, v.size() - 2);
+      return v;
+    }
+  return "-";
+}
+
+std::string number(double v, int precision = 4) {
+  if (!std::isfinite(v)) return "-";
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+} // namespace
+
+std::vector<std::string> report_paths(const std::string& dir) {
+  return {(fs::path(dir) / "report.html").string(), (fs::path(dir) / "indices.csv").string()};
+}
+
+std::string write_report(const std::string& dir, const std::vector<LogAnalysis>& results, const AnalysisOptions& o,
+                         const ReportInputs& inputs) {
+  const auto paths = report_paths(dir);
+  // Figures are drawn into a scratch folder inside DIR and embedded; the folder goes afterwards.
+  const fs::path scratch = fs::path(dir) / (".report-figures-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::create_directories(scratch, ec);
+  if (ec) throw InputError("--report " + dir + ": cannot write into it (" + ec.message() + ")");
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code e;
+      fs::remove_all(p, e);
+    }
+  } cleanup{scratch};
+
+  std::ostringstream h;
+  std::vector<std::string> names;
+  for (const auto& a : results) names.push_back(fs::path(a.log).stem().string());
+  std::string title;
+  for (const auto& n : names) title += (title.empty() ? "" : ", ") + n;
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>tumble report: " << html_escape(title)
+    << "</title>\n<style>body{font-family:sans-serif;max-width:1250px;margin:1em auto;padding:0 1em;color:#222}"
+       "table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left;font-size:90%}"
+       "th{background:#eee}img,video{max-width:100%;border:1px solid #ddd;margin:.3em 0}h2{border-bottom:1px solid #ccc}"
+       ".note{color:#555;font-size:90%}</style></head>\n<body>\n";
+  h << "<h1>tumble report: " << html_escape(title) << "</h1>\n<p class=\"note\">tumble-analyze " << version_string << ", " << date
+    << "; grid " << html_escape(o.grid) << " (" << html_escape(o.grid_frame) << " frame), cells with at least " << o.min_beads
+    << " beads; frames " << html_escape(o.frames) << (o.every > 1 ? ", every " + std::to_string(o.every) : std::string())
+    << ". The full table: <a href=\"indices.csv\">indices.csv</a> beside this page.</p>\n";
+
+  // The runs.
+  h << "<h2>Runs</h2>\n<table><tr><th>log</th><th>case</th><th>beads</th><th>populations</th><th>drum</th><th>walls</th>"
+       "<th>heat</th><th>frames</th><th>made by</th></tr>\n";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const LogReader log(results[k].log);
+    const LogHeader& hd = log.header();
+    std::ostringstream pops, walls;
+    std::vector<std::size_t> count(hd.species.size(), 0);
+    for (auto s : hd.species_of) ++count[static_cast<std::size_t>(s)];
+    for (std::size_t s = 0; s < hd.species.size(); ++s)
+      pops << html_escape(hd.species[s].name) << ": " << count[s] << " " << html_escape(hd.species[s].material) << " ("
+           << number(hd.species[s].density_kg_m3) << " kg/m3)<br>";
+    for (const auto& w : hd.wall_names) {
+      const std::string mode = case_value(hd, "walls." + w + ".thermal");
+      walls << html_escape(w) << ": " << html_escape(mode);
+      if (mode == "fixed") walls << " at " << html_escape(case_value(hd, "walls." + w + ".temperature_c")) << " C";
+      walls << "<br>";
+    }
+    h << "<tr><td>" << html_escape(results[k].log) << "</td><td>" << html_escape(hd.case_name) << "</td><td>" << log.particle_count()
+      << "</td><td>" << pops.str() << "</td><td>D " << number(2 * hd.drum.inner_radius_m) << " m, depth " << number(hd.drum.depth_m)
+      << " m, " << number(hd.drum.speed_rad_s * 60 / (2 * M_PI)) << " rpm, " << hd.drum.baffle_count << " baffles "
+      << number(hd.drum.baffle_height_m * 1e3) << " x " << number(hd.drum.baffle_thickness_m * 1e3) << " mm</td><td>" << walls.str()
+      << "</td><td>" << html_escape(hd.conductance_model) << " conductance; beads from " << number(hd.initial_temperature_k - 273.15)
+      << " C</td><td>" << log.frame_count() << ", t = 0 .. " << (log.frame_count() ? number(log.times().back()) : "-")
+      << " s</td><td>tumble " << html_escape(hd.program_version) << ": <code>" << html_escape(hd.command_line) << "</code></td></tr>\n";
+  }
+  h << "</table>\n";
+
+  // The last frame's indices.
+  h << "<h2>Indices at the last frame analysed</h2>\n<table><tr><th>log</th><th>t (s)</th><th>mean T (C)</th><th>TSI (K)</th>";
+  for (const auto& p : results.front().population_names)
+    h << "<th>" << html_escape(p) << ": MSI (floor)</th><th>" << html_escape(p) << ": TSI' (K)</th><th>" << html_escape(p) << ": mean T (C)</th>";
+  h << "</tr>\n";
+  for (const auto& a : results) {
+    if (a.rows.empty()) continue;
+    const FrameRow& r = a.rows.back();
+    h << "<tr><td>" << html_escape(fs::path(a.log).stem().string()) << "</td><td>" << number(r.time_s) << "</td><td>" << number(r.t_mean_c, 6)
+      << "</td><td>" << number(r.tsi_k) << "</td>";
+    for (const auto& p : r.populations)
+      h << "<td>" << number(p.msi, 3) << " (" << number(p.msi_floor, 2) << ")</td><td>" << number(p.tsi_k) << "</td><td>" << number(p.t_mean_c, 6) << "</td>";
+    h << "</tr>\n";
+  }
+  h << "</table>\n";
+
+  h << "<h2>Indices against time (the paper's Figs. 1-3)</h2>\n";
+  for (const auto& fig : write_paper_figures((scratch / "fig").string(), results, o.tsi_around_population_mean))
+    h << "<p><img alt=\"" << html_escape(fs::path(fig).filename().string()) << "\" src=\"" << data_uri(fig, "figure") << "\"></p>\n";
+
+  // A field map of each log over the frames analysed (cross-section grids only).
+  bool any_map = false;
+  for (const auto& a : results) {
+    BeadAnalysisRequest req;
+    req.field_map = true;
+    BeadAnalyses maps;
+    try {
+      maps = run_bead_analyses(a.log, o, req);
+    } catch (const InputError&) { // a grid with cells in depth: no map, said on the page
+      continue;
+    }
+    if (!any_map) h << "<h2>Field maps (pooled over the frames analysed)</h2>\n";
+    any_map = true;
+    const std::string prefix = (scratch / ("map-" + fs::path(a.log).stem().string())).string();
+    write_field_maps(prefix, maps);
+    h << "<h3>" << html_escape(fs::path(a.log).stem().string()) << "</h3>\n<p>";
+    for (const auto& p : field_map_paths(prefix, maps.population_names))
+      h << "<img style=\"max-width:49%\" alt=\"" << html_escape(fs::path(p).filename().string()) << "\" src=\"" << data_uri(p, "field map")
+        << "\">";
+    h << "</p>\n";
+  }
+  if (!any_map) h << "<p class=\"note\">No field map: the grid " << html_escape(o.grid) << " has cells in depth.</p>\n";
+
+  if (!inputs.images.empty()) {
+    h << "<h2>Images</h2>\n";
+    for (const auto& img : inputs.images)
+      h << "<p><img alt=\"" << html_escape(fs::path(img).filename().string()) << "\" src=\"" << data_uri(img, "--report-image") << "\"><br>"
+        << "<span class=\"note\">" << html_escape(fs::path(img).filename().string()) << "</span></p>\n";
+  }
+  if (!inputs.movie.empty()) {
+    h << "<h2>Movie</h2>\n";
+    const std::string uri = data_uri(inputs.movie, "--report-movie");
+    if (fs::path(inputs.movie).extension() == ".mp4")
+      h << "<p><video controls src=\"" << uri << "\"></video></p>\n";
+    else
+      h << "<p><img alt=\"" << html_escape(fs::path(inputs.movie).filename().string()) << "\" src=\"" << uri << "\"></p>\n";
+  }
+  h << "</body></html>\n";
+
+  write_csv(paths[1], results, o);
+  AtomicOutput page(paths[0]);
+  {
+    std::ofstream out(page.temp_path());
+    out << h.str();
+    out.flush();
+    if (!out) throw InputError(write_failure(paths[0], "the report page"));
+  }
+  page.commit();
+  return paths[0];
+}
+
+} // namespace tumble
