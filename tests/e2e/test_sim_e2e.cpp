@@ -98,6 +98,16 @@ TEST_CASE("tumble-sim --check prints the resolved mono case", "[e2e][sim]") {
   REQUIRE(r.status == 0);
   CHECK(r.out.find("time step 7.16e-05 s") != std::string::npos);
   CHECK(r.out.find("fill 13.01 %") != std::string::npos);
+  CHECK(r.out.find("softened-modulus correction of conductance (heat.softened_modulus_correction): off") != std::string::npos);
+  // With the real modulus 1000 times the simulated one: c = (1/1000)^(1/3) for the bead pair, and
+  // close to it against steel (whose modulus is its real one already).
+  const auto on = run_command(sim + " " + source_path("cases/mono.toml") +
+                              " --check --set heat.softened_modulus_correction=true --set materials.CA.real_shear_modulus_pa=1e9");
+  REQUIRE(on.status == 0);
+  CHECK(on.out.find("correction of conductance (heat.softened_modulus_correction): on") != std::string::npos);
+  CHECK(on.out.find("CA-3-CA-3: c = 0.1\n") != std::string::npos);
+  CHECK(on.out.find("CA-3-cylinder: c = 0.1") != std::string::npos);
+  CHECK(on.out.find("real G 1e+09 Pa") != std::string::npos);
   for (const char* prog : {"tumble-sim", "tumble-analyze", "tumble-render"}) {
     CHECK(run_command(bin_path(prog) + " --version").out.find("(tumble) 0.1.0") != std::string::npos);
     CHECK(run_command(bin_path(prog) + " --help").status == 0);
