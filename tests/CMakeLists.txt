@@ -71,6 +71,8 @@ if(NOT TUMBLE_PYTHON3)
 endif()
 add_test(NAME "python: docs/examples/read_log.py matches tumble-analyze to 1e-6 K"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_read_log.sh ${CMAKE_BINARY_DIR}/bin ${TUMBLE_PYTHON3} ${PROJECT_SOURCE_DIR})
+add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds were built for"
+         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_claims.py)
 
 # Benchmarks (scripts/bench), not tests.
 add_executable(log_access_bench bench/log_access_bench.cpp)

@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""The paper's six claims checked against tumble-analyze's index tables of the three beds.
+
+    python3 scripts/paper_claims.py MONO.csv BI-DENSITY.csv BI-SIZE.csv [--initial 2.0]
+
+Prints a Markdown section: for each claim holds / does not hold / inconclusive, with the numbers
+and the time window behind it. The tables are tumble-analyze's CSV (one log each, one row per
+frame; default populations, i.e. one per species). The beds are compared on their common time
+span, each table interpolated onto the frames of the shortest. Thresholds are stated in the
+output; "inconclusive" means the numbers fall between them or the common span is too short
+(under 5 s after the initial period).
+"""
+import argparse
+import csv
+import sys
+
+import numpy as np
+
+
+def read_table(path):
+    rows = list(csv.DictReader(line for line in open(path) if not line.startswith("#")))
+    if not rows:
+        raise SystemExit(f"{path}: no rows (is it tumble-analyze's CSV?)")
+    cols = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "log"}
+    pops = [k[len("tsi_"):-len("_k")] for k in rows[0] if k.startswith("tsi_") and k != "tsi_k"]
+    return cols, pops
+
+
+def verdict(fraction, holds=0.9, fails=0.1):
+    if fraction >= holds:
+        return "holds"
+    if fraction <= fails:
+        return "does not hold"
+    return "inconclusive"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("mono")
+    ap.add_argument("bi_density")
+    ap.add_argument("bi_size")
+    ap.add_argument("--initial", type=float, default=2.0, help="the 'very short initial period' left out, s")
+    a = ap.parse_args()
+    (mono, _), (bd, bd_pops), (bs, bs_pops) = (read_table(p) for p in (a.mono, a.bi_density, a.bi_size))
+    if len(bd_pops) != 2 or len(bs_pops) != 2:
+        raise SystemExit("bi-density and bi-size tables need two populations each (tumble-analyze's default: one per species)")
+    end = min(mono["time_s"][-1], bd["time_s"][-1], bs["time_s"][-1])
+    t = bd["time_s"] if bd["time_s"][-1] <= end + 1e-9 else mono["time_s"]
+    t = t[(t <= end + 1e-9)]
+    at = lambda table, col: np.interp(t, table["time_s"], table[col])
+    late = t >= a.initial
+    span = end - a.initial
+    short = span < 5.0
+    out = [f"Common span t = 0 .. {end:.1f} s; the initial period left out: t < {a.initial:g} s"
+           + (" (under 5 s remain: every claim is inconclusive for now)" if short else "") + ".", ""]
+
+    def claim(n, text, fraction, detail, holds=0.9, fails=0.1):
+        v = "inconclusive" if short else verdict(fraction, holds, fails)
+        out.append(f"{n}. **{text}** — {v}. {detail}")
+
+    tsi_m, tsi_d, tsi_s = at(mono, "tsi_k"), at(bd, "tsi_k"), at(bs, "tsi_k")
+    # 1. TSI largest for the bi-density bed, except for a very short initial period.
+    f1 = float(np.mean(((tsi_d > tsi_m) & (tsi_d > tsi_s))[late])) if late.any() else 0.0
+    claim(1, "Except for a very short initial period, TSI is largest for the bi-density bed", f1,
+          f"Bi-density TSI above both others in {100 * f1:.0f} % of the frames with t ≥ {a.initial:g} s "
+          f"(holds ≥ 90 %, does not hold ≤ 10 %); at t = {end:.1f} s: mono {tsi_m[-1]:.3f} K, "
+          f"bi-density {tsi_d[-1]:.3f} K, bi-size {tsi_s[-1]:.3f} K.")
+
+    # 2. Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI.
+    msi_d, msi_s = at(bd, f"msi_{bd_pops[0]}"), at(bs, f"msi_{bs_pops[0]}")
+    close = np.abs(msi_s - msi_d) <= 0.15 * np.maximum(msi_d, 1e-12)
+    if close[late].any():
+        t_star = float(t[late][np.argmax(close[late])])
+        after = t >= t_star
+        f2 = float(np.mean((tsi_s < tsi_m)[after]))
+        claim(2, "Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI", f2,
+              f"The MSIs first come within 15 % of each other at t = {t_star:.1f} s; after that the bi-size TSI is below "
+              f"the mono TSI in {100 * f2:.0f} % of the frames (holds ≥ 90 %, does not hold ≤ 10 %).")
+    else:
+        out.append(f"2. **Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI** — "
+                   f"inconclusive. The two MSIs never come within 15 % of each other after {a.initial:g} s "
+                   f"(at {end:.1f} s: bi-size {msi_s[-1]:.3f}, bi-density {msi_d[-1]:.3f}).")
+
+    # 3. Near the end, bi-density TSI significantly above bi-size TSI while their MSIs are close.
+    tail = t >= end - 0.2 * end
+    msi_close = float(np.mean(close[tail]))
+    ratio = float(np.mean(tsi_d[tail] / np.maximum(tsi_s[tail], 1e-12)))
+    f3 = msi_close if ratio > 1.1 else 0.0
+    claim(3, "Near the end the bi-density TSI is significantly above the bi-size TSI while their MSIs are close", f3,
+          f"Over the last 20 % of the span (t ≥ {end - 0.2 * end:.1f} s): MSIs within 15 % in {100 * msi_close:.0f} % "
+          f"of the frames, TSI bi-density / bi-size = {ratio:.2f} (significant: above 1.1).")
+
+    # 4. Bi-size: the small beads' TSI' follows the overall TSI closely.
+    # The small beads: the more numerous population (Table 1: 27 905 small against 8 183 large).
+    small = bs_pops[0] if float(bs[f"count_{bs_pops[0]}"][0]) > float(bs[f"count_{bs_pops[1]}"][0]) else bs_pops[1]
+    tsi_small = at(bs, f"tsi_{small}_k")
+    rel4 = float(np.sqrt(np.mean(((tsi_small - tsi_s) / np.maximum(tsi_s, 1e-12))[late] ** 2))) if late.any() else 1.0
+    claim(4, "In the bi-size bed, the small beads' TSI′ follows the overall TSI closely", 1.0 if rel4 < 0.1 else 0.0 if rel4 > 0.3 else 0.5,
+          f"RMS relative difference of TSI′ ({small}) from TSI over t ≥ {a.initial:g} s: {100 * rel4:.1f} % "
+          f"(holds under 10 %, does not hold above 30 %).")
+
+    # 5. Bi-density: the overall TSI is practically the mean of the two TSI'.
+    mean_pop = 0.5 * (at(bd, f"tsi_{bd_pops[0]}_k") + at(bd, f"tsi_{bd_pops[1]}_k"))
+    rel5 = float(np.sqrt(np.mean(((mean_pop - tsi_d) / np.maximum(tsi_d, 1e-12))[late] ** 2))) if late.any() else 1.0
+    claim(5, "In the bi-density bed, the overall TSI is practically the mean of the two TSI′", 1.0 if rel5 < 0.05 else 0.0 if rel5 > 0.2 else 0.5,
+          f"RMS relative difference of the mean TSI′ from TSI over t ≥ {a.initial:g} s: {100 * rel5:.1f} % "
+          f"(holds under 5 %, does not hold above 20 %).")
+
+    # 6. The bi-size mean temperature rises fastest, and the gap grows with time.
+    tm_m, tm_d, tm_s = at(mono, "t_mean_c"), at(bd, "t_mean_c"), at(bs, "t_mean_c")
+    gap = tm_s - np.maximum(tm_m, tm_d)
+    f6 = float(np.mean((gap > 0)[late])) if late.any() else 0.0
+    # The gap grows: its least-squares trend over t >= initial is positive (noise of single frames
+    # aside), by more than 10 % of its mean over the span.
+    slope = float(np.polyfit(t[late], gap[late], 1)[0]) if late.sum() > 2 else 0.0
+    grows = slope * span > 0.1 * abs(float(np.mean(gap[late]))) if late.any() else False
+    claim(6, "The bi-size bed's mean temperature rises fastest, and the gap grows with time", f6 if grows else 0.0,
+          f"Bi-size mean temperature above both others in {100 * f6:.0f} % of the frames with t ≥ {a.initial:g} s; the gap to "
+          f"the next bed is {gap[late][0] * 1e3:.1f} mK at {a.initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.1f} s, its trend "
+          f"{slope * 1e3:+.2f} mK/s ({'growing' if grows else 'not growing'}: growing when the trend over the span exceeds "
+          f"10 % of the mean gap).")
+    print("\n".join(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
