@@ -87,4 +87,15 @@ std::vector<std::size_t> select_frames(const std::string& spec, const std::strin
   return out;
 }
 
+std::string logged_case_value(const std::vector<std::string>& case_values, const std::string& key) {
+  const std::string prefix = key + " = ";
+  for (const auto& line : case_values)
+    if (line.rfind(prefix, 0) == 0) {
+      std::string v = trim(line.substr(prefix.size()));
+      if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+      return v;
+    }
+  return "";
+}
+
 } // namespace tumble

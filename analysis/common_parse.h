@@ -13,6 +13,10 @@ std::optional<double> parse_quantity(const std::string& text, const std::string&
 std::optional<long long> parse_integer(const std::string& text);
 std::string trim(const std::string& s);
 
+// A value of the case a log was run with, from its flattened "KEY = VALUE" lines (quotes around a
+// string removed), or "" when the log does not hold the key.
+std::string logged_case_value(const std::vector<std::string>& case_values, const std::string& key);
+
 // Frame indices chosen by "N", "last", "all" or "FROM:TO[:STEP]" (inclusive; FROM or TO may be
 // left out) among `frames`; InputError naming `option` (e.g. "--frames") and the log otherwise.
 std::vector<std::size_t> select_frames(const std::string& spec, const std::string& option, std::size_t frames,

@@ -13,17 +13,7 @@ namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double pi = 3.14159265358979323846;
 
-// A case value "KEY = VALUE" of the log (its resolved case, flattened), or "" when absent.
-std::string case_value(const LogHeader& h, const std::string& key) {
-  const std::string prefix = key + " = ";
-  for (const auto& line : h.case_values)
-    if (line.rfind(prefix, 0) == 0) {
-      std::string v = trim(line.substr(prefix.size()));
-      if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
-      return v;
-    }
-  return "";
-}
+std::string case_value(const LogHeader& h, const std::string& key) { return logged_case_value(h.case_values, key); }
 } // namespace
 
 double pearson(const std::vector<double>& x, const std::vector<double>& y) {

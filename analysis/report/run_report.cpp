@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "common/output_path.h"
+#include "common_parse.h"
 #include "log/log_reader.h"
 #include "pipeline/bead_analyses.h"
 #include "plot/bead_figures.h"
@@ -70,15 +71,10 @@ std::string data_uri(const std::string& path, const std::string& what) {
   return "data:" + type + ";base64," + base64(read_whole(path, what));
 }
 
-// A value of the log's resolved case ("KEY = VALUE"), or "-".
+// A value of the log's resolved case, or "-".
 std::string case_value(const LogHeader& h, const std::string& key) {
-  for (const auto& line : h.case_values)
-    if (line.rfind(key + " = ", 0) == 0) {
-      std::string v = line.substr(key.size() + 3);
-      if (v.size() >= 2 && v.front() == '"') v = v.substr(1, v.size() - 2);
-      return v;
-    }
-  return "-";
+  const std::string v = logged_case_value(h.case_values, key);
+  return v.empty() ? "-" : v;
 }
 
 std::string number(double v, int precision = 4) {
