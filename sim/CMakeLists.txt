@@ -1,5 +1,5 @@
 # The case loader (lowest layer beside the log library).
-add_library(tumble_case STATIC case/case_loader.cpp case/case_report.cpp)
+add_library(tumble_case STATIC case/case_loader.cpp case/derived.cpp case/case_report.cpp)
 target_include_directories(tumble_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tumble_case PUBLIC tomlplusplus::tomlplusplus Eigen3::Eigen tumble_version
                       PRIVATE tumble_warnings)

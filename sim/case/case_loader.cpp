@@ -598,36 +598,10 @@ void check_schedule(const Case& c, const DerivedCase& d, const std::string& file
 }
 } // namespace
 
-// About 250 bytes of per-bead state, 24 per wall slot (its spring), ~30 neighbour entries of 28
-// bytes at most, log and checkpoint buffers: a bound, not a measurement.
-double estimated_bytes_per_bead(const Case& c) {
-  return 250.0 + 24.0 * (3 + c.drum.baffle_count) + 30 * 28.0 + 200.0;
-}
-
 std::size_t Case::bead_count() const {
   std::size_t n = 0;
   for (const auto& p : populations) n += p.count;
   return n;
-}
-
-DerivedCase derive(const Case& c) {
-  constexpr double pi = 3.14159265358979323846;
-  DerivedCase d{};
-  d.time_step_s = std::numeric_limits<double>::max();
-  for (const auto& p : c.populations) {
-    const Material& m = c.material_of(p);
-    const double tr = rayleigh_time_s(p.diameter_m / 2, m.density_kg_m3, m.shear_modulus_pa, m.poisson_ratio);
-    d.rayleigh_time_s.push_back(tr);
-    d.time_step_s = std::min(d.time_step_s, c.time.rayleigh_fraction * tr);
-    d.solid_volume_m3 += static_cast<double>(p.count) * pi / 6 * std::pow(p.diameter_m, 3);
-    d.bead_count += p.count;
-  }
-  const double r = c.drum.inner_diameter_m / 2;
-  d.drum_volume_m3 = (pi * r * r - c.drum.baffle_count * c.drum.baffle_height_m * c.drum.baffle_thickness_m) *
-                     c.drum.depth_m;
-  d.fill_fraction = d.solid_volume_m3 / c.drum.bulk_packing_fraction / d.drum_volume_m3;
-  d.steps_per_revolution = c.drum.speed_rpm > 0 ? 60.0 / c.drum.speed_rpm / d.time_step_s : 0.0;
-  return d;
 }
 
 Case load_case_text(const std::string& text, const std::string& origin,

@@ -23,7 +23,11 @@ struct DerivedCase {
   double fill_fraction;     // bulk bed volume (solid / packing) over drum volume
   std::size_t bead_count;
   double steps_per_revolution; // 0 when the drum is still
+  double drum_speed_rad_s;
 };
+
+// The drum's angular speed, omega_d = 2 pi n / 60 for n in rpm.
+inline double drum_speed_rad_s(const Drum& d) { return d.speed_rpm * 2 * 3.14159265358979323846 / 60; }
 
 DerivedCase derive(const Case& c);
 

@@ -55,7 +55,7 @@ LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o)
   h.normal_force_model = std::string("hertz-mindlin (EDEM damping); attractive damped normal force ") +
                          (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept");
   h.conductance_model = std::string(name_of(conductance_models, c.heat.conductance_model));
-  h.drum = {c.drum.inner_diameter_m / 2, c.drum.depth_m, c.drum.speed_rpm * 2 * M_PI / 60, c.drum.baffle_count,
+  h.drum = {c.drum.inner_diameter_m / 2, c.drum.depth_m, drum_speed_rad_s(c.drum), c.drum.baffle_count,
             c.drum.baffle_height_m, c.drum.baffle_thickness_m};
   h.initial_temperature_k = c.heat.initial_temperature_k;
   const WallSpec& cyl = c.drum.walls[static_cast<std::size_t>(WallPart::cylinder)];
@@ -335,7 +335,7 @@ int run_case(const Case& c, const RunOptions& o) {
   // t = 0: rotation and heating start.
   sim.restore_counters(0.0, 0, 0.0, {});
   sim.start_wall_exposure();
-  sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
+  sim.set_drum_speed(drum_speed_rad_s(c.drum));
   sim.set_heat(c.heat.enabled);
   log.append(LogGroup::run, frame_of(sim, 0.0, c.log.write_velocities, frame_buffers));
   if (!o.quiet)
@@ -393,7 +393,7 @@ int resume_run(const RunOptions& o) {
     sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", checkpoint_path));
   }
   restore_checkpoint(sim, records, checkpoint_path);
-  sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
+  sim.set_drum_speed(drum_speed_rad_s(c.drum));
   sim.set_heat(c.heat.enabled);
   cut_log_back(path, keep_frames, o.command_line);
   LogWriter log = LogWriter::reopen(path);
