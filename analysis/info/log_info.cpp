@@ -35,7 +35,7 @@ void print_log_info(std::ostream& out, const LogReader& log) {
       << "; observables: drum_angle, kinetic_energy, mean_temperature, wall_heat (";
   for (std::size_t i = 0; i < h.wall_names.size(); ++i) out << (i ? ", " : "") << h.wall_names[i];
   out << "), contacts, energy_residual\n";
-  out << "storage: " << (h.storage == LogStorage::quantized ? "quantized" : "lossless")
+  out << "storage: " << name_of(log_storage_modes, h.storage)
       << ", position precision " << h.position_precision_m << " m, temperature precision "
       << h.temperature_precision_k << " K";
   if (log.has_wall_exposure())

@@ -1,6 +1,7 @@
 #pragma once
 // The selectable models and modes of a case, each an enum class with its one name table.
 #include "common/named_table.h"
+#include "log/log_types.h"
 
 namespace tumble {
 
@@ -18,11 +19,9 @@ inline constexpr std::array<NamedValue<WallThermal>, 2> wall_thermal_modes{{
     {WallThermal::adiabatic, "adiabatic", "exchanges no heat"},
 }};
 
-enum class LogMode { lossless, quantized };
-inline constexpr std::array<NamedValue<LogMode>, 2> log_modes{{
-    {LogMode::lossless, "lossless", "float32 with shuffle + deflate"},
-    {LogMode::quantized, "quantized", "scale-offset at the stated precision, then deflate"},
-}};
+// The log's storage modes are the log library's (log/log_types.h): one enum, one name table.
+using LogMode = LogStorage;
+inline constexpr const auto& log_modes = log_storage_modes;
 
 // The drum's wall parts, in the order used everywhere (log's wall-heat columns included).
 enum class WallPart { cylinder, baffles, front, rear };

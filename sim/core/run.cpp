@@ -37,7 +37,7 @@ LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o)
   h.case_name = c.name;
   h.case_text = c.effective_toml;
   h.case_values = flatten_case_values(c);
-  h.storage = c.log.mode == LogMode::quantized ? LogStorage::quantized : LogStorage::lossless;
+  h.storage = c.log.mode;
   h.position_precision_m = c.log.position_precision_m;
   h.temperature_precision_k = c.log.temperature_precision_k;
   h.write_velocities = c.log.write_velocities;

@@ -124,8 +124,9 @@ struct LogReader::Impl {
       h.command_line = h5::read_string_attr(t, ls::attr_command_line);
       h.case_name = h5::read_string_attr(t, ls::attr_case_name);
       const std::string mode = h5::read_string_attr(t, ls::attr_log_mode);
-      if (mode != "quantized" && mode != "lossless") fail("unknown log mode '" + mode + "'");
-      h.storage = mode == "quantized" ? LogStorage::quantized : LogStorage::lossless;
+      const auto storage = value_of(log_storage_modes, mode);
+      if (!storage) fail("unknown log mode '" + mode + "'");
+      h.storage = *storage;
       h.position_precision_m = h5::read_double_attr(t, ls::attr_position_precision);
       h.temperature_precision_k = h5::read_double_attr(t, ls::attr_temperature_precision);
       h.normal_force_model = h5::read_string_attr(t, ls::attr_normal_force);

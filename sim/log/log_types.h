@@ -5,9 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "common/named_table.h"
+
 namespace tumble {
 
+// How frames are stored, with its one name table (the case's [log] mode, the log's log_mode
+// attribute, `info`).
 enum class LogStorage { lossless, quantized };
+inline constexpr std::array<NamedValue<LogStorage>, 2> log_storage_modes{{
+    {LogStorage::lossless, "lossless", "float32 with shuffle + deflate"},
+    {LogStorage::quantized, "quantized", "scale-offset at the stated precision, then deflate"},
+}};
 
 struct DrumGeometry {
   double inner_radius_m = 0;

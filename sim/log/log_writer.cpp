@@ -192,7 +192,7 @@ LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool ov
     h5::write_string_attr(t, ls::attr_program_version, h.program_version);
     h5::write_string_attr(t, ls::attr_command_line, h.command_line);
     h5::write_string_attr(t, ls::attr_case_name, h.case_name);
-    h5::write_string_attr(t, ls::attr_log_mode, h.storage == LogStorage::quantized ? "quantized" : "lossless");
+    h5::write_string_attr(t, ls::attr_log_mode, std::string(name_of(log_storage_modes, h.storage)));
     h5::write_double_attr(t, ls::attr_position_precision, h.position_precision_m);
     h5::write_double_attr(t, ls::attr_temperature_precision, h.temperature_precision_k);
     h5::write_string_attr(t, ls::attr_normal_force, h.normal_force_model);

@@ -31,11 +31,12 @@ void write_xdmf(const std::string& log_path) {
     // (what libxdmf3, under ParaView's Xdmf3 readers, reads; its ItemType="HyperSlab" DataItems
     // read every frame as frame 0).
     auto slab = [&](std::size_t f, const std::string& dataset, std::size_t comps) {
+      std::ostringstream dims, start, stride, count, all;
+      dims << n, start << f << " 0", stride << "1 1", count << "1 " << n, all << frames << " " << n;
+      if (comps > 1) dims << " " << comps, start << " 0", stride << " 1", count << " " << comps, all << " " << comps;
       std::ostringstream s;
-      const std::string c = comps > 1 ? " " + std::to_string(comps) : "";
-      const std::string zero = comps > 1 ? " 0" : "", one = comps > 1 ? " 1" : "";
-      s << "<DataItem Dimensions=\"" << n << c << "\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" << h5 << ":"
-        << dataset << "|" << f << " 0" << zero << ":1 1" << one << ":1 " << n << c << ":" << frames << " " << n << c << "</DataItem>";
+      s << "<DataItem Dimensions=\"" << dims.str() << "\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" << h5 << ":"
+        << dataset << "|" << start.str() << ":" << stride.str() << ":" << count.str() << ":" << all.str() << "</DataItem>";
       return s.str();
     };
     for (std::size_t f = 0; f < frames; ++f) {
