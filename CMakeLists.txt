@@ -33,7 +33,7 @@ add_library(tumble_version INTERFACE)
 target_include_directories(tumble_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
 
 add_subdirectory(sim)
-add_subdirectory(render)   # before analysis: its offscreen module draws the plots too
+add_subdirectory(render)   # before analysis: its graphics library draws the plots too
 add_subdirectory(analysis)
 
 if(TUMBLE_BUILD_TESTS)

@@ -4,8 +4,8 @@ add_library(tumble_analysis STATIC info/log_info.cpp common_parse.cpp grid/contr
 target_include_directories(tumble_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tumble_analysis PUBLIC tumble_log tumble_version PRIVATE tumble_warnings)
 
-add_library(tumble_plots STATIC plot/figure.cpp plot/paper_figures.cpp plot/bead_figures.cpp report/run_report.cpp)
-target_link_libraries(tumble_plots PUBLIC tumble_analysis tumble_offscreen PRIVATE tumble_warnings)
+add_library(tumble_plots STATIC plot/paper_figures.cpp plot/bead_figures.cpp report/run_report.cpp)
+target_link_libraries(tumble_plots PUBLIC tumble_analysis tumble_graphics PRIVATE tumble_warnings)
 
 add_executable(tumble-analyze main.cpp)
 target_link_libraries(tumble-analyze PRIVATE tumble_plots CLI11::CLI11 tumble_warnings)

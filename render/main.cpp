@@ -23,7 +23,7 @@ extern char** environ;
 #include "common/progress_line.h"
 #include "common_parse.h"
 #include "log/log_reader.h"
-#include "offscreen/offscreen_context.h"
+#include "graphics/offscreen_context.h"
 #include "populations/population_rules.h"
 #include "scene/drum_scene.h"
 

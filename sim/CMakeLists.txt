@@ -1,3 +1,7 @@
+# What every layer shares (header-only but for the thread team, which the core compiles).
+add_library(tumble_common INTERFACE)
+target_include_directories(tumble_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 # The case loader (lowest layer beside the log library).
 add_library(tumble_case STATIC case/case_loader.cpp case/derived.cpp case/case_report.cpp)
 target_include_directories(tumble_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -29,8 +29,9 @@
 #include <vtkTextProperty.h>
 
 #include "common/colormaps.h"
-#include "offscreen/offscreen_context.h"
-#include "plot/figure.h"
+#include "graphics/drum_outline.h"
+#include "graphics/offscreen_context.h"
+#include "graphics/figure.h"
 
 namespace tumble {
 namespace {
@@ -220,35 +221,28 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
   renderer->AddActor(actor);
 
   // The drum's outline; its baffles too when the cells turn with it (fixed in that frame).
-  auto outline_points = vtkSmartPointer<vtkPoints>::New();
-  auto lines = vtkSmartPointer<vtkCellArray>::New();
-  const int sides = 360;
-  lines->InsertNextCell(sides + 1);
-  for (int k = 0; k <= sides; ++k) {
-    const double t = 2 * M_PI * k / sides;
-    const vtkIdType id = k < sides ? outline_points->InsertNextPoint(radius * std::cos(t), radius * std::sin(t), 0.001) : 0;
-    lines->InsertCellPoint(id);
-  }
-  if (m.grid.drum_frame())
+  renderer->AddActor(drum_circle_actor(radius, 0.001));
+  if (m.grid.drum_frame() && m.drum.baffle_count > 0) {
+    auto baffle_points = vtkSmartPointer<vtkPoints>::New();
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
     for (int k = 0; k < m.drum.baffle_count; ++k) {
-      const double t = 2 * M_PI * k / m.drum.baffle_count;
-      const vtkIdType a = outline_points->InsertNextPoint(radius * std::cos(t), radius * std::sin(t), 0.001);
-      const vtkIdType b = outline_points->InsertNextPoint((radius - m.drum.baffle_height_m) * std::cos(t),
-                                                          (radius - m.drum.baffle_height_m) * std::sin(t), 0.001);
-      const vtkIdType seg[2] = {a, b};
+      const double t = 2 * M_PI * k / m.drum.baffle_count, inner = radius - m.drum.baffle_height_m;
+      const vtkIdType seg[2] = {baffle_points->InsertNextPoint(radius * std::cos(t), radius * std::sin(t), 0.001),
+                                baffle_points->InsertNextPoint(inner * std::cos(t), inner * std::sin(t), 0.001)};
       lines->InsertNextCell(2, seg);
     }
-  auto outline = vtkSmartPointer<vtkPolyData>::New();
-  outline->SetPoints(outline_points);
-  outline->SetLines(lines);
-  auto om = vtkSmartPointer<vtkPolyDataMapper>::New();
-  om->SetInputData(outline);
-  auto oa = vtkSmartPointer<vtkActor>::New();
-  oa->SetMapper(om);
-  oa->GetProperty()->SetColor(0.1, 0.1, 0.1);
-  oa->GetProperty()->SetLineWidth(3);
-  oa->GetProperty()->LightingOff();
-  renderer->AddActor(oa);
+    auto baffles = vtkSmartPointer<vtkPolyData>::New();
+    baffles->SetPoints(baffle_points);
+    baffles->SetLines(lines);
+    auto bm = vtkSmartPointer<vtkPolyDataMapper>::New();
+    bm->SetInputData(baffles);
+    auto ba = vtkSmartPointer<vtkActor>::New();
+    ba->SetMapper(bm);
+    ba->GetProperty()->SetColor(0.1, 0.1, 0.1);
+    ba->GetProperty()->SetLineWidth(3);
+    ba->GetProperty()->LightingOff();
+    renderer->AddActor(ba);
+  }
 
   auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
   bar->SetLookupTable(lut);

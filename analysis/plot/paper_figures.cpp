@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "plot/figure.h"
+#include "graphics/figure.h"
 
 namespace tumble {
 

@@ -27,7 +27,8 @@
 #include <vtkUnsignedCharArray.h>
 
 #include "common/colormaps.h"
-#include "offscreen/offscreen_context.h"
+#include "graphics/drum_outline.h"
+#include "graphics/offscreen_context.h"
 
 namespace tumble {
 
@@ -105,28 +106,7 @@ DrumScene::DrumScene(const LogHeader& header, const SceneOptions& o) : impl_(std
   m.renderer->AddActor(bead_actor);
 
   // The drum's circle, in front of the beads.
-  {
-    auto pts = vtkSmartPointer<vtkPoints>::New();
-    auto lines = vtkSmartPointer<vtkCellArray>::New();
-    const int sides = 360;
-    lines->InsertNextCell(sides + 1);
-    for (int k = 0; k <= sides; ++k) {
-      const double a = 2 * M_PI * k / sides;
-      if (k < sides) pts->InsertNextPoint(radius * std::cos(a), radius * std::sin(a), depth + 0.01);
-      lines->InsertCellPoint(k % sides);
-    }
-    auto circle = vtkSmartPointer<vtkPolyData>::New();
-    circle->SetPoints(pts);
-    circle->SetLines(lines);
-    auto cm = vtkSmartPointer<vtkPolyDataMapper>::New();
-    cm->SetInputData(circle);
-    auto ca = vtkSmartPointer<vtkActor>::New();
-    ca->SetMapper(cm);
-    ca->GetProperty()->SetColor(0.1, 0.1, 0.1);
-    ca->GetProperty()->SetLineWidth(3);
-    ca->GetProperty()->LightingOff();
-    m.renderer->AddActor(ca);
-  }
+  m.renderer->AddActor(drum_circle_actor(radius, depth + 0.01));
   // Baffles: filled quads, updated with the angle.
   m.baffles = vtkSmartPointer<vtkPolyData>::New();
   {

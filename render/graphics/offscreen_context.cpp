@@ -1,4 +1,4 @@
-#include "offscreen/offscreen_context.h"
+#include "graphics/offscreen_context.h"
 
 #include "common/output_path.h"
 

@@ -1,4 +1,4 @@
-#include "plot/figure.h"
+#include "graphics/figure.h"
 
 #include <cmath>
 
@@ -17,7 +17,7 @@
 #include <vtkTextProperty.h>
 
 #include "common/error.h"
-#include "offscreen/offscreen_context.h"
+#include "graphics/offscreen_context.h"
 
 namespace tumble {
 
