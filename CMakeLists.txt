@@ -32,6 +32,27 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/tumble/version.h
 add_library(tumble_version INTERFACE)
 target_include_directories(tumble_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
 
+# One library per sub-folder, each exporting only its own folder: build/include/<target>/<folder>
+# is a link to the folder and the target's one include root, so that #include "log/log_reader.h"
+# resolves in a target that links tumble_log (directly or through a library it links) and in no
+# other (tests/layers/ checks it). Without SOURCES the library is header-only (INTERFACE).
+function(tumble_folder_library target folder)
+  cmake_parse_arguments(A "" "" "SOURCES;LINKS" ${ARGN})
+  get_filename_component(name ${folder} NAME)
+  set(root ${CMAKE_BINARY_DIR}/include/${target})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder} ${root}/${name} SYMBOLIC)
+  if(A_SOURCES)
+    add_library(${target} STATIC ${A_SOURCES})
+    target_include_directories(${target} PUBLIC ${root})
+    target_link_libraries(${target} PUBLIC ${A_LINKS} PRIVATE tumble_warnings)
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${root})
+    target_link_libraries(${target} INTERFACE ${A_LINKS})
+  endif()
+endfunction()
+
 add_subdirectory(sim)
 add_subdirectory(render)   # before analysis: its graphics library draws the plots too
 add_subdirectory(analysis)

@@ -21,7 +21,7 @@ extern char** environ;
 #include "common/output_path.h"
 #include "common/program.h"
 #include "common/progress_line.h"
-#include "common_parse.h"
+#include "options/common_parse.h"
 #include "log/log_reader.h"
 #include "graphics/offscreen_context.h"
 #include "populations/population_rules.h"

@@ -1,26 +1,37 @@
-# What every layer shares (header-only but for the thread team, which the core compiles).
-add_library(tumble_common INTERFACE)
-target_include_directories(tumble_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+# The simulator's layers, one library per folder (tumble_folder_library, top CMakeLists.txt), lowest
+# first. AVX2 + FMA (x86-64-v3, 2013 and later) for what runs in the time step: measured faster;
+# -fno-math-errno lets sqrt stay inline.
+set(TUMBLE_CORE_FLAGS -march=x86-64-v3 -fno-math-errno)
 
-# The case loader (lowest layer beside the log library).
-add_library(tumble_case STATIC case/case_loader.cpp case/derived.cpp case/case_report.cpp)
-target_include_directories(tumble_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tumble_case PUBLIC tomlplusplus::tomlplusplus Eigen3::Eigen tumble_version
-                      PRIVATE tumble_warnings)
+# What every layer shares: the one-line error, named tables, Vec3, the programs' main(), the
+# output rule, numbers, progress, colour maps, and the core's thread team.
+tumble_folder_library(tumble_common common SOURCES common/thread_team.cpp
+                      LINKS Eigen3::Eigen Threads::Threads tumble_version CLI11::CLI11)
+target_compile_options(tumble_common PRIVATE ${TUMBLE_CORE_FLAGS})
 
+# The log library (with the checkpoint files and XDMF): the bottom beside common, linked by sim/,
+# analysis/ and render/.
+tumble_folder_library(tumble_log log SOURCES log/h5_handle.cpp log/log_writer.cpp log/log_reader.cpp log/xdmf.cpp
+                      log/checkpoint_file.cpp LINKS tumble_common ${HDF5_C_LIBRARIES})
+target_include_directories(tumble_log PUBLIC ${HDF5_INCLUDE_DIRS})
 
-# The log library: the lowest layer, linked by sim/, analysis/ and render/.
-add_library(tumble_log STATIC log/h5_handle.cpp log/log_writer.cpp log/log_reader.cpp log/xdmf.cpp log/checkpoint_file.cpp)
-target_include_directories(tumble_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(tumble_log PUBLIC ${HDF5_C_LIBRARIES} PRIVATE tumble_warnings)
+# The case files: TOML to a validated Case, --check, derived values.
+tumble_folder_library(tumble_case case SOURCES case/case_loader.cpp case/derived.cpp case/case_report.cpp
+                      LINKS tumble_common tumble_log tomlplusplus::tomlplusplus)
 
-# The DEM core: contact laws, walls, neighbour list, heat, the time step and the run driver.
-add_library(tumble_core STATIC core/pair_tables.cpp core/simulation.cpp core/insertion.cpp core/run.cpp core/checkpoint.cpp
-            neighbor/neighbor_list.cpp common/thread_team.cpp)
-target_include_directories(tumble_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tumble_core PUBLIC tumble_case tumble_log Threads::Threads PRIVATE tumble_warnings)
-# AVX2 + FMA (x86-64-v3, 2013 and later): measured faster; -fno-math-errno lets sqrt stay inline.
-target_compile_options(tumble_core PRIVATE -march=x86-64-v3 -fno-math-errno)
+# Header-only physics: conductance laws, the drum's walls, the contact laws and evaluator.
+tumble_folder_library(tumble_heat heat LINKS tumble_case)
+tumble_folder_library(tumble_walls walls LINKS tumble_case tumble_common)
+tumble_folder_library(tumble_contact contact LINKS tumble_common tumble_heat tumble_walls)
+
+tumble_folder_library(tumble_neighbor neighbor SOURCES neighbor/neighbor_list.cpp LINKS tumble_common)
+target_compile_options(tumble_neighbor PRIVATE ${TUMBLE_CORE_FLAGS})
+
+# The DEM core: the state, the time step, insertion, the run driver, checkpoints.
+tumble_folder_library(tumble_core core SOURCES core/pair_tables.cpp core/simulation.cpp core/insertion.cpp core/run.cpp
+                      core/checkpoint.cpp
+                      LINKS tumble_case tumble_log tumble_contact tumble_heat tumble_walls tumble_neighbor tumble_common)
+target_compile_options(tumble_core PRIVATE ${TUMBLE_CORE_FLAGS})
 
 add_executable(tumble-sim main.cpp)
 target_link_libraries(tumble-sim PRIVATE tumble_core CLI11::CLI11 tumble_warnings)

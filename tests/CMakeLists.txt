@@ -2,7 +2,7 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 add_library(tumble_test_main STATIC support/catch_main.cpp)
-target_link_libraries(tumble_test_main PUBLIC Catch2::Catch2)
+target_link_libraries(tumble_test_main PUBLIC Catch2::Catch2 tumble_common)
 target_include_directories(tumble_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(tumble_test_main PUBLIC
   TUMBLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TUMBLE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
@@ -10,7 +10,7 @@ target_compile_definitions(tumble_test_main PUBLIC
 # Tier 1: unit tests (fractions of a second each).
 file(GLOB_RECURSE UNIT_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(tumble_unit_tests ${UNIT_SOURCES})
-target_link_libraries(tumble_unit_tests PRIVATE tumble_test_main tumble_case tumble_log tumble_analysis tumble_scene tumble_warnings)
+target_link_libraries(tumble_unit_tests PRIVATE tumble_test_main tumble_case tumble_log tumble_analysis tumble_scene tumble_plots tumble_warnings)
 catch_discover_tests(tumble_unit_tests TEST_PREFIX "unit: ")
 vtk_module_autoinit(TARGETS tumble_unit_tests MODULES ${VTK_LIBRARIES})
 
@@ -73,6 +73,22 @@ add_test(NAME "python: docs/examples/read_log.py matches tumble-analyze to 1e-6 
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_read_log.sh ${CMAKE_BINARY_DIR}/bin ${TUMBLE_PYTHON3} ${PROJECT_SOURCE_DIR})
 add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds were built for"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_claims.py)
+
+# The layers are real: a target sees the headers of the libraries it links and no others. Two
+# probes built on demand (serially: they share the build tree): one that includes a header of a
+# library it does not link must fail to compile for want of it, its control must build.
+add_executable(layer_probe_log_includes_case EXCLUDE_FROM_ALL layers/log_includes_case.cpp)
+target_link_libraries(layer_probe_log_includes_case PRIVATE tumble_log)
+add_executable(layer_probe_log_includes_log EXCLUDE_FROM_ALL layers/log_includes_log.cpp)
+target_link_libraries(layer_probe_log_includes_log PRIVATE tumble_log)
+add_test(NAME "layers: a target cannot include a header of a library it does not link"
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layer_probe_log_includes_case)
+set_tests_properties("layers: a target cannot include a header of a library it does not link" PROPERTIES
+                     PASS_REGULAR_EXPRESSION "case/case.h: No such file or directory" RESOURCE_LOCK build_tree)
+add_test(NAME "layers: the control probe, including a header of a linked library, builds"
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layer_probe_log_includes_log)
+set_tests_properties("layers: the control probe, including a header of a linked library, builds" PROPERTIES
+                     RESOURCE_LOCK build_tree)
 
 # Benchmarks (scripts/bench), not tests.
 add_executable(log_access_bench bench/log_access_bench.cpp)

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "common_parse.h"
+#include "options/common_parse.h"
 
 namespace tumble {
 namespace {

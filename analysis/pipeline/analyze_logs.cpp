@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "common_parse.h"
+#include "options/common_parse.h"
 #include "grid/control_volumes.h"
 #include "indices/segregation_indices.h"
 #include "log/log_reader.h"

@@ -6,7 +6,7 @@
 
 #include "common/error.h"
 #include "common/output_path.h"
-#include "common_parse.h"
+#include "options/common_parse.h"
 #include "log/log_reader.h"
 #include "populations/population_rules.h"
 #include "tumble/version.h"

@@ -10,7 +10,7 @@
 
 #include "common/error.h"
 #include "common/output_path.h"
-#include "common_parse.h"
+#include "options/common_parse.h"
 #include "log/log_reader.h"
 #include "pipeline/bead_analyses.h"
 #include "plot/bead_figures.h"

@@ -1,4 +1,4 @@
-#include "common_parse.h"
+#include "options/common_parse.h"
 
 #include <cctype>
 #include <cmath>
