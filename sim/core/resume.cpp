@@ -1,0 +1,133 @@
+// Resuming a run: the newest good checkpoint beside a log, the log cut back to the frames at or
+// before it, then the rotating, heated phase continued (core/run_phases.h).
+#include <cstdio>
+#include <filesystem>
+
+#include "case/case_loader.h"
+#include "case/derived.h"
+#include "common/error.h"
+#include "core/checkpoint.h"
+#include "core/run_phases.h"
+#include "log/checkpoint_file.h"
+#include "log/log_reader.h"
+#include "log/log_writer.h"
+
+namespace tumble {
+namespace {
+
+// Cuts a log back to its first `frames` run frames by copying them (and the settling frames) into a
+// new file that then replaces it: HDF5 cannot shrink a file, and a log whose writer was killed
+// cannot be reopened for writing in place.
+void cut_log_back(const std::string& path, std::size_t frames, const std::string& command_line) {
+  const std::string tmp = path + ".resume.tmp";
+  {
+    const LogReader old(path);
+    LogHeader h = old.header();
+    h.command_line += " ; resumed: " + command_line;
+    LogWriter w = LogWriter::create(tmp, h, true);
+    const std::size_t n = old.particle_count();
+    std::vector<float> buf;
+    std::vector<double> pos(3 * n), temp(n), vel, ang, contact_time, wall_heat;
+    std::vector<std::uint32_t> episodes;
+    auto widen = [](const std::vector<float>& f, std::vector<double>& d) { d.assign(f.begin(), f.end()); };
+    for (std::size_t k = 0; k < old.frame_count(LogGroup::settling); ++k) {
+      old.read_position(k, buf, LogGroup::settling);
+      widen(buf, pos);
+      FrameView f;
+      f.step = old.steps(LogGroup::settling)[k];
+      f.time_s = old.times(LogGroup::settling)[k];
+      f.position = pos.data();
+      w.append(LogGroup::settling, f);
+    }
+    const auto angle = old.drum_angle(), ke = old.kinetic_energy(), mt = old.mean_temperature(), res = old.energy_residual();
+    const auto contacts = old.contacts();
+    const auto heat = old.wall_heat();
+    for (std::size_t k = 0; k < frames; ++k) {
+      old.read_position(k, buf), widen(buf, pos);
+      old.read_temperature(k, buf), widen(buf, temp);
+      FrameView f;
+      f.step = old.steps()[k], f.time_s = old.times()[k], f.drum_angle_rad = angle[k];
+      f.position = pos.data(), f.temperature_k = temp.data();
+      if (old.has_velocities()) {
+        old.read_velocity(k, buf), widen(buf, vel);
+        old.read_angular_velocity(k, buf), widen(buf, ang);
+        f.velocity = vel.data(), f.angular_velocity = ang.data();
+      }
+      if (old.has_wall_exposure()) {
+        old.read_wall_contact_time(k, buf), widen(buf, contact_time);
+        old.read_wall_heat_received(k, buf), widen(buf, wall_heat);
+        old.read_wall_contact_episodes(k, episodes);
+        f.wall_contact_time = contact_time.data(), f.wall_heat_received = wall_heat.data();
+        f.wall_contact_episodes = episodes.data();
+      }
+      f.kinetic_energy_j = ke[k], f.mean_temperature_k = mt[k], f.wall_heat_j = heat[k];
+      f.contacts = contacts[k], f.energy_residual_j = res[k];
+      w.append(LogGroup::run, f);
+    }
+    w.close(false, false);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+} // namespace
+
+int resume_run(const RunOptions& o) {
+  const std::string& path = o.log_path;
+  std::string case_text;
+  std::size_t keep_frames = 0;
+  CheckpointRecords records;
+  std::string checkpoint_path;
+  {
+    const LogReader old(path);
+    const auto entries = list_checkpoints(path);
+    if (entries.empty()) {
+      const Case logged = load_case_text(old.header().case_text, path + " (its stored case)");
+      if (logged.checkpoint.interval_s == 0 && logged.checkpoint.wall_interval_s == 0)
+        throw InputError(path + ": no checkpoint beside this log: its case has checkpoint.interval_s and wall_interval_s 0; "
+                                "it cannot be resumed");
+      throw InputError(path + ": no checkpoint beside this log: the run stopped before its first one (written when "
+                              "settling ends, at t = 0); it cannot be resumed, run it again");
+    }
+    for (const auto& e : entries) {
+      if (!e.valid) {
+        std::fprintf(stderr, "tumble-sim: skipping %s\n", e.problem.c_str());
+        continue;
+      }
+      records = read_checkpoint(e.path);
+      checkpoint_path = e.path;
+      break;
+    }
+    if (checkpoint_path.empty()) throw InputError(path + ": every checkpoint beside this log is damaged; it cannot be resumed");
+    const CheckpointInfo info = checkpoint_info(records, checkpoint_path);
+    if (info.case_text != old.header().case_text)
+      throw InputError(checkpoint_path + ": this checkpoint was made by a different case than " + path + "; refusing to resume");
+    case_text = info.case_text;
+    keep_frames = info.log_frames;
+    if (keep_frames > old.frame_count())
+      throw InputError(checkpoint_path + ": the checkpoint is newer than the log's last frame; the log is damaged");
+  }
+  const Case c = load_case_text(case_text, path + " (its stored case)");
+  const CheckpointInfo info = checkpoint_info(records, checkpoint_path);
+  const double duration = o.duration_s >= 0 ? o.duration_s : info.duration_s;
+  const double dt = derive(c).time_step_s;
+  if (info.step >= total_steps_of(c, duration, dt))
+    throw InputError(path + ": the run is finished (t = " + std::to_string(info.time_s) +
+                     " s); give a longer --duration to extend it");
+  RunOptions resumed = o;
+  resumed.threads = o.threads > 0 ? o.threads : info.threads;
+  Simulation sim(c, resumed.threads);
+  {
+    const auto species = record_as<std::int32_t>(records, "species", checkpoint_path);
+    sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", checkpoint_path));
+  }
+  restore_checkpoint(sim, records, checkpoint_path);
+  sim.set_drum_speed(drum_speed_rad_s(c.drum));
+  sim.set_heat(c.heat.enabled);
+  cut_log_back(path, keep_frames, o.command_line);
+  LogWriter log = LogWriter::reopen(path);
+  std::fprintf(stderr, "tumble-sim: resuming %s from step %lld (t = %.4f s, %zu frames kept) on %d thread%s\n", path.c_str(),
+               static_cast<long long>(info.step), info.time_s, keep_frames, resumed.threads, resumed.threads == 1 ? "" : "s");
+  return tumble_and_heat(c, sim, log, resumed, duration);
+}
+
+} // namespace tumble

@@ -1,0 +1,20 @@
+#pragma once
+// The phases of a run shared by a fresh run (core/run.cpp) and a resumed one (core/resume.cpp).
+#include <cstdint>
+
+#include "case/case.h"
+#include "core/run.h"
+#include "core/simulation.h"
+#include "log/log_writer.h"
+
+namespace tumble {
+
+// The steps from t = 0 to `duration` (a whole number of frame intervals ends exactly on a frame).
+std::int64_t total_steps_of(const Case& c, double duration, double dt);
+
+// The rotating, heated phase from the simulation's current step to the duration's end: a frame
+// every frame interval, a checkpoint on the case's schedule (and on SIGINT/SIGTERM), the summary
+// line. Returns the exit status.
+int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOptions& o, double duration);
+
+} // namespace tumble
