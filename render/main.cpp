@@ -113,17 +113,9 @@ int run_program_args(const std::vector<std::string>& args, const std::string& lo
 void make_movie(const std::string& movie, const std::vector<std::size_t>& frames, const OutputPattern& pattern, int fps) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  const fs::path dir = fs::temp_directory_path(ec) / ("tumble-movie-" + std::to_string(getpid()));
-  fs::remove_all(dir, ec);
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError("--movie " + movie + ": cannot make a temporary folder (" + ec.message() + ")");
-  struct Cleanup {
-    fs::path dir;
-    ~Cleanup() {
-      std::error_code e;
-      fs::remove_all(dir, e);
-    }
-  } cleanup{dir};
+  const ScratchFolder linked(fs::temp_directory_path(ec) / ("tumble-movie-" + std::to_string(getpid())),
+                             "--movie " + movie + ": cannot make a temporary folder");
+  const fs::path& dir = linked.path();
   for (std::size_t k = 0; k < frames.size(); ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "%08zu.png", k);

@@ -98,4 +98,13 @@ std::string logged_case_value(const std::vector<std::string>& case_values, const
   return "";
 }
 
+std::vector<std::size_t> select_frames_every(const std::string& spec, std::size_t every, std::size_t frames,
+                                             const std::string& log) {
+  if (every == 0) throw InputError("--every 0: must be at least 1");
+  std::vector<std::size_t> out;
+  const auto chosen = select_frames(spec, "--frames", frames, log);
+  for (std::size_t k = 0; k < chosen.size(); k += every) out.push_back(chosen[k]);
+  return out;
+}
+
 } // namespace tumble

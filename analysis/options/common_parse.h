@@ -21,5 +21,8 @@ std::string logged_case_value(const std::vector<std::string>& case_values, const
 // left out) among `frames`; InputError naming `option` (e.g. "--frames") and the log otherwise.
 std::vector<std::size_t> select_frames(const std::string& spec, const std::string& option, std::size_t frames,
                                        const std::string& log);
+// The same, then every `every`th of them (--frames with --every); every 0 is an InputError.
+std::vector<std::size_t> select_frames_every(const std::string& spec, std::size_t every, std::size_t frames,
+                                             const std::string& log);
 
 } // namespace tumble

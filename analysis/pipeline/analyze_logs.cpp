@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/output_path.h"
 #include "options/common_parse.h"
 #include "grid/control_volumes.h"
 #include "indices/segregation_indices.h"
@@ -22,14 +23,6 @@
 
 namespace tumble {
 namespace {
-
-std::vector<std::size_t> choose_frames(const std::string& spec, std::size_t every, std::size_t frames, const std::string& log) {
-  if (every == 0) throw InputError("--every 0: must be at least 1");
-  std::vector<std::size_t> out;
-  const auto chosen = select_frames(spec, "--frames", frames, log);
-  for (std::size_t k = 0; k < chosen.size(); k += every) out.push_back(chosen[k]);
-  return out;
-}
 
 // Reads the chosen frames' positions and temperatures one ahead, in a thread of its own. Errors
 // in the reader thread are handed over and rethrown by next().
@@ -98,7 +91,7 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
   std::size_t total = 0, done = 0;
   for (const auto& path : logs) { // check every log and option before the long work
     LogReader r(path);
-    auto frames = choose_frames(o.frames, o.every, r.frame_count(), path);
+    auto frames = select_frames_every(o.frames, o.every, r.frame_count(), path);
     total += frames.size();
     plans.push_back({std::move(r), std::move(frames)});
   }
@@ -228,24 +221,9 @@ void write_csv(std::ostream& out, const std::vector<LogAnalysis>& results, const
   }
 }
 
-// A file is written beside its target and renamed over it, so a failure leaves no half-CSV (and
-// removes the temporary).
+// A file is written beside its target and renamed over it, so a failure leaves no half-CSV.
 void write_csv(const std::string& path, const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
-  const std::string tmp = path + ".tmp";
-  try {
-    {
-      std::ofstream out(tmp);
-      if (!out) throw InputError(path + ": cannot write the CSV file");
-      write_csv(out, results, o);
-      out.flush();
-      if (!out) throw InputError(path + ": cannot write the CSV file (disk full?)");
-    }
-    std::filesystem::rename(tmp, path);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
-  }
+  write_text_file(path, "CSV", [&](std::ostream& out) { write_csv(out, results, o); });
 }
 
 } // namespace tumble

@@ -14,27 +14,6 @@
 namespace tumble {
 namespace {
 
-std::vector<std::size_t> chosen_frames(const AnalysisOptions& o, const LogReader& log) {
-  if (o.every == 0) throw InputError("--every 0: must be at least 1");
-  std::vector<std::size_t> out;
-  const auto all = select_frames(o.frames, "--frames", log.frame_count(), log.path());
-  for (std::size_t k = 0; k < all.size(); k += o.every) out.push_back(all[k]);
-  return out;
-}
-
-// Writes a whole text file through `body`, or nothing (the temporary is removed on failure).
-template <class Body> void write_text_file(const std::string& path, const char* what, Body body) {
-  AtomicOutput file(path);
-  {
-    std::ofstream out(file.temp_path());
-    if (!out) throw InputError(write_failure(path, std::string("cannot open the ") + what));
-    body(out);
-    out.flush();
-    if (!out) throw InputError(write_failure(path, std::string("writing the ") + what));
-  }
-  file.commit();
-}
-
 void header_comments(std::ostream& out, const BeadAnalyses& a) {
   out << "# tumble-analyze " << version_string << "\n# log " << a.log << "\n";
   for (std::size_t p = 0; p < a.population_names.size(); ++p)
@@ -62,7 +41,7 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
     a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
     a.members.push_back(p.member);
   }
-  const auto frames = chosen_frames(o, log);
+  const auto frames = select_frames_every(o.frames, o.every, log.frame_count(), log.path());
   if (req.bead_stats && !log.has_wall_exposure())
     throw InputError("--bead-stats: " + path + " has no wall exposure (a log of format 1.0, written before tumble logged it); "
                      "rerun its case");

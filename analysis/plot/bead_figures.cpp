@@ -221,28 +221,8 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
   renderer->AddActor(actor);
 
   // The drum's outline; its baffles too when the cells turn with it (fixed in that frame).
-  renderer->AddActor(drum_circle_actor(radius, 0.001));
-  if (m.grid.drum_frame() && m.drum.baffle_count > 0) {
-    auto baffle_points = vtkSmartPointer<vtkPoints>::New();
-    auto lines = vtkSmartPointer<vtkCellArray>::New();
-    for (int k = 0; k < m.drum.baffle_count; ++k) {
-      const double t = 2 * M_PI * k / m.drum.baffle_count, inner = radius - m.drum.baffle_height_m;
-      const vtkIdType seg[2] = {baffle_points->InsertNextPoint(radius * std::cos(t), radius * std::sin(t), 0.001),
-                                baffle_points->InsertNextPoint(inner * std::cos(t), inner * std::sin(t), 0.001)};
-      lines->InsertNextCell(2, seg);
-    }
-    auto baffles = vtkSmartPointer<vtkPolyData>::New();
-    baffles->SetPoints(baffle_points);
-    baffles->SetLines(lines);
-    auto bm = vtkSmartPointer<vtkPolyDataMapper>::New();
-    bm->SetInputData(baffles);
-    auto ba = vtkSmartPointer<vtkActor>::New();
-    ba->SetMapper(bm);
-    ba->GetProperty()->SetColor(0.1, 0.1, 0.1);
-    ba->GetProperty()->SetLineWidth(3);
-    ba->GetProperty()->LightingOff();
-    renderer->AddActor(ba);
-  }
+  const bool baffles = m.grid.drum_frame();
+  renderer->AddActor(drum_circle_actor(radius, 0.001, 3, baffles ? m.drum.baffle_count : 0, m.drum.baffle_height_m));
 
   auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
   bar->SetLookupTable(lut);

@@ -95,17 +95,9 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
                          const ReportInputs& inputs) {
   const auto paths = report_paths(dir);
   // Figures are drawn into a scratch folder inside DIR and embedded; the folder goes afterwards.
-  const fs::path scratch = fs::path(dir) / (".report-figures-" + std::to_string(::getpid()));
-  std::error_code ec;
-  fs::create_directories(scratch, ec);
-  if (ec) throw InputError("--report " + dir + ": cannot write into it (" + ec.message() + ")");
-  struct Cleanup {
-    fs::path p;
-    ~Cleanup() {
-      std::error_code e;
-      fs::remove_all(p, e);
-    }
-  } cleanup{scratch};
+  const ScratchFolder figures(fs::path(dir) / (".report-figures-" + std::to_string(::getpid())),
+                              "--report " + dir + ": cannot write into it");
+  const fs::path& scratch = figures.path();
 
   std::ostringstream h;
   std::vector<std::string> names;
@@ -213,14 +205,7 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
   h << "</body></html>\n";
 
   write_csv(paths[1], results, o);
-  AtomicOutput page(paths[0]);
-  {
-    std::ofstream out(page.temp_path());
-    out << h.str();
-    out.flush();
-    if (!out) throw InputError(write_failure(paths[0], "the report page"));
-  }
-  page.commit();
+  write_text_file(paths[0], "report page", [&](std::ostream& out) { out << h.str(); });
   return paths[0];
 }
 

@@ -11,7 +11,8 @@
 
 namespace tumble {
 
-vtkSmartPointer<vtkActor> drum_circle_actor(double radius, double z, double line_width) {
+vtkSmartPointer<vtkActor> drum_circle_actor(double radius, double z, double line_width, int baffle_count,
+                                            double baffle_height) {
   auto pts = vtkSmartPointer<vtkPoints>::New();
   auto lines = vtkSmartPointer<vtkCellArray>::New();
   const int sides = 360;
@@ -20,6 +21,12 @@ vtkSmartPointer<vtkActor> drum_circle_actor(double radius, double z, double line
     const double a = 2 * M_PI * k / sides;
     if (k < sides) pts->InsertNextPoint(radius * std::cos(a), radius * std::sin(a), z);
     lines->InsertCellPoint(k % sides);
+  }
+  for (int k = 0; k < baffle_count; ++k) {
+    const double t = 2 * M_PI * k / baffle_count, inner = radius - baffle_height;
+    const vtkIdType segment[2] = {pts->InsertNextPoint(radius * std::cos(t), radius * std::sin(t), z),
+                                  pts->InsertNextPoint(inner * std::cos(t), inner * std::sin(t), z)};
+    lines->InsertNextCell(2, segment);
   }
   auto circle = vtkSmartPointer<vtkPolyData>::New();
   circle->SetPoints(pts);

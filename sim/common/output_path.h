@@ -7,6 +7,7 @@
 //   - a whole file is written to a temporary beside its target and renamed over it, and the
 //     temporary is removed on every failure path (AtomicOutput); standard output is a stream.
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -82,5 +83,41 @@ private:
   std::string path_, temp_;
   bool committed_ = false;
 };
+
+// A working folder, made (empty) now and removed with all it holds when this goes out of scope;
+// `failure` starts the error's line when it cannot be made.
+class ScratchFolder {
+public:
+  ScratchFolder(std::filesystem::path path, const std::string& failure) : path_(std::move(path)) {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+    std::filesystem::create_directories(path_, ec);
+    if (ec) throw InputError(failure + " (" + ec.message() + ")");
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  ~ScratchFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+private:
+  std::filesystem::path path_;
+};
+
+// A whole text file written through body(std::ostream&) by AtomicOutput: nothing is left behind
+// on any failure, and the error names the disk when it is full. `what` says what the file is.
+template <class Body> void write_text_file(const std::string& path, const std::string& what, Body body) {
+  AtomicOutput file(path);
+  {
+    std::ofstream out(file.temp_path());
+    if (!out) throw InputError(write_failure(path, "cannot open the " + what));
+    body(out);
+    out.flush();
+    if (!out) throw InputError(write_failure(path, "writing the " + what));
+  }
+  file.commit();
+}
 
 } // namespace tumble

@@ -2,6 +2,10 @@
 // number of row blocks taken by whichever thread is free; each block adds into its own rows and
 // its own window for later beads, summed in block order, so a given seed gives bitwise identical
 // runs on any number of threads.
+// This file is long (about 400 lines) because the time step's phases share the state and the
+// thread team: the kick and drift with the skin check, the neighbour refresh and re-sort, the
+// contact loop with its block reduction (and the beads' wall exposure), and the observables; the
+// per-contact physics is elsewhere (contact/contact_evaluator.h), each formula in its function.
 #include "core/simulation.h"
 
 #include <algorithm>
