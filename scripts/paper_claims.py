@@ -112,11 +112,12 @@ def main():
     f6 = float(np.mean((gap > 0)[late])) if late.any() else 0.0
     # The gap grows: its least-squares trend over t >= initial is positive (noise of single frames
     # aside), by more than 10 % of its mean over the span.
+    gap_start = float(gap[late][0]) if late.any() else float(gap[0])
     slope = float(np.polyfit(t[late], gap[late], 1)[0]) if late.sum() > 2 else 0.0
     grows = slope * span > 0.1 * abs(float(np.mean(gap[late]))) if late.any() else False
     claim(6, "The bi-size bed's mean temperature rises fastest, and the gap grows with time", f6 if grows else 0.0,
           f"Bi-size mean temperature above both others in {100 * f6:.0f} % of the frames with t ≥ {a.initial:g} s; the gap to "
-          f"the next bed is {gap[late][0] * 1e3:.1f} mK at {a.initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.1f} s, its trend "
+          f"the next bed is {gap_start * 1e3:.1f} mK at {a.initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.1f} s, its trend "
           f"{slope * 1e3:+.2f} mK/s ({'growing' if grows else 'not growing'}: growing when the trend over the span exceeds "
           f"10 % of the mean gap).")
     print("\n".join(out))

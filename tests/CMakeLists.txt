@@ -74,6 +74,12 @@ add_test(NAME "python: docs/examples/read_log.py matches tumble-analyze to 1e-6 
 add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds were built for"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_claims.py)
 
+# scripts/reproduce cannot rot: its whole pipeline (three tiny beds, the sensitivity variants, the
+# analyses, the claims and the sensitivity tables, then a rerun that resumes nothing) on the built
+# programs. About 45 s on one core.
+add_test(NAME "scripts: reproduce --quick --sensitivity runs, analyses and resumes the tiny beds"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_reproduce_quick.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+
 # The layers are real: a target sees the headers of the libraries it links and no others. Two
 # probes built on demand (serially: they share the build tree): one that includes a header of a
 # library it does not link must fail to compile for want of it, its control must build.

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# scripts/reproduce --quick --sensitivity end to end on the built programs: the three tiny beds and
+# the four sensitivity variants run, the results (tables, figures, images, claims, sensitivity
+# tables) are written, and a second invocation resumes nothing that has reached its time.
+#   usage: run_reproduce_quick.sh BIN SOURCE
+set -euo pipefail
+BIN=$1 SRC=$2
+W=$(mktemp -d)
+trap 'rm -rf "$W"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+"$SRC/scripts/reproduce" --quick --sensitivity --bin "$BIN" --threads 1 --runs "$W/runs" --results "$W/results" > "$W/first.txt" 2>&1 \
+  || { tail -n 20 "$W/first.txt"; fail "the first invocation failed"; }
+R="$W/results"
+for bed in mono bi-density bi-size; do
+  for f in "$bed-indices.csv" "$bed-indices.png" "$bed-populations.png" "$bed-temperatures.png" "$bed-exposure.csv" \
+           "$bed-map.csv" "$bed-radial.csv" "$bed-species-t0.png" "$bed-temperature-t0.png" "$bed-info.txt"; do
+    [ -s "$R/$f" ] || fail "no $f"
+  done
+done
+for f in beds-indices.png beds-populations.png beds-temperatures.png claims.md sensitivity.md; do [ -s "$R/$f" ] || fail "no $f"; done
+[ "$(grep -c '^[1-6]\. \*\*' "$R/claims.md")" = 6 ] || fail "claims.md does not give six claims"
+grep -q 'every claim is inconclusive' "$R/claims.md" || fail "a 0.3 s run must leave every claim inconclusive"
+for v in mono-edem mono-liggghts mono-softened bi-density-baffle1mm; do
+  grep -q "^| $v |" "$R/sensitivity.md" || fail "sensitivity.md has no row for $v"
+done
+[ "$(grep -c '^| bi-\(density\|size\) | `c' "$R/sensitivity.md")" = 6 ] || fail "sensitivity.md needs three grids for each bi-bed"
+# The heat is passive (the mechanics do not depend on it) and at 0.3 s nearly all of it came from
+# the walls, whose conductance the correction scales by c = (E*_sim / E*_real)^(1/3) = 0.113 for CA
+# (G 1 MPa simulated, 0.7 GPa real, nu 0.4) against steel: the mean rise must scale by about c.
+ratio=$(sed -n 's/^| mono-softened |.*| \([0-9.]*\), [0-9.]* |$/\1/p' "$R/sensitivity.md")
+awk -v r="$ratio" 'BEGIN { exit !(r > 0.09 && r < 0.14) }' || fail "softened-modulus rise ratio $ratio, expected about 0.113"
+[ "$(wc -l < "$W/runs/runs.txt")" = 7 ] || fail "runs.txt should list 7 runs"
+"$SRC/scripts/reproduce" --quick --sensitivity --bin "$BIN" --threads 1 --runs "$W/runs" --results "$W/results" > "$W/second.txt" 2>&1 \
+  || { tail -n 20 "$W/second.txt"; fail "the second invocation failed"; }
+[ "$(grep -c 'has reached t = .* already' "$W/second.txt")" = 7 ] || fail "the second invocation should run nothing"
+[ "$(wc -l < "$W/runs/runs.txt")" = 7 ] || fail "the second invocation ran something"
+# Bad input is one line and exit 2.
+if "$SRC/scripts/reproduce" --beds mono,nope --bin "$BIN" > "$W/bad.txt" 2>&1; then fail "--beds nope accepted"; fi
+grep -q "no case cases/nope.toml" "$W/bad.txt" || fail "--beds nope: $(cat "$W/bad.txt")"
+echo "reproduce --quick --sensitivity: all outputs present; rerun resumed nothing"
