@@ -128,13 +128,14 @@ public:
     if (!line_.due()) return;
     const double elapsed = seconds_since(start_);
     const double rate = static_cast<double>(steps - steps0_) / std::max(elapsed, 1e-9);
-    const double left = done > 0 ? elapsed * (total_ - done) / done : 0;
+    // Time left at the rate since this process started (a resumed run began at done0_, not 0).
+    const double left = done > done0_ ? elapsed * (total_ - done) / (done - done0_) : 0;
     char buf[160];
     std::snprintf(buf, sizeof buf, "%s t = %.3f s (%.1f %%), %.0f steps/s, %.0f s left", phase_, done,
                   100 * done / std::max(total_, 1e-30), rate, left);
     line_.show(buf);
   }
-  void start(std::int64_t steps) { steps0_ = steps, start_ = Clock::now(); }
+  void start(std::int64_t steps, double done) { steps0_ = steps, done0_ = done, start_ = Clock::now(); }
   void finish() { line_.finish(); }
 
 private:
@@ -142,6 +143,7 @@ private:
   const char* phase_;
   double total_;
   std::int64_t steps0_ = 0;
+  double done0_ = 0;
   Clock::time_point start_ = Clock::now();
 };
 
@@ -184,7 +186,7 @@ int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOpt
   const std::uint64_t solo_steps_before = sim.solo_steps();
   FrameBuffers frame_buffers;
   Progress progress(o.quiet, "tumbling", duration);
-  progress.start(first_step);
+  progress.start(first_step, sim.time());
   double worst_residual = 0;
   stop_signal = 0;
   std::signal(SIGINT, on_stop_signal);
@@ -255,7 +257,7 @@ int run_case(const Case& c, const RunOptions& o) {
     const auto settle_frame_steps = std::max<std::int64_t>(1, std::llround(c.settling.frame_interval_s / dt));
     const double threshold = c.settling.kinetic_energy_per_bead_j * static_cast<double>(sim.particles().size());
     Progress progress(o.quiet, "settling", c.settling.max_time_s);
-    progress.start(0);
+    progress.start(0, 0.0);
     log.append(LogGroup::settling, frame_of(sim, 0.0, false, frame_buffers));
     while (true) {
       sim.step();
