@@ -298,243 +298,267 @@ std::size_t material_index(const std::vector<Material>& materials, const std::st
   r.fail(key, "unknown material '" + name + "' (defined: " + known + ")");
 }
 
-Case parse_case(toml::table& root, const std::string& file) {
-  Case c;
-  c.source_path = file;
-  TableReader top(root, "", file);
+// [case]: name, seed, gravity.
+void read_case_section(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  TableReader r(top.table("case"), "case", file);
+  c.name = r.string("name");
+  const std::int64_t seed = r.integer_or("seed", 1);
+  if (seed < 0) r.fail("seed", "must not be negative");
+  c.seed = static_cast<std::uint64_t>(seed);
+  c.gravity_m_s2 = r.at_most("gravity_m_s2", r.non_negative("gravity_m_s2", r.number_or("gravity_m_s2", 9.81)), 1000, "m/s2");
+  r.finish();
+}
 
-  {
-    TableReader r(top.table("case"), "case", file);
-    c.name = r.string("name");
-    const std::int64_t seed = r.integer_or("seed", 1);
-    if (seed < 0) r.fail("seed", "must not be negative");
-    c.seed = static_cast<std::uint64_t>(seed);
-    c.gravity_m_s2 = r.at_most("gravity_m_s2", r.non_negative("gravity_m_s2", r.number_or("gravity_m_s2", 9.81)), 1000, "m/s2");
-    r.finish();
-  }
-  {
-    TableReader r(top.table("time"), "time", file);
-    c.time.rayleigh_fraction =
-        r.in_half_open_range("rayleigh_fraction", r.number_or("rayleigh_fraction", 0.4), 0, 1);
-    c.time.duration_s = r.at_most("duration_s", r.non_negative("duration_s", r.number("duration_s")), max_time_s, "s");
-    c.time.frame_interval_s =
-        r.at_most("frame_interval_s", r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1)), max_time_s, "s");
-    r.finish();
-  }
-  {
-    static const toml::table empty;
-    const toml::table* t = top.optional_table("settling");
-    TableReader r(t ? *t : empty, "settling", file);
-    c.settling.max_time_s = r.at_most("max_time_s", r.positive("max_time_s", r.number_or("max_time_s", 3.0)), max_time_s, "s");
-    c.settling.kinetic_energy_per_bead_j =
-        r.positive("kinetic_energy_per_bead_j", r.number_or("kinetic_energy_per_bead_j", 1e-9));
-    c.settling.frame_interval_s =
-        r.at_most("frame_interval_s", r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1)), max_time_s, "s");
-    r.finish();
-  }
+// [time]: the time step as a fraction of the Rayleigh time, the duration, the frame interval.
+void read_time(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  TableReader r(top.table("time"), "time", file);
+  c.time.rayleigh_fraction =
+      r.in_half_open_range("rayleigh_fraction", r.number_or("rayleigh_fraction", 0.4), 0, 1);
+  c.time.duration_s = r.at_most("duration_s", r.non_negative("duration_s", r.number("duration_s")), max_time_s, "s");
+  c.time.frame_interval_s =
+      r.at_most("frame_interval_s", r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1)), max_time_s, "s");
+  r.finish();
+}
 
-  // Materials first: everything else refers to them by name.
-  {
-    const toml::table& mats = top.table("materials");
-    for (const auto& [k, v] : mats) {
-      const std::string name(k.str());
-      const std::string path = "materials." + name;
-      if (!v.is_table()) throw InputError(file + ": " + path + ": expected a table");
-      TableReader r(*v.as_table(), path, file);
-      Material m;
-      m.name = name;
-      m.density_kg_m3 = r.at_most("density_kg_m3", r.positive("density_kg_m3", r.number("density_kg_m3")), 1e5, "kg/m3");
-      m.poisson_ratio = r.in_open_range("poisson_ratio", r.number("poisson_ratio"), 0, 0.5);
-      m.shear_modulus_pa = r.at_most("shear_modulus_pa", r.positive("shear_modulus_pa", r.number("shear_modulus_pa")), 1e13, "Pa");
-      m.youngs_modulus_pa = 2 * m.shear_modulus_pa * (1 + m.poisson_ratio);
-      m.real_shear_modulus_pa = std::numeric_limits<double>::quiet_NaN(); // resolved in the cross-checks
-      if (auto g = r.optional_number("real_shear_modulus_pa"))
-        m.real_shear_modulus_pa = r.at_most("real_shear_modulus_pa", r.positive("real_shear_modulus_pa", *g), 1e13, "Pa");
-      m.thermal_conductivity_w_mk =
-          r.positive("thermal_conductivity_w_mk", r.number("thermal_conductivity_w_mk"));
-      m.heat_capacity_j_kgk = std::numeric_limits<double>::quiet_NaN();
-      if (auto cp = r.optional_number("heat_capacity_j_kgk"))
-        m.heat_capacity_j_kgk = r.positive("heat_capacity_j_kgk", *cp);
-      m.rolling_friction = r.non_negative("rolling_friction", r.number("rolling_friction"));
-      m.restitution = r.in_half_open_range("restitution", r.number("restitution"), 0, 1);
-      r.finish();
-      c.materials.push_back(m);
+// [settling] (optional): how long the still drum may settle the inserted beads, and when they are settled.
+void read_settling(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  static const toml::table empty;
+  const toml::table* t = top.optional_table("settling");
+  TableReader r(t ? *t : empty, "settling", file);
+  c.settling.max_time_s = r.at_most("max_time_s", r.positive("max_time_s", r.number_or("max_time_s", 3.0)), max_time_s, "s");
+  c.settling.kinetic_energy_per_bead_j =
+      r.positive("kinetic_energy_per_bead_j", r.number_or("kinetic_energy_per_bead_j", 1e-9));
+  c.settling.frame_interval_s =
+      r.at_most("frame_interval_s", r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1)), max_time_s, "s");
+  r.finish();
+}
+
+// [materials.NAME]: Table 2 per material (E derived from G and nu, as EDEM takes them). First:
+// every other section refers to materials by name.
+void read_materials(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  const toml::table& mats = top.table("materials");
+  for (const auto& [k, v] : mats) {
+    const std::string name(k.str());
+    const std::string path = "materials." + name;
+    if (!v.is_table()) throw InputError(file + ": " + path + ": expected a table");
+    TableReader r(*v.as_table(), path, file);
+    Material m;
+    m.name = name;
+    m.density_kg_m3 = r.at_most("density_kg_m3", r.positive("density_kg_m3", r.number("density_kg_m3")), 1e5, "kg/m3");
+    m.poisson_ratio = r.in_open_range("poisson_ratio", r.number("poisson_ratio"), 0, 0.5);
+    m.shear_modulus_pa = r.at_most("shear_modulus_pa", r.positive("shear_modulus_pa", r.number("shear_modulus_pa")), 1e13, "Pa");
+    m.youngs_modulus_pa = 2 * m.shear_modulus_pa * (1 + m.poisson_ratio);
+    m.real_shear_modulus_pa = std::numeric_limits<double>::quiet_NaN(); // resolved in the cross-checks
+    if (auto g = r.optional_number("real_shear_modulus_pa"))
+      m.real_shear_modulus_pa = r.at_most("real_shear_modulus_pa", r.positive("real_shear_modulus_pa", *g), 1e13, "Pa");
+    m.thermal_conductivity_w_mk =
+        r.positive("thermal_conductivity_w_mk", r.number("thermal_conductivity_w_mk"));
+    m.heat_capacity_j_kgk = std::numeric_limits<double>::quiet_NaN();
+    if (auto cp = r.optional_number("heat_capacity_j_kgk"))
+      m.heat_capacity_j_kgk = r.positive("heat_capacity_j_kgk", *cp);
+    m.rolling_friction = r.non_negative("rolling_friction", r.number("rolling_friction"));
+    m.restitution = r.in_half_open_range("restitution", r.number("restitution"), 0, 1);
+    r.finish();
+    c.materials.push_back(m);
+  }
+  if (c.materials.empty()) top.fail("materials", "no material defined");
+}
+
+// [[populations]]: Table 1, each a name, a material, a diameter and a count.
+void read_populations(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  const toml::array& pops = top.array("populations");
+  if (pops.empty()) top.fail("populations", "no population defined");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < pops.size(); ++i) {
+    const std::string path = "populations[" + std::to_string(i) + "]";
+    if (!pops[i].is_table()) throw InputError(file + ": " + path + ": expected a table");
+    TableReader r(*pops[i].as_table(), path, file);
+    Population p;
+    p.name = r.string("name");
+    if (p.name.empty()) r.fail("name", "must not be empty");
+    if (!names.insert(p.name).second) r.fail("name", "duplicate population '" + p.name + "'");
+    p.material = material_index(c.materials, r.string("material"), r, "material");
+    p.diameter_m = r.positive("diameter_m", r.number("diameter_m"));
+    const std::int64_t count = r.integer("count");
+    if (count < 1 || count > 100'000'000) r.fail("count", "must be in 1..1e8 (got " + std::to_string(count) + ")");
+    p.count = static_cast<std::size_t>(count);
+    r.finish();
+    c.populations.push_back(p);
+  }
+}
+
+// [drum]: the drum's size, speed and baffles (design.md, Drum).
+void read_drum(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  TableReader r(top.table("drum"), "drum", file);
+  Drum& d = c.drum;
+  d.inner_diameter_m = r.at_most("inner_diameter_m", r.positive("inner_diameter_m", r.number("inner_diameter_m")), 100, "m");
+  d.depth_m = r.at_most("depth_m", r.positive("depth_m", r.number("depth_m")), 100, "m");
+  d.speed_rpm = r.at_most("speed_rpm", r.non_negative("speed_rpm", r.number("speed_rpm")), 1e4, "rpm");
+  const std::int64_t baffles = r.integer("baffle_count");
+  if (baffles < 0 || baffles > max_baffles) r.fail("baffle_count", "must be in 0.." + std::to_string(max_baffles));
+  d.baffle_count = static_cast<int>(baffles);
+  d.baffle_height_m = r.non_negative("baffle_height_m", r.number_or("baffle_height_m", 0.0));
+  d.baffle_thickness_m =
+      r.non_negative("baffle_thickness_m", r.number_or("baffle_thickness_m", 0.002));
+  if (d.baffle_count > 0) {
+    r.positive("baffle_height_m", d.baffle_height_m);
+    r.positive("baffle_thickness_m", d.baffle_thickness_m);
+    if (d.baffle_height_m >= d.inner_diameter_m / 2)
+      r.fail("baffle_height_m", "must be smaller than the drum radius");
+  }
+  d.bulk_packing_fraction = r.in_half_open_range(
+      "bulk_packing_fraction", r.number_or("bulk_packing_fraction", 0.6), 0, 0.74);
+  r.finish();
+}
+
+// [walls.PART]: each wall part's material and thermal condition (fixed temperature or adiabatic).
+void read_walls(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  TableReader walls(top.table("walls"), "walls", file);
+  for (const auto& part : wall_parts) {
+    const std::string path = "walls." + std::string(part.name);
+    if (part.value == WallPart::baffles && c.drum.baffle_count == 0 &&
+        !walls.find(part.name)) {
+      c.drum.walls[static_cast<std::size_t>(part.value)] = {0, WallThermal::adiabatic, 0};
+      continue;
     }
-    if (c.materials.empty()) top.fail("materials", "no material defined");
-  }
-
-  {
-    const toml::array& pops = top.array("populations");
-    if (pops.empty()) top.fail("populations", "no population defined");
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < pops.size(); ++i) {
-      const std::string path = "populations[" + std::to_string(i) + "]";
-      if (!pops[i].is_table()) throw InputError(file + ": " + path + ": expected a table");
-      TableReader r(*pops[i].as_table(), path, file);
-      Population p;
-      p.name = r.string("name");
-      if (p.name.empty()) r.fail("name", "must not be empty");
-      if (!names.insert(p.name).second) r.fail("name", "duplicate population '" + p.name + "'");
-      p.material = material_index(c.materials, r.string("material"), r, "material");
-      p.diameter_m = r.positive("diameter_m", r.number("diameter_m"));
-      const std::int64_t count = r.integer("count");
-      if (count < 1 || count > 100'000'000) r.fail("count", "must be in 1..1e8 (got " + std::to_string(count) + ")");
-      p.count = static_cast<std::size_t>(count);
-      r.finish();
-      c.populations.push_back(p);
+    TableReader r(walls.table(part.name), path, file);
+    WallSpec w;
+    w.material = material_index(c.materials, r.string("material"), r, "material");
+    w.thermal = r.model("thermal", wall_thermal_modes);
+    const auto t = r.optional_number("temperature_c");
+    if (w.thermal == WallThermal::fixed) {
+      if (!t) r.fail("temperature_c", "missing key (needed for a fixed-temperature wall)");
+      w.temperature_k = r.celsius("temperature_c", *t);
+    } else {
+      if (t) r.fail("temperature_c", "given for an adiabatic wall");
+      w.temperature_k = std::numeric_limits<double>::quiet_NaN();
     }
-  }
-
-  {
-    TableReader r(top.table("drum"), "drum", file);
-    Drum& d = c.drum;
-    d.inner_diameter_m = r.at_most("inner_diameter_m", r.positive("inner_diameter_m", r.number("inner_diameter_m")), 100, "m");
-    d.depth_m = r.at_most("depth_m", r.positive("depth_m", r.number("depth_m")), 100, "m");
-    d.speed_rpm = r.at_most("speed_rpm", r.non_negative("speed_rpm", r.number("speed_rpm")), 1e4, "rpm");
-    const std::int64_t baffles = r.integer("baffle_count");
-    if (baffles < 0 || baffles > max_baffles) r.fail("baffle_count", "must be in 0.." + std::to_string(max_baffles));
-    d.baffle_count = static_cast<int>(baffles);
-    d.baffle_height_m = r.non_negative("baffle_height_m", r.number_or("baffle_height_m", 0.0));
-    d.baffle_thickness_m =
-        r.non_negative("baffle_thickness_m", r.number_or("baffle_thickness_m", 0.002));
-    if (d.baffle_count > 0) {
-      r.positive("baffle_height_m", d.baffle_height_m);
-      r.positive("baffle_thickness_m", d.baffle_thickness_m);
-      if (d.baffle_height_m >= d.inner_diameter_m / 2)
-        r.fail("baffle_height_m", "must be smaller than the drum radius");
-    }
-    d.bulk_packing_fraction = r.in_half_open_range(
-        "bulk_packing_fraction", r.number_or("bulk_packing_fraction", 0.6), 0, 0.74);
     r.finish();
+    c.drum.walls[static_cast<std::size_t>(part.value)] = w;
   }
+  walls.finish();
+}
 
-  {
-    TableReader walls(top.table("walls"), "walls", file);
-    for (const auto& part : wall_parts) {
-      const std::string path = "walls." + std::string(part.name);
-      if (part.value == WallPart::baffles && c.drum.baffle_count == 0 &&
-          !walls.find(part.name)) {
-        c.drum.walls[static_cast<std::size_t>(part.value)] = {0, WallThermal::adiabatic, 0};
-        continue;
-      }
-      TableReader r(walls.table(part.name), path, file);
-      WallSpec w;
-      w.material = material_index(c.materials, r.string("material"), r, "material");
-      w.thermal = r.model("thermal", wall_thermal_modes);
-      const auto t = r.optional_number("temperature_c");
-      if (w.thermal == WallThermal::fixed) {
-        if (!t) r.fail("temperature_c", "missing key (needed for a fixed-temperature wall)");
-        w.temperature_k = r.celsius("temperature_c", *t);
-      } else {
-        if (t) r.fail("temperature_c", "given for an adiabatic wall");
-        w.temperature_k = std::numeric_limits<double>::quiet_NaN();
-      }
-      r.finish();
-      c.drum.walls[static_cast<std::size_t>(part.value)] = w;
-    }
-    walls.finish();
-  }
+// [heat]: the conductance law, the initial temperature, the softened-modulus correction.
+void read_heat(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  TableReader r(top.table("heat"), "heat", file);
+  c.heat.enabled = r.boolean_or("enabled", true);
+  c.heat.conductance_model =
+      r.model("conductance_model", conductance_models, std::optional{ConductanceModel::paper});
+  c.heat.initial_temperature_k = r.celsius("initial_temperature_c", r.number("initial_temperature_c"));
+  c.heat.softened_modulus_correction = r.boolean_or("softened_modulus_correction", false);
+  r.finish();
+}
 
-  {
-    TableReader r(top.table("heat"), "heat", file);
-    c.heat.enabled = r.boolean_or("enabled", true);
-    c.heat.conductance_model =
-        r.model("conductance_model", conductance_models, std::optional{ConductanceModel::paper});
-    c.heat.initial_temperature_k = r.celsius("initial_temperature_c", r.number("initial_temperature_c"));
-    c.heat.softened_modulus_correction = r.boolean_or("softened_modulus_correction", false);
-    r.finish();
-  }
-  {
-    static const toml::table empty;
-    const toml::table* t = top.optional_table("contact");
-    TableReader r(t ? *t : empty, "contact", file);
-    c.contact.clip_attractive_normal_force = r.boolean_or("clip_attractive_normal_force", false);
-    double min_d = std::numeric_limits<double>::max();
-    for (const auto& p : c.populations) min_d = std::min(min_d, p.diameter_m);
-    c.contact.neighbor_skin_m =
-        r.positive("neighbor_skin_m", r.number_or("neighbor_skin_m", 0.2 * min_d));
-    c.contact.sort_interval_steps = r.integer_or("sort_interval_steps", 1000);
-    if (c.contact.sort_interval_steps < 0 || c.contact.sort_interval_steps > 1000000000)
-      r.fail("sort_interval_steps", "must be between 0 (never) and 1e9 steps");
-    r.finish();
-  }
-  {
-    static const toml::table empty;
-    const toml::table* t = top.optional_table("log");
-    TableReader r(t ? *t : empty, "log", file);
-    c.log.mode = r.model("mode", log_modes, std::optional{LogMode::quantized});
-    c.log.position_precision_m = r.positive("position_precision_m", r.number_or("position_precision_m", 1e-6));
-    c.log.temperature_precision_k =
-        r.positive("temperature_precision_k", r.number_or("temperature_precision_k", 1e-3));
-    for (auto [key, v] : {std::pair{"position_precision_m", c.log.position_precision_m},
-                          std::pair{"temperature_precision_k", c.log.temperature_precision_k}})
-      if (!is_power_of_ten(v) || v < 1e-9 || v > 1e-1)
-        r.fail(key, "must be a power of ten between 1e-9 and 0.1 (got " + fmt(v) + ")");
-    c.log.write_velocities = r.boolean_or("write_velocities", false);
-    r.finish();
-  }
-  {
-    static const toml::table empty;
-    const toml::table* t = top.optional_table("checkpoint");
-    TableReader r(t ? *t : empty, "checkpoint", file);
-    c.checkpoint.interval_s = r.at_most("interval_s", r.non_negative("interval_s", r.number_or("interval_s", 1.0)), max_time_s, "s");
-    c.checkpoint.wall_interval_s =
-        r.non_negative("wall_interval_s", r.number_or("wall_interval_s", 600.0));
-    r.finish();
-  }
+// [contact] (optional): the attractive-force clip, the neighbour skin, the re-sort interval.
+void read_contact(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  static const toml::table empty;
+  const toml::table* t = top.optional_table("contact");
+  TableReader r(t ? *t : empty, "contact", file);
+  c.contact.clip_attractive_normal_force = r.boolean_or("clip_attractive_normal_force", false);
+  double min_d = std::numeric_limits<double>::max();
+  for (const auto& p : c.populations) min_d = std::min(min_d, p.diameter_m);
+  c.contact.neighbor_skin_m =
+      r.positive("neighbor_skin_m", r.number_or("neighbor_skin_m", 0.2 * min_d));
+  c.contact.sort_interval_steps = r.integer_or("sort_interval_steps", 1000);
+  if (c.contact.sort_interval_steps < 0 || c.contact.sort_interval_steps > 1000000000)
+    r.fail("sort_interval_steps", "must be between 0 (never) and 1e9 steps");
+  r.finish();
+}
 
-  // Interactions: one per material pair that can touch (Table 3).
-  {
-    const std::size_t n = c.materials.size();
-    std::vector<bool> given(n * n, false);
-    c.pairs.assign(n * n, PairProperties{});
-    const toml::array& inter = top.array("interactions");
-    for (std::size_t i = 0; i < inter.size(); ++i) {
-      const std::string path = "interactions[" + std::to_string(i) + "]";
-      if (!inter[i].is_table()) throw InputError(file + ": " + path + ": expected a table");
-      TableReader r(*inter[i].as_table(), path, file);
-      const toml::array& names = r.array("materials");
-      if (names.size() != 2 || !names[0].is_string() || !names[1].is_string())
-        r.fail("materials", "expected two material names");
-      const std::size_t a = material_index(c.materials, *names[0].value<std::string>(), r, "materials");
-      const std::size_t b = material_index(c.materials, *names[1].value<std::string>(), r, "materials");
-      if (given[a * n + b])
-        r.fail("materials", "pair " + c.materials[a].name + "-" + c.materials[b].name + " given twice");
-      PairProperties p;
-      p.static_friction = r.non_negative("static_friction", r.number("static_friction"));
-      p.rolling_friction = r.non_negative(
-          "rolling_friction",
-          r.number_or("rolling_friction",
-                      0.5 * (c.materials[a].rolling_friction + c.materials[b].rolling_friction)));
-      p.restitution = r.in_half_open_range(
-          "restitution",
-          r.number_or("restitution", 0.5 * (c.materials[a].restitution + c.materials[b].restitution)),
-          0, 1);
-      r.finish();
-      c.pairs[a * n + b] = c.pairs[b * n + a] = p;
-      given[a * n + b] = given[b * n + a] = true;
-    }
-    // Every pair that can meet must be given.
-    std::set<std::size_t> bead_materials;
-    for (const auto& p : c.populations) bead_materials.insert(p.material);
-    std::set<std::size_t> wall_materials;
-    for (const auto& part : wall_parts) {
-      if (part.value == WallPart::baffles && c.drum.baffle_count == 0) continue;
-      wall_materials.insert(c.drum.walls[static_cast<std::size_t>(part.value)].material);
-    }
-    auto need = [&](std::size_t a, std::size_t b) {
-      if (!given[a * n + b])
-        throw InputError(file + ": interactions: no entry for materials " + c.materials[a].name +
-                         " and " + c.materials[b].name);
-    };
-    for (auto a : bead_materials) {
-      for (auto b : bead_materials) need(a, b);
-      for (auto w : wall_materials) need(a, w);
-    }
-  }
-  top.finish();
+// [log] (optional): how frames are stored and at what precision.
+void read_log(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  static const toml::table empty;
+  const toml::table* t = top.optional_table("log");
+  TableReader r(t ? *t : empty, "log", file);
+  c.log.mode = r.model("mode", log_modes, std::optional{LogMode::quantized});
+  c.log.position_precision_m = r.positive("position_precision_m", r.number_or("position_precision_m", 1e-6));
+  c.log.temperature_precision_k =
+      r.positive("temperature_precision_k", r.number_or("temperature_precision_k", 1e-3));
+  for (auto [key, v] : {std::pair{"position_precision_m", c.log.position_precision_m},
+                        std::pair{"temperature_precision_k", c.log.temperature_precision_k}})
+    if (!is_power_of_ten(v) || v < 1e-9 || v > 1e-1)
+      r.fail(key, "must be a power of ten between 1e-9 and 0.1 (got " + fmt(v) + ")");
+  c.log.write_velocities = r.boolean_or("write_velocities", false);
+  r.finish();
+}
 
-  // Cross-checks.
+// [checkpoint] (optional): the checkpoint interval in simulated and in wall-clock time.
+void read_checkpoint(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  static const toml::table empty;
+  const toml::table* t = top.optional_table("checkpoint");
+  TableReader r(t ? *t : empty, "checkpoint", file);
+  c.checkpoint.interval_s = r.at_most("interval_s", r.non_negative("interval_s", r.number_or("interval_s", 1.0)), max_time_s, "s");
+  c.checkpoint.wall_interval_s =
+      r.non_negative("wall_interval_s", r.number_or("wall_interval_s", 600.0));
+  r.finish();
+}
+
+// [[interactions]]: Table 3 per material pair; every pair that can meet must be given.
+void read_interactions(TableReader& top, Case& c) {
+  const std::string& file = top.file();
+  const std::size_t n = c.materials.size();
+  std::vector<bool> given(n * n, false);
+  c.pairs.assign(n * n, PairProperties{});
+  const toml::array& inter = top.array("interactions");
+  for (std::size_t i = 0; i < inter.size(); ++i) {
+    const std::string path = "interactions[" + std::to_string(i) + "]";
+    if (!inter[i].is_table()) throw InputError(file + ": " + path + ": expected a table");
+    TableReader r(*inter[i].as_table(), path, file);
+    const toml::array& names = r.array("materials");
+    if (names.size() != 2 || !names[0].is_string() || !names[1].is_string())
+      r.fail("materials", "expected two material names");
+    const std::size_t a = material_index(c.materials, *names[0].value<std::string>(), r, "materials");
+    const std::size_t b = material_index(c.materials, *names[1].value<std::string>(), r, "materials");
+    if (given[a * n + b])
+      r.fail("materials", "pair " + c.materials[a].name + "-" + c.materials[b].name + " given twice");
+    PairProperties p;
+    p.static_friction = r.non_negative("static_friction", r.number("static_friction"));
+    p.rolling_friction = r.non_negative(
+        "rolling_friction",
+        r.number_or("rolling_friction",
+                    0.5 * (c.materials[a].rolling_friction + c.materials[b].rolling_friction)));
+    p.restitution = r.in_half_open_range(
+        "restitution",
+        r.number_or("restitution", 0.5 * (c.materials[a].restitution + c.materials[b].restitution)),
+        0, 1);
+    r.finish();
+    c.pairs[a * n + b] = c.pairs[b * n + a] = p;
+    given[a * n + b] = given[b * n + a] = true;
+  }
+  // Every pair that can meet must be given.
+  std::set<std::size_t> bead_materials;
+  for (const auto& p : c.populations) bead_materials.insert(p.material);
+  std::set<std::size_t> wall_materials;
+  for (const auto& part : wall_parts) {
+    if (part.value == WallPart::baffles && c.drum.baffle_count == 0) continue;
+    wall_materials.insert(c.drum.walls[static_cast<std::size_t>(part.value)].material);
+  }
+  auto need = [&](std::size_t a, std::size_t b) {
+    if (!given[a * n + b])
+      throw InputError(file + ": interactions: no entry for materials " + c.materials[a].name +
+                       " and " + c.materials[b].name);
+  };
+  for (auto a : bead_materials) {
+    for (auto b : bead_materials) need(a, b);
+    for (auto w : wall_materials) need(a, w);
+  }
+}
+
+// What no single section can check alone: the populations' materials against the heat settings,
+// the beads against the drum, the schedule against the time step, the bed against the drum's volume.
+void validate(const Case& c, const std::string& file) {
   for (std::size_t i = 0; i < c.populations.size(); ++i) {
     const auto& p = c.populations[i];
     const std::string path = "populations[" + std::to_string(i) + "]";
@@ -551,18 +575,43 @@ Case parse_case(toml::table& root, const std::string& file) {
       throw InputError(file + ": " + path + ".diameter_m: bead of " + fmt(p.diameter_m) +
                        " m does not fit between the drum's walls");
   }
-  // A material without a real modulus is taken as simulated at its real stiffness (walls: steel, glass).
-  for (Material& m : c.materials) {
-    if (std::isnan(m.real_shear_modulus_pa)) m.real_shear_modulus_pa = m.shear_modulus_pa;
-    m.real_youngs_modulus_pa = 2 * m.real_shear_modulus_pa * (1 + m.poisson_ratio);
-  }
   const DerivedCase d = derive(c);
   check_schedule(c, d, file);
   if (d.fill_fraction >= 0.95)
     throw InputError(file + ": populations: the beads cannot fit in the drum (bulk volume " +
                      fmt(d.fill_fraction * 100) + " % of the drum at packing " +
                      fmt(c.drum.bulk_packing_fraction) + ")");
+}
 
+// A material without a real modulus is taken as simulated at its real stiffness (walls: steel, glass).
+void resolve_real_moduli(Case& c) {
+  for (Material& m : c.materials) {
+    if (std::isnan(m.real_shear_modulus_pa)) m.real_shear_modulus_pa = m.shear_modulus_pa;
+    m.real_youngs_modulus_pa = 2 * m.real_shear_modulus_pa * (1 + m.poisson_ratio);
+  }
+}
+
+// The schema: each section read by its own function, in this order (materials before whatever
+// names them), unknown keys refused, then the case validated as a whole.
+Case parse_case(toml::table& root, const std::string& file) {
+  Case c;
+  c.source_path = file;
+  TableReader top(root, "", file);
+  read_case_section(top, c);
+  read_time(top, c);
+  read_settling(top, c);
+  read_materials(top, c);
+  read_populations(top, c);
+  read_drum(top, c);
+  read_walls(top, c);
+  read_heat(top, c);
+  read_contact(top, c);
+  read_log(top, c);
+  read_checkpoint(top, c);
+  read_interactions(top, c);
+  top.finish();
+  validate(c, file);
+  resolve_real_moduli(c);
   c.effective_toml = [&] {
     std::ostringstream s;
     s << toml::toml_formatter(root, toml::format_flags::none);
