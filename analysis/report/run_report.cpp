@@ -137,7 +137,7 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
     }
     h << "<tr><td>" << html_escape(results[k].log) << "</td><td>" << html_escape(hd.case_name) << "</td><td>" << log.particle_count()
       << "</td><td>" << pops.str() << "</td><td>D " << number(2 * hd.drum.inner_radius_m) << " m, depth " << number(hd.drum.depth_m)
-      << " m, " << number(hd.drum.speed_rad_s * 60 / (2 * M_PI)) << " rpm, " << hd.drum.baffle_count << " baffles "
+      << " m, " << number(rpm_of_rad_s(hd.drum.speed_rad_s)) << " rpm, " << hd.drum.baffle_count << " baffles "
       << number(hd.drum.baffle_height_m * 1e3) << " x " << number(hd.drum.baffle_thickness_m * 1e3) << " mm</td><td>" << walls.str()
       << "</td><td>" << html_escape(hd.conductance_model) << " conductance; beads from " << number(hd.initial_temperature_k - 273.15)
       << " C</td><td>" << log.frame_count() << ", t = 0 .. " << (log.frame_count() ? number(log.times().back()) : "-")

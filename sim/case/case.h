@@ -46,13 +46,9 @@ struct WallSpec {
   double temperature_k; // meaningful when thermal == fixed
 };
 
-struct Drum {
-  double inner_diameter_m;
-  double depth_m;
-  double speed_rpm;
-  int baffle_count;
-  double baffle_height_m;
-  double baffle_thickness_m;
+// The case's drum: the shared geometry (common/drum_geometry.h), the packing the fill is estimated
+// with, and each wall part's material and thermal condition.
+struct Drum : DrumGeometry {
   double bulk_packing_fraction;
   std::array<WallSpec, wall_part_count> walls; // indexed by WallPart
 };

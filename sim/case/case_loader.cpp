@@ -397,9 +397,9 @@ void read_drum(TableReader& top, Case& c) {
   const std::string& file = top.file();
   TableReader r(top.table("drum"), "drum", file);
   Drum& d = c.drum;
-  d.inner_diameter_m = r.at_most("inner_diameter_m", r.positive("inner_diameter_m", r.number("inner_diameter_m")), 100, "m");
+  d.inner_radius_m = r.at_most("inner_diameter_m", r.positive("inner_diameter_m", r.number("inner_diameter_m")), 100, "m") / 2;
   d.depth_m = r.at_most("depth_m", r.positive("depth_m", r.number("depth_m")), 100, "m");
-  d.speed_rpm = r.at_most("speed_rpm", r.non_negative("speed_rpm", r.number("speed_rpm")), 1e4, "rpm");
+  d.speed_rad_s = rad_s_of_rpm(r.at_most("speed_rpm", r.non_negative("speed_rpm", r.number("speed_rpm")), 1e4, "rpm"));
   const std::int64_t baffles = r.integer("baffle_count");
   if (baffles < 0 || baffles > max_baffles) r.fail("baffle_count", "must be in 0.." + std::to_string(max_baffles));
   d.baffle_count = static_cast<int>(baffles);
@@ -409,7 +409,7 @@ void read_drum(TableReader& top, Case& c) {
   if (d.baffle_count > 0) {
     r.positive("baffle_height_m", d.baffle_height_m);
     r.positive("baffle_thickness_m", d.baffle_thickness_m);
-    if (d.baffle_height_m >= d.inner_diameter_m / 2)
+    if (d.baffle_height_m >= d.inner_radius_m)
       r.fail("baffle_height_m", "must be smaller than the drum radius");
   }
   d.bulk_packing_fraction = r.in_half_open_range(
@@ -571,7 +571,7 @@ void validate(const Case& c, const std::string& file) {
                        ".real_shear_modulus_pa: missing key (needed: heat.softened_modulus_correction is on and population '" +
                        p.name + "' is made of it)");
     if (p.diameter_m >= c.drum.depth_m ||
-        p.diameter_m >= c.drum.inner_diameter_m / 2 - (c.drum.baffle_count > 0 ? c.drum.baffle_height_m : 0.0))
+        p.diameter_m >= c.drum.inner_radius_m - (c.drum.baffle_count > 0 ? c.drum.baffle_height_m : 0.0))
       throw InputError(file + ": " + path + ".diameter_m: bead of " + fmt(p.diameter_m) +
                        " m does not fit between the drum's walls");
   }

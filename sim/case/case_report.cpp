@@ -43,8 +43,8 @@ void print_case_report(std::ostream& out, const Case& c) {
         << g(p.diameter_m * 1e3) << " mm, Rayleigh time " << g(d.rayleigh_time_s[i]) << " s\n";
   }
   const Drum& dr = c.drum;
-  out << "drum: D " << g(dr.inner_diameter_m) << " m, depth " << g(dr.depth_m) << " m, "
-      << g(dr.speed_rpm) << " rpm, " << dr.baffle_count << " baffles " << g(dr.baffle_height_m)
+  out << "drum: D " << g(2 * dr.inner_radius_m) << " m, depth " << g(dr.depth_m) << " m, "
+      << g(rpm_of_rad_s(dr.speed_rad_s)) << " rpm, " << dr.baffle_count << " baffles " << g(dr.baffle_height_m)
       << " m x " << g(dr.baffle_thickness_m) << " m\n";
   for (const auto& part : wall_parts) {
     const WallSpec& w = dr.walls[static_cast<std::size_t>(part.value)];

@@ -24,12 +24,12 @@ DerivedCase derive(const Case& c) {
     d.solid_volume_m3 += static_cast<double>(p.count) * pi / 6 * std::pow(p.diameter_m, 3);
     d.bead_count += p.count;
   }
-  const double r = c.drum.inner_diameter_m / 2;
+  const double r = c.drum.inner_radius_m;
   d.drum_volume_m3 = (pi * r * r - c.drum.baffle_count * c.drum.baffle_height_m * c.drum.baffle_thickness_m) *
                      c.drum.depth_m;
   d.fill_fraction = d.solid_volume_m3 / c.drum.bulk_packing_fraction / d.drum_volume_m3;
-  d.steps_per_revolution = c.drum.speed_rpm > 0 ? 60.0 / c.drum.speed_rpm / d.time_step_s : 0.0;
-  d.drum_speed_rad_s = drum_speed_rad_s(c.drum);
+  d.steps_per_revolution = c.drum.speed_rad_s > 0 ? 60.0 / rpm_of_rad_s(c.drum.speed_rad_s) / d.time_step_s : 0.0;
+  d.drum_speed_rad_s = c.drum.speed_rad_s;
   return d;
 }
 

@@ -26,9 +26,6 @@ struct DerivedCase {
   double drum_speed_rad_s;
 };
 
-// The drum's angular speed, omega_d = 2 pi n / 60 for n in rpm.
-inline double drum_speed_rad_s(const Drum& d) { return d.speed_rpm * 2 * 3.14159265358979323846 / 60; }
-
 DerivedCase derive(const Case& c);
 
 } // namespace tumble

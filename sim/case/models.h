@@ -1,5 +1,6 @@
 #pragma once
 // The selectable models and modes of a case, each an enum class with its one name table.
+#include "common/drum_geometry.h" // max_baffles
 #include "common/named_table.h"
 #include "log/log_types.h"
 
@@ -32,9 +33,5 @@ inline constexpr std::array<NamedValue<WallPart>, 4> wall_parts{{
     {WallPart::rear, "rear", "rear plate, z = 0"},
 }};
 inline constexpr std::size_t wall_part_count = wall_parts.size();
-
-// The most baffles a drum may have (the case loader's limit; wall slots and baffle tables are
-// sized from it).
-inline constexpr int max_baffles = 64;
 
 } // namespace tumble

@@ -31,9 +31,9 @@ void Simulation::insert_beads() {
   double max_r = 0;
   for (const auto& p : case_.populations) max_r = std::max(max_r, p.diameter_m / 2);
   const double gap = 0.02 * max_r;
-  const double baffle_reach = drum_.baffle_count > 0 ? drum_.baffle_height : 0.0;
-  const double r_free = drum_.radius - baffle_reach - gap; // clear of the baffles at any angle
-  const double z0 = gap, z1 = drum_.depth - gap;
+  const double baffle_reach = drum_.baffle_count > 0 ? drum_.baffle_height_m : 0.0;
+  const double r_free = drum_.inner_radius_m - baffle_reach - gap; // clear of the baffles at any angle
+  const double z0 = gap, z1 = drum_.depth_m - gap;
   // Insertion region: the part of the disc below y = top that holds the solid at a loose packing.
   constexpr double loose_packing = 0.25;
   const double solid = derive(case_).solid_volume_m3;
@@ -45,13 +45,13 @@ void Simulation::insert_beads() {
   // Cells at least a bead pair wide, and no more of them than a few per bead (tiny beads in a
   // big drum must not cost memory): a wider cell only holds more candidates.
   const double n_beads = static_cast<double>(species.size());
-  const double cell = std::max(2 * max_r + gap, std::cbrt(4 * drum_.radius * drum_.radius * drum_.depth / (4 * n_beads + 64)));
-  const int nx = static_cast<int>(std::ceil(2 * drum_.radius / cell)) + 1;
-  const int nz = static_cast<int>(std::ceil(drum_.depth / cell)) + 1;
+  const double cell = std::max(2 * max_r + gap, std::cbrt(4 * drum_.inner_radius_m * drum_.inner_radius_m * drum_.depth_m / (4 * n_beads + 64)));
+  const int nx = static_cast<int>(std::ceil(2 * drum_.inner_radius_m / cell)) + 1;
+  const int nz = static_cast<int>(std::ceil(drum_.depth_m / cell)) + 1;
   std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx) * static_cast<std::size_t>(nx) * static_cast<std::size_t>(nz));
   auto cell_index = [&](const Vec3& x, int& cx, int& cy, int& cz) {
-    cx = std::clamp(static_cast<int>((x.x() + drum_.radius) / cell), 0, nx - 1);
-    cy = std::clamp(static_cast<int>((x.y() + drum_.radius) / cell), 0, nx - 1);
+    cx = std::clamp(static_cast<int>((x.x() + drum_.inner_radius_m) / cell), 0, nx - 1);
+    cy = std::clamp(static_cast<int>((x.y() + drum_.inner_radius_m) / cell), 0, nx - 1);
     cz = std::clamp(static_cast<int>(x.z() / cell), 0, nz - 1);
   };
   std::vector<Vec3> position;

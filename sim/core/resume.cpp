@@ -121,13 +121,13 @@ int resume_run(const RunOptions& o) {
     sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", checkpoint_path));
   }
   restore_checkpoint(sim, records, checkpoint_path);
-  sim.set_drum_speed(drum_speed_rad_s(c.drum));
+  sim.set_drum_speed(c.drum.speed_rad_s);
   sim.set_heat(c.heat.enabled);
   cut_log_back(path, keep_frames, o.command_line);
   LogWriter log = LogWriter::reopen(path);
   std::fprintf(stderr, "tumble-sim: resuming %s from step %lld (t = %.4f s, %zu frames kept) on %d thread%s\n", path.c_str(),
                static_cast<long long>(info.step), info.time_s, keep_frames, resumed.threads, resumed.threads == 1 ? "" : "s");
-  return tumble_and_heat(c, sim, log, resumed, duration);
+  return tumble(c, sim, log, resumed, duration);
 }
 
 } // namespace tumble

@@ -12,9 +12,9 @@ namespace tumble {
 // The steps from t = 0 to `duration` (a whole number of frame intervals ends exactly on a frame).
 std::int64_t total_steps_of(const Case& c, double duration, double dt);
 
-// The rotating, heated phase from the simulation's current step to the duration's end: a frame
+// The rotating, heated phase (core/run.cpp) from the simulation's current step to the duration's end: a frame
 // every frame interval, a checkpoint on the case's schedule (and on SIGINT/SIGTERM), the summary
 // line. Returns the exit status.
-int tumble_and_heat(const Case& c, Simulation& sim, LogWriter& log, const RunOptions& o, double duration);
+int tumble(const Case& c, Simulation& sim, LogWriter& log, const RunOptions& o, double duration);
 
 } // namespace tumble

@@ -28,11 +28,7 @@ inline void keep_two_largest(double e, double& first, double& second) {
 Simulation::Simulation(const Case& c, int threads)
     : case_(c), threads_(std::max(1, threads)), team_(threads_), dt_(derive(c).time_step_s),
       tables_(make_pair_tables(c)), sort_interval_(c.contact.sort_interval_steps) {
-  drum_.radius = c.drum.inner_diameter_m / 2;
-  drum_.depth = c.drum.depth_m;
-  drum_.baffle_count = c.drum.baffle_count;
-  drum_.baffle_height = c.drum.baffle_height_m;
-  drum_.baffle_thickness = c.drum.baffle_thickness_m;
+  drum_ = c.drum; // the shared geometry, without the case's packing and walls
   wall_slots_ = wall_slot_count(drum_);
   for (const auto& part : wall_parts) {
     const auto p = static_cast<std::size_t>(part.value);

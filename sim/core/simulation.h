@@ -42,7 +42,7 @@ public:
   std::int64_t step_count() const { return step_; }
   double drum_angle() const { return drum_angle_; }
   double drum_speed() const { return drum_speed_; }
-  const DrumShape& drum() const { return drum_; }
+  const DrumGeometry& drum() const { return drum_; }
   const PairTables& tables() const { return tables_; }
   const std::array<double, wall_part_count>& wall_heat() const { return wall_heat_; }
   std::size_t contact_count() const { return contacts_; }
@@ -102,7 +102,7 @@ private:
   int threads_;
   ThreadTeam team_;
   double dt_;
-  DrumShape drum_;
+  DrumGeometry drum_;
   PairTables tables_;
   Particles particles_;
   NeighborList neighbors_;

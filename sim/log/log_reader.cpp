@@ -154,7 +154,7 @@ struct LogReader::Impl {
       h.drum.baffle_height_m = h5::read_double_attr(d, ls::baffle_height);
       h.drum.baffle_thickness_m = h5::read_double_attr(d, ls::baffle_thickness);
       if (!(h.drum.inner_radius_m > 0) || !(h.drum.depth_m > 0) || h.drum.baffle_count < 0 ||
-          h.drum.baffle_count > 64)
+          h.drum.baffle_count > max_baffles)
         fail("drum geometry out of range");
     } catch (const std::runtime_error& e) {
       if (dynamic_cast<const InputError*>(&e)) throw;

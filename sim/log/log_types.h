@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/drum_geometry.h"
 #include "common/named_table.h"
 
 namespace tumble {
@@ -16,15 +17,6 @@ inline constexpr std::array<NamedValue<LogStorage>, 2> log_storage_modes{{
     {LogStorage::lossless, "lossless", "float32 with shuffle + deflate"},
     {LogStorage::quantized, "quantized", "scale-offset at the stated precision, then deflate"},
 }};
-
-struct DrumGeometry {
-  double inner_radius_m = 0;
-  double depth_m = 0;
-  double speed_rad_s = 0;
-  int baffle_count = 0;
-  double baffle_height_m = 0;
-  double baffle_thickness_m = 0;
-};
 
 struct SpeciesInfo {
   std::string name;       // the population's name, e.g. "CA-3"

@@ -7,22 +7,15 @@
 #include <cstddef>
 
 #include "case/models.h"
+#include "common/drum_geometry.h"
 #include "common/vec3.h"
 
 namespace tumble {
 
-struct DrumShape {
-  double radius = 0;          // R_d
-  double depth = 0;
-  int baffle_count = 0;
-  double baffle_height = 0;
-  double baffle_thickness = 0;
-};
-
 // Wall slots of one bead: each can hold one contact and its tangential history.
 inline constexpr int slot_cylinder = 0, slot_front = 1, slot_rear = 2, slot_first_baffle = 3;
 inline constexpr int max_wall_slots = slot_first_baffle + max_baffles;
-inline int wall_slot_count(const DrumShape& d) { return slot_first_baffle + d.baffle_count; }
+inline int wall_slot_count(const DrumGeometry& d) { return slot_first_baffle + d.baffle_count; }
 inline WallPart wall_part_of_slot(int slot) {
   switch (slot) {
   case slot_cylinder: return WallPart::cylinder;
@@ -43,12 +36,12 @@ struct WallContact {
 // along u = (cos phi, sin phi, 0), tangential b along w = (-sin phi, cos phi, 0); the box spans
 // a in [R_d - h, R_d + h] (its outer part lies beyond the cylinder), b in [-t/2, t/2], all z.
 // Returns the overlap (<= 0: no contact) and fills the normal.
-inline double baffle_overlap(const DrumShape& d, double c, double s, const Vec3& p, double bead_radius,
+inline double baffle_overlap(const DrumGeometry& d, double c, double s, const Vec3& p, double bead_radius,
                              Vec3& normal) {
   const double a = p.x() * c + p.y() * s;
   const double b = -p.x() * s + p.y() * c;
-  const double a0 = d.radius - d.baffle_height, a1 = d.radius + d.baffle_height;
-  const double half = d.baffle_thickness / 2;
+  const double a0 = d.inner_radius_m - d.baffle_height_m, a1 = d.inner_radius_m + d.baffle_height_m;
+  const double half = d.baffle_thickness_m / 2;
   const double qa = std::clamp(a, a0, a1), qb = std::clamp(b, -half, half);
   double da = a - qa, db = b - qb;
   double dist = std::sqrt(da * da + db * db);
@@ -71,7 +64,7 @@ inline double baffle_overlap(const DrumShape& d, double c, double s, const Vec3&
 // The baffles' directions (cos phi_k, sin phi_k) at drum angle theta, computed once a step.
 struct BaffleDirections {
   double cos_phi[max_baffles], sin_phi[max_baffles];
-  BaffleDirections(const DrumShape& d, double theta) {
+  BaffleDirections(const DrumGeometry& d, double theta) {
     constexpr double two_pi = 6.28318530717958647692;
     for (int k = 0; k < d.baffle_count; ++k) {
       cos_phi[k] = std::cos(theta + two_pi * k / d.baffle_count);
@@ -82,7 +75,7 @@ struct BaffleDirections {
 
 // Every wall contact of a bead at p with radius R. Returns the count written to `out` (at most
 // wall_slot_count).
-inline int find_wall_contacts(const DrumShape& d, const BaffleDirections& baffles, const Vec3& p,
+inline int find_wall_contacts(const DrumGeometry& d, const BaffleDirections& baffles, const Vec3& p,
                               double bead_radius, WallContact* out) {
   int n = 0;
   auto add = [&](int slot, double overlap, const Vec3& normal) {
@@ -91,18 +84,18 @@ inline int find_wall_contacts(const DrumShape& d, const BaffleDirections& baffle
   // Most beads are far from the rim: no root for them. Within (R_d - h - R) of the axis a bead
   // reaches neither the cylinder nor a baffle.
   const double r2 = p.x() * p.x() + p.y() * p.y();
-  const double inner = d.radius - bead_radius - (d.baffle_count > 0 ? d.baffle_height : 0.0);
+  const double inner = d.inner_radius_m - bead_radius - (d.baffle_count > 0 ? d.baffle_height_m : 0.0);
   if (inner > 0 && r2 < inner * inner) {
     if (const double delta = bead_radius - p.z(); delta > 0) add(slot_rear, delta, Vec3(0, 0, 1));
-    if (const double delta = p.z() + bead_radius - d.depth; delta > 0) add(slot_front, delta, Vec3(0, 0, -1));
+    if (const double delta = p.z() + bead_radius - d.depth_m; delta > 0) add(slot_front, delta, Vec3(0, 0, -1));
     return n;
   }
   const double r = std::sqrt(r2);
-  if (const double delta = r + bead_radius - d.radius; delta > 0 && r > 0)
+  if (const double delta = r + bead_radius - d.inner_radius_m; delta > 0 && r > 0)
     add(slot_cylinder, delta, Vec3(-p.x() / r, -p.y() / r, 0));
   if (const double delta = bead_radius - p.z(); delta > 0) add(slot_rear, delta, Vec3(0, 0, 1));
-  if (const double delta = p.z() + bead_radius - d.depth; delta > 0) add(slot_front, delta, Vec3(0, 0, -1));
-  if (d.baffle_count > 0 && r > d.radius - d.baffle_height - bead_radius) {
+  if (const double delta = p.z() + bead_radius - d.depth_m; delta > 0) add(slot_front, delta, Vec3(0, 0, -1));
+  if (d.baffle_count > 0 && r > d.inner_radius_m - d.baffle_height_m - bead_radius) {
     for (int k = 0; k < d.baffle_count; ++k) {
       Vec3 normal;
       if (const double delta = baffle_overlap(d, baffles.cos_phi[k], baffles.sin_phi[k], p, bead_radius, normal);
@@ -114,10 +107,10 @@ inline int find_wall_contacts(const DrumShape& d, const BaffleDirections& baffle
 }
 
 // Whether a bead centre lies inside the drum's free volume (with a tolerance of `slack`).
-inline bool inside_drum(const DrumShape& d, const Vec3& p, double slack) {
+inline bool inside_drum(const DrumGeometry& d, const Vec3& p, double slack) {
   const double r2 = p.x() * p.x() + p.y() * p.y();
   return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()) &&
-         r2 <= (d.radius + slack) * (d.radius + slack) && p.z() >= -slack && p.z() <= d.depth + slack;
+         r2 <= (d.inner_radius_m + slack) * (d.inner_radius_m + slack) && p.z() >= -slack && p.z() <= d.depth_m + slack;
 }
 
 } // namespace tumble

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     if (static_cast<long>(x.size()) < beads) throw tumble::InputError("the lattice does not hold the beads");
     sim.place_beads(std::vector<int>(x.size(), 0), x);
     sim.sort_beads(); // as a run does every contact.sort_interval_steps
-    sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
+    sim.set_drum_speed(c.drum.speed_rad_s);
     sim.set_heat(true);
     // 140 steps: past the thread team's first self-timing trial (64 shared + 64 solo steps).
     for (int s = 0; s < 140; ++s) sim.step();

@@ -16,11 +16,11 @@ TEST_CASE("a bead at a baffle's inner edge gets the normal from the edge to its 
   spec.count = 1;
   const Case c = test_case(spec);
   Simulation sim(c, 1);
-  const DrumShape& d = sim.drum();
+  const DrumGeometry& d = sim.drum();
   const double r = 0.0015, overlap = 1e-5;
   // Baffle 0 lies along +x; its inner edge (a = R - h) has corners at b = +-t/2. Put the bead
   // beyond the corner (a < R - h, b > t/2) on the 45-degree diagonal.
-  const double a0 = d.radius - d.baffle_height, half = d.baffle_thickness / 2;
+  const double a0 = d.inner_radius_m - d.baffle_height_m, half = d.baffle_thickness_m / 2;
   const double s = (r - overlap) / std::sqrt(2.0);
   const Vec3 centre(a0 - s, half + s, 0.02);
   WallContact contacts[8];
@@ -51,11 +51,11 @@ TEST_CASE("a bead in the corner of baffle and cylinder gets both contacts", "[ve
   spec.count = 1;
   const Case c = test_case(spec);
   Simulation sim(c, 1);
-  const DrumShape& d = sim.drum();
+  const DrumGeometry& d = sim.drum();
   const double r = 0.0015, overlap = 2e-5;
   // Against baffle 0's +b face (b = t/2 + r - overlap) and the cylinder (r_c = R - r + overlap).
-  const double b = d.baffle_thickness / 2 + r - overlap;
-  const double rc = d.radius - r + overlap;
+  const double b = d.baffle_thickness_m / 2 + r - overlap;
+  const double rc = d.inner_radius_m - r + overlap;
   const double a = std::sqrt(rc * rc - b * b);
   sim.place_beads({0}, {Vec3(a, b, 0.02)});
   sim.refresh();
@@ -79,7 +79,7 @@ TEST_CASE("a bead in the corner of baffle and cylinder gets both contacts", "[ve
 }
 
 TEST_CASE("a bead centre inside a thin baffle is pushed out through the nearest face", "[verification][walls]") {
-  DrumShape d{0.15, 0.042, 4, 0.015, 0.002};
+  DrumGeometry d{0.15, 0.042, 0.0, 4, 0.015, 0.002};
   WallContact contacts[8];
   const int n = find_wall_contacts(d, BaffleDirections(d, 0.0), Vec3(0.14, 0.0004, 0.02), 0.0015, contacts);
   REQUIRE(n == 1);
@@ -96,13 +96,13 @@ TEST_CASE("64 baffles: the last baffle's contact keeps its spring in the last sl
   spec.count = 1;
   const Case c = test_case(spec);
   Simulation sim(c, 1);
-  const DrumShape& d = sim.drum();
+  const DrumGeometry& d = sim.drum();
   REQUIRE(wall_slot_count(d) == slot_first_baffle + max_baffles);
   // A bead sliding along baffle 63's side, pressed into it.
   const int k = max_baffles - 1;
   const double phi = 2 * M_PI * k / max_baffles, r = 0.0015, overlap = 1e-5;
   const Vec3 u(std::cos(phi), std::sin(phi), 0), w(-std::sin(phi), std::cos(phi), 0);
-  const Vec3 x = (d.radius - d.baffle_height / 2) * u + (d.baffle_thickness / 2 + r - overlap) * w + Vec3(0, 0, 0.02);
+  const Vec3 x = (d.inner_radius_m - d.baffle_height_m / 2) * u + (d.baffle_thickness_m / 2 + r - overlap) * w + Vec3(0, 0, 0.02);
   sim.place_beads({0}, {x});
   sim.particles().velocity[0] = 0.01 * u; // along the baffle: a tangential spring builds up
   sim.refresh();

@@ -63,7 +63,7 @@ TEST_CASE("rotating drum, small bed: no escape, bed carried along, plausible ang
   REQUIRE(sim.escaped_bead() < 0);
   const Vec3 before = centre_of_mass(sim.particles());
   const double settled_angle = surface_angle_deg(sim.particles());
-  sim.set_drum_speed(c.drum.speed_rpm * 2 * M_PI / 60);
+  sim.set_drum_speed(c.drum.speed_rad_s);
   const double steps_per_second = 1.0 / sim.time_step();
   double angles = 0;
   int samples = 0;

@@ -84,7 +84,7 @@ TEST_CASE("a bead resting on the heated cylinder from t = 0: one episode, contac
   spec.gravity = 9.81;
   const Case c = test_case(spec);
   Simulation sim(c, 1);
-  const double r = 0.0015, rd = c.drum.inner_diameter_m / 2;
+  const double r = 0.0015, rd = c.drum.inner_radius_m;
   sim.place_beads({0}, {Vec3(0, -rd + r, c.drum.depth_m / 2)});
   for (int s = 0; s < 20000; ++s) sim.step(); // comes to rest on the cylinder (heat off)
   sim.set_heat(true);

@@ -2,6 +2,7 @@
 // with its own message naming the file, the key and the reason; --set overrides are checked.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -49,7 +50,8 @@ TEST_CASE("mono case loads with the paper's numbers", "[case]") {
   const Material& ca = c.material_of(c.populations[0]);
   CHECK(ca.density_kg_m3 == 1280);
   CHECK(ca.youngs_modulus_pa == Approx(2.8e6)); // E = 2 G (1 + nu), design.md
-  CHECK(c.drum.inner_diameter_m == Approx(0.3));
+  CHECK(c.drum.inner_radius_m == Approx(0.15)); // resolved once from inner_diameter_m
+  CHECK(c.drum.speed_rad_s == Approx(3 * 2 * M_PI / 60)); // from speed_rpm
   CHECK(c.drum.depth_m == Approx(0.042));
   CHECK(c.drum.baffle_count == 4);
   CHECK(c.drum.walls[static_cast<int>(WallPart::cylinder)].temperature_k == Approx(323.15));
@@ -140,14 +142,14 @@ TEST_CASE("set overrides (--set KEY=VALUE) change any key under the same checks"
   const Case c = load_case_file(path, {"drum.speed_rpm=6", "populations.PP-3.count=10",
                                        "heat.conductance_model=edem", "populations.0.diameter_m=0.002",
                                        "log.mode=\"lossless\""});
-  CHECK(c.drum.speed_rpm == 6);
+  CHECK(c.drum.speed_rad_s == Approx(6 * 2 * M_PI / 60));
   CHECK(population(c, "PP-3").count == 10);
   CHECK(population(c, "CA-3").diameter_m == Approx(0.002));
   CHECK(c.heat.conductance_model == ConductanceModel::edem);
   CHECK(c.log.mode == LogMode::lossless);
   // The effective case text carries the overrides and reloads to the same case.
   const Case again = load_case_text(c.effective_toml, "effective");
-  CHECK(again.drum.speed_rpm == 6);
+  CHECK(again.drum.speed_rad_s == Approx(6 * 2 * M_PI / 60));
   CHECK(population(again, "PP-3").count == 10);
 
   auto err = [&](const std::string& o) {

@@ -1,0 +1,121 @@
+#include "core/run_outputs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "case/case_loader.h"
+#include "common/error.h"
+#include "tumble/version.h"
+
+namespace tumble {
+
+bool CheckpointTrigger::operator()(std::int64_t step) const {
+  const bool by_time = period_ > 0 && step % period_ < frame_period_;
+  const bool by_wall = wall_interval_s_ > 0 &&
+                       std::chrono::duration<double>(Clock::now() - last_written_).count() >= wall_interval_s_;
+  return by_time || by_wall || step == last_;
+}
+
+LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o) {
+  LogHeader h;
+  h.program_version = version_string;
+  h.command_line = o.command_line;
+  h.case_name = c.name;
+  h.case_text = c.effective_toml;
+  h.case_values = flatten_case_values(c);
+  h.storage = c.log.mode;
+  h.position_precision_m = c.log.position_precision_m;
+  h.temperature_precision_k = c.log.temperature_precision_k;
+  h.write_velocities = c.log.write_velocities;
+  h.wall_exposure = true;
+  // Quantized exposure: contact time to a power of ten at or below the time step; wall heat to a
+  // power of ten at or below the temperature precision times the smallest bead's m c.
+  const double dt = sim.time_step();
+  double smallest_thermal_mass = HUGE_VAL;
+  for (double mc : sim.particles().thermal_mass)
+    if (mc > 0) smallest_thermal_mass = std::min(smallest_thermal_mass, mc);
+  if (!std::isfinite(smallest_thermal_mass)) smallest_thermal_mass = 1;
+  auto power_of_ten_below = [](double x) { return std::pow(10.0, std::floor(std::log10(x) + 1e-9)); };
+  h.wall_contact_time_precision_s = power_of_ten_below(dt);
+  h.wall_heat_precision_j = power_of_ten_below(c.log.temperature_precision_k * smallest_thermal_mass);
+  h.normal_force_model = std::string("hertz-mindlin (EDEM damping); attractive damped normal force ") +
+                         (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept");
+  h.conductance_model = std::string(name_of(conductance_models, c.heat.conductance_model));
+  h.drum = c.drum; // the shared geometry, without the case's packing and walls
+  h.initial_temperature_k = c.heat.initial_temperature_k;
+  const WallSpec& cyl = c.drum.walls[static_cast<std::size_t>(WallPart::cylinder)];
+  h.wall_temperature_k = cyl.thermal == WallThermal::fixed ? cyl.temperature_k : c.heat.initial_temperature_k;
+  for (const auto& part : wall_parts) h.wall_names.emplace_back(part.name);
+  for (const auto& p : c.populations)
+    h.species.push_back({p.name, p.name, c.material_of(p).name, c.material_of(p).density_kg_m3});
+  const Particles& pa = sim.particles();
+  pa.in_id_order(pa.radius, h.radius_m);
+  pa.in_id_order(pa.species, h.species_of);
+  return h;
+}
+
+void FrameOutput::write(LogGroup group, const Simulation& sim, double time, bool velocities) {
+  const Particles& p = sim.particles();
+  FrameView f;
+  f.step = sim.step_count();
+  f.time_s = time;
+  f.drum_angle_rad = sim.drum_angle();
+  p.in_id_order(p.position, position_);
+  p.in_id_order(p.temperature, temperature_);
+  f.position = position_.data()->data();
+  f.temperature_k = temperature_.data();
+  if (velocities) {
+    p.in_id_order(p.velocity, velocity_);
+    p.in_id_order(p.angular_velocity, angular_velocity_);
+    f.velocity = velocity_.data()->data();
+    f.angular_velocity = angular_velocity_.data()->data();
+  }
+  if (group == LogGroup::run) {
+    p.in_id_order(p.wall_contact_time, wall_contact_time_);
+    p.in_id_order(p.wall_contact_episodes, wall_contact_episodes_);
+    p.in_id_order(p.wall_heat_received, wall_heat_received_);
+    f.wall_contact_time = wall_contact_time_.data()->data();
+    f.wall_contact_episodes = wall_contact_episodes_.data()->data();
+    f.wall_heat_received = wall_heat_received_.data();
+  }
+  f.kinetic_energy_j = sim.kinetic_energy();
+  f.mean_temperature_k = sim.mean_temperature();
+  f.wall_heat_j.assign(sim.wall_heat().begin(), sim.wall_heat().end());
+  f.contacts = static_cast<std::int64_t>(sim.contact_count());
+  f.energy_residual_j = sim.energy_residual();
+  log_.append(group, f);
+  if (const auto b = sim.escaped_bead(); b >= 0) {
+    const Vec3& x = p.position[static_cast<std::size_t>(b)];
+    std::ostringstream s;
+    s << case_.source_path << ": bead " << p.id[static_cast<std::size_t>(b)] << " left the drum at t = " << sim.time()
+      << " s (position " << x.x() << ", " << x.y() << ", " << x.z() << " m); the run is stopped (time step too large for the case?)";
+    throw InputError(s.str());
+  }
+}
+
+void Progress::update(double done, std::int64_t steps) {
+  if (!line_.due()) return;
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+  const double rate = static_cast<double>(steps - steps0_) / std::max(elapsed, 1e-9);
+  const double left = done > done0_ ? elapsed * (total_ - done) / (done - done0_) : 0;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s t = %.3f s (%.1f %%), %.0f steps/s, %.0f s left", phase_, done,
+                100 * done / std::max(total_, 1e-30), rate, left);
+  line_.show(buf);
+}
+
+namespace {
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { stop_signal = sig; }
+} // namespace
+
+void catch_stop_signals() {
+  stop_signal = 0;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+int stop_signal_caught() { return static_cast<int>(stop_signal); }
+
+} // namespace tumble

@@ -1,0 +1,94 @@
+#pragma once
+// What a run writes while it steps, each on its own schedule (HOOMD's Analyzer + Trigger shape):
+// a trigger says whether an output is due at a step; the outputs are the log's frames, the
+// checkpoints and the progress line. Also the case -> log header mapping, and the stop signals.
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <vector>
+
+#include "case/case.h"
+#include "common/progress_line.h"
+#include "core/run.h"
+#include "core/simulation.h"
+#include "log/log_writer.h"
+
+namespace tumble {
+
+// ---- triggers ----------------------------------------------------------------------------------
+
+// Due every `period` steps and at the run's last step.
+struct PeriodicTrigger {
+  std::int64_t period = 1, last = 0;
+  bool operator()(std::int64_t step) const { return step % period == 0 || step == last; }
+};
+
+// A checkpoint, considered at each frame step: due when the simulated interval has passed since
+// the last one (the first frame step at or after each multiple of `period`), when `wall_interval_s`
+// of wall-clock time has, and at the run's last step.
+class CheckpointTrigger {
+public:
+  CheckpointTrigger(std::int64_t period, std::int64_t frame_period, double wall_interval_s, std::int64_t last)
+      : period_(period), frame_period_(frame_period), wall_interval_s_(wall_interval_s), last_(last) {}
+  bool operator()(std::int64_t step) const;
+  void written() { last_written_ = Clock::now(); }
+  bool enabled() const { return period_ > 0 || wall_interval_s_ > 0; }
+
+private:
+  using Clock = std::chrono::steady_clock;
+  std::int64_t period_, frame_period_;
+  double wall_interval_s_;
+  std::int64_t last_;
+  Clock::time_point last_written_ = Clock::now();
+};
+
+// ---- outputs -----------------------------------------------------------------------------------
+
+// The log's header from the case and the freshly inserted beads.
+LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o);
+
+// Frames: the simulation's arrays gathered from cell order into the log's bead order and appended;
+// every frame also checks that no bead has left the drum (InputError naming the case).
+class FrameOutput {
+public:
+  FrameOutput(const Case& c, LogWriter& log) : case_(c), log_(log) {}
+  void write(LogGroup group, const Simulation& sim, double time, bool velocities);
+  std::size_t frames(LogGroup group) const { return log_.frame_count(group); }
+
+private:
+  const Case& case_;
+  LogWriter& log_;
+  std::vector<Vec3> position_, velocity_, angular_velocity_;
+  std::vector<double> temperature_, wall_heat_received_;
+  std::vector<std::array<double, wall_part_count>> wall_contact_time_;
+  std::vector<std::array<std::uint32_t, wall_part_count>> wall_contact_episodes_;
+};
+
+// The run's progress: simulated time, rate and time left, on one line (common/progress_line.h);
+// the time left from the rate since this process started (a resumed run starts at done0).
+class Progress {
+public:
+  Progress(bool quiet, const char* phase, double total, std::int64_t steps0, double done0)
+      : line_(quiet), phase_(phase), total_(total), steps0_(steps0), done0_(done0) {}
+  void update(double done, std::int64_t steps);
+  void finish() { line_.finish(); }
+
+private:
+  using Clock = std::chrono::steady_clock;
+  ProgressLine line_;
+  const char* phase_;
+  double total_;
+  std::int64_t steps0_;
+  double done0_;
+  Clock::time_point start_ = Clock::now();
+};
+
+// ---- stop signals ------------------------------------------------------------------------------
+
+// SIGINT and SIGTERM set a flag the step loops look at; the run then checkpoints (once it has
+// begun rotating), closes the log cleanly and exits 128 + the signal.
+void catch_stop_signals();
+int stop_signal_caught(); // 0 while none
+
+} // namespace tumble
