@@ -69,7 +69,9 @@ struct ContactForce {
 // One contact's force. `normal` points from j (or the wall) into i; `relative_velocity` is that of
 // i's surface relative to j's at the contact point; `tangential_overlap` is the contact's history
 // xi, updated in place: projected onto the tangent plane, advanced by v_t dt, and, when the
-// spring exceeds the Coulomb limit mu_s |F_n|, cut back to it.
+// spring exceeds the Coulomb limit mu_s |F_n|, cut back to it. The whole tangential force,
+// spring and damping, is capped by Coulomb (design.md: "capped by Coulomb mu_s F_n"; EDEM 2017
+// theory guide; LAMMPS pair_style granular, F_t = -min(mu_s F_n, |-S_t xi - eta_t v_t|) t).
 [[gnu::always_inline]] inline ContactForce hertz_mindlin(const ContactLaw& law, double overlap, const Vec3& normal,
                                   const Vec3& relative_velocity, Vec3& tangential_overlap, double dt,
                                   bool clip_attractive) {
@@ -89,11 +91,14 @@ struct ContactForce {
   }
   tangential_overlap += tangential_velocity * dt;
   const double st = law.tangential_stiffness * sqrt_overlap;
-  // Coulomb: the spring alone is compared with mu_s |F_n| (LIGGGHTS's tangential history model).
-  // Sticking, the force is spring + damping; sliding, the spring is cut back to the limit and the
-  // force is the spring alone. (Storing the damping in the spring while sliding, as we first
-  // did, turns dissipation into a stored force that is released when the contact sticks again;
-  // with mu_s = 0.6 that made bead spins grow without bound.)
+  // Coulomb, |F_t| <= mu_s |F_n|. The spring alone is compared with the limit first (LIGGGHTS's
+  // tangential history model): sliding, it is cut back to the limit and the force is the spring
+  // alone. (Storing the damping in the spring while sliding, as we first did, turns dissipation
+  // into a stored force that is released when the contact sticks again; with mu_s = 0.6 that made
+  // bead spins grow without bound.) Sticking, the force is spring + damping, itself capped at the
+  // limit without touching the spring: uncapped, the damping of a stiff, strongly damped contact
+  // (restitution 0.3) overshoots within a step and feeds the beads' spin, and at the paper's 40 %
+  // of the Rayleigh step a jammed cluster ahead of a baffle blew up (docs/results.md, stability).
   const double cap = law.static_friction * std::abs(fn);
   const double spring2 = st * st * tangential_overlap.squaredNorm();
   Vec3 ft;
@@ -102,6 +107,7 @@ struct ContactForce {
     ft = -st * tangential_overlap;
   } else {
     ft = -st * tangential_overlap - law.tangential_damping * quarter_overlap * tangential_velocity;
+    if (const double ft2 = ft.squaredNorm(); ft2 > cap * cap) ft *= cap / std::sqrt(ft2);
   }
   return {fn * normal + ft, fn};
 }

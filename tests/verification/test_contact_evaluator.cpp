@@ -65,6 +65,29 @@ TEST_CASE("a sticking tangential contact: spring xi = v_t dt, F_t = -S_t xi - da
   CHECK(c.torque_j.y() == Approx(-lever * ft).epsilon(1e-12));
 }
 
+TEST_CASE("Coulomb caps the whole tangential force: a sticking spring whose damping would exceed mu_s F_n",
+          "[verification][contact]") {
+  const ContactLaw law = ca_pair();
+  // A fresh contact (spring v_t dt, far below the limit) slipping at 1 m/s: the damping alone,
+  // eta_t delta^(1/4) v_t, is several times mu_s F_n, so the force is mu_s F_n against v_t and the
+  // spring keeps its v_t dt (only a spring above the limit is cut back).
+  const double delta = 2e-5, dt = 1e-6, vt = 1.0;
+  const ContactGeometry g{delta, Vec3(0, 0, 1)};
+  const BeadMotion i{Vec3(vt, 0, 0), Vec3::Zero(), 0.0015}, j{Vec3::Zero(), Vec3::Zero(), 0.0015};
+  Vec3 history = Vec3::Zero();
+  const double fn = law.hertz * std::pow(delta, 1.5), cap = law.static_friction * fn;
+  const double spring = law.tangential_stiffness * std::sqrt(delta) * vt * dt;
+  const double damping = law.tangential_damping * std::pow(delta, 0.25) * vt;
+  REQUIRE(spring < cap);        // sticking by the spring
+  REQUIRE(damping > 2 * cap);   // but spring + damping far above the limit
+  const ContactResult c = bead_bead_contact(law, g, i, j, history, dt, false);
+  CHECK(c.force.x() == Approx(-cap).epsilon(1e-12));
+  CHECK(c.force.y() == 0.0);
+  CHECK(c.force.z() == Approx(fn).epsilon(1e-12));
+  CHECK(history.x() == Approx(vt * dt).epsilon(1e-12));
+  // Below the limit nothing changes: the sticking test above holds spring + damping exactly.
+}
+
 TEST_CASE("a bead at rest on the turning cylinder is dragged along the wall's velocity", "[verification][contact]") {
   const double e_steel = 182e9, nu_steel = 0.3, e = 2.8e6, nu = 0.4, r = 0.0015, m = 1280 * 4.0 / 3.0 * M_PI * r * r * r;
   const ContactLaw law = make_contact_law(effective_modulus(e, nu, e_steel, nu_steel),
