@@ -63,7 +63,7 @@ inline double baffle_overlap(const DrumGeometry& d, double c, double s, const Ve
 
 // The baffles' directions (cos phi_k, sin phi_k) at drum angle theta, computed once a step.
 struct BaffleDirections {
-  double cos_phi[max_baffles], sin_phi[max_baffles];
+  double cos_phi[max_baffles]{}, sin_phi[max_baffles]{};
   BaffleDirections(const DrumGeometry& d, double theta) {
     constexpr double two_pi = 6.28318530717958647692;
     for (int k = 0; k < d.baffle_count; ++k) {

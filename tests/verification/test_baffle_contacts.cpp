@@ -116,3 +116,42 @@ TEST_CASE("64 baffles: the last baffle's contact keeps its spring in the last sl
   sim.step();
   CHECK(sim.wall_history()[last].norm() == 0);
 }
+
+TEST_CASE("the cylinder and both plates: slot, overlap, normal into the bead and the contact point, each alone and together",
+          "[verification][walls]") {
+  const DrumGeometry d{0.15, 0.042, 0.0, 0, 0.0, 0.0}; // no baffles: only the cylinder and the plates
+  const BaffleDirections none(d, 0.0);
+  const double r = 0.0015, overlap = 2e-5;
+  WallContact w[max_wall_slots];
+  // Far from every wall: nothing.
+  CHECK(find_wall_contacts(d, none, Vec3(0.05, 0.0, 0.02), r, w) == 0);
+  // Against the cylinder at 30 degrees: delta = |x_xy| + R - R_d, n = -x_xy/|x_xy|, point at R - delta/2 along -n.
+  const double phi = M_PI / 6, rc = d.inner_radius_m - r + overlap;
+  const Vec3 at_wall(rc * std::cos(phi), rc * std::sin(phi), 0.02);
+  REQUIRE(find_wall_contacts(d, none, at_wall, r, w) == 1);
+  CHECK(w[0].slot == slot_cylinder);
+  CHECK(w[0].overlap == Approx(overlap).epsilon(1e-9));
+  CHECK((w[0].normal - Vec3(-std::cos(phi), -std::sin(phi), 0)).norm() < 1e-12);
+  CHECK((w[0].point - (at_wall - (r - overlap / 2) * w[0].normal)).norm() < 1e-15);
+  // The middle of the overlap: between the wall (R_d) and the bead surface past it (R_d + delta).
+  CHECK(std::hypot(w[0].point.x(), w[0].point.y()) == Approx(d.inner_radius_m + overlap / 2).epsilon(1e-12));
+  // The rear plate z = 0 pushes along +z, the front plate z = depth along -z.
+  REQUIRE(find_wall_contacts(d, none, Vec3(0.01, -0.02, r - overlap), r, w) == 1);
+  CHECK(w[0].slot == slot_rear);
+  CHECK(w[0].overlap == Approx(overlap).epsilon(1e-9));
+  CHECK((w[0].normal - Vec3(0, 0, 1)).norm() == 0.0);
+  REQUIRE(find_wall_contacts(d, none, Vec3(0.01, -0.02, d.depth_m - r + overlap), r, w) == 1);
+  CHECK(w[0].slot == slot_front);
+  CHECK((w[0].normal - Vec3(0, 0, -1)).norm() == 0.0);
+  // In the corner of the cylinder and the rear plate: both, each in its own slot.
+  REQUIRE(find_wall_contacts(d, none, Vec3(at_wall.x(), at_wall.y(), r - overlap), r, w) == 2);
+  CHECK(((w[0].slot == slot_cylinder && w[1].slot == slot_rear) || (w[0].slot == slot_rear && w[1].slot == slot_cylinder)));
+  CHECK(wall_part_of_slot(slot_cylinder) == WallPart::cylinder);
+  CHECK(wall_part_of_slot(slot_rear) == WallPart::rear);
+  CHECK(wall_part_of_slot(slot_front) == WallPart::front);
+  CHECK(wall_part_of_slot(slot_first_baffle + 3) == WallPart::baffles);
+  // Inside the drum's free volume, and not once past a wall.
+  CHECK(inside_drum(d, at_wall, 0.0));
+  CHECK_FALSE(inside_drum(d, Vec3(0.0, 0.0, -1e-6), 0.0));
+  CHECK_FALSE(inside_drum(d, Vec3(0.1501, 0.0, 0.02), 0.0));
+}
