@@ -76,6 +76,7 @@ struct HeatSettings {
 
 struct ContactSettings {
   bool clip_attractive_normal_force;
+  CoulombLimit coulomb_limit;       // what mu_s |F_n| caps
   double neighbor_skin_m;
   std::int64_t sort_interval_steps; // re-sort the beads in cell order this often (0: never)
 };

@@ -465,6 +465,7 @@ void read_contact(TableReader& top, Case& c) {
   const toml::table* t = top.optional_table("contact");
   TableReader r(t ? *t : empty, "contact", file);
   c.contact.clip_attractive_normal_force = r.boolean_or("clip_attractive_normal_force", false);
+  c.contact.coulomb_limit = r.model("coulomb_limit", coulomb_limits, std::optional{CoulombLimit::total});
   double min_d = std::numeric_limits<double>::max();
   for (const auto& p : c.populations) min_d = std::min(min_d, p.diameter_m);
   c.contact.neighbor_skin_m =

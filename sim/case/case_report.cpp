@@ -58,7 +58,9 @@ void print_case_report(std::ostream& out, const Case& c) {
       << name_of(conductance_models, c.heat.conductance_model) << ", beads start at "
       << g(c.heat.initial_temperature_k - kelvin_offset) << " C\n";
   out << "contact: attractive damped normal force "
-      << (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept") << ", neighbour skin "
+      << (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept") << ", Coulomb limit on "
+      << (c.contact.coulomb_limit == CoulombLimit::total ? "the whole tangential force" : "the tangential spring alone")
+      << " (coulomb_limit = " << name_of(coulomb_limits, c.contact.coulomb_limit) << "), neighbour skin "
       << g(c.contact.neighbor_skin_m) << " m, beads re-sorted in cell order "
       << (c.contact.sort_interval_steps > 0 ? "every " + std::to_string(c.contact.sort_interval_steps) + " steps" : std::string("never"))
       << "\n";

@@ -14,6 +14,13 @@ inline constexpr std::array<NamedValue<ConductanceModel>, 3> conductance_models{
     {ConductanceModel::liggghts, "liggghts", "h = 4 k_i k_j/(k_i+k_j) sqrt(A_c) (LIGGGHTS)"},
 }};
 
+// design.md, tangential: what Coulomb's limit mu_s |F_n| caps (contact/contact_law.h).
+enum class CoulombLimit { total, spring };
+inline constexpr std::array<NamedValue<CoulombLimit>, 2> coulomb_limits{{
+    {CoulombLimit::total, "total", "the whole tangential force, spring + damping (design.md, EDEM, LAMMPS granular)"},
+    {CoulombLimit::spring, "spring", "the spring alone, the damping on top uncapped (LIGGGHTS tangential history)"},
+}};
+
 enum class WallThermal { fixed, adiabatic };
 inline constexpr std::array<NamedValue<WallThermal>, 2> wall_thermal_modes{{
     {WallThermal::fixed, "fixed", "held at temperature_c"},

@@ -44,6 +44,7 @@ struct ContactLaw {
   double tangential_damping = 0; // -2 sqrt(5/6) beta sqrt(8 G* sqrt(R*) m*)  (>= 0)
   double static_friction = 0;
   double rolling_friction = 0;
+  bool cap_whole_tangential_force = true; // Coulomb caps spring + damping (false: the spring alone)
 };
 
 inline ContactLaw make_contact_law(double e_star, double g_star, double r_star, double m_star,
@@ -99,6 +100,7 @@ struct ContactForce {
   // limit without touching the spring: uncapped, the damping of a stiff, strongly damped contact
   // (restitution 0.3) overshoots within a step and feeds the beads' spin, and at the paper's 40 %
   // of the Rayleigh step a jammed cluster ahead of a baffle blew up (docs/results.md, stability).
+  // (`contact.coulomb_limit = "spring"` leaves the damping uncapped, as LIGGGHTS does.)
   const double cap = law.static_friction * std::abs(fn);
   const double spring2 = st * st * tangential_overlap.squaredNorm();
   Vec3 ft;
@@ -107,7 +109,7 @@ struct ContactForce {
     ft = -st * tangential_overlap;
   } else {
     ft = -st * tangential_overlap - law.tangential_damping * quarter_overlap * tangential_velocity;
-    if (const double ft2 = ft.squaredNorm(); ft2 > cap * cap) ft *= cap / std::sqrt(ft2);
+    if (const double ft2 = ft.squaredNorm(); law.cap_whole_tangential_force && ft2 > cap * cap) ft *= cap / std::sqrt(ft2);
   }
   return {fn * normal + ft, fn};
 }

@@ -52,6 +52,7 @@ PairTables make_pair_tables(const Case& c) {
           effective_shear_modulus(ma.youngs_modulus_pa, ma.poisson_ratio, mb.youngs_modulus_pa, mb.poisson_ratio),
           effective_of(t.radius[a], t.radius[b]), effective_of(t.mass[a], t.mass[b]), pp.restitution,
           pp.static_friction, pp.rolling_friction));
+      t.bead_bead.back().cap_whole_tangential_force = c.contact.coulomb_limit == CoulombLimit::total;
       t.bead_bead_conductance.push_back(
           conductance_coefficient(model, ma.thermal_conductivity_w_mk, mb.thermal_conductivity_w_mk, t.radius[a], t.radius[b]) *
           (c.heat.softened_modulus_correction ? softened_modulus_factor(ma, mb) : 1.0));
@@ -65,6 +66,7 @@ PairTables make_pair_tables(const Case& c) {
           effective_shear_modulus(ma.youngs_modulus_pa, ma.poisson_ratio, mw.youngs_modulus_pa, mw.poisson_ratio),
           t.radius[a], t.mass[a], pp.restitution > 0 ? pp.restitution : 1.0, pp.static_friction,
           pp.rolling_friction));
+      t.bead_wall.back().cap_whole_tangential_force = c.contact.coulomb_limit == CoulombLimit::total;
       t.bead_wall_conductance.push_back(
           w.thermal == WallThermal::fixed
               ? conductance_coefficient(model, ma.thermal_conductivity_w_mk, mw.thermal_conductivity_w_mk, t.radius[a], inf) *

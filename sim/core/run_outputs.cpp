@@ -41,7 +41,8 @@ LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o)
   h.wall_contact_time_precision_s = power_of_ten_below(dt);
   h.wall_heat_precision_j = power_of_ten_below(c.log.temperature_precision_k * smallest_thermal_mass);
   h.normal_force_model = std::string("hertz-mindlin (EDEM damping); attractive damped normal force ") +
-                         (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept");
+                         (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept") +
+                         "; Coulomb caps " + (c.contact.coulomb_limit == CoulombLimit::total ? "the whole tangential force" : "the tangential spring alone");
   h.conductance_model = std::string(name_of(conductance_models, c.heat.conductance_model));
   h.drum = c.drum; // the shared geometry, without the case's packing and walls
   h.initial_temperature_k = c.heat.initial_temperature_k;

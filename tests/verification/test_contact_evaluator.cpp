@@ -86,6 +86,14 @@ TEST_CASE("Coulomb caps the whole tangential force: a sticking spring whose damp
   CHECK(c.force.z() == Approx(fn).epsilon(1e-12));
   CHECK(history.x() == Approx(vt * dt).epsilon(1e-12));
   // Below the limit nothing changes: the sticking test above holds spring + damping exactly.
+
+  // contact.coulomb_limit = "spring" (LIGGGHTS): the spring alone is capped, the damping on top is not.
+  ContactLaw liggghts = law;
+  liggghts.cap_whole_tangential_force = false;
+  Vec3 history2 = Vec3::Zero();
+  const ContactResult c2 = bead_bead_contact(liggghts, g, i, j, history2, dt, false);
+  CHECK(c2.force.x() == Approx(-spring - damping).epsilon(1e-12));
+  CHECK(history2.x() == Approx(vt * dt).epsilon(1e-12));
 }
 
 TEST_CASE("a bead at rest on the turning cylinder is dragged along the wall's velocity", "[verification][contact]") {

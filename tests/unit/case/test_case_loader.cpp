@@ -56,6 +56,9 @@ TEST_CASE("mono case loads with the paper's numbers", "[case]") {
   CHECK(c.drum.baffle_count == 4);
   CHECK(c.drum.walls[static_cast<int>(WallPart::cylinder)].temperature_k == Approx(323.15));
   CHECK(c.heat.initial_temperature_k == Approx(298.15));
+  CHECK(c.contact.coulomb_limit == CoulombLimit::total); // design.md: the tangential force capped by Coulomb
+  CHECK(load_case_file(test::source_path("cases/mono.toml"), {"contact.coulomb_limit=spring"}).contact.coulomb_limit ==
+        CoulombLimit::spring);
   const DerivedCase d = derive(c);
   CHECK(d.rayleigh_time_s[0] == Approx(1.79e-4).epsilon(0.005)); // design.md
   CHECK(d.time_step_s == Approx(7.2e-5).epsilon(0.01));
