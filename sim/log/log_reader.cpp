@@ -88,7 +88,18 @@ struct LogReader::Impl {
            " (data corrupted: checksum or decompression failed)");
   }
 
+  // Opens the file, checks it is a tumble log of a version this reads, reads its header and opens
+  // every series, counting the frames that are complete in all of them.
   void load() {
+    open_file();
+    read_parameters();
+    const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
+    const std::string set = std::string(ls::particles) + "/" + ls::settling_group + "/";
+    read_bead_constants(run);
+    open_frame_series(run, set);
+  }
+
+  void open_file() {
     h5::silence_errors();
     std::error_code ec;
     if (!fs::exists(path, ec)) fail("no such file");
@@ -101,7 +112,11 @@ struct LogReader::Impl {
     file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl));
     if (!file.valid()) file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl));
     if (!file.valid()) fail("cannot open the HDF5 file (truncated or corrupted)");
+  }
 
+  // /parameters/tumble: the format version, the header (log_schema's attribute tables), the
+  // species, the walls and the drum.
+  void read_parameters() {
     if (!h5::has_link(file, ls::h5md) || !h5::has_link(file, ls::tumble))
       fail("not a tumble log (no /h5md or /parameters/tumble group)");
     Handle t(H5Gopen2(file, ls::tumble, H5P_DEFAULT));
@@ -120,20 +135,13 @@ struct LogReader::Impl {
         h.wall_contact_time_precision_s = h5::read_double_attr(t, ls::attr_wall_contact_time_precision);
       if (h5::has_attr(t, ls::attr_wall_heat_precision))
         h.wall_heat_precision_j = h5::read_double_attr(t, ls::attr_wall_heat_precision);
-      h.program_version = h5::read_string_attr(t, ls::attr_program_version);
-      h.command_line = h5::read_string_attr(t, ls::attr_command_line);
-      h.case_name = h5::read_string_attr(t, ls::attr_case_name);
+      for (const auto& a : ls::header_strings) h.*a.field = h5::read_string_attr(t, a.name);
+      for (const auto& a : ls::header_numbers) h.*a.field = h5::read_double_attr(t, a.name);
       const std::string mode = h5::read_string_attr(t, ls::attr_log_mode);
       const auto storage = value_of(log_storage_modes, mode);
       if (!storage) fail("unknown log mode '" + mode + "'");
       h.storage = *storage;
-      h.position_precision_m = h5::read_double_attr(t, ls::attr_position_precision);
-      h.temperature_precision_k = h5::read_double_attr(t, ls::attr_temperature_precision);
-      h.normal_force_model = h5::read_string_attr(t, ls::attr_normal_force);
-      h.conductance_model = h5::read_string_attr(t, ls::attr_conductance);
       finished = h5::read_int_attr(t, ls::attr_finished) != 0;
-      h.initial_temperature_k = h5::read_double_attr(t, ls::initial_temperature);
-      h.wall_temperature_k = h5::read_double_attr(t, ls::wall_temperature);
       h.case_text = h5::read_string_dataset(t, ls::case_text);
       h.case_values = h5::read_string_list_dataset(t, ls::case_values);
       const auto names = h5::read_string_list_dataset(t, ls::species_names);
@@ -147,12 +155,8 @@ struct LogReader::Impl {
       h.wall_names = h5::read_string_list_dataset(t, ls::wall_names);
       Handle d(H5Gopen2(t, ls::drum, H5P_DEFAULT));
       if (!d.valid()) fail("cannot open /parameters/tumble/drum");
-      h.drum.inner_radius_m = h5::read_double_attr(d, ls::drum_radius);
-      h.drum.depth_m = h5::read_double_attr(d, ls::drum_depth);
-      h.drum.speed_rad_s = h5::read_double_attr(d, ls::drum_speed);
+      for (const auto& a : ls::drum_numbers) h.drum.*a.field = h5::read_double_attr(d, a.name);
       h.drum.baffle_count = static_cast<int>(h5::read_int_attr(d, ls::baffle_count));
-      h.drum.baffle_height_m = h5::read_double_attr(d, ls::baffle_height);
-      h.drum.baffle_thickness_m = h5::read_double_attr(d, ls::baffle_thickness);
       if (!(h.drum.inner_radius_m > 0) || !(h.drum.depth_m > 0) || h.drum.baffle_count < 0 ||
           h.drum.baffle_count > max_baffles)
         fail("drum geometry out of range");
@@ -160,29 +164,33 @@ struct LogReader::Impl {
       if (dynamic_cast<const InputError*>(&e)) throw;
       fail(std::string("bad /parameters/tumble: ") + e.what());
     }
+  }
 
-    const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
-    const std::string set = std::string(ls::particles) + "/" + ls::settling_group + "/";
-    {
-      Handle r = open_dataset(run + ls::radius);
-      std::vector<hsize_t> dims;
-      try {
-        dims = h5::dims_of(r);
-      } catch (const std::runtime_error&) {
-        fail("radius: unreadable shape");
-      }
-      if (dims.size() != 1 || dims[0] == 0 || dims[0] > (1ull << 31)) fail(run + ls::radius + ": bad shape");
-      n = dims[0];
-      header.radius_m = read_all_1d<double>(run + ls::radius, H5T_NATIVE_DOUBLE, n);
-      for (double rr : header.radius_m)
-        if (!(rr > 0 && rr < 1)) fail("radius: value out of range (file corrupted)");
-      Handle s = open_dataset(run + ls::species);
-      if (h5::dims_of(s) != std::vector<hsize_t>{n}) fail(run + ls::species + ": shape differs from radius");
-      header.species_of = read_all_1d<std::int32_t>(run + ls::species, H5T_NATIVE_INT32, n);
-      for (auto sp : header.species_of)
-        if (sp < 0 || static_cast<std::size_t>(sp) >= header.species.size())
-          fail("species: index " + std::to_string(sp) + " has no species name");
+  // The run group's per-bead radius and species, each value checked.
+  void read_bead_constants(const std::string& run) {
+    Handle r = open_dataset(run + ls::radius);
+    std::vector<hsize_t> dims;
+    try {
+      dims = h5::dims_of(r);
+    } catch (const std::runtime_error&) {
+      fail("radius: unreadable shape");
     }
+    if (dims.size() != 1 || dims[0] == 0 || dims[0] > (1ull << 31)) fail(run + ls::radius + ": bad shape");
+    n = dims[0];
+    header.radius_m = read_all_1d<double>(run + ls::radius, H5T_NATIVE_DOUBLE, n);
+    for (double rr : header.radius_m)
+      if (!(rr > 0 && rr < 1)) fail("radius: value out of range (file corrupted)");
+    Handle s = open_dataset(run + ls::species);
+    if (h5::dims_of(s) != std::vector<hsize_t>{n}) fail(run + ls::species + ": shape differs from radius");
+    header.species_of = read_all_1d<std::int32_t>(run + ls::species, H5T_NATIVE_INT32, n);
+    for (auto sp : header.species_of)
+      if (sp < 0 || static_cast<std::size_t>(sp) >= header.species.size())
+        fail("species: index " + std::to_string(sp) + " has no species name");
+  }
+
+  // Every frame series of the run and settling groups and the observables, checked for shape
+  // and type; the frames are those complete in all of them.
+  void open_frame_series(const std::string& run, const std::string& set) {
     position = open_dataset(run + ls::position + "/value");
     temperature = open_dataset(run + ls::temperature + "/value");
     settle_position = open_dataset(set + ls::position + "/value");

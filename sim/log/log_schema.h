@@ -22,6 +22,11 @@
 //
 // step and time of every element in a particles group or in observables are hard links to
 // the ones of position (or drum_angle): one copy on disk, and a frame exists once they grow.
+#include <array>
+#include <string>
+
+#include "log/log_types.h"
+
 namespace tumble::log_schema {
 
 inline constexpr int format_version = 1;
@@ -88,5 +93,33 @@ inline constexpr const char* baffle_height = "baffle_height_m";
 inline constexpr const char* baffle_thickness = "baffle_thickness_m";
 inline constexpr const char* initial_temperature = "initial_temperature_k";
 inline constexpr const char* wall_temperature = "wall_temperature_k";
+
+// The header's plain attributes, each with the LogHeader (or DrumGeometry) field it holds: the
+// writer and the reader both walk these tables, so the mapping is said once. (The format versions,
+// the storage mode, the precisions of the exposure fields and the datasets have their own rules.)
+template <class Owner, class T> struct AttributeField {
+  const char* name;
+  T Owner::*field;
+};
+inline constexpr std::array<AttributeField<LogHeader, std::string>, 5> header_strings{{
+    {attr_program_version, &LogHeader::program_version},
+    {attr_command_line, &LogHeader::command_line},
+    {attr_case_name, &LogHeader::case_name},
+    {attr_normal_force, &LogHeader::normal_force_model},
+    {attr_conductance, &LogHeader::conductance_model},
+}};
+inline constexpr std::array<AttributeField<LogHeader, double>, 4> header_numbers{{
+    {attr_position_precision, &LogHeader::position_precision_m},
+    {attr_temperature_precision, &LogHeader::temperature_precision_k},
+    {initial_temperature, &LogHeader::initial_temperature_k},
+    {wall_temperature, &LogHeader::wall_temperature_k},
+}};
+inline constexpr std::array<AttributeField<DrumGeometry, double>, 5> drum_numbers{{
+    {drum_radius, &DrumGeometry::inner_radius_m},
+    {drum_depth, &DrumGeometry::depth_m},
+    {drum_speed, &DrumGeometry::speed_rad_s},
+    {baffle_height, &DrumGeometry::baffle_height_m},
+    {baffle_thickness, &DrumGeometry::baffle_thickness_m},
+}};
 
 } // namespace tumble::log_schema

@@ -154,6 +154,131 @@ std::size_t LogWriter::frame_count(LogGroup g) const {
   return g == LogGroup::run ? impl_->run_frames : impl_->settle_frames;
 }
 
+namespace {
+
+// /h5md: the H5MD version, author and creator.
+void write_h5md_group(hid_t f, const LogHeader& h) {
+  Handle g = check(H5Gcreate2(f, ls::h5md, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "h5md");
+  h5::write_int_array_attr(g, "version", {1, 1});
+  Handle author = check(H5Gcreate2(g, "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "author");
+  h5::write_string_attr(author, "name", "tumble user");
+  Handle creator = check(H5Gcreate2(g, "creator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creator");
+  h5::write_string_attr(creator, "name", "tumble-sim");
+  h5::write_string_attr(creator, "version", h.program_version);
+}
+
+// A 1-D dataset of per-bead or per-species constants, with Fletcher-32 like every frame (a flipped
+// byte must not change a bead).
+Handle write_checked_1d(hid_t group, const char* name, hid_t file_type, hid_t mem_type, hsize_t n, const void* data) {
+  Handle s = check(H5Screate_simple(1, &n, nullptr), "space");
+  Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
+  const hsize_t chunk = std::max<hsize_t>(1, n);
+  check_status(H5Pset_chunk(dcpl, 1, &chunk), "chunk");
+  check_status(H5Pset_fletcher32(dcpl), "fletcher32");
+  Handle d = check(H5Dcreate2(group, name, file_type, s, H5P_DEFAULT, dcpl, H5P_DEFAULT), name);
+  if (n) check_status(H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
+  return d;
+}
+
+// /parameters/tumble: the format, the header's attributes (log_schema's tables), the case, the
+// species, the walls and the drum.
+void write_parameters(hid_t f, const LogHeader& h) {
+  Handle p = check(H5Gcreate2(f, ls::parameters, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "parameters");
+  Handle t = check(H5Gcreate2(p, "tumble", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "tumble");
+  h5::write_int_attr(t, ls::attr_format_version, ls::format_version);
+  if (h.wall_exposure) { // a log cut back from a 1.0 log stays 1.0: it has no exposure fields
+    h5::write_int_attr(t, ls::attr_format_minor_version, ls::format_minor_version);
+    h5::write_double_attr(t, ls::attr_wall_contact_time_precision, h.wall_contact_time_precision_s);
+    h5::write_double_attr(t, ls::attr_wall_heat_precision, h.wall_heat_precision_j);
+  }
+  for (const auto& a : ls::header_strings) h5::write_string_attr(t, a.name, h.*a.field);
+  for (const auto& a : ls::header_numbers) h5::write_double_attr(t, a.name, h.*a.field);
+  h5::write_string_attr(t, ls::attr_log_mode, std::string(name_of(log_storage_modes, h.storage)));
+  h5::write_int_attr(t, ls::attr_finished, 0);
+  h5::write_string_dataset(t, ls::case_text, h.case_text);
+  h5::write_string_list_dataset(t, ls::case_values, h.case_values);
+  std::vector<std::string> names, pops, mats;
+  std::vector<double> dens;
+  for (const auto& s : h.species) {
+    names.push_back(s.name), pops.push_back(s.population), mats.push_back(s.material);
+    dens.push_back(s.density_kg_m3);
+  }
+  h5::write_string_list_dataset(t, ls::species_names, names);
+  h5::write_string_list_dataset(t, ls::species_population, pops);
+  h5::write_string_list_dataset(t, ls::species_material, mats);
+  write_checked_1d(t, ls::species_density, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dens.size(), dens.data());
+  h5::write_string_list_dataset(t, ls::wall_names, h.wall_names);
+  Handle d = check(H5Gcreate2(t, ls::drum, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "drum");
+  for (const auto& a : ls::drum_numbers) h5::write_double_attr(d, a.name, h.drum.*a.field);
+  h5::write_int_attr(d, ls::baffle_count, h.drum.baffle_count);
+}
+
+// A group under /particles: its box, its position series (the step and time every other element
+// of the group links to), and for the run group the per-frame fields and the per-bead constants.
+// Returns the position group.
+Handle create_particle_group(hid_t particles, const char* name, bool run, const LogHeader& h, hsize_t walls) {
+  const std::size_t n = h.radius_m.size();
+  const bool quantized = h.storage == LogStorage::quantized;
+  auto digits = [&](double precision) { return quantized ? decimal_digits(precision) : -1; };
+  const hsize_t nc = std::min<hsize_t>(n, particle_chunk_cap);
+  Handle g = check(H5Gcreate2(particles, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
+  Handle box = check(H5Gcreate2(g, ls::box, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "box");
+  h5::write_int_attr(box, "dimension", 3);
+  h5::write_string_array_attr(box, "boundary", {"none", "none", "none"});
+  Handle pos = check(H5Gcreate2(g, ls::position, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "position");
+  Handle v = create_series_dataset(pos, ls::value, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, 1, digits(h.position_precision_m), true);
+  h5::write_string_attr(v, "unit", "m");
+  create_series_dataset(pos, ls::step, H5T_STD_I64LE, {}, {}, scalar_chunk, -1, false);
+  Handle tm = create_series_dataset(pos, ls::time, H5T_IEEE_F64LE, {}, {}, scalar_chunk, -1, false);
+  h5::write_string_attr(tm, "unit", "s");
+  if (!run) return pos;
+  // An element: its value series, its step and time linked to position's.
+  auto element = [&](const char* elem, hid_t type, std::vector<hsize_t> inner, std::vector<hsize_t> chunk, int precision_digits,
+                     const char* unit) {
+    Handle e = check(H5Gcreate2(g, elem, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), elem);
+    check_status(H5Lcreate_hard(pos, ls::step, e, ls::step, H5P_DEFAULT, H5P_DEFAULT), "link step");
+    check_status(H5Lcreate_hard(pos, ls::time, e, ls::time, H5P_DEFAULT, H5P_DEFAULT), "link time");
+    Handle ev = create_series_dataset(e, ls::value, type, inner, chunk, 1, precision_digits, true);
+    h5::write_string_attr(ev, "unit", unit);
+  };
+  element(ls::temperature, H5T_IEEE_F32LE, {n}, {nc}, digits(h.temperature_precision_k), "K");
+  if (h.write_velocities) {
+    element(ls::velocity, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, -1, "m s-1");
+    element(ls::angular_velocity, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, -1, "rad s-1");
+  }
+  if (h.wall_exposure) {
+    element(ls::wall_contact_time, H5T_IEEE_F32LE, {n, walls}, {nc, walls}, digits(h.wall_contact_time_precision_s), "s");
+    element(ls::wall_contact_episodes, H5T_STD_U32LE, {n, walls}, {nc, walls}, -1, "1");
+    element(ls::wall_heat_received, H5T_IEEE_F32LE, {n}, {nc}, digits(h.wall_heat_precision_j), "J");
+  }
+  Handle radius = write_checked_1d(g, ls::radius, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, h.radius_m.data());
+  h5::write_string_attr(radius, "unit", "m");
+  write_checked_1d(g, ls::species, H5T_STD_I32LE, H5T_NATIVE_INT32, n, h.species_of.data());
+  return pos;
+}
+
+// /observables: each an H5MD element whose step and time are the run's.
+void create_observables(hid_t f, hid_t run_position, hsize_t walls) {
+  Handle obs = check(H5Gcreate2(f, ls::observables, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "observables");
+  auto element = [&](const char* name, hid_t type, std::vector<hsize_t> inner, const char* unit) {
+    Handle e = check(H5Gcreate2(obs, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
+    check_status(H5Lcreate_hard(run_position, ls::step, e, ls::step, H5P_DEFAULT, H5P_DEFAULT), "link step");
+    check_status(H5Lcreate_hard(run_position, ls::time, e, ls::time, H5P_DEFAULT, H5P_DEFAULT), "link time");
+    Handle v = create_series_dataset(e, ls::value, type, inner, inner, scalar_chunk, -1, false);
+    h5::write_string_attr(v, "unit", unit);
+  };
+  element(ls::drum_angle, H5T_IEEE_F64LE, {}, "rad");
+  element(ls::kinetic_energy, H5T_IEEE_F64LE, {}, "J");
+  element(ls::mean_temperature, H5T_IEEE_F64LE, {}, "K");
+  element(ls::wall_heat, H5T_IEEE_F64LE, {walls}, "J");
+  element(ls::contacts, H5T_STD_I64LE, {}, "1");
+  element(ls::energy_residual, H5T_IEEE_F64LE, {}, "J");
+}
+
+} // namespace
+
+// A new log: the H5MD group, the parameters, the two particle groups and the observables, then
+// SWMR mode, in which a kill leaves every flushed frame readable.
 LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool overwrite) {
   h5::silence_errors();
   std::error_code ec;
@@ -171,155 +296,13 @@ LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool ov
   Handle fapl = file_access();
   impl->file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
   if (!impl->file.valid()) throw InputError(path + ": cannot create log file");
-  hid_t f = impl->file;
-
-  // /h5md
-  {
-    Handle g = check(H5Gcreate2(f, ls::h5md, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "h5md");
-    h5::write_int_array_attr(g, "version", {1, 1});
-    Handle author = check(H5Gcreate2(g, "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "author");
-    h5::write_string_attr(author, "name", "tumble user");
-    Handle creator = check(H5Gcreate2(g, "creator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "creator");
-    h5::write_string_attr(creator, "name", "tumble-sim");
-    h5::write_string_attr(creator, "version", h.program_version);
-  }
-  // /parameters/tumble
-  {
-    Handle p = check(H5Gcreate2(f, ls::parameters, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "parameters");
-    Handle t = check(H5Gcreate2(p, "tumble", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "tumble");
-    h5::write_int_attr(t, ls::attr_format_version, ls::format_version);
-    if (h.wall_exposure) { // a log cut back from a 1.0 log stays 1.0: it has no exposure fields
-      h5::write_int_attr(t, ls::attr_format_minor_version, ls::format_minor_version);
-      h5::write_double_attr(t, ls::attr_wall_contact_time_precision, h.wall_contact_time_precision_s);
-      h5::write_double_attr(t, ls::attr_wall_heat_precision, h.wall_heat_precision_j);
-    }
-    h5::write_string_attr(t, ls::attr_program_version, h.program_version);
-    h5::write_string_attr(t, ls::attr_command_line, h.command_line);
-    h5::write_string_attr(t, ls::attr_case_name, h.case_name);
-    h5::write_string_attr(t, ls::attr_log_mode, std::string(name_of(log_storage_modes, h.storage)));
-    h5::write_double_attr(t, ls::attr_position_precision, h.position_precision_m);
-    h5::write_double_attr(t, ls::attr_temperature_precision, h.temperature_precision_k);
-    h5::write_string_attr(t, ls::attr_normal_force, h.normal_force_model);
-    h5::write_string_attr(t, ls::attr_conductance, h.conductance_model);
-    h5::write_int_attr(t, ls::attr_finished, 0);
-    h5::write_double_attr(t, ls::initial_temperature, h.initial_temperature_k);
-    h5::write_double_attr(t, ls::wall_temperature, h.wall_temperature_k);
-    h5::write_string_dataset(t, ls::case_text, h.case_text);
-    h5::write_string_list_dataset(t, ls::case_values, h.case_values);
-    std::vector<std::string> names, pops, mats;
-    std::vector<double> dens;
-    for (const auto& s : h.species) {
-      names.push_back(s.name), pops.push_back(s.population), mats.push_back(s.material);
-      dens.push_back(s.density_kg_m3);
-    }
-    h5::write_string_list_dataset(t, ls::species_names, names);
-    h5::write_string_list_dataset(t, ls::species_population, pops);
-    h5::write_string_list_dataset(t, ls::species_material, mats);
-    {
-      hsize_t ns = dens.size();
-      Handle s = check(H5Screate_simple(1, &ns, nullptr), "space");
-      Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
-      const hsize_t chunk = std::max<hsize_t>(1, ns);
-      check_status(H5Pset_chunk(dcpl, 1, &chunk), "chunk");
-      check_status(H5Pset_fletcher32(dcpl), "fletcher32");
-      Handle d = check(H5Dcreate2(t, ls::species_density, H5T_IEEE_F64LE, s, H5P_DEFAULT, dcpl, H5P_DEFAULT), "density");
-      if (ns) check_status(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, dens.data()), "density");
-    }
-    h5::write_string_list_dataset(t, ls::wall_names, h.wall_names);
-    Handle d = check(H5Gcreate2(t, ls::drum, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "drum");
-    h5::write_double_attr(d, ls::drum_radius, h.drum.inner_radius_m);
-    h5::write_double_attr(d, ls::drum_depth, h.drum.depth_m);
-    h5::write_double_attr(d, ls::drum_speed, h.drum.speed_rad_s);
-    h5::write_int_attr(d, ls::baffle_count, h.drum.baffle_count);
-    h5::write_double_attr(d, ls::baffle_height, h.drum.baffle_height_m);
-    h5::write_double_attr(d, ls::baffle_thickness, h.drum.baffle_thickness_m);
-  }
-
-  const bool quantized = h.storage == LogStorage::quantized;
-  const int pos_digits = quantized ? decimal_digits(h.position_precision_m) : -1;
-  const int temp_digits = quantized ? decimal_digits(h.temperature_precision_k) : -1;
-  const hsize_t nc = std::min<hsize_t>(n, particle_chunk_cap);
-
-  // /particles/<group>: box, position, (temperature, velocities), time-independent fields.
+  const hid_t f = impl->file;
+  write_h5md_group(f, h);
+  write_parameters(f, h);
   Handle particles = check(H5Gcreate2(f, ls::particles, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "particles");
-  auto make_group = [&](const char* name, bool run) {
-    Handle g = check(H5Gcreate2(particles, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
-    Handle box = check(H5Gcreate2(g, ls::box, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "box");
-    h5::write_int_attr(box, "dimension", 3);
-    h5::write_string_array_attr(box, "boundary", {"none", "none", "none"});
-    Handle pos = check(H5Gcreate2(g, ls::position, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "position");
-    Handle v = create_series_dataset(pos, ls::value, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, 1, pos_digits, true);
-    h5::write_string_attr(v, "unit", "m");
-    create_series_dataset(pos, ls::step, H5T_STD_I64LE, {}, {}, scalar_chunk, -1, false);
-    Handle tm = create_series_dataset(pos, ls::time, H5T_IEEE_F64LE, {}, {}, scalar_chunk, -1, false);
-    h5::write_string_attr(tm, "unit", "s");
-    auto linked_element = [&](const char* elem) {
-      Handle e = check(H5Gcreate2(g, elem, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), elem);
-      check_status(H5Lcreate_hard(pos, ls::step, e, ls::step, H5P_DEFAULT, H5P_DEFAULT), "link step");
-      check_status(H5Lcreate_hard(pos, ls::time, e, ls::time, H5P_DEFAULT, H5P_DEFAULT), "link time");
-      return e;
-    };
-    if (run) {
-      Handle te = linked_element(ls::temperature);
-      Handle tv = create_series_dataset(te, ls::value, H5T_IEEE_F32LE, {n}, {nc}, 1, temp_digits, true);
-      h5::write_string_attr(tv, "unit", "K");
-      if (h.write_velocities) {
-        Handle ve = linked_element(ls::velocity);
-        Handle vv = create_series_dataset(ve, ls::value, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, 1, -1, true);
-        h5::write_string_attr(vv, "unit", "m s-1");
-        Handle we = linked_element(ls::angular_velocity);
-        Handle wv = create_series_dataset(we, ls::value, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, 1, -1, true);
-        h5::write_string_attr(wv, "unit", "rad s-1");
-      }
-      if (h.wall_exposure) {
-        const hsize_t w = impl->walls;
-        Handle ce = linked_element(ls::wall_contact_time);
-        Handle cv = create_series_dataset(ce, ls::value, H5T_IEEE_F32LE, {n, w}, {nc, w}, 1,
-                                          quantized ? decimal_digits(h.wall_contact_time_precision_s) : -1, true);
-        h5::write_string_attr(cv, "unit", "s");
-        Handle ee = linked_element(ls::wall_contact_episodes);
-        Handle ev = create_series_dataset(ee, ls::value, H5T_STD_U32LE, {n, w}, {nc, w}, 1, -1, true);
-        h5::write_string_attr(ev, "unit", "1");
-        Handle he = linked_element(ls::wall_heat_received);
-        Handle hv = create_series_dataset(he, ls::value, H5T_IEEE_F32LE, {n}, {nc}, 1,
-                                          quantized ? decimal_digits(h.wall_heat_precision_j) : -1, true);
-        h5::write_string_attr(hv, "unit", "J");
-      }
-      hsize_t nn = n;
-      Handle s = check(H5Screate_simple(1, &nn, nullptr), "space");
-      // Per-bead constants carry Fletcher-32 like every frame (a flipped byte must not change a bead).
-      Handle dcpl = check(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
-      const hsize_t chunk = std::max<hsize_t>(1, n);
-      check_status(H5Pset_chunk(dcpl, 1, &chunk), "chunk");
-      check_status(H5Pset_fletcher32(dcpl), "fletcher32");
-      Handle r = check(H5Dcreate2(g, ls::radius, H5T_IEEE_F64LE, s, H5P_DEFAULT, dcpl, H5P_DEFAULT), "radius");
-      check_status(H5Dwrite(r, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, h.radius_m.data()), "radius");
-      h5::write_string_attr(r, "unit", "m");
-      Handle sp = check(H5Dcreate2(g, ls::species, H5T_STD_I32LE, s, H5P_DEFAULT, dcpl, H5P_DEFAULT), "species");
-      check_status(H5Dwrite(sp, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, h.species_of.data()), "species");
-    }
-    return pos;
-  };
-  Handle run_pos = make_group(ls::run_group, true);
-  { Handle settle_pos = make_group(ls::settling_group, false); }
-
-  // /observables: each an H5MD element whose step and time are the run's.
-  {
-    Handle obs = check(H5Gcreate2(f, ls::observables, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "observables");
-    auto element = [&](const char* name, hid_t type, std::vector<hsize_t> inner, const char* unit) {
-      Handle e = check(H5Gcreate2(obs, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
-      check_status(H5Lcreate_hard(run_pos, ls::step, e, ls::step, H5P_DEFAULT, H5P_DEFAULT), "link step");
-      check_status(H5Lcreate_hard(run_pos, ls::time, e, ls::time, H5P_DEFAULT, H5P_DEFAULT), "link time");
-      Handle v = create_series_dataset(e, ls::value, type, inner, inner, scalar_chunk, -1, false);
-      h5::write_string_attr(v, "unit", unit);
-    };
-    element(ls::drum_angle, H5T_IEEE_F64LE, {}, "rad");
-    element(ls::kinetic_energy, H5T_IEEE_F64LE, {}, "J");
-    element(ls::mean_temperature, H5T_IEEE_F64LE, {}, "K");
-    element(ls::wall_heat, H5T_IEEE_F64LE, {static_cast<hsize_t>(impl->walls)}, "J");
-    element(ls::contacts, H5T_STD_I64LE, {}, "1");
-    element(ls::energy_residual, H5T_IEEE_F64LE, {}, "J");
-  }
+  Handle run_position = create_particle_group(particles, ls::run_group, true, h, impl->walls);
+  { Handle settle_position = create_particle_group(particles, ls::settling_group, false, h, impl->walls); }
+  create_observables(f, run_position, impl->walls);
   impl->open_datasets();
   check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
   impl->start_swmr();
