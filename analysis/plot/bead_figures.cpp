@@ -29,6 +29,7 @@
 #include <vtkTextProperty.h>
 
 #include "common/colormaps.h"
+#include "graphics/colour_bar.h"
 #include "graphics/drum_outline.h"
 #include "graphics/offscreen_context.h"
 #include "graphics/figure.h"
@@ -202,13 +203,7 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
   cells->SetPoints(points);
   cells->SetPolys(polys);
   cells->GetCellData()->SetScalars(scalars);
-  auto lut = vtkSmartPointer<vtkLookupTable>::New();
-  lut->SetNumberOfTableValues(256);
-  lut->SetTableRange(lo, hi);
-  for (int i = 0; i < 256; ++i) {
-    const auto c = colormap_rgb(viridis ? Colormap::viridis : Colormap::inferno, i / 255.0);
-    lut->SetTableValue(i, c[0], c[1], c[2], 1.0);
-  }
+  auto lut = colormap_lookup_table(viridis ? Colormap::viridis : Colormap::inferno, lo, hi);
   lut->SetNanColor(0.85, 0.85, 0.85, 1.0);
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputData(cells);
@@ -224,20 +219,7 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
   const bool baffles = m.grid.drum_frame();
   renderer->AddActor(drum_circle_actor(radius, 0.001, 3, baffles ? m.drum.baffle_count : 0, m.drum.baffle_height_m));
 
-  auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
-  bar->SetLookupTable(lut);
-  bar->SetTitle(bar_title.c_str());
-  bar->SetNumberOfLabels(6);
-  bar->SetLabelFormat("%.2f");
-  bar->SetPosition(0.84, 0.1);
-  bar->SetWidth(0.14);
-  bar->SetHeight(0.78);
-  bar->UnconstrainedFontSizeOn();
-  bar->GetTitleTextProperty()->SetFontSize(16);
-  bar->GetLabelTextProperty()->SetFontSize(14);
-  bar->GetTitleTextProperty()->SetColor(0.05, 0.05, 0.05);
-  bar->GetLabelTextProperty()->SetColor(0.05, 0.05, 0.05);
-  renderer->AddActor2D(bar);
+  renderer->AddActor2D(colour_bar(lut, bar_title, {0.84, 0.1, 0.14, 0.78, 16, 14, "%.2f"}));
   auto text = vtkSmartPointer<vtkTextActor>::New();
   text->SetInput(title.c_str());
   text->GetTextProperty()->SetFontSize(17);

@@ -27,6 +27,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include "common/colormaps.h"
+#include "graphics/colour_bar.h"
 #include "graphics/drum_outline.h"
 #include "graphics/offscreen_context.h"
 
@@ -68,26 +69,13 @@ std::array<double, 2> DrumScene::world_to_pixel(double x, double y) const {
   return {0.5 * impl_->options.width * drum_viewport + x * per_metre, 0.5 * impl_->options.height + y * per_metre};
 }
 
-DrumScene::DrumScene(const LogHeader& header, const SceneOptions& o) : impl_(std::make_unique<Impl>()) {
-  Impl& m = *impl_;
-  m.header = header;
-  m.options = o;
-  m.context = std::make_unique<OffscreenContext>(o.width, o.height);
-  m.renderer = vtkSmartPointer<vtkRenderer>::New();
-  m.renderer->SetBackground(0.97, 0.97, 0.97);
-  m.renderer->SetViewport(0, 0, drum_viewport, 1);
-  m.context->window()->AddRenderer(m.renderer);
-  auto side = vtkSmartPointer<vtkRenderer>::New(); // the colour bar or the legend
-  side->SetBackground(0.97, 0.97, 0.97);
-  side->SetViewport(drum_viewport, 0, 1, 1);
-  m.context->window()->AddRenderer(side);
-  const double radius = header.drum.inner_radius_m, depth = header.drum.depth_m;
+namespace {
 
-  // Beads: sphere imposters at their true radius (point splats whose fragment shader draws a
-  // sphere lit by the headlight: n = (x, y, sqrt(1 - x^2 - y^2)), diffuse ~ n_z).
-  m.beads = vtkSmartPointer<vtkPolyData>::New();
+// Beads: sphere imposters at their true radius (point splats whose fragment shader draws a
+// sphere lit by the headlight: n = (x, y, sqrt(1 - x^2 - y^2)), diffuse ~ n_z).
+vtkSmartPointer<vtkActor> bead_actor(vtkPolyData* beads) {
   auto mapper = vtkSmartPointer<vtkPointGaussianMapper>::New();
-  mapper->SetInputData(m.beads);
+  mapper->SetInputData(beads);
   mapper->SetScaleArray("radius");
   mapper->SetScaleFactor(1.0);
   mapper->SetTriangleScale(1.0);
@@ -99,98 +87,118 @@ DrumScene::DrumScene(const LogHeader& header, const SceneOptions& o) : impl_(std
                              "if (dist2 > 1.0) { discard; }\n"
                              "float nz = sqrt(1.0 - dist2);\n"
                              "ambientColor *= nz; diffuseColor *= nz;\n");
-  auto bead_actor = vtkSmartPointer<vtkActor>::New();
-  bead_actor->SetMapper(mapper);
-  bead_actor->GetProperty()->SetAmbient(0.15);
-  bead_actor->GetProperty()->SetDiffuse(0.85);
-  m.renderer->AddActor(bead_actor);
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetAmbient(0.15);
+  actor->GetProperty()->SetDiffuse(0.85);
+  return actor;
+}
 
-  // The drum's circle, in front of the beads.
-  m.renderer->AddActor(drum_circle_actor(radius, depth + 0.01));
-  // Baffles: filled quads, updated with the angle.
-  m.baffles = vtkSmartPointer<vtkPolyData>::New();
-  {
-    auto bm = vtkSmartPointer<vtkPolyDataMapper>::New();
-    bm->SetInputData(m.baffles);
-    auto ba = vtkSmartPointer<vtkActor>::New();
-    ba->SetMapper(bm);
-    ba->GetProperty()->SetColor(0.35, 0.35, 0.4);
-    ba->GetProperty()->LightingOff();
-    m.renderer->AddActor(ba);
-  }
-  // Camera: orthographic, looking along -z from the front (glass) plate.
-  vtkCamera* cam = m.renderer->GetActiveCamera();
+// Baffles: filled quads (their polygons are set every frame, with the drum's angle).
+vtkSmartPointer<vtkActor> baffle_actor(vtkPolyData* baffles) {
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(baffles);
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(0.35, 0.35, 0.4);
+  actor->GetProperty()->LightingOff();
+  return actor;
+}
+
+// Camera: orthographic, looking along -z from the front (glass) plate, the drum's circle filling
+// the viewport with a small margin. Returns the parallel scale (world half-height).
+double look_through_the_front_plate(vtkRenderer* renderer, double radius, double depth, double aspect) {
+  vtkCamera* cam = renderer->GetActiveCamera();
   cam->ParallelProjectionOn();
   cam->SetPosition(0, 0, depth + 1.0);
   cam->SetFocalPoint(0, 0, depth / 2);
   cam->SetViewUp(0, 1, 0);
-  const double aspect = drum_viewport * o.width / o.height;
-  m.scale = radius * view_margin * std::max(1.0, 1.0 / aspect);
-  cam->SetParallelScale(m.scale);
+  const double scale = radius * view_margin * std::max(1.0, 1.0 / aspect);
+  cam->SetParallelScale(scale);
   cam->SetClippingRange(0.5, 2.0);
+  return scale;
+}
 
-  // Time stamp.
-  m.stamp = vtkSmartPointer<vtkTextActor>::New();
-  m.stamp->GetTextProperty()->SetFontSize(std::max(12, o.height / 40));
-  m.stamp->GetTextProperty()->SetColor(0.05, 0.05, 0.05);
-  m.stamp->SetDisplayPosition(o.width / 60, o.height - o.height / 40 - o.height / 60 - 4);
+// The time stamp, top left.
+vtkSmartPointer<vtkTextActor> time_stamp(int width, int height) {
+  auto stamp = vtkSmartPointer<vtkTextActor>::New();
+  stamp->GetTextProperty()->SetFontSize(std::max(12, height / 40));
+  stamp->GetTextProperty()->SetColor(0.05, 0.05, 0.05);
+  stamp->SetDisplayPosition(width / 60, height - height / 40 - height / 60 - 4);
+  return stamp;
+}
+
+// The temperature bar in the side viewport, labelled in C (the same colours as the beads' kelvin).
+void add_temperature_bar(vtkRenderer* side, vtkLookupTable* kelvin, const SceneOptions& o) {
+  auto celsius = vtkSmartPointer<vtkLookupTable>::New();
+  celsius->DeepCopy(kelvin);
+  celsius->SetTableRange(o.t_min_k - 273.15, o.t_max_k - 273.15);
+  side->AddActor2D(colour_bar(celsius, "temperature (C)",
+                              {0.1, 0.1, 0.8, 0.8, std::max(10, o.height / 50), std::max(10, o.height / 55), "%.1f"}));
+}
+
+// The legend in the side viewport: a colour swatch and the name of each category, in window pixels.
+void add_category_legend(vtkRenderer* side, const SceneOptions& o) {
+  const int x0 = static_cast<int>(drum_viewport * o.width) + o.width / 100, font = std::max(12, o.height / 45);
+  for (std::size_t k = 0; k < o.category_names.size(); ++k) {
+    const int y = o.height - o.height / 8 - static_cast<int>(k) * (font * 3 / 2);
+    auto sp = vtkSmartPointer<vtkPoints>::New();
+    for (auto [dx, dy] : {std::pair{0, 0}, std::pair{font, 0}, std::pair{font, font}, std::pair{0, font}})
+      sp->InsertNextPoint(x0 - drum_viewport * o.width + dx, y + dy, 0); // the side viewport's pixels
+    auto cells = vtkSmartPointer<vtkCellArray>::New();
+    const vtkIdType q[4] = {0, 1, 2, 3};
+    cells->InsertNextCell(4, q);
+    auto swatch = vtkSmartPointer<vtkPolyData>::New();
+    swatch->SetPoints(sp);
+    swatch->SetPolys(cells);
+    auto sm = vtkSmartPointer<vtkPolyDataMapper2D>::New();
+    sm->SetInputData(swatch);
+    auto sa = vtkSmartPointer<vtkActor2D>::New();
+    sa->SetMapper(sm);
+    const auto c = DrumScene::category_colour(static_cast<int>(k));
+    sa->GetProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+    side->AddActor2D(sa);
+    auto label = vtkSmartPointer<vtkTextActor>::New();
+    label->SetInput(o.category_names[k].c_str());
+    label->GetTextProperty()->SetFontSize(font);
+    label->GetTextProperty()->SetColor(0.05, 0.05, 0.05);
+    label->SetDisplayPosition(x0 + font * 3 / 2, y);
+    side->AddActor2D(label);
+  }
+}
+
+vtkSmartPointer<vtkRenderer> viewport(vtkRenderWindow* window, double x0, double x1) {
+  auto r = vtkSmartPointer<vtkRenderer>::New();
+  r->SetBackground(0.97, 0.97, 0.97);
+  r->SetViewport(x0, 0, x1, 1);
+  window->AddRenderer(r);
+  return r;
+}
+
+} // namespace
+
+// The drum's viewport (beads, circle, baffles, time stamp) and the side one (bar or legend).
+DrumScene::DrumScene(const LogHeader& header, const SceneOptions& o) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.header = header;
+  m.options = o;
+  m.context = std::make_unique<OffscreenContext>(o.width, o.height);
+  m.renderer = viewport(m.context->window(), 0, drum_viewport);
+  auto side = viewport(m.context->window(), drum_viewport, 1);
+  const double radius = header.drum.inner_radius_m, depth = header.drum.depth_m;
+  m.beads = vtkSmartPointer<vtkPolyData>::New();
+  m.renderer->AddActor(bead_actor(m.beads));
+  m.renderer->AddActor(drum_circle_actor(radius, depth + 0.01)); // in front of the beads
+  m.baffles = vtkSmartPointer<vtkPolyData>::New();
+  m.renderer->AddActor(baffle_actor(m.baffles));
+  m.scale = look_through_the_front_plate(m.renderer, radius, depth, drum_viewport * o.width / o.height);
+  m.stamp = time_stamp(o.width, o.height);
   m.renderer->AddActor2D(m.stamp);
-
-  // Colour range and its bar, or the legend.
-  m.lut = vtkSmartPointer<vtkLookupTable>::New();
-  m.lut->SetTableRange(o.t_min_k, o.t_max_k);
-  m.lut->SetNumberOfTableValues(256);
-  for (int i = 0; i < 256; ++i) {
-    const auto c = colormap_rgb(o.colormap, i / 255.0);
-    m.lut->SetTableValue(i, c[0], c[1], c[2], 1.0);
-  }
-  if (o.colouring == Colouring::temperature) {
-    auto celsius = vtkSmartPointer<vtkLookupTable>::New(); // same colours, labelled in C
-    celsius->DeepCopy(m.lut);
-    celsius->SetTableRange(o.t_min_k - 273.15, o.t_max_k - 273.15);
-    auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
-    bar->SetLookupTable(celsius);
-    bar->SetTitle("temperature (C)");
-    bar->SetNumberOfLabels(6);
-    bar->SetLabelFormat("%.1f");
-    bar->GetTitleTextProperty()->SetColor(0.05, 0.05, 0.05);
-    bar->GetLabelTextProperty()->SetColor(0.05, 0.05, 0.05);
-    bar->SetPosition(0.1, 0.1);
-    bar->SetWidth(0.8);
-    bar->SetHeight(0.8);
-    bar->UnconstrainedFontSizeOn();
-    bar->GetTitleTextProperty()->SetFontSize(std::max(10, o.height / 50));
-    bar->GetLabelTextProperty()->SetFontSize(std::max(10, o.height / 55));
-    side->AddActor2D(bar);
-  } else {
-    // The legend: a colour swatch and the name of each category, in window pixels.
-    const int x0 = static_cast<int>(drum_viewport * o.width) + o.width / 100, font = std::max(12, o.height / 45);
-    for (std::size_t k = 0; k < o.category_names.size(); ++k) {
-      const int y = o.height - o.height / 8 - static_cast<int>(k) * (font * 3 / 2);
-      auto sp = vtkSmartPointer<vtkPoints>::New();
-      for (auto [dx, dy] : {std::pair{0, 0}, std::pair{font, 0}, std::pair{font, font}, std::pair{0, font}})
-        sp->InsertNextPoint(x0 - drum_viewport * o.width + dx, y + dy, 0); // the side viewport's pixels
-      auto cells = vtkSmartPointer<vtkCellArray>::New();
-      const vtkIdType q[4] = {0, 1, 2, 3};
-      cells->InsertNextCell(4, q);
-      auto swatch = vtkSmartPointer<vtkPolyData>::New();
-      swatch->SetPoints(sp);
-      swatch->SetPolys(cells);
-      auto sm = vtkSmartPointer<vtkPolyDataMapper2D>::New();
-      sm->SetInputData(swatch);
-      auto sa = vtkSmartPointer<vtkActor2D>::New();
-      sa->SetMapper(sm);
-      const auto c = category_colour(static_cast<int>(k));
-      sa->GetProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
-      side->AddActor2D(sa);
-      auto label = vtkSmartPointer<vtkTextActor>::New();
-      label->SetInput(o.category_names[k].c_str());
-      label->GetTextProperty()->SetFontSize(font);
-      label->GetTextProperty()->SetColor(0.05, 0.05, 0.05);
-      label->SetDisplayPosition(x0 + font * 3 / 2, y);
-      side->AddActor2D(label);
-    }
-  }
+  m.lut = colormap_lookup_table(o.colormap, o.t_min_k, o.t_max_k);
+  if (o.colouring == Colouring::temperature)
+    add_temperature_bar(side, m.lut, o);
+  else
+    add_category_legend(side, o);
 }
 
 DrumScene::~DrumScene() = default;
