@@ -8,7 +8,7 @@ BIN=$1 SRC=$2
 W=$(mktemp -d)
 trap 'rm -rf "$W"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-"$SRC/scripts/reproduce" --quick --sensitivity --bin "$BIN" --threads 1 --runs "$W/runs" --results "$W/results" > "$W/first.txt" 2>&1 \
+"$SRC/scripts/reproduce" --quick --sensitivity --bin "$BIN" --threads 1 --jobs 2 --runs "$W/runs" --results "$W/results" > "$W/first.txt" 2>&1 \
   || { tail -n 20 "$W/first.txt"; fail "the first invocation failed"; }
 R="$W/results"
 for bed in mono bi-density bi-size; do
@@ -34,6 +34,17 @@ awk -v r="$ratio" 'BEGIN { exit !(r > 0.09 && r < 0.14) }' || fail "softened-mod
   || { tail -n 20 "$W/second.txt"; fail "the second invocation failed"; }
 [ "$(grep -c 'has reached t = .* already' "$W/second.txt")" = 7 ] || fail "the second invocation should run nothing"
 [ "$(wc -l < "$W/runs/runs.txt")" = 7 ] || fail "the second invocation ran something"
+# A run that fails stops the script, also when runs go side by side (--jobs 2): a tumble-sim that
+# fails at once, beside the real analysis programs.
+mkdir -p "$W/failing"
+printf '#!/bin/sh\necho "tumble-sim: deliberately failing" >&2\nexit 1\n' > "$W/failing/tumble-sim"
+chmod +x "$W/failing/tumble-sim"
+ln -s "$(cd "$BIN" && pwd)/tumble-analyze" "$(cd "$BIN" && pwd)/tumble-render" "$W/failing/"
+if "$SRC/scripts/reproduce" --quick --bin "$W/failing" --jobs 2 --runs "$W/runs-failing" --results "$W/results-failing" \
+    > "$W/failing.txt" 2>&1; then fail "a failing run did not stop reproduce --jobs 2"; fi
+grep -q "mono failed" "$W/failing.txt" || fail "reproduce --jobs 2 did not name the failed run: $(tail -n 3 "$W/failing.txt")"
+grep -q "deliberately failing" "$W/failing.txt" || fail "reproduce did not show the failed run's last lines"
+[ ! -e "$W/results-failing/claims.md" ] || fail "a failed reproduce wrote results"
 # Bad input is one line and exit 2.
 if "$SRC/scripts/reproduce" --beds mono,nope --bin "$BIN" > "$W/bad.txt" 2>&1; then fail "--beds nope accepted"; fi
 grep -q "no case cases/nope.toml" "$W/bad.txt" || fail "--beds nope: $(cat "$W/bad.txt")"
