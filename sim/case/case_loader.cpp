@@ -298,6 +298,13 @@ std::size_t material_index(const std::vector<Material>& materials, const std::st
   r.fail(key, "unknown material '" + name + "' (defined: " + known + ")");
 }
 
+// An optional section: its table, or an empty one in which every key takes its default.
+TableReader optional_section(TableReader& top, const char* name) {
+  static const toml::table empty;
+  const toml::table* t = top.optional_table(name);
+  return TableReader(t ? *t : empty, name, top.file());
+}
+
 // [case]: name, seed, gravity.
 void read_case_section(TableReader& top, Case& c) {
   const std::string& file = top.file();
@@ -324,10 +331,7 @@ void read_time(TableReader& top, Case& c) {
 
 // [settling] (optional): how long the still drum may settle the inserted beads, and when they are settled.
 void read_settling(TableReader& top, Case& c) {
-  const std::string& file = top.file();
-  static const toml::table empty;
-  const toml::table* t = top.optional_table("settling");
-  TableReader r(t ? *t : empty, "settling", file);
+  TableReader r = optional_section(top, "settling");
   c.settling.max_time_s = r.at_most("max_time_s", r.positive("max_time_s", r.number_or("max_time_s", 3.0)), max_time_s, "s");
   c.settling.kinetic_energy_per_bead_j =
       r.positive("kinetic_energy_per_bead_j", r.number_or("kinetic_energy_per_bead_j", 1e-9));
@@ -460,10 +464,7 @@ void read_heat(TableReader& top, Case& c) {
 
 // [contact] (optional): the attractive-force clip, the neighbour skin, the re-sort interval.
 void read_contact(TableReader& top, Case& c) {
-  const std::string& file = top.file();
-  static const toml::table empty;
-  const toml::table* t = top.optional_table("contact");
-  TableReader r(t ? *t : empty, "contact", file);
+  TableReader r = optional_section(top, "contact");
   c.contact.clip_attractive_normal_force = r.boolean_or("clip_attractive_normal_force", false);
   c.contact.coulomb_limit = r.model("coulomb_limit", coulomb_limits, std::optional{CoulombLimit::total});
   double min_d = std::numeric_limits<double>::max();
@@ -478,10 +479,7 @@ void read_contact(TableReader& top, Case& c) {
 
 // [log] (optional): how frames are stored and at what precision.
 void read_log(TableReader& top, Case& c) {
-  const std::string& file = top.file();
-  static const toml::table empty;
-  const toml::table* t = top.optional_table("log");
-  TableReader r(t ? *t : empty, "log", file);
+  TableReader r = optional_section(top, "log");
   c.log.mode = r.model("mode", log_modes, std::optional{LogMode::quantized});
   c.log.position_precision_m = r.positive("position_precision_m", r.number_or("position_precision_m", 1e-6));
   c.log.temperature_precision_k =
@@ -496,10 +494,7 @@ void read_log(TableReader& top, Case& c) {
 
 // [checkpoint] (optional): the checkpoint interval in simulated and in wall-clock time.
 void read_checkpoint(TableReader& top, Case& c) {
-  const std::string& file = top.file();
-  static const toml::table empty;
-  const toml::table* t = top.optional_table("checkpoint");
-  TableReader r(t ? *t : empty, "checkpoint", file);
+  TableReader r = optional_section(top, "checkpoint");
   c.checkpoint.interval_s = r.at_most("interval_s", r.non_negative("interval_s", r.number_or("interval_s", 1.0)), max_time_s, "s");
   c.checkpoint.wall_interval_s =
       r.non_negative("wall_interval_s", r.number_or("wall_interval_s", 600.0));
