@@ -1,8 +1,8 @@
 // Case-file loader: TOML -> validated Case. Every key read goes through TableReader, which
 // remembers what it was asked for, so unknown keys are caught with the nearest valid name.
-// This file is long (about 670 lines) because it holds the whole case schema in one place: the
-// readers, every section, the cross-checks (schedule, memory) and --set; splitting the schema by
-// section is issue 13's work (read_drum, read_materials, ... with one validate(Case)).
+// This file is long (about 700 lines) because it holds the whole case schema in one place: the
+// TableReader, one read_* function per section (listed in order by parse_case), validate(Case)
+// for the cross-section checks (schedule, memory, fill) and --set; each piece is short.
 #include "case/case_loader.h"
 
 #include <algorithm>

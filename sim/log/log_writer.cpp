@@ -1,10 +1,10 @@
 // The log writer. Creation lays out every group and dataset first (SWMR forbids creating objects
 // later), then switches to SWMR-write; each append extends the value datasets, then step and
 // time (a frame exists once they grow), then flushes the file.
-// This file is long (about 430 lines) because creation lays out the whole H5MD tree in one place
-// (parameters, both particle groups with their linked step/time, the exposure fields, observables)
-// and reopening must find the same datasets; splitting create() into a layout per group is issue
-// 13's work (it and LogReader::load repeat the header-to-file mapping by hand).
+// This file is long (about 410 lines) because creation lays out the whole H5MD tree in one place
+// (write_parameters, create_particle_group for both groups with their linked step/time and the
+// exposure fields, create_observables) and reopening must find the same datasets; the header's
+// attribute names and fields are log_schema's tables, shared with the reader.
 #include "log/log_writer.h"
 
 #include "common/output_path.h"
