@@ -53,6 +53,12 @@ function(tumble_folder_library target folder)
   endif()
 endfunction()
 
+# The core's flags, for what runs in the time step (and the tests that check it as it runs):
+# AVX2 + FMA (x86-64-v3, 2013 and later), measured faster; -fno-math-errno lets sqrt stay inline;
+# -fno-trapping-math and -fopenmp-simd (no OpenMP runtime, only its simd loops) let the batched
+# contacts (contact/contact_batch.h) run as one vector loop, selects in place of branches.
+set(TUMBLE_CORE_FLAGS -march=x86-64-v3 -fno-math-errno -fno-trapping-math -fopenmp-simd)
+
 add_subdirectory(sim)
 add_subdirectory(render)   # before analysis: its graphics library draws the plots too
 add_subdirectory(analysis)

@@ -1,7 +1,5 @@
 # The simulator's layers, one library per folder (tumble_folder_library, top CMakeLists.txt), lowest
-# first. AVX2 + FMA (x86-64-v3, 2013 and later) for what runs in the time step: measured faster;
-# -fno-math-errno lets sqrt stay inline.
-set(TUMBLE_CORE_FLAGS -march=x86-64-v3 -fno-math-errno)
+# first. The core's compile flags (TUMBLE_CORE_FLAGS) are set in the top CMakeLists.txt.
 
 # What every layer shares: the one-line error, named tables, Vec3, the programs' main(), the
 # output rule, numbers, progress, colour maps, and the core's thread team.

@@ -13,43 +13,55 @@
 
 namespace tumble {
 
+// The pieces are templates on the 3-vector type V: Vec3 for one contact (the walls, the tests),
+// Lane3 for one lane of a batch (contact/contact_batch.h), the same formulas in both.
+
 // A bead's motion as a contact sees it.
-struct BeadMotion {
-  Vec3 velocity, angular_velocity;
+template <class V> struct BeadMotionOf {
+  V velocity, angular_velocity;
   double radius;
 };
+using BeadMotion = BeadMotionOf<Vec3>;
 
 // Two spheres apart by d = x_i - x_j touch when |d| < R_i + R_j:
 //   delta = R_i + R_j - |d|,  n = d/|d| (from j into i).
-struct ContactGeometry {
+template <class V> struct ContactGeometryOf {
   double overlap;
-  Vec3 normal;
+  V normal;
 };
+using ContactGeometry = ContactGeometryOf<Vec3>;
+// The geometry of a pair known to touch (dist2 = |d|^2 < reach^2).
+template <class V>
+[[gnu::always_inline]] inline ContactGeometryOf<V> touching_geometry(const V& d, double dist2, double reach) {
+  const double dist = std::sqrt(dist2);
+  return {reach - dist, d * (1.0 / dist)};
+}
 [[gnu::always_inline]] inline bool pair_geometry(const Vec3& d, double reach, ContactGeometry& g) {
   const double dist2 = d.squaredNorm();
   if (dist2 >= reach * reach) return false;
-  const double dist = std::sqrt(dist2);
-  g.overlap = reach - dist;
-  g.normal = d * (1.0 / dist);
+  g = touching_geometry(d, dist2, reach);
   return true;
 }
 
 // One contact's effect on bead i (and the reaction on j for a pair).
-struct ContactResult {
-  Vec3 force;              // on i; j gets -force
-  Vec3 torque_i, torque_j; // tau = -l n x F_t with lever l = R - delta/2 (both along -n x F_t)
-  double roll_i, roll_j;   // rolling-torque magnitudes mu_r F_n R (design.md), summed per bead later
+template <class V> struct ContactResultOf {
+  V force;              // on i; j gets -force
+  V torque_i, torque_j; // tau = -l n x F_t with lever l = R - delta/2 (both along -n x F_t)
+  double roll_i, roll_j; // rolling-torque magnitudes mu_r F_n R (design.md), summed per bead later
 };
+using ContactResult = ContactResultOf<Vec3>;
 
 // design.md, bead-bead contact: the contact point's relative velocity
 //   v_rel = v_i - v_j - (l_i omega_i + l_j omega_j) x n,   l = R - delta/2,
 // then Hertz-Mindlin (contact_law.h) with the pair's history xi, updated in place.
-[[gnu::always_inline]] inline ContactResult bead_bead_contact(const ContactLaw& law, const ContactGeometry& g, const BeadMotion& i,
-                                                              const BeadMotion& j, Vec3& history, double dt, bool clip) {
+template <class V>
+[[gnu::always_inline]] inline ContactResultOf<V> bead_bead_contact(const ContactLaw& law, const ContactGeometryOf<V>& g,
+                                                                   const BeadMotionOf<V>& i, const BeadMotionOf<V>& j,
+                                                                   V& history, double dt, bool clip) {
   const double lever_i = i.radius - 0.5 * g.overlap, lever_j = j.radius - 0.5 * g.overlap;
-  const Vec3 vrel = i.velocity - j.velocity - (lever_i * i.angular_velocity + lever_j * j.angular_velocity).cross(g.normal);
-  const ContactForce cf = hertz_mindlin(law, g.overlap, g.normal, vrel, history, dt, clip);
-  const Vec3 n_x_ft = g.normal.cross(cf.force - cf.normal_force * g.normal);
+  const V vrel = i.velocity - j.velocity - (lever_i * i.angular_velocity + lever_j * j.angular_velocity).cross(g.normal);
+  const ContactForceOf<V> cf = hertz_mindlin(law, g.overlap, g.normal, vrel, history, dt, clip);
+  const V n_x_ft = g.normal.cross(cf.force - cf.normal_force * g.normal);
   return {cf.force, -lever_i * n_x_ft, -lever_j * n_x_ft,
           rolling_torque_magnitude(law.rolling_friction, cf.normal_force, i.radius),
           rolling_torque_magnitude(law.rolling_friction, cf.normal_force, j.radius)};

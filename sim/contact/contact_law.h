@@ -62,10 +62,14 @@ inline ContactLaw make_contact_law(double e_star, double g_star, double r_star, 
   return law;
 }
 
-struct ContactForce {
-  Vec3 force;          // on bead i (the bead the normal points into)
-  double normal_force; // signed normal force (negative: the attractive end of a damped contact)
+// One contact's force on bead i (the bead the normal points into) and its signed normal force
+// (negative: the attractive end of a damped contact). V is the 3-vector type: Vec3 for one
+// contact, Lane3 for a lane of a batch (contact/contact_batch.h); the formulas are the same.
+template <class V> struct ContactForceOf {
+  V force;
+  double normal_force;
 };
+using ContactForce = ContactForceOf<Vec3>;
 
 // One contact's force. `normal` points from j (or the wall) into i; `relative_velocity` is that of
 // i's surface relative to j's at the contact point; `tangential_overlap` is the contact's history
@@ -73,23 +77,26 @@ struct ContactForce {
 // spring exceeds the Coulomb limit mu_s |F_n|, cut back to it. The whole tangential force,
 // spring and damping, is capped by Coulomb (design.md: "capped by Coulomb mu_s F_n"; EDEM 2017
 // theory guide; LAMMPS pair_style granular, F_t = -min(mu_s F_n, |-S_t xi - eta_t v_t|) t).
-[[gnu::always_inline]] inline ContactForce hertz_mindlin(const ContactLaw& law, double overlap, const Vec3& normal,
-                                  const Vec3& relative_velocity, Vec3& tangential_overlap, double dt,
-                                  bool clip_attractive) {
+// Every choice is a select, not a branch (factors of exactly 1 where nothing changes), so that a
+// batch of contacts runs as one vector loop.
+template <class V>
+[[gnu::always_inline]] inline ContactForceOf<V> hertz_mindlin(const ContactLaw& law, double overlap, const V& normal,
+                                                              const V& relative_velocity, V& tangential_overlap, double dt,
+                                                              bool clip_attractive) {
+  const bool cap_whole = law.cap_whole_tangential_force; // read unconditionally: a select, not a branch
+  const double eta_t = law.tangential_damping;
   const double sqrt_overlap = std::sqrt(overlap);
   const double quarter_overlap = std::sqrt(sqrt_overlap);
   const double normal_speed = relative_velocity.dot(normal);
   double fn = law.hertz * overlap * sqrt_overlap - law.normal_damping * quarter_overlap * normal_speed;
-  if (clip_attractive && fn < 0) fn = 0;
+  fn = clip_attractive & (fn < 0) ? 0.0 : fn;
 
-  const Vec3 tangential_velocity = relative_velocity - normal_speed * normal;
+  const V tangential_velocity = relative_velocity - normal_speed * normal;
   // Keep the spring in the current tangent plane, with its length (the contact has turned).
   const double before = tangential_overlap.squaredNorm();
   tangential_overlap -= tangential_overlap.dot(normal) * normal;
-  if (before > 0) {
-    const double after = tangential_overlap.squaredNorm();
-    if (after > 0) tangential_overlap *= std::sqrt(before / after);
-  }
+  const double after = tangential_overlap.squaredNorm();
+  tangential_overlap *= (before > 0) & (after > 0) ? std::sqrt(before / after) : 1.0;
   tangential_overlap += tangential_velocity * dt;
   const double st = law.tangential_stiffness * sqrt_overlap;
   // Coulomb, |F_t| <= mu_s |F_n|. The spring alone is compared with the limit first (LIGGGHTS's
@@ -103,14 +110,12 @@ struct ContactForce {
   // (`contact.coulomb_limit = "spring"` leaves the damping uncapped, as LIGGGHTS does.)
   const double cap = law.static_friction * std::abs(fn);
   const double spring2 = st * st * tangential_overlap.squaredNorm();
-  Vec3 ft;
-  if (spring2 > cap * cap) {
-    tangential_overlap *= cap / std::sqrt(spring2);
-    ft = -st * tangential_overlap;
-  } else {
-    ft = -st * tangential_overlap - law.tangential_damping * quarter_overlap * tangential_velocity;
-    if (const double ft2 = ft.squaredNorm(); law.cap_whole_tangential_force && ft2 > cap * cap) ft *= cap / std::sqrt(ft2);
-  }
+  const bool sliding = spring2 > cap * cap;
+  tangential_overlap *= sliding ? cap / std::sqrt(spring2) : 1.0;
+  const double damping = sliding ? 0.0 : eta_t * quarter_overlap;
+  V ft = -st * tangential_overlap - damping * tangential_velocity;
+  const double ft2 = ft.squaredNorm();
+  ft *= !sliding & cap_whole & (ft2 > cap * cap) ? cap / std::sqrt(ft2) : 1.0;
   return {fn * normal + ft, fn};
 }
 

@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "case/derived.h"
+#include "contact/contact_batch.h"
 #include "contact/contact_evaluator.h"
 #include "heat/conductance.h"
 
@@ -76,12 +77,16 @@ void Simulation::restore_counters(double time, std::int64_t step, double drum_an
 
 // ---- the time step -----------------------------------------------------------------------------
 
-// Velocity Verlet: half kick and drift, forces at the new positions, half kick; then heat.
+// Velocity Verlet: half kick and drift, forces at the new positions, half kick; then heat. The
+// second half kick and the heat step are taken bead by bead in the forces' last pass, as soon as a
+// bead's sums are complete (the same arithmetic as a pass of their own, without walking the beads
+// again).
 void Simulation::step() {
   kick_and_drift(0.5 * dt_, dt_);
   refresh_neighbors();
-  compute_forces_and_heat(true);
-  kick_and_conduct(0.5 * dt_, heat_on_ ? dt_ : 0.0);
+  const SecondHalfKick kick{0.5 * dt_, heat_on_ ? dt_ : 0.0};
+  compute_forces_and_heat(true, &kick);
+  count_wall_heat(kick.dt_heat);
   time_ += dt_;
   ++step_;
   team_.step_done(); // the team's self-timing (shared or solo); no effect on any result
@@ -149,23 +154,22 @@ void Simulation::neighbor_allowances(std::vector<double>& allowance) {
   }
 }
 
-// The second half kick; with heat on (dt_heat > 0), paper eq. 5 explicitly,
-// m_i c_i dT_i/dt = sum_j Q_ij, and the walls' counters get the same heat.
-void Simulation::kick_and_conduct(double h, double dt_heat) {
+// The second half kick of beads [begin, end); with heat on (dt_heat > 0), paper eq. 5
+// explicitly, m_i c_i dT_i/dt = sum_j Q_ij.
+void Simulation::kick_and_conduct(std::size_t begin, std::size_t end, double h, double dt_heat) {
   Particles& p = particles_;
-  const std::size_t n = p.size();
-  const std::size_t chunks = bead_chunks();
-  team_.run_chunks(chunks, [&](std::size_t m) {
-    const std::size_t begin = ThreadTeam::block_begin(n, m, chunks), end = ThreadTeam::block_begin(n, m + 1, chunks);
-    for (std::size_t i = begin; i < end; ++i) {
-      p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
-      p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
-      if (dt_heat > 0) {
-        p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
-        p.wall_heat_received[i] += dt_heat * p.wall_heat_flow[i];
-      }
+  for (std::size_t i = begin; i < end; ++i) {
+    p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
+    if (dt_heat > 0) {
+      p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
+      p.wall_heat_received[i] += dt_heat * p.wall_heat_flow[i];
     }
-  });
+  }
+}
+
+// The walls' counters give the heat the beads took from them this step.
+void Simulation::count_wall_heat(double dt_heat) {
   if (dt_heat > 0)
     for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_[w] += dt_heat * wall_heat_rate_[w];
 }
@@ -223,10 +227,11 @@ void Simulation::start_wall_exposure() {
   }
 }
 
-void Simulation::compute_forces_and_heat(bool step_exposure) {
+void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKick* kick) {
   Particles& p = particles_;
   const bool clip = case_.contact.clip_attractive_normal_force;
   const bool heat = heat_on_;
+  const bool cap_whole = tables_.bead_bead.front().cap_whole_tangential_force; // the case's, in every pair's law
   const ConductanceModel model = case_.heat.conductance_model;
   const double dt = dt_, omega_d = drum_speed_;
   const BaffleDirections baffles(drum_, drum_angle_);
@@ -272,38 +277,56 @@ void Simulation::compute_forces_and_heat(bool step_exposure) {
       }
     };
 
-    for (std::size_t i = row_begin; i < row_end; ++i) {
+    // A batch's results: each contact onto i and its reaction onto j; its spring back into the list.
+    BeadBeadBatch batch;
+    auto evaluate_batch = [&] {
+      evaluate_bead_bead(batch, cap_whole, model, heat, dt, clip);
+      for (int l = 0; l < batch.size; ++l) {
+        const std::uint32_t i = batch.i[l];
+        const ContactResult c{batch.force(l), batch.torque_i(l), batch.torque_j(l), batch.roll_i[l], batch.roll_j[l]};
+        own_force[i] += c.force, own_torque[i] += c.torque_i, own_roll[i] += c.roll_i;
+        if (heat) own_heat[i] += batch.heat[l];
+        add_to_partner(batch.j[l], c, batch.heat[l]);
+        history[batch.entry[l]] = batch.history(l);
+      }
+      contacts += static_cast<std::size_t>(batch.size);
+      batch.size = 0;
+    };
+
+    // Bead-bead contacts (paper eqs. 2-4) of row i into the batch: the row's touching pairs, then
+    // their state; a pair that has come apart forgets its spring.
+    auto add_touching_pairs = [&](std::size_t i, const BeadMotion& bi, std::size_t pair_row) {
       const Vec3 xi = p.position[i];
-      const BeadMotion bi{p.velocity[i], p.angular_velocity[i], p.radius[i]};
-      const int si = p.species[i];
+      for (std::size_t k = nl.row_offset[i], end = nl.row_offset[i + 1]; k < end;) {
+        const int first = batch.size;
+        for (; k < end && !batch.full(); ++k) {
+          const std::uint32_t j = nl.neighbor[k];
+          const Vec3 d = xi - p.position[j];
+          const double d2 = d.squaredNorm(), reach = bi.radius + p.radius[j];
+          const bool touching = d2 < reach * reach;
+          batch.propose(static_cast<std::uint32_t>(i), j, k, d, d2, reach, touching);
+          history[k] *= touching ? 1.0 : 0.0; // a select and a store, not a branch
+        }
+        for (int l = first; l < batch.size; ++l) {
+          const std::uint32_t j = batch.j[l];
+          const std::size_t pair = pair_row + static_cast<std::size_t>(p.species[j]);
+          batch.complete(l, tables_.bead_bead[pair], tables_.bead_bead_conductance[pair], bi.radius, p.radius[j], bi.velocity,
+                         p.velocity[j], bi.angular_velocity, p.angular_velocity[j], history[batch.entry[l]], p.temperature[i],
+                         p.temperature[j]);
+        }
+        if (batch.full()) evaluate_batch();
+      }
+    };
+
+    // Gravity and the bead-wall contacts of bead i, one spring slot per wall part; a heated wall
+    // gives heat; the bead's wall exposure.
+    auto add_gravity_and_walls = [&](std::size_t i, const BeadMotion& bi, int si) {
       Vec3 fi = p.mass[i] * gravity_, ti = Vec3::Zero();
       double qi = 0, roll_i = 0;
-
-      // Bead-bead contacts (paper eqs. 2-4): a pair that has come apart forgets its spring.
-      for (std::size_t k = nl.row_offset[i]; k < nl.row_offset[i + 1]; ++k) {
-        const std::uint32_t j = nl.neighbor[k];
-        ContactGeometry g;
-        if (!pair_geometry(xi - p.position[j], bi.radius + p.radius[j], g)) {
-          if (!history[k].isZero(0)) history[k].setZero();
-          continue;
-        }
-        const int sj = p.species[j];
-        const BeadMotion bj{p.velocity[j], p.angular_velocity[j], p.radius[j]};
-        const ContactResult c = bead_bead_contact(tables_.pair(si, sj), g, bi, bj, history[k], dt, clip);
-        const double q = heat ? contact_heat_flow(model, tables_.bead_bead_conductance[si * tables_.species + sj], g.overlap,
-                                                  bi.radius, bj.radius, p.temperature[i], p.temperature[j])
-                              : 0.0;
-        fi += c.force, ti += c.torque_i, roll_i += c.roll_i, qi += q;
-        add_to_partner(j, c, q);
-        ++contacts;
-      }
-
-      // Bead-wall contacts, one spring slot per wall part; a heated wall gives heat.
-      const int found = find_wall_contacts(drum_, baffles, xi, bi.radius, wall_contacts);
+      const int found = find_wall_contacts(drum_, baffles, p.position[i], bi.radius, wall_contacts);
       Vec3* const springs = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
       bool touched[max_wall_slots] = {};
       std::uint8_t parts = 0;
-      double q_walls = 0;
       for (int w = 0; w < found; ++w) {
         const WallContact& wc = wall_contacts[w];
         const WallPart part = wall_part_of_slot(wc.slot);
@@ -314,11 +337,11 @@ void Simulation::compute_forces_and_heat(bool step_exposure) {
                              ? contact_heat_flow(model, tables_.bead_wall_conductance[si * wall_part_count + pi], wc.overlap,
                                                  bi.radius, HUGE_VAL, p.temperature[i], wall_temperature_[pi])
                              : 0.0;
-        fi += c.force, ti += c.torque_i, roll_i += c.roll_i, qi += q, rate[pi] += q, q_walls += q;
+        fi += c.force, ti += c.torque_i, roll_i += c.roll_i, qi += q, rate[pi] += q;
         parts |= static_cast<std::uint8_t>(1u << pi);
         ++contacts;
       }
-      p.wall_heat_flow[i] = q_walls;
+      p.wall_heat_flow[i] = qi;
       if (step_exposure) {
         accumulate_wall_exposure(parts, p.wall_parts_touching[i], dt, p.wall_contact_time[i], p.wall_contact_episodes[i]);
         p.wall_parts_touching[i] = parts;
@@ -328,15 +351,23 @@ void Simulation::compute_forces_and_heat(bool step_exposure) {
         for (int slot = 0; slot < wall_slots_; ++slot)
           if (!touched[slot]) springs[slot].setZero();
       wall_touch_[i] = found > 0;
-
       own_force[i] += fi, own_torque[i] += ti, own_roll[i] += roll_i;
       if (heat) own_heat[i] += qi;
+    };
+
+    for (std::size_t i = row_begin; i < row_end; ++i) {
+      const BeadMotion bi{p.velocity[i], p.angular_velocity[i], p.radius[i]};
+      const int si = p.species[i];
+      add_touching_pairs(i, bi, static_cast<std::size_t>(si) * tables_.species);
+      add_gravity_and_walls(i, bi, si);
     }
+    evaluate_batch();
     block_heat_rate_[block] = rate;
     block_contacts_[block] = contacts;
   };
   // Each bead: its own block's sums, then the earlier blocks' windows in order; then rolling
-  // friction, each bead's summed magnitude along -omega, limited once.
+  // friction, each bead's summed magnitude along -omega, limited once; then, in a time step, the
+  // second half kick and the heat step.
   auto reduce_block = [&](std::size_t block) {
     const std::size_t row_begin = nl.block_row[block], row_end = nl.block_row[block + 1];
     for (std::size_t u = 0; u < block; ++u) {
@@ -352,6 +383,7 @@ void Simulation::compute_forces_and_heat(bool step_exposure) {
     for (std::size_t i = row_begin; i < row_end; ++i)
       if (own_roll[i] > 0)
         own_torque[i] += rolling_torque(own_roll[i], spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));
+    if (kick) kick_and_conduct(row_begin, row_end, kick->h, kick->dt_heat);
   };
   team_.run_chunks(blocks, contact_block);
   team_.run_chunks(blocks, reduce_block);

@@ -94,9 +94,14 @@ private:
   void neighbor_allowances(std::vector<double>& allowance);
   void reorder_beads();
   // Gravity, bead-bead, bead-wall contacts; heat flows; with `step_exposure` (once per step) the
-  // beads' wall exposure advances by this step.
-  void compute_forces_and_heat(bool step_exposure);
-  void kick_and_conduct(double h, double dt_heat); // v, omega += h ...; T += Q/(m c) dt_heat
+  // beads' wall exposure advances by this step; with `kick`, each bead then takes it
+  // (kick_and_conduct) as soon as its sums are complete.
+  struct SecondHalfKick {
+    double h, dt_heat; // v, omega += h F/m, h tau/I; T += Q/(m c) dt_heat (0: heat off)
+  };
+  void compute_forces_and_heat(bool step_exposure, const SecondHalfKick* kick = nullptr);
+  void kick_and_conduct(std::size_t begin, std::size_t end, double h, double dt_heat);
+  void count_wall_heat(double dt_heat);
 
   const Case& case_;
   int threads_;

@@ -61,6 +61,14 @@ inline double baffle_overlap(const DrumGeometry& d, double c, double s, const Ve
   return overlap;
 }
 
+// Whether a bead centre at p can touch baffle k at all: the box is t/2 thick about its plane and
+// starts at a = R_d - h, so a bead with |b| >= t/2 + R or a <= R_d - h - R does not reach it. A
+// cheap, exact test that spares the others' roots: a bead near the rim is beside one baffle at most.
+inline bool may_touch_baffle(const DrumGeometry& d, double c, double s, const Vec3& p, double bead_radius) {
+  const double a = p.x() * c + p.y() * s, b = -p.x() * s + p.y() * c;
+  return std::abs(b) < d.baffle_thickness_m / 2 + bead_radius && a > d.inner_radius_m - d.baffle_height_m - bead_radius;
+}
+
 // The baffles' directions (cos phi_k, sin phi_k) at drum angle theta, computed once a step.
 struct BaffleDirections {
   double cos_phi[max_baffles]{}, sin_phi[max_baffles]{};
@@ -97,6 +105,7 @@ inline int find_wall_contacts(const DrumGeometry& d, const BaffleDirections& baf
   if (const double delta = p.z() + bead_radius - d.depth_m; delta > 0) add(slot_front, delta, Vec3(0, 0, -1));
   if (d.baffle_count > 0 && r > d.inner_radius_m - d.baffle_height_m - bead_radius) {
     for (int k = 0; k < d.baffle_count; ++k) {
+      if (!may_touch_baffle(d, baffles.cos_phi[k], baffles.sin_phi[k], p, bead_radius)) continue;
       Vec3 normal;
       if (const double delta = baffle_overlap(d, baffles.cos_phi[k], baffles.sin_phi[k], p, bead_radius, normal);
           delta > 0)

@@ -1,0 +1,124 @@
+#pragma once
+// Bead-bead contacts in batches (arrays per field), evaluated in one loop that the compiler turns
+// into vector instructions, four contacts at a time with AVX2. The contact loop (core/
+// simulation.cpp) gathers its rows' touching pairs into a batch, evaluates it, and adds the
+// results up. Each lane runs the very pieces of one contact (contact_evaluator.h: the geometry,
+// bead_bead_contact, contact_heat_flow) on Lane3, a plain 3-vector of doubles that the vectoriser
+// can widen (Eigen's Vec3 it cannot: Eigen writes its own SSE code for parts of it). One contact is
+// latency-bound (a chain of four roots and three divisions); a batch is throughput-bound.
+#include <cstddef>
+#include <cstdint>
+
+#include "common/vec3.h"
+#include "contact/contact_evaluator.h"
+
+namespace tumble {
+
+// A 3-vector with the part of Eigen's interface the contact pieces use.
+struct Lane3 {
+  double x, y, z;
+  static Lane3 Zero() { return {0.0, 0.0, 0.0}; }
+  double dot(const Lane3& o) const { return x * o.x + y * o.y + z * o.z; }
+  double squaredNorm() const { return dot(*this); }
+  Lane3 cross(const Lane3& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
+  Lane3& operator+=(const Lane3& o) { return x += o.x, y += o.y, z += o.z, *this; }
+  Lane3& operator-=(const Lane3& o) { return x -= o.x, y -= o.y, z -= o.z, *this; }
+  Lane3& operator*=(double s) { return x *= s, y *= s, z *= s, *this; }
+};
+inline Lane3 operator+(const Lane3& a, const Lane3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline Lane3 operator-(const Lane3& a, const Lane3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Lane3 operator-(const Lane3& a) { return {-a.x, -a.y, -a.z}; }
+inline Lane3 operator*(double s, const Lane3& a) { return {s * a.x, s * a.y, s * a.z}; }
+inline Lane3 operator*(const Lane3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+
+// Up to `capacity` touching pairs: what each lane reads, and what it gives back.
+struct BeadBeadBatch {
+  static constexpr int capacity = 64;
+  int size = 0;
+  // The pair: beads i < j, its neighbour-list entry (its history's place).
+  std::uint32_t i[capacity], j[capacity];
+  std::size_t entry[capacity];
+  // The species pair's law (ContactLaw, less the case-wide Coulomb choice) and conductance coefficient.
+  double hertz[capacity], tangential_stiffness[capacity], normal_damping[capacity], tangential_damping[capacity];
+  double static_friction[capacity], rolling_friction[capacity], conductance[capacity];
+  // In: d = x_i - x_j with |d|^2, the reach R_i + R_j, the radii, v_i - v_j, both spins, the
+  // history xi (updated in place), both temperatures.
+  double dx[capacity], dy[capacity], dz[capacity], dist2[capacity], reach[capacity];
+  double radius_i[capacity], radius_j[capacity];
+  double dvx[capacity], dvy[capacity], dvz[capacity];
+  double wix[capacity], wiy[capacity], wiz[capacity], wjx[capacity], wjy[capacity], wjz[capacity];
+  double hx[capacity], hy[capacity], hz[capacity];
+  double temperature_i[capacity], temperature_j[capacity];
+  // Out: the force on i, both torques, both rolling magnitudes, the overlap, the heat flow into i.
+  double fx[capacity], fy[capacity], fz[capacity];
+  double tix[capacity], tiy[capacity], tiz[capacity], tjx[capacity], tjy[capacity], tjz[capacity];
+  double roll_i[capacity], roll_j[capacity], overlap[capacity], heat[capacity];
+
+  bool full() const { return size == capacity; }
+  // Writes a listed pair's geometry into the next lane and keeps it there only if it touches
+  // (|d|^2 < reach^2): no branch, as about a third of the listed pairs do not touch, in no order
+  // a predictor could learn. complete() then fills in the rest of each kept lane. Not when full().
+  void propose(std::uint32_t bead_i, std::uint32_t bead_j, std::size_t list_entry, const Vec3& d, double d2, double r_ij,
+               bool touching) {
+    const int l = size;
+    i[l] = bead_i, j[l] = bead_j, entry[l] = list_entry;
+    dx[l] = d.x(), dy[l] = d.y(), dz[l] = d.z(), dist2[l] = d2, reach[l] = r_ij;
+    size += touching;
+  }
+  void complete(int l, const ContactLaw& law, double k, double r_i, double r_j, const Vec3& v_i, const Vec3& v_j,
+                const Vec3& w_i, const Vec3& w_j, const Vec3& history, double t_i, double t_j) {
+    hertz[l] = law.hertz, tangential_stiffness[l] = law.tangential_stiffness;
+    normal_damping[l] = law.normal_damping, tangential_damping[l] = law.tangential_damping;
+    static_friction[l] = law.static_friction, rolling_friction[l] = law.rolling_friction, conductance[l] = k;
+    radius_i[l] = r_i, radius_j[l] = r_j;
+    dvx[l] = v_i.x() - v_j.x(), dvy[l] = v_i.y() - v_j.y(), dvz[l] = v_i.z() - v_j.z();
+    wix[l] = w_i.x(), wiy[l] = w_i.y(), wiz[l] = w_i.z(), wjx[l] = w_j.x(), wjy[l] = w_j.y(), wjz[l] = w_j.z();
+    hx[l] = history.x(), hy[l] = history.y(), hz[l] = history.z();
+    temperature_i[l] = t_i, temperature_j[l] = t_j;
+  }
+  Vec3 force(int l) const { return {fx[l], fy[l], fz[l]}; }
+  Vec3 torque_i(int l) const { return {tix[l], tiy[l], tiz[l]}; }
+  Vec3 torque_j(int l) const { return {tjx[l], tjy[l], tjz[l]}; }
+  Vec3 history(int l) const { return {hx[l], hy[l], hz[l]}; }
+};
+
+// Every contact of the batch, lane by lane: the geometry of a touching pair, bead_bead_contact
+// (design.md, paper eqs. 2-3) with the species pair's law, and with heat on contact_heat_flow
+// (paper eq. 4) with the pair's conductance coefficient. j's velocity enters as v_i - v_j;
+// cap_whole_tangential_force is the case's Coulomb choice, the same for every pair.
+inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force, ConductanceModel model, bool heat,
+                               double dt, bool clip) {
+  const int n = b.size;
+#pragma omp simd
+  for (int l = 0; l < n; ++l) {
+    ContactLaw law;
+    law.hertz = b.hertz[l], law.tangential_stiffness = b.tangential_stiffness[l];
+    law.normal_damping = b.normal_damping[l], law.tangential_damping = b.tangential_damping[l];
+    law.static_friction = b.static_friction[l], law.rolling_friction = b.rolling_friction[l];
+    law.cap_whole_tangential_force = cap_whole_tangential_force;
+    const ContactGeometryOf<Lane3> g = touching_geometry(Lane3{b.dx[l], b.dy[l], b.dz[l]}, b.dist2[l], b.reach[l]);
+    const BeadMotionOf<Lane3> bi{{b.dvx[l], b.dvy[l], b.dvz[l]}, {b.wix[l], b.wiy[l], b.wiz[l]}, b.radius_i[l]};
+    const BeadMotionOf<Lane3> bj{Lane3::Zero(), {b.wjx[l], b.wjy[l], b.wjz[l]}, b.radius_j[l]};
+    Lane3 history{b.hx[l], b.hy[l], b.hz[l]};
+    const ContactResultOf<Lane3> c = bead_bead_contact(law, g, bi, bj, history, dt, clip);
+    b.overlap[l] = g.overlap;
+    b.hx[l] = history.x, b.hy[l] = history.y, b.hz[l] = history.z;
+    b.fx[l] = c.force.x, b.fy[l] = c.force.y, b.fz[l] = c.force.z;
+    b.tix[l] = c.torque_i.x, b.tiy[l] = c.torque_i.y, b.tiz[l] = c.torque_i.z;
+    b.tjx[l] = c.torque_j.x, b.tjy[l] = c.torque_j.y, b.tjz[l] = c.torque_j.z;
+    b.roll_i[l] = c.roll_i, b.roll_j[l] = c.roll_j;
+  }
+  if (!heat) return;
+  // The heat flows in a loop of their own, one for each form of K (the liggghts law's overlap
+  // circle, or coefficient * sqrt(delta)), so that neither carries the other's branch.
+  auto heat_flows = [&b, n](ConductanceModel m) {
+#pragma omp simd
+    for (int l = 0; l < n; ++l)
+      b.heat[l] = contact_heat_flow(m, b.conductance[l], b.overlap[l], b.radius_i[l], b.radius_j[l], b.temperature_i[l],
+                                    b.temperature_j[l]);
+  };
+  if (model == ConductanceModel::liggghts) heat_flows(ConductanceModel::liggghts);
+  else heat_flows(model);
+}
+
+} // namespace tumble
