@@ -16,9 +16,9 @@ constexpr std::uint64_t job_closed = std::uint64_t{1} << 31;
 constexpr std::uint64_t job_inside_mask = job_closed - 1;
 } // namespace
 
-ThreadTeam::ThreadTeam(int threads) : size_(std::max(1, threads)) {
+ThreadTeam::ThreadTeam(int threads) : size_(std::max(1, threads)), share_(new Share[static_cast<std::size_t>(size_)]) {
   threads_.reserve(static_cast<std::size_t>(size_ - 1));
-  for (int m = 1; m < size_; ++m) threads_.emplace_back([this] { worker(); });
+  for (int m = 1; m < size_; ++m) threads_.emplace_back([this, m] { worker(m); });
 }
 
 ThreadTeam::~ThreadTeam() {
@@ -45,10 +45,15 @@ void ThreadTeam::open_job() {
   start_.notify_all();
 }
 
-void ThreadTeam::take_chunks() {
-  for (std::size_t c; (c = next_chunk_.fetch_add(1, std::memory_order_acq_rel)) < job_chunks_;) {
-    job_work_(job_data_, c);
-    if (chunks_done_.fetch_add(1, std::memory_order_acq_rel) + 1 == job_chunks_) chunks_done_.notify_all();
+// The member's own share first, then what is left of the others' (a member the scheduler has
+// parked does not hold its share up).
+void ThreadTeam::take_chunks(int member) {
+  for (int k = 0; k < size_; ++k) {
+    Share& share = share_[(member + k) % size_];
+    for (std::size_t c; (c = share.next.fetch_add(1, std::memory_order_acq_rel)) < share.end;) {
+      job_work_(job_data_, c);
+      if (chunks_done_.fetch_add(1, std::memory_order_acq_rel) + 1 == job_chunks_) chunks_done_.notify_all();
+    }
   }
 }
 
@@ -104,7 +109,7 @@ void ThreadTeam::step_done() {
   }
 }
 
-void ThreadTeam::worker() {
+void ThreadTeam::worker(int member) {
   std::uint32_t seen = 0;
   while (true) {
     wait_for_change(start_, seen);
@@ -116,7 +121,7 @@ void ThreadTeam::worker() {
     while (!(s & job_closed) && !(inside = job_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel))) {
     }
     if (inside) {
-      take_chunks();
+      take_chunks(member);
       job_.fetch_sub(1, std::memory_order_acq_rel);
     }
   }

@@ -1,7 +1,9 @@
 #pragma once
 // A fixed team of threads for the core's parallel phases. A phase is a job of fixed chunks (a
 // chunk's result does not depend on which thread ran it, so runs are bitwise reproducible for a
-// given thread count); whichever member is free takes the next chunk.
+// given thread count); whichever member is free takes the next chunk. Each member first takes the
+// chunks of its own share (member m of n: the m-th n-th of them, so the same beads come back to
+// the same core's caches from phase to phase and step to step), then helps with the others'.
 //
 // Why not OpenMP: libgomp's threads spin at every barrier for up to ~300 000 iterations before
 // they sleep, that policy (OMP_WAIT_POLICY) can only be chosen before the program starts, and a
@@ -17,6 +19,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -42,10 +45,13 @@ public:
     job_work_ = [](void* f, std::size_t c) { (*static_cast<std::remove_reference_t<Work>*>(f))(c); };
     job_data_ = const_cast<void*>(static_cast<const void*>(&work));
     job_chunks_ = chunks;
-    next_chunk_.store(0, std::memory_order_relaxed);
+    for (int m = 0; m < size_; ++m) {
+      share_[m].next.store(block_begin(chunks, static_cast<std::size_t>(m), static_cast<std::size_t>(size_)), std::memory_order_relaxed);
+      share_[m].end = block_begin(chunks, static_cast<std::size_t>(m) + 1, static_cast<std::size_t>(size_));
+    }
     chunks_done_.store(0, std::memory_order_relaxed);
     open_job();
-    take_chunks();
+    take_chunks(0);
     finish_job();
   }
 
@@ -61,9 +67,9 @@ public:
 private:
   static constexpr int spin_iterations = 20000;
 
-  void worker();
+  void worker(int member);
   void open_job();
-  void take_chunks();
+  void take_chunks(int member);
   void finish_job();
   static void wait_for_change(const std::atomic<std::uint32_t>& word, std::uint32_t seen);
 
@@ -75,7 +81,12 @@ private:
   std::size_t job_chunks_ = 0;
   alignas(64) std::atomic<std::uint32_t> start_{0}; // bumped per job: members sleep on it
   alignas(64) std::atomic<std::uint64_t> job_{std::uint64_t{1} << 31}; // generation 0, closed
-  alignas(64) std::atomic<std::size_t> next_chunk_{0};
+  // Each member's share of the job's chunks: the next one not taken, and the end.
+  struct alignas(64) Share {
+    std::atomic<std::size_t> next{0};
+    std::size_t end = 0;
+  };
+  std::unique_ptr<Share[]> share_;
   alignas(64) std::atomic<std::uint32_t> chunks_done_{0};
   std::atomic<bool> stopping_{false};
   // Self-timing (the caller's only): a trial of `trial_steps` shared and as many solo, then
