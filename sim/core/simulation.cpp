@@ -297,6 +297,8 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
     // their state; a pair that has come apart forgets its spring.
     auto add_touching_pairs = [&](std::size_t i, const BeadMotion& bi, std::size_t pair_row) {
       const Vec3 xi = p.position[i];
+      // The wall springs of a bead that touched a wall are read after its pairs: fetch them now.
+      if (wall_touch_[i]) __builtin_prefetch(&wall_history_[i * static_cast<std::size_t>(wall_slots_)]);
       for (std::size_t k = nl.row_offset[i], end = nl.row_offset[i + 1]; k < end;) {
         const int first = batch.size;
         for (; k < end && !batch.full(); ++k) {
@@ -305,7 +307,7 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
           const double d2 = d.squaredNorm(), reach = bi.radius + p.radius[j];
           const bool touching = d2 < reach * reach;
           batch.propose(static_cast<std::uint32_t>(i), j, k, d, d2, reach, touching);
-          history[k] *= touching ? 1.0 : 0.0; // a select and a store, not a branch
+          history[k] *= static_cast<double>(static_cast<int>(touching)); // 1 or 0: a store, not a branch
         }
         for (int l = first; l < batch.size; ++l) {
           const std::uint32_t j = batch.j[l];
