@@ -284,9 +284,10 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
       for (int l = 0; l < batch.size; ++l) {
         const std::uint32_t i = batch.i[l];
         const ContactResult c{batch.force(l), batch.torque_i(l), batch.torque_j(l), batch.roll_i[l], batch.roll_j[l]};
+        const double q = heat ? batch.heat[l] : 0.0; // (the batch has no heat flows with heat off)
         own_force[i] += c.force, own_torque[i] += c.torque_i, own_roll[i] += c.roll_i;
-        if (heat) own_heat[i] += batch.heat[l];
-        add_to_partner(batch.j[l], c, batch.heat[l]);
+        if (heat) own_heat[i] += q;
+        add_to_partner(batch.j[l], c, q);
         history[batch.entry[l]] = batch.history(l);
       }
       contacts += static_cast<std::size_t>(batch.size);
