@@ -6,6 +6,7 @@
 // bead_bead_contact, contact_heat_flow) on Lane3, a plain 3-vector of doubles that the vectoriser
 // can widen (Eigen's Vec3 it cannot: Eigen writes its own SSE code for parts of it). One contact is
 // latency-bound (a chain of four roots and three divisions); a batch is throughput-bound.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -18,6 +19,7 @@ namespace tumble {
 struct Lane3 {
   double x, y, z;
   static Lane3 Zero() { return {0.0, 0.0, 0.0}; }
+  static Lane3 UnitZ() { return {0.0, 0.0, 1.0}; }
   double dot(const Lane3& o) const { return x * o.x + y * o.y + z * o.z; }
   double squaredNorm() const { return dot(*this); }
   Lane3 cross(const Lane3& o) const { return {y * o.z - z * o.y, z * o.x - x * o.z, x * o.y - y * o.x}; }
@@ -116,6 +118,83 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
     for (int l = 0; l < n; ++l)
       b.heat[l] = contact_heat_flow(m, b.conductance[l], b.overlap[l], b.radius_i[l], b.radius_j[l], b.temperature_i[l],
                                     b.temperature_j[l]);
+  };
+  if (model == ConductanceModel::liggghts) heat_flows(ConductanceModel::liggghts);
+  else heat_flows(model);
+}
+
+// Up to `capacity` bead-wall contacts: what each lane reads, and what it gives back.
+struct BeadWallBatch {
+  static constexpr int capacity = 64;
+  int size = 0;
+  // The contact: the bead, its wall part (WallPart) and the slot's spring (updated through it).
+  std::uint32_t bead[capacity];
+  std::int32_t part[capacity];
+  Vec3* spring[capacity];
+  // In: the bead-wall law and conductance coefficient, whether the wall is at a fixed temperature
+  // (1) or adiabatic (0) and that temperature; the overlap, normal and contact point; the bead's
+  // velocity, spin, radius and temperature; the spring.
+  double hertz[capacity], tangential_stiffness[capacity], normal_damping[capacity], tangential_damping[capacity];
+  double static_friction[capacity], rolling_friction[capacity], conductance[capacity];
+  double heated[capacity], wall_temperature[capacity];
+  double overlap[capacity], nx[capacity], ny[capacity], nz[capacity], px[capacity], py[capacity], pz[capacity];
+  double vx[capacity], vy[capacity], vz[capacity], wx[capacity], wy[capacity], wz[capacity];
+  double radius[capacity], temperature[capacity];
+  double hx[capacity], hy[capacity], hz[capacity];
+  // Out: the force and torque on the bead, its rolling magnitude, the heat flow into it.
+  double fx[capacity], fy[capacity], fz[capacity], tx[capacity], ty[capacity], tz[capacity];
+  double roll[capacity], heat[capacity];
+
+  bool full() const { return size == capacity; }
+  void add(std::uint32_t i, WallPart wall_part, Vec3* slot_spring, const ContactLaw& law, double k, bool fixed_temperature,
+           double t_wall, const WallContact& wc, const Vec3& v, const Vec3& w, double r, double t) {
+    const int l = size++;
+    bead[l] = i, part[l] = static_cast<std::int32_t>(wall_part), spring[l] = slot_spring;
+    hertz[l] = law.hertz, tangential_stiffness[l] = law.tangential_stiffness;
+    normal_damping[l] = law.normal_damping, tangential_damping[l] = law.tangential_damping;
+    static_friction[l] = law.static_friction, rolling_friction[l] = law.rolling_friction, conductance[l] = k;
+    heated[l] = fixed_temperature ? 1.0 : 0.0, wall_temperature[l] = t_wall;
+    overlap[l] = wc.overlap, nx[l] = wc.normal.x(), ny[l] = wc.normal.y(), nz[l] = wc.normal.z();
+    px[l] = wc.point.x(), py[l] = wc.point.y(), pz[l] = wc.point.z();
+    vx[l] = v.x(), vy[l] = v.y(), vz[l] = v.z(), wx[l] = w.x(), wy[l] = w.y(), wz[l] = w.z();
+    radius[l] = r, temperature[l] = t;
+    hx[l] = slot_spring->x(), hy[l] = slot_spring->y(), hz[l] = slot_spring->z();
+  }
+  Vec3 force(int l) const { return {fx[l], fy[l], fz[l]}; }
+  Vec3 torque(int l) const { return {tx[l], ty[l], tz[l]}; }
+  Vec3 history(int l) const { return {hx[l], hy[l], hz[l]}; }
+};
+
+// Every contact of the batch, lane by lane: bead_wall_contact (design.md) with the species-wall
+// law and the drum's speed, and with heat on, for a wall at a fixed temperature, contact_heat_flow
+// with R_j infinite (paper eq. 4); an adiabatic wall gives no heat.
+inline void evaluate_bead_wall(BeadWallBatch& b, bool cap_whole_tangential_force, ConductanceModel model, bool heat,
+                               double drum_speed, double dt, bool clip) {
+  const int n = b.size;
+#pragma omp simd
+  for (int l = 0; l < n; ++l) {
+    ContactLaw law;
+    law.hertz = b.hertz[l], law.tangential_stiffness = b.tangential_stiffness[l];
+    law.normal_damping = b.normal_damping[l], law.tangential_damping = b.tangential_damping[l];
+    law.static_friction = b.static_friction[l], law.rolling_friction = b.rolling_friction[l];
+    law.cap_whole_tangential_force = cap_whole_tangential_force;
+    const BeadMotionOf<Lane3> bead{{b.vx[l], b.vy[l], b.vz[l]}, {b.wx[l], b.wy[l], b.wz[l]}, b.radius[l]};
+    Lane3 history{b.hx[l], b.hy[l], b.hz[l]};
+    const ContactResultOf<Lane3> c = bead_wall_contact(law, b.overlap[l], Lane3{b.nx[l], b.ny[l], b.nz[l]},
+                                                       Lane3{b.px[l], b.py[l], b.pz[l]}, bead, drum_speed, history, dt, clip);
+    b.hx[l] = history.x, b.hy[l] = history.y, b.hz[l] = history.z;
+    b.fx[l] = c.force.x, b.fy[l] = c.force.y, b.fz[l] = c.force.z;
+    b.tx[l] = c.torque_i.x, b.ty[l] = c.torque_i.y, b.tz[l] = c.torque_i.z;
+    b.roll[l] = c.roll_i;
+  }
+  if (!heat) return;
+  auto heat_flows = [&b, n](ConductanceModel m) {
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+      const double q = contact_heat_flow(m, b.conductance[l], b.overlap[l], b.radius[l], HUGE_VAL, b.temperature[l],
+                                         b.wall_temperature[l]);
+      b.heat[l] = b.heated[l] != 0 ? q : 0.0;
+    }
   };
   if (model == ConductanceModel::liggghts) heat_flows(ConductanceModel::liggghts);
   else heat_flows(model);

@@ -70,14 +70,21 @@ template <class V>
 // design.md, bead-wall contact: the same law with the wall's radius and mass infinite; the wall
 // turns with the drum, so its velocity at the contact point c, omega_d z x c, enters v_rel:
 //   v_rel = v_i - l omega_i x n - omega_d z x c.
+// (The torque on the wall is not needed: torque_j and roll_j are zero.)
+template <class V>
+[[gnu::always_inline]] inline ContactResultOf<V> bead_wall_contact(const ContactLaw& law, double overlap, const V& normal,
+                                                                   const V& point, const BeadMotionOf<V>& i, double drum_speed,
+                                                                   V& history, double dt, bool clip) {
+  const double lever = i.radius - 0.5 * overlap;
+  const V wall_velocity = drum_speed * V::UnitZ().cross(point);
+  const V vrel = i.velocity - lever * i.angular_velocity.cross(normal) - wall_velocity;
+  const ContactForceOf<V> cf = hertz_mindlin(law, overlap, normal, vrel, history, dt, clip);
+  const V torque = -lever * normal.cross(cf.force - cf.normal_force * normal);
+  return {cf.force, torque, V::Zero(), rolling_torque_magnitude(law.rolling_friction, cf.normal_force, i.radius), 0.0};
+}
 [[gnu::always_inline]] inline ContactResult bead_wall_contact(const ContactLaw& law, const WallContact& wc, const BeadMotion& i,
                                                               double drum_speed, Vec3& history, double dt, bool clip) {
-  const double lever = i.radius - 0.5 * wc.overlap;
-  const Vec3 wall_velocity(-drum_speed * wc.point.y(), drum_speed * wc.point.x(), 0);
-  const Vec3 vrel = i.velocity - lever * i.angular_velocity.cross(wc.normal) - wall_velocity;
-  const ContactForce cf = hertz_mindlin(law, wc.overlap, wc.normal, vrel, history, dt, clip);
-  const Vec3 torque = -lever * wc.normal.cross(cf.force - cf.normal_force * wc.normal);
-  return {cf.force, torque, Vec3::Zero(), rolling_torque_magnitude(law.rolling_friction, cf.normal_force, i.radius), 0.0};
+  return bead_wall_contact(law, wc.overlap, wc.normal, wc.point, i, drum_speed, history, dt, clip);
 }
 
 // Paper eq. 4: the heat flow into i through one contact, Q = K (T_j - T_i), K the case's

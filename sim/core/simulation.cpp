@@ -321,11 +321,27 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
       }
     };
 
-    // Gravity and the bead-wall contacts of bead i, one spring slot per wall part; a heated wall
-    // gives heat; the bead's wall exposure.
+    // A wall batch's results onto each bead, its heat also to the wall part's rate; the springs back.
+    BeadWallBatch walls;
+    auto evaluate_walls = [&] {
+      evaluate_bead_wall(walls, cap_whole, model, heat, omega_d, dt, clip);
+      for (int l = 0; l < walls.size; ++l) {
+        const std::uint32_t i = walls.bead[l];
+        own_force[i] += walls.force(l), own_torque[i] += walls.torque(l), own_roll[i] += walls.roll[l];
+        if (heat) {
+          own_heat[i] += walls.heat[l], p.wall_heat_flow[i] += walls.heat[l];
+          rate[static_cast<std::size_t>(walls.part[l])] += walls.heat[l];
+        }
+        *walls.spring[l] = walls.history(l);
+      }
+      walls.size = 0;
+    };
+
+    // Gravity and the bead-wall contacts of bead i (into the wall batch), one spring slot per
+    // wall part; the bead's wall exposure.
     auto add_gravity_and_walls = [&](std::size_t i, const BeadMotion& bi, int si) {
-      Vec3 fi = p.mass[i] * gravity_, ti = Vec3::Zero();
-      double qi = 0, roll_i = 0;
+      own_force[i] += p.mass[i] * gravity_;
+      p.wall_heat_flow[i] = 0;
       const int found = find_wall_contacts(drum_, baffles, p.position[i], bi.radius, wall_contacts);
       Vec3* const springs = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
       bool touched[max_wall_slots] = {};
@@ -335,16 +351,13 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
         const WallPart part = wall_part_of_slot(wc.slot);
         const auto pi = static_cast<std::size_t>(part);
         touched[wc.slot] = true;
-        const ContactResult c = bead_wall_contact(tables_.wall(si, part), wc, bi, omega_d, springs[wc.slot], dt, clip);
-        const double q = heat && wall_fixed_[pi]
-                             ? contact_heat_flow(model, tables_.bead_wall_conductance[si * wall_part_count + pi], wc.overlap,
-                                                 bi.radius, HUGE_VAL, p.temperature[i], wall_temperature_[pi])
-                             : 0.0;
-        fi += c.force, ti += c.torque_i, roll_i += c.roll_i, qi += q, rate[pi] += q;
+        walls.add(static_cast<std::uint32_t>(i), part, &springs[wc.slot], tables_.wall(si, part),
+                  tables_.bead_wall_conductance[si * wall_part_count + pi], wall_fixed_[pi], wall_temperature_[pi], wc,
+                  bi.velocity, bi.angular_velocity, bi.radius, p.temperature[i]);
+        if (walls.full()) evaluate_walls();
         parts |= static_cast<std::uint8_t>(1u << pi);
         ++contacts;
       }
-      p.wall_heat_flow[i] = qi;
       if (step_exposure) {
         accumulate_wall_exposure(parts, p.wall_parts_touching[i], dt, p.wall_contact_time[i], p.wall_contact_episodes[i]);
         p.wall_parts_touching[i] = parts;
@@ -354,8 +367,6 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
         for (int slot = 0; slot < wall_slots_; ++slot)
           if (!touched[slot]) springs[slot].setZero();
       wall_touch_[i] = found > 0;
-      own_force[i] += fi, own_torque[i] += ti, own_roll[i] += roll_i;
-      if (heat) own_heat[i] += qi;
     };
 
     for (std::size_t i = row_begin; i < row_end; ++i) {
@@ -365,6 +376,7 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
       add_gravity_and_walls(i, bi, si);
     }
     evaluate_batch();
+    evaluate_walls();
     block_heat_rate_[block] = rate;
     block_contacts_[block] = contacts;
   };

@@ -1,8 +1,9 @@
 // The contact loop's batches (contact/contact_batch.h: bead-bead contacts evaluated in one vector
 // loop) against one contact at a time (contact_evaluator.h): random touching pairs, sticking and
 // sliding, spinning, with fresh and stretched springs, for two species pairs, every conductance
-// law, both Coulomb limits, with and without the attractive force clipped, full and part-full.
-// Compiled with the core's flags, so the loop is the vectorised one the simulator runs.
+// law, both Coulomb limits, with and without the attractive force clipped, full and part-full;
+// and the same for bead-wall contacts on a heated and an adiabatic wall. Compiled with the core's
+// flags, so the loops are the vectorised ones the simulator runs.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -70,7 +71,7 @@ TEST_CASE("a batch of bead-bead contacts gives what each contact gives alone", "
 
           for (int l = 0; l < lanes; ++l) {
             const Pair& q = pairs[l];
-            ContactGeometry g{};
+            ContactGeometry g{0.0, Vec3::Zero()};
             REQUIRE(pair_geometry(q.d, q.r_i + q.r_j, g));
             Vec3 history = q.history;
             const ContactResult one =
@@ -99,4 +100,66 @@ TEST_CASE("a batch of bead-bead contacts gives what each contact gives alone", "
   CHECK(sticking > 100);
   CHECK(fresh > 50);
   CHECK(pulled_apart > 10);
+}
+
+TEST_CASE("a batch of bead-wall contacts gives what each contact gives alone", "[verification][contact]") {
+  std::mt19937_64 rng(1214);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), share(0.0, 1.0);
+  auto random_vector = [&](double scale) -> Vec3 { return Vec3(unit(rng), unit(rng), unit(rng)) * scale; };
+  const double dt = 7e-5, drum_speed = 0.314;
+  int sliding = 0, sticking = 0, heated = 0, adiabatic = 0;
+  for (const ConductanceModel model : {ConductanceModel::paper, ConductanceModel::edem, ConductanceModel::liggghts})
+    for (const bool cap_whole : {true, false})
+      for (const bool clip : {false, true})
+        for (const int lanes : {BeadWallBatch::capacity, 23}) {
+          // CA on steel (the cylinder, heated) and CA on glass (the front plate, adiabatic: its
+          // temperature is NaN, which must not reach the bead).
+          const ContactLaw laws[2] = {law_of(2.8e6, 2.1e11, 0.0015, HUGE_VAL, 1280, HUGE_VAL, 0.3, 0.3, 0.01, cap_whole),
+                                      law_of(2.8e6, 7.0e10, 0.0015, HUGE_VAL, 1280, HUGE_VAL, 0.3, 0.2, 0.01, cap_whole)};
+          BeadWallBatch batch;
+          struct Contact {
+            WallContact wc;
+            Vec3 v, w, spring;
+            double t;
+            int law;
+          } contacts[BeadWallBatch::capacity];
+          Vec3 springs[BeadWallBatch::capacity];
+          for (int l = 0; l < lanes; ++l) {
+            Contact& q = contacts[l];
+            q.law = l % 2;
+            const double overlap = 2e-5 * share(rng) + 1e-10;
+            const Vec3 normal = random_vector(1).normalized(), centre = random_vector(0.15);
+            q.wc = {q.law == 0 ? slot_cylinder : slot_front, overlap, normal, centre - (0.0015 - overlap / 2) * normal};
+            q.v = random_vector(0.5), q.w = random_vector(200), q.t = 298 + 30 * share(rng);
+            q.spring = l % 4 == 0 ? Vec3(Vec3::Zero()) : random_vector(l % 3 == 0 ? 1e-4 : 1e-6);
+            springs[l] = q.spring;
+            batch.add(static_cast<std::uint32_t>(l), q.law == 0 ? WallPart::cylinder : WallPart::front, &springs[l],
+                      laws[q.law], q.law == 0 ? 0.6 : 0.3, q.law == 0, q.law == 0 ? 323.15 : NAN, q.wc, q.v, q.w, 0.0015, q.t);
+          }
+          REQUIRE(batch.size == lanes);
+          evaluate_bead_wall(batch, cap_whole, model, true, drum_speed, dt, clip);
+
+          for (int l = 0; l < lanes; ++l) {
+            const Contact& q = contacts[l];
+            INFO("lane " << l << " of " << lanes << ", conductance law " << static_cast<int>(model));
+            Vec3 spring = q.spring;
+            const ContactResult one = bead_wall_contact(laws[q.law], q.wc, BeadMotion{q.v, q.w, 0.0015}, drum_speed, spring, dt, clip);
+            const double heat = q.law == 0 ? contact_heat_flow(model, 0.6, q.wc.overlap, 0.0015, HUGE_VAL, q.t, 323.15) : 0.0;
+            CHECK(close_to(batch.force(l), one.force));
+            CHECK(close_to(batch.torque(l), one.torque_i));
+            CHECK(close_to(batch.roll[l], one.roll_i));
+            CHECK(close_to(batch.history(l), spring));
+            CHECK(close_to(batch.heat[l], heat));
+            CHECK(batch.spring[l] == &springs[l]);
+            const double fn = one.force.dot(q.wc.normal), ft = (one.force - fn * q.wc.normal).norm();
+            const double limit = laws[q.law].static_friction * std::abs(fn);
+            if (laws[q.law].tangential_stiffness * std::sqrt(q.wc.overlap) * spring.norm() >= limit * (1 - 1e-9) && ft > 0) ++sliding;
+            else ++sticking;
+            ++(q.law == 0 ? heated : adiabatic);
+          }
+        }
+  CHECK(sliding > 50);
+  CHECK(sticking > 50);
+  CHECK(heated > 100);
+  CHECK(adiabatic > 100);
 }
