@@ -33,16 +33,45 @@ inline Lane3 operator-(const Lane3& a) { return {-a.x, -a.y, -a.z}; }
 inline Lane3 operator*(double s, const Lane3& a) { return {s * a.x, s * a.y, s * a.z}; }
 inline Lane3 operator*(const Lane3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 
+inline constexpr int batch_capacity = 64;
+
+// Each lane's contact law (ContactLaw, less the case-wide Coulomb choice) and conductance
+// coefficient, as arrays per field: stored from the pair's tables, read back per lane inside the
+// vector loop (fields gather; a ContactLaw with its bool does not).
+struct LaneLaws {
+  double hertz[batch_capacity], tangential_stiffness[batch_capacity], normal_damping[batch_capacity];
+  double tangential_damping[batch_capacity], static_friction[batch_capacity], rolling_friction[batch_capacity];
+  double conductance[batch_capacity];
+  void store(int l, const ContactLaw& law, double k) {
+    hertz[l] = law.hertz, tangential_stiffness[l] = law.tangential_stiffness;
+    normal_damping[l] = law.normal_damping, tangential_damping[l] = law.tangential_damping;
+    static_friction[l] = law.static_friction, rolling_friction[l] = law.rolling_friction, conductance[l] = k;
+  }
+  ContactLaw at(int l, bool cap_whole_tangential_force) const {
+    ContactLaw law;
+    law.hertz = hertz[l], law.tangential_stiffness = tangential_stiffness[l];
+    law.normal_damping = normal_damping[l], law.tangential_damping = tangential_damping[l];
+    law.static_friction = static_friction[l], law.rolling_friction = rolling_friction[l];
+    law.cap_whole_tangential_force = cap_whole_tangential_force;
+    return law;
+  }
+};
+
+// Runs heat_lanes(m) with m a form of K the loop can carry without a branch: the liggghts law's
+// overlap circle, or coefficient * sqrt(delta) (paper, edem).
+template <class HeatLanes> void for_conductance_form(ConductanceModel model, HeatLanes&& heat_lanes) {
+  if (model == ConductanceModel::liggghts) heat_lanes(ConductanceModel::liggghts);
+  else heat_lanes(model);
+}
+
 // Up to `capacity` touching pairs: what each lane reads, and what it gives back.
 struct BeadBeadBatch {
-  static constexpr int capacity = 64;
+  static constexpr int capacity = batch_capacity;
   int size = 0;
   // The pair: beads i < j, its neighbour-list entry (its history's place).
   std::uint32_t i[capacity], j[capacity];
   std::size_t entry[capacity];
-  // The species pair's law (ContactLaw, less the case-wide Coulomb choice) and conductance coefficient.
-  double hertz[capacity], tangential_stiffness[capacity], normal_damping[capacity], tangential_damping[capacity];
-  double static_friction[capacity], rolling_friction[capacity], conductance[capacity];
+  LaneLaws laws; // the species pair's
   // In: d = x_i - x_j with |d|^2, the reach R_i + R_j, the radii, v_i - v_j, both spins, the
   // history xi (updated in place), both temperatures.
   double dx[capacity], dy[capacity], dz[capacity], dist2[capacity], reach[capacity];
@@ -69,9 +98,7 @@ struct BeadBeadBatch {
   }
   void complete(int l, const ContactLaw& law, double k, double r_i, double r_j, const Vec3& v_i, const Vec3& v_j,
                 const Vec3& w_i, const Vec3& w_j, const Vec3& history, double t_i, double t_j) {
-    hertz[l] = law.hertz, tangential_stiffness[l] = law.tangential_stiffness;
-    normal_damping[l] = law.normal_damping, tangential_damping[l] = law.tangential_damping;
-    static_friction[l] = law.static_friction, rolling_friction[l] = law.rolling_friction, conductance[l] = k;
+    laws.store(l, law, k);
     radius_i[l] = r_i, radius_j[l] = r_j;
     dvx[l] = v_i.x() - v_j.x(), dvy[l] = v_i.y() - v_j.y(), dvz[l] = v_i.z() - v_j.z();
     wix[l] = w_i.x(), wiy[l] = w_i.y(), wiz[l] = w_i.z(), wjx[l] = w_j.x(), wjy[l] = w_j.y(), wjz[l] = w_j.z();
@@ -93,11 +120,7 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
   const int n = b.size;
 #pragma omp simd
   for (int l = 0; l < n; ++l) {
-    ContactLaw law;
-    law.hertz = b.hertz[l], law.tangential_stiffness = b.tangential_stiffness[l];
-    law.normal_damping = b.normal_damping[l], law.tangential_damping = b.tangential_damping[l];
-    law.static_friction = b.static_friction[l], law.rolling_friction = b.rolling_friction[l];
-    law.cap_whole_tangential_force = cap_whole_tangential_force;
+    const ContactLaw law = b.laws.at(l, cap_whole_tangential_force);
     const ContactGeometryOf<Lane3> g = touching_geometry(Lane3{b.dx[l], b.dy[l], b.dz[l]}, b.dist2[l], b.reach[l]);
     const BeadMotionOf<Lane3> bi{{b.dvx[l], b.dvy[l], b.dvz[l]}, {b.wix[l], b.wiy[l], b.wiz[l]}, b.radius_i[l]};
     const BeadMotionOf<Lane3> bj{Lane3::Zero(), {b.wjx[l], b.wjy[l], b.wjz[l]}, b.radius_j[l]};
@@ -111,21 +134,19 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
     b.roll_i[l] = c.roll_i, b.roll_j[l] = c.roll_j;
   }
   if (!heat) return;
-  // The heat flows in a loop of their own, one for each form of K (the liggghts law's overlap
-  // circle, or coefficient * sqrt(delta)), so that neither carries the other's branch.
-  auto heat_flows = [&b, n](ConductanceModel m) {
+  // The heat flows in a loop of their own, one for each form of K, so that neither carries the
+  // other's branch.
+  for_conductance_form(model, [&b, n](ConductanceModel m) {
 #pragma omp simd
     for (int l = 0; l < n; ++l)
-      b.heat[l] = contact_heat_flow(m, b.conductance[l], b.overlap[l], b.radius_i[l], b.radius_j[l], b.temperature_i[l],
-                                    b.temperature_j[l]);
-  };
-  if (model == ConductanceModel::liggghts) heat_flows(ConductanceModel::liggghts);
-  else heat_flows(model);
+      b.heat[l] = contact_heat_flow(m, b.laws.conductance[l], b.overlap[l], b.radius_i[l], b.radius_j[l],
+                                    b.temperature_i[l], b.temperature_j[l]);
+  });
 }
 
 // Up to `capacity` bead-wall contacts: what each lane reads, and what it gives back.
 struct BeadWallBatch {
-  static constexpr int capacity = 64;
+  static constexpr int capacity = batch_capacity;
   int size = 0;
   // The contact: the bead, its wall part (WallPart) and the slot's spring (updated through it).
   std::uint32_t bead[capacity];
@@ -134,8 +155,7 @@ struct BeadWallBatch {
   // In: the bead-wall law and conductance coefficient, whether the wall is at a fixed temperature
   // (1) or adiabatic (0) and that temperature; the overlap, normal and contact point; the bead's
   // velocity, spin, radius and temperature; the spring.
-  double hertz[capacity], tangential_stiffness[capacity], normal_damping[capacity], tangential_damping[capacity];
-  double static_friction[capacity], rolling_friction[capacity], conductance[capacity];
+  LaneLaws laws;
   double heated[capacity], wall_temperature[capacity];
   double overlap[capacity], nx[capacity], ny[capacity], nz[capacity], px[capacity], py[capacity], pz[capacity];
   double vx[capacity], vy[capacity], vz[capacity], wx[capacity], wy[capacity], wz[capacity];
@@ -150,9 +170,7 @@ struct BeadWallBatch {
            double t_wall, const WallContact& wc, const Vec3& v, const Vec3& w, double r, double t) {
     const int l = size++;
     bead[l] = i, part[l] = static_cast<std::int32_t>(wall_part), spring[l] = slot_spring;
-    hertz[l] = law.hertz, tangential_stiffness[l] = law.tangential_stiffness;
-    normal_damping[l] = law.normal_damping, tangential_damping[l] = law.tangential_damping;
-    static_friction[l] = law.static_friction, rolling_friction[l] = law.rolling_friction, conductance[l] = k;
+    laws.store(l, law, k);
     heated[l] = fixed_temperature ? 1.0 : 0.0, wall_temperature[l] = t_wall;
     overlap[l] = wc.overlap, nx[l] = wc.normal.x(), ny[l] = wc.normal.y(), nz[l] = wc.normal.z();
     px[l] = wc.point.x(), py[l] = wc.point.y(), pz[l] = wc.point.z();
@@ -173,11 +191,7 @@ inline void evaluate_bead_wall(BeadWallBatch& b, bool cap_whole_tangential_force
   const int n = b.size;
 #pragma omp simd
   for (int l = 0; l < n; ++l) {
-    ContactLaw law;
-    law.hertz = b.hertz[l], law.tangential_stiffness = b.tangential_stiffness[l];
-    law.normal_damping = b.normal_damping[l], law.tangential_damping = b.tangential_damping[l];
-    law.static_friction = b.static_friction[l], law.rolling_friction = b.rolling_friction[l];
-    law.cap_whole_tangential_force = cap_whole_tangential_force;
+    const ContactLaw law = b.laws.at(l, cap_whole_tangential_force);
     const BeadMotionOf<Lane3> bead{{b.vx[l], b.vy[l], b.vz[l]}, {b.wx[l], b.wy[l], b.wz[l]}, b.radius[l]};
     Lane3 history{b.hx[l], b.hy[l], b.hz[l]};
     const ContactResultOf<Lane3> c = bead_wall_contact(law, b.overlap[l], Lane3{b.nx[l], b.ny[l], b.nz[l]},
@@ -188,16 +202,14 @@ inline void evaluate_bead_wall(BeadWallBatch& b, bool cap_whole_tangential_force
     b.roll[l] = c.roll_i;
   }
   if (!heat) return;
-  auto heat_flows = [&b, n](ConductanceModel m) {
+  for_conductance_form(model, [&b, n](ConductanceModel m) {
 #pragma omp simd
     for (int l = 0; l < n; ++l) {
-      const double q = contact_heat_flow(m, b.conductance[l], b.overlap[l], b.radius[l], HUGE_VAL, b.temperature[l],
+      const double q = contact_heat_flow(m, b.laws.conductance[l], b.overlap[l], b.radius[l], HUGE_VAL, b.temperature[l],
                                          b.wall_temperature[l]);
       b.heat[l] = b.heated[l] != 0 ? q : 0.0;
     }
-  };
-  if (model == ConductanceModel::liggghts) heat_flows(ConductanceModel::liggghts);
-  else heat_flows(model);
+  });
 }
 
 } // namespace tumble
