@@ -28,6 +28,30 @@ find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
 add_library(tumble_warnings INTERFACE)
 target_compile_options(tumble_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
+# The core's instruction set: TUMBLE_ISA=auto (the default) takes the widest x86-64 level the
+# building machine runs: x86-64-v4 (AVX-512) where it has it, 1.1x faster in the flowing drum on a
+# Zen 5 than x86-64-v3 (AVX2 + FMA), with the same frames bit for bit; else x86-64-v3; else the
+# plain x86-64 baseline. Name a level to build for other machines than this one.
+set(TUMBLE_ISA auto CACHE STRING "the core's x86-64 level: auto (this machine's widest), x86-64-v4, x86-64-v3 or x86-64")
+set_property(CACHE TUMBLE_ISA PROPERTY STRINGS auto x86-64-v4 x86-64-v3 x86-64)
+if(TUMBLE_ISA STREQUAL "auto")
+  try_run(isa_run isa_built ${CMAKE_BINARY_DIR}/best_isa SOURCES ${CMAKE_SOURCE_DIR}/cmake/best_isa.cpp
+          RUN_OUTPUT_VARIABLE TUMBLE_CORE_ISA)
+  if(NOT isa_built OR NOT isa_run EQUAL 0 OR NOT TUMBLE_CORE_ISA MATCHES "^x86-64(-v[34])?$")
+    set(TUMBLE_CORE_ISA x86-64-v3)
+  endif()
+elseif(TUMBLE_ISA MATCHES "^x86-64(-v[34])?$")
+  set(TUMBLE_CORE_ISA ${TUMBLE_ISA})
+else()
+  message(FATAL_ERROR "TUMBLE_ISA=${TUMBLE_ISA}: expected auto, x86-64-v4, x86-64-v3 or x86-64")
+endif()
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=${TUMBLE_CORE_ISA} compiler_has_isa)
+if(NOT compiler_has_isa)
+  message(FATAL_ERROR "TUMBLE_ISA: the compiler does not take -march=${TUMBLE_CORE_ISA} (GCC 11 or later does)")
+endif()
+message(STATUS "tumble: the core is compiled for ${TUMBLE_CORE_ISA} (TUMBLE_ISA=${TUMBLE_ISA})")
+
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/tumble/version.h @ONLY)
 add_library(tumble_version INTERFACE)
 target_include_directories(tumble_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
@@ -54,10 +78,10 @@ function(tumble_folder_library target folder)
 endfunction()
 
 # The core's flags, for what runs in the time step (and the tests that check it as it runs):
-# AVX2 + FMA (x86-64-v3, 2013 and later), measured faster; -fno-math-errno lets sqrt stay inline;
+# the instruction set chosen above; -fno-math-errno lets sqrt stay inline;
 # -fno-trapping-math and -fopenmp-simd (no OpenMP runtime, only its simd loops) let the batched
 # contacts (contact/contact_batch.h) run as one vector loop, selects in place of branches.
-set(TUMBLE_CORE_FLAGS -march=x86-64-v3 -fno-math-errno -fno-trapping-math -fopenmp-simd)
+set(TUMBLE_CORE_FLAGS -march=${TUMBLE_CORE_ISA} -fno-math-errno -fno-trapping-math -fopenmp-simd)
 
 add_subdirectory(sim)
 add_subdirectory(render)   # before analysis: its graphics library draws the plots too

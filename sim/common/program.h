@@ -13,9 +13,25 @@
 
 namespace tumble {
 
+// Whether this CPU runs the instructions the core was compiled for (TUMBLE_CORE_ISA). This
+// file is compiled with the programs' own flags (the baseline), never with the core's.
+inline bool cpu_runs_core() {
+#if defined(__GNUC__) && defined(__x86_64__)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports(TUMBLE_CORE_ISA);
+#else
+  return true;
+#endif
+}
+
 inline int run_program(const std::string& name, CLI::App& app, int argc, char** argv,
                        const std::function<int()>& body) {
-  app.set_version_flag("--version", name + " (tumble) " + version_string);
+  if (!cpu_runs_core()) {
+    std::cerr << name << ": this build's core uses " TUMBLE_CORE_ISA " instructions, which this CPU lacks; rebuild it "
+              << "on this machine (cmake -DTUMBLE_ISA=auto) or for an older level (-DTUMBLE_ISA=x86-64-v3)\n";
+    return 2;
+  }
+  app.set_version_flag("--version", name + " (tumble) " + version_string + " (core: " TUMBLE_CORE_ISA ")");
   try {
     try {
       app.parse(argc, argv);

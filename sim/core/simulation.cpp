@@ -254,6 +254,12 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
   double* const own_roll = rolling_.data();
   // Cast away const for the history only: each entry belongs to exactly one row, one block.
   Vec3* const history = const_cast<Vec3*>(nl.tangential_overlap.data());
+  // The gather's arrays as plain pointers, loaded once rather than at every listed pair.
+  const Vec3* const position = p.position.data();
+  const double* const radius = p.radius.data();
+  const std::int32_t* const species = p.species.data();
+  const std::size_t* const row_offset = nl.row_offset.data();
+  const std::uint32_t* const partner = nl.neighbor.data();
   auto contact_block = [&](std::size_t block) {
     const std::size_t row_begin = nl.block_row[block], row_end = nl.block_row[block + 1];
     ForeignWindow& far = foreign_[block];
@@ -299,25 +305,24 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
     // Bead-bead contacts (paper eqs. 2-4) of row i into the batch: the row's touching pairs, then
     // their state; a pair that has come apart forgets its spring.
     auto add_touching_pairs = [&](std::size_t i, const BeadMotion& bi, std::size_t pair_row) {
-      const Vec3 xi = p.position[i];
+      const Vec3 xi = position[i];
       // The wall springs of a bead that touched a wall are read after its pairs: fetch them now.
       if (wall_touch_[i]) __builtin_prefetch(&wall_history_[i * static_cast<std::size_t>(wall_slots_)]);
-      for (std::size_t k = nl.row_offset[i], end = nl.row_offset[i + 1]; k < end;) {
+      for (std::size_t k = row_offset[i], end = row_offset[i + 1]; k < end;) {
         const int first = batch.size;
         for (; k < end && !batch.full(); ++k) {
-          const std::uint32_t j = nl.neighbor[k];
-          const Vec3 d = xi - p.position[j];
-          const double d2 = d.squaredNorm(), reach = bi.radius + p.radius[j];
+          const std::uint32_t j = partner[k];
+          const Vec3 d = xi - position[j];
+          const double d2 = d.squaredNorm(), reach = bi.radius + radius[j];
           const bool touching = d2 < reach * reach;
           batch.propose(static_cast<std::uint32_t>(i), j, k, d, d2, reach, touching);
           history[k] *= static_cast<double>(static_cast<int>(touching)); // 1 or 0: a store, not a branch
         }
         for (int l = first; l < batch.size; ++l) {
           const std::uint32_t j = batch.j[l];
-          const std::size_t pair = pair_row + static_cast<std::size_t>(p.species[j]);
-          batch.complete(l, tables_.bead_bead[pair], tables_.bead_bead_conductance[pair], bi.radius, p.radius[j], bi.velocity,
-                         p.velocity[j], bi.angular_velocity, p.angular_velocity[j], history[batch.entry[l]], p.temperature[i],
-                         p.temperature[j]);
+          const std::size_t pair = pair_row + static_cast<std::size_t>(species[j]);
+          batch.complete(l, tables_.bead_bead[pair], tables_.bead_bead_conductance[pair], bi.radius, radius[j], bi.velocity, p.velocity[j], bi.angular_velocity, p.angular_velocity[j],
+                         history[batch.entry[l]], p.temperature[i], p.temperature[j]);
         }
         if (batch.full()) evaluate_batch();
       }
@@ -344,7 +349,9 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
     auto add_gravity_and_walls = [&](std::size_t i, const BeadMotion& bi, int si) {
       own_force[i] += p.mass[i] * gravity_;
       p.wall_heat_flow[i] = 0;
-      const int found = find_wall_contacts(drum_, baffles, p.position[i], bi.radius, wall_contacts);
+      const int found = find_wall_contacts(drum_, baffles, position[i], bi.radius, wall_contacts);
+      // Most beads touch no wall, touched none last step and hold no spring: nothing to do.
+      if (found == 0 && !wall_touch_[i] && p.wall_parts_touching[i] == 0) return;
       Vec3* const springs = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
       bool touched[max_wall_slots] = {};
       std::uint8_t parts = 0;

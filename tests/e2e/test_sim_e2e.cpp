@@ -109,7 +109,9 @@ TEST_CASE("tumble-sim --check prints the resolved mono case", "[e2e][sim]") {
   CHECK(on.out.find("CA-3-cylinder: c = 0.1") != std::string::npos);
   CHECK(on.out.find("real G 1e+09 Pa") != std::string::npos);
   for (const char* prog : {"tumble-sim", "tumble-analyze", "tumble-render"}) {
-    CHECK(run_command(bin_path(prog) + " --version").out.find("(tumble) 0.1.0") != std::string::npos);
+    const std::string version = run_command(bin_path(prog) + " --version").out;
+    CHECK(version.find("(tumble) 0.1.0") != std::string::npos);
+    CHECK(version.find("(core: x86-64") != std::string::npos); // the instruction set the core was built for
     CHECK(run_command(bin_path(prog) + " --help").status == 0);
   }
 }
