@@ -173,13 +173,13 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
   // does not depend on which thread built a block.
   auto find_block = [&](std::size_t block) {
     const int m = static_cast<int>(block);
-    // Rows in contiguous blocks of beads, so the result does not depend on scheduling. The 27
-    // cells are visited in increasing index: for beads in cell order the row comes out sorted.
+    // Rows in contiguous blocks of beads, so the result does not depend on scheduling; each row
+    // scans the 27 cells around its bead.
     const std::size_t begin = ThreadTeam::block_begin(n, static_cast<std::size_t>(m), static_cast<std::size_t>(team)),
                       end = ThreadTeam::block_begin(n, static_cast<std::size_t>(m) + 1, static_cast<std::size_t>(team));
     auto& entries = thread_entries_[m];
     auto& counts = thread_row_counts_[m];
-    entries.clear();
+    std::size_t used = 0; // entries[0, used) hold this block's rows so far
     counts.assign(end - begin, 0);
     const Vec3* const x = position.data();
     const double* const r = radius.data();
@@ -190,33 +190,47 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
       const Vec3 p = x[i];
       const double reach_i = r[i] + skin_; // R_i + R_j + a_i + a_j with a = skin/2 for both
       const int cx = cell_of(p, 0), cy = cell_of(p, 1), cz = cell_of(p, 2);
-      const std::size_t row_start = entries.size();
-      bool sorted = true;
+      const std::size_t row_start = used;
       const std::size_t wide_begin = wide_row_start_[i], wide_end = wide_row_start_[i + 1];
+      // Room for every bead of the 27 cells and the wide pairs, so that the scan below writes
+      // without a check.
+      std::size_t room = wide_end - wide_begin;
+      const int z0 = std::max(0, cz - 1), z1 = std::min(dims_[2] - 1, cz + 1);
+      const int y0 = std::max(0, cy - 1), y1 = std::min(dims_[1] - 1, cy + 1);
+      const std::size_t c_lo = static_cast<std::size_t>(std::max(0, cx - 1)), c_hi = static_cast<std::size_t>(std::min(dims_[0] - 1, cx + 1));
+      for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y) {
+          const std::size_t row = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0];
+          room += start[row + c_hi + 1] - start[row + c_lo];
+        }
+      if (entries.size() < used + room) entries.resize(std::max(2 * entries.size(), used + room));
+      std::uint32_t* const out = entries.data();
       if (wide[i]) { // a wide bead's row is all wide pairs
-        for (std::size_t e = wide_begin; e < wide_end; ++e) entries.push_back(wide_pairs_[e].second);
+        for (std::size_t e = wide_begin; e < wide_end; ++e) out[used++] = wide_pairs_[e].second;
         counts[i - begin] = static_cast<std::uint32_t>(wide_end - wide_begin);
         continue;
       }
-      for (int z = std::max(0, cz - 1); z <= std::min(dims_[2] - 1, cz + 1); ++z)
-        for (int y = std::max(0, cy - 1); y <= std::min(dims_[1] - 1, cy + 1); ++y) {
+      for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y) {
           const std::size_t row = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0];
-          const std::size_t c0 = row + static_cast<std::size_t>(std::max(0, cx - 1));
-          const std::size_t c1 = row + static_cast<std::size_t>(std::min(dims_[0] - 1, cx + 1));
-          for (std::uint32_t k = start[c0]; k < start[c1 + 1]; ++k) { // three adjacent cells
+          // Three adjacent cells. Every bead there is written to the next place and kept (the
+          // count advanced by 0 or 1) only if it is a later, narrow bead within reach: no branch,
+          // as about half are earlier beads, in no order a predictor could learn.
+          for (std::uint32_t k = start[row + c_lo]; k < start[row + c_hi + 1]; ++k) {
             const std::uint32_t j = beads[k];
-            if (j <= i || wide[j]) continue;
             const double cutoff = reach_i + r[j];
-            if ((p - x[j]).squaredNorm() < cutoff * cutoff) {
-              if (entries.size() > row_start && entries.back() > j) sorted = false;
-              entries.push_back(j);
-            }
+            const bool keep = (j > i) & (wide[j] == 0) & ((p - x[j]).squaredNorm() < cutoff * cutoff);
+            out[used] = j;
+            used += keep;
           }
         }
-      for (std::size_t e = wide_begin; e < wide_end; ++e) entries.push_back(wide_pairs_[e].second), sorted = false;
-      if (!sorted) std::sort(entries.begin() + static_cast<std::ptrdiff_t>(row_start), entries.end());
-      counts[i - begin] = static_cast<std::uint32_t>(entries.size() - row_start);
+      for (std::size_t e = wide_begin; e < wide_end; ++e) out[used++] = wide_pairs_[e].second;
+      // Rows sorted by partner (a few entries, mostly in order already: insertion sort).
+      for (std::size_t a = row_start + 1; a < used; ++a)
+        for (std::size_t b = a; b > row_start && out[b - 1] > out[b]; --b) std::swap(out[b - 1], out[b]);
+      counts[i - begin] = static_cast<std::uint32_t>(used - row_start);
     }
+    entries.resize(used);
   };
   if (team_) team_->run_chunks(static_cast<std::size_t>(team), find_block);
   else for (int b = 0; b < team; ++b) find_block(static_cast<std::size_t>(b));
