@@ -108,17 +108,30 @@ void Simulation::kick_and_drift(double h, double dt) {
   team_.run_chunks(chunks, [&](std::size_t m) {
     const std::size_t begin = ThreadTeam::block_begin(n, m, chunks), end = ThreadTeam::block_begin(n, m + 1, chunks);
     // A bead within half its allowance has e <= -a/2 <= -base/2: counted as -base/2 without a root.
-    double first = -base / 2, second = -base / 2;
+    // The kick and drift on the arrays as plain doubles (x, y, z of bead i at 3i..3i+2): one loop
+    // the compiler turns into vector instructions.
+    double* const v = p.velocity.data()->data();
+    double* const w = p.angular_velocity.data()->data();
+    double* const x = p.position.data()->data();
+    const double* const f = p.force.data()->data();
+    const double* const tau = p.torque.data()->data();
+    const double* const inverse_mass = p.inverse_mass.data();
+    const double* const inverse_inertia = p.inverse_inertia.data();
     for (std::size_t i = begin; i < end; ++i) {
-      p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
-      p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
-      p.position[i] += dt * p.velocity[i];
-      if (built_for_these) {
+      const double kick = h * inverse_mass[i], spin_kick = h * inverse_inertia[i];
+      for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
+        v[c] += kick * f[c];
+        w[c] += spin_kick * tau[c];
+        x[c] += dt * v[c];
+      }
+    }
+    double first = -base / 2, second = -base / 2;
+    if (built_for_these)
+      for (std::size_t i = begin; i < end; ++i) {
         const double d2 = (p.position[i] - built[i]).squaredNorm(), a = uniform ? base : allowance[i];
         if (d2 <= 0.25 * a * a) continue;
         keep_two_largest(std::sqrt(d2) - a, first, second);
       }
-    }
     member_excess_[m] = {first, second};
   });
   drum_angle_ += drum_speed_ * dt;
