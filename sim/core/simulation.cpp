@@ -334,8 +334,9 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
         for (int l = first; l < batch.size; ++l) {
           const std::uint32_t j = batch.j[l];
           const std::size_t pair = pair_row + static_cast<std::size_t>(species[j]);
-          batch.complete(l, tables_.bead_bead[pair], tables_.bead_bead_conductance[pair], bi.radius, radius[j], bi.velocity, p.velocity[j], bi.angular_velocity, p.angular_velocity[j],
-                         history[batch.entry[l]], p.temperature[i], p.temperature[j]);
+          batch.complete(l, tables_.bead_bead[pair], tables_.bead_bead_conductance[pair], bi.radius, radius[j], bi.velocity,
+                         p.velocity[j], bi.angular_velocity, p.angular_velocity[j], history[batch.entry[l]], p.temperature[i],
+                         p.temperature[j]);
         }
         if (batch.full()) evaluate_batch();
       }
