@@ -54,7 +54,11 @@ void NeighborList::make_grid(const std::vector<Vec3>& position) {
     bead_cell_[i] = cell_index(position[i]);
     ++cell_start_[bead_cell_[i] + 1];
   }
-  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  max_cell_beads_ = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    max_cell_beads_ = std::max<std::size_t>(max_cell_beads_, cell_start_[c + 1]);
+    cell_start_[c + 1] += cell_start_[c];
+  }
   cell_beads_.resize(n);
   std::vector<std::uint32_t>& fill = next_neighbor_; // scratch, rebuilt below
   fill.assign(cell_start_.begin(), cell_start_.end() - 1);
@@ -192,17 +196,9 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
       const int cx = cell_of(p, 0), cy = cell_of(p, 1), cz = cell_of(p, 2);
       const std::size_t row_start = used;
       const std::size_t wide_begin = wide_row_start_[i], wide_end = wide_row_start_[i + 1];
-      // Room for every bead of the 27 cells and the wide pairs, so that the scan below writes
-      // without a check.
-      std::size_t room = wide_end - wide_begin;
-      const int z0 = std::max(0, cz - 1), z1 = std::min(dims_[2] - 1, cz + 1);
-      const int y0 = std::max(0, cy - 1), y1 = std::min(dims_[1] - 1, cy + 1);
-      const std::size_t c_lo = static_cast<std::size_t>(std::max(0, cx - 1)), c_hi = static_cast<std::size_t>(std::min(dims_[0] - 1, cx + 1));
-      for (int z = z0; z <= z1; ++z)
-        for (int y = y0; y <= y1; ++y) {
-          const std::size_t row = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0];
-          room += start[row + c_hi + 1] - start[row + c_lo];
-        }
+      // Room for every bead the 27 cells can hold and the wide pairs, so that the scan below
+      // writes without a check.
+      const std::size_t room = 27 * max_cell_beads_ + (wide_end - wide_begin);
       if (entries.size() < used + room) entries.resize(std::max(2 * entries.size(), used + room));
       std::uint32_t* const out = entries.data();
       if (wide[i]) { // a wide bead's row is all wide pairs
@@ -210,8 +206,10 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
         counts[i - begin] = static_cast<std::uint32_t>(wide_end - wide_begin);
         continue;
       }
-      for (int z = z0; z <= z1; ++z)
-        for (int y = y0; y <= y1; ++y) {
+      const std::size_t c_lo = static_cast<std::size_t>(std::max(0, cx - 1));
+      const std::size_t c_hi = static_cast<std::size_t>(std::min(dims_[0] - 1, cx + 1));
+      for (int z = std::max(0, cz - 1); z <= std::min(dims_[2] - 1, cz + 1); ++z)
+        for (int y = std::max(0, cy - 1); y <= std::min(dims_[1] - 1, cy + 1); ++y) {
           const std::size_t row = (static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0];
           // Three adjacent cells. Every bead there is written to the next place and kept (the
           // count advanced by 0 or 1) only if it is a later, narrow bead within reach: no branch,

@@ -85,6 +85,7 @@ private:
   std::vector<std::uint32_t> wide_row_start_;      // N + 1 into wide_pairs_
   std::vector<std::size_t> row_work_;              // cumulative work of the rows (balance)
   std::vector<std::uint32_t> cell_start_, cell_beads_, bead_cell_;
+  std::size_t max_cell_beads_ = 0; // the most beads in one cell at the last build's binning
   std::vector<std::vector<std::uint32_t>> thread_entries_;
   std::vector<std::vector<std::uint32_t>> thread_row_counts_;
   // The next list is built into these and swapped in (no allocation once they have grown).
