@@ -33,3 +33,27 @@ target_compile_options(tumble_core PRIVATE ${TUMBLE_CORE_FLAGS})
 
 add_executable(tumble-sim main.cpp)
 target_link_libraries(tumble-sim PRIVATE tumble_core CLI11::CLI11 tumble_warnings)
+
+# The MPI domain decomposition (sim/parallel): built when Debian's OpenMPI (libopenmpi-dev) is
+# found, or on demand (-DTUMBLE_MPI=ON fails without it; OFF leaves it out). tumble-sim is then
+# one program for both: on one rank it is the lone run, bit for bit.
+set(TUMBLE_MPI AUTO CACHE STRING "the MPI build: AUTO (when MPI is found), ON or OFF")
+if(NOT TUMBLE_MPI STREQUAL "OFF")
+  if(TUMBLE_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS CXX)
+  else()
+    find_package(MPI QUIET COMPONENTS CXX)
+  endif()
+endif()
+if(MPI_CXX_FOUND AND NOT TUMBLE_MPI STREQUAL "OFF")
+  set(TUMBLE_HAVE_MPI ON CACHE INTERNAL "")
+  tumble_folder_library(tumble_parallel parallel SOURCES parallel/bisection.cpp parallel/mpi_domain.cpp
+                        LINKS tumble_core MPI::MPI_CXX)
+  target_compile_options(tumble_parallel PRIVATE ${TUMBLE_CORE_FLAGS})
+  target_link_libraries(tumble-sim PRIVATE tumble_parallel)
+  target_compile_definitions(tumble-sim PRIVATE TUMBLE_MPI=1)
+  message(STATUS "tumble: the MPI build is on (MPI ${MPI_CXX_VERSION})")
+else()
+  set(TUMBLE_HAVE_MPI OFF CACHE INTERNAL "")
+  message(STATUS "tumble: the MPI build is off (TUMBLE_MPI=${TUMBLE_MPI}; Debian: apt-get install libopenmpi-dev)")
+endif()

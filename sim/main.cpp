@@ -9,8 +9,27 @@
 #include "core/pair_tables.h"
 #include "core/run.h"
 #include "log/log_writer.h"
+#if TUMBLE_MPI
+#include <memory>
+#include <thread>
+
+#include "parallel/mpi_domain.h"
+#endif
 
 int main(int argc, char** argv) {
+#if TUMBLE_MPI
+  // Under mpirun each rank runs this program: every rank parses, loads and checks the case alike
+  // (so bad input stops them all with the same line, printed by rank 0), then steps its part.
+  tumble::MpiSession mpi(argc, argv);
+  const bool not_first_rank = mpi.rank() != 0;
+  std::unique_ptr<tumble::MpiDomain> domain;
+  double rebalance_threshold = 1.1;
+#endif
+  bool running = false;       // the ranks are stepping together
+  bool quiet_errors = false;  // a failure's line is rank 0's to print (before the ranks step together)
+#if TUMBLE_MPI
+  quiet_errors = not_first_rank;
+#endif
   CLI::App app{"tumble-sim: DEM of beads in a rotating, baffled, contact-heated drum"};
   std::string case_path;
   std::vector<std::string> overrides;
@@ -27,15 +46,35 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "simulated seconds after settling (default: the case's)");
   app.add_option("--threads", options.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
   app.add_flag("--quiet", options.quiet, "no progress lines");
+#if TUMBLE_MPI
+  app.add_option("--rebalance-threshold", rebalance_threshold,
+                 "under mpirun: make the sub-domains anew when the most beads on a rank exceed the mean by this factor")
+      ->check(CLI::Range(1.0001, 100.0));
+#endif
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   options.command_line = command_line;
-  return tumble::run_program("tumble-sim", app, argc, argv, [&] {
+  // Under mpirun: the link to the other ranks, made once the command line and case are good.
+  auto decompose = [&] {
+#if TUMBLE_MPI
+    if (mpi.size() > 1) {
+      domain = std::make_unique<tumble::MpiDomain>(MPI_COMM_WORLD, rebalance_threshold);
+      options.domain = domain.get();
+      if (mpi.rank() != 0) options.quiet = true;
+      if (options.threads == 0) // the node's cores shared among its ranks
+        options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency() / static_cast<unsigned>(mpi.ranks_on_this_node())));
+      running = true;
+      quiet_errors = false; // from here a rank may fail alone: each says why
+    }
+#endif
+  };
+  const int status = tumble::run_program("tumble-sim", app, argc, argv, [&] {
     if (!duration.empty()) options.duration_s = tumble::parse_number(duration, "--duration", 0, 1e7);
     if (!resume.empty()) {
       if (!case_path.empty() || !overrides.empty() || check || !options.log_path.empty() || options.overwrite)
         throw tumble::InputError("--resume LOG.h5 takes only --duration, --threads and --quiet (the case is the log's own)");
       options.log_path = resume;
+      decompose();
       return tumble::resume_run(options);
     }
     if (case_path.empty()) throw tumble::InputError("a case file is required (tumble-sim CASE.toml ...), or --resume LOG.h5");
@@ -53,6 +92,13 @@ int main(int argc, char** argv) {
       throw tumble::InputError("--out " + options.log_path + ": a log cannot be named .xmf (its XDMF sidecar is " + sidecar + ")");
     tumble::check_output_path("--out", options.log_path, {case_path}, options.overwrite);
     tumble::check_output_path("--out (its XDMF sidecar)", sidecar, {case_path}, options.overwrite);
+    decompose();
     return tumble::run_case(c, options);
-  });
+  }, &quiet_errors);
+#if TUMBLE_MPI
+  // A failure once the ranks were stepping together may have left the others waiting in a
+  // collective call: end them all (a stop signal's 130/143 is every rank's, and ends cleanly).
+  if (running && status != 0 && status != 130 && status != 143) mpi.abort(status);
+#endif
+  return status;
 }

@@ -24,8 +24,12 @@ inline bool cpu_runs_core() {
 #endif
 }
 
+// `silent` (when given and true at the time of a failure): the failure's line is left to another
+// process (the ranks of an MPI run other than rank 0, which report the same failure).
 inline int run_program(const std::string& name, CLI::App& app, int argc, char** argv,
-                       const std::function<int()>& body) {
+                       const std::function<int()>& body, const bool* silent = nullptr) {
+  std::ostream null_stream(nullptr);
+  auto err = [&]() -> std::ostream& { return silent && *silent ? null_stream : std::cerr; };
   if (!cpu_runs_core()) {
     std::cerr << name << ": this build's core uses " TUMBLE_CORE_ISA " instructions, which this CPU lacks; rebuild it "
               << "on this machine (cmake -DTUMBLE_ISA=auto) or for an older level (-DTUMBLE_ISA=x86-64-v3)\n";
@@ -42,15 +46,15 @@ inline int run_program(const std::string& name, CLI::App& app, int argc, char** 
     } catch (const CLI::CallForVersion& e) {
       return app.exit(e);
     } catch (const CLI::ParseError& e) {
-      std::cerr << name << ": " << e.what() << " (see " << name << " --help)\n";
+      err() << name << ": " << e.what() << " (see " << name << " --help)\n";
       return 2;
     }
     return body();
   } catch (const InputError& e) {
-    std::cerr << name << ": " << e.what() << "\n";
+    err() << name << ": " << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << name << ": internal error: " << e.what() << "\n";
+    err() << name << ": internal error: " << e.what() << "\n";
     return 3;
   }
 }

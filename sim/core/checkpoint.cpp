@@ -2,6 +2,9 @@
 
 #include "common/error.h"
 
+#include <cstring>
+#include <numeric>
+
 namespace tumble {
 
 CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_text, std::size_t log_frames,
@@ -39,6 +42,10 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
   r["nl_builds"] = record_of_value(static_cast<std::uint64_t>(nl.builds()));
   r["nl_allowance"] = record_of(nl.allowances());
   r["nl_block_row"] = record_of(nl.block_row);
+  if (sim.domain()) {
+    r["domain_owned"] = record_of_value(static_cast<std::uint64_t>(sim.owned()));
+    r["domain_state"] = record_of(sim.domain()->state());
+  }
   return r;
 }
 
@@ -48,7 +55,7 @@ CheckpointInfo checkpoint_info(const CheckpointRecords& r, const std::string& pa
           record_value<double>(r, "duration", path), record_string(r, "case_text", path)};
 }
 
-void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::string& path) {
+void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::string& path, bool part_of_bed) {
   Particles& p = sim.particles();
   const std::size_t n = p.size();
   auto vec3s = [&](const char* name) {
@@ -62,6 +69,7 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
     auto id = record_as<std::uint32_t>(r, "bead_id", path);
     std::vector<bool> seen(n, false);
     for (auto b : id) {
+      if (part_of_bed) break; // a rank's part: checked against the whole bed by the decomposition
       if (b >= n || seen[b]) throw InputError(path + ": checkpoint bead ids are not a permutation of the beads");
       seen[b] = true;
     }
@@ -100,7 +108,10 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
   auto allowances = r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{};
   if (!allowances.empty() && allowances.size() != n)
     throw InputError(path + ": checkpoint neighbour allowances do not match the beads");
-  sim.neighbors().restore(std::move(offsets), std::move(neighbors), std::move(history), vec3s("nl_build_positions"),
+  // Empty build positions (a decomposed run's checkpoint taken whole): rebuilt at the next step.
+  auto built = record_as<Vec3>(r, "nl_build_positions", path);
+  if (!built.empty() && built.size() != n) throw InputError(path + ": checkpoint neighbour build positions do not match the beads");
+  sim.neighbors().restore(std::move(offsets), std::move(neighbors), std::move(history), std::move(built),
                           record_value<std::uint64_t>(r, "nl_builds", path),
                           std::move(allowances),
                           r.count("nl_block_row") ? record_as<std::size_t>(r, "nl_block_row", path) : std::vector<std::size_t>{});
@@ -109,6 +120,169 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
                        record_value<double>(r, "drum_angle", path), heat);
   sim.restore_contacts(record_value<std::uint64_t>(r, "contacts", path));
   if (r.count("next_sort_step")) sim.restore_next_sort_step(record_value<std::int64_t>(r, "next_sort_step", path));
+}
+
+} // namespace tumble
+
+namespace tumble {
+namespace {
+
+// Records as bytes: [u64 count] then per record [u64 name bytes][name][u64 value bytes][value].
+std::vector<char> pack_records(const CheckpointRecords& r) {
+  std::vector<char> out;
+  auto put = [&](const void* p, std::size_t bytes) {
+    const char* c = static_cast<const char*>(p);
+    out.insert(out.end(), c, c + bytes);
+  };
+  const std::uint64_t count = r.size();
+  put(&count, sizeof count);
+  for (const auto& [name, value] : r) {
+    const std::uint64_t a = name.size(), b = value.size();
+    put(&a, sizeof a), put(name.data(), a), put(&b, sizeof b), put(value.data(), b);
+  }
+  return out;
+}
+
+CheckpointRecords unpack_records(const std::vector<char>& in) {
+  CheckpointRecords r;
+  std::size_t at = 0;
+  auto get = [&](void* p, std::size_t bytes) {
+    if (at + bytes > in.size()) throw std::runtime_error("a rank's checkpoint records are cut short");
+    std::memcpy(p, in.data() + at, bytes);
+    at += bytes;
+  };
+  std::uint64_t count = 0;
+  get(&count, sizeof count);
+  for (std::uint64_t k = 0; k < count; ++k) {
+    std::uint64_t a = 0, b = 0;
+    get(&a, sizeof a);
+    std::string name(a, '\0');
+    get(name.data(), a);
+    get(&b, sizeof b);
+    std::vector<char> value(b);
+    get(value.data(), b);
+    r.emplace(std::move(name), std::move(value));
+  }
+  return r;
+}
+
+std::string rank_prefix(int k) { return "rank" + std::to_string(k) + "/"; }
+
+// The records every rank holds alike, kept at the top of a decomposed run's checkpoint.
+const char* const shared_records[] = {"case_text", "step", "time", "drum_angle", "log_frames", "threads", "duration"};
+
+} // namespace
+
+CheckpointRecords gather_rank_records(DomainLink& domain, const CheckpointRecords& local) {
+  const auto parts = domain.gather_bytes(pack_records(local));
+  CheckpointRecords merged;
+  if (parts.empty()) return merged;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    CheckpointRecords r = unpack_records(parts[k]);
+    if (k == 0)
+      for (const char* name : shared_records) merged[name] = r.at(name);
+    for (auto& [name, value] : r) merged[rank_prefix(static_cast<int>(k)) + name] = std::move(value);
+  }
+  merged["ranks"] = record_of_value(static_cast<std::int32_t>(parts.size()));
+  return merged;
+}
+
+int checkpoint_ranks(const CheckpointRecords& r, const std::string& path) {
+  if (!r.count("ranks")) return 1;
+  const int ranks = record_value<std::int32_t>(r, "ranks", path);
+  if (ranks < 1) throw InputError(path + ": checkpoint record 'ranks' is " + std::to_string(ranks));
+  return ranks;
+}
+
+CheckpointRecords rank_records(const CheckpointRecords& r, int rank, const std::string& path) {
+  const std::string prefix = rank_prefix(rank);
+  CheckpointRecords out;
+  for (auto it = r.lower_bound(prefix); it != r.end() && it->first.compare(0, prefix.size(), prefix) == 0; ++it)
+    out[it->first.substr(prefix.size())] = it->second;
+  if (out.empty()) throw InputError(path + ": checkpoint has no records of rank " + std::to_string(rank));
+  return out;
+}
+
+CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path) {
+  const int ranks = checkpoint_ranks(r, path);
+  std::vector<CheckpointRecords> part(static_cast<std::size_t>(ranks));
+  std::size_t n = 0;
+  std::vector<std::size_t> owned(part.size());
+  for (int k = 0; k < ranks; ++k) {
+    part[k] = rank_records(r, k, path);
+    owned[k] = static_cast<std::size_t>(record_value<std::uint64_t>(part[k], "domain_owned", path));
+    n += owned[k];
+  }
+  CheckpointRecords out;
+  for (const char* name : shared_records) out[name] = r.at(name);
+  // Each per-bead record of `bytes` bytes per bead, from the ranks' owned beads into id order.
+  std::vector<int> seen(n, 0);
+  auto per_bead = [&](const std::string& name, std::size_t bytes) {
+    std::vector<char> whole(n * bytes);
+    for (int k = 0; k < ranks; ++k) {
+      const auto id = record_as<std::uint32_t>(part[k], "bead_id", path);
+      const std::vector<char>& v = part[k].at(name);
+      if (id.size() < owned[k] || v.size() < owned[k] * bytes)
+        throw InputError(path + ": rank " + std::to_string(k) + "'s record '" + name + "' is shorter than its beads");
+      for (std::size_t i = 0; i < owned[k]; ++i) {
+        if (id[i] >= n) throw InputError(path + ": rank " + std::to_string(k) + " holds bead " + std::to_string(id[i]) + " of a bed of " + std::to_string(n));
+        std::memcpy(whole.data() + id[i] * bytes, v.data() + i * bytes, bytes);
+      }
+    }
+    out[name] = std::move(whole);
+  };
+  for (int k = 0; k < ranks; ++k) {
+    const auto id = record_as<std::uint32_t>(part[k], "bead_id", path);
+    for (std::size_t i = 0; i < owned[k] && i < id.size(); ++i)
+      if (id[i] < n && seen[id[i]]++) throw InputError(path + ": bead " + std::to_string(id[i]) + " is owned by two ranks");
+  }
+  const std::size_t slots = part[0].at("wall_history").size() / sizeof(Vec3) /
+                            std::max<std::size_t>(1, record_as<std::uint32_t>(part[0], "bead_id", path).size());
+  per_bead("species", sizeof(std::int32_t));
+  for (const char* name : {"position", "velocity", "angular_velocity", "force", "torque"}) per_bead(name, sizeof(Vec3));
+  per_bead("temperature", sizeof(double));
+  per_bead("wall_history", slots * sizeof(Vec3));
+  per_bead("wall_contact_time", sizeof(std::array<double, wall_part_count>));
+  per_bead("wall_contact_episodes", sizeof(std::array<std::uint32_t, wall_part_count>));
+  per_bead("wall_heat_received", sizeof(double));
+  per_bead("wall_parts_touching", sizeof(std::uint8_t));
+  std::vector<std::uint32_t> identity(n);
+  std::iota(identity.begin(), identity.end(), 0u);
+  out["bead_id"] = record_of(identity);
+  // The contacts, each in the row of its lower bead id, history oriented from it.
+  std::vector<NeighborList::Carried> contacts;
+  std::array<double, wall_part_count> wall_heat{};
+  std::uint64_t touching = 0;
+  for (int k = 0; k < ranks; ++k) {
+    const auto id = record_as<std::uint32_t>(part[k], "bead_id", path);
+    const auto offsets = record_as<std::size_t>(part[k], "nl_row_offset", path);
+    const auto partner = record_as<std::uint32_t>(part[k], "nl_neighbor", path);
+    const auto history = record_as<Vec3>(part[k], "nl_history", path);
+    if (offsets.size() != id.size() + 1 || offsets.back() != partner.size() || history.size() != partner.size())
+      throw InputError(path + ": rank " + std::to_string(k) + "'s neighbour list is inconsistent");
+    for (std::size_t i = 0; i < owned[k]; ++i)
+      for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
+        if (history[e].isZero(0)) continue;
+        if (partner[e] >= id.size()) throw InputError(path + ": rank " + std::to_string(k) + "'s neighbour list names a bead it lacks");
+        const std::uint32_t a = id[i], b = id[partner[e]];
+        contacts.push_back({std::min(a, b), std::max(a, b), a < b ? history[e] : Vec3(-history[e])});
+      }
+    const auto q = record_value<std::array<double, wall_part_count>>(part[k], "wall_heat", path);
+    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat[w] += q[w];
+    touching += record_value<std::uint64_t>(part[k], "contacts", path);
+  }
+  NeighborList list;
+  list.carry(n, std::move(contacts));
+  out["nl_row_offset"] = record_of(list.row_offset);
+  out["nl_neighbor"] = record_of(list.neighbor);
+  out["nl_history"] = record_of(list.tangential_overlap);
+  out["nl_build_positions"] = {};
+  out["nl_builds"] = part[0].at("nl_builds");
+  out["nl_allowance"] = {};
+  out["wall_heat"] = record_of_value(wall_heat);
+  out["contacts"] = record_of_value(touching);
+  out["next_sort_step"] = r.at("step");
+  return out;
 }
 
 } // namespace tumble

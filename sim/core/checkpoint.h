@@ -25,6 +25,23 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
                                      double duration_s);
 CheckpointInfo checkpoint_info(const CheckpointRecords& r, const std::string& path);
 // The simulation must have been made from the same case; throws InputError on a mismatch.
-void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::string& path);
+// `part_of_bed`: the records are one rank's part of a decomposed run (its owned beads and ghosts,
+// whose ids are the bed's).
+void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::string& path, bool part_of_bed = false);
+
+// ---- decomposed runs (core/domain_link.h) ----
+// One checkpoint file holds every rank's records: the run's counters at the top ("step", "time",
+// "case_text", ... as a lone run's), "ranks", and rank k's own records under "rank<k>/" (its
+// owned beads first, then its ghosts, its neighbour list over both, "domain_owned" and the
+// decomposition's "domain_state"). Collective; the merged records on rank 0, empty elsewhere.
+CheckpointRecords gather_rank_records(DomainLink& domain, const CheckpointRecords& local);
+// The number of ranks that wrote a checkpoint (1: a lone run's).
+int checkpoint_ranks(const CheckpointRecords& r, const std::string& path);
+// Rank k's own records, as restore_checkpoint(..., part_of_bed = true) takes them.
+CheckpointRecords rank_records(const CheckpointRecords& r, int rank, const std::string& path);
+// A decomposed run's checkpoint as a lone run's: every rank's owned beads in bead-id order, their
+// contacts with their history, the wall heat summed; the neighbour list is rebuilt at the next
+// step (so the run goes on with the same state, but not bit for bit as it would have).
+CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path);
 
 } // namespace tumble

@@ -43,7 +43,8 @@ struct Particles {
     for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
   }
 
-  // Reorders every per-bead array: the bead at new index i is the one at old index order[i].
+  // Reorders every per-bead array: the bead at new index i is the one at old index order[i]
+  // (fewer indices than beads keep only those).
   void permute(const std::vector<std::uint32_t>& order) {
     for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) permute_one(*v, order);
     for (auto* v : {&radius, &mass, &inverse_mass, &inverse_inertia, &temperature, &heat_flow, &thermal_mass})
@@ -65,7 +66,7 @@ struct Particles {
 
 private:
   template <class T> static void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
-    std::vector<T> out(v.size());
+    std::vector<T> out(order.size());
     for (std::size_t i = 0; i < order.size(); ++i) out[i] = v[order[i]];
     v.swap(out);
   }

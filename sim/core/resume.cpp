@@ -115,19 +115,41 @@ int resume_run(const RunOptions& o) {
                      " s); give a longer --duration to extend it");
   RunOptions resumed = o;
   resumed.threads = o.threads > 0 ? o.threads : info.threads;
+  // A checkpoint of N ranks resumes on N ranks bit for bit (each takes its own part back); on
+  // another count (a lone run included) the bed is taken whole and split anew, not bit for bit.
+  DomainLink* const domain = o.domain;
+  const int ranks_then = checkpoint_ranks(records, checkpoint_path), ranks_now = domain ? domain->ranks() : 1;
+  const bool own_part = ranks_then > 1 && ranks_then == ranks_now;
+  if (ranks_then > 1 && !own_part) records = whole_bed_records(records, checkpoint_path);
+  else if (own_part) records = rank_records(records, domain->rank(), checkpoint_path);
   Simulation sim(c, resumed.threads);
   {
     const auto species = record_as<std::int32_t>(records, "species", checkpoint_path);
     sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", checkpoint_path));
   }
-  restore_checkpoint(sim, records, checkpoint_path);
+  restore_checkpoint(sim, records, checkpoint_path, own_part);
   sim.set_drum_speed(c.drum.speed_rad_s);
   sim.set_heat(c.heat.enabled);
+  if (own_part) {
+    sim.set_owned(static_cast<std::size_t>(record_value<std::uint64_t>(records, "domain_owned", checkpoint_path)));
+    domain->restore_state(record_as<double>(records, "domain_state", checkpoint_path), sim);
+    sim.attach(domain, false);
+  } else if (domain) {
+    sim.attach(domain, true);
+  }
+  const bool writes = !domain || domain->rank() == 0;
+  if (domain) domain->barrier(); // every rank has read the log and its checkpoint before it is cut back
+  if (!writes) return tumble(c, sim, nullptr, resumed, duration);
   cut_log_back(path, keep_frames, o.command_line);
   LogWriter log = LogWriter::reopen(path);
-  std::fprintf(stderr, "tumble-sim: resuming %s from step %lld (t = %.4f s, %zu frames kept) on %d thread%s\n", path.c_str(),
-               static_cast<long long>(info.step), info.time_s, keep_frames, resumed.threads, resumed.threads == 1 ? "" : "s");
-  return tumble(c, sim, log, resumed, duration);
+  const std::string how = ranks_then == ranks_now ? (ranks_now > 1 ? " bit for bit" : "")
+                                                  : " (checkpointed on " + std::to_string(ranks_then) + " rank" + (ranks_then > 1 ? "s" : "") +
+                                                        ": the run goes on from the same state, not bit for bit)";
+  const std::string on = domain ? std::to_string(ranks_now) + " ranks x " : "";
+  std::fprintf(stderr, "tumble-sim: resuming %s from step %lld (t = %.4f s, %zu frames kept) on %s%d thread%s%s\n", path.c_str(),
+               static_cast<long long>(info.step), info.time_s, keep_frames, on.c_str(), resumed.threads,
+               resumed.threads == 1 ? "" : "s", how.c_str());
+  return tumble(c, sim, &log, resumed, duration);
 }
 
 } // namespace tumble

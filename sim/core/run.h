@@ -4,6 +4,7 @@
 #include <string>
 
 #include "case/case.h"
+#include "core/domain_link.h"
 
 namespace tumble {
 
@@ -14,6 +15,9 @@ struct RunOptions {
   int threads = 0;        // 0: OpenMP's default
   std::string command_line;
   bool quiet = false;     // no progress lines
+  // A decomposed run (sim/parallel): this rank's link to the others; rank 0 writes the log and
+  // the checkpoints, every rank steps its sub-domain. Null: the whole bed here.
+  DomainLink* domain = nullptr;
 };
 
 // Returns the exit status: 0 finished, 130/143 interrupted by SIGINT/SIGTERM (log closed cleanly

@@ -63,35 +63,39 @@ void FrameOutput::write(LogGroup group, const Simulation& sim, double time, bool
   f.step = sim.step_count();
   f.time_s = time;
   f.drum_angle_rad = sim.drum_angle();
-  p.in_id_order(p.position, position_);
-  p.in_id_order(p.temperature, temperature_);
+  sim.in_id_order(p.position, position_);
+  sim.in_id_order(p.temperature, temperature_);
   f.position = position_.data()->data();
   f.temperature_k = temperature_.data();
   if (velocities) {
-    p.in_id_order(p.velocity, velocity_);
-    p.in_id_order(p.angular_velocity, angular_velocity_);
+    sim.in_id_order(p.velocity, velocity_);
+    sim.in_id_order(p.angular_velocity, angular_velocity_);
     f.velocity = velocity_.data()->data();
     f.angular_velocity = angular_velocity_.data()->data();
   }
   if (group == LogGroup::run) {
-    p.in_id_order(p.wall_contact_time, wall_contact_time_);
-    p.in_id_order(p.wall_contact_episodes, wall_contact_episodes_);
-    p.in_id_order(p.wall_heat_received, wall_heat_received_);
+    sim.in_id_order(p.wall_contact_time, wall_contact_time_);
+    sim.in_id_order(p.wall_contact_episodes, wall_contact_episodes_);
+    sim.in_id_order(p.wall_heat_received, wall_heat_received_);
     f.wall_contact_time = wall_contact_time_.data()->data();
     f.wall_contact_episodes = wall_contact_episodes_.data()->data();
     f.wall_heat_received = wall_heat_received_.data();
   }
   f.kinetic_energy_j = sim.kinetic_energy();
   f.mean_temperature_k = sim.mean_temperature();
-  f.wall_heat_j.assign(sim.wall_heat().begin(), sim.wall_heat().end());
-  f.contacts = static_cast<std::int64_t>(sim.contact_count());
+  const auto wall_heat = sim.total_wall_heat();
+  f.wall_heat_j.assign(wall_heat.begin(), wall_heat.end());
+  f.contacts = static_cast<std::int64_t>(sim.total_contacts());
   f.energy_residual_j = sim.energy_residual();
-  log_.append(group, f);
-  if (const auto b = sim.escaped_bead(); b >= 0) {
-    const Vec3& x = p.position[static_cast<std::size_t>(b)];
+  if (log_) log_->append(group, f);
+  if (const auto id = sim.escaped_bead_id(); id >= 0) {
     std::ostringstream s;
-    s << case_.source_path << ": bead " << p.id[static_cast<std::size_t>(b)] << " left the drum at t = " << sim.time()
-      << " s (position " << x.x() << ", " << x.y() << ", " << x.z() << " m); the run is stopped (time step too large for the case?)";
+    s << case_.source_path << ": bead " << id << " left the drum at t = " << sim.time() << " s";
+    if (const auto b = sim.escaped_bead(); b >= 0 && p.id[static_cast<std::size_t>(b)] == id) {
+      const Vec3& x = p.position[static_cast<std::size_t>(b)];
+      s << " (position " << x.x() << ", " << x.y() << ", " << x.z() << " m)";
+    }
+    s << "; the run is stopped (time step too large for the case?)";
     throw InputError(s.str());
   }
 }

@@ -49,16 +49,17 @@ private:
 LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o);
 
 // Frames: the simulation's arrays gathered from cell order into the log's bead order and appended;
-// every frame also checks that no bead has left the drum (InputError naming the case).
+// every frame also checks that no bead has left the drum (InputError naming the case). A
+// decomposed run gathers the frame on rank 0, the only one with a log (`log` null elsewhere);
+// every rank calls write().
 class FrameOutput {
 public:
-  FrameOutput(const Case& c, LogWriter& log) : case_(c), log_(log) {}
+  FrameOutput(const Case& c, LogWriter* log) : case_(c), log_(log) {}
   void write(LogGroup group, const Simulation& sim, double time, bool velocities);
-  std::size_t frames(LogGroup group) const { return log_.frame_count(group); }
 
 private:
   const Case& case_;
-  LogWriter& log_;
+  LogWriter* log_;
   std::vector<Vec3> position_, velocity_, angular_velocity_;
   std::vector<double> temperature_, wall_heat_received_;
   std::vector<std::array<double, wall_part_count>> wall_contact_time_;

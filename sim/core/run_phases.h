@@ -15,6 +15,7 @@ std::int64_t total_steps_of(const Case& c, double duration, double dt);
 // The rotating, heated phase (core/run.cpp) from the simulation's current step to the duration's end: a frame
 // every frame interval, a checkpoint on the case's schedule (and on SIGINT/SIGTERM), the summary
 // line. Returns the exit status.
-int tumble(const Case& c, Simulation& sim, LogWriter& log, const RunOptions& o, double duration);
+// `log`: null on the ranks of a decomposed run that do not write (all but rank 0).
+int tumble(const Case& c, Simulation& sim, LogWriter* log, const RunOptions& o, double duration);
 
 } // namespace tumble

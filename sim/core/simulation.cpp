@@ -65,6 +65,7 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
   wall_history_.assign(n * static_cast<std::size_t>(wall_slots_), Vec3::Zero());
   wall_touch_.assign(n, 0);
   rolling_.assign(n, 0.0);
+  owned_ = n;
   neighbors_.row_offset.clear();
   neighbors_.build(particles_.position, particles_.radius);
   next_sort_step_ = 0; // the first rebuild sorts
@@ -98,10 +99,10 @@ void Simulation::step() {
 // e_i = |x_i - x_i(build)| - a_i over the beads' allowances a_i: one pass over the beads.
 void Simulation::kick_and_drift(double h, double dt) {
   Particles& p = particles_;
-  const std::size_t n = p.size();
+  const std::size_t n = owned_; // a decomposed run's ghosts move with their owners
   const std::vector<Vec3>& built = neighbors_.build_positions();
   const std::vector<double>& allowance = neighbors_.allowances();
-  const bool built_for_these = built.size() == n, uniform = allowance.size() != n;
+  const bool built_for_these = built.size() == p.size(), uniform = allowance.size() != p.size();
   const double base = neighbors_.base_allowance();
   const std::size_t chunks = bead_chunks();
   member_excess_.resize(chunks);
@@ -135,7 +136,9 @@ void Simulation::kick_and_drift(double h, double dt) {
     member_excess_[m] = {first, second};
   });
   drum_angle_ += drum_speed_ * dt;
-  rebuild_due_ = !built_for_these || skin_may_be_closed();
+  rebuild_due_ = skin_may_be_closed();
+  if (domain_) rebuild_due_ = domain_->any(!built_for_these || rebuild_due_);
+  else rebuild_due_ = rebuild_due_ || !built_for_these;
 }
 
 // A pair that is not in the list was at least R_i + R_j + a_i + a_j apart at the build; it can
@@ -145,6 +148,7 @@ bool Simulation::skin_may_be_closed() const {
   double first = -HUGE_VAL, second = -HUGE_VAL;
   for (const auto& d : member_excess_)
     for (double e : d) keep_two_largest(e, first, second);
+  if (domain_) domain_->two_largest(first, second); // the two may be on different ranks
   return first + second > 0;
 }
 
@@ -153,7 +157,7 @@ bool Simulation::skin_may_be_closed() const {
 // is expected to use up its allowance no sooner than the bulk uses up skin/2.
 void Simulation::neighbor_allowances(std::vector<double>& allowance) {
   const Particles& p = particles_;
-  const std::size_t n = p.size();
+  const std::size_t n = owned_;
   const double base = neighbors_.base_allowance(), cap = neighbors_.max_allowance();
   allowance.assign(n, base);
   if (n < 100 || cap <= base) return;
@@ -191,14 +195,30 @@ void Simulation::count_wall_heat(double dt_heat) {
 
 void Simulation::refresh_neighbors() {
   if (rebuild_due_) refresh_neighbors_now();
+  else if (domain_) domain_->update_ghosts(*this);
 }
 
 // A build; the first at or after next_sort_step_ puts the beads in cell order before it (LAMMPS's
 // atom_modify sort): neighbours then lie close in memory, and the mixing bed does not scatter them.
-void Simulation::refresh_neighbors_now() {
+// A decomposed run instead moves the beads to their owners, in cell order, and makes the ghosts
+// (core/domain_link.h) at every build; the list then holds owned-owned and owned-ghost pairs.
+void Simulation::refresh_neighbors_now(bool replicated) {
+  if (domain_) {
+    domain_->redistribute(*this, replicated); // allowance_scratch_: owned beads' and ghosts'
+    const std::size_t n = particles_.size();
+    rolling_.assign(n, 0.0);
+    refresh_wall_touch();
+    neighbors_.build(particles_.position, particles_.radius, allowance_scratch_, owned_, particles_.id.data());
+    return;
+  }
   if (sort_interval_ > 0 && step_ >= next_sort_step_) reorder_beads();
   neighbor_allowances(allowance_scratch_);
   neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
+}
+
+void Simulation::attach(DomainLink* link, bool replicated) {
+  domain_ = link;
+  if (replicated) refresh_neighbors_now(true);
 }
 
 void Simulation::refresh_wall_touch() {
@@ -392,7 +412,7 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
       wall_touch_[i] = found > 0;
     };
 
-    for (std::size_t i = row_begin; i < row_end; ++i) {
+    for (std::size_t i = row_begin; i < std::min(row_end, owned_); ++i) { // a ghost's row is empty
       const BeadMotion bi{p.velocity[i], p.angular_velocity[i], p.radius[i]};
       const int si = p.species[i];
       add_touching_pairs(i, bi, static_cast<std::size_t>(si) * tables_.species);
@@ -406,7 +426,7 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
   // Each bead: its own block's sums, then the earlier blocks' windows in order; then rolling
   // friction, each bead's summed magnitude along -omega, limited once; then, in a time step, the
   // second half kick and the heat step.
-  auto reduce_block = [&](std::size_t block) {
+  auto add_windows = [&](std::size_t block) {
     const std::size_t row_begin = nl.block_row[block], row_end = nl.block_row[block + 1];
     for (std::size_t u = 0; u < block; ++u) {
       const ForeignWindow& far = foreign_[u];
@@ -418,13 +438,22 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
         if (heat) own_heat[i] += far.heat[i - far.begin];
       }
     }
+  };
+  auto finish_block = [&](std::size_t block) {
+    const std::size_t row_begin = std::min(nl.block_row[block], owned_), row_end = std::min(nl.block_row[block + 1], owned_);
     for (std::size_t i = row_begin; i < row_end; ++i)
       if (own_roll[i] > 0)
         own_torque[i] += rolling_torque(own_roll[i], spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));
     if (kick) kick_and_conduct(row_begin, row_end, kick->h, kick->dt_heat);
   };
   team_.run_chunks(blocks, contact_block);
-  team_.run_chunks(blocks, reduce_block);
+  if (domain_) { // the ghosts' whole sums (windows included) go to their owners before the kick
+    team_.run_chunks(blocks, add_windows);
+    domain_->return_ghost_sums(*this);
+    team_.run_chunks(blocks, finish_block);
+  } else {
+    team_.run_chunks(blocks, [&](std::size_t block) { add_windows(block), finish_block(block); });
+  }
 
   contacts_ = 0;
   wall_heat_rate_.fill(0);
@@ -439,38 +468,66 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
 double Simulation::kinetic_energy() const {
   const Particles& p = particles_;
   double e = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (std::size_t i = 0; i < owned_; ++i)
     e += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() +
          0.5 / p.inverse_inertia[i] * p.angular_velocity[i].squaredNorm();
-  return e;
+  return domain_ ? domain_->sum(e) : e;
+}
+
+std::size_t Simulation::bead_count() const {
+  return domain_ ? static_cast<std::size_t>(domain_->sum(static_cast<std::uint64_t>(owned_))) : owned_;
+}
+
+double Simulation::highest_bead() const {
+  double y = -HUGE_VAL;
+  for (std::size_t i = 0; i < owned_; ++i) y = std::max(y, particles_.position[i].y());
+  return domain_ ? domain_->max(y) : y;
 }
 
 double Simulation::mean_temperature() const {
   const Particles& p = particles_;
   double s = 0;
-  for (double t : p.temperature) s += t;
-  return p.size() ? s / static_cast<double>(p.size()) : 0.0;
+  for (std::size_t i = 0; i < owned_; ++i) s += p.temperature[i];
+  if (domain_) s = domain_->sum(s);
+  const std::size_t n = bead_count();
+  return n ? s / static_cast<double>(n) : 0.0;
 }
 
 double Simulation::bed_heat_content() const {
   const Particles& p = particles_;
   const double t0 = case_.heat.initial_temperature_k;
   double s = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) s += p.thermal_mass[i] * (p.temperature[i] - t0);
-  return s;
+  for (std::size_t i = 0; i < owned_; ++i) s += p.thermal_mass[i] * (p.temperature[i] - t0);
+  return domain_ ? domain_->sum(s) : s;
+}
+
+std::size_t Simulation::total_contacts() const {
+  return domain_ ? static_cast<std::size_t>(domain_->sum(static_cast<std::uint64_t>(contacts_))) : contacts_;
+}
+
+std::array<double, wall_part_count> Simulation::total_wall_heat() const {
+  std::array<double, wall_part_count> q = wall_heat_;
+  if (domain_) domain_->sum_in_place(q.data(), static_cast<int>(q.size()));
+  return q;
 }
 
 double Simulation::energy_residual() const {
   double given = 0;
-  for (double q : wall_heat_) given += q;
+  for (double q : total_wall_heat()) given += q;
   return bed_heat_content() - given;
 }
 
 std::ptrdiff_t Simulation::escaped_bead() const {
   const Particles& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (std::size_t i = 0; i < owned_; ++i)
     if (!inside_drum(drum_, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(i);
   return -1;
+}
+
+std::int64_t Simulation::escaped_bead_id() const {
+  const std::ptrdiff_t b = escaped_bead();
+  const double id = b >= 0 ? static_cast<double>(particles_.id[static_cast<std::size_t>(b)]) : -1.0;
+  return static_cast<std::int64_t>(domain_ ? domain_->max(id) : id);
 }
 
 } // namespace tumble

@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "case/case.h"
 #include "common/thread_team.h"
 #include "contact/contact_law.h"
+#include "core/domain_link.h"
 #include "core/pair_tables.h"
 #include "core/particles.h"
 #include "neighbor/neighbor_list.h"
@@ -45,21 +47,52 @@ public:
   const DrumGeometry& drum() const { return drum_; }
   const PairTables& tables() const { return tables_; }
   const std::array<double, wall_part_count>& wall_heat() const { return wall_heat_; }
-  std::size_t contact_count() const { return contacts_; }
+  std::size_t contact_count() const { return contacts_; } // this rank's
   std::size_t neighbor_builds() const { return neighbors_.builds(); }
   int threads() const { return threads_; }
   // Steps the team ran on one thread because that was faster (another process had a core).
   std::uint64_t solo_steps() const { return team_.solo_steps(); }
 
+  // The observables are the whole bed's: with a DomainLink attached each is a collective call
+  // (every rank calls it, in the same order), summed over the ranks' owned beads.
   double kinetic_energy() const;   // translational + rotational, J
   double mean_temperature() const; // K
   // design.md, Heat: sum m c (T - T0) over the beads minus the heat the walls gave, J.
   double energy_residual() const;
   double bed_heat_content() const; // sum m c (T - T0), J
+  std::size_t bead_count() const;  // every bead of the bed
+  double highest_bead() const;     // the largest y of a bead centre, m
+  std::size_t total_contacts() const;
+  std::array<double, wall_part_count> total_wall_heat() const;
 
-  // The index (in particles(); its log number is particles().id of it) of a bead whose centre has
-  // left the drum, or -1.
+  // The index (in particles(); its log number is particles().id of it) of a bead of this rank
+  // whose centre has left the drum, or -1.
   std::ptrdiff_t escaped_bead() const;
+  // The log number of a bead (of any rank) whose centre has left the drum, or -1 (collective).
+  std::int64_t escaped_bead_id() const;
+
+  // ---- domain decomposition (core/domain_link.h) ----
+  // Splits the bed held whole here over the link's ranks (or takes back a restored rank's part
+  // with `replicated` false), and builds the neighbour list over owned beads and ghosts.
+  void attach(DomainLink* link, bool replicated = true);
+  DomainLink* domain() const { return domain_; }
+  std::size_t owned() const { return owned_; } // beads [0, owned) are this rank's
+  void set_owned(std::size_t n) { owned_ = n; }
+  // The owned beads' allowances for the next build (the link appends the ghosts').
+  std::vector<double>& owned_allowances() {
+    neighbor_allowances(allowance_scratch_);
+    return allowance_scratch_;
+  }
+  std::vector<double>& rolling_sums() { return rolling_; }
+  int wall_slots() const { return wall_slots_; }
+  // A bead's field values in bead-id order (the log's order); with a link, on rank 0 only.
+  template <class T> void in_id_order(const std::vector<T>& field, std::vector<T>& out) const {
+    if (!domain_) return particles_.in_id_order(field, out);
+    std::vector<unsigned char> bytes;
+    domain_->gather_in_id_order(particles_.id, owned_, field.data(), sizeof(T), bytes);
+    out.resize(bytes.size() / sizeof(T));
+    if (!bytes.empty()) std::memcpy(static_cast<void*>(out.data()), bytes.data(), bytes.size());
+  }
 
   // After changing velocities or temperatures from outside (tests): recompute this step's forces.
   void refresh() { compute_forces_and_heat(false); }
@@ -87,7 +120,7 @@ public:
 private:
   void kick_and_drift(double h, double dt); // v += F/m h, omega += tau/I h; x += v dt; drum turns
   void refresh_neighbors();                 // rebuild (and re-sort) when two beads may have closed the skin
-  void refresh_neighbors_now();
+  void refresh_neighbors_now(bool replicated = false);
   bool skin_may_be_closed() const;
   // Per-bead passes are cut into this many chunks, taken by whichever thread is free.
   std::size_t bead_chunks() const { return threads_ == 1 ? 1 : static_cast<std::size_t>(8 * threads_); }
@@ -148,6 +181,8 @@ private:
   bool rebuild_due_ = false;
   std::size_t contacts_ = 0;
   Vec3 gravity_;
+  DomainLink* domain_ = nullptr;
+  std::size_t owned_ = 0; // the whole bed without a link
 };
 
 } // namespace tumble

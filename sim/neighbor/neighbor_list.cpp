@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace tumble {
 
@@ -72,7 +73,8 @@ double NeighborList::max_allowance() const {
 }
 
 // Every pair with a wide bead, as (row, partner) = (lower index, higher), each once.
-void NeighborList::find_wide_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius) {
+void NeighborList::find_wide_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius,
+                                   std::size_t owned, const std::uint32_t* id) {
   const std::size_t n = position.size();
   wide_pairs_.clear();
   for (const std::uint32_t w : wide_beads_) {
@@ -88,7 +90,10 @@ void NeighborList::find_wide_pairs(const std::vector<Vec3>& position, const std:
           const std::uint32_t j = cell_beads_[k];
           if (j == w || (wide_[j] && j < w)) continue; // a pair of two wide beads: from the lower one
           const double cutoff = reach_w + radius[j] + allowance_[j];
-          if ((p - position[j]).squaredNorm() < cutoff * cutoff) wide_pairs_.emplace_back(std::min(w, j), std::max(w, j));
+          const std::uint32_t row = std::min(w, j), partner = std::max(w, j);
+          // A decomposed run: no ghost's row; an owned-ghost pair on the rank of its lower id.
+          if (row >= owned || (partner >= owned && id[row] > id[partner])) continue;
+          if ((p - position[j]).squaredNorm() < cutoff * cutoff) wide_pairs_.emplace_back(row, partner);
         }
       }
   }
@@ -155,9 +160,23 @@ void NeighborList::renumber(const std::vector<std::uint32_t>& new_of_old) {
   position_at_build_.clear();
 }
 
+void NeighborList::carry(std::size_t n, std::vector<Carried> contacts) {
+  std::sort(contacts.begin(), contacts.end(),
+            [](const Carried& a, const Carried& b) { return a.row != b.row ? a.row < b.row : a.partner < b.partner; });
+  row_offset.assign(n + 1, 0);
+  for (const auto& c : contacts) ++row_offset[c.row + 1];
+  for (std::size_t i = 0; i < n; ++i) row_offset[i + 1] += row_offset[i];
+  neighbor.resize(contacts.size());
+  tangential_overlap.resize(contacts.size());
+  for (std::size_t k = 0; k < contacts.size(); ++k) neighbor[k] = contacts[k].partner, tangential_overlap[k] = contacts[k].history;
+  position_at_build_.clear();
+}
+
 void NeighborList::build(const std::vector<Vec3>& position, const std::vector<double>& radius,
-                         const std::vector<double>& allowance) {
+                         const std::vector<double>& allowance, std::size_t owned, const std::uint32_t* id) {
   const std::size_t n = position.size();
+  owned = std::min(owned, n);
+  const bool ghosts = owned < n;
   make_grid(position);
   const double base = base_allowance();
   if (allowance.size() == n) allowance_ = allowance; else allowance_.assign(n, base);
@@ -165,7 +184,7 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
   wide_beads_.clear();
   for (std::size_t i = 0; i < n; ++i)
     if (allowance_[i] > base) wide_[i] = 1, wide_beads_.push_back(static_cast<std::uint32_t>(i));
-  find_wide_pairs(position, radius);
+  find_wide_pairs(position, radius, owned, id);
   // Build blocks: 4 per thread (one for one thread), so that a slow thread holds up little.
   const int team = members() == 1 ? 1 : 4 * members();
   thread_entries_.resize(team);
@@ -175,7 +194,8 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
 
   // Rows in fixed blocks (one per thread), each taken by whichever thread is free: the result
   // does not depend on which thread built a block.
-  auto find_block = [&](std::size_t block) {
+  auto find_block_of = [&](std::size_t block, auto with_ghosts) {
+    constexpr bool decomposed = decltype(with_ghosts)::value;
     const int m = static_cast<int>(block);
     // Rows in contiguous blocks of beads, so the result does not depend on scheduling; each row
     // scans the 27 cells around its bead.
@@ -191,7 +211,12 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
     const std::uint32_t* const start = cell_start_.data();
     const std::uint8_t* const wide = wide_.data();
     for (std::size_t i = begin; i < end; ++i) {
+      if (decomposed && i >= owned) { // a ghost's row is empty
+        counts[i - begin] = 0;
+        continue;
+      }
       const Vec3 p = x[i];
+      const std::uint32_t id_i = decomposed ? id[i] : 0;
       const double reach_i = r[i] + skin_; // R_i + R_j + a_i + a_j with a = skin/2 for both
       const int cx = cell_of(p, 0), cy = cell_of(p, 1), cz = cell_of(p, 2);
       const std::size_t row_start = used;
@@ -217,7 +242,8 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
           for (std::uint32_t k = start[row + c_lo]; k < start[row + c_hi + 1]; ++k) {
             const std::uint32_t j = beads[k];
             const double cutoff = reach_i + r[j];
-            const bool keep = (j > i) & (wide[j] == 0) & ((p - x[j]).squaredNorm() < cutoff * cutoff);
+            bool keep = (j > i) & (wide[j] == 0) & ((p - x[j]).squaredNorm() < cutoff * cutoff);
+            if constexpr (decomposed) keep &= (j < owned) | (id_i < id[j]);
             out[used] = j;
             used += keep;
           }
@@ -229,6 +255,10 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
       counts[i - begin] = static_cast<std::uint32_t>(used - row_start);
     }
     entries.resize(used);
+  };
+  auto find_block = [&](std::size_t block) {
+    if (ghosts) find_block_of(block, std::true_type{});
+    else find_block_of(block, std::false_type{});
   };
   if (team_) team_->run_chunks(static_cast<std::size_t>(team), find_block);
   else for (int b = 0; b < team; ++b) find_block(static_cast<std::size_t>(b));

@@ -24,8 +24,13 @@ public:
   void configure(double max_diameter, double skin, ThreadTeam* team);
 
   // allowance: per bead, in [skin/2, max_allowance()]; empty: skin/2 for all.
+  // A domain of a decomposed run (sim/parallel): beads [0, owned) are this rank's, the rest
+  // ghosts (copies of other ranks' beads). Ghosts' rows stay empty, and a pair of an owned bead
+  // and a ghost is listed only where the owned bead has the lower log number `id`, so that each
+  // pair, with its history, is on exactly one rank. owned = all: the whole bed, no filter.
   void build(const std::vector<Vec3>& position, const std::vector<double>& radius,
-             const std::vector<double>& allowance = {});
+             const std::vector<double>& allowance = {}, std::size_t owned = SIZE_MAX,
+             const std::uint32_t* id = nullptr);
   double base_allowance() const { return skin_ / 2; }
   double max_allowance() const;
   // The allowances of the last build (empty: skin/2 for all).
@@ -39,6 +44,15 @@ public:
   // pair's roles swap), so the next build() carries their history over. Must be followed by
   // build().
   void renumber(const std::vector<std::uint32_t>& new_of_old);
+
+  // The list becomes exactly these contacts (row < partner; history oriented row -> partner) over
+  // n beads, so that the next build() carries their history over: a decomposed run's contacts
+  // after its beads moved between ranks. Must be followed by build().
+  struct Carried {
+    std::uint32_t row, partner;
+    Vec3 history;
+  };
+  void carry(std::size_t n, std::vector<Carried> contacts);
 
   std::size_t size() const { return neighbor.size(); }
   // Checkpoints: the positions of the last build decide the next one; restore() takes a saved
@@ -64,7 +78,8 @@ public:
 private:
   void fit_grid(const std::vector<Vec3>& position);  // cells over the beads' bounding box
   void make_grid(const std::vector<Vec3>& position); // fit_grid, then the beads binned into cells
-  void find_wide_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius);
+  void find_wide_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius, std::size_t owned,
+                       const std::uint32_t* id);
   std::uint32_t cell_index(const Vec3& p) const;
   int cell_of(const Vec3& p, int axis) const;
   void balance_threads();

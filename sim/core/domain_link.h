@@ -1,0 +1,59 @@
+#pragma once
+// What a simulation split over ranks (domain decomposition; sim/parallel implements it with MPI)
+// asks of the other ranks. The core knows only this interface: without one attached, the
+// simulation is the whole bed, as in a serial run.
+//
+// Each rank's Simulation holds its owned beads at [0, owned) and ghosts (copies of the beads of
+// other ranks within reach of its sub-domain) after them. Between neighbour-list builds the ghost
+// set is fixed and only its motion and temperature travel (update_ghosts); at a build the beads
+// move to their owners with all their state and contacts (redistribute). The sums a ghost took in
+// the contact loop go back to its owner (return_ghost_sums) before the second half kick.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tumble {
+
+class Simulation;
+
+class DomainLink {
+public:
+  virtual ~DomainLink() = default;
+  virtual int rank() const = 0;
+  virtual int ranks() const = 0;
+
+  // Collective reductions over the ranks.
+  virtual double sum(double local) = 0;
+  virtual void sum_in_place(double* values, int count) = 0;
+  virtual std::uint64_t sum(std::uint64_t local) = 0;
+  virtual bool any(bool local) = 0;
+  virtual double max(double local) = 0;
+  // The two largest of every rank's two largest values (first >= second).
+  virtual void two_largest(double& first, double& second) = 0;
+  virtual void barrier() = 0;
+  // Every rank's bytes, on rank 0 in rank order (empty elsewhere).
+  virtual std::vector<std::vector<char>> gather_bytes(const std::vector<char>& local) = 0;
+
+  // The beads to their owners (the sub-domains rebalanced first when they have drifted out of
+  // balance), each with its state, wall springs and contacts; owned beads in cell order; then
+  // the ghosts (the allowances of the next build are asked of the simulation in between).
+  // `replicated`: every rank holds the whole bed (a fresh or serial start) and keeps its share.
+  virtual void redistribute(Simulation& sim, bool replicated) = 0;
+  // The ghosts' positions, velocities, spins and temperatures from their owners.
+  virtual void update_ghosts(Simulation& sim) = 0;
+  // The ghosts' force, torque, rolling and heat sums added to their owners' beads.
+  virtual void return_ghost_sums(Simulation& sim) = 0;
+
+  // The owned beads' values of one per-bead field (bytes per bead), gathered on rank 0 in
+  // bead-id order (`out` holds all beads there, nothing elsewhere).
+  virtual void gather_in_id_order(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field,
+                                  std::size_t bytes_per_bead, std::vector<unsigned char>& out) = 0;
+
+  // The decomposition's own state for a checkpoint (its sub-domains and ghost lists), and back.
+  virtual std::vector<double> state() const = 0;
+  virtual void restore_state(const std::vector<double>& state, Simulation& sim) = 0;
+  // One line on the decomposition: ranks, rebalances, the owned beads' imbalance, ghosts per step.
+  virtual std::string summary() const = 0;
+};
+
+} // namespace tumble

@@ -1,0 +1,533 @@
+// The MPI domain decomposition (parallel/mpi_domain.h). At a neighbour-list build: the contacts
+// taken out of the list by log numbers, the sub-domains rebalanced if they drifted out of balance,
+// the beads moved to their owners (Alltoallv: after a rebalance any rank may send to any), put in
+// cell order, then the ghosts sent to the neighbour ranks and the contacts put back. Every other
+// step: the ghosts' motion out and their sums back, to and from the neighbour ranks only.
+#include "parallel/mpi_domain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "core/simulation.h"
+
+namespace tumble {
+
+namespace {
+
+void check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI failed in ") + what);
+}
+
+void put(std::vector<double>& b, const Vec3& v) { b.insert(b.end(), {v.x(), v.y(), v.z()}); }
+Vec3 get3(const double*& p) {
+  const Vec3 v(p[0], p[1], p[2]);
+  p += 3;
+  return v;
+}
+
+// A ghost at a build: what the contact needs (position, velocity, spin, radius, species,
+// temperature), its log number and allowance, and its mass terms.
+constexpr std::size_t ghost_record = 3 + 3 + 3 + 1 + 1 + 1 + 1 + 1 + 4;
+// Each step: the ghost's motion and temperature out; its sums (force, torque, rolling, heat) back.
+constexpr std::size_t motion_record = 10, sums_record = 8;
+
+} // namespace
+
+MpiDomain::MpiDomain(MPI_Comm comm, double rebalance_threshold) : comm_(comm), threshold_(rebalance_threshold) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+}
+
+// ---- reductions ---------------------------------------------------------------------------------
+
+double MpiDomain::sum(double local) {
+  double g = 0;
+  check(MPI_Allreduce(&local, &g, 1, MPI_DOUBLE, MPI_SUM, comm_), "a sum");
+  return g;
+}
+void MpiDomain::sum_in_place(double* values, int count) {
+  check(MPI_Allreduce(MPI_IN_PLACE, values, count, MPI_DOUBLE, MPI_SUM, comm_), "a sum");
+}
+std::uint64_t MpiDomain::sum(std::uint64_t local) {
+  std::uint64_t g = 0;
+  check(MPI_Allreduce(&local, &g, 1, MPI_UINT64_T, MPI_SUM, comm_), "a count");
+  return g;
+}
+bool MpiDomain::any(bool local) {
+  int l = local ? 1 : 0, g = 0;
+  check(MPI_Allreduce(&l, &g, 1, MPI_INT, MPI_MAX, comm_), "a flag");
+  return g != 0;
+}
+double MpiDomain::max(double local) {
+  double g = 0;
+  check(MPI_Allreduce(&local, &g, 1, MPI_DOUBLE, MPI_MAX, comm_), "a maximum");
+  return g;
+}
+void MpiDomain::two_largest(double& first, double& second) {
+  std::vector<double> all(2 * static_cast<std::size_t>(size_));
+  const double mine[2] = {first, second};
+  check(MPI_Allgather(mine, 2, MPI_DOUBLE, all.data(), 2, MPI_DOUBLE, comm_), "the skin check");
+  first = second = -HUGE_VAL;
+  for (double e : all) {
+    if (e > first) second = first, first = e;
+    else if (e > second) second = e;
+  }
+}
+void MpiDomain::barrier() { check(MPI_Barrier(comm_), "a barrier"); }
+
+std::vector<std::vector<char>> MpiDomain::gather_bytes(const std::vector<char>& local) {
+  const std::uint64_t n = local.size();
+  std::vector<std::uint64_t> sizes(static_cast<std::size_t>(size_));
+  check(MPI_Gather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, comm_), "gathering sizes");
+  std::vector<std::vector<char>> parts;
+  if (rank_ == 0) {
+    parts.resize(sizes.size());
+    parts[0] = local;
+    for (int r = 1; r < size_; ++r) {
+      parts[r].resize(sizes[r]);
+      // Point to point: a checkpoint's parts may pass the 2 GiB an int count of Gatherv can hold.
+      for (std::uint64_t at = 0; at < sizes[r];) {
+        const int chunk = static_cast<int>(std::min<std::uint64_t>(sizes[r] - at, 1u << 30));
+        check(MPI_Recv(parts[r].data() + at, chunk, MPI_BYTE, r, 7, comm_, MPI_STATUS_IGNORE), "gathering a checkpoint");
+        at += static_cast<std::uint64_t>(chunk);
+      }
+    }
+  } else {
+    for (std::uint64_t at = 0; at < n;) {
+      const int chunk = static_cast<int>(std::min<std::uint64_t>(n - at, 1u << 30));
+      check(MPI_Send(local.data() + at, chunk, MPI_BYTE, 0, 7, comm_), "sending a checkpoint");
+      at += static_cast<std::uint64_t>(chunk);
+    }
+  }
+  return parts;
+}
+
+void MpiDomain::gather_in_id_order(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field,
+                                   std::size_t bytes_per_bead, std::vector<unsigned char>& out) {
+  const std::size_t record = sizeof(std::uint32_t) + bytes_per_bead;
+  std::vector<unsigned char> mine(owned * record);
+  const auto* f = static_cast<const unsigned char*>(field);
+  for (std::size_t i = 0; i < owned; ++i) {
+    std::memcpy(&mine[i * record], &id[i], sizeof(std::uint32_t));
+    std::memcpy(&mine[i * record + sizeof(std::uint32_t)], f + i * bytes_per_bead, bytes_per_bead);
+  }
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
+  check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_), "gathering a frame");
+  std::vector<unsigned char> all;
+  if (rank_ == 0) {
+    long long total = 0;
+    for (int r = 0; r < size_; ++r) displs[r] = static_cast<int>(total), total += counts[r];
+    all.resize(static_cast<std::size_t>(total));
+  }
+  check(MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, comm_),
+        "gathering a frame");
+  out.clear();
+  if (rank_ != 0) return;
+  const std::size_t n = all.size() / record;
+  out.assign(n * bytes_per_bead, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::uint32_t b = 0;
+    std::memcpy(&b, &all[k * record], sizeof b);
+    if (b >= n) throw std::runtime_error("a gathered frame names bead " + std::to_string(b) + " of " + std::to_string(n));
+    std::memcpy(&out[b * bytes_per_bead], &all[k * record + sizeof(std::uint32_t)], bytes_per_bead);
+  }
+}
+
+// ---- the decomposition --------------------------------------------------------------------------
+
+// New cuts from the owned beads' positions: all of them up to 2^17 beads in the bed, else every
+// k-th bead by log number (the same sample on every rank; the cuts are then within a few per
+// cent of the exact counts).
+void MpiDomain::make_cuts(const Simulation& sim, bool replicated) {
+  const Particles& p = sim.particles();
+  const std::size_t owned = sim.owned();
+  std::vector<Vec3> sample;
+  if (replicated) {
+    sample.assign(p.position.begin(), p.position.begin() + static_cast<std::ptrdiff_t>(owned));
+  } else {
+    const std::uint64_t total = sum(static_cast<std::uint64_t>(owned));
+    const std::uint64_t stride = std::max<std::uint64_t>(1, total >> 17);
+    std::vector<double> mine;
+    for (std::size_t i = 0; i < owned; ++i)
+      if (p.id[i] % stride == 0) put(mine, p.position[i]);
+    const int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
+    check(MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_), "the rebalance");
+    int at = 0;
+    for (int r = 0; r < size_; ++r) displs[r] = at, at += counts[r];
+    std::vector<double> all(static_cast<std::size_t>(at));
+    check(MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm_),
+          "the rebalance");
+    for (std::size_t k = 0; k + 2 < all.size(); k += 3) sample.emplace_back(all[k], all[k + 1], all[k + 2]);
+  }
+  cuts_ = Bisection::of(std::move(sample), size_);
+  find_neighbor_ranks();
+}
+
+void MpiDomain::find_neighbor_ranks() {
+  neighbor_ranks_.clear();
+  const Box mine = cuts_.box(rank_);
+  for (int r = 0; r < size_; ++r)
+    if (r != rank_ && cuts_.box(r).within(mine, halo_)) neighbor_ranks_.push_back(r);
+}
+
+void MpiDomain::redistribute(Simulation& sim, bool replicated) {
+  ++builds_;
+  NeighborList& list = sim.neighbors();
+  Particles& p = sim.particles();
+  const std::size_t owned = sim.owned();
+  if (halo_ <= 0) { // 2 R_max + 2 a_max: the farthest pair the list can hold
+    double r = 0;
+    for (std::size_t i = 0; i < owned; ++i) r = std::max(r, p.radius[i]);
+    halo_ = 2 * max(r) + 2 * list.max_allowance();
+  }
+  // 1. The live contacts of the owned beads' rows, by log numbers (each travels with its lower).
+  carried_.clear();
+  if (list.row_offset.size() == p.size() + 1)
+    for (std::size_t i = 0; i < owned; ++i)
+      for (std::size_t k = list.row_offset[i]; k < list.row_offset[i + 1]; ++k) {
+        const Vec3& h = list.tangential_overlap[k];
+        if (h.isZero(0)) continue;
+        const std::uint32_t a = p.id[i], b = p.id[list.neighbor[k]];
+        carried_.push_back({std::min(a, b), std::max(a, b), a < b ? h : Vec3(-h)});
+      }
+  std::sort(carried_.begin(), carried_.end(), [](const Contact& x, const Contact& y) {
+    return x.lo != y.lo ? x.lo < y.lo : x.hi < y.hi;
+  });
+  // 2. Rebalance when the owned counts have drifted apart (and at the start).
+  if (cuts_.empty() || replicated) {
+    make_cuts(sim, replicated);
+    if (!replicated) ++rebalances_;
+  } else {
+    const double n = static_cast<double>(owned), most = max(n), mean = sum(n) / size_;
+    if (mean > 0 && most / mean > threshold_) make_cuts(sim, false), ++rebalances_;
+  }
+  // 3. The beads to their owners, in cell order; 4. the ghosts.
+  migrate(sim, replicated);
+  make_ghosts(sim);
+  const double n = static_cast<double>(sim.owned()), most = max(n), mean = sum(n) / size_;
+  imbalance_ = mean > 0 ? most / mean : 1.0;
+}
+
+// Moves each owned bead whose position is in another rank's box there, with its whole state and
+// the contacts it carries; then puts the owned beads in cell order.
+void MpiDomain::migrate(Simulation& sim, bool replicated) {
+  Particles& p = sim.particles();
+  std::vector<Vec3>& springs = sim.wall_history();
+  const std::size_t slots = static_cast<std::size_t>(sim.wall_slots());
+  const std::size_t owned = sim.owned();
+  std::vector<int> dest(owned);
+  for (std::size_t i = 0; i < owned; ++i) dest[i] = cuts_.owner(p.position[i]);
+
+  // Packs: [fields..., contacts, (hi, history) per contact] per bead.
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
+  auto contacts_of = [&](std::uint32_t id) {
+    const auto lo = std::lower_bound(carried_.begin(), carried_.end(), id, [](const Contact& c, std::uint32_t v) { return c.lo < v; });
+    auto hi = lo;
+    while (hi != carried_.end() && hi->lo == id) ++hi;
+    return std::make_pair(lo, hi);
+  };
+  if (!replicated)
+    for (std::size_t i = 0; i < owned; ++i) {
+      if (dest[i] == rank_) continue;
+      std::vector<double>& b = out[static_cast<std::size_t>(dest[i])];
+      for (const Vec3* v : {&p.position[i], &p.velocity[i], &p.angular_velocity[i], &p.force[i], &p.torque[i]}) put(b, *v);
+      b.insert(b.end(), {p.radius[i], p.mass[i], p.inverse_mass[i], p.inverse_inertia[i], p.temperature[i], p.heat_flow[i],
+                         p.thermal_mass[i], double(p.species[i]), double(p.id[i]), p.wall_heat_received[i], p.wall_heat_flow[i],
+                         double(p.wall_parts_touching[i])});
+      for (std::size_t w = 0; w < wall_part_count; ++w) b.insert(b.end(), {p.wall_contact_time[i][w], double(p.wall_contact_episodes[i][w])});
+      for (std::size_t s = 0; s < slots; ++s) put(b, springs[i * slots + s]);
+      const auto [c0, c1] = contacts_of(p.id[i]);
+      b.push_back(static_cast<double>(c1 - c0));
+      for (auto c = c0; c != c1; ++c) b.push_back(double(c->hi)), put(b, c->history);
+    }
+  // The beads that stay, in their order; the contacts they carry stay too.
+  std::vector<std::uint32_t> keep;
+  for (std::size_t i = 0; i < owned; ++i)
+    if (dest[i] == rank_) keep.push_back(static_cast<std::uint32_t>(i));
+  {
+    std::vector<Contact> staying;
+    for (const std::uint32_t i : keep) {
+      const auto [c0, c1] = contacts_of(p.id[i]);
+      staying.insert(staying.end(), c0, c1);
+    }
+    carried_.swap(staying);
+  }
+  p.permute(keep); // (permute takes the first keep.size() as the new arrays)
+  {
+    std::vector<Vec3> s(keep.size() * slots);
+    for (std::size_t k = 0; k < keep.size(); ++k) std::copy_n(&springs[keep[k] * slots], slots, &s[k * slots]);
+    springs.swap(s);
+  }
+  std::size_t n = keep.size();
+  if (!replicated) {
+    std::vector<int> send_counts(static_cast<std::size_t>(size_)), recv_counts(static_cast<std::size_t>(size_));
+    for (int r = 0; r < size_; ++r) send_counts[r] = static_cast<int>(out[r].size());
+    check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm_), "migration");
+    std::vector<int> sd(static_cast<std::size_t>(size_)), rd(static_cast<std::size_t>(size_));
+    int st = 0, rt = 0;
+    for (int r = 0; r < size_; ++r) sd[r] = st, st += send_counts[r], rd[r] = rt, rt += recv_counts[r];
+    std::vector<double> sendbuf(static_cast<std::size_t>(st)), recvbuf(static_cast<std::size_t>(rt));
+    for (int r = 0; r < size_; ++r) std::copy(out[r].begin(), out[r].end(), sendbuf.begin() + sd[r]);
+    migration_bytes_ += 8.0 * st;
+    check(MPI_Alltoallv(sendbuf.data(), send_counts.data(), sd.data(), MPI_DOUBLE, recvbuf.data(), recv_counts.data(),
+                        rd.data(), MPI_DOUBLE, comm_),
+          "migration");
+    // Arrivals, in rank order then their order there.
+    const double* q = recvbuf.data();
+    const double* const end = q + rt;
+    while (q < end) {
+      const std::size_t i = n++;
+      auto grow = [&](auto& v) { v.resize(n); };
+      for (auto* v : {&p.position, &p.velocity, &p.angular_velocity, &p.force, &p.torque}) grow(*v);
+      for (auto* v : {&p.radius, &p.mass, &p.inverse_mass, &p.inverse_inertia, &p.temperature, &p.heat_flow, &p.thermal_mass,
+                      &p.wall_heat_received, &p.wall_heat_flow})
+        grow(*v);
+      grow(p.species), grow(p.id), grow(p.wall_contact_time), grow(p.wall_contact_episodes), grow(p.wall_parts_touching);
+      p.position[i] = get3(q), p.velocity[i] = get3(q), p.angular_velocity[i] = get3(q), p.force[i] = get3(q), p.torque[i] = get3(q);
+      p.radius[i] = *q++, p.mass[i] = *q++, p.inverse_mass[i] = *q++, p.inverse_inertia[i] = *q++, p.temperature[i] = *q++;
+      p.heat_flow[i] = *q++, p.thermal_mass[i] = *q++, p.species[i] = static_cast<std::int32_t>(*q++);
+      p.id[i] = static_cast<std::uint32_t>(*q++), p.wall_heat_received[i] = *q++, p.wall_heat_flow[i] = *q++;
+      p.wall_parts_touching[i] = static_cast<std::uint8_t>(*q++);
+      for (std::size_t w = 0; w < wall_part_count; ++w)
+        p.wall_contact_time[i][w] = *q++, p.wall_contact_episodes[i][w] = static_cast<std::uint32_t>(*q++);
+      for (std::size_t s = 0; s < slots; ++s) springs.push_back(get3(q));
+      const auto contacts = static_cast<std::size_t>(*q++);
+      for (std::size_t c = 0; c < contacts; ++c) {
+        const auto hi = static_cast<std::uint32_t>(*q++);
+        carried_.push_back({p.id[i], hi, get3(q)});
+      }
+    }
+  }
+  // Cell order (the contact loop's caches); contacts are by log number, so nothing to renumber.
+  const std::vector<std::uint32_t> order = sim.neighbors().spatial_order(p.position);
+  p.permute(order);
+  {
+    std::vector<Vec3> s(springs.size());
+    for (std::size_t k = 0; k < order.size(); ++k) std::copy_n(&springs[order[k] * slots], slots, &s[k * slots]);
+    springs.swap(s);
+  }
+  sim.set_owned(n);
+}
+
+// Sends each neighbour rank the owned beads within the halo of its box, appends theirs as
+// ghosts, and puts the carried contacts back into the list (as local indices).
+void MpiDomain::make_ghosts(Simulation& sim) {
+  Particles& p = sim.particles();
+  const std::size_t owned = sim.owned(), slots = static_cast<std::size_t>(sim.wall_slots());
+  std::vector<double>& allowance = sim.owned_allowances(); // owned beads' first
+  const std::size_t ranks = neighbor_ranks_.size();
+  send_.assign(ranks, {});
+  std::vector<Box> boxes;
+  for (const int r : neighbor_ranks_) boxes.push_back(cuts_.box(r));
+  const double halo2 = halo_ * halo_;
+  for (std::size_t i = 0; i < owned; ++i)
+    for (std::size_t k = 0; k < ranks; ++k)
+      if (boxes[k].distance2(p.position[i]) < halo2) send_[k].push_back(static_cast<std::uint32_t>(i));
+  out_.assign(ranks, {});
+  for (std::size_t k = 0; k < ranks; ++k)
+    for (const std::uint32_t i : send_[k]) {
+      std::vector<double>& b = out_[k];
+      put(b, p.position[i]), put(b, p.velocity[i]), put(b, p.angular_velocity[i]);
+      const double a = allowance.size() == owned ? allowance[i] : sim.neighbors().base_allowance();
+      b.insert(b.end(), {p.radius[i], double(p.species[i]), p.temperature[i], double(p.id[i]), a, p.mass[i], p.inverse_mass[i],
+                         p.inverse_inertia[i], p.thermal_mass[i]});
+    }
+  in_.assign(ranks, {});
+  exchange(out_, in_);
+  std::size_t n = owned;
+  ghost_begin_.assign(ranks + 1, owned);
+  for (std::size_t k = 0; k < ranks; ++k) n += in_[k].size() / ghost_record;
+  if (allowance.size() != owned) allowance.assign(owned, sim.neighbors().base_allowance());
+  // Ghost slots: motion and mass terms from the owner, the rest zero (never read for a ghost).
+  for (auto* v : {&p.position, &p.velocity, &p.angular_velocity, &p.force, &p.torque}) v->resize(n, Vec3::Zero());
+  for (auto* v : {&p.radius, &p.mass, &p.inverse_mass, &p.inverse_inertia, &p.temperature, &p.heat_flow, &p.thermal_mass,
+                  &p.wall_heat_received, &p.wall_heat_flow})
+    v->resize(n, 0.0);
+  p.species.resize(n), p.id.resize(n), p.wall_contact_time.resize(n), p.wall_contact_episodes.resize(n);
+  p.wall_parts_touching.resize(n, 0);
+  sim.wall_history().resize(n * slots, Vec3::Zero());
+  allowance.resize(n);
+  std::size_t g = owned;
+  for (std::size_t k = 0; k < ranks; ++k) {
+    ghost_begin_[k] = g;
+    const double* q = in_[k].data();
+    for (std::size_t m = 0; m < in_[k].size() / ghost_record; ++m, ++g) {
+      p.position[g] = get3(q), p.velocity[g] = get3(q), p.angular_velocity[g] = get3(q);
+      p.radius[g] = *q++, p.species[g] = static_cast<std::int32_t>(*q++), p.temperature[g] = *q++;
+      p.id[g] = static_cast<std::uint32_t>(*q++), allowance[g] = *q++, p.mass[g] = *q++, p.inverse_mass[g] = *q++;
+      p.inverse_inertia[g] = *q++, p.thermal_mass[g] = *q++;
+      p.force[g].setZero(), p.torque[g].setZero();
+      p.wall_contact_time[g] = {}, p.wall_contact_episodes[g] = {}, p.wall_parts_touching[g] = 0;
+    }
+  }
+  ghost_begin_[ranks] = g;
+  ghosts_ = n - owned;
+  ghost_sum_ += ghosts_;
+  // The carried contacts as local indices: each pair in the row of its lower index.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> local(n); // (log number, index), sorted
+  for (std::size_t i = 0; i < n; ++i) local[i] = {p.id[i], static_cast<std::uint32_t>(i)};
+  std::sort(local.begin(), local.end());
+  auto index_of = [&](std::uint32_t id) -> std::int64_t {
+    const auto it = std::lower_bound(local.begin(), local.end(), std::make_pair(id, 0u));
+    return it != local.end() && it->first == id ? static_cast<std::int64_t>(it->second) : -1;
+  };
+  std::vector<NeighborList::Carried> contacts;
+  contacts.reserve(carried_.size());
+  for (const Contact& c : carried_) {
+    const std::int64_t a = index_of(c.lo), b = index_of(c.hi);
+    if (a < 0 || b < 0) continue; // its partner is out of reach: the pair cannot be touching
+    const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
+    contacts.push_back({std::min(ua, ub), std::max(ua, ub), ua < ub ? c.history : Vec3(-c.history)});
+  }
+  sim.neighbors().carry(n, std::move(contacts));
+}
+
+void MpiDomain::exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in) {
+  const std::size_t ranks = neighbor_ranks_.size();
+  std::vector<MPI_Request> requests;
+  requests.reserve(4 * ranks);
+  std::vector<std::uint64_t> out_size(ranks), in_size(ranks);
+  for (std::size_t k = 0; k < ranks; ++k) {
+    out_size[k] = out[k].size();
+    requests.emplace_back();
+    check(MPI_Irecv(&in_size[k], 1, MPI_UINT64_T, neighbor_ranks_[k], 11, comm_, &requests.back()), "the ghosts");
+    requests.emplace_back();
+    check(MPI_Isend(&out_size[k], 1, MPI_UINT64_T, neighbor_ranks_[k], 11, comm_, &requests.back()), "the ghosts");
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "the ghosts");
+  requests.clear();
+  for (std::size_t k = 0; k < ranks; ++k) {
+    in[k].resize(in_size[k]);
+    requests.emplace_back();
+    check(MPI_Irecv(in[k].data(), static_cast<int>(in_size[k]), MPI_DOUBLE, neighbor_ranks_[k], 12, comm_, &requests.back()),
+          "the ghosts");
+    requests.emplace_back();
+    check(MPI_Isend(out[k].data(), static_cast<int>(out[k].size()), MPI_DOUBLE, neighbor_ranks_[k], 12, comm_, &requests.back()),
+          "the ghosts");
+    ghost_bytes_ += 8.0 * static_cast<double>(out[k].size());
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "the ghosts");
+}
+
+void MpiDomain::update_ghosts(Simulation& sim) {
+  Particles& p = sim.particles();
+  const std::size_t ranks = neighbor_ranks_.size();
+  out_.resize(ranks), in_.resize(ranks);
+  for (std::size_t k = 0; k < ranks; ++k) {
+    std::vector<double>& b = out_[k];
+    b.clear();
+    for (const std::uint32_t i : send_[k]) put(b, p.position[i]), put(b, p.velocity[i]), put(b, p.angular_velocity[i]), b.push_back(p.temperature[i]);
+  }
+  exchange(out_, in_);
+  ++ghost_steps_;
+  for (std::size_t k = 0; k < ranks; ++k) {
+    if (in_[k].size() != (ghost_begin_[k + 1] - ghost_begin_[k]) * motion_record)
+      throw std::runtime_error("rank " + std::to_string(neighbor_ranks_[k]) + " sent the wrong number of ghosts");
+    const double* q = in_[k].data();
+    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g)
+      p.position[g] = get3(q), p.velocity[g] = get3(q), p.angular_velocity[g] = get3(q), p.temperature[g] = *q++;
+  }
+}
+
+void MpiDomain::return_ghost_sums(Simulation& sim) {
+  Particles& p = sim.particles();
+  std::vector<double>& roll = sim.rolling_sums();
+  const std::size_t ranks = neighbor_ranks_.size();
+  out_.resize(ranks), in_.resize(ranks);
+  for (std::size_t k = 0; k < ranks; ++k) {
+    std::vector<double>& b = out_[k];
+    b.clear();
+    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g)
+      put(b, p.force[g]), put(b, p.torque[g]), b.push_back(roll[g]), b.push_back(p.heat_flow[g]);
+  }
+  exchange(out_, in_);
+  for (std::size_t k = 0; k < ranks; ++k) {
+    if (in_[k].size() != send_[k].size() * sums_record)
+      throw std::runtime_error("rank " + std::to_string(neighbor_ranks_[k]) + " returned the wrong number of ghost sums");
+    const double* q = in_[k].data();
+    for (const std::uint32_t i : send_[k]) {
+      p.force[i] += get3(q), p.torque[i] += get3(q);
+      roll[i] += *q++, p.heat_flow[i] += *q++;
+    }
+  }
+}
+
+// ---- checkpoints and the summary ---------------------------------------------------------------
+
+std::vector<double> MpiDomain::state() const {
+  std::vector<double> v{double(size_), double(rebalances_)};
+  const auto cuts = cuts_.flat();
+  v.insert(v.end(), cuts.begin(), cuts.end());
+  v.push_back(double(neighbor_ranks_.size()));
+  for (std::size_t k = 0; k < neighbor_ranks_.size(); ++k) {
+    v.insert(v.end(), {double(neighbor_ranks_[k]), double(ghost_begin_[k]), double(ghost_begin_[k + 1]), double(send_[k].size())});
+    for (const std::uint32_t i : send_[k]) v.push_back(double(i));
+  }
+  return v;
+}
+
+void MpiDomain::restore_state(const std::vector<double>& v, Simulation& sim) {
+  std::size_t at = 0;
+  auto next = [&] {
+    if (at >= v.size()) throw std::runtime_error("the decomposition's saved state is cut short");
+    return v[at++];
+  };
+  if (static_cast<int>(next()) != size_) throw std::runtime_error("the checkpoint's decomposition is for another rank count");
+  rebalances_ = static_cast<std::size_t>(next());
+  cuts_ = Bisection::from_flat(v, at);
+  const auto ranks = static_cast<std::size_t>(next());
+  neighbor_ranks_.assign(ranks, 0), send_.assign(ranks, {}), ghost_begin_.assign(ranks + 1, sim.owned());
+  for (std::size_t k = 0; k < ranks; ++k) {
+    neighbor_ranks_[k] = static_cast<int>(next());
+    ghost_begin_[k] = static_cast<std::size_t>(next());
+    ghost_begin_[k + 1] = static_cast<std::size_t>(next());
+    const auto count = static_cast<std::size_t>(next());
+    for (std::size_t m = 0; m < count; ++m) send_[k].push_back(static_cast<std::uint32_t>(next()));
+  }
+  for (const auto& s : send_)
+    for (const std::uint32_t i : s)
+      if (i >= sim.owned()) throw std::runtime_error("the checkpoint's ghost lists name a bead this rank does not own");
+  if (ghost_begin_[ranks] != sim.particles().size())
+    throw std::runtime_error("the checkpoint's ghosts do not match this rank's beads");
+  ghosts_ = sim.particles().size() - sim.owned();
+}
+
+std::string MpiDomain::summary() const {
+  char buf[320];
+  const double steps = static_cast<double>(std::max<std::size_t>(1, ghost_steps_ + builds_));
+  std::snprintf(buf, sizeof buf,
+                "decomposition: %d ranks by recursive coordinate bisection, %zu rebalance%s (threshold %.2f), owned beads "
+                "max/mean %.3f at the last build; rank 0: %zu ghosts now, %.0f on average, %.3g kB sent per step for ghosts "
+                "and %.3g kB per build for migration",
+                size_, rebalances_, rebalances_ == 1 ? "" : "s", threshold_, imbalance_, ghosts_,
+                builds_ ? static_cast<double>(ghost_sum_) / static_cast<double>(builds_) : 0.0, ghost_bytes_ / steps / 1e3,
+                builds_ ? migration_bytes_ / static_cast<double>(builds_) / 1e3 : 0.0);
+  return buf;
+}
+
+// ---- the session --------------------------------------------------------------------------------
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided); // only the main thread calls MPI
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node);
+  MPI_Comm_size(node, &local_size_);
+  MPI_Comm_free(&node);
+}
+
+MpiSession::~MpiSession() { MPI_Finalize(); }
+
+void MpiSession::abort(int status) const {
+  MPI_Abort(MPI_COMM_WORLD, status);
+  std::abort();
+}
+
+} // namespace tumble

@@ -1,0 +1,102 @@
+#pragma once
+// The DomainLink (core/domain_link.h) over MPI: spatial decomposition of the bed by recursive
+// coordinate bisection on bead counts (parallel/bisection.h), rebalanced at a neighbour-list
+// build when the most beads on one rank exceed the mean by the threshold; ghosts within the
+// halo of each sub-domain; beads migrating with all their state, wall springs and contacts.
+//
+// Halo: the list holds every pair closer than R_i + R_j + a_i + a_j at a build, so a rank needs
+// every bead within 2 R_max + 2 a_max of its box (a_max: the neighbour list's largest allowance).
+// Each contact lives on exactly one rank: the one that owns its bead of lower log number; its
+// reaction on the other bead, a ghost there, goes back to that bead's owner.
+#include <mpi.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/domain_link.h"
+#include "parallel/bisection.h"
+
+namespace tumble {
+
+class Simulation;
+
+class MpiDomain final : public DomainLink {
+public:
+  // rebalance_threshold: the max/mean of the owned beads' counts above which the cuts are made
+  // anew (> 1). The halo is found at the first redistribution, from the beads and the list.
+  MpiDomain(MPI_Comm comm, double rebalance_threshold);
+
+  int rank() const override { return rank_; }
+  int ranks() const override { return size_; }
+  double sum(double local) override;
+  void sum_in_place(double* values, int count) override;
+  std::uint64_t sum(std::uint64_t local) override;
+  bool any(bool local) override;
+  double max(double local) override;
+  void two_largest(double& first, double& second) override;
+  void barrier() override;
+  std::vector<std::vector<char>> gather_bytes(const std::vector<char>& local) override;
+
+  void redistribute(Simulation& sim, bool replicated) override;
+  void update_ghosts(Simulation& sim) override;
+  void return_ghost_sums(Simulation& sim) override;
+  void gather_in_id_order(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field,
+                          std::size_t bytes_per_bead, std::vector<unsigned char>& out) override;
+  std::vector<double> state() const override;
+  void restore_state(const std::vector<double>& state, Simulation& sim) override;
+  std::string summary() const override;
+
+  // Measurements (scripts/bench, tests).
+  std::size_t rebalances() const { return rebalances_; }
+  std::size_t ghosts() const { return ghosts_; }
+  double imbalance() const { return imbalance_; } // max / mean owned beads at the last build
+  // Bytes this rank sent for ghosts (each step: motion out, sums back) and migration, since start.
+  double ghost_bytes_sent() const { return ghost_bytes_; }
+  double migration_bytes_sent() const { return migration_bytes_; }
+  std::size_t ghost_steps() const { return ghost_steps_; }
+  const Bisection& cuts() const { return cuts_; }
+
+private:
+  void make_cuts(const Simulation& sim, bool replicated);
+  void find_neighbor_ranks();
+  void migrate(Simulation& sim, bool replicated);
+  void make_ghosts(Simulation& sim);
+  // Sends buffers to the neighbour ranks and receives theirs (sizes known on both sides).
+  void exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in);
+
+  struct Contact {
+    std::uint32_t lo, hi; // log numbers, lo < hi
+    Vec3 history;         // oriented from lo to hi
+  };
+
+  MPI_Comm comm_;
+  int rank_ = 0, size_ = 1;
+  double halo_ = 0, threshold_;
+  Bisection cuts_;
+  std::vector<int> neighbor_ranks_;             // ranks whose boxes are within the halo of this one
+  std::vector<std::vector<std::uint32_t>> send_; // per neighbour rank: owned beads it holds as ghosts
+  std::vector<std::size_t> ghost_begin_;         // per neighbour rank: its ghosts' first index here (+ end)
+  std::vector<Contact> carried_;
+  std::size_t rebalances_ = 0, ghosts_ = 0, ghost_steps_ = 0, builds_ = 0, ghost_sum_ = 0;
+  double imbalance_ = 1, ghost_bytes_ = 0, migration_bytes_ = 0;
+  std::vector<std::vector<double>> out_, in_;    // scratch
+};
+
+// MPI for a program's lifetime (MPI_Init / MPI_Finalize), with the ranks of this node counted.
+class MpiSession {
+public:
+  MpiSession(int& argc, char**& argv);
+  ~MpiSession();
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  int ranks_on_this_node() const { return local_size_; }
+  // Ends every rank now with this status (an error only some ranks saw; never returns).
+  [[noreturn]] void abort(int status) const;
+
+private:
+  int rank_ = 0, size_ = 1, local_size_ = 1;
+};
+
+} // namespace tumble
