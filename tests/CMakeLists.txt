@@ -104,3 +104,27 @@ target_link_libraries(liggghts_inputs PRIVATE tumble_log tumble_case tumble_warn
 add_executable(big_bed_bench bench/big_bed_bench.cpp)
 target_link_libraries(big_bed_bench PRIVATE tumble_core tumble_warnings)
 target_compile_options(big_bed_bench PRIVATE ${TUMBLE_CORE_FLAGS})
+
+# The MPI decomposition (sim/parallel), when it is built: the decomposed bed against the lone bed
+# in one process per rank, under mpirun with 2 and 4 ranks (oversubscribed on 2 cores), and the
+# programs under mpirun end to end (a 2-rank run against the lone run, kill and resume on 2
+# ranks, another rank count). OMPI_ALLOW_RUN_AS_ROOT: CI machines run as root.
+if(TUMBLE_HAVE_MPI)
+  find_program(TUMBLE_MPIEXEC NAMES mpiexec mpirun REQUIRED)
+  set(TUMBLE_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  add_executable(tumble_mpi_tests mpi/test_decomposition.cpp)
+  target_include_directories(tumble_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(tumble_mpi_tests PRIVATE Catch2::Catch2 tumble_parallel tumble_warnings)
+  target_compile_options(tumble_mpi_tests PRIVATE ${TUMBLE_CORE_FLAGS})
+  foreach(ranks 2 4)
+    add_test(NAME "mpi: the decomposed bed steps as the lone bed, ${ranks} ranks"
+             COMMAND ${TUMBLE_MPIEXEC} -np ${ranks} $<TARGET_FILE:tumble_mpi_tests>)
+    set_tests_properties("mpi: the decomposed bed steps as the lone bed, ${ranks} ranks" PROPERTIES
+                         ENVIRONMENT "${TUMBLE_MPI_ENV}" PROCESSORS 2)
+  endforeach()
+  add_executable(tumble_mpi_e2e_tests mpi/test_mpi_e2e.cpp)
+  target_link_libraries(tumble_mpi_e2e_tests PRIVATE tumble_test_main tumble_log tumble_warnings)
+  target_compile_definitions(tumble_mpi_e2e_tests PRIVATE TUMBLE_MPIEXEC="${TUMBLE_MPIEXEC}")
+  add_dependencies(tumble_mpi_e2e_tests tumble-sim)
+  catch_discover_tests(tumble_mpi_e2e_tests TEST_PREFIX "mpi e2e: " PROPERTIES ENVIRONMENT "${TUMBLE_MPI_ENV}" PROCESSORS 2)
+endif()

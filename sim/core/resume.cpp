@@ -135,6 +135,8 @@ int resume_run(const RunOptions& o) {
     domain->restore_state(record_as<double>(records, "domain_state", checkpoint_path), sim);
     sim.attach(domain, false);
   } else if (domain) {
+    // Every rank holds the whole bed: the walls' heat so far is counted once, on rank 0.
+    if (domain->rank() != 0) sim.restore_counters(sim.time(), sim.step_count(), sim.drum_angle(), {});
     sim.attach(domain, true);
   }
   const bool writes = !domain || domain->rank() == 0;

@@ -282,6 +282,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
     const double* const end = q + rt;
     while (q < end) {
       const std::size_t i = n++;
+      ++beads_arrived_;
       auto grow = [&](auto& v) { v.resize(n); };
       for (auto* v : {&p.position, &p.velocity, &p.angular_velocity, &p.force, &p.torque}) grow(*v);
       for (auto* v : {&p.radius, &p.mass, &p.inverse_mass, &p.inverse_inertia, &p.temperature, &p.heat_flow, &p.thermal_mass,
@@ -300,6 +301,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
       for (std::size_t c = 0; c < contacts; ++c) {
         const auto hi = static_cast<std::uint32_t>(*q++);
         carried_.push_back({p.id[i], hi, get3(q)});
+        ++contacts_arrived_;
       }
     }
   }

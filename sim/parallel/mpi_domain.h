@@ -56,6 +56,9 @@ public:
   double ghost_bytes_sent() const { return ghost_bytes_; }
   double migration_bytes_sent() const { return migration_bytes_; }
   std::size_t ghost_steps() const { return ghost_steps_; }
+  // Beads that arrived here from another rank, and the live contacts (springs) they brought.
+  std::size_t beads_arrived() const { return beads_arrived_; }
+  std::size_t contacts_arrived() const { return contacts_arrived_; }
   const Bisection& cuts() const { return cuts_; }
 
 private:
@@ -79,6 +82,7 @@ private:
   std::vector<std::vector<std::uint32_t>> send_; // per neighbour rank: owned beads it holds as ghosts
   std::vector<std::size_t> ghost_begin_;         // per neighbour rank: its ghosts' first index here (+ end)
   std::vector<Contact> carried_;
+  std::size_t beads_arrived_ = 0, contacts_arrived_ = 0;
   std::size_t rebalances_ = 0, ghosts_ = 0, ghost_steps_ = 0, builds_ = 0, ghost_sum_ = 0;
   double imbalance_ = 1, ghost_bytes_ = 0, migration_bytes_ = 0;
   std::vector<std::vector<double>> out_, in_;    // scratch
