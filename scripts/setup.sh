@@ -7,10 +7,11 @@ BUILD="${TUMBLE_BUILD_DIR:-$ROOT/build}"
 # Debian 12 packages. --no-install-recommends: libvtk9-dev's python3-vtk9 conflicts with
 # python3-paraview, which recommendations would pull in (design.md, platform notes).
 # ffmpeg: movies; libxdmf-dev: the XDMF 3 reader the sidecar is tested with; python3-h5py and
-# python3-numpy: the Python example (docs/python.md); chromium: the run report's page test.
+# python3-numpy: the Python example (docs/python.md); chromium: the run report's page test;
+# libopenmpi-dev and openmpi-bin: the MPI build of tumble-sim and its tests (sim/parallel).
 TUMBLE_PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libhdf5-dev libvtk9-dev
   libosmesa6-dev catch2 libtomlplusplus-dev libcli11-dev clang libclang-rt-14-dev
-  ffmpeg libxdmf-dev python3-h5py python3-numpy chromium)
+  ffmpeg libxdmf-dev python3-h5py python3-numpy chromium libopenmpi-dev openmpi-bin)
 
 tumble_install_packages() {
   local missing=()

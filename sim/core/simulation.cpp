@@ -136,9 +136,10 @@ void Simulation::kick_and_drift(double h, double dt) {
     member_excess_[m] = {first, second};
   });
   drum_angle_ += drum_speed_ * dt;
+  // A list not built for these beads (a decomposed run: on any rank) counts as closed: one
+  // collective call decides.
+  if (!built_for_these) member_excess_.assign(1, {HUGE_VAL, HUGE_VAL});
   rebuild_due_ = skin_may_be_closed();
-  if (domain_) rebuild_due_ = domain_->any(!built_for_these || rebuild_due_);
-  else rebuild_due_ = rebuild_due_ || !built_for_these;
 }
 
 // A pair that is not in the list was at least R_i + R_j + a_i + a_j apart at the build; it can

@@ -389,20 +389,25 @@ void MpiDomain::make_ghosts(Simulation& sim) {
   sim.neighbors().carry(n, std::move(contacts));
 }
 
-void MpiDomain::exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in) {
+void MpiDomain::exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in,
+                         const std::vector<std::size_t>* in_sizes) {
   const std::size_t ranks = neighbor_ranks_.size();
   std::vector<MPI_Request> requests;
   requests.reserve(4 * ranks);
   std::vector<std::uint64_t> out_size(ranks), in_size(ranks);
-  for (std::size_t k = 0; k < ranks; ++k) {
-    out_size[k] = out[k].size();
-    requests.emplace_back();
-    check(MPI_Irecv(&in_size[k], 1, MPI_UINT64_T, neighbor_ranks_[k], 11, comm_, &requests.back()), "the ghosts");
-    requests.emplace_back();
-    check(MPI_Isend(&out_size[k], 1, MPI_UINT64_T, neighbor_ranks_[k], 11, comm_, &requests.back()), "the ghosts");
+  if (in_sizes) {
+    for (std::size_t k = 0; k < ranks; ++k) in_size[k] = (*in_sizes)[k];
+  } else {
+    for (std::size_t k = 0; k < ranks; ++k) {
+      out_size[k] = out[k].size();
+      requests.emplace_back();
+      check(MPI_Irecv(&in_size[k], 1, MPI_UINT64_T, neighbor_ranks_[k], 11, comm_, &requests.back()), "the ghosts");
+      requests.emplace_back();
+      check(MPI_Isend(&out_size[k], 1, MPI_UINT64_T, neighbor_ranks_[k], 11, comm_, &requests.back()), "the ghosts");
+    }
+    check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "the ghosts");
+    requests.clear();
   }
-  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "the ghosts");
-  requests.clear();
   for (std::size_t k = 0; k < ranks; ++k) {
     in[k].resize(in_size[k]);
     requests.emplace_back();
@@ -425,7 +430,9 @@ void MpiDomain::update_ghosts(Simulation& sim) {
     b.clear();
     for (const std::uint32_t i : send_[k]) put(b, p.position[i]), put(b, p.velocity[i]), put(b, p.angular_velocity[i]), b.push_back(p.temperature[i]);
   }
-  exchange(out_, in_);
+  sizes_.resize(ranks);
+  for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = (ghost_begin_[k + 1] - ghost_begin_[k]) * motion_record;
+  exchange(out_, in_, &sizes_);
   ++ghost_steps_;
   for (std::size_t k = 0; k < ranks; ++k) {
     if (in_[k].size() != (ghost_begin_[k + 1] - ghost_begin_[k]) * motion_record)
@@ -447,7 +454,9 @@ void MpiDomain::return_ghost_sums(Simulation& sim) {
     for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g)
       put(b, p.force[g]), put(b, p.torque[g]), b.push_back(roll[g]), b.push_back(p.heat_flow[g]);
   }
-  exchange(out_, in_);
+  sizes_.resize(ranks);
+  for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = send_[k].size() * sums_record;
+  exchange(out_, in_, &sizes_);
   for (std::size_t k = 0; k < ranks; ++k) {
     if (in_[k].size() != send_[k].size() * sums_record)
       throw std::runtime_error("rank " + std::to_string(neighbor_ranks_[k]) + " returned the wrong number of ghost sums");

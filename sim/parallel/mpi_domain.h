@@ -66,8 +66,10 @@ private:
   void find_neighbor_ranks();
   void migrate(Simulation& sim, bool replicated);
   void make_ghosts(Simulation& sim);
-  // Sends buffers to the neighbour ranks and receives theirs (sizes known on both sides).
-  void exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in);
+  // Sends buffers to the neighbour ranks and receives theirs: with `in_sizes` (each step: the
+  // sizes follow from the ghost lists) in one round of messages, else sizes first.
+  void exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in,
+                const std::vector<std::size_t>* in_sizes = nullptr);
 
   struct Contact {
     std::uint32_t lo, hi; // log numbers, lo < hi
@@ -86,6 +88,7 @@ private:
   std::size_t rebalances_ = 0, ghosts_ = 0, ghost_steps_ = 0, builds_ = 0, ghost_sum_ = 0;
   double imbalance_ = 1, ghost_bytes_ = 0, migration_bytes_ = 0;
   std::vector<std::vector<double>> out_, in_;    // scratch
+  std::vector<std::size_t> sizes_;               // scratch
 };
 
 // MPI for a program's lifetime (MPI_Init / MPI_Finalize), with the ranks of this node counted.
