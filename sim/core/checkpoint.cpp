@@ -127,45 +127,6 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
 namespace tumble {
 namespace {
 
-// Records as bytes: [u64 count] then per record [u64 name bytes][name][u64 value bytes][value].
-std::vector<char> pack_records(const CheckpointRecords& r) {
-  std::vector<char> out;
-  auto put = [&](const void* p, std::size_t bytes) {
-    const char* c = static_cast<const char*>(p);
-    out.insert(out.end(), c, c + bytes);
-  };
-  const std::uint64_t count = r.size();
-  put(&count, sizeof count);
-  for (const auto& [name, value] : r) {
-    const std::uint64_t a = name.size(), b = value.size();
-    put(&a, sizeof a), put(name.data(), a), put(&b, sizeof b), put(value.data(), b);
-  }
-  return out;
-}
-
-CheckpointRecords unpack_records(const std::vector<char>& in) {
-  CheckpointRecords r;
-  std::size_t at = 0;
-  auto get = [&](void* p, std::size_t bytes) {
-    if (at + bytes > in.size()) throw std::runtime_error("a rank's checkpoint records are cut short");
-    std::memcpy(p, in.data() + at, bytes);
-    at += bytes;
-  };
-  std::uint64_t count = 0;
-  get(&count, sizeof count);
-  for (std::uint64_t k = 0; k < count; ++k) {
-    std::uint64_t a = 0, b = 0;
-    get(&a, sizeof a);
-    std::string name(a, '\0');
-    get(name.data(), a);
-    get(&b, sizeof b);
-    std::vector<char> value(b);
-    get(value.data(), b);
-    r.emplace(std::move(name), std::move(value));
-  }
-  return r;
-}
-
 std::string rank_prefix(int k) { return "rank" + std::to_string(k) + "/"; }
 
 // The records every rank holds alike, kept at the top of a decomposed run's checkpoint.
@@ -174,11 +135,11 @@ const char* const shared_records[] = {"case_text", "step", "time", "drum_angle",
 } // namespace
 
 CheckpointRecords gather_rank_records(DomainLink& domain, const CheckpointRecords& local) {
-  const auto parts = domain.gather_bytes(pack_records(local));
+  const auto parts = domain.gather_bytes(checkpoint_payload(local));
   CheckpointRecords merged;
   if (parts.empty()) return merged;
   for (std::size_t k = 0; k < parts.size(); ++k) {
-    CheckpointRecords r = unpack_records(parts[k]);
+    CheckpointRecords r = parse_checkpoint_payload(parts[k].data(), parts[k].size(), "rank " + std::to_string(k) + "'s checkpoint records");
     if (k == 0)
       for (const char* name : shared_records) merged[name] = r.at(name);
     for (auto& [name, value] : r) merged[rank_prefix(static_cast<int>(k)) + name] = std::move(value);

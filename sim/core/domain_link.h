@@ -32,7 +32,7 @@ public:
   virtual void two_largest(double& first, double& second) = 0;
   virtual void barrier() = 0;
   // Every rank's bytes, on rank 0 in rank order (empty elsewhere).
-  virtual std::vector<std::vector<char>> gather_bytes(const std::vector<char>& local) = 0;
+  virtual std::vector<std::string> gather_bytes(const std::string& local) = 0;
 
   // The beads to their owners (the sub-domains rebalanced first when they have drifted out of
   // balance), each with its state, wall springs and contacts; owned beads in cell order; then

@@ -43,6 +43,21 @@ struct Particles {
     for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
   }
 
+  // Grows every per-bead array to n beads, keeping the first ones; the new beads all zero (a
+  // decomposed run's arriving beads and ghosts, filled in by the caller).
+  void extend(std::size_t n) {
+    for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) v->resize(n, Vec3::Zero());
+    for (auto* v : {&radius, &mass, &inverse_mass, &inverse_inertia, &temperature, &heat_flow, &thermal_mass})
+      v->resize(n, 0.0);
+    species.resize(n, 0);
+    id.resize(n, 0);
+    wall_contact_time.resize(n, {});
+    wall_contact_episodes.resize(n, {});
+    wall_heat_received.resize(n, 0.0);
+    wall_heat_flow.resize(n, 0.0);
+    wall_parts_touching.resize(n, 0);
+  }
+
   // Reorders every per-bead array: the bead at new index i is the one at old index order[i]
   // (fewer indices than beads keep only those).
   void permute(const std::vector<std::uint32_t>& order) {

@@ -2,11 +2,12 @@
 // number of row blocks taken by whichever thread is free; each block adds into its own rows and
 // its own window for later beads, summed in block order, so a given seed gives bitwise identical
 // runs on any number of threads.
-// This file is long (about 480 lines) because the time step's phases share the state and the
-// thread team: the kick and drift with the skin check, the neighbour refresh and re-sort, the
+// This file is long (about 540 lines) because the time step's phases share the state and the
+// thread team: the kick and drift with the skin check, the neighbour refresh and re-sort (or, in
+// a decomposed run, the hooks to the other ranks: core/domain_link.h), the
 // contact loop (its named pieces: gathering a row's touching pairs and a bead's wall contacts
 // into batches, evaluating them, adding the results to both beads) with its block reduction and
-// the beads' wall exposure, and the observables; the per-contact physics is elsewhere
+// the beads' wall exposure, and the observables (summed over the ranks); the per-contact physics is elsewhere
 // (contact/contact_evaluator.h and contact_batch.h), each formula in its function.
 #include "core/simulation.h"
 
@@ -240,17 +241,21 @@ void Simulation::sort_beads() {
 // builds the list next.
 void Simulation::reorder_beads() {
   const std::vector<std::uint32_t> order = neighbors_.spatial_order(particles_.position);
-  const std::size_t n = order.size(), slots = static_cast<std::size_t>(wall_slots_);
+  const std::size_t n = order.size();
   std::vector<std::uint32_t> new_of_old(n);
   for (std::size_t i = 0; i < n; ++i) new_of_old[order[i]] = static_cast<std::uint32_t>(i);
-  particles_.permute(order);
-  std::vector<Vec3> springs(wall_history_.size());
-  for (std::size_t i = 0; i < n; ++i)
-    std::copy_n(&wall_history_[order[i] * slots], slots, &springs[i * slots]);
-  wall_history_.swap(springs);
+  permute_beads(order);
   refresh_wall_touch();
   neighbors_.renumber(new_of_old);
   next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_);
+}
+
+void Simulation::permute_beads(const std::vector<std::uint32_t>& order) {
+  const std::size_t slots = static_cast<std::size_t>(wall_slots_);
+  particles_.permute(order);
+  std::vector<Vec3> springs(order.size() * slots);
+  for (std::size_t i = 0; i < order.size(); ++i) std::copy_n(&wall_history_[order[i] * slots], slots, &springs[i * slots]);
+  wall_history_.swap(springs);
 }
 
 void Simulation::start_wall_exposure() {

@@ -84,6 +84,9 @@ public:
     return allowance_scratch_;
   }
   std::vector<double>& rolling_sums() { return rolling_; }
+  // Reorders (or, with fewer indices, keeps only) the beads: every per-bead array and the wall
+  // springs; the new bead i is the old order[i]. The neighbour list is the caller's business.
+  void permute_beads(const std::vector<std::uint32_t>& order);
   int wall_slots() const { return wall_slots_; }
   // A bead's field values in bead-id order (the log's order); with a link, on rank 0 only.
   template <class T> void in_id_order(const std::vector<T>& field, std::vector<T>& out) const {

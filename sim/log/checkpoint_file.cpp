@@ -56,7 +56,7 @@ void write_all_and_sync(const std::string& path, const std::string& data) {
 
 } // namespace
 
-void write_checkpoint(const std::string& log_path, std::int64_t step, const CheckpointRecords& records, int keep) {
+std::string checkpoint_payload(const CheckpointRecords& records) {
   std::string payload;
   for (const auto& [name, value] : records) {
     put(payload, static_cast<std::uint32_t>(name.size()));
@@ -64,6 +64,32 @@ void write_checkpoint(const std::string& log_path, std::int64_t step, const Chec
     put(payload, static_cast<std::uint64_t>(value.size()));
     payload.append(value.data(), value.size());
   }
+  return payload;
+}
+
+CheckpointRecords parse_checkpoint_payload(const char* data, std::size_t size, const std::string& where) {
+  CheckpointRecords out;
+  std::size_t at = 0;
+  while (at < size) {
+    std::uint32_t nl;
+    std::uint64_t vl;
+    if (at + 4 > size) throw InputError(where + ": checkpoint layout is broken");
+    std::memcpy(&nl, data + at, 4);
+    at += 4;
+    if (at + nl + 8 > size) throw InputError(where + ": checkpoint layout is broken");
+    std::string name(data + at, nl);
+    at += nl;
+    std::memcpy(&vl, data + at, 8);
+    at += 8;
+    if (at + vl > size) throw InputError(where + ": checkpoint layout is broken");
+    out[name] = std::vector<char>(data + at, data + at + vl);
+    at += vl;
+  }
+  return out;
+}
+
+void write_checkpoint(const std::string& log_path, std::int64_t step, const CheckpointRecords& records, int keep) {
+  const std::string payload = checkpoint_payload(records);
   std::string file(magic, 8);
   put(file, format);
   put(file, static_cast<std::uint64_t>(payload.size()));
@@ -97,25 +123,7 @@ CheckpointRecords read_checkpoint(const std::string& path) {
   std::uint64_t sum;
   std::memcpy(&sum, data.data() + 20 + len, 8);
   if (sum != fnv1a(data.data() + 20, len)) throw InputError(path + ": checkpoint checksum does not match (corrupted)");
-  CheckpointRecords out;
-  std::size_t at = 20;
-  const std::size_t end = 20 + len;
-  while (at < end) {
-    std::uint32_t nl;
-    std::uint64_t vl;
-    if (at + 4 > end) throw InputError(path + ": checkpoint layout is broken");
-    std::memcpy(&nl, data.data() + at, 4);
-    at += 4;
-    if (at + nl + 8 > end) throw InputError(path + ": checkpoint layout is broken");
-    std::string name = data.substr(at, nl);
-    at += nl;
-    std::memcpy(&vl, data.data() + at, 8);
-    at += 8;
-    if (at + vl > end) throw InputError(path + ": checkpoint layout is broken");
-    out[name] = std::vector<char>(data.begin() + static_cast<std::ptrdiff_t>(at), data.begin() + static_cast<std::ptrdiff_t>(at + vl));
-    at += vl;
-  }
-  return out;
+  return parse_checkpoint_payload(data.data() + 20, len, path);
 }
 
 std::vector<CheckpointEntry> list_checkpoints(const std::string& log_path) {

@@ -32,6 +32,10 @@ struct CheckpointEntry {
 std::vector<CheckpointEntry> list_checkpoints(const std::string& log_path);
 // Reads one (throws InputError when it is not valid).
 CheckpointRecords read_checkpoint(const std::string& path);
+// The payload alone, records as bytes and back (`where` names the source in an error): what a
+// file holds between its header and checksum, and how a decomposed run's ranks send theirs.
+std::string checkpoint_payload(const CheckpointRecords& records);
+CheckpointRecords parse_checkpoint_payload(const char* data, std::size_t size, const std::string& where);
 // Removes every checkpoint of a log.
 void remove_checkpoints(const std::string& log_path);
 

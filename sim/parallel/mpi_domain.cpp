@@ -3,6 +3,10 @@
 // the beads moved to their owners (Alltoallv: after a rebalance any rank may send to any), put in
 // cell order, then the ghosts sent to the neighbour ranks and the contacts put back. Every other
 // step: the ghosts' motion out and their sums back, to and from the neighbour ranks only.
+// This file is long (about 530 lines) because it is the whole of what one rank does with the
+// others, and each part packs and unpacks the same per-bead records: the reductions and gathers,
+// the cuts and their neighbour ranks, migration, ghosts, the per-step exchanges, the checkpoint
+// state and the session; the cuts themselves are parallel/bisection.*.
 #include "parallel/mpi_domain.h"
 
 #include <algorithm>
@@ -78,11 +82,11 @@ void MpiDomain::two_largest(double& first, double& second) {
 }
 void MpiDomain::barrier() { check(MPI_Barrier(comm_), "a barrier"); }
 
-std::vector<std::vector<char>> MpiDomain::gather_bytes(const std::vector<char>& local) {
+std::vector<std::string> MpiDomain::gather_bytes(const std::string& local) {
   const std::uint64_t n = local.size();
   std::vector<std::uint64_t> sizes(static_cast<std::size_t>(size_));
   check(MPI_Gather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, comm_), "gathering sizes");
-  std::vector<std::vector<char>> parts;
+  std::vector<std::string> parts;
   if (rank_ == 0) {
     parts.resize(sizes.size());
     parts[0] = local;
@@ -98,7 +102,7 @@ std::vector<std::vector<char>> MpiDomain::gather_bytes(const std::vector<char>& 
   } else {
     for (std::uint64_t at = 0; at < n;) {
       const int chunk = static_cast<int>(std::min<std::uint64_t>(n - at, 1u << 30));
-      check(MPI_Send(local.data() + at, chunk, MPI_BYTE, 0, 7, comm_), "sending a checkpoint");
+      check(MPI_Send(const_cast<char*>(local.data()) + at, chunk, MPI_BYTE, 0, 7, comm_), "sending a checkpoint");
       at += static_cast<std::uint64_t>(chunk);
     }
   }
@@ -257,12 +261,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
     }
     carried_.swap(staying);
   }
-  p.permute(keep); // (permute takes the first keep.size() as the new arrays)
-  {
-    std::vector<Vec3> s(keep.size() * slots);
-    for (std::size_t k = 0; k < keep.size(); ++k) std::copy_n(&springs[keep[k] * slots], slots, &s[k * slots]);
-    springs.swap(s);
-  }
+  sim.permute_beads(keep); // the staying beads only: the leavers and the ghosts are dropped
   std::size_t n = keep.size();
   if (!replicated) {
     std::vector<int> send_counts(static_cast<std::size_t>(size_)), recv_counts(static_cast<std::size_t>(size_));
@@ -283,12 +282,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
     while (q < end) {
       const std::size_t i = n++;
       ++beads_arrived_;
-      auto grow = [&](auto& v) { v.resize(n); };
-      for (auto* v : {&p.position, &p.velocity, &p.angular_velocity, &p.force, &p.torque}) grow(*v);
-      for (auto* v : {&p.radius, &p.mass, &p.inverse_mass, &p.inverse_inertia, &p.temperature, &p.heat_flow, &p.thermal_mass,
-                      &p.wall_heat_received, &p.wall_heat_flow})
-        grow(*v);
-      grow(p.species), grow(p.id), grow(p.wall_contact_time), grow(p.wall_contact_episodes), grow(p.wall_parts_touching);
+      p.extend(n);
       p.position[i] = get3(q), p.velocity[i] = get3(q), p.angular_velocity[i] = get3(q), p.force[i] = get3(q), p.torque[i] = get3(q);
       p.radius[i] = *q++, p.mass[i] = *q++, p.inverse_mass[i] = *q++, p.inverse_inertia[i] = *q++, p.temperature[i] = *q++;
       p.heat_flow[i] = *q++, p.thermal_mass[i] = *q++, p.species[i] = static_cast<std::int32_t>(*q++);
@@ -306,13 +300,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
     }
   }
   // Cell order (the contact loop's caches); contacts are by log number, so nothing to renumber.
-  const std::vector<std::uint32_t> order = sim.neighbors().spatial_order(p.position);
-  p.permute(order);
-  {
-    std::vector<Vec3> s(springs.size());
-    for (std::size_t k = 0; k < order.size(); ++k) std::copy_n(&springs[order[k] * slots], slots, &s[k * slots]);
-    springs.swap(s);
-  }
+  sim.permute_beads(sim.neighbors().spatial_order(p.position));
   sim.set_owned(n);
 }
 
@@ -345,13 +333,9 @@ void MpiDomain::make_ghosts(Simulation& sim) {
   ghost_begin_.assign(ranks + 1, owned);
   for (std::size_t k = 0; k < ranks; ++k) n += in_[k].size() / ghost_record;
   if (allowance.size() != owned) allowance.assign(owned, sim.neighbors().base_allowance());
-  // Ghost slots: motion and mass terms from the owner, the rest zero (never read for a ghost).
-  for (auto* v : {&p.position, &p.velocity, &p.angular_velocity, &p.force, &p.torque}) v->resize(n, Vec3::Zero());
-  for (auto* v : {&p.radius, &p.mass, &p.inverse_mass, &p.inverse_inertia, &p.temperature, &p.heat_flow, &p.thermal_mass,
-                  &p.wall_heat_received, &p.wall_heat_flow})
-    v->resize(n, 0.0);
-  p.species.resize(n), p.id.resize(n), p.wall_contact_time.resize(n), p.wall_contact_episodes.resize(n);
-  p.wall_parts_touching.resize(n, 0);
+  // Ghost slots (after the owned beads, which migrate() left alone): motion and mass terms from
+  // the owner, the rest zero (never read for a ghost).
+  p.extend(n);
   sim.wall_history().resize(n * slots, Vec3::Zero());
   allowance.resize(n);
   std::size_t g = owned;
@@ -363,8 +347,6 @@ void MpiDomain::make_ghosts(Simulation& sim) {
       p.radius[g] = *q++, p.species[g] = static_cast<std::int32_t>(*q++), p.temperature[g] = *q++;
       p.id[g] = static_cast<std::uint32_t>(*q++), allowance[g] = *q++, p.mass[g] = *q++, p.inverse_mass[g] = *q++;
       p.inverse_inertia[g] = *q++, p.thermal_mass[g] = *q++;
-      p.force[g].setZero(), p.torque[g].setZero();
-      p.wall_contact_time[g] = {}, p.wall_contact_episodes[g] = {}, p.wall_parts_touching[g] = 0;
     }
   }
   ghost_begin_[ranks] = g;

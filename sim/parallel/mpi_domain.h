@@ -37,7 +37,7 @@ public:
   double max(double local) override;
   void two_largest(double& first, double& second) override;
   void barrier() override;
-  std::vector<std::vector<char>> gather_bytes(const std::vector<char>& local) override;
+  std::vector<std::string> gather_bytes(const std::string& local) override;
 
   void redistribute(Simulation& sim, bool replicated) override;
   void update_ghosts(Simulation& sim) override;
