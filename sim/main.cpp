@@ -25,10 +25,11 @@ int main(int argc, char** argv) {
   std::unique_ptr<tumble::MpiDomain> domain;
   double rebalance_threshold = 1.1;
 #endif
-  bool running = false;       // the ranks are stepping together
-  bool quiet_errors = false;  // a failure's line is rank 0's to print (before the ranks step together)
+  // Before the ranks start together every rank meets the same failure (the same command line,
+  // case and files): rank 0 says it and all exit; after, a rank may fail alone and says why.
+  std::function<bool()> quiet_errors;
 #if TUMBLE_MPI
-  quiet_errors = not_first_rank;
+  quiet_errors = [&] { return not_first_rank && !(domain && domain->started()); };
 #endif
   CLI::App app{"tumble-sim: DEM of beads in a rotating, baffled, contact-heated drum"};
   std::string case_path;
@@ -63,8 +64,6 @@ int main(int argc, char** argv) {
       if (mpi.rank() != 0) options.quiet = true;
       if (options.threads == 0) // the node's cores shared among its ranks
         options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency() / static_cast<unsigned>(mpi.ranks_on_this_node())));
-      running = true;
-      quiet_errors = false; // from here a rank may fail alone: each says why
     }
 #endif
   };
@@ -94,11 +93,11 @@ int main(int argc, char** argv) {
     tumble::check_output_path("--out (its XDMF sidecar)", sidecar, {case_path}, options.overwrite);
     decompose();
     return tumble::run_case(c, options);
-  }, &quiet_errors);
+  }, quiet_errors);
 #if TUMBLE_MPI
   // A failure once the ranks were stepping together may have left the others waiting in a
   // collective call: end them all (a stop signal's 130/143 is every rank's, and ends cleanly).
-  if (running && status != 0 && status != 130 && status != 143) mpi.abort(status);
+  if (domain && domain->started() && status != 0 && status != 130 && status != 143) mpi.abort(status);
 #endif
   return status;
 }

@@ -25,11 +25,11 @@ inline bool cpu_runs_core() {
 }
 
 // `silent` (when given and true at the time of a failure): the failure's line is left to another
-// process (the ranks of an MPI run other than rank 0, which report the same failure).
+// process (an MPI run's ranks other than rank 0, before the ranks start: rank 0 reports the same).
 inline int run_program(const std::string& name, CLI::App& app, int argc, char** argv,
-                       const std::function<int()>& body, const bool* silent = nullptr) {
+                       const std::function<int()>& body, const std::function<bool()>& silent = {}) {
   std::ostream null_stream(nullptr);
-  auto err = [&]() -> std::ostream& { return silent && *silent ? null_stream : std::cerr; };
+  auto err = [&]() -> std::ostream& { return silent && silent() ? null_stream : std::cerr; };
   if (!cpu_runs_core()) {
     std::cerr << name << ": this build's core uses " TUMBLE_CORE_ISA " instructions, which this CPU lacks; rebuild it "
               << "on this machine (cmake -DTUMBLE_ISA=auto) or for an older level (-DTUMBLE_ISA=x86-64-v3)\n";

@@ -180,6 +180,9 @@ int run_case(const Case& c, const RunOptions& o) {
   const double duration = o.duration_s >= 0 ? o.duration_s : c.time.duration_s;
   sim.insert_beads(); // every rank of a decomposed run inserts the whole bed (seeded), then keeps its part
   const bool writes = !o.domain || o.domain->rank() == 0;
+  // Every rank has checked the output paths (tumble-sim's main) before rank 0 creates the log: a
+  // rank checking after it would find the log there, refuse, and leave the others waiting.
+  if (o.domain) o.domain->barrier();
   std::optional<LogWriter> log;
   if (writes) {
     log.emplace(LogWriter::create(o.log_path, make_header(c, sim, o), o.overwrite));

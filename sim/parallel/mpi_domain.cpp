@@ -80,7 +80,10 @@ void MpiDomain::two_largest(double& first, double& second) {
     else if (e > second) second = e;
   }
 }
-void MpiDomain::barrier() { check(MPI_Barrier(comm_), "a barrier"); }
+void MpiDomain::barrier() {
+  started_ = true;
+  check(MPI_Barrier(comm_), "a barrier");
+}
 
 std::vector<std::string> MpiDomain::gather_bytes(const std::string& local) {
   const std::uint64_t n = local.size();
@@ -181,6 +184,7 @@ void MpiDomain::find_neighbor_ranks() {
 
 void MpiDomain::redistribute(Simulation& sim, bool replicated) {
   ++builds_;
+  started_ = true;
   NeighborList& list = sim.neighbors();
   Particles& p = sim.particles();
   const std::size_t owned = sim.owned();

@@ -60,6 +60,9 @@ public:
   std::size_t beads_arrived() const { return beads_arrived_; }
   std::size_t contacts_arrived() const { return contacts_arrived_; }
   const Bisection& cuts() const { return cuts_; }
+  // Whether the ranks have started together: the first collective call of a run (run_case's
+  // barrier) or a resumed run (the barrier, or the first redistribution) was made.
+  bool started() const { return started_; }
 
 private:
   void make_cuts(const Simulation& sim, bool replicated);
@@ -86,6 +89,7 @@ private:
   std::vector<Contact> carried_;
   std::size_t beads_arrived_ = 0, contacts_arrived_ = 0;
   std::size_t rebalances_ = 0, ghosts_ = 0, ghost_steps_ = 0, builds_ = 0, ghost_sum_ = 0;
+  bool started_ = false;
   double imbalance_ = 1, ghost_bytes_ = 0, migration_bytes_ = 0;
   std::vector<std::vector<double>> out_, in_;    // scratch
   std::vector<std::size_t> sizes_;               // scratch

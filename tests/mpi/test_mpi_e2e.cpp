@@ -1,12 +1,15 @@
 // tumble-sim under mpirun, as a user runs it: a 2-rank run of a small bed against the lone run
-// (the same statistics, no bead lost, a log every analysis reads); a 2-rank run killed and
-// resumed on 2 ranks is the unbroken 2-rank run bit for bit; a 2-rank checkpoint resumes alone,
+// (the same statistics, no bead lost, a log every analysis reads); a 2-rank run killed (SIGKILL)
+// and resumed on 2 ranks is the unbroken 2-rank run bit for bit; a 2-rank checkpoint resumes alone,
 // and says it is not bit for bit.
 #include <catch2/catch.hpp>
 
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -33,6 +36,25 @@ std::string run_args(const std::string& log, double duration) {
          " --set populations.CA-3.count=350 --set populations.PP-3.count=350 --set log.mode=lossless"
          " --set log.write_velocities=true --set checkpoint.interval_s=0.1 --set settling.max_time_s=0.4"
          " --threads 1 --quiet --duration " + std::to_string(duration) + " --out " + log;
+}
+
+// The processes whose parent is `parent` (/proc): mpirun's ranks, each in a process group of its own.
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto close = line.rfind(')'); // "pid (comm) state ppid ..."
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 1));
+    char state = 0;
+    long ppid = 0;
+    if (rest >> state >> ppid && ppid == parent) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
 }
 
 // Every run frame's positions, temperatures and velocities equal, bit for bit.
@@ -75,15 +97,43 @@ TEST_CASE("a 2-rank run gives the lone run's statistics, every bead kept", "[e2e
   CHECK(std::abs(b.energy_residual().back()) <= 1e-6 * std::abs(b.wall_heat().back()[0]) + 1e-12);
 }
 
-TEST_CASE("a 2-rank run stopped and resumed on 2 ranks is the unbroken 2-rank run, bit for bit", "[e2e][mpi][resume]") {
+TEST_CASE("a 2-rank run killed and resumed on 2 ranks is the unbroken 2-rank run, bit for bit", "[e2e][mpi][resume]") {
   TempDir dir;
   const std::string whole = dir.file("whole.h5"), cut = dir.file("cut.h5");
   REQUIRE(run_command(mpirun(2) + run_args(whole, 0.6)).status == 0);
-  // The run stopped at 0.3 s (its last checkpoint there), then resumed on 2 ranks to 0.6 s. (A
-  // SIGKILL of mpirun in a process group of its own hung under CTest: left for the next session.)
-  REQUIRE(run_command(mpirun(2) + run_args(cut, 0.3)).status == 0);
-  REQUIRE(list_checkpoints(cut).size() >= 1);
-  const auto r = run_command(mpirun(2) + sim + " --resume " + cut + " --duration 0.6 --quiet");
+  // The run to cut, killed with SIGKILL once two checkpoints exist: both ranks (mpirun's children,
+  // each in a process group of its own), then mpirun.
+  const pid_t child = fork();
+  if (child == 0) {
+    const std::string command = "exec " + mpirun(2) + run_args(cut, 0.6) + " </dev/null 2>/dev/null";
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  REQUIRE(child > 0);
+  for (int i = 0; i < 120000 && list_checkpoints(cut).size() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const std::vector<pid_t> ranks = children_of(child);
+  for (const pid_t rank : ranks) kill(rank, SIGKILL);
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  REQUIRE(ranks.size() == 2);
+  // Both ranks dead (gone, or zombies no longer running) before the log is looked at.
+  auto dead = [](pid_t pid) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    if (!std::getline(stat, line)) return true;
+    const auto close = line.rfind(')');
+    return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';
+  };
+  for (int i = 0; i < 5000 && !(dead(ranks[0]) && dead(ranks[1])); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  REQUIRE(dead(ranks[0]));
+  REQUIRE(dead(ranks[1]));
+  REQUIRE(list_checkpoints(cut).size() >= 2);
+  {
+    const LogReader partial(cut);
+    REQUIRE(partial.frame_count() < LogReader(whole).frame_count());
+  }
+  const auto r = run_command(mpirun(2) + sim + " --resume " + cut + " --quiet");
   INFO(r.err);
   REQUIRE(r.status == 0);
   CHECK(r.err.find("on 2 ranks x 1 thread bit for bit") != std::string::npos);
@@ -105,4 +155,26 @@ TEST_CASE("a 2-rank checkpoint resumes on one rank, and says it is not bit for b
   CHECK(std::abs((ta.back() - ta.front()) - (tb.back() - tb.front())) <= 0.02 * (tb.back() - tb.front()));
   // The energy balance carried over: the walls' heat summed from both ranks' counters.
   CHECK(std::abs(a.energy_residual().back()) <= 1e-6 * std::abs(a.wall_heat().back()[0]));
+}
+
+TEST_CASE("bad input under mpirun: one line from rank 0, exit 1, no rank left waiting", "[e2e][mpi][bad-input]") {
+  TempDir dir;
+  const std::string log = dir.file("bad.h5");
+  auto tumble_lines = [](const std::string& err) {
+    int n = 0;
+    for (std::size_t at = err.find("tumble-sim:"); at != std::string::npos; at = err.find("tumble-sim:", at + 1)) ++n;
+    return n;
+  };
+  // A bad case value, then a finished run resumed without a longer duration.
+  const auto bad = run_command(mpirun(2) + run_args(log, 0.1) + " --set drum.speed_rpm=-3");
+  CHECK(bad.status == 1);
+  CHECK(tumble_lines(bad.err) == 1);
+  CHECK(bad.err.find("drum.speed_rpm: must not be negative") != std::string::npos);
+  CHECK(bad.err.find("MPI_ABORT") == std::string::npos);
+  REQUIRE(run_command(mpirun(2) + run_args(log, 0.1)).status == 0);
+  const auto finished = run_command(mpirun(2) + sim + " --resume " + log + " --quiet");
+  CHECK(finished.status == 1);
+  CHECK(tumble_lines(finished.err) == 1);
+  CHECK(finished.err.find("the run is finished") != std::string::npos);
+  CHECK(finished.err.find("MPI_ABORT") == std::string::npos);
 }
