@@ -2,7 +2,9 @@
 // control-volume grid and population split; CSV tables and the paper's figures as PNG.
 #include <cmath>
 #include <filesystem>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <unistd.h>
 
@@ -76,21 +78,26 @@ int main(int argc, char** argv) {
   CLI::App* info = app.add_subcommand("info", "frames, time span, particles, populations, fields, sizes, case");
   info->add_option("log", info_log, "log file (HDF5)")->required();
   return tumble::run_program("tumble-analyze", app, argc, argv, [&] {
+    tumble::replace_existing_outputs() = force;
     if (info->parsed()) {
       const tumble::LogReader log(info_log);
       tumble::print_log_info(std::cout, log);
+      std::cout.flush();
+      if (!std::cout) throw tumble::InputError("standard output: cannot write (" + std::string(std::strerror(errno ? errno : EIO)) + ")");
       return 0;
     }
     if (logs.empty()) throw tumble::InputError("no log given (tumble-analyze LOG... or tumble-analyze info LOG)");
     o.tsi_around_population_mean = reference == "population";
-    // Every output is checked before the analysis starts: none may be an input, none replaced
-    // without --force, every folder must exist.
+    // Every output, derived names included, is one set checked before the analysis starts: none
+    // may be an input, none replaced without --force, every folder must exist, no two the same.
     std::vector<std::string> inputs = logs;
     if (o.grid.rfind("cells:", 0) == 0) inputs.push_back(o.grid.substr(6));
-    if (!csv.empty()) tumble::check_output_path("--csv", csv, inputs, force);
+    inputs.insert(inputs.end(), report_inputs.images.begin(), report_inputs.images.end());
+    if (!report_inputs.movie.empty()) inputs.push_back(report_inputs.movie);
+    tumble::OutputSet outputs(inputs, force);
+    if (!csv.empty()) outputs.add("--csv", csv);
     if (!plot.empty())
-      for (const char* suffix : {"-indices.png", "-populations.png", "-temperatures.png"})
-        tumble::check_output_path("--plot", plot + suffix, inputs, force);
+      for (const char* suffix : {"-indices.png", "-populations.png", "-temperatures.png"}) outputs.add("--plot", plot + suffix);
     tumble::ProgressLine line(quiet);
     auto progress = [&](std::size_t done, std::size_t total) {
       if (!line.due(done == total)) return;
@@ -99,6 +106,28 @@ int main(int argc, char** argv) {
       std::snprintf(buf, sizeof buf, "analysed %zu of %zu frames (%.0f s left)", done, total,
                     done ? el / static_cast<double>(done) * static_cast<double>(total - done) : 0.0);
       line.show(buf, done == total);
+    };
+    // The report's folder and its two files (a folder that does not exist yet is made once the
+    // analysis is done: nothing in it to replace, but its names are still in the set).
+    bool report_added = false;
+    auto add_report_outputs = [&] {
+      if (report_added) return;
+      report_added = true;
+      if (report.empty() && (!report_inputs.images.empty() || !report_inputs.movie.empty()))
+        throw tumble::InputError("--report-image and --report-movie: only with --report DIR");
+      if (report.empty()) return;
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      if (fs::exists(report, ec) && !fs::is_directory(report, ec))
+        throw tumble::InputError("--report " + report + ": is a file, not a folder");
+      const fs::path parent = fs::path(report).parent_path();
+      if (!fs::exists(report, ec) && !parent.empty() && !fs::is_directory(parent, ec))
+        throw tumble::InputError("--report " + report + ": the folder " + parent.string() + " does not exist");
+      for (const auto& img : report_inputs.images)
+        if (!fs::is_regular_file(img, ec)) throw tumble::InputError("--report-image " + img + ": no such file");
+      if (!report_inputs.movie.empty() && !fs::is_regular_file(report_inputs.movie, ec))
+        throw tumble::InputError("--report-movie " + report_inputs.movie + ": no such file");
+      for (const auto& p : tumble::report_paths(report)) outputs.add("--report", p, !fs::is_directory(report, ec));
     };
     const bool per_bead = !bead_stats.empty() || !radial_profile.empty() || !field_map.empty();
     if (radial_per_frame && radial_profile.empty()) throw tumble::InputError("--per-frame: only with --radial-profile");
@@ -114,24 +143,17 @@ int main(int argc, char** argv) {
       const auto bin = tumble::parse_quantity(radial_bin, "length");
       if (!bin || !(*bin > 0) || !std::isfinite(*bin)) throw tumble::InputError("--radial-bin " + radial_bin + ": expected a positive length, e.g. 5mm");
       req.radial_bin_m = *bin;
-      std::vector<std::pair<std::string, std::string>> outputs; // option, path
-      if (req.bead_stats) outputs.push_back({"--bead-stats", bead_stats + ".csv"}), outputs.push_back({"--bead-stats", bead_stats + "-last.png"});
+      std::vector<std::pair<std::string, std::string>> written; // option, path
+      if (req.bead_stats) written.push_back({"--bead-stats", bead_stats + ".csv"}), written.push_back({"--bead-stats", bead_stats + "-last.png"});
       if (req.radial_profile)
-        outputs.push_back({"--radial-profile", radial_profile + ".csv"}), outputs.push_back({"--radial-profile", radial_profile + ".png"});
+        written.push_back({"--radial-profile", radial_profile + ".csv"}), written.push_back({"--radial-profile", radial_profile + ".png"});
       if (req.field_map) {
-        outputs.push_back({"--field-map", field_map + ".csv"});
+        written.push_back({"--field-map", field_map + ".csv"});
         for (const auto& p : tumble::field_map_paths(field_map, tumble::bead_analysis_population_names(logs[0], o)))
-          outputs.push_back({"--field-map", p});
+          written.push_back({"--field-map", p});
       }
-      for (const auto& [option, path] : outputs) tumble::check_output_path(option, path, inputs, force);
-      if (!csv.empty()) outputs.insert(outputs.begin(), {"--csv", csv});
-      if (!plot.empty())
-        for (const char* suffix : {"-indices.png", "-populations.png", "-temperatures.png"})
-          outputs.insert(outputs.begin(), {"--plot", plot + suffix});
-      for (std::size_t i = 0; i < outputs.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-          if (tumble::same_file(outputs[i].second, outputs[j].second))
-            throw tumble::InputError(outputs[i].first + ": " + outputs[i].second + " is also written by " + outputs[j].first);
+      for (const auto& [option, path] : written) outputs.add(option, path);
+      add_report_outputs();
       const auto a = tumble::run_bead_analyses(logs[0], o, req, progress);
       if (req.bead_stats) {
         tumble::write_bead_stats_csv(bead_stats + ".csv", a);
@@ -145,34 +167,10 @@ int main(int argc, char** argv) {
         tumble::write_field_map_csv(field_map + ".csv", a);
         tumble::write_field_maps(field_map, a);
       }
-      for (const auto& [option, path] : outputs)
-        if (option != "--csv" && option != "--plot") std::cerr << "tumble-analyze: wrote " << path << "\n";
+      for (const auto& [option, path] : written) std::cerr << "tumble-analyze: wrote " << path << "\n";
       if (csv.empty() && plot.empty() && report.empty()) return 0;
     }
-    if (report.empty() && (!report_inputs.images.empty() || !report_inputs.movie.empty()))
-      throw tumble::InputError("--report-image and --report-movie: only with --report DIR");
-    if (!report.empty()) {
-      namespace fs = std::filesystem;
-      std::error_code ec;
-      if (fs::exists(report, ec) && !fs::is_directory(report, ec))
-        throw tumble::InputError("--report " + report + ": is a file, not a folder");
-      const fs::path parent = fs::path(report).parent_path();
-      if (!fs::exists(report, ec) && !parent.empty() && !fs::is_directory(parent, ec))
-        throw tumble::InputError("--report " + report + ": the folder " + parent.string() + " does not exist");
-      for (const auto& img : report_inputs.images)
-        if (!fs::is_regular_file(img, ec)) throw tumble::InputError("--report-image " + img + ": no such file");
-      if (!report_inputs.movie.empty() && !fs::is_regular_file(report_inputs.movie, ec))
-        throw tumble::InputError("--report-movie " + report_inputs.movie + ": no such file");
-      std::vector<std::string> report_inputs_all = inputs;
-      report_inputs_all.insert(report_inputs_all.end(), report_inputs.images.begin(), report_inputs.images.end());
-      if (!report_inputs.movie.empty()) report_inputs_all.push_back(report_inputs.movie);
-      // A folder that does not exist yet is made once the analysis is done (nothing to replace in it).
-      if (fs::is_directory(report, ec))
-        for (const auto& p : tumble::report_paths(report)) {
-          tumble::check_output_path("--report", p, report_inputs_all, force);
-          if (!csv.empty() && tumble::same_file(p, csv)) throw tumble::InputError("--report: " + p + " is also written by --csv");
-        }
-    }
+    add_report_outputs();
     const auto results = tumble::analyze_logs(logs, o, progress);
     if (!report.empty()) {
       std::error_code ec;

@@ -107,42 +107,44 @@ int run_program_args(const std::vector<std::string>& args, const std::string& lo
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// Joins the rendered frames into an MP4 (H.264, yuv420p) or a GIF (its own palette) at `fps`
-// frames per second. The images are linked under consecutive numbers in a temporary folder, so
-// any frame selection and any file name work; the movie is written whole or not at all.
-void make_movie(const std::string& movie, const std::vector<std::size_t>& frames, const OutputPattern& pattern, int fps) {
+// Joins the rendered frames (`images`, in order) into an MP4 (H.264, yuv420p) or a GIF (its own
+// palette) at `fps` frames per second, written whole beside `movie` and returned unpublished. The
+// images are linked under consecutive numbers in a folder of our own, so any frame selection and
+// any file name work; ffmpeg gets the output as a "file:" URL, so a name that starts with '-' is
+// never taken for an option.
+std::unique_ptr<AtomicOutput> make_movie(const std::string& movie, const std::vector<std::string>& images, int fps, bool force) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  const ScratchFolder linked(fs::temp_directory_path(ec) / ("tumble-movie-" + std::to_string(getpid())),
-                             "--movie " + movie + ": cannot make a temporary folder");
+  const ScratchFolder linked(fs::temp_directory_path(ec), "tumble-movie", "--movie " + movie + ": cannot make a temporary folder");
   const fs::path& dir = linked.path();
-  for (std::size_t k = 0; k < frames.size(); ++k) {
+  for (std::size_t k = 0; k < images.size(); ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "%08zu.png", k);
-    fs::create_symlink(fs::absolute(output_name(pattern, frames[k])), dir / name, ec);
+    fs::create_symlink(fs::absolute(images[k]), dir / name, ec);
     if (ec) throw InputError("--movie " + movie + ": cannot link the frames (" + ec.message() + ")");
   }
   const bool gif = fs::path(movie).extension() == ".gif";
-  AtomicOutput file(movie);
-  const std::string temp = file.temp_path() + (gif ? ".gif" : ".mp4"); // ffmpeg picks the format by the name
-  std::vector<std::string> args{"ffmpeg", "-loglevel", "error", "-y", "-framerate", std::to_string(fps), "-i", (dir / "%08d.png").string()};
+  // ffmpeg picks the format by the name's ending; -y: the temporary is our own, made empty.
+  auto file = std::make_unique<AtomicOutput>(movie, force, "--movie", gif ? ".gif" : ".mp4");
+  file->close_file();
+  std::vector<std::string> args{"ffmpeg", "-nostdin", "-loglevel", "error", "-y", "-framerate", std::to_string(fps), "-i",
+                                "file:" + (dir / "%08d.png").string()};
   if (gif)
     args.insert(args.end(), {"-vf", "split[a][b];[a]palettegen=stats_mode=diff[p];[b][p]paletteuse=dither=bayer:bayer_scale=3"});
   else
     args.insert(args.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
-  args.push_back(temp);
+  args.push_back("file:" + file->temp_path());
   const std::string log = (dir / "ffmpeg.log").string();
   const int status = run_program_args(args, log);
   if (status != 0) {
-    fs::remove(temp, ec);
     std::ifstream in(log);
     std::string first;
     std::getline(in, first);
+    for (char& c : first)
+      if (static_cast<unsigned char>(c) < 32) c = ' ';
     throw InputError("--movie " + movie + ": ffmpeg failed" + (first.empty() ? std::string() : " (" + first + ")"));
   }
-  fs::rename(temp, file.temp_path(), ec);
-  if (ec) throw InputError(write_failure(movie, "movie: " + ec.message()));
-  file.commit();
+  return file;
 }
 
 bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
@@ -178,13 +180,17 @@ int main(int argc, char** argv) {
   bool force = false;
   app.add_flag("--force", force, "replace existing images and movies");
   return run_program("tumble-render", app, argc, argv, [&] {
+    replace_existing_outputs() = force;
     // Everything is checked before the first image is written.
     int width = 0, height = 0;
     {
       const auto x = size.find('x');
-      if (x == std::string::npos) throw InputError("--size " + size + ": expected WIDTHxHEIGHT, each 16..16384");
-      width = static_cast<int>(parse_integer(size.substr(0, x), "--size (width)", 16, 16384));
-      height = static_cast<int>(parse_integer(size.substr(x + 1), "--size (height)", 16, 16384));
+      if (x == std::string::npos) throw InputError("--size " + size + ": expected WIDTHxHEIGHT, each 16..8192");
+      width = static_cast<int>(parse_integer(size.substr(0, x), "--size (width)", 16, 8192));
+      height = static_cast<int>(parse_integer(size.substr(x + 1), "--size (height)", 16, 8192));
+      // The off-screen buffers (colour, depth, the grab and the PNG) take about 16 bytes a pixel.
+      if (static_cast<double>(width) * height > 40e6)
+        throw InputError("--size " + size + ": more than 40 million pixels (8K is 33 million); about 16 bytes a pixel are needed");
     }
     if (!movie.empty()) {
       const auto ext = std::filesystem::path(movie).extension().string();
@@ -201,9 +207,10 @@ int main(int argc, char** argv) {
       throw InputError("--movie: --out must be a pattern with %d, e.g. frame_%04d.png");
     if (!movie.empty() && frames.size() < 2) throw InputError("--movie: needs at least two frames (--frame FROM:TO or all)");
     {
-      // Every image (and the movie) is checked before the first is written.
-      for (const auto f : frames) check_output_path("--out", output_name(pattern, f), {log_path}, force);
-      if (!movie.empty()) check_output_path("--movie", movie, {log_path}, force);
+      // Every image and the movie, one set of outputs, checked before the first is written.
+      OutputSet outputs({log_path}, force);
+      for (const auto f : frames) outputs.add("--out", output_name(pattern, f));
+      if (!movie.empty()) outputs.add("--movie", movie);
       const std::filesystem::path dir = std::filesystem::path(output_name(pattern, 0)).parent_path();
       if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0) throw InputError(out + ": cannot write images (permission denied)");
     }
@@ -260,12 +267,13 @@ int main(int argc, char** argv) {
     std::vector<float> xyz, temp;
     const auto start = std::chrono::steady_clock::now();
     ProgressLine line(quiet || frames.size() < 2);
+    std::vector<std::unique_ptr<AtomicOutput>> pending;
     for (std::size_t k = 0; k < frames.size(); ++k) {
       const std::size_t f = frames[k];
       log.read_position(f, xyz);
       log.read_temperature(f, temp);
       FrameData fd{log.times()[f], angles[f], xyz.data(), temp.data(), category.data()};
-      write_png(scene.render(fd), output_name(pattern, f));
+      pending.push_back(write_png_pending(scene.render(fd), output_name(pattern, f)));
       const bool last = k + 1 == frames.size();
       if (line.due(last)) {
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -275,7 +283,15 @@ int main(int argc, char** argv) {
         line.show(buf, last);
       }
     }
-    if (!movie.empty()) make_movie(movie, frames, pattern, fps);
+    // All or nothing: the images (and the movie) take their names only once every one is made.
+    std::unique_ptr<AtomicOutput> film;
+    if (!movie.empty()) {
+      std::vector<std::string> images;
+      for (const auto& p : pending) images.push_back(p->temp_path());
+      film = make_movie(movie, images, fps, force);
+    }
+    for (auto& p : pending) p->commit();
+    if (film) film->commit();
     return 0;
   });
 }

@@ -3,7 +3,7 @@
 
 # What every layer shares: the one-line error, named tables, Vec3, the programs' main(), the
 # output rule, numbers, progress, colour maps, and the core's thread team.
-tumble_folder_library(tumble_common common SOURCES common/thread_team.cpp
+tumble_folder_library(tumble_common common SOURCES common/thread_team.cpp common/safe_files.cpp
                       LINKS Eigen3::Eigen Threads::Threads tumble_version CLI11::CLI11)
 target_compile_options(tumble_common PRIVATE ${TUMBLE_CORE_FLAGS})
 

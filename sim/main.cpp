@@ -8,7 +8,9 @@
 #include "common/output_path.h"
 #include "core/pair_tables.h"
 #include "core/run.h"
+#include "log/checkpoint_file.h"
 #include "log/log_writer.h"
+#include "common/safe_files.h"
 #if TUMBLE_MPI
 #include <memory>
 #include <thread>
@@ -91,6 +93,16 @@ int main(int argc, char** argv) {
       throw tumble::InputError("--out " + options.log_path + ": a log cannot be named .xmf (its XDMF sidecar is " + sidecar + ")");
     tumble::check_output_path("--out", options.log_path, {case_path}, options.overwrite);
     tumble::check_output_path("--out (its XDMF sidecar)", sidecar, {case_path}, options.overwrite);
+    if (tumble::WriterLock::held_elsewhere(options.log_path))
+      throw tumble::InputError("--out " + options.log_path + ": is being written by another tumble-sim now (it holds the log's lock); "
+                               "let it end, or stop it, first");
+    // Its checkpoints are outputs too: those of an earlier run go only with --force, and a file
+    // with a checkpoint's name that is not one (the case itself, say) never.
+    for (const auto& e : tumble::list_checkpoints(options.log_path))
+      if (tumble::same_file(e.path, case_path))
+        throw tumble::InputError("--out " + options.log_path + ": the case " + case_path + " has the name of one of its checkpoints; "
+                                 "rename the case or choose another log name");
+    tumble::check_checkpoints_replaceable(options.log_path, options.overwrite, "--out");
     decompose();
     return tumble::run_case(c, options);
   }, quiet_errors);

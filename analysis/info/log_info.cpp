@@ -56,8 +56,18 @@ void print_log_info(std::ostream& out, const LogReader& log) {
   out << "  file: " << log.file_bytes() << " bytes\n";
   const auto checkpoints = list_checkpoints(log.path());
   out << "checkpoints: " << (checkpoints.empty() ? "none" : std::to_string(checkpoints.size())) << "\n";
-  for (const auto& c : checkpoints)
-    out << "  " << c.path << ": step " << c.step << (c.valid ? ", good" : ", damaged: " + c.problem) << "\n";
+  for (const auto& c : checkpoints) {
+    std::string state = "not a tumble checkpoint";
+    if (c.tumble_file) {
+      try {
+        const auto records = read_checkpoint(c.path, checkpoint_size_bound(n));
+        state = checkpoint_run_id(records) == h.run_id ? "good" : "good, but of another run";
+      } catch (const InputError& e) {
+        state = std::string("damaged: ") + e.what();
+      }
+    }
+    out << "  " << c.path << ": step " << c.step << ", " << state << "\n";
+  }
   out << "case text:\n";
   std::istringstream text(h.case_text);
   for (std::string line; std::getline(text, line);) out << "  | " << line << "\n";

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "common/output_path.h"
+#include "common/safe_files.h"
 #include "options/common_parse.h"
 #include "log/log_reader.h"
 #include "pipeline/bead_analyses.h"
@@ -56,12 +57,13 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
+// An image or movie to embed: a regular file (never a FIFO), at most 1 GiB.
 std::string read_whole(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(what + " " + path + ": cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  try {
+    return read_regular_file(path, "image or movie file", std::uintmax_t{1} << 30);
+  } catch (const InputError& e) {
+    throw InputError(what + " " + e.what());
+  }
 }
 
 std::string data_uri(const std::string& path, const std::string& what) {
@@ -95,8 +97,7 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
                          const ReportInputs& inputs) {
   const auto paths = report_paths(dir);
   // Figures are drawn into a scratch folder inside DIR and embedded; the folder goes afterwards.
-  const ScratchFolder figures(fs::path(dir) / (".report-figures-" + std::to_string(::getpid())),
-                              "--report " + dir + ": cannot write into it");
+  const ScratchFolder figures(fs::path(dir), ".report-figures", "--report " + dir + ": cannot write into it");
   const fs::path& scratch = figures.path();
 
   std::ostringstream h;

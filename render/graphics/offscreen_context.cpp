@@ -18,6 +18,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
 #include <vtkPNGWriter.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
 #include "common/error.h"
@@ -129,35 +130,26 @@ vtkSmartPointer<vtkImageData> OffscreenContext::capture() {
   return image;
 }
 
-void write_png(vtkImageData* image, const std::string& path) {
+void write_png(vtkImageData* image, const std::string& path) { write_png_pending(image, path)->commit(); }
+
+std::unique_ptr<AtomicOutput> write_png_pending(vtkImageData* image, const std::string& path) {
   const std::filesystem::path p(path);
   std::error_code ec;
   if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec))
     throw InputError(path + ": cannot write image (no such directory)");
-  const std::string tmp = path + ".tmp.png";
+  // Encoded in memory, then written whole through a temporary of our own (AtomicOutput): VTK
+  // never opens a file by name, so no fixed name or planted link is written through.
   auto writer = vtkSmartPointer<vtkPNGWriter>::New();
-  writer->SetFileName(tmp.c_str());
+  writer->WriteToMemoryOn();
   writer->SetInputData(image);
-  {
-    // VTK and libpng print their own lines on a failed write (a full disk): ours is the one line.
-    std::fflush(stderr);
-    const int saved = ::dup(2), null = ::open("/dev/null", O_WRONLY);
-    if (saved >= 0 && null >= 0) ::dup2(null, 2);
-    writer->Write();
-    if (saved >= 0 && null >= 0) ::dup2(saved, 2);
-    if (null >= 0) ::close(null);
-    if (saved >= 0) ::close(saved);
-  }
-  if (writer->GetErrorCode() != 0 || !std::filesystem::exists(tmp, ec)) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(write_failure(path, "image"));
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    const std::string reason = ec.message(); // before remove() clears it
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path + ": cannot write image (" + reason + ")");
-  }
+  writer->Write();
+  vtkUnsignedCharArray* bytes = writer->GetResult();
+  if (writer->GetErrorCode() != 0 || !bytes || bytes->GetNumberOfValues() == 0)
+    throw InputError(path + ": cannot encode the image");
+  auto file = std::make_unique<AtomicOutput>(path, replace_existing_outputs(), "", ".png");
+  file->write(reinterpret_cast<const char*>(bytes->GetPointer(0)), static_cast<std::size_t>(bytes->GetNumberOfValues()), "image");
+  file->close_file();
+  return file;
 }
 
 } // namespace tumble

@@ -16,6 +16,7 @@ class vtkGenericOpenGLRenderWindow;
 class vtkImageData;
 
 namespace tumble {
+class AtomicOutput;
 
 class OffscreenContext {
 public:
@@ -37,6 +38,9 @@ private:
 
 // Writes an image as PNG; throws InputError naming the path when it cannot be written.
 void write_png(vtkImageData* image, const std::string& path);
+// The same, written whole beside `path` but not yet in its place: commit() publishes it, and
+// destroyed uncommitted it is removed (a sequence of images is all or nothing).
+std::unique_ptr<AtomicOutput> write_png_pending(vtkImageData* image, const std::string& path);
 
 // Installs (once) the VTK output window that drops GLEW's probe message and prints the rest.
 void install_vtk_output_filter();

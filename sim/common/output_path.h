@@ -4,15 +4,21 @@
 //   - an existing file is replaced only with --force, and never a directory,
 //   - the folder must exist,
 //   - all outputs are checked before any is written,
-//   - a whole file is written to a temporary beside its target and renamed over it, and the
-//     temporary is removed on every failure path (AtomicOutput); standard output is a stream.
+//   - a whole file is written to a temporary of its own beside its target (common/safe_files.h:
+//     created exclusively, a random name) and renamed over it, replacing nothing without --force;
+//     the temporary is removed on every failure path (AtomicOutput); standard output is a stream;
+//   - all outputs of a command are one set (OutputSet): no two may be the same file.
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <string>
+#include <unistd.h>
 #include <system_error>
 #include <vector>
 
 #include "common/error.h"
+#include "common/safe_files.h"
 
 namespace tumble {
 
@@ -45,7 +51,9 @@ inline void check_output_path(const std::string& option, const std::string& path
   const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
   if (!fs::is_directory(dir, ec)) throw InputError(option + " " + path + ": the folder " + dir.string() + " does not exist");
   if (fs::is_directory(p, ec)) throw InputError(option + " " + path + ": is a directory");
-  if (fs::exists(p, ec) && !force) throw InputError(option + " " + path + ": exists already (use --force to replace it)");
+  // Anything at the name counts, a link to nowhere too (it would be written through).
+  if (fs::exists(fs::symlink_status(p, ec)) && !force)
+    throw InputError(option + " " + path + ": exists already (use --force to replace it)");
 }
 
 // Why a write failed, in one line: the disk full (said so), or the reason the system gives.
@@ -58,41 +66,65 @@ inline std::string write_failure(const std::string& path, const std::string& wha
   return path + ": cannot write (" + what + ")";
 }
 
-// A file written whole: to PATH.tmp beside it, renamed over PATH by commit(); removed otherwise.
+// A file written whole: to a temporary of its own beside PATH (created exclusively, a random
+// name), published over PATH by commit() (replacing an existing file only when `replace`, the
+// --force of the command); the temporary is removed on every other path.
 class AtomicOutput {
 public:
-  explicit AtomicOutput(std::string path) : path_(std::move(path)), temp_(path_ + ".tmp") {}
+  explicit AtomicOutput(std::string path, bool replace, std::string option = "", const std::string& suffix = ".tmp")
+      : path_(std::move(path)), option_(std::move(option)), replace_(replace) {
+    ExclusiveFile f = create_exclusive_beside(path_, suffix);
+    temp_ = f.path, fd_ = f.fd;
+  }
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
   ~AtomicOutput() {
-    if (!committed_) {
-      std::error_code ec;
-      std::filesystem::remove(temp_, ec);
-    }
+    close_fd();
+    if (!committed_) ::unlink(temp_.c_str());
   }
   const std::string& temp_path() const { return temp_; }
   const std::string& path() const { return path_; }
+  // The temporary's descriptor, open for writing until commit().
+  int fd() const { return fd_; }
+  // Writes bytes to the temporary; a failed write (a full disk) is one line naming PATH.
+  void write(const char* data, std::size_t size, const std::string& what) {
+    if (!write_all(fd_, data, size)) throw InputError(write_failure(path_, "writing the " + what + ": " + std::strerror(errno)));
+  }
+  // Done writing: the descriptor closed (a file kept for a later commit holds none).
+  void close_file() {
+    if (fd_ >= 0 && ::close(fd_) != 0) {
+      fd_ = -1;
+      throw InputError(write_failure(path_, std::string("closing: ") + std::strerror(errno)));
+    }
+    fd_ = -1;
+  }
   void commit() {
-    std::error_code ec;
-    std::filesystem::rename(temp_, path_, ec);
-    if (ec) throw InputError(path_ + ": cannot be written (" + ec.message() + ")");
+    close_file();
+    publish_file(temp_, path_, replace_, option_);
     committed_ = true;
   }
 
 private:
-  std::string path_, temp_;
+  void close_fd() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+  std::string path_, option_, temp_;
+  bool replace_ = false;
+  int fd_ = -1;
   bool committed_ = false;
 };
 
-// A working folder, made (empty) now and removed with all it holds when this goes out of scope;
-// `failure` starts the error's line when it cannot be made.
+// A working folder of our own (mkdtemp: a fresh name, mode 0700) under `parent`, removed with all
+// it holds when this goes out of scope; `failure` starts the error's line when it cannot be made.
 class ScratchFolder {
 public:
-  ScratchFolder(std::filesystem::path path, const std::string& failure) : path_(std::move(path)) {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-    std::filesystem::create_directories(path_, ec);
-    if (ec) throw InputError(failure + " (" + ec.message() + ")");
+  ScratchFolder(const std::filesystem::path& parent, const std::string& stem, const std::string& failure) {
+    try {
+      path_ = create_private_folder(parent, stem);
+    } catch (const InputError& e) {
+      throw InputError(failure + " (" + e.what() + ")");
+    }
   }
   ScratchFolder(const ScratchFolder&) = delete;
   ScratchFolder& operator=(const ScratchFolder&) = delete;
@@ -106,18 +138,65 @@ private:
   std::filesystem::path path_;
 };
 
+// Whether the command's outputs may replace existing files: its --force, said once in main()
+// (tumble-analyze and tumble-render; the simulator passes its own rule to each output).
+inline bool& replace_existing_outputs() {
+  static bool replace = false;
+  return replace;
+}
+
 // A whole text file written through body(std::ostream&) by AtomicOutput: nothing is left behind
-// on any failure, and the error names the disk when it is full. `what` says what the file is.
+// on any failure, and the error names the disk when it is full. `what` says what the file is;
+// an existing PATH is replaced only under --force (replace_existing_outputs()).
 template <class Body> void write_text_file(const std::string& path, const std::string& what, Body body) {
-  AtomicOutput file(path);
-  {
-    std::ofstream out(file.temp_path());
-    if (!out) throw InputError(write_failure(path, "cannot open the " + what));
-    body(out);
-    out.flush();
-    if (!out) throw InputError(write_failure(path, "writing the " + what));
-  }
+  std::ostringstream text;
+  body(static_cast<std::ostream&>(text));
+  if (!text) throw InputError(path + ": cannot compose the " + what);
+  AtomicOutput file(path, replace_existing_outputs());
+  const std::string s = text.str();
+  file.write(s.data(), s.size(), what);
   file.commit();
 }
+
+// Every output of one command, derived names included, checked before anything is written: each
+// by the rules above (check_output_path), and no two the same file however they are spelt
+// ("./f.csv" and "f.csv", a folder's link, a movie named like one of the frames).
+class OutputSet {
+public:
+  OutputSet(std::vector<std::string> inputs, bool force) : inputs_(std::move(inputs)), force_(force) {}
+  // `folder_made_later`: the folder is made by the command itself (a new report folder), so the
+  // file rules do not apply yet; the name still may not collide with another output.
+  void add(const std::string& option, const std::string& path, bool folder_made_later = false) {
+    if (folder_made_later) {
+      if (path.empty()) throw InputError(option + ": an empty file name");
+    } else {
+      check_output_path(option, path, inputs_, force_);
+    }
+    const std::string key = normalised(path);
+    for (const auto& [o, p, k] : outputs_)
+      if (k == key) throw InputError(option + ": " + path + " is also written by " + o + (p == path ? "" : " (as " + p + ")"));
+    outputs_.push_back({option, path, key});
+  }
+  bool force() const { return force_; }
+
+  // One spelling for each directory entry: the folder resolved, the name as given.
+  static std::string normalised(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path p(path);
+    const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+    fs::path real = fs::canonical(dir, ec);
+    if (ec) real = fs::absolute(dir, ec).lexically_normal();
+    return (real / p.filename()).string();
+  }
+
+private:
+  struct Entry {
+    std::string option, path, key;
+  };
+  std::vector<std::string> inputs_;
+  bool force_;
+  std::vector<Entry> outputs_;
+};
 
 } // namespace tumble

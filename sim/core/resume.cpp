@@ -2,10 +2,12 @@
 // before it, then the rotating, heated phase continued (core/run_phases.h).
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "case/case_loader.h"
 #include "case/derived.h"
 #include "common/error.h"
+#include "common/safe_files.h"
 #include "core/checkpoint.h"
 #include "core/run_phases.h"
 #include "log/checkpoint_file.h"
@@ -16,15 +18,17 @@ namespace tumble {
 namespace {
 
 // Cuts a log back to its first `frames` run frames by copying them (and the settling frames) into a
-// new file that then replaces it: HDF5 cannot shrink a file, and a log whose writer was killed
-// cannot be reopened for writing in place.
-void cut_log_back(const std::string& path, std::size_t frames, const std::string& command_line) {
-  const std::string tmp = path + ".resume.tmp";
+// new file (a name of its own, made exclusively) that then replaces it, and goes on writing: HDF5
+// cannot shrink a file, and a log whose writer was killed cannot be reopened for writing in
+// place. On any failure the new file is removed and the log is as it was.
+LogWriter cut_log_back(const std::string& path, std::size_t frames, const std::string& command_line) {
+  std::optional<LogWriter> cut;
   {
     const LogReader old(path);
     LogHeader h = old.header();
     h.command_line += " ; resumed: " + command_line;
-    LogWriter w = LogWriter::create(tmp, h, true);
+    cut.emplace(LogWriter::create_unpublished(path, h));
+    LogWriter& w = *cut;
     const std::size_t n = old.particle_count();
     std::vector<float> buf;
     std::vector<double> pos(3 * n), temp(n), vel, ang, contact_time, wall_heat;
@@ -64,15 +68,38 @@ void cut_log_back(const std::string& path, std::size_t frames, const std::string
       f.contacts = contacts[k], f.energy_residual_j = res[k];
       w.append(LogGroup::run, f);
     }
-    w.close(false, false);
   }
-  std::filesystem::rename(tmp, path);
+  cut->publish(true);
+  return std::move(*cut);
+}
+
+// The .xmf beside a log is replaced when the resumed run ends: only when it is the log's sidecar
+// (an XDMF file), never a file of the user's that took its name since.
+void check_sidecar_is_the_logs(const std::string& path) {
+  const std::string sidecar = xdmf_path_of(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(sidecar, ec))) return;
+  std::string head;
+  try {
+    head = read_regular_file(sidecar, "XDMF sidecar", 1u << 30).substr(0, 256);
+  } catch (const InputError&) {
+  }
+  if (head.find("<Xdmf") == std::string::npos)
+    throw InputError(path + ": " + sidecar + " is not this log's XDMF sidecar (the resumed run would replace it); move it away first");
 }
 
 } // namespace
 
 int resume_run(const RunOptions& o) {
   const std::string& path = o.log_path;
+  require_regular_file(path, "tumble log");
+  // A log another process is writing (a run, a resume) is not resumed under it.
+  const bool writes_log = !o.domain || o.domain->rank() == 0;
+  WriterLock lock;
+  if (writes_log) {
+    lock = WriterLock::lock(path, path);
+    check_sidecar_is_the_logs(path);
+  }
   std::string case_text;
   std::size_t keep_frames = 0;
   CheckpointRecords records;
@@ -88,16 +115,25 @@ int resume_run(const RunOptions& o) {
       throw InputError(path + ": no checkpoint beside this log: the run stopped before its first one (written when "
                               "settling ends, at t = 0); it cannot be resumed, run it again");
     }
+    // Newest first, the first that is whole and of this run (its run_id the log's); each read
+    // only when no larger than a checkpoint of this many beads can be.
+    const std::uintmax_t bound = checkpoint_size_bound(old.particle_count());
     for (const auto& e : entries) {
-      if (!e.valid) {
-        std::fprintf(stderr, "tumble-sim: skipping %s\n", e.problem.c_str());
+      if (!e.tumble_file) continue; // a file with a checkpoint's name, not one: not ours to read
+      try {
+        records = read_checkpoint(e.path, bound);
+      } catch (const InputError& err) {
+        if (writes_log) std::fprintf(stderr, "tumble-sim: skipping %s\n", err.what());
         continue;
       }
-      records = read_checkpoint(e.path);
+      if (checkpoint_run_id(records) != old.header().run_id) {
+        if (writes_log) std::fprintf(stderr, "tumble-sim: skipping %s: a checkpoint of another run\n", e.path.c_str());
+        continue;
+      }
       checkpoint_path = e.path;
       break;
     }
-    if (checkpoint_path.empty()) throw InputError(path + ": every checkpoint beside this log is damaged; it cannot be resumed");
+    if (checkpoint_path.empty()) throw InputError(path + ": every checkpoint beside this log is damaged or of another run; it cannot be resumed");
     const CheckpointInfo info = checkpoint_info(records, checkpoint_path);
     if (info.case_text != old.header().case_text)
       throw InputError(checkpoint_path + ": this checkpoint was made by a different case than " + path + "; refusing to resume");
@@ -142,8 +178,8 @@ int resume_run(const RunOptions& o) {
   const bool writes = !domain || domain->rank() == 0;
   if (domain) domain->barrier(); // every rank has read the log and its checkpoint before it is cut back
   if (!writes) return tumble(c, sim, nullptr, resumed, duration);
-  cut_log_back(path, keep_frames, o.command_line);
-  LogWriter log = LogWriter::reopen(path);
+  LogWriter log = cut_log_back(path, keep_frames, o.command_line);
+  lock.release(); // the old file's; the new one is the writer's
   const std::string how = ranks_then == ranks_now ? (ranks_now > 1 ? " bit for bit" : "")
                                                   : " (checkpointed on " + std::to_string(ranks_then) + " rank" + (ranks_then > 1 ? "s" : "") +
                                                         ": the run goes on from the same state, not bit for bit)";

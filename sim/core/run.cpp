@@ -132,7 +132,7 @@ int tumble(const Case& c, Simulation& sim, LogWriter* log, const RunOptions& o, 
   auto checkpoint = [&] {
     CheckpointRecords records = checkpoint_records(sim, c.effective_toml, log ? log->frame_count(LogGroup::run) : 0, duration);
     if (sim.domain()) records = gather_rank_records(*sim.domain(), records);
-    if (log) write_checkpoint(log->path(), sim.step_count(), records);
+    if (log) write_checkpoint(log->path(), log->run_id(), sim.step_count(), records);
     checkpoint_due.written();
   };
   // Whether a checkpoint is due (its wall-clock interval as rank 0 sees it, in a decomposed run).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <sstream>
 
 #include "case/case_loader.h"
@@ -18,12 +19,22 @@ bool CheckpointTrigger::operator()(std::int64_t step) const {
   return by_time || by_wall || step == last_;
 }
 
+// A run's identity: 128 random bits as hex, which its checkpoints carry (a checkpoint of another
+// run beside the same log name is never taken for one of this run's, nor removed by it).
+std::string new_run_id() {
+  std::random_device rd;
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%08x%08x%08x%08x", rd(), rd(), rd(), rd());
+  return buf;
+}
+
 LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o) {
   LogHeader h;
   h.program_version = version_string;
   h.command_line = o.command_line;
   h.case_name = c.name;
   h.case_text = c.effective_toml;
+  h.run_id = new_run_id();
   h.case_values = flatten_case_values(c);
   h.storage = c.log.mode;
   h.position_precision_m = c.log.position_precision_m;

@@ -1,6 +1,7 @@
 #include "log/checkpoint_file.h"
 
 #include "common/output_path.h"
+#include "common/safe_files.h"
 
 #include <algorithm>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace tumble {
@@ -32,26 +34,15 @@ fs::path dir_of(const std::string& log_path) {
   return d.empty() ? fs::path(".") : d;
 }
 
-// Writes the file whole and syncs it; on any failure the partial file is removed.
-void write_all_and_sync(const std::string& path, const std::string& data) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw InputError(write_failure(path, "checkpoint"));
-  auto fail = [&](const char* what) {
-    ::close(fd);
-    ::unlink(path.c_str());
-    throw InputError(write_failure(path, what));
-  };
-  std::size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t w = ::write(fd, data.data() + done, data.size() - done);
-    if (w <= 0) fail("checkpoint");
-    done += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0) fail("checkpoint, fsync");
-  if (::close(fd) != 0) {
-    ::unlink(path.c_str());
-    throw InputError(write_failure(path, "checkpoint, close"));
-  }
+// The bytes a checkpoint file starts with.
+bool starts_with_magic(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct stat st {};
+  char head[8] = {};
+  const bool ok = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ::read(fd, head, 8) == 8 && std::memcmp(head, magic, 8) == 0;
+  ::close(fd);
+  return ok;
 }
 
 } // namespace
@@ -88,7 +79,9 @@ CheckpointRecords parse_checkpoint_payload(const char* data, std::size_t size, c
   return out;
 }
 
-void write_checkpoint(const std::string& log_path, std::int64_t step, const CheckpointRecords& records, int keep) {
+void write_checkpoint(const std::string& log_path, const std::string& run_id, std::int64_t step, CheckpointRecords records,
+                      int keep) {
+  records[run_id_record] = std::vector<char>(run_id.begin(), run_id.end());
   const std::string payload = checkpoint_payload(records);
   std::string file(magic, 8);
   put(file, format);
@@ -98,21 +91,35 @@ void write_checkpoint(const std::string& log_path, std::int64_t step, const Chec
   char name[32];
   std::snprintf(name, sizeof name, "%012lld", static_cast<long long>(step));
   const fs::path target = dir_of(log_path) / (prefix_of(log_path) + name);
-  const std::string tmp = target.string() + ".tmp";
-  write_all_and_sync(tmp, file);
-  fs::rename(tmp, target);
+  // Written whole under a name of its own (made exclusively) and synced, then renamed: over an
+  // earlier checkpoint file of this step (a damaged one a resume passed over), never over a file
+  // that is not a checkpoint.
+  AtomicOutput out(target.string(), starts_with_magic(target.string()), "checkpoint");
+  out.write(file.data(), file.size(), "checkpoint");
+  if (::fsync(out.fd()) != 0) throw InputError(write_failure(target.string(), "checkpoint, fsync"));
+  out.commit();
   // The directory entry too, so the rename survives a power loss.
-  if (const int dfd = ::open(dir_of(log_path).c_str(), O_RDONLY); dfd >= 0) ::fsync(dfd), ::close(dfd);
-  const auto all = list_checkpoints(log_path);
-  for (std::size_t i = static_cast<std::size_t>(keep); i < all.size(); ++i) fs::remove(all[i].path);
+  if (const int dfd = ::open(dir_of(log_path).c_str(), O_RDONLY | O_CLOEXEC); dfd >= 0) ::fsync(dfd), ::close(dfd);
+  // All but the newest `keep` of this run's checkpoints go; nothing else is touched (a file
+  // with a checkpoint's name that is not one of this run's stays).
+  int kept = 0;
+  const std::uintmax_t bound = 4 * file.size() + (1u << 20);
+  for (const auto& e : list_checkpoints(log_path)) {
+    try {
+      if (checkpoint_run_id(read_checkpoint(e.path, bound)) != run_id) continue;
+    } catch (const InputError&) {
+      continue;
+    }
+    if (++kept > keep) ::unlink(e.path.c_str());
+  }
 }
 
-CheckpointRecords read_checkpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open checkpoint");
-  std::ostringstream s;
-  s << in.rdbuf();
-  const std::string data = s.str();
+std::uintmax_t checkpoint_size_bound(std::size_t beads) { return (std::uintmax_t{1} << 24) + std::uintmax_t{16384} * beads; }
+
+CheckpointRecords read_checkpoint(const std::string& path, std::uintmax_t max_bytes) {
+  // A regular file no larger than a checkpoint of its log can be: a FIFO, a device or a sparse
+  // giant with a checkpoint's name is refused before it is read.
+  const std::string data = read_regular_file(path, "tumble checkpoint", max_bytes);
   if (data.size() < 28 || data.compare(0, 8, std::string(magic, 8)) != 0) throw InputError(path + ": not a tumble checkpoint");
   std::uint32_t fmt;
   std::uint64_t len;
@@ -126,6 +133,11 @@ CheckpointRecords read_checkpoint(const std::string& path) {
   return parse_checkpoint_payload(data.data() + 20, len, path);
 }
 
+std::string checkpoint_run_id(const CheckpointRecords& records) {
+  const auto it = records.find(run_id_record);
+  return it == records.end() ? std::string() : std::string(it->second.begin(), it->second.end());
+}
+
 std::vector<CheckpointEntry> list_checkpoints(const std::string& log_path) {
   std::vector<CheckpointEntry> out;
   const std::string prefix = prefix_of(log_path);
@@ -135,21 +147,26 @@ std::vector<CheckpointEntry> list_checkpoints(const std::string& log_path) {
     if (name.rfind(prefix, 0) != 0 || name.size() != prefix.size() + 12) continue;
     const std::string digits = name.substr(prefix.size());
     if (!std::all_of(digits.begin(), digits.end(), ::isdigit)) continue;
-    CheckpointEntry c{e.path().string(), std::stoll(digits), true, ""};
-    try {
-      read_checkpoint(c.path);
-    } catch (const InputError& err) {
-      c.valid = false;
-      c.problem = err.what();
-    }
-    out.push_back(c);
+    out.push_back({e.path().string(), std::stoll(digits), starts_with_magic(e.path().string())});
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.step > b.step; });
   return out;
 }
 
+void check_checkpoints_replaceable(const std::string& log_path, bool force, const std::string& option) {
+  for (const auto& c : list_checkpoints(log_path)) {
+    if (!c.tumble_file)
+      throw InputError(option + " " + log_path + ": " + c.path + " has a checkpoint's name but is not a tumble checkpoint; "
+                       "move it away first");
+    if (!force)
+      throw InputError(option + " " + log_path + ": " + c.path + " (a checkpoint of an earlier run) lies beside it; use "
+                       "--force to replace that run, checkpoints included");
+  }
+}
+
 void remove_checkpoints(const std::string& log_path) {
-  for (const auto& c : list_checkpoints(log_path)) fs::remove(c.path);
+  for (const auto& c : list_checkpoints(log_path))
+    if (c.tumble_file) ::unlink(c.path.c_str());
 }
 
 std::string record_string(const CheckpointRecords& r, const std::string& name, const std::string& path) {

@@ -19,24 +19,34 @@ namespace tumble {
 
 using CheckpointRecords = std::map<std::string, std::vector<char>>;
 
-// Writes LOG.ckpt.<step> atomically and removes all but the newest `keep` checkpoints of the log.
-void write_checkpoint(const std::string& log_path, std::int64_t step, const CheckpointRecords& records, int keep = 2);
+// Writes LOG.ckpt.<step> atomically, with the run's identity (the log's run_id) among its records,
+// and removes all but the newest `keep` checkpoints of that run (no other file).
+void write_checkpoint(const std::string& log_path, const std::string& run_id, std::int64_t step, CheckpointRecords records,
+                      int keep = 2);
+inline constexpr const char* run_id_record = "run_id";
+// The run a checkpoint belongs to ("" for one written before runs had an identity).
+std::string checkpoint_run_id(const CheckpointRecords& records);
 
 struct CheckpointEntry {
   std::string path;
   std::int64_t step;
-  bool valid;          // checksum and layout good
-  std::string problem; // why not, when not
+  bool tumble_file; // a regular file that starts as a checkpoint does (not yet checked whole)
 };
-// Every checkpoint file of a log, newest first, each checked.
+// Every file with a checkpoint's name beside a log, newest first; none is read.
 std::vector<CheckpointEntry> list_checkpoints(const std::string& log_path);
-// Reads one (throws InputError when it is not valid).
-CheckpointRecords read_checkpoint(const std::string& path);
+// The most bytes a checkpoint of `beads` beads can hold (every rank's part included).
+std::uintmax_t checkpoint_size_bound(std::size_t beads);
+// Reads one, refusing a file larger than `max_bytes` unread (throws InputError when it is not a
+// valid checkpoint).
+CheckpointRecords read_checkpoint(const std::string& path, std::uintmax_t max_bytes);
+// A new run at `log_path` may replace the checkpoints beside it only with --force, and never a
+// file with a checkpoint's name that is not one: refused in one line starting with `option`.
+void check_checkpoints_replaceable(const std::string& log_path, bool force, const std::string& option);
 // The payload alone, records as bytes and back (`where` names the source in an error): what a
 // file holds between its header and checksum, and how a decomposed run's ranks send theirs.
 std::string checkpoint_payload(const CheckpointRecords& records);
 CheckpointRecords parse_checkpoint_payload(const char* data, std::size_t size, const std::string& where);
-// Removes every checkpoint of a log.
+// Removes every checkpoint file beside a log (files that are not checkpoints stay).
 void remove_checkpoints(const std::string& log_path);
 
 // Typed access to records.

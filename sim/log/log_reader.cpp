@@ -142,6 +142,7 @@ struct LogReader::Impl {
       if (!storage) fail("unknown log mode '" + mode + "'");
       h.storage = *storage;
       finished = h5::read_int_attr(t, ls::attr_finished) != 0;
+      if (h5::has_attr(t, ls::attr_run_id)) h.run_id = h5::read_string_attr(t, ls::attr_run_id);
       h.case_text = h5::read_string_dataset(t, ls::case_text);
       h.case_values = h5::read_string_list_dataset(t, ls::case_values);
       const auto names = h5::read_string_list_dataset(t, ls::species_names);

@@ -77,6 +77,7 @@ inline constexpr const char* attr_temperature_precision = "temperature_precision
 inline constexpr const char* attr_normal_force = "normal_force_model";
 inline constexpr const char* attr_conductance = "conductance_model";
 inline constexpr const char* attr_finished = "finished";
+inline constexpr const char* attr_run_id = "run_id"; // optional: the run's identity, in its checkpoints too
 inline constexpr const char* case_text = "case_text";
 inline constexpr const char* case_values = "case_values";
 inline constexpr const char* species_names = "species_names";

@@ -31,6 +31,7 @@ struct LogHeader {
   std::string command_line;
   std::string case_name;
   std::string case_text;                 // the resolved case as TOML
+  std::string run_id;                    // the run's identity, shared with its checkpoints ("" before 1.2)
   std::vector<std::string> case_values;  // "key = value" lines, flattened
   LogStorage storage = LogStorage::quantized;
   double position_precision_m = 1e-6;

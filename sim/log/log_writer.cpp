@@ -8,11 +8,13 @@
 #include "log/log_writer.h"
 
 #include "common/output_path.h"
+#include "common/safe_files.h"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <unistd.h>
 
 #include "common/error.h"
 #include "log/h5_handle.h"
@@ -94,6 +96,10 @@ struct LogWriter::Impl {
   Series drum_angle, kinetic_energy, mean_temperature, wall_heat, contacts, energy_residual;
   // settling group
   Series settle_step, settle_time, settle_position;
+  WriterLock lock;            // held while the log is written (a second writer is refused)
+  std::string target;         // until publish(): the name the log will have; `path` is its temporary
+  bool replace_sidecar = false; // the .xmf beside it may be replaced (--force, or it is ours)
+  std::string run_id;
   std::size_t run_frames = 0, settle_frames = 0;
 
   void open_datasets() {
@@ -135,12 +141,29 @@ struct LogWriter::Impl {
   }
 
   void start_swmr() { check_status(H5Fstart_swmr_write(file), "start SWMR write"); }
+  // A log never published: closed and its temporary removed.
+  void discard() {
+    close_all();
+    if (!target.empty()) ::unlink(path.c_str());
+    target.clear();
+  }
+  void close_all() {
+    for (Series* s : {&run_step, &run_time, &position, &temperature, &velocity, &angular_velocity, &wall_contact_time,
+                      &wall_contact_episodes, &wall_heat_received, &drum_angle, &kinetic_energy, &mean_temperature, &wall_heat,
+                      &contacts, &energy_residual, &settle_step, &settle_time, &settle_position})
+      s->value.reset();
+    file.reset();
+  }
 };
 
 LogWriter::LogWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 LogWriter::LogWriter(LogWriter&&) noexcept = default;
 LogWriter& LogWriter::operator=(LogWriter&&) noexcept = default;
 LogWriter::~LogWriter() {
+  if (impl_ && !impl_->target.empty()) {
+    impl_->discard();
+    return;
+  }
   if (impl_ && impl_->file.valid()) {
     try {
       close(false);
@@ -150,6 +173,7 @@ LogWriter::~LogWriter() {
 }
 
 const std::string& LogWriter::path() const { return impl_->path; }
+const std::string& LogWriter::run_id() const { return impl_->run_id; }
 std::size_t LogWriter::frame_count(LogGroup g) const {
   return g == LogGroup::run ? impl_->run_frames : impl_->settle_frames;
 }
@@ -195,6 +219,7 @@ void write_parameters(hid_t f, const LogHeader& h) {
   for (const auto& a : ls::header_numbers) h5::write_double_attr(t, a.name, h.*a.field);
   h5::write_string_attr(t, ls::attr_log_mode, std::string(name_of(log_storage_modes, h.storage)));
   h5::write_int_attr(t, ls::attr_finished, 0);
+  if (!h.run_id.empty()) h5::write_string_attr(t, ls::attr_run_id, h.run_id);
   h5::write_string_dataset(t, ls::case_text, h.case_text);
   h5::write_string_list_dataset(t, ls::case_values, h.case_values);
   std::vector<std::string> names, pops, mats;
@@ -279,40 +304,80 @@ void create_observables(hid_t f, hid_t run_position, hsize_t walls) {
 
 // A new log: the H5MD group, the parameters, the two particle groups and the observables, then
 // SWMR mode, in which a kill leaves every flushed frame readable.
-LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool overwrite) {
-  h5::silence_errors();
+LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool overwrite, WriterLock target_lock) {
+  // Nothing at the name is touched until the new log replaces it: a log being written there by
+  // another process is refused, and a file there is kept unless `overwrite`.
   std::error_code ec;
-  if (fs::exists(path, ec) && !overwrite)
-    throw InputError(path + ": exists already (use --force to overwrite)");
+  if (fs::exists(fs::symlink_status(path, ec)) && !overwrite) throw InputError(path + ": exists already (use --force to replace it)");
+  if (!target_lock.held() && overwrite) target_lock = WriterLock::lock(path, path);
+  LogWriter w = create_unpublished(path, h);
+  w.publish(overwrite);
+  return w;
+}
+
+LogWriter LogWriter::create_unpublished(const std::string& path, const LogHeader& h) {
+  h5::silence_errors();
   const std::size_t n = h.radius_m.size();
   if (n == 0 || h.species_of.size() != n) throw std::invalid_argument("log header: radius/species size");
   auto impl = std::make_unique<Impl>();
-  impl->path = path;
+  impl->target = path;
   impl->particles = n;
   impl->walls = h.wall_names.size();
   impl->velocities = h.write_velocities;
   impl->exposure = h.wall_exposure;
+  impl->run_id = h.run_id;
 
+  // The new log under a name of its own, made exclusively (H5F_ACC_EXCL: O_CREAT | O_EXCL).
+  std::error_code ec;
   Handle fapl = file_access();
-  impl->file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
-  if (!impl->file.valid()) throw InputError(path + ": cannot create log file");
-  const hid_t f = impl->file;
-  write_h5md_group(f, h);
-  write_parameters(f, h);
-  Handle particles = check(H5Gcreate2(f, ls::particles, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "particles");
-  Handle run_position = create_particle_group(particles, ls::run_group, true, h, impl->walls);
-  { Handle settle_position = create_particle_group(particles, ls::settling_group, false, h, impl->walls); }
-  create_observables(f, run_position, impl->walls);
-  impl->open_datasets();
-  check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
-  impl->start_swmr();
+  impl->path = create_unique_beside(path, ".h5.tmp", [&](const std::string& name) {
+    impl->file = Handle(H5Fcreate(name.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl));
+    if (impl->file.valid()) return true;
+    if (fs::exists(fs::symlink_status(name, ec))) return false;
+    throw InputError(write_failure(path, "cannot create the log file"));
+  });
+  if (impl->path.empty()) throw InputError(path + ": cannot make a temporary file beside it");
+  try {
+    impl->lock = WriterLock::lock(impl->path, path);
+    const hid_t f = impl->file;
+    write_h5md_group(f, h);
+    write_parameters(f, h);
+    Handle particles = check(H5Gcreate2(f, ls::particles, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "particles");
+    Handle run_position = create_particle_group(particles, ls::run_group, true, h, impl->walls);
+    { Handle settle_position = create_particle_group(particles, ls::settling_group, false, h, impl->walls); }
+    create_observables(f, run_position, impl->walls);
+    impl->open_datasets();
+    check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
+    impl->start_swmr();
+  } catch (const std::exception& e) {
+    impl->discard();
+    if (dynamic_cast<const InputError*>(&e)) throw;
+    throw InputError(write_failure(path, std::string("creating the log: ") + e.what()));
+  }
   return LogWriter(std::move(impl));
 }
 
-LogWriter LogWriter::reopen(const std::string& path) {
+void LogWriter::publish(bool replace) {
+  Impl& m = *impl_;
+  if (m.target.empty()) return;
+  try {
+    publish_file(m.path, m.target, replace, "");
+  } catch (...) {
+    m.target.clear(); // publish_file removed the temporary
+    m.close_all();
+    throw;
+  }
+  m.path = m.target;
+  m.target.clear();
+  m.replace_sidecar = replace;
+}
+
+LogWriter LogWriter::reopen(const std::string& path, WriterLock held) {
   h5::silence_errors();
   auto impl = std::make_unique<Impl>();
   impl->path = path;
+  impl->lock = held.held() ? std::move(held) : WriterLock::lock(path, path);
+  impl->replace_sidecar = true; // the log's own (tumble-sim --resume checks it is a sidecar)
   Handle fapl = file_access();
   impl->file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl));
   if (!impl->file.valid())
@@ -325,6 +390,7 @@ LogWriter LogWriter::reopen(const std::string& path) {
     impl->exposure = h5::has_link(impl->file, run + "/" + ls::wall_contact_time);
     Handle t = check(H5Gopen2(impl->file, ls::tumble, H5P_DEFAULT), "parameters");
     impl->walls = h5::read_string_list_dataset(t, ls::wall_names).size();
+    if (h5::has_attr(t, ls::attr_run_id)) impl->run_id = h5::read_string_attr(t, ls::attr_run_id);
     impl->open_datasets();
     // The run is going on again: no longer finished.
     Handle a = check(H5Aopen(t, ls::attr_finished, H5P_DEFAULT), "finished");
@@ -391,12 +457,7 @@ void LogWriter::close(bool finished, bool xdmf) {
   Impl& m = *impl_;
   if (!m.file.valid()) return;
   // Close every dataset, then the file, so nothing stays open when we reopen to mark it.
-  for (Series* s : {&m.run_step, &m.run_time, &m.position, &m.temperature, &m.velocity,
-                    &m.angular_velocity, &m.wall_contact_time, &m.wall_contact_episodes, &m.wall_heat_received, &m.drum_angle, &m.kinetic_energy, &m.mean_temperature,
-                    &m.wall_heat, &m.contacts, &m.energy_residual, &m.settle_step, &m.settle_time,
-                    &m.settle_position})
-    s->value.reset();
-  m.file.reset();
+  m.close_all();
   if (finished) {
     Handle fapl = file_access();
     Handle f(H5Fopen(m.path.c_str(), H5F_ACC_RDWR, fapl));
@@ -406,7 +467,12 @@ void LogWriter::close(bool finished, bool xdmf) {
     long long one = 1;
     check_status(H5Awrite(a, H5T_NATIVE_LLONG, &one), "finished");
   }
-  if (xdmf) write_xdmf(m.path);
+  if (xdmf) {
+    write_xdmf(m.path, m.replace_sidecar);
+    m.replace_sidecar = true; // ours now
+  }
 }
+
+WriterLock LogWriter::take_lock() { return std::move(impl_->lock); }
 
 } // namespace tumble

@@ -6,16 +6,25 @@
 #include <memory>
 #include <string>
 
+#include "common/safe_files.h"
 #include "log/log_types.h"
 
 namespace tumble {
 
 class LogWriter {
 public:
-  // Creates a new log at `path`. Refuses an existing file unless `overwrite`.
-  static LogWriter create(const std::string& path, const LogHeader& header, bool overwrite);
-  // Reopens a log that was closed cleanly, to append more frames.
-  static LogWriter reopen(const std::string& path);
+  // Creates a new log at `path`: made whole under a name of its own (exclusively), locked, then
+  // renamed to `path`. Refuses an existing file unless `overwrite`, and a log another process is
+  // writing always. `target_lock`: the caller's own lock on the file at `path` (a resume's).
+  static LogWriter create(const std::string& path, const LogHeader& header, bool overwrite, WriterLock target_lock = {});
+  // The same, left under its temporary name until publish(replace) renames it to `path` (a log
+  // cut back on resume is written whole first); destroyed unpublished, it is removed.
+  static LogWriter create_unpublished(const std::string& path, const LogHeader& header);
+  void publish(bool replace);
+  // Reopens a log that was closed cleanly, to append more frames (locked: `held`, or taken now).
+  static LogWriter reopen(const std::string& path, WriterLock held = {});
+  // The writer's lock, handed on (to reopen the file after close() without a gap).
+  WriterLock take_lock();
 
   LogWriter(LogWriter&&) noexcept;
   LogWriter& operator=(LogWriter&&) noexcept;
@@ -24,6 +33,7 @@ public:
   void append(LogGroup group, const FrameView& frame);
   std::size_t frame_count(LogGroup group) const;
   const std::string& path() const;
+  const std::string& run_id() const; // the header's run_id, which its checkpoints carry
 
   // Closes the file; `finished` records that the run reached its end; the XDMF file beside the
   // log is rewritten unless `xdmf` is false.
@@ -38,7 +48,8 @@ private:
 
 // Writes PATH.xmf beside a log: the run's frames as a time series of points with their fields,
 // which ParaView opens with no converter.
-void write_xdmf(const std::string& log_path);
+// An existing .xmf is replaced only when `replace`.
+void write_xdmf(const std::string& log_path, bool replace);
 // The sidecar's name: the log's with its extension replaced by .xmf.
 inline std::string xdmf_path_of(const std::string& log_path) {
   std::string p = log_path;

@@ -14,17 +14,33 @@ namespace tumble {
 namespace fs = std::filesystem;
 namespace ls = log_schema;
 
-void write_xdmf(const std::string& log_path) {
+namespace {
+// Text as XML character data or an attribute value: the five special characters escaped.
+std::string xml_escaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+    case '&': out += "&amp;"; break;
+    case '<': out += "&lt;"; break;
+    case '>': out += "&gt;"; break;
+    case '"': out += "&quot;"; break;
+    case '\'': out += "&apos;"; break;
+    default: out += c;
+    }
+  }
+  return out;
+}
+} // namespace
+
+void write_xdmf(const std::string& log_path, bool replace) {
   const LogReader log(log_path);
   const std::size_t n = log.particle_count(), frames = log.frame_count();
-  const std::string h5 = fs::path(log_path).filename().string();
+  const std::string h5 = xml_escaped(fs::path(log_path).filename().string());
   const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
   fs::path out = xdmf_path_of(log_path);
-  AtomicOutput file(out.string());
-  const fs::path tmp = file.temp_path();
+  AtomicOutput file(out.string(), replace);
   {
-    std::ofstream x(tmp);
-    if (!x) throw InputError(out.string() + ": cannot write XDMF file");
+    std::ostringstream x;
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
       << "  <Grid Name=\"beads\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     // One frame of a [frames][N](x3) dataset in XDMF 3's HDF hyperslab form, PATH|START:STRIDE:COUNT:DIMS
@@ -59,8 +75,8 @@ void write_xdmf(const std::string& log_path) {
         << "   </Grid>\n";
     }
     x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-    x.flush();
-    if (!x) throw InputError(write_failure(out.string(), "XDMF sidecar"));
+    const std::string text = x.str();
+    file.write(text.data(), text.size(), "XDMF sidecar");
   }
   file.commit();
 }

@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
     double theta = 0;
     if (argc == 4) {
       const std::string path = argv[3];
-      const auto r = tumble::read_checkpoint(path);
+      const auto r = tumble::read_checkpoint(path, tumble::checkpoint_size_bound(n));
       const auto px = tumble::record_as<Vec3>(r, "position", path), pv = tumble::record_as<Vec3>(r, "velocity", path),
                  pw = tumble::record_as<Vec3>(r, "angular_velocity", path);
       const auto ps = tumble::record_as<std::int32_t>(r, "species", path);

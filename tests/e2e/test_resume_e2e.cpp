@@ -128,8 +128,8 @@ TEST_CASE("a torn checkpoint is detected and the previous one used", "[e2e][resu
   REQUIRE(list.size() == 2);
   std::filesystem::resize_file(list[0].path, std::filesystem::file_size(list[0].path) / 2); // torn write
   list = list_checkpoints(log);
-  CHECK_FALSE(list[0].valid);
-  CHECK(list[1].valid);
+  CHECK_THROWS(read_checkpoint(list[0].path, checkpoint_size_bound(1400)));
+  CHECK_NOTHROW(read_checkpoint(list[1].path, checkpoint_size_bound(1400)));
   const auto r = run_command(sim + " --resume " + log + " --duration 2.1 --quiet");
   INFO(r.err);
   CHECK(r.status == 0);

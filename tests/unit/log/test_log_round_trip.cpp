@@ -158,7 +158,7 @@ TEST_CASE("the writer refuses to overwrite unless asked", "[log]") {
   const std::string path = dir.file("x.h5");
   write_synthetic_log(path, 10, 1);
   CHECK_THROWS_WITH(LogWriter::create(path, synthetic_header(10), false),
-                    path + ": exists already (use --force to overwrite)");
+                    path + ": exists already (use --force to replace it)");
   CHECK_NOTHROW(LogWriter::create(path, synthetic_header(10), true));
 }
 
