@@ -20,6 +20,7 @@
 
 #include "case/derived.h"
 #include "common/error.h"
+#include "common/safe_files.h"
 
 namespace tumble {
 namespace {
@@ -31,6 +32,126 @@ constexpr double max_steps = 1e12;
 // The largest case file read (a case is a few kB; /dev/zero is not one).
 constexpr std::size_t max_case_bytes = 16u << 20;
 void check_schedule(const Case& c, const DerivedCase& d, const std::string& file);
+
+// The most a case's TOML may nest (arrays and inline tables inside one another), the most
+// segments one dotted key or table header may have, and the longest key: a case needs 4, 4 and
+// 40; past these the parser's recursion would run off the stack (a 50 000-segment header did).
+constexpr int max_toml_depth = 32;
+constexpr std::size_t max_populations = 64;
+constexpr int max_key_segments = 32;
+constexpr std::size_t max_key_length = 1024;
+
+// Checks the shape of TOML text before it is parsed: nesting, dotted keys and key lengths, and
+// no control characters (NUL included) outside comments and multi-line strings' line breaks.
+// A small scanner of TOML's lexical rules (strings, comments, headers, keys, inline tables); what
+// it lets through, the parser judges. Errors name `origin`, the line and the limit.
+void check_toml_shape(const std::string& text, const std::string& origin) {
+  int line = 1, segments = 1;
+  std::size_t key_length = 0;
+  std::string stack;       // '[' (array) and '{' (inline table) now open
+  bool in_key = true;      // at a key (a line's start, or after '{' or ',' in an inline table)
+  bool in_header = false;  // inside [table] or [[table]]
+  bool line_start = true;
+  auto fail = [&](const std::string& reason) { throw InputError(origin + ":" + std::to_string(line) + ": " + reason); };
+  auto key_char = [&] {
+    if (++key_length > max_key_length) fail("a key longer than " + std::to_string(max_key_length) + " characters");
+  };
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      ++line;
+      if (stack.empty()) in_key = true, line_start = true, in_header = false, segments = 1, key_length = 0;
+      continue;
+    }
+    if ((u < 0x20 && c != '\t' && c != '\r') || u == 0x7f) fail("a control character (code " + std::to_string(u) + ") in the case file");
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    if (c == '#') {
+      while (i + 1 < n && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      const bool multi = i + 2 < n && text[i + 1] == c && text[i + 2] == c;
+      std::size_t j = i + (multi ? 3 : 1);
+      for (;; ++j) {
+        if (j >= n) fail("a string that never ends");
+        const char d = text[j];
+        const auto du = static_cast<unsigned char>(d);
+        if (d == '\n') {
+          if (!multi) fail("a line break inside a string");
+          ++line;
+          continue;
+        }
+        if ((du < 0x20 && d != '\t' && d != '\r') || du == 0x7f)
+          fail("a control character (code " + std::to_string(du) + ") in a string");
+        if (in_key) key_char();
+        if (c == '"' && d == '\\') {
+          ++j;
+          continue;
+        }
+        if (d == c && (!multi || (j + 2 < n && text[j + 1] == c && text[j + 2] == c))) break;
+      }
+      i = j + (multi ? 2 : 0);
+      line_start = false;
+      continue;
+    }
+    if (line_start && stack.empty() && c == '[') {
+      in_header = true;
+      if (i + 1 < n && text[i + 1] == '[') ++i;
+      line_start = false;
+      continue;
+    }
+    line_start = false;
+    if (in_header && c == ']') {
+      in_header = false, in_key = false;
+      if (i + 1 < n && text[i + 1] == ']') ++i;
+      continue;
+    }
+    if (in_key) {
+      if (c == '.') {
+        if (++segments > max_key_segments) fail("a key of more than " + std::to_string(max_key_segments) + " dotted parts");
+        continue;
+      }
+      if (c == '=') {
+        in_key = false, segments = 1, key_length = 0;
+        continue;
+      }
+      if (c == '}' && !stack.empty() && stack.back() == '{') {
+        stack.pop_back(), in_key = false;
+        continue;
+      }
+      key_char();
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      if (static_cast<int>(stack.size()) >= max_toml_depth)
+        fail("arrays or tables nested more than " + std::to_string(max_toml_depth) + " deep");
+      stack.push_back(c);
+      if (c == '{') in_key = true, segments = 1, key_length = 0;
+      continue;
+    }
+    if ((c == ']' || c == '}') && !stack.empty()) {
+      stack.pop_back();
+      continue;
+    }
+    if (c == ',' && !stack.empty() && stack.back() == '{') in_key = true, segments = 1, key_length = 0;
+  }
+}
+
+// A name that becomes part of file names, CSV headers and terminal lines (a material, a
+// population): printable, no quotes or slashes, at most 64 characters.
+void check_name(const std::string& name, const std::string& file, const std::string& key) {
+  if (name.empty()) throw InputError(file + ": " + key + ": an empty name");
+  if (name.size() > 64) throw InputError(file + ": " + key + ": a name longer than 64 characters");
+  for (char ch : name) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u < 0x20 || u == 0x7f) throw InputError(file + ": " + key + ": a control character (code " + std::to_string(u) + ") in the name");
+    if (ch == '/' || ch == '\\' || ch == '"' || ch == ',' || ch == '=' || ch == '|' || ch == '&')
+      throw InputError(file + ": " + key + ": the name may not hold '" + std::string(1, ch) +
+                       "' (names become file names, CSV columns and population rules)");
+  }
+}
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -187,10 +308,18 @@ public:
       fail(key, "must lie in (" + fmt(lo) + ", " + fmt(hi) + "] (got " + fmt(v) + ")");
     return v;
   }
+  // A temperature in C: above absolute zero and at most 3000 C (no bead material survives more).
   double celsius(std::string_view key, double v) const {
     if (!(v > -kelvin_offset) || !std::isfinite(v))
       fail(key, "must be above absolute zero, -273.15 (got " + fmt(v) + ")");
+    if (!(v <= 3000)) fail(key, "must be at most 3000 C (got " + fmt(v) + ")");
     return v + kelvin_offset;
+  }
+  // Physical bounds: lo <= v <= hi, in `unit`.
+  double within(std::string_view key, double v, double lo, double hi, const char* unit) const {
+    if (!(v >= lo && v <= hi))
+      fail(key, "must lie in " + fmt(lo) + ".." + fmt(hi) + " " + unit + " (got " + fmt(v) + ")");
+    return v;
   }
 
   const std::string& file() const { return file_; }
@@ -237,6 +366,7 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
     throw InputError("--set " + assignment + ": expected KEY=VALUE");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  check_toml_shape(key + " = " + text, "--set " + (assignment.size() > 80 ? assignment.substr(0, 80) + "..." : assignment));
 
   // The value is TOML (a number, a quoted string, true/false, an array); a bare word is a string.
   toml::table holder;
@@ -310,6 +440,8 @@ void read_case_section(TableReader& top, Case& c) {
   const std::string& file = top.file();
   TableReader r(top.table("case"), "case", file);
   c.name = r.string("name");
+  for (char ch : c.name)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) r.fail("name", "a control character in the case's name");
   const std::int64_t seed = r.integer_or("seed", 1);
   if (seed < 0) r.fail("seed", "must not be negative");
   c.seed = static_cast<std::uint64_t>(seed);
@@ -345,6 +477,7 @@ void read_settling(TableReader& top, Case& c) {
 void read_materials(TableReader& top, Case& c) {
   const std::string& file = top.file();
   const toml::table& mats = top.table("materials");
+  if (mats.size() > max_populations) top.fail("materials", std::to_string(mats.size()) + " materials; at most " + std::to_string(max_populations));
   for (const auto& [k, v] : mats) {
     const std::string name(k.str());
     const std::string path = "materials." + name;
@@ -352,6 +485,7 @@ void read_materials(TableReader& top, Case& c) {
     TableReader r(*v.as_table(), path, file);
     Material m;
     m.name = name;
+    check_name(name, file, path);
     m.density_kg_m3 = r.at_most("density_kg_m3", r.positive("density_kg_m3", r.number("density_kg_m3")), 1e5, "kg/m3");
     m.poisson_ratio = r.in_open_range("poisson_ratio", r.number("poisson_ratio"), 0, 0.5);
     m.shear_modulus_pa = r.at_most("shear_modulus_pa", r.positive("shear_modulus_pa", r.number("shear_modulus_pa")), 1e13, "Pa");
@@ -359,12 +493,13 @@ void read_materials(TableReader& top, Case& c) {
     m.real_shear_modulus_pa = std::numeric_limits<double>::quiet_NaN(); // resolved in the cross-checks
     if (auto g = r.optional_number("real_shear_modulus_pa"))
       m.real_shear_modulus_pa = r.at_most("real_shear_modulus_pa", r.positive("real_shear_modulus_pa", *g), 1e13, "Pa");
+    // Physical bounds: from aerogels (0.01 W/m K) to diamond (2 200); from the lowest heat
+    // capacity of a solid (about 100 J/kg K) to hydrogen's 14 300.
     m.thermal_conductivity_w_mk =
-        r.positive("thermal_conductivity_w_mk", r.number("thermal_conductivity_w_mk"));
+        r.within("thermal_conductivity_w_mk", r.number("thermal_conductivity_w_mk"), 1e-3, 1e4, "W/m K");
     m.heat_capacity_j_kgk = std::numeric_limits<double>::quiet_NaN();
-    if (auto cp = r.optional_number("heat_capacity_j_kgk"))
-      m.heat_capacity_j_kgk = r.positive("heat_capacity_j_kgk", *cp);
-    m.rolling_friction = r.non_negative("rolling_friction", r.number("rolling_friction"));
+    if (auto cp = r.optional_number("heat_capacity_j_kgk")) m.heat_capacity_j_kgk = r.within("heat_capacity_j_kgk", *cp, 10, 1e5, "J/kg K");
+    m.rolling_friction = r.at_most("rolling_friction", r.non_negative("rolling_friction", r.number("rolling_friction")), 10, "");
     m.restitution = r.in_half_open_range("restitution", r.number("restitution"), 0, 1);
     r.finish();
     c.materials.push_back(m);
@@ -377,6 +512,9 @@ void read_populations(TableReader& top, Case& c) {
   const std::string& file = top.file();
   const toml::array& pops = top.array("populations");
   if (pops.empty()) top.fail("populations", "no population defined");
+  if (pops.size() > max_populations)
+    top.fail("populations", std::to_string(pops.size()) + " populations; at most " + std::to_string(max_populations) +
+                                " (each pair of species has its own contact table)");
   std::set<std::string> names;
   for (std::size_t i = 0; i < pops.size(); ++i) {
     const std::string path = "populations[" + std::to_string(i) + "]";
@@ -385,9 +523,10 @@ void read_populations(TableReader& top, Case& c) {
     Population p;
     p.name = r.string("name");
     if (p.name.empty()) r.fail("name", "must not be empty");
+    check_name(p.name, file, path + ".name");
     if (!names.insert(p.name).second) r.fail("name", "duplicate population '" + p.name + "'");
     p.material = material_index(c.materials, r.string("material"), r, "material");
-    p.diameter_m = r.positive("diameter_m", r.number("diameter_m"));
+    p.diameter_m = r.at_most("diameter_m", r.positive("diameter_m", r.number("diameter_m")), 1, "m");
     const std::int64_t count = r.integer("count");
     if (count < 1 || count > 100'000'000) r.fail("count", "must be in 1..1e8 (got " + std::to_string(count) + ")");
     p.count = static_cast<std::size_t>(count);
@@ -407,14 +546,17 @@ void read_drum(TableReader& top, Case& c) {
   const std::int64_t baffles = r.integer("baffle_count");
   if (baffles < 0 || baffles > max_baffles) r.fail("baffle_count", "must be in 0.." + std::to_string(max_baffles));
   d.baffle_count = static_cast<int>(baffles);
-  d.baffle_height_m = r.non_negative("baffle_height_m", r.number_or("baffle_height_m", 0.0));
+  d.baffle_height_m = r.at_most("baffle_height_m", r.non_negative("baffle_height_m", r.number_or("baffle_height_m", 0.0)), 100, "m");
   d.baffle_thickness_m =
-      r.non_negative("baffle_thickness_m", r.number_or("baffle_thickness_m", 0.002));
+      r.at_most("baffle_thickness_m", r.non_negative("baffle_thickness_m", r.number_or("baffle_thickness_m", 0.002)), 100, "m");
   if (d.baffle_count > 0) {
     r.positive("baffle_height_m", d.baffle_height_m);
     r.positive("baffle_thickness_m", d.baffle_thickness_m);
     if (d.baffle_height_m >= d.inner_radius_m)
       r.fail("baffle_height_m", "must be smaller than the drum radius");
+    // Each baffle must leave room beside it: together they take at most half the circumference.
+    if (d.baffle_thickness_m * d.baffle_count >= 3.14159 * d.inner_radius_m)
+      r.fail("baffle_thickness_m", "the baffles (" + fmt(d.baffle_thickness_m) + " m each) take more than half the drum's circumference");
   }
   d.bulk_packing_fraction = r.in_half_open_range(
       "bulk_packing_fraction", r.number_or("bulk_packing_fraction", 0.6), 0, 0.74);
@@ -469,8 +611,11 @@ void read_contact(TableReader& top, Case& c) {
   c.contact.coulomb_limit = r.model("coulomb_limit", coulomb_limits, std::optional{CoulombLimit::total});
   double min_d = std::numeric_limits<double>::max();
   for (const auto& p : c.populations) min_d = std::min(min_d, p.diameter_m);
-  c.contact.neighbor_skin_m =
-      r.positive("neighbor_skin_m", r.number_or("neighbor_skin_m", 0.2 * min_d));
+  double max_d = 0;
+  for (const auto& p : c.populations) max_d = std::max(max_d, p.diameter_m);
+  // A skin beyond the largest bead's diameter gains nothing and makes every list quadratic.
+  c.contact.neighbor_skin_m = r.at_most("neighbor_skin_m", r.positive("neighbor_skin_m", r.number_or("neighbor_skin_m", 0.2 * min_d)),
+                                        max_d, "m (the largest bead's diameter)");
   c.contact.sort_interval_steps = r.integer_or("sort_interval_steps", 1000);
   if (c.contact.sort_interval_steps < 0 || c.contact.sort_interval_steps > 1000000000)
     r.fail("sort_interval_steps", "must be between 0 (never) and 1e9 steps");
@@ -497,7 +642,7 @@ void read_checkpoint(TableReader& top, Case& c) {
   TableReader r = optional_section(top, "checkpoint");
   c.checkpoint.interval_s = r.at_most("interval_s", r.non_negative("interval_s", r.number_or("interval_s", 1.0)), max_time_s, "s");
   c.checkpoint.wall_interval_s =
-      r.non_negative("wall_interval_s", r.number_or("wall_interval_s", 600.0));
+      r.at_most("wall_interval_s", r.non_negative("wall_interval_s", r.number_or("wall_interval_s", 600.0)), max_time_s, "s");
   r.finish();
 }
 
@@ -651,6 +796,7 @@ std::size_t Case::bead_count() const {
 
 Case load_case_text(const std::string& text, const std::string& origin,
                     const std::vector<std::string>& overrides) {
+  check_toml_shape(text, origin);
   toml::table root;
   try {
     root = toml::parse(text, origin);
@@ -685,20 +831,10 @@ std::vector<std::string> flatten_case_values(const Case& c) {
 }
 
 Case load_case_file(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a case file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open case file");
-  std::string text(max_case_bytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw InputError(path + ": cannot read case file");
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > max_case_bytes)
-    throw InputError(path + ": larger than " + std::to_string(max_case_bytes >> 20) + " MiB: not a case file");
+  // A regular file (a FIFO or device is refused unopened) of at most max_case_bytes.
+  const std::string text = read_regular_file(path, "case file", max_case_bytes);
   if (text.find('\0') != std::string::npos) throw InputError(path + ": holds NUL bytes: not a TOML case file");
-  std::ostringstream s;
-  s << text;
-  return load_case_text(s.str(), path, overrides);
+  return load_case_text(text, path, overrides);
 }
 
 } // namespace tumble

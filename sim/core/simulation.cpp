@@ -11,6 +11,10 @@
 // (contact/contact_evaluator.h and contact_batch.h), each formula in its function.
 #include "core/simulation.h"
 
+#include <sstream>
+
+#include "common/error.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -93,6 +97,7 @@ void Simulation::step() {
   count_wall_heat(kick.dt_heat);
   time_ += dt_;
   ++step_;
+  if (state_not_finite_.load(std::memory_order_relaxed)) stop_at_non_finite_state();
   team_.step_done(); // the team's self-timing (shared or solo); no effect on any result
 }
 
@@ -119,14 +124,17 @@ void Simulation::kick_and_drift(double h, double dt) {
     const double* const tau = p.torque.data()->data();
     const double* const inverse_mass = p.inverse_mass.data();
     const double* const inverse_inertia = p.inverse_inertia.data();
+    int not_finite = 0; // the state's check, as an integer OR the loop keeps in vector registers
     for (std::size_t i = begin; i < end; ++i) {
       const double kick = h * inverse_mass[i], spin_kick = h * inverse_inertia[i];
       for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
         v[c] += kick * f[c];
         w[c] += spin_kick * tau[c];
         x[c] += dt * v[c];
+        not_finite |= !(std::fabs(x[c]) < 1e30) | !(std::fabs(w[c]) < 1e30);
       }
     }
+    if (not_finite) state_not_finite_.store(true, std::memory_order_relaxed);
     double first = -base / 2, second = -base / 2;
     if (built_for_these)
       for (std::size_t i = begin; i < end; ++i) {
@@ -179,14 +187,46 @@ void Simulation::neighbor_allowances(std::vector<double>& allowance) {
 // explicitly, m_i c_i dT_i/dt = sum_j Q_ij.
 void Simulation::kick_and_conduct(std::size_t begin, std::size_t end, double h, double dt_heat) {
   Particles& p = particles_;
+  int not_finite = 0; // the state's check: 0 K < T < 1e30 K, the walls' heat finite
   for (std::size_t i = begin; i < end; ++i) {
     p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
     p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
     if (dt_heat > 0) {
       p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
       p.wall_heat_received[i] += dt_heat * p.wall_heat_flow[i];
+      not_finite |= !(p.temperature[i] > 0 && p.temperature[i] < 1e30) | !(std::fabs(p.wall_heat_received[i]) < 1e30);
     }
   }
+  if (not_finite) state_not_finite_.store(true, std::memory_order_relaxed);
+}
+
+// The first bead (in log order) whose state is not finite (or whose temperature is not above
+// 0 K), named with the quantity: the run stops there, before the state reaches a frame or a
+// checkpoint, so the last checkpoint stays a good one to go back to.
+void Simulation::stop_at_non_finite_state() const {
+  const Particles& p = particles_;
+  std::ptrdiff_t worst = -1;
+  std::string what;
+  auto bad = [](const Vec3& v) { return !(v.cwiseAbs().maxCoeff() < 1e30); };
+  for (std::size_t i = 0; i < owned_; ++i) {
+    std::string q = bad(p.position[i]) ? "position" : bad(p.velocity[i]) ? "velocity" : bad(p.angular_velocity[i]) ? "angular velocity"
+                    : !(p.temperature[i] < 1e30) ? "temperature" : !(p.temperature[i] > 0) ? "temperature (at or below 0 K)"
+                    : !(std::fabs(p.wall_heat_received[i]) < 1e30) ? "heat received from the walls" : "";
+    if (q.empty()) continue;
+    if (worst < 0 || p.id[i] < p.id[static_cast<std::size_t>(worst)]) worst = static_cast<std::ptrdiff_t>(i), what = q;
+  }
+  std::ostringstream s;
+  s << case_.source_path << ": the state is not finite at step " << step_ << " (t = " << time_ << " s)";
+  if (worst >= 0) {
+    const std::size_t i = static_cast<std::size_t>(worst);
+    s << ": bead " << p.id[i] << "'s " << what << " is ";
+    if (what == "temperature" || what.rfind("temperature", 0) == 0) s << p.temperature[i] << " K";
+    else if (what == "position") s << p.position[i].x() << ", " << p.position[i].y() << ", " << p.position[i].z();
+    else s << "not finite";
+  }
+  s << "; the run stops (no frame or checkpoint holds it; resume from the last checkpoint with a smaller time step, or "
+       "check the materials' values)";
+  throw InputError(s.str());
 }
 
 // The walls' counters give the heat the beads took from them this step.

@@ -3,6 +3,7 @@
 // rotating baffled drum) and contact heat conduction are computed in one contact loop.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -173,6 +174,8 @@ private:
   std::vector<std::array<double, wall_part_count>> block_heat_rate_; // per block, this step
   std::vector<std::size_t> block_contacts_;
   std::vector<std::array<double, 2>> member_excess_; // per chunk: the two largest |x - x_build| - a
+  std::atomic<bool> state_not_finite_{false};       // set by any thread that met a non-finite state this step
+  [[noreturn]] void stop_at_non_finite_state() const;
   std::vector<double> allowance_scratch_, speed_scratch_;
   std::int64_t sort_interval_;
   std::int64_t next_sort_step_ = 0;
