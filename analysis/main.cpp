@@ -172,6 +172,13 @@ int main(int argc, char** argv) {
     }
     add_report_outputs();
     const auto results = tumble::analyze_logs(logs, o, progress);
+    // A plot over time needs two frames (VTK draws no line through one point): said before
+    // anything is written.
+    if (!plot.empty() || !report.empty())
+      for (const auto& a : results)
+        if (a.rows.size() < 2)
+          throw tumble::InputError(std::string(plot.empty() ? "--report" : "--plot") + ": " + a.log + " gives " + std::to_string(a.rows.size()) +
+                                   " frame; the figures over time need at least two (choose --frames, or leave --plot out)");
     if (!report.empty()) {
       std::error_code ec;
       if (!std::filesystem::is_directory(report, ec) && !std::filesystem::create_directory(report, ec))

@@ -1,4 +1,6 @@
 // tumble-sim: runs a case (insert, settle, tumble) and writes its particle log.
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 
 #include "case/case_loader.h"
@@ -70,6 +72,11 @@ int main(int argc, char** argv) {
 #endif
   };
   const int status = tumble::run_program("tumble-sim", app, argc, argv, [&] {
+    // More threads than the CPUs this process may use only wait on one another (1 024 on 2 cores
+    // never finished a step): refused.
+    if (options.threads > tumble::usable_cpus())
+      throw tumble::InputError("--threads " + std::to_string(options.threads) + ": this machine lets tumble-sim use " +
+                               std::to_string(tumble::usable_cpus()) + " CPUs; give at most that many threads");
     if (!duration.empty()) options.duration_s = tumble::parse_number(duration, "--duration", 0, 1e7);
     if (!resume.empty()) {
       if (!case_path.empty() || !overrides.empty() || check || !options.log_path.empty() || options.overwrite)
@@ -83,6 +90,8 @@ int main(int argc, char** argv) {
     if (check) {
       tumble::print_case_report(std::cout, c);
       if (c.heat.enabled) tumble::print_softened_modulus_factors(std::cout, c);
+      std::cout.flush();
+      if (!std::cout) throw tumble::InputError("standard output: cannot write the case report (" + std::string(std::strerror(errno ? errno : EIO)) + ")");
       return 0;
     }
     if (options.log_path.empty()) throw tumble::InputError("--out LOG.h5 is required to run a case (or use --check)");

@@ -1,10 +1,13 @@
 #include "grid/control_volumes.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "common/error.h"
+#include "common/safe_files.h"
 #include "options/common_parse.h"
 
 namespace tumble {
@@ -37,8 +40,13 @@ ControlVolumes ControlVolumes::parse(const std::string& spec, const std::string&
 
   if (kind == "cells") {
     g.kind_ = Kind::cells;
-    std::ifstream in(params);
-    if (!in) bad(spec, "cannot open the cell file");
+    std::string text;
+    try {
+      text = read_regular_file(params, "cell file", 16u << 20); // never a FIFO, at most 16 MiB
+    } catch (const InputError& e) {
+      bad(spec, e.what());
+    }
+    std::istringstream in(text);
     std::string line;
     for (int ln = 1; std::getline(in, line); ++ln) {
       line = trim(line.substr(0, line.find('#')));
@@ -95,13 +103,19 @@ ControlVolumes ControlVolumes::parse(const std::string& spec, const std::string&
         g.n_[a] = static_cast<int>(*n);
       } else {
         const bool angular = g.kind_ == Kind::cylindrical && a == 1;
-        const auto size = parse_quantity(p, angular ? "angle" : "length");
-        if (!size || !(*size > 0)) bad(spec, "'" + p + "' is neither a cell count nor a cell size" + (angular ? " (e.g. 30deg)" : " (e.g. 10mm)"));
+        // A size carries its unit: a bare number is a count, and must be whole (5.5 is no count).
+        const bool has_unit = std::any_of(p.begin(), p.end(), [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) && ch != 'e' && ch != 'E'; });
+        const auto size = has_unit ? parse_quantity(p, angular ? "angle" : "length") : std::nullopt;
+        if (!size || !(*size > 0) || !std::isfinite(*size))
+          bad(spec, "'" + p + "' is neither a whole cell count nor a cell size with its unit" + (angular ? " (e.g. 30deg)" : " (e.g. 10mm)"));
         const double count = (g.hi_[a] - g.lo_[a]) / *size;
         if (!(count <= 100000)) bad(spec, "cell size '" + p + "' makes more than 100000 cells along an axis");
+        if (!(count >= 0.5)) bad(spec, "cell size '" + p + "' is larger than the grid's extent along that axis");
         g.n_[a] = std::max(1, static_cast<int>(std::lround(count)));
       }
     }
+    const double total = static_cast<double>(g.n_[0]) * g.n_[1] * (g.three_d_ ? g.n_[2] : 1);
+    if (total > 1e7) bad(spec, "makes " + std::to_string(static_cast<long long>(total)) + " cells; at most 10 million");
     std::ostringstream d;
     d << kind << " " << g.n_[0] << " x " << g.n_[1];
     if (g.three_d_) d << " x " << g.n_[2];

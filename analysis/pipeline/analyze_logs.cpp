@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/csv_field.h"
 #include "common/output_path.h"
 #include "options/common_parse.h"
 #include "grid/control_volumes.h"
@@ -207,11 +208,12 @@ void write_csv(std::ostream& out, const std::vector<LogAnalysis>& results, const
                          ") differ from the first log's; give --population rules that fit every log");
     out << "log,frame,time_s,beads,cells_used,beads_per_cell_mean,beads_per_cell_min,t_mean_c,tsi_k,var_within_k2,var_between_k2";
     for (const auto& p : names)
-      out << ",count_" << p << ",fraction_" << p << ",msi_" << p << ",msi_floor_" << p << ",t_mean_" << p << "_c,tsi_" << p << "_k";
+      for (const std::string& column : {"count_" + p, "fraction_" + p, "msi_" + p, "msi_floor_" + p, "t_mean_" + p + "_c", "tsi_" + p + "_k"})
+        out << "," << csv_field(column);
     out << "\n" << std::setprecision(9);
     for (const auto& a : results) {
       for (const auto& r : a.rows) {
-        out << a.log << "," << r.frame << "," << r.time_s << "," << r.beads << "," << r.cells_used << "," << r.mean_beads_in_cell
+        out << csv_field(a.log) << "," << r.frame << "," << r.time_s << "," << r.beads << "," << r.cells_used << "," << r.mean_beads_in_cell
             << "," << r.min_beads_in_cell << "," << r.t_mean_c << "," << r.tsi_k << "," << r.var_within_k2 << "," << r.var_between_k2;
         for (const auto& p : r.populations)
           out << "," << p.count << "," << p.fraction << "," << p.msi << "," << p.msi_floor << "," << p.t_mean_c << "," << p.tsi_k;

@@ -5,6 +5,7 @@
 #include <iomanip>
 
 #include "common/error.h"
+#include "common/csv_field.h"
 #include "common/output_path.h"
 #include "options/common_parse.h"
 #include "log/log_reader.h"
@@ -129,7 +130,7 @@ void write_bead_stats_csv(const std::string& path, const BeadAnalyses& a) {
       for (const char* col : {"count", "t_w_mean_s", "t_w_sd_s", "n_w_mean", "n_w_sd", "q_w_mean_j", "q_w_sd_j", "heat_content_j",
                               "wall_heat_j", "heat_from_beads_j", "wall_share", "pearson_r", "spearman_rho", "slope_k_per_s",
                               "intercept_k"})
-        out << "," << col << "_" << p;
+        out << "," << csv_field(col + ("_" + p));
     out << "\n" << std::setprecision(9);
     for (const auto& f : b.frames) {
       out << f.frame << "," << f.time_s << "," << f.direct_wall_share;
@@ -149,7 +150,7 @@ void write_radial_profile_csv(const std::string& path, const BeadAnalyses& a) {
     out << "# r: distance from the bed's centroid in the cross-section (per frame); counts pooled over the frames of each row's"
            " window; fraction_<pop> = n_pop / n in the bin\n";
     out << "first_frame,last_frame,from_s,to_s,r_from_m,r_to_m,beads_per_frame,t_mean_c";
-    for (const auto& p : a.population_names) out << ",fraction_" << p << ",t_mean_" << p << "_c";
+    for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p) << "," << csv_field("t_mean_" + p + "_c");
     out << "\n" << std::setprecision(9);
     for (const auto& pr : a.radial->profiles) {
       const RadialProfile& rp = pr.profile;
@@ -175,7 +176,7 @@ void write_field_map_csv(const std::string& path, const BeadAnalyses& a) {
         << " s; a cell without min-beads beads per frame on average has no value\n";
     out << "# shape: box x0 x1 y0 y1 (m) or sector r0 r1 theta0 theta1 (m, rad); fraction_<pop> = C'_pop (pooled n_pop / n)\n";
     out << "cell,shape,a0,a1,b0,b1,beads_per_frame,t_mean_c";
-    for (const auto& p : a.population_names) out << ",fraction_" << p;
+    for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p);
     out << "\n" << std::setprecision(9);
     for (std::size_t k = 0; k < m.map.cells(); ++k) {
       const CellShape s = m.grid.shape(k);

@@ -41,6 +41,13 @@ std::vector<PopulationSelection> select_populations(const std::vector<std::strin
                                            const std::vector<std::string>& species_names) {
   const std::size_t n = h.radius_m.size();
   std::vector<PopulationSelection> out;
+  // Each population holds a flag per bead and sums per cell: 64 of them are plenty.
+  constexpr std::size_t max_populations = 64;
+  if (rules.size() > max_populations)
+    throw InputError("--population: " + std::to_string(rules.size()) + " populations given; at most " + std::to_string(max_populations));
+  if (rules.empty() && h.species.size() > max_populations)
+    throw InputError(log_path + ": " + std::to_string(h.species.size()) + " species, more than the " + std::to_string(max_populations) +
+                     " populations an analysis takes; give --population rules");
   if (rules.empty()) {
     std::vector<std::string> names = species_names;
     if (names.empty())

@@ -67,6 +67,9 @@ std::string read_regular_file(const std::string& path, const std::string& what, 
 // Refuses (one line) a path that is not a regular file; returns its size.
 std::uintmax_t require_regular_file(const std::string& path, const std::string& what);
 
+// The CPUs this process may run on (its affinity mask; at least 1).
+int usable_cpus();
+
 // Writes all of `data` to `fd`; false with errno set on failure.
 bool write_all(int fd, const char* data, std::size_t size);
 

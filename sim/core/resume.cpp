@@ -150,7 +150,8 @@ int resume_run(const RunOptions& o) {
     throw InputError(path + ": the run is finished (t = " + std::to_string(info.time_s) +
                      " s); give a longer --duration to extend it");
   RunOptions resumed = o;
-  resumed.threads = o.threads > 0 ? o.threads : info.threads;
+  // The checkpoint's thread count, unless given, and no more than this machine's CPUs.
+  resumed.threads = o.threads > 0 ? o.threads : std::min(info.threads, usable_cpus());
   // A checkpoint of N ranks resumes on N ranks bit for bit (each takes its own part back); on
   // another count (a lone run included) the bed is taken whole and split anew, not bit for bit.
   DomainLink* const domain = o.domain;

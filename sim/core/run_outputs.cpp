@@ -131,6 +131,10 @@ void catch_stop_signals() {
   stop_signal = 0;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
+  // A closed pipe (tumble-sim ... | head) or a closed terminal stops the run as a signal does:
+  // a checkpoint, then the line; the run can be resumed.
+  std::signal(SIGPIPE, on_stop_signal);
+  std::signal(SIGHUP, on_stop_signal);
 }
 int stop_signal_caught() { return static_cast<int>(stop_signal); }
 

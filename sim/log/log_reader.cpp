@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 #include "common/error.h"
+#include "common/safe_files.h"
 #include "log/h5_handle.h"
 #include "log/log_schema.h"
 
@@ -104,6 +106,7 @@ struct LogReader::Impl {
     std::error_code ec;
     if (!fs::exists(path, ec)) fail("no such file");
     if (fs::is_directory(path, ec)) fail("is a directory, not a log");
+    require_regular_file(path, "tumble log"); // a FIFO or device is never opened (HDF5 would wait on it)
     if (H5Fis_hdf5(path.c_str()) <= 0) fail("not an HDF5 file (or truncated before its superblock)");
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
     // SWMR readers retry a metadata read whose checksum fails (it may be a write in flight),
@@ -154,6 +157,14 @@ struct LogReader::Impl {
                                                      H5T_NATIVE_DOUBLE, names.size());
       for (std::size_t i = 0; i < names.size(); ++i) h.species.push_back({names[i], pops[i], mats[i], dens[i]});
       h.wall_names = h5::read_string_list_dataset(t, ls::wall_names);
+      // Names become file names, CSV columns and terminal lines: printable, and no path in them.
+      auto check_names = [&](const std::vector<std::string>& list, const char* what) {
+        for (const auto& name : list)
+          for (char ch : name)
+            if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f || ch == '/')
+              fail(std::string("a ") + what + " name holds a control character or '/' (file corrupted or crafted)");
+      };
+      check_names(names, "species"), check_names(pops, "population"), check_names(mats, "material"), check_names(h.wall_names, "wall");
       Handle d(H5Gopen2(t, ls::drum, H5P_DEFAULT));
       if (!d.valid()) fail("cannot open /parameters/tumble/drum");
       for (const auto& a : ls::drum_numbers) h.drum.*a.field = h5::read_double_attr(d, a.name);
@@ -178,6 +189,10 @@ struct LogReader::Impl {
     }
     if (dims.size() != 1 || dims[0] == 0 || dims[0] > (1ull << 31)) fail(run + ls::radius + ": bad shape");
     n = dims[0];
+    // The bead count is the header's word: the file must hold every bead's radius (8 bytes each)
+    // before anything is sized by it (a 159 kB file declaring 2^28 beads would take 3 GB).
+    if (H5Dget_storage_size(r) < 8 * static_cast<hsize_t>(n))
+      fail("declares " + std::to_string(n) + " beads but holds the radii of fewer (file corrupted or truncated)");
     header.radius_m = read_all_1d<double>(run + ls::radius, H5T_NATIVE_DOUBLE, n);
     for (double rr : header.radius_m)
       if (!(rr > 0 && rr < 1)) fail("radius: value out of range (file corrupted)");
@@ -236,6 +251,12 @@ struct LogReader::Impl {
       frames = std::min(frames, check_series(tm, "time", {}, H5T_FLOAT));
     }
     run_frames = frames;
+    {
+      // Likewise the frame count: every frame's step is stored (8 bytes each, uncompressed).
+      Handle st = open_dataset(run + ls::position + "/step");
+      if (H5Dget_storage_size(st) < 8 * static_cast<hsize_t>(run_frames))
+        fail("declares " + std::to_string(run_frames) + " frames but holds the steps of fewer (file corrupted or truncated)");
+    }
     run_steps = read_all_1d<std::int64_t>(run + ls::position + "/step", H5T_NATIVE_INT64, run_frames);
     run_times = read_all_1d<double>(run + ls::position + "/time", H5T_NATIVE_DOUBLE, run_frames);
     for (std::size_t i = 0; i < run_frames; ++i)
@@ -247,6 +268,8 @@ struct LogReader::Impl {
       Handle tm = open_dataset(set + ls::position + "/time");
       sf = std::min(sf, check_series(st, "settling step", {}, H5T_INTEGER));
       sf = std::min(sf, check_series(tm, "settling time", {}, H5T_FLOAT));
+      if (H5Dget_storage_size(st) < 8 * static_cast<hsize_t>(sf))
+        fail("declares " + std::to_string(sf) + " settling frames but holds the steps of fewer (file corrupted or truncated)");
       settle_frames = sf;
       settle_steps = read_all_1d<std::int64_t>(set + ls::position + "/step", H5T_NATIVE_INT64, sf);
       settle_times = read_all_1d<double>(set + ls::position + "/time", H5T_NATIVE_DOUBLE, sf);
@@ -254,7 +277,37 @@ struct LogReader::Impl {
   }
 
   std::vector<double> observable(const char* name) const {
-    return read_all_1d<double>(std::string(ls::observables) + "/" + name + "/value", H5T_NATIVE_DOUBLE, run_frames);
+    auto v = read_all_1d<double>(std::string(ls::observables) + "/" + name + "/value", H5T_NATIVE_DOUBLE, run_frames);
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!std::isfinite(v[k])) fail(std::string(name) + " of frame " + std::to_string(k) + " is not finite (the log is damaged)");
+    return v;
+  }
+
+  // Every value a frame holds must be possible: `ok(value)` for each, else one line naming the
+  // frame, the bead and the value (a log damaged, or written by a run that failed).
+  template <class T, class Ok>
+  void check_values(const std::vector<T>& v, const char* what, std::size_t frame, std::size_t per_bead, Ok ok,
+                    const char* expected) const {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!ok(v[i], i)) {
+        std::ostringstream s;
+        s << what << " of frame " << frame << ": bead " << i / per_bead << " holds " << v[i] << ", not " << expected
+          << " (the log is damaged or was written by a failing run)";
+        fail(s.str());
+      }
+  }
+  // Positions: finite, and within the drum (with room for roundoff and a bead's radius).
+  void check_positions(const std::vector<float>& xyz, const char* what, std::size_t frame) const {
+    const double r_max = 1.5 * header.drum.inner_radius_m + 0.01, depth = header.drum.depth_m;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+      if (!(x * x + y * y <= r_max * r_max) || !(z >= -0.5 * depth - 0.01 && z <= 1.5 * depth + 0.01)) {
+        std::ostringstream s;
+        s << what << " of frame " << frame << ": bead " << i << " is at (" << x << ", " << y << ", " << z
+          << ") m, outside the drum (the log is damaged or was written by a failing run)";
+        fail(s.str());
+      }
+    }
   }
 };
 
@@ -279,29 +332,42 @@ const std::vector<double>& LogReader::times(LogGroup g) const {
 const std::vector<std::int64_t>& LogReader::steps(LogGroup g) const {
   return g == LogGroup::run ? impl_->run_steps : impl_->settle_steps;
 }
+namespace {
+bool finite_value(float v, std::size_t) { return std::isfinite(v); }
+} // namespace
+
 void LogReader::read_position(std::size_t frame, std::vector<float>& xyz, LogGroup g) const {
   if (g == LogGroup::run)
     impl_->read_frame(impl_->position, "position", frame, impl_->run_frames, 3, xyz);
   else
     impl_->read_frame(impl_->settle_position, "settling position", frame, impl_->settle_frames, 3, xyz);
+  impl_->check_positions(xyz, g == LogGroup::run ? "position" : "settling position", frame);
 }
 void LogReader::read_temperature(std::size_t frame, std::vector<float>& t) const {
   impl_->read_frame(impl_->temperature, "temperature", frame, impl_->run_frames, 1, t);
+  impl_->check_values(t, "temperature", frame, 1, [](float v, std::size_t) { return v > 0 && v < 1e5; },
+                      "a temperature above 0 K (and below 1e5 K)");
 }
 bool LogReader::has_velocities() const { return impl_->header.write_velocities; }
 void LogReader::read_velocity(std::size_t frame, std::vector<float>& xyz) const {
   if (!has_velocities()) impl_->fail("velocities were not logged (log.write_velocities)");
   impl_->read_frame(impl_->velocity, "velocity", frame, impl_->run_frames, 3, xyz);
+  impl_->check_values(xyz, "velocity", frame, 3, finite_value, "a finite number");
 }
 void LogReader::read_angular_velocity(std::size_t frame, std::vector<float>& xyz) const {
   if (!has_velocities()) impl_->fail("velocities were not logged (log.write_velocities)");
   impl_->read_frame(impl_->angular_velocity, "angular_velocity", frame, impl_->run_frames, 3, xyz);
+  impl_->check_values(xyz, "angular_velocity", frame, 3, finite_value, "a finite number");
 }
 bool LogReader::has_wall_exposure() const { return impl_->header.wall_exposure; }
 void LogReader::read_wall_contact_time(std::size_t frame, std::vector<float>& seconds) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
-  impl_->read_frame(impl_->wall_contact_time, "wall_contact_time", frame, impl_->run_frames,
-                    impl_->header.wall_names.size(), seconds);
+  const std::size_t walls = impl_->header.wall_names.size();
+  impl_->read_frame(impl_->wall_contact_time, "wall_contact_time", frame, impl_->run_frames, walls, seconds);
+  const double t = frame < impl_->run_times.size() ? impl_->run_times[frame] : 0;
+  impl_->check_values(seconds, "wall_contact_time", frame, std::max<std::size_t>(1, walls),
+                      [&](float v, std::size_t) { return v >= 0 && v <= 1.001 * t + 1e-3; },
+                      "a contact time between 0 and the frame's time");
 }
 void LogReader::read_wall_contact_episodes(std::size_t frame, std::vector<std::uint32_t>& count) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
@@ -311,6 +377,7 @@ void LogReader::read_wall_contact_episodes(std::size_t frame, std::vector<std::u
 void LogReader::read_wall_heat_received(std::size_t frame, std::vector<float>& joules) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
   impl_->read_frame(impl_->wall_heat_received, "wall_heat_received", frame, impl_->run_frames, 1, joules);
+  impl_->check_values(joules, "wall_heat_received", frame, 1, finite_value, "a finite number");
 }
 std::vector<double> LogReader::drum_angle() const { return impl_->observable(log_schema::drum_angle); }
 std::vector<double> LogReader::kinetic_energy() const { return impl_->observable(log_schema::kinetic_energy); }

@@ -1,0 +1,21 @@
+#pragma once
+// One CSV field (RFC 4180): quoted, its quotes doubled, when it holds a comma, a quote, a line
+// break or leading or trailing space; as it is otherwise. Column names made from population and
+// species names, and log paths, go through it.
+#include <string>
+
+namespace tumble {
+
+inline std::string csv_field(const std::string& text) {
+  const bool quote = text.find_first_of(",\"\r\n") != std::string::npos ||
+                     (!text.empty() && (text.front() == ' ' || text.back() == ' '));
+  if (!quote) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+} // namespace tumble
