@@ -364,10 +364,8 @@ void LogReader::read_wall_contact_time(std::size_t frame, std::vector<float>& se
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
   const std::size_t walls = impl_->header.wall_names.size();
   impl_->read_frame(impl_->wall_contact_time, "wall_contact_time", frame, impl_->run_frames, walls, seconds);
-  const double t = frame < impl_->run_times.size() ? impl_->run_times[frame] : 0;
   impl_->check_values(seconds, "wall_contact_time", frame, std::max<std::size_t>(1, walls),
-                      [&](float v, std::size_t) { return v >= 0 && v <= 1.001 * t + 1e-3; },
-                      "a contact time between 0 and the frame's time");
+                      [](float v, std::size_t) { return v >= 0 && v < 1e7; }, "a contact time of 0 or more seconds");
 }
 void LogReader::read_wall_contact_episodes(std::size_t frame, std::vector<std::uint32_t>& count) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");

@@ -79,7 +79,7 @@ TEST_CASE("bad input to tumble-analyze and tumble-render: one line each, nothing
       {render + " " + log + " --color rainbow --out " + png, "tumble-render: --color: rainbow not in {temperature,species,population}"},
       {render + " " + log + " --out /no/such/dir/x.png", "tumble-render: --out /no/such/dir/x.png: the folder /no/such/dir does not exist"},
       {render + " " + log + " --frame all --out " + png, "tumble-render: --out " + png + ": several frames need a pattern with %d"},
-      {render + " " + log + " --size 10x10 --out " + png, "tumble-render: --size (width) 10: must lie in 16..16384"},
+      {render + " " + log + " --size 10x10 --out " + png, "tumble-render: --size (width) 10: must lie in 16..8192"},
   };
   for (const auto& b : table) {
     const auto r = run_command(b.command);

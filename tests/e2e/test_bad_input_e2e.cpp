@@ -82,7 +82,7 @@ TEST_CASE("tumble-sim: bad case values, time arithmetic and outputs are refused 
       {run + "--check --set time.duration_s=1e999", 1, "--set time.duration_s=1e999: 1e999 is not a finite number"},
       {run + "--check --set populations.CA-3.count=20000000", 1, "GB of memory; this machine has"},
       // Case files that are not case files.
-      {sim + " /dev/zero --check", 1, "/dev/zero: larger than 16 MiB: not a case file"},
+      {sim + " /dev/zero --check", 1, "/dev/zero: is a device, not a case file"},
       {sim + " adir --check", 1, "adir: is a directory, not a case file"},
   });
 }

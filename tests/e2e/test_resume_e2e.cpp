@@ -99,7 +99,8 @@ TEST_CASE("a run killed with SIGKILL and resumed is the uninterrupted run, bit f
   CHECK(longer.status == 0);
   CHECK(LogReader(cut).frame_count() == 23);
 
-  // A checkpoint of a different case beside a log is refused.
+  // A checkpoint of another run (here of a different case) beside a log is passed over, and with no
+  // checkpoint of its own left the log is refused.
   const std::string other = dir.file("other.h5");
   REQUIRE(run_command(sim + " " + source_path("cases/demo.toml") + " --set populations.CA-3.count=200 --set populations.PP-3.count=200 "
                       "--set drum.speed_rpm=4 --duration 0.4 --quiet --set checkpoint.interval_s=0.2 --out " + other).status == 0);
@@ -109,7 +110,9 @@ TEST_CASE("a run killed with SIGKILL and resumed is the uninterrupted run, bit f
   std::filesystem::copy_file(theirs[0].path, dir.file("cut.h5.ckpt." + theirs[0].path.substr(theirs[0].path.size() - 12)));
   const auto wrong = run_command(sim + " --resume " + cut + " --duration 3");
   CHECK(wrong.status == 1);
-  CHECK(wrong.err.find("was made by a different case") != std::string::npos);
+  INFO(wrong.err);
+  CHECK(wrong.err.find(": a checkpoint of another run") != std::string::npos);
+  CHECK(wrong.err.find("every checkpoint beside this log is damaged or of another run") != std::string::npos);
   // No checkpoint at all.
   for (const auto& c : list_checkpoints(cut)) std::filesystem::remove(c.path);
   const auto none = run_command(sim + " --resume " + cut + " --duration 3");

@@ -71,7 +71,7 @@ TEST_CASE("tumble-sim refuses bad input with one line and writes nothing", "[e2e
       {demo + " --set drum.depth_m=-1 --out " + log, "tumble-sim: " + demo + ": drum.depth_m: must be positive (got -1)"},
       {demo + " --threads 0 --out " + log, "tumble-sim: --threads: Value 0 not in range"},
       {demo, "tumble-sim: --out LOG.h5 is required to run a case (or use --check)"},
-      {"no-such.toml --out " + log, "tumble-sim: no-such.toml: cannot open case file"},
+      {"no-such.toml --out " + log, "tumble-sim: no-such.toml: no such file"},
       {demo + " --duration -2 --out " + log, "tumble-sim: --duration -2: must lie in 0..1e+07"},
   };
   for (const auto& b : table) {

@@ -177,7 +177,7 @@ TEST_CASE("explicit cells from a file, and bad grid specs", "[analysis]") {
   CHECK_THROWS_WITH(ControlVolumes::parse("hexagonal:3", "lab", "", drum), "--grid hexagonal:3: unknown grid kind 'hexagonal' (cartesian, cylindrical, cells)");
   CHECK_THROWS_WITH(ControlVolumes::parse("cartesian:0x4", "lab", "", drum), "--grid cartesian:0x4: cell count '0' must be in 1..100000");
   CHECK_THROWS_WITH(ControlVolumes::parse("cartesian:abc", "lab", "", drum),
-                    "--grid cartesian:abc: 'abc' is neither a cell count nor a cell size (e.g. 10mm)");
+                    "--grid cartesian:abc: 'abc' is neither a whole cell count nor a cell size with its unit (e.g. 10mm)");
   CHECK_THROWS_WITH(ControlVolumes::parse("cartesian:4x4", "sideways", "", drum), "--grid-frame sideways: expected lab or drum");
   CHECK_THROWS_WITH(ControlVolumes::parse("cartesian:4x4", "lab", "1:0,0:1", drum), "--grid-box 1:0,0:1: '1:0' is not LOW:HIGH with HIGH > LOW");
 }

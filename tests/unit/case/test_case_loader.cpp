@@ -171,5 +171,5 @@ TEST_CASE("set overrides (--set KEY=VALUE) change any key under the same checks"
 }
 
 TEST_CASE("a missing case file is one clear error", "[case]") {
-  CHECK_THROWS_WITH(load_case_file("no/such/case.toml"), "no/such/case.toml: cannot open case file");
+  CHECK_THROWS_WITH(load_case_file("no/such/case.toml"), "no/such/case.toml: no such file");
 }
