@@ -25,6 +25,10 @@ void Handle::reset() {
 // HDF5's error stack (and its automatic printing) is per thread in a thread-safe build: every
 // thread that calls HDF5 silences its own, once.
 void silence_errors() {
+  // No clean-up of HDF5's own at exit: every file we open is closed by its handle before then,
+  // and after a failed write (a full disk) that clean-up retried the flush and crashed.
+  static const bool no_atexit = H5dont_atexit() >= 0;
+  (void)no_atexit;
   thread_local bool silenced = false;
   if (!silenced) H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr), silenced = true;
 }

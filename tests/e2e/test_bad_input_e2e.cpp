@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 
+#include "support/bad_input_rows.h"
 #include "support/paths.h"
 #include "support/run_command.h"
 #include "support/synthetic_log.h"
@@ -19,31 +20,6 @@ const std::string sim = bin_path("tumble-sim");
 const std::string analyze = "env -u DISPLAY " + bin_path("tumble-analyze");
 const std::string render = "env -u DISPLAY " + bin_path("tumble-render");
 
-// Every file under the folder with its size and modification time.
-std::map<std::string, std::pair<std::uintmax_t, std::filesystem::file_time_type>> snapshot(const std::filesystem::path& dir) {
-  std::map<std::string, std::pair<std::uintmax_t, std::filesystem::file_time_type>> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
-    out[e.path().string()] = {e.is_regular_file() ? e.file_size() : 0, e.last_write_time()};
-  return out;
-}
-
-struct Row {
-  std::string command;
-  int status;
-  std::string expected; // a substring of the one line on stderr
-};
-
-void check_rows(const TempDir& dir, const std::vector<Row>& rows) {
-  for (const auto& row : rows) {
-    const auto before = snapshot(dir.path());
-    const auto r = run_command("cd " + dir.path().string() + " && " + row.command);
-    INFO(row.command << "\n  -> status " << r.status << ": " << r.err);
-    CHECK(r.status == row.status);
-    CHECK(line_count(r.err) == 1);
-    CHECK(r.err.find(row.expected) != std::string::npos);
-    CHECK(snapshot(dir.path()) == before);
-  }
-}
 } // namespace
 
 TEST_CASE("tumble-sim: bad case values, time arithmetic and outputs are refused with one line, nothing written",
