@@ -80,6 +80,12 @@ add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds
 add_test(NAME "scripts: reproduce --quick --sensitivity runs, analyses and resumes the tiny beds"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_reproduce_quick.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 
+# scripts/bench cannot rot either: every step in its smoke mode (tiny beds, seconds). It calls
+# the build (a no-op here), hence the lock.
+add_test(NAME "scripts: bench runs every step to its end (smoke mode, tiny beds)"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_bench_smoke.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties("scripts: bench runs every step to its end (smoke mode, tiny beds)" PROPERTIES RESOURCE_LOCK build_tree PROCESSORS 2)
+
 # The layers are real: a target sees the headers of the libraries it links and no others. Two
 # probes built on demand (serially: they share the build tree): one that includes a header of a
 # library it does not link must fail to compile for want of it, its control must build.

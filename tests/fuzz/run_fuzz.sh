@@ -8,6 +8,23 @@ here="$(cd "$(dirname "$0")" && pwd)"
 work="$(mktemp -d)"; trap 'rm -rf "$work" /tmp/tumble-fuzz-*.h5' EXIT
 mkdir -p "$work/corpus" "$work/artifacts" "$work/cases"
 cp "$here"/../../cases/*.toml "$work/cases/"
+# A structure-aware corpus beside the cases: the shapes that once took the parser down (deep
+# nesting, long dotted keys, long keys, NULs and control characters in strings and names), so
+# the mutations start next to them rather than having to find them in 4 kB of random bytes.
+seed() { printf '%s' "$2" > "$work/cases/shape-$1.toml"; }
+rep() { local s=""; for ((i = 0; i < $2; i++)); do s+="$1"; done; printf '%s' "$s"; }
+seed deep-header "[a$(rep .a 3000)]"$'\n''x = 1'
+seed dotted-key "a$(rep .b 40) = 1"
+seed nested-arrays "x = $(rep '[' 400)$(rep ']' 400)"
+seed nested-inline "x = $(rep '{a = ' 200)1$(rep '}' 200)"
+seed array-of-inline "x = [$(rep '{a = [' 100)1$(rep ']}' 100)]"
+seed long-key "$(rep k 5000) = 1"
+seed quoted-key "\"$(rep q 3000)\" = 1"
+seed nul-escape "$(sed 's/name = "CA-3"/name = "CA-\\u0000x"/' "$here/../../cases/demo.toml")"
+seed control-name "$(sed 's/name = "CA-3"/name = "CA\\n\\u001b[31m"/' "$here/../../cases/demo.toml")"
+seed quote-name "$(sed 's/name = "CA-3"/name = "CA\\"3"/' "$here/../../cases/demo.toml")"
+printf '[case]\nname = "a\0b"\n' > "$work/cases/shape-raw-nul.toml"
+seed multiline "x = \"\"\"$(rep 'a\"\"' 100)\"\"\""$'\n''y = 2'
 "$bin/make_log_seeds" "$work/corpus"
 export ASAN_OPTIONS=detect_leaks=0
 shopt -s nullglob
