@@ -486,13 +486,14 @@ void read_materials(TableReader& top, Case& c) {
     Material m;
     m.name = name;
     check_name(name, file, path);
-    m.density_kg_m3 = r.at_most("density_kg_m3", r.positive("density_kg_m3", r.number("density_kg_m3")), 1e5, "kg/m3");
+    // Physical bounds: from the lightest foams (1 kg/m3) to osmium; from soft gels (1e4 Pa) to diamond.
+    m.density_kg_m3 = r.within("density_kg_m3", r.number("density_kg_m3"), 1, 1e5, "kg/m3");
     m.poisson_ratio = r.in_open_range("poisson_ratio", r.number("poisson_ratio"), 0, 0.5);
-    m.shear_modulus_pa = r.at_most("shear_modulus_pa", r.positive("shear_modulus_pa", r.number("shear_modulus_pa")), 1e13, "Pa");
+    m.shear_modulus_pa = r.within("shear_modulus_pa", r.number("shear_modulus_pa"), 1e4, 1e13, "Pa");
     m.youngs_modulus_pa = 2 * m.shear_modulus_pa * (1 + m.poisson_ratio);
     m.real_shear_modulus_pa = std::numeric_limits<double>::quiet_NaN(); // resolved in the cross-checks
     if (auto g = r.optional_number("real_shear_modulus_pa"))
-      m.real_shear_modulus_pa = r.at_most("real_shear_modulus_pa", r.positive("real_shear_modulus_pa", *g), 1e13, "Pa");
+      m.real_shear_modulus_pa = r.within("real_shear_modulus_pa", *g, 1e4, 1e13, "Pa");
     // Physical bounds: from aerogels (0.01 W/m K) to diamond (2 200); from the lowest heat
     // capacity of a solid (about 100 J/kg K) to hydrogen's 14 300.
     m.thermal_conductivity_w_mk =

@@ -50,7 +50,7 @@ TEST_CASE("tumble-sim: bad case values, time arithmetic and outputs are refused 
       {run + "--out x.h5 --duration abc", 1, "--duration abc: expected a number"},
       {run + "--out x.h5 --duration 1e300", 1, "--duration 1e300: must lie in 0..1e+07"},
       // Nonsense values pass no more.
-      {run + "--check --set materials.CA.density_kg_m3=1e308", 1, "materials.CA.density_kg_m3: must be at most"},
+      {run + "--check --set materials.CA.density_kg_m3=1e308", 1, "materials.CA.density_kg_m3: must lie in 1..100000 kg/m3"},
       {run + "--check --set drum.speed_rpm=1e300", 1, "drum.speed_rpm: must be at most"},
       {run + "--check --set case.gravity_m_s2=1e300", 1, "case.gravity_m_s2: must be at most"},
       {run + "--check --set drum.inner_diameter_m=1000", 1, "drum.inner_diameter_m: must be at most 100 m"},

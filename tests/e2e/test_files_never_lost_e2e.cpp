@@ -371,6 +371,8 @@ TEST_CASE("class 6: nonsense materials and geometry are refused; a state that go
       {run + "--set drum.baffle_thickness_m=0.2", 1, "take more than half the drum's circumference"},
       {run + "--set heat.initial_temperature_c=1e6", 1, "heat.initial_temperature_c: must be at most 3000 C"},
       {run + "--set populations.CA-3.diameter_m=5", 1, "populations[0].diameter_m: must be at most 1 m"},
+      {run + "--set materials.CA.shear_modulus_pa=3.5", 1, "materials.CA.shear_modulus_pa: must lie in 10000..1e+13 Pa"},
+      {run + "--set materials.CA.density_kg_m3=1e-300", 1, "materials.CA.density_kg_m3: must lie in 1..100000 kg/m3"},
   });
   // Physically allowed values whose explicit heat step is unstable at this time step: the run
   // stops at the first temperature at or below 0 K, naming the bead; no frame or checkpoint holds it.

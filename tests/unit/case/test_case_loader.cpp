@@ -125,7 +125,7 @@ TEST_CASE("broken case files each get their own one-line error", "[case]") {
        "broken.toml: materials.CA.real_shear_modulus_pa: missing key (needed: heat.softened_modulus_correction is on and population 'CA-3' is made of it)"},
       {"initial_temperature_c = 25.0", "initial_temperature_c = 25.0\nsoftened_modulus_correction = 1",
        "broken.toml: heat.softened_modulus_correction: expected true or false, got an integer"},
-      {"shear_modulus_pa = 1.0e6", "shear_modulus_pa = 1.0e6\nreal_shear_modulus_pa = -1.0", "broken.toml: materials.CA.real_shear_modulus_pa: must be positive (got -1)"},
+      {"shear_modulus_pa = 1.0e6", "shear_modulus_pa = 1.0e6\nreal_shear_modulus_pa = -1.0", "broken.toml: materials.CA.real_shear_modulus_pa: must lie in 10000..1e+13 Pa (got -1)"},
   };
   for (const auto& b : table) {
     INFO("mutation: " << b.from << " -> " << b.to);
