@@ -52,8 +52,16 @@ inline void check_output_path(const std::string& option, const std::string& path
   if (!fs::is_directory(dir, ec)) throw InputError(option + " " + path + ": the folder " + dir.string() + " does not exist");
   if (fs::is_directory(p, ec)) throw InputError(option + " " + path + ": is a directory");
   // Anything at the name counts, a link to nowhere too (it would be written through).
-  if (fs::exists(fs::symlink_status(p, ec)) && !force)
-    throw InputError(option + " " + path + ": exists already (use --force to replace it)");
+  const fs::file_status link = fs::symlink_status(p, ec);
+  if (fs::exists(link) && !force) throw InputError(option + " " + path + ": exists already (use --force to replace it)");
+  // --force replaces files: never a device, a FIFO or a socket (/dev/null as root), nor a link to one.
+  const fs::file_status named = fs::status(p, ec);
+  auto special = [](const fs::file_status& st) {
+    return st.type() == fs::file_type::character || st.type() == fs::file_type::block || st.type() == fs::file_type::fifo ||
+           st.type() == fs::file_type::socket;
+  };
+  if (fs::exists(link) && (special(link) || (fs::is_symlink(link) && special(named))))
+    throw InputError(option + " " + path + ": is a device, FIFO or socket, not a file; refusing to replace it, --force or not");
 }
 
 // Why a write failed, in one line: the disk full (said so), or the reason the system gives.

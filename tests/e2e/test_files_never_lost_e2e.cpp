@@ -167,7 +167,14 @@ TEST_CASE("class 2: outputs that would land on one file are refused before anyth
   TempDir dir;
   write_synthetic_log(dir.file("s.h5"), 60, 3);
   const std::string a = analyze + " s.h5 --quiet --min-beads 2 ";
+  ::mkfifo(dir.file("pipe.csv").c_str(), 0644);
+  fs::create_symlink("/dev/null", dir.file("null.png"));
   check_rows(dir, {
+      // --force replaces files, never a device (as root, /dev/null itself), a FIFO, or a link to one.
+      {a + "--csv /dev/null --force", 1, "--csv /dev/null: is a device, FIFO or socket, not a file; refusing to replace it"},
+      {a + "--csv pipe.csv --force", 1, "--csv pipe.csv: is a device, FIFO or socket"},
+      {render + " s.h5 --quiet --out null.png --force", 1, "--out null.png: is a device, FIFO or socket"},
+      {sim + " " + demo + " --out /dev/null --force --quiet --duration 0.01", 1, "--out /dev/null: is a device, FIFO or socket"},
       {a + "--csv p-indices.png --plot p", 1, "--plot: p-indices.png is also written by --csv"},
       {a + "--csv ./f.csv --field-map f", 1, "--field-map: f.csv is also written by --csv (as ./f.csv)"},
       {a + "--report . --csv indices.csv", 1, "--report: ./indices.csv is also written by --csv (as indices.csv)"},
