@@ -70,7 +70,8 @@ inline std::string write_failure(const std::string& path, const std::string& wha
   std::error_code ec;
   const fs::path dir = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
   const fs::space_info space = fs::space(dir, ec);
-  if (!ec && space.available < (1u << 20)) return path + ": the disk is full (" + what + ")";
+  // (A file system with no capacity, /proc or /sys, is not a full disk.)
+  if (!ec && space.capacity > 0 && space.available < (1u << 20)) return path + ": the disk is full (" + what + ")";
   return path + ": cannot write (" + what + ")";
 }
 
