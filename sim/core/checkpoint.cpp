@@ -20,20 +20,11 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
   r["threads"] = record_of_value(sim.threads());
   r["duration"] = record_of_value(duration_s);
   r["contacts"] = record_of_value(static_cast<std::uint64_t>(sim.contact_count()));
-  r["species"] = record_of(p.species);
-  r["bead_id"] = record_of(p.id);
   r["next_sort_step"] = record_of_value(sim.next_sort_step());
-  r["position"] = record_of(p.position);
-  r["velocity"] = record_of(p.velocity);
-  r["angular_velocity"] = record_of(p.angular_velocity);
-  r["force"] = record_of(p.force);
-  r["torque"] = record_of(p.torque);
-  r["temperature"] = record_of(p.temperature);
+  bead_field::for_each(p, [&](const char* name, const auto& v, unsigned sets) {
+    if (sets & bead_field::checkpoint) r[name] = record_of(v);
+  });
   r["wall_history"] = record_of(sim.wall_history());
-  r["wall_contact_time"] = record_of(p.wall_contact_time);
-  r["wall_contact_episodes"] = record_of(p.wall_contact_episodes);
-  r["wall_heat_received"] = record_of(p.wall_heat_received);
-  r["wall_parts_touching"] = record_of(p.wall_parts_touching);
   const NeighborList& nl = sim.neighbors();
   r["nl_row_offset"] = record_of(nl.row_offset);
   r["nl_neighbor"] = record_of(nl.neighbor);
@@ -58,11 +49,6 @@ CheckpointInfo checkpoint_info(const CheckpointRecords& r, const std::string& pa
 void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::string& path, bool part_of_bed) {
   Particles& p = sim.particles();
   const std::size_t n = p.size();
-  auto vec3s = [&](const char* name) {
-    auto v = record_as<Vec3>(r, name, path);
-    if (v.size() != n) throw InputError(path + ": checkpoint record '" + std::string(name) + "' holds " + std::to_string(v.size()) + " beads, the case " + std::to_string(n));
-    return v;
-  };
   if (record_as<std::int32_t>(r, "species", path) != p.species)
     throw InputError(path + ": the checkpoint's beads are not the case's (species differ)");
   if (r.count("bead_id")) { // absent in checkpoints from before the beads were sorted: id order
@@ -76,29 +62,25 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
     if (id.size() != n) throw InputError(path + ": checkpoint bead ids do not match the beads");
     p.id = std::move(id);
   }
-  p.position = vec3s("position");
-  p.velocity = vec3s("velocity");
-  p.angular_velocity = vec3s("angular_velocity");
-  p.force = vec3s("force");
-  p.torque = vec3s("torque");
-  p.temperature = record_as<double>(r, "temperature", path);
-  if (p.temperature.size() != n) throw InputError(path + ": checkpoint temperatures do not match the beads");
+  // Every checkpointed field (core/bead_fields.h) but the two checked above; the wall exposure's
+  // are absent in checkpoints from before it (1.0 logs) and then start at zero.
+  bead_field::for_each(p, [&](const char* name, auto& v, unsigned sets) {
+    const std::string record(name);
+    if (!(sets & bead_field::checkpoint) || record == "species" || record == "bead_id") return;
+    if (!r.count(record)) {
+      if (sets & bead_field::since_exposure) return;
+      throw InputError(path + ": checkpoint record '" + record + "' is missing");
+    }
+    auto values = record_as<std::decay_t<decltype(v[0])>>(r, record, path);
+    if (values.size() != n)
+      throw InputError(path + ": checkpoint record '" + record + "' holds " + std::to_string(values.size()) + " beads, the case " +
+                       std::to_string(n));
+    v = std::move(values);
+  });
   auto wall = record_as<Vec3>(r, "wall_history", path);
   if (wall.size() != sim.wall_history().size()) throw InputError(path + ": checkpoint wall contacts do not match the drum");
   sim.wall_history() = std::move(wall);
   sim.refresh_wall_touch();
-  if (r.count("wall_contact_time")) { // absent in checkpoints from before the wall exposure (1.0 logs)
-    auto time = record_as<std::array<double, wall_part_count>>(r, "wall_contact_time", path);
-    auto episodes = record_as<std::array<std::uint32_t, wall_part_count>>(r, "wall_contact_episodes", path);
-    auto heat = record_as<double>(r, "wall_heat_received", path);
-    auto touching = record_as<std::uint8_t>(r, "wall_parts_touching", path);
-    if (time.size() != n || episodes.size() != n || heat.size() != n || touching.size() != n)
-      throw InputError(path + ": checkpoint wall exposure does not match the beads");
-    p.wall_contact_time = std::move(time);
-    p.wall_contact_episodes = std::move(episodes);
-    p.wall_heat_received = std::move(heat);
-    p.wall_parts_touching = std::move(touching);
-  }
   auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
   auto neighbors = record_as<std::uint32_t>(r, "nl_neighbor", path);
   auto history = record_as<Vec3>(r, "nl_history", path);
@@ -199,14 +181,14 @@ CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::strin
   }
   const std::size_t slots = part[0].at("wall_history").size() / sizeof(Vec3) /
                             std::max<std::size_t>(1, record_as<std::uint32_t>(part[0], "bead_id", path).size());
-  per_bead("species", sizeof(std::int32_t));
-  for (const char* name : {"position", "velocity", "angular_velocity", "force", "torque"}) per_bead(name, sizeof(Vec3));
-  per_bead("temperature", sizeof(double));
+  // Every checkpointed field of the registry (core/bead_fields.h) but the log numbers, made anew.
+  const Particles layout;
+  bead_field::for_each(layout, [&](const char* name, const auto& v, unsigned sets) {
+    if (!(sets & bead_field::checkpoint) || std::string(name) == "bead_id") return;
+    if ((sets & bead_field::since_exposure) && !part[0].count(name)) return;
+    per_bead(name, sizeof(v[0]));
+  });
   per_bead("wall_history", slots * sizeof(Vec3));
-  per_bead("wall_contact_time", sizeof(std::array<double, wall_part_count>));
-  per_bead("wall_contact_episodes", sizeof(std::array<std::uint32_t, wall_part_count>));
-  per_bead("wall_heat_received", sizeof(double));
-  per_bead("wall_parts_touching", sizeof(std::uint8_t));
   std::vector<std::uint32_t> identity(n);
   std::iota(identity.begin(), identity.end(), 0u);
   out["bead_id"] = record_of(identity);

@@ -2,10 +2,13 @@
 // Bead state as arrays per field (style.md; Chrono DEM-Engine's layout), named as in the paper.
 #include <array>
 #include <cstdint>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include "case/models.h"
 #include "common/vec3.h"
+#include "core/bead_fields.h"
 
 namespace tumble {
 
@@ -28,49 +31,37 @@ struct Particles {
   std::vector<double> wall_heat_flow;     // W from the walls this step
   std::vector<std::uint8_t> wall_parts_touching; // bit p: touched wall part p last step
 
+  // Per-bead doubles registered at run time, each with its sets (core/bead_fields.h).
+  struct ExtraField {
+    std::string name;
+    unsigned sets = 0;
+    std::vector<double> values;
+  };
+  std::vector<ExtraField> extra_fields;
+
   std::size_t size() const { return position.size(); }
+  // Every per-bead array to n beads, all zero; the log numbers 0..n-1.
   void resize(std::size_t n) {
-    for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) v->assign(n, Vec3::Zero());
-    for (auto* v : {&radius, &mass, &inverse_mass, &inverse_inertia, &temperature, &heat_flow, &thermal_mass})
-      v->assign(n, 0.0);
-    species.assign(n, 0);
-    wall_contact_time.assign(n, {});
-    wall_contact_episodes.assign(n, {});
-    wall_heat_received.assign(n, 0.0);
-    wall_heat_flow.assign(n, 0.0);
-    wall_parts_touching.assign(n, 0);
-    id.resize(n);
+    bead_field::for_each(*this, [&](const char*, auto& v, unsigned) { v.assign(n, bead_field::zero<std::decay_t<decltype(v[0])>>()); });
     for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
   }
 
   // Grows every per-bead array to n beads, keeping the first ones; the new beads all zero (a
   // decomposed run's arriving beads and ghosts, filled in by the caller).
   void extend(std::size_t n) {
-    for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) v->resize(n, Vec3::Zero());
-    for (auto* v : {&radius, &mass, &inverse_mass, &inverse_inertia, &temperature, &heat_flow, &thermal_mass})
-      v->resize(n, 0.0);
-    species.resize(n, 0);
-    id.resize(n, 0);
-    wall_contact_time.resize(n, {});
-    wall_contact_episodes.resize(n, {});
-    wall_heat_received.resize(n, 0.0);
-    wall_heat_flow.resize(n, 0.0);
-    wall_parts_touching.resize(n, 0);
+    bead_field::for_each(*this, [&](const char*, auto& v, unsigned) { v.resize(n, bead_field::zero<std::decay_t<decltype(v[0])>>()); });
   }
 
   // Reorders every per-bead array: the bead at new index i is the one at old index order[i]
   // (fewer indices than beads keep only those).
   void permute(const std::vector<std::uint32_t>& order) {
-    for (auto* v : {&position, &velocity, &angular_velocity, &force, &torque}) permute_one(*v, order);
-    for (auto* v : {&radius, &mass, &inverse_mass, &inverse_inertia, &temperature, &heat_flow, &thermal_mass})
-      permute_one(*v, order);
-    permute_one(species, order);
-    permute_one(id, order);
-    permute_one(wall_contact_time, order);
-    permute_one(wall_contact_episodes, order);
-    permute_one(wall_heat_received, order);
-    permute_one(wall_heat_flow, order);
-    permute_one(wall_parts_touching, order);
+    bead_field::for_each(*this, [&](const char*, auto& v, unsigned) { permute_one(v, order); });
+  }
+
+  // A per-bead double registered now (all zero), in the given sets; its values by name.
+  std::vector<double>& add_field(const std::string& name, unsigned sets) {
+    extra_fields.push_back({name, sets, std::vector<double>(size(), 0.0)});
+    return extra_fields.back().values;
   }
 
   // Copies a per-bead array into bead-id order (the log's order).

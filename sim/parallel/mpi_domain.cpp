@@ -32,11 +32,12 @@ Vec3 get3(const double*& p) {
   return v;
 }
 
-// A ghost at a build: what the contact needs (position, velocity, spin, radius, species,
-// temperature), its log number and allowance, and its mass terms.
-constexpr std::size_t ghost_record = 3 + 3 + 3 + 1 + 1 + 1 + 1 + 1 + 4;
-// Each step: the ghost's motion and temperature out; its sums (force, torque, rolling, heat) back.
-constexpr std::size_t motion_record = 10, sums_record = 8;
+// What travels, per bead, is the registry's (core/bead_fields.h): a migrating bead's `migrate`
+// fields; a ghost at a build its `ghost_build` fields and its allowance; each step a ghost's
+// `ghost_step` fields out and its `sums_back` fields and rolling sum back, added to the owner's.
+std::size_t ghost_record(const Particles& p) { return bead_field::doubles_in(p, bead_field::ghost_build) + 1; }
+std::size_t motion_record(const Particles& p) { return bead_field::doubles_in(p, bead_field::ghost_step); }
+std::size_t sums_record(const Particles& p) { return bead_field::doubles_in(p, bead_field::sums_back) + 1; }
 
 } // namespace
 
@@ -243,11 +244,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
     for (std::size_t i = 0; i < owned; ++i) {
       if (dest[i] == rank_) continue;
       std::vector<double>& b = out[static_cast<std::size_t>(dest[i])];
-      for (const Vec3* v : {&p.position[i], &p.velocity[i], &p.angular_velocity[i], &p.force[i], &p.torque[i]}) put(b, *v);
-      b.insert(b.end(), {p.radius[i], p.mass[i], p.inverse_mass[i], p.inverse_inertia[i], p.temperature[i], p.heat_flow[i],
-                         p.thermal_mass[i], double(p.species[i]), double(p.id[i]), p.wall_heat_received[i], p.wall_heat_flow[i],
-                         double(p.wall_parts_touching[i])});
-      for (std::size_t w = 0; w < wall_part_count; ++w) b.insert(b.end(), {p.wall_contact_time[i][w], double(p.wall_contact_episodes[i][w])});
+      bead_field::pack(p, i, bead_field::migrate, b);
       for (std::size_t s = 0; s < slots; ++s) put(b, springs[i * slots + s]);
       const auto [c0, c1] = contacts_of(p.id[i]);
       b.push_back(static_cast<double>(c1 - c0));
@@ -287,13 +284,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
       const std::size_t i = n++;
       ++beads_arrived_;
       p.extend(n);
-      p.position[i] = get3(q), p.velocity[i] = get3(q), p.angular_velocity[i] = get3(q), p.force[i] = get3(q), p.torque[i] = get3(q);
-      p.radius[i] = *q++, p.mass[i] = *q++, p.inverse_mass[i] = *q++, p.inverse_inertia[i] = *q++, p.temperature[i] = *q++;
-      p.heat_flow[i] = *q++, p.thermal_mass[i] = *q++, p.species[i] = static_cast<std::int32_t>(*q++);
-      p.id[i] = static_cast<std::uint32_t>(*q++), p.wall_heat_received[i] = *q++, p.wall_heat_flow[i] = *q++;
-      p.wall_parts_touching[i] = static_cast<std::uint8_t>(*q++);
-      for (std::size_t w = 0; w < wall_part_count; ++w)
-        p.wall_contact_time[i][w] = *q++, p.wall_contact_episodes[i][w] = static_cast<std::uint32_t>(*q++);
+      bead_field::unpack(p, i, bead_field::migrate, q);
       for (std::size_t s = 0; s < slots; ++s) springs.push_back(get3(q));
       const auto contacts = static_cast<std::size_t>(*q++);
       for (std::size_t c = 0; c < contacts; ++c) {
@@ -326,16 +317,15 @@ void MpiDomain::make_ghosts(Simulation& sim) {
   for (std::size_t k = 0; k < ranks; ++k)
     for (const std::uint32_t i : send_[k]) {
       std::vector<double>& b = out_[k];
-      put(b, p.position[i]), put(b, p.velocity[i]), put(b, p.angular_velocity[i]);
-      const double a = allowance.size() == owned ? allowance[i] : sim.neighbors().base_allowance();
-      b.insert(b.end(), {p.radius[i], double(p.species[i]), p.temperature[i], double(p.id[i]), a, p.mass[i], p.inverse_mass[i],
-                         p.inverse_inertia[i], p.thermal_mass[i]});
+      bead_field::pack(p, i, bead_field::ghost_build, b);
+      b.push_back(allowance.size() == owned ? allowance[i] : sim.neighbors().base_allowance());
     }
   in_.assign(ranks, {});
   exchange(out_, in_);
   std::size_t n = owned;
   ghost_begin_.assign(ranks + 1, owned);
-  for (std::size_t k = 0; k < ranks; ++k) n += in_[k].size() / ghost_record;
+  const std::size_t record = ghost_record(p);
+  for (std::size_t k = 0; k < ranks; ++k) n += in_[k].size() / record;
   if (allowance.size() != owned) allowance.assign(owned, sim.neighbors().base_allowance());
   // Ghost slots (after the owned beads, which migrate() left alone): motion and mass terms from
   // the owner, the rest zero (never read for a ghost).
@@ -346,11 +336,9 @@ void MpiDomain::make_ghosts(Simulation& sim) {
   for (std::size_t k = 0; k < ranks; ++k) {
     ghost_begin_[k] = g;
     const double* q = in_[k].data();
-    for (std::size_t m = 0; m < in_[k].size() / ghost_record; ++m, ++g) {
-      p.position[g] = get3(q), p.velocity[g] = get3(q), p.angular_velocity[g] = get3(q);
-      p.radius[g] = *q++, p.species[g] = static_cast<std::int32_t>(*q++), p.temperature[g] = *q++;
-      p.id[g] = static_cast<std::uint32_t>(*q++), allowance[g] = *q++, p.mass[g] = *q++, p.inverse_mass[g] = *q++;
-      p.inverse_inertia[g] = *q++, p.thermal_mass[g] = *q++;
+    for (std::size_t m = 0; m < in_[k].size() / record; ++m, ++g) {
+      bead_field::unpack(p, g, bead_field::ghost_build, q);
+      allowance[g] = *q++;
     }
   }
   ghost_begin_[ranks] = g;
@@ -414,18 +402,18 @@ void MpiDomain::update_ghosts(Simulation& sim) {
   for (std::size_t k = 0; k < ranks; ++k) {
     std::vector<double>& b = out_[k];
     b.clear();
-    for (const std::uint32_t i : send_[k]) put(b, p.position[i]), put(b, p.velocity[i]), put(b, p.angular_velocity[i]), b.push_back(p.temperature[i]);
+    for (const std::uint32_t i : send_[k]) bead_field::pack(p, i, bead_field::ghost_step, b);
   }
+  const std::size_t motion = motion_record(p);
   sizes_.resize(ranks);
-  for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = (ghost_begin_[k + 1] - ghost_begin_[k]) * motion_record;
+  for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = (ghost_begin_[k + 1] - ghost_begin_[k]) * motion;
   exchange(out_, in_, &sizes_);
   ++ghost_steps_;
   for (std::size_t k = 0; k < ranks; ++k) {
-    if (in_[k].size() != (ghost_begin_[k + 1] - ghost_begin_[k]) * motion_record)
+    if (in_[k].size() != (ghost_begin_[k + 1] - ghost_begin_[k]) * motion)
       throw std::runtime_error("rank " + std::to_string(neighbor_ranks_[k]) + " sent the wrong number of ghosts");
     const double* q = in_[k].data();
-    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g)
-      p.position[g] = get3(q), p.velocity[g] = get3(q), p.angular_velocity[g] = get3(q), p.temperature[g] = *q++;
+    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g) bead_field::unpack(p, g, bead_field::ghost_step, q);
   }
 }
 
@@ -437,19 +425,19 @@ void MpiDomain::return_ghost_sums(Simulation& sim) {
   for (std::size_t k = 0; k < ranks; ++k) {
     std::vector<double>& b = out_[k];
     b.clear();
-    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g)
-      put(b, p.force[g]), put(b, p.torque[g]), b.push_back(roll[g]), b.push_back(p.heat_flow[g]);
+    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g) bead_field::pack(p, g, bead_field::sums_back, b), b.push_back(roll[g]);
   }
+  const std::size_t sums = sums_record(p);
   sizes_.resize(ranks);
-  for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = send_[k].size() * sums_record;
+  for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = send_[k].size() * sums;
   exchange(out_, in_, &sizes_);
   for (std::size_t k = 0; k < ranks; ++k) {
-    if (in_[k].size() != send_[k].size() * sums_record)
+    if (in_[k].size() != send_[k].size() * sums)
       throw std::runtime_error("rank " + std::to_string(neighbor_ranks_[k]) + " returned the wrong number of ghost sums");
     const double* q = in_[k].data();
     for (const std::uint32_t i : send_[k]) {
-      p.force[i] += get3(q), p.torque[i] += get3(q);
-      roll[i] += *q++, p.heat_flow[i] += *q++;
+      bead_field::unpack_adding(p, i, bead_field::sums_back, q);
+      roll[i] += *q++;
     }
   }
 }

@@ -1,0 +1,125 @@
+#pragma once
+// The per-bead fields, listed once (LAMMPS's AtomVec field lists: fields_grow, fields_exchange,
+// fields_border, fields_comm, fields_reverse, fields_restart). Every loop over "all the fields"
+// walks this list: growing and reordering the arrays (Particles), a bead's migration to another
+// rank and its ghosts (sim/parallel), its checkpoint records (core/checkpoint). Adding a field is
+// one line here plus its physics; a field left out of a set it belongs to is a one-word fix here,
+// not a silent difference in one of ten hand-written lists.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+#include "common/vec3.h"
+
+namespace tumble::bead_field {
+
+// The sets a field is in.
+enum Set : unsigned {
+  migrate = 1u << 0,     // a bead's state, carried whole when it moves to another rank
+  ghost_build = 1u << 1, // what a ghost of the bead needs, sent at each neighbour-list build
+  ghost_step = 1u << 2,  // refreshed on the ghosts every step (their motion and temperature)
+  sums_back = 1u << 3,   // a step's sums the ghosts hand back to the owner (added there)
+  checkpoint = 1u << 4,  // stored in checkpoints, by its record name
+  since_exposure = 1u << 5, // a checkpoint record absent before the wall exposure (kept as it is then)
+};
+
+// Each field: its record name, its array and its sets, in one call of visit(name, array, sets).
+// `P` is Particles or const Particles (core/particles.h); its extra_fields (per-bead doubles
+// registered at run time, e.g. by a test) come last.
+template <class P, class Visit> void for_each(P& p, Visit&& visit) {
+  constexpr unsigned motion = migrate | ghost_build | ghost_step | checkpoint;
+  visit("position", p.position, motion);
+  visit("velocity", p.velocity, motion);
+  visit("angular_velocity", p.angular_velocity, motion);
+  visit("force", p.force, migrate | sums_back | checkpoint);
+  visit("torque", p.torque, migrate | sums_back | checkpoint);
+  visit("radius", p.radius, migrate | ghost_build);
+  visit("mass", p.mass, migrate | ghost_build);
+  visit("inverse_mass", p.inverse_mass, migrate | ghost_build);
+  visit("inverse_inertia", p.inverse_inertia, migrate | ghost_build);
+  visit("temperature", p.temperature, migrate | ghost_build | ghost_step | checkpoint);
+  visit("heat_flow", p.heat_flow, migrate | sums_back);
+  visit("thermal_mass", p.thermal_mass, migrate | ghost_build);
+  visit("species", p.species, migrate | ghost_build | checkpoint);
+  visit("bead_id", p.id, migrate | ghost_build | checkpoint);
+  visit("wall_contact_time", p.wall_contact_time, migrate | checkpoint | since_exposure);
+  visit("wall_contact_episodes", p.wall_contact_episodes, migrate | checkpoint | since_exposure);
+  visit("wall_heat_received", p.wall_heat_received, migrate | checkpoint | since_exposure);
+  visit("wall_heat_flow", p.wall_heat_flow, migrate);
+  visit("wall_parts_touching", p.wall_parts_touching, migrate | checkpoint | since_exposure);
+  for (auto& f : p.extra_fields) visit(f.name.c_str(), f.values, f.sets); // registered at run time
+}
+
+// ---- one element as doubles (how the MPI layer packs them: every value exact) ----
+
+template <class T> struct Packing;
+template <> struct Packing<double> {
+  static constexpr std::size_t doubles = 1;
+  static void put(std::vector<double>& b, double v) { b.push_back(v); }
+  static double get(const double*& q) { return *q++; }
+};
+template <> struct Packing<Vec3> {
+  static constexpr std::size_t doubles = 3;
+  static void put(std::vector<double>& b, const Vec3& v) { b.insert(b.end(), {v.x(), v.y(), v.z()}); }
+  static Vec3 get(const double*& q) {
+    const Vec3 v(q[0], q[1], q[2]);
+    q += 3;
+    return v;
+  }
+};
+template <class I>
+  requires std::is_integral_v<I>
+struct Packing<I> { // integers of up to 32 bits are exact as doubles
+  static_assert(sizeof(I) <= 4);
+  static constexpr std::size_t doubles = 1;
+  static void put(std::vector<double>& b, I v) { b.push_back(static_cast<double>(v)); }
+  static I get(const double*& q) { return static_cast<I>(*q++); }
+};
+template <class T, std::size_t W> struct Packing<std::array<T, W>> {
+  static constexpr std::size_t doubles = W * Packing<T>::doubles;
+  static void put(std::vector<double>& b, const std::array<T, W>& v) {
+    for (const T& x : v) Packing<T>::put(b, x);
+  }
+  static std::array<T, W> get(const double*& q) {
+    std::array<T, W> v;
+    for (T& x : v) x = Packing<T>::get(q);
+    return v;
+  }
+};
+
+// The value a new bead's slot starts with.
+template <class T> T zero() {
+  if constexpr (std::is_same_v<T, Vec3>) return Vec3::Zero();
+  else return T{};
+}
+
+// The fields of a set, one bead at a time, into and out of a buffer of doubles.
+template <class P> void pack(const P& p, std::size_t i, unsigned set, std::vector<double>& b) {
+  for_each(p, [&](const char*, const auto& v, unsigned sets) {
+    if (sets & set) Packing<std::decay_t<decltype(v[0])>>::put(b, v[i]);
+  });
+}
+template <class P> void unpack(P& p, std::size_t i, unsigned set, const double*& q) {
+  for_each(p, [&](const char*, auto& v, unsigned sets) {
+    if (sets & set) v[i] = Packing<std::decay_t<decltype(v[0])>>::get(q);
+  });
+}
+// The same for sums: each field of the set added to the bead's own.
+template <class P> void unpack_adding(P& p, std::size_t i, unsigned set, const double*& q) {
+  for_each(p, [&](const char*, auto& v, unsigned sets) {
+    if constexpr (std::is_floating_point_v<std::decay_t<decltype(v[0])>> || std::is_same_v<std::decay_t<decltype(v[0])>, Vec3>)
+      if (sets & set) v[i] += Packing<std::decay_t<decltype(v[0])>>::get(q);
+  });
+}
+// How many doubles one bead's fields of a set take.
+template <class P> std::size_t doubles_in(const P& p, unsigned set) {
+  std::size_t n = 0;
+  for_each(p, [&](const char*, const auto& v, unsigned sets) {
+    if (sets & set) n += Packing<std::decay_t<decltype(v[0])>>::doubles;
+  });
+  return n;
+}
+
+} // namespace tumble::bead_field
