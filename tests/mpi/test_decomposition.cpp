@@ -161,6 +161,33 @@ TEST_CASE("the sub-domains are made anew when the bed shifts", "[mpi]") {
   CHECK(static_cast<double>(most) <= 1.25 * 1500.0 / domain.ranks());
 }
 
+TEST_CASE("a field registered at run time migrates with its beads and reaches their ghosts, bit for bit", "[mpi]") {
+  const Case c = test_case(bed_spec());
+  Simulation split(c, 1);
+  split.insert_beads();
+  using namespace bead_field;
+  auto tag_of = [](std::uint32_t id) { return std::sqrt(2.0 + id) * 1e-3 + 1.0 / (3.0 + id); };
+  std::vector<double>& tag = split.particles().add_field("test_tag", migrate | ghost_build);
+  for (std::size_t i = 0; i < tag.size(); ++i) tag[i] = tag_of(split.particles().id[i]);
+  MpiDomain domain(MPI_COMM_WORLD, 1.1);
+  split.attach(&domain);
+  split.set_drum_speed(4.0);
+  for (int s = 0; s < 1500; ++s) split.step();
+  const double arrived = domain.sum(static_cast<double>(domain.beads_arrived()));
+  // Owned beads and ghosts alike hold their own bead's value.
+  const Particles& p = split.particles();
+  const std::vector<double>& moved = p.extra_fields.at(0).values;
+  double wrong = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) wrong += moved[i] != tag_of(p.id[i]);
+  wrong = domain.sum(wrong);
+  const double ghosts = domain.sum(static_cast<double>(domain.ghosts()));
+  INFO("beads that changed rank " << arrived << ", ghosts " << ghosts);
+  CHECK(arrived > 10);
+  CHECK(ghosts > 0);
+  CHECK(wrong == 0);
+  CHECK(split.bead_count() == 1500);
+}
+
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   // Only rank 0 reports; every rank runs every test (they are collective).

@@ -1,0 +1,77 @@
+// The per-bead field registry (core/bead_fields.h): a field registered at run time rides along
+// wherever the registry's sets say, bit for bit: through re-sorts of the beads and through a
+// checkpoint into a fresh simulation; a field outside the checkpoint set is not stored. (Its
+// migration on 2 ranks: tests/mpi/test_decomposition.cpp.)
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/checkpoint.h"
+#include "core/simulation.h"
+#include "support/test_case.h"
+
+using namespace tumble;
+using namespace tumble::test;
+
+namespace {
+// A value no arithmetic would produce by accident: every bit of it depends on the bead.
+double tag_of(std::uint32_t id) { return std::sqrt(2.0 + id) * 1e-3 + 1.0 / (3.0 + id); }
+
+Case little_drum() {
+  TestCaseSpec spec;
+  spec.drum_diameter_m = 0.06;
+  spec.depth_m = 0.012;
+  spec.baffles = 4;
+  spec.baffle_height_m = 0.006;
+  spec.count = 400;
+  spec.gravity = 9.81;
+  spec.sort_interval_steps = 50;
+  return test_case(spec);
+}
+} // namespace
+
+TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit for bit", "[verification][fields]") {
+  const Case c = little_drum();
+  Simulation sim(c, 2);
+  sim.insert_beads();
+  using namespace bead_field;
+  std::vector<double>& tag = sim.particles().add_field("test_tag", migrate | ghost_build | checkpoint);
+  std::vector<double>& scratch = sim.particles().add_field("test_scratch", migrate); // not checkpointed
+  for (std::size_t i = 0; i < tag.size(); ++i) tag[i] = tag_of(sim.particles().id[i]), scratch[i] = 1.0;
+  REQUIRE(doubles_in(sim.particles(), checkpoint) == 3 * 5 + 1 + 1 + 1 + 4 + 4 + 1 + 1 + 1);
+  sim.set_drum_speed(30.0 * 2 * M_PI / 60);
+  for (int s = 0; s < 600; ++s) sim.step();
+  const Particles& p = sim.particles();
+  REQUIRE_FALSE(std::is_sorted(p.id.begin(), p.id.end())); // the beads were re-sorted
+  REQUIRE(p.extra_fields.size() == 2);
+  const std::vector<double>& moved = p.extra_fields[0].values;
+  REQUIRE(moved.size() == p.size());
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) wrong += moved[i] != tag_of(p.id[i]);
+  CHECK(wrong == 0);
+
+  // Through a checkpoint into a fresh simulation of the same case.
+  const CheckpointRecords records = checkpoint_records(sim, c.effective_toml, 0, 1.0);
+  CHECK(records.count("test_tag") == 1);
+  CHECK(records.count("test_scratch") == 0);
+  Simulation again(c, 1);
+  {
+    const auto species = record_as<std::int32_t>(records, "species", "memory");
+    again.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", "memory"));
+  }
+  again.particles().add_field("test_tag", migrate | ghost_build | checkpoint);
+  restore_checkpoint(again, records, "memory", false);
+  const Particles& q = again.particles();
+  REQUIRE(q.id == p.id);
+  CHECK(q.extra_fields[0].values == p.extra_fields[0].values);
+  CHECK(q.position == p.position);
+  CHECK(q.wall_heat_received == p.wall_heat_received);
+  // A checkpoint that lacks a registered field's record is refused by name.
+  CheckpointRecords without = records;
+  without.erase("test_tag");
+  Simulation third(c, 1);
+  third.place_beads(std::vector<int>(q.species.begin(), q.species.end()), q.position);
+  third.particles().add_field("test_tag", checkpoint);
+  CHECK_THROWS_WITH(restore_checkpoint(third, without, "memory", false), "memory: checkpoint record 'test_tag' is missing");
+}
