@@ -26,6 +26,7 @@ extern char** environ;
 #include "graphics/offscreen_context.h"
 #include "populations/population_rules.h"
 #include "scene/drum_scene.h"
+#include "common/units.h"
 
 namespace {
 using namespace tumble;
@@ -243,8 +244,8 @@ int main(int argc, char** argv) {
       std::optional<double> a, b;
       if (c != std::string::npos) a = parse_quantity(range.substr(0, c), "none"), b = parse_quantity(range.substr(c + 1), "none");
       if (!a || !b || !(*b > *a)) throw InputError("--range " + range + ": expected T0:T1 in C with T1 > T0");
-      if (!(*a > -273.15)) throw InputError("--range " + range + ": T0 lies below absolute zero (-273.15 C)");
-      so.t_min_k = *a + 273.15, so.t_max_k = *b + 273.15;
+      if (!(*a > -kelvin_offset)) throw InputError("--range " + range + ": T0 lies below absolute zero (-273.15 C)");
+      so.t_min_k = *a + kelvin_offset, so.t_max_k = *b + kelvin_offset;
     }
     if (!(so.t_max_k > so.t_min_k)) so.t_max_k = so.t_min_k + 1; // an unheated run: any range will do
     std::vector<int> category(log.particle_count(), -1);

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   app.add_flag("--force", options.overwrite, "overwrite an existing log");
   std::string duration;
   app.add_option("--duration", duration, "simulated seconds after settling (default: the case's)");
-  app.add_option("--threads", options.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  app.add_option("--threads", options.threads, "threads of the core's team (default: all cores the process may use)")->check(CLI::Range(1, 1024));
   app.add_flag("--quiet", options.quiet, "no progress lines");
 #if TUMBLE_MPI
   app.add_option("--rebalance-threshold", rebalance_threshold,

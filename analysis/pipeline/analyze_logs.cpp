@@ -21,6 +21,7 @@
 #include "log/log_reader.h"
 #include "populations/population_rules.h"
 #include "tumble/version.h"
+#include "common/units.h"
 
 namespace tumble {
 namespace {
@@ -157,7 +158,7 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
       row.frame = f;
       row.time_s = log.times()[f];
       row.beads = n;
-      row.t_mean_c = bed.mean - 273.15;
+      row.t_mean_c = bed.mean - kelvin_offset;
       row.tsi_k = bed.std_dev;
       for (std::size_t p = 0; p < pops.size(); ++p) {
         pop_t[p].clear();
@@ -168,7 +169,7 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
         if (pops[p].count == 0) mi.msi = mi.random_floor = std::numeric_limits<double>::quiet_NaN(); // absent here
         const Spread ps = spread(pop_t[p]);
         const double ref = o.tsi_around_population_mean ? ps.mean : bed.mean;
-        row.populations.push_back({pops[p].count, fraction, mi.msi, mi.random_floor, ps.mean - 273.15, tsi_population(pop_t[p], ref)});
+        row.populations.push_back({pops[p].count, fraction, mi.msi, mi.random_floor, ps.mean - kelvin_offset, tsi_population(pop_t[p], ref)});
         if (p == 0) row.cells_used = mi.cells_used, row.mean_beads_in_cell = mi.mean_beads, row.min_beads_in_cell = mi.min_beads;
       }
       for (std::size_t p = 0; p < split_pops.size(); ++p) {

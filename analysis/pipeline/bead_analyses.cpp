@@ -11,6 +11,7 @@
 #include "log/log_reader.h"
 #include "populations/population_rules.h"
 #include "tumble/version.h"
+#include "common/units.h"
 
 namespace tumble {
 namespace {
@@ -159,9 +160,9 @@ void write_radial_profile_csv(const std::string& path, const BeadAnalyses& a) {
         if (rp.beads_per_frame(k) > 0) last = k + 1;
       for (std::size_t k = 0; k < last; ++k) {
         out << pr.first_frame << "," << pr.last_frame << "," << pr.from_s << "," << pr.to_s << "," << k * rp.bin_m() << ","
-            << (k + 1) * rp.bin_m() << "," << rp.beads_per_frame(k) << "," << rp.mean_temperature_k(k) - 273.15;
+            << (k + 1) * rp.bin_m() << "," << rp.beads_per_frame(k) << "," << rp.mean_temperature_k(k) - kelvin_offset;
         for (std::size_t p = 0; p < a.population_names.size(); ++p)
-          out << "," << rp.fraction(p, k) << "," << rp.mean_temperature_k(p, k) - 273.15;
+          out << "," << rp.fraction(p, k) << "," << rp.mean_temperature_k(p, k) - kelvin_offset;
         out << "\n";
       }
     }
@@ -181,7 +182,7 @@ void write_field_map_csv(const std::string& path, const BeadAnalyses& a) {
     for (std::size_t k = 0; k < m.map.cells(); ++k) {
       const CellShape s = m.grid.shape(k);
       out << k << "," << (s.sector ? "sector" : "box") << "," << s.a0 << "," << s.a1 << "," << s.b0 << "," << s.b1 << ","
-          << m.map.beads_per_frame(k) << "," << m.map.mean_temperature_k(k) - 273.15;
+          << m.map.beads_per_frame(k) << "," << m.map.mean_temperature_k(k) - kelvin_offset;
       for (std::size_t p = 0; p < a.population_names.size(); ++p) out << "," << m.map.fraction(p, k);
       out << "\n";
     }

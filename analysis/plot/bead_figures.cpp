@@ -33,6 +33,7 @@
 #include "graphics/drum_outline.h"
 #include "graphics/offscreen_context.h"
 #include "graphics/figure.h"
+#include "common/units.h"
 
 namespace tumble {
 namespace {
@@ -143,13 +144,13 @@ void write_radial_figure(const std::string& path, const BeadAnalyses& a) {
       Series f{a.population_names[p] + ", " + when, r_mm, {}, dashed}, t{a.population_names[p] + ", " + when, r_mm, {}, dashed};
       for (std::size_t k = 0; k < rp.bins(); ++k) {
         f.y.push_back(rp.fraction(p, k));
-        t.y.push_back(rp.mean_temperature_k(p, k) - 273.15);
+        t.y.push_back(rp.mean_temperature_k(p, k) - kelvin_offset);
       }
       fractions.series.push_back(std::move(f));
       temperatures.series.push_back(std::move(t));
     }
     Series all{"bed, " + when, r_mm, {}, dashed};
-    for (std::size_t k = 0; k < rp.bins(); ++k) all.y.push_back(rp.mean_temperature_k(k) - 273.15);
+    for (std::size_t k = 0; k < rp.bins(); ++k) all.y.push_back(rp.mean_temperature_k(k) - kelvin_offset);
     temperatures.series.push_back(std::move(all));
   }
   write_figure(path, {fractions, temperatures});
@@ -252,7 +253,7 @@ void write_field_maps(const std::string& prefix, const BeadAnalyses& a) {
   }
   double lo = HUGE_VAL, hi = -HUGE_VAL;
   for (std::size_t k = 0; k < v.size(); ++k) {
-    v[k] = m.map.mean_temperature_k(k) - 273.15;
+    v[k] = m.map.mean_temperature_k(k) - kelvin_offset;
     if (std::isfinite(v[k])) lo = std::min(lo, v[k]), hi = std::max(hi, v[k]);
   }
   if (!(hi > lo)) lo = std::isfinite(lo) ? lo - 0.5 : 0, hi = lo + 1;

@@ -17,6 +17,7 @@
 #include "plot/bead_figures.h"
 #include "plot/paper_figures.h"
 #include "tumble/version.h"
+#include "common/units.h"
 
 namespace tumble {
 namespace fs = std::filesystem;
@@ -140,7 +141,7 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
       << "</td><td>" << pops.str() << "</td><td>D " << number(2 * hd.drum.inner_radius_m) << " m, depth " << number(hd.drum.depth_m)
       << " m, " << number(rpm_of_rad_s(hd.drum.speed_rad_s)) << " rpm, " << hd.drum.baffle_count << " baffles "
       << number(hd.drum.baffle_height_m * 1e3) << " x " << number(hd.drum.baffle_thickness_m * 1e3) << " mm</td><td>" << walls.str()
-      << "</td><td>" << html_escape(hd.conductance_model) << " conductance; beads from " << number(hd.initial_temperature_k - 273.15)
+      << "</td><td>" << html_escape(hd.conductance_model) << " conductance; beads from " << number(hd.initial_temperature_k - kelvin_offset)
       << " C</td><td>" << log.frame_count() << ", t = 0 .. " << (log.frame_count() ? number(log.times().back()) : "-")
       << " s</td><td>tumble " << html_escape(hd.program_version) << ": <code>" << html_escape(hd.command_line) << "</code></td></tr>\n";
   }

@@ -30,6 +30,7 @@
 #include "graphics/colour_bar.h"
 #include "graphics/drum_outline.h"
 #include "graphics/offscreen_context.h"
+#include "common/units.h"
 
 namespace tumble {
 
@@ -132,7 +133,7 @@ vtkSmartPointer<vtkTextActor> time_stamp(int width, int height) {
 void add_temperature_bar(vtkRenderer* side, vtkLookupTable* kelvin, const SceneOptions& o) {
   auto celsius = vtkSmartPointer<vtkLookupTable>::New();
   celsius->DeepCopy(kelvin);
-  celsius->SetTableRange(o.t_min_k - 273.15, o.t_max_k - 273.15);
+  celsius->SetTableRange(o.t_min_k - kelvin_offset, o.t_max_k - kelvin_offset);
   side->AddActor2D(colour_bar(celsius, "temperature (C)",
                               {0.1, 0.1, 0.8, 0.8, std::max(10, o.height / 50), std::max(10, o.height / 55), "%.1f"}));
 }

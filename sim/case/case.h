@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "case/models.h"
+#include "common/units.h"
 
 namespace tumble {
 
@@ -117,6 +118,5 @@ struct Case {
   std::size_t bead_count() const;
 };
 
-inline constexpr double kelvin_offset = 273.15;
 
 } // namespace tumble
