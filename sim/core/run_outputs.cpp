@@ -68,6 +68,12 @@ LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o)
   return h;
 }
 
+namespace {
+// The first double of an array of vectors, or null for an empty one (a decomposed run's ranks
+// other than 0 gather nothing): never a member access through a null pointer.
+template <class V> auto first_of(V& v) -> decltype(v.data()->data()) { return v.empty() ? nullptr : v.data()->data(); }
+} // namespace
+
 void FrameOutput::write(LogGroup group, const Simulation& sim, double time, bool velocities) {
   const Particles& p = sim.particles();
   FrameView f;
@@ -76,20 +82,20 @@ void FrameOutput::write(LogGroup group, const Simulation& sim, double time, bool
   f.drum_angle_rad = sim.drum_angle();
   sim.in_id_order(p.position, position_);
   sim.in_id_order(p.temperature, temperature_);
-  f.position = position_.data()->data();
+  f.position = first_of(position_);
   f.temperature_k = temperature_.data();
   if (velocities) {
     sim.in_id_order(p.velocity, velocity_);
     sim.in_id_order(p.angular_velocity, angular_velocity_);
-    f.velocity = velocity_.data()->data();
-    f.angular_velocity = angular_velocity_.data()->data();
+    f.velocity = first_of(velocity_);
+    f.angular_velocity = first_of(angular_velocity_);
   }
   if (group == LogGroup::run) {
     sim.in_id_order(p.wall_contact_time, wall_contact_time_);
     sim.in_id_order(p.wall_contact_episodes, wall_contact_episodes_);
     sim.in_id_order(p.wall_heat_received, wall_heat_received_);
-    f.wall_contact_time = wall_contact_time_.data()->data();
-    f.wall_contact_episodes = wall_contact_episodes_.data()->data();
+    f.wall_contact_time = first_of(wall_contact_time_);
+    f.wall_contact_episodes = first_of(wall_contact_episodes_);
     f.wall_heat_received = wall_heat_received_.data();
   }
   f.kinetic_energy_j = sim.kinetic_energy();
