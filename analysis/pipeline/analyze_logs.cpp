@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "common/csv_field.h"
+#include "common/text_escape.h"
 #include "common/output_path.h"
 #include "options/common_parse.h"
 #include "grid/control_volumes.h"

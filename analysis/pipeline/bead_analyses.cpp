@@ -5,7 +5,7 @@
 #include <iomanip>
 
 #include "common/error.h"
-#include "common/csv_field.h"
+#include "common/text_escape.h"
 #include "common/output_path.h"
 #include "options/common_parse.h"
 #include "log/log_reader.h"

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "common/output_path.h"
+#include "common/text_escape.h"
 #include "common/safe_files.h"
 #include "options/common_parse.h"
 #include "log/log_reader.h"
@@ -23,19 +24,7 @@ namespace tumble {
 namespace fs = std::filesystem;
 namespace {
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-    case '&': out += "&amp;"; break;
-    case '<': out += "&lt;"; break;
-    case '>': out += "&gt;"; break;
-    case '"': out += "&quot;"; break;
-    default: out += c;
-    }
-  }
-  return out;
-}
+std::string html_escape(const std::string& s) { return markup_escaped(s); }
 
 std::string base64(const std::string& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

@@ -9,33 +9,17 @@
 #include "log/log_schema.h"
 #include "log/log_writer.h"
 #include "common/output_path.h"
+#include "common/text_escape.h"
 
 namespace tumble {
 namespace fs = std::filesystem;
 namespace ls = log_schema;
 
-namespace {
-// Text as XML character data or an attribute value: the five special characters escaped.
-std::string xml_escaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-    case '&': out += "&amp;"; break;
-    case '<': out += "&lt;"; break;
-    case '>': out += "&gt;"; break;
-    case '"': out += "&quot;"; break;
-    case '\'': out += "&apos;"; break;
-    default: out += c;
-    }
-  }
-  return out;
-}
-} // namespace
 
 void write_xdmf(const std::string& log_path, bool replace) {
   const LogReader log(log_path);
   const std::size_t n = log.particle_count(), frames = log.frame_count();
-  const std::string h5 = xml_escaped(fs::path(log_path).filename().string());
+  const std::string h5 = markup_escaped(fs::path(log_path).filename().string());
   const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
   fs::path out = xdmf_path_of(log_path);
   AtomicOutput file(out.string(), replace);
