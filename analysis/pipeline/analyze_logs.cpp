@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "common/text_escape.h"
+#include "pipeline/memory_estimate.h"
 #include "common/output_path.h"
 #include "options/common_parse.h"
 #include "grid/control_volumes.h"
@@ -121,6 +122,7 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
     const std::size_t n = log.particle_count();
     const ControlVolumes grid = ControlVolumes::parse(o.grid, o.grid_frame, o.grid_box, h.drum);
     const auto pops = select_populations(o.populations, h, log.path(), several, several ? all_species : std::vector<std::string>{});
+    check_analysis_memory(grid.cell_count(), pops.size(), n, o.grid);
     const bool partition = is_partition(pops, n);
     const auto split_pops = partition ? pops : select_populations({}, h, log.path());
     LogAnalysis a;

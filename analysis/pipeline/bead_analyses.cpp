@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "common/text_escape.h"
+#include "pipeline/memory_estimate.h"
 #include "common/output_path.h"
 #include "options/common_parse.h"
 #include "log/log_reader.h"
@@ -69,6 +70,7 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
     if (!m.grid.cross_section())
       throw InputError("--field-map: the grid " + o.grid + " has cells in depth; a map needs cross-section cells (no Z division)");
     m.drum = h.drum;
+    check_analysis_memory(m.grid.cell_count(), pops.size(), log.particle_count(), o.grid);
     m.map = FieldMap(m.grid.cell_count(), pops.size(), o.min_beads);
     a.field_map = std::move(m);
   }

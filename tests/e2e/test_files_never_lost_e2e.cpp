@@ -334,10 +334,17 @@ TEST_CASE("class 5: inputs that exhausted the machine are refused by what their 
   std::vector<std::string> rules;
   std::string pops;
   for (int i = 0; i < 65; ++i) pops += " --population p" + std::to_string(i) + "=id=" + std::to_string(i);
+  std::string pops64;
+  for (int i = 0; i < 64; ++i) pops64 += " --population p" + std::to_string(i) + "=id=0..59";
   check_rows(dir, {
       {sim + " many.toml --check", 1, "populations: 67 populations; at most 64"},
       {analyze + " s.h5 --quiet --csv x.csv" + pops, 1, "--population: 65 populations given; at most 64"},
   });
+  // 10 million cells x 64 populations: about 21 GB, refused before it is allocated (on a machine
+  // of at most 26 GB, as ours; elsewhere the row would allocate it, so it is left out).
+  if (static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE)) < 26e9)
+    check_rows(dir, {{analyze + " s.h5 --quiet --csv x.csv --grid cartesian:1000x1000x10" + pops64, 1,
+                      "--grid cartesian:1000x1000x10: 10000000 cells x 64 populations need about 20.8 GB of memory"}});
 }
 
 TEST_CASE("class 5: a giant file with a checkpoint's name, or a FIFO, is passed over unread on resume", "[e2e][bad-input][files]") {
