@@ -21,6 +21,27 @@
 #include "plot/paper_figures.h"
 #include "report/run_report.h"
 
+namespace {
+// The report's folder and its two files, into the command's outputs (a folder that does not exist
+// yet is made once the analysis is done: nothing in it to replace, but its names are in the set).
+void add_report_outputs(tumble::OutputSet& outputs, const std::string& report, const tumble::ReportInputs& inputs) {
+  namespace fs = std::filesystem;
+  if (report.empty() && (!inputs.images.empty() || !inputs.movie.empty()))
+    throw tumble::InputError("--report-image and --report-movie: only with --report DIR");
+  if (report.empty()) return;
+  std::error_code ec;
+  if (fs::exists(report, ec) && !fs::is_directory(report, ec)) throw tumble::InputError("--report " + report + ": is a file, not a folder");
+  const fs::path parent = fs::path(report).parent_path();
+  if (!fs::exists(report, ec) && !parent.empty() && !fs::is_directory(parent, ec))
+    throw tumble::InputError("--report " + report + ": the folder " + parent.string() + " does not exist");
+  for (const auto& img : inputs.images)
+    if (!fs::is_regular_file(img, ec)) throw tumble::InputError("--report-image " + img + ": no such file");
+  if (!inputs.movie.empty() && !fs::is_regular_file(inputs.movie, ec))
+    throw tumble::InputError("--report-movie " + inputs.movie + ": no such file");
+  for (const auto& p : tumble::report_paths(report)) outputs.add("--report", p, !fs::is_directory(report, ec));
+}
+} // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"tumble-analyze: segregation indices (MSI, TSI, TSI') from tumble logs.\n"
                "  tumble-analyze LOG... [--grid SPEC] [--population NAME=RULE]... [--frames RANGE] [--csv FILE] [--plot PREFIX]\n"
@@ -98,6 +119,7 @@ int main(int argc, char** argv) {
     if (!csv.empty()) outputs.add("--csv", csv);
     if (!plot.empty())
       for (const char* suffix : {"-indices.png", "-populations.png", "-temperatures.png"}) outputs.add("--plot", plot + suffix);
+    add_report_outputs(outputs, report, report_inputs);
     tumble::ProgressLine line(quiet);
     auto progress = [&](std::size_t done, std::size_t total) {
       if (!line.due(done == total)) return;
@@ -106,28 +128,6 @@ int main(int argc, char** argv) {
       std::snprintf(buf, sizeof buf, "analysed %zu of %zu frames (%.0f s left)", done, total,
                     done ? el / static_cast<double>(done) * static_cast<double>(total - done) : 0.0);
       line.show(buf, done == total);
-    };
-    // The report's folder and its two files (a folder that does not exist yet is made once the
-    // analysis is done: nothing in it to replace, but its names are still in the set).
-    bool report_added = false;
-    auto add_report_outputs = [&] {
-      if (report_added) return;
-      report_added = true;
-      if (report.empty() && (!report_inputs.images.empty() || !report_inputs.movie.empty()))
-        throw tumble::InputError("--report-image and --report-movie: only with --report DIR");
-      if (report.empty()) return;
-      namespace fs = std::filesystem;
-      std::error_code ec;
-      if (fs::exists(report, ec) && !fs::is_directory(report, ec))
-        throw tumble::InputError("--report " + report + ": is a file, not a folder");
-      const fs::path parent = fs::path(report).parent_path();
-      if (!fs::exists(report, ec) && !parent.empty() && !fs::is_directory(parent, ec))
-        throw tumble::InputError("--report " + report + ": the folder " + parent.string() + " does not exist");
-      for (const auto& img : report_inputs.images)
-        if (!fs::is_regular_file(img, ec)) throw tumble::InputError("--report-image " + img + ": no such file");
-      if (!report_inputs.movie.empty() && !fs::is_regular_file(report_inputs.movie, ec))
-        throw tumble::InputError("--report-movie " + report_inputs.movie + ": no such file");
-      for (const auto& p : tumble::report_paths(report)) outputs.add("--report", p, !fs::is_directory(report, ec));
     };
     const bool per_bead = !bead_stats.empty() || !radial_profile.empty() || !field_map.empty();
     if (radial_per_frame && radial_profile.empty()) throw tumble::InputError("--per-frame: only with --radial-profile");
@@ -153,7 +153,6 @@ int main(int argc, char** argv) {
           written.push_back({"--field-map", p});
       }
       for (const auto& [option, path] : written) outputs.add(option, path);
-      add_report_outputs();
       const auto a = tumble::run_bead_analyses(logs[0], o, req, progress);
       if (req.bead_stats) {
         tumble::write_bead_stats_csv(bead_stats + ".csv", a);
@@ -170,7 +169,6 @@ int main(int argc, char** argv) {
       for (const auto& [option, path] : written) std::cerr << "tumble-analyze: wrote " << path << "\n";
       if (csv.empty() && plot.empty() && report.empty()) return 0;
     }
-    add_report_outputs();
     const auto results = tumble::analyze_logs(logs, o, progress);
     // A plot over time needs two frames (VTK draws no line through one point): said before
     // anything is written.

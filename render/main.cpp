@@ -113,7 +113,7 @@ int run_program_args(const std::vector<std::string>& args, const std::string& lo
 // images are linked under consecutive numbers in a folder of our own, so any frame selection and
 // any file name work; ffmpeg gets the output as a "file:" URL, so a name that starts with '-' is
 // never taken for an option.
-std::unique_ptr<AtomicOutput> make_movie(const std::string& movie, const std::vector<std::string>& images, int fps, bool force) {
+std::unique_ptr<AtomicOutput> make_movie(const std::string& movie, const std::vector<std::string>& images, int fps) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const ScratchFolder linked(fs::temp_directory_path(ec), "tumble-movie", "--movie " + movie + ": cannot make a temporary folder");
@@ -126,7 +126,7 @@ std::unique_ptr<AtomicOutput> make_movie(const std::string& movie, const std::ve
   }
   const bool gif = fs::path(movie).extension() == ".gif";
   // ffmpeg picks the format by the name's ending; -y: the temporary is our own, made empty.
-  auto file = std::make_unique<AtomicOutput>(movie, force, "--movie", gif ? ".gif" : ".mp4");
+  auto file = std::make_unique<AtomicOutput>(movie, replace_existing_outputs(), "--movie", gif ? ".gif" : ".mp4");
   file->close_file();
   std::vector<std::string> args{"ffmpeg", "-nostdin", "-loglevel", "error", "-y", "-framerate", std::to_string(fps), "-i",
                                 "file:" + (dir / "%08d.png").string()};
@@ -146,6 +146,18 @@ std::unique_ptr<AtomicOutput> make_movie(const std::string& movie, const std::ve
     throw InputError("--movie " + movie + ": ffmpeg failed" + (first.empty() ? std::string() : " (" + first + ")"));
   }
   return file;
+}
+
+// --size WIDTHxHEIGHT: each 16..8192, at most 40 million pixels (the off-screen buffers, colour,
+// depth, the grab and the PNG, take about 16 bytes a pixel).
+std::pair<int, int> parse_image_size(const std::string& size) {
+  const auto x = size.find('x');
+  if (x == std::string::npos) throw InputError("--size " + size + ": expected WIDTHxHEIGHT, each 16..8192");
+  const int width = static_cast<int>(parse_integer(size.substr(0, x), "--size (width)", 16, 8192));
+  const int height = static_cast<int>(parse_integer(size.substr(x + 1), "--size (height)", 16, 8192));
+  if (static_cast<double>(width) * height > 40e6)
+    throw InputError("--size " + size + ": more than 40 million pixels (8K is 33 million); about 16 bytes a pixel are needed");
+  return {width, height};
 }
 
 bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
@@ -183,16 +195,7 @@ int main(int argc, char** argv) {
   return run_program("tumble-render", app, argc, argv, [&] {
     replace_existing_outputs() = force;
     // Everything is checked before the first image is written.
-    int width = 0, height = 0;
-    {
-      const auto x = size.find('x');
-      if (x == std::string::npos) throw InputError("--size " + size + ": expected WIDTHxHEIGHT, each 16..8192");
-      width = static_cast<int>(parse_integer(size.substr(0, x), "--size (width)", 16, 8192));
-      height = static_cast<int>(parse_integer(size.substr(x + 1), "--size (height)", 16, 8192));
-      // The off-screen buffers (colour, depth, the grab and the PNG) take about 16 bytes a pixel.
-      if (static_cast<double>(width) * height > 40e6)
-        throw InputError("--size " + size + ": more than 40 million pixels (8K is 33 million); about 16 bytes a pixel are needed");
-    }
+    const auto [width, height] = parse_image_size(size);
     if (!movie.empty()) {
       const auto ext = std::filesystem::path(movie).extension().string();
       if (ext != ".mp4" && ext != ".gif") throw InputError("--movie " + movie + ": the file must end in .mp4 or .gif");
@@ -289,7 +292,7 @@ int main(int argc, char** argv) {
     if (!movie.empty()) {
       std::vector<std::string> images;
       for (const auto& p : pending) images.push_back(p->temp_path());
-      film = make_movie(movie, images, fps, force);
+      film = make_movie(movie, images, fps);
     }
     for (auto& p : pending) p->commit();
     if (film) film->commit();

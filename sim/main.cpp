@@ -12,6 +12,7 @@
 #include "core/run.h"
 #include "log/checkpoint_file.h"
 #include "log/log_writer.h"
+#include "common/machine.h"
 #include "common/safe_files.h"
 #if TUMBLE_MPI
 #include <memory>
@@ -102,9 +103,7 @@ int main(int argc, char** argv) {
       throw tumble::InputError("--out " + options.log_path + ": a log cannot be named .xmf (its XDMF sidecar is " + sidecar + ")");
     tumble::check_output_path("--out", options.log_path, {case_path}, options.overwrite);
     tumble::check_output_path("--out (its XDMF sidecar)", sidecar, {case_path}, options.overwrite);
-    if (tumble::WriterLock::held_elsewhere(options.log_path))
-      throw tumble::InputError("--out " + options.log_path + ": is being written by another tumble-sim now (it holds the log's lock); "
-                               "let it end, or stop it, first");
+    tumble::WriterLock::refuse_if_held(options.log_path, "--out " + options.log_path);
     // Its checkpoints are outputs too: those of an earlier run go only with --force, and a file
     // with a checkpoint's name that is not one (the case itself, say) never.
     for (const auto& e : tumble::list_checkpoints(options.log_path))

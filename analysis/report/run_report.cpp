@@ -24,8 +24,6 @@ namespace tumble {
 namespace fs = std::filesystem;
 namespace {
 
-std::string html_escape(const std::string& s) { return markup_escaped(s); }
-
 std::string base64(const std::string& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -98,14 +96,14 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
   const std::time_t now = std::time(nullptr);
   char date[32];
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>tumble report: " << html_escape(title)
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>tumble report: " << markup_escaped(title)
     << "</title>\n<style>body{font-family:sans-serif;max-width:1250px;margin:1em auto;padding:0 1em;color:#222}"
        "table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left;font-size:90%}"
        "th{background:#eee}img,video{max-width:100%;border:1px solid #ddd;margin:.3em 0}h2{border-bottom:1px solid #ccc}"
        ".note{color:#555;font-size:90%}</style></head>\n<body>\n";
-  h << "<h1>tumble report: " << html_escape(title) << "</h1>\n<p class=\"note\">tumble-analyze " << version_string << ", " << date
-    << "; grid " << html_escape(o.grid) << " (" << html_escape(o.grid_frame) << " frame), cells with at least " << o.min_beads
-    << " beads; frames " << html_escape(o.frames) << (o.every > 1 ? ", every " + std::to_string(o.every) : std::string())
+  h << "<h1>tumble report: " << markup_escaped(title) << "</h1>\n<p class=\"note\">tumble-analyze " << version_string << ", " << date
+    << "; grid " << markup_escaped(o.grid) << " (" << markup_escaped(o.grid_frame) << " frame), cells with at least " << o.min_beads
+    << " beads; frames " << markup_escaped(o.frames) << (o.every > 1 ? ", every " + std::to_string(o.every) : std::string())
     << ". The full table: <a href=\"indices.csv\">indices.csv</a> beside this page.</p>\n";
 
   // The runs.
@@ -118,33 +116,33 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
     std::vector<std::size_t> count(hd.species.size(), 0);
     for (auto s : hd.species_of) ++count[static_cast<std::size_t>(s)];
     for (std::size_t s = 0; s < hd.species.size(); ++s)
-      pops << html_escape(hd.species[s].name) << ": " << count[s] << " " << html_escape(hd.species[s].material) << " ("
+      pops << markup_escaped(hd.species[s].name) << ": " << count[s] << " " << markup_escaped(hd.species[s].material) << " ("
            << number(hd.species[s].density_kg_m3) << " kg/m3)<br>";
     for (const auto& w : hd.wall_names) {
       const std::string mode = case_value(hd, "walls." + w + ".thermal");
-      walls << html_escape(w) << ": " << html_escape(mode);
-      if (mode == "fixed") walls << " at " << html_escape(case_value(hd, "walls." + w + ".temperature_c")) << " C";
+      walls << markup_escaped(w) << ": " << markup_escaped(mode);
+      if (mode == "fixed") walls << " at " << markup_escaped(case_value(hd, "walls." + w + ".temperature_c")) << " C";
       walls << "<br>";
     }
-    h << "<tr><td>" << html_escape(results[k].log) << "</td><td>" << html_escape(hd.case_name) << "</td><td>" << log.particle_count()
+    h << "<tr><td>" << markup_escaped(results[k].log) << "</td><td>" << markup_escaped(hd.case_name) << "</td><td>" << log.particle_count()
       << "</td><td>" << pops.str() << "</td><td>D " << number(2 * hd.drum.inner_radius_m) << " m, depth " << number(hd.drum.depth_m)
       << " m, " << number(rpm_of_rad_s(hd.drum.speed_rad_s)) << " rpm, " << hd.drum.baffle_count << " baffles "
       << number(hd.drum.baffle_height_m * 1e3) << " x " << number(hd.drum.baffle_thickness_m * 1e3) << " mm</td><td>" << walls.str()
-      << "</td><td>" << html_escape(hd.conductance_model) << " conductance; beads from " << number(hd.initial_temperature_k - kelvin_offset)
+      << "</td><td>" << markup_escaped(hd.conductance_model) << " conductance; beads from " << number(hd.initial_temperature_k - kelvin_offset)
       << " C</td><td>" << log.frame_count() << ", t = 0 .. " << (log.frame_count() ? number(log.times().back()) : "-")
-      << " s</td><td>tumble " << html_escape(hd.program_version) << ": <code>" << html_escape(hd.command_line) << "</code></td></tr>\n";
+      << " s</td><td>tumble " << markup_escaped(hd.program_version) << ": <code>" << markup_escaped(hd.command_line) << "</code></td></tr>\n";
   }
   h << "</table>\n";
 
   // The last frame's indices.
   h << "<h2>Indices at the last frame analysed</h2>\n<table><tr><th>log</th><th>t (s)</th><th>mean T (C)</th><th>TSI (K)</th>";
   for (const auto& p : results.front().population_names)
-    h << "<th>" << html_escape(p) << ": MSI (floor)</th><th>" << html_escape(p) << ": TSI' (K)</th><th>" << html_escape(p) << ": mean T (C)</th>";
+    h << "<th>" << markup_escaped(p) << ": MSI (floor)</th><th>" << markup_escaped(p) << ": TSI' (K)</th><th>" << markup_escaped(p) << ": mean T (C)</th>";
   h << "</tr>\n";
   for (const auto& a : results) {
     if (a.rows.empty()) continue;
     const FrameRow& r = a.rows.back();
-    h << "<tr><td>" << html_escape(fs::path(a.log).stem().string()) << "</td><td>" << number(r.time_s) << "</td><td>" << number(r.t_mean_c, 6)
+    h << "<tr><td>" << markup_escaped(fs::path(a.log).stem().string()) << "</td><td>" << number(r.time_s) << "</td><td>" << number(r.t_mean_c, 6)
       << "</td><td>" << number(r.tsi_k) << "</td>";
     for (const auto& p : r.populations)
       h << "<td>" << number(p.msi, 3) << " (" << number(p.msi_floor, 2) << ")</td><td>" << number(p.tsi_k) << "</td><td>" << number(p.t_mean_c, 6) << "</td>";
@@ -154,7 +152,7 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
 
   h << "<h2>Indices against time (the paper's Figs. 1-3)</h2>\n";
   for (const auto& fig : write_paper_figures((scratch / "fig").string(), results, o.tsi_around_population_mean))
-    h << "<p><img alt=\"" << html_escape(fs::path(fig).filename().string()) << "\" src=\"" << data_uri(fig, "figure") << "\"></p>\n";
+    h << "<p><img alt=\"" << markup_escaped(fs::path(fig).filename().string()) << "\" src=\"" << data_uri(fig, "figure") << "\"></p>\n";
 
   // A field map of each log over the frames analysed (cross-section grids only).
   bool any_map = false;
@@ -171,19 +169,19 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
     any_map = true;
     const std::string prefix = (scratch / ("map-" + fs::path(a.log).stem().string())).string();
     write_field_maps(prefix, maps);
-    h << "<h3>" << html_escape(fs::path(a.log).stem().string()) << "</h3>\n<p>";
+    h << "<h3>" << markup_escaped(fs::path(a.log).stem().string()) << "</h3>\n<p>";
     for (const auto& p : field_map_paths(prefix, maps.population_names))
-      h << "<img style=\"max-width:49%\" alt=\"" << html_escape(fs::path(p).filename().string()) << "\" src=\"" << data_uri(p, "field map")
+      h << "<img style=\"max-width:49%\" alt=\"" << markup_escaped(fs::path(p).filename().string()) << "\" src=\"" << data_uri(p, "field map")
         << "\">";
     h << "</p>\n";
   }
-  if (!any_map) h << "<p class=\"note\">No field map: the grid " << html_escape(o.grid) << " has cells in depth.</p>\n";
+  if (!any_map) h << "<p class=\"note\">No field map: the grid " << markup_escaped(o.grid) << " has cells in depth.</p>\n";
 
   if (!inputs.images.empty()) {
     h << "<h2>Images</h2>\n";
     for (const auto& img : inputs.images)
-      h << "<p><img alt=\"" << html_escape(fs::path(img).filename().string()) << "\" src=\"" << data_uri(img, "--report-image") << "\"><br>"
-        << "<span class=\"note\">" << html_escape(fs::path(img).filename().string()) << "</span></p>\n";
+      h << "<p><img alt=\"" << markup_escaped(fs::path(img).filename().string()) << "\" src=\"" << data_uri(img, "--report-image") << "\"><br>"
+        << "<span class=\"note\">" << markup_escaped(fs::path(img).filename().string()) << "</span></p>\n";
   }
   if (!inputs.movie.empty()) {
     h << "<h2>Movie</h2>\n";
@@ -191,7 +189,7 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
     if (fs::path(inputs.movie).extension() == ".mp4")
       h << "<p><video controls src=\"" << uri << "\"></video></p>\n";
     else
-      h << "<p><img alt=\"" << html_escape(fs::path(inputs.movie).filename().string()) << "\" src=\"" << uri << "\"></p>\n";
+      h << "<p><img alt=\"" << markup_escaped(fs::path(inputs.movie).filename().string()) << "\" src=\"" << uri << "\"></p>\n";
   }
   h << "</body></html>\n";
 

@@ -5,8 +5,6 @@
 #include <GL/osmesa.h>
 
 #include <cstdio>
-#include <fcntl.h>
-#include <unistd.h>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>

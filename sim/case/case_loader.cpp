@@ -1,6 +1,6 @@
 // Case-file loader: TOML -> validated Case. Every key read goes through TableReader, which
 // remembers what it was asked for, so unknown keys are caught with the nearest valid name.
-// This file is long (about 700 lines) because it holds the whole case schema in one place: the
+// This file is long (about 750 lines) because it holds the whole case schema in one place: the
 // TableReader, one read_* function per section (listed in order by parse_case), validate(Case)
 // for the cross-section checks (schedule, memory, fill) and --set; each piece is short.
 #include "case/case_loader.h"
@@ -19,7 +19,9 @@
 #include <toml++/toml.h>
 
 #include "case/derived.h"
+#include "case/toml_shape.h"
 #include "common/error.h"
+#include "common/machine.h"
 #include "common/safe_files.h"
 
 namespace tumble {
@@ -33,111 +35,9 @@ constexpr double max_steps = 1e12;
 constexpr std::size_t max_case_bytes = 16u << 20;
 void check_schedule(const Case& c, const DerivedCase& d, const std::string& file);
 
-// The most a case's TOML may nest (arrays and inline tables inside one another), the most
-// segments one dotted key or table header may have, and the longest key: a case needs 4, 4 and
-// 40; past these the parser's recursion would run off the stack (a 50 000-segment header did).
-constexpr int max_toml_depth = 32;
+// The most populations (and materials) a case may have: each pair of species has its own
+// contact tables.
 constexpr std::size_t max_populations = 64;
-constexpr int max_key_segments = 32;
-constexpr std::size_t max_key_length = 1024;
-
-// Checks the shape of TOML text before it is parsed: nesting, dotted keys and key lengths, and
-// no control characters (NUL included) outside comments and multi-line strings' line breaks.
-// A small scanner of TOML's lexical rules (strings, comments, headers, keys, inline tables); what
-// it lets through, the parser judges. Errors name `origin`, the line and the limit.
-void check_toml_shape(const std::string& text, const std::string& origin) {
-  int line = 1, segments = 1;
-  std::size_t key_length = 0;
-  std::string stack;       // '[' (array) and '{' (inline table) now open
-  bool in_key = true;      // at a key (a line's start, or after '{' or ',' in an inline table)
-  bool in_header = false;  // inside [table] or [[table]]
-  bool line_start = true;
-  auto fail = [&](const std::string& reason) { throw InputError(origin + ":" + std::to_string(line) + ": " + reason); };
-  auto key_char = [&] {
-    if (++key_length > max_key_length) fail("a key longer than " + std::to_string(max_key_length) + " characters");
-  };
-  const std::size_t n = text.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const char c = text[i];
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') {
-      ++line;
-      if (stack.empty()) in_key = true, line_start = true, in_header = false, segments = 1, key_length = 0;
-      continue;
-    }
-    if ((u < 0x20 && c != '\t' && c != '\r') || u == 0x7f) fail("a control character (code " + std::to_string(u) + ") in the case file");
-    if (c == ' ' || c == '\t' || c == '\r') continue;
-    if (c == '#') {
-      while (i + 1 < n && text[i + 1] != '\n') ++i;
-      continue;
-    }
-    if (c == '"' || c == '\'') {
-      const bool multi = i + 2 < n && text[i + 1] == c && text[i + 2] == c;
-      std::size_t j = i + (multi ? 3 : 1);
-      for (;; ++j) {
-        if (j >= n) fail("a string that never ends");
-        const char d = text[j];
-        const auto du = static_cast<unsigned char>(d);
-        if (d == '\n') {
-          if (!multi) fail("a line break inside a string");
-          ++line;
-          continue;
-        }
-        if ((du < 0x20 && d != '\t' && d != '\r') || du == 0x7f)
-          fail("a control character (code " + std::to_string(du) + ") in a string");
-        if (in_key) key_char();
-        if (c == '"' && d == '\\') {
-          ++j;
-          continue;
-        }
-        if (d == c && (!multi || (j + 2 < n && text[j + 1] == c && text[j + 2] == c))) break;
-      }
-      i = j + (multi ? 2 : 0);
-      line_start = false;
-      continue;
-    }
-    if (line_start && stack.empty() && c == '[') {
-      in_header = true;
-      if (i + 1 < n && text[i + 1] == '[') ++i;
-      line_start = false;
-      continue;
-    }
-    line_start = false;
-    if (in_header && c == ']') {
-      in_header = false, in_key = false;
-      if (i + 1 < n && text[i + 1] == ']') ++i;
-      continue;
-    }
-    if (in_key) {
-      if (c == '.') {
-        if (++segments > max_key_segments) fail("a key of more than " + std::to_string(max_key_segments) + " dotted parts");
-        continue;
-      }
-      if (c == '=') {
-        in_key = false, segments = 1, key_length = 0;
-        continue;
-      }
-      if (c == '}' && !stack.empty() && stack.back() == '{') {
-        stack.pop_back(), in_key = false;
-        continue;
-      }
-      key_char();
-      continue;
-    }
-    if (c == '[' || c == '{') {
-      if (static_cast<int>(stack.size()) >= max_toml_depth)
-        fail("arrays or tables nested more than " + std::to_string(max_toml_depth) + " deep");
-      stack.push_back(c);
-      if (c == '{') in_key = true, segments = 1, key_length = 0;
-      continue;
-    }
-    if ((c == ']' || c == '}') && !stack.empty()) {
-      stack.pop_back();
-      continue;
-    }
-    if (c == ',' && !stack.empty() && stack.back() == '{') in_key = true, segments = 1, key_length = 0;
-  }
-}
 
 // A name that becomes part of file names, CSV headers and terminal lines (a material, a
 // population): printable, no quotes or slashes, at most 64 characters.
@@ -782,10 +682,9 @@ void check_schedule(const Case& c, const DerivedCase& d, const std::string& file
       throw InputError(file + ": " + key + ": " + fmt(v) + " s is " + fmt(v / dt) + " steps of " + fmt(dt) +
                        " s, more than the " + fmt(max_steps) + " a run may take");
   const double bytes = estimated_bytes_per_bead(c) * static_cast<double>(d.bead_count);
-  const double physical = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
-  if (physical > 0 && bytes > 0.8 * physical)
+  if (exceeds_memory(bytes))
     throw InputError(file + ": populations: " + std::to_string(d.bead_count) + " beads need about " + fmt(bytes / 1e9) +
-                     " GB of memory; this machine has " + fmt(physical / 1e9) + " GB");
+                     " GB of memory; this machine has " + fmt(physical_memory_bytes() / 1e9) + " GB");
 }
 } // namespace
 

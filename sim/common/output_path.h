@@ -156,15 +156,19 @@ inline bool& replace_existing_outputs() {
 
 // A whole text file written through body(std::ostream&) by AtomicOutput: nothing is left behind
 // on any failure, and the error names the disk when it is full. `what` says what the file is;
-// an existing PATH is replaced only under --force (replace_existing_outputs()).
-template <class Body> void write_text_file(const std::string& path, const std::string& what, Body body) {
+// an existing PATH is replaced only when `replace`.
+template <class Body> void write_text_file(const std::string& path, bool replace, const std::string& what, Body body) {
   std::ostringstream text;
   body(static_cast<std::ostream&>(text));
   if (!text) throw InputError(path + ": cannot compose the " + what);
-  AtomicOutput file(path, replace_existing_outputs());
+  AtomicOutput file(path, replace);
   const std::string s = text.str();
   file.write(s.data(), s.size(), what);
   file.commit();
+}
+// The same under the command's --force (replace_existing_outputs()).
+template <class Body> void write_text_file(const std::string& path, const std::string& what, Body body) {
+  write_text_file(path, replace_existing_outputs(), what, body);
 }
 
 // Every output of one command, derived names included, checked before anything is written: each
@@ -186,8 +190,6 @@ public:
       if (k == key) throw InputError(option + ": " + path + " is also written by " + o + (p == path ? "" : " (as " + p + ")"));
     outputs_.push_back({option, path, key});
   }
-  bool force() const { return force_; }
-
   // One spelling for each directory entry: the folder resolved, the name as given.
   static std::string normalised(const std::string& path) {
     namespace fs = std::filesystem;

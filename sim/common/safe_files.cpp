@@ -5,9 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
-#include <algorithm>
 #include <random>
-#include <sched.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -31,6 +29,11 @@ std::string random_letters(std::size_t count) {
   return s;
 }
 
+// The one line for a log another process holds the lock of.
+InputError being_written(const std::string& what) {
+  return InputError(what + ": is being written by another tumble-sim now (it holds the log's lock); let it end, or stop it, first");
+}
+
 std::string kind_of(mode_t mode) {
   if (S_ISDIR(mode)) return "is a directory";
   if (S_ISFIFO(mode)) return "is a FIFO (named pipe)";
@@ -52,13 +55,11 @@ std::string unique_name_beside(const std::string& target, const std::string& suf
 
 ExclusiveFile create_exclusive_beside(const std::string& target, const std::string& suffix) {
   ExclusiveFile f;
-  int error = 0;
   f.path = create_unique_beside(target, suffix, [&](const std::string& name) {
     f.fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (f.fd >= 0) return true;
     if (errno == EEXIST) return false;
-    error = errno;
-    throw InputError(target + ": cannot write (" + std::strerror(error) + ")");
+    throw InputError(target + ": cannot write (" + std::strerror(errno) + ")");
   });
   if (f.path.empty()) throw InputError(target + ": cannot make a temporary file beside it");
   return f;
@@ -123,9 +124,7 @@ WriterLock WriterLock::lock(const std::string& path, const std::string& what) {
     if (::fcntl(fd, F_OFD_SETLK, &l) != 0) {
       const int e = errno;
       ::close(fd);
-      if (e == EAGAIN || e == EACCES)
-        throw InputError(what + ": is being written by another tumble-sim now (it holds the log's lock); let it end, "
-                                "or stop it, first");
+      if (e == EAGAIN || e == EACCES) throw being_written(what);
       throw InputError(what + ": cannot lock (" + std::strerror(e) + ")");
     }
     // The name may have moved to another file between open and lock: lock what it names now.
@@ -141,15 +140,15 @@ WriterLock WriterLock::lock(const std::string& path, const std::string& what) {
   throw InputError(what + ": the file keeps changing under us; is another program replacing it?");
 }
 
-bool WriterLock::held_elsewhere(const std::string& path) {
+void WriterLock::refuse_if_held(const std::string& path, const std::string& what) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return false;
+  if (fd < 0) return;
   struct flock l {};
   l.l_type = F_RDLCK; // conflicts with any writer's lock
   l.l_whence = SEEK_SET;
   const bool held = ::fcntl(fd, F_OFD_GETLK, &l) == 0 && l.l_type != F_UNLCK;
   ::close(fd);
-  return held;
+  if (held) throw being_written(what);
 }
 
 std::uintmax_t require_regular_file(const std::string& path, const std::string& what) {
@@ -195,14 +194,6 @@ std::string read_regular_file(const std::string& path, const std::string& what, 
   ::close(fd);
   data.resize(done);
   return data;
-}
-
-int usable_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (::sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
-  const long n = ::sysconf(_SC_NPROCESSORS_ONLN);
-  return n > 0 ? static_cast<int>(n) : 1;
 }
 
 bool write_all(int fd, const char* data, std::size_t size) {

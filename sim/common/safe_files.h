@@ -52,8 +52,8 @@ public:
   ~WriterLock() { release(); }
   // Locks the file `path` names (following no link); `what` starts the error line.
   static WriterLock lock(const std::string& path, const std::string& what);
-  // Whether another process holds the lock on `path` now.
-  static bool held_elsewhere(const std::string& path);
+  // Refuses, with lock()'s line, a file another process holds the lock on now (taking none).
+  static void refuse_if_held(const std::string& path, const std::string& what);
   void release();
   bool held() const { return fd_ >= 0; }
 
@@ -66,9 +66,6 @@ private:
 std::string read_regular_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes);
 // Refuses (one line) a path that is not a regular file; returns its size.
 std::uintmax_t require_regular_file(const std::string& path, const std::string& what);
-
-// The CPUs this process may run on (its affinity mask; at least 1).
-int usable_cpus();
 
 // Writes all of `data` to `fd`; false with errno set on failure.
 bool write_all(int fd, const char* data, std::size_t size);

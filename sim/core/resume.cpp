@@ -7,6 +7,7 @@
 #include "case/case_loader.h"
 #include "case/derived.h"
 #include "common/error.h"
+#include "common/machine.h"
 #include "common/safe_files.h"
 #include "core/checkpoint.h"
 #include "core/run_phases.h"
@@ -92,7 +93,7 @@ void check_sidecar_is_the_logs(const std::string& path) {
 
 int resume_run(const RunOptions& o) {
   const std::string& path = o.log_path;
-  require_regular_file(path, "tumble log");
+  require_regular_file(path, "log");
   // A log another process is writing (a run, a resume) is not resumed under it.
   const bool writes_log = !o.domain || o.domain->rank() == 0;
   WriterLock lock;

@@ -2,7 +2,7 @@
 // number of row blocks taken by whichever thread is free; each block adds into its own rows and
 // its own window for later beads, summed in block order, so a given seed gives bitwise identical
 // runs on any number of threads.
-// This file is long (about 540 lines) because the time step's phases share the state and the
+// This file is long (about 580 lines) because the time step's phases share the state and the
 // thread team: the kick and drift with the skin check, the neighbour refresh and re-sort (or, in
 // a decomposed run, the hooks to the other ranks: core/domain_link.h), the
 // contact loop (its named pieces: gathering a row's touching pairs and a bead's wall contacts
@@ -220,7 +220,7 @@ void Simulation::stop_at_non_finite_state() const {
   if (worst >= 0) {
     const std::size_t i = static_cast<std::size_t>(worst);
     s << ": bead " << p.id[i] << "'s " << what << " is ";
-    if (what == "temperature" || what.rfind("temperature", 0) == 0) s << p.temperature[i] << " K";
+    if (what.rfind("temperature", 0) == 0) s << p.temperature[i] << " K";
     else if (what == "position") s << p.position[i].x() << ", " << p.position[i].y() << ", " << p.position[i].z();
     else s << "not finite";
   }

@@ -1,3 +1,7 @@
+// The log reader: opens any tumble log (finished, being written, or cut short by a kill) and
+// checks it before anything is sized by it. This file is long (about 440 lines) because the
+// checks live beside what they guard: the layout, version and shapes of every series, that the
+// file stores what its header declares, and every value a frame read returns.
 #include "log/log_reader.h"
 
 #include <algorithm>
@@ -103,10 +107,8 @@ struct LogReader::Impl {
 
   void open_file() {
     h5::silence_errors();
-    std::error_code ec;
-    if (!fs::exists(path, ec)) fail("no such file");
-    if (fs::is_directory(path, ec)) fail("is a directory, not a log");
-    require_regular_file(path, "tumble log"); // a FIFO or device is never opened (HDF5 would wait on it)
+    // No such file, a folder, a FIFO or a device (HDF5 would wait on it): one line, never opened.
+    require_regular_file(path, "log");
     if (H5Fis_hdf5(path.c_str()) <= 0) fail("not an HDF5 file (or truncated before its superblock)");
     Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
     // SWMR readers retry a metadata read whose checksum fails (it may be a write in flight),
@@ -249,14 +251,11 @@ struct LogReader::Impl {
       Handle tm = open_dataset(run + ls::position + "/time");
       frames = std::min(frames, check_series(st, "step", {}, H5T_INTEGER));
       frames = std::min(frames, check_series(tm, "time", {}, H5T_FLOAT));
+      // Likewise the frame count: every frame's step is stored (8 bytes each, uncompressed).
+      if (H5Dget_storage_size(st) < 8 * static_cast<hsize_t>(frames))
+        fail("declares " + std::to_string(frames) + " frames but holds the steps of fewer (file corrupted or truncated)");
     }
     run_frames = frames;
-    {
-      // Likewise the frame count: every frame's step is stored (8 bytes each, uncompressed).
-      Handle st = open_dataset(run + ls::position + "/step");
-      if (H5Dget_storage_size(st) < 8 * static_cast<hsize_t>(run_frames))
-        fail("declares " + std::to_string(run_frames) + " frames but holds the steps of fewer (file corrupted or truncated)");
-    }
     run_steps = read_all_1d<std::int64_t>(run + ls::position + "/step", H5T_NATIVE_INT64, run_frames);
     run_times = read_all_1d<double>(run + ls::position + "/time", H5T_NATIVE_DOUBLE, run_frames);
     for (std::size_t i = 0; i < run_frames; ++i)
@@ -289,7 +288,7 @@ struct LogReader::Impl {
   void check_values(const std::vector<T>& v, const char* what, std::size_t frame, std::size_t per_bead, Ok ok,
                     const char* expected) const {
     for (std::size_t i = 0; i < v.size(); ++i)
-      if (!ok(v[i], i)) {
+      if (!ok(v[i])) {
         std::ostringstream s;
         s << what << " of frame " << frame << ": bead " << i / per_bead << " holds " << v[i] << ", not " << expected
           << " (the log is damaged or was written by a failing run)";
@@ -333,7 +332,7 @@ const std::vector<std::int64_t>& LogReader::steps(LogGroup g) const {
   return g == LogGroup::run ? impl_->run_steps : impl_->settle_steps;
 }
 namespace {
-bool finite_value(float v, std::size_t) { return std::isfinite(v); }
+bool finite_value(float v) { return std::isfinite(v); }
 } // namespace
 
 void LogReader::read_position(std::size_t frame, std::vector<float>& xyz, LogGroup g) const {
@@ -345,7 +344,7 @@ void LogReader::read_position(std::size_t frame, std::vector<float>& xyz, LogGro
 }
 void LogReader::read_temperature(std::size_t frame, std::vector<float>& t) const {
   impl_->read_frame(impl_->temperature, "temperature", frame, impl_->run_frames, 1, t);
-  impl_->check_values(t, "temperature", frame, 1, [](float v, std::size_t) { return v > 0 && v < 1e5; },
+  impl_->check_values(t, "temperature", frame, 1, [](float v) { return v > 0 && v < 1e5; },
                       "a temperature above 0 K (and below 1e5 K)");
 }
 bool LogReader::has_velocities() const { return impl_->header.write_velocities; }
@@ -365,7 +364,7 @@ void LogReader::read_wall_contact_time(std::size_t frame, std::vector<float>& se
   const std::size_t walls = impl_->header.wall_names.size();
   impl_->read_frame(impl_->wall_contact_time, "wall_contact_time", frame, impl_->run_frames, walls, seconds);
   impl_->check_values(seconds, "wall_contact_time", frame, std::max<std::size_t>(1, walls),
-                      [](float v, std::size_t) { return v >= 0 && v < 1e7; }, "a contact time of 0 or more seconds");
+                      [](float v) { return v >= 0 && v < 1e7; }, "a contact time of 0 or more seconds");
 }
 void LogReader::read_wall_contact_episodes(std::size_t frame, std::vector<std::uint32_t>& count) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");

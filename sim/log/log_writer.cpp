@@ -1,7 +1,7 @@
 // The log writer. Creation lays out every group and dataset first (SWMR forbids creating objects
 // later), then switches to SWMR-write; each append extends the value datasets, then step and
 // time (a frame exists once they grow), then flushes the file.
-// This file is long (about 410 lines) because creation lays out the whole H5MD tree in one place
+// This file is long (about 480 lines) because creation lays out the whole H5MD tree in one place
 // (write_parameters, create_particle_group for both groups with their linked step/time and the
 // exposure fields, create_observables) and reopening must find the same datasets; the header's
 // attribute names and fields are log_schema's tables, shared with the reader.
@@ -304,12 +304,13 @@ void create_observables(hid_t f, hid_t run_position, hsize_t walls) {
 
 // A new log: the H5MD group, the parameters, the two particle groups and the observables, then
 // SWMR mode, in which a kill leaves every flushed frame readable.
-LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool overwrite, WriterLock target_lock) {
+LogWriter LogWriter::create(const std::string& path, const LogHeader& h, bool overwrite) {
   // Nothing at the name is touched until the new log replaces it: a log being written there by
   // another process is refused, and a file there is kept unless `overwrite`.
   std::error_code ec;
   if (fs::exists(fs::symlink_status(path, ec)) && !overwrite) throw InputError(path + ": exists already (use --force to replace it)");
-  if (!target_lock.held() && overwrite) target_lock = WriterLock::lock(path, path);
+  // Held until the new log has taken the name (the old file then has none).
+  const WriterLock target_lock = overwrite ? WriterLock::lock(path, path) : WriterLock{};
   LogWriter w = create_unpublished(path, h);
   w.publish(overwrite);
   return w;
@@ -372,11 +373,11 @@ void LogWriter::publish(bool replace) {
   m.replace_sidecar = replace;
 }
 
-LogWriter LogWriter::reopen(const std::string& path, WriterLock held) {
+LogWriter LogWriter::reopen(const std::string& path) {
   h5::silence_errors();
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  impl->lock = held.held() ? std::move(held) : WriterLock::lock(path, path);
+  impl->lock = WriterLock::lock(path, path);
   impl->replace_sidecar = true; // the log's own (tumble-sim --resume checks it is a sidecar)
   Handle fapl = file_access();
   impl->file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl));
@@ -472,7 +473,5 @@ void LogWriter::close(bool finished, bool xdmf) {
     m.replace_sidecar = true; // ours now
   }
 }
-
-WriterLock LogWriter::take_lock() { return std::move(impl_->lock); }
 
 } // namespace tumble

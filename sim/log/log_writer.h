@@ -15,16 +15,14 @@ class LogWriter {
 public:
   // Creates a new log at `path`: made whole under a name of its own (exclusively), locked, then
   // renamed to `path`. Refuses an existing file unless `overwrite`, and a log another process is
-  // writing always. `target_lock`: the caller's own lock on the file at `path` (a resume's).
-  static LogWriter create(const std::string& path, const LogHeader& header, bool overwrite, WriterLock target_lock = {});
+  // writing always.
+  static LogWriter create(const std::string& path, const LogHeader& header, bool overwrite);
   // The same, left under its temporary name until publish(replace) renames it to `path` (a log
   // cut back on resume is written whole first); destroyed unpublished, it is removed.
   static LogWriter create_unpublished(const std::string& path, const LogHeader& header);
   void publish(bool replace);
-  // Reopens a log that was closed cleanly, to append more frames (locked: `held`, or taken now).
-  static LogWriter reopen(const std::string& path, WriterLock held = {});
-  // The writer's lock, handed on (to reopen the file after close() without a gap).
-  WriterLock take_lock();
+  // Reopens a log that was closed cleanly, to append more frames (locked while it is written).
+  static LogWriter reopen(const std::string& path);
 
   LogWriter(LogWriter&&) noexcept;
   LogWriter& operator=(LogWriter&&) noexcept;

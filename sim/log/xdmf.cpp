@@ -15,16 +15,13 @@ namespace tumble {
 namespace fs = std::filesystem;
 namespace ls = log_schema;
 
-
 void write_xdmf(const std::string& log_path, bool replace) {
   const LogReader log(log_path);
   const std::size_t n = log.particle_count(), frames = log.frame_count();
   const std::string h5 = markup_escaped(fs::path(log_path).filename().string());
   const std::string run = std::string(ls::particles) + "/" + ls::run_group + "/";
   fs::path out = xdmf_path_of(log_path);
-  AtomicOutput file(out.string(), replace);
-  {
-    std::ostringstream x;
+  write_text_file(out.string(), replace, "XDMF sidecar", [&](std::ostream& x) {
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
       << "  <Grid Name=\"beads\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     // One frame of a [frames][N](x3) dataset in XDMF 3's HDF hyperslab form, PATH|START:STRIDE:COUNT:DIMS
@@ -59,10 +56,7 @@ void write_xdmf(const std::string& log_path, bool replace) {
         << "   </Grid>\n";
     }
     x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-    const std::string text = x.str();
-    file.write(text.data(), text.size(), "XDMF sidecar");
-  }
-  file.commit();
+  });
 }
 
 } // namespace tumble

@@ -16,6 +16,7 @@
 
 #include <hdf5.h>
 
+#include "common/machine.h"
 #include "log/checkpoint_file.h"
 #include "log/log_reader.h"
 #include "support/bad_input_rows.h"
@@ -318,8 +319,8 @@ TEST_CASE("class 5: inputs that exhausted the machine are refused by what their 
       {analyze + " crafted.h5 --quiet --csv x.csv", 1, "crafted.h5: declares 268435456 beads but holds the radii of fewer"},
       {render + " crafted.h5 --quiet --out x.png", 1, "declares 268435456 beads"},
       {sim + " fifo.toml --check", 1, "fifo.toml: is a FIFO (named pipe), not a case file"},
-      {analyze + " fifo.h5 --quiet --csv x.csv", 1, "fifo.h5: is a FIFO (named pipe), not a tumble log"},
-      {sim + " --resume fifo.h5", 1, "fifo.h5: is a FIFO (named pipe), not a tumble log"},
+      {analyze + " fifo.h5 --quiet --csv x.csv", 1, "fifo.h5: is a FIFO (named pipe), not a log"},
+      {sim + " --resume fifo.h5", 1, "fifo.h5: is a FIFO (named pipe), not a log"},
       {analyze + " s.h5 --quiet --csv x.csv --grid cells:cells.fifo", 1, "cells.fifo: is a FIFO (named pipe), not a cell file"},
       {sim + " " + demo + " --check --set contact.neighbor_skin_m=1e300", 1, "contact.neighbor_skin_m: must be at most 0.003"},
       {render + " s.h5 --quiet --out x.png --size 16384x16384", 1, "--size (width) 16384: must lie in 16..8192"},
@@ -342,7 +343,7 @@ TEST_CASE("class 5: inputs that exhausted the machine are refused by what their 
   });
   // 10 million cells x 64 populations: about 21 GB, refused before it is allocated (on a machine
   // of at most 26 GB, as ours; elsewhere the row would allocate it, so it is left out).
-  if (static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE)) < 26e9)
+  if (physical_memory_bytes() < 26e9)
     check_rows(dir, {{analyze + " s.h5 --quiet --csv x.csv --grid cartesian:1000x1000x10" + pops64, 1,
                       "--grid cartesian:1000x1000x10: 10000000 cells x 64 populations need about 20.8 GB of memory"}});
 }
