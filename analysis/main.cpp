@@ -40,158 +40,196 @@ void add_report_outputs(tumble::OutputSet& outputs, const std::string& report, c
     throw tumble::InputError("--report-movie " + inputs.movie + ": no such file");
   for (const auto& p : tumble::report_paths(report)) outputs.add("--report", p, !fs::is_directory(report, ec));
 }
+
+
+// What the command line asks for.
+struct AnalyzeCommand {
+  std::vector<std::string> logs;
+  tumble::AnalysisOptions o;
+  std::string csv, plot, reference = "bed";
+  std::string bead_stats, radial_profile, radial_bin = "5mm", field_map;
+  bool radial_per_frame = false, quiet = false, force = false;
+  std::string report;
+  tumble::ReportInputs report_inputs;
+  std::string info_log;
+  CLI::App* info = nullptr;
+};
+
+void add_grid_options(CLI::App& app, AnalyzeCommand& c) {
+  app.add_option("logs", c.logs, "log files (HDF5)");
+  app.add_option("--grid", c.o.grid,
+                 "control volumes: cartesian:NXxNY[xNZ] | cartesian:10mm[x10mm[x14mm]] | cylindrical:NRxNT[xNZ] | "
+                 "cylindrical:10mmx30deg | cells:FILE")
+      ->capture_default_str();
+  app.add_option("--grid-frame", c.o.grid_frame, "lab, or drum (cells turn with the drum)")->capture_default_str();
+  app.add_option("--grid-box", c.o.grid_box, "cartesian grid extent X0:X1,Y0:Y1[,Z0:Z1] (default: the drum's box)");
+  app.add_option("--min-beads", c.o.min_beads, "a cell counts when it holds at least this many beads")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))
+      ->capture_default_str();
+  app.add_option("--population", c.o.populations,
+                 "NAME=RULE, e.g. small=diameter<2.5mm, heavy=density>1000, ca=material=CA, s=species=CA-3|PP-3, "
+                 "first=id=0..99 (repeatable; default: one per species)");
+  app.add_option("--frames", c.o.frames, "all | last | N | FROM:TO (frame indices, inclusive)")->capture_default_str();
+  app.add_option("--every", c.o.every, "every Nth frame of the range")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000000}))
+      ->capture_default_str();
+  app.add_option("--tsi-reference", c.reference, "TSI' around the bed mean (paper eq. 8 literally) or the population mean")
+      ->check(CLI::IsMember({"bed", "population"}))
+      ->capture_default_str();
+}
+
+void add_output_options(CLI::App& app, AnalyzeCommand& c) {
+  app.add_option("--csv", c.csv, "write the table here");
+  app.add_option("--plot", c.plot, "write PREFIX-indices.png, PREFIX-populations.png, PREFIX-temperatures.png");
+  app.add_option("--bead-stats", c.bead_stats,
+                 "wall exposure per population and frame: PREFIX.csv (contact time, episodes, wall heat, their correlation "
+                 "with the temperature rise) and PREFIX-last.png (2-D histogram of the rise against contact time)");
+  app.add_option("--radial-profile", c.radial_profile,
+                 "number fraction of each population and mean temperature against distance from the bed's centroid, pooled "
+                 "over the frames chosen: PREFIX.csv, PREFIX.png");
+  app.add_option("--radial-bin", c.radial_bin, "radial profile bin width")->capture_default_str();
+  app.add_flag("--per-frame", c.radial_per_frame, "a radial profile for every frame chosen instead of one over all of them");
+  app.add_option("--field-map", c.field_map,
+                 "per cell of --grid, C' of each population and the mean temperature pooled over the frames chosen: "
+                 "PREFIX.csv, PREFIX-fraction-<pop>.png, PREFIX-temperature.png");
+  app.add_option("--report", c.report,
+                 "write DIR/report.html (one self-contained page: the runs, indices, figures, field maps, images, movie) "
+                 "and DIR/indices.csv beside it");
+  app.add_option("--report-image", c.report_inputs.images, "with --report: a PNG to show on the page (repeatable)");
+  app.add_option("--report-movie", c.report_inputs.movie, "with --report: a GIF or MP4 to show on the page");
+  app.add_flag("--quiet", c.quiet, "no progress line");
+  app.add_flag("--force", c.force, "replace existing output files");
+  c.info = app.add_subcommand("info", "frames, time span, particles, populations, fields, sizes, case");
+  c.info->add_option("log", c.info_log, "log file (HDF5)")->required();
+}
+
+// Every output, derived names included, is one set checked before the analysis starts: none may
+// be an input, none replaced without --force, every folder must exist, no two the same.
+tumble::OutputSet index_outputs(const AnalyzeCommand& c) {
+  std::vector<std::string> inputs = c.logs;
+  if (c.o.grid.rfind("cells:", 0) == 0) inputs.push_back(c.o.grid.substr(6));
+  inputs.insert(inputs.end(), c.report_inputs.images.begin(), c.report_inputs.images.end());
+  if (!c.report_inputs.movie.empty()) inputs.push_back(c.report_inputs.movie);
+  tumble::OutputSet outputs(inputs, c.force);
+  if (!c.csv.empty()) outputs.add("--csv", c.csv);
+  if (!c.plot.empty())
+    for (const char* suffix : {"-indices.png", "-populations.png", "-temperatures.png"}) outputs.add("--plot", c.plot + suffix);
+  add_report_outputs(outputs, c.report, c.report_inputs);
+  return outputs;
+}
+
+// The per-bead analyses' request and the files they write (option, path).
+tumble::BeadAnalysisRequest bead_request(const AnalyzeCommand& c, std::vector<std::pair<std::string, std::string>>& written) {
+  if (c.logs.size() != 1)
+    throw tumble::InputError("--bead-stats, --radial-profile and --field-map take one log (got " + std::to_string(c.logs.size()) + ")");
+  tumble::BeadAnalysisRequest req;
+  req.bead_stats = !c.bead_stats.empty();
+  req.radial_profile = !c.radial_profile.empty();
+  req.radial_per_frame = c.radial_per_frame;
+  req.field_map = !c.field_map.empty();
+  const auto bin = tumble::parse_quantity(c.radial_bin, "length");
+  if (!bin || !(*bin > 0) || !std::isfinite(*bin))
+    throw tumble::InputError("--radial-bin " + c.radial_bin + ": expected a positive length, e.g. 5mm");
+  req.radial_bin_m = *bin;
+  if (req.bead_stats) written.push_back({"--bead-stats", c.bead_stats + ".csv"}), written.push_back({"--bead-stats", c.bead_stats + "-last.png"});
+  if (req.radial_profile)
+    written.push_back({"--radial-profile", c.radial_profile + ".csv"}), written.push_back({"--radial-profile", c.radial_profile + ".png"});
+  if (req.field_map) {
+    written.push_back({"--field-map", c.field_map + ".csv"});
+    for (const auto& p : tumble::field_map_paths(c.field_map, tumble::bead_analysis_population_names(c.logs[0], c.o)))
+      written.push_back({"--field-map", p});
+  }
+  return req;
+}
+
+// --bead-stats, --radial-profile, --field-map: one log, its outputs checked before the work.
+void write_bead_analyses(const AnalyzeCommand& c, tumble::OutputSet& outputs, const tumble::ProgressFn& progress) {
+  std::vector<std::pair<std::string, std::string>> written;
+  const tumble::BeadAnalysisRequest req = bead_request(c, written);
+  for (const auto& [option, path] : written) outputs.add(option, path);
+  const auto a = tumble::run_bead_analyses(c.logs[0], c.o, req, progress);
+  if (req.bead_stats) {
+    tumble::write_bead_stats_csv(c.bead_stats + ".csv", a);
+    tumble::write_exposure_histogram(c.bead_stats + "-last.png", a);
+  }
+  if (req.radial_profile) {
+    tumble::write_radial_profile_csv(c.radial_profile + ".csv", a);
+    tumble::write_radial_figure(c.radial_profile + ".png", a);
+  }
+  if (req.field_map) {
+    tumble::write_field_map_csv(c.field_map + ".csv", a);
+    tumble::write_field_maps(c.field_map, a);
+  }
+  for (const auto& [option, path] : written) std::cerr << "tumble-analyze: wrote " << path << "\n";
+}
+
+// The indices over time: the table (to standard output when nothing else is asked), the figures,
+// the report.
+void write_indices(const AnalyzeCommand& c, const tumble::ProgressFn& progress) {
+  const auto results = tumble::analyze_logs(c.logs, c.o, progress);
+  // A plot over time needs two frames (VTK draws no line through one point): said before
+  // anything is written.
+  if (!c.plot.empty() || !c.report.empty())
+    for (const auto& a : results)
+      if (a.rows.size() < 2)
+        throw tumble::InputError(std::string(c.plot.empty() ? "--report" : "--plot") + ": " + a.log + " gives " +
+                                 std::to_string(a.rows.size()) +
+                                 " frame; the figures over time need at least two (choose --frames, or leave --plot out)");
+  if (!c.report.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(c.report, ec) && !std::filesystem::create_directory(c.report, ec))
+      throw tumble::InputError("--report " + c.report + ": cannot make the folder (" + ec.message() + ")");
+    std::cerr << "tumble-analyze: wrote " << tumble::write_report(c.report, results, c.o, c.report_inputs) << "\n";
+  }
+  if (!c.csv.empty()) tumble::write_csv(c.csv, results, c.o);
+  if (!c.plot.empty())
+    for (const auto& p : tumble::write_paper_figures(c.plot, results, c.o.tsi_around_population_mean))
+      std::cerr << "tumble-analyze: wrote " << p << "\n";
+  if (c.csv.empty() && c.plot.empty() && c.report.empty()) {
+    tumble::write_csv(std::cout, results, c.o);
+    std::cout.flush();
+    if (!std::cout) throw tumble::InputError("standard output: cannot write the CSV");
+  }
+}
+
+int dispatch(AnalyzeCommand& c) {
+  tumble::replace_existing_outputs() = c.force;
+  if (c.info->parsed()) {
+    const tumble::LogReader log(c.info_log);
+    tumble::print_log_info(std::cout, log);
+    std::cout.flush();
+    if (!std::cout) throw tumble::InputError("standard output: cannot write (" + std::string(std::strerror(errno ? errno : EIO)) + ")");
+    return 0;
+  }
+  if (c.logs.empty()) throw tumble::InputError("no log given (tumble-analyze LOG... or tumble-analyze info LOG)");
+  c.o.tsi_around_population_mean = c.reference == "population";
+  tumble::OutputSet outputs = index_outputs(c);
+  tumble::ProgressLine line(c.quiet);
+  const tumble::ProgressFn progress = [&](std::size_t done, std::size_t total) {
+    if (!line.due(done == total)) return;
+    const double el = line.elapsed_s();
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "analysed %zu of %zu frames (%.0f s left)", done, total,
+                  done ? el / static_cast<double>(done) * static_cast<double>(total - done) : 0.0);
+    line.show(buf, done == total);
+  };
+  if (c.radial_per_frame && c.radial_profile.empty()) throw tumble::InputError("--per-frame: only with --radial-profile");
+  if (!c.bead_stats.empty() || !c.radial_profile.empty() || !c.field_map.empty()) {
+    write_bead_analyses(c, outputs, progress);
+    if (c.csv.empty() && c.plot.empty() && c.report.empty()) return 0;
+  }
+  write_indices(c, progress);
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"tumble-analyze: segregation indices (MSI, TSI, TSI') from tumble logs.\n"
                "  tumble-analyze LOG... [--grid SPEC] [--population NAME=RULE]... [--frames RANGE] [--csv FILE] [--plot PREFIX]\n"
                "  tumble-analyze info LOG"};
-  std::vector<std::string> logs;
-  tumble::AnalysisOptions o;
-  std::string csv, plot, reference = "bed";
-  bool quiet = false;
-  app.add_option("logs", logs, "log files (HDF5)");
-  app.add_option("--grid", o.grid,
-                 "control volumes: cartesian:NXxNY[xNZ] | cartesian:10mm[x10mm[x14mm]] | cylindrical:NRxNT[xNZ] | "
-                 "cylindrical:10mmx30deg | cells:FILE")
-      ->capture_default_str();
-  app.add_option("--grid-frame", o.grid_frame, "lab, or drum (cells turn with the drum)")->capture_default_str();
-  app.add_option("--grid-box", o.grid_box, "cartesian grid extent X0:X1,Y0:Y1[,Z0:Z1] (default: the drum's box)");
-  app.add_option("--min-beads", o.min_beads, "a cell counts when it holds at least this many beads")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))
-      ->capture_default_str();
-  app.add_option("--population", o.populations,
-                 "NAME=RULE, e.g. small=diameter<2.5mm, heavy=density>1000, ca=material=CA, s=species=CA-3|PP-3, "
-                 "first=id=0..99 (repeatable; default: one per species)");
-  app.add_option("--frames", o.frames, "all | last | N | FROM:TO (frame indices, inclusive)")->capture_default_str();
-  app.add_option("--every", o.every, "every Nth frame of the range")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000000}))
-      ->capture_default_str();
-  app.add_option("--tsi-reference", reference, "TSI' around the bed mean (paper eq. 8 literally) or the population mean")
-      ->check(CLI::IsMember({"bed", "population"}))
-      ->capture_default_str();
-  app.add_option("--csv", csv, "write the table here");
-  app.add_option("--plot", plot, "write PREFIX-indices.png, PREFIX-populations.png, PREFIX-temperatures.png");
-  std::string bead_stats, radial_profile, radial_bin = "5mm", field_map;
-  bool radial_per_frame = false;
-  app.add_option("--bead-stats", bead_stats,
-                 "wall exposure per population and frame: PREFIX.csv (contact time, episodes, wall heat, their correlation "
-                 "with the temperature rise) and PREFIX-last.png (2-D histogram of the rise against contact time)");
-  app.add_option("--radial-profile", radial_profile,
-                 "number fraction of each population and mean temperature against distance from the bed's centroid, pooled "
-                 "over the frames chosen: PREFIX.csv, PREFIX.png");
-  app.add_option("--radial-bin", radial_bin, "radial profile bin width")->capture_default_str();
-  app.add_flag("--per-frame", radial_per_frame, "a radial profile for every frame chosen instead of one over all of them");
-  app.add_option("--field-map", field_map,
-                 "per cell of --grid, C' of each population and the mean temperature pooled over the frames chosen: "
-                 "PREFIX.csv, PREFIX-fraction-<pop>.png, PREFIX-temperature.png");
-  std::string report;
-  tumble::ReportInputs report_inputs;
-  app.add_option("--report", report,
-                 "write DIR/report.html (one self-contained page: the runs, indices, figures, field maps, images, movie) "
-                 "and DIR/indices.csv beside it");
-  app.add_option("--report-image", report_inputs.images, "with --report: a PNG to show on the page (repeatable)");
-  app.add_option("--report-movie", report_inputs.movie, "with --report: a GIF or MP4 to show on the page");
-  app.add_flag("--quiet", quiet, "no progress line");
-  bool force = false;
-  app.add_flag("--force", force, "replace existing output files");
-  std::string info_log;
-  CLI::App* info = app.add_subcommand("info", "frames, time span, particles, populations, fields, sizes, case");
-  info->add_option("log", info_log, "log file (HDF5)")->required();
-  return tumble::run_program("tumble-analyze", app, argc, argv, [&] {
-    tumble::replace_existing_outputs() = force;
-    if (info->parsed()) {
-      const tumble::LogReader log(info_log);
-      tumble::print_log_info(std::cout, log);
-      std::cout.flush();
-      if (!std::cout) throw tumble::InputError("standard output: cannot write (" + std::string(std::strerror(errno ? errno : EIO)) + ")");
-      return 0;
-    }
-    if (logs.empty()) throw tumble::InputError("no log given (tumble-analyze LOG... or tumble-analyze info LOG)");
-    o.tsi_around_population_mean = reference == "population";
-    // Every output, derived names included, is one set checked before the analysis starts: none
-    // may be an input, none replaced without --force, every folder must exist, no two the same.
-    std::vector<std::string> inputs = logs;
-    if (o.grid.rfind("cells:", 0) == 0) inputs.push_back(o.grid.substr(6));
-    inputs.insert(inputs.end(), report_inputs.images.begin(), report_inputs.images.end());
-    if (!report_inputs.movie.empty()) inputs.push_back(report_inputs.movie);
-    tumble::OutputSet outputs(inputs, force);
-    if (!csv.empty()) outputs.add("--csv", csv);
-    if (!plot.empty())
-      for (const char* suffix : {"-indices.png", "-populations.png", "-temperatures.png"}) outputs.add("--plot", plot + suffix);
-    add_report_outputs(outputs, report, report_inputs);
-    tumble::ProgressLine line(quiet);
-    auto progress = [&](std::size_t done, std::size_t total) {
-      if (!line.due(done == total)) return;
-      const double el = line.elapsed_s();
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "analysed %zu of %zu frames (%.0f s left)", done, total,
-                    done ? el / static_cast<double>(done) * static_cast<double>(total - done) : 0.0);
-      line.show(buf, done == total);
-    };
-    const bool per_bead = !bead_stats.empty() || !radial_profile.empty() || !field_map.empty();
-    if (radial_per_frame && radial_profile.empty()) throw tumble::InputError("--per-frame: only with --radial-profile");
-    if (per_bead) {
-      // The per-bead analyses: one log, its outputs checked before the work.
-      if (logs.size() != 1)
-        throw tumble::InputError("--bead-stats, --radial-profile and --field-map take one log (got " + std::to_string(logs.size()) + ")");
-      tumble::BeadAnalysisRequest req;
-      req.bead_stats = !bead_stats.empty();
-      req.radial_profile = !radial_profile.empty();
-      req.radial_per_frame = radial_per_frame;
-      req.field_map = !field_map.empty();
-      const auto bin = tumble::parse_quantity(radial_bin, "length");
-      if (!bin || !(*bin > 0) || !std::isfinite(*bin)) throw tumble::InputError("--radial-bin " + radial_bin + ": expected a positive length, e.g. 5mm");
-      req.radial_bin_m = *bin;
-      std::vector<std::pair<std::string, std::string>> written; // option, path
-      if (req.bead_stats) written.push_back({"--bead-stats", bead_stats + ".csv"}), written.push_back({"--bead-stats", bead_stats + "-last.png"});
-      if (req.radial_profile)
-        written.push_back({"--radial-profile", radial_profile + ".csv"}), written.push_back({"--radial-profile", radial_profile + ".png"});
-      if (req.field_map) {
-        written.push_back({"--field-map", field_map + ".csv"});
-        for (const auto& p : tumble::field_map_paths(field_map, tumble::bead_analysis_population_names(logs[0], o)))
-          written.push_back({"--field-map", p});
-      }
-      for (const auto& [option, path] : written) outputs.add(option, path);
-      const auto a = tumble::run_bead_analyses(logs[0], o, req, progress);
-      if (req.bead_stats) {
-        tumble::write_bead_stats_csv(bead_stats + ".csv", a);
-        tumble::write_exposure_histogram(bead_stats + "-last.png", a);
-      }
-      if (req.radial_profile) {
-        tumble::write_radial_profile_csv(radial_profile + ".csv", a);
-        tumble::write_radial_figure(radial_profile + ".png", a);
-      }
-      if (req.field_map) {
-        tumble::write_field_map_csv(field_map + ".csv", a);
-        tumble::write_field_maps(field_map, a);
-      }
-      for (const auto& [option, path] : written) std::cerr << "tumble-analyze: wrote " << path << "\n";
-      if (csv.empty() && plot.empty() && report.empty()) return 0;
-    }
-    const auto results = tumble::analyze_logs(logs, o, progress);
-    // A plot over time needs two frames (VTK draws no line through one point): said before
-    // anything is written.
-    if (!plot.empty() || !report.empty())
-      for (const auto& a : results)
-        if (a.rows.size() < 2)
-          throw tumble::InputError(std::string(plot.empty() ? "--report" : "--plot") + ": " + a.log + " gives " + std::to_string(a.rows.size()) +
-                                   " frame; the figures over time need at least two (choose --frames, or leave --plot out)");
-    if (!report.empty()) {
-      std::error_code ec;
-      if (!std::filesystem::is_directory(report, ec) && !std::filesystem::create_directory(report, ec))
-        throw tumble::InputError("--report " + report + ": cannot make the folder (" + ec.message() + ")");
-      std::cerr << "tumble-analyze: wrote " << tumble::write_report(report, results, o, report_inputs) << "\n";
-    }
-    if (!csv.empty()) tumble::write_csv(csv, results, o);
-    if (!plot.empty())
-      for (const auto& p : tumble::write_paper_figures(plot, results, o.tsi_around_population_mean))
-        std::cerr << "tumble-analyze: wrote " << p << "\n";
-    if (csv.empty() && plot.empty() && report.empty()) {
-      tumble::write_csv(std::cout, results, o);
-      std::cout.flush();
-      if (!std::cout) throw tumble::InputError("standard output: cannot write the CSV");
-    }
-    return 0;
-  });
+  AnalyzeCommand command;
+  add_grid_options(app, command);
+  add_output_options(app, command);
+  return tumble::run_program("tumble-analyze", app, argc, argv, [&] { return dispatch(command); });
 }

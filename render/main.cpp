@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <fcntl.h>
 #include <fstream>
 #include <spawn.h>
@@ -148,7 +149,7 @@ std::unique_ptr<AtomicOutput> make_movie(const std::string& movie, const std::ve
   return file;
 }
 
-// --size WIDTHxHEIGHT: each 16..8192, at most 40 million pixels (the off-screen buffers, colour,
+// --size WIDTHxHEIGHT: each 16..8192, at most 40 million pixels (the off-screen buffers, color,
 // depth, the grab and the PNG, take about 16 bytes a pixel).
 std::pair<int, int> parse_image_size(const std::string& size) {
   const auto x = size.find('x');
@@ -161,141 +162,177 @@ std::pair<int, int> parse_image_size(const std::string& size) {
 }
 
 bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
+
+// What the command line asks for.
+struct RenderCommand {
+  std::string log_path, frame_spec = "last", color = "temperature", view = "front", out, size = "1280x1024", range, slab, movie;
+  std::string colormap = "inferno";
+  std::vector<std::string> populations;
+  int fps = 10;
+  bool quiet = false, force = false;
+};
+
+void add_options(CLI::App& app, RenderCommand& c) {
+  app.add_option("log", c.log_path, "log file (HDF5)")->required();
+  app.add_option("--frame", c.frame_spec, "N | last | all | FROM:TO[:STEP]")->capture_default_str();
+  app.add_option("--color", c.color, "temperature | species | population")
+      ->check(CLI::IsMember({"temperature", "species", "population"}))
+      ->capture_default_str();
+  app.add_option("--view", c.view, "front (all beads through the glass) | slice (beads in a z slab)")
+      ->check(CLI::IsMember({"front", "slice"}))
+      ->capture_default_str();
+  app.add_option("--slab", c.slab, "slice view: Z0:Z1 (default: one bead diameter about mid-depth)");
+  app.add_option("--out", c.out, "PNG file, or a pattern with %d / %04d for several frames")->required();
+  app.add_option("--size", c.size, "WIDTHxHEIGHT in pixels")->capture_default_str();
+  app.add_option("--range", c.range,
+                 "temperature colour range T0:T1 in C, or auto (the 1st to 99th percentile of the frames shown; default: the "
+                 "case's initial and wall temperatures)");
+  app.add_option("--colormap", c.colormap, "temperature colours: " + std::string(names_of(colormaps)))->capture_default_str();
+  app.add_option("--population", c.populations, "with --color population: NAME=RULE as in tumble-analyze (repeatable)");
+  app.add_option("--movie", c.movie, "also join the frames into FILE.mp4 or FILE.gif (needs ffmpeg)");
+  app.add_option("--fps", c.fps, "movie frames per second")->check(CLI::Range(1, 120))->capture_default_str();
+  app.add_flag("--quiet", c.quiet, "no progress line");
+  app.add_flag("--force", c.force, "replace existing images and movies");
+}
+
+void check_movie(const RenderCommand& c) {
+  if (c.movie.empty()) return;
+  const auto ext = std::filesystem::path(c.movie).extension().string();
+  if (ext != ".mp4" && ext != ".gif") throw InputError("--movie " + c.movie + ": the file must end in .mp4 or .gif");
+  if (!have_ffmpeg()) throw InputError("--movie " + c.movie + ": ffmpeg is not installed (apt-get install ffmpeg), so no movie can be made");
+}
+
+// The frames' images and the movie: their names and folder checked before the first is written.
+void check_outputs(const RenderCommand& c, const std::vector<std::size_t>& frames, const OutputPattern& pattern) {
+  if (frames.size() > 1 && !pattern.numbered)
+    throw InputError("--out " + c.out + ": several frames need a pattern with %d, e.g. frame_%04d.png");
+  if (!c.movie.empty() && !pattern.numbered) throw InputError("--movie: --out must be a pattern with %d, e.g. frame_%04d.png");
+  if (!c.movie.empty() && frames.size() < 2) throw InputError("--movie: needs at least two frames (--frame FROM:TO or all)");
+  OutputSet outputs({c.log_path}, c.force);
+  for (const auto f : frames) outputs.add("--out", output_name(pattern, f));
+  if (!c.movie.empty()) outputs.add("--movie", c.movie);
+  const std::filesystem::path dir = std::filesystem::path(output_name(pattern, 0)).parent_path();
+  if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0) throw InputError(c.out + ": cannot write images (permission denied)");
+}
+
+// A pair A:B of quantities with B > A, or nothing.
+std::optional<std::pair<double, double>> parse_span(const std::string& text, const char* unit) {
+  const auto c = text.find(':');
+  if (c == std::string::npos) return std::nullopt;
+  const auto a = parse_quantity(text.substr(0, c), unit), b = parse_quantity(text.substr(c + 1), unit);
+  if (!a || !b || !(*b > *a)) return std::nullopt;
+  return std::make_pair(*a, *b);
+}
+
+// The view, the slab and the temperature color range.
+void set_view_and_range(SceneOptions& so, const RenderCommand& c, const LogReader& log, const std::vector<std::size_t>& frames) {
+  const LogHeader& h = log.header();
+  so.view = c.view == "slice" ? View::slice : View::front;
+  double max_r = 0;
+  for (double r : h.radius_m) max_r = std::max(max_r, r);
+  so.slab_z0 = h.drum.depth_m / 2 - max_r, so.slab_z1 = h.drum.depth_m / 2 + max_r;
+  if (!c.slab.empty() && c.view != "slice") throw InputError("--slab " + c.slab + ": only with --view slice");
+  if (!c.slab.empty()) {
+    const auto z = parse_span(c.slab, "length");
+    if (!z) throw InputError("--slab " + c.slab + ": expected Z0:Z1 with Z1 > Z0 (metres, or with mm)");
+    so.slab_z0 = z->first, so.slab_z1 = z->second;
+  }
+  const auto map = value_of(colormaps, c.colormap);
+  if (!map) throw InputError("--colormap " + c.colormap + ": unknown map (choose one of: " + names_of(colormaps) + ")");
+  so.colormap = *map;
+  so.t_min_k = h.initial_temperature_k, so.t_max_k = h.wall_temperature_k;
+  if (c.range == "auto") {
+    const auto [lo, hi] = robust_temperature_range(log, frames);
+    so.t_min_k = lo, so.t_max_k = hi;
+  } else if (!c.range.empty()) {
+    const auto t = parse_span(c.range, "none");
+    if (!t) throw InputError("--range " + c.range + ": expected T0:T1 in C with T1 > T0");
+    if (!(t->first > -kelvin_offset)) throw InputError("--range " + c.range + ": T0 lies below absolute zero (-273.15 C)");
+    so.t_min_k = t->first + kelvin_offset, so.t_max_k = t->second + kelvin_offset;
+  }
+  if (!(so.t_max_k > so.t_min_k)) so.t_max_k = so.t_min_k + 1; // an unheated run: any range will do
+}
+
+// Each bead's category (species or population) and the categories' names; -1 for none.
+std::vector<int> bead_categories(SceneOptions& so, const RenderCommand& c, const LogReader& log) {
+  const LogHeader& h = log.header();
+  std::vector<int> category(log.particle_count(), -1);
+  if (so.coloring == Coloring::species) {
+    for (std::size_t i = 0; i < category.size(); ++i) category[i] = h.species_of[i];
+    for (const auto& s : h.species) so.category_names.push_back(s.name);
+  } else if (so.coloring == Coloring::population) {
+    const auto pops = select_populations(c.populations, h, c.log_path);
+    for (std::size_t p = 0; p < pops.size(); ++p) {
+      so.category_names.push_back(pops[p].name);
+      for (std::size_t i = 0; i < category.size(); ++i)
+        if (pops[p].member[i] && category[i] < 0) category[i] = static_cast<int>(p);
+    }
+  } else if (!c.populations.empty()) {
+    throw InputError("--population: only with --color population");
+  }
+  return category;
+}
+
+// Every frame's image, encoded and written under a temporary name, with a progress line.
+std::vector<std::unique_ptr<AtomicOutput>> render_frames(const RenderCommand& c, const LogReader& log, DrumScene& scene,
+                                                         const std::vector<std::size_t>& frames, const OutputPattern& pattern,
+                                                         const std::vector<int>& category) {
+  const auto angles = log.drum_angle();
+  std::vector<float> xyz, temp;
+  const auto start = std::chrono::steady_clock::now();
+  ProgressLine line(c.quiet || frames.size() < 2);
+  std::vector<std::unique_ptr<AtomicOutput>> pending;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const std::size_t f = frames[k];
+    log.read_position(f, xyz);
+    log.read_temperature(f, temp);
+    FrameData fd{log.times()[f], angles[f], xyz.data(), temp.data(), category.data()};
+    pending.push_back(write_png_pending(scene.render(fd), output_name(pattern, f)));
+    const bool last = k + 1 == frames.size();
+    if (line.due(last)) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "rendered %zu of %zu frames (%.2f s per image, %.0f s left)", k + 1, frames.size(),
+                    el / static_cast<double>(k + 1), el / static_cast<double>(k + 1) * static_cast<double>(frames.size() - k - 1));
+      line.show(buf, last);
+    }
+  }
+  return pending;
+}
+
+// Everything is checked before the first image is written; the images (and the movie) take
+// their names only once every one is made: all or nothing.
+int dispatch(const RenderCommand& c) {
+  replace_existing_outputs() = c.force;
+  const auto [width, height] = parse_image_size(c.size);
+  check_movie(c);
+  const LogReader log(c.log_path);
+  const auto frames = select_frames(c.frame_spec, "--frame", log.frame_count(), c.log_path);
+  const OutputPattern pattern = parse_output_pattern(c.out);
+  check_outputs(c, frames, pattern);
+  SceneOptions so;
+  so.width = width, so.height = height;
+  so.coloring = c.color == "temperature" ? Coloring::temperature : c.color == "species" ? Coloring::species : Coloring::population;
+  set_view_and_range(so, c, log, frames);
+  const std::vector<int> category = bead_categories(so, c, log);
+  DrumScene scene(log.header(), so);
+  std::vector<std::unique_ptr<AtomicOutput>> pending = render_frames(c, log, scene, frames, pattern, category);
+  std::unique_ptr<AtomicOutput> film;
+  if (!c.movie.empty()) {
+    std::vector<std::string> images;
+    for (const auto& p : pending) images.push_back(p->temp_path());
+    film = make_movie(c.movie, images, c.fps);
+  }
+  for (auto& p : pending) p->commit();
+  if (film) film->commit();
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"tumble-render: headless images of the drum cross-section from a tumble log"};
-  std::string log_path, frame_spec = "last", colour = "temperature", view = "front", out, size = "1280x1024", range,
-                        slab, movie;
-  std::vector<std::string> populations;
-  bool quiet = false;
-  app.add_option("log", log_path, "log file (HDF5)")->required();
-  app.add_option("--frame", frame_spec, "N | last | all | FROM:TO[:STEP]")->capture_default_str();
-  app.add_option("--color", colour, "temperature | species | population")
-      ->check(CLI::IsMember({"temperature", "species", "population"}))
-      ->capture_default_str();
-  app.add_option("--view", view, "front (all beads through the glass) | slice (beads in a z slab)")
-      ->check(CLI::IsMember({"front", "slice"}))
-      ->capture_default_str();
-  app.add_option("--slab", slab, "slice view: Z0:Z1 (default: one bead diameter about mid-depth)");
-  app.add_option("--out", out, "PNG file, or a pattern with %d / %04d for several frames")->required();
-  app.add_option("--size", size, "WIDTHxHEIGHT in pixels")->capture_default_str();
-  app.add_option("--range", range,
-                 "temperature colour range T0:T1 in C, or auto (the 1st to 99th percentile of the frames shown; default: the "
-                 "case's initial and wall temperatures)");
-  std::string colormap = "inferno";
-  app.add_option("--colormap", colormap, "temperature colours: " + std::string(names_of(colormaps)))->capture_default_str();
-  app.add_option("--population", populations, "with --color population: NAME=RULE as in tumble-analyze (repeatable)");
-  app.add_option("--movie", movie, "also join the frames into FILE.mp4 or FILE.gif (needs ffmpeg)");
-  int fps = 10;
-  app.add_option("--fps", fps, "movie frames per second")->check(CLI::Range(1, 120))->capture_default_str();
-  app.add_flag("--quiet", quiet, "no progress line");
-  bool force = false;
-  app.add_flag("--force", force, "replace existing images and movies");
-  return run_program("tumble-render", app, argc, argv, [&] {
-    replace_existing_outputs() = force;
-    // Everything is checked before the first image is written.
-    const auto [width, height] = parse_image_size(size);
-    if (!movie.empty()) {
-      const auto ext = std::filesystem::path(movie).extension().string();
-      if (ext != ".mp4" && ext != ".gif") throw InputError("--movie " + movie + ": the file must end in .mp4 or .gif");
-      if (!have_ffmpeg()) throw InputError("--movie " + movie + ": ffmpeg is not installed (apt-get install ffmpeg), so no movie can be made");
-    }
-    const LogReader log(log_path);
-    const LogHeader& h = log.header();
-    const auto frames = select_frames(frame_spec, "--frame", log.frame_count(), log_path);
-    const OutputPattern pattern = parse_output_pattern(out);
-    if (frames.size() > 1 && !pattern.numbered)
-      throw InputError("--out " + out + ": several frames need a pattern with %d, e.g. frame_%04d.png");
-    if (!movie.empty() && !pattern.numbered)
-      throw InputError("--movie: --out must be a pattern with %d, e.g. frame_%04d.png");
-    if (!movie.empty() && frames.size() < 2) throw InputError("--movie: needs at least two frames (--frame FROM:TO or all)");
-    {
-      // Every image and the movie, one set of outputs, checked before the first is written.
-      OutputSet outputs({log_path}, force);
-      for (const auto f : frames) outputs.add("--out", output_name(pattern, f));
-      if (!movie.empty()) outputs.add("--movie", movie);
-      const std::filesystem::path dir = std::filesystem::path(output_name(pattern, 0)).parent_path();
-      if (access(dir.empty() ? "." : dir.c_str(), W_OK) != 0) throw InputError(out + ": cannot write images (permission denied)");
-    }
-    SceneOptions so;
-    so.width = width, so.height = height;
-    so.colouring = colour == "temperature" ? Colouring::temperature : colour == "species" ? Colouring::species : Colouring::population;
-    so.view = view == "slice" ? View::slice : View::front;
-    double max_r = 0;
-    for (double r : h.radius_m) max_r = std::max(max_r, r);
-    so.slab_z0 = h.drum.depth_m / 2 - max_r, so.slab_z1 = h.drum.depth_m / 2 + max_r;
-    if (!slab.empty() && view != "slice") throw InputError("--slab " + slab + ": only with --view slice");
-    if (!slab.empty()) {
-      const auto c = slab.find(':');
-      std::optional<double> a, b;
-      if (c != std::string::npos) a = parse_quantity(slab.substr(0, c), "length"), b = parse_quantity(slab.substr(c + 1), "length");
-      if (!a || !b || !(*b > *a)) throw InputError("--slab " + slab + ": expected Z0:Z1 with Z1 > Z0 (metres, or with mm)");
-      so.slab_z0 = *a, so.slab_z1 = *b;
-    }
-    {
-      const auto map = value_of(colormaps, colormap);
-      if (!map) throw InputError("--colormap " + colormap + ": unknown map (choose one of: " + names_of(colormaps) + ")");
-      so.colormap = *map;
-    }
-    so.t_min_k = h.initial_temperature_k, so.t_max_k = h.wall_temperature_k;
-    if (range == "auto") {
-      const auto [lo, hi] = robust_temperature_range(log, frames);
-      so.t_min_k = lo, so.t_max_k = hi;
-    } else if (!range.empty()) {
-      const auto c = range.find(':');
-      std::optional<double> a, b;
-      if (c != std::string::npos) a = parse_quantity(range.substr(0, c), "none"), b = parse_quantity(range.substr(c + 1), "none");
-      if (!a || !b || !(*b > *a)) throw InputError("--range " + range + ": expected T0:T1 in C with T1 > T0");
-      if (!(*a > -kelvin_offset)) throw InputError("--range " + range + ": T0 lies below absolute zero (-273.15 C)");
-      so.t_min_k = *a + kelvin_offset, so.t_max_k = *b + kelvin_offset;
-    }
-    if (!(so.t_max_k > so.t_min_k)) so.t_max_k = so.t_min_k + 1; // an unheated run: any range will do
-    std::vector<int> category(log.particle_count(), -1);
-    if (so.colouring == Colouring::species) {
-      for (std::size_t i = 0; i < category.size(); ++i) category[i] = h.species_of[i];
-      for (const auto& s : h.species) so.category_names.push_back(s.name);
-    } else if (so.colouring == Colouring::population) {
-      const auto pops = select_populations(populations, h, log_path);
-      for (std::size_t p = 0; p < pops.size(); ++p) {
-        so.category_names.push_back(pops[p].name);
-        for (std::size_t i = 0; i < category.size(); ++i)
-          if (pops[p].member[i] && category[i] < 0) category[i] = static_cast<int>(p);
-      }
-    } else if (!populations.empty()) {
-      throw InputError("--population: only with --color population");
-    }
-
-    DrumScene scene(h, so);
-    const auto angles = log.drum_angle();
-    std::vector<float> xyz, temp;
-    const auto start = std::chrono::steady_clock::now();
-    ProgressLine line(quiet || frames.size() < 2);
-    std::vector<std::unique_ptr<AtomicOutput>> pending;
-    for (std::size_t k = 0; k < frames.size(); ++k) {
-      const std::size_t f = frames[k];
-      log.read_position(f, xyz);
-      log.read_temperature(f, temp);
-      FrameData fd{log.times()[f], angles[f], xyz.data(), temp.data(), category.data()};
-      pending.push_back(write_png_pending(scene.render(fd), output_name(pattern, f)));
-      const bool last = k + 1 == frames.size();
-      if (line.due(last)) {
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        char buf[128];
-        std::snprintf(buf, sizeof buf, "rendered %zu of %zu frames (%.2f s per image, %.0f s left)", k + 1, frames.size(),
-                      el / static_cast<double>(k + 1), el / static_cast<double>(k + 1) * static_cast<double>(frames.size() - k - 1));
-        line.show(buf, last);
-      }
-    }
-    // All or nothing: the images (and the movie) take their names only once every one is made.
-    std::unique_ptr<AtomicOutput> film;
-    if (!movie.empty()) {
-      std::vector<std::string> images;
-      for (const auto& p : pending) images.push_back(p->temp_path());
-      film = make_movie(movie, images, fps);
-    }
-    for (auto& p : pending) p->commit();
-    if (film) film->commit();
-    return 0;
-  });
+  RenderCommand command;
+  add_options(app, command);
+  return run_program("tumble-render", app, argc, argv, [&] { return dispatch(command); });
 }

@@ -37,105 +37,122 @@ ControlVolumes ControlVolumes::parse(const std::string& spec, const std::string&
   const std::string kind = spec.substr(0, colon), params = spec.substr(colon + 1);
   const double r = drum.inner_radius_m;
   g.lo_[0] = g.lo_[1] = -r, g.hi_[0] = g.hi_[1] = r, g.lo_[2] = 0, g.hi_[2] = drum.depth_m;
-
   if (kind == "cells") {
     g.kind_ = Kind::cells;
-    std::string text;
-    try {
-      text = read_regular_file(params, "cell file", 16u << 20); // never a FIFO, at most 16 MiB
-    } catch (const InputError& e) {
-      bad(spec, e.what());
-    }
-    std::istringstream in(text);
-    std::string line;
-    for (int ln = 1; std::getline(in, line); ++ln) {
-      line = trim(line.substr(0, line.find('#')));
-      if (line.empty()) continue;
-      std::istringstream ls(line);
-      std::string what;
-      ls >> what;
-      std::vector<double> v;
-      for (double x; ls >> x;) v.push_back(x);
-      if (!ls.eof()) bad(spec, params + ":" + std::to_string(ln) + ": not a number");
-      if ((what != "box" && what != "sector") || (v.size() != 4 && v.size() != 6))
-        bad(spec, params + ":" + std::to_string(ln) + ": expected 'box X0 X1 Y0 Y1 [Z0 Z1]' or 'sector R0 R1 THETA0 THETA1 [Z0 Z1]'");
-      CellShape c{what == "sector", v[0], v[1], v[2], v[3], v.size() == 6 ? v[4] : 0.0, v.size() == 6 ? v[5] : drum.depth_m};
-      if (c.sector) c.b0 *= M_PI / 180, c.b1 *= M_PI / 180;
-      if (!(c.a1 > c.a0) || !(c.b1 > c.b0) || !(c.z1 > c.z0))
-        bad(spec, params + ":" + std::to_string(ln) + ": each range must have its upper bound above its lower bound");
-      g.cells_.push_back(c);
-    }
-    if (g.cells_.empty()) bad(spec, "the cell file lists no cell");
-    g.description_ = "cells from " + params + " (" + std::to_string(g.cells_.size()) + " cells)";
+    g.read_cell_file(spec, params, drum);
   } else if (kind == "cartesian" || kind == "cylindrical") {
     g.kind_ = kind == "cartesian" ? Kind::cartesian : Kind::cylindrical;
     const auto parts = split(params, 'x');
     if (parts.size() < 1 || parts.size() > 3) bad(spec, "expected 1 to 3 values separated by 'x'");
     if (params.empty() || params.front() == 'x' || params.back() == 'x' || params.find("xx") != std::string::npos)
       bad(spec, "a value between the 'x's is missing");
-    if (!box.empty()) {
-      if (g.kind_ != Kind::cartesian) throw InputError("--grid-box: only for cartesian grids (use cells:FILE for sectors)");
-      const auto ranges = split(box, ',');
-      if (ranges.size() != 2 && ranges.size() != 3) throw InputError("--grid-box " + box + ": expected X0:X1,Y0:Y1[,Z0:Z1]");
-      for (std::size_t a = 0; a < ranges.size(); ++a) {
-        const auto ab = split(ranges[a], ':');
-        std::optional<double> lo, hi;
-        if (ab.size() == 2) lo = parse_quantity(ab[0], "length"), hi = parse_quantity(ab[1], "length");
-        if (!lo || !hi || !(*hi > *lo)) throw InputError("--grid-box " + box + ": '" + ranges[a] + "' is not LOW:HIGH with HIGH > LOW");
-        // Cells whose centre lies outside the drum never count: a box far beyond it is a mistake.
-        const double reach = a < 2 ? 2 * r : 2 * drum.depth_m, mid = a < 2 ? 0.0 : drum.depth_m / 2;
-        if (*lo < mid - reach || *hi > mid + reach)
-          throw InputError("--grid-box " + box + ": '" + ranges[a] + "' reaches far beyond the drum (radius " +
-                           std::to_string(r) + " m, depth " + std::to_string(drum.depth_m) + " m)");
-        g.lo_[a] = *lo, g.hi_[a] = *hi;
-      }
-    }
+    if (!box.empty()) g.set_box(box, drum);
     if (g.kind_ == Kind::cylindrical) g.lo_[0] = 0, g.hi_[0] = r, g.lo_[1] = 0, g.hi_[1] = two_pi;
-    g.three_d_ = parts.size() == 3;
-    if (parts.size() == 1) { // one size: square cells; one count: n x n
-      g.three_d_ = false;
-    }
-    for (std::size_t a = 0; a < 3; ++a) {
-      if (a == 2 && !g.three_d_) break;
-      const std::string& p = parts[std::min(a, parts.size() - 1)];
-      if (auto n = parse_integer(p)) {
-        if (*n < 1 || *n > 100000) bad(spec, "cell count '" + p + "' must be in 1..100000");
-        g.n_[a] = static_cast<int>(*n);
-      } else {
-        const bool angular = g.kind_ == Kind::cylindrical && a == 1;
-        // A size carries its unit: a bare number is a count, and must be whole (5.5 is no count).
-        const bool has_unit = std::any_of(p.begin(), p.end(), [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) && ch != 'e' && ch != 'E'; });
-        const auto size = has_unit ? parse_quantity(p, angular ? "angle" : "length") : std::nullopt;
-        if (!size || !(*size > 0) || !std::isfinite(*size))
-          bad(spec, "'" + p + "' is neither a whole cell count nor a cell size with its unit" + (angular ? " (e.g. 30deg)" : " (e.g. 10mm)"));
-        const double count = (g.hi_[a] - g.lo_[a]) / *size;
-        if (!(count <= 100000)) bad(spec, "cell size '" + p + "' makes more than 100000 cells along an axis");
-        if (!(count >= 0.5)) bad(spec, "cell size '" + p + "' is larger than the grid's extent along that axis");
-        g.n_[a] = std::max(1, static_cast<int>(std::lround(count)));
-      }
-    }
+    g.three_d_ = parts.size() == 3; // one size: square cells; one count: n x n
+    g.set_axis_cells(spec, parts);
     const double total = static_cast<double>(g.n_[0]) * g.n_[1] * (g.three_d_ ? g.n_[2] : 1);
     if (total > 1e7) bad(spec, "makes " + std::to_string(static_cast<long long>(total)) + " cells; at most 10 million");
-    std::ostringstream d;
-    d << kind << " " << g.n_[0] << " x " << g.n_[1];
-    if (g.three_d_) d << " x " << g.n_[2];
-    if (g.kind_ == Kind::cartesian)
-      d << " cells over x [" << g.lo_[0] << ", " << g.hi_[0] << "] m, y [" << g.lo_[1] << ", " << g.hi_[1] << "] m";
-    else
-      d << " cells over r [0, " << r << "] m, theta [0, 360) deg";
-    d << (g.three_d_ ? ", z [" : ", spanning z [") << g.lo_[2] << ", " << g.hi_[2] << "] m";
-    g.description_ = d.str();
+    g.describe_regular_grid(kind);
   } else {
     bad(spec, "unknown grid kind '" + kind + "' (cartesian, cylindrical, cells)");
   }
   g.description_ += std::string(", ") + (g.drum_frame_ ? "turning with the drum" : "lab frame");
+  g.mark_counted_cells(spec, drum);
+  return g;
+}
 
-  const std::size_t cells = g.kind_ == Kind::cells ? g.cells_.size()
-                                                   : static_cast<std::size_t>(g.n_[0]) * g.n_[1] * (g.three_d_ ? g.n_[2] : 1);
+// A cell file: one cell a line, 'box X0 X1 Y0 Y1 [Z0 Z1]' or 'sector R0 R1 THETA0 THETA1 [Z0 Z1]'
+// (degrees), '#' starting a comment.
+void ControlVolumes::read_cell_file(const std::string& spec, const std::string& file, const DrumGeometry& drum) {
+  std::string text;
+  try {
+    text = read_regular_file(file, "cell file", 16u << 20); // never a FIFO, at most 16 MiB
+  } catch (const InputError& e) {
+    bad(spec, e.what());
+  }
+  std::istringstream in(text);
+  std::string line;
+  for (int ln = 1; std::getline(in, line); ++ln) {
+    line = trim(line.substr(0, line.find('#')));
+    if (line.empty()) continue;
+    std::istringstream ls(line);
+    std::string what;
+    ls >> what;
+    std::vector<double> v;
+    for (double x; ls >> x;) v.push_back(x);
+    const std::string where = file + ":" + std::to_string(ln) + ": ";
+    if (!ls.eof()) bad(spec, where + "not a number");
+    if ((what != "box" && what != "sector") || (v.size() != 4 && v.size() != 6))
+      bad(spec, where + "expected 'box X0 X1 Y0 Y1 [Z0 Z1]' or 'sector R0 R1 THETA0 THETA1 [Z0 Z1]'");
+    CellShape c{what == "sector", v[0], v[1], v[2], v[3], v.size() == 6 ? v[4] : 0.0, v.size() == 6 ? v[5] : drum.depth_m};
+    if (c.sector) c.b0 *= M_PI / 180, c.b1 *= M_PI / 180;
+    if (!(c.a1 > c.a0) || !(c.b1 > c.b0) || !(c.z1 > c.z0)) bad(spec, where + "each range must have its upper bound above its lower bound");
+    cells_.push_back(c);
+  }
+  if (cells_.empty()) bad(spec, "the cell file lists no cell");
+  description_ = "cells from " + file + " (" + std::to_string(cells_.size()) + " cells)";
+}
+
+// --grid-box X0:X1,Y0:Y1[,Z0:Z1]: a cartesian grid's extent, within reach of the drum.
+void ControlVolumes::set_box(const std::string& box, const DrumGeometry& drum) {
+  if (kind_ != Kind::cartesian) throw InputError("--grid-box: only for cartesian grids (use cells:FILE for sectors)");
+  const double r = drum.inner_radius_m;
+  const auto ranges = split(box, ',');
+  if (ranges.size() != 2 && ranges.size() != 3) throw InputError("--grid-box " + box + ": expected X0:X1,Y0:Y1[,Z0:Z1]");
+  for (std::size_t a = 0; a < ranges.size(); ++a) {
+    const auto ab = split(ranges[a], ':');
+    std::optional<double> lo, hi;
+    if (ab.size() == 2) lo = parse_quantity(ab[0], "length"), hi = parse_quantity(ab[1], "length");
+    if (!lo || !hi || !(*hi > *lo)) throw InputError("--grid-box " + box + ": '" + ranges[a] + "' is not LOW:HIGH with HIGH > LOW");
+    // Cells whose centre lies outside the drum never count: a box far beyond it is a mistake.
+    const double reach = a < 2 ? 2 * r : 2 * drum.depth_m, mid = a < 2 ? 0.0 : drum.depth_m / 2;
+    if (*lo < mid - reach || *hi > mid + reach)
+      throw InputError("--grid-box " + box + ": '" + ranges[a] + "' reaches far beyond the drum (radius " + std::to_string(r) +
+                       " m, depth " + std::to_string(drum.depth_m) + " m)");
+    lo_[a] = *lo, hi_[a] = *hi;
+  }
+}
+
+// Each axis: a whole cell count, or a cell size with its unit (a bare number is a count, and must
+// be whole: 5.5 is no count); one value serves every axis.
+void ControlVolumes::set_axis_cells(const std::string& spec, const std::vector<std::string>& parts) {
+  for (std::size_t a = 0; a < (three_d_ ? 3u : 2u); ++a) {
+    const std::string& p = parts[std::min(a, parts.size() - 1)];
+    if (auto n = parse_integer(p)) {
+      if (*n < 1 || *n > 100000) bad(spec, "cell count '" + p + "' must be in 1..100000");
+      n_[a] = static_cast<int>(*n);
+      continue;
+    }
+    const bool angular = kind_ == Kind::cylindrical && a == 1;
+    const bool has_unit = std::any_of(p.begin(), p.end(), [](char ch) { return std::isalpha(static_cast<unsigned char>(ch)) && ch != 'e' && ch != 'E'; });
+    const auto size = has_unit ? parse_quantity(p, angular ? "angle" : "length") : std::nullopt;
+    if (!size || !(*size > 0) || !std::isfinite(*size))
+      bad(spec, "'" + p + "' is neither a whole cell count nor a cell size with its unit" + (angular ? " (e.g. 30deg)" : " (e.g. 10mm)"));
+    const double count = (hi_[a] - lo_[a]) / *size;
+    if (!(count <= 100000)) bad(spec, "cell size '" + p + "' makes more than 100000 cells along an axis");
+    if (!(count >= 0.5)) bad(spec, "cell size '" + p + "' is larger than the grid's extent along that axis");
+    n_[a] = std::max(1, static_cast<int>(std::lround(count)));
+  }
+}
+
+void ControlVolumes::describe_regular_grid(const std::string& kind) {
+  std::ostringstream d;
+  d << kind << " " << n_[0] << " x " << n_[1];
+  if (three_d_) d << " x " << n_[2];
+  if (kind_ == Kind::cartesian) d << " cells over x [" << lo_[0] << ", " << hi_[0] << "] m, y [" << lo_[1] << ", " << hi_[1] << "] m";
+  else d << " cells over r [0, " << drum_radius_ << "] m, theta [0, 360) deg";
+  d << (three_d_ ? ", z [" : ", spanning z [") << lo_[2] << ", " << hi_[2] << "] m";
+  description_ = d.str();
+}
+
+// A cell counts when its centre lies inside the drum.
+void ControlVolumes::mark_counted_cells(const std::string& spec, const DrumGeometry& drum) {
+  const double r = drum.inner_radius_m;
+  const std::size_t cells = kind_ == Kind::cells ? cells_.size() : static_cast<std::size_t>(n_[0]) * n_[1] * (three_d_ ? n_[2] : 1);
   if (cells > 50'000'000) bad(spec, "too many cells");
-  g.counted_.assign(cells, 1);
+  counted_.assign(cells, 1);
   for (std::size_t c = 0; c < cells; ++c) {
-    const CellShape s = g.shape(c);
+    const CellShape s = shape(c);
     double cx, cy;
     if (s.sector) {
       const double rm = 0.5 * (s.a0 + s.a1), tm = 0.5 * (s.b0 + s.b1);
@@ -144,9 +161,8 @@ ControlVolumes ControlVolumes::parse(const std::string& spec, const std::string&
       cx = 0.5 * (s.a0 + s.a1), cy = 0.5 * (s.b0 + s.b1);
     }
     const double cz = 0.5 * (s.z0 + s.z1);
-    if (cx * cx + cy * cy > r * r || cz < 0 || cz > drum.depth_m) g.counted_[c] = 0; // outside the drum
+    if (cx * cx + cy * cy > r * r || cz < 0 || cz > drum.depth_m) counted_[c] = 0; // outside the drum
   }
-  return g;
 }
 
 bool ControlVolumes::cross_section() const {

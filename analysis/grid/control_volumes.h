@@ -50,6 +50,14 @@ private:
   std::vector<char> counted_;     // per cell: inside the drum
   std::string description_;
   double drum_radius_ = 0;
+
+  // The pieces of parse(): cells:FILE; a regular grid's --grid-box, its counts or sizes per axis,
+  // its description; which cells count (their centre inside the drum).
+  void read_cell_file(const std::string& spec, const std::string& file, const DrumGeometry& drum);
+  void set_box(const std::string& box, const DrumGeometry& drum);
+  void set_axis_cells(const std::string& spec, const std::vector<std::string>& parts);
+  void describe_regular_grid(const std::string& kind);
+  void mark_counted_cells(const std::string& spec, const DrumGeometry& drum);
 };
 
 } // namespace tumble

@@ -81,15 +81,107 @@ private:
   std::thread worker_; // last: starts once the rest is set up
 };
 
+// A log to analyse and the frames chosen.
+struct Plan {
+  LogReader reader;
+  std::vector<std::size_t> frames;
+};
+
+// Several logs: the populations are the same in each (the species of all of them, or the
+// rules), and may be empty in some; a rule that selects no bead in any log is an error.
+std::vector<std::string> species_of_all(const std::vector<Plan>& plans, const AnalysisOptions& o) {
+  std::vector<std::string> all_species;
+  for (const auto& plan : plans)
+    for (const auto& sp : plan.reader.header().species)
+      if (std::find(all_species.begin(), all_species.end(), sp.name) == all_species.end()) all_species.push_back(sp.name);
+  if (plans.size() < 2) return all_species;
+  std::vector<std::size_t> total_members;
+  for (const auto& plan : plans) {
+    const auto pops = select_populations(o.populations, plan.reader.header(), plan.reader.path(), true, all_species);
+    total_members.resize(pops.size(), 0);
+    for (std::size_t p = 0; p < pops.size(); ++p) total_members[p] += pops[p].count;
+  }
+  for (std::size_t p = 0; p < total_members.size(); ++p)
+    if (total_members[p] == 0) throw InputError("--population " + o.populations.at(p) + ": selects no beads in any of the logs");
+  return all_species;
+}
+
+// One log's frames, one row each: the beads binned into the grid's cells, then MSI, TSI and TSI'
+// per population (paper eqs. 6-8) and the variance split within and between populations.
+class FrameIndices {
+public:
+  FrameIndices(const LogReader& log, const ControlVolumes& grid, std::vector<PopulationSelection> pops, const AnalysisOptions& o)
+      : log_(log), grid_(grid), pops_(std::move(pops)), o_(o), n_(log.particle_count()),
+        split_pops_(is_partition(pops_, n_) ? pops_ : select_populations({}, log.header(), log.path())), cell_(n_),
+        beads_in_(grid.cell_count()), pop_in_(pops_.size(), std::vector<std::size_t>(grid.cell_count())), pop_t_(pops_.size()),
+        split_t_(split_pops_.size()) {}
+  const std::vector<PopulationSelection>& populations() const { return pops_; }
+  bool split_over_populations() const { return is_partition(pops_, n_); }
+
+  FrameRow row(std::size_t f, double angle, const std::vector<float>& xyz, const std::vector<float>& temp) {
+    bin(angle, xyz);
+    all_.assign(temp.begin(), temp.end());
+    const Spread bed = spread(all_);
+    FrameRow row{};
+    row.frame = f;
+    row.time_s = log_.times()[f];
+    row.beads = n_;
+    row.t_mean_c = bed.mean - kelvin_offset;
+    row.tsi_k = bed.std_dev;
+    for (std::size_t p = 0; p < pops_.size(); ++p) {
+      members_of(pops_[p], temp, pop_t_[p]);
+      const double fraction = static_cast<double>(pops_[p].count) / static_cast<double>(n_);
+      MixingIndex mi = mixing_index(pop_in_[p], beads_in_, fraction, o_.min_beads);
+      if (pops_[p].count == 0) mi.msi = mi.random_floor = std::numeric_limits<double>::quiet_NaN(); // absent here
+      const Spread ps = spread(pop_t_[p]);
+      const double ref = o_.tsi_around_population_mean ? ps.mean : bed.mean;
+      row.populations.push_back({pops_[p].count, fraction, mi.msi, mi.random_floor, ps.mean - kelvin_offset, tsi_population(pop_t_[p], ref)});
+      if (p == 0) row.cells_used = mi.cells_used, row.mean_beads_in_cell = mi.mean_beads, row.min_beads_in_cell = mi.min_beads;
+    }
+    for (std::size_t p = 0; p < split_pops_.size(); ++p) members_of(split_pops_[p], temp, split_t_[p]);
+    const VarianceSplit vs = variance_split(split_t_);
+    row.var_within_k2 = vs.within;
+    row.var_between_k2 = vs.between;
+    return row;
+  }
+
+private:
+  // Each bead's cell (-1: in none), and the beads of each cell, all and per population.
+  void bin(double angle, const std::vector<float>& xyz) {
+    const double c = std::cos(angle), s = std::sin(angle);
+    std::fill(beads_in_.begin(), beads_in_.end(), 0);
+    for (auto& v : pop_in_) std::fill(v.begin(), v.end(), 0);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const int k = grid_.cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
+      cell_[i] = k;
+      if (k >= 0) ++beads_in_[static_cast<std::size_t>(k)];
+    }
+    for (std::size_t p = 0; p < pops_.size(); ++p)
+      for (std::size_t i = 0; i < n_; ++i)
+        if (pops_[p].member[i] && cell_[i] >= 0) ++pop_in_[p][static_cast<std::size_t>(cell_[i])];
+  }
+  void members_of(const PopulationSelection& pop, const std::vector<float>& temp, std::vector<double>& out) const {
+    out.clear();
+    for (std::size_t i = 0; i < n_; ++i)
+      if (pop.member[i]) out.push_back(temp[i]);
+  }
+  const LogReader& log_;
+  const ControlVolumes& grid_;
+  const std::vector<PopulationSelection> pops_;
+  const AnalysisOptions& o_;
+  const std::size_t n_;
+  const std::vector<PopulationSelection> split_pops_;
+  std::vector<int> cell_;
+  std::vector<std::size_t> beads_in_;
+  std::vector<std::vector<std::size_t>> pop_in_;
+  std::vector<double> all_;
+  std::vector<std::vector<double>> pop_t_, split_t_;
+};
+
 } // namespace
 
 std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, const AnalysisOptions& o, const ProgressFn& progress) {
   if (o.min_beads == 0) throw InputError("--min-beads 0: must be at least 1");
-  std::vector<LogAnalysis> results;
-  struct Plan {
-    LogReader reader;
-    std::vector<std::size_t> frames;
-  };
   std::vector<Plan> plans;
   std::size_t total = 0, done = 0;
   for (const auto& path : logs) { // check every log and option before the long work
@@ -98,91 +190,28 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
     total += frames.size();
     plans.push_back({std::move(r), std::move(frames)});
   }
-  // Several logs: the populations are the same in each (the species of all of them, or the
-  // rules), and may be empty in some; a rule that selects no bead in any log is an error.
   const bool several = plans.size() > 1;
-  std::vector<std::string> all_species;
-  for (const auto& plan : plans)
-    for (const auto& sp : plan.reader.header().species)
-      if (std::find(all_species.begin(), all_species.end(), sp.name) == all_species.end()) all_species.push_back(sp.name);
-  if (several) {
-    std::vector<std::size_t> total_members;
-    for (const auto& plan : plans) {
-      const auto pops = select_populations(o.populations, plan.reader.header(), plan.reader.path(), true, all_species);
-      total_members.resize(pops.size(), 0);
-      for (std::size_t p = 0; p < pops.size(); ++p) total_members[p] += pops[p].count;
-    }
-    for (std::size_t p = 0; p < total_members.size(); ++p)
-      if (total_members[p] == 0)
-        throw InputError("--population " + o.populations.at(p) + ": selects no beads in any of the logs");
-  }
+  const std::vector<std::string> all_species = species_of_all(plans, o);
+  std::vector<LogAnalysis> results;
   for (auto& plan : plans) {
     const LogReader& log = plan.reader;
     const LogHeader& h = log.header();
-    const std::size_t n = log.particle_count();
     const ControlVolumes grid = ControlVolumes::parse(o.grid, o.grid_frame, o.grid_box, h.drum);
-    const auto pops = select_populations(o.populations, h, log.path(), several, several ? all_species : std::vector<std::string>{});
-    check_analysis_memory(grid.cell_count(), pops.size(), n, o.grid);
-    const bool partition = is_partition(pops, n);
-    const auto split_pops = partition ? pops : select_populations({}, h, log.path());
+    FrameIndices indices(log, grid, select_populations(o.populations, h, log.path(), several, several ? all_species : std::vector<std::string>{}), o);
+    check_analysis_memory(grid.cell_count(), indices.populations().size(), log.particle_count(), o.grid);
     LogAnalysis a;
     a.log = log.path();
     a.grid_description = grid.description();
-    for (const auto& p : pops) a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
-    a.variance_split_over = partition ? "populations" : "species";
+    for (const auto& p : indices.populations()) a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
+    a.variance_split_over = indices.split_over_populations() ? "populations" : "species";
     const auto angles = log.drum_angle();
-
     std::vector<float> xyz, temp;
-    std::vector<int> cell(n);
-    std::vector<std::size_t> beads_in(grid.cell_count());
-    std::vector<std::vector<std::size_t>> pop_in(pops.size(), std::vector<std::size_t>(grid.cell_count()));
-    std::vector<double> all;
-    std::vector<std::vector<double>> pop_t(pops.size()), split_t(split_pops.size());
     // Two stages on two cores: a reader thread decompresses the next frame (HDF5 is serial)
     // while this thread bins and computes the current one.
     FramePrefetcher prefetch(log, plan.frames);
     for (std::size_t f : plan.frames) {
       prefetch.next(xyz, temp);
-      const double c = std::cos(angles[f]), s = std::sin(angles[f]);
-      std::fill(beads_in.begin(), beads_in.end(), 0);
-      for (auto& v : pop_in) std::fill(v.begin(), v.end(), 0);
-      for (std::size_t i = 0; i < n; ++i) {
-        const int k = grid.cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
-        cell[i] = k;
-        if (k >= 0) ++beads_in[static_cast<std::size_t>(k)];
-      }
-      for (std::size_t p = 0; p < pops.size(); ++p)
-        for (std::size_t i = 0; i < n; ++i)
-          if (pops[p].member[i] && cell[i] >= 0) ++pop_in[p][static_cast<std::size_t>(cell[i])];
-      all.assign(temp.begin(), temp.end());
-      const Spread bed = spread(all);
-      FrameRow row{};
-      row.frame = f;
-      row.time_s = log.times()[f];
-      row.beads = n;
-      row.t_mean_c = bed.mean - kelvin_offset;
-      row.tsi_k = bed.std_dev;
-      for (std::size_t p = 0; p < pops.size(); ++p) {
-        pop_t[p].clear();
-        for (std::size_t i = 0; i < n; ++i)
-          if (pops[p].member[i]) pop_t[p].push_back(temp[i]);
-        const double fraction = static_cast<double>(pops[p].count) / static_cast<double>(n);
-        MixingIndex mi = mixing_index(pop_in[p], beads_in, fraction, o.min_beads);
-        if (pops[p].count == 0) mi.msi = mi.random_floor = std::numeric_limits<double>::quiet_NaN(); // absent here
-        const Spread ps = spread(pop_t[p]);
-        const double ref = o.tsi_around_population_mean ? ps.mean : bed.mean;
-        row.populations.push_back({pops[p].count, fraction, mi.msi, mi.random_floor, ps.mean - kelvin_offset, tsi_population(pop_t[p], ref)});
-        if (p == 0) row.cells_used = mi.cells_used, row.mean_beads_in_cell = mi.mean_beads, row.min_beads_in_cell = mi.min_beads;
-      }
-      for (std::size_t p = 0; p < split_pops.size(); ++p) {
-        split_t[p].clear();
-        for (std::size_t i = 0; i < n; ++i)
-          if (split_pops[p].member[i]) split_t[p].push_back(temp[i]);
-      }
-      const VarianceSplit vs = variance_split(split_t);
-      row.var_within_k2 = vs.within;
-      row.var_between_k2 = vs.between;
-      a.rows.push_back(std::move(row));
+      a.rows.push_back(indices.row(f, angles[f], xyz, temp));
       ++done;
       if (progress) progress(done, total);
     }

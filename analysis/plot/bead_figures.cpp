@@ -29,7 +29,7 @@
 #include <vtkTextProperty.h>
 
 #include "common/colormaps.h"
-#include "graphics/colour_bar.h"
+#include "graphics/color_bar.h"
 #include "graphics/drum_outline.h"
 #include "graphics/offscreen_context.h"
 #include "graphics/figure.h"
@@ -81,19 +81,19 @@ void write_exposure_histogram(const std::string& path, const BeadAnalyses& a) {
       const int iy = std::min(ny - 1, static_cast<int>((beads.temperature_rise[i] - rise_lo) / dy));
       counts[iy * nx + ix] += 1;
     }
-    // Colour by log10(1 + beads): the many beads that never touched a wall would wash out the rest.
+    // Color by log10(1 + beads): the many beads that never touched a wall would wash out the rest.
     double most = 1;
     for (int k = 0; k < nx * ny; ++k) most = std::max(most, counts[k] = std::log10(1 + counts[k]));
     auto chart = vtkSmartPointer<vtkChartHistogram2D>::New();
     chart->SetAutoSize(false);
     chart->SetSize(vtkRectf(0, static_cast<float>(height - (p + 1) * panel_height), width, panel_height));
     chart->SetInputData(image);
-    auto colours = vtkSmartPointer<vtkColorTransferFunction>::New(); // white (none) to dark blue (most)
-    colours->AddRGBPoint(0, 1, 1, 1);
-    colours->AddRGBPoint(0.05 * most, 0.8, 0.87, 1.0);
-    colours->AddRGBPoint(0.5 * most, 0.3, 0.5, 0.9);
-    colours->AddRGBPoint(most, 0.05, 0.1, 0.4);
-    chart->SetTransferFunction(colours);
+    auto colors = vtkSmartPointer<vtkColorTransferFunction>::New(); // white (none) to dark blue (most)
+    colors->AddRGBPoint(0, 1, 1, 1);
+    colors->AddRGBPoint(0.05 * most, 0.8, 0.87, 1.0);
+    colors->AddRGBPoint(0.5 * most, 0.3, 0.5, 0.9);
+    colors->AddRGBPoint(most, 0.05, 0.1, 0.4);
+    chart->SetTransferFunction(colors);
     const ExposureRow& r = last.populations[p];
     chart->SetTitle(a.population_names[p] + " at t = " + number(last.time_s) + " s: " + std::to_string(r.count) + " beads, Pearson r " +
                     number(r.pearson_r) + ", Spearman rho " + number(r.spearman_rho) + ", slope " + number(r.slope_k_per_s) +
@@ -165,8 +165,8 @@ std::vector<std::string> field_map_paths(const std::string& prefix, const std::v
 
 namespace {
 
-// One map: every counted cell as a polygon coloured by `value` (NaN: light grey), the drum's
-// circle (and its baffles when the cells turn with the drum), a title and a colour bar.
+// One map: every counted cell as a polygon colored by `value` (NaN: light grey), the drum's
+// circle (and its baffles when the cells turn with the drum), a title and a color bar.
 void write_one_map(const std::string& path, const FieldMapResult& m, const std::vector<double>& value, const std::string& title,
                    const std::string& bar_title, double lo, double hi, bool viridis) {
   const int width = 1000, height = 820;
@@ -220,7 +220,7 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
   const bool baffles = m.grid.drum_frame();
   renderer->AddActor(drum_circle_actor(radius, 0.001, 3, baffles ? m.drum.baffle_count : 0, m.drum.baffle_height_m));
 
-  renderer->AddActor2D(colour_bar(lut, bar_title, {0.84, 0.1, 0.14, 0.78, 16, 14, "%.2f"}));
+  renderer->AddActor2D(color_bar(lut, bar_title, {0.84, 0.1, 0.14, 0.78, 16, 14, "%.2f"}));
   auto text = vtkSmartPointer<vtkTextActor>::New();
   text->SetInput(title.c_str());
   text->GetTextProperty()->SetFontSize(17);

@@ -2,8 +2,8 @@
 // Figures of the per-bead analyses, headless (OSMesa under VTK, as every figure here):
 //   the temperature rise against wall-contact time as a 2-D histogram per population with its
 //   least-squares line; the radial profile (fractions and temperatures against distance from
-//   the bed's centroid); field maps (cells coloured by C'_pop or mean temperature over the
-//   drum's outline, a colour bar beside them).
+//   the bed's centroid); field maps (cells colored by C'_pop or mean temperature over the
+//   drum's outline, a color bar beside them).
 #include <string>
 #include <vector>
 

@@ -21,15 +21,15 @@ std::vector<std::string> write_paper_figures(const std::string& prefix, const st
   {
     Panel msi{"Mechanical segregation index", "time (s)", "MSI (-)", {}};
     Panel tsi{"Thermal segregation index", "time (s)", "TSI (K)", {}};
-    // One colour per log in every panel: its MSI solid, its floor dashed.
+    // One color per log in every panel: its MSI solid, its floor dashed.
     for (std::size_t k = 0; k < results.size(); ++k) {
       const LogAnalysis& a = results[k];
-      const int colour = static_cast<int>(k);
+      const int color = static_cast<int>(k);
       msi.series.push_back({label(a) + ": MSI " + a.population_names[0], times(a),
-                            column(a, [](const FrameRow& r) { return r.populations[0].msi; }), false, colour});
+                            column(a, [](const FrameRow& r) { return r.populations[0].msi; }), false, color});
       msi.series.push_back({label(a) + ": random-mixture floor", times(a),
-                            column(a, [](const FrameRow& r) { return r.populations[0].msi_floor; }), true, colour});
-      tsi.series.push_back({label(a) + ": TSI", times(a), column(a, [](const FrameRow& r) { return r.tsi_k; }), false, colour});
+                            column(a, [](const FrameRow& r) { return r.populations[0].msi_floor; }), true, color});
+      tsi.series.push_back({label(a) + ": TSI", times(a), column(a, [](const FrameRow& r) { return r.tsi_k; }), false, color});
     }
     written.push_back(prefix + "-indices.png");
     write_figure(written.back(), {msi, tsi});
@@ -53,17 +53,17 @@ std::vector<std::string> write_paper_figures(const std::string& prefix, const st
   // Fig. 3: mean temperatures of each bed (solid) and of its populations (dashed).
   {
     Panel t{"Mean bead temperature", "time (s)", "temperature (C)", {}};
-    // One colour per log: the bed solid, its populations dashed, dotted, dashed...
+    // One color per log: the bed solid, its populations dashed, dotted, dashed...
     for (std::size_t k = 0; k < results.size(); ++k) {
       const LogAnalysis& a = results[k];
-      const int colour = static_cast<int>(k);
-      t.series.push_back({label(a) + ": bed", times(a), column(a, [](const FrameRow& r) { return r.t_mean_c; }), false, colour});
+      const int color = static_cast<int>(k);
+      t.series.push_back({label(a) + ": bed", times(a), column(a, [](const FrameRow& r) { return r.t_mean_c; }), false, color});
       std::size_t shown = 0;
       for (std::size_t p = 0; p < a.population_names.size() && !a.rows.empty(); ++p) {
         const std::size_t count = a.rows.front().populations[p].count;
         if (count == 0 || count == a.rows.front().beads) continue; // not in this log, or the whole bed
         t.series.push_back({label(a) + ": " + a.population_names[p], times(a),
-                            column(a, [p](const FrameRow& r) { return r.populations[p].t_mean_c; }), shown % 2 == 0, colour,
+                            column(a, [p](const FrameRow& r) { return r.populations[p].t_mean_c; }), shown % 2 == 0, color,
                             shown % 2 == 1});
         ++shown;
       }

@@ -75,24 +75,10 @@ std::string number(double v, int precision = 4) {
   return s.str();
 }
 
-} // namespace
-
-std::vector<std::string> report_paths(const std::string& dir) {
-  return {(fs::path(dir) / "report.html").string(), (fs::path(dir) / "indices.csv").string()};
-}
-
-std::string write_report(const std::string& dir, const std::vector<LogAnalysis>& results, const AnalysisOptions& o,
-                         const ReportInputs& inputs) {
-  const auto paths = report_paths(dir);
-  // Figures are drawn into a scratch folder inside DIR and embedded; the folder goes afterwards.
-  const ScratchFolder figures(fs::path(dir), ".report-figures", "--report " + dir + ": cannot write into it");
-  const fs::path& scratch = figures.path();
-
-  std::ostringstream h;
-  std::vector<std::string> names;
-  for (const auto& a : results) names.push_back(fs::path(a.log).stem().string());
+// The page's head: title, style, what was analysed how.
+void write_head(std::ostream& h, const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
   std::string title;
-  for (const auto& n : names) title += (title.empty() ? "" : ", ") + n;
+  for (const auto& a : results) title += (title.empty() ? "" : ", ") + fs::path(a.log).stem().string();
   const std::time_t now = std::time(nullptr);
   char date[32];
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
@@ -105,36 +91,35 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
     << "; grid " << markup_escaped(o.grid) << " (" << markup_escaped(o.grid_frame) << " frame), cells with at least " << o.min_beads
     << " beads; frames " << markup_escaped(o.frames) << (o.every > 1 ? ", every " + std::to_string(o.every) : std::string())
     << ". The full table: <a href=\"indices.csv\">indices.csv</a> beside this page.</p>\n";
+}
 
-  // The runs.
-  h << "<h2>Runs</h2>\n<table><tr><th>log</th><th>case</th><th>beads</th><th>populations</th><th>drum</th><th>walls</th>"
-       "<th>heat</th><th>frames</th><th>made by</th></tr>\n";
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const LogReader log(results[k].log);
-    const LogHeader& hd = log.header();
-    std::ostringstream pops, walls;
-    std::vector<std::size_t> count(hd.species.size(), 0);
-    for (auto s : hd.species_of) ++count[static_cast<std::size_t>(s)];
-    for (std::size_t s = 0; s < hd.species.size(); ++s)
-      pops << markup_escaped(hd.species[s].name) << ": " << count[s] << " " << markup_escaped(hd.species[s].material) << " ("
-           << number(hd.species[s].density_kg_m3) << " kg/m3)<br>";
-    for (const auto& w : hd.wall_names) {
-      const std::string mode = case_value(hd, "walls." + w + ".thermal");
-      walls << markup_escaped(w) << ": " << markup_escaped(mode);
-      if (mode == "fixed") walls << " at " << markup_escaped(case_value(hd, "walls." + w + ".temperature_c")) << " C";
-      walls << "<br>";
-    }
-    h << "<tr><td>" << markup_escaped(results[k].log) << "</td><td>" << markup_escaped(hd.case_name) << "</td><td>" << log.particle_count()
-      << "</td><td>" << pops.str() << "</td><td>D " << number(2 * hd.drum.inner_radius_m) << " m, depth " << number(hd.drum.depth_m)
-      << " m, " << number(rpm_of_rad_s(hd.drum.speed_rad_s)) << " rpm, " << hd.drum.baffle_count << " baffles "
-      << number(hd.drum.baffle_height_m * 1e3) << " x " << number(hd.drum.baffle_thickness_m * 1e3) << " mm</td><td>" << walls.str()
-      << "</td><td>" << markup_escaped(hd.conductance_model) << " conductance; beads from " << number(hd.initial_temperature_k - kelvin_offset)
-      << " C</td><td>" << log.frame_count() << ", t = 0 .. " << (log.frame_count() ? number(log.times().back()) : "-")
-      << " s</td><td>tumble " << markup_escaped(hd.program_version) << ": <code>" << markup_escaped(hd.command_line) << "</code></td></tr>\n";
+// One run's row: its case, beads, populations, drum, walls, heat, frames and command line.
+void write_run_row(std::ostream& h, const std::string& path) {
+  const LogReader log(path);
+  const LogHeader& hd = log.header();
+  std::ostringstream pops, walls;
+  std::vector<std::size_t> count(hd.species.size(), 0);
+  for (auto s : hd.species_of) ++count[static_cast<std::size_t>(s)];
+  for (std::size_t s = 0; s < hd.species.size(); ++s)
+    pops << markup_escaped(hd.species[s].name) << ": " << count[s] << " " << markup_escaped(hd.species[s].material) << " ("
+         << number(hd.species[s].density_kg_m3) << " kg/m3)<br>";
+  for (const auto& w : hd.wall_names) {
+    const std::string mode = case_value(hd, "walls." + w + ".thermal");
+    walls << markup_escaped(w) << ": " << markup_escaped(mode);
+    if (mode == "fixed") walls << " at " << markup_escaped(case_value(hd, "walls." + w + ".temperature_c")) << " C";
+    walls << "<br>";
   }
-  h << "</table>\n";
+  h << "<tr><td>" << markup_escaped(path) << "</td><td>" << markup_escaped(hd.case_name) << "</td><td>" << log.particle_count()
+    << "</td><td>" << pops.str() << "</td><td>D " << number(2 * hd.drum.inner_radius_m) << " m, depth " << number(hd.drum.depth_m)
+    << " m, " << number(rpm_of_rad_s(hd.drum.speed_rad_s)) << " rpm, " << hd.drum.baffle_count << " baffles "
+    << number(hd.drum.baffle_height_m * 1e3) << " x " << number(hd.drum.baffle_thickness_m * 1e3) << " mm</td><td>" << walls.str()
+    << "</td><td>" << markup_escaped(hd.conductance_model) << " conductance; beads from " << number(hd.initial_temperature_k - kelvin_offset)
+    << " C</td><td>" << log.frame_count() << ", t = 0 .. " << (log.frame_count() ? number(log.times().back()) : "-")
+    << " s</td><td>tumble " << markup_escaped(hd.program_version) << ": <code>" << markup_escaped(hd.command_line) << "</code></td></tr>\n";
+}
 
-  // The last frame's indices.
+// The last frame's indices of each log.
+void write_last_indices(std::ostream& h, const std::vector<LogAnalysis>& results) {
   h << "<h2>Indices at the last frame analysed</h2>\n<table><tr><th>log</th><th>t (s)</th><th>mean T (C)</th><th>TSI (K)</th>";
   for (const auto& p : results.front().population_names)
     h << "<th>" << markup_escaped(p) << ": MSI (floor)</th><th>" << markup_escaped(p) << ": TSI' (K)</th><th>" << markup_escaped(p) << ": mean T (C)</th>";
@@ -149,12 +134,10 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
     h << "</tr>\n";
   }
   h << "</table>\n";
+}
 
-  h << "<h2>Indices against time (the paper's Figs. 1-3)</h2>\n";
-  for (const auto& fig : write_paper_figures((scratch / "fig").string(), results, o.tsi_around_population_mean))
-    h << "<p><img alt=\"" << markup_escaped(fs::path(fig).filename().string()) << "\" src=\"" << data_uri(fig, "figure") << "\"></p>\n";
-
-  // A field map of each log over the frames analysed (cross-section grids only).
+// A field map of each log over the frames analysed (cross-section grids only), drawn in `scratch`.
+void write_field_map_section(std::ostream& h, const std::vector<LogAnalysis>& results, const AnalysisOptions& o, const fs::path& scratch) {
   bool any_map = false;
   for (const auto& a : results) {
     BeadAnalysisRequest req;
@@ -176,7 +159,10 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
     h << "</p>\n";
   }
   if (!any_map) h << "<p class=\"note\">No field map: the grid " << markup_escaped(o.grid) << " has cells in depth.</p>\n";
+}
 
+// The images and the movie the user gave.
+void write_media(std::ostream& h, const ReportInputs& inputs) {
   if (!inputs.images.empty()) {
     h << "<h2>Images</h2>\n";
     for (const auto& img : inputs.images)
@@ -191,8 +177,33 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
     else
       h << "<p><img alt=\"" << markup_escaped(fs::path(inputs.movie).filename().string()) << "\" src=\"" << uri << "\"></p>\n";
   }
-  h << "</body></html>\n";
+}
 
+} // namespace
+
+std::vector<std::string> report_paths(const std::string& dir) {
+  return {(fs::path(dir) / "report.html").string(), (fs::path(dir) / "indices.csv").string()};
+}
+
+std::string write_report(const std::string& dir, const std::vector<LogAnalysis>& results, const AnalysisOptions& o,
+                         const ReportInputs& inputs) {
+  const auto paths = report_paths(dir);
+  // Figures are drawn into a scratch folder inside DIR and embedded; the folder goes afterwards.
+  const ScratchFolder figures(fs::path(dir), ".report-figures", "--report " + dir + ": cannot write into it");
+  const fs::path& scratch = figures.path();
+  std::ostringstream h;
+  write_head(h, results, o);
+  h << "<h2>Runs</h2>\n<table><tr><th>log</th><th>case</th><th>beads</th><th>populations</th><th>drum</th><th>walls</th>"
+       "<th>heat</th><th>frames</th><th>made by</th></tr>\n";
+  for (const auto& a : results) write_run_row(h, a.log);
+  h << "</table>\n";
+  write_last_indices(h, results);
+  h << "<h2>Indices against time (the paper's Figs. 1-3)</h2>\n";
+  for (const auto& fig : write_paper_figures((scratch / "fig").string(), results, o.tsi_around_population_mean))
+    h << "<p><img alt=\"" << markup_escaped(fs::path(fig).filename().string()) << "\" src=\"" << data_uri(fig, "figure") << "\"></p>\n";
+  write_field_map_section(h, results, o, scratch);
+  write_media(h, inputs);
+  h << "</body></html>\n";
   write_csv(paths[1], results, o);
   write_text_file(paths[0], "report page", [&](std::ostream& out) { out << h.str(); });
   return paths[0];

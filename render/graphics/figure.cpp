@@ -64,7 +64,7 @@ void write_figure(const std::string& path, const std::vector<Panel>& panels, int
       table->AddColumn(ys);
       vtkPlot* line = chart->AddPlot(vtkChart::LINE);
       line->SetInputData(table, 0, 1);
-      const auto* c = palette[static_cast<std::size_t>(ser.colour >= 0 ? ser.colour : static_cast<int>(s)) % 8];
+      const auto* c = palette[static_cast<std::size_t>(ser.color >= 0 ? ser.color : static_cast<int>(s)) % 8];
       line->SetColor(c[0], c[1], c[2], 255);
       line->SetWidth(2.5);
       if (ser.dashed) line->GetPen()->SetLineType(vtkPen::DASH_LINE);

@@ -10,7 +10,7 @@ struct Series {
   std::string name;
   std::vector<double> x, y;
   bool dashed = false;
-  int colour = -1;     // palette index; -1: the series' place in its panel
+  int color = -1;     // palette index; -1: the series' place in its panel
   bool dotted = false; // (instead of dashed)
 };
 

@@ -27,7 +27,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include "common/colormaps.h"
-#include "graphics/colour_bar.h"
+#include "graphics/color_bar.h"
 #include "graphics/drum_outline.h"
 #include "graphics/offscreen_context.h"
 #include "common/units.h"
@@ -53,12 +53,12 @@ struct DrumScene::Impl {
   double scale = 1; // orthographic parallel scale (world half-height)
 };
 
-std::array<unsigned char, 3> DrumScene::category_colour(int index) {
+std::array<unsigned char, 3> DrumScene::category_color(int index) {
   const unsigned char* c = index < 0 ? no_category : category_palette[index % 8];
   return {c[0], c[1], c[2]};
 }
 
-std::array<unsigned char, 3> DrumScene::temperature_colour(double kelvin) const {
+std::array<unsigned char, 3> DrumScene::temperature_color(double kelvin) const {
   double rgb[3];
   impl_->lut->GetColor(kelvin, rgb);
   return {static_cast<unsigned char>(std::lround(rgb[0] * 255)), static_cast<unsigned char>(std::lround(rgb[1] * 255)),
@@ -129,16 +129,16 @@ vtkSmartPointer<vtkTextActor> time_stamp(int width, int height) {
   return stamp;
 }
 
-// The temperature bar in the side viewport, labelled in C (the same colours as the beads' kelvin).
+// The temperature bar in the side viewport, labelled in C (the same colors as the beads' kelvin).
 void add_temperature_bar(vtkRenderer* side, vtkLookupTable* kelvin, const SceneOptions& o) {
   auto celsius = vtkSmartPointer<vtkLookupTable>::New();
   celsius->DeepCopy(kelvin);
   celsius->SetTableRange(o.t_min_k - kelvin_offset, o.t_max_k - kelvin_offset);
-  side->AddActor2D(colour_bar(celsius, "temperature (C)",
+  side->AddActor2D(color_bar(celsius, "temperature (C)",
                               {0.1, 0.1, 0.8, 0.8, std::max(10, o.height / 50), std::max(10, o.height / 55), "%.1f"}));
 }
 
-// The legend in the side viewport: a colour swatch and the name of each category, in window pixels.
+// The legend in the side viewport: a color swatch and the name of each category, in window pixels.
 void add_category_legend(vtkRenderer* side, const SceneOptions& o) {
   const int x0 = static_cast<int>(drum_viewport * o.width) + o.width / 100, font = std::max(12, o.height / 45);
   for (std::size_t k = 0; k < o.category_names.size(); ++k) {
@@ -156,7 +156,7 @@ void add_category_legend(vtkRenderer* side, const SceneOptions& o) {
     sm->SetInputData(swatch);
     auto sa = vtkSmartPointer<vtkActor2D>::New();
     sa->SetMapper(sm);
-    const auto c = DrumScene::category_colour(static_cast<int>(k));
+    const auto c = DrumScene::category_color(static_cast<int>(k));
     sa->GetProperty()->SetColor(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
     side->AddActor2D(sa);
     auto label = vtkSmartPointer<vtkTextActor>::New();
@@ -196,7 +196,7 @@ DrumScene::DrumScene(const LogHeader& header, const SceneOptions& o) : impl_(std
   m.stamp = time_stamp(o.width, o.height);
   m.renderer->AddActor2D(m.stamp);
   m.lut = colormap_lookup_table(o.colormap, o.t_min_k, o.t_max_k);
-  if (o.colouring == Colouring::temperature)
+  if (o.coloring == Coloring::temperature)
     add_temperature_bar(side, m.lut, o);
   else
     add_category_legend(side, o);
@@ -211,23 +211,23 @@ vtkImageData* DrumScene::render(const FrameData& f) {
   pts->SetDataTypeToFloat();
   auto radius = vtkSmartPointer<vtkFloatArray>::New();
   radius->SetName("radius");
-  auto colour = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  colour->SetName("colour");
-  colour->SetNumberOfComponents(3);
+  auto color = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  color->SetName("color");
+  color->SetNumberOfComponents(3);
   pts->Allocate(static_cast<vtkIdType>(n));
   for (std::size_t i = 0; i < n; ++i) {
     const float z = f.position[3 * i + 2];
     if (m.options.view == View::slice && (z < m.options.slab_z0 || z > m.options.slab_z1)) continue;
     pts->InsertNextPoint(f.position[3 * i], f.position[3 * i + 1], z);
     radius->InsertNextValue(static_cast<float>(m.header.radius_m[i]));
-    const auto c = m.options.colouring == Colouring::temperature ? temperature_colour(f.temperature[i])
-                                                                 : category_colour(f.category[i]);
-    colour->InsertNextTypedTuple(c.data());
+    const auto c = m.options.coloring == Coloring::temperature ? temperature_color(f.temperature[i])
+                                                                 : category_color(f.category[i]);
+    color->InsertNextTypedTuple(c.data());
   }
   m.beads->Initialize();
   m.beads->SetPoints(pts);
   m.beads->GetPointData()->AddArray(radius);
-  m.beads->GetPointData()->SetScalars(colour);
+  m.beads->GetPointData()->SetScalars(color);
   m.beads->Modified();
 
   // Baffles at this frame's angle: quads from r = R - h to R, half thickness t/2.

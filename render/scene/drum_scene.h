@@ -1,7 +1,7 @@
 #pragma once
 // The picture of one frame: the drum seen along its axis through the glass (orthographic, x to
-// the right, y up), beads as shaded spheres at their true radius coloured by temperature, species
-// or population, the drum's circle and baffles at the frame's angle, a time stamp, and a colour
+// the right, y up), beads as shaded spheres at their true radius colored by temperature, species
+// or population, the drum's circle and baffles at the frame's angle, a time stamp, and a color
 // bar (temperature) or a legend (species, population). The actors are built once and updated
 // frame by frame.
 #include <array>
@@ -16,15 +16,15 @@ class vtkImageData;
 
 namespace tumble {
 
-enum class Colouring { temperature, species, population };
+enum class Coloring { temperature, species, population };
 enum class View { front, slice };
 
 struct SceneOptions {
   int width = 1280, height = 1024;
-  Colouring colouring = Colouring::temperature;
+  Coloring coloring = Coloring::temperature;
   View view = View::front;
   double slab_z0 = 0, slab_z1 = 0;   // slice view: bead centres in [z0, z1]
-  double t_min_k = 0, t_max_k = 0;   // colour range
+  double t_min_k = 0, t_max_k = 0;   // color range
   Colormap colormap = Colormap::inferno;
   std::vector<std::string> category_names; // species or populations, in index order
 };
@@ -44,8 +44,8 @@ public:
 
   // Where a world point (x, y) lands in the image (pixel column, row from the bottom).
   std::array<double, 2> world_to_pixel(double x, double y) const;
-  static std::array<unsigned char, 3> category_colour(int index);
-  std::array<unsigned char, 3> temperature_colour(double kelvin) const;
+  static std::array<unsigned char, 3> category_color(int index);
+  std::array<unsigned char, 3> temperature_color(double kelvin) const;
 
 private:
   struct Impl;

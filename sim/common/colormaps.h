@@ -1,8 +1,8 @@
 #pragma once
-// Colour maps of the renderer and the analysis figures (one table, style.md). The perceptually
+// Color maps of the renderer and the analysis figures (one table, style.md). The perceptually
 // uniform maps are matplotlib's (van der Walt & Smith 2015; cividis: Nuñez et al. 2018), sampled at
 // nine evenly spaced points and interpolated linearly between them; "rainbow" is the blue-to-red
-// hue ramp tumble used before. Species and populations take Okabe & Ito's colour-blind-safe palette.
+// hue ramp tumble used before. Species and populations take Okabe & Ito's color-blind-safe palette.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -45,7 +45,7 @@ inline std::array<double, 3> hue_ramp(double u) {
 }
 } // namespace colormap_detail
 
-// The colour (RGB in [0, 1]) of u in [0, 1] (clamped).
+// The color (RGB in [0, 1]) of u in [0, 1] (clamped).
 inline std::array<double, 3> colormap_rgb(Colormap map, double u) {
   using namespace colormap_detail;
   u = std::clamp(std::isfinite(u) ? u : 0.0, 0.0, 1.0);
@@ -57,8 +57,8 @@ inline std::array<double, 3> colormap_rgb(Colormap map, double u) {
   return {a[k][0] + f * (a[k + 1][0] - a[k][0]), a[k][1] + f * (a[k + 1][1] - a[k][1]), a[k][2] + f * (a[k + 1][2] - a[k][2])};
 }
 
-// Okabe & Ito (2008), "Color Universal Design": eight colours told apart with any common form of
-// colour-vision deficiency (black last; beads of a ninth kind repeat the list).
+// Okabe & Ito (2008), "Color Universal Design": eight colors told apart with any common form of
+// color-vision deficiency (black last; beads of a ninth kind repeat the list).
 inline constexpr unsigned char category_palette[8][3] = {{0, 114, 178},  {230, 159, 0},  {0, 158, 115}, {213, 94, 0},
                                                          {86, 180, 233}, {204, 121, 167}, {240, 228, 66}, {0, 0, 0}};
 

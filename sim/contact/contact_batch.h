@@ -68,12 +68,12 @@ template <class HeatLanes> void for_conductance_form(ConductanceModel model, Hea
 struct BeadBeadBatch {
   static constexpr int capacity = batch_capacity;
   int size = 0;
-  // The pair: beads i < j, its neighbour-list entry (its history's place).
+  // The pair: beads i < j, its neighbour-list entry (its ξ's place).
   std::uint32_t i[capacity], j[capacity];
   std::size_t entry[capacity];
   LaneLaws laws; // the species pair's
   // In: d = x_i - x_j with |d|^2, the reach R_i + R_j, the radii, v_i - v_j, both spins, the
-  // history xi (updated in place), both temperatures.
+  // tangential overlap ξ (updated in place), both temperatures.
   double dx[capacity], dy[capacity], dz[capacity], dist2[capacity], reach[capacity];
   double radius_i[capacity], radius_j[capacity];
   double dvx[capacity], dvy[capacity], dvz[capacity];
@@ -97,18 +97,18 @@ struct BeadBeadBatch {
     size += touching;
   }
   void complete(int l, const ContactLaw& law, double k, double r_i, double r_j, const Vec3& v_i, const Vec3& v_j,
-                const Vec3& w_i, const Vec3& w_j, const Vec3& history, double t_i, double t_j) {
+                const Vec3& w_i, const Vec3& w_j, const Vec3& xi, double t_i, double t_j) {
     laws.store(l, law, k);
     radius_i[l] = r_i, radius_j[l] = r_j;
     dvx[l] = v_i.x() - v_j.x(), dvy[l] = v_i.y() - v_j.y(), dvz[l] = v_i.z() - v_j.z();
     wix[l] = w_i.x(), wiy[l] = w_i.y(), wiz[l] = w_i.z(), wjx[l] = w_j.x(), wjy[l] = w_j.y(), wjz[l] = w_j.z();
-    hx[l] = history.x(), hy[l] = history.y(), hz[l] = history.z();
+    hx[l] = xi.x(), hy[l] = xi.y(), hz[l] = xi.z();
     temperature_i[l] = t_i, temperature_j[l] = t_j;
   }
   Vec3 force(int l) const { return {fx[l], fy[l], fz[l]}; }
   Vec3 torque_i(int l) const { return {tix[l], tiy[l], tiz[l]}; }
   Vec3 torque_j(int l) const { return {tjx[l], tjy[l], tjz[l]}; }
-  Vec3 history(int l) const { return {hx[l], hy[l], hz[l]}; }
+  Vec3 tangential_overlap(int l) const { return {hx[l], hy[l], hz[l]}; }
 };
 
 // Every contact of the batch, lane by lane: the geometry of a touching pair, bead_bead_contact
@@ -124,10 +124,10 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
     const ContactGeometryOf<Lane3> g = touching_geometry(Lane3{b.dx[l], b.dy[l], b.dz[l]}, b.dist2[l], b.reach[l]);
     const BeadMotionOf<Lane3> bi{{b.dvx[l], b.dvy[l], b.dvz[l]}, {b.wix[l], b.wiy[l], b.wiz[l]}, b.radius_i[l]};
     const BeadMotionOf<Lane3> bj{Lane3::Zero(), {b.wjx[l], b.wjy[l], b.wjz[l]}, b.radius_j[l]};
-    Lane3 history{b.hx[l], b.hy[l], b.hz[l]};
-    const ContactResultOf<Lane3> c = bead_bead_contact(law, g, bi, bj, history, dt, clip);
+    Lane3 xi{b.hx[l], b.hy[l], b.hz[l]};
+    const ContactResultOf<Lane3> c = bead_bead_contact(law, g, bi, bj, xi, dt, clip);
     b.overlap[l] = g.overlap;
-    b.hx[l] = history.x, b.hy[l] = history.y, b.hz[l] = history.z;
+    b.hx[l] = xi.x, b.hy[l] = xi.y, b.hz[l] = xi.z;
     b.fx[l] = c.force.x, b.fy[l] = c.force.y, b.fz[l] = c.force.z;
     b.tix[l] = c.torque_i.x, b.tiy[l] = c.torque_i.y, b.tiz[l] = c.torque_i.z;
     b.tjx[l] = c.torque_j.x, b.tjy[l] = c.torque_j.y, b.tjz[l] = c.torque_j.z;
@@ -148,13 +148,13 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
 struct BeadWallBatch {
   static constexpr int capacity = batch_capacity;
   int size = 0;
-  // The contact: the bead, its wall part (WallPart) and the slot's spring (updated through it).
+  // The contact: the bead, its wall part (WallPart) and the slot's ξ (updated through it).
   std::uint32_t bead[capacity];
   std::int32_t part[capacity];
-  Vec3* spring[capacity];
+  Vec3* overlap_slot[capacity];
   // In: the bead-wall law and conductance coefficient, whether the wall is at a fixed temperature
   // (1) or adiabatic (0) and that temperature; the overlap, normal and contact point; the bead's
-  // velocity, spin, radius and temperature; the spring.
+  // velocity, spin, radius and temperature; ξ.
   LaneLaws laws;
   double heated[capacity], wall_temperature[capacity];
   double overlap[capacity], nx[capacity], ny[capacity], nz[capacity], px[capacity], py[capacity], pz[capacity];
@@ -166,21 +166,21 @@ struct BeadWallBatch {
   double roll[capacity], heat[capacity];
 
   bool full() const { return size == capacity; }
-  void add(std::uint32_t i, WallPart wall_part, Vec3* slot_spring, const ContactLaw& law, double k, bool fixed_temperature,
+  void add(std::uint32_t i, WallPart wall_part, Vec3* slot, const ContactLaw& law, double k, bool fixed_temperature,
            double t_wall, const WallContact& wc, const Vec3& v, const Vec3& w, double r, double t) {
     const int l = size++;
-    bead[l] = i, part[l] = static_cast<std::int32_t>(wall_part), spring[l] = slot_spring;
+    bead[l] = i, part[l] = static_cast<std::int32_t>(wall_part), overlap_slot[l] = slot;
     laws.store(l, law, k);
     heated[l] = fixed_temperature ? 1.0 : 0.0, wall_temperature[l] = t_wall;
     overlap[l] = wc.overlap, nx[l] = wc.normal.x(), ny[l] = wc.normal.y(), nz[l] = wc.normal.z();
     px[l] = wc.point.x(), py[l] = wc.point.y(), pz[l] = wc.point.z();
     vx[l] = v.x(), vy[l] = v.y(), vz[l] = v.z(), wx[l] = w.x(), wy[l] = w.y(), wz[l] = w.z();
     radius[l] = r, temperature[l] = t;
-    hx[l] = slot_spring->x(), hy[l] = slot_spring->y(), hz[l] = slot_spring->z();
+    hx[l] = slot->x(), hy[l] = slot->y(), hz[l] = slot->z();
   }
   Vec3 force(int l) const { return {fx[l], fy[l], fz[l]}; }
   Vec3 torque(int l) const { return {tx[l], ty[l], tz[l]}; }
-  Vec3 history(int l) const { return {hx[l], hy[l], hz[l]}; }
+  Vec3 tangential_overlap(int l) const { return {hx[l], hy[l], hz[l]}; }
 };
 
 // Every contact of the batch, lane by lane: bead_wall_contact (design.md) with the species-wall
@@ -193,10 +193,10 @@ inline void evaluate_bead_wall(BeadWallBatch& b, bool cap_whole_tangential_force
   for (int l = 0; l < n; ++l) {
     const ContactLaw law = b.laws.at(l, cap_whole_tangential_force);
     const BeadMotionOf<Lane3> bead{{b.vx[l], b.vy[l], b.vz[l]}, {b.wx[l], b.wy[l], b.wz[l]}, b.radius[l]};
-    Lane3 history{b.hx[l], b.hy[l], b.hz[l]};
+    Lane3 xi{b.hx[l], b.hy[l], b.hz[l]};
     const ContactResultOf<Lane3> c = bead_wall_contact(law, b.overlap[l], Lane3{b.nx[l], b.ny[l], b.nz[l]},
-                                                       Lane3{b.px[l], b.py[l], b.pz[l]}, bead, drum_speed, history, dt, clip);
-    b.hx[l] = history.x, b.hy[l] = history.y, b.hz[l] = history.z;
+                                                       Lane3{b.px[l], b.py[l], b.pz[l]}, bead, drum_speed, xi, dt, clip);
+    b.hx[l] = xi.x, b.hy[l] = xi.y, b.hz[l] = xi.z;
     b.fx[l] = c.force.x, b.fy[l] = c.force.y, b.fz[l] = c.force.z;
     b.tx[l] = c.torque_i.x, b.ty[l] = c.torque_i.y, b.tz[l] = c.torque_i.z;
     b.roll[l] = c.roll_i;

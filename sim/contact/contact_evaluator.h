@@ -53,14 +53,14 @@ using ContactResult = ContactResultOf<Vec3>;
 
 // design.md, bead-bead contact: the contact point's relative velocity
 //   v_rel = v_i - v_j - (l_i omega_i + l_j omega_j) x n,   l = R - delta/2,
-// then Hertz-Mindlin (contact_law.h) with the pair's history xi, updated in place.
+// then Hertz-Mindlin (contact_law.h) with the pair's tangential overlap ξ, updated in place.
 template <class V>
 [[gnu::always_inline]] inline ContactResultOf<V> bead_bead_contact(const ContactLaw& law, const ContactGeometryOf<V>& g,
                                                                    const BeadMotionOf<V>& i, const BeadMotionOf<V>& j,
-                                                                   V& history, double dt, bool clip) {
+                                                                   V& tangential_overlap, double dt, bool clip) {
   const double lever_i = i.radius - 0.5 * g.overlap, lever_j = j.radius - 0.5 * g.overlap;
   const V vrel = i.velocity - j.velocity - (lever_i * i.angular_velocity + lever_j * j.angular_velocity).cross(g.normal);
-  const ContactForceOf<V> cf = hertz_mindlin(law, g.overlap, g.normal, vrel, history, dt, clip);
+  const ContactForceOf<V> cf = hertz_mindlin(law, g.overlap, g.normal, vrel, tangential_overlap, dt, clip);
   const V n_x_ft = g.normal.cross(cf.force - cf.normal_force * g.normal);
   return {cf.force, -lever_i * n_x_ft, -lever_j * n_x_ft,
           rolling_torque_magnitude(law.rolling_friction, cf.normal_force, i.radius),
@@ -74,17 +74,17 @@ template <class V>
 template <class V>
 [[gnu::always_inline]] inline ContactResultOf<V> bead_wall_contact(const ContactLaw& law, double overlap, const V& normal,
                                                                    const V& point, const BeadMotionOf<V>& i, double drum_speed,
-                                                                   V& history, double dt, bool clip) {
+                                                                   V& tangential_overlap, double dt, bool clip) {
   const double lever = i.radius - 0.5 * overlap;
   const V wall_velocity = drum_speed * V::UnitZ().cross(point);
   const V vrel = i.velocity - lever * i.angular_velocity.cross(normal) - wall_velocity;
-  const ContactForceOf<V> cf = hertz_mindlin(law, overlap, normal, vrel, history, dt, clip);
+  const ContactForceOf<V> cf = hertz_mindlin(law, overlap, normal, vrel, tangential_overlap, dt, clip);
   const V torque = -lever * normal.cross(cf.force - cf.normal_force * normal);
   return {cf.force, torque, V::Zero(), rolling_torque_magnitude(law.rolling_friction, cf.normal_force, i.radius), 0.0};
 }
 [[gnu::always_inline]] inline ContactResult bead_wall_contact(const ContactLaw& law, const WallContact& wc, const BeadMotion& i,
-                                                              double drum_speed, Vec3& history, double dt, bool clip) {
-  return bead_wall_contact(law, wc.overlap, wc.normal, wc.point, i, drum_speed, history, dt, clip);
+                                                              double drum_speed, Vec3& tangential_overlap, double dt, bool clip) {
+  return bead_wall_contact(law, wc.overlap, wc.normal, wc.point, i, drum_speed, tangential_overlap, dt, clip);
 }
 
 // Paper eq. 4: the heat flow into i through one contact, Q = K (T_j - T_i), K the case's

@@ -24,15 +24,16 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
   bead_field::for_each(p, [&](const char* name, const auto& v, unsigned sets) {
     if (sets & bead_field::checkpoint) r[name] = record_of(v);
   });
-  r["wall_history"] = record_of(sim.wall_history());
+  // ξ of the wall contacts and of the listed pairs (record names kept from before "ξ").
+  r["wall_history"] = record_of(sim.wall_overlaps().tangential_overlap);
   const NeighborList& nl = sim.neighbors();
-  r["nl_row_offset"] = record_of(nl.row_offset);
-  r["nl_neighbor"] = record_of(nl.neighbor);
-  r["nl_history"] = record_of(nl.tangential_overlap);
+  r["nl_row_offset"] = record_of(nl.offset_array());
+  r["nl_neighbor"] = record_of(nl.partner_array());
+  r["nl_history"] = record_of(nl.tangential_overlap_array());
   r["nl_build_positions"] = record_of(nl.build_positions());
   r["nl_builds"] = record_of_value(static_cast<std::uint64_t>(nl.builds()));
   r["nl_allowance"] = record_of(nl.allowances());
-  r["nl_block_row"] = record_of(nl.block_row);
+  r["nl_block_row"] = record_of(sim.contact_loop().block_rows());
   if (sim.domain()) {
     r["domain_owned"] = record_of_value(static_cast<std::uint64_t>(sim.owned()));
     r["domain_state"] = record_of(sim.domain()->state());
@@ -78,13 +79,14 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
     v = std::move(values);
   });
   auto wall = record_as<Vec3>(r, "wall_history", path);
-  if (wall.size() != sim.wall_history().size()) throw InputError(path + ": checkpoint wall contacts do not match the drum");
-  sim.wall_history() = std::move(wall);
-  sim.refresh_wall_touch();
+  WallOverlaps& walls = sim.wall_overlaps();
+  if (wall.size() != walls.tangential_overlap.size()) throw InputError(path + ": checkpoint wall contacts do not match the drum");
+  walls.tangential_overlap = std::move(wall);
+  walls.refresh_touching();
   auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
-  auto neighbors = record_as<std::uint32_t>(r, "nl_neighbor", path);
-  auto history = record_as<Vec3>(r, "nl_history", path);
-  if (offsets.size() != n + 1 || offsets.back() != neighbors.size() || history.size() != neighbors.size())
+  auto partners = record_as<std::uint32_t>(r, "nl_neighbor", path);
+  auto xi = record_as<Vec3>(r, "nl_history", path);
+  if (offsets.size() != n + 1 || offsets.back() != partners.size() || xi.size() != partners.size())
     throw InputError(path + ": checkpoint neighbour list is inconsistent");
   // Absent (older checkpoints) or empty: skin/2 for every bead.
   auto allowances = r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{};
@@ -93,10 +95,12 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
   // Empty build positions (a decomposed run's checkpoint taken whole): rebuilt at the next step.
   auto built = record_as<Vec3>(r, "nl_build_positions", path);
   if (!built.empty() && built.size() != n) throw InputError(path + ": checkpoint neighbour build positions do not match the beads");
-  sim.neighbors().restore(std::move(offsets), std::move(neighbors), std::move(history), std::move(built),
-                          record_value<std::uint64_t>(r, "nl_builds", path),
-                          std::move(allowances),
-                          r.count("nl_block_row") ? record_as<std::size_t>(r, "nl_block_row", path) : std::vector<std::size_t>{});
+  sim.neighbors().restore(std::move(offsets), std::move(partners), std::move(xi), std::move(built),
+                          record_value<std::uint64_t>(r, "nl_builds", path), std::move(allowances));
+  // The contact loop's blocks were balanced by the contacts live at the build, which have
+  // changed since: the saved blocks come back, or the sums would be added in another order.
+  sim.contact_loop().restore_blocks(
+      sim.neighbors(), r.count("nl_block_row") ? record_as<std::size_t>(r, "nl_block_row", path) : std::vector<std::size_t>{});
   const auto heat = record_value<std::array<double, wall_part_count>>(r, "wall_heat", path);
   sim.restore_counters(record_value<double>(r, "time", path), record_value<std::int64_t>(r, "step", path),
                        record_value<double>(r, "drum_angle", path), heat);
@@ -192,7 +196,7 @@ CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::strin
   std::vector<std::uint32_t> identity(n);
   std::iota(identity.begin(), identity.end(), 0u);
   out["bead_id"] = record_of(identity);
-  // The contacts, each in the row of its lower bead id, history oriented from it.
+  // The contacts, each in the row of its lower bead id, ξ oriented from it.
   std::vector<NeighborList::Carried> contacts;
   std::array<double, wall_part_count> wall_heat{};
   std::uint64_t touching = 0;
@@ -200,15 +204,15 @@ CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::strin
     const auto id = record_as<std::uint32_t>(part[k], "bead_id", path);
     const auto offsets = record_as<std::size_t>(part[k], "nl_row_offset", path);
     const auto partner = record_as<std::uint32_t>(part[k], "nl_neighbor", path);
-    const auto history = record_as<Vec3>(part[k], "nl_history", path);
-    if (offsets.size() != id.size() + 1 || offsets.back() != partner.size() || history.size() != partner.size())
+    const auto xi = record_as<Vec3>(part[k], "nl_history", path);
+    if (offsets.size() != id.size() + 1 || offsets.back() != partner.size() || xi.size() != partner.size())
       throw InputError(path + ": rank " + std::to_string(k) + "'s neighbour list is inconsistent");
     for (std::size_t i = 0; i < owned[k]; ++i)
       for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
-        if (history[e].isZero(0)) continue;
+        if (xi[e].isZero(0)) continue;
         if (partner[e] >= id.size()) throw InputError(path + ": rank " + std::to_string(k) + "'s neighbour list names a bead it lacks");
         const std::uint32_t a = id[i], b = id[partner[e]];
-        contacts.push_back({std::min(a, b), std::max(a, b), a < b ? history[e] : Vec3(-history[e])});
+        contacts.push_back({std::min(a, b), std::max(a, b), a < b ? xi[e] : Vec3(-xi[e])});
       }
     const auto q = record_value<std::array<double, wall_part_count>>(part[k], "wall_heat", path);
     for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat[w] += q[w];
@@ -216,9 +220,9 @@ CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::strin
   }
   NeighborList list;
   list.carry(n, std::move(contacts));
-  out["nl_row_offset"] = record_of(list.row_offset);
-  out["nl_neighbor"] = record_of(list.neighbor);
-  out["nl_history"] = record_of(list.tangential_overlap);
+  out["nl_row_offset"] = record_of(list.offset_array());
+  out["nl_neighbor"] = record_of(list.partner_array());
+  out["nl_history"] = record_of(list.tangential_overlap_array());
   out["nl_build_positions"] = {};
   out["nl_builds"] = part[0].at("nl_builds");
   out["nl_allowance"] = {};

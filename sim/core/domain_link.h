@@ -35,7 +35,7 @@ public:
   virtual std::vector<std::string> gather_bytes(const std::string& local) = 0;
 
   // The beads to their owners (the sub-domains rebalanced first when they have drifted out of
-  // balance), each with its state, wall springs and contacts; owned beads in cell order; then
+  // balance), each with its state, wall ξ and contacts; owned beads in cell order; then
   // the ghosts (the allowances of the next build are asked of the simulation in between).
   // `replicated`: every rank holds the whole bed (a fresh or serial start) and keeps its share.
   virtual void redistribute(Simulation& sim, bool replicated) = 0;

@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "case/case_loader.h"
-#include "case/derived.h"
+#include "core/run_parameters.h"
 #include "common/error.h"
 #include "common/machine.h"
 #include "common/safe_files.h"
@@ -89,107 +89,129 @@ void check_sidecar_is_the_logs(const std::string& path) {
     throw InputError(path + ": " + sidecar + " is not this log's XDMF sidecar (the resumed run would replace it); move it away first");
 }
 
-} // namespace
-
-int resume_run(const RunOptions& o) {
-  const std::string& path = o.log_path;
-  require_regular_file(path, "log");
-  // A log another process is writing (a run, a resume) is not resumed under it.
-  const bool writes_log = !o.domain || o.domain->rank() == 0;
-  WriterLock lock;
-  if (writes_log) {
-    lock = WriterLock::lock(path, path);
-    check_sidecar_is_the_logs(path);
-  }
-  std::string case_text;
-  std::size_t keep_frames = 0;
+// The newest checkpoint beside a log that is whole and of its run, and what it says.
+struct FoundCheckpoint {
   CheckpointRecords records;
-  std::string checkpoint_path;
-  {
-    const LogReader old(path);
-    const auto entries = list_checkpoints(path);
-    if (entries.empty()) {
-      const Case logged = load_case_text(old.header().case_text, path + " (its stored case)");
-      if (logged.checkpoint.interval_s == 0 && logged.checkpoint.wall_interval_s == 0)
-        throw InputError(path + ": no checkpoint beside this log: its case has checkpoint.interval_s and wall_interval_s 0; "
-                                "it cannot be resumed");
-      throw InputError(path + ": no checkpoint beside this log: the run stopped before its first one (written when "
-                              "settling ends, at t = 0); it cannot be resumed, run it again");
+  std::string path;
+  std::size_t keep_frames = 0; // the log's run frames at or before it
+};
+
+// Why a log has no checkpoint at all, in one line.
+[[noreturn]] void no_checkpoint(const std::string& path, const LogReader& old) {
+  const Case logged = load_case_text(old.header().case_text, path + " (its stored case)");
+  if (logged.checkpoint.interval_s == 0 && logged.checkpoint.wall_interval_s == 0)
+    throw InputError(path + ": no checkpoint beside this log: its case has checkpoint.interval_s and wall_interval_s 0; "
+                            "it cannot be resumed");
+  throw InputError(path + ": no checkpoint beside this log: the run stopped before its first one (written when "
+                          "settling ends, at t = 0); it cannot be resumed, run it again");
+}
+
+// Newest first, the first that is whole and of this run (its run_id the log's); each read only
+// when no larger than a checkpoint of this many beads can be.
+FoundCheckpoint find_checkpoint(const std::string& path, bool say_skips) {
+  const LogReader old(path);
+  const auto entries = list_checkpoints(path);
+  if (entries.empty()) no_checkpoint(path, old);
+  FoundCheckpoint found;
+  const std::uintmax_t bound = checkpoint_size_bound(old.particle_count());
+  for (const auto& e : entries) {
+    if (!e.tumble_file) continue; // a file with a checkpoint's name, not one: not ours to read
+    try {
+      found.records = read_checkpoint(e.path, bound);
+    } catch (const InputError& err) {
+      if (say_skips) std::fprintf(stderr, "tumble-sim: skipping %s\n", err.what());
+      continue;
     }
-    // Newest first, the first that is whole and of this run (its run_id the log's); each read
-    // only when no larger than a checkpoint of this many beads can be.
-    const std::uintmax_t bound = checkpoint_size_bound(old.particle_count());
-    for (const auto& e : entries) {
-      if (!e.tumble_file) continue; // a file with a checkpoint's name, not one: not ours to read
-      try {
-        records = read_checkpoint(e.path, bound);
-      } catch (const InputError& err) {
-        if (writes_log) std::fprintf(stderr, "tumble-sim: skipping %s\n", err.what());
-        continue;
-      }
-      if (checkpoint_run_id(records) != old.header().run_id) {
-        if (writes_log) std::fprintf(stderr, "tumble-sim: skipping %s: a checkpoint of another run\n", e.path.c_str());
-        continue;
-      }
-      checkpoint_path = e.path;
-      break;
+    if (checkpoint_run_id(found.records) != old.header().run_id) {
+      if (say_skips) std::fprintf(stderr, "tumble-sim: skipping %s: a checkpoint of another run\n", e.path.c_str());
+      continue;
     }
-    if (checkpoint_path.empty()) throw InputError(path + ": every checkpoint beside this log is damaged or of another run; it cannot be resumed");
-    const CheckpointInfo info = checkpoint_info(records, checkpoint_path);
-    if (info.case_text != old.header().case_text)
-      throw InputError(checkpoint_path + ": this checkpoint was made by a different case than " + path + "; refusing to resume");
-    case_text = info.case_text;
-    keep_frames = info.log_frames;
-    if (keep_frames > old.frame_count())
-      throw InputError(checkpoint_path + ": the checkpoint is newer than the log's last frame; the log is damaged");
+    found.path = e.path;
+    break;
   }
-  const Case c = load_case_text(case_text, path + " (its stored case)");
-  const CheckpointInfo info = checkpoint_info(records, checkpoint_path);
-  const double duration = o.duration_s >= 0 ? o.duration_s : info.duration_s;
-  const double dt = derive(c).time_step_s;
-  if (info.step >= total_steps_of(c, duration, dt))
-    throw InputError(path + ": the run is finished (t = " + std::to_string(info.time_s) +
-                     " s); give a longer --duration to extend it");
-  RunOptions resumed = o;
-  // The checkpoint's thread count, unless given, and no more than this machine's CPUs.
-  resumed.threads = o.threads > 0 ? o.threads : std::min(info.threads, usable_cpus());
-  // A checkpoint of N ranks resumes on N ranks bit for bit (each takes its own part back); on
-  // another count (a lone run included) the bed is taken whole and split anew, not bit for bit.
-  DomainLink* const domain = o.domain;
-  const int ranks_then = checkpoint_ranks(records, checkpoint_path), ranks_now = domain ? domain->ranks() : 1;
+  if (found.path.empty()) throw InputError(path + ": every checkpoint beside this log is damaged or of another run; it cannot be resumed");
+  const CheckpointInfo info = checkpoint_info(found.records, found.path);
+  if (info.case_text != old.header().case_text)
+    throw InputError(found.path + ": this checkpoint was made by a different case than " + path + "; refusing to resume");
+  found.keep_frames = info.log_frames;
+  if (found.keep_frames > old.frame_count())
+    throw InputError(found.path + ": the checkpoint is newer than the log's last frame; the log is damaged");
+  return found;
+}
+
+// The checkpointed state into the simulation: a checkpoint of N ranks resumes on N ranks bit for
+// bit (each takes its own part back); on another count (a lone run included) the bed is taken
+// whole and split anew, not bit for bit.
+void restore_state(Simulation& sim, CheckpointRecords records, const std::string& path, DomainLink* domain, int ranks_then) {
+  const int ranks_now = domain ? domain->ranks() : 1;
   const bool own_part = ranks_then > 1 && ranks_then == ranks_now;
-  if (ranks_then > 1 && !own_part) records = whole_bed_records(records, checkpoint_path);
-  else if (own_part) records = rank_records(records, domain->rank(), checkpoint_path);
-  Simulation sim(c, resumed.threads);
-  {
-    const auto species = record_as<std::int32_t>(records, "species", checkpoint_path);
-    sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", checkpoint_path));
-  }
-  restore_checkpoint(sim, records, checkpoint_path, own_part);
-  sim.set_drum_speed(c.drum.speed_rad_s);
-  sim.set_heat(c.heat.enabled);
+  if (ranks_then > 1 && !own_part) records = whole_bed_records(records, path);
+  else if (own_part) records = rank_records(records, domain->rank(), path);
+  const auto species = record_as<std::int32_t>(records, "species", path);
+  sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", path));
+  restore_checkpoint(sim, records, path, own_part);
+  sim.set_drum_speed(sim.parameters().drum_speed_rad_s);
+  sim.set_heat(sim.parameters().heat_enabled);
   if (own_part) {
-    sim.set_owned(static_cast<std::size_t>(record_value<std::uint64_t>(records, "domain_owned", checkpoint_path)));
-    domain->restore_state(record_as<double>(records, "domain_state", checkpoint_path), sim);
+    sim.set_owned(static_cast<std::size_t>(record_value<std::uint64_t>(records, "domain_owned", path)));
+    domain->restore_state(record_as<double>(records, "domain_state", path), sim);
     sim.attach(domain, false);
   } else if (domain) {
     // Every rank holds the whole bed: the walls' heat so far is counted once, on rank 0.
     if (domain->rank() != 0) sim.restore_counters(sim.time(), sim.step_count(), sim.drum_angle(), {});
     sim.attach(domain, true);
   }
-  const bool writes = !domain || domain->rank() == 0;
-  if (domain) domain->barrier(); // every rank has read the log and its checkpoint before it is cut back
-  if (!writes) return tumble(c, sim, nullptr, resumed, duration);
-  LogWriter log = cut_log_back(path, keep_frames, o.command_line);
-  lock.release(); // the old file's; the new one is the writer's
+}
+
+// The resume's line: from where, on what, and whether bit for bit.
+void say_resuming(const std::string& path, const CheckpointInfo& info, std::size_t keep_frames, int threads, int ranks_then,
+                  const DomainLink* domain) {
+  const int ranks_now = domain ? domain->ranks() : 1;
   const std::string how = ranks_then == ranks_now ? (ranks_now > 1 ? " bit for bit" : "")
                                                   : " (checkpointed on " + std::to_string(ranks_then) + " rank" + (ranks_then > 1 ? "s" : "") +
                                                         ": the run goes on from the same state, not bit for bit)";
   const std::string on = domain ? std::to_string(ranks_now) + " ranks x " : "";
   std::fprintf(stderr, "tumble-sim: resuming %s from step %lld (t = %.4f s, %zu frames kept) on %s%d thread%s%s\n", path.c_str(),
-               static_cast<long long>(info.step), info.time_s, keep_frames, on.c_str(), resumed.threads,
-               resumed.threads == 1 ? "" : "s", how.c_str());
-  return tumble(c, sim, &log, resumed, duration);
+               static_cast<long long>(info.step), info.time_s, keep_frames, on.c_str(), threads, threads == 1 ? "" : "s",
+               how.c_str());
+}
+
+} // namespace
+
+int resume_run(const RunOptions& o) {
+  const std::string& path = o.log_path;
+  require_regular_file(path, "log");
+  // A log another process is writing (a run, a resume) is not resumed under it.
+  DomainLink* const domain = o.domain;
+  const bool writes = !domain || domain->rank() == 0;
+  WriterLock lock;
+  if (writes) {
+    lock = WriterLock::lock(path, path);
+    check_sidecar_is_the_logs(path);
+  }
+  FoundCheckpoint found = find_checkpoint(path, writes);
+  const CheckpointInfo info = checkpoint_info(found.records, found.path);
+  const RunParameters params = resolve_run(load_case_text(info.case_text, path + " (its stored case)"));
+  const double duration = o.duration_s >= 0 ? o.duration_s : info.duration_s;
+  if (info.step >= total_steps_of(params.schedule, duration, params.schedule.time_step_s))
+    throw InputError(path + ": the run is finished (t = " + std::to_string(info.time_s) +
+                     " s); give a longer --duration to extend it");
+  RunOptions resumed = o;
+  // The checkpoint's thread count, unless given, and no more than this machine's CPUs.
+  resumed.threads = o.threads > 0 ? o.threads : std::min(info.threads, usable_cpus());
+  const int ranks_then = checkpoint_ranks(found.records, found.path);
+  Simulation sim(params, resumed.threads);
+  restore_state(sim, std::move(found.records), found.path, domain, ranks_then);
+  if (domain) domain->barrier(); // every rank has read the log and its checkpoint before it is cut back
+  if (!writes) {
+    FrameOutput frames(params.source, nullptr);
+    return tumble(sim, frames, nullptr, resumed, duration);
+  }
+  LogWriter log = cut_log_back(path, found.keep_frames, o.command_line);
+  lock.release(); // the old file's; the new one is the writer's
+  say_resuming(path, info, found.keep_frames, resumed.threads, ranks_then, domain);
+  FrameOutput frames(params.source, &log);
+  return tumble(sim, frames, &log, resumed, duration);
 }
 
 } // namespace tumble

@@ -1,6 +1,7 @@
-// A run: insert, settle, then tumble and heat (docs/architecture.md, sim/core). Each phase is one
-// function of a few lines that steps the simulation and hands the outputs that are due their
-// turn (core/run_outputs.h: frames, checkpoints, progress, each on its trigger).
+// A run: insert, settle, then tumble and heat (docs/architecture.md, sim/core). Each phase steps
+// the simulation through step_until with its list of outputs, each on its trigger
+// (core/run_outputs.h: frames, checkpoints, the energy balance, progress); one frame output
+// writes both the settling and the run frames.
 #include "core/run.h"
 
 #include <chrono>
@@ -12,6 +13,7 @@
 
 #include "core/checkpoint.h"
 #include "core/run_outputs.h"
+#include "core/run_parameters.h"
 #include "core/run_phases.h"
 #include "core/simulation.h"
 #include "log/checkpoint_file.h"
@@ -22,6 +24,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+bool every_step(std::int64_t) { return true; }
 
 // A busy machine: the share of steps the threads ran as one because that was faster.
 std::string busy_note(const Simulation& sim, std::uint64_t solo_steps, std::int64_t steps) {
@@ -32,20 +35,26 @@ std::string busy_note(const Simulation& sim, std::uint64_t solo_steps, std::int6
   return buf;
 }
 
+// What the closing line of a run reports.
+struct RunTally {
+  std::int64_t steps = 0;
+  double wall_s = 0;
+  std::uint64_t solo_steps = 0;
+  double worst_residual = 0; // the largest |energy residual| relative to the heat the walls exchanged
+  std::size_t beads = 0;     // the whole bed
+};
 
-// The closing line of a run.
-// (Rank 0 of a decomposed run only; `beads` is the whole bed.)
-void print_summary(const Simulation& sim, const LogWriter& log, const RunOptions& o, std::int64_t steps, double wall_s,
-                   std::uint64_t solo_steps, double worst_residual, std::size_t beads) {
-  const double dt = sim.time_step(), n = static_cast<double>(beads);
+// The closing line of a run (rank 0 of a decomposed run only).
+void print_summary(const Simulation& sim, const LogWriter& log, const RunOptions& o, const RunTally& t) {
+  const double dt = sim.time_step(), n = static_cast<double>(t.beads);
   const std::string ranks = sim.domain() ? std::to_string(sim.domain()->ranks()) + " ranks x " : "";
   std::fprintf(stderr,
                "tumble-sim: simulated %.4g s in %lld steps of %.3g s, %.1f s wall: %.3g particle-steps/s on %s%d thread%s "
                "(%zu neighbour-list builds%s); %zu frames in %s; energy balance residual %.2g (relative)\n",
-               static_cast<double>(steps) * dt, static_cast<long long>(steps), dt, wall_s,
-               n * static_cast<double>(steps) / std::max(wall_s, 1e-9), ranks.c_str(), sim.threads(), sim.threads() == 1 ? "" : "s",
-               sim.neighbor_builds(), busy_note(sim, solo_steps, steps).c_str(), log.frame_count(LogGroup::run), o.log_path.c_str(),
-               worst_residual);
+               static_cast<double>(t.steps) * dt, static_cast<long long>(t.steps), dt, t.wall_s,
+               n * static_cast<double>(t.steps) / std::max(t.wall_s, 1e-9), ranks.c_str(), sim.threads(),
+               sim.threads() == 1 ? "" : "s", sim.neighbor_builds(), busy_note(sim, t.solo_steps, t.steps).c_str(),
+               log.frame_count(LogGroup::run), o.log_path.c_str(), t.worst_residual);
   if (sim.domain()) std::fprintf(stderr, "tumble-sim: %s\n", sim.domain()->summary().c_str());
 }
 
@@ -57,127 +66,146 @@ void track_residual(const Simulation& sim, double& worst) {
   if (given > 0) worst = std::max(worst, std::abs(residual) / given);
 }
 
-// A stop signal seen by any rank stops every rank at the same step (a decomposed run asks the
-// others every 16 steps; a lone run at every step).
-int stop_signal_agreed(const Simulation& sim) {
-  DomainLink* d = sim.domain();
-  if (!d) return stop_signal_caught();
-  if (sim.step_count() % 16 != 0) return 0;
-  const double sig = d->max(static_cast<double>(stop_signal_caught()));
-  return static_cast<int>(sig);
-}
-
-
 // Settling: the drum still, heat off, until the bed is at rest (kinetic energy under the case's
 // threshold, looked at every 50 steps once the beads have had time to fall) or the time cap; a
-// settling frame every settling.frame_interval_s.
-// Returns 0, or the stop signal that interrupted it.
-int settle(const Case& c, Simulation& sim, FrameOutput& frames, const RunOptions& o) {
+// settling frame every settling frame interval. Returns 0, or the stop signal that interrupted it.
+int settle(Simulation& sim, FrameOutput& frames, const RunOptions& o) {
+  const RunSchedule& s = sim.parameters().schedule;
   const double highest = std::max(-1e9, sim.highest_bead());
   const double lowest = -sim.drum().inner_radius_m;
-  const double fall_time = std::sqrt(2 * std::max(0.0, highest - lowest) / std::max(c.gravity_m_s2, 1e-9));
+  const double fall_time = std::sqrt(2 * std::max(0.0, highest - lowest) / std::max(sim.parameters().gravity_m_s2, 1e-9));
   const std::size_t beads = sim.bead_count();
-  const double threshold = c.settling.kinetic_energy_per_bead_j * static_cast<double>(beads);
-  const PeriodicTrigger frame_due{std::max<std::int64_t>(1, std::llround(c.settling.frame_interval_s / sim.time_step())), -1};
-  Progress progress(o.quiet, "settling", c.settling.max_time_s, 0, 0.0);
-  frames.write(LogGroup::settling, sim, 0.0, false);
-  while (true) {
-    sim.step();
-    if (const int sig = stop_signal_agreed(sim)) return sig;
-    if (frame_due(sim.step_count())) frames.write(LogGroup::settling, sim, sim.time(), false);
-    progress.update(sim.time(), sim.step_count());
-    if (sim.time() >= c.settling.max_time_s) {
-      const double energy = sim.kinetic_energy();
+  const double threshold = s.settling_kinetic_energy_per_bead_j * static_cast<double>(beads);
+  const PeriodicTrigger frame_due{std::max<std::int64_t>(1, std::llround(s.settling_frame_interval_s / sim.time_step())), -1};
+  Progress progress(o.quiet, "settling", s.settling_max_time_s, 0, 0.0);
+  const std::int64_t first_step = sim.step_count();
+  auto settled = [&] {
+    if (sim.step_count() == first_step) return false;
+    if (sim.time() >= s.settling_max_time_s) {
+      const double energy = sim.kinetic_energy(); // on every rank (a collective call)
       if (!o.quiet)
         std::fprintf(stderr, "tumble-sim: settling stopped at its time cap %.3g s with %.3g J of kinetic energy per bead\n",
-                     c.settling.max_time_s, energy / static_cast<double>(beads));
-      break;
+                     s.settling_max_time_s, energy / static_cast<double>(beads));
+      return true;
     }
-    if (sim.time() > fall_time && sim.step_count() % 50 == 0 && sim.kinetic_energy() < threshold) break;
-  }
+    return sim.time() > fall_time && sim.step_count() % 50 == 0 && sim.kinetic_energy() < threshold;
+  };
+  const std::vector<ScheduledOutput> outputs{
+      {frame_due, [&] { frames.write(LogGroup::settling, sim, sim.time(), false); }},
+      {every_step, [&] { progress.update(sim.time(), sim.step_count()); }},
+  };
+  frames.write(LogGroup::settling, sim, 0.0, false);
+  if (const int sig = step_until(sim, settled, outputs)) return sig;
   progress.finish();
   frames.write(LogGroup::settling, sim, sim.time(), false);
   return 0;
 }
 
 // t = 0: the clocks and the wall exposure start, the drum turns, the walls heat; the first run frame.
-void begin_rotation(const Case& c, Simulation& sim, FrameOutput& frames) {
+void begin_rotation(Simulation& sim, FrameOutput& frames) {
+  const RunParameters& r = sim.parameters();
   sim.restore_counters(0.0, 0, 0.0, {});
   sim.start_wall_exposure();
-  sim.set_drum_speed(c.drum.speed_rad_s);
-  sim.set_heat(c.heat.enabled);
-  frames.write(LogGroup::run, sim, 0.0, c.log.write_velocities);
+  sim.set_drum_speed(r.drum_speed_rad_s);
+  sim.set_heat(r.heat_enabled);
+  frames.write(LogGroup::run, sim, 0.0, r.schedule.write_velocities);
+}
+
+// The checkpoints of the rotating phase: on their trigger, considered at each frame step (the
+// wall-clock interval as rank 0 sees it, in a decomposed run), at t = 0 of a fresh run (so that
+// settling is never lost) and on a stop signal. A decomposed run's checkpoint holds every rank's
+// part (core/checkpoint.h), written by rank 0.
+class CheckpointOutput {
+public:
+  CheckpointOutput(Simulation& sim, LogWriter* log, double duration, const PeriodicTrigger& frame_due)
+      : sim_(sim), log_(log), duration_(duration), frame_due_(frame_due),
+        due_(checkpoint_period(sim), frame_due.period, sim.parameters().schedule.checkpoint_wall_interval_s, frame_due.last) {}
+  bool enabled() const { return due_.enabled(); }
+  void write() {
+    CheckpointRecords records =
+        checkpoint_records(sim_, sim_.parameters().case_text, log_ ? log_->frame_count(LogGroup::run) : 0, duration_);
+    if (sim_.domain()) records = gather_rank_records(*sim_.domain(), records);
+    if (log_) write_checkpoint(log_->path(), log_->run_id(), sim_.step_count(), records);
+    due_.written();
+  }
+  // Due at a frame step when its trigger says so (on every rank alike).
+  bool due(std::int64_t step) const {
+    if (!frame_due_(step)) return false;
+    const bool due = due_(step);
+    return sim_.domain() ? sim_.domain()->max(due ? 1.0 : 0.0) > 0 : due;
+  }
+
+private:
+  static std::int64_t checkpoint_period(const Simulation& sim) {
+    const double interval = sim.parameters().schedule.checkpoint_interval_s;
+    return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / sim.time_step())) : 0;
+  }
+  Simulation& sim_;
+  LogWriter* log_;
+  double duration_;
+  PeriodicTrigger frame_due_;
+  CheckpointTrigger due_;
+};
+
+// A stop signal in the rotating phase: a checkpoint, the log closed as unfinished, one line.
+int stop_rotation(const Simulation& sim, CheckpointOutput& checkpoint, LogWriter* log, const RunOptions& o, int sig) {
+  checkpoint.write();
+  if (log) {
+    log->close(false);
+    std::fprintf(stderr, "tumble-sim: interrupted by signal %d at t = %.4f s; %s holds %zu frames; continue with --resume\n", sig,
+                 sim.time(), o.log_path.c_str(), log->frame_count(LogGroup::run));
+  }
+  return 128 + sig;
 }
 
 } // namespace
 
-std::int64_t total_steps_of(const Case& c, double duration, double dt) {
-  const auto frame_steps = std::max<std::int64_t>(1, std::llround(c.time.frame_interval_s / dt));
+std::int64_t total_steps_of(const RunSchedule& s, double duration, double dt) {
+  const auto frame_steps = std::max<std::int64_t>(1, std::llround(s.frame_interval_s / dt));
   // A duration of a whole number of frame intervals ends exactly on a frame.
-  const double intervals = duration / c.time.frame_interval_s;
+  const double intervals = duration / s.frame_interval_s;
   return std::abs(intervals - std::round(intervals)) < 1e-9 * std::max(1.0, intervals) ? std::llround(intervals) * frame_steps
                                                                                       : std::llround(duration / dt);
 }
 
 // The rotating, heated phase from the simulation's current step to the duration's end. Outputs:
-// a frame every frame interval, a checkpoint on its trigger (and at t = 0 of a fresh run, so that
-// settling is never lost, and on SIGINT/SIGTERM), the progress line, then the summary.
-int tumble(const Case& c, Simulation& sim, LogWriter* log, const RunOptions& o, double duration) {
+// a frame every frame interval with the energy balance, a checkpoint on its trigger, the progress
+// line; then the summary.
+int tumble(Simulation& sim, FrameOutput& frames, LogWriter* log, const RunOptions& o, double duration) {
+  const RunSchedule& s = sim.parameters().schedule;
   const double dt = sim.time_step();
-  const std::int64_t first_step = sim.step_count(), total_steps = total_steps_of(c, duration, dt);
-  const PeriodicTrigger frame_due{std::max<std::int64_t>(1, std::llround(c.time.frame_interval_s / dt)), total_steps};
-  CheckpointTrigger checkpoint_due(c.checkpoint.interval_s > 0 ? std::max<std::int64_t>(1, std::llround(c.checkpoint.interval_s / dt)) : 0,
-                                   frame_due.period, c.checkpoint.wall_interval_s, total_steps);
-  // A decomposed run's checkpoint holds every rank's part (core/checkpoint.h), written by rank 0.
-  auto checkpoint = [&] {
-    CheckpointRecords records = checkpoint_records(sim, c.effective_toml, log ? log->frame_count(LogGroup::run) : 0, duration);
-    if (sim.domain()) records = gather_rank_records(*sim.domain(), records);
-    if (log) write_checkpoint(log->path(), log->run_id(), sim.step_count(), records);
-    checkpoint_due.written();
-  };
-  // Whether a checkpoint is due (its wall-clock interval as rank 0 sees it, in a decomposed run).
-  auto checkpoint_agreed = [&](std::int64_t step) {
-    const bool due = checkpoint_due(step);
-    return sim.domain() ? sim.domain()->max(due ? 1.0 : 0.0) > 0 : due;
-  };
-  if (first_step == 0 && checkpoint_due.enabled()) checkpoint();
-  FrameOutput frames(c, log);
+  const std::int64_t first_step = sim.step_count(), total_steps = total_steps_of(s, duration, dt);
+  const PeriodicTrigger frame_due{std::max<std::int64_t>(1, std::llround(s.frame_interval_s / dt)), total_steps};
+  CheckpointOutput checkpoint(sim, log, duration, frame_due);
+  if (first_step == 0 && checkpoint.enabled()) checkpoint.write();
   Progress progress(o.quiet, "tumbling", duration, first_step, sim.time());
   const auto run_start = Clock::now();
+  RunTally tally;
   const std::uint64_t solo_steps_before = sim.solo_steps();
-  double worst_residual = 0;
+  const std::vector<ScheduledOutput> outputs{
+      {frame_due, [&] { frames.write(LogGroup::run, sim, static_cast<double>(sim.step_count()) * dt, s.write_velocities); }},
+      {frame_due, [&] { track_residual(sim, tally.worst_residual); }},
+      {[&](std::int64_t step) { return checkpoint.due(step); }, [&] { checkpoint.write(); }},
+      {every_step, [&] { progress.update(sim.time(), sim.step_count()); }},
+  };
   catch_stop_signals();
-  while (sim.step_count() < total_steps) {
-    sim.step();
-    if (const int sig = stop_signal_agreed(sim)) {
-      checkpoint();
-      if (log) {
-        log->close(false);
-        std::fprintf(stderr, "tumble-sim: interrupted by signal %d at t = %.4f s; %s holds %zu frames; continue with --resume\n",
-                     sig, sim.time(), o.log_path.c_str(), log->frame_count(LogGroup::run));
-      }
-      return 128 + sig;
-    }
-    if (frame_due(sim.step_count())) {
-      frames.write(LogGroup::run, sim, static_cast<double>(sim.step_count()) * dt, c.log.write_velocities);
-      track_residual(sim, worst_residual);
-      if (checkpoint_agreed(sim.step_count())) checkpoint();
-    }
-    progress.update(sim.time(), sim.step_count());
-  }
+  if (const int sig = step_until(sim, [&] { return sim.step_count() >= total_steps; }, outputs))
+    return stop_rotation(sim, checkpoint, log, o, sig);
   progress.finish();
-  const double run_wall = seconds_since(run_start);
-  const std::size_t beads = sim.bead_count();
+  tally.wall_s = seconds_since(run_start);
+  tally.beads = sim.bead_count();
   if (!log) return 0;
   log->close(true);
-  print_summary(sim, *log, o, total_steps - first_step, run_wall, sim.solo_steps() - solo_steps_before, worst_residual, beads);
+  tally.steps = total_steps - first_step, tally.solo_steps = sim.solo_steps() - solo_steps_before;
+  print_summary(sim, *log, o, tally);
   return 0;
 }
 
 int run_case(const Case& c, const RunOptions& o) {
+  const RunParameters params = resolve_run(c);
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  Simulation sim(c, threads);
-  const double duration = o.duration_s >= 0 ? o.duration_s : c.time.duration_s;
+  Simulation sim(params, threads);
+  const double duration = o.duration_s >= 0 ? o.duration_s : params.schedule.duration_s;
   sim.insert_beads(); // every rank of a decomposed run inserts the whole bed (seeded), then keeps its part
   const bool writes = !o.domain || o.domain->rank() == 0;
   // Every rank has checked the output paths (tumble-sim's main) before rank 0 creates the log: a
@@ -185,15 +213,15 @@ int run_case(const Case& c, const RunOptions& o) {
   if (o.domain) o.domain->barrier();
   std::optional<LogWriter> log;
   if (writes) {
-    log.emplace(LogWriter::create(o.log_path, make_header(c, sim, o), o.overwrite));
+    log.emplace(LogWriter::create(o.log_path, make_header(params, sim, o), o.overwrite));
     remove_checkpoints(o.log_path); // a new run: no checkpoint of an older one may stay beside it
   }
   if (o.domain) sim.attach(o.domain);
   LogWriter* const log_here = log ? &*log : nullptr;
-  FrameOutput frames(c, log_here);
+  FrameOutput frames(params.source, log_here);
   catch_stop_signals();
   const auto wall_start = Clock::now();
-  if (const int sig = settle(c, sim, frames, o)) {
+  if (const int sig = settle(sim, frames, o)) {
     if (!log) return 128 + sig;
     log->close(false);
     std::fprintf(stderr, "tumble-sim: interrupted by signal %d during settling at t = %.4f s; %s holds no run frame yet\n",
@@ -203,8 +231,8 @@ int run_case(const Case& c, const RunOptions& o) {
   if (!o.quiet)
     std::fprintf(stderr, "tumble-sim: settled in %lld steps (%.1f s wall)\n", static_cast<long long>(sim.step_count()),
                  seconds_since(wall_start));
-  begin_rotation(c, sim, frames);
-  return tumble(c, sim, log_here, o, duration);
+  begin_rotation(sim, frames);
+  return tumble(sim, frames, log_here, o, duration);
 }
 
 } // namespace tumble

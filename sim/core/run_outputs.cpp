@@ -6,9 +6,7 @@
 #include <random>
 #include <sstream>
 
-#include "case/case_loader.h"
 #include "common/error.h"
-#include "tumble/version.h"
 
 namespace tumble {
 
@@ -28,19 +26,10 @@ std::string new_run_id() {
   return buf;
 }
 
-LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o) {
-  LogHeader h;
-  h.program_version = version_string;
+LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOptions& o) {
+  LogHeader h = r.header;
   h.command_line = o.command_line;
-  h.case_name = c.name;
-  h.case_text = c.effective_toml;
   h.run_id = new_run_id();
-  h.case_values = flatten_case_values(c);
-  h.storage = c.log.mode;
-  h.position_precision_m = c.log.position_precision_m;
-  h.temperature_precision_k = c.log.temperature_precision_k;
-  h.write_velocities = c.log.write_velocities;
-  h.wall_exposure = true;
   // Quantized exposure: contact time to a power of ten at or below the time step; wall heat to a
   // power of ten at or below the temperature precision times the smallest bead's m c.
   const double dt = sim.time_step();
@@ -50,22 +39,32 @@ LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o)
   if (!std::isfinite(smallest_thermal_mass)) smallest_thermal_mass = 1;
   auto power_of_ten_below = [](double x) { return std::pow(10.0, std::floor(std::log10(x) + 1e-9)); };
   h.wall_contact_time_precision_s = power_of_ten_below(dt);
-  h.wall_heat_precision_j = power_of_ten_below(c.log.temperature_precision_k * smallest_thermal_mass);
-  h.normal_force_model = std::string("hertz-mindlin (EDEM damping); attractive damped normal force ") +
-                         (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept") +
-                         "; Coulomb caps " + (c.contact.coulomb_limit == CoulombLimit::total ? "the whole tangential force" : "the tangential spring alone");
-  h.conductance_model = std::string(name_of(conductance_models, c.heat.conductance_model));
-  h.drum = c.drum; // the shared geometry, without the case's packing and walls
-  h.initial_temperature_k = c.heat.initial_temperature_k;
-  const WallSpec& cyl = c.drum.walls[static_cast<std::size_t>(WallPart::cylinder)];
-  h.wall_temperature_k = cyl.thermal == WallThermal::fixed ? cyl.temperature_k : c.heat.initial_temperature_k;
-  for (const auto& part : wall_parts) h.wall_names.emplace_back(part.name);
-  for (const auto& p : c.populations)
-    h.species.push_back({p.name, p.name, c.material_of(p).name, c.material_of(p).density_kg_m3});
+  h.wall_heat_precision_j = power_of_ten_below(h.temperature_precision_k * smallest_thermal_mass);
   const Particles& pa = sim.particles();
   pa.in_id_order(pa.radius, h.radius_m);
   pa.in_id_order(pa.species, h.species_of);
   return h;
+}
+
+namespace {
+// A stop signal seen by any rank stops every rank at the same step (a decomposed run asks the
+// others every 16 steps; a lone run at every step).
+int stop_signal_agreed(const Simulation& sim) {
+  DomainLink* d = sim.domain();
+  if (!d) return stop_signal_caught();
+  if (sim.step_count() % 16 != 0) return 0;
+  return static_cast<int>(d->max(static_cast<double>(stop_signal_caught())));
+}
+} // namespace
+
+int step_until(Simulation& sim, const std::function<bool()>& done, const std::vector<ScheduledOutput>& outputs) {
+  while (!done()) {
+    sim.step();
+    if (const int sig = stop_signal_agreed(sim)) return sig;
+    for (const ScheduledOutput& out : outputs)
+      if (out.due(sim.step_count())) out.write();
+  }
+  return 0;
 }
 
 namespace {
@@ -107,7 +106,7 @@ void FrameOutput::write(LogGroup group, const Simulation& sim, double time, bool
   if (log_) log_->append(group, f);
   if (const auto id = sim.escaped_bead_id(); id >= 0) {
     std::ostringstream s;
-    s << case_.source_path << ": bead " << id << " left the drum at t = " << sim.time() << " s";
+    s << source_ << ": bead " << id << " left the drum at t = " << sim.time() << " s";
     if (const auto b = sim.escaped_bead(); b >= 0 && p.id[static_cast<std::size_t>(b)] == id) {
       const Vec3& x = p.position[static_cast<std::size_t>(b)];
       s << " (position " << x.x() << ", " << x.y() << ", " << x.z() << " m)";

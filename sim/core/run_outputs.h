@@ -6,11 +6,13 @@
 #include <chrono>
 #include <csignal>
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
-#include "case/case.h"
 #include "common/progress_line.h"
 #include "core/run.h"
+#include "core/run_parameters.h"
 #include "core/simulation.h"
 #include "log/log_writer.h"
 
@@ -45,8 +47,20 @@ private:
 
 // ---- outputs -----------------------------------------------------------------------------------
 
-// The log's header from the case and the freshly inserted beads.
-LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o);
+// One output of the run loop with its trigger (HOOMD's Analyzer + Trigger pairs): after each
+// step, each output in the list whose trigger says it is due at that step is written.
+struct ScheduledOutput {
+  std::function<bool(std::int64_t step)> due;
+  std::function<void()> write;
+};
+
+// Steps until `done()` (asked before each step) says so, handing each step's due outputs their
+// turn in list order. Returns 0, or the stop signal that ended it (every rank at the same step).
+int step_until(Simulation& sim, const std::function<bool()>& done, const std::vector<ScheduledOutput>& outputs);
+
+// The log's header: the run's parameters' (from its case), the freshly inserted beads, a new run
+// identity.
+LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOptions& o);
 
 // Frames: the simulation's arrays gathered from cell order into the log's bead order and appended;
 // every frame also checks that no bead has left the drum (InputError naming the case). A
@@ -54,11 +68,11 @@ LogHeader make_header(const Case& c, const Simulation& sim, const RunOptions& o)
 // every rank calls write().
 class FrameOutput {
 public:
-  FrameOutput(const Case& c, LogWriter* log) : case_(c), log_(log) {}
+  FrameOutput(std::string source, LogWriter* log) : source_(std::move(source)), log_(log) {}
   void write(LogGroup group, const Simulation& sim, double time, bool velocities);
 
 private:
-  const Case& case_;
+  std::string source_; // the case file, named when a bead leaves the drum
   LogWriter* log_;
   std::vector<Vec3> position_, velocity_, angular_velocity_;
   std::vector<double> temperature_, wall_heat_received_;

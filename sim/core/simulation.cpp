@@ -18,10 +18,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "case/derived.h"
-#include "contact/contact_batch.h"
-#include "contact/contact_evaluator.h"
-#include "heat/conductance.h"
 
 namespace tumble {
 
@@ -33,45 +29,47 @@ inline void keep_two_largest(double e, double& first, double& second) {
 }
 } // namespace
 
-Simulation::Simulation(const Case& c, int threads)
-    : case_(c), threads_(std::max(1, threads)), team_(threads_), dt_(derive(c).time_step_s),
-      tables_(make_pair_tables(c)), sort_interval_(c.contact.sort_interval_steps) {
-  drum_ = c.drum; // the shared geometry, without the case's packing and walls
-  wall_slots_ = wall_slot_count(drum_);
-  for (const auto& part : wall_parts) {
-    const auto p = static_cast<std::size_t>(part.value);
-    wall_fixed_[p] = c.drum.walls[p].thermal == WallThermal::fixed;
-    wall_temperature_[p] = c.drum.walls[p].temperature_k;
-  }
-  gravity_ = Vec3(0, -c.gravity_m_s2, 0);
-  double max_d = 0;
-  for (const auto& p : c.populations) max_d = std::max(max_d, p.diameter_m);
-  neighbors_.configure(max_d, c.contact.neighbor_skin_m, &team_);
+namespace {
+// The contact loop's view of the run's models.
+ContactModels contact_models_of(const RunParameters& r) {
+  ContactModels m;
+  m.tables = &r.tables, m.drum = &r.drum;
+  m.wall_fixed = r.wall_fixed;
+  m.wall_temperature = r.wall_temperature_k;
+  m.clip_attractive_normal_force = r.clip_attractive_normal_force;
+  m.conductance = r.conductance;
+  return m;
+}
+} // namespace
+
+Simulation::Simulation(const RunParameters& parameters, int threads)
+    : params_(parameters), threads_(std::max(1, threads)), team_(threads_), dt_(params_.schedule.time_step_s),
+      contact_loop_(contact_models_of(params_)), sort_interval_(params_.sort_interval_steps) {
+  walls_.slots = wall_slot_count(params_.drum);
+  gravity_ = params_.gravity;
+  neighbors_.configure(params_.max_diameter_m(), params_.neighbor_skin_m, &team_);
 }
 
 void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position) {
-  constexpr double pi = 3.14159265358979323846;
   const std::size_t n = position.size();
   particles_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const int s = species[i];
-    const Population& pop = case_.populations[static_cast<std::size_t>(s)];
-    const Material& m = case_.material_of(pop);
-    const double r = pop.diameter_m / 2, mass = m.density_kg_m3 * 4.0 / 3.0 * pi * r * r * r;
+    const SpeciesParameters& sp = params_.species[static_cast<std::size_t>(s)];
+    const double r = sp.radius_m, mass = sp.mass_kg;
     particles_.species[i] = s;
     particles_.position[i] = position[i];
     particles_.radius[i] = r;
     particles_.mass[i] = mass;
     particles_.inverse_mass[i] = 1 / mass;
     particles_.inverse_inertia[i] = 1 / (0.4 * mass * r * r);
-    particles_.thermal_mass[i] = std::isnan(m.heat_capacity_j_kgk) ? 0.0 : mass * m.heat_capacity_j_kgk;
-    particles_.temperature[i] = case_.heat.initial_temperature_k;
+    particles_.thermal_mass[i] = sp.thermal_mass_j_k;
+    particles_.temperature[i] = params_.initial_temperature_k;
   }
-  wall_history_.assign(n * static_cast<std::size_t>(wall_slots_), Vec3::Zero());
-  wall_touch_.assign(n, 0);
+  walls_.reset(n);
   rolling_.assign(n, 0.0);
   owned_ = n;
-  neighbors_.row_offset.clear();
+  neighbors_.clear();
   neighbors_.build(particles_.position, particles_.radius);
   next_sort_step_ = 0; // the first rebuild sorts
   compute_forces_and_heat(false);
@@ -216,7 +214,7 @@ void Simulation::stop_at_non_finite_state() const {
     if (worst < 0 || p.id[i] < p.id[static_cast<std::size_t>(worst)]) worst = static_cast<std::ptrdiff_t>(i), what = q;
   }
   std::ostringstream s;
-  s << case_.source_path << ": the state is not finite at step " << step_ << " (t = " << time_ << " s)";
+  s << params_.source << ": the state is not finite at step " << step_ << " (t = " << time_ << " s)";
   if (worst >= 0) {
     const std::size_t i = static_cast<std::size_t>(worst);
     s << ": bead " << p.id[i] << "'s " << what << " is ";
@@ -249,7 +247,7 @@ void Simulation::refresh_neighbors_now(bool replicated) {
     domain_->redistribute(*this, replicated); // allowance_scratch_: owned beads' and ghosts'
     const std::size_t n = particles_.size();
     rolling_.assign(n, 0.0);
-    refresh_wall_touch();
+    walls_.refresh_touching();
     neighbors_.build(particles_.position, particles_.radius, allowance_scratch_, owned_, particles_.id.data());
     return;
   }
@@ -261,14 +259,6 @@ void Simulation::refresh_neighbors_now(bool replicated) {
 void Simulation::attach(DomainLink* link, bool replicated) {
   domain_ = link;
   if (replicated) refresh_neighbors_now(true);
-}
-
-void Simulation::refresh_wall_touch() {
-  const std::size_t n = particles_.size(), slots = static_cast<std::size_t>(wall_slots_);
-  wall_touch_.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t s = 0; s < slots; ++s)
-      if (!wall_history_[i * slots + s].isZero(0)) wall_touch_[i] = 1;
 }
 
 void Simulation::sort_beads() {
@@ -285,17 +275,14 @@ void Simulation::reorder_beads() {
   std::vector<std::uint32_t> new_of_old(n);
   for (std::size_t i = 0; i < n; ++i) new_of_old[order[i]] = static_cast<std::uint32_t>(i);
   permute_beads(order);
-  refresh_wall_touch();
+  walls_.refresh_touching();
   neighbors_.renumber(new_of_old);
   next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_);
 }
 
 void Simulation::permute_beads(const std::vector<std::uint32_t>& order) {
-  const std::size_t slots = static_cast<std::size_t>(wall_slots_);
   particles_.permute(order);
-  std::vector<Vec3> springs(order.size() * slots);
-  for (std::size_t i = 0; i < order.size(); ++i) std::copy_n(&wall_history_[order[i] * slots], slots, &springs[i * slots]);
-  wall_history_.swap(springs);
+  walls_.permute(order);
 }
 
 void Simulation::start_wall_exposure() {
@@ -308,205 +295,29 @@ void Simulation::start_wall_exposure() {
   }
 }
 
+// The contact loop's phases (core/contact_loop.h), then, in a time step, each block's second
+// half kick and heat step; a decomposed run's ghosts hand their whole sums (windows included)
+// to their owners before the kick.
 void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKick* kick) {
-  Particles& p = particles_;
-  const bool clip = case_.contact.clip_attractive_normal_force;
-  const bool heat = heat_on_;
-  const bool cap_whole = tables_.bead_bead.front().cap_whole_tangential_force; // the case's, in every pair's law
-  const ConductanceModel model = case_.heat.conductance_model;
-  const double dt = dt_, omega_d = drum_speed_;
-  const BaffleDirections baffles(drum_, drum_angle_);
-  const NeighborList& nl = neighbors_;
-  const std::size_t blocks = nl.block_row.size() - 1;
-  block_heat_rate_.resize(blocks);
-  block_contacts_.resize(blocks);
-  if (foreign_.size() < blocks) foreign_.resize(blocks);
-
-  // The rows are cut into fixed blocks (more than threads), taken by whichever thread is free, so
-  // a thread slowed by another process on its core does not hold the step up. A block adds into
-  // the particles' arrays for the beads of its own rows, and into its own "foreign" window for
-  // beads beyond them (j > i: only later rows); after every block is done, each bead sums the
-  // windows that cover it in block order. The sums do not depend on which thread ran a block.
-  Vec3* const own_force = p.force.data();
-  Vec3* const own_torque = p.torque.data();
-  double* const own_heat = p.heat_flow.data();
-  double* const own_roll = rolling_.data();
-  // Cast away const for the history only: each entry belongs to exactly one row, one block.
-  Vec3* const history = const_cast<Vec3*>(nl.tangential_overlap.data());
-  // The gather's arrays as plain pointers, loaded once rather than at every listed pair.
-  const Vec3* const position = p.position.data();
-  const double* const radius = p.radius.data();
-  const std::int32_t* const species = p.species.data();
-  const std::size_t* const row_offset = nl.row_offset.data();
-  const std::uint32_t* const partner = nl.neighbor.data();
-  auto contact_block = [&](std::size_t block) {
-    const std::size_t row_begin = nl.block_row[block], row_end = nl.block_row[block + 1];
-    ForeignWindow& far = foreign_[block];
-    const std::size_t far_begin = row_end;
-    far.reset(row_end, nl.block_window_end[block], heat);
-    std::fill(own_force + row_begin, own_force + row_end, Vec3::Zero());
-    std::fill(own_torque + row_begin, own_torque + row_end, Vec3::Zero());
-    if (heat) std::fill(own_heat + row_begin, own_heat + row_end, 0.0);
-    std::fill(own_roll + row_begin, own_roll + row_end, 0.0);
-    std::array<double, wall_part_count> rate{};
-    std::size_t contacts = 0;
-    WallContact wall_contacts[max_wall_slots];
-
-    // A contact's reaction on its partner: directly for a bead of this block, else into the window.
-    auto add_to_partner = [&](std::uint32_t j, const ContactResult& c, double q) {
-      if (j < row_end) {
-        own_force[j] -= c.force, own_torque[j] += c.torque_j, own_roll[j] += c.roll_j;
-        if (heat) own_heat[j] -= q;
-      } else {
-        const std::size_t w = j - far_begin;
-        far.force[w] -= c.force, far.torque[w] += c.torque_j, far.roll[w] += c.roll_j;
-        if (heat) far.heat[w] -= q;
-      }
-    };
-
-    // A batch's results: each contact onto i and its reaction onto j; its spring back into the list.
-    BeadBeadBatch batch;
-    auto evaluate_batch = [&] {
-      evaluate_bead_bead(batch, cap_whole, model, heat, dt, clip);
-      for (int l = 0; l < batch.size; ++l) {
-        const std::uint32_t i = batch.i[l];
-        const ContactResult c{batch.force(l), batch.torque_i(l), batch.torque_j(l), batch.roll_i[l], batch.roll_j[l]};
-        const double q = heat ? batch.heat[l] : 0.0; // (the batch has no heat flows with heat off)
-        own_force[i] += c.force, own_torque[i] += c.torque_i, own_roll[i] += c.roll_i;
-        if (heat) own_heat[i] += q;
-        add_to_partner(batch.j[l], c, q);
-        history[batch.entry[l]] = batch.history(l);
-      }
-      contacts += static_cast<std::size_t>(batch.size);
-      batch.size = 0;
-    };
-
-    // Bead-bead contacts (paper eqs. 2-4) of row i into the batch: the row's touching pairs, then
-    // their state; a pair that has come apart forgets its spring.
-    auto add_touching_pairs = [&](std::size_t i, const BeadMotion& bi, std::size_t pair_row) {
-      const Vec3 xi = position[i];
-      // The wall springs of a bead that touched a wall are read after its pairs: fetch them now.
-      if (wall_touch_[i]) __builtin_prefetch(&wall_history_[i * static_cast<std::size_t>(wall_slots_)]);
-      for (std::size_t k = row_offset[i], end = row_offset[i + 1]; k < end;) {
-        const int first = batch.size;
-        for (; k < end && !batch.full(); ++k) {
-          const std::uint32_t j = partner[k];
-          const Vec3 d = xi - position[j];
-          const double d2 = d.squaredNorm(), reach = bi.radius + radius[j];
-          const bool touching = d2 < reach * reach;
-          batch.propose(static_cast<std::uint32_t>(i), j, k, d, d2, reach, touching);
-          history[k] *= static_cast<double>(static_cast<int>(touching)); // 1 or 0: a store, not a branch
-        }
-        for (int l = first; l < batch.size; ++l) {
-          const std::uint32_t j = batch.j[l];
-          const std::size_t pair = pair_row + static_cast<std::size_t>(species[j]);
-          batch.complete(l, tables_.bead_bead[pair], tables_.bead_bead_conductance[pair], bi.radius, radius[j], bi.velocity,
-                         p.velocity[j], bi.angular_velocity, p.angular_velocity[j], history[batch.entry[l]], p.temperature[i],
-                         p.temperature[j]);
-        }
-        if (batch.full()) evaluate_batch();
-      }
-    };
-
-    // A wall batch's results onto each bead, its heat also to the wall part's rate; the springs back.
-    BeadWallBatch walls;
-    auto evaluate_walls = [&] {
-      evaluate_bead_wall(walls, cap_whole, model, heat, omega_d, dt, clip);
-      for (int l = 0; l < walls.size; ++l) {
-        const std::uint32_t i = walls.bead[l];
-        own_force[i] += walls.force(l), own_torque[i] += walls.torque(l), own_roll[i] += walls.roll[l];
-        if (heat) {
-          own_heat[i] += walls.heat[l], p.wall_heat_flow[i] += walls.heat[l];
-          rate[static_cast<std::size_t>(walls.part[l])] += walls.heat[l];
-        }
-        *walls.spring[l] = walls.history(l);
-      }
-      walls.size = 0;
-    };
-
-    // Gravity and the bead-wall contacts of bead i (into the wall batch), one spring slot per
-    // wall part; the bead's wall exposure.
-    auto add_gravity_and_walls = [&](std::size_t i, const BeadMotion& bi, int si) {
-      own_force[i] += p.mass[i] * gravity_;
-      p.wall_heat_flow[i] = 0;
-      const int found = find_wall_contacts(drum_, baffles, position[i], bi.radius, wall_contacts);
-      // Most beads touch no wall, touched none last step and hold no spring: nothing to do.
-      if (found == 0 && !wall_touch_[i] && p.wall_parts_touching[i] == 0) return;
-      Vec3* const springs = &wall_history_[i * static_cast<std::size_t>(wall_slots_)];
-      bool touched[max_wall_slots] = {};
-      std::uint8_t parts = 0;
-      for (int w = 0; w < found; ++w) {
-        const WallContact& wc = wall_contacts[w];
-        const WallPart part = wall_part_of_slot(wc.slot);
-        const auto pi = static_cast<std::size_t>(part);
-        touched[wc.slot] = true;
-        walls.add(static_cast<std::uint32_t>(i), part, &springs[wc.slot], tables_.wall(si, part),
-                  tables_.bead_wall_conductance[si * wall_part_count + pi], wall_fixed_[pi], wall_temperature_[pi], wc,
-                  bi.velocity, bi.angular_velocity, bi.radius, p.temperature[i]);
-        if (walls.full()) evaluate_walls();
-        parts |= static_cast<std::uint8_t>(1u << pi);
-        ++contacts;
-      }
-      if (step_exposure) {
-        accumulate_wall_exposure(parts, p.wall_parts_touching[i], dt, p.wall_contact_time[i], p.wall_contact_episodes[i]);
-        p.wall_parts_touching[i] = parts;
-      }
-      // A wall contact that has ended forgets its spring (only a bead that touched one can hold one).
-      if (wall_touch_[i])
-        for (int slot = 0; slot < wall_slots_; ++slot)
-          if (!touched[slot]) springs[slot].setZero();
-      wall_touch_[i] = found > 0;
-    };
-
-    for (std::size_t i = row_begin; i < std::min(row_end, owned_); ++i) { // a ghost's row is empty
-      const BeadMotion bi{p.velocity[i], p.angular_velocity[i], p.radius[i]};
-      const int si = p.species[i];
-      add_touching_pairs(i, bi, static_cast<std::size_t>(si) * tables_.species);
-      add_gravity_and_walls(i, bi, si);
-    }
-    evaluate_batch();
-    evaluate_walls();
-    block_heat_rate_[block] = rate;
-    block_contacts_[block] = contacts;
-  };
-  // Each bead: its own block's sums, then the earlier blocks' windows in order; then rolling
-  // friction, each bead's summed magnitude along -omega, limited once; then, in a time step, the
-  // second half kick and the heat step.
-  auto add_windows = [&](std::size_t block) {
-    const std::size_t row_begin = nl.block_row[block], row_end = nl.block_row[block + 1];
-    for (std::size_t u = 0; u < block; ++u) {
-      const ForeignWindow& far = foreign_[u];
-      const std::size_t lo = std::max(row_begin, far.begin), hi = std::min(row_end, far.end);
-      for (std::size_t i = lo; i < hi; ++i) {
-        own_force[i] += far.force[i - far.begin];
-        own_torque[i] += far.torque[i - far.begin];
-        own_roll[i] += far.roll[i - far.begin];
-        if (heat) own_heat[i] += far.heat[i - far.begin];
-      }
-    }
-  };
+  const ContactBed bed{particles_, rolling_, neighbors_, walls_, owned_};
+  const ContactStep step{dt_, drum_speed_, drum_angle_, gravity_, heat_on_, step_exposure};
+  contact_loop_.sum_blocks(team_, bed, step);
+  const std::size_t blocks = ContactLoop::block_count;
+  auto add_windows = [&](std::size_t block) { contact_loop_.add_windows(block, bed, heat_on_); };
   auto finish_block = [&](std::size_t block) {
-    const std::size_t row_begin = std::min(nl.block_row[block], owned_), row_end = std::min(nl.block_row[block + 1], owned_);
-    for (std::size_t i = row_begin; i < row_end; ++i)
-      if (own_roll[i] > 0)
-        own_torque[i] += rolling_torque(own_roll[i], spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));
-    if (kick) kick_and_conduct(row_begin, row_end, kick->h, kick->dt_heat);
+    contact_loop_.finish_block(block, bed, dt_);
+    const auto [begin, end] = contact_loop_.owned_rows(block, owned_);
+    if (kick) kick_and_conduct(begin, end, kick->h, kick->dt_heat);
   };
-  team_.run_chunks(blocks, contact_block);
-  if (domain_) { // the ghosts' whole sums (windows included) go to their owners before the kick
+  if (domain_) {
     team_.run_chunks(blocks, add_windows);
     domain_->return_ghost_sums(*this);
     team_.run_chunks(blocks, finish_block);
   } else {
     team_.run_chunks(blocks, [&](std::size_t block) { add_windows(block), finish_block(block); });
   }
-
-  contacts_ = 0;
-  wall_heat_rate_.fill(0);
-  for (std::size_t b = 0; b < blocks; ++b) {
-    contacts_ += block_contacts_[b];
-    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_rate_[w] += block_heat_rate_[b][w];
-  }
+  contacts_ = contact_loop_.contacts();
+  wall_heat_rate_ = contact_loop_.wall_heat_rate();
 }
 
 // ---- observables -------------------------------------------------------------------------------
@@ -541,7 +352,7 @@ double Simulation::mean_temperature() const {
 
 double Simulation::bed_heat_content() const {
   const Particles& p = particles_;
-  const double t0 = case_.heat.initial_temperature_k;
+  const double t0 = params_.initial_temperature_k;
   double s = 0;
   for (std::size_t i = 0; i < owned_; ++i) s += p.thermal_mass[i] * (p.temperature[i] - t0);
   return domain_ ? domain_->sum(s) : s;
@@ -566,7 +377,7 @@ double Simulation::energy_residual() const {
 std::ptrdiff_t Simulation::escaped_bead() const {
   const Particles& p = particles_;
   for (std::size_t i = 0; i < owned_; ++i)
-    if (!inside_drum(drum_, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(i);
+    if (!inside_drum(params_.drum, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(i);
   return -1;
 }
 

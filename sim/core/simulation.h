@@ -8,12 +8,14 @@
 #include <cstring>
 #include <vector>
 
-#include "case/case.h"
 #include "common/thread_team.h"
 #include "contact/contact_law.h"
+#include "core/contact_loop.h"
 #include "core/domain_link.h"
 #include "core/pair_tables.h"
+#include "core/run_parameters.h"
 #include "core/particles.h"
+#include "core/wall_overlaps.h"
 #include "neighbor/neighbor_list.h"
 #include "walls/drum_walls.h"
 
@@ -21,7 +23,10 @@ namespace tumble {
 
 class Simulation {
 public:
-  Simulation(const Case& c, int threads);
+  // The run's parameters are copied: the simulation holds what it needs.
+  Simulation(const RunParameters& parameters, int threads);
+  Simulation(const Simulation&) = delete; // the contact loop points into it
+  Simulation& operator=(const Simulation&) = delete;
 
   // Places the case's populations at random, without overlap, randomly mixed, in the lower part
   // of the still drum (seeded: the same seed gives the same beds).
@@ -45,8 +50,9 @@ public:
   std::int64_t step_count() const { return step_; }
   double drum_angle() const { return drum_angle_; }
   double drum_speed() const { return drum_speed_; }
-  const DrumGeometry& drum() const { return drum_; }
-  const PairTables& tables() const { return tables_; }
+  const RunParameters& parameters() const { return params_; }
+  const DrumGeometry& drum() const { return params_.drum; }
+  const PairTables& tables() const { return params_.tables; }
   const std::array<double, wall_part_count>& wall_heat() const { return wall_heat_; }
   std::size_t contact_count() const { return contacts_; } // this rank's
   std::size_t neighbor_builds() const { return neighbors_.builds(); }
@@ -86,9 +92,8 @@ public:
   }
   std::vector<double>& rolling_sums() { return rolling_; }
   // Reorders (or, with fewer indices, keeps only) the beads: every per-bead array and the wall
-  // springs; the new bead i is the old order[i]. The neighbour list is the caller's business.
+  // ξ; the new bead i is the old order[i]. The neighbour list is the caller's business.
   void permute_beads(const std::vector<std::uint32_t>& order);
-  int wall_slots() const { return wall_slots_; }
   // A bead's field values in bead-id order (the log's order); with a link, on rank 0 only.
   template <class T> void in_id_order(const std::vector<T>& field, std::vector<T>& out) const {
     if (!domain_) return particles_.in_id_order(field, out);
@@ -107,9 +112,9 @@ public:
 
   // Checkpoint access (state that is not in Particles).
   NeighborList& neighbors() { return neighbors_; }
-  std::vector<Vec3>& wall_history() { return wall_history_; }
-  // After the wall springs were set from outside (a checkpoint): which beads may hold one.
-  void refresh_wall_touch();
+  WallOverlaps& wall_overlaps() { return walls_; }
+  const WallOverlaps& wall_overlaps() const { return walls_; }
+  ContactLoop& contact_loop() { return contact_loop_; }
   void restore_counters(double time, std::int64_t step, double drum_angle,
                         const std::array<double, wall_part_count>& wall_heat);
   // Takes back a checkpointed state whole (the particles' arrays set by the caller first).
@@ -117,8 +122,8 @@ public:
   // The step at or after which the next neighbour build first re-sorts the beads in cell order.
   std::int64_t next_sort_step() const { return next_sort_step_; }
   void restore_next_sort_step(std::int64_t step) { next_sort_step_ = step; }
-  // Puts the beads in cell order now (every per-bead array, the wall springs and the contact
-  // history go with them) and rebuilds the neighbour list.
+  // Puts the beads in cell order now (every per-bead array, the wall ξ and the contacts' ξ go
+  // with them) and rebuilds the neighbour list.
   void sort_beads();
 
 private:
@@ -130,9 +135,9 @@ private:
   std::size_t bead_chunks() const { return threads_ == 1 ? 1 : static_cast<std::size_t>(8 * threads_); }
   void neighbor_allowances(std::vector<double>& allowance);
   void reorder_beads();
-  // Gravity, bead-bead, bead-wall contacts; heat flows; with `step_exposure` (once per step) the
-  // beads' wall exposure advances by this step; with `kick`, each bead then takes it
-  // (kick_and_conduct) as soon as its sums are complete.
+  // Gravity, bead-bead, bead-wall contacts and heat flows (core/contact_loop.h); with
+  // `step_exposure` (once per step) the beads' wall exposure advances by this step; with `kick`,
+  // each bead then takes it (kick_and_conduct) as soon as its sums are complete.
   struct SecondHalfKick {
     double h, dt_heat; // v, omega += h F/m, h tau/I; T += Q/(m c) dt_heat (0: heat off)
   };
@@ -140,39 +145,17 @@ private:
   void kick_and_conduct(std::size_t begin, std::size_t end, double h, double dt_heat);
   void count_wall_heat(double dt_heat);
 
-  const Case& case_;
+  const RunParameters params_;
   int threads_;
   ThreadTeam team_;
   double dt_;
-  DrumGeometry drum_;
-  PairTables tables_;
   Particles particles_;
   NeighborList neighbors_;
-  std::vector<Vec3> wall_history_;  // [bead * slots + slot]
-  std::vector<std::uint8_t> wall_touch_; // per bead: touched a wall last step (may hold a spring)
-  int wall_slots_;
-  std::array<double, wall_part_count> wall_temperature_{};
-  std::array<bool, wall_part_count> wall_fixed_{};
+  WallOverlaps walls_;
+  ContactLoop contact_loop_;
   std::array<double, wall_part_count> wall_heat_{};       // J given to the bed since t = 0
   std::array<double, wall_part_count> wall_heat_rate_{};  // W this step
-  // A block's sums for beads beyond its rows, [begin, end).
-  struct ForeignWindow {
-    std::size_t begin = 0, end = 0;
-    std::vector<Vec3> force, torque;
-    std::vector<double> heat, roll;
-    void reset(std::size_t from, std::size_t to, bool with_heat) {
-      begin = from, end = std::max(from, to);
-      const std::size_t size = end - begin;
-      force.assign(size, Vec3::Zero());
-      torque.assign(size, Vec3::Zero());
-      roll.assign(size, 0.0);
-      if (with_heat) heat.assign(size, 0.0);
-    }
-  };
-  std::vector<ForeignWindow> foreign_;
   std::vector<double> rolling_;     // per bead: summed rolling-torque magnitude this step
-  std::vector<std::array<double, wall_part_count>> block_heat_rate_; // per block, this step
-  std::vector<std::size_t> block_contacts_;
   std::vector<std::array<double, 2>> member_excess_; // per chunk: the two largest |x - x_build| - a
   std::atomic<bool> state_not_finite_{false};       // set by any thread that met a non-finite state this step
   [[noreturn]] void stop_at_non_finite_state() const;

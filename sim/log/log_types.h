@@ -47,7 +47,7 @@ struct LogHeader {
   std::string conductance_model;
   DrumGeometry drum;
   double initial_temperature_k = 0;
-  double wall_temperature_k = 0;         // the heated walls' temperature (for colour ranges)
+  double wall_temperature_k = 0;         // the heated walls' temperature (for color ranges)
   std::vector<std::string> wall_names;
   std::vector<SpeciesInfo> species;
   std::vector<double> radius_m;          // per bead

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <type_traits>
 
 namespace tumble {
@@ -125,26 +126,26 @@ std::vector<std::uint32_t> NeighborList::spatial_order(const std::vector<Vec3>& 
 
 void NeighborList::renumber(const std::vector<std::uint32_t>& new_of_old) {
   const std::size_t n = new_of_old.size();
-  const bool have_list = row_offset.size() == n + 1;
+  const bool have_list = row_offset_.size() == n + 1;
   next_offset_.assign(n + 1, 0);
   auto live = [](const Vec3& h) { return h.x() != 0 || h.y() != 0 || h.z() != 0; };
   if (have_list)
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k)
-        if (live(tangential_overlap[k])) ++next_offset_[std::min(new_of_old[i], new_of_old[neighbor[k]]) + 1];
+      for (std::size_t k = row_offset_[i]; k < row_offset_[i + 1]; ++k)
+        if (live(tangential_overlap_[k])) ++next_offset_[std::min(new_of_old[i], new_of_old[partner_[k]]) + 1];
   for (std::size_t i = 0; i < n; ++i) next_offset_[i + 1] += next_offset_[i];
   next_neighbor_.resize(next_offset_[n]);
-  next_history_.resize(next_offset_[n]);
+  next_tangential_overlap_.resize(next_offset_[n]);
   if (have_list) {
     std::vector<std::size_t> at(next_offset_.begin(), next_offset_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k) {
-        if (!live(tangential_overlap[k])) continue;
-        const std::uint32_t a = new_of_old[i], b = new_of_old[neighbor[k]];
-        // The history is i's surface displacement relative to j's: it changes sign with the roles.
+      for (std::size_t k = row_offset_[i]; k < row_offset_[i + 1]; ++k) {
+        if (!live(tangential_overlap_[k])) continue;
+        const std::uint32_t a = new_of_old[i], b = new_of_old[partner_[k]];
+        // ξ is i's surface displacement relative to j's: it changes sign with the roles.
         const std::size_t slot = at[std::min(a, b)]++;
         next_neighbor_[slot] = std::max(a, b);
-        next_history_[slot] = a < b ? tangential_overlap[k] : Vec3(-tangential_overlap[k]);
+        next_tangential_overlap_[slot] = a < b ? tangential_overlap_[k] : Vec3(-tangential_overlap_[k]);
       }
   }
   // Rows sorted by partner, as build() expects (rows hold a few contacts: insertion sort).
@@ -152,31 +153,44 @@ void NeighborList::renumber(const std::vector<std::uint32_t>& new_of_old) {
     for (std::size_t k = next_offset_[i] + 1; k < next_offset_[i + 1]; ++k)
       for (std::size_t m = k; m > next_offset_[i] && next_neighbor_[m - 1] > next_neighbor_[m]; --m) {
         std::swap(next_neighbor_[m - 1], next_neighbor_[m]);
-        std::swap(next_history_[m - 1], next_history_[m]);
+        std::swap(next_tangential_overlap_[m - 1], next_tangential_overlap_[m]);
       }
-  row_offset.swap(next_offset_);
-  neighbor.swap(next_neighbor_);
-  tangential_overlap.swap(next_history_);
+  row_offset_.swap(next_offset_);
+  partner_.swap(next_neighbor_);
+  tangential_overlap_.swap(next_tangential_overlap_);
   position_at_build_.clear();
+  ++generation_;
 }
 
 void NeighborList::carry(std::size_t n, std::vector<Carried> contacts) {
   std::sort(contacts.begin(), contacts.end(),
             [](const Carried& a, const Carried& b) { return a.row != b.row ? a.row < b.row : a.partner < b.partner; });
-  row_offset.assign(n + 1, 0);
-  for (const auto& c : contacts) ++row_offset[c.row + 1];
-  for (std::size_t i = 0; i < n; ++i) row_offset[i + 1] += row_offset[i];
-  neighbor.resize(contacts.size());
-  tangential_overlap.resize(contacts.size());
-  for (std::size_t k = 0; k < contacts.size(); ++k) neighbor[k] = contacts[k].partner, tangential_overlap[k] = contacts[k].history;
+  row_offset_.assign(n + 1, 0);
+  for (const auto& c : contacts) ++row_offset_[c.row + 1];
+  for (std::size_t i = 0; i < n; ++i) row_offset_[i + 1] += row_offset_[i];
+  partner_.resize(contacts.size());
+  tangential_overlap_.resize(contacts.size());
+  for (std::size_t k = 0; k < contacts.size(); ++k) partner_[k] = contacts[k].partner, tangential_overlap_[k] = contacts[k].tangential_overlap;
   position_at_build_.clear();
+  ++generation_;
 }
+
+// The build's input, and how its rows are cut into fixed blocks (4 per thread, one for one
+// thread, so that a slow thread holds up little), each taken by whichever thread is free: the
+// result does not depend on which thread built a block.
+struct NeighborList::BuildInput {
+  const Vec3* x;
+  const double* r;
+  std::size_t n, owned;
+  const std::uint32_t* id;
+  std::size_t blocks;
+  std::size_t begin(std::size_t block) const { return ThreadTeam::block_begin(n, block, blocks); }
+};
 
 void NeighborList::build(const std::vector<Vec3>& position, const std::vector<double>& radius,
                          const std::vector<double>& allowance, std::size_t owned, const std::uint32_t* id) {
   const std::size_t n = position.size();
   owned = std::min(owned, n);
-  const bool ghosts = owned < n;
   make_grid(position);
   const double base = base_allowance();
   if (allowance.size() == n) allowance_ = allowance; else allowance_.assign(n, base);
@@ -185,52 +199,66 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
   for (std::size_t i = 0; i < n; ++i)
     if (allowance_[i] > base) wide_[i] = 1, wide_beads_.push_back(static_cast<std::uint32_t>(i));
   find_wide_pairs(position, radius, owned, id);
-  // Build blocks: 4 per thread (one for one thread), so that a slow thread holds up little.
-  const int team = members() == 1 ? 1 : 4 * members();
-  thread_entries_.resize(team);
-  thread_row_counts_.resize(team);
-  const bool have_old = row_offset.size() == n + 1;
+  const BuildInput in{position.data(), radius.data(), n, owned, id, members() == 1 ? std::size_t{1} : 4 * static_cast<std::size_t>(members())};
+  thread_entries_.resize(in.blocks);
+  thread_row_counts_.resize(in.blocks);
+  const bool have_old = row_offset_.size() == n + 1;
+  auto find_block = [&](std::size_t block) {
+    if (owned < n) find_block_rows<true>(block, in);
+    else find_block_rows<false>(block, in);
+  };
+  run_blocks(in.blocks, find_block);
+  // The new CSR offsets.
   next_offset_.resize(n + 1);
+  std::size_t i = 0;
+  next_offset_[0] = 0;
+  for (std::size_t t = 0; t < in.blocks; ++t)
+    for (auto c : thread_row_counts_[t]) next_offset_[i + 1] = next_offset_[i] + c, ++i;
+  next_neighbor_.resize(next_offset_[n]);
+  next_tangential_overlap_.resize(next_offset_[n]);
+  run_blocks(in.blocks, [&](std::size_t block) { place_block_rows(block, in, have_old); });
+  row_offset_.swap(next_offset_);
+  partner_.swap(next_neighbor_);
+  tangential_overlap_.swap(next_tangential_overlap_);
+  position_at_build_ = position;
+  ++builds_;
+  ++generation_;
+  if (wide_beads_.empty()) allowance_.clear(); // uniform: skin/2 for all
+}
 
-  // Rows in fixed blocks (one per thread), each taken by whichever thread is free: the result
-  // does not depend on which thread built a block.
-  auto find_block_of = [&](std::size_t block, auto with_ghosts) {
-    constexpr bool decomposed = decltype(with_ghosts)::value;
-    const int m = static_cast<int>(block);
-    // Rows in contiguous blocks of beads, so the result does not depend on scheduling; each row
-    // scans the 27 cells around its bead.
-    const std::size_t begin = ThreadTeam::block_begin(n, static_cast<std::size_t>(m), static_cast<std::size_t>(team)),
-                      end = ThreadTeam::block_begin(n, static_cast<std::size_t>(m) + 1, static_cast<std::size_t>(team));
-    auto& entries = thread_entries_[m];
-    auto& counts = thread_row_counts_[m];
-    std::size_t used = 0; // entries[0, used) hold this block's rows so far
-    counts.assign(end - begin, 0);
-    const Vec3* const x = position.data();
-    const double* const r = radius.data();
-    const std::uint32_t* const beads = cell_beads_.data();
-    const std::uint32_t* const start = cell_start_.data();
-    const std::uint8_t* const wide = wide_.data();
-    for (std::size_t i = begin; i < end; ++i) {
-      if (decomposed && i >= owned) { // a ghost's row is empty
-        counts[i - begin] = 0;
-        continue;
-      }
-      const Vec3 p = x[i];
-      const std::uint32_t id_i = decomposed ? id[i] : 0;
-      const double reach_i = r[i] + skin_; // R_i + R_j + a_i + a_j with a = skin/2 for both
-      const int cx = cell_of(p, 0), cy = cell_of(p, 1), cz = cell_of(p, 2);
-      const std::size_t row_start = used;
-      const std::size_t wide_begin = wide_row_start_[i], wide_end = wide_row_start_[i + 1];
-      // Room for every bead the 27 cells can hold and the wide pairs, so that the scan below
-      // writes without a check.
-      const std::size_t room = 27 * max_cell_beads_ + (wide_end - wide_begin);
-      if (entries.size() < used + room) entries.resize(std::max(2 * entries.size(), used + room));
-      std::uint32_t* const out = entries.data();
-      if (wide[i]) { // a wide bead's row is all wide pairs
-        for (std::size_t e = wide_begin; e < wide_end; ++e) out[used++] = wide_pairs_[e].second;
-        counts[i - begin] = static_cast<std::uint32_t>(wide_end - wide_begin);
-        continue;
-      }
+void NeighborList::run_blocks(std::size_t blocks, const std::function<void(std::size_t)>& f) {
+  if (team_) team_->run_chunks(blocks, f);
+  else for (std::size_t b = 0; b < blocks; ++b) f(b);
+}
+
+// One block's rows, in contiguous blocks of beads (so the result does not depend on
+// scheduling): each row scans the 27 cells around its bead. A decomposed run's ghosts have
+// empty rows, and an owned-ghost pair is kept where the owned bead has the lower log number.
+template <bool decomposed> void NeighborList::find_block_rows(std::size_t block, const BuildInput& in) {
+  const std::size_t begin = in.begin(block), end = in.begin(block + 1);
+  auto& entries = thread_entries_[block];
+  auto& counts = thread_row_counts_[block];
+  std::size_t used = 0; // entries[0, used) hold this block's rows so far
+  counts.assign(end - begin, 0);
+  const Vec3* const x = in.x;
+  const double* const r = in.r;
+  const std::uint32_t* const beads = cell_beads_.data();
+  const std::uint32_t* const start = cell_start_.data();
+  const std::uint8_t* const wide = wide_.data();
+  for (std::size_t i = begin; i < end; ++i) {
+    if (decomposed && i >= in.owned) continue; // a ghost's row is empty (its count 0)
+    const Vec3 p = x[i];
+    const std::uint32_t id_i = decomposed ? in.id[i] : 0;
+    const double reach_i = r[i] + skin_; // R_i + R_j + a_i + a_j with a = skin/2 for both
+    const int cx = cell_of(p, 0), cy = cell_of(p, 1), cz = cell_of(p, 2);
+    const std::size_t row_start = used;
+    const std::size_t wide_begin = wide_row_start_[i], wide_end = wide_row_start_[i + 1];
+    // Room for every bead the 27 cells can hold and the wide pairs, so that the scan below
+    // writes without a check.
+    const std::size_t room = 27 * max_cell_beads_ + (wide_end - wide_begin);
+    if (entries.size() < used + room) entries.resize(std::max(2 * entries.size(), used + room));
+    std::uint32_t* const out = entries.data();
+    if (!wide[i]) { // a wide bead's row is all wide pairs
       const std::size_t c_lo = static_cast<std::size_t>(std::max(0, cx - 1));
       const std::size_t c_hi = static_cast<std::size_t>(std::min(dims_[0] - 1, cx + 1));
       for (int z = std::max(0, cz - 1); z <= std::min(dims_[2] - 1, cz + 1); ++z)
@@ -243,117 +271,53 @@ void NeighborList::build(const std::vector<Vec3>& position, const std::vector<do
             const std::uint32_t j = beads[k];
             const double cutoff = reach_i + r[j];
             bool keep = (j > i) & (wide[j] == 0) & ((p - x[j]).squaredNorm() < cutoff * cutoff);
-            if constexpr (decomposed) keep &= (j < owned) | (id_i < id[j]);
+            if constexpr (decomposed) keep &= (j < in.owned) | (id_i < in.id[j]);
             out[used] = j;
             used += keep;
           }
         }
-      for (std::size_t e = wide_begin; e < wide_end; ++e) out[used++] = wide_pairs_[e].second;
-      // Rows sorted by partner (a few entries, mostly in order already: insertion sort).
+    }
+    for (std::size_t e = wide_begin; e < wide_end; ++e) out[used++] = wide_pairs_[e].second;
+    // Rows sorted by partner (a few entries, mostly in order already: insertion sort).
+    if (!wide[i])
       for (std::size_t a = row_start + 1; a < used; ++a)
         for (std::size_t b = a; b > row_start && out[b - 1] > out[b]; --b) std::swap(out[b - 1], out[b]);
-      counts[i - begin] = static_cast<std::uint32_t>(used - row_start);
-    }
-    entries.resize(used);
-  };
-  auto find_block = [&](std::size_t block) {
-    if (ghosts) find_block_of(block, std::true_type{});
-    else find_block_of(block, std::false_type{});
-  };
-  if (team_) team_->run_chunks(static_cast<std::size_t>(team), find_block);
-  else for (int b = 0; b < team; ++b) find_block(static_cast<std::size_t>(b));
-  { // the new CSR offsets
-    std::size_t i = 0;
-    next_offset_[0] = 0;
-    for (int t = 0; t < team; ++t)
-      for (auto c : thread_row_counts_[t]) next_offset_[i + 1] = next_offset_[i] + c, ++i;
-    next_neighbor_.resize(next_offset_[n]);
-    next_history_.resize(next_offset_[n]);
+    counts[i - begin] = static_cast<std::uint32_t>(used - row_start);
   }
-  auto place_block = [&](std::size_t block) {
-    const int m = static_cast<int>(block);
-    const std::size_t begin = ThreadTeam::block_begin(n, block, static_cast<std::size_t>(team)),
-                      end = ThreadTeam::block_begin(n, block + 1, static_cast<std::size_t>(team));
-    const auto& entries = thread_entries_[m];
-    // This block's entries, and the history carried over from the old list by merging sorted rows.
-    std::copy(entries.begin(), entries.end(), next_neighbor_.begin() + static_cast<std::ptrdiff_t>(next_offset_[begin]));
-    for (std::size_t i = begin; i < end; ++i) {
-      std::size_t b = next_offset_[i];
-      const std::size_t b_end = next_offset_[i + 1];
-      if (have_old) {
-        std::size_t a = row_offset[i];
-        const std::size_t a_end = row_offset[i + 1];
-        while (a < a_end && b < b_end) {
-          if (neighbor[a] < next_neighbor_[b]) ++a;
-          else if (neighbor[a] > next_neighbor_[b]) next_history_[b++] = Vec3::Zero();
-          else next_history_[b++] = tangential_overlap[a++];
-        }
-      }
-      for (; b < b_end; ++b) next_history_[b] = Vec3::Zero();
-    }
-  };
-  if (team_) team_->run_chunks(static_cast<std::size_t>(team), place_block);
-  else for (int b = 0; b < team; ++b) place_block(static_cast<std::size_t>(b));
+  entries.resize(used);
+}
 
-  row_offset.swap(next_offset_);
-  neighbor.swap(next_neighbor_);
-  tangential_overlap.swap(next_history_);
-  balance_threads();
-  position_at_build_ = position;
-  ++builds_;
-  if (wide_beads_.empty()) allowance_.clear(); // uniform: skin/2 for all
+// One block's entries into the new list, and ξ carried over from the old list by merging sorted rows.
+void NeighborList::place_block_rows(std::size_t block, const BuildInput& in, bool have_old) {
+  const std::size_t begin = in.begin(block), end = in.begin(block + 1);
+  const auto& entries = thread_entries_[block];
+  std::copy(entries.begin(), entries.end(), next_neighbor_.begin() + static_cast<std::ptrdiff_t>(next_offset_[begin]));
+  for (std::size_t i = begin; i < end; ++i) {
+    std::size_t b = next_offset_[i];
+    const std::size_t b_end = next_offset_[i + 1];
+    if (have_old) {
+      std::size_t a = row_offset_[i];
+      const std::size_t a_end = row_offset_[i + 1];
+      while (a < a_end && b < b_end) {
+        if (partner_[a] < next_neighbor_[b]) ++a;
+        else if (partner_[a] > next_neighbor_[b]) next_tangential_overlap_[b++] = Vec3::Zero();
+        else next_tangential_overlap_[b++] = tangential_overlap_[a++];
+      }
+    }
+    for (; b < b_end; ++b) next_tangential_overlap_[b] = Vec3::Zero();
+  }
 }
 
 void NeighborList::restore(std::vector<std::size_t> offsets, std::vector<std::uint32_t> neighbors,
-                           std::vector<Vec3> history, std::vector<Vec3> build_positions, std::size_t builds,
-                           std::vector<double> allowances, std::vector<std::size_t> block_rows) {
+                           std::vector<Vec3> tangential_overlap, std::vector<Vec3> build_positions, std::size_t builds,
+                           std::vector<double> allowances) {
   allowance_ = std::move(allowances);
-  row_offset = std::move(offsets);
-  neighbor = std::move(neighbors);
-  tangential_overlap = std::move(history);
+  row_offset_ = std::move(offsets);
+  partner_ = std::move(neighbors);
+  tangential_overlap_ = std::move(tangential_overlap);
   position_at_build_ = std::move(build_positions);
   builds_ = builds;
-  // The blocks were balanced by the contacts live at the build, which have changed since: take
-  // the saved blocks back, or the sums would be added in another order.
-  balance_threads();
-  if (block_rows.size() == block_row.size() && block_rows.front() == 0 && block_rows.back() == row_offset.size() - 1 &&
-      std::is_sorted(block_rows.begin(), block_rows.end())) {
-    block_row = std::move(block_rows);
-    set_block_windows();
-  }
-}
-
-// Balance the contact loop: split rows so that each block gets as much work, counted as
-// 2 per bead (integration, walls) + 1 per entry + 3 per entry in contact (its history is live):
-// measured costs of the contact loop, rounded.
-void NeighborList::balance_threads() {
-  const std::size_t blocks = contact_blocks;
-  const std::size_t n = row_offset.empty() ? 0 : row_offset.size() - 1;
-  block_row.assign(blocks + 1, n);
-  block_row[0] = 0;
-  row_work_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n && blocks > 1; ++i) {
-    std::size_t w = 2 + (row_offset[i + 1] - row_offset[i]);
-    for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k) w += tangential_overlap[k].isZero(0) ? 0 : 3;
-    row_work_[i + 1] = row_work_[i] + w;
-  }
-  for (std::size_t b = 1; b < blocks; ++b) {
-    const std::size_t target = row_work_[n] * b / blocks;
-    const auto at = std::lower_bound(row_work_.begin(), row_work_.end(), target) - row_work_.begin();
-    block_row[b] = std::clamp(static_cast<std::size_t>(at), block_row[b - 1], n);
-  }
-  set_block_windows();
-}
-
-void NeighborList::set_block_windows() {
-  const std::size_t blocks = block_row.size() - 1;
-  block_window_end.assign(blocks, 0);
-  for (std::size_t b = 0; b < blocks; ++b) {
-    std::size_t end = block_row[b + 1];
-    for (std::size_t i = block_row[b]; i < block_row[b + 1]; ++i)
-      if (row_offset[i + 1] > row_offset[i]) end = std::max<std::size_t>(end, neighbor[row_offset[i + 1] - 1] + 1);
-    block_window_end[b] = end;
-  }
+  ++generation_;
 }
 
 } // namespace tumble

@@ -196,12 +196,15 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
   }
   // 1. The live contacts of the owned beads' rows, by log numbers (each travels with its lower).
   carried_.clear();
-  if (list.row_offset.size() == p.size() + 1)
+  const std::size_t* const row_offset = list.offsets();
+  const std::uint32_t* const partner = list.partners();
+  const Vec3* const xi = list.tangential_overlaps();
+  if (list.rows() == p.size())
     for (std::size_t i = 0; i < owned; ++i)
-      for (std::size_t k = list.row_offset[i]; k < list.row_offset[i + 1]; ++k) {
-        const Vec3& h = list.tangential_overlap[k];
+      for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k) {
+        const Vec3& h = xi[k];
         if (h.isZero(0)) continue;
-        const std::uint32_t a = p.id[i], b = p.id[list.neighbor[k]];
+        const std::uint32_t a = p.id[i], b = p.id[partner[k]];
         carried_.push_back({std::min(a, b), std::max(a, b), a < b ? h : Vec3(-h)});
       }
   std::sort(carried_.begin(), carried_.end(), [](const Contact& x, const Contact& y) {
@@ -226,13 +229,13 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
 // the contacts it carries; then puts the owned beads in cell order.
 void MpiDomain::migrate(Simulation& sim, bool replicated) {
   Particles& p = sim.particles();
-  std::vector<Vec3>& springs = sim.wall_history();
-  const std::size_t slots = static_cast<std::size_t>(sim.wall_slots());
+  std::vector<Vec3>& wall_xi = sim.wall_overlaps().tangential_overlap;
+  const std::size_t slots = sim.wall_overlaps().width();
   const std::size_t owned = sim.owned();
   std::vector<int> dest(owned);
   for (std::size_t i = 0; i < owned; ++i) dest[i] = cuts_.owner(p.position[i]);
 
-  // Packs: [fields..., contacts, (hi, history) per contact] per bead.
+  // Packs: [fields..., wall ξ, contacts, (hi, ξ) per contact] per bead.
   std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
   auto contacts_of = [&](std::uint32_t id) {
     const auto lo = std::lower_bound(carried_.begin(), carried_.end(), id, [](const Contact& c, std::uint32_t v) { return c.lo < v; });
@@ -245,10 +248,10 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
       if (dest[i] == rank_) continue;
       std::vector<double>& b = out[static_cast<std::size_t>(dest[i])];
       bead_field::pack(p, i, bead_field::migrate, b);
-      for (std::size_t s = 0; s < slots; ++s) put(b, springs[i * slots + s]);
+      for (std::size_t s = 0; s < slots; ++s) put(b, wall_xi[i * slots + s]);
       const auto [c0, c1] = contacts_of(p.id[i]);
       b.push_back(static_cast<double>(c1 - c0));
-      for (auto c = c0; c != c1; ++c) b.push_back(double(c->hi)), put(b, c->history);
+      for (auto c = c0; c != c1; ++c) b.push_back(double(c->hi)), put(b, c->tangential_overlap);
     }
   // The beads that stay, in their order; the contacts they carry stay too.
   std::vector<std::uint32_t> keep;
@@ -285,7 +288,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
       ++beads_arrived_;
       p.extend(n);
       bead_field::unpack(p, i, bead_field::migrate, q);
-      for (std::size_t s = 0; s < slots; ++s) springs.push_back(get3(q));
+      for (std::size_t s = 0; s < slots; ++s) wall_xi.push_back(get3(q));
       const auto contacts = static_cast<std::size_t>(*q++);
       for (std::size_t c = 0; c < contacts; ++c) {
         const auto hi = static_cast<std::uint32_t>(*q++);
@@ -303,7 +306,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
 // ghosts, and puts the carried contacts back into the list (as local indices).
 void MpiDomain::make_ghosts(Simulation& sim) {
   Particles& p = sim.particles();
-  const std::size_t owned = sim.owned(), slots = static_cast<std::size_t>(sim.wall_slots());
+  const std::size_t owned = sim.owned(), slots = sim.wall_overlaps().width();
   std::vector<double>& allowance = sim.owned_allowances(); // owned beads' first
   const std::size_t ranks = neighbor_ranks_.size();
   send_.assign(ranks, {});
@@ -330,7 +333,7 @@ void MpiDomain::make_ghosts(Simulation& sim) {
   // Ghost slots (after the owned beads, which migrate() left alone): motion and mass terms from
   // the owner, the rest zero (never read for a ghost).
   p.extend(n);
-  sim.wall_history().resize(n * slots, Vec3::Zero());
+  sim.wall_overlaps().tangential_overlap.resize(n * slots, Vec3::Zero());
   allowance.resize(n);
   std::size_t g = owned;
   for (std::size_t k = 0; k < ranks; ++k) {
@@ -358,7 +361,7 @@ void MpiDomain::make_ghosts(Simulation& sim) {
     const std::int64_t a = index_of(c.lo), b = index_of(c.hi);
     if (a < 0 || b < 0) continue; // its partner is out of reach: the pair cannot be touching
     const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
-    contacts.push_back({std::min(ua, ub), std::max(ua, ub), ua < ub ? c.history : Vec3(-c.history)});
+    contacts.push_back({std::min(ua, ub), std::max(ua, ub), ua < ub ? c.tangential_overlap : Vec3(-c.tangential_overlap)});
   }
   sim.neighbors().carry(n, std::move(contacts));
 }

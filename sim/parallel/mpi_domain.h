@@ -2,7 +2,7 @@
 // The DomainLink (core/domain_link.h) over MPI: spatial decomposition of the bed by recursive
 // coordinate bisection on bead counts (parallel/bisection.h), rebalanced at a neighbour-list
 // build when the most beads on one rank exceed the mean by the threshold; ghosts within the
-// halo of each sub-domain; beads migrating with all their state, wall springs and contacts.
+// halo of each sub-domain; beads migrating with all their state, wall ξ and contacts.
 //
 // Halo: the list holds every pair closer than R_i + R_j + a_i + a_j at a build, so a rank needs
 // every bead within 2 R_max + 2 a_max of its box (a_max: the neighbour list's largest allowance).
@@ -56,7 +56,7 @@ public:
   double ghost_bytes_sent() const { return ghost_bytes_; }
   double migration_bytes_sent() const { return migration_bytes_; }
   std::size_t ghost_steps() const { return ghost_steps_; }
-  // Beads that arrived here from another rank, and the live contacts (springs) they brought.
+  // Beads that arrived here from another rank, and the live contacts (with their ξ) they brought.
   std::size_t beads_arrived() const { return beads_arrived_; }
   std::size_t contacts_arrived() const { return contacts_arrived_; }
   const Bisection& cuts() const { return cuts_; }
@@ -76,7 +76,7 @@ private:
 
   struct Contact {
     std::uint32_t lo, hi; // log numbers, lo < hi
-    Vec3 history;         // oriented from lo to hi
+    Vec3 tangential_overlap; // ξ, oriented from lo to hi
   };
 
   MPI_Comm comm_;

@@ -12,7 +12,7 @@
 
 namespace tumble {
 
-// Wall slots of one bead: each can hold one contact and its tangential history.
+// Wall slots of one bead: each can hold one contact and its tangential overlap ξ.
 inline constexpr int slot_cylinder = 0, slot_front = 1, slot_rear = 2, slot_first_baffle = 3;
 inline constexpr int max_wall_slots = slot_first_baffle + max_baffles;
 inline int wall_slot_count(const DrumGeometry& d) { return slot_first_baffle + d.baffle_count; }

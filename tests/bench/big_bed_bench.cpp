@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     const tumble::Case c = tumble::load_case_file(
         argv[1], {"populations.CA-3.count=" + std::to_string(beads), "drum.inner_diameter_m=" + std::to_string(diameter)});
     const double before = resident_bytes();
-    tumble::Simulation sim(c, threads);
+    tumble::Simulation sim(tumble::resolve_run(c), threads);
     const double d = c.populations[0].diameter_m, a = 0.9995 * d, r_drum = diameter / 2;
     const double r_free = r_drum - c.drum.baffle_height_m - d;
     std::vector<tumble::Vec3> x;

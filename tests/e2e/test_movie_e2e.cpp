@@ -1,5 +1,5 @@
 // Movies from tumble-render: MP4 and GIF read back with ffprobe (frame count and duration), from
-// a frame selection with a step and a file name with a space and a quote; one colour scale per
+// a frame selection with a step and a file name with a space and a quote; one color scale per
 // sequence with --range auto.
 #include <catch2/catch.hpp>
 

@@ -73,7 +73,7 @@ double largest_difference(const std::vector<Vec3>& a, const std::vector<Vec3>& b
 
 TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectories, history, heat", "[mpi]") {
   const Case c = test_case(bed_spec());
-  Simulation alone(c, 1), split(c, 1);
+  Simulation alone(resolve_run(c), 1), split(resolve_run(c), 1);
   alone.insert_beads(), split.insert_beads();
   // Let the beads fall into each other first, so that the contacts carry history.
   alone.set_drum_speed(4.0), split.set_drum_speed(4.0);
@@ -141,7 +141,7 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
 
 TEST_CASE("the sub-domains are made anew when the bed shifts", "[mpi]") {
   const Case c = test_case(bed_spec());
-  Simulation split(c, 1);
+  Simulation split(resolve_run(c), 1);
   split.insert_beads();
   MpiDomain domain(MPI_COMM_WORLD, 1.1);
   split.attach(&domain);
@@ -163,7 +163,7 @@ TEST_CASE("the sub-domains are made anew when the bed shifts", "[mpi]") {
 
 TEST_CASE("a field registered at run time migrates with its beads and reaches their ghosts, bit for bit", "[mpi]") {
   const Case c = test_case(bed_spec());
-  Simulation split(c, 1);
+  Simulation split(resolve_run(c), 1);
   split.insert_beads();
   using namespace bead_field;
   auto tag_of = [](std::uint32_t id) { return std::sqrt(2.0 + id) * 1e-3 + 1.0 / (3.0 + id); };

@@ -15,7 +15,7 @@ TEST_CASE("a bead at a baffle's inner edge gets the normal from the edge to its 
   spec.baffles = 4;
   spec.count = 1;
   const Case c = test_case(spec);
-  Simulation sim(c, 1);
+  Simulation sim(resolve_run(c), 1);
   const DrumGeometry& d = sim.drum();
   const double r = 0.0015, overlap = 1e-5;
   // Baffle 0 lies along +x; its inner edge (a = R - h) has corners at b = +-t/2. Put the bead
@@ -50,7 +50,7 @@ TEST_CASE("a bead in the corner of baffle and cylinder gets both contacts", "[ve
   spec.baffles = 4;
   spec.count = 1;
   const Case c = test_case(spec);
-  Simulation sim(c, 1);
+  Simulation sim(resolve_run(c), 1);
   const DrumGeometry& d = sim.drum();
   const double r = 0.0015, overlap = 2e-5;
   // Against baffle 0's +b face (b = t/2 + r - overlap) and the cylinder (r_c = R - r + overlap).
@@ -95,7 +95,7 @@ TEST_CASE("64 baffles: the last baffle's contact keeps its spring in the last sl
   spec.baffle_thickness_m = 0.001;
   spec.count = 1;
   const Case c = test_case(spec);
-  Simulation sim(c, 1);
+  Simulation sim(resolve_run(c), 1);
   const DrumGeometry& d = sim.drum();
   REQUIRE(wall_slot_count(d) == slot_first_baffle + max_baffles);
   // A bead sliding along baffle 63's side, pressed into it.
@@ -108,13 +108,13 @@ TEST_CASE("64 baffles: the last baffle's contact keeps its spring in the last sl
   sim.refresh();
   for (int s = 0; s < 5; ++s) sim.step();
   const std::size_t last = static_cast<std::size_t>(slot_first_baffle + k);
-  CHECK(sim.wall_history()[last].norm() > 0);
-  for (std::size_t s = 0; s < last; ++s) CHECK(sim.wall_history()[s].norm() == 0);
+  CHECK(sim.wall_overlaps().tangential_overlap[last].norm() > 0);
+  for (std::size_t s = 0; s < last; ++s) CHECK(sim.wall_overlaps().tangential_overlap[s].norm() == 0);
   // Moved away from every wall, the bead forgets the spring.
   sim.particles().position[0] = Vec3(0, 0, 0.02);
   sim.particles().velocity[0] = Vec3::Zero();
   sim.step();
-  CHECK(sim.wall_history()[last].norm() == 0);
+  CHECK(sim.wall_overlaps().tangential_overlap[last].norm() == 0);
 }
 
 TEST_CASE("the cylinder and both plates: slot, overlap, normal into the bead and the contact point, each alone and together",

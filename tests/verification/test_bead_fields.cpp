@@ -33,7 +33,7 @@ Case little_drum() {
 
 TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit for bit", "[verification][fields]") {
   const Case c = little_drum();
-  Simulation sim(c, 2);
+  Simulation sim(resolve_run(c), 2);
   sim.insert_beads();
   using namespace bead_field;
   std::vector<double>& tag = sim.particles().add_field("test_tag", migrate | ghost_build | checkpoint);
@@ -55,7 +55,7 @@ TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit
   const CheckpointRecords records = checkpoint_records(sim, c.effective_toml, 0, 1.0);
   CHECK(records.count("test_tag") == 1);
   CHECK(records.count("test_scratch") == 0);
-  Simulation again(c, 1);
+  Simulation again(resolve_run(c), 1);
   {
     const auto species = record_as<std::int32_t>(records, "species", "memory");
     again.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", "memory"));
@@ -70,7 +70,7 @@ TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit
   // A checkpoint that lacks a registered field's record is refused by name.
   CheckpointRecords without = records;
   without.erase("test_tag");
-  Simulation third(c, 1);
+  Simulation third(resolve_run(c), 1);
   third.place_beads(std::vector<int>(q.species.begin(), q.species.end()), q.position);
   third.particles().add_field("test_tag", checkpoint);
   CHECK_THROWS_WITH(restore_checkpoint(third, without, "memory", false), "memory: checkpoint record 'test_tag' is missing");

@@ -83,7 +83,7 @@ TEST_CASE("a batch of bead-bead contacts gives what each contact gives alone", "
             CHECK(close_to(batch.torque_j(l), one.torque_j));
             CHECK(close_to(batch.roll_i[l], one.roll_i));
             CHECK(close_to(batch.roll_j[l], one.roll_j));
-            CHECK(close_to(batch.history(l), history));
+            CHECK(close_to(batch.tangential_overlap(l), history));
             CHECK(close_to(batch.heat[l], heat));
             CHECK(batch.i[l] == static_cast<std::uint32_t>(l));
             CHECK(batch.entry[l] == static_cast<std::size_t>(l));
@@ -148,9 +148,9 @@ TEST_CASE("a batch of bead-wall contacts gives what each contact gives alone", "
             CHECK(close_to(batch.force(l), one.force));
             CHECK(close_to(batch.torque(l), one.torque_i));
             CHECK(close_to(batch.roll[l], one.roll_i));
-            CHECK(close_to(batch.history(l), spring));
+            CHECK(close_to(batch.tangential_overlap(l), spring));
             CHECK(close_to(batch.heat[l], heat));
-            CHECK(batch.spring[l] == &springs[l]);
+            CHECK(batch.overlap_slot[l] == &springs[l]);
             const double fn = one.force.dot(q.wc.normal), ft = (one.force - fn * q.wc.normal).norm();
             const double limit = laws[q.law].static_friction * std::abs(fn);
             if (laws[q.law].tangential_stiffness * std::sqrt(q.wc.overlap) * spring.norm() >= limit * (1 - 1e-9) && ft > 0) ++sliding;

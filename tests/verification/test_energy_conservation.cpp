@@ -39,7 +39,7 @@ TEST_CASE("energy is conserved with e = 1 and no friction in a closed box", "[ve
   spec.second_count = 60; // two sizes
   spec.rayleigh_fraction = 0.1;
   const Case c = test_case(spec);
-  Simulation sim(c, 2);
+  Simulation sim(resolve_run(c), 2);
   sim.insert_beads();
   Random rng(3);
   for (auto& v : sim.particles().velocity) v = Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));

@@ -17,7 +17,7 @@ TEST_CASE("two beads at a fixed overlap: the temperature difference decays at th
     spec.count = 1;
     spec.second_count = 1; // a 3 mm and a 2 mm bead
     const Case c = test_case(spec);
-    Simulation sim(c, 1);
+    Simulation sim(resolve_run(c), 1);
     const double r1 = 0.0015, r2 = 0.001, overlap = 4e-5, z = 0.02;
     sim.place_beads({0, 1}, {Vec3(0, 0, z), Vec3(r1 + r2 - overlap, 0, z)});
     auto& p = sim.particles();
@@ -56,7 +56,7 @@ TEST_CASE("a bead resting on a heated wall follows the analytic curve for its re
   spec.drum_diameter_m = 0.3;
   spec.restitution = 0.3;
   const Case c = test_case(spec);
-  Simulation sim(c, 1);
+  Simulation sim(resolve_run(c), 1);
   const double r = 0.0015;
   sim.place_beads({0}, {Vec3(0, 0, r)});
   sim.set_gravity(Vec3(0, 0, -9.81));
@@ -96,7 +96,7 @@ TEST_CASE("a small packed bed between a hot and adiabatic walls: exact balance, 
     spec.conductivity = 30.0;
     spec.heat_capacity = 20.0;
     const Case c = test_case(spec);
-    Simulation sim(c, 2);
+    Simulation sim(resolve_run(c), 2);
     sim.insert_beads();
     for (int s = 0; s < 8000; ++s) sim.step();
     sim.set_heat(true);
@@ -135,7 +135,7 @@ TEST_CASE("the softened-modulus correction scales conductance by (E*_sim / E*_re
     spec.real_shear_modulus_pa = 1.0e9;
     spec.softened_modulus_correction = corrected;
     const Case c = test_case(spec);
-    Simulation sim(c, 1);
+    Simulation sim(resolve_run(c), 1);
     const double r = 0.0015, overlap = 4e-5, z = 0.02;
     sim.place_beads({0, 0}, {Vec3(0, 0, z), Vec3(2 * r - overlap, 0, z)});
     auto& p = sim.particles();

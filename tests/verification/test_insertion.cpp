@@ -16,7 +16,7 @@ TEST_CASE("insertion places tiny beads in a big drum inside it and without overl
   spec.skin_m = 2e-5;
   spec.drum_diameter_m = 0.3;
   const Case c = test_case(spec);
-  Simulation sim(c, 1);
+  Simulation sim(resolve_run(c), 1);
   sim.insert_beads();
   const Particles& p = sim.particles();
   REQUIRE(p.size() == 300);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <set>
 
+#include "core/contact_loop.h"
 #include "core/random.h"
 #include "core/simulation.h"
 #include "neighbor/neighbor_list.h"
@@ -22,11 +23,11 @@ using Pair = std::pair<std::uint32_t, std::uint32_t>;
 
 std::set<Pair> list_pairs(const NeighborList& nl) {
   std::set<Pair> out;
-  for (std::size_t i = 0; i + 1 < nl.row_offset.size(); ++i)
-    for (std::size_t k = nl.row_offset[i]; k < nl.row_offset[i + 1]; ++k) {
-      CHECK(nl.neighbor[k] > i);
-      if (k > nl.row_offset[i]) CHECK(nl.neighbor[k] > nl.neighbor[k - 1]); // rows sorted
-      out.emplace(static_cast<std::uint32_t>(i), nl.neighbor[k]);
+  for (std::size_t i = 0; i + 1 < nl.offset_array().size(); ++i)
+    for (std::size_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
+      CHECK(nl.partners()[k] > i);
+      if (k > nl.offsets()[i]) CHECK(nl.partners()[k] > nl.partners()[k - 1]); // rows sorted
+      out.emplace(static_cast<std::uint32_t>(i), nl.partners()[k]);
     }
   return out;
 }
@@ -72,15 +73,19 @@ TEST_CASE("the neighbour list holds exactly the pairs an all-pairs search finds,
     CHECK(list_pairs(nl) == all_pairs(bed.x, bed.r, a));
     nl.build(bed.x, bed.r); // uniform allowances
     CHECK(list_pairs(nl) == all_pairs(bed.x, bed.r, std::vector<double>(bed.x.size(), skin / 2)));
-    CHECK(nl.block_row.front() == 0);
-    CHECK(nl.block_row.back() == bed.x.size());
-    for (std::size_t b = 0; b + 1 < nl.block_row.size(); ++b) // every partner of a block's rows in its reach
-      for (std::size_t i = nl.block_row[b]; i < nl.block_row[b + 1]; ++i)
-        for (std::size_t k = nl.row_offset[i]; k < nl.row_offset[i + 1]; ++k) CHECK(nl.neighbor[k] < nl.block_window_end[b]);
+    ContactLoop loop{ContactModels{}};
+    loop.plan_for(nl);
+    const std::vector<std::size_t>& block_row = loop.block_rows();
+    REQUIRE(block_row.size() == ContactLoop::block_count + 1);
+    CHECK(block_row.front() == 0);
+    CHECK(block_row.back() == bed.x.size());
+    for (std::size_t b = 0; b + 1 < block_row.size(); ++b) // every partner of a block's rows in its reach
+      for (std::size_t i = block_row[b]; i < block_row[b + 1]; ++i)
+        for (std::size_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) CHECK(nl.partners()[k] < loop.window_ends()[b]);
   }
 }
 
-TEST_CASE("contact history follows its pair across rebuilds and a renumbering of the beads", "[verification][neighbor]") {
+TEST_CASE("contact tangential overlap ξ follows its pair across rebuilds and a renumbering of the beads", "[verification][neighbor]") {
   Bed bed = random_bed(800, 12);
   ThreadTeam team(2);
   NeighborList nl;
@@ -89,11 +94,11 @@ TEST_CASE("contact history follows its pair across rebuilds and a renumbering of
   // A distinct history for every pair, a function of the two beads' ids (antisymmetric).
   auto history_of = [](std::uint32_t a, std::uint32_t b) { return Vec3(a, b, 1.0 * a * b + 1); };
   std::map<Pair, Vec3> expected;
-  for (std::size_t i = 0; i + 1 < nl.row_offset.size(); ++i)
-    for (std::size_t k = nl.row_offset[i]; k < nl.row_offset[i + 1]; ++k)
-      if ((i + nl.neighbor[k]) % 3 == 0) {
-        nl.tangential_overlap[k] = history_of(static_cast<std::uint32_t>(i), nl.neighbor[k]);
-        expected[{static_cast<std::uint32_t>(i), nl.neighbor[k]}] = nl.tangential_overlap[k];
+  for (std::size_t i = 0; i + 1 < nl.offset_array().size(); ++i)
+    for (std::size_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k)
+      if ((i + nl.partners()[k]) % 3 == 0) {
+        nl.tangential_overlaps()[k] = history_of(static_cast<std::uint32_t>(i), nl.partners()[k]);
+        expected[{static_cast<std::uint32_t>(i), nl.partners()[k]}] = nl.tangential_overlaps()[k];
       }
   REQUIRE(expected.size() > 100);
   // Move the beads a little and rebuild: every pair still in range keeps its history.
@@ -110,15 +115,15 @@ TEST_CASE("contact history follows its pair across rebuilds and a renumbering of
   nl.renumber(new_of_old);
   nl.build(bed.x, bed.r);
   std::size_t found = 0, zero = 0;
-  for (std::size_t i = 0; i + 1 < nl.row_offset.size(); ++i)
-    for (std::size_t k = nl.row_offset[i]; k < nl.row_offset[i + 1]; ++k) {
-      const std::uint32_t old_i = new_of_old[nl.neighbor[k]], old_j = new_of_old[i]; // old_i < old_j
+  for (std::size_t i = 0; i + 1 < nl.offset_array().size(); ++i)
+    for (std::size_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
+      const std::uint32_t old_i = new_of_old[nl.partners()[k]], old_j = new_of_old[i]; // old_i < old_j
       const auto it = expected.find({old_i, old_j});
       if (it != expected.end()) {
-        CHECK(nl.tangential_overlap[k] == Vec3(-it->second));
+        CHECK(nl.tangential_overlaps()[k] == Vec3(-it->second));
         ++found;
       } else {
-        CHECK(nl.tangential_overlap[k] == Vec3::Zero());
+        CHECK(nl.tangential_overlaps()[k] == Vec3::Zero());
         ++zero;
       }
     }
@@ -129,7 +134,7 @@ TEST_CASE("contact history follows its pair across rebuilds and a renumbering of
 namespace {
 // A flowing little drum: beads tumbling against four baffles for a few hundred steps.
 std::unique_ptr<Simulation> tumbling(const Case& c, int threads, int steps) {
-  auto sim = std::make_unique<Simulation>(c, threads);
+  auto sim = std::make_unique<Simulation>(resolve_run(c), threads);
   sim->insert_beads();
   sim->set_drum_speed(30.0 * 2 * M_PI / 60);
   sim->set_heat(true);

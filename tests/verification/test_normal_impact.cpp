@@ -19,7 +19,7 @@ struct Impact {
 
 // Runs one head-on impact at relative speed v; `wall` hits the rear plate z = 0 instead of a bead.
 Impact impact(const Case& c, double v, bool wall) {
-  Simulation sim(c, 1);
+  Simulation sim(resolve_run(c), 1);
   const double r = c.populations[0].diameter_m / 2, gap = 1e-5, zc = c.drum.depth_m / 2;
   if (wall) {
     sim.place_beads({0}, {Vec3(0, 0, r + gap)});

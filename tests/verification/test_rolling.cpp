@@ -23,7 +23,7 @@ TEST_CASE("a sliding sphere starts rolling at t* and decelerates at 5/7 mu_r g",
     spec.count = 1;
     spec.rayleigh_fraction = 0.1;
     const Case c = test_case(spec);
-    Simulation sim(c, 1);
+    Simulation sim(resolve_run(c), 1);
     const double r = c.populations[0].diameter_m / 2;
     sim.place_beads({0}, {Vec3(-5.0, 0, r)});
     sim.set_gravity(Vec3(0, 0, -g));
@@ -77,7 +77,7 @@ TEST_CASE("rolling friction from several contacts stops a spin without reversing
   spec.rolling_friction = 0.05;
   spec.static_friction = 0; // no tangential spring: rolling friction alone acts on the spin
   const Case c = test_case(spec);
-  Simulation sim(c, 1);
+  Simulation sim(resolve_run(c), 1);
   const double r = 0.0015, d = 2 * r - 2e-5, z = 0.021;
   sim.place_beads({0, 0, 0, 0, 0}, {Vec3(0, 0, z), Vec3(d, 0, z), Vec3(-d, 0, z), Vec3(0, d, z), Vec3(0, -d, z)});
   auto& p = sim.particles();

@@ -57,7 +57,7 @@ TEST_CASE("rotating drum, small bed: no escape, bed carried along, plausible ang
   spec.rolling_friction = 0.01;
   spec.wall_rolling_friction = 0.01;
   const Case c = test_case(spec);
-  Simulation sim(c, 2);
+  Simulation sim(resolve_run(c), 2);
   sim.insert_beads();
   for (int s = 0; s < 12000; ++s) sim.step(); // settle
   REQUIRE(sim.escaped_bead() < 0);

@@ -41,7 +41,7 @@ TEST_CASE("a bead bouncing on a heated plate: one episode per impact, each as lo
   spec.plate_thermal = "fixed";
   spec.rayleigh_fraction = 0.01; // ~300 steps per contact
   const Case c = test_case(spec);
-  Simulation sim(c, 1);
+  Simulation sim(resolve_run(c), 1);
   const double r = 0.0015, drop = 0.02, g = 9.81;
   sim.place_beads({0}, {Vec3(0, 0, r + drop)});
   sim.set_gravity(Vec3(0, 0, -g));
@@ -83,7 +83,7 @@ TEST_CASE("a bead resting on the heated cylinder from t = 0: one episode, contac
   spec.count = 1;
   spec.gravity = 9.81;
   const Case c = test_case(spec);
-  Simulation sim(c, 1);
+  Simulation sim(resolve_run(c), 1);
   const double r = 0.0015, rd = c.drum.inner_radius_m;
   sim.place_beads({0}, {Vec3(0, -rd + r, c.drum.depth_m / 2)});
   for (int s = 0; s < 20000; ++s) sim.step(); // comes to rest on the cylinder (heat off)
@@ -112,7 +112,7 @@ TEST_CASE("a small packed bed: the beads' wall heat sums to the walls', heat fro
   spec.speed_rpm = 10; // turning: contacts begin and end
   spec.sort_interval_steps = 300; // the exposure travels with the beads when they are re-sorted
   const Case c = test_case(spec);
-  Simulation sim(c, 2);
+  Simulation sim(resolve_run(c), 2);
   sim.insert_beads();
   for (int s = 0; s < 8000; ++s) sim.step();
   sim.set_heat(true);

@@ -1,5 +1,5 @@
-// tumble-render's scene on synthetic frames with DISPLAY unset: bead colours at known pixels (each
-// species' colour, both ends of the temperature map), the background between beads, a baffle at
+// tumble-render's scene on synthetic frames with DISPLAY unset: bead colors at known pixels (each
+// species' color, both ends of the temperature map), the background between beads, a baffle at
 // the logged angle, and the slice view leaving out beads outside its slab.
 #include <catch2/catch.hpp>
 
@@ -46,12 +46,12 @@ Scene4 four_beads() {
 }
 } // namespace
 
-TEST_CASE("species colours at the beads' pixels, background between them", "[render]") {
+TEST_CASE("species colors at the beads' pixels, background between them", "[render]") {
   unsetenv("DISPLAY");
   Scene4 s = four_beads();
   SceneOptions o;
   o.width = 1600, o.height = 1200;
-  o.colouring = Colouring::species;
+  o.coloring = Coloring::species;
   o.category_names = {"A", "B"};
   o.t_min_k = 298.15, o.t_max_k = 323.15;
   DrumScene scene(s.header, o);
@@ -64,13 +64,13 @@ TEST_CASE("species colours at the beads' pixels, background between them", "[ren
     const auto at = scene.world_to_pixel(s.position[3 * i], s.position[3 * i + 1]);
     const auto got = pixel(img, at);
     INFO("bead " << i << " at pixel " << at[0] << ", " << at[1] << ": " << got[0] << " " << got[1] << " " << got[2]);
-    CHECK(near(got, DrumScene::category_colour(i % 2), 10));
+    CHECK(near(got, DrumScene::category_color(i % 2), 10));
   }
   // Between beads 1 and 2 (x = 0): the background.
   CHECK(near(pixel(img, scene.world_to_pixel(0.0, 0.0)), {247, 247, 247}, 3));
 }
 
-TEST_CASE("temperature colours: both ends of the colour map, inferno by default and rainbow on request", "[render]") {
+TEST_CASE("temperature colors: both ends of the color map, inferno by default and rainbow on request", "[render]") {
   unsetenv("DISPLAY");
   Scene4 s = four_beads();
   for (Colormap map : {Colormap::inferno, Colormap::rainbow}) {
@@ -88,7 +88,7 @@ TEST_CASE("temperature colours: both ends of the colour map, inferno by default 
       CHECK(near(cold, {0, 0, 255}, 8));  // 25 C: blue
       CHECK(near(hot, {255, 0, 0}, 8));   // 50 C: red
     }
-    CHECK(near(cold, scene.temperature_colour(298.15), 8));
+    CHECK(near(cold, scene.temperature_color(298.15), 8));
   }
 }
 
@@ -97,7 +97,7 @@ TEST_CASE("a baffle is drawn at the logged angle", "[render]") {
   Scene4 s = four_beads();
   SceneOptions o;
   o.width = 800, o.height = 800;
-  o.colouring = Colouring::species;
+  o.coloring = Coloring::species;
   o.category_names = {"A", "B"};
   o.t_min_k = 298.15, o.t_max_k = 323.15;
   DrumScene scene(s.header, o);
@@ -120,7 +120,7 @@ TEST_CASE("the slice view shows only beads in its slab", "[render]") {
   s.position[2] = 0.005f; // bead 0 near the rear plate
   SceneOptions o;
   o.width = 1280, o.height = 960;
-  o.colouring = Colouring::species;
+  o.coloring = Coloring::species;
   o.category_names = {"A", "B"};
   o.view = View::slice;
   o.slab_z0 = 0.018, o.slab_z1 = 0.024;
@@ -128,5 +128,5 @@ TEST_CASE("the slice view shows only beads in its slab", "[render]") {
   DrumScene scene(s.header, o);
   vtkImageData* img = scene.render({0, 0, s.position.data(), s.temperature.data(), s.category.data()});
   CHECK(near(pixel(img, scene.world_to_pixel(-0.06, 0)), {247, 247, 247}, 3));
-  CHECK(near(pixel(img, scene.world_to_pixel(-0.02, 0)), DrumScene::category_colour(1), 10));
+  CHECK(near(pixel(img, scene.world_to_pixel(-0.02, 0)), DrumScene::category_color(1), 10));
 }

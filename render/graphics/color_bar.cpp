@@ -1,4 +1,4 @@
-#include "graphics/colour_bar.h"
+#include "graphics/color_bar.h"
 
 #include <vtkLookupTable.h>
 #include <vtkScalarBarActor.h>
@@ -17,7 +17,7 @@ vtkSmartPointer<vtkLookupTable> colormap_lookup_table(Colormap map, double lo, d
   return lut;
 }
 
-vtkSmartPointer<vtkScalarBarActor> colour_bar(vtkLookupTable* table, const std::string& title, const ColourBarLayout& l) {
+vtkSmartPointer<vtkScalarBarActor> color_bar(vtkLookupTable* table, const std::string& title, const ColorBarLayout& l) {
   auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
   bar->SetLookupTable(table);
   bar->SetTitle(title.c_str());

@@ -1,0 +1,316 @@
+// The contact loop's three phases (core/contact_loop.h). A block's pass is a BlockPass: it
+// gathers a row's touching pairs (and then the bead's wall contacts) into batches, evaluates a
+// batch when it is full, and scatters its results onto both beads; the per-contact physics is in
+// contact/contact_evaluator.h and contact_batch.h, each formula in its function.
+#include "core/contact_loop.h"
+
+#include <algorithm>
+
+#include "contact/contact_batch.h"
+#include "contact/contact_evaluator.h"
+#include "walls/drum_walls.h"
+
+namespace tumble {
+
+void ContactLoop::ForeignWindow::reset(std::size_t from, std::size_t to, bool with_heat) {
+  begin = from, end = std::max(from, to);
+  const std::size_t size = end - begin;
+  force.assign(size, Vec3::Zero());
+  torque.assign(size, Vec3::Zero());
+  roll.assign(size, 0.0);
+  if (with_heat) heat.assign(size, 0.0);
+}
+
+namespace {
+
+// One block's pass: its rows' sums go straight into the beads' arrays, a partner beyond the
+// block's rows (j > i: a later row) into the block's window.
+class BlockPass {
+public:
+  BlockPass(const ContactModels& models, const ContactBed& bed, const ContactStep& step, const BaffleDirections& baffles,
+            std::size_t row_end, ContactLoop::ForeignWindow& far)
+      : m_(models), bed_(bed), p_(bed.beads), s_(step), baffles_(baffles), row_end_(row_end), far_(far),
+        force_(p_.force.data()), torque_(p_.torque.data()), heat_(p_.heat_flow.data()), roll_(bed.rolling.data()),
+        tangential_overlap_(bed.pairs.tangential_overlaps()), position_(p_.position.data()), radius_(p_.radius.data()),
+        species_(p_.species.data()), row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
+        cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force) {}
+
+  void clear_rows(std::size_t row_begin);
+  // Gravity, then row i's bead-bead contacts, then bead i's wall contacts.
+  void gather_bead(std::size_t i) {
+    const BeadMotion bi{p_.velocity[i], p_.angular_velocity[i], p_.radius[i]};
+    const int si = p_.species[i];
+    gather_pairs(i, bi, static_cast<std::size_t>(si) * m_.tables->species);
+    gather_walls(i, bi, si);
+  }
+  void flush() { scatter_pairs(), scatter_walls(); }
+
+  std::array<double, wall_part_count> rate{}; // W from each wall part
+  std::size_t contacts = 0;
+
+private:
+  void gather_pairs(std::size_t i, const BeadMotion& bi, std::size_t pair_row);
+  void scatter_pairs();
+  void add_to_partner(std::uint32_t j, const ContactResult& c, double q);
+  void gather_walls(std::size_t i, const BeadMotion& bi, int si);
+  void scatter_walls();
+
+  const ContactModels& m_;
+  const ContactBed& bed_;
+  Particles& p_;
+  const ContactStep& s_;
+  const BaffleDirections& baffles_;
+  const std::size_t row_end_;
+  ContactLoop::ForeignWindow& far_;
+  // The arrays as plain pointers, loaded once rather than at every listed pair.
+  Vec3* const force_;
+  Vec3* const torque_;
+  double* const heat_;
+  double* const roll_;
+  Vec3* const tangential_overlap_; // each entry belongs to exactly one row, one block
+  const Vec3* const position_;
+  const double* const radius_;
+  const std::int32_t* const species_;
+  const std::size_t* const row_offset_;
+  const std::uint32_t* const partner_;
+  const bool cap_whole_; // the case's Coulomb choice, in every pair's law
+  BeadBeadBatch pairs_;
+  BeadWallBatch walls_;
+  WallContact wall_contacts_[max_wall_slots];
+};
+
+void BlockPass::clear_rows(std::size_t row_begin) {
+  far_.reset(row_end_, far_.end, s_.heat);
+  std::fill(force_ + row_begin, force_ + row_end_, Vec3::Zero());
+  std::fill(torque_ + row_begin, torque_ + row_end_, Vec3::Zero());
+  if (s_.heat) std::fill(heat_ + row_begin, heat_ + row_end_, 0.0);
+  std::fill(roll_ + row_begin, roll_ + row_end_, 0.0);
+}
+
+// Bead-bead contacts (paper eqs. 2-4) of row i into the batch: the row's touching pairs, then
+// their state; a pair that has come apart forgets its ξ.
+void BlockPass::gather_pairs(std::size_t i, const BeadMotion& bi, std::size_t pair_row) {
+  const Vec3 xi = position_[i];
+  // The wall ξ of a bead that touched a wall are read after its pairs: fetch them now.
+  if (bed_.walls.touching[i]) __builtin_prefetch(bed_.walls.of(i));
+  for (std::size_t k = row_offset_[i], end = row_offset_[i + 1]; k < end;) {
+    const int first = pairs_.size;
+    for (; k < end && !pairs_.full(); ++k) {
+      const std::uint32_t j = partner_[k];
+      const Vec3 d = xi - position_[j];
+      const double d2 = d.squaredNorm(), reach = bi.radius + radius_[j];
+      const bool touching = d2 < reach * reach;
+      pairs_.propose(static_cast<std::uint32_t>(i), j, k, d, d2, reach, touching);
+      tangential_overlap_[k] *= static_cast<double>(static_cast<int>(touching)); // 1 or 0: a store, not a branch
+    }
+    for (int l = first; l < pairs_.size; ++l) {
+      const std::uint32_t j = pairs_.j[l];
+      const std::size_t pair = pair_row + static_cast<std::size_t>(species_[j]);
+      pairs_.complete(l, m_.tables->bead_bead[pair], m_.tables->bead_bead_conductance[pair], bi.radius, radius_[j],
+                      bi.velocity, p_.velocity[j], bi.angular_velocity, p_.angular_velocity[j],
+                      tangential_overlap_[pairs_.entry[l]], p_.temperature[i], p_.temperature[j]);
+    }
+    if (pairs_.full()) scatter_pairs();
+  }
+}
+
+// A batch evaluated, and its results: each contact onto i and its reaction onto j; its ξ back
+// into the list.
+void BlockPass::scatter_pairs() {
+  const bool heat = s_.heat;
+  evaluate_bead_bead(pairs_, cap_whole_, m_.conductance, heat, s_.dt, m_.clip_attractive_normal_force);
+  for (int l = 0; l < pairs_.size; ++l) {
+    const std::uint32_t i = pairs_.i[l];
+    const ContactResult c{pairs_.force(l), pairs_.torque_i(l), pairs_.torque_j(l), pairs_.roll_i[l], pairs_.roll_j[l]};
+    const double q = heat ? pairs_.heat[l] : 0.0; // (the batch has no heat flows with heat off)
+    force_[i] += c.force, torque_[i] += c.torque_i, roll_[i] += c.roll_i;
+    if (heat) heat_[i] += q;
+    add_to_partner(pairs_.j[l], c, q);
+    tangential_overlap_[pairs_.entry[l]] = pairs_.tangential_overlap(l);
+  }
+  contacts += static_cast<std::size_t>(pairs_.size);
+  pairs_.size = 0;
+}
+
+// A contact's reaction on its partner: directly for a bead of this block, else into the window.
+void BlockPass::add_to_partner(std::uint32_t j, const ContactResult& c, double q) {
+  if (j < row_end_) {
+    force_[j] -= c.force, torque_[j] += c.torque_j, roll_[j] += c.roll_j;
+    if (s_.heat) heat_[j] -= q;
+  } else {
+    const std::size_t w = j - far_.begin;
+    far_.force[w] -= c.force, far_.torque[w] += c.torque_j, far_.roll[w] += c.roll_j;
+    if (s_.heat) far_.heat[w] -= q;
+  }
+}
+
+// Gravity and the bead-wall contacts of bead i (into the wall batch), one ξ slot per wall; the
+// bead's wall exposure.
+void BlockPass::gather_walls(std::size_t i, const BeadMotion& bi, int si) {
+  force_[i] += p_.mass[i] * s_.gravity;
+  p_.wall_heat_flow[i] = 0;
+  WallOverlaps& walls = bed_.walls;
+  const int found = find_wall_contacts(*m_.drum, baffles_, position_[i], bi.radius, wall_contacts_);
+  // Most beads touch no wall, touched none last step and hold no ξ: nothing to do.
+  if (found == 0 && !walls.touching[i] && p_.wall_parts_touching[i] == 0) return;
+  Vec3* const overlaps = walls.of(i);
+  bool touched[max_wall_slots] = {};
+  std::uint8_t parts = 0;
+  for (int w = 0; w < found; ++w) {
+    const WallContact& wc = wall_contacts_[w];
+    const WallPart part = wall_part_of_slot(wc.slot);
+    const auto pi = static_cast<std::size_t>(part);
+    touched[wc.slot] = true;
+    walls_.add(static_cast<std::uint32_t>(i), part, &overlaps[wc.slot], m_.tables->wall(si, part),
+               m_.tables->bead_wall_conductance[static_cast<std::size_t>(si) * wall_part_count + pi], m_.wall_fixed[pi],
+               m_.wall_temperature[pi], wc, bi.velocity, bi.angular_velocity, bi.radius, p_.temperature[i]);
+    if (walls_.full()) scatter_walls();
+    parts |= static_cast<std::uint8_t>(1u << pi);
+    ++contacts;
+  }
+  if (s_.step_exposure) {
+    accumulate_wall_exposure(parts, p_.wall_parts_touching[i], s_.dt, p_.wall_contact_time[i], p_.wall_contact_episodes[i]);
+    p_.wall_parts_touching[i] = parts;
+  }
+  // A wall contact that has ended forgets its ξ (only a bead that touched one can hold one).
+  if (walls.touching[i])
+    for (int slot = 0; slot < walls.slots; ++slot)
+      if (!touched[slot]) overlaps[slot].setZero();
+  walls.touching[i] = found > 0;
+}
+
+// A wall batch evaluated, and its results onto each bead, its heat also to the wall part's rate;
+// the ξ back into their slots.
+void BlockPass::scatter_walls() {
+  const bool heat = s_.heat;
+  evaluate_bead_wall(walls_, cap_whole_, m_.conductance, heat, s_.drum_speed, s_.dt, m_.clip_attractive_normal_force);
+  for (int l = 0; l < walls_.size; ++l) {
+    const std::uint32_t i = walls_.bead[l];
+    force_[i] += walls_.force(l), torque_[i] += walls_.torque(l), roll_[i] += walls_.roll[l];
+    if (heat) {
+      heat_[i] += walls_.heat[l], p_.wall_heat_flow[i] += walls_.heat[l];
+      rate[static_cast<std::size_t>(walls_.part[l])] += walls_.heat[l];
+    }
+    *walls_.overlap_slot[l] = walls_.tangential_overlap(l);
+  }
+  walls_.size = 0;
+}
+
+} // namespace
+
+void ContactLoop::sum_blocks(ThreadTeam& team, const ContactBed& bed, const ContactStep& step) {
+  plan_for(bed.pairs);
+  const std::size_t blocks = block_count;
+  block_heat_rate_.resize(blocks);
+  block_contacts_.resize(blocks);
+  foreign_.resize(blocks);
+  const BaffleDirections baffles(*models_.drum, step.drum_angle);
+  team.run_chunks(blocks, [&](std::size_t block) {
+    const std::size_t row_begin = block_row_[block], row_end = block_row_[block + 1];
+    foreign_[block].end = window_end_[block];
+    BlockPass pass(models_, bed, step, baffles, row_end, foreign_[block]);
+    pass.clear_rows(row_begin);
+    for (std::size_t i = row_begin; i < std::min(row_end, bed.owned); ++i) pass.gather_bead(i); // a ghost's row is empty
+    pass.flush();
+    block_heat_rate_[block] = pass.rate;
+    block_contacts_[block] = pass.contacts;
+  });
+}
+
+// Each bead of the block: the earlier blocks' windows that cover it, in block order.
+void ContactLoop::add_windows(std::size_t block, const ContactBed& bed, bool heat) const {
+  Particles& p = bed.beads;
+  const std::size_t row_begin = block_row_[block], row_end = block_row_[block + 1];
+  for (std::size_t u = 0; u < block; ++u) {
+    const ForeignWindow& far = foreign_[u];
+    const std::size_t lo = std::max(row_begin, far.begin), hi = std::min(row_end, far.end);
+    for (std::size_t i = lo; i < hi; ++i) {
+      p.force[i] += far.force[i - far.begin];
+      p.torque[i] += far.torque[i - far.begin];
+      bed.rolling[i] += far.roll[i - far.begin];
+      if (heat) p.heat_flow[i] += far.heat[i - far.begin];
+    }
+  }
+}
+
+std::pair<std::size_t, std::size_t> ContactLoop::owned_rows(std::size_t block, std::size_t owned) const {
+  return {std::min(block_row_[block], owned), std::min(block_row_[block + 1], owned)};
+}
+
+// Rolling friction: each bead's summed magnitude along -omega, limited once (contact_law.h).
+void ContactLoop::finish_block(std::size_t block, const ContactBed& bed, double dt) const {
+  Particles& p = bed.beads;
+  const auto [row_begin, row_end] = owned_rows(block, bed.owned);
+  for (std::size_t i = row_begin; i < row_end; ++i)
+    if (bed.rolling[i] > 0)
+      p.torque[i] += rolling_torque(bed.rolling[i], spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));
+}
+
+std::size_t ContactLoop::contacts() const {
+  std::size_t n = 0;
+  for (std::size_t c : block_contacts_) n += c;
+  return n;
+}
+
+std::array<double, wall_part_count> ContactLoop::wall_heat_rate() const {
+  std::array<double, wall_part_count> rate{};
+  for (const auto& block : block_heat_rate_)
+    for (std::size_t w = 0; w < wall_part_count; ++w) rate[w] += block[w];
+  return rate;
+}
+
+// ---- the blocks --------------------------------------------------------------------------------
+
+void ContactLoop::plan_for(const NeighborList& list) {
+  if (planned_build_ == list.generation() && block_row_.size() == block_count + 1) return;
+  balance(list);
+  planned_build_ = list.generation();
+}
+
+void ContactLoop::restore_blocks(const NeighborList& list, std::vector<std::size_t> block_rows) {
+  balance(list);
+  planned_build_ = list.generation();
+  if (block_rows.size() == block_row_.size() && block_rows.front() == 0 && block_rows.back() == list.rows() &&
+      std::is_sorted(block_rows.begin(), block_rows.end())) {
+    block_row_ = std::move(block_rows);
+    set_windows(list);
+  }
+}
+
+// Split the rows so that each block gets as much work, counted as 2 per bead (integration,
+// walls) + 1 per entry + 3 per entry in contact (its ξ is live): measured costs of the contact
+// loop, rounded.
+void ContactLoop::balance(const NeighborList& list) {
+  const std::size_t blocks = block_count, n = list.rows();
+  const std::size_t* const offset = list.offsets();
+  const Vec3* const overlap = list.tangential_overlaps();
+  block_row_.assign(blocks + 1, n);
+  block_row_[0] = 0;
+  std::vector<std::size_t> row_work(n + 1, 0); // cumulative
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t w = 2 + (offset[i + 1] - offset[i]);
+    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) w += overlap[k].isZero(0) ? 0 : 3;
+    row_work[i + 1] = row_work[i] + w;
+  }
+  for (std::size_t b = 1; b < blocks; ++b) {
+    const std::size_t target = row_work[n] * b / blocks;
+    const auto at = std::lower_bound(row_work.begin(), row_work.end(), target) - row_work.begin();
+    block_row_[b] = std::clamp(static_cast<std::size_t>(at), block_row_[b - 1], n);
+  }
+  set_windows(list);
+}
+
+void ContactLoop::set_windows(const NeighborList& list) {
+  const std::size_t blocks = block_row_.size() - 1;
+  const std::size_t* const offset = list.offsets();
+  const std::uint32_t* const partner = list.partners();
+  window_end_.assign(blocks, 0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::size_t end = block_row_[b + 1];
+    for (std::size_t i = block_row_[b]; i < block_row_[b + 1]; ++i)
+      if (offset[i + 1] > offset[i]) end = std::max<std::size_t>(end, partner[offset[i + 1] - 1] + 1);
+    window_end_[b] = end;
+  }
+}
+
+} // namespace tumble

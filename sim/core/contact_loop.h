@@ -1,0 +1,99 @@
+#pragma once
+// The contact loop of one time step: gravity, the bead-bead contacts of the half neighbour list
+// and the bead-wall contacts, with their heat flows, summed into each bead's force, torque,
+// rolling sum and heat flow. Three phases:
+//   sum_blocks     each block of rows (any thread) gathers its touching pairs and wall contacts
+//                  into batches, evaluates them (contact/contact_batch.h) and scatters the
+//                  results into its own rows and its own window of later beads;
+//   add_windows    each bead adds the earlier blocks' windows that cover it, in block order;
+//   finish_block   rolling friction, each bead's summed magnitude limited once.
+// The rows are cut into a fixed number of blocks, balanced by work, whatever the thread count:
+// the sums are then added in one order, and 1 and N threads give the same run bit for bit.
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "case/models.h"
+#include "common/drum_geometry.h"
+#include "common/thread_team.h"
+#include "common/vec3.h"
+#include "core/pair_tables.h"
+#include "core/particles.h"
+#include "core/wall_overlaps.h"
+#include "neighbor/neighbor_list.h"
+
+namespace tumble {
+
+// The contact models of a run, resolved once: the pair tables and the walls' thermal roles.
+struct ContactModels {
+  const PairTables* tables = nullptr;
+  const DrumGeometry* drum = nullptr;
+  std::array<bool, wall_part_count> wall_fixed{};          // at a fixed temperature (else adiabatic)
+  std::array<double, wall_part_count> wall_temperature{}; // K
+  bool clip_attractive_normal_force = false;
+  ConductanceModel conductance = ConductanceModel::paper;
+};
+
+// What one pass changes: the beads' sums, the neighbour list's and the walls' ξ.
+struct ContactBed {
+  Particles& beads;
+  std::vector<double>& rolling; // per bead: summed rolling-torque magnitude
+  NeighborList& pairs;
+  WallOverlaps& walls;
+  std::size_t owned; // beads [0, owned) have rows; the rest are ghosts
+};
+
+// This step's switches.
+struct ContactStep {
+  double dt, drum_speed, drum_angle;
+  Vec3 gravity;
+  bool heat;          // heat flows on
+  bool step_exposure; // the beads' wall exposure advances by dt (once per step)
+};
+
+class ContactLoop {
+public:
+  static constexpr std::size_t block_count = 16;
+
+  explicit ContactLoop(ContactModels models) : models_(models) {}
+
+  // The blocks for the list as built now (balanced by the work of its rows), unless they are.
+  void plan_for(const NeighborList& list);
+  // Takes saved blocks back (a checkpoint: balanced by the contacts live at the build, which
+  // have changed since); blocks that do not fit the list are balanced anew.
+  void restore_blocks(const NeighborList& list, std::vector<std::size_t> block_rows);
+  const std::vector<std::size_t>& block_rows() const { return block_row_; }
+  // Each block's rows reach partners up to here (its window's end).
+  const std::vector<std::size_t>& window_ends() const { return window_end_; }
+
+  void sum_blocks(ThreadTeam& team, const ContactBed& bed, const ContactStep& step);
+  void add_windows(std::size_t block, const ContactBed& bed, bool heat) const;
+  void finish_block(std::size_t block, const ContactBed& bed, double dt) const;
+  // A block's owned rows, [first, second).
+  std::pair<std::size_t, std::size_t> owned_rows(std::size_t block, std::size_t owned) const;
+
+  std::size_t contacts() const;                             // the last pass's, bead-bead and bead-wall
+  std::array<double, wall_part_count> wall_heat_rate() const; // W from each wall part, the last pass
+
+  // A block's sums for beads beyond its rows, [begin, end).
+  struct ForeignWindow {
+    std::size_t begin = 0, end = 0;
+    std::vector<Vec3> force, torque;
+    std::vector<double> heat, roll;
+    void reset(std::size_t from, std::size_t to, bool with_heat);
+  };
+
+private:
+  void balance(const NeighborList& list);
+  void set_windows(const NeighborList& list);
+
+  ContactModels models_;
+  std::size_t planned_build_ = 0; // the list's build the blocks were balanced for (0: none)
+  std::vector<std::size_t> block_row_;   // block_count + 1 row bounds
+  std::vector<std::size_t> window_end_;  // per block
+  std::vector<ForeignWindow> foreign_;
+  std::vector<std::array<double, wall_part_count>> block_heat_rate_;
+  std::vector<std::size_t> block_contacts_;
+};
+
+} // namespace tumble

@@ -1,0 +1,63 @@
+#pragma once
+// A run's parameters, resolved once from its case (run_case and resume_run, at the run's edge):
+// the pair tables, the walls, the heat model, the beds' species, the schedule and the log's
+// header. The simulation, the insertion and the run's outputs read these, never the case.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "case/models.h"
+#include "common/drum_geometry.h"
+#include "common/vec3.h"
+#include "core/pair_tables.h"
+#include "log/log_types.h"
+
+namespace tumble {
+
+struct Case;
+
+// One species (a population of the case): what each of its beads starts with.
+struct SpeciesParameters {
+  double radius_m, mass_kg;
+  double thermal_mass_j_k; // m c (0 for a material without a heat capacity)
+  std::size_t count;       // beads of it in the bed
+};
+
+// When the run does what, in simulated seconds (0: never).
+struct RunSchedule {
+  double time_step_s;
+  double duration_s, frame_interval_s;
+  double settling_max_time_s, settling_kinetic_energy_per_bead_j, settling_frame_interval_s;
+  double checkpoint_interval_s, checkpoint_wall_interval_s;
+  bool write_velocities;
+};
+
+struct RunParameters {
+  std::string source;    // the case file, named in messages
+  std::string case_text; // the case as TOML, after its overrides (checkpoints carry it)
+  std::uint64_t seed;
+  double gravity_m_s2;   // its magnitude
+  Vec3 gravity;          // m/s^2, along -y
+  DrumGeometry drum;
+  double drum_speed_rad_s;
+  PairTables tables;
+  std::array<bool, wall_part_count> wall_fixed{}; // at a fixed temperature (else adiabatic)
+  std::array<double, wall_part_count> wall_temperature_k{};
+  bool clip_attractive_normal_force;
+  ConductanceModel conductance;
+  bool heat_enabled;
+  double initial_temperature_k;
+  double neighbor_skin_m;
+  std::int64_t sort_interval_steps; // re-sort the beads in cell order this often (0: never)
+  std::vector<SpeciesParameters> species;
+  double solid_volume_m3; // of the whole bed
+  RunSchedule schedule;
+  LogHeader header; // the log's header as far as the case gives it (the beads' part at insertion)
+
+  double max_diameter_m() const;
+};
+
+RunParameters resolve_run(const Case& c);
+
+} // namespace tumble

@@ -1,0 +1,146 @@
+#!/usr/bin/env python3
+"""Lists the functions of the project's own code (sim/, analysis/, render/)
+that run over a number of lines, longest first, and exits non-zero when any
+does.
+
+    function_lengths.py [--max N] [ROOT]
+
+A function's length is counted from the line its declaration starts on to the
+line of its closing brace, both included; lambdas count towards the function
+that holds them.  The scan is lexical (comments, strings and character
+literals are blanked first), which is enough for this code base's style:
+functions at namespace or class scope, bodies in braces.
+"""
+import pathlib
+import re
+import sys
+
+SOURCE_FOLDERS = ("sim", "analysis", "render")
+SUFFIXES = (".cpp", ".h")
+
+
+def blank_comments_and_strings(text):
+    """Replaces comments, string and character literals by spaces, keeping
+    newlines, so that line numbers and braces stay where they were."""
+    out = []
+    i, n = 0, len(text)
+    while i < n:
+        c = text[i]
+        if text.startswith("//", i):
+            j = text.find("\n", i)
+            j = n if j < 0 else j
+            out.append(" " * (j - i))
+            i = j
+        elif text.startswith("/*", i):
+            j = text.find("*/", i + 2)
+            j = n if j < 0 else j + 2
+            out.append(re.sub(r"[^\n]", " ", text[i:j]))
+            i = j
+        elif c == 'R' and text.startswith('R"', i):
+            m = re.match(r'R"([^(\s]*)\(', text[i:])
+            end = text.find(")" + m.group(1) + '"', i) if m else -1
+            j = n if end < 0 else end + len(m.group(1)) + 2
+            out.append(re.sub(r"[^\n]", " ", text[i:j]))
+            i = j
+        elif c in "\"'":
+            if c == "'" and i > 0 and (text[i - 1].isalnum()):
+                out.append(c)  # digit separator, 1'000
+                i += 1
+                continue
+            j = i + 1
+            while j < n and text[j] != c:
+                j += 2 if text[j] == "\\" else 1
+            j = min(j + 1, n)
+            out.append(" " * (j - i))
+            i = j
+        else:
+            out.append(c)
+            i += 1
+    blanked = "".join(out)
+    # Preprocessor lines (with their continuations) are no code to count.
+    return re.sub(r"(?m)^[ \t]*#(?:[^\n]*\\\n)*[^\n]*",
+                  lambda m: re.sub(r"[^\n]", " ", m.group(0)), blanked)
+
+
+SCOPE_WORDS = re.compile(r"\b(namespace|class|struct|union|enum)\b")
+
+
+def classify(head):
+    """What a brace opens, from the text between the previous ; { or } and it."""
+    head = re.sub(r"\s+", " ", head).strip()
+    head = re.sub(r"^(public|private|protected) ?:", "", head).strip()
+    if not head or head.startswith("#"):
+        return "other"
+    if re.match(r"^(extern \"C\" )?namespace\b", head) or head == 'extern':
+        return "namespace"
+    before_paren = head.split("(")[0]
+    if SCOPE_WORDS.search(before_paren) and not re.search(r"\)\s*(const)?\s*$", head):
+        return "class"
+    if re.search(r"\)", head) and not re.search(r"=\s*$", head) \
+            and not re.match(r"^(if|for|while|switch|catch|do|else)\b", head):
+        return "function"
+    return "other"
+
+
+def functions(path):
+    text = blank_comments_and_strings(path.read_text(encoding="utf-8"))
+    lines_before = [0]
+    for ch in text:
+        lines_before.append(lines_before[-1] + (ch == "\n"))
+    stack = []  # (kind, start line)
+    head_start = 0
+    found = []
+    for i, ch in enumerate(text):
+        if ch == ";":
+            head_start = i + 1
+        elif ch == "{":
+            inside_function = any(kind == "function" for kind, _, _ in stack)
+            kind = "other"
+            if not inside_function:
+                kind = classify(text[head_start:i])
+            first = head_start + (len(text[head_start:i]) - len(text[head_start:i].lstrip()))
+            name = re.sub(r"\s+", " ", text[head_start:i]).strip()
+            stack.append((kind, lines_before[first] + 1, name))
+            head_start = i + 1
+        elif ch == "}":
+            if stack:
+                kind, start, name = stack.pop()
+                if kind == "function":
+                    end = lines_before[i] + 1
+                    found.append((end - start + 1, start, name))
+            head_start = i + 1
+    return found
+
+
+def short_name(signature):
+    m = re.search(r"([~\w:]+(?:operator\S*)?)\s*\(", signature)
+    return m.group(1) if m else signature[:60]
+
+
+def main(argv):
+    limit = 60
+    args = list(argv)
+    if "--max" in args:
+        k = args.index("--max")
+        limit = int(args[k + 1])
+        del args[k:k + 2]
+    root = pathlib.Path(args[0] if args else pathlib.Path(__file__).resolve().parents[2])
+    long_ones = []
+    for folder in SOURCE_FOLDERS:
+        for path in sorted((root / folder).rglob("*")):
+            if path.suffix in SUFFIXES and path.is_file():
+                for length, line, signature in functions(path):
+                    if length > limit:
+                        long_ones.append((length, f"{path.relative_to(root)}:{line}",
+                                          short_name(signature)))
+    long_ones.sort(reverse=True)
+    for length, where, name in long_ones:
+        print(f"{length:5d}  {where}  {name}")
+    if long_ones:
+        print(f"{len(long_ones)} function(s) over {limit} lines", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
