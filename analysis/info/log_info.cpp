@@ -8,7 +8,10 @@
 
 namespace tumble {
 
-void print_log_info(std::ostream& out, const LogReader& log) {
+namespace {
+
+// Who made the log, its frames, particles and populations.
+void print_origin_and_beads(std::ostream& out, const LogReader& log) {
   const LogHeader& h = log.header();
   const std::size_t n = log.particle_count(), frames = log.frame_count();
   out << "log " << log.path() << " (format " << log.format_version() << "." << log.header().format_minor_version << ", "
@@ -30,6 +33,12 @@ void print_log_info(std::ostream& out, const LogReader& log) {
     out << "  " << sp.name << ": " << counts[static_cast<std::int32_t>(s)] << " beads, population "
         << sp.population << ", material " << sp.material << " (" << sp.density_kg_m3 << " kg/m3)\n";
   }
+}
+
+// The fields per frame, how they are stored and how many bytes they take.
+void print_fields_and_storage(std::ostream& out, const LogReader& log) {
+  const LogHeader& h = log.header();
+  const std::size_t n = log.particle_count(), frames = log.frame_count();
   out << "fields per frame: position, temperature" << (log.has_velocities() ? ", velocity, angular_velocity" : "")
       << (log.has_wall_exposure() ? ", wall_contact_time, wall_contact_episodes, wall_heat_received" : "")
       << "; observables: drum_angle, kinetic_energy, mean_temperature, wall_heat (";
@@ -54,22 +63,34 @@ void print_log_info(std::ostream& out, const LogReader& log) {
     out << "  position + temperature: " << std::setprecision(4)
         << static_cast<double>(total) / static_cast<double>(frames * n) << " bytes per particle-frame\n";
   out << "  file: " << log.file_bytes() << " bytes\n";
+}
+
+// The checkpoints beside the log, each good, of another run, damaged, or not one.
+void print_checkpoints(std::ostream& out, const LogReader& log) {
   const auto checkpoints = list_checkpoints(log.path());
   out << "checkpoints: " << (checkpoints.empty() ? "none" : std::to_string(checkpoints.size())) << "\n";
   for (const auto& c : checkpoints) {
     std::string state = "not a tumble checkpoint";
     if (c.tumble_file) {
       try {
-        const auto records = read_checkpoint(c.path, checkpoint_size_bound(n));
-        state = checkpoint_run_id(records) == h.run_id ? "good" : "good, but of another run";
+        const auto records = read_checkpoint(c.path, checkpoint_size_bound(log.particle_count()));
+        state = checkpoint_run_id(records) == log.header().run_id ? "good" : "good, but of another run";
       } catch (const InputError& e) {
         state = std::string("damaged: ") + e.what();
       }
     }
     out << "  " << c.path << ": step " << c.step << ", " << state << "\n";
   }
+}
+
+} // namespace
+
+void print_log_info(std::ostream& out, const LogReader& log) {
+  print_origin_and_beads(out, log);
+  print_fields_and_storage(out, log);
+  print_checkpoints(out, log);
   out << "case text:\n";
-  std::istringstream text(h.case_text);
+  std::istringstream text(log.header().case_text);
   for (std::string line; std::getline(text, line);) out << "  | " << line << "\n";
 }
 

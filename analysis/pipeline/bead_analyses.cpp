@@ -32,28 +32,22 @@ std::vector<std::string> bead_analysis_population_names(const std::string& path,
   return names;
 }
 
-BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o, const BeadAnalysisRequest& req,
-                               const ProgressFn& progress) {
-  const LogReader log(path);
-  const LogHeader& h = log.header();
-  const std::size_t n = log.particle_count();
-  BeadAnalyses a;
-  a.log = path;
-  const auto pops = select_populations(o.populations, h, log.path());
-  for (const auto& p : pops) {
-    a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
-    a.members.push_back(p.member);
-  }
-  const auto frames = select_frames_every(o.frames, o.every, log.frame_count(), log.path());
+namespace {
+
+// The request checked against the log before the work.
+void check_request(const LogReader& log, const BeadAnalysisRequest& req) {
   if (req.bead_stats && !log.has_wall_exposure())
-    throw InputError("--bead-stats: " + path + " has no wall exposure (a log of format 1.0, written before tumble logged it); "
+    throw InputError("--bead-stats: " + log.path() + " has no wall exposure (a log of format 1.0, written before tumble logged it); "
                      "rerun its case");
   if (req.radial_profile && !(req.radial_bin_m > 0 && std::isfinite(req.radial_bin_m)))
     throw InputError("--radial-bin: must be a positive length");
-  if (req.radial_profile && 2 * h.drum.inner_radius_m / req.radial_bin_m > 100000)
+  if (req.radial_profile && 2 * log.header().drum.inner_radius_m / req.radial_bin_m > 100000)
     throw InputError("--radial-bin: " + std::to_string(req.radial_bin_m) + " m gives more than 100000 bins across the drum");
+}
 
-  ExposureSetup setup;
+// The results asked for, empty: the wall exposure's heated parts, the field map's grid.
+void start_results(BeadAnalyses& a, const LogReader& log, const AnalysisOptions& o, const BeadAnalysisRequest& req, ExposureSetup& setup) {
+  const LogHeader& h = log.header();
   if (req.bead_stats) {
     setup = exposure_setup(h);
     a.bead_stats.emplace();
@@ -62,7 +56,6 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
     a.bead_stats->heated_parts_from_case = setup.heated_parts_from_case;
     for (double mc : setup.bead_thermal_mass) a.bead_stats->heat_capacity_known = a.bead_stats->heat_capacity_known && std::isfinite(mc);
   }
-  const double max_distance = 2 * h.drum.inner_radius_m;
   if (req.radial_profile) a.radial.emplace();
   if (req.field_map) {
     FieldMapResult m;
@@ -70,30 +63,52 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
     if (!m.grid.cross_section())
       throw InputError("--field-map: the grid " + o.grid + " has cells in depth; a map needs cross-section cells (no Z division)");
     m.drum = h.drum;
-    check_analysis_memory(m.grid.cell_count(), pops.size(), log.particle_count(), o.grid);
-    m.map = FieldMap(m.grid.cell_count(), pops.size(), o.min_beads);
+    check_analysis_memory(m.grid.cell_count(), a.members.size(), log.particle_count(), o.grid);
+    m.map = FieldMap(m.grid.cell_count(), a.members.size(), o.min_beads);
     a.field_map = std::move(m);
   }
-  RadialProfile window(req.radial_bin_m, max_distance, pops.size());
-  const auto angles = log.drum_angle();
-  std::vector<float> xyz, temp, contact_time, wall_heat;
+}
+
+// One frame's wall exposure per population.
+void add_exposure_frame(BeadAnalyses& a, const LogReader& log, const ExposureSetup& setup, std::size_t f, const std::vector<float>& temp) {
+  std::vector<float> contact_time, wall_heat;
   std::vector<std::uint32_t> episodes;
+  log.read_wall_contact_time(f, contact_time);
+  log.read_wall_contact_episodes(f, episodes);
+  log.read_wall_heat_received(f, wall_heat);
+  BeadExposure beads = bead_exposure(setup, contact_time, episodes, wall_heat, temp);
+  BeadStatsResult::Frame row{f, log.times()[f], direct_wall_share(beads.heat_content, beads.wall_heat), {}};
+  for (const auto& member : a.members) row.populations.push_back(exposure_row(beads, member));
+  a.bead_stats->frames.push_back(std::move(row));
+  a.bead_stats->last = std::move(beads);
+}
+
+} // namespace
+
+BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o, const BeadAnalysisRequest& req,
+                               const ProgressFn& progress) {
+  const LogReader log(path);
+  const std::size_t n = log.particle_count();
+  BeadAnalyses a;
+  a.log = path;
+  for (const auto& p : select_populations(o.populations, log.header(), log.path())) {
+    a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
+    a.members.push_back(p.member);
+  }
+  const auto frames = select_frames_every(o.frames, o.every, log.frame_count(), log.path());
+  check_request(log, req);
+  ExposureSetup setup;
+  start_results(a, log, o, req, setup);
+  RadialProfile window(req.radial_bin_m, 2 * log.header().drum.inner_radius_m, a.members.size());
+  const auto angles = log.drum_angle();
+  std::vector<float> xyz, temp;
   std::vector<int> cell(n);
   std::size_t done = 0;
   for (std::size_t f : frames) {
     log.read_position(f, xyz);
     log.read_temperature(f, temp);
     const double t = log.times()[f];
-    if (a.bead_stats) {
-      log.read_wall_contact_time(f, contact_time);
-      log.read_wall_contact_episodes(f, episodes);
-      log.read_wall_heat_received(f, wall_heat);
-      BeadExposure beads = bead_exposure(setup, contact_time, episodes, wall_heat, temp);
-      BeadStatsResult::Frame row{f, t, direct_wall_share(beads.heat_content, beads.wall_heat), {}};
-      for (const auto& p : pops) row.populations.push_back(exposure_row(beads, p.member));
-      a.bead_stats->frames.push_back(std::move(row));
-      a.bead_stats->last = std::move(beads);
-    }
+    if (a.bead_stats) add_exposure_frame(a, log, setup, f, temp);
     if (a.radial) {
       if (req.radial_per_frame) window.clear();
       window.add_frame(xyz, temp, a.members);

@@ -45,6 +45,74 @@ std::string number(double v, int precision = 3) {
   return s.str();
 }
 
+// The histogram's shared ranges: contact time 0..t_max, rise rise_lo..rise_hi, in nx x ny bins.
+struct HistogramRange {
+  double t_max = 0, rise_lo = HUGE_VAL, rise_hi = -HUGE_VAL;
+  static constexpr int nx = 60, ny = 40;
+  double dx() const { return t_max / nx; }
+  double dy() const { return (rise_hi - rise_lo) / ny; }
+};
+
+// One population's beads binned by contact time and rise, as log10(1 + beads): the many beads that
+// never touched a wall would wash out the rest. `most` gets the largest value.
+vtkSmartPointer<vtkImageData> histogram_image(const BeadExposure& beads, const std::vector<char>& member, const HistogramRange& h,
+                                              double& most) {
+  const int nx = HistogramRange::nx, ny = HistogramRange::ny;
+  const double dx = h.dx(), dy = h.dy();
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(nx, ny, 1);
+  image->SetOrigin(0.5 * dx, h.rise_lo + 0.5 * dy, 0);
+  image->SetSpacing(dx, dy, 1);
+  image->AllocateScalars(VTK_DOUBLE, 1);
+  auto* counts = static_cast<double*>(image->GetScalarPointer());
+  std::fill(counts, counts + nx * ny, 0.0);
+  for (std::size_t i = 0; i < beads.contact_time.size(); ++i) {
+    if (!member[i]) continue;
+    const int ix = std::min(nx - 1, static_cast<int>(beads.contact_time[i] / dx));
+    const int iy = std::min(ny - 1, static_cast<int>((beads.temperature_rise[i] - h.rise_lo) / dy));
+    counts[iy * nx + ix] += 1;
+  }
+  most = 1;
+  for (int k = 0; k < nx * ny; ++k) most = std::max(most, counts[k] = std::log10(1 + counts[k]));
+  return image;
+}
+
+// The least-squares line over the panel's range.
+void add_fit_line(vtkChartHistogram2D* chart, const ExposureRow& r, const HistogramRange& h) {
+  auto table = vtkSmartPointer<vtkTable>::New();
+  auto xs = vtkSmartPointer<vtkDoubleArray>::New(), ys = vtkSmartPointer<vtkDoubleArray>::New();
+  xs->SetName("t_w");
+  ys->SetName("least-squares line");
+  for (double x : {0.0, h.t_max}) {
+    xs->InsertNextValue(x);
+    ys->InsertNextValue(std::clamp(r.intercept_k + r.slope_k_per_s * x, h.rise_lo, h.rise_hi));
+  }
+  table->AddColumn(xs);
+  table->AddColumn(ys);
+  vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+  line->SetInputData(table, 0, 1);
+  line->SetColor(214, 39, 40, 255);
+  line->SetWidth(2.5);
+}
+
+// White (none) to dark blue (most), and the panel's title and axes.
+void style_histogram(vtkChartHistogram2D* chart, double most, const std::string& title) {
+  auto colors = vtkSmartPointer<vtkColorTransferFunction>::New();
+  colors->AddRGBPoint(0, 1, 1, 1);
+  colors->AddRGBPoint(0.05 * most, 0.8, 0.87, 1.0);
+  colors->AddRGBPoint(0.5 * most, 0.3, 0.5, 0.9);
+  colors->AddRGBPoint(most, 0.05, 0.1, 0.4);
+  chart->SetTransferFunction(colors);
+  chart->SetTitle(title);
+  chart->GetTitleProperties()->SetFontSize(15);
+  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("contact time with the heated walls since t = 0, summed over the parts (s)");
+  chart->GetAxis(vtkAxis::LEFT)->SetTitle("T - T0 (K)");
+  for (int ax : {vtkAxis::BOTTOM, vtkAxis::LEFT}) {
+    chart->GetAxis(ax)->GetTitleProperties()->SetFontSize(14);
+    chart->GetAxis(ax)->GetLabelProperties()->SetFontSize(12);
+  }
+}
+
 } // namespace
 
 void write_exposure_histogram(const std::string& path, const BeadAnalyses& a) {
@@ -54,73 +122,30 @@ void write_exposure_histogram(const std::string& path, const BeadAnalyses& a) {
   const std::size_t pops = a.population_names.size();
   const int width = 1100, panel_height = 520, height = panel_height * static_cast<int>(pops);
   // One axis range for every panel, so that populations compare at a glance.
-  double t_max = 0, rise_lo = HUGE_VAL, rise_hi = -HUGE_VAL;
+  HistogramRange range;
   for (std::size_t i = 0; i < beads.contact_time.size(); ++i) {
-    t_max = std::max(t_max, beads.contact_time[i]);
-    rise_lo = std::min(rise_lo, beads.temperature_rise[i]), rise_hi = std::max(rise_hi, beads.temperature_rise[i]);
+    range.t_max = std::max(range.t_max, beads.contact_time[i]);
+    range.rise_lo = std::min(range.rise_lo, beads.temperature_rise[i]), range.rise_hi = std::max(range.rise_hi, beads.temperature_rise[i]);
   }
-  if (!(t_max > 0)) t_max = 1;
-  if (!(rise_hi > rise_lo)) rise_hi = rise_lo + 1;
-  const int nx = 60, ny = 40;
-  const double dx = t_max / nx, dy = (rise_hi - rise_lo) / ny;
+  if (!(range.t_max > 0)) range.t_max = 1;
+  if (!(range.rise_hi > range.rise_lo)) range.rise_hi = range.rise_lo + 1;
   OffscreenContext ctx(width, height);
   auto view = vtkSmartPointer<vtkContextView>::New();
   view->SetRenderWindow(ctx.window());
   view->GetRenderer()->SetBackground(1, 1, 1);
   for (std::size_t p = 0; p < pops; ++p) {
-    auto image = vtkSmartPointer<vtkImageData>::New();
-    image->SetDimensions(nx, ny, 1);
-    image->SetOrigin(0.5 * dx, rise_lo + 0.5 * dy, 0);
-    image->SetSpacing(dx, dy, 1);
-    image->AllocateScalars(VTK_DOUBLE, 1);
-    auto* counts = static_cast<double*>(image->GetScalarPointer());
-    std::fill(counts, counts + nx * ny, 0.0);
-    for (std::size_t i = 0; i < beads.contact_time.size(); ++i) {
-      if (!a.members[p][i]) continue;
-      const int ix = std::min(nx - 1, static_cast<int>(beads.contact_time[i] / dx));
-      const int iy = std::min(ny - 1, static_cast<int>((beads.temperature_rise[i] - rise_lo) / dy));
-      counts[iy * nx + ix] += 1;
-    }
-    // Color by log10(1 + beads): the many beads that never touched a wall would wash out the rest.
     double most = 1;
-    for (int k = 0; k < nx * ny; ++k) most = std::max(most, counts[k] = std::log10(1 + counts[k]));
+    auto image = histogram_image(beads, a.members[p], range, most);
     auto chart = vtkSmartPointer<vtkChartHistogram2D>::New();
     chart->SetAutoSize(false);
     chart->SetSize(vtkRectf(0, static_cast<float>(height - (p + 1) * panel_height), width, panel_height));
     chart->SetInputData(image);
-    auto colors = vtkSmartPointer<vtkColorTransferFunction>::New(); // white (none) to dark blue (most)
-    colors->AddRGBPoint(0, 1, 1, 1);
-    colors->AddRGBPoint(0.05 * most, 0.8, 0.87, 1.0);
-    colors->AddRGBPoint(0.5 * most, 0.3, 0.5, 0.9);
-    colors->AddRGBPoint(most, 0.05, 0.1, 0.4);
-    chart->SetTransferFunction(colors);
     const ExposureRow& r = last.populations[p];
-    chart->SetTitle(a.population_names[p] + " at t = " + number(last.time_s) + " s: " + std::to_string(r.count) + " beads, Pearson r " +
-                    number(r.pearson_r) + ", Spearman rho " + number(r.spearman_rho) + ", slope " + number(r.slope_k_per_s) +
-                    " K/s (colour: log10(1 + beads))");
-    chart->GetTitleProperties()->SetFontSize(15);
-    chart->GetAxis(vtkAxis::BOTTOM)->SetTitle("contact time with the heated walls since t = 0, summed over the parts (s)");
-    chart->GetAxis(vtkAxis::LEFT)->SetTitle("T - T0 (K)");
-    for (int ax : {vtkAxis::BOTTOM, vtkAxis::LEFT}) {
-      chart->GetAxis(ax)->GetTitleProperties()->SetFontSize(14);
-      chart->GetAxis(ax)->GetLabelProperties()->SetFontSize(12);
-    }
-    if (std::isfinite(r.slope_k_per_s)) { // the least-squares line over the panel's range
-      auto table = vtkSmartPointer<vtkTable>::New();
-      auto xs = vtkSmartPointer<vtkDoubleArray>::New(), ys = vtkSmartPointer<vtkDoubleArray>::New();
-      xs->SetName("t_w");
-      ys->SetName("least-squares line");
-      for (double x : {0.0, t_max}) {
-        xs->InsertNextValue(x);
-        ys->InsertNextValue(std::clamp(r.intercept_k + r.slope_k_per_s * x, rise_lo, rise_hi));
-      }
-      table->AddColumn(xs);
-      table->AddColumn(ys);
-      vtkPlot* line = chart->AddPlot(vtkChart::LINE);
-      line->SetInputData(table, 0, 1);
-      line->SetColor(214, 39, 40, 255);
-      line->SetWidth(2.5);
-    }
+    style_histogram(chart, most,
+                    a.population_names[p] + " at t = " + number(last.time_s) + " s: " + std::to_string(r.count) + " beads, Pearson r " +
+                        number(r.pearson_r) + ", Spearman rho " + number(r.spearman_rho) + ", slope " + number(r.slope_k_per_s) +
+                        " K/s (colour: log10(1 + beads))");
+    if (std::isfinite(r.slope_k_per_s)) add_fit_line(chart, r, range);
     view->GetScene()->AddItem(chart);
   }
   write_png(ctx.capture(), path);
@@ -165,17 +190,8 @@ std::vector<std::string> field_map_paths(const std::string& prefix, const std::v
 
 namespace {
 
-// One map: every counted cell as a polygon colored by `value` (NaN: light grey), the drum's
-// circle (and its baffles when the cells turn with the drum), a title and a color bar.
-void write_one_map(const std::string& path, const FieldMapResult& m, const std::vector<double>& value, const std::string& title,
-                   const std::string& bar_title, double lo, double hi, bool viridis) {
-  const int width = 1000, height = 820;
-  OffscreenContext ctx(width, height);
-  auto renderer = vtkSmartPointer<vtkRenderer>::New();
-  renderer->SetBackground(1, 1, 1);
-  ctx.window()->AddRenderer(renderer);
-  const double radius = m.drum.inner_radius_m;
-
+// Every counted cell as a polygon (a sector's arcs in steps of 2 degrees) with its value.
+vtkSmartPointer<vtkPolyData> cell_polygons(const FieldMapResult& m, const std::vector<double>& value) {
   auto points = vtkSmartPointer<vtkPoints>::New();
   auto polys = vtkSmartPointer<vtkCellArray>::New();
   auto scalars = vtkSmartPointer<vtkDoubleArray>::New();
@@ -204,10 +220,34 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
   cells->SetPoints(points);
   cells->SetPolys(polys);
   cells->GetCellData()->SetScalars(scalars);
+  return cells;
+}
+
+// The drum's cross-section filling the image, with room for the bar on the right.
+void frame_the_drum(vtkRenderer* renderer, double radius) {
+  vtkCamera* cam = renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetPosition(0.08 * radius, 0, 1.0);
+  cam->SetFocalPoint(0.08 * radius, 0, 0);
+  cam->SetViewUp(0, 1, 0);
+  cam->SetParallelScale(radius * 1.12);
+  cam->SetClippingRange(0.5, 2.0);
+}
+
+// One map: every counted cell as a polygon colored by `value` (NaN: light grey), the drum's
+// circle (and its baffles when the cells turn with the drum), a title and a color bar.
+void write_one_map(const std::string& path, const FieldMapResult& m, const std::vector<double>& value, const std::string& title,
+                   const std::string& bar_title, double lo, double hi, bool viridis) {
+  const int width = 1000, height = 820;
+  OffscreenContext ctx(width, height);
+  auto renderer = vtkSmartPointer<vtkRenderer>::New();
+  renderer->SetBackground(1, 1, 1);
+  ctx.window()->AddRenderer(renderer);
+  const double radius = m.drum.inner_radius_m;
   auto lut = colormap_lookup_table(viridis ? Colormap::viridis : Colormap::inferno, lo, hi);
   lut->SetNanColor(0.85, 0.85, 0.85, 1.0);
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  mapper->SetInputData(cells);
+  mapper->SetInputData(cell_polygons(m, value));
   mapper->SetLookupTable(lut);
   mapper->SetScalarRange(lo, hi);
   mapper->SetScalarModeToUseCellData();
@@ -215,11 +255,9 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
   actor->SetMapper(mapper);
   actor->GetProperty()->LightingOff();
   renderer->AddActor(actor);
-
   // The drum's outline; its baffles too when the cells turn with it (fixed in that frame).
   const bool baffles = m.grid.drum_frame();
   renderer->AddActor(drum_circle_actor(radius, 0.001, 3, baffles ? m.drum.baffle_count : 0, m.drum.baffle_height_m));
-
   renderer->AddActor2D(color_bar(lut, bar_title, {0.84, 0.1, 0.14, 0.78, 16, 14, "%.2f"}));
   auto text = vtkSmartPointer<vtkTextActor>::New();
   text->SetInput(title.c_str());
@@ -227,14 +265,7 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
   text->GetTextProperty()->SetColor(0.05, 0.05, 0.05);
   text->SetDisplayPosition(14, height - 34);
   renderer->AddActor2D(text);
-
-  vtkCamera* cam = renderer->GetActiveCamera();
-  cam->ParallelProjectionOn();
-  cam->SetPosition(0.08 * radius, 0, 1.0); // leave room for the bar on the right
-  cam->SetFocalPoint(0.08 * radius, 0, 0);
-  cam->SetViewUp(0, 1, 0);
-  cam->SetParallelScale(radius * 1.12);
-  cam->SetClippingRange(0.5, 2.0);
+  frame_the_drum(renderer, radius);
   write_png(ctx.capture(), path);
 }
 

@@ -8,15 +8,15 @@
 
 namespace tumble {
 
-void print_case_report(std::ostream& out, const Case& c) {
-  const DerivedCase d = derive(c);
-  auto g = [](double v) {
-    std::ostringstream s;
-    s << std::setprecision(4) << v;
-    return s.str();
-  };
-  out << "case " << c.name << " (" << c.source_path << ")\n";
-  out << "  seed " << c.seed << ", gravity " << g(c.gravity_m_s2) << " m/s^2\n";
+namespace {
+
+std::string g(double v) {
+  std::ostringstream s;
+  s << std::setprecision(4) << v;
+  return s.str();
+}
+
+void print_materials(std::ostream& out, const Case& c) {
   out << "materials:\n";
   for (const auto& m : c.materials) {
     out << "  " << std::left << std::setw(8) << m.name << std::right << " rho " << g(m.density_kg_m3)
@@ -36,6 +36,9 @@ void print_case_report(std::ostream& out, const Case& c) {
           << g(p.static_friction) << ", mu_r " << g(p.rolling_friction) << ", e " << g(p.restitution)
           << "\n";
     }
+}
+
+void print_populations_and_drum(std::ostream& out, const Case& c, const DerivedCase& d) {
   out << "populations:\n";
   for (std::size_t i = 0; i < c.populations.size(); ++i) {
     const auto& p = c.populations[i];
@@ -54,6 +57,9 @@ void print_case_report(std::ostream& out, const Case& c) {
     if (w.thermal == WallThermal::fixed) out << " at " << g(w.temperature_k - kelvin_offset) << " C";
     out << "\n";
   }
+}
+
+void print_models(std::ostream& out, const Case& c) {
   out << "heat: " << (c.heat.enabled ? "on" : "off") << ", conductance "
       << name_of(conductance_models, c.heat.conductance_model) << ", beads start at "
       << g(c.heat.initial_temperature_k - kelvin_offset) << " C\n";
@@ -70,16 +76,31 @@ void print_case_report(std::ostream& out, const Case& c) {
       << (c.log.write_velocities ? "yes" : "no") << "\n";
   out << "checkpoints: every " << g(c.checkpoint.interval_s) << " s simulated, "
       << g(c.checkpoint.wall_interval_s) << " s wall clock (0 = off)\n";
+}
+
+void print_derived(std::ostream& out, const Case& c, const DerivedCase& d) {
   out << "derived:\n";
   out << "  time step " << g(d.time_step_s) << " s (" << g(c.time.rayleigh_fraction)
       << " of the smallest Rayleigh time)\n";
   out << "  beads " << d.bead_count << ", solid volume " << g(d.solid_volume_m3) << " m3, drum volume "
       << g(d.drum_volume_m3) << " m3, fill " << g(d.fill_fraction * 100) << " % (bulk, packing "
-      << g(dr.bulk_packing_fraction) << ")\n";
+      << g(c.drum.bulk_packing_fraction) << ")\n";
   out << "  duration " << g(c.time.duration_s) << " s = " << std::llround(c.time.duration_s / d.time_step_s)
       << " steps, frames every " << g(c.time.frame_interval_s) << " s";
   if (d.steps_per_revolution > 0) out << ", " << std::llround(d.steps_per_revolution) << " steps per revolution";
   out << "\n";
+}
+
+} // namespace
+
+void print_case_report(std::ostream& out, const Case& c) {
+  const DerivedCase d = derive(c);
+  out << "case " << c.name << " (" << c.source_path << ")\n";
+  out << "  seed " << c.seed << ", gravity " << g(c.gravity_m_s2) << " m/s^2\n";
+  print_materials(out, c);
+  print_populations_and_drum(out, c, d);
+  print_models(out, c);
+  print_derived(out, c, d);
 }
 
 } // namespace tumble

@@ -150,82 +150,105 @@ CheckpointRecords rank_records(const CheckpointRecords& r, int rank, const std::
   return out;
 }
 
-CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path) {
+namespace {
+
+// A decomposed run's checkpoint as its ranks' parts, with each rank's owned beads.
+struct RankParts {
+  std::vector<CheckpointRecords> part;
+  std::vector<std::size_t> owned;
+  std::size_t beads = 0; // the whole bed
+};
+
+RankParts rank_parts(const CheckpointRecords& r, const std::string& path) {
+  RankParts p;
   const int ranks = checkpoint_ranks(r, path);
-  std::vector<CheckpointRecords> part(static_cast<std::size_t>(ranks));
-  std::size_t n = 0;
-  std::vector<std::size_t> owned(part.size());
   for (int k = 0; k < ranks; ++k) {
-    part[k] = rank_records(r, k, path);
-    owned[k] = static_cast<std::size_t>(record_value<std::uint64_t>(part[k], "domain_owned", path));
-    n += owned[k];
+    p.part.push_back(rank_records(r, k, path));
+    p.owned.push_back(static_cast<std::size_t>(record_value<std::uint64_t>(p.part.back(), "domain_owned", path)));
+    p.beads += p.owned.back();
   }
-  CheckpointRecords out;
-  for (const char* name : shared_records) out[name] = r.at(name);
-  // Each per-bead record of `bytes` bytes per bead, from the ranks' owned beads into id order.
-  std::vector<int> seen(n, 0);
-  auto per_bead = [&](const std::string& name, std::size_t bytes) {
-    std::vector<char> whole(n * bytes);
-    for (int k = 0; k < ranks; ++k) {
-      const auto id = record_as<std::uint32_t>(part[k], "bead_id", path);
-      const std::vector<char>& v = part[k].at(name);
-      if (id.size() < owned[k] || v.size() < owned[k] * bytes)
-        throw InputError(path + ": rank " + std::to_string(k) + "'s record '" + name + "' is shorter than its beads");
-      for (std::size_t i = 0; i < owned[k]; ++i) {
-        if (id[i] >= n) throw InputError(path + ": rank " + std::to_string(k) + " holds bead " + std::to_string(id[i]) + " of a bed of " + std::to_string(n));
-        std::memcpy(whole.data() + id[i] * bytes, v.data() + i * bytes, bytes);
-      }
+  std::vector<int> seen(p.beads, 0); // each bead on exactly one rank
+  for (std::size_t k = 0; k < p.part.size(); ++k) {
+    const auto id = record_as<std::uint32_t>(p.part[k], "bead_id", path);
+    for (std::size_t i = 0; i < p.owned[k] && i < id.size(); ++i)
+      if (id[i] < p.beads && seen[id[i]]++) throw InputError(path + ": bead " + std::to_string(id[i]) + " is owned by two ranks");
+  }
+  return p;
+}
+
+// A per-bead record of `bytes` bytes per bead, from the ranks' owned beads into id order.
+std::vector<char> in_id_order(const RankParts& p, const std::string& name, std::size_t bytes, const std::string& path) {
+  std::vector<char> whole(p.beads * bytes);
+  for (std::size_t k = 0; k < p.part.size(); ++k) {
+    const auto id = record_as<std::uint32_t>(p.part[k], "bead_id", path);
+    const std::vector<char>& v = p.part[k].at(name);
+    if (id.size() < p.owned[k] || v.size() < p.owned[k] * bytes)
+      throw InputError(path + ": rank " + std::to_string(k) + "'s record '" + name + "' is shorter than its beads");
+    for (std::size_t i = 0; i < p.owned[k]; ++i) {
+      if (id[i] >= p.beads)
+        throw InputError(path + ": rank " + std::to_string(k) + " holds bead " + std::to_string(id[i]) + " of a bed of " + std::to_string(p.beads));
+      std::memcpy(whole.data() + id[i] * bytes, v.data() + i * bytes, bytes);
     }
-    out[name] = std::move(whole);
-  };
-  for (int k = 0; k < ranks; ++k) {
-    const auto id = record_as<std::uint32_t>(part[k], "bead_id", path);
-    for (std::size_t i = 0; i < owned[k] && i < id.size(); ++i)
-      if (id[i] < n && seen[id[i]]++) throw InputError(path + ": bead " + std::to_string(id[i]) + " is owned by two ranks");
   }
-  const std::size_t slots = part[0].at("wall_history").size() / sizeof(Vec3) /
-                            std::max<std::size_t>(1, record_as<std::uint32_t>(part[0], "bead_id", path).size());
-  // Every checkpointed field of the registry (core/bead_fields.h) but the log numbers, made anew.
-  const Particles layout;
-  bead_field::for_each(layout, [&](const char* name, const auto& v, unsigned sets) {
-    if (!(sets & bead_field::checkpoint) || std::string(name) == "bead_id") return;
-    if ((sets & bead_field::since_exposure) && !part[0].count(name)) return;
-    per_bead(name, sizeof(v[0]));
-  });
-  per_bead("wall_history", slots * sizeof(Vec3));
-  std::vector<std::uint32_t> identity(n);
-  std::iota(identity.begin(), identity.end(), 0u);
-  out["bead_id"] = record_of(identity);
-  // The contacts, each in the row of its lower bead id, ξ oriented from it.
+  return whole;
+}
+
+// The live contacts of every rank, each in the row of its lower bead id, ξ oriented from it.
+std::vector<NeighborList::Carried> live_contacts(const RankParts& p, const std::string& path) {
   std::vector<NeighborList::Carried> contacts;
-  std::array<double, wall_part_count> wall_heat{};
-  std::uint64_t touching = 0;
-  for (int k = 0; k < ranks; ++k) {
-    const auto id = record_as<std::uint32_t>(part[k], "bead_id", path);
-    const auto offsets = record_as<std::size_t>(part[k], "nl_row_offset", path);
-    const auto partner = record_as<std::uint32_t>(part[k], "nl_neighbor", path);
-    const auto xi = record_as<Vec3>(part[k], "nl_history", path);
+  for (std::size_t k = 0; k < p.part.size(); ++k) {
+    const auto id = record_as<std::uint32_t>(p.part[k], "bead_id", path);
+    const auto offsets = record_as<std::size_t>(p.part[k], "nl_row_offset", path);
+    const auto partner = record_as<std::uint32_t>(p.part[k], "nl_neighbor", path);
+    const auto xi = record_as<Vec3>(p.part[k], "nl_history", path);
     if (offsets.size() != id.size() + 1 || offsets.back() != partner.size() || xi.size() != partner.size())
       throw InputError(path + ": rank " + std::to_string(k) + "'s neighbour list is inconsistent");
-    for (std::size_t i = 0; i < owned[k]; ++i)
+    for (std::size_t i = 0; i < p.owned[k]; ++i)
       for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
         if (xi[e].isZero(0)) continue;
         if (partner[e] >= id.size()) throw InputError(path + ": rank " + std::to_string(k) + "'s neighbour list names a bead it lacks");
         const std::uint32_t a = id[i], b = id[partner[e]];
         contacts.push_back({std::min(a, b), std::max(a, b), a < b ? xi[e] : Vec3(-xi[e])});
       }
-    const auto q = record_value<std::array<double, wall_part_count>>(part[k], "wall_heat", path);
-    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat[w] += q[w];
-    touching += record_value<std::uint64_t>(part[k], "contacts", path);
   }
+  return contacts;
+}
+
+} // namespace
+
+CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path) {
+  const RankParts p = rank_parts(r, path);
+  const std::size_t n = p.beads;
+  CheckpointRecords out;
+  for (const char* name : shared_records) out[name] = r.at(name);
+  const std::size_t slots = p.part[0].at("wall_history").size() / sizeof(Vec3) /
+                            std::max<std::size_t>(1, record_as<std::uint32_t>(p.part[0], "bead_id", path).size());
+  // Every checkpointed field of the registry (core/bead_fields.h) but the log numbers, made anew.
+  const Particles layout;
+  bead_field::for_each(layout, [&](const char* name, const auto& v, unsigned sets) {
+    if (!(sets & bead_field::checkpoint) || std::string(name) == "bead_id") return;
+    if ((sets & bead_field::since_exposure) && !p.part[0].count(name)) return;
+    out[name] = in_id_order(p, name, sizeof(v[0]), path);
+  });
+  out["wall_history"] = in_id_order(p, "wall_history", slots * sizeof(Vec3), path);
+  std::vector<std::uint32_t> identity(n);
+  std::iota(identity.begin(), identity.end(), 0u);
+  out["bead_id"] = record_of(identity);
   NeighborList list;
-  list.carry(n, std::move(contacts));
+  list.carry(n, live_contacts(p, path));
   out["nl_row_offset"] = record_of(list.offset_array());
   out["nl_neighbor"] = record_of(list.partner_array());
   out["nl_history"] = record_of(list.tangential_overlap_array());
   out["nl_build_positions"] = {};
-  out["nl_builds"] = part[0].at("nl_builds");
+  out["nl_builds"] = p.part[0].at("nl_builds");
   out["nl_allowance"] = {};
+  std::array<double, wall_part_count> wall_heat{};
+  std::uint64_t touching = 0;
+  for (const auto& part : p.part) {
+    const auto q = record_value<std::array<double, wall_part_count>>(part, "wall_heat", path);
+    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat[w] += q[w];
+    touching += record_value<std::uint64_t>(part, "contacts", path);
+  }
   out["wall_heat"] = record_of_value(wall_heat);
   out["contacts"] = record_of_value(touching);
   out["next_sort_step"] = r.at("step");

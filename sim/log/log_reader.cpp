@@ -5,6 +5,7 @@
 #include "log/log_reader.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -209,9 +210,16 @@ struct LogReader::Impl {
   // Every frame series of the run and settling groups and the observables, checked for shape
   // and type; the frames are those complete in all of them.
   void open_frame_series(const std::string& run, const std::string& set) {
+    std::size_t frames = open_bead_series(run);
+    frames = std::min(frames, open_observables());
+    read_run_clock(run, frames);
+    read_settling_clock(set);
+  }
+
+  // The run group's per-bead series; the frames all of them hold.
+  std::size_t open_bead_series(const std::string& run) {
     position = open_dataset(run + ls::position + "/value");
     temperature = open_dataset(run + ls::temperature + "/value");
-    settle_position = open_dataset(set + ls::position + "/value");
     header.write_velocities = h5::has_link(file, run + ls::velocity);
     std::size_t frames = check_series(position, "position", {n, 3}, H5T_FLOAT);
     frames = std::min(frames, check_series(temperature, "temperature", {n}, H5T_FLOAT));
@@ -235,17 +243,25 @@ struct LogReader::Impl {
       frames = std::min(frames, check_series(wall_contact_episodes, ls::wall_contact_episodes, {n, walls}, H5T_INTEGER));
       frames = std::min(frames, check_series(wall_heat_received, ls::wall_heat_received, {n}, H5T_FLOAT));
     }
+    return frames;
+  }
+
+  // The observables' series; the frames all of them hold.
+  std::size_t open_observables() {
     const std::string obs = std::string(ls::observables) + "/";
+    std::size_t frames = SIZE_MAX;
     for (const char* o : {ls::drum_angle, ls::kinetic_energy, ls::mean_temperature, ls::energy_residual}) {
       Handle d = open_dataset(obs + o + "/value");
       frames = std::min(frames, check_series(d, o, {}, H5T_FLOAT));
     }
-    {
-      Handle d = open_dataset(obs + ls::contacts + "/value");
-      frames = std::min(frames, check_series(d, ls::contacts, {}, H5T_INTEGER));
-      Handle w = open_dataset(obs + ls::wall_heat + "/value");
-      frames = std::min(frames, check_series(w, ls::wall_heat, {walls}, H5T_FLOAT));
-    }
+    Handle d = open_dataset(obs + ls::contacts + "/value");
+    frames = std::min(frames, check_series(d, ls::contacts, {}, H5T_INTEGER));
+    Handle w = open_dataset(obs + ls::wall_heat + "/value");
+    return std::min(frames, check_series(w, ls::wall_heat, {static_cast<hsize_t>(header.wall_names.size())}, H5T_FLOAT));
+  }
+
+  // The run frames' steps and times: as many frames as every series holds, times increasing.
+  void read_run_clock(const std::string& run, std::size_t frames) {
     {
       Handle st = open_dataset(run + ls::position + "/step");
       Handle tm = open_dataset(run + ls::position + "/time");
@@ -261,18 +277,21 @@ struct LogReader::Impl {
     for (std::size_t i = 0; i < run_frames; ++i)
       if (!std::isfinite(run_times[i]) || (i > 0 && !(run_times[i] > run_times[i - 1])))
         fail("frame times are not increasing (file corrupted)");
-    {
-      std::size_t sf = check_series(settle_position, "settling position", {n, 3}, H5T_FLOAT);
-      Handle st = open_dataset(set + ls::position + "/step");
-      Handle tm = open_dataset(set + ls::position + "/time");
-      sf = std::min(sf, check_series(st, "settling step", {}, H5T_INTEGER));
-      sf = std::min(sf, check_series(tm, "settling time", {}, H5T_FLOAT));
-      if (H5Dget_storage_size(st) < 8 * static_cast<hsize_t>(sf))
-        fail("declares " + std::to_string(sf) + " settling frames but holds the steps of fewer (file corrupted or truncated)");
-      settle_frames = sf;
-      settle_steps = read_all_1d<std::int64_t>(set + ls::position + "/step", H5T_NATIVE_INT64, sf);
-      settle_times = read_all_1d<double>(set + ls::position + "/time", H5T_NATIVE_DOUBLE, sf);
-    }
+  }
+
+  // The settling group: its positions, steps and times.
+  void read_settling_clock(const std::string& set) {
+    settle_position = open_dataset(set + ls::position + "/value");
+    std::size_t sf = check_series(settle_position, "settling position", {n, 3}, H5T_FLOAT);
+    Handle st = open_dataset(set + ls::position + "/step");
+    Handle tm = open_dataset(set + ls::position + "/time");
+    sf = std::min(sf, check_series(st, "settling step", {}, H5T_INTEGER));
+    sf = std::min(sf, check_series(tm, "settling time", {}, H5T_FLOAT));
+    if (H5Dget_storage_size(st) < 8 * static_cast<hsize_t>(sf))
+      fail("declares " + std::to_string(sf) + " settling frames but holds the steps of fewer (file corrupted or truncated)");
+    settle_frames = sf;
+    settle_steps = read_all_1d<std::int64_t>(set + ls::position + "/step", H5T_NATIVE_INT64, sf);
+    settle_times = read_all_1d<double>(set + ls::position + "/time", H5T_NATIVE_DOUBLE, sf);
   }
 
   std::vector<double> observable(const char* name) const {

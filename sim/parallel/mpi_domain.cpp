@@ -225,81 +225,96 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
   imbalance_ = mean > 0 ? most / mean : 1.0;
 }
 
+// The carried contacts of the bead with log number `id` (carried_ is sorted by lo).
+std::pair<std::vector<MpiDomain::Contact>::const_iterator, std::vector<MpiDomain::Contact>::const_iterator>
+MpiDomain::contacts_of(std::uint32_t id) const {
+  const auto lo = std::lower_bound(carried_.begin(), carried_.end(), id, [](const Contact& c, std::uint32_t v) { return c.lo < v; });
+  auto hi = lo;
+  while (hi != carried_.end() && hi->lo == id) ++hi;
+  return {lo, hi};
+}
+
 // Moves each owned bead whose position is in another rank's box there, with its whole state and
 // the contacts it carries; then puts the owned beads in cell order.
 void MpiDomain::migrate(Simulation& sim, bool replicated) {
   Particles& p = sim.particles();
-  std::vector<Vec3>& wall_xi = sim.wall_overlaps().tangential_overlap;
-  const std::size_t slots = sim.wall_overlaps().width();
   const std::size_t owned = sim.owned();
   std::vector<int> dest(owned);
   for (std::size_t i = 0; i < owned; ++i) dest[i] = cuts_.owner(p.position[i]);
-
-  // Packs: [fields..., wall ξ, contacts, (hi, ξ) per contact] per bead.
   std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
-  auto contacts_of = [&](std::uint32_t id) {
-    const auto lo = std::lower_bound(carried_.begin(), carried_.end(), id, [](const Contact& c, std::uint32_t v) { return c.lo < v; });
-    auto hi = lo;
-    while (hi != carried_.end() && hi->lo == id) ++hi;
-    return std::make_pair(lo, hi);
-  };
-  if (!replicated)
-    for (std::size_t i = 0; i < owned; ++i) {
-      if (dest[i] == rank_) continue;
-      std::vector<double>& b = out[static_cast<std::size_t>(dest[i])];
-      bead_field::pack(p, i, bead_field::migrate, b);
-      for (std::size_t s = 0; s < slots; ++s) put(b, wall_xi[i * slots + s]);
-      const auto [c0, c1] = contacts_of(p.id[i]);
-      b.push_back(static_cast<double>(c1 - c0));
-      for (auto c = c0; c != c1; ++c) b.push_back(double(c->hi)), put(b, c->tangential_overlap);
-    }
+  if (!replicated) pack_leavers(sim, dest, out);
   // The beads that stay, in their order; the contacts they carry stay too.
   std::vector<std::uint32_t> keep;
   for (std::size_t i = 0; i < owned; ++i)
     if (dest[i] == rank_) keep.push_back(static_cast<std::uint32_t>(i));
-  {
-    std::vector<Contact> staying;
-    for (const std::uint32_t i : keep) {
-      const auto [c0, c1] = contacts_of(p.id[i]);
-      staying.insert(staying.end(), c0, c1);
-    }
-    carried_.swap(staying);
+  std::vector<Contact> staying;
+  for (const std::uint32_t i : keep) {
+    const auto [c0, c1] = contacts_of(p.id[i]);
+    staying.insert(staying.end(), c0, c1);
   }
+  carried_.swap(staying);
   sim.permute_beads(keep); // the staying beads only: the leavers and the ghosts are dropped
   std::size_t n = keep.size();
-  if (!replicated) {
-    std::vector<int> send_counts(static_cast<std::size_t>(size_)), recv_counts(static_cast<std::size_t>(size_));
-    for (int r = 0; r < size_; ++r) send_counts[r] = static_cast<int>(out[r].size());
-    check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm_), "migration");
-    std::vector<int> sd(static_cast<std::size_t>(size_)), rd(static_cast<std::size_t>(size_));
-    int st = 0, rt = 0;
-    for (int r = 0; r < size_; ++r) sd[r] = st, st += send_counts[r], rd[r] = rt, rt += recv_counts[r];
-    std::vector<double> sendbuf(static_cast<std::size_t>(st)), recvbuf(static_cast<std::size_t>(rt));
-    for (int r = 0; r < size_; ++r) std::copy(out[r].begin(), out[r].end(), sendbuf.begin() + sd[r]);
-    migration_bytes_ += 8.0 * st;
-    check(MPI_Alltoallv(sendbuf.data(), send_counts.data(), sd.data(), MPI_DOUBLE, recvbuf.data(), recv_counts.data(),
-                        rd.data(), MPI_DOUBLE, comm_),
-          "migration");
-    // Arrivals, in rank order then their order there.
-    const double* q = recvbuf.data();
-    const double* const end = q + rt;
-    while (q < end) {
-      const std::size_t i = n++;
-      ++beads_arrived_;
-      p.extend(n);
-      bead_field::unpack(p, i, bead_field::migrate, q);
-      for (std::size_t s = 0; s < slots; ++s) wall_xi.push_back(get3(q));
-      const auto contacts = static_cast<std::size_t>(*q++);
-      for (std::size_t c = 0; c < contacts; ++c) {
-        const auto hi = static_cast<std::uint32_t>(*q++);
-        carried_.push_back({p.id[i], hi, get3(q)});
-        ++contacts_arrived_;
-      }
-    }
-  }
+  if (!replicated) n = unpack_arrivals(sim, exchange_all(out), n);
   // Cell order (the contact loop's caches); contacts are by log number, so nothing to renumber.
   sim.permute_beads(sim.neighbors().spatial_order(p.position));
   sim.set_owned(n);
+}
+
+// Packs each leaving bead for its rank: [fields..., wall ξ, contacts, (hi, ξ) per contact].
+void MpiDomain::pack_leavers(const Simulation& sim, const std::vector<int>& dest, std::vector<std::vector<double>>& out) const {
+  const Particles& p = sim.particles();
+  const std::vector<Vec3>& wall_xi = sim.wall_overlaps().tangential_overlap;
+  const std::size_t slots = sim.wall_overlaps().width();
+  for (std::size_t i = 0; i < dest.size(); ++i) {
+    if (dest[i] == rank_) continue;
+    std::vector<double>& b = out[static_cast<std::size_t>(dest[i])];
+    bead_field::pack(p, i, bead_field::migrate, b);
+    for (std::size_t s = 0; s < slots; ++s) put(b, wall_xi[i * slots + s]);
+    const auto [c0, c1] = contacts_of(p.id[i]);
+    b.push_back(static_cast<double>(c1 - c0));
+    for (auto c = c0; c != c1; ++c) b.push_back(double(c->hi)), put(b, c->tangential_overlap);
+  }
+}
+
+// Every rank's packs to every rank (MPI_Alltoallv); what arrived here, in rank order.
+std::vector<double> MpiDomain::exchange_all(const std::vector<std::vector<double>>& out) {
+  std::vector<int> send_counts(static_cast<std::size_t>(size_)), recv_counts(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r) send_counts[r] = static_cast<int>(out[r].size());
+  check(MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm_), "migration");
+  std::vector<int> sd(static_cast<std::size_t>(size_)), rd(static_cast<std::size_t>(size_));
+  int st = 0, rt = 0;
+  for (int r = 0; r < size_; ++r) sd[r] = st, st += send_counts[r], rd[r] = rt, rt += recv_counts[r];
+  std::vector<double> sendbuf(static_cast<std::size_t>(st)), recvbuf(static_cast<std::size_t>(rt));
+  for (int r = 0; r < size_; ++r) std::copy(out[r].begin(), out[r].end(), sendbuf.begin() + sd[r]);
+  migration_bytes_ += 8.0 * st;
+  check(MPI_Alltoallv(sendbuf.data(), send_counts.data(), sd.data(), MPI_DOUBLE, recvbuf.data(), recv_counts.data(), rd.data(),
+                      MPI_DOUBLE, comm_),
+        "migration");
+  return recvbuf;
+}
+
+// The arrived beads after the n staying ones, with their wall ξ and contacts; the new count.
+std::size_t MpiDomain::unpack_arrivals(Simulation& sim, const std::vector<double>& arrived, std::size_t n) {
+  Particles& p = sim.particles();
+  std::vector<Vec3>& wall_xi = sim.wall_overlaps().tangential_overlap;
+  const std::size_t slots = sim.wall_overlaps().width();
+  const double* q = arrived.data();
+  const double* const end = q + arrived.size();
+  while (q < end) {
+    const std::size_t i = n++;
+    ++beads_arrived_;
+    p.extend(n);
+    bead_field::unpack(p, i, bead_field::migrate, q);
+    for (std::size_t s = 0; s < slots; ++s) wall_xi.push_back(get3(q));
+    const auto contacts = static_cast<std::size_t>(*q++);
+    for (std::size_t c = 0; c < contacts; ++c) {
+      const auto hi = static_cast<std::uint32_t>(*q++);
+      carried_.push_back({p.id[i], hi, get3(q)});
+      ++contacts_arrived_;
+    }
+  }
+  return n;
 }
 
 // Sends each neighbour rank the owned beads within the halo of its box, appends theirs as
@@ -347,7 +362,14 @@ void MpiDomain::make_ghosts(Simulation& sim) {
   ghost_begin_[ranks] = g;
   ghosts_ = n - owned;
   ghost_sum_ += ghosts_;
-  // The carried contacts as local indices: each pair in the row of its lower index.
+  carry_contacts(sim);
+}
+
+// The carried contacts into the list as local indices (owned beads and ghosts): each pair in
+// the row of its lower index.
+void MpiDomain::carry_contacts(Simulation& sim) const {
+  const Particles& p = sim.particles();
+  const std::size_t n = p.size();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> local(n); // (log number, index), sorted
   for (std::size_t i = 0; i < n; ++i) local[i] = {p.id[i], static_cast<std::uint32_t>(i)};
   std::sort(local.begin(), local.end());

@@ -68,7 +68,11 @@ private:
   void make_cuts(const Simulation& sim, bool replicated);
   void find_neighbor_ranks();
   void migrate(Simulation& sim, bool replicated);
+  void pack_leavers(const Simulation& sim, const std::vector<int>& dest, std::vector<std::vector<double>>& out) const;
+  std::vector<double> exchange_all(const std::vector<std::vector<double>>& out);
+  std::size_t unpack_arrivals(Simulation& sim, const std::vector<double>& arrived, std::size_t n);
   void make_ghosts(Simulation& sim);
+  void carry_contacts(Simulation& sim) const;
   // Sends buffers to the neighbour ranks and receives theirs: with `in_sizes` (each step: the
   // sizes follow from the ghost lists) in one round of messages, else sizes first.
   void exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in,
@@ -87,6 +91,7 @@ private:
   std::vector<std::vector<std::uint32_t>> send_; // per neighbour rank: owned beads it holds as ghosts
   std::vector<std::size_t> ghost_begin_;         // per neighbour rank: its ghosts' first index here (+ end)
   std::vector<Contact> carried_;
+  std::pair<std::vector<Contact>::const_iterator, std::vector<Contact>::const_iterator> contacts_of(std::uint32_t id) const;
   std::size_t beads_arrived_ = 0, contacts_arrived_ = 0;
   std::size_t rebalances_ = 0, ghosts_ = 0, ghost_steps_ = 0, builds_ = 0, ghost_sum_ = 0;
   bool started_ = false;
