@@ -39,9 +39,9 @@ void print_origin_and_beads(std::ostream& out, const LogReader& log) {
 void print_fields_and_storage(std::ostream& out, const LogReader& log) {
   const LogHeader& h = log.header();
   const std::size_t n = log.particle_count(), frames = log.frame_count();
-  out << "fields per frame: position, temperature" << (log.has_velocities() ? ", velocity, angular_velocity" : "")
-      << (log.has_wall_exposure() ? ", wall_contact_time, wall_contact_episodes, wall_heat_received" : "")
-      << "; observables: drum_angle, kinetic_energy, mean_temperature, wall_heat (";
+  out << "fields per frame: position";
+  for (const BeadSeries& b : h.bead_series) out << ", " << b.name;
+  out << "; observables: drum_angle, kinetic_energy, mean_temperature, wall_heat (";
   for (std::size_t i = 0; i < h.wall_names.size(); ++i) out << (i ? ", " : "") << h.wall_names[i];
   out << "), contacts, energy_residual\n";
   out << "storage: " << name_of(log_storage_modes, h.storage)

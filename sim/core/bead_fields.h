@@ -23,33 +23,41 @@ enum Set : unsigned {
   sums_back = 1u << 3,   // a step's sums the ghosts hand back to the owner (added there)
   checkpoint = 1u << 4,  // stored in checkpoints, by its record name
   since_exposure = 1u << 5, // a checkpoint record absent before the wall exposure (kept as it is then)
+  frame = 1u << 6,          // a per-bead series of every run frame of the log, by its name and unit
+  frame_velocities = 1u << 7, // the same, when the case logs velocities (log.write_velocities)
 };
 
-// Each field: its record name, its array and its sets, in one call of visit(name, array, sets).
-// `P` is Particles or const Particles (core/particles.h); its extra_fields (per-bead doubles
-// registered at run time, e.g. by a test) come last.
-template <class P, class Visit> void for_each(P& p, Visit&& visit) {
+// Each field: its record name, its array, its sets and its unit (SI; the log's, for a frame
+// field), in one call of visit(name, array, sets, unit). `P` is Particles or const Particles
+// (core/particles.h); its extra_fields (per-bead doubles registered at run time, e.g. by a test)
+// come last. The order is the log's order of its frame fields.
+template <class P, class Visit> void for_each_entry(P& p, Visit&& visit) {
   constexpr unsigned motion = migrate | ghost_build | ghost_step | checkpoint;
-  visit("position", p.position, motion);
-  visit("velocity", p.velocity, motion);
-  visit("angular_velocity", p.angular_velocity, motion);
-  visit("force", p.force, migrate | sums_back | checkpoint);
-  visit("torque", p.torque, migrate | sums_back | checkpoint);
-  visit("radius", p.radius, migrate | ghost_build);
-  visit("mass", p.mass, migrate | ghost_build);
-  visit("inverse_mass", p.inverse_mass, migrate | ghost_build);
-  visit("inverse_inertia", p.inverse_inertia, migrate | ghost_build);
-  visit("temperature", p.temperature, migrate | ghost_build | ghost_step | checkpoint);
-  visit("heat_flow", p.heat_flow, migrate | sums_back);
-  visit("thermal_mass", p.thermal_mass, migrate | ghost_build);
-  visit("species", p.species, migrate | ghost_build | checkpoint);
-  visit("bead_id", p.id, migrate | ghost_build | checkpoint);
-  visit("wall_contact_time", p.wall_contact_time, migrate | checkpoint | since_exposure);
-  visit("wall_contact_episodes", p.wall_contact_episodes, migrate | checkpoint | since_exposure);
-  visit("wall_heat_received", p.wall_heat_received, migrate | checkpoint | since_exposure);
-  visit("wall_heat_flow", p.wall_heat_flow, migrate);
-  visit("wall_parts_touching", p.wall_parts_touching, migrate | checkpoint | since_exposure);
-  for (auto& f : p.extra_fields) visit(f.name.c_str(), f.values, f.sets); // registered at run time
+  visit("position", p.position, motion, "m");
+  visit("temperature", p.temperature, migrate | ghost_build | ghost_step | checkpoint | frame, "K");
+  visit("velocity", p.velocity, motion | frame_velocities, "m s-1");
+  visit("angular_velocity", p.angular_velocity, motion | frame_velocities, "rad s-1");
+  visit("force", p.force, migrate | sums_back | checkpoint, "N");
+  visit("torque", p.torque, migrate | sums_back | checkpoint, "N m");
+  visit("radius", p.radius, migrate | ghost_build, "m");
+  visit("mass", p.mass, migrate | ghost_build, "kg");
+  visit("inverse_mass", p.inverse_mass, migrate | ghost_build, "kg-1");
+  visit("inverse_inertia", p.inverse_inertia, migrate | ghost_build, "kg-1 m-2");
+  visit("heat_flow", p.heat_flow, migrate | sums_back, "W");
+  visit("thermal_mass", p.thermal_mass, migrate | ghost_build, "J K-1");
+  visit("species", p.species, migrate | ghost_build | checkpoint, "1");
+  visit("bead_id", p.id, migrate | ghost_build | checkpoint, "1");
+  visit("wall_contact_time", p.wall_contact_time, migrate | checkpoint | since_exposure | frame, "s");
+  visit("wall_contact_episodes", p.wall_contact_episodes, migrate | checkpoint | since_exposure | frame, "1");
+  visit("wall_heat_received", p.wall_heat_received, migrate | checkpoint | since_exposure | frame, "J");
+  visit("wall_heat_flow", p.wall_heat_flow, migrate, "W");
+  visit("wall_parts_touching", p.wall_parts_touching, migrate | checkpoint | since_exposure, "1");
+  for (auto& f : p.extra_fields) visit(f.name.c_str(), f.values, f.sets, f.unit.c_str()); // registered at run time
+}
+
+// The same without the units: visit(name, array, sets).
+template <class P, class Visit> void for_each(P& p, Visit&& visit) {
+  for_each_entry(p, [&](const char* name, auto& v, unsigned sets, const char*) { visit(name, v, sets); });
 }
 
 // ---- one element as doubles (how the MPI layer packs them: every value exact) ----

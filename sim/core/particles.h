@@ -2,6 +2,7 @@
 // Bead state as arrays per field (style.md; Chrono DEM-Engine's layout), named as in the paper.
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -36,8 +37,9 @@ struct Particles {
     std::string name;
     unsigned sets = 0;
     std::vector<double> values;
+    std::string unit = "1";
   };
-  std::vector<ExtraField> extra_fields;
+  std::deque<ExtraField> extra_fields; // a deque: add_field's references stay good as more are added
 
   std::size_t size() const { return position.size(); }
   // Every per-bead array to n beads, all zero; the log numbers 0..n-1.
@@ -58,9 +60,9 @@ struct Particles {
     bead_field::for_each(*this, [&](const char*, auto& v, unsigned) { permute_one(v, order); });
   }
 
-  // A per-bead double registered now (all zero), in the given sets; its values by name.
-  std::vector<double>& add_field(const std::string& name, unsigned sets) {
-    extra_fields.push_back({name, sets, std::vector<double>(size(), 0.0)});
+  // A per-bead double registered now (all zero), in the given sets, with its unit; its values.
+  std::vector<double>& add_field(const std::string& name, unsigned sets, const std::string& unit = "1") {
+    extra_fields.push_back({name, sets, std::vector<double>(size(), 0.0), unit});
     return extra_fields.back().values;
   }
 

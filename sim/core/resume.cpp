@@ -26,14 +26,12 @@ LogWriter cut_log_back(const std::string& path, std::size_t frames, const std::s
   std::optional<LogWriter> cut;
   {
     const LogReader old(path);
-    LogHeader h = old.header();
+    LogHeader h = old.header(); // its per-bead series too, whatever they are
     h.command_line += " ; resumed: " + command_line;
     cut.emplace(LogWriter::create_unpublished(path, h));
     LogWriter& w = *cut;
-    const std::size_t n = old.particle_count();
     std::vector<float> buf;
-    std::vector<double> pos(3 * n), temp(n), vel, ang, contact_time, wall_heat;
-    std::vector<std::uint32_t> episodes;
+    std::vector<double> pos;
     auto widen = [](const std::vector<float>& f, std::vector<double>& d) { d.assign(f.begin(), f.end()); };
     for (std::size_t k = 0; k < old.frame_count(LogGroup::settling); ++k) {
       old.read_position(k, buf, LogGroup::settling);
@@ -47,23 +45,17 @@ LogWriter cut_log_back(const std::string& path, std::size_t frames, const std::s
     const auto angle = old.drum_angle(), ke = old.kinetic_energy(), mt = old.mean_temperature(), res = old.energy_residual();
     const auto contacts = old.contacts();
     const auto heat = old.wall_heat();
+    const std::size_t series = h.bead_series.size();
+    std::vector<std::vector<double>> values(series);
+    std::vector<std::vector<std::uint32_t>> counts(series);
     for (std::size_t k = 0; k < frames; ++k) {
       old.read_position(k, buf), widen(buf, pos);
-      old.read_temperature(k, buf), widen(buf, temp);
       FrameView f;
       f.step = old.steps()[k], f.time_s = old.times()[k], f.drum_angle_rad = angle[k];
-      f.position = pos.data(), f.temperature_k = temp.data();
-      if (old.has_velocities()) {
-        old.read_velocity(k, buf), widen(buf, vel);
-        old.read_angular_velocity(k, buf), widen(buf, ang);
-        f.velocity = vel.data(), f.angular_velocity = ang.data();
-      }
-      if (old.has_wall_exposure()) {
-        old.read_wall_contact_time(k, buf), widen(buf, contact_time);
-        old.read_wall_heat_received(k, buf), widen(buf, wall_heat);
-        old.read_wall_contact_episodes(k, episodes);
-        f.wall_contact_time = contact_time.data(), f.wall_heat_received = wall_heat.data();
-        f.wall_contact_episodes = episodes.data();
+      f.position = pos.data();
+      for (std::size_t s = 0; s < series; ++s) {
+        if (h.bead_series[s].counts) old.read_series_counts(s, k, counts[s]), f.bead_values.push_back(counts[s].data());
+        else old.read_series(s, k, buf), widen(buf, values[s]), f.bead_values.push_back(values[s].data());
       }
       f.kinetic_energy_j = ke[k], f.mean_temperature_k = mt[k], f.wall_heat_j = heat[k];
       f.contacts = contacts[k], f.energy_residual_j = res[k];
@@ -204,13 +196,13 @@ int resume_run(const RunOptions& o) {
   restore_state(sim, std::move(found.records), found.path, domain, ranks_then);
   if (domain) domain->barrier(); // every rank has read the log and its checkpoint before it is cut back
   if (!writes) {
-    FrameOutput frames(params.source, nullptr);
+    FrameOutput frames(params.source, nullptr, params.schedule.write_velocities);
     return tumble(sim, frames, nullptr, resumed, duration);
   }
   LogWriter log = cut_log_back(path, found.keep_frames, o.command_line);
   lock.release(); // the old file's; the new one is the writer's
   say_resuming(path, info, found.keep_frames, resumed.threads, ranks_then, domain);
-  FrameOutput frames(params.source, &log);
+  FrameOutput frames(params.source, &log, params.schedule.write_velocities);
   return tumble(sim, frames, &log, resumed, duration);
 }
 

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <sstream>
+#include <type_traits>
 
 #include "common/error.h"
 
@@ -43,6 +45,7 @@ LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOp
   const Particles& pa = sim.particles();
   pa.in_id_order(pa.radius, h.radius_m);
   pa.in_id_order(pa.species, h.species_of);
+  h.bead_series = logged_series(pa, h);
   return h;
 }
 
@@ -68,34 +71,84 @@ int step_until(Simulation& sim, const std::function<bool()>& done, const std::ve
 }
 
 namespace {
-// The first double of an array of vectors, or null for an empty one (a decomposed run's ranks
-// other than 0 gather nothing): never a member access through a null pointer.
-template <class V> auto first_of(V& v) -> decltype(v.data()->data()) { return v.empty() ? nullptr : v.data()->data(); }
+
+// The fields the run frames log, in the registry's order: visit(name, array, unit).
+template <class Visit> void for_each_logged(const Particles& p, bool velocities, Visit&& visit) {
+  bead_field::for_each_entry(p, [&](const char* name, const auto& v, unsigned sets, const char* unit) {
+    if ((sets & bead_field::frame) || (velocities && (sets & bead_field::frame_velocities))) visit(name, v, unit);
+  });
+}
+
+// A field's element as the log stores it: float32 values or uint32 counts, one, three or one per
+// wall part a bead.
+template <class T> struct LoggedElement { // a whole number a bead: a count
+  static_assert(std::is_integral_v<T> && sizeof(T) <= 4, "a logged field holds doubles, Vec3s, per-wall arrays or counts");
+  static constexpr SeriesShape shape = SeriesShape::scalar;
+  static constexpr bool counts = true;
+};
+template <> struct LoggedElement<double> {
+  static constexpr SeriesShape shape = SeriesShape::scalar;
+  static constexpr bool counts = false;
+};
+template <> struct LoggedElement<Vec3> {
+  static constexpr SeriesShape shape = SeriesShape::vector;
+  static constexpr bool counts = false;
+};
+template <class T> struct LoggedElement<std::array<T, wall_part_count>> {
+  static_assert(std::is_same_v<T, double> || std::is_same_v<T, std::uint32_t>, "a per-wall field of values or counts");
+  static constexpr SeriesShape shape = SeriesShape::per_wall;
+  static constexpr bool counts = std::is_same_v<T, std::uint32_t>;
+};
+
+// The log's precision for a unit (0: none).
+double precision_for_unit(const LogHeader& h, const std::string& unit) {
+  if (unit == "K") return h.temperature_precision_k;
+  if (unit == "s") return h.wall_contact_time_precision_s;
+  if (unit == "J") return h.wall_heat_precision_j;
+  return 0;
+}
+
+// A field in bead-id order, as bytes of its elements (doubles, or uint32 counts), contiguous.
+template <class T> void gather_bytes(const Simulation& sim, const std::vector<T>& field, std::vector<unsigned char>& bytes) {
+  std::vector<T> ordered;
+  sim.in_id_order(field, ordered);
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, std::uint32_t>) {
+    const std::vector<std::uint32_t> counts(ordered.begin(), ordered.end());
+    bytes.resize(counts.size() * sizeof(std::uint32_t));
+    if (!counts.empty()) std::memcpy(bytes.data(), counts.data(), bytes.size());
+  } else {
+    bytes.resize(ordered.size() * sizeof(T));
+    if (!ordered.empty()) std::memcpy(bytes.data(), static_cast<const void*>(ordered.data()), bytes.size());
+  }
+}
+
 } // namespace
 
-void FrameOutput::write(LogGroup group, const Simulation& sim, double time, bool velocities) {
+std::vector<BeadSeries> logged_series(const Particles& p, const LogHeader& h) {
+  std::vector<BeadSeries> out;
+  for_each_logged(p, h.write_velocities, [&](const char* name, const auto& v, const char* unit) {
+    using Element = LoggedElement<std::decay_t<decltype(v[0])>>;
+    out.push_back({name, Element::counts, Element::shape, unit, Element::counts ? 0.0 : precision_for_unit(h, unit)});
+  });
+  return out;
+}
+
+void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
   const Particles& p = sim.particles();
   FrameView f;
   f.step = sim.step_count();
   f.time_s = time;
   f.drum_angle_rad = sim.drum_angle();
   sim.in_id_order(p.position, position_);
-  sim.in_id_order(p.temperature, temperature_);
-  f.position = first_of(position_);
-  f.temperature_k = temperature_.data();
-  if (velocities) {
-    sim.in_id_order(p.velocity, velocity_);
-    sim.in_id_order(p.angular_velocity, angular_velocity_);
-    f.velocity = first_of(velocity_);
-    f.angular_velocity = first_of(angular_velocity_);
-  }
+  f.position = position_.empty() ? nullptr : position_.data()->data();
   if (group == LogGroup::run) {
-    sim.in_id_order(p.wall_contact_time, wall_contact_time_);
-    sim.in_id_order(p.wall_contact_episodes, wall_contact_episodes_);
-    sim.in_id_order(p.wall_heat_received, wall_heat_received_);
-    f.wall_contact_time = first_of(wall_contact_time_);
-    f.wall_contact_episodes = first_of(wall_contact_episodes_);
-    f.wall_heat_received = wall_heat_received_.data();
+    std::size_t k = 0;
+    for_each_logged(p, velocities_, [&](const char*, const auto& v, const char*) {
+      if (series_.size() <= k) series_.emplace_back();
+      gather_bytes(sim, v, series_[k]);
+      f.bead_values.push_back(series_[k].data());
+      ++k;
+    });
   }
   f.kinetic_energy_j = sim.kinetic_energy();
   f.mean_temperature_k = sim.mean_temperature();

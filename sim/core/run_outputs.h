@@ -62,23 +62,31 @@ int step_until(Simulation& sim, const std::function<bool()>& done, const std::ve
 // identity.
 LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOptions& o);
 
-// Frames: the simulation's arrays gathered from cell order into the log's bead order and appended;
+// Frames: the simulation's arrays gathered from cell order into the log's bead order and appended:
+// position, and in run frames every per-bead field the registry flags for the log
+// (core/bead_fields.h: frame, frame_velocities when the case logs velocities), in its order;
 // every frame also checks that no bead has left the drum (InputError naming the case). A
 // decomposed run gathers the frame on rank 0, the only one with a log (`log` null elsewhere);
 // every rank calls write().
 class FrameOutput {
 public:
-  FrameOutput(std::string source, LogWriter* log) : source_(std::move(source)), log_(log) {}
-  void write(LogGroup group, const Simulation& sim, double time, bool velocities);
+  FrameOutput(std::string source, LogWriter* log, bool velocities)
+      : source_(std::move(source)), log_(log), velocities_(velocities) {}
+  void write(LogGroup group, const Simulation& sim, double time);
 
 private:
   std::string source_; // the case file, named when a bead leaves the drum
   LogWriter* log_;
-  std::vector<Vec3> position_, velocity_, angular_velocity_;
-  std::vector<double> temperature_, wall_heat_received_;
-  std::vector<std::array<double, wall_part_count>> wall_contact_time_;
-  std::vector<std::array<std::uint32_t, wall_part_count>> wall_contact_episodes_;
+  bool velocities_;
+  std::vector<Vec3> position_;
+  std::vector<std::vector<unsigned char>> series_; // each logged field in bead-id order, as the log takes it
 };
+
+// The log's per-bead series of the run frames: the registry's frame fields (and its
+// frame_velocities fields with `velocities`), each quantized in quantized storage to the log's
+// precision for its unit (K: temperature_precision_k, s: wall_contact_time_precision_s, J:
+// wall_heat_precision_j; others kept as float32).
+std::vector<BeadSeries> logged_series(const Particles& p, const LogHeader& h);
 
 // The run's progress: simulated time, rate and time left, on one line (common/progress_line.h);
 // the time left from the rate since this process started (a resumed run starts at done0).

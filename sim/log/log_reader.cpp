@@ -4,6 +4,8 @@
 // file stores what its header declares, and every value a frame read returns.
 #include "log/log_reader.h"
 
+#include "log/bead_series.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
@@ -32,8 +34,15 @@ struct LogReader::Impl {
   std::size_t run_frames = 0, settle_frames = 0;
   std::vector<double> run_times, settle_times;
   std::vector<std::int64_t> run_steps, settle_steps;
-  Handle position, temperature, velocity, angular_velocity, settle_position;
-  Handle wall_contact_time, wall_contact_episodes, wall_heat_received;
+  Handle position, settle_position;
+  std::vector<Handle> series; // one per header.bead_series
+
+  // The series named so, or fails saying the log lacks it.
+  hid_t series_named(const char* name) const {
+    const std::ptrdiff_t k = header.series_index(name);
+    if (k < 0) fail(std::string("has no per-bead series '") + name + "'");
+    return series[static_cast<std::size_t>(k)];
+  }
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(path + ": " + what); }
 
@@ -216,32 +225,40 @@ struct LogReader::Impl {
     read_settling_clock(set);
   }
 
-  // The run group's per-bead series; the frames all of them hold.
+  // The run group's per-bead series: format 1.1's with their shapes and types as it wrote them
+  // (temperature always; both velocities or neither; the three wall-exposure series from 1.1
+  // on), any other as the file holds it; the frames all of them hold.
   std::size_t open_bead_series(const std::string& run) {
     position = open_dataset(run + ls::position + "/value");
-    temperature = open_dataset(run + ls::temperature + "/value");
-    header.write_velocities = h5::has_link(file, run + ls::velocity);
     std::size_t frames = check_series(position, "position", {n, 3}, H5T_FLOAT);
-    frames = std::min(frames, check_series(temperature, "temperature", {n}, H5T_FLOAT));
+    const std::size_t walls = header.wall_names.size();
+    header.bead_series = list_bead_series(file, run, walls);
+    auto require = [&](const char* name, SeriesShape shape, bool counts) {
+      const std::ptrdiff_t k = header.series_index(name);
+      if (k < 0) open_dataset(run + name + "/value"), fail(run + name + ": is not a per-bead series"); // fails: "... is missing"
+      BeadSeries& b = header.bead_series[static_cast<std::size_t>(k)];
+      b.shape = shape, b.counts = counts;
+    };
+    require(ls::temperature, SeriesShape::scalar, false);
+    header.write_velocities = header.series_index(ls::velocity) >= 0;
     if (header.write_velocities) {
-      velocity = open_dataset(run + ls::velocity + "/value");
-      angular_velocity = open_dataset(run + ls::angular_velocity + "/value");
-      frames = std::min(frames, check_series(velocity, "velocity", {n, 3}, H5T_FLOAT));
-      frames = std::min(frames, check_series(angular_velocity, "angular_velocity", {n, 3}, H5T_FLOAT));
+      require(ls::velocity, SeriesShape::vector, false);
+      require(ls::angular_velocity, SeriesShape::vector, false);
     }
-    const hsize_t walls = header.wall_names.size();
     // Format 1.1: the wall exposure; a 1.0 log has none, a newer minor version must have it.
-    header.wall_exposure = h5::has_link(file, run + ls::wall_contact_time);
+    header.wall_exposure = header.series_index(ls::wall_contact_time) >= 0;
     if (header.format_minor_version >= 1 && !header.wall_exposure)
       fail("not a tumble log: " + run + ls::wall_contact_time + " is missing (format 1." +
            std::to_string(header.format_minor_version) + " has it)");
     if (header.wall_exposure) {
-      wall_contact_time = open_dataset(run + ls::wall_contact_time + "/value");
-      wall_contact_episodes = open_dataset(run + ls::wall_contact_episodes + "/value");
-      wall_heat_received = open_dataset(run + ls::wall_heat_received + "/value");
-      frames = std::min(frames, check_series(wall_contact_time, ls::wall_contact_time, {n, walls}, H5T_FLOAT));
-      frames = std::min(frames, check_series(wall_contact_episodes, ls::wall_contact_episodes, {n, walls}, H5T_INTEGER));
-      frames = std::min(frames, check_series(wall_heat_received, ls::wall_heat_received, {n}, H5T_FLOAT));
+      require(ls::wall_contact_time, SeriesShape::per_wall, false);
+      require(ls::wall_contact_episodes, SeriesShape::per_wall, true);
+      require(ls::wall_heat_received, SeriesShape::scalar, false);
+    }
+    series.clear();
+    for (const BeadSeries& b : header.bead_series) {
+      series.push_back(open_dataset(run + b.name + "/value"));
+      frames = std::min(frames, check_series(series.back(), b.name, series_dims(b, n, walls), b.counts ? H5T_INTEGER : H5T_FLOAT));
     }
     return frames;
   }
@@ -362,38 +379,47 @@ void LogReader::read_position(std::size_t frame, std::vector<float>& xyz, LogGro
   impl_->check_positions(xyz, g == LogGroup::run ? "position" : "settling position", frame);
 }
 void LogReader::read_temperature(std::size_t frame, std::vector<float>& t) const {
-  impl_->read_frame(impl_->temperature, "temperature", frame, impl_->run_frames, 1, t);
+  impl_->read_frame(impl_->series_named(log_schema::temperature), "temperature", frame, impl_->run_frames, 1, t);
   impl_->check_values(t, "temperature", frame, 1, [](float v) { return v > 0 && v < 1e5; },
                       "a temperature above 0 K (and below 1e5 K)");
 }
 bool LogReader::has_velocities() const { return impl_->header.write_velocities; }
 void LogReader::read_velocity(std::size_t frame, std::vector<float>& xyz) const {
   if (!has_velocities()) impl_->fail("velocities were not logged (log.write_velocities)");
-  impl_->read_frame(impl_->velocity, "velocity", frame, impl_->run_frames, 3, xyz);
-  impl_->check_values(xyz, "velocity", frame, 3, finite_value, "a finite number");
+  read_series(static_cast<std::size_t>(impl_->header.series_index(log_schema::velocity)), frame, xyz);
 }
 void LogReader::read_angular_velocity(std::size_t frame, std::vector<float>& xyz) const {
   if (!has_velocities()) impl_->fail("velocities were not logged (log.write_velocities)");
-  impl_->read_frame(impl_->angular_velocity, "angular_velocity", frame, impl_->run_frames, 3, xyz);
-  impl_->check_values(xyz, "angular_velocity", frame, 3, finite_value, "a finite number");
+  read_series(static_cast<std::size_t>(impl_->header.series_index(log_schema::angular_velocity)), frame, xyz);
 }
 bool LogReader::has_wall_exposure() const { return impl_->header.wall_exposure; }
 void LogReader::read_wall_contact_time(std::size_t frame, std::vector<float>& seconds) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
   const std::size_t walls = impl_->header.wall_names.size();
-  impl_->read_frame(impl_->wall_contact_time, "wall_contact_time", frame, impl_->run_frames, walls, seconds);
+  impl_->read_frame(impl_->series_named(log_schema::wall_contact_time), "wall_contact_time", frame, impl_->run_frames, walls, seconds);
   impl_->check_values(seconds, "wall_contact_time", frame, std::max<std::size_t>(1, walls),
                       [](float v) { return v >= 0 && v < 1e7; }, "a contact time of 0 or more seconds");
 }
 void LogReader::read_wall_contact_episodes(std::size_t frame, std::vector<std::uint32_t>& count) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
-  impl_->read_frame(impl_->wall_contact_episodes, "wall_contact_episodes", frame, impl_->run_frames,
-                    impl_->header.wall_names.size(), count, H5T_NATIVE_UINT32);
+  read_series_counts(static_cast<std::size_t>(impl_->header.series_index(log_schema::wall_contact_episodes)), frame, count);
 }
 void LogReader::read_wall_heat_received(std::size_t frame, std::vector<float>& joules) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
-  impl_->read_frame(impl_->wall_heat_received, "wall_heat_received", frame, impl_->run_frames, 1, joules);
-  impl_->check_values(joules, "wall_heat_received", frame, 1, finite_value, "a finite number");
+  read_series(static_cast<std::size_t>(impl_->header.series_index(log_schema::wall_heat_received)), frame, joules);
+}
+void LogReader::read_series(std::size_t k, std::size_t frame, std::vector<float>& values) const {
+  const BeadSeries& b = impl_->header.bead_series.at(k);
+  if (b.counts) impl_->fail(b.name + ": holds counts, not values");
+  const std::size_t width = series_width(b, impl_->header.wall_names.size());
+  impl_->read_frame(impl_->series[k], b.name.c_str(), frame, impl_->run_frames, width, values);
+  impl_->check_values(values, b.name.c_str(), frame, std::max<std::size_t>(1, width), finite_value, "a finite number");
+}
+void LogReader::read_series_counts(std::size_t k, std::size_t frame, std::vector<std::uint32_t>& counts) const {
+  const BeadSeries& b = impl_->header.bead_series.at(k);
+  if (!b.counts) impl_->fail(b.name + ": holds values, not counts");
+  impl_->read_frame(impl_->series[k], b.name.c_str(), frame, impl_->run_frames, series_width(b, impl_->header.wall_names.size()),
+                    counts, H5T_NATIVE_UINT32);
 }
 std::vector<double> LogReader::drum_angle() const { return impl_->observable(log_schema::drum_angle); }
 std::vector<double> LogReader::kinetic_energy() const { return impl_->observable(log_schema::kinetic_energy); }
@@ -436,16 +462,7 @@ std::vector<DatasetSize> LogReader::dataset_sizes() const {
     out.push_back({label, stored, raw});
   };
   add("position", impl_->position, 4);
-  add("temperature", impl_->temperature, 4);
-  if (has_velocities()) {
-    add("velocity", impl_->velocity, 4);
-    add("angular_velocity", impl_->angular_velocity, 4);
-  }
-  if (has_wall_exposure()) {
-    add("wall_contact_time", impl_->wall_contact_time, 4);
-    add("wall_contact_episodes", impl_->wall_contact_episodes, 4);
-    add("wall_heat_received", impl_->wall_heat_received, 4);
-  }
+  for (std::size_t k = 0; k < impl_->series.size(); ++k) add(impl_->header.bead_series[k].name.c_str(), impl_->series[k], 4);
   add("settling position", impl_->settle_position, 4);
   return out;
 }

@@ -48,6 +48,11 @@ public:
   void read_wall_contact_episodes(std::size_t frame, std::vector<std::uint32_t>& count) const;
   void read_wall_heat_received(std::size_t frame, std::vector<float>& joules) const;
 
+  // Any per-bead series of the run frames, by its index in header().bead_series: values (N x
+  // width, finite) or counts.
+  void read_series(std::size_t series, std::size_t frame, std::vector<float>& values) const;
+  void read_series_counts(std::size_t series, std::size_t frame, std::vector<std::uint32_t>& counts) const;
+
   // Per-frame observables of the run.
   std::vector<double> drum_angle() const;
   std::vector<double> kinetic_energy() const;

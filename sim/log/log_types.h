@@ -25,6 +25,19 @@ struct SpeciesInfo {
   double density_kg_m3 = 0;
 };
 
+// A per-bead series of the run frames beyond position (/particles/beads/<name>): float32 values
+// or uint32 counts, one, three (x, y, z) or one per wall part a bead, with its unit, quantized in
+// quantized storage to `precision` (0: kept as float32). The simulator says which of its fields
+// are logged (core/bead_fields.h); the log library writes and reads whatever is listed.
+enum class SeriesShape { scalar, vector, per_wall }; // [N], [N][3], [N][walls]
+struct BeadSeries {
+  std::string name;
+  bool counts = false; // uint32 (else float32)
+  SeriesShape shape = SeriesShape::scalar;
+  std::string unit;
+  double precision = 0;
+};
+
 // Everything written once, at creation.
 struct LogHeader {
   std::string program_version;
@@ -52,6 +65,14 @@ struct LogHeader {
   std::vector<SpeciesInfo> species;
   std::vector<double> radius_m;          // per bead
   std::vector<std::int32_t> species_of;  // per bead
+  // The run frames' per-bead series beyond position, in order (as read: what the file holds).
+  std::vector<BeadSeries> bead_series;
+  // The series' index by name, or -1.
+  std::ptrdiff_t series_index(const std::string& name) const {
+    for (std::size_t k = 0; k < bead_series.size(); ++k)
+      if (bead_series[k].name == name) return static_cast<std::ptrdiff_t>(k);
+    return -1;
+  }
 };
 
 // One frame as the writer takes it: views on the simulator's arrays (xyz interleaved).
@@ -60,12 +81,9 @@ struct FrameView {
   double time_s = 0;
   double drum_angle_rad = 0;
   const double* position = nullptr;         // 3N
-  const double* temperature_k = nullptr;    // N (run group)
-  const double* velocity = nullptr;         // 3N, when write_velocities
-  const double* angular_velocity = nullptr; // 3N, when write_velocities
-  const double* wall_contact_time = nullptr;          // N * walls, when wall_exposure
-  const std::uint32_t* wall_contact_episodes = nullptr; // N * walls
-  const double* wall_heat_received = nullptr;         // N
+  // Run frames: one per header.bead_series, in its order, N x width values: doubles, or
+  // std::uint32_t for a count series.
+  std::vector<const void*> bead_values;
   double kinetic_energy_j = 0;
   double mean_temperature_k = 0;
   std::vector<double> wall_heat_j;          // one per wall name

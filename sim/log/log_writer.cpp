@@ -7,6 +7,8 @@
 // attribute names and fields are log_schema's tables, shared with the reader.
 #include "log/log_writer.h"
 
+#include "log/bead_series.h"
+
 #include "common/output_path.h"
 #include "common/safe_files.h"
 
@@ -88,11 +90,10 @@ struct LogWriter::Impl {
   Handle file;
   std::size_t particles = 0;
   std::size_t walls = 0;
-  bool velocities = false;
-  bool exposure = false;
-  // run group
-  Series run_step, run_time, position, temperature, velocity, angular_velocity;
-  Series wall_contact_time, wall_contact_episodes, wall_heat_received;
+  // run group: position, then the per-bead series the header lists (or the file holds)
+  Series run_step, run_time, position;
+  std::vector<BeadSeries> series_info;
+  std::vector<Series> series;
   Series drum_angle, kinetic_energy, mean_temperature, wall_heat, contacts, energy_residual;
   // settling group
   Series settle_step, settle_time, settle_position;
@@ -116,17 +117,8 @@ struct LogWriter::Impl {
     position = open(run + ls::position + "/value", {n, 3});
     run_step = open(run + ls::position + "/step", {});
     run_time = open(run + ls::position + "/time", {});
-    temperature = open(run + ls::temperature + "/value", {n});
-    if (velocities) {
-      velocity = open(run + ls::velocity + "/value", {n, 3});
-      angular_velocity = open(run + ls::angular_velocity + "/value", {n, 3});
-    }
-    if (exposure) {
-      const hsize_t w = walls;
-      wall_contact_time = open(run + ls::wall_contact_time + "/value", {n, w});
-      wall_contact_episodes = open(run + ls::wall_contact_episodes + "/value", {n, w});
-      wall_heat_received = open(run + ls::wall_heat_received + "/value", {n});
-    }
+    series.clear();
+    for (const BeadSeries& b : series_info) series.push_back(open(run + b.name + "/value", series_dims(b, n, walls)));
     drum_angle = open(obs + ls::drum_angle + "/value", {});
     kinetic_energy = open(obs + ls::kinetic_energy + "/value", {});
     mean_temperature = open(obs + ls::mean_temperature + "/value", {});
@@ -148,10 +140,10 @@ struct LogWriter::Impl {
     target.clear();
   }
   void close_all() {
-    for (Series* s : {&run_step, &run_time, &position, &temperature, &velocity, &angular_velocity, &wall_contact_time,
-                      &wall_contact_episodes, &wall_heat_received, &drum_angle, &kinetic_energy, &mean_temperature, &wall_heat,
-                      &contacts, &energy_residual, &settle_step, &settle_time, &settle_position})
+    for (Series* s : {&run_step, &run_time, &position, &drum_angle, &kinetic_energy, &mean_temperature, &wall_heat, &contacts,
+                      &energy_residual, &settle_step, &settle_time, &settle_position})
       s->value.reset();
+    for (Series& s : series) s.value.reset();
     file.reset();
   }
 };
@@ -266,16 +258,9 @@ Handle create_particle_group(hid_t particles, const char* name, bool run, const 
     Handle ev = create_series_dataset(e, ls::value, type, inner, chunk, 1, precision_digits, true);
     h5::write_string_attr(ev, "unit", unit);
   };
-  element(ls::temperature, H5T_IEEE_F32LE, {n}, {nc}, digits(h.temperature_precision_k), "K");
-  if (h.write_velocities) {
-    element(ls::velocity, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, -1, "m s-1");
-    element(ls::angular_velocity, H5T_IEEE_F32LE, {n, 3}, {nc, 1}, -1, "rad s-1");
-  }
-  if (h.wall_exposure) {
-    element(ls::wall_contact_time, H5T_IEEE_F32LE, {n, walls}, {nc, walls}, digits(h.wall_contact_time_precision_s), "s");
-    element(ls::wall_contact_episodes, H5T_STD_U32LE, {n, walls}, {nc, walls}, -1, "1");
-    element(ls::wall_heat_received, H5T_IEEE_F32LE, {n}, {nc}, digits(h.wall_heat_precision_j), "J");
-  }
+  for (const BeadSeries& b : h.bead_series)
+    element(b.name.c_str(), b.counts ? H5T_STD_U32LE : H5T_IEEE_F32LE, series_dims(b, n, walls), series_chunk(b, nc, walls),
+            b.counts || !(b.precision > 0) ? -1 : digits(b.precision), b.unit.c_str());
   Handle radius = write_checked_1d(g, ls::radius, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, h.radius_m.data());
   h5::write_string_attr(radius, "unit", "m");
   write_checked_1d(g, ls::species, H5T_STD_I32LE, H5T_NATIVE_INT32, n, h.species_of.data());
@@ -324,8 +309,7 @@ LogWriter LogWriter::create_unpublished(const std::string& path, const LogHeader
   impl->target = path;
   impl->particles = n;
   impl->walls = h.wall_names.size();
-  impl->velocities = h.write_velocities;
-  impl->exposure = h.wall_exposure;
+  impl->series_info = h.bead_series;
   impl->run_id = h.run_id;
 
   // The new log under a name of its own, made exclusively (H5F_ACC_EXCL: O_CREAT | O_EXCL).
@@ -387,10 +371,9 @@ LogWriter LogWriter::reopen(const std::string& path) {
     const std::string run = std::string(ls::particles) + "/" + ls::run_group;
     Handle radius = check(H5Dopen2(impl->file, (run + "/" + ls::radius).c_str(), H5P_DEFAULT), "radius");
     impl->particles = h5::dims_of(radius)[0];
-    impl->velocities = h5::has_link(impl->file, run + "/" + ls::velocity);
-    impl->exposure = h5::has_link(impl->file, run + "/" + ls::wall_contact_time);
     Handle t = check(H5Gopen2(impl->file, ls::tumble, H5P_DEFAULT), "parameters");
     impl->walls = h5::read_string_list_dataset(t, ls::wall_names).size();
+    impl->series_info = list_bead_series(impl->file, run + "/", impl->walls);
     if (h5::has_attr(t, ls::attr_run_id)) impl->run_id = h5::read_string_attr(t, ls::attr_run_id);
     impl->open_datasets();
     // The run is going on again: no longer finished.
@@ -424,22 +407,13 @@ void LogWriter::append_frame(LogGroup group, const FrameView& fr) {
     m.settle_frames = k + 1;
   } else {
     if (fr.wall_heat_j.size() != m.walls) throw std::invalid_argument("frame: wall heat count");
-    if (m.velocities && (!fr.velocity || !fr.angular_velocity))
-      throw std::invalid_argument("frame: velocities missing");
-    if (m.exposure && (!fr.wall_contact_time || !fr.wall_contact_episodes || !fr.wall_heat_received))
-      throw std::invalid_argument("frame: wall exposure missing");
+    if (fr.bead_values.size() != m.series.size()) throw std::invalid_argument("frame: per-bead series count");
+    for (const void* v : fr.bead_values)
+      if (!v) throw std::invalid_argument("frame: a per-bead series is missing");
     const std::size_t k = m.run_frames;
     append_rows(m.position, k, H5T_NATIVE_DOUBLE, fr.position);
-    append_rows(m.temperature, k, H5T_NATIVE_DOUBLE, fr.temperature_k);
-    if (m.velocities) {
-      append_rows(m.velocity, k, H5T_NATIVE_DOUBLE, fr.velocity);
-      append_rows(m.angular_velocity, k, H5T_NATIVE_DOUBLE, fr.angular_velocity);
-    }
-    if (m.exposure) {
-      append_rows(m.wall_contact_time, k, H5T_NATIVE_DOUBLE, fr.wall_contact_time);
-      append_rows(m.wall_contact_episodes, k, H5T_NATIVE_UINT32, fr.wall_contact_episodes);
-      append_rows(m.wall_heat_received, k, H5T_NATIVE_DOUBLE, fr.wall_heat_received);
-    }
+    for (std::size_t s = 0; s < m.series.size(); ++s)
+      append_rows(m.series[s], k, m.series_info[s].counts ? H5T_NATIVE_UINT32 : H5T_NATIVE_DOUBLE, fr.bead_values[s]);
     append_rows(m.drum_angle, k, H5T_NATIVE_DOUBLE, &fr.drum_angle_rad);
     append_rows(m.kinetic_energy, k, H5T_NATIVE_DOUBLE, &fr.kinetic_energy_j);
     append_rows(m.mean_temperature, k, H5T_NATIVE_DOUBLE, &fr.mean_temperature_k);

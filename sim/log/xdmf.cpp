@@ -33,19 +33,19 @@ void write_xdmf(const std::string& log_path, bool replace) {
       if (comps > 1) dims << " " << comps, start << " 0", stride << " 1", count << " " << comps, all << " " << comps;
       std::ostringstream s;
       s << "<DataItem Dimensions=\"" << dims.str() << "\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">" << h5 << ":"
-        << dataset << "|" << start.str() << ":" << stride.str() << ":" << count.str() << ":" << all.str() << "</DataItem>";
+        << markup_escaped(dataset) << "|" << start.str() << ":" << stride.str() << ":" << count.str() << ":" << all.str() << "</DataItem>";
       return s.str();
     };
     for (std::size_t f = 0; f < frames; ++f) {
       x << "   <Grid Name=\"frame_" << f << "\" GridType=\"Uniform\">\n"
         << "    <Time Value=\"" << log.times()[f] << "\"/>\n"
         << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
-        << "    <Geometry GeometryType=\"XYZ\">" << slab(f, run + ls::position + "/value", 3) << "</Geometry>\n"
-        << "    <Attribute Name=\"temperature_K\" AttributeType=\"Scalar\" Center=\"Node\">"
-        << slab(f, run + ls::temperature + "/value", 1) << "</Attribute>\n";
-      if (log.has_wall_exposure())
-        x << "    <Attribute Name=\"wall_heat_received_J\" AttributeType=\"Scalar\" Center=\"Node\">"
-          << slab(f, run + ls::wall_heat_received + "/value", 1) << "</Attribute>\n";
+        << "    <Geometry GeometryType=\"XYZ\">" << slab(f, run + ls::position + "/value", 3) << "</Geometry>\n";
+      // Every scalar per-bead series of values (temperature, the heat from the walls, ...), named with its unit.
+      for (const BeadSeries& b : log.header().bead_series)
+        if (b.shape == SeriesShape::scalar && !b.counts)
+          x << "    <Attribute Name=\"" << markup_escaped(b.name + "_" + b.unit) << "\" AttributeType=\"Scalar\" Center=\"Node\">"
+            << slab(f, run + b.name + "/value", 1) << "</Attribute>\n";
       x
         << "    <Attribute Name=\"radius_m\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\"" << n
         << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":" << run << ls::radius

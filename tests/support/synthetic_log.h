@@ -9,6 +9,18 @@
 
 namespace tumble::test {
 
+// The per-bead series tumble-sim logs (core/bead_fields.h's frame fields): temperature, the
+// velocities with h.write_velocities, the wall exposure; quantized as the simulator quantizes them.
+inline void set_standard_series(LogHeader& h) {
+  h.bead_series = {{"temperature", false, SeriesShape::scalar, "K", h.temperature_precision_k}};
+  if (h.write_velocities)
+    h.bead_series.insert(h.bead_series.end(), {{"velocity", false, SeriesShape::vector, "m s-1", 0},
+                                               {"angular_velocity", false, SeriesShape::vector, "rad s-1", 0}});
+  h.bead_series.insert(h.bead_series.end(), {{"wall_contact_time", false, SeriesShape::per_wall, "s", h.wall_contact_time_precision_s},
+                                             {"wall_contact_episodes", true, SeriesShape::per_wall, "1", 0},
+                                             {"wall_heat_received", false, SeriesShape::scalar, "J", h.wall_heat_precision_j}});
+}
+
 inline LogHeader synthetic_header(std::size_t n, LogStorage storage = LogStorage::lossless,
                                   std::vector<SpeciesInfo> species = {{"A", "A", "CA", 1280}, {"B", "B", "PP", 910}}) {
   LogHeader h;
@@ -29,6 +41,7 @@ inline LogHeader synthetic_header(std::size_t n, LogStorage storage = LogStorage
     h.radius_m.push_back(i % 2 ? 0.0015 : 0.001);
     h.species_of.push_back(static_cast<std::int32_t>(i % h.species.size()));
   }
+  set_standard_series(h);
   return h;
 }
 
@@ -38,14 +51,12 @@ struct OwnedFrame {
   std::vector<double> wall_contact_time, wall_heat_received; // N * 4, N
   std::vector<std::uint32_t> wall_contact_episodes;         // N * 4
   FrameView view;
+  // The series in set_standard_series's order (the velocities when there are any).
   void bind() {
     view.position = position.data();
-    view.wall_contact_time = wall_contact_time.data();
-    view.wall_contact_episodes = wall_contact_episodes.data();
-    view.wall_heat_received = wall_heat_received.data();
-    view.temperature_k = temperature.data();
-    view.velocity = velocity.empty() ? nullptr : velocity.data();
-    view.angular_velocity = angular_velocity.empty() ? nullptr : angular_velocity.data();
+    view.bead_values = {temperature.data()};
+    if (!velocity.empty()) view.bead_values.insert(view.bead_values.end(), {velocity.data(), angular_velocity.data()});
+    view.bead_values.insert(view.bead_values.end(), {wall_contact_time.data(), wall_contact_episodes.data(), wall_heat_received.data()});
   }
 };
 

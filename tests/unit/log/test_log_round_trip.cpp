@@ -109,6 +109,7 @@ TEST_CASE("velocities are logged when asked", "[log]") {
   const std::string path = dir.file("v.h5");
   LogHeader h = synthetic_header(10);
   h.write_velocities = true;
+  set_standard_series(h);
   {
     LogWriter w = LogWriter::create(path, h, false);
     OwnedFrame f = synthetic_frame(10, 0, true);
