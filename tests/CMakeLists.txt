@@ -74,6 +74,11 @@ add_test(NAME "python: docs/examples/read_log.py matches tumble-analyze to 1e-6 
 add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds were built for"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_claims.py)
 
+# No function of sim/, analysis/ or render/ over 60 lines (style.md): the scanner checked on
+# made-up sources of known lengths, then the tree.
+add_test(NAME "style: no function outside tests runs over 60 lines"
+         COMMAND sh -c "${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/function_lengths.py --self-test && ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/function_lengths.py ${PROJECT_SOURCE_DIR}")
+
 # scripts/reproduce cannot rot: its whole pipeline (three tiny beds, the sensitivity variants, the
 # analyses, the claims and the sensitivity tables, then a rerun that resumes nothing) on the built
 # programs. About 45 s on one core.

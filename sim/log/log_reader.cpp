@@ -277,38 +277,36 @@ struct LogReader::Impl {
     return std::min(frames, check_series(w, ls::wall_heat, {static_cast<hsize_t>(header.wall_names.size())}, H5T_FLOAT));
   }
 
-  // The run frames' steps and times: as many frames as every series holds, times increasing.
-  void read_run_clock(const std::string& run, std::size_t frames) {
+  // A group's frame clock: its steps and times, as many frames as `frames` and both hold (every
+  // frame's step stored: 8 bytes each, uncompressed); the frame count.
+  std::size_t read_clock(const std::string& group, const std::string& label, std::size_t frames,
+                         std::vector<std::int64_t>& steps, std::vector<double>& times) const {
     {
-      Handle st = open_dataset(run + ls::position + "/step");
-      Handle tm = open_dataset(run + ls::position + "/time");
-      frames = std::min(frames, check_series(st, "step", {}, H5T_INTEGER));
-      frames = std::min(frames, check_series(tm, "time", {}, H5T_FLOAT));
-      // Likewise the frame count: every frame's step is stored (8 bytes each, uncompressed).
+      Handle st = open_dataset(group + ls::position + "/step");
+      Handle tm = open_dataset(group + ls::position + "/time");
+      frames = std::min(frames, check_series(st, label + "step", {}, H5T_INTEGER));
+      frames = std::min(frames, check_series(tm, label + "time", {}, H5T_FLOAT));
       if (H5Dget_storage_size(st) < 8 * static_cast<hsize_t>(frames))
-        fail("declares " + std::to_string(frames) + " frames but holds the steps of fewer (file corrupted or truncated)");
+        fail("declares " + std::to_string(frames) + " " + label + "frames but holds the steps of fewer (file corrupted or truncated)");
     }
-    run_frames = frames;
-    run_steps = read_all_1d<std::int64_t>(run + ls::position + "/step", H5T_NATIVE_INT64, run_frames);
-    run_times = read_all_1d<double>(run + ls::position + "/time", H5T_NATIVE_DOUBLE, run_frames);
+    steps = read_all_1d<std::int64_t>(group + ls::position + "/step", H5T_NATIVE_INT64, frames);
+    times = read_all_1d<double>(group + ls::position + "/time", H5T_NATIVE_DOUBLE, frames);
+    return frames;
+  }
+
+  // The run frames' clock, times increasing.
+  void read_run_clock(const std::string& run, std::size_t frames) {
+    run_frames = read_clock(run, "", frames, run_steps, run_times);
     for (std::size_t i = 0; i < run_frames; ++i)
       if (!std::isfinite(run_times[i]) || (i > 0 && !(run_times[i] > run_times[i - 1])))
         fail("frame times are not increasing (file corrupted)");
   }
 
-  // The settling group: its positions, steps and times.
+  // The settling group: its positions and clock.
   void read_settling_clock(const std::string& set) {
     settle_position = open_dataset(set + ls::position + "/value");
-    std::size_t sf = check_series(settle_position, "settling position", {n, 3}, H5T_FLOAT);
-    Handle st = open_dataset(set + ls::position + "/step");
-    Handle tm = open_dataset(set + ls::position + "/time");
-    sf = std::min(sf, check_series(st, "settling step", {}, H5T_INTEGER));
-    sf = std::min(sf, check_series(tm, "settling time", {}, H5T_FLOAT));
-    if (H5Dget_storage_size(st) < 8 * static_cast<hsize_t>(sf))
-      fail("declares " + std::to_string(sf) + " settling frames but holds the steps of fewer (file corrupted or truncated)");
-    settle_frames = sf;
-    settle_steps = read_all_1d<std::int64_t>(set + ls::position + "/step", H5T_NATIVE_INT64, sf);
-    settle_times = read_all_1d<double>(set + ls::position + "/time", H5T_NATIVE_DOUBLE, sf);
+    const std::size_t sf = check_series(settle_position, "settling position", {n, 3}, H5T_FLOAT);
+    settle_frames = read_clock(set, "settling ", sf, settle_steps, settle_times);
   }
 
   std::vector<double> observable(const char* name) const {

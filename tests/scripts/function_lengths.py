@@ -4,6 +4,7 @@ that run over a number of lines, longest first, and exits non-zero when any
 does.
 
     function_lengths.py [--max N] [ROOT]
+    function_lengths.py --self-test     the scanner on made-up sources whose lengths are known
 
 A function's length is counted from the line its declaration starts on to the
 line of its closing brace, both included; lambdas count towards the function
@@ -117,23 +118,53 @@ def short_name(signature):
     return m.group(1) if m else signature[:60]
 
 
+def long_functions(root, limit):
+    found = []
+    for folder in SOURCE_FOLDERS:
+        for path in sorted((pathlib.Path(root) / folder).rglob("*")):
+            if path.suffix in SUFFIXES and path.is_file():
+                for length, line, signature in functions(path):
+                    if length > limit:
+                        found.append((length, f"{path.relative_to(root)}:{line}", short_name(signature)))
+    return sorted(found, reverse=True)
+
+
+def self_test():
+    """A function of 61 lines (with a lambda, a string holding braces and a comment holding one)
+    is found with its length; one of 60 lines, a class's short members, a namespace and a
+    struct are not."""
+    import tempfile
+    body = lambda n: "".join(f"  x += {k};\n" for k in range(n))
+    source = (
+        "#include <string>\n#define WIDE(x) { x }\nnamespace demo {\n"
+        "struct Shape {\n  int area() const { return 1; }\n};\n"
+        "int long_one(int x) {\n  auto f = [&](int y) {\n    return y + 1;\n  };\n"
+        "  std::string s = \"}{\"; // }\n" + body(61 - 7) + "  return f(x);\n}\n"
+        "int just_60(int x) {\n" + body(58) + "}\n"
+        "} // namespace demo\n")
+    with tempfile.TemporaryDirectory() as root:
+        (pathlib.Path(root) / "sim").mkdir()
+        (pathlib.Path(root) / "sim" / "demo.cpp").write_text(source)
+        found = long_functions(root, 60)
+    expected = [(61, "sim/demo.cpp:7", "long_one")]
+    if found != expected:
+        print(f"self-test failed: found {found}, expected {expected}", file=sys.stderr)
+        return 1
+    print("self-test: the scanner finds the 61-line function and only it")
+    return 0
+
+
 def main(argv):
     limit = 60
     args = list(argv)
+    if args == ["--self-test"]:
+        return self_test()
     if "--max" in args:
         k = args.index("--max")
         limit = int(args[k + 1])
         del args[k:k + 2]
     root = pathlib.Path(args[0] if args else pathlib.Path(__file__).resolve().parents[2])
-    long_ones = []
-    for folder in SOURCE_FOLDERS:
-        for path in sorted((root / folder).rglob("*")):
-            if path.suffix in SUFFIXES and path.is_file():
-                for length, line, signature in functions(path):
-                    if length > limit:
-                        long_ones.append((length, f"{path.relative_to(root)}:{line}",
-                                          short_name(signature)))
-    long_ones.sort(reverse=True)
+    long_ones = long_functions(root, limit)
     for length, where, name in long_ones:
         print(f"{length:5d}  {where}  {name}")
     if long_ones:
