@@ -11,7 +11,7 @@
 #include "common/output_path.h"
 #include "common/program.h"
 #include "common/safe_files.h"
-#include "core/pair_tables.h"
+#include "core/pair_mixing.h"
 #include "core/run.h"
 #include "log/checkpoint_file.h"
 #include "log/log_writer.h"

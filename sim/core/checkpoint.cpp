@@ -181,7 +181,9 @@ std::vector<char> in_id_order(const RankParts& p, const std::string& name, std::
   std::vector<char> whole(p.beads * bytes);
   for (std::size_t k = 0; k < p.part.size(); ++k) {
     const auto id = record_as<std::uint32_t>(p.part[k], "bead_id", path);
-    const std::vector<char>& v = p.part[k].at(name);
+    const auto record = p.part[k].find(name);
+    if (record == p.part[k].end()) throw InputError(path + ": checkpoint record '" + name + "' is missing");
+    const std::vector<char>& v = record->second;
     if (id.size() < p.owned[k] || v.size() < p.owned[k] * bytes)
       throw InputError(path + ": rank " + std::to_string(k) + "'s record '" + name + "' is shorter than its beads");
     for (std::size_t i = 0; i < p.owned[k]; ++i) {
@@ -216,15 +218,16 @@ std::vector<NeighborList::Carried> live_contacts(const RankParts& p, const std::
 
 } // namespace
 
-CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path) {
+CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path, const Particles& layout) {
   const RankParts p = rank_parts(r, path);
   const std::size_t n = p.beads;
   CheckpointRecords out;
   for (const char* name : shared_records) out[name] = r.at(name);
-  const std::size_t slots = p.part[0].at("wall_history").size() / sizeof(Vec3) /
+  const auto wall = p.part[0].find("wall_history");
+  if (wall == p.part[0].end()) throw InputError(path + ": checkpoint record 'wall_history' is missing");
+  const std::size_t slots = wall->second.size() / sizeof(Vec3) /
                             std::max<std::size_t>(1, record_as<std::uint32_t>(p.part[0], "bead_id", path).size());
   // Every checkpointed field of the registry (core/bead_fields.h) but the log numbers, made anew.
-  const Particles layout;
   bead_field::for_each(layout, [&](const char* name, const auto& v, unsigned sets) {
     if (!(sets & bead_field::checkpoint) || std::string(name) == "bead_id") return;
     if ((sets & bead_field::since_exposure) && !p.part[0].count(name)) return;

@@ -40,8 +40,10 @@ int checkpoint_ranks(const CheckpointRecords& r, const std::string& path);
 // Rank k's own records, as restore_checkpoint(..., part_of_bed = true) takes them.
 CheckpointRecords rank_records(const CheckpointRecords& r, int rank, const std::string& path);
 // A decomposed run's checkpoint as a lone run's: every rank's owned beads in bead-id order, their
-// contacts with their history, the wall heat summed; the neighbour list is rebuilt at the next
-// step (so the run goes on with the same state, but not bit for bit as it would have).
-CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path);
+// contacts with their ξ, the wall heat summed; the neighbour list is rebuilt at the next step (so
+// the run goes on with the same state, but not bit for bit as it would have). `layout`: the
+// resuming run's beads, whose registry (fields registered at run time included) says which
+// records are per bead.
+CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path, const Particles& layout);
 
 } // namespace tumble

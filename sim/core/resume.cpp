@@ -137,7 +137,7 @@ FoundCheckpoint find_checkpoint(const std::string& path, bool say_skips) {
 void restore_state(Simulation& sim, CheckpointRecords records, const std::string& path, DomainLink* domain, int ranks_then) {
   const int ranks_now = domain ? domain->ranks() : 1;
   const bool own_part = ranks_then > 1 && ranks_then == ranks_now;
-  if (ranks_then > 1 && !own_part) records = whole_bed_records(records, path);
+  if (ranks_then > 1 && !own_part) records = whole_bed_records(records, path, sim.particles());
   else if (own_part) records = rank_records(records, domain->rank(), path);
   const auto species = record_as<std::int32_t>(records, "species", path);
   sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", path));

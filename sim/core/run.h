@@ -3,16 +3,17 @@
 // frame to the log at the case's frame interval.
 #include <string>
 
-#include "case/case.h"
 #include "core/domain_link.h"
 
 namespace tumble {
+
+struct Case; // case/case.h: only run_case and resume_run see it; the run below them holds RunParameters
 
 struct RunOptions {
   std::string log_path;
   bool overwrite = false;
   double duration_s = -1; // < 0: the case's
-  int threads = 0;        // 0: OpenMP's default
+  int threads = 0;        // 0: every CPU the machine has
   std::string command_line;
   bool quiet = false;     // no progress lines
   // A decomposed run (sim/parallel): this rank's link to the others; rank 0 writes the log and

@@ -7,6 +7,7 @@
 #include "case/case.h"
 #include "case/case_loader.h"
 #include "case/derived.h"
+#include "core/pair_mixing.h"
 #include "tumble/version.h"
 
 namespace tumble {
@@ -40,9 +41,9 @@ LogHeader header_of(const Case& c) {
   return h;
 }
 
-RunSchedule schedule_of(const Case& c) {
+RunSchedule schedule_of(const Case& c, const DerivedCase& d) {
   RunSchedule s;
-  s.time_step_s = derive(c).time_step_s;
+  s.time_step_s = d.time_step_s;
   s.duration_s = c.time.duration_s;
   s.frame_interval_s = c.time.frame_interval_s;
   s.settling_max_time_s = c.settling.max_time_s;
@@ -82,8 +83,9 @@ RunParameters resolve_run(const Case& c) {
     const double mass = r.tables.mass[s], heat_capacity = c.material_of(pop).heat_capacity_j_kgk;
     r.species.push_back({r.tables.radius[s], mass, std::isnan(heat_capacity) ? 0.0 : mass * heat_capacity, pop.count});
   }
-  r.solid_volume_m3 = derive(c).solid_volume_m3;
-  r.schedule = schedule_of(c);
+  const DerivedCase d = derive(c);
+  r.solid_volume_m3 = d.solid_volume_m3;
+  r.schedule = schedule_of(c, d);
   r.header = header_of(c);
   return r;
 }

@@ -68,7 +68,6 @@ public:
   const std::vector<std::size_t>& offset_array() const { return row_offset_; }
   const std::vector<std::uint32_t>& partner_array() const { return partner_; }
   const std::vector<Vec3>& tangential_overlap_array() const { return tangential_overlap_; }
-  std::vector<Vec3>& tangential_overlap_array() { return tangential_overlap_; }
   // Forgets the list (the next build carries no ξ over).
   void clear() { row_offset_.clear(), partner_.clear(), tangential_overlap_.clear(), ++generation_; }
   // Checkpoints: the positions of the last build decide the next one; restore() takes a saved

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/checkpoint.h"
 #include "core/random.h"
 #include "core/simulation.h"
 #include "parallel/mpi_domain.h"
@@ -186,6 +187,22 @@ TEST_CASE("a field registered at run time migrates with its beads and reaches th
   CHECK(ghosts > 0);
   CHECK(wrong == 0);
   CHECK(split.bead_count() == 1500);
+  // Checkpointed on these ranks and taken whole (a resume on another rank count): the field comes
+  // back in bead-id order, every bead's own value.
+  split.particles().extra_fields.at(0).sets |= checkpoint;
+  const CheckpointRecords whole = gather_rank_records(domain, checkpoint_records(split, c.effective_toml, 0, 1.0));
+  if (domain.rank() == 0) {
+    Particles layout;
+    layout.add_field("test_tag", checkpoint);
+    const CheckpointRecords bed = whole_bed_records(whole, "memory", layout);
+    const auto values = record_as<double>(bed, "test_tag", "memory");
+    REQUIRE(values.size() == 1500);
+    std::size_t misplaced = 0;
+    for (std::uint32_t id = 0; id < values.size(); ++id) misplaced += values[id] != tag_of(id);
+    CHECK(misplaced == 0);
+    layout.add_field("test_absent", checkpoint); // registered now, not in the checkpoint: one line
+    CHECK_THROWS_WITH(whole_bed_records(whole, "memory", layout), "memory: checkpoint record 'test_absent' is missing");
+  }
 }
 
 int main(int argc, char** argv) {

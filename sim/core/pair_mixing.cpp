@@ -1,4 +1,4 @@
-#include "core/pair_tables.h"
+#include "core/pair_mixing.h"
 
 #include <iomanip>
 #include <limits>

@@ -1,0 +1,19 @@
+#pragma once
+// The case's materials and interactions mixed once into the pair tables (core/pair_tables.h), when
+// a run's parameters are resolved (core/run_parameters.cpp), and the softened-modulus factors
+// `tumble-sim --check` shows.
+#include <ostream>
+
+#include "case/case.h"
+#include "core/pair_tables.h"
+
+namespace tumble {
+
+PairTables make_pair_tables(const Case& c);
+
+// The softened-modulus factor c (heat/conductance.h) of one bead-bead or bead-wall material pair.
+double softened_modulus_factor(const Material& a, const Material& b);
+// `tumble-sim --check`: c per species pair and species-wall pair, and whether the case applies it.
+void print_softened_modulus_factors(std::ostream& out, const Case& c);
+
+} // namespace tumble
