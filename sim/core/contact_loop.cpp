@@ -35,7 +35,8 @@ public:
         species_(p_.species.data()), row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
         cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force) {}
 
-  void clear_rows(std::size_t row_begin);
+  // The block's rows' sums to zero, and its window [row_end, window_end) made empty.
+  void clear_rows(std::size_t row_begin, std::size_t window_end);
   // Gravity, then row i's bead-bead contacts, then bead i's wall contacts.
   void gather_bead(std::size_t i) {
     const BeadMotion bi{p_.velocity[i], p_.angular_velocity[i], p_.radius[i]};
@@ -79,8 +80,8 @@ private:
   WallContact wall_contacts_[max_wall_slots];
 };
 
-void BlockPass::clear_rows(std::size_t row_begin) {
-  far_.reset(row_end_, far_.end, s_.heat);
+void BlockPass::clear_rows(std::size_t row_begin, std::size_t window_end) {
+  far_.reset(row_end_, window_end, s_.heat);
   std::fill(force_ + row_begin, force_ + row_end_, Vec3::Zero());
   std::fill(torque_ + row_begin, torque_ + row_end_, Vec3::Zero());
   if (s_.heat) std::fill(heat_ + row_begin, heat_ + row_end_, 0.0);
@@ -207,9 +208,8 @@ void ContactLoop::sum_blocks(ThreadTeam& team, const ContactBed& bed, const Cont
   const BaffleDirections baffles(*models_.drum, step.drum_angle);
   team.run_chunks(blocks, [&](std::size_t block) {
     const std::size_t row_begin = block_row_[block], row_end = block_row_[block + 1];
-    foreign_[block].end = window_end_[block];
     BlockPass pass(models_, bed, step, baffles, row_end, foreign_[block]);
-    pass.clear_rows(row_begin);
+    pass.clear_rows(row_begin, window_end_[block]);
     for (std::size_t i = row_begin; i < std::min(row_end, bed.owned); ++i) pass.gather_bead(i); // a ghost's row is empty
     pass.flush();
     block_heat_rate_[block] = pass.rate;
