@@ -1,6 +1,6 @@
 // Case-file loader: TOML -> validated Case. Every key read goes through TableReader, which
 // remembers what it was asked for, so unknown keys are caught with the nearest valid name.
-// This file is long (about 750 lines) because it holds the whole case schema in one place: the
+// This file is long (about 740 lines) because it holds the whole case schema in one place: the
 // TableReader, one read_* function per section (listed in order by parse_case), validate(Case)
 // for the cross-section checks (schedule, memory, fill) and --set; each piece is short.
 #include "case/case_loader.h"

@@ -286,7 +286,8 @@ void ContactLoop::balance(const NeighborList& list) {
   const Vec3* const overlap = list.tangential_overlaps();
   block_row_.assign(blocks + 1, n);
   block_row_[0] = 0;
-  std::vector<std::size_t> row_work(n + 1, 0); // cumulative
+  std::vector<std::size_t>& row_work = row_work_; // cumulative; kept, so a build allocates nothing
+  row_work.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t w = 2 + (offset[i + 1] - offset[i]);
     for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) w += overlap[k].isZero(0) ? 0 : 3;

@@ -94,6 +94,7 @@ private:
   std::vector<ForeignWindow> foreign_;
   std::vector<std::array<double, wall_part_count>> block_heat_rate_;
   std::vector<std::size_t> block_contacts_;
+  std::vector<std::size_t> row_work_; // balance()'s scratch: the rows' cumulative work
 };
 
 } // namespace tumble

@@ -123,7 +123,7 @@ public:
   bool enabled() const { return due_.enabled(); }
   void write() {
     CheckpointRecords records =
-        checkpoint_records(sim_, sim_.parameters().case_text, log_ ? log_->frame_count(LogGroup::run) : 0, duration_);
+        checkpoint_records(sim_, sim_.parameters().header.case_text, log_ ? log_->frame_count(LogGroup::run) : 0, duration_);
     if (sim_.domain()) records = gather_rank_records(*sim_.domain(), records);
     if (log_) write_checkpoint(log_->path(), log_->run_id(), sim_.step_count(), records);
     due_.written();

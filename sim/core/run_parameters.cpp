@@ -60,7 +60,6 @@ RunSchedule schedule_of(const Case& c, const DerivedCase& d) {
 RunParameters resolve_run(const Case& c) {
   RunParameters r;
   r.source = c.source_path;
-  r.case_text = c.effective_toml;
   r.seed = c.seed;
   r.gravity_m_s2 = c.gravity_m_s2;
   r.gravity = Vec3(0, -c.gravity_m_s2, 0);

@@ -35,7 +35,6 @@ struct RunSchedule {
 
 struct RunParameters {
   std::string source;    // the case file, named in messages
-  std::string case_text; // the case as TOML, after its overrides (checkpoints carry it)
   std::uint64_t seed;
   double gravity_m_s2;   // its magnitude
   Vec3 gravity;          // m/s^2, along -y
@@ -53,7 +52,8 @@ struct RunParameters {
   std::vector<SpeciesParameters> species;
   double solid_volume_m3; // of the whole bed
   RunSchedule schedule;
-  LogHeader header; // the log's header as far as the case gives it (the beads' part at insertion)
+  LogHeader header; // the log's header as far as the case gives it (the beads' part at insertion);
+                    // its case_text, the case as TOML after its overrides, goes into checkpoints too
 
   double max_diameter_m() const;
 };

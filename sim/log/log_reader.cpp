@@ -1,5 +1,5 @@
 // The log reader: opens any tumble log (finished, being written, or cut short by a kill) and
-// checks it before anything is sized by it. This file is long (about 440 lines) because the
+// checks it before anything is sized by it. This file is long (about 470 lines) because the
 // checks live beside what they guard: the layout, version and shapes of every series, that the
 // file stores what its header declares, and every value a frame read returns.
 #include "log/log_reader.h"
@@ -37,11 +37,11 @@ struct LogReader::Impl {
   Handle position, settle_position;
   std::vector<Handle> series; // one per header.bead_series
 
-  // The series named so, or fails saying the log lacks it.
-  hid_t series_named(const char* name) const {
+  // The index of the series named so, or fails saying the log lacks it.
+  std::size_t series_named(const char* name) const {
     const std::ptrdiff_t k = header.series_index(name);
     if (k < 0) fail(std::string("has no per-bead series '") + name + "'");
-    return series[static_cast<std::size_t>(k)];
+    return static_cast<std::size_t>(k);
   }
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(path + ": " + what); }
@@ -377,41 +377,45 @@ void LogReader::read_position(std::size_t frame, std::vector<float>& xyz, LogGro
   impl_->check_positions(xyz, g == LogGroup::run ? "position" : "settling position", frame);
 }
 void LogReader::read_temperature(std::size_t frame, std::vector<float>& t) const {
-  impl_->read_frame(impl_->series_named(log_schema::temperature), "temperature", frame, impl_->run_frames, 1, t);
-  impl_->check_values(t, "temperature", frame, 1, [](float v) { return v > 0 && v < 1e5; },
-                      "a temperature above 0 K (and below 1e5 K)");
+  read_series(impl_->series_named(log_schema::temperature), frame, t);
 }
 bool LogReader::has_velocities() const { return impl_->header.write_velocities; }
 void LogReader::read_velocity(std::size_t frame, std::vector<float>& xyz) const {
   if (!has_velocities()) impl_->fail("velocities were not logged (log.write_velocities)");
-  read_series(static_cast<std::size_t>(impl_->header.series_index(log_schema::velocity)), frame, xyz);
+  read_series(impl_->series_named(log_schema::velocity), frame, xyz);
 }
 void LogReader::read_angular_velocity(std::size_t frame, std::vector<float>& xyz) const {
   if (!has_velocities()) impl_->fail("velocities were not logged (log.write_velocities)");
-  read_series(static_cast<std::size_t>(impl_->header.series_index(log_schema::angular_velocity)), frame, xyz);
+  read_series(impl_->series_named(log_schema::angular_velocity), frame, xyz);
 }
 bool LogReader::has_wall_exposure() const { return impl_->header.wall_exposure; }
 void LogReader::read_wall_contact_time(std::size_t frame, std::vector<float>& seconds) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
-  const std::size_t walls = impl_->header.wall_names.size();
-  impl_->read_frame(impl_->series_named(log_schema::wall_contact_time), "wall_contact_time", frame, impl_->run_frames, walls, seconds);
-  impl_->check_values(seconds, "wall_contact_time", frame, std::max<std::size_t>(1, walls),
-                      [](float v) { return v >= 0 && v < 1e7; }, "a contact time of 0 or more seconds");
+  read_series(impl_->series_named(log_schema::wall_contact_time), frame, seconds);
 }
 void LogReader::read_wall_contact_episodes(std::size_t frame, std::vector<std::uint32_t>& count) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
-  read_series_counts(static_cast<std::size_t>(impl_->header.series_index(log_schema::wall_contact_episodes)), frame, count);
+  read_series_counts(impl_->series_named(log_schema::wall_contact_episodes), frame, count);
 }
 void LogReader::read_wall_heat_received(std::size_t frame, std::vector<float>& joules) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
-  read_series(static_cast<std::size_t>(impl_->header.series_index(log_schema::wall_heat_received)), frame, joules);
+  read_series(impl_->series_named(log_schema::wall_heat_received), frame, joules);
 }
 void LogReader::read_series(std::size_t k, std::size_t frame, std::vector<float>& values) const {
   const BeadSeries& b = impl_->header.bead_series.at(k);
   if (b.counts) impl_->fail(b.name + ": holds counts, not values");
   const std::size_t width = series_width(b, impl_->header.wall_names.size());
   impl_->read_frame(impl_->series[k], b.name.c_str(), frame, impl_->run_frames, width, values);
-  impl_->check_values(values, b.name.c_str(), frame, std::max<std::size_t>(1, width), finite_value, "a finite number");
+  // Format 1.1's bounded fields keep their bounds whoever reads them (an analysis, a resume's
+  // copy); any other series must be finite.
+  if (b.name == log_schema::temperature)
+    impl_->check_values(values, "temperature", frame, 1, [](float v) { return v > 0 && v < 1e5; },
+                        "a temperature above 0 K (and below 1e5 K)");
+  else if (b.name == log_schema::wall_contact_time)
+    impl_->check_values(values, "wall_contact_time", frame, std::max<std::size_t>(1, width),
+                        [](float v) { return v >= 0 && v < 1e7; }, "a contact time of 0 or more seconds");
+  else
+    impl_->check_values(values, b.name.c_str(), frame, std::max<std::size_t>(1, width), finite_value, "a finite number");
 }
 void LogReader::read_series_counts(std::size_t k, std::size_t frame, std::vector<std::uint32_t>& counts) const {
   const BeadSeries& b = impl_->header.bead_series.at(k);
