@@ -14,7 +14,7 @@ tumble_folder_library(tumble_log log SOURCES log/h5_handle.cpp log/bead_series.c
 target_include_directories(tumble_log PUBLIC ${HDF5_INCLUDE_DIRS})
 
 # The case files: TOML to a validated Case, --check, derived values.
-tumble_folder_library(tumble_case case SOURCES case/case_loader.cpp case/toml_shape.cpp case/derived.cpp case/case_report.cpp
+tumble_folder_library(tumble_case case SOURCES case/case_loader.cpp case/heat_variants.cpp case/toml_shape.cpp case/derived.cpp case/case_report.cpp
                       LINKS tumble_common tumble_log tomlplusplus::tomlplusplus)
 
 # Header-only physics: conductance laws, the drum's walls, the contact laws and evaluator.

@@ -13,6 +13,7 @@
 #include "common/safe_files.h"
 #include "core/pair_mixing.h"
 #include "core/run.h"
+#include "core/run_parameters.h"
 #include "log/checkpoint_file.h"
 #include "log/log_writer.h"
 #if TUMBLE_MPI
@@ -27,7 +28,7 @@ namespace {
 // What the command line asks for.
 struct SimCommand {
   std::string case_path;
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides, variants;
   bool check = false;
   std::string resume, duration;
   double rebalance_threshold = 1.1;
@@ -38,6 +39,8 @@ void add_options(CLI::App& app, SimCommand& c) {
   app.add_option("case", c.case_path, "case file (TOML)");
   app.add_option("--resume", c.resume, "continue the run logged in LOG.h5 from its latest good checkpoint");
   app.add_option("--set", c.overrides, "override a case key, KEY=VALUE (repeatable)");
+  app.add_option("--variant", c.variants,
+                 "a heat variant riding on the run's trajectory, NAME:KEY=VALUE[,KEY=VALUE...] of heat-only keys (repeatable)");
   app.add_flag("--check", c.check, "validate the case and print it resolved, with derived values");
   app.add_option("--out", c.run.log_path, "log file to write (HDF5); an .xmf file is written beside it");
   app.add_flag("--force", c.run.overwrite, "overwrite an existing log");
@@ -53,8 +56,13 @@ void add_options(CLI::App& app, SimCommand& c) {
 }
 
 // --check: the case resolved, with derived values, on standard output.
-int print_check(const tumble::Case& c) {
+int print_check(const tumble::Case& c, const tumble::RunParameters& resolved) {
   tumble::print_case_report(std::cout, c);
+  for (const auto& v : resolved.heat_variants) {
+    std::cout << "heat variant " << v.name << ":";
+    for (const auto& o : v.overrides) std::cout << " " << o;
+    std::cout << "\n";
+  }
   if (c.heat.enabled) tumble::print_softened_modulus_factors(std::cout, c);
   std::cout.flush();
   if (!std::cout)
@@ -90,15 +98,15 @@ int dispatch(SimCommand& c, const std::function<void()>& decompose) {
                              std::to_string(tumble::usable_cpus()) + " CPUs; give at most that many threads");
   if (!c.duration.empty()) c.run.duration_s = tumble::parse_number(c.duration, "--duration", 0, 1e7);
   if (!c.resume.empty()) {
-    if (!c.case_path.empty() || !c.overrides.empty() || c.check || !c.run.log_path.empty() || c.run.overwrite)
+    if (!c.case_path.empty() || !c.overrides.empty() || !c.variants.empty() || c.check || !c.run.log_path.empty() || c.run.overwrite)
       throw tumble::InputError("--resume LOG.h5 takes only --duration, --threads and --quiet (the case is the log's own)");
     c.run.log_path = c.resume;
     decompose();
     return tumble::resume_run(c.run);
   }
   if (c.case_path.empty()) throw tumble::InputError("a case file is required (tumble-sim CASE.toml ...), or --resume LOG.h5");
-  const tumble::Case loaded = tumble::load_case_file(c.case_path, c.overrides);
-  if (c.check) return print_check(loaded);
+  const tumble::Case loaded = tumble::load_case_file(c.case_path, c.overrides, c.variants);
+  if (c.check) return print_check(loaded, tumble::resolve_run(loaded));
   check_run_outputs(c);
   decompose();
   return tumble::run_case(loaded, c.run);

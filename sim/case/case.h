@@ -66,6 +66,16 @@ struct SettlingSettings {
   double frame_interval_s;
 };
 
+// A heat variant (sim/case/heat_variants.h): a thermal model that rides along the run's one
+// trajectory, named, with its overrides in --set form (heat-only keys); `case_text` is the run's
+// case with them applied and its own variants left out, resolved like any case (and refused the
+// same way) before anything runs.
+struct HeatVariantSpec {
+  std::string name;
+  std::vector<std::string> overrides;
+  std::string case_text;
+};
+
 struct HeatSettings {
   bool enabled;
   ConductanceModel conductance_model;
@@ -73,6 +83,7 @@ struct HeatSettings {
   // Scale the contact radius used for heat from the simulated to the real modulus
   // (heat/conductance.h, softened_modulus_factor); off as in the paper.
   bool softened_modulus_correction;
+  std::vector<HeatVariantSpec> variants; // [[heat.variants]] and --variant, in that order
 };
 
 struct ContactSettings {

@@ -19,6 +19,7 @@
 #include <toml++/toml.h>
 
 #include "case/derived.h"
+#include "case/heat_variants.h"
 #include "case/toml_shape.h"
 #include "common/error.h"
 #include "common/machine.h"
@@ -314,6 +315,9 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
   }
   auto* t = node->as_table();
   if (!t) throw InputError(file + ": --set " + key + ": parent is not a table");
+  // A wall made adiabatic drops its temperature, which would mean nothing (and is refused).
+  if (parts.size() == 3 && parts[0] == "walls" && parts[2] == "thermal" && holder.get("v")->value_or(std::string{}) == "adiabatic")
+    t->erase("temperature_c");
   t->insert_or_assign(parts.back(), std::move(*holder.get("v")));
 }
 
@@ -493,6 +497,36 @@ void read_walls(TableReader& top, Case& c) {
   walls.finish();
 }
 
+// [[heat.variants]]: each a name and its overrides (set = ["KEY=VALUE", ...]), heat-only keys;
+// resolved as cases of their own once the run's case is whole (resolve_heat_variants).
+void read_heat_variants(TableReader& heat, Case& c) {
+  const toml::array& list = heat.array("variants");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "heat.variants[" + std::to_string(i) + "]";
+    if (!list[i].is_table()) throw InputError(heat.file() + ": " + path + ": expected a table");
+    TableReader r(*list[i].as_table(), path, heat.file());
+    HeatVariantSpec v;
+    v.name = r.string("name");
+    check_variant_name(v.name, heat.file() + ": " + path + ".name");
+    if (!names.insert(v.name).second) r.fail("name", "the variant name '" + v.name + "' is used twice");
+    const toml::array& set = r.array("set");
+    if (set.empty()) r.fail("set", "no overrides: a variant sets at least one heat key");
+    for (const auto& o : set) {
+      if (!o.is_string()) r.fail("set", "expected strings \"KEY=VALUE\"");
+      const std::string assignment = *o.value<std::string>();
+      const std::string key = assignment.substr(0, assignment.find('='));
+      if (assignment.find('=') == std::string::npos) r.fail("set", "'" + assignment + "' is not KEY=VALUE");
+      if (!heat_only_key(key))
+        r.fail("set", key + " is not a heat-only key (a variant shares the run's mechanics: it may set only " +
+                          std::string(heat_only_keys_text()) + ")");
+      v.overrides.push_back(assignment);
+    }
+    r.finish();
+    c.heat.variants.push_back(std::move(v));
+  }
+}
+
 // [heat]: the conductance law, the initial temperature, the softened-modulus correction.
 void read_heat(TableReader& top, Case& c) {
   const std::string& file = top.file();
@@ -502,6 +536,7 @@ void read_heat(TableReader& top, Case& c) {
       r.model("conductance_model", conductance_models, std::optional{ConductanceModel::paper});
   c.heat.initial_temperature_k = r.celsius("initial_temperature_c", r.number("initial_temperature_c"));
   c.heat.softened_modulus_correction = r.boolean_or("softened_modulus_correction", false);
+  if (r.find("variants")) read_heat_variants(r, c);
   r.finish();
 }
 
@@ -633,6 +668,14 @@ void resolve_real_moduli(Case& c) {
   }
 }
 
+std::string toml_text(const toml::table& root) {
+  std::ostringstream s;
+  s << toml::toml_formatter(root, toml::format_flags::none);
+  return s.str() + "\n";
+}
+
+void resolve_heat_variants(const toml::table& root, Case& c);
+
 // The schema: each section read by its own function, in this order (materials before whatever
 // names them), unknown keys refused, then the case validated as a whole.
 Case parse_case(toml::table& root, const std::string& file) {
@@ -654,12 +697,48 @@ Case parse_case(toml::table& root, const std::string& file) {
   top.finish();
   validate(c, file);
   resolve_real_moduli(c);
-  c.effective_toml = [&] {
-    std::ostringstream s;
-    s << toml::toml_formatter(root, toml::format_flags::none);
-    return s.str() + "\n";
-  }();
+  c.effective_toml = toml_text(root);
+  resolve_heat_variants(root, c);
   return c;
+}
+
+// Each heat variant as a case of its own: the run's with the variant's overrides applied and its
+// variants left out, read and checked like any case (its problems named as the variant's).
+void resolve_heat_variants(const toml::table& root, Case& c) {
+  const std::string& file = c.source_path;
+  if (!c.heat.variants.empty() && !c.heat.enabled)
+    throw InputError(file + ": heat.variants: the run's heat is off (heat.enabled = false); variants ride on it");
+  for (HeatVariantSpec& v : c.heat.variants) {
+    toml::table own = root;
+    own["heat"].as_table()->erase("variants");
+    try {
+      for (const auto& o : v.overrides) apply_override(own, o, file);
+      v.case_text = parse_case(own, file).effective_toml;
+    } catch (const InputError& e) {
+      std::string why = e.what();
+      if (why.rfind(file + ": ", 0) == 0) why = why.substr(file.size() + 2);
+      throw InputError(file + ": heat.variants." + v.name + ": " + why);
+    }
+  }
+}
+
+// --variant NAME:KEY=VALUE,...: appended to the case's [[heat.variants]], so that the case text
+// the log and checkpoints keep holds them (a resumed run has the same variants).
+void add_variant_options(toml::table& root, const std::vector<std::string>& options, const std::string& origin) {
+  for (const auto& o : options) {
+    const HeatVariantSpec v = parse_variant_option(o);
+    toml::table* heat = root["heat"].as_table();
+    if (!heat) throw InputError(origin + ": --variant " + v.name + ": the case has no [heat] table");
+    toml::node* list = heat->get("variants");
+    if (!list) list = &heat->insert_or_assign("variants", toml::array{}).first->second;
+    if (!list->is_array()) throw InputError(origin + ": heat.variants: expected an array of tables");
+    toml::array set;
+    for (const auto& a : v.overrides) set.push_back(a);
+    toml::table t;
+    t.insert("name", v.name);
+    t.insert("set", std::move(set));
+    list->as_array()->push_back(std::move(t));
+  }
 }
 
 } // namespace
@@ -694,8 +773,8 @@ std::size_t Case::bead_count() const {
   return n;
 }
 
-Case load_case_text(const std::string& text, const std::string& origin,
-                    const std::vector<std::string>& overrides) {
+Case load_case_text(const std::string& text, const std::string& origin, const std::vector<std::string>& overrides,
+                    const std::vector<std::string>& variant_options) {
   check_toml_shape(text, origin);
   toml::table root;
   try {
@@ -707,6 +786,7 @@ Case load_case_text(const std::string& text, const std::string& origin,
     throw InputError(s.str());
   }
   for (const auto& o : overrides) apply_override(root, o, origin);
+  add_variant_options(root, variant_options, origin);
   return parse_case(root, origin);
 }
 
@@ -730,11 +810,12 @@ std::vector<std::string> flatten_case_values(const Case& c) {
   return out;
 }
 
-Case load_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+Case load_case_file(const std::string& path, const std::vector<std::string>& overrides,
+                    const std::vector<std::string>& variant_options) {
   // A regular file (a FIFO or device is refused unopened) of at most max_case_bytes.
   const std::string text = read_regular_file(path, "case file", max_case_bytes);
   if (text.find('\0') != std::string::npos) throw InputError(path + ": holds NUL bytes: not a TOML case file");
-  return load_case_text(text, path, overrides);
+  return load_case_text(text, path, overrides, variant_options);
 }
 
 } // namespace tumble

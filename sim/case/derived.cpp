@@ -9,7 +9,8 @@ namespace tumble {
 // About 320 bytes of per-bead state (the wall exposure included), 24 per wall slot (its spring),
 // ~30 neighbour entries of 28 bytes at most, log and checkpoint buffers: a bound, not a measurement.
 double estimated_bytes_per_bead(const Case& c) {
-  return 320.0 + 24.0 * (3 + c.drum.baffle_count) + 30 * 28.0 + 200.0;
+  // each heat variant: four doubles a bead, with its ghosts, windows and frame buffers
+  return 320.0 + 24.0 * (3 + c.drum.baffle_count) + 30 * 28.0 + 200.0 + 96.0 * static_cast<double>(c.heat.variants.size());
 }
 
 DerivedCase derive(const Case& c) {

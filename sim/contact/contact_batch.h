@@ -35,17 +35,16 @@ inline Lane3 operator*(const Lane3& a, double s) { return {a.x * s, a.y * s, a.z
 
 inline constexpr int batch_capacity = 64;
 
-// Each lane's contact law (ContactLaw, less the case-wide Coulomb choice) and conductance
-// coefficient, as arrays per field: stored from the pair's tables, read back per lane inside the
-// vector loop (fields gather; a ContactLaw with its bool does not).
+// Each lane's contact law (ContactLaw, less the case-wide Coulomb choice), as arrays per field:
+// stored from the pair's tables, read back per lane inside the vector loop (fields gather; a
+// ContactLaw with its bool does not).
 struct LaneLaws {
   double hertz[batch_capacity], tangential_stiffness[batch_capacity], normal_damping[batch_capacity];
   double tangential_damping[batch_capacity], static_friction[batch_capacity], rolling_friction[batch_capacity];
-  double conductance[batch_capacity];
-  void store(int l, const ContactLaw& law, double k) {
+  void store(int l, const ContactLaw& law) {
     hertz[l] = law.hertz, tangential_stiffness[l] = law.tangential_stiffness;
     normal_damping[l] = law.normal_damping, tangential_damping[l] = law.tangential_damping;
-    static_friction[l] = law.static_friction, rolling_friction[l] = law.rolling_friction, conductance[l] = k;
+    static_friction[l] = law.static_friction, rolling_friction[l] = law.rolling_friction;
   }
   ContactLaw at(int l, bool cap_whole_tangential_force) const {
     ContactLaw law;
@@ -68,22 +67,23 @@ template <class HeatLanes> void for_conductance_form(ConductanceModel model, Hea
 struct BeadBeadBatch {
   static constexpr int capacity = batch_capacity;
   int size = 0;
-  // The pair: beads i < j, its neighbour-list entry (its ξ's place).
-  std::uint32_t i[capacity], j[capacity];
+  // The pair: beads i < j, its neighbour-list entry (its ξ's place), its species pair
+  // (a * species + b: its place in a heat model's tables).
+  std::uint32_t i[capacity], j[capacity], species_pair[capacity];
   std::size_t entry[capacity];
   LaneLaws laws; // the species pair's
   // In: d = x_i - x_j with |d|^2, the reach R_i + R_j, the radii, v_i - v_j, both spins, the
-  // tangential overlap ξ (updated in place), both temperatures.
+  // tangential overlap ξ (updated in place).
   double dx[capacity], dy[capacity], dz[capacity], dist2[capacity], reach[capacity];
   double radius_i[capacity], radius_j[capacity];
   double dvx[capacity], dvy[capacity], dvz[capacity];
   double wix[capacity], wiy[capacity], wiz[capacity], wjx[capacity], wjy[capacity], wjz[capacity];
   double hx[capacity], hy[capacity], hz[capacity];
-  double temperature_i[capacity], temperature_j[capacity];
-  // Out: the force on i, both torques, both rolling magnitudes, the overlap, the heat flow into i.
+  // Out: the force on i, both torques, both rolling magnitudes, the overlap (which the heat
+  // flows of each heat model then read: pair_heat_flows).
   double fx[capacity], fy[capacity], fz[capacity];
   double tix[capacity], tiy[capacity], tiz[capacity], tjx[capacity], tjy[capacity], tjz[capacity];
-  double roll_i[capacity], roll_j[capacity], overlap[capacity], heat[capacity];
+  double roll_i[capacity], roll_j[capacity], overlap[capacity];
 
   bool full() const { return size == capacity; }
   // Writes a listed pair's geometry into the next lane and keeps it there only if it touches
@@ -96,14 +96,14 @@ struct BeadBeadBatch {
     dx[l] = d.x(), dy[l] = d.y(), dz[l] = d.z(), dist2[l] = d2, reach[l] = r_ij;
     size += touching;
   }
-  void complete(int l, const ContactLaw& law, double k, double r_i, double r_j, const Vec3& v_i, const Vec3& v_j,
-                const Vec3& w_i, const Vec3& w_j, const Vec3& xi, double t_i, double t_j) {
-    laws.store(l, law, k);
+  void complete(int l, std::size_t pair, const ContactLaw& law, double r_i, double r_j, const Vec3& v_i, const Vec3& v_j,
+                const Vec3& w_i, const Vec3& w_j, const Vec3& xi) {
+    species_pair[l] = static_cast<std::uint32_t>(pair);
+    laws.store(l, law);
     radius_i[l] = r_i, radius_j[l] = r_j;
     dvx[l] = v_i.x() - v_j.x(), dvy[l] = v_i.y() - v_j.y(), dvz[l] = v_i.z() - v_j.z();
     wix[l] = w_i.x(), wiy[l] = w_i.y(), wiz[l] = w_i.z(), wjx[l] = w_j.x(), wjy[l] = w_j.y(), wjz[l] = w_j.z();
     hx[l] = xi.x(), hy[l] = xi.y(), hz[l] = xi.z();
-    temperature_i[l] = t_i, temperature_j[l] = t_j;
   }
   Vec3 force(int l) const { return {fx[l], fy[l], fz[l]}; }
   Vec3 torque_i(int l) const { return {tix[l], tiy[l], tiz[l]}; }
@@ -111,12 +111,10 @@ struct BeadBeadBatch {
   Vec3 tangential_overlap(int l) const { return {hx[l], hy[l], hz[l]}; }
 };
 
-// Every contact of the batch, lane by lane: the geometry of a touching pair, bead_bead_contact
-// (design.md, paper eqs. 2-3) with the species pair's law, and with heat on contact_heat_flow
-// (paper eq. 4) with the pair's conductance coefficient. j's velocity enters as v_i - v_j;
+// Every contact of the batch, lane by lane: the geometry of a touching pair and bead_bead_contact
+// (design.md, paper eqs. 2-3) with the species pair's law. j's velocity enters as v_i - v_j;
 // cap_whole_tangential_force is the case's Coulomb choice, the same for every pair.
-inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force, ConductanceModel model, bool heat,
-                               double dt, bool clip) {
+inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force, double dt, bool clip) {
   const int n = b.size;
 #pragma omp simd
   for (int l = 0; l < n; ++l) {
@@ -133,14 +131,20 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
     b.tjx[l] = c.torque_j.x, b.tjy[l] = c.torque_j.y, b.tjz[l] = c.torque_j.z;
     b.roll_i[l] = c.roll_i, b.roll_j[l] = c.roll_j;
   }
-  if (!heat) return;
-  // The heat flows in a loop of their own, one for each form of K, so that neither carries the
-  // other's branch.
-  for_conductance_form(model, [&b, n](ConductanceModel m) {
+}
+
+// The batch's heat flows under one heat model, lane by lane: contact_heat_flow (paper eq. 4) into
+// i with the species pair's conductance coefficient and the beads' temperatures in that model,
+// q[l] = K (T_j - T_i). One loop for each form of K, so that neither carries the other's branch;
+// every heat model (the run's own and each heat variant) goes through this same loop.
+inline void pair_heat_flows(const BeadBeadBatch& b, ConductanceModel model, const double* coefficient,
+                            const double* temperature, double* q) {
+  const int n = b.size;
+  for_conductance_form(model, [&](ConductanceModel m) {
 #pragma omp simd
     for (int l = 0; l < n; ++l)
-      b.heat[l] = contact_heat_flow(m, b.laws.conductance[l], b.overlap[l], b.radius_i[l], b.radius_j[l],
-                                    b.temperature_i[l], b.temperature_j[l]);
+      q[l] = contact_heat_flow(m, coefficient[b.species_pair[l]], b.overlap[l], b.radius_i[l], b.radius_j[l],
+                               temperature[b.i[l]], temperature[b.j[l]]);
   });
 }
 
@@ -148,34 +152,34 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
 struct BeadWallBatch {
   static constexpr int capacity = batch_capacity;
   int size = 0;
-  // The contact: the bead, its wall part (WallPart) and the slot's ξ (updated through it).
+  // The contact: the bead, its wall part (WallPart), its species-wall pair (species *
+  // wall_part_count + part: its place in a heat model's tables) and the slot's ξ (updated through it).
   std::uint32_t bead[capacity];
   std::int32_t part[capacity];
+  std::uint32_t species_wall[capacity];
   Vec3* overlap_slot[capacity];
-  // In: the bead-wall law and conductance coefficient, whether the wall is at a fixed temperature
-  // (1) or adiabatic (0) and that temperature; the overlap, normal and contact point; the bead's
-  // velocity, spin, radius and temperature; ξ.
+  // In: the bead-wall law; the overlap, normal and contact point; the bead's velocity, spin and
+  // radius; ξ.
   LaneLaws laws;
-  double heated[capacity], wall_temperature[capacity];
   double overlap[capacity], nx[capacity], ny[capacity], nz[capacity], px[capacity], py[capacity], pz[capacity];
   double vx[capacity], vy[capacity], vz[capacity], wx[capacity], wy[capacity], wz[capacity];
-  double radius[capacity], temperature[capacity];
+  double radius[capacity];
   double hx[capacity], hy[capacity], hz[capacity];
-  // Out: the force and torque on the bead, its rolling magnitude, the heat flow into it.
+  // Out: the force and torque on the bead, its rolling magnitude.
   double fx[capacity], fy[capacity], fz[capacity], tx[capacity], ty[capacity], tz[capacity];
-  double roll[capacity], heat[capacity];
+  double roll[capacity];
 
   bool full() const { return size == capacity; }
-  void add(std::uint32_t i, WallPart wall_part, Vec3* slot, const ContactLaw& law, double k, bool fixed_temperature,
-           double t_wall, const WallContact& wc, const Vec3& v, const Vec3& w, double r, double t) {
+  void add(std::uint32_t i, int species, WallPart wall_part, Vec3* slot, const ContactLaw& law, const WallContact& wc,
+           const Vec3& v, const Vec3& w, double r) {
     const int l = size++;
     bead[l] = i, part[l] = static_cast<std::int32_t>(wall_part), overlap_slot[l] = slot;
-    laws.store(l, law, k);
-    heated[l] = fixed_temperature ? 1.0 : 0.0, wall_temperature[l] = t_wall;
+    species_wall[l] = static_cast<std::uint32_t>(species) * static_cast<std::uint32_t>(wall_part_count) + static_cast<std::uint32_t>(wall_part);
+    laws.store(l, law);
     overlap[l] = wc.overlap, nx[l] = wc.normal.x(), ny[l] = wc.normal.y(), nz[l] = wc.normal.z();
     px[l] = wc.point.x(), py[l] = wc.point.y(), pz[l] = wc.point.z();
     vx[l] = v.x(), vy[l] = v.y(), vz[l] = v.z(), wx[l] = w.x(), wy[l] = w.y(), wz[l] = w.z();
-    radius[l] = r, temperature[l] = t;
+    radius[l] = r;
     hx[l] = slot->x(), hy[l] = slot->y(), hz[l] = slot->z();
   }
   Vec3 force(int l) const { return {fx[l], fy[l], fz[l]}; }
@@ -184,10 +188,8 @@ struct BeadWallBatch {
 };
 
 // Every contact of the batch, lane by lane: bead_wall_contact (design.md) with the species-wall
-// law and the drum's speed, and with heat on, for a wall at a fixed temperature, contact_heat_flow
-// with R_j infinite (paper eq. 4); an adiabatic wall gives no heat.
-inline void evaluate_bead_wall(BeadWallBatch& b, bool cap_whole_tangential_force, ConductanceModel model, bool heat,
-                               double drum_speed, double dt, bool clip) {
+// law and the drum's speed.
+inline void evaluate_bead_wall(BeadWallBatch& b, bool cap_whole_tangential_force, double drum_speed, double dt, bool clip) {
   const int n = b.size;
 #pragma omp simd
   for (int l = 0; l < n; ++l) {
@@ -201,13 +203,21 @@ inline void evaluate_bead_wall(BeadWallBatch& b, bool cap_whole_tangential_force
     b.tx[l] = c.torque_i.x, b.ty[l] = c.torque_i.y, b.tz[l] = c.torque_i.z;
     b.roll[l] = c.roll_i;
   }
-  if (!heat) return;
-  for_conductance_form(model, [&b, n](ConductanceModel m) {
+}
+
+// The batch's heat flows under one heat model: for a wall part at a fixed temperature,
+// contact_heat_flow with R_j infinite (paper eq. 4) with the species-wall coefficient, the bead's
+// temperature in that model and the part's; an adiabatic part gives none.
+inline void wall_heat_flows(const BeadWallBatch& b, ConductanceModel model, const double* coefficient, const bool* fixed,
+                            const double* wall_temperature, const double* temperature, double* q) {
+  const int n = b.size;
+  for_conductance_form(model, [&](ConductanceModel m) {
 #pragma omp simd
     for (int l = 0; l < n; ++l) {
-      const double q = contact_heat_flow(m, b.laws.conductance[l], b.overlap[l], b.radius[l], HUGE_VAL, b.temperature[l],
-                                         b.wall_temperature[l]);
-      b.heat[l] = b.heated[l] != 0 ? q : 0.0;
+      const auto part = static_cast<std::size_t>(b.part[l]);
+      const double flow = contact_heat_flow(m, coefficient[b.species_wall[l]], b.overlap[l], b.radius[l], HUGE_VAL,
+                                            temperature[b.bead[l]], wall_temperature[part]);
+      q[l] = fixed[part] ? flow : 0.0;
     }
   });
 }

@@ -7,6 +7,14 @@
 
 namespace tumble {
 
+namespace {
+// Heat channel c's wall heat: "wall_heat" for the run's own, "wall_heat@<variant>" for a variant's.
+std::string wall_heat_record(const Simulation& sim, std::size_t c) {
+  return c == 0 ? std::string("wall_heat") : "wall_heat@" + sim.heat_channel(c).name;
+}
+bool is_wall_heat_record(const std::string& name) { return name == "wall_heat" || name.rfind("wall_heat@", 0) == 0; }
+} // namespace
+
 CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_text, std::size_t log_frames,
                                      double duration_s) {
   const Particles& p = sim.particles();
@@ -15,7 +23,7 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
   r["step"] = record_of_value(sim.step_count());
   r["time"] = record_of_value(sim.time());
   r["drum_angle"] = record_of_value(sim.drum_angle());
-  r["wall_heat"] = record_of_value(sim.wall_heat());
+  for (std::size_t c = 0; c < sim.heat_channel_count(); ++c) r[wall_heat_record(sim, c)] = record_of_value(sim.wall_heat(c));
   r["log_frames"] = record_of_value(static_cast<std::uint64_t>(log_frames));
   r["threads"] = record_of_value(sim.threads());
   r["duration"] = record_of_value(duration_s);
@@ -104,6 +112,11 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
   const auto heat = record_value<std::array<double, wall_part_count>>(r, "wall_heat", path);
   sim.restore_counters(record_value<double>(r, "time", path), record_value<std::int64_t>(r, "step", path),
                        record_value<double>(r, "drum_angle", path), heat);
+  for (std::size_t c = 1; c < sim.heat_channel_count(); ++c) {
+    const std::string name = wall_heat_record(sim, c);
+    if (!r.count(name)) throw InputError(path + ": checkpoint record '" + name + "' is missing (a heat variant the checkpointed run did not have)");
+    sim.restore_wall_heat(c, record_value<std::array<double, wall_part_count>>(r, name, path));
+  }
   sim.restore_contacts(record_value<std::uint64_t>(r, "contacts", path));
   if (r.count("next_sort_step")) sim.restore_next_sort_step(record_value<std::int64_t>(r, "next_sort_step", path));
 }
@@ -245,14 +258,18 @@ CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::strin
   out["nl_build_positions"] = {};
   out["nl_builds"] = p.part[0].at("nl_builds");
   out["nl_allowance"] = {};
-  std::array<double, wall_part_count> wall_heat{};
-  std::uint64_t touching = 0;
-  for (const auto& part : p.part) {
-    const auto q = record_value<std::array<double, wall_part_count>>(part, "wall_heat", path);
-    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat[w] += q[w];
-    touching += record_value<std::uint64_t>(part, "contacts", path);
+  // Each heat channel's wall heat, summed over the ranks.
+  for (const auto& [name, record] : p.part[0]) {
+    if (!is_wall_heat_record(name)) continue;
+    std::array<double, wall_part_count> wall_heat{};
+    for (const auto& part : p.part) {
+      const auto q = record_value<std::array<double, wall_part_count>>(part, name, path);
+      for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat[w] += q[w];
+    }
+    out[name] = record_of_value(wall_heat);
   }
-  out["wall_heat"] = record_of_value(wall_heat);
+  std::uint64_t touching = 0;
+  for (const auto& part : p.part) touching += record_value<std::uint64_t>(part, "contacts", path);
   out["contacts"] = record_of_value(touching);
   out["next_sort_step"] = r.at("step");
   return out;

@@ -12,28 +12,39 @@
 
 namespace tumble {
 
-void ContactLoop::ForeignWindow::reset(std::size_t from, std::size_t to, bool with_heat) {
+void ContactLoop::ForeignWindow::reset(std::size_t from, std::size_t to, std::size_t heat_channels) {
   begin = from, end = std::max(from, to);
-  const std::size_t size = end - begin;
-  force.assign(size, Vec3::Zero());
-  torque.assign(size, Vec3::Zero());
-  roll.assign(size, 0.0);
-  if (with_heat) heat.assign(size, 0.0);
+  force.assign(size(), Vec3::Zero());
+  torque.assign(size(), Vec3::Zero());
+  roll.assign(size(), 0.0);
+  if (heat_channels) heat.assign(heat_channels * size(), 0.0);
 }
 
 namespace {
+
+// A heat channel's arrays as plain pointers, for one pass.
+struct ChannelArrays {
+  const HeatModel* model;
+  const double* temperature;
+  double* heat_flow;
+  double* wall_heat_flow;
+};
 
 // One block's pass: its rows' sums go straight into the beads' arrays, a partner beyond the
 // block's rows (j > i: a later row) into the block's window.
 class BlockPass {
 public:
   BlockPass(const ContactModels& models, const ContactBed& bed, const ContactStep& step, const BaffleDirections& baffles,
-            std::size_t row_end, ContactLoop::ForeignWindow& far)
-      : m_(models), bed_(bed), p_(bed.beads), s_(step), baffles_(baffles), row_end_(row_end), far_(far),
-        force_(p_.force.data()), torque_(p_.torque.data()), heat_(p_.heat_flow.data()), roll_(bed.rolling.data()),
+            std::size_t row_end, ContactLoop::ForeignWindow& far, std::vector<std::array<double, wall_part_count>>& rate)
+      : rate(rate), m_(models), bed_(bed), p_(bed.beads), s_(step), baffles_(baffles), row_end_(row_end), far_(far),
+        force_(p_.force.data()), torque_(p_.torque.data()), roll_(bed.rolling.data()),
         tangential_overlap_(bed.pairs.tangential_overlaps()), position_(p_.position.data()), radius_(p_.radius.data()),
         species_(p_.species.data()), row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
-        cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force) {}
+        cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force) {
+    for (const HeatChannel& c : bed.heat)
+      channels_.push_back({c.model, c.temperature->data(), c.heat_flow->data(), c.wall_heat_flow->data()});
+    rate.assign(channels_.size(), {});
+  }
 
   // The block's rows' sums to zero, and its window [row_end, window_end) made empty.
   void clear_rows(std::size_t row_begin, std::size_t window_end);
@@ -46,15 +57,17 @@ public:
   }
   void flush() { scatter_pairs(), scatter_walls(); }
 
-  std::array<double, wall_part_count> rate{}; // W from each wall part
+  std::vector<std::array<double, wall_part_count>>& rate; // W from each wall part, per heat channel
   std::size_t contacts = 0;
 
 private:
   void gather_pairs(std::size_t i, const BeadMotion& bi, std::size_t pair_row);
   void scatter_pairs();
-  void add_to_partner(std::uint32_t j, const ContactResult& c, double q);
+  void add_to_partner(std::uint32_t j, const ContactResult& c);
+  void scatter_pair_heat();
   void gather_walls(std::size_t i, const BeadMotion& bi, int si);
   void scatter_walls();
+  void scatter_wall_heat();
 
   const ContactModels& m_;
   const ContactBed& bed_;
@@ -66,8 +79,8 @@ private:
   // The arrays as plain pointers, loaded once rather than at every listed pair.
   Vec3* const force_;
   Vec3* const torque_;
-  double* const heat_;
   double* const roll_;
+  std::vector<ChannelArrays> channels_;
   Vec3* const tangential_overlap_; // each entry belongs to exactly one row, one block
   const Vec3* const position_;
   const double* const radius_;
@@ -78,13 +91,15 @@ private:
   BeadBeadBatch pairs_;
   BeadWallBatch walls_;
   WallContact wall_contacts_[max_wall_slots];
+  double lane_heat_[batch_capacity]; // one heat channel's flows of a batch
 };
 
 void BlockPass::clear_rows(std::size_t row_begin, std::size_t window_end) {
-  far_.reset(row_end_, window_end, s_.heat);
+  far_.reset(row_end_, window_end, s_.heat ? channels_.size() : 0);
   std::fill(force_ + row_begin, force_ + row_end_, Vec3::Zero());
   std::fill(torque_ + row_begin, torque_ + row_end_, Vec3::Zero());
-  if (s_.heat) std::fill(heat_ + row_begin, heat_ + row_end_, 0.0);
+  if (s_.heat)
+    for (const ChannelArrays& c : channels_) std::fill(c.heat_flow + row_begin, c.heat_flow + row_end_, 0.0);
   std::fill(roll_ + row_begin, roll_ + row_end_, 0.0);
 }
 
@@ -107,41 +122,52 @@ void BlockPass::gather_pairs(std::size_t i, const BeadMotion& bi, std::size_t pa
     for (int l = first; l < pairs_.size; ++l) {
       const std::uint32_t j = pairs_.j[l];
       const std::size_t pair = pair_row + static_cast<std::size_t>(species_[j]);
-      pairs_.complete(l, m_.tables->bead_bead[pair], m_.tables->bead_bead_conductance[pair], bi.radius, radius_[j],
-                      bi.velocity, p_.velocity[j], bi.angular_velocity, p_.angular_velocity[j],
-                      tangential_overlap_[pairs_.entry[l]], p_.temperature[i], p_.temperature[j]);
+      pairs_.complete(l, pair, m_.tables->bead_bead[pair], bi.radius, radius_[j], bi.velocity, p_.velocity[j],
+                      bi.angular_velocity, p_.angular_velocity[j], tangential_overlap_[pairs_.entry[l]]);
     }
     if (pairs_.full()) scatter_pairs();
   }
 }
 
 // A batch evaluated, and its results: each contact onto i and its reaction onto j; its ξ back
-// into the list.
+// into the list; then, with heat on, each heat channel's flows.
 void BlockPass::scatter_pairs() {
-  const bool heat = s_.heat;
-  evaluate_bead_bead(pairs_, cap_whole_, m_.conductance, heat, s_.dt, m_.clip_attractive_normal_force);
+  evaluate_bead_bead(pairs_, cap_whole_, s_.dt, m_.clip_attractive_normal_force);
   for (int l = 0; l < pairs_.size; ++l) {
     const std::uint32_t i = pairs_.i[l];
     const ContactResult c{pairs_.force(l), pairs_.torque_i(l), pairs_.torque_j(l), pairs_.roll_i[l], pairs_.roll_j[l]};
-    const double q = heat ? pairs_.heat[l] : 0.0; // (the batch has no heat flows with heat off)
     force_[i] += c.force, torque_[i] += c.torque_i, roll_[i] += c.roll_i;
-    if (heat) heat_[i] += q;
-    add_to_partner(pairs_.j[l], c, q);
+    add_to_partner(pairs_.j[l], c);
     tangential_overlap_[pairs_.entry[l]] = pairs_.tangential_overlap(l);
   }
+  if (s_.heat) scatter_pair_heat();
   contacts += static_cast<std::size_t>(pairs_.size);
   pairs_.size = 0;
 }
 
 // A contact's reaction on its partner: directly for a bead of this block, else into the window.
-void BlockPass::add_to_partner(std::uint32_t j, const ContactResult& c, double q) {
+void BlockPass::add_to_partner(std::uint32_t j, const ContactResult& c) {
   if (j < row_end_) {
     force_[j] -= c.force, torque_[j] += c.torque_j, roll_[j] += c.roll_j;
-    if (s_.heat) heat_[j] -= q;
   } else {
     const std::size_t w = j - far_.begin;
     far_.force[w] -= c.force, far_.torque[w] += c.torque_j, far_.roll[w] += c.roll_j;
-    if (s_.heat) far_.heat[w] -= q;
+  }
+}
+
+// Each heat channel's flows of the batch (pair_heat_flows), q into i and -q into j (or its window).
+void BlockPass::scatter_pair_heat() {
+  for (std::size_t k = 0; k < channels_.size(); ++k) {
+    const ChannelArrays& c = channels_[k];
+    pair_heat_flows(pairs_, c.model->conductance, c.model->bead_bead_conductance.data(), c.temperature, lane_heat_);
+    double* const far_heat = far_.heat.data() + k * far_.size();
+    for (int l = 0; l < pairs_.size; ++l) {
+      const double q = lane_heat_[l];
+      c.heat_flow[pairs_.i[l]] += q;
+      const std::uint32_t j = pairs_.j[l];
+      if (j < row_end_) c.heat_flow[j] -= q;
+      else far_heat[j - far_.begin] -= q;
+    }
   }
 }
 
@@ -149,7 +175,7 @@ void BlockPass::add_to_partner(std::uint32_t j, const ContactResult& c, double q
 // bead's wall exposure.
 void BlockPass::gather_walls(std::size_t i, const BeadMotion& bi, int si) {
   force_[i] += p_.mass[i] * s_.gravity;
-  p_.wall_heat_flow[i] = 0;
+  for (const ChannelArrays& c : channels_) c.wall_heat_flow[i] = 0;
   WallOverlaps& walls = bed_.walls;
   const int found = find_wall_contacts(*m_.drum, baffles_, position_[i], bi.radius, wall_contacts_);
   // Most beads touch no wall, touched none last step and hold no ξ: nothing to do.
@@ -162,9 +188,8 @@ void BlockPass::gather_walls(std::size_t i, const BeadMotion& bi, int si) {
     const WallPart part = wall_part_of_slot(wc.slot);
     const auto pi = static_cast<std::size_t>(part);
     touched[wc.slot] = true;
-    walls_.add(static_cast<std::uint32_t>(i), part, &overlaps[wc.slot], m_.tables->wall(si, part),
-               m_.tables->bead_wall_conductance[static_cast<std::size_t>(si) * wall_part_count + pi], m_.wall_fixed[pi],
-               m_.wall_temperature[pi], wc, bi.velocity, bi.angular_velocity, bi.radius, p_.temperature[i]);
+    walls_.add(static_cast<std::uint32_t>(i), si, part, &overlaps[wc.slot], m_.tables->wall(si, part), wc, bi.velocity,
+               bi.angular_velocity, bi.radius);
     if (walls_.full()) scatter_walls();
     parts |= static_cast<std::uint8_t>(1u << pi);
     ++contacts;
@@ -180,21 +205,34 @@ void BlockPass::gather_walls(std::size_t i, const BeadMotion& bi, int si) {
   walls.touching[i] = found > 0;
 }
 
-// A wall batch evaluated, and its results onto each bead, its heat also to the wall part's rate;
-// the ξ back into their slots.
+// A wall batch evaluated, and its results onto each bead; the ξ back into their slots; then, with
+// heat on, each heat channel's flows.
 void BlockPass::scatter_walls() {
-  const bool heat = s_.heat;
-  evaluate_bead_wall(walls_, cap_whole_, m_.conductance, heat, s_.drum_speed, s_.dt, m_.clip_attractive_normal_force);
+  evaluate_bead_wall(walls_, cap_whole_, s_.drum_speed, s_.dt, m_.clip_attractive_normal_force);
   for (int l = 0; l < walls_.size; ++l) {
     const std::uint32_t i = walls_.bead[l];
     force_[i] += walls_.force(l), torque_[i] += walls_.torque(l), roll_[i] += walls_.roll[l];
-    if (heat) {
-      heat_[i] += walls_.heat[l], p_.wall_heat_flow[i] += walls_.heat[l];
-      rate[static_cast<std::size_t>(walls_.part[l])] += walls_.heat[l];
-    }
     *walls_.overlap_slot[l] = walls_.tangential_overlap(l);
   }
+  if (s_.heat) scatter_wall_heat();
   walls_.size = 0;
+}
+
+// Each heat channel's flows of the wall batch (wall_heat_flows) into the bead, its heat from the
+// walls, and the wall part's rate.
+void BlockPass::scatter_wall_heat() {
+  for (std::size_t k = 0; k < channels_.size(); ++k) {
+    const ChannelArrays& c = channels_[k];
+    const HeatModel& h = *c.model;
+    wall_heat_flows(walls_, h.conductance, h.bead_wall_conductance.data(), h.wall_fixed.data(), h.wall_temperature_k.data(),
+                    c.temperature, lane_heat_);
+    for (int l = 0; l < walls_.size; ++l) {
+      const std::uint32_t i = walls_.bead[l];
+      const double q = lane_heat_[l];
+      c.heat_flow[i] += q, c.wall_heat_flow[i] += q;
+      rate[k][static_cast<std::size_t>(walls_.part[l])] += q;
+    }
+  }
 }
 
 } // namespace
@@ -208,11 +246,10 @@ void ContactLoop::sum_blocks(ThreadTeam& team, const ContactBed& bed, const Cont
   const BaffleDirections baffles(*models_.drum, step.drum_angle);
   team.run_chunks(blocks, [&](std::size_t block) {
     const std::size_t row_begin = block_row_[block], row_end = block_row_[block + 1];
-    BlockPass pass(models_, bed, step, baffles, row_end, foreign_[block]);
+    BlockPass pass(models_, bed, step, baffles, row_end, foreign_[block], block_heat_rate_[block]);
     pass.clear_rows(row_begin, window_end_[block]);
     for (std::size_t i = row_begin; i < std::min(row_end, bed.owned); ++i) pass.gather_bead(i); // a ghost's row is empty
     pass.flush();
-    block_heat_rate_[block] = pass.rate;
     block_contacts_[block] = pass.contacts;
   });
 }
@@ -228,7 +265,12 @@ void ContactLoop::add_windows(std::size_t block, const ContactBed& bed, bool hea
       p.force[i] += far.force[i - far.begin];
       p.torque[i] += far.torque[i - far.begin];
       bed.rolling[i] += far.roll[i - far.begin];
-      if (heat) p.heat_flow[i] += far.heat[i - far.begin];
+    }
+    if (!heat) continue;
+    for (std::size_t k = 0; k < bed.heat.size(); ++k) {
+      double* const q = bed.heat[k].heat_flow->data();
+      const double* const from = far.heat.data() + k * far.size(); // bead far.begin + w at from[w]
+      for (std::size_t i = lo; i < hi; ++i) q[i] += from[i - far.begin];
     }
   }
 }
@@ -252,10 +294,10 @@ std::size_t ContactLoop::contacts() const {
   return n;
 }
 
-std::array<double, wall_part_count> ContactLoop::wall_heat_rate() const {
+std::array<double, wall_part_count> ContactLoop::wall_heat_rate(std::size_t channel) const {
   std::array<double, wall_part_count> rate{};
   for (const auto& block : block_heat_rate_)
-    for (std::size_t w = 0; w < wall_part_count; ++w) rate[w] += block[w];
+    for (std::size_t w = 0; w < wall_part_count; ++w) rate[w] += block[channel][w];
   return rate;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The contact loop of one time step: gravity, the bead-bead contacts of the half neighbour list
-// and the bead-wall contacts, with their heat flows, summed into each bead's force, torque,
-// rolling sum and heat flow. Three phases:
+// and the bead-wall contacts, with their heat flows in every heat channel (core/heat_channel.h),
+// summed into each bead's force, torque, rolling sum and heat flows. Three phases:
 //   sum_blocks     each block of rows (any thread) gathers its touching pairs and wall contacts
 //                  into batches, evaluates them (contact/contact_batch.h) and scatters the
 //                  results into its own rows and its own window of later beads;
@@ -17,6 +17,7 @@
 #include "common/drum_geometry.h"
 #include "common/thread_team.h"
 #include "common/vec3.h"
+#include "core/heat_channel.h"
 #include "core/pair_tables.h"
 #include "core/particles.h"
 #include "core/wall_overlaps.h"
@@ -24,23 +25,22 @@
 
 namespace tumble {
 
-// The contact models of a run, resolved once: the pair tables and the walls' thermal roles.
+// The contact models of a run, resolved once: the pair tables (the heat's are each channel's).
 struct ContactModels {
   const PairTables* tables = nullptr;
   const DrumGeometry* drum = nullptr;
-  std::array<bool, wall_part_count> wall_fixed{};          // at a fixed temperature (else adiabatic)
-  std::array<double, wall_part_count> wall_temperature{}; // K
   bool clip_attractive_normal_force = false;
-  ConductanceModel conductance = ConductanceModel::paper;
 };
 
-// What one pass changes: the beads' sums, the neighbour list's and the walls' ξ.
+// What one pass changes: the beads' sums, the neighbour list's and the walls' ξ, and each heat
+// channel's heat flows.
 struct ContactBed {
   Particles& beads;
   std::vector<double>& rolling; // per bead: summed rolling-torque magnitude
   NeighborList& pairs;
   WallOverlaps& walls;
   std::size_t owned; // beads [0, owned) have rows; the rest are ghosts
+  const std::vector<HeatChannel>& heat;
 };
 
 // This step's switches.
@@ -72,15 +72,17 @@ public:
   // A block's owned rows, [first, second).
   std::pair<std::size_t, std::size_t> owned_rows(std::size_t block, std::size_t owned) const;
 
-  std::size_t contacts() const;                             // the last pass's, bead-bead and bead-wall
-  std::array<double, wall_part_count> wall_heat_rate() const; // W from each wall part, the last pass
+  std::size_t contacts() const; // the last pass's, bead-bead and bead-wall
+  // W from each wall part into heat channel c, the last pass.
+  std::array<double, wall_part_count> wall_heat_rate(std::size_t channel) const;
 
-  // A block's sums for beads beyond its rows, [begin, end).
+  // A block's sums for beads beyond its rows, [begin, end): heat flows channel after channel.
   struct ForeignWindow {
     std::size_t begin = 0, end = 0;
     std::vector<Vec3> force, torque;
     std::vector<double> heat, roll;
-    void reset(std::size_t from, std::size_t to, bool with_heat);
+    std::size_t size() const { return end - begin; }
+    void reset(std::size_t from, std::size_t to, std::size_t heat_channels);
   };
 
 private:
@@ -92,7 +94,7 @@ private:
   std::vector<std::size_t> block_row_;   // block_count + 1 row bounds
   std::vector<std::size_t> window_end_;  // per block
   std::vector<ForeignWindow> foreign_;
-  std::vector<std::array<double, wall_part_count>> block_heat_rate_;
+  std::vector<std::vector<std::array<double, wall_part_count>>> block_heat_rate_; // [block][channel]
   std::vector<std::size_t> block_contacts_;
   std::vector<std::size_t> row_work_; // balance()'s scratch: the rows' cumulative work
 };

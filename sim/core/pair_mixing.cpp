@@ -1,5 +1,6 @@
 #include "core/pair_mixing.h"
 
+#include <cmath>
 #include <iomanip>
 #include <limits>
 
@@ -31,17 +32,21 @@ void print_softened_modulus_factors(std::ostream& out, const Case& c) {
   }
 }
 
+namespace {
+constexpr double pi = 3.14159265358979323846;
+double species_mass(const Case& c, const Population& p) {
+  const double r = p.diameter_m / 2;
+  return c.material_of(p).density_kg_m3 * 4.0 / 3.0 * pi * r * r * r;
+}
+} // namespace
+
 PairTables make_pair_tables(const Case& c) {
-  constexpr double pi = 3.14159265358979323846;
-  constexpr double inf = std::numeric_limits<double>::infinity();
   PairTables t;
   t.species = c.populations.size();
   for (const auto& p : c.populations) {
-    const double r = p.diameter_m / 2;
-    t.radius.push_back(r);
-    t.mass.push_back(c.material_of(p).density_kg_m3 * 4.0 / 3.0 * pi * r * r * r);
+    t.radius.push_back(p.diameter_m / 2);
+    t.mass.push_back(species_mass(c, p));
   }
-  const ConductanceModel model = c.heat.conductance_model;
   for (std::size_t a = 0; a < t.species; ++a) {
     const Material& ma = c.material_of(c.populations[a]);
     for (std::size_t b = 0; b < t.species; ++b) {
@@ -53,9 +58,6 @@ PairTables make_pair_tables(const Case& c) {
           effective_of(t.radius[a], t.radius[b]), effective_of(t.mass[a], t.mass[b]), pp.restitution,
           pp.static_friction, pp.rolling_friction));
       t.bead_bead.back().cap_whole_tangential_force = c.contact.coulomb_limit == CoulombLimit::total;
-      t.bead_bead_conductance.push_back(
-          conductance_coefficient(model, ma.thermal_conductivity_w_mk, mb.thermal_conductivity_w_mk, t.radius[a], t.radius[b]) *
-          (c.heat.softened_modulus_correction ? softened_modulus_factor(ma, mb) : 1.0));
     }
     for (const auto& part : wall_parts) {
       const WallSpec& w = c.drum.walls[static_cast<std::size_t>(part.value)];
@@ -67,14 +69,49 @@ PairTables make_pair_tables(const Case& c) {
           t.radius[a], t.mass[a], pp.restitution > 0 ? pp.restitution : 1.0, pp.static_friction,
           pp.rolling_friction));
       t.bead_wall.back().cap_whole_tangential_force = c.contact.coulomb_limit == CoulombLimit::total;
-      t.bead_wall_conductance.push_back(
-          w.thermal == WallThermal::fixed
-              ? conductance_coefficient(model, ma.thermal_conductivity_w_mk, mw.thermal_conductivity_w_mk, t.radius[a], inf) *
-                    (c.heat.softened_modulus_correction ? softened_modulus_factor(ma, mw) : 1.0)
-              : 0.0);
     }
   }
   return t;
+}
+
+// A wall part without a role in the run (the baffles of a drum without any) counts as adiabatic,
+// so that two models differing only there are the same model.
+HeatModel heat_model_of(const Case& c) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  HeatModel h;
+  h.conductance = c.heat.conductance_model;
+  h.initial_temperature_k = c.heat.initial_temperature_k;
+  const bool corrected = c.heat.softened_modulus_correction;
+  for (const auto& part : wall_parts) {
+    const auto p = static_cast<std::size_t>(part.value);
+    const WallSpec& w = c.drum.walls[p];
+    h.wall_fixed[p] = w.thermal == WallThermal::fixed && !(part.value == WallPart::baffles && c.drum.baffle_count == 0);
+    h.wall_temperature_k[p] = h.wall_fixed[p] ? w.temperature_k : 0.0;
+  }
+  const std::size_t species = c.populations.size();
+  for (std::size_t a = 0; a < species; ++a) {
+    const Population& pa = c.populations[a];
+    const Material& ma = c.material_of(pa);
+    const double ra = pa.diameter_m / 2;
+    const double heat_capacity = ma.heat_capacity_j_kgk;
+    h.thermal_mass_j_k.push_back(std::isnan(heat_capacity) ? 0.0 : species_mass(c, pa) * heat_capacity);
+    for (std::size_t b = 0; b < species; ++b) {
+      const Material& mb = c.material_of(c.populations[b]);
+      h.bead_bead_conductance.push_back(
+          conductance_coefficient(h.conductance, ma.thermal_conductivity_w_mk, mb.thermal_conductivity_w_mk, ra,
+                                  c.populations[b].diameter_m / 2) *
+          (corrected ? softened_modulus_factor(ma, mb) : 1.0));
+    }
+    for (const auto& part : wall_parts) {
+      const auto p = static_cast<std::size_t>(part.value);
+      const Material& mw = c.materials[c.drum.walls[p].material];
+      h.bead_wall_conductance.push_back(
+          h.wall_fixed[p] ? conductance_coefficient(h.conductance, ma.thermal_conductivity_w_mk, mw.thermal_conductivity_w_mk, ra, inf) *
+                                (corrected ? softened_modulus_factor(ma, mw) : 1.0)
+                          : 0.0);
+    }
+  }
+  return h;
 }
 
 } // namespace tumble

@@ -5,11 +5,15 @@
 #include <ostream>
 
 #include "case/case.h"
+#include "core/heat_model.h"
 #include "core/pair_tables.h"
 
 namespace tumble {
 
 PairTables make_pair_tables(const Case& c);
+// The case's heat model (core/heat_model.h): its conductance law mixed per species pair and
+// species-wall pair, its walls' thermal roles, each species' m c, its initial temperature.
+HeatModel heat_model_of(const Case& c);
 
 // The softened-modulus factor c (heat/conductance.h) of one bead-bead or bead-wall material pair.
 double softened_modulus_factor(const Material& a, const Material& b);

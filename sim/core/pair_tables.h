@@ -1,6 +1,7 @@
 #pragma once
 // Contact parameters mixed once per species pair and per species-wall pair at set-up (LAMMPS
-// GRANULAR's mixing, MercuryDPM's species): the inner loop reads only these tables.
+// GRANULAR's mixing, MercuryDPM's species): the inner loop reads only these tables (the heat's
+// are a heat model's, core/heat_model.h).
 #include <array>
 #include <vector>
 
@@ -12,10 +13,7 @@ namespace tumble {
 struct PairTables {
   std::size_t species = 0;
   std::vector<ContactLaw> bead_bead;          // [a * species + b]
-  std::vector<double> bead_bead_conductance;  // coefficient of the case's conductance law
-                                              // (times the softened-modulus factor when it is on)
   std::vector<ContactLaw> bead_wall;          // [a * wall_part_count + part]
-  std::vector<double> bead_wall_conductance;
   std::vector<double> radius, mass;           // per species
 
   const ContactLaw& pair(int a, int b) const { return bead_bead[a * species + b]; }

@@ -25,8 +25,8 @@ namespace {
 LogWriter cut_log_back(const std::string& path, std::size_t frames, const std::string& command_line) {
   std::optional<LogWriter> cut;
   {
-    const LogReader old(path);
-    LogHeader h = old.header(); // its per-bead series too, whatever they are
+    LogReader old(path);
+    LogHeader h = old.header(); // its per-bead series and heat variants too, whatever they are
     h.command_line += " ; resumed: " + command_line;
     cut.emplace(LogWriter::create_unpublished(path, h));
     LogWriter& w = *cut;
@@ -45,6 +45,17 @@ LogWriter cut_log_back(const std::string& path, std::size_t frames, const std::s
     const auto angle = old.drum_angle(), ke = old.kinetic_energy(), mt = old.mean_temperature(), res = old.energy_residual();
     const auto contacts = old.contacts();
     const auto heat = old.wall_heat();
+    // Each heat variant's observables (the reader's view of that variant, then the run's again).
+    struct VariantObservables {
+      std::vector<double> mean_temperature, energy_residual;
+      std::vector<std::vector<double>> wall_heat;
+    };
+    std::vector<VariantObservables> variants;
+    for (const HeatVariantInfo& v : h.heat_variants) {
+      old.select_heat_variant(v.name);
+      variants.push_back({old.mean_temperature(), old.energy_residual(), old.wall_heat()});
+    }
+    old.select_heat_variant("");
     const std::size_t series = h.bead_series.size();
     std::vector<std::vector<double>> values(series);
     std::vector<std::vector<std::uint32_t>> counts(series);
@@ -59,6 +70,7 @@ LogWriter cut_log_back(const std::string& path, std::size_t frames, const std::s
       }
       f.kinetic_energy_j = ke[k], f.mean_temperature_k = mt[k], f.wall_heat_j = heat[k];
       f.contacts = contacts[k], f.energy_residual_j = res[k];
+      for (const VariantObservables& v : variants) f.heat_variants.push_back({v.mean_temperature[k], v.wall_heat[k], v.energy_residual[k]});
       w.append(LogGroup::run, f);
     }
   }
@@ -105,7 +117,7 @@ FoundCheckpoint find_checkpoint(const std::string& path, bool say_skips) {
   const auto entries = list_checkpoints(path);
   if (entries.empty()) no_checkpoint(path, old);
   FoundCheckpoint found;
-  const std::uintmax_t bound = checkpoint_size_bound(old.particle_count());
+  const std::uintmax_t bound = checkpoint_size_bound(old.particle_count(), old.header().heat_variants.size());
   for (const auto& e : entries) {
     if (!e.tumble_file) continue; // a file with a checkpoint's name, not one: not ours to read
     try {

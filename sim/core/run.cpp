@@ -58,12 +58,15 @@ void print_summary(const Simulation& sim, const LogWriter& log, const RunOptions
   if (sim.domain()) std::fprintf(stderr, "tumble-sim: %s\n", sim.domain()->summary().c_str());
 }
 
-// The largest |energy residual| so far relative to the heat the walls have exchanged.
+// The largest |energy residual| so far relative to the heat the walls have exchanged, over every
+// heat channel (the run's own and each heat variant's).
 void track_residual(const Simulation& sim, double& worst) {
-  double given = 0;
-  for (double q : sim.total_wall_heat()) given += std::abs(q);
-  const double residual = sim.energy_residual();
-  if (given > 0) worst = std::max(worst, std::abs(residual) / given);
+  for (std::size_t c = 0; c < sim.heat_channel_count(); ++c) {
+    double given = 0;
+    for (double q : sim.total_wall_heat(c)) given += std::abs(q);
+    const double residual = sim.energy_residual(c);
+    if (given > 0) worst = std::max(worst, std::abs(residual) / given);
+  }
 }
 
 // Settling: the drum still, heat off, until the bed is at rest (kinetic energy under the case's

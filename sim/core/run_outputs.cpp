@@ -33,15 +33,19 @@ LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOp
   h.command_line = o.command_line;
   h.run_id = new_run_id();
   // Quantized exposure: contact time to a power of ten at or below the time step; wall heat to a
-  // power of ten at or below the temperature precision times the smallest bead's m c.
-  const double dt = sim.time_step();
-  double smallest_thermal_mass = HUGE_VAL;
-  for (double mc : sim.particles().thermal_mass)
-    if (mc > 0) smallest_thermal_mass = std::min(smallest_thermal_mass, mc);
-  if (!std::isfinite(smallest_thermal_mass)) smallest_thermal_mass = 1;
+  // power of ten at or below the temperature precision times the smallest bead's m c (in each
+  // heat channel's own model).
   auto power_of_ten_below = [](double x) { return std::pow(10.0, std::floor(std::log10(x) + 1e-9)); };
-  h.wall_contact_time_precision_s = power_of_ten_below(dt);
-  h.wall_heat_precision_j = power_of_ten_below(h.temperature_precision_k * smallest_thermal_mass);
+  auto wall_heat_precision = [&](const HeatModel& model) {
+    double smallest_thermal_mass = HUGE_VAL;
+    for (std::size_t s = 0; s < r.species.size(); ++s)
+      if (r.species[s].count > 0 && model.thermal_mass(s) > 0) smallest_thermal_mass = std::min(smallest_thermal_mass, model.thermal_mass(s));
+    if (!std::isfinite(smallest_thermal_mass)) smallest_thermal_mass = 1;
+    return power_of_ten_below(h.temperature_precision_k * smallest_thermal_mass);
+  };
+  h.wall_contact_time_precision_s = power_of_ten_below(sim.time_step());
+  h.wall_heat_precision_j = wall_heat_precision(r.heat);
+  for (std::size_t v = 0; v < h.heat_variants.size(); ++v) h.heat_variants[v].wall_heat_precision_j = wall_heat_precision(r.heat_variants[v].model);
   const Particles& pa = sim.particles();
   pa.in_id_order(pa.radius, h.radius_m);
   pa.in_id_order(pa.species, h.species_of);
@@ -100,12 +104,15 @@ template <class T> struct LoggedElement<std::array<T, wall_part_count>> {
   static constexpr bool counts = std::is_same_v<T, std::uint32_t>;
 };
 
-// The log's precision for a unit (0: none).
-double precision_for_unit(const LogHeader& h, const std::string& unit) {
+// The log's precision for a series of a unit (0: none): a heat variant's J its own.
+double precision_for(const LogHeader& h, const std::string& name, const std::string& unit) {
   if (unit == "K") return h.temperature_precision_k;
   if (unit == "s") return h.wall_contact_time_precision_s;
-  if (unit == "J") return h.wall_heat_precision_j;
-  return 0;
+  if (unit != "J") return 0;
+  const auto at = name.find('@');
+  if (at == std::string::npos) return h.wall_heat_precision_j;
+  const std::ptrdiff_t v = h.heat_variant_index(name.substr(at + 1));
+  return v >= 0 ? h.heat_variants[static_cast<std::size_t>(v)].wall_heat_precision_j : h.wall_heat_precision_j;
 }
 
 // A field in bead-id order, as bytes of its elements (doubles, or uint32 counts), contiguous.
@@ -128,7 +135,7 @@ std::vector<BeadSeries> logged_series(const Particles& p, const LogHeader& h) {
   std::vector<BeadSeries> out;
   for_each_logged(p, h.write_velocities, [&](const char* name, const auto& v, const char* unit) {
     using Element = LoggedElement<std::decay_t<decltype(v[0])>>;
-    out.push_back({name, Element::counts, Element::shape, unit, Element::counts ? 0.0 : precision_for_unit(h, unit)});
+    out.push_back({name, Element::counts, Element::shape, unit, Element::counts ? 0.0 : precision_for(h, name, unit)});
   });
   return out;
 }
@@ -156,6 +163,10 @@ void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
   f.wall_heat_j.assign(wall_heat.begin(), wall_heat.end());
   f.contacts = static_cast<std::int64_t>(sim.total_contacts());
   f.energy_residual_j = sim.energy_residual();
+  for (std::size_t c = 1; c < sim.heat_channel_count(); ++c) { // collective calls, on every rank
+    const auto q = sim.total_wall_heat(c);
+    f.heat_variants.push_back({sim.mean_temperature(c), std::vector<double>(q.begin(), q.end()), sim.energy_residual(c)});
+  }
   if (log_) log_->append(group, f);
   if (const auto id = sim.escaped_bead_id(); id >= 0) {
     std::ostringstream s;

@@ -7,6 +7,7 @@
 #include "case/case.h"
 #include "case/case_loader.h"
 #include "case/derived.h"
+#include "common/error.h"
 #include "core/pair_mixing.h"
 #include "tumble/version.h"
 
@@ -55,6 +56,23 @@ RunSchedule schedule_of(const Case& c, const DerivedCase& d) {
   return s;
 }
 
+// Each heat variant's model, from its own case (the run's with its overrides), the way the run's
+// is made; a model the same as the run's or as an earlier variant's is refused: it would only
+// repeat it.
+void resolve_heat_variants(const Case& c, RunParameters& r) {
+  for (const HeatVariantSpec& v : c.heat.variants) {
+    const Case own = load_case_text(v.case_text, c.source_path + " (heat variant " + v.name + ")");
+    HeatVariant variant{v.name, v.overrides, heat_model_of(own)};
+    const std::string where = c.source_path + ": heat.variants." + v.name + ": ";
+    if (variant.model == r.heat) throw InputError(where + "the same heat model as the run's own (its overrides change nothing)");
+    for (const HeatVariant& earlier : r.heat_variants)
+      if (variant.model == earlier.model) throw InputError(where + "the same heat model as the variant " + earlier.name);
+    const LogHeader h = header_of(own);
+    r.header.heat_variants.push_back({v.name, v.overrides, h.conductance_model, h.initial_temperature_k, h.wall_temperature_k, 0.0});
+    r.heat_variants.push_back(std::move(variant));
+  }
+}
+
 } // namespace
 
 RunParameters resolve_run(const Case& c) {
@@ -66,26 +84,18 @@ RunParameters resolve_run(const Case& c) {
   r.drum = c.drum; // the shared geometry, without the case's packing and walls
   r.drum_speed_rad_s = c.drum.speed_rad_s;
   r.tables = make_pair_tables(c);
-  for (const auto& part : wall_parts) {
-    const auto p = static_cast<std::size_t>(part.value);
-    r.wall_fixed[p] = c.drum.walls[p].thermal == WallThermal::fixed;
-    r.wall_temperature_k[p] = c.drum.walls[p].temperature_k;
-  }
   r.clip_attractive_normal_force = c.contact.clip_attractive_normal_force;
-  r.conductance = c.heat.conductance_model;
   r.heat_enabled = c.heat.enabled;
-  r.initial_temperature_k = c.heat.initial_temperature_k;
+  r.heat = heat_model_of(c);
   r.neighbor_skin_m = c.contact.neighbor_skin_m;
   r.sort_interval_steps = c.contact.sort_interval_steps;
-  for (std::size_t s = 0; s < c.populations.size(); ++s) {
-    const Population& pop = c.populations[s];
-    const double mass = r.tables.mass[s], heat_capacity = c.material_of(pop).heat_capacity_j_kgk;
-    r.species.push_back({r.tables.radius[s], mass, std::isnan(heat_capacity) ? 0.0 : mass * heat_capacity, pop.count});
-  }
+  for (std::size_t s = 0; s < c.populations.size(); ++s)
+    r.species.push_back({r.tables.radius[s], r.tables.mass[s], c.populations[s].count});
   const DerivedCase d = derive(c);
   r.solid_volume_m3 = d.solid_volume_m3;
   r.schedule = schedule_of(c, d);
   r.header = header_of(c);
+  resolve_heat_variants(c, r);
   return r;
 }
 

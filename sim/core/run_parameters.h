@@ -1,7 +1,7 @@
 #pragma once
 // A run's parameters, resolved once from its case (run_case and resume_run, at the run's edge):
-// the pair tables, the walls, the heat model, the beds' species, the schedule and the log's
-// header. The simulation, the insertion and the run's outputs read these, never the case.
+// the pair tables, the walls, the heat model and its variants, the beds' species, the schedule
+// and the log's header. The simulation, the insertion and the run's outputs read these, never the case.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -10,6 +10,7 @@
 #include "case/models.h"
 #include "common/drum_geometry.h"
 #include "common/vec3.h"
+#include "core/heat_model.h"
 #include "core/pair_tables.h"
 #include "log/log_types.h"
 
@@ -20,8 +21,7 @@ struct Case;
 // One species (a population of the case): what each of its beads starts with.
 struct SpeciesParameters {
   double radius_m, mass_kg;
-  double thermal_mass_j_k; // m c (0 for a material without a heat capacity)
-  std::size_t count;       // beads of it in the bed
+  std::size_t count; // beads of it in the bed
 };
 
 // When the run does what, in simulated seconds (0: never).
@@ -41,12 +41,10 @@ struct RunParameters {
   DrumGeometry drum;
   double drum_speed_rad_s;
   PairTables tables;
-  std::array<bool, wall_part_count> wall_fixed{}; // at a fixed temperature (else adiabatic)
-  std::array<double, wall_part_count> wall_temperature_k{};
   bool clip_attractive_normal_force;
-  ConductanceModel conductance;
   bool heat_enabled;
-  double initial_temperature_k;
+  HeatModel heat;                        // the run's own thermal model
+  std::vector<HeatVariant> heat_variants; // the models that ride along (case/heat_variants.h)
   double neighbor_skin_m;
   std::int64_t sort_interval_steps; // re-sort the beads in cell order this often (0: never)
   std::vector<SpeciesParameters> species;

@@ -34,10 +34,7 @@ namespace {
 ContactModels contact_models_of(const RunParameters& r) {
   ContactModels m;
   m.tables = &r.tables, m.drum = &r.drum;
-  m.wall_fixed = r.wall_fixed;
-  m.wall_temperature = r.wall_temperature_k;
   m.clip_attractive_normal_force = r.clip_attractive_normal_force;
-  m.conductance = r.conductance;
   return m;
 }
 } // namespace
@@ -48,6 +45,23 @@ Simulation::Simulation(const RunParameters& parameters, int threads)
   walls_.slots = wall_slot_count(params_.drum);
   gravity_ = params_.gravity;
   neighbors_.configure(params_.max_diameter_m(), params_.neighbor_skin_m, &team_);
+  add_heat_channels();
+}
+
+// Channel 0 in Particles' own heat fields; each heat variant's in four fields registered now,
+// named as the run's with "@<variant>", in the sets of the run's (core/bead_fields.h).
+void Simulation::add_heat_channels() {
+  Particles& p = particles_;
+  heat_.push_back({"", &params_.heat, &p.temperature, &p.heat_flow, &p.wall_heat_received, &p.wall_heat_flow, {}, {}});
+  using namespace bead_field;
+  for (const HeatVariant& v : params_.heat_variants) {
+    HeatChannel c{v.name, &v.model, nullptr, nullptr, nullptr, nullptr, {}, {}};
+    c.temperature = &p.add_field("temperature@" + v.name, migrate | ghost_build | ghost_step | checkpoint | frame, "K");
+    c.heat_flow = &p.add_field("heat_flow@" + v.name, migrate | sums_back, "W");
+    c.wall_heat_received = &p.add_field("wall_heat_received@" + v.name, migrate | checkpoint | since_exposure | frame, "J");
+    c.wall_heat_flow = &p.add_field("wall_heat_flow@" + v.name, migrate, "W");
+    heat_.push_back(std::move(c));
+  }
 }
 
 void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position) {
@@ -63,8 +77,8 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
     particles_.mass[i] = mass;
     particles_.inverse_mass[i] = 1 / mass;
     particles_.inverse_inertia[i] = 1 / (0.4 * mass * r * r);
-    particles_.thermal_mass[i] = sp.thermal_mass_j_k;
-    particles_.temperature[i] = params_.initial_temperature_k;
+    particles_.thermal_mass[i] = params_.heat.thermal_mass(static_cast<std::size_t>(s));
+    for (const HeatChannel& c : heat_) (*c.temperature)[i] = c.model->initial_temperature_k;
   }
   walls_.reset(n);
   rolling_.assign(n, 0.0);
@@ -77,7 +91,9 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
 
 void Simulation::restore_counters(double time, std::int64_t step, double drum_angle,
                                   const std::array<double, wall_part_count>& wall_heat) {
-  time_ = time, step_ = step, drum_angle_ = drum_angle, wall_heat_ = wall_heat;
+  time_ = time, step_ = step, drum_angle_ = drum_angle;
+  for (HeatChannel& c : heat_) c.wall_heat = {};
+  heat_[0].wall_heat = wall_heat;
   next_sort_step_ = step; // the next build re-sorts (a checkpoint restores its own schedule after this)
 }
 
@@ -181,19 +197,32 @@ void Simulation::neighbor_allowances(std::vector<double>& allowance) {
   }
 }
 
-// The second half kick of beads [begin, end); with heat on (dt_heat > 0), paper eq. 5
-// explicitly, m_i c_i dT_i/dt = sum_j Q_ij.
+// The second half kick of beads [begin, end); with heat on (dt_heat > 0), the heat step of each
+// heat channel.
 void Simulation::kick_and_conduct(std::size_t begin, std::size_t end, double h, double dt_heat) {
   Particles& p = particles_;
-  int not_finite = 0; // the state's check: 0 K < T < 1e30 K, the walls' heat finite
   for (std::size_t i = begin; i < end; ++i) {
     p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
     p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
-    if (dt_heat > 0) {
-      p.temperature[i] += dt_heat * p.heat_flow[i] / p.thermal_mass[i];
-      p.wall_heat_received[i] += dt_heat * p.wall_heat_flow[i];
-      not_finite |= !(p.temperature[i] > 0 && p.temperature[i] < 1e30) | !(std::fabs(p.wall_heat_received[i]) < 1e30);
-    }
+  }
+  if (dt_heat > 0)
+    for (const HeatChannel& c : heat_) conduct(c, begin, end, dt_heat);
+}
+
+// Paper eq. 5 explicitly, m_i c_i dT_i/dt = sum_j Q_ij, in one heat channel (m c its model's per
+// species), and the heat each bead got from the walls.
+void Simulation::conduct(const HeatChannel& c, std::size_t begin, std::size_t end, double dt_heat) {
+  double* const t = c.temperature->data();
+  double* const received = c.wall_heat_received->data();
+  const double* const q = c.heat_flow->data();
+  const double* const from_walls = c.wall_heat_flow->data();
+  const double* const thermal_mass = c.model->thermal_mass_j_k.data();
+  const std::int32_t* const species = particles_.species.data();
+  int not_finite = 0; // the state's check: 0 K < T < 1e30 K, the walls' heat finite
+  for (std::size_t i = begin; i < end; ++i) {
+    t[i] += dt_heat * q[i] / thermal_mass[species[i]];
+    received[i] += dt_heat * from_walls[i];
+    not_finite |= !(t[i] > 0 && t[i] < 1e30) | !(std::fabs(received[i]) < 1e30);
   }
   if (not_finite) state_not_finite_.store(true, std::memory_order_relaxed);
 }
@@ -205,20 +234,27 @@ void Simulation::stop_at_non_finite_state() const {
   const Particles& p = particles_;
   std::ptrdiff_t worst = -1;
   std::string what;
+  double worst_temperature = 0;
   auto bad = [](const Vec3& v) { return !(v.cwiseAbs().maxCoeff() < 1e30); };
   for (std::size_t i = 0; i < owned_; ++i) {
-    std::string q = bad(p.position[i]) ? "position" : bad(p.velocity[i]) ? "velocity" : bad(p.angular_velocity[i]) ? "angular velocity"
-                    : !(p.temperature[i] < 1e30) ? "temperature" : !(p.temperature[i] > 0) ? "temperature (at or below 0 K)"
-                    : !(std::fabs(p.wall_heat_received[i]) < 1e30) ? "heat received from the walls" : "";
+    std::string q = bad(p.position[i]) ? "position" : bad(p.velocity[i]) ? "velocity" : bad(p.angular_velocity[i]) ? "angular velocity" : "";
+    double t = 0;
+    for (const HeatChannel& c : heat_) {
+      if (!q.empty()) break;
+      t = (*c.temperature)[i];
+      const std::string in = c.name.empty() ? "" : " in heat variant " + c.name;
+      q = !(t < 1e30) ? "temperature" + in : !(t > 0) ? "temperature" + in + " (at or below 0 K)"
+          : !(std::fabs((*c.wall_heat_received)[i]) < 1e30) ? "heat received from the walls" + in : "";
+    }
     if (q.empty()) continue;
-    if (worst < 0 || p.id[i] < p.id[static_cast<std::size_t>(worst)]) worst = static_cast<std::ptrdiff_t>(i), what = q;
+    if (worst < 0 || p.id[i] < p.id[static_cast<std::size_t>(worst)]) worst = static_cast<std::ptrdiff_t>(i), what = q, worst_temperature = t;
   }
   std::ostringstream s;
   s << params_.source << ": the state is not finite at step " << step_ << " (t = " << time_ << " s)";
   if (worst >= 0) {
     const std::size_t i = static_cast<std::size_t>(worst);
     s << ": bead " << p.id[i] << "'s " << what << " is ";
-    if (what.rfind("temperature", 0) == 0) s << p.temperature[i] << " K";
+    if (what.rfind("temperature", 0) == 0) s << worst_temperature << " K";
     else if (what == "position") s << p.position[i].x() << ", " << p.position[i].y() << ", " << p.position[i].z();
     else s << "not finite";
   }
@@ -230,7 +266,8 @@ void Simulation::stop_at_non_finite_state() const {
 // The walls' counters give the heat the beads took from them this step.
 void Simulation::count_wall_heat(double dt_heat) {
   if (dt_heat > 0)
-    for (std::size_t w = 0; w < wall_part_count; ++w) wall_heat_[w] += dt_heat * wall_heat_rate_[w];
+    for (HeatChannel& c : heat_)
+      for (std::size_t w = 0; w < wall_part_count; ++w) c.wall_heat[w] += dt_heat * c.wall_heat_rate[w];
 }
 
 void Simulation::refresh_neighbors() {
@@ -291,15 +328,15 @@ void Simulation::start_wall_exposure() {
     p.wall_contact_time[i].fill(0.0);
     for (std::size_t part = 0; part < wall_part_count; ++part)
       p.wall_contact_episodes[i][part] = (p.wall_parts_touching[i] >> part) & 1u;
-    p.wall_heat_received[i] = 0;
   }
+  for (const HeatChannel& c : heat_) std::fill(c.wall_heat_received->begin(), c.wall_heat_received->end(), 0.0);
 }
 
 // The contact loop's phases (core/contact_loop.h), then, in a time step, each block's second
 // half kick and heat step; a decomposed run's ghosts hand their whole sums (windows included)
 // to their owners before the kick.
 void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKick* kick) {
-  const ContactBed bed{particles_, rolling_, neighbors_, walls_, owned_};
+  const ContactBed bed{particles_, rolling_, neighbors_, walls_, owned_, heat_};
   const ContactStep step{dt_, drum_speed_, drum_angle_, gravity_, heat_on_, step_exposure};
   contact_loop_.sum_blocks(team_, bed, step);
   const std::size_t blocks = ContactLoop::block_count;
@@ -317,7 +354,7 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
     team_.run_chunks(blocks, [&](std::size_t block) { add_windows(block), finish_block(block); });
   }
   contacts_ = contact_loop_.contacts();
-  wall_heat_rate_ = contact_loop_.wall_heat_rate();
+  for (std::size_t c = 0; c < heat_.size(); ++c) heat_[c].wall_heat_rate = contact_loop_.wall_heat_rate(c);
 }
 
 // ---- observables -------------------------------------------------------------------------------
@@ -341,20 +378,21 @@ double Simulation::highest_bead() const {
   return domain_ ? domain_->max(y) : y;
 }
 
-double Simulation::mean_temperature() const {
-  const Particles& p = particles_;
+double Simulation::mean_temperature(std::size_t c) const {
+  const std::vector<double>& t = *heat_[c].temperature;
   double s = 0;
-  for (std::size_t i = 0; i < owned_; ++i) s += p.temperature[i];
+  for (std::size_t i = 0; i < owned_; ++i) s += t[i];
   if (domain_) s = domain_->sum(s);
   const std::size_t n = bead_count();
   return n ? s / static_cast<double>(n) : 0.0;
 }
 
-double Simulation::bed_heat_content() const {
-  const Particles& p = particles_;
-  const double t0 = params_.initial_temperature_k;
+double Simulation::bed_heat_content(std::size_t c) const {
+  const HeatModel& h = *heat_[c].model;
+  const std::vector<double>& t = *heat_[c].temperature;
+  const double t0 = h.initial_temperature_k;
   double s = 0;
-  for (std::size_t i = 0; i < owned_; ++i) s += p.thermal_mass[i] * (p.temperature[i] - t0);
+  for (std::size_t i = 0; i < owned_; ++i) s += h.thermal_mass(static_cast<std::size_t>(particles_.species[i])) * (t[i] - t0);
   return domain_ ? domain_->sum(s) : s;
 }
 
@@ -362,16 +400,16 @@ std::size_t Simulation::total_contacts() const {
   return domain_ ? static_cast<std::size_t>(domain_->sum(static_cast<std::uint64_t>(contacts_))) : contacts_;
 }
 
-std::array<double, wall_part_count> Simulation::total_wall_heat() const {
-  std::array<double, wall_part_count> q = wall_heat_;
+std::array<double, wall_part_count> Simulation::total_wall_heat(std::size_t c) const {
+  std::array<double, wall_part_count> q = heat_[c].wall_heat;
   if (domain_) domain_->sum_in_place(q.data(), static_cast<int>(q.size()));
   return q;
 }
 
-double Simulation::energy_residual() const {
+double Simulation::energy_residual(std::size_t c) const {
   double given = 0;
-  for (double q : total_wall_heat()) given += q;
-  return bed_heat_content() - given;
+  for (double q : total_wall_heat(c)) given += q;
+  return bed_heat_content(c) - given;
 }
 
 std::ptrdiff_t Simulation::escaped_bead() const {

@@ -1,6 +1,8 @@
 #pragma once
 // The DEM state of one run and its time step. Mechanics (Hertz-Mindlin, rolling friction, the
-// rotating baffled drum) and contact heat conduction are computed in one contact loop.
+// rotating baffled drum) and contact heat conduction are computed in one contact loop; the heat
+// in every heat channel (core/heat_channel.h): the run's own model and each heat variant's, on
+// the one trajectory.
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -12,6 +14,7 @@
 #include "contact/contact_law.h"
 #include "core/contact_loop.h"
 #include "core/domain_link.h"
+#include "core/heat_channel.h"
 #include "core/pair_tables.h"
 #include "core/run_parameters.h"
 #include "core/particles.h"
@@ -53,7 +56,11 @@ public:
   const RunParameters& parameters() const { return params_; }
   const DrumGeometry& drum() const { return params_.drum; }
   const PairTables& tables() const { return params_.tables; }
-  const std::array<double, wall_part_count>& wall_heat() const { return wall_heat_; }
+  // Heat channel 0 is the run's own model, 1.. its heat variants in order (parameters().heat_variants).
+  std::size_t heat_channel_count() const { return heat_.size(); }
+  const HeatChannel& heat_channel(std::size_t c) const { return heat_[c]; }
+  // J each wall part gave this rank's beads since t = 0, in heat channel c.
+  const std::array<double, wall_part_count>& wall_heat(std::size_t c = 0) const { return heat_[c].wall_heat; }
   std::size_t contact_count() const { return contacts_; } // this rank's
   std::size_t neighbor_builds() const { return neighbors_.builds(); }
   int threads() const { return threads_; }
@@ -62,15 +69,16 @@ public:
 
   // The observables are the whole bed's: with a DomainLink attached each is a collective call
   // (every rank calls it, in the same order), summed over the ranks' owned beads.
-  double kinetic_energy() const;   // translational + rotational, J
-  double mean_temperature() const; // K
+  // The heat's in heat channel c (0: the run's own).
+  double kinetic_energy() const;                 // translational + rotational, J
+  double mean_temperature(std::size_t c = 0) const; // K
   // design.md, Heat: sum m c (T - T0) over the beads minus the heat the walls gave, J.
-  double energy_residual() const;
-  double bed_heat_content() const; // sum m c (T - T0), J
+  double energy_residual(std::size_t c = 0) const;
+  double bed_heat_content(std::size_t c = 0) const; // sum m c (T - T0), J
   std::size_t bead_count() const;  // every bead of the bed
   double highest_bead() const;     // the largest y of a bead centre, m
   std::size_t total_contacts() const;
-  std::array<double, wall_part_count> total_wall_heat() const;
+  std::array<double, wall_part_count> total_wall_heat(std::size_t c = 0) const;
 
   // The index (in particles(); its log number is particles().id of it) of a bead of this rank
   // whose centre has left the drum, or -1.
@@ -115,8 +123,10 @@ public:
   WallOverlaps& wall_overlaps() { return walls_; }
   const WallOverlaps& wall_overlaps() const { return walls_; }
   ContactLoop& contact_loop() { return contact_loop_; }
+  // The counters, with heat channel 0's wall heat; every other channel's starts from zero.
   void restore_counters(double time, std::int64_t step, double drum_angle,
                         const std::array<double, wall_part_count>& wall_heat);
+  void restore_wall_heat(std::size_t c, const std::array<double, wall_part_count>& wall_heat) { heat_[c].wall_heat = wall_heat; }
   // Takes back a checkpointed state whole (the particles' arrays set by the caller first).
   void restore_contacts(std::size_t contacts) { contacts_ = contacts; }
   // The step at or after which the next neighbour build first re-sorts the beads in cell order.
@@ -143,7 +153,9 @@ private:
   };
   void compute_forces_and_heat(bool step_exposure, const SecondHalfKick* kick = nullptr);
   void kick_and_conduct(std::size_t begin, std::size_t end, double h, double dt_heat);
+  void conduct(const HeatChannel& c, std::size_t begin, std::size_t end, double dt_heat);
   void count_wall_heat(double dt_heat);
+  void add_heat_channels();
 
   const RunParameters params_;
   int threads_;
@@ -153,8 +165,7 @@ private:
   NeighborList neighbors_;
   WallOverlaps walls_;
   ContactLoop contact_loop_;
-  std::array<double, wall_part_count> wall_heat_{};       // J given to the bed since t = 0
-  std::array<double, wall_part_count> wall_heat_rate_{};  // W this step
+  std::vector<HeatChannel> heat_; // the run's own heat, then each heat variant's
   std::vector<double> rolling_;     // per bead: summed rolling-torque magnitude this step
   std::vector<std::array<double, 2>> member_excess_; // per chunk: the two largest |x - x_build| - a
   std::atomic<bool> state_not_finite_{false};       // set by any thread that met a non-finite state this step

@@ -112,7 +112,9 @@ void write_checkpoint(const std::string& log_path, const std::string& run_id, st
   }
 }
 
-std::uintmax_t checkpoint_size_bound(std::size_t beads) { return (std::uintmax_t{1} << 24) + std::uintmax_t{16384} * beads; }
+std::uintmax_t checkpoint_size_bound(std::size_t beads, std::size_t heat_variants) {
+  return (std::uintmax_t{1} << 24) + (std::uintmax_t{16384} + std::uintmax_t{64} * heat_variants) * beads;
+}
 
 CheckpointRecords read_checkpoint(const std::string& path, std::uintmax_t max_bytes) {
   // A regular file no larger than a checkpoint of its log can be: a FIFO, a device or a sparse

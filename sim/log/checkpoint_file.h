@@ -35,7 +35,7 @@ struct CheckpointEntry {
 // Every file with a checkpoint's name beside a log, newest first; none is read.
 std::vector<CheckpointEntry> list_checkpoints(const std::string& log_path);
 // The most bytes a checkpoint of `beads` beads can hold (every rank's part included).
-std::uintmax_t checkpoint_size_bound(std::size_t beads);
+std::uintmax_t checkpoint_size_bound(std::size_t beads, std::size_t heat_variants = 0);
 // Reads one, refusing a file larger than `max_bytes` unread (throws InputError when it is not a
 // valid checkpoint).
 CheckpointRecords read_checkpoint(const std::string& path, std::uintmax_t max_bytes);

@@ -36,6 +36,11 @@ struct LogReader::Impl {
   std::vector<std::int64_t> run_steps, settle_steps;
   Handle position, settle_position;
   std::vector<Handle> series; // one per header.bead_series
+  LogHeader own_header;       // the header as the file holds it (`header` is a variant's view of it)
+  std::string variant;        // the heat variant the heat is read for ("": the run's own)
+
+  // The name of a heat series or observable as the selected heat variant has it.
+  std::string heat_name(const char* name) const { return variant.empty() ? name : variant_name(name, variant); }
 
   // The index of the series named so, or fails saying the log lacks it.
   std::size_t series_named(const char* name) const {
@@ -113,6 +118,7 @@ struct LogReader::Impl {
     const std::string set = std::string(ls::particles) + "/" + ls::settling_group + "/";
     read_bead_constants(run);
     open_frame_series(run, set);
+    own_header = header;
   }
 
   void open_file() {
@@ -184,9 +190,31 @@ struct LogReader::Impl {
       if (!(h.drum.inner_radius_m > 0) || !(h.drum.depth_m > 0) || h.drum.baffle_count < 0 ||
           h.drum.baffle_count > max_baffles)
         fail("drum geometry out of range");
+      if (h.format_minor_version >= 2 && h5::has_link(t, ls::heat_variant_names)) read_heat_variants(t);
     } catch (const std::runtime_error& e) {
       if (dynamic_cast<const InputError*>(&e)) throw;
       fail(std::string("bad /parameters/tumble: ") + e.what());
+    }
+  }
+
+  // The heat variants (format 1.2): names in order, each group's overrides and heat values.
+  void read_heat_variants(hid_t t) {
+    for (const std::string& name : h5::read_string_list_dataset(t, ls::heat_variant_names)) {
+      if (name.empty() || name.find_first_of("/@") != std::string::npos ||
+          std::any_of(name.begin(), name.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f; }))
+        fail("a heat variant name is empty or holds '/', '@' or a control character (file corrupted or crafted)");
+      const std::string p = std::string(ls::heat_variants) + "/" + name;
+      if (!h5::has_link(t, p)) fail(std::string(ls::tumble) + "/" + p + " is missing (file corrupted)");
+      Handle g(H5Gopen2(t, p.c_str(), H5P_DEFAULT));
+      if (!g.valid()) fail("cannot open " + std::string(ls::tumble) + "/" + p);
+      HeatVariantInfo v;
+      v.name = name;
+      v.overrides = h5::read_string_list_dataset(g, ls::overrides);
+      v.conductance_model = h5::read_string_attr(g, ls::attr_conductance);
+      v.initial_temperature_k = h5::read_double_attr(g, ls::initial_temperature);
+      v.wall_temperature_k = h5::read_double_attr(g, ls::wall_temperature);
+      v.wall_heat_precision_j = h5::read_double_attr(g, ls::attr_wall_heat_precision);
+      header.heat_variants.push_back(std::move(v));
     }
   }
 
@@ -255,6 +283,8 @@ struct LogReader::Impl {
       require(ls::wall_contact_episodes, SeriesShape::per_wall, true);
       require(ls::wall_heat_received, SeriesShape::scalar, false);
     }
+    for (const HeatVariantInfo& v : header.heat_variants)
+      for (const char* name : ls::variant_bead_series) require(variant_name(name, v.name).c_str(), SeriesShape::scalar, false);
     series.clear();
     for (const BeadSeries& b : header.bead_series) {
       series.push_back(open_dataset(run + b.name + "/value"));
@@ -273,8 +303,35 @@ struct LogReader::Impl {
     }
     Handle d = open_dataset(obs + ls::contacts + "/value");
     frames = std::min(frames, check_series(d, ls::contacts, {}, H5T_INTEGER));
+    const hsize_t walls = header.wall_names.size();
     Handle w = open_dataset(obs + ls::wall_heat + "/value");
-    return std::min(frames, check_series(w, ls::wall_heat, {static_cast<hsize_t>(header.wall_names.size())}, H5T_FLOAT));
+    frames = std::min(frames, check_series(w, ls::wall_heat, {walls}, H5T_FLOAT));
+    for (const HeatVariantInfo& v : header.heat_variants)
+      for (const char* o : {ls::mean_temperature, ls::energy_residual, ls::wall_heat}) {
+        const std::string name = variant_name(o, v.name);
+        Handle d = open_dataset(obs + name + "/value");
+        frames = std::min(frames, check_series(d, name, o == ls::wall_heat ? std::vector<hsize_t>{walls} : std::vector<hsize_t>{}, H5T_FLOAT));
+      }
+    return frames;
+  }
+
+  // Reads the heat as variant `name` has it ("" : the run's own), the header's heat values its.
+  void select_heat_variant(const std::string& name) {
+    header = own_header;
+    variant.clear();
+    if (name.empty()) return;
+    const std::ptrdiff_t k = own_header.heat_variant_index(name);
+    if (k < 0) {
+      std::string known;
+      for (const HeatVariantInfo& v : own_header.heat_variants) known += (known.empty() ? "" : ", ") + v.name;
+      fail("has no heat variant '" + name + "' (" + (known.empty() ? std::string("it has none") : "it has: " + known) + ")");
+    }
+    const HeatVariantInfo& v = own_header.heat_variants[static_cast<std::size_t>(k)];
+    variant = name;
+    header.conductance_model = v.conductance_model;
+    header.initial_temperature_k = v.initial_temperature_k;
+    header.wall_temperature_k = v.wall_temperature_k;
+    header.wall_heat_precision_j = v.wall_heat_precision_j;
   }
 
   // A group's frame clock: its steps and times, as many frames as `frames` and both hold (every
@@ -377,7 +434,7 @@ void LogReader::read_position(std::size_t frame, std::vector<float>& xyz, LogGro
   impl_->check_positions(xyz, g == LogGroup::run ? "position" : "settling position", frame);
 }
 void LogReader::read_temperature(std::size_t frame, std::vector<float>& t) const {
-  read_series(impl_->series_named(log_schema::temperature), frame, t);
+  read_series(impl_->series_named(impl_->heat_name(log_schema::temperature).c_str()), frame, t);
 }
 bool LogReader::has_velocities() const { return impl_->header.write_velocities; }
 void LogReader::read_velocity(std::size_t frame, std::vector<float>& xyz) const {
@@ -399,7 +456,7 @@ void LogReader::read_wall_contact_episodes(std::size_t frame, std::vector<std::u
 }
 void LogReader::read_wall_heat_received(std::size_t frame, std::vector<float>& joules) const {
   if (!has_wall_exposure()) impl_->fail("has no wall exposure (a log of format 1.0; rerun it with this tumble-sim)");
-  read_series(impl_->series_named(log_schema::wall_heat_received), frame, joules);
+  read_series(impl_->series_named(impl_->heat_name(log_schema::wall_heat_received).c_str()), frame, joules);
 }
 void LogReader::read_series(std::size_t k, std::size_t frame, std::vector<float>& values) const {
   const BeadSeries& b = impl_->header.bead_series.at(k);
@@ -408,7 +465,8 @@ void LogReader::read_series(std::size_t k, std::size_t frame, std::vector<float>
   impl_->read_frame(impl_->series[k], b.name.c_str(), frame, impl_->run_frames, width, values);
   // Format 1.1's bounded fields keep their bounds whoever reads them (an analysis, a resume's
   // copy); any other series must be finite.
-  if (b.name == log_schema::temperature)
+  const std::string quantity = b.name.substr(0, b.name.find('@')); // a heat variant's keeps its run's bounds
+  if (quantity == log_schema::temperature)
     impl_->check_values(values, "temperature", frame, 1, [](float v) { return v > 0 && v < 1e5; },
                         "a temperature above 0 K (and below 1e5 K)");
   else if (b.name == log_schema::wall_contact_time)
@@ -425,8 +483,14 @@ void LogReader::read_series_counts(std::size_t k, std::size_t frame, std::vector
 }
 std::vector<double> LogReader::drum_angle() const { return impl_->observable(log_schema::drum_angle); }
 std::vector<double> LogReader::kinetic_energy() const { return impl_->observable(log_schema::kinetic_energy); }
-std::vector<double> LogReader::mean_temperature() const { return impl_->observable(log_schema::mean_temperature); }
-std::vector<double> LogReader::energy_residual() const { return impl_->observable(log_schema::energy_residual); }
+std::vector<double> LogReader::mean_temperature() const {
+  return impl_->observable(impl_->heat_name(log_schema::mean_temperature).c_str());
+}
+std::vector<double> LogReader::energy_residual() const {
+  return impl_->observable(impl_->heat_name(log_schema::energy_residual).c_str());
+}
+void LogReader::select_heat_variant(const std::string& name) { impl_->select_heat_variant(name); }
+const std::string& LogReader::heat_variant() const { return impl_->variant; }
 std::vector<std::int64_t> LogReader::contacts() const {
   return impl_->read_all_1d<std::int64_t>(std::string(log_schema::observables) + "/" + log_schema::contacts + "/value",
                                           H5T_NATIVE_INT64, impl_->run_frames);
@@ -434,7 +498,7 @@ std::vector<std::int64_t> LogReader::contacts() const {
 std::vector<std::vector<double>> LogReader::wall_heat() const {
   const std::size_t w = impl_->header.wall_names.size(), f = impl_->run_frames;
   std::vector<double> flat(w * f);
-  const std::string p = std::string(log_schema::observables) + "/" + log_schema::wall_heat + "/value";
+  const std::string p = std::string(log_schema::observables) + "/" + impl_->heat_name(log_schema::wall_heat) + "/value";
   if (w > 0 && f > 0) {
     Handle d = impl_->open_dataset(p);
     hsize_t start[2] = {0, 0}, count[2] = {f, w};

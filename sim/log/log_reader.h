@@ -61,6 +61,14 @@ public:
   std::vector<std::int64_t> contacts() const;
   std::vector<std::vector<double>> wall_heat() const; // [frame][wall]
 
+  // Heat variants (format 1.2; header().heat_variants): after select_heat_variant(NAME) every heat
+  // read (temperature, heat from the walls, mean temperature, the walls' heat, the energy
+  // residual) is that variant's, and header()'s heat values (conductance model, initial and wall
+  // temperature, wall-heat precision) are its; "" goes back to the run's own. An unknown name is
+  // an InputError naming the variants the log has. The mechanics are the run's either way.
+  void select_heat_variant(const std::string& name);
+  const std::string& heat_variant() const; // "" for the run's own
+
   std::vector<DatasetSize> dataset_sizes() const;
   std::uint64_t file_bytes() const;
 

@@ -19,6 +19,11 @@
 //       mean_temperature (K), wall_heat ([frames][walls], J given to the bed since t = 0),
 //       contacts, energy_residual (J)
 //   /parameters/tumble         format_version, program_version, command_line, case_text, ...
+//       heat_variant_names     the heat variants in order (format 1.2), each a group
+//       heat_variants/<name>/  overrides [strings]; conductance_model, initial_temperature_k,
+//                              wall_temperature_k, wall_heat_precision_j
+//   A heat variant's per-bead series (temperature, wall_heat_received) and observables
+//   (mean_temperature, wall_heat, energy_residual) are the run's own names with "@<name>".
 //
 // step and time of every element in a particles group or in observables are hard links to
 // the ones of position (or drum_angle): one copy on disk, and a frame exists once they grow.
@@ -30,9 +35,9 @@
 namespace tumble::log_schema {
 
 inline constexpr int format_version = 1;
-// Minor versions add fields a reader of the same major version may ignore: 1 = wall exposure.
-// A log without the attribute is 1.0.
-inline constexpr int format_minor_version = 1;
+// Minor versions add fields a reader of the same major version may ignore: 1 = wall exposure,
+// 2 = heat variants. A log without the attribute is 1.0.
+inline constexpr int format_minor_version = 2;
 
 inline constexpr const char* h5md = "/h5md";
 inline constexpr const char* particles = "/particles";
@@ -94,6 +99,11 @@ inline constexpr const char* baffle_height = "baffle_height_m";
 inline constexpr const char* baffle_thickness = "baffle_thickness_m";
 inline constexpr const char* initial_temperature = "initial_temperature_k";
 inline constexpr const char* wall_temperature = "wall_temperature_k";
+inline constexpr const char* heat_variant_names = "heat_variant_names";
+inline constexpr const char* heat_variants = "heat_variants";
+inline constexpr const char* overrides = "overrides";
+// A heat variant's own series and observables (log_types.h, variant_name).
+inline constexpr std::array<const char*, 2> variant_bead_series{temperature, wall_heat_received};
 
 // The header's plain attributes, each with the LogHeader (or DrumGeometry) field it holds: the
 // writer and the reader both walk these tables, so the mapping is said once. (The format versions,

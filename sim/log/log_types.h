@@ -38,6 +38,20 @@ struct BeadSeries {
   double precision = 0;
 };
 
+// A heat variant (a thermal model that rode along the run's trajectory) as the log keeps it
+// (format 1.2): its name, its overrides as given, and the header's heat values for it. Its per-bead
+// series and observables are the run's own names with "@" and its name (variant_name below).
+struct HeatVariantInfo {
+  std::string name;
+  std::vector<std::string> overrides;
+  std::string conductance_model;
+  double initial_temperature_k = 0;
+  double wall_temperature_k = 0;
+  double wall_heat_precision_j = 0; // its wall_heat_received's quantization (its own beads' m c)
+};
+// A series' or observable's name for a heat variant: "temperature@edem-law".
+inline std::string variant_name(const std::string& name, const std::string& variant) { return name + "@" + variant; }
+
 // Everything written once, at creation.
 struct LogHeader {
   std::string program_version;
@@ -67,6 +81,13 @@ struct LogHeader {
   std::vector<std::int32_t> species_of;  // per bead
   // The run frames' per-bead series beyond position, in order (as read: what the file holds).
   std::vector<BeadSeries> bead_series;
+  std::vector<HeatVariantInfo> heat_variants; // (format 1.2; none before)
+  // A variant's index by name, or -1.
+  std::ptrdiff_t heat_variant_index(const std::string& name) const {
+    for (std::size_t k = 0; k < heat_variants.size(); ++k)
+      if (heat_variants[k].name == name) return static_cast<std::ptrdiff_t>(k);
+    return -1;
+  }
   // The series' index by name, or -1.
   std::ptrdiff_t series_index(const std::string& name) const {
     for (std::size_t k = 0; k < bead_series.size(); ++k)
@@ -89,6 +110,13 @@ struct FrameView {
   std::vector<double> wall_heat_j;          // one per wall name
   std::int64_t contacts = 0;
   double energy_residual_j = 0;
+  // Each heat variant's (header.heat_variants order): its mean temperature, walls' heat, residual.
+  struct HeatObservables {
+    double mean_temperature_k = 0;
+    std::vector<double> wall_heat_j;
+    double energy_residual_j = 0;
+  };
+  std::vector<HeatObservables> heat_variants;
 };
 
 enum class LogGroup { run, settling };

@@ -95,6 +95,11 @@ struct LogWriter::Impl {
   std::vector<BeadSeries> series_info;
   std::vector<Series> series;
   Series drum_angle, kinetic_energy, mean_temperature, wall_heat, contacts, energy_residual;
+  struct VariantSeries {
+    Series mean_temperature, wall_heat, energy_residual;
+  };
+  std::vector<std::string> variant_names;
+  std::vector<VariantSeries> variants; // each heat variant's observables
   // settling group
   Series settle_step, settle_time, settle_position;
   WriterLock lock;            // held while the log is written (a second writer is refused)
@@ -125,6 +130,11 @@ struct LogWriter::Impl {
     wall_heat = open(obs + ls::wall_heat + "/value", {static_cast<hsize_t>(walls)});
     contacts = open(obs + ls::contacts + "/value", {});
     energy_residual = open(obs + ls::energy_residual + "/value", {});
+    variants.clear();
+    for (const std::string& v : variant_names)
+      variants.push_back({open(obs + variant_name(ls::mean_temperature, v) + "/value", {}),
+                          open(obs + variant_name(ls::wall_heat, v) + "/value", {static_cast<hsize_t>(walls)}),
+                          open(obs + variant_name(ls::energy_residual, v) + "/value", {})});
     settle_position = open(set + ls::position + "/value", {n, 3});
     settle_step = open(set + ls::position + "/step", {});
     settle_time = open(set + ls::position + "/time", {});
@@ -144,6 +154,7 @@ struct LogWriter::Impl {
                       &energy_residual, &settle_step, &settle_time, &settle_position})
       s->value.reset();
     for (Series& s : series) s.value.reset();
+    for (VariantSeries& v : variants) v.mean_temperature.value.reset(), v.wall_heat.value.reset(), v.energy_residual.value.reset();
     file.reset();
   }
 };
@@ -196,6 +207,8 @@ Handle write_checked_1d(hid_t group, const char* name, hid_t file_type, hid_t me
   return d;
 }
 
+void write_heat_variants(hid_t t, const LogHeader& h);
+
 // /parameters/tumble: the format, the header's attributes (log_schema's tables), the case, the
 // species, the walls and the drum.
 void write_parameters(hid_t f, const LogHeader& h) {
@@ -228,6 +241,23 @@ void write_parameters(hid_t f, const LogHeader& h) {
   Handle d = check(H5Gcreate2(t, ls::drum, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "drum");
   for (const auto& a : ls::drum_numbers) h5::write_double_attr(d, a.name, h.drum.*a.field);
   h5::write_int_attr(d, ls::baffle_count, h.drum.baffle_count);
+  if (h.wall_exposure) write_heat_variants(t, h);
+}
+
+// The heat variants (format 1.2): their names in order, and a group each.
+void write_heat_variants(hid_t t, const LogHeader& h) {
+  std::vector<std::string> names;
+  for (const HeatVariantInfo& v : h.heat_variants) names.push_back(v.name);
+  h5::write_string_list_dataset(t, ls::heat_variant_names, names);
+  Handle all = check(H5Gcreate2(t, ls::heat_variants, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "heat_variants");
+  for (const HeatVariantInfo& v : h.heat_variants) {
+    Handle g = check(H5Gcreate2(all, v.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "heat variant " + v.name);
+    h5::write_string_list_dataset(g, ls::overrides, v.overrides);
+    h5::write_string_attr(g, ls::attr_conductance, v.conductance_model);
+    h5::write_double_attr(g, ls::initial_temperature, v.initial_temperature_k);
+    h5::write_double_attr(g, ls::wall_temperature, v.wall_temperature_k);
+    h5::write_double_attr(g, ls::attr_wall_heat_precision, v.wall_heat_precision_j);
+  }
 }
 
 // A group under /particles: its box, its position series (the step and time every other element
@@ -268,7 +298,7 @@ Handle create_particle_group(hid_t particles, const char* name, bool run, const 
 }
 
 // /observables: each an H5MD element whose step and time are the run's.
-void create_observables(hid_t f, hid_t run_position, hsize_t walls) {
+void create_observables(hid_t f, hid_t run_position, hsize_t walls, const std::vector<HeatVariantInfo>& variants) {
   Handle obs = check(H5Gcreate2(f, ls::observables, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "observables");
   auto element = [&](const char* name, hid_t type, std::vector<hsize_t> inner, const char* unit) {
     Handle e = check(H5Gcreate2(obs, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
@@ -283,6 +313,11 @@ void create_observables(hid_t f, hid_t run_position, hsize_t walls) {
   element(ls::wall_heat, H5T_IEEE_F64LE, {walls}, "J");
   element(ls::contacts, H5T_STD_I64LE, {}, "1");
   element(ls::energy_residual, H5T_IEEE_F64LE, {}, "J");
+  for (const HeatVariantInfo& v : variants) {
+    element(variant_name(ls::mean_temperature, v.name).c_str(), H5T_IEEE_F64LE, {}, "K");
+    element(variant_name(ls::wall_heat, v.name).c_str(), H5T_IEEE_F64LE, {walls}, "J");
+    element(variant_name(ls::energy_residual, v.name).c_str(), H5T_IEEE_F64LE, {}, "J");
+  }
 }
 
 } // namespace
@@ -311,6 +346,7 @@ LogWriter LogWriter::create_unpublished(const std::string& path, const LogHeader
   impl->walls = h.wall_names.size();
   impl->series_info = h.bead_series;
   impl->run_id = h.run_id;
+  for (const HeatVariantInfo& v : h.heat_variants) impl->variant_names.push_back(v.name);
 
   // The new log under a name of its own, made exclusively (H5F_ACC_EXCL: O_CREAT | O_EXCL).
   std::error_code ec;
@@ -330,7 +366,7 @@ LogWriter LogWriter::create_unpublished(const std::string& path, const LogHeader
     Handle particles = check(H5Gcreate2(f, ls::particles, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "particles");
     Handle run_position = create_particle_group(particles, ls::run_group, true, h, impl->walls);
     { Handle settle_position = create_particle_group(particles, ls::settling_group, false, h, impl->walls); }
-    create_observables(f, run_position, impl->walls);
+    create_observables(f, run_position, impl->walls, h.heat_variants);
     impl->open_datasets();
     check_status(H5Fflush(f, H5F_SCOPE_GLOBAL), "flush");
     impl->start_swmr();
@@ -375,6 +411,7 @@ LogWriter LogWriter::reopen(const std::string& path) {
     impl->walls = h5::read_string_list_dataset(t, ls::wall_names).size();
     impl->series_info = list_bead_series(impl->file, run + "/", impl->walls);
     if (h5::has_attr(t, ls::attr_run_id)) impl->run_id = h5::read_string_attr(t, ls::attr_run_id);
+    if (h5::has_link(t, ls::heat_variant_names)) impl->variant_names = h5::read_string_list_dataset(t, ls::heat_variant_names);
     impl->open_datasets();
     // The run is going on again: no longer finished.
     Handle a = check(H5Aopen(t, ls::attr_finished, H5P_DEFAULT), "finished");
@@ -408,6 +445,9 @@ void LogWriter::append_frame(LogGroup group, const FrameView& fr) {
   } else {
     if (fr.wall_heat_j.size() != m.walls) throw std::invalid_argument("frame: wall heat count");
     if (fr.bead_values.size() != m.series.size()) throw std::invalid_argument("frame: per-bead series count");
+    if (fr.heat_variants.size() != m.variants.size()) throw std::invalid_argument("frame: heat variant count");
+    for (const auto& v : fr.heat_variants)
+      if (v.wall_heat_j.size() != m.walls) throw std::invalid_argument("frame: a heat variant's wall heat count");
     for (const void* v : fr.bead_values)
       if (!v) throw std::invalid_argument("frame: a per-bead series is missing");
     const std::size_t k = m.run_frames;
@@ -420,6 +460,11 @@ void LogWriter::append_frame(LogGroup group, const FrameView& fr) {
     append_rows(m.wall_heat, k, H5T_NATIVE_DOUBLE, fr.wall_heat_j.data());
     append_rows(m.contacts, k, H5T_NATIVE_INT64, &fr.contacts);
     append_rows(m.energy_residual, k, H5T_NATIVE_DOUBLE, &fr.energy_residual_j);
+    for (std::size_t v = 0; v < m.variants.size(); ++v) {
+      append_rows(m.variants[v].mean_temperature, k, H5T_NATIVE_DOUBLE, &fr.heat_variants[v].mean_temperature_k);
+      append_rows(m.variants[v].wall_heat, k, H5T_NATIVE_DOUBLE, fr.heat_variants[v].wall_heat_j.data());
+      append_rows(m.variants[v].energy_residual, k, H5T_NATIVE_DOUBLE, &fr.heat_variants[v].energy_residual_j);
+    }
     // Last: step and time. A frame exists once they grow.
     append_rows(m.run_step, k, H5T_NATIVE_INT64, &fr.step);
     append_rows(m.run_time, k, H5T_NATIVE_DOUBLE, &fr.time_s);

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "contact/contact_batch.h"
 
@@ -43,6 +44,7 @@ TEST_CASE("a batch of bead-bead contacts gives what each contact gives alone", "
                                       law_of(2.8e6, 2.84e6, 0.001, 0.0015, 1280, 910, 0.3, 0.06, 0.01, cap_whole)};
           const double conductance[2] = {0.72 * std::sqrt(0.0015), 0.55 * std::sqrt(0.0012)};
           BeadBeadBatch batch;
+          std::vector<double> temperature(2 * BeadBeadBatch::capacity + 2, 300.0); // bead l is lane l's i, 100 + l its j
           struct Pair {
             int law;
             Vec3 d, v_i, v_j, w_i, w_j, history;
@@ -62,12 +64,15 @@ TEST_CASE("a batch of bead-bead contacts gives what each contact gives alone", "
             q.w_i = random_vector(200), q.w_j = random_vector(200);
             q.history = l % 5 == 0 ? Vec3(Vec3::Zero()) : random_vector(l % 3 == 0 ? 1e-4 : 1e-6);
             q.t_i = 298 + 30 * share(rng), q.t_j = 298 + 30 * share(rng);
-            batch.propose(static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(l + 1), static_cast<std::size_t>(l), q.d,
+            batch.propose(static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(100 + l), static_cast<std::size_t>(l), q.d,
                           q.d.squaredNorm(), q.r_i + q.r_j, true);
-            batch.complete(l, laws[q.law], conductance[q.law], q.r_i, q.r_j, q.v_i, q.v_j, q.w_i, q.w_j, q.history, q.t_i, q.t_j);
+            batch.complete(l, static_cast<std::size_t>(q.law), laws[q.law], q.r_i, q.r_j, q.v_i, q.v_j, q.w_i, q.w_j, q.history);
+            temperature[static_cast<std::size_t>(l)] = q.t_i, temperature[static_cast<std::size_t>(100 + l)] = q.t_j;
           }
           REQUIRE(batch.size == lanes);
-          evaluate_bead_bead(batch, cap_whole, model, true, dt, clip);
+          evaluate_bead_bead(batch, cap_whole, dt, clip);
+          double heat_flow[BeadBeadBatch::capacity];
+          pair_heat_flows(batch, model, conductance, temperature.data(), heat_flow);
 
           for (int l = 0; l < lanes; ++l) {
             const Pair& q = pairs[l];
@@ -84,7 +89,7 @@ TEST_CASE("a batch of bead-bead contacts gives what each contact gives alone", "
             CHECK(close_to(batch.roll_i[l], one.roll_i));
             CHECK(close_to(batch.roll_j[l], one.roll_j));
             CHECK(close_to(batch.tangential_overlap(l), history));
-            CHECK(close_to(batch.heat[l], heat));
+            CHECK(close_to(heat_flow[l], heat));
             CHECK(batch.i[l] == static_cast<std::uint32_t>(l));
             CHECK(batch.entry[l] == static_cast<std::size_t>(l));
             const double fn = one.force.dot(g.normal), ft = (one.force - fn * g.normal).norm();
@@ -117,6 +122,11 @@ TEST_CASE("a batch of bead-wall contacts gives what each contact gives alone", "
           const ContactLaw laws[2] = {law_of(2.8e6, 2.1e11, 0.0015, HUGE_VAL, 1280, HUGE_VAL, 0.3, 0.3, 0.01, cap_whole),
                                       law_of(2.8e6, 7.0e10, 0.0015, HUGE_VAL, 1280, HUGE_VAL, 0.3, 0.2, 0.01, cap_whole)};
           BeadWallBatch batch;
+          // One species; the cylinder at 50 C, the front plate adiabatic with a NaN temperature.
+          const double coefficient[wall_part_count] = {0.6, 0.0, 0.3, 0.0};
+          const bool fixed[wall_part_count] = {true, false, false, false};
+          const double wall_temperature[wall_part_count] = {323.15, 0.0, NAN, 0.0};
+          double temperature[BeadWallBatch::capacity];
           struct Contact {
             WallContact wc;
             Vec3 v, w, spring;
@@ -133,11 +143,14 @@ TEST_CASE("a batch of bead-wall contacts gives what each contact gives alone", "
             q.v = random_vector(0.5), q.w = random_vector(200), q.t = 298 + 30 * share(rng);
             q.spring = l % 4 == 0 ? Vec3(Vec3::Zero()) : random_vector(l % 3 == 0 ? 1e-4 : 1e-6);
             springs[l] = q.spring;
-            batch.add(static_cast<std::uint32_t>(l), q.law == 0 ? WallPart::cylinder : WallPart::front, &springs[l],
-                      laws[q.law], q.law == 0 ? 0.6 : 0.3, q.law == 0, q.law == 0 ? 323.15 : NAN, q.wc, q.v, q.w, 0.0015, q.t);
+            batch.add(static_cast<std::uint32_t>(l), 0, q.law == 0 ? WallPart::cylinder : WallPart::front, &springs[l],
+                      laws[q.law], q.wc, q.v, q.w, 0.0015);
+            temperature[l] = q.t;
           }
           REQUIRE(batch.size == lanes);
-          evaluate_bead_wall(batch, cap_whole, model, true, drum_speed, dt, clip);
+          evaluate_bead_wall(batch, cap_whole, drum_speed, dt, clip);
+          double heat_flow[BeadWallBatch::capacity];
+          wall_heat_flows(batch, model, coefficient, fixed, wall_temperature, temperature, heat_flow);
 
           for (int l = 0; l < lanes; ++l) {
             const Contact& q = contacts[l];
@@ -149,7 +162,7 @@ TEST_CASE("a batch of bead-wall contacts gives what each contact gives alone", "
             CHECK(close_to(batch.torque(l), one.torque_i));
             CHECK(close_to(batch.roll[l], one.roll_i));
             CHECK(close_to(batch.tangential_overlap(l), spring));
-            CHECK(close_to(batch.heat[l], heat));
+            CHECK(close_to(heat_flow[l], heat));
             CHECK(batch.overlap_slot[l] == &springs[l]);
             const double fn = one.force.dot(q.wc.normal), ft = (one.force - fn * q.wc.normal).norm();
             const double limit = laws[q.law].static_friction * std::abs(fn);

@@ -1,0 +1,28 @@
+#pragma once
+// A heat channel: one thermal model's state on the beads (core/heat_model.h). Channel 0 is the
+// run's own, in Particles' own fields; each heat variant (case/heat_variants.h) is one more, in
+// per-bead fields registered at run time under the run's names with "@<variant>" (core/
+// bead_fields.h: they migrate, have ghosts, hand sums back, are checkpointed and logged like the
+// run's). The contact loop and the heat step walk every channel through the same code; the
+// mechanics and the wall exposure (contact time and episodes) are shared.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "case/models.h"
+#include "core/heat_model.h"
+
+namespace tumble {
+
+struct HeatChannel {
+  std::string name; // "" for the run's own, else the variant's
+  const HeatModel* model = nullptr;
+  std::vector<double>* temperature = nullptr;        // K
+  std::vector<double>* heat_flow = nullptr;          // W this step, sum of K_ij (T_j - T_i)
+  std::vector<double>* wall_heat_received = nullptr; // J from the walls since t = 0
+  std::vector<double>* wall_heat_flow = nullptr;     // W from the walls this step
+  std::array<double, wall_part_count> wall_heat{};      // J the walls gave this rank's beads since t = 0
+  std::array<double, wall_part_count> wall_heat_rate{}; // W this step
+};
+
+} // namespace tumble
