@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <sstream>
 #include <unistd.h>
 
 #include "common/output_path.h"
@@ -17,6 +18,7 @@
 #include "options/common_parse.h"
 #include "pipeline/analyze_logs.h"
 #include "pipeline/bead_analyses.h"
+#include "pipeline/heat_variant_tables.h"
 #include "plot/bead_figures.h"
 #include "plot/paper_figures.h"
 #include "report/run_report.h"
@@ -73,6 +75,9 @@ void add_grid_options(CLI::App& app, AnalyzeCommand& c) {
   app.add_option("--every", c.o.every, "every Nth frame of the range")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000000}))
       ->capture_default_str();
+  app.add_option("--heat-variant", c.o.heat_variant,
+                 "read the heat of this heat variant of the logs (tumble-sim --variant); all: the run's own and every variant, "
+                 "one column set each (COLUMN@NAME) in the CSV tables");
   app.add_option("--tsi-reference", c.reference, "TSI' around the bed mean (paper eq. 8 literally) or the population mean")
       ->check(CLI::IsMember({"bed", "population"}))
       ->capture_default_str();
@@ -142,30 +147,88 @@ tumble::BeadAnalysisRequest bead_request(const AnalyzeCommand& c, std::vector<st
   return req;
 }
 
-// --bead-stats, --radial-profile, --field-map: one log, its outputs checked before the work.
+// A table of each heat channel's analyses as one (--heat-variant all), written whole or not at all.
+template <class Analyses, class Write>
+void write_merged(const std::string& path, const char* what, const std::vector<Analyses>& each, const std::vector<std::string>& channels,
+                  bool wanted, Write write) {
+  if (!wanted) return;
+  std::vector<std::string> tables;
+  for (const auto& a : each) {
+    std::ostringstream s;
+    write(s, a);
+    tables.push_back(s.str());
+  }
+  const std::string merged = tumble::merge_heat_channel_tables(tables, channels);
+  tumble::write_text_file(path, what, [&](std::ostream& out) { out << merged; });
+}
+
+// --bead-stats, --radial-profile, --field-map: one log, its outputs checked before the work; with
+// --heat-variant all the tables hold every heat channel's columns, the figures the run's own heat.
 void write_bead_analyses(const AnalyzeCommand& c, tumble::OutputSet& outputs, const tumble::ProgressFn& progress) {
   std::vector<std::pair<std::string, std::string>> written;
   const tumble::BeadAnalysisRequest req = bead_request(c, written);
   for (const auto& [option, path] : written) outputs.add(option, path);
-  const auto a = tumble::run_bead_analyses(c.logs[0], c.o, req, progress);
+  const std::vector<std::string> channels = tumble::heat_channels_of(c.logs, c.o.heat_variant);
+  std::vector<tumble::BeadAnalyses> each; // one per heat channel; the figures are the first's
+  for (const std::string& channel : channels) {
+    tumble::AnalysisOptions o = c.o;
+    o.heat_variant = channel;
+    each.push_back(tumble::run_bead_analyses(c.logs[0], o, req, progress));
+  }
+  const tumble::BeadAnalyses& a = each.front();
+  if (channels.size() > 1) {
+    write_merged(c.bead_stats + ".csv", "bead statistics", each, channels, req.bead_stats,
+                 [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_bead_stats_csv(out, b); });
+    write_merged(c.radial_profile + ".csv", "radial profile", each, channels, req.radial_profile,
+                 [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_radial_profile_csv(out, b); });
+    write_merged(c.field_map + ".csv", "field map", each, channels, req.field_map,
+                 [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_field_map_csv(out, b); });
+  }
   if (req.bead_stats) {
-    tumble::write_bead_stats_csv(c.bead_stats + ".csv", a);
+    if (channels.size() == 1) tumble::write_bead_stats_csv(c.bead_stats + ".csv", a);
     tumble::write_exposure_histogram(c.bead_stats + "-last.png", a);
   }
   if (req.radial_profile) {
-    tumble::write_radial_profile_csv(c.radial_profile + ".csv", a);
+    if (channels.size() == 1) tumble::write_radial_profile_csv(c.radial_profile + ".csv", a);
     tumble::write_radial_figure(c.radial_profile + ".png", a);
   }
   if (req.field_map) {
-    tumble::write_field_map_csv(c.field_map + ".csv", a);
+    if (channels.size() == 1) tumble::write_field_map_csv(c.field_map + ".csv", a);
     tumble::write_field_maps(c.field_map, a);
   }
   for (const auto& [option, path] : written) std::cerr << "tumble-analyze: wrote " << path << "\n";
 }
 
+// --heat-variant all: the index table with every heat channel's columns (figures and the report
+// show one reading: they take a variant's name).
+void write_indices_of_every_heat(const AnalyzeCommand& c, const tumble::ProgressFn& progress) {
+  if (!c.plot.empty() || !c.report.empty())
+    throw tumble::InputError(std::string(c.plot.empty() ? "--report" : "--plot") +
+                             " with --heat-variant all: figures show one reading; give one variant's name (or none for the run's own)");
+  const std::vector<std::string> channels = tumble::heat_channels_of(c.logs, "all");
+  std::vector<std::vector<tumble::LogAnalysis>> each;
+  for (const std::string& channel : channels) {
+    tumble::AnalysisOptions o = c.o;
+    o.heat_variant = channel;
+    each.push_back(tumble::analyze_logs(c.logs, o, progress));
+  }
+  const auto write = [&](std::ostream& out, const std::vector<tumble::LogAnalysis>& r) { tumble::write_csv(out, r, c.o); };
+  if (!c.csv.empty()) return write_merged(c.csv, "CSV", each, channels, true, write);
+  std::vector<std::string> tables;
+  for (const auto& r : each) {
+    std::ostringstream s;
+    write(s, r);
+    tables.push_back(s.str());
+  }
+  std::cout << tumble::merge_heat_channel_tables(tables, channels);
+  std::cout.flush();
+  if (!std::cout) throw tumble::InputError("standard output: cannot write the CSV");
+}
+
 // The indices over time: the table (to standard output when nothing else is asked), the figures,
 // the report.
 void write_indices(const AnalyzeCommand& c, const tumble::ProgressFn& progress) {
+  if (c.o.heat_variant == "all") return write_indices_of_every_heat(c, progress);
   const auto results = tumble::analyze_logs(c.logs, c.o, progress);
   // A plot over time needs two frames (VTK draws no line through one point): said before
   // anything is written.

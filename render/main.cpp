@@ -165,7 +165,7 @@ bool have_ffmpeg() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 
 
 // What the command line asks for.
 struct RenderCommand {
-  std::string log_path, frame_spec = "last", color = "temperature", view = "front", out, size = "1280x1024", range, slab, movie;
+  std::string log_path, frame_spec = "last", color = "temperature", view = "front", out, size = "1280x1024", range, slab, movie, heat_variant;
   std::string colormap = "inferno";
   std::vector<std::string> populations;
   int fps = 10;
@@ -188,6 +188,8 @@ void add_options(CLI::App& app, RenderCommand& c) {
                  "temperature colour range T0:T1 in C, or auto (the 1st to 99th percentile of the frames shown; default: the "
                  "case's initial and wall temperatures)");
   app.add_option("--colormap", c.colormap, "temperature colours: " + std::string(names_of(colormaps)))->capture_default_str();
+  app.add_option("--heat-variant", c.heat_variant,
+                 "with --color temperature: the temperatures of this heat variant of the log (tumble-sim --variant)");
   app.add_option("--population", c.populations, "with --color population: NAME=RULE as in tumble-analyze (repeatable)");
   app.add_option("--movie", c.movie, "also join the frames into FILE.mp4 or FILE.gif (needs ffmpeg)");
   app.add_option("--fps", c.fps, "movie frames per second")->check(CLI::Range(1, 120))->capture_default_str();
@@ -306,7 +308,8 @@ int dispatch(const RenderCommand& c) {
   replace_existing_outputs() = c.force;
   const auto [width, height] = parse_image_size(c.size);
   check_movie(c);
-  const LogReader log(c.log_path);
+  LogReader log(c.log_path);
+  if (!c.heat_variant.empty()) log.select_heat_variant(c.heat_variant);
   const auto frames = select_frames(c.frame_spec, "--frame", log.frame_count(), c.log_path);
   const OutputPattern pattern = parse_output_pattern(c.out);
   check_outputs(c, frames, pattern);

@@ -19,6 +19,11 @@ void print_origin_and_beads(std::ostream& out, const LogReader& log) {
   out << "  made by tumble " << h.program_version << ": " << h.command_line << "\n";
   out << "  case " << h.case_name << "; normal force: " << h.normal_force_model
       << "; conductance: " << h.conductance_model << "\n";
+  for (const HeatVariantInfo& v : h.heat_variants) {
+    out << "  heat variant " << v.name << " (the same trajectory; read it with --heat-variant " << v.name << "):";
+    for (const auto& o : v.overrides) out << " " << o;
+    out << "; conductance: " << v.conductance_model << "\n";
+  }
   out << "frames: " << frames;
   if (frames > 0)
     out << ", t = " << log.times().front() << " .. " << log.times().back() << " s, steps "

@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "common/text_escape.h"
+#include "pipeline/heat_variant_tables.h"
 #include "pipeline/memory_estimate.h"
 #include "common/output_path.h"
 #include "options/common_parse.h"
@@ -185,7 +186,7 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
   std::vector<Plan> plans;
   std::size_t total = 0, done = 0;
   for (const auto& path : logs) { // check every log and option before the long work
-    LogReader r(path);
+    LogReader r = open_for_heat(path, o.heat_variant);
     auto frames = select_frames_every(o.frames, o.every, r.frame_count(), path);
     total += frames.size();
     plans.push_back({std::move(r), std::move(frames)});

@@ -17,6 +17,9 @@ struct AnalysisOptions {
   std::string frames = "all";           // all | last | N | A:B (inclusive)
   std::size_t every = 1;
   bool tsi_around_population_mean = false;
+  // The heat the logs are read with: "" the run's own, a heat variant's name (pipeline/
+  // heat_variant_tables.h; "all" is spread over the channels by the caller).
+  std::string heat_variant;
 };
 
 struct PopulationRow {

@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "common/text_escape.h"
+#include "pipeline/heat_variant_tables.h"
 #include "pipeline/memory_estimate.h"
 #include "common/output_path.h"
 #include "options/common_parse.h"
@@ -26,7 +27,7 @@ void header_comments(std::ostream& out, const BeadAnalyses& a) {
 } // namespace
 
 std::vector<std::string> bead_analysis_population_names(const std::string& path, const AnalysisOptions& o) {
-  const LogReader log(path);
+  const LogReader log = open_for_heat(path, "");
   std::vector<std::string> names;
   for (const auto& p : select_populations(o.populations, log.header(), log.path())) names.push_back(p.name);
   return names;
@@ -87,7 +88,7 @@ void add_exposure_frame(BeadAnalyses& a, const LogReader& log, const ExposureSet
 
 BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o, const BeadAnalysisRequest& req,
                                const ProgressFn& progress) {
-  const LogReader log(path);
+  const LogReader log = open_for_heat(path, o.heat_variant);
   const std::size_t n = log.particle_count();
   BeadAnalyses a;
   a.log = path;
@@ -131,79 +132,85 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
   return a;
 }
 
-void write_bead_stats_csv(const std::string& path, const BeadAnalyses& a) {
+void write_bead_stats_csv(std::ostream& out, const BeadAnalyses& a) {
   const BeadStatsResult& b = *a.bead_stats;
-  write_text_file(path, "bead statistics", [&](std::ostream& out) {
-    header_comments(out, a);
-    out << "# t_w: contact time with the heated walls (";
-    for (std::size_t i = 0; i < b.heated_parts.size(); ++i) out << (i ? ", " : "") << b.heated_parts[i];
-    out << (b.heated_parts_from_case ? ")" : "; the log's case does not say which walls are heated: all parts)")
-        << "; n_w: wall-contact episodes; Q_w: heat from the walls; dT = T - T0; H = m c dT\n";
-    out << "# mean and sd (N-1) per population; heat_from_beads = H - Q_w; wall_share = Q_w / H;"
-           " r, rho: Pearson, Spearman of dT against t_w; slope: least-squares dT per second of t_w\n";
-    out << "# direct_wall_share: sum max(0, min(H, Q_w)) / sum max(0, H) over the bed (docs/notation.md)\n";
-    if (!b.heat_capacity_known) out << "# the log's case values lack a heat capacity: H and the heat columns are NaN\n";
-    out << "frame,time_s,direct_wall_share";
-    for (const auto& p : a.population_names)
-      for (const char* col : {"count", "t_w_mean_s", "t_w_sd_s", "n_w_mean", "n_w_sd", "q_w_mean_j", "q_w_sd_j", "heat_content_j",
-                              "wall_heat_j", "heat_from_beads_j", "wall_share", "pearson_r", "spearman_rho", "slope_k_per_s",
-                              "intercept_k"})
-        out << "," << csv_field(col + ("_" + p));
-    out << "\n" << std::setprecision(9);
-    for (const auto& f : b.frames) {
-      out << f.frame << "," << f.time_s << "," << f.direct_wall_share;
-      for (const auto& r : f.populations)
-        out << "," << r.count << "," << r.contact_time_mean_s << "," << r.contact_time_sd_s << "," << r.episodes_mean << ","
-            << r.episodes_sd << "," << r.wall_heat_mean_j << "," << r.wall_heat_sd_j << "," << r.heat_content_j << ","
-            << r.wall_heat_j << "," << r.heat_from_beads_j << "," << r.wall_share << "," << r.pearson_r << "," << r.spearman_rho
-            << "," << r.slope_k_per_s << "," << r.intercept_k;
+  header_comments(out, a);
+  out << "# t_w: contact time with the heated walls (";
+  for (std::size_t i = 0; i < b.heated_parts.size(); ++i) out << (i ? ", " : "") << b.heated_parts[i];
+  out << (b.heated_parts_from_case ? ")" : "; the log's case does not say which walls are heated: all parts)")
+      << "; n_w: wall-contact episodes; Q_w: heat from the walls; dT = T - T0; H = m c dT\n";
+  out << "# mean and sd (N-1) per population; heat_from_beads = H - Q_w; wall_share = Q_w / H;"
+         " r, rho: Pearson, Spearman of dT against t_w; slope: least-squares dT per second of t_w\n";
+  out << "# direct_wall_share: sum max(0, min(H, Q_w)) / sum max(0, H) over the bed (docs/notation.md)\n";
+  if (!b.heat_capacity_known) out << "# the log's case values lack a heat capacity: H and the heat columns are NaN\n";
+  out << "frame,time_s,direct_wall_share";
+  for (const auto& p : a.population_names)
+    for (const char* col : {"count", "t_w_mean_s", "t_w_sd_s", "n_w_mean", "n_w_sd", "q_w_mean_j", "q_w_sd_j", "heat_content_j",
+                            "wall_heat_j", "heat_from_beads_j", "wall_share", "pearson_r", "spearman_rho", "slope_k_per_s",
+                            "intercept_k"})
+      out << "," << csv_field(col + ("_" + p));
+  out << "\n" << std::setprecision(9);
+  for (const auto& f : b.frames) {
+    out << f.frame << "," << f.time_s << "," << f.direct_wall_share;
+    for (const auto& r : f.populations)
+      out << "," << r.count << "," << r.contact_time_mean_s << "," << r.contact_time_sd_s << "," << r.episodes_mean << ","
+          << r.episodes_sd << "," << r.wall_heat_mean_j << "," << r.wall_heat_sd_j << "," << r.heat_content_j << ","
+          << r.wall_heat_j << "," << r.heat_from_beads_j << "," << r.wall_share << "," << r.pearson_r << "," << r.spearman_rho
+          << "," << r.slope_k_per_s << "," << r.intercept_k;
+    out << "\n";
+  }
+}
+
+void write_bead_stats_csv(const std::string& path, const BeadAnalyses& a) {
+  write_text_file(path, "bead statistics", [&](std::ostream& out) { write_bead_stats_csv(out, a); });
+}
+
+void write_radial_profile_csv(std::ostream& out, const BeadAnalyses& a) {
+  header_comments(out, a);
+  out << "# r: distance from the bed's centroid in the cross-section (per frame); counts pooled over the frames of each row's"
+         " window; fraction_<pop> = n_pop / n in the bin\n";
+  out << "first_frame,last_frame,from_s,to_s,r_from_m,r_to_m,beads_per_frame,t_mean_c";
+  for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p) << "," << csv_field("t_mean_" + p + "_c");
+  out << "\n" << std::setprecision(9);
+  for (const auto& pr : a.radial->profiles) {
+    const RadialProfile& rp = pr.profile;
+    std::size_t last = 0; // leave out the empty bins beyond the bed
+    for (std::size_t k = 0; k < rp.bins(); ++k)
+      if (rp.beads_per_frame(k) > 0) last = k + 1;
+    for (std::size_t k = 0; k < last; ++k) {
+      out << pr.first_frame << "," << pr.last_frame << "," << pr.from_s << "," << pr.to_s << "," << k * rp.bin_m() << ","
+          << (k + 1) * rp.bin_m() << "," << rp.beads_per_frame(k) << "," << rp.mean_temperature_k(k) - kelvin_offset;
+      for (std::size_t p = 0; p < a.population_names.size(); ++p)
+        out << "," << rp.fraction(p, k) << "," << rp.mean_temperature_k(p, k) - kelvin_offset;
       out << "\n";
     }
-  });
+  }
 }
 
 void write_radial_profile_csv(const std::string& path, const BeadAnalyses& a) {
-  write_text_file(path, "radial profile", [&](std::ostream& out) {
-    header_comments(out, a);
-    out << "# r: distance from the bed's centroid in the cross-section (per frame); counts pooled over the frames of each row's"
-           " window; fraction_<pop> = n_pop / n in the bin\n";
-    out << "first_frame,last_frame,from_s,to_s,r_from_m,r_to_m,beads_per_frame,t_mean_c";
-    for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p) << "," << csv_field("t_mean_" + p + "_c");
-    out << "\n" << std::setprecision(9);
-    for (const auto& pr : a.radial->profiles) {
-      const RadialProfile& rp = pr.profile;
-      std::size_t last = 0; // leave out the empty bins beyond the bed
-      for (std::size_t k = 0; k < rp.bins(); ++k)
-        if (rp.beads_per_frame(k) > 0) last = k + 1;
-      for (std::size_t k = 0; k < last; ++k) {
-        out << pr.first_frame << "," << pr.last_frame << "," << pr.from_s << "," << pr.to_s << "," << k * rp.bin_m() << ","
-            << (k + 1) * rp.bin_m() << "," << rp.beads_per_frame(k) << "," << rp.mean_temperature_k(k) - kelvin_offset;
-        for (std::size_t p = 0; p < a.population_names.size(); ++p)
-          out << "," << rp.fraction(p, k) << "," << rp.mean_temperature_k(p, k) - kelvin_offset;
-        out << "\n";
-      }
-    }
-  });
+  write_text_file(path, "radial profile", [&](std::ostream& out) { write_radial_profile_csv(out, a); });
+}
+
+void write_field_map_csv(std::ostream& out, const BeadAnalyses& a) {
+  const FieldMapResult& m = *a.field_map;
+  header_comments(out, a);
+  out << "# grid: " << m.grid.description() << "; pooled over " << m.frames << " frames, t = " << m.from_s << " .. " << m.to_s
+      << " s; a cell without min-beads beads per frame on average has no value\n";
+  out << "# shape: box x0 x1 y0 y1 (m) or sector r0 r1 theta0 theta1 (m, rad); fraction_<pop> = C'_pop (pooled n_pop / n)\n";
+  out << "cell,shape,a0,a1,b0,b1,beads_per_frame,t_mean_c";
+  for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p);
+  out << "\n" << std::setprecision(9);
+  for (std::size_t k = 0; k < m.map.cells(); ++k) {
+    const CellShape s = m.grid.shape(k);
+    out << k << "," << (s.sector ? "sector" : "box") << "," << s.a0 << "," << s.a1 << "," << s.b0 << "," << s.b1 << ","
+        << m.map.beads_per_frame(k) << "," << m.map.mean_temperature_k(k) - kelvin_offset;
+    for (std::size_t p = 0; p < a.population_names.size(); ++p) out << "," << m.map.fraction(p, k);
+    out << "\n";
+  }
 }
 
 void write_field_map_csv(const std::string& path, const BeadAnalyses& a) {
-  const FieldMapResult& m = *a.field_map;
-  write_text_file(path, "field map", [&](std::ostream& out) {
-    header_comments(out, a);
-    out << "# grid: " << m.grid.description() << "; pooled over " << m.frames << " frames, t = " << m.from_s << " .. " << m.to_s
-        << " s; a cell without min-beads beads per frame on average has no value\n";
-    out << "# shape: box x0 x1 y0 y1 (m) or sector r0 r1 theta0 theta1 (m, rad); fraction_<pop> = C'_pop (pooled n_pop / n)\n";
-    out << "cell,shape,a0,a1,b0,b1,beads_per_frame,t_mean_c";
-    for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p);
-    out << "\n" << std::setprecision(9);
-    for (std::size_t k = 0; k < m.map.cells(); ++k) {
-      const CellShape s = m.grid.shape(k);
-      out << k << "," << (s.sector ? "sector" : "box") << "," << s.a0 << "," << s.a1 << "," << s.b0 << "," << s.b1 << ","
-          << m.map.beads_per_frame(k) << "," << m.map.mean_temperature_k(k) - kelvin_offset;
-      for (std::size_t p = 0; p < a.population_names.size(); ++p) out << "," << m.map.fraction(p, k);
-      out << "\n";
-    }
-  });
+  write_text_file(path, "field map", [&](std::ostream& out) { write_field_map_csv(out, a); });
 }
 
 } // namespace tumble

@@ -3,6 +3,7 @@
 // statistics (--bead-stats), the radial segregation profile (--radial-profile) and field maps
 // (--field-map). One pass over the frames serves all three.
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -70,9 +71,13 @@ BeadAnalyses run_bead_analyses(const std::string& log, const AnalysisOptions& op
 // The population names the analyses of `log` will use (for naming output files before the work).
 std::vector<std::string> bead_analysis_population_names(const std::string& log, const AnalysisOptions& options);
 
-// CSV tables ('#' header comments, named columns), each written whole or not at all.
+// CSV tables ('#' header comments, named columns), each written whole or not at all; or to a
+// stream.
 void write_bead_stats_csv(const std::string& path, const BeadAnalyses& a);
 void write_radial_profile_csv(const std::string& path, const BeadAnalyses& a);
 void write_field_map_csv(const std::string& path, const BeadAnalyses& a);
+void write_bead_stats_csv(std::ostream& out, const BeadAnalyses& a);
+void write_radial_profile_csv(std::ostream& out, const BeadAnalyses& a);
+void write_field_map_csv(std::ostream& out, const BeadAnalyses& a);
 
 } // namespace tumble

@@ -15,6 +15,7 @@
 #include "options/common_parse.h"
 #include "log/log_reader.h"
 #include "pipeline/bead_analyses.h"
+#include "pipeline/heat_variant_tables.h"
 #include "plot/bead_figures.h"
 #include "plot/paper_figures.h"
 #include "tumble/version.h"
@@ -93,9 +94,18 @@ void write_head(std::ostream& h, const std::vector<LogAnalysis>& results, const 
     << ". The full table: <a href=\"indices.csv\">indices.csv</a> beside this page.</p>\n";
 }
 
+// "; heat variant NAME (its overrides)" for a variant's heat, else nothing.
+std::string heat_variant_note(const LogHeader& hd, const std::string& name) {
+  const std::ptrdiff_t k = hd.heat_variant_index(name);
+  if (name.empty() || k < 0) return "";
+  std::string sets;
+  for (const auto& o : hd.heat_variants[static_cast<std::size_t>(k)].overrides) sets += (sets.empty() ? "" : ", ") + o;
+  return "; heat variant <b>" + markup_escaped(name) + "</b> (" + markup_escaped(sets) + ")";
+}
+
 // One run's row: its case, beads, populations, drum, walls, heat, frames and command line.
-void write_run_row(std::ostream& h, const std::string& path) {
-  const LogReader log(path);
+void write_run_row(std::ostream& h, const std::string& path, const std::string& heat_variant) {
+  const LogReader log = open_for_heat(path, heat_variant);
   const LogHeader& hd = log.header();
   std::ostringstream pops, walls;
   std::vector<std::size_t> count(hd.species.size(), 0);
@@ -114,7 +124,7 @@ void write_run_row(std::ostream& h, const std::string& path) {
     << " m, " << number(rpm_of_rad_s(hd.drum.speed_rad_s)) << " rpm, " << hd.drum.baffle_count << " baffles "
     << number(hd.drum.baffle_height_m * 1e3) << " x " << number(hd.drum.baffle_thickness_m * 1e3) << " mm</td><td>" << walls.str()
     << "</td><td>" << markup_escaped(hd.conductance_model) << " conductance; beads from " << number(hd.initial_temperature_k - kelvin_offset)
-    << " C</td><td>" << log.frame_count() << ", t = 0 .. " << (log.frame_count() ? number(log.times().back()) : "-")
+    << " C" << heat_variant_note(hd, heat_variant) << "</td><td>" << log.frame_count() << ", t = 0 .. " << (log.frame_count() ? number(log.times().back()) : "-")
     << " s</td><td>tumble " << markup_escaped(hd.program_version) << ": <code>" << markup_escaped(hd.command_line) << "</code></td></tr>\n";
 }
 
@@ -195,7 +205,7 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
   write_head(h, results, o);
   h << "<h2>Runs</h2>\n<table><tr><th>log</th><th>case</th><th>beads</th><th>populations</th><th>drum</th><th>walls</th>"
        "<th>heat</th><th>frames</th><th>made by</th></tr>\n";
-  for (const auto& a : results) write_run_row(h, a.log);
+  for (const auto& a : results) write_run_row(h, a.log, o.heat_variant);
   h << "</table>\n";
   write_last_indices(h, results);
   h << "<h2>Indices against time (the paper's Figs. 1-3)</h2>\n";

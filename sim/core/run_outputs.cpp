@@ -149,11 +149,20 @@ void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
   sim.in_id_order(p.position, position_);
   f.position = position_.empty() ? nullptr : position_.data()->data();
   if (group == LogGroup::run) {
+    // Each field into the log's slot of its name (a reopened log lists its series in its own order).
+    const std::vector<BeadSeries>* listed = log_ ? &log_->bead_series() : nullptr;
     std::size_t k = 0;
-    for_each_logged(p, velocities_, [&](const char*, const auto& v, const char*) {
+    for_each_logged(p, velocities_, [&](const char* name, const auto& v, const char*) {
       if (series_.size() <= k) series_.emplace_back();
       gather_bytes(sim, v, series_[k]);
-      f.bead_values.push_back(series_[k].data());
+      std::size_t slot = k;
+      if (listed) {
+        slot = 0;
+        while (slot < listed->size() && (*listed)[slot].name != name) ++slot;
+        if (slot == listed->size()) throw InputError(log_->path() + ": the log has no series '" + name + "' for this run's frames");
+      }
+      if (f.bead_values.size() <= slot) f.bead_values.resize(slot + 1, nullptr);
+      f.bead_values[slot] = series_[k].data();
       ++k;
     });
   }

@@ -68,7 +68,8 @@ void resolve_heat_variants(const Case& c, RunParameters& r) {
     for (const HeatVariant& earlier : r.heat_variants)
       if (variant.model == earlier.model) throw InputError(where + "the same heat model as the variant " + earlier.name);
     const LogHeader h = header_of(own);
-    r.header.heat_variants.push_back({v.name, v.overrides, h.conductance_model, h.initial_temperature_k, h.wall_temperature_k, 0.0});
+    r.header.heat_variants.push_back(
+        {v.name, v.overrides, h.conductance_model, h.initial_temperature_k, h.wall_temperature_k, 0.0, h.case_text, h.case_values});
     r.heat_variants.push_back(std::move(variant));
   }
 }

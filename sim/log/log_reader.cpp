@@ -214,6 +214,8 @@ struct LogReader::Impl {
       v.initial_temperature_k = h5::read_double_attr(g, ls::initial_temperature);
       v.wall_temperature_k = h5::read_double_attr(g, ls::wall_temperature);
       v.wall_heat_precision_j = h5::read_double_attr(g, ls::attr_wall_heat_precision);
+      v.case_text = h5::read_string_dataset(g, ls::case_text);
+      v.case_values = h5::read_string_list_dataset(g, ls::case_values);
       header.heat_variants.push_back(std::move(v));
     }
   }
@@ -310,7 +312,8 @@ struct LogReader::Impl {
       for (const char* o : {ls::mean_temperature, ls::energy_residual, ls::wall_heat}) {
         const std::string name = variant_name(o, v.name);
         Handle d = open_dataset(obs + name + "/value");
-        frames = std::min(frames, check_series(d, name, o == ls::wall_heat ? std::vector<hsize_t>{walls} : std::vector<hsize_t>{}, H5T_FLOAT));
+        const bool per_wall = std::string_view(o) == ls::wall_heat;
+        frames = std::min(frames, check_series(d, name, per_wall ? std::vector<hsize_t>{walls} : std::vector<hsize_t>{}, H5T_FLOAT));
       }
     return frames;
   }
@@ -332,6 +335,8 @@ struct LogReader::Impl {
     header.initial_temperature_k = v.initial_temperature_k;
     header.wall_temperature_k = v.wall_temperature_k;
     header.wall_heat_precision_j = v.wall_heat_precision_j;
+    header.case_text = v.case_text;
+    header.case_values = v.case_values;
   }
 
   // A group's frame clock: its steps and times, as many frames as `frames` and both hold (every

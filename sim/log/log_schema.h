@@ -20,8 +20,9 @@
 //       contacts, energy_residual (J)
 //   /parameters/tumble         format_version, program_version, command_line, case_text, ...
 //       heat_variant_names     the heat variants in order (format 1.2), each a group
-//       heat_variants/<name>/  overrides [strings]; conductance_model, initial_temperature_k,
-//                              wall_temperature_k, wall_heat_precision_j
+//       heat_variants/<name>/  overrides [strings], case_text, case_values (its own case);
+//                              conductance_model, initial_temperature_k, wall_temperature_k,
+//                              wall_heat_precision_j
 //   A heat variant's per-bead series (temperature, wall_heat_received) and observables
 //   (mean_temperature, wall_heat, energy_residual) are the run's own names with "@<name>".
 //

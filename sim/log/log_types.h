@@ -48,6 +48,8 @@ struct HeatVariantInfo {
   double initial_temperature_k = 0;
   double wall_temperature_k = 0;
   double wall_heat_precision_j = 0; // its wall_heat_received's quantization (its own beads' m c)
+  std::string case_text;                // its own case: the run's with its overrides, as TOML
+  std::vector<std::string> case_values; // the same flattened, "key = value"
 };
 // A series' or observable's name for a heat variant: "temperature@edem-law".
 inline std::string variant_name(const std::string& name, const std::string& variant) { return name + "@" + variant; }

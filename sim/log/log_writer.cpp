@@ -177,6 +177,7 @@ LogWriter::~LogWriter() {
 
 const std::string& LogWriter::path() const { return impl_->path; }
 const std::string& LogWriter::run_id() const { return impl_->run_id; }
+const std::vector<BeadSeries>& LogWriter::bead_series() const { return impl_->series_info; }
 std::size_t LogWriter::frame_count(LogGroup g) const {
   return g == LogGroup::run ? impl_->run_frames : impl_->settle_frames;
 }
@@ -257,6 +258,8 @@ void write_heat_variants(hid_t t, const LogHeader& h) {
     h5::write_double_attr(g, ls::initial_temperature, v.initial_temperature_k);
     h5::write_double_attr(g, ls::wall_temperature, v.wall_temperature_k);
     h5::write_double_attr(g, ls::attr_wall_heat_precision, v.wall_heat_precision_j);
+    h5::write_string_dataset(g, ls::case_text, v.case_text);
+    h5::write_string_list_dataset(g, ls::case_values, v.case_values);
   }
 }
 

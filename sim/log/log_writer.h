@@ -32,6 +32,9 @@ public:
   std::size_t frame_count(LogGroup group) const;
   const std::string& path() const;
   const std::string& run_id() const; // the header's run_id, which its checkpoints carry
+  // The per-bead series of the run frames, in the order append() takes them (FrameView::
+  // bead_values): the header's, or for a reopened log the file's.
+  const std::vector<BeadSeries>& bead_series() const;
 
   // Closes the file; `finished` records that the run reached its end; the XDMF file beside the
   // log is rewritten unless `xdmf` is false.

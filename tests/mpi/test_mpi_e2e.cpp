@@ -1,7 +1,8 @@
 // tumble-sim under mpirun, as a user runs it: a 2-rank run of a small bed against the lone run
 // (the same statistics, no bead lost, a log every analysis reads); a 2-rank run killed (SIGKILL)
-// and resumed on 2 ranks is the unbroken 2-rank run bit for bit; a 2-rank checkpoint resumes alone,
-// and says it is not bit for bit.
+// and resumed on 2 ranks is the unbroken 2-rank run bit for bit, a heat variant riding on it the
+// 2-rank standalone run with its overrides; a 2-rank checkpoint resumes alone, and says it is not
+// bit for bit.
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -97,15 +98,41 @@ TEST_CASE("a 2-rank run gives the lone run's statistics, every bead kept", "[e2e
   CHECK(std::abs(b.energy_residual().back()) <= 1e-6 * std::abs(b.wall_heat().back()[0]) + 1e-12);
 }
 
+namespace {
+// A heat variant (sim/case/heat_variants.h) riding on the 2-rank runs below.
+const std::string variant = " --variant walls:walls.baffles.thermal=adiabatic,walls.rear.thermal=fixed,walls.rear.temperature_c=60";
+const std::string variant_alone = " --set walls.baffles.thermal=adiabatic --set walls.rear.thermal=fixed --set walls.rear.temperature_c=60";
+
+// Heat variant `name` of log a is b's own heat, frame by frame, bit for bit.
+void require_same_heat(const std::string& a, const std::string& name, const std::string& b) {
+  LogReader x(a);
+  const LogReader y(b);
+  x.select_heat_variant(name);
+  REQUIRE(x.frame_count() == y.frame_count());
+  std::vector<float> p, q;
+  for (std::size_t k = 0; k < x.frame_count(); ++k) {
+    x.read_temperature(k, p), y.read_temperature(k, q);
+    REQUIRE(p == q);
+    x.read_wall_heat_received(k, p), y.read_wall_heat_received(k, q);
+    REQUIRE(p == q);
+  }
+  REQUIRE(x.wall_heat() == y.wall_heat());
+  REQUIRE(x.energy_residual() == y.energy_residual());
+}
+} // namespace
+
 TEST_CASE("a 2-rank run killed and resumed on 2 ranks is the unbroken 2-rank run, bit for bit", "[e2e][mpi][resume]") {
   TempDir dir;
-  const std::string whole = dir.file("whole.h5"), cut = dir.file("cut.h5");
-  REQUIRE(run_command(mpirun(2) + run_args(whole, 0.6)).status == 0);
+  const std::string whole = dir.file("whole.h5"), cut = dir.file("cut.h5"), alone = dir.file("alone.h5");
+  REQUIRE(run_command(mpirun(2) + run_args(whole, 0.6) + variant).status == 0);
+  // The variant's heat is a 2-rank standalone run's with its overrides.
+  REQUIRE(run_command(mpirun(2) + run_args(alone, 0.6) + variant_alone).status == 0);
+  require_same_heat(whole, "walls", alone);
   // The run to cut, killed with SIGKILL once two checkpoints exist: both ranks (mpirun's children,
   // each in a process group of its own), then mpirun.
   const pid_t child = fork();
   if (child == 0) {
-    const std::string command = "exec " + mpirun(2) + run_args(cut, 0.6) + " </dev/null 2>/dev/null";
+    const std::string command = "exec " + mpirun(2) + run_args(cut, 0.6) + variant + " </dev/null 2>/dev/null";
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -138,6 +165,7 @@ TEST_CASE("a 2-rank run killed and resumed on 2 ranks is the unbroken 2-rank run
   REQUIRE(r.status == 0);
   CHECK(r.err.find("on 2 ranks x 1 thread bit for bit") != std::string::npos);
   require_same_frames(whole, cut);
+  require_same_heat(cut, "walls", alone);
 }
 
 TEST_CASE("a 2-rank checkpoint resumes on one rank, and says it is not bit for bit", "[e2e][mpi][resume]") {
