@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """The sensitivity tables of the reproduction, from tumble-analyze's index tables.
 
-    python3 scripts/sensitivity_tables.py [--duration S]
+    python3 scripts/sensitivity_tables.py [--duration S] [--heat-variants BED|CSV|VARIANTS]...
         [--base BED|CSV]... [--variant NAME|BED|OVERRIDES|CSV]... [--grid BED|GRID|CSV]...
 
-Prints Markdown: one table per bed that has variants (each variant beside its base run, the bed
-as the case file has it), and one table of the mechanical segregation index MSI' over the grids
-given. Times are those of the index tables (interpolated); a time past a table's end is shown as
+Prints Markdown: for each --heat-variants, one table of a bed's thermal readings on its one
+trajectory (CSV: tumble-analyze --heat-variant all; VARIANTS: scripts/sensitivity_variants.txt,
+each line NAME:OVERRIDES), every reading beside the bed's own; one table per bed that has
+separate variant runs (each beside its base run, the bed as the case file has it); and one table
+of the mechanical segregation index MSI' over the grids given. Times are those of the index tables (interpolated); a time past a table's end is shown as
 "-". --duration is the horizon the variants were run to: the tables report 5 s, 10 s and it.
 """
 import argparse
@@ -73,6 +75,49 @@ def bed_table(bed, base, variants, times):
     return out
 
 
+def variant_overrides(path):
+    """NAME -> its overrides, from a file of NAME:KEY=VALUE[,KEY=VALUE...] lines ('#' comments)."""
+    out = {}
+    for line in open(path):
+        line = line.strip()
+        if line and not line.startswith("#"):
+            name, _, sets = line.partition(":")
+            out[name] = sets.replace(",", ", ")
+    return out
+
+
+def heat_variant_table(bed, path, overrides, times):
+    """A bed's readings on one trajectory (columns COLUMN@NAME): mean rise and TSI at the times, each
+    population's rise at the last time, and the ratios to the bed's own reading there."""
+    table, pops = read_table(path)
+    names = sorted({k.split("@", 1)[1] for k in table if "@" in k}, key=lambda n: list(overrides).index(n) if n in overrides else 99)
+    last = times[-1]
+    head = ["reading", "overrides"] + [f"mean rise at {t:g} s (K)" for t in times] + [f"TSI at {t:g} s (K)" for t in times]
+    if len(pops) > 1:
+        head += [f"rise of {p} at {last:g} s (K)" for p in pops] + [f"{pops[0]} / {pops[1]}"]
+    head += [f"rise, TSI at {last:g} s / the bed's own"]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+
+    def rise(col, t):
+        v = at(table, col, t)
+        return None if v is None else v - table[col][0]
+
+    own_rise, own_tsi = rise("t_mean_c", last), at(table, "tsi_k", last)
+    for name in [""] + names:
+        sfx = "@" + name if name else ""
+        rises = [rise("t_mean_c" + sfx, t) for t in times]
+        tsis = [at(table, "tsi_k" + sfx, t) for t in times]
+        row = [name or "the bed's own (the case file)", f"`{overrides.get(name, '?')}`" if name else "-"]
+        row += [fmt(r) for r in rises] + [fmt(x) for x in tsis]
+        if len(pops) > 1:
+            pr = [rise(f"t_mean_{p}_c{sfx}", last) for p in pops]
+            row += [fmt(r) for r in pr] + [fmt(pr[0] / pr[1], 2) if None not in pr and pr[1] else "-"]
+        ok = None not in (rises[-1], tsis[-1], own_rise, own_tsi) and own_rise and own_tsi
+        row.append(f"{rises[-1] / own_rise:.2f}, {tsis[-1] / own_tsi:.2f}" if ok else "-")
+        out.append("| " + " | ".join(row) + " |")
+    return out
+
+
 def grid_table(grids, times):
     head = ["bed", "grid", "t (s)", "cells used", "beads per cell", "population", "MSI' (floor)", "excess over the floor"]
     out, rows = [], []
@@ -94,6 +139,7 @@ def grid_table(grids, times):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=20.0)
+    ap.add_argument("--heat-variants", action="append", default=[])
     ap.add_argument("--base", action="append", default=[])
     ap.add_argument("--variant", action="append", default=[])
     ap.add_argument("--grid", action="append", default=[])
@@ -105,6 +151,12 @@ def main():
         variants.setdefault(bed, []).append((name, overrides, read_table(path)))
     times = sorted({t for t in (5.0, 10.0, a.duration) if t <= a.duration + 1e-9})
     out = [f"Sensitivity runs to {a.duration:g} s (rises from the bed's first frame; TSI in K)."]
+    for hv in a.heat_variants:
+        bed, path, listing = split(hv, 3, "--heat-variants")
+        out += ["", f"### {bed}: thermal readings on one trajectory (heat variants)", "",
+                "Every reading rides on the same run of the bed (tumble-sim --variant): the beads' paths are the same, "
+                "so the differences are the model's alone.", ""]
+        out += heat_variant_table(bed, path, variant_overrides(listing), times)
     for bed, vs in variants.items():
         if bed not in bases:
             raise SystemExit(f"--variant of {bed}: no --base {bed}|CSV to compare it with")

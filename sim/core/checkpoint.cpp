@@ -13,6 +13,18 @@ std::string wall_heat_record(const Simulation& sim, std::size_t c) {
   return c == 0 ? std::string("wall_heat") : "wall_heat@" + sim.heat_channel(c).name;
 }
 bool is_wall_heat_record(const std::string& name) { return name == "wall_heat" || name.rfind("wall_heat@", 0) == 0; }
+
+// The clock, the drum's angle and every heat channel's walls' ledger.
+void restore_counters_and_ledgers(Simulation& sim, const CheckpointRecords& r, const std::string& path) {
+  const auto heat = record_value<std::array<double, wall_part_count>>(r, "wall_heat", path);
+  sim.restore_counters(record_value<double>(r, "time", path), record_value<std::int64_t>(r, "step", path),
+                       record_value<double>(r, "drum_angle", path), heat);
+  for (std::size_t c = 1; c < sim.heat_channel_count(); ++c) {
+    const std::string name = wall_heat_record(sim, c);
+    if (!r.count(name)) throw InputError(path + ": checkpoint record '" + name + "' is missing (a heat variant the checkpointed run did not have)");
+    sim.restore_wall_heat(c, record_value<std::array<double, wall_part_count>>(r, name, path));
+  }
+}
 } // namespace
 
 CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_text, std::size_t log_frames,
@@ -109,14 +121,7 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
   // changed since: the saved blocks come back, or the sums would be added in another order.
   sim.contact_loop().restore_blocks(
       sim.neighbors(), r.count("nl_block_row") ? record_as<std::size_t>(r, "nl_block_row", path) : std::vector<std::size_t>{});
-  const auto heat = record_value<std::array<double, wall_part_count>>(r, "wall_heat", path);
-  sim.restore_counters(record_value<double>(r, "time", path), record_value<std::int64_t>(r, "step", path),
-                       record_value<double>(r, "drum_angle", path), heat);
-  for (std::size_t c = 1; c < sim.heat_channel_count(); ++c) {
-    const std::string name = wall_heat_record(sim, c);
-    if (!r.count(name)) throw InputError(path + ": checkpoint record '" + name + "' is missing (a heat variant the checkpointed run did not have)");
-    sim.restore_wall_heat(c, record_value<std::array<double, wall_part_count>>(r, name, path));
-  }
+  restore_counters_and_ledgers(sim, r, path);
   sim.restore_contacts(record_value<std::uint64_t>(r, "contacts", path));
   if (r.count("next_sort_step")) sim.restore_next_sort_step(record_value<std::int64_t>(r, "next_sort_step", path));
 }

@@ -104,4 +104,29 @@ inline void write_synthetic_log(const std::string& path, std::size_t n, std::siz
   w.close(true);
 }
 
+// The same with one heat variant, "warm" (format 1.2): its temperatures 1 K above the run's, its
+// wall heat received and its walls' heat twice the run's.
+inline void write_synthetic_variant_log(const std::string& path, std::size_t n, std::size_t frames,
+                                        LogStorage storage = LogStorage::lossless) {
+  LogHeader h = synthetic_header(n, storage);
+  h.heat_variants.push_back({"warm", {"heat.initial_temperature_c=26"}, "edem", 299.15, 323.15, h.wall_heat_precision_j,
+                             "[case]\nname = \"synthetic\"\n", {"case.name = synthetic", "walls.cylinder.thermal = \"fixed\""}});
+  h.bead_series.push_back({"temperature@warm", false, SeriesShape::scalar, "K", h.temperature_precision_k});
+  h.bead_series.push_back({"wall_heat_received@warm", false, SeriesShape::scalar, "J", h.wall_heat_precision_j});
+  LogWriter w = LogWriter::create(path, h, true);
+  for (std::size_t k = 0; k < frames; ++k) {
+    OwnedFrame f = synthetic_frame(n, k);
+    std::vector<double> warm = f.temperature, received = f.wall_heat_received;
+    for (double& t : warm) t += 1.0;
+    for (double& q : received) q *= 2.0;
+    f.view.bead_values.push_back(warm.data());
+    f.view.bead_values.push_back(received.data());
+    std::vector<double> walls = f.view.wall_heat_j;
+    for (double& q : walls) q *= 2.0;
+    f.view.heat_variants.push_back({f.view.mean_temperature_k + 1.0, walls, 0.0});
+    w.append(LogGroup::run, f.view);
+  }
+  w.close(true);
+}
+
 } // namespace tumble::test

@@ -12,6 +12,7 @@
 #include "log/h5_handle.h"
 #include "log/log_reader.h"
 #include "log/log_writer.h"
+#include "support/paths.h"
 #include "support/synthetic_log.h"
 #include "support/temp_dir.h"
 
@@ -299,5 +300,59 @@ TEST_CASE("a flipped byte in the per-bead radius is caught by its checksum", "[l
     FAIL("a damaged radius was read");
   } catch (const InputError& e) {
     CHECK(std::string(e.what()).find(path) == 0);
+  }
+}
+
+TEST_CASE("a log with a heat variant: its series, observables and header read as the variant's", "[log][variants]") {
+  TempDir dir;
+  const std::string path = dir.file("variant.h5");
+  write_synthetic_variant_log(path, 40, 4);
+  LogReader r(path);
+  CHECK(r.header().format_minor_version == 2);
+  REQUIRE(r.header().heat_variants.size() == 1);
+  const HeatVariantInfo& v = r.header().heat_variants[0];
+  CHECK(v.name == "warm");
+  CHECK(v.overrides == std::vector<std::string>{"heat.initial_temperature_c=26"});
+  CHECK(v.case_values.size() == 2);
+  std::vector<float> own, warm, q_own, q_warm;
+  r.read_temperature(3, own);
+  r.read_wall_heat_received(3, q_own);
+  const auto own_mean = r.mean_temperature();
+  const auto own_walls = r.wall_heat();
+  r.select_heat_variant("warm");
+  CHECK(r.heat_variant() == "warm");
+  r.read_temperature(3, warm);
+  r.read_wall_heat_received(3, q_warm);
+  REQUIRE(warm.size() == own.size());
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    CHECK(warm[i] == Approx(own[i] + 1.0f));
+    CHECK(q_warm[i] == Approx(2 * q_own[i]));
+  }
+  CHECK(r.mean_temperature()[3] == own_mean[3] + 1.0);
+  CHECK(r.wall_heat()[3][0] == 2 * own_walls[3][0]);
+  CHECK(r.header().initial_temperature_k == 299.15);
+  CHECK(r.header().conductance_model == "edem");
+  CHECK(r.header().case_values == v.case_values);
+  // Back to the run's own; an unknown variant named with the ones there are.
+  r.select_heat_variant("");
+  CHECK(r.header().conductance_model == "paper");
+  r.read_temperature(3, warm);
+  CHECK(warm == own);
+  try {
+    r.select_heat_variant("cold");
+    FAIL("an unknown variant was taken");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()) == path + ": has no heat variant 'cold' (it has: warm)");
+  }
+  // A log without variants says it has none; the older formats open as before.
+  const std::string plain = dir.file("plain.h5");
+  write_synthetic_log(plain, 40, 2);
+  LogReader p(plain);
+  CHECK(p.header().heat_variants.empty());
+  CHECK_THROWS_WITH(p.select_heat_variant("warm"), plain + ": has no heat variant 'warm' (it has none)");
+  for (const char* fixture : {"tests/fixtures/log-format-1.h5", "tests/fixtures/log-format-1.1.h5"}) {
+    const LogReader old(test::source_path(fixture));
+    CHECK(old.header().heat_variants.empty());
+    CHECK(old.frame_count() > 0);
   }
 }
