@@ -17,19 +17,19 @@ for bed in mono bi-density bi-size; do
     [ -s "$R/$f" ] || fail "no $f"
   done
 done
-for f in beds-indices.png beds-populations.png beds-temperatures.png claims.md sensitivity.md; do [ -s "$R/$f" ] || fail "no $f"; done
+for f in beds-indices.png beds-populations.png beds-temperatures.png claims.md sensitivity.md sensitivity-heat-variants.md; do [ -s "$R/$f" ] || fail "no $f"; done
 [ "$(grep -c '^[1-6]\. \*\*' "$R/claims.md")" = 6 ] || fail "claims.md does not give six claims"
 grep -q 'every claim is inconclusive' "$R/claims.md" || fail "a 0.3 s run must leave every claim inconclusive"
 # Each bed's thermal readings on its one trajectory: a row for every heat variant in each bed's table.
 for v in edem liggghts softened baffles-adiabatic rear-heated; do
-  [ "$(grep -c "^| $v |" "$R/sensitivity.md")" = 3 ] || fail "sensitivity.md needs a row for $v in each bed's table"
+  [ "$(grep -c "^| $v |" "$R/sensitivity-heat-variants.md")" = 3 ] || fail "sensitivity-heat-variants.md needs a row for $v in each bed's table"
 done
 grep -q "^| bi-density-baffle1mm |" "$R/sensitivity.md" || fail "sensitivity.md has no row for bi-density-baffle1mm"
 [ "$(grep -c '^| bi-\(density\|size\) | `c' "$R/sensitivity.md")" = 6 ] || fail "sensitivity.md needs three grids for each bi-bed"
 # The heat is passive (the mechanics do not depend on it) and at 0.3 s nearly all of it came from
 # the walls, whose conductance the correction scales by c = (E*_sim / E*_real)^(1/3) = 0.113 for CA
 # (G 1 MPa simulated, 0.7 GPa real, nu 0.4) against steel: the mean rise must scale by about c.
-ratio=$(sed -n 's/^| softened |.*| \([0-9.]*\), [0-9.]* |$/\1/p' "$R/sensitivity.md" | head -n 1) # the mono bed's table first
+ratio=$(sed -n 's/^| softened |.*| \([0-9.]*\), [0-9.]* |$/\1/p' "$R/sensitivity-heat-variants.md" | head -n 1) # the mono bed's table first
 awk -v r="$ratio" 'BEGIN { exit !(r > 0.09 && r < 0.14) }' || fail "softened-modulus rise ratio $ratio, expected about 0.113"
 [ "$(wc -l < "$W/runs/runs.txt")" = 7 ] || fail "runs.txt should list 7 runs"
 "$SRC/scripts/reproduce" --quick --sensitivity --bin "$BIN" --threads 1 --runs "$W/runs" --results "$W/results" > "$W/second.txt" 2>&1 \

@@ -44,7 +44,7 @@ TEST_CASE("a batch of bead-bead contacts gives what each contact gives alone", "
                                       law_of(2.8e6, 2.84e6, 0.001, 0.0015, 1280, 910, 0.3, 0.06, 0.01, cap_whole)};
           const double conductance[2] = {0.72 * std::sqrt(0.0015), 0.55 * std::sqrt(0.0012)};
           BeadBeadBatch batch;
-          std::vector<double> temperature(2 * BeadBeadBatch::capacity + 2, 300.0); // bead l is lane l's i, 100 + l its j
+          std::vector<double> temperature(100 + BeadBeadBatch::capacity, 300.0); // bead l is lane l's i, 100 + l its j
           struct Pair {
             int law;
             Vec3 d, v_i, v_j, w_i, w_j, history;

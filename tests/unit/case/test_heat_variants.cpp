@@ -44,7 +44,7 @@ TEST_CASE("a heat variant may set the heat's keys and no others", "[unit][case][
     CHECK_FALSE(heat_only_key(key));
 }
 
-TEST_CASE("--variant NAME:KEY=VALUE,... is a name and its overrides", "[unit][case][variants]") {
+TEST_CASE("the command line's --variant NAME:KEY=VALUE,... is a name and its overrides", "[unit][case][variants]") {
   const HeatVariantSpec v = parse_variant_option("cool-walls:walls.cylinder.temperature_c=40,heat.conductance_model=edem");
   CHECK(v.name == "cool-walls");
   CHECK(v.overrides == std::vector<std::string>{"walls.cylinder.temperature_c=40", "heat.conductance_model=edem"});
@@ -105,7 +105,7 @@ TEST_CASE("bad heat variants are refused in one line", "[unit][case][variants]")
   CHECK(error_of(unknown, {}, {}).rfind("case.toml: heat.variants[0].sett: unknown key", 0) == 0);
 }
 
-TEST_CASE("--set walls.PART.thermal=adiabatic drops the part's temperature", "[unit][case][variants]") {
+TEST_CASE("a wall made adiabatic by --set drops its temperature", "[unit][case][variants]") {
   const Case c = load_case_text(demo_text(), "case.toml", {"walls.baffles.thermal=adiabatic"});
   CHECK(c.drum.walls[static_cast<std::size_t>(WallPart::baffles)].thermal == WallThermal::adiabatic);
   CHECK(c.effective_toml.find("[walls.baffles]\nmaterial = \"steel\"\nthermal = \"adiabatic\"") != std::string::npos);

@@ -83,7 +83,7 @@ TEST_CASE("wall exposure round trip: lossless exact to float32, quantized within
     write_synthetic_log(path, n, frames, storage);
     const LogReader r(path);
     REQUIRE(r.has_wall_exposure());
-    CHECK(r.header().format_minor_version == 1);
+    CHECK(r.header().format_minor_version == 2); // the writer writes the current minor version (1.2: heat variants)
     const double t_tol = storage == LogStorage::lossless ? 1e-7 : 0.52 * r.header().wall_contact_time_precision_s;
     const double q_tol = storage == LogStorage::lossless ? 1e-9 : 0.52 * r.header().wall_heat_precision_j;
     std::vector<float> time, heat;
