@@ -60,12 +60,12 @@ std::vector<std::string> words(const std::string& command) {
   return out;
 }
 
-// Variant `variant` of `with` (none: its own heat) is `alone`'s own heat, frame by frame, bit for
-// bit; the mechanics the same.
-void same_heat(const std::string& with, const std::string& variant, const std::string& alone) {
-  LogReader a(with);
-  const LogReader b(alone);
+// Variant `variant` of `with` (none: its own heat) is `alone`'s heat (its own, or its variant
+// `alone_variant`), frame by frame, bit for bit; the mechanics the same.
+void same_heat(const std::string& with, const std::string& variant, const std::string& alone, const std::string& alone_variant = "") {
+  LogReader a(with), b(alone);
   if (!variant.empty()) a.select_heat_variant(variant);
+  if (!alone_variant.empty()) b.select_heat_variant(alone_variant);
   REQUIRE(a.frame_count() == b.frame_count());
   REQUIRE(a.frame_count() > 3);
   std::vector<float> xa, xb;
@@ -109,9 +109,12 @@ TEST_CASE("a heat variant is the standalone run with its overrides, bit for bit,
     LogReader r(one);
     r.select_heat_variant(v);
     double given = 0;
-    for (double q : r.wall_heat().back()) given += std::abs(q);
+    const auto walls = r.wall_heat();
+    for (double q : walls.back()) given += std::abs(q);
+    const double residual = r.energy_residual().back();
+    INFO("variant " << v << ": residual " << residual << " J of " << given << " J from the walls");
     REQUIRE(given > 0);
-    CHECK(std::abs(r.energy_residual().back()) < 1e-6 * given);
+    CHECK(std::abs(residual) < 1e-9 * given);
   }
 
   SECTION("tumble-analyze and tumble-render on a variant are what they are on the standalone log") {
@@ -162,16 +165,7 @@ TEST_CASE("a run with heat variants killed with SIGKILL and resumed is the unbro
   TempDir dir;
   const std::string whole = dir.file("whole.h5"), cut = dir.file("cut.h5");
   REQUIRE(run_command(bed(whole, 2, 1.0) + variants).status == 0);
-  const std::vector<std::string> args = words(bed(cut, 2, 1.0) + variants);
-  const pid_t child = fork();
-  if (child == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    if (!freopen("/dev/null", "w", stderr)) _exit(126);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
+  const pid_t child = spawn_silenced(words(bed(cut, 2, 1.0) + variants));
   REQUIRE(child > 0);
   // Killed once two checkpoints exist (t = 0 and 0.2 s of 1 s).
   for (int i = 0; i < 60000 && list_checkpoints(cut).size() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -183,23 +177,8 @@ TEST_CASE("a run with heat variants killed with SIGKILL and resumed is the unbro
   const auto resumed = run_command(sim + " --resume " + cut + " --quiet");
   INFO(resumed.err);
   REQUIRE(resumed.status == 0);
-  // The resumed log against the unbroken one, variant by variant (same_heat reads the second
-  // log's own heat: here the unbroken log seen as each variant).
-  for (const char* v : {"", "edem", "walls"}) {
-    LogReader a(cut), b(whole);
-    if (*v) a.select_heat_variant(v), b.select_heat_variant(v);
-    REQUIRE(a.frame_count() == b.frame_count());
-    std::vector<float> xa, xb;
-    for (std::size_t f = 0; f < a.frame_count(); ++f) {
-      INFO("variant " << v << ", frame " << f);
-      a.read_temperature(f, xa), b.read_temperature(f, xb);
-      CHECK(xa == xb);
-      a.read_wall_heat_received(f, xa), b.read_wall_heat_received(f, xb);
-      CHECK(xa == xb);
-    }
-    CHECK(a.wall_heat() == b.wall_heat());
-    CHECK(a.energy_residual() == b.energy_residual());
-  }
+  // The resumed log against the unbroken one, variant by variant.
+  for (const char* v : {"", "edem", "walls"}) same_heat(cut, v, whole, v);
   CHECK(LogReader(cut).header().heat_variants.size() == 2);
 }
 

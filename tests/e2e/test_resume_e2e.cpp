@@ -25,19 +25,6 @@ std::vector<std::string> run_args(const std::string& log) {
   return {sim, source_path("cases/demo.toml"), "--set", "populations.CA-3.count=200", "--set", "populations.PP-3.count=200",
           "--set", "checkpoint.interval_s=0.2", "--duration", "2.0", "--threads", "2", "--quiet", "--out", log};
 }
-// Starts a program in a child process (stderr silenced) and returns its pid.
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t child = fork();
-  if (child == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    if (!freopen("/dev/null", "w", stderr)) _exit(126);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return child;
-}
 std::string joined(const std::vector<std::string>& a) {
   std::string s;
   for (const auto& x : a) s += (s.empty() ? "" : " ") + x;
@@ -50,7 +37,7 @@ TEST_CASE("a run killed with SIGKILL and resumed is the uninterrupted run, bit f
   const std::string whole = dir.file("whole.h5"), cut = dir.file("cut.h5");
   REQUIRE(run_command(joined(run_args(whole))).status == 0);
 
-  const pid_t child = spawn(run_args(cut));
+  const pid_t child = spawn_silenced(run_args(cut));
   REQUIRE(child > 0);
   // Kill once two checkpoints exist (t = 0.4 s of 2 s).
   for (int i = 0; i < 60000 && list_checkpoints(cut).size() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -143,7 +130,7 @@ TEST_CASE("a torn checkpoint is detected and the previous one used", "[e2e][resu
 TEST_CASE("SIGTERM ends a run cleanly with a checkpoint, and the run resumes to its end", "[e2e][resume]") {
   TempDir dir;
   const std::string log = dir.file("term.h5");
-  const pid_t child = spawn(run_args(log));
+  const pid_t child = spawn_silenced(run_args(log));
   REQUIRE(child > 0);
   // The first checkpoint is written at t = 0 (settling is never lost); wait for the second, at 0.2 s.
   for (int i = 0; i < 60000 && list_checkpoints(log).size() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
 
 #include "support/temp_dir.h"
 
@@ -27,6 +29,20 @@ inline CommandResult run_command(const std::string& command) {
     return s.str();
   };
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw), slurp(out), slurp(err)};
+}
+
+// Starts a program (argv[0] a path) in a child process, its stderr silenced; its pid.
+inline pid_t spawn_silenced(const std::vector<std::string>& args) {
+  const pid_t child = fork();
+  if (child == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (!freopen("/dev/null", "w", stderr)) _exit(126);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return child;
 }
 
 inline int line_count(const std::string& s) {
