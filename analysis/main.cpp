@@ -77,7 +77,8 @@ void add_grid_options(CLI::App& app, AnalyzeCommand& c) {
       ->capture_default_str();
   app.add_option("--heat-variant", c.o.heat_variant,
                  "read the heat of this heat variant of the logs (tumble-sim --variant); all: the run's own and every variant, "
-                 "one column set each (COLUMN@NAME) in the CSV tables");
+                 "one column set each (COLUMN@NAME) in the CSV tables (their figures show the run's own heat; --plot and "
+                 "--report take one name)");
   app.add_option("--tsi-reference", c.reference, "TSI' around the bed mean (paper eq. 8 literally) or the population mean")
       ->check(CLI::IsMember({"bed", "population"}))
       ->capture_default_str();
