@@ -148,18 +148,23 @@ tumble::BeadAnalysisRequest bead_request(const AnalyzeCommand& c, std::vector<st
   return req;
 }
 
-// A table of each heat channel's analyses as one (--heat-variant all), written whole or not at all.
+// A table of each heat channel's analyses as one (--heat-variant all).
 template <class Analyses, class Write>
-void write_merged(const std::string& path, const char* what, const std::vector<Analyses>& each, const std::vector<std::string>& channels,
-                  bool wanted, Write write) {
-  if (!wanted) return;
+std::string merged_table(const std::vector<Analyses>& each, const std::vector<std::string>& channels, Write write) {
   std::vector<std::string> tables;
   for (const auto& a : each) {
     std::ostringstream s;
     write(s, a);
     tables.push_back(s.str());
   }
-  const std::string merged = tumble::merge_heat_channel_tables(tables, channels);
+  return tumble::merge_heat_channel_tables(tables, channels);
+}
+// The same written whole or not at all.
+template <class Analyses, class Write>
+void write_merged(const std::string& path, const char* what, const std::vector<Analyses>& each, const std::vector<std::string>& channels,
+                  bool wanted, Write write) {
+  if (!wanted) return;
+  const std::string merged = merged_table(each, channels, write);
   tumble::write_text_file(path, what, [&](std::ostream& out) { out << merged; });
 }
 
@@ -215,13 +220,7 @@ void write_indices_of_every_heat(const AnalyzeCommand& c, const tumble::Progress
   }
   const auto write = [&](std::ostream& out, const std::vector<tumble::LogAnalysis>& r) { tumble::write_csv(out, r, c.o); };
   if (!c.csv.empty()) return write_merged(c.csv, "CSV", each, channels, true, write);
-  std::vector<std::string> tables;
-  for (const auto& r : each) {
-    std::ostringstream s;
-    write(s, r);
-    tables.push_back(s.str());
-  }
-  std::cout << tumble::merge_heat_channel_tables(tables, channels);
+  std::cout << merged_table(each, channels, write);
   std::cout.flush();
   if (!std::cout) throw tumble::InputError("standard output: cannot write the CSV");
 }

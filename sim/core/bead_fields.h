@@ -44,7 +44,6 @@ template <class P, class Visit> void for_each_entry(P& p, Visit&& visit) {
   visit("inverse_mass", p.inverse_mass, migrate | ghost_build, "kg-1");
   visit("inverse_inertia", p.inverse_inertia, migrate | ghost_build, "kg-1 m-2");
   visit("heat_flow", p.heat_flow, migrate | sums_back, "W");
-  visit("thermal_mass", p.thermal_mass, migrate | ghost_build, "J K-1");
   visit("species", p.species, migrate | ghost_build | checkpoint, "1");
   visit("bead_id", p.id, migrate | ghost_build | checkpoint, "1");
   visit("wall_contact_time", p.wall_contact_time, migrate | checkpoint | since_exposure | frame, "s");

@@ -1,6 +1,7 @@
 #include "core/checkpoint.h"
 
 #include "common/error.h"
+#include "log/log_types.h"
 
 #include <cstring>
 #include <numeric>
@@ -10,9 +11,9 @@ namespace tumble {
 namespace {
 // Heat channel c's wall heat: "wall_heat" for the run's own, "wall_heat@<variant>" for a variant's.
 std::string wall_heat_record(const Simulation& sim, std::size_t c) {
-  return c == 0 ? std::string("wall_heat") : "wall_heat@" + sim.heat_channel(c).name;
+  return c == 0 ? std::string("wall_heat") : variant_name("wall_heat", sim.heat_channel(c).name);
 }
-bool is_wall_heat_record(const std::string& name) { return name == "wall_heat" || name.rfind("wall_heat@", 0) == 0; }
+bool is_wall_heat_record(const std::string& name) { return quantity_of(name) == "wall_heat"; }
 
 // The clock, the drum's angle and every heat channel's walls' ledger.
 void restore_counters_and_ledgers(Simulation& sim, const CheckpointRecords& r, const std::string& path) {

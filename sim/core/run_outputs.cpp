@@ -109,9 +109,7 @@ double precision_for(const LogHeader& h, const std::string& name, const std::str
   if (unit == "K") return h.temperature_precision_k;
   if (unit == "s") return h.wall_contact_time_precision_s;
   if (unit != "J") return 0;
-  const auto at = name.find('@');
-  if (at == std::string::npos) return h.wall_heat_precision_j;
-  const std::ptrdiff_t v = h.heat_variant_index(name.substr(at + 1));
+  const std::ptrdiff_t v = h.heat_variant_index(variant_of(name));
   return v >= 0 ? h.heat_variants[static_cast<std::size_t>(v)].wall_heat_precision_j : h.wall_heat_precision_j;
 }
 

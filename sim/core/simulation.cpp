@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "log/log_types.h"
 
 #include <algorithm>
 #include <cmath>
@@ -56,10 +57,10 @@ void Simulation::add_heat_channels() {
   using namespace bead_field;
   for (const HeatVariant& v : params_.heat_variants) {
     HeatChannel c{v.name, &v.model, nullptr, nullptr, nullptr, nullptr, {}, {}};
-    c.temperature = &p.add_field("temperature@" + v.name, migrate | ghost_build | ghost_step | checkpoint | frame, "K");
-    c.heat_flow = &p.add_field("heat_flow@" + v.name, migrate | sums_back, "W");
-    c.wall_heat_received = &p.add_field("wall_heat_received@" + v.name, migrate | checkpoint | since_exposure | frame, "J");
-    c.wall_heat_flow = &p.add_field("wall_heat_flow@" + v.name, migrate, "W");
+    c.temperature = &p.add_field(variant_name("temperature", v.name), migrate | ghost_build | ghost_step | checkpoint | frame, "K");
+    c.heat_flow = &p.add_field(variant_name("heat_flow", v.name), migrate | sums_back, "W");
+    c.wall_heat_received = &p.add_field(variant_name("wall_heat_received", v.name), migrate | checkpoint | since_exposure | frame, "J");
+    c.wall_heat_flow = &p.add_field(variant_name("wall_heat_flow", v.name), migrate, "W");
     heat_.push_back(std::move(c));
   }
 }
@@ -77,7 +78,6 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
     particles_.mass[i] = mass;
     particles_.inverse_mass[i] = 1 / mass;
     particles_.inverse_inertia[i] = 1 / (0.4 * mass * r * r);
-    particles_.thermal_mass[i] = params_.heat.thermal_mass(static_cast<std::size_t>(s));
     for (const HeatChannel& c : heat_) (*c.temperature)[i] = c.model->initial_temperature_k;
   }
   walls_.reset(n);
@@ -392,7 +392,7 @@ double Simulation::bed_heat_content(std::size_t c) const {
   const std::vector<double>& t = *heat_[c].temperature;
   const double t0 = h.initial_temperature_k;
   double s = 0;
-  for (std::size_t i = 0; i < owned_; ++i) s += h.thermal_mass(static_cast<std::size_t>(particles_.species[i])) * (t[i] - t0);
+  for (std::size_t i = 0; i < owned_; ++i) s += thermal_mass(i, c) * (t[i] - t0);
   return domain_ ? domain_->sum(s) : s;
 }
 

@@ -470,7 +470,7 @@ void LogReader::read_series(std::size_t k, std::size_t frame, std::vector<float>
   impl_->read_frame(impl_->series[k], b.name.c_str(), frame, impl_->run_frames, width, values);
   // Format 1.1's bounded fields keep their bounds whoever reads them (an analysis, a resume's
   // copy); any other series must be finite.
-  const std::string quantity = b.name.substr(0, b.name.find('@')); // a heat variant's keeps its run's bounds
+  const std::string quantity = quantity_of(b.name); // a heat variant's keeps its run's bounds
   if (quantity == log_schema::temperature)
     impl_->check_values(values, "temperature", frame, 1, [](float v) { return v > 0 && v < 1e5; },
                         "a temperature above 0 K (and below 1e5 K)");

@@ -51,8 +51,14 @@ struct HeatVariantInfo {
   std::string case_text;                // its own case: the run's with its overrides, as TOML
   std::vector<std::string> case_values; // the same flattened, "key = value"
 };
-// A series' or observable's name for a heat variant: "temperature@edem-law".
+// A series' or observable's name for a heat variant: "temperature@edem-law"; and back, the
+// quantity and the variant of a name ("" for the run's own).
 inline std::string variant_name(const std::string& name, const std::string& variant) { return name + "@" + variant; }
+inline std::string quantity_of(const std::string& name) { return name.substr(0, name.find('@')); }
+inline std::string variant_of(const std::string& name) {
+  const auto at = name.find('@');
+  return at == std::string::npos ? std::string() : name.substr(at + 1);
+}
 
 // Everything written once, at creation.
 struct LogHeader {

@@ -16,6 +16,8 @@
 
 #include "log/checkpoint_file.h"
 #include "log/log_reader.h"
+#include "support/heat_logs.h"
+#include "support/kill_run.h"
 #include "support/paths.h"
 #include "support/run_command.h"
 
@@ -60,30 +62,6 @@ std::vector<std::string> words(const std::string& command) {
   return out;
 }
 
-// Variant `variant` of `with` (none: its own heat) is `alone`'s heat (its own, or its variant
-// `alone_variant`), frame by frame, bit for bit; the mechanics the same.
-void same_heat(const std::string& with, const std::string& variant, const std::string& alone, const std::string& alone_variant = "") {
-  LogReader a(with), b(alone);
-  if (!variant.empty()) a.select_heat_variant(variant);
-  if (!alone_variant.empty()) b.select_heat_variant(alone_variant);
-  REQUIRE(a.frame_count() == b.frame_count());
-  REQUIRE(a.frame_count() > 3);
-  std::vector<float> xa, xb;
-  for (std::size_t f = 0; f < a.frame_count(); ++f) {
-    INFO("variant " << variant << ", frame " << f);
-    a.read_position(f, xa), b.read_position(f, xb);
-    CHECK(xa == xb);
-    a.read_temperature(f, xa), b.read_temperature(f, xb);
-    CHECK(xa == xb);
-    a.read_wall_heat_received(f, xa), b.read_wall_heat_received(f, xb);
-    CHECK(xa == xb);
-  }
-  CHECK(a.wall_heat() == b.wall_heat());
-  CHECK(a.mean_temperature() == b.mean_temperature());
-  CHECK(a.energy_residual() == b.energy_residual());
-  CHECK(a.header().initial_temperature_k == b.header().initial_temperature_k);
-  CHECK(a.header().conductance_model == b.header().conductance_model);
-}
 } // namespace
 
 TEST_CASE("a heat variant is the standalone run with its overrides, bit for bit, on 1 and 2 threads", "[e2e][variants]") {
@@ -96,10 +74,10 @@ TEST_CASE("a heat variant is the standalone run with its overrides, bit for bit,
     INFO(command << "\n" << r.err);
     REQUIRE(r.status == 0);
   }
-  same_heat(one, "edem", edem);    // variants on 1 thread, alone on 2
-  same_heat(one, "walls", walls);  // both on 1
-  same_heat(two, "walls", walls);  // variants on 2, alone on 1
-  same_heat(two, "", plain);       // the run's own heat is not changed by its variants
+  check_same_heat(one, "edem", edem);    // variants on 1 thread, alone on 2
+  check_same_heat(one, "walls", walls);  // both on 1
+  check_same_heat(two, "walls", walls);  // variants on 2, alone on 1
+  check_same_heat(two, "", plain);       // the run's own heat is not changed by its variants
   const LogReader log(one);
   REQUIRE(log.header().heat_variants.size() == 2);
   CHECK(log.header().heat_variants[1].overrides.size() == 5);
@@ -168,17 +146,13 @@ TEST_CASE("a run with heat variants killed with SIGKILL and resumed is the unbro
   const pid_t child = spawn_silenced(words(bed(cut, 2, 1.0) + variants));
   REQUIRE(child > 0);
   // Killed once two checkpoints exist (t = 0 and 0.2 s of 1 s).
-  for (int i = 0; i < 60000 && list_checkpoints(cut).size() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
-  REQUIRE(WIFSIGNALED(status));
+  REQUIRE(WIFSIGNALED(kill_once_checkpointed(child, cut, 2)));
   REQUIRE(LogReader(cut).frame_count() < 11);
   const auto resumed = run_command(sim + " --resume " + cut + " --quiet");
   INFO(resumed.err);
   REQUIRE(resumed.status == 0);
   // The resumed log against the unbroken one, variant by variant.
-  for (const char* v : {"", "edem", "walls"}) same_heat(cut, v, whole, v);
+  for (const char* v : {"", "edem", "walls"}) check_same_heat(cut, v, whole, v);
   CHECK(LogReader(cut).header().heat_variants.size() == 2);
 }
 

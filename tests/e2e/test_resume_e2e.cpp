@@ -13,6 +13,7 @@
 
 #include "log/checkpoint_file.h"
 #include "log/log_reader.h"
+#include "support/kill_run.h"
 #include "support/paths.h"
 #include "support/run_command.h"
 
@@ -40,11 +41,7 @@ TEST_CASE("a run killed with SIGKILL and resumed is the uninterrupted run, bit f
   const pid_t child = spawn_silenced(run_args(cut));
   REQUIRE(child > 0);
   // Kill once two checkpoints exist (t = 0.4 s of 2 s).
-  for (int i = 0; i < 60000 && list_checkpoints(cut).size() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  kill(child, SIGKILL);
-  int status = 0;
-  waitpid(child, &status, 0);
-  REQUIRE(WIFSIGNALED(status));
+  REQUIRE(WIFSIGNALED(kill_once_checkpointed(child, cut, 2)));
   {
     const LogReader killed(cut);
     CHECK_FALSE(killed.finished());

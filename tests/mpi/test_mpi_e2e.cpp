@@ -17,6 +17,7 @@
 
 #include "log/checkpoint_file.h"
 #include "log/log_reader.h"
+#include "support/heat_logs.h"
 #include "support/paths.h"
 #include "support/run_command.h"
 
@@ -103,22 +104,6 @@ namespace {
 const std::string variant = " --variant walls:walls.baffles.thermal=adiabatic,walls.rear.thermal=fixed,walls.rear.temperature_c=60";
 const std::string variant_alone = " --set walls.baffles.thermal=adiabatic --set walls.rear.thermal=fixed --set walls.rear.temperature_c=60";
 
-// Heat variant `name` of log a is b's own heat, frame by frame, bit for bit.
-void require_same_heat(const std::string& a, const std::string& name, const std::string& b) {
-  LogReader x(a);
-  const LogReader y(b);
-  x.select_heat_variant(name);
-  REQUIRE(x.frame_count() == y.frame_count());
-  std::vector<float> p, q;
-  for (std::size_t k = 0; k < x.frame_count(); ++k) {
-    x.read_temperature(k, p), y.read_temperature(k, q);
-    REQUIRE(p == q);
-    x.read_wall_heat_received(k, p), y.read_wall_heat_received(k, q);
-    REQUIRE(p == q);
-  }
-  REQUIRE(x.wall_heat() == y.wall_heat());
-  REQUIRE(x.energy_residual() == y.energy_residual());
-}
 } // namespace
 
 TEST_CASE("a 2-rank run killed and resumed on 2 ranks is the unbroken 2-rank run, bit for bit", "[e2e][mpi][resume]") {
@@ -127,7 +112,7 @@ TEST_CASE("a 2-rank run killed and resumed on 2 ranks is the unbroken 2-rank run
   REQUIRE(run_command(mpirun(2) + run_args(whole, 0.6) + variant).status == 0);
   // The variant's heat is a 2-rank standalone run's with its overrides.
   REQUIRE(run_command(mpirun(2) + run_args(alone, 0.6) + variant_alone).status == 0);
-  require_same_heat(whole, "walls", alone);
+  check_same_heat(whole, "walls", alone);
   // The run to cut, killed with SIGKILL once two checkpoints exist: both ranks (mpirun's children,
   // each in a process group of its own), then mpirun.
   const pid_t child = fork();
@@ -165,7 +150,7 @@ TEST_CASE("a 2-rank run killed and resumed on 2 ranks is the unbroken 2-rank run
   REQUIRE(r.status == 0);
   CHECK(r.err.find("on 2 ranks x 1 thread bit for bit") != std::string::npos);
   require_same_frames(whole, cut);
-  require_same_heat(cut, "walls", alone);
+  check_same_heat(cut, "walls", alone);
 }
 
 TEST_CASE("a 2-rank checkpoint resumes on one rank, and says it is not bit for bit", "[e2e][mpi][resume]") {

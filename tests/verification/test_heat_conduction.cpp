@@ -34,14 +34,14 @@ TEST_CASE("two beads at a fixed overlap: the temperature difference decays at th
       const double d = r1 + r2 - overlap, x = (d * d + r1 * r1 - r2 * r2) / (2 * d);
       k = 2 * lambda * std::sqrt(M_PI * (r1 * r1 - x * x));
     }
-    const double rate = k * (1 / p.thermal_mass[0] + 1 / p.thermal_mass[1]);
-    const double heat0 = p.thermal_mass[0] * p.temperature[0] + p.thermal_mass[1] * p.temperature[1];
+    const double rate = k * (1 / sim.thermal_mass(0) + 1 / sim.thermal_mass(1));
+    const double heat0 = sim.thermal_mass(0) * p.temperature[0] + sim.thermal_mass(1) * p.temperature[1];
     const int steps = static_cast<int>(1.5 / (rate * sim.time_step())); // 1.5 decay times
     for (int s = 0; s < steps; ++s) sim.step();
     const double t = sim.time();
     INFO(model << ": K = " << k << " W/K, decay time " << 1 / rate << " s");
     CHECK((p.temperature[0] - p.temperature[1]) / 40.0 == Approx(std::exp(-rate * t)).epsilon(1e-3));
-    const double heat1 = p.thermal_mass[0] * p.temperature[0] + p.thermal_mass[1] * p.temperature[1];
+    const double heat1 = sim.thermal_mass(0) * p.temperature[0] + sim.thermal_mass(1) * p.temperature[1];
     CHECK(std::abs(heat1 - heat0) / heat0 < 1e-13); // the mean is conserved (to round-off)
   }
 }
@@ -68,7 +68,7 @@ TEST_CASE("a bead resting on a heated wall follows the analytic curve for its re
   CHECK(r - p.position[0].z() == Approx(overlap).epsilon(1e-3));
   const double lambda = harmonic_mean(36.0, 15.0);
   const double k = 2 * lambda * std::sqrt(2 * r * overlap); // paper eq. 3, R_ij = 2R on a wall
-  const double tau = p.thermal_mass[0] / k, t_wall = 323.15, t0 = 298.15;
+  const double tau = sim.thermal_mass(0) / k, t_wall = 323.15, t0 = 298.15;
   sim.set_heat(true);
   sim.set_time(0);
   double worst = 0;
@@ -80,7 +80,7 @@ TEST_CASE("a bead resting on a heated wall follows the analytic curve for its re
   INFO("tau = " << tau << " s, resting overlap " << overlap << " m");
   CHECK(worst < 2e-3);
   CHECK(sim.wall_heat()[static_cast<int>(WallPart::rear)] ==
-        Approx(p.thermal_mass[0] * (p.temperature[0] - t0)).epsilon(1e-9));
+        Approx(sim.thermal_mass(0) * (p.temperature[0] - t0)).epsilon(1e-9));
 }
 
 TEST_CASE("a small packed bed between a hot and adiabatic walls: exact balance, maximum principle", "[verification][heat]") {
