@@ -1,5 +1,5 @@
 // The log reader: opens any tumble log (finished, being written, or cut short by a kill) and
-// checks it before anything is sized by it. This file is long (about 470 lines) because the
+// checks it before anything is sized by it. This file is long (about 550 lines) because the
 // checks live beside what they guard: the layout, version and shapes of every series, that the
 // file stores what its header declares, and every value a frame read returns.
 #include "log/log_reader.h"
