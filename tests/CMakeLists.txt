@@ -79,11 +79,26 @@ add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds
 add_test(NAME "style: no function outside tests runs over 60 lines"
          COMMAND sh -c "${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/function_lengths.py --self-test && ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/function_lengths.py ${PROJECT_SOURCE_DIR}")
 
-# scripts/reproduce cannot rot: its whole pipeline (three tiny beds, the sensitivity variants, the
-# analyses, the claims and the sensitivity tables, then a rerun that resumes nothing) on the built
-# programs. About 45 s on one core.
-add_test(NAME "scripts: reproduce --quick --sensitivity runs, analyses and resumes the tiny beds"
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_reproduce_quick.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+# The campaigns on Snakemake (scripts/campaign, scripts/workflow/) on the built programs and the
+# quick campaign's tiny beds: end to end through scripts/reproduce --quick (every analysis kind,
+# then a rerun that does nothing, then a longer one that only resumes); killed mid-run and rerun
+# (the unbroken run's frames, bit for bit); through a stand-in sbatch (threads, memory, ranks
+# declared; mpirun -np 2); bad campaign files; a failing run. About 35, 25, 55, 7 and 10 s.
+# The quick campaign has a 2-rank run: OpenMPI's settings for root and two cores.
+set(TUMBLE_CAMPAIGN_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+foreach(mode_title
+    "quick|the quick campaign runs every analysis, reruns nothing, and extends only what grew"
+    "kill|a campaign killed mid-run and rerun ends with the unbroken run's frames"
+    "cluster|a campaign through a stand-in sbatch declares threads, memory and ranks"
+    "bad|bad campaign files get one line each, before anything runs"
+    "failing|a failing run names itself, stops what depends on it, and the rest goes on")
+  string(REPLACE "|" ";" parts "${mode_title}")
+  list(GET parts 0 mode)
+  list(GET parts 1 title)
+  add_test(NAME "campaign: ${title}"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/run_campaigns.sh ${mode} ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties("campaign: ${title}" PROPERTIES ENVIRONMENT "${TUMBLE_CAMPAIGN_ENV}" PROCESSORS 2)
+endforeach()
 
 # scripts/bench cannot rot either: every step in its smoke mode (tiny beds, seconds). It calls
 # the build (a no-op here), hence the lock.

@@ -103,27 +103,44 @@ void Simulation::insert_beads() {
   double top = -r_free;
   while (top < r_free && segment_area(r_free - max_r, top) < area_needed) top += 0.001 * r_free;
 
-  PlacedBeads placed(drum, max_r, gap, species.size());
-  for (std::size_t b = 0; b < species.size(); ++b) {
-    const double r = params_.species[static_cast<std::size_t>(species[b])].radius_m;
-    bool done = false;
-    for (int attempt = 0; attempt < 200000 && !done; ++attempt) {
-      if (attempt > 0 && attempt % 2000 == 0) top = std::min(r_free, top + 0.01 * r_free);
-      const double rmax = r_free - r;
-      const double x = rng.uniform(-rmax, rmax), y = rng.uniform(-rmax, std::min(top, rmax));
-      const double z = rng.uniform(z0 + r, z1 - r);
-      if (x * x + y * y > rmax * rmax) continue;
-      done = placed.place(Vec3(x, y, z), r);
+  // Each bead at a random point of the region, in the shuffled order; where that jams (random
+  // sequential addition of mixed sizes fills up near a packing of 0.2 in a thin slice, as the
+  // small beads take the gaps the large ones need), once more with the largest beads first, which
+  // packs denser and leaves the bed as randomly mixed (each bead still at a uniform random point).
+  // A bed that inserts the first way is placed as it always was.
+  auto insert_in = [&](const std::vector<int>& order_species, PlacedBeads& placed, double region_top) -> std::size_t {
+    double top = region_top;
+    for (std::size_t b = 0; b < order_species.size(); ++b) {
+      const double r = params_.species[static_cast<std::size_t>(order_species[b])].radius_m;
+      bool done = false;
+      for (int attempt = 0; attempt < 200000 && !done; ++attempt) {
+        if (attempt > 0 && attempt % 2000 == 0) top = std::min(r_free, top + 0.01 * r_free);
+        const double rmax = r_free - r;
+        const double x = rng.uniform(-rmax, rmax), y = rng.uniform(-rmax, std::min(top, rmax));
+        const double z = rng.uniform(z0 + r, z1 - r);
+        if (x * x + y * y > rmax * rmax) continue;
+        done = placed.place(Vec3(x, y, z), r);
+      }
+      if (!done) return b;
     }
-    if (!done)
-      throw InputError(params_.source + ": populations: could not insert bead " + std::to_string(b) +
-                       " without overlap: the bed is too dense for random insertion");
+    return order_species.size();
+  };
+  std::vector<int> placed_species = species;
+  PlacedBeads placed(drum, max_r, gap, species.size());
+  if (const std::size_t failed = insert_in(placed_species, placed, top); failed < species.size()) {
+    std::stable_sort(placed_species.begin(), placed_species.end(), [&](int a, int b) {
+      return params_.species[static_cast<std::size_t>(a)].radius_m > params_.species[static_cast<std::size_t>(b)].radius_m;
+    });
+    placed = PlacedBeads(drum, max_r, gap, species.size());
+    if (insert_in(placed_species, placed, top) < species.size())
+      throw InputError(params_.source + ": populations: could not insert bead " + std::to_string(failed) +
+                       " without overlap, even with the largest beads first: the bed is too dense for random insertion");
   }
   const std::vector<std::size_t> order = placed.cell_order();
   std::vector<int> sorted_species(order.size());
   std::vector<Vec3> sorted_position(order.size());
   for (std::size_t i = 0; i < order.size(); ++i) {
-    sorted_species[i] = species[order[i]];
+    sorted_species[i] = placed_species[order[i]];
     sorted_position[i] = placed.position[order[i]];
   }
   place_beads(sorted_species, sorted_position);

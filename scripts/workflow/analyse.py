@@ -1,0 +1,186 @@
+"""One analysis job of a campaign (campaign.py, ANALYSIS_KINDS), run in the runs folder so that the
+tables name the logs by their file names; the results go to the results folder.
+
+    analyse.py --campaign FILE --root REPO --bin DIR --results DIR --index N [--run NAME] [--only RUN,RUN]
+        [--duration S]
+
+(--only and --duration: as the campaign was cut and set for this invocation, scripts/campaign's.)
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import campaign as cp  # noqa: E402
+
+
+def program(a, name, *args):
+    command = [os.path.join(a.bin, name), *map(str, args)]
+    p = subprocess.run(command, capture_output=True, text=True)
+    if p.returncode != 0:
+        print(f"campaign: {' '.join(command)} failed:\n{p.stderr.strip()}", file=sys.stderr)
+        sys.exit(1)
+    return p.stdout
+
+
+def python(a, script, args, out):
+    command = [sys.executable, os.path.join(a.root, "scripts", script), *args]
+    p = subprocess.run(command, capture_output=True, text=True)
+    if p.returncode != 0:
+        print(f"campaign: scripts/{script} failed:\n{p.stderr.strip()}", file=sys.stderr)
+        sys.exit(1)
+    with open(out + ".tmp", "w") as f:
+        f.write(p.stdout)
+    os.replace(out + ".tmp", out)
+
+
+def frames_of(a, log):
+    """(frame count, last frame's time) from tumble-analyze info."""
+    m = re.search(r"^frames: (\d+), t = \S+ \.\. (\S+) s", program(a, "tumble-analyze", "info", log), re.M)
+    if not m:
+        sys.exit(f"campaign: {log}: tumble-analyze info gave no frame count")
+    return int(m.group(1)), float(m.group(2))
+
+
+def result(a, name):
+    return os.path.join(a.results, name)
+
+
+def indices(a, s):
+    for run in s["runs"]:
+        args = [f"{run}.h5", "--grid", s["grid"], "--csv", result(a, cp.in_folder(s["folder"], f"{run}-{s['suffix']}.csv"))]
+        if s["plot"]:
+            args += ["--plot", result(a, cp.in_folder(s["folder"], run))]
+        if s["heat_variant"]:
+            args += ["--heat-variant", s["heat_variant"]]
+        if s["every"]:
+            args += ["--every", s["every"]]
+        program(a, "tumble-analyze", *args, "--force", "--quiet")
+
+
+def info(a, s):
+    for run in s["runs"]:
+        text = program(a, "tumble-analyze", "info", f"{run}.h5").splitlines()[:12]
+        with open(result(a, f"{run}-info.txt"), "w") as f:
+            f.write("".join(line + "\n" for line in text if not line.startswith("  made by")))
+
+
+def exposure(a, s):
+    for run in s["runs"]:
+        program(a, "tumble-analyze", f"{run}.h5", "--every", s["every"], "--bead-stats", result(a, f"{run}-exposure"),
+                "--force", "--quiet")
+
+
+def field_map(a, s):
+    for run in s["runs"]:
+        n, _ = frames_of(a, f"{run}.h5")
+        program(a, "tumble-analyze", f"{run}.h5", "--frames", f"{int(n * s['from_fraction'])}:", "--grid", s["grid"],
+                "--field-map", result(a, f"{run}-map"), "--radial-profile", result(a, f"{run}-radial"), "--force", "--quiet")
+
+
+def images(a, s):
+    for run in s["runs"]:
+        n, t_last = frames_of(a, f"{run}.h5")
+        for t in s["times"][run]:
+            frame = min(n - 1, round(t / t_last * (n - 1))) if t_last > 0 else 0  # frames evenly spaced in time
+            for colour in s["colors"]:
+                args = [f"{run}.h5", "--frame", frame, "--color", colour, "--size", s["size"],
+                        "--out", result(a, f"{run}-{colour}-t{t:g}.png"), "--force", "--quiet"]
+                if colour == "temperature" and s["temperature_range"]:
+                    args += ["--range", s["temperature_range"]]
+                program(a, "tumble-render", *args)
+
+
+def runs_plot(a, s):
+    program(a, "tumble-analyze", *[f"{r}.h5" for r in s["runs"]], "--grid", s["grid"], "--plot", result(a, s["prefix"]),
+            "--force", "--quiet")
+
+
+def report(a, s):
+    for run in s["runs"]:
+        os.makedirs(result(a, f"{run}-report"), exist_ok=True)
+        program(a, "tumble-analyze", f"{run}.h5", "--grid", s["grid"], "--report", result(a, f"{run}-report"),
+                "--force", "--quiet")
+
+
+def claims(a, s):
+    b = s["beds"]
+    python(a, "paper_claims.py", [result(a, f"{b[k]}-indices.csv") for k in ("mono", "bi_density", "bi_size")],
+           result(a, "claims.md"))
+
+
+def heat_variant_table(a, s, campaign):
+    args = ["--duration", f"{s['duration_s']:g}"]
+    for run, csv in zip(s["runs"], s["csvs"]):
+        variants = os.path.join(a.results, f".{run}-variants.txt")
+        with open(variants, "w") as f:
+            f.write("".join(v + "\n" for v in campaign.run(run).variants))
+        args += ["--heat-variants", f"{s['beds'][run]}|{result(a, csv)}|{variants}"]
+    python(a, "sensitivity_tables.py", args, result(a, a.outputs[0]))
+    for run in s["runs"]:
+        os.remove(os.path.join(a.results, f".{run}-variants.txt"))
+
+
+def sensitivity_table(a, s):
+    args = ["--duration", f"{s['duration_s']:g}"]
+    for v in s["variants"]:
+        name, bed, overrides, csv = v.split("|")
+        args += ["--variant", f"{name}|{bed}|{overrides}|{result(a, csv)}"]
+    for b in s["bases"]:
+        bed, csv = b.split("|")
+        args += ["--base", f"{bed}|{result(a, csv)}"]
+    for g in s["grids"]:
+        bed, grid, csv = g.split("|")
+        args += ["--grid", f"{bed}|{grid}|{result(a, csv)}"]
+    python(a, "sensitivity_tables.py", args, result(a, a.outputs[0]))
+
+
+def sweep_figure(a, s):
+    args = ["--x", s["x"], "--series", s["series"], "--x-label", s["x_label"], "--series-label", s["series_label"],
+            "--population", s["population"],
+            "--out", result(a, s["prefix"])]
+    for run, axes in s["runs"].items():
+        args += ["--run", f"{run}|{axes[s['x']]}|{axes[s['series']]}|{result(a, s['csvs'][run])}"]
+    command = [sys.executable, os.path.join(a.root, "scripts", "sweep_figure.py"), *args]
+    p = subprocess.run(command, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"campaign: scripts/sweep_figure.py failed:\n{p.stderr.strip()}")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    for key in ("campaign", "root", "bin", "results"):
+        ap.add_argument(f"--{key}", required=True)
+    ap.add_argument("--index", type=int, required=True)
+    ap.add_argument("--duration", type=float)
+    ap.add_argument("--only", default="")
+    ap.add_argument("--run", help="an analysis of each run on its own: this run's part")
+    a = ap.parse_args()
+    try:
+        campaign = cp.load(a.campaign, a.root, only=[n for n in a.only.split(",") if n], duration_s=a.duration)
+    except cp.CampaignError as e:
+        sys.exit(f"campaign: {e}")
+    an = [x for x in campaign.analyses if x.index == a.index][0]
+    s = dict(an.spec)
+    a.outputs = an.outputs
+    if a.run:
+        s["runs"] = [a.run]
+        a.outputs = an.per_run[a.run]
+    for o in a.outputs:
+        os.makedirs(os.path.dirname(result(a, o)) or a.results, exist_ok=True)
+    {
+        "indices": lambda: indices(a, s), "info": lambda: info(a, s), "exposure": lambda: exposure(a, s),
+        "field-map": lambda: field_map(a, s), "images": lambda: images(a, s), "runs-plot": lambda: runs_plot(a, s),
+        "report": lambda: report(a, s), "claims": lambda: claims(a, s),
+        "heat-variant-table": lambda: heat_variant_table(a, s, campaign),
+        "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
+    }[an.kind]()
+    missing = [o for o in a.outputs if not os.path.exists(result(a, o))]
+    if missing:
+        sys.exit(f"campaign: analysis {an.index} ({an.kind}) did not write {', '.join(missing)}")
+
+
+if __name__ == "__main__":
+    main()

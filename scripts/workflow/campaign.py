@@ -1,0 +1,622 @@
+"""A campaign: a table of named runs and the analyses to make from them (cases/campaigns/*.toml).
+
+The Snakefile beside this module turns a campaign into jobs: one per run segment (run_segment.py)
+and one per analysis (analyse.py). Everything a campaign file can say is read and checked here,
+once, before anything runs: a bad file is one line naming the file, the field and the reason
+(CampaignError), as a bad case is.
+
+    /usr/bin/python3 scripts/workflow/campaign.py check CAMPAIGN.toml   the plan, or the one line
+
+The schema (every key is checked; an unknown one is named with the nearest known):
+
+    [campaign]   description; runs_folder, results_folder (relative to the repository); and the
+                 runs' defaults: duration_s, segment_s, threads, ranks, memory_mb
+    [[runs]]     name, case (in cases/), and optionally duration_s, seed, set = ["KEY=VALUE"],
+                 variants = ["NAME:KEY=VALUE,..."], variants_file, segment_s, threads, ranks,
+                 memory_mb
+    [[sweeps]]   the runs of a grid: name = "fill{fill}-rpm{rpm}", the keys of a run, and
+                 [sweeps.axes.AXIS] tables of VALUE = ["KEY=VALUE", ...] (every combination)
+    [[analyses]] kind (ANALYSIS_KINDS) and its keys
+"""
+import difflib
+import hashlib
+import json
+import math
+import os
+import re
+import sys
+import tomllib
+
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+GRID_RE = re.compile(r"^(cartesian:[0-9.]+mm|cylindrical:[0-9.]+mmx[0-9.]+deg|cells:.+)$")
+
+
+class CampaignError(Exception):
+    """One line: FILE: FIELD: REASON."""
+
+
+class Run:
+    """One named run: a bed case with its overrides, cut into segments (one job each)."""
+
+    def __init__(self, name, case, duration_s, segment_s, seed, overrides, variants, threads, ranks, memory_mb,
+                 axes=None, sweep=None):
+        self.name, self.case, self.duration_s, self.segment_s = name, case, duration_s, segment_s
+        self.seed, self.overrides, self.variants = seed, overrides, variants
+        self.threads, self.ranks, self.memory_mb = threads, ranks, memory_mb
+        self.axes, self.sweep = axes or {}, sweep
+
+    def identity(self):
+        """What makes the run's trajectory and heat: the same identity, the same log (run_segment.py
+        refuses to continue a log made with another)."""
+        return {"case": self.case, "seed": self.seed, "set": self.overrides, "variants": self.variants}
+
+    def digest(self):
+        return hashlib.sha256(json.dumps(self.identity(), sort_keys=True).encode()).hexdigest()[:16]
+
+    def segment_ends(self):
+        """The simulated times the segments end at: every segment_s, and the duration."""
+        if not self.segment_s or self.segment_s >= self.duration_s:
+            return [self.duration_s]
+        n = math.ceil(self.duration_s / self.segment_s - 1e-9)
+        return [round(min(self.duration_s, k * self.segment_s), 9) for k in range(1, n + 1)]
+
+    def marker(self, end_s):
+        """The file a segment leaves when it has reached end_s (in the runs folder)."""
+        return f"{self.name}.to-{end_s:g}s.done"
+
+    def log(self):
+        return f"{self.name}.h5"
+
+    def sim_arguments(self, root):
+        """tumble-sim's arguments for a new run (the case, overrides, seed, variants)."""
+        args = [os.path.join(root, "cases", self.case)]
+        for o in self.overrides:
+            args += ["--set", o]
+        if self.seed is not None:
+            args += ["--set", f"case.seed={self.seed}"]
+        for v in self.variants:
+            args += ["--variant", v]
+        return args
+
+
+class Analysis:
+    """One analysis job: its kind, the runs it reads, the files it writes (relative to the results
+    folder) and the result files of other analyses it reads."""
+
+    def __init__(self, index, kind, spec, runs, outputs, inputs, per_run=None):
+        self.index, self.kind, self.spec = index, kind, spec
+        self.runs, self.outputs, self.inputs, self.per_run = runs, outputs, inputs, per_run
+
+    def jobs(self):
+        """(rule name, runs read, outputs, the run it is cut to or None): an analysis of each run
+        on its own is one job per run, so that a run's analyses wait for that run alone."""
+        kind = re.sub('[^A-Za-z0-9]', '_', self.kind)
+        if self.per_run:
+            return [(f"analysis_{self.index}_{kind}_{re.sub('[^A-Za-z0-9]', '_', n)}", [n], self.per_run[n], n)
+                    for n in self.runs]
+        return [(f"analysis_{self.index}_{kind}", self.runs, self.outputs, None)]
+
+    def digest(self):
+        return hashlib.sha256(json.dumps(self.spec, sort_keys=True).encode()).hexdigest()[:16]
+
+
+class Campaign:
+    def __init__(self, path, file, root, description, runs_folder, results_folder, runs, analyses):
+        self.path, self.file, self.root, self.description = path, file, root, description
+        self.runs_folder, self.results_folder = runs_folder, results_folder
+        self.runs, self.analyses = runs, analyses
+
+    def run(self, name):
+        for r in self.runs:
+            if r.name == name:
+                return r
+        raise KeyError(name)
+
+
+# ------------------------------------------------------------------------------------------------
+# Reading, with one-line errors.
+
+class Reader:
+    """A table's keys read by name; whatever was not asked for is an error naming the nearest key."""
+
+    def __init__(self, file, where, table, keep=None):
+        self.file, self.where, self.table, self.asked, self.keep = file, where, table, set(), keep
+        if not isinstance(table, dict):
+            self.fail(None, "expected a table")
+
+    def fail(self, key, reason):
+        field = ".".join(p for p in (self.where, key) if p)
+        raise CampaignError(f"{self.file}: {field or '(top level)'}: {reason}")
+
+    def get(self, key, kind, default=None, required=False):
+        self.asked.add(key)
+        if key not in self.table:
+            if required:
+                self.fail(key, "missing (required)")
+            return default
+        value = self.table[key]
+        ok = {
+            "str": isinstance(value, str) and value != "",
+            "int": isinstance(value, int) and not isinstance(value, bool),
+            "number": isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value),
+            "bool": isinstance(value, bool),
+            "strings": isinstance(value, list) and all(isinstance(v, str) for v in value),
+            "table": isinstance(value, dict),
+            "tables": isinstance(value, list) and all(isinstance(v, dict) for v in value),
+        }[kind]
+        if not ok:
+            self.fail(key, f"expected {dict(str='a non-empty string', int='a whole number', number='a number', bool='true or false', strings='a list of strings', table='a table', tables='an array of tables')[kind]}, got {value!r}")
+        return value
+
+    def positive(self, key, kind, default=None, required=False):
+        value = self.get(key, kind, default, required)
+        if value is not None and value <= 0:
+            self.fail(key, f"expected a positive {'whole number' if kind == 'int' else 'number'}, got {value!r}")
+        return value
+
+    def done(self):
+        for key in self.table:
+            if key not in self.asked:
+                near = difflib.get_close_matches(key, sorted(self.asked), n=1)
+                self.fail(key, "unknown key" + (f" (did you mean '{near[0]}'?)" if near else
+                                                f" (known: {', '.join(sorted(self.asked))})"))
+
+
+def check_override(reader, key, text, index):
+    if not re.match(r"^[A-Za-z0-9_.-]+=.+$", text):
+        reader.fail(f"{key}[{index}]", f"expected KEY=VALUE (tumble-sim --set), got {text!r}")
+
+
+def check_variant(reader, key, text, index=None):
+    m = re.match(r"^([^:]+):(.+)$", text)
+    if not m or not NAME_RE.match(m.group(1)) or any(not re.match(r"^[A-Za-z0-9_.-]+=.+$", p) for p in m.group(2).split(",")):
+        reader.fail(key if index is None else f"{key}[{index}]", f"expected NAME:KEY=VALUE[,KEY=VALUE...] (tumble-sim --variant), got {text!r}")
+
+
+def read_variants_file(reader, root, rel):
+    path = os.path.join(root, rel)
+    if not os.path.isfile(path):
+        reader.fail("variants_file", f"no file {rel} (relative to the repository)")
+    lines = []
+    with open(path, encoding="utf-8") as f:
+        for n, line in enumerate(f, 1):
+            line = line.strip()
+            if line and not line.startswith("#"):
+                check_variant(Reader(rel, "", {}), f"line {n}", line)
+                lines.append(line)
+    if not lines:
+        reader.fail("variants_file", f"{rel} lists no variant")
+    return lines
+
+
+def read_run_keys(r, root, defaults, name):
+    """The keys a run and a sweep share."""
+    case = r.get("case", "str", required=True)
+    if not os.path.isfile(os.path.join(root, "cases", case)):
+        r.fail("case", f"no case file cases/{case}")
+    duration = r.positive("duration_s", "number", defaults["duration_s"])
+    if duration is None:
+        r.fail("duration_s", "missing (give it here or in [campaign])")
+    seed = r.get("seed", "int")
+    if seed is not None and seed < 0:
+        r.fail("seed", f"expected a whole number >= 0, got {seed}")
+    overrides = r.get("set", "strings", [])
+    for i, o in enumerate(overrides):
+        check_override(r, "set", o, i)
+        if o.startswith("case.seed=") and seed is not None:
+            r.fail(f"set[{i}]", "the seed is given twice (seed and set)")
+    variants = list(r.get("variants", "strings", []))
+    for i, v in enumerate(variants):
+        check_variant(r, "variants", v, i)
+    vfile = r.get("variants_file", "str")
+    if vfile:
+        variants += read_variants_file(r, root, vfile)
+    names = [v.split(":", 1)[0] for v in variants]
+    for v in names:
+        if names.count(v) > 1:
+            r.fail("variants", f"the heat variant '{v}' is given twice")
+    return dict(case=case, duration_s=float(duration), seed=seed, overrides=list(overrides), variants=variants,
+                segment_s=r.positive("segment_s", "number", defaults["segment_s"]),
+                threads=r.positive("threads", "int", defaults["threads"]),
+                ranks=r.positive("ranks", "int", defaults["ranks"]),
+                memory_mb=r.positive("memory_mb", "int", defaults["memory_mb"]))
+
+
+def read_runs(file, root, doc, defaults):
+    runs = []
+    for i, table in enumerate(doc.get("runs", [])):
+        r = Reader(file, f"runs[{i}]", table)
+        name = r.get("name", "str", required=True)
+        if not NAME_RE.match(name):
+            r.fail("name", f"'{name}': letters, digits, '.', '_' and '-' only, not first")
+        keys = read_run_keys(r, root, defaults, name)
+        r.done()
+        runs.append(Run(name, **keys))
+    for i, table in enumerate(doc.get("sweeps", [])):
+        r = Reader(file, f"sweeps[{i}]", table)
+        template = r.get("name", "str", required=True)
+        keys = read_run_keys(r, root, defaults, template)
+        axes_table = r.get("axes", "table", required=True)
+        r.done()
+        if not axes_table:
+            r.fail("axes", "no axis")
+        axes = []
+        for axis, values in axes_table.items():
+            a = Reader(file, f"sweeps[{i}].axes.{axis}", values)
+            if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", axis):
+                a.fail(None, "an axis name is letters, digits and '_'")
+            if "{" + axis + "}" not in template:
+                r.fail("name", f"'{template}' does not contain {{{axis}}} (each axis must name its runs)")
+            if not values:
+                a.fail(None, "no value")
+            for value in values:
+                for j, o in enumerate(a.get(value, "strings")):
+                    check_override(a, value, o, j)
+            axes.append((axis, list(values.items())))
+        unknown = [p for p in re.findall(r"{([^}]*)}", template) if p not in axes_table]
+        if unknown:
+            r.fail("name", f"'{template}' names {{{unknown[0]}}}, which is no axis")
+        combos = [({}, [])]
+        for axis, values in axes:
+            combos = [({**chosen, axis: value}, sets + list(extra)) for chosen, sets in combos for value, extra in values]
+        for chosen, sets in combos:
+            name = template.format(**chosen)
+            if not NAME_RE.match(name):
+                r.fail("name", f"'{name}': letters, digits, '.', '_' and '-' only")
+            k = dict(keys)
+            k["overrides"] = keys["overrides"] + sets
+            runs.append(Run(name, axes=chosen, sweep=i, **k))
+    seen = set()
+    for run in runs:
+        if run.name in seen:
+            raise CampaignError(f"{file}: runs: the run name '{run.name}' is used twice")
+        seen.add(run.name)
+    return runs
+
+
+# ------------------------------------------------------------------------------------------------
+# The analyses. Each kind: its keys (read by the reader), the runs it reads, the files it writes
+# and the result files it reads; analyse.py does the work.
+
+def runs_of(a, campaign_runs, key="runs", required=True, all_needed=False):
+    """The runs an analysis names ("*": all), checked against the campaign's. When the campaign is
+    cut to some runs (load's only), the others are left out, and an analysis left with none, or
+    short of one it needs (all_needed), is itself left out."""
+    names = a.get(key, "strings", None, required=required)
+    if names is None:
+        return []
+    if names == ["*"]:
+        names = [r.name for r in campaign_runs]
+    known = {r.name for r in campaign_runs}
+    for n in names:
+        if n not in known:
+            near = difflib.get_close_matches(n, sorted(known), n=1)
+            a.fail(key, f"no run '{n}' in the campaign" + (f" (did you mean '{near[0]}'?)" if near else ""))
+    if not names:
+        a.fail(key, "no run")
+    if a.keep is not None:
+        kept = [n for n in names if n in a.keep]
+        if not kept or (all_needed and len(kept) < len(names)):
+            raise LeftOut()
+        names = kept
+    return list(names)
+
+
+class LeftOut(Exception):
+    """An analysis that a campaign cut to some runs cannot make."""
+
+
+def grid_of(a, default="cartesian:10mm"):
+    g = a.get("grid", "str", default)
+    if not GRID_RE.match(g):
+        a.fail("grid", f"'{g}': expected cartesian:Nmm, cylindrical:NmmxMdeg or cells:FILE (tumble-analyze --grid)")
+    return g
+
+
+def folder_of(a):
+    folder = a.get("folder", "str", "")
+    if folder.startswith("/") or ".." in folder.split("/"):
+        a.fail("folder", f"'{folder}': a folder inside the results folder")
+    return folder
+
+
+def in_folder(folder, name):
+    return f"{folder}/{name}" if folder else name
+
+
+def analysis_indices(a, runs, by_name):
+    names = runs_of(a, runs)
+    spec = dict(runs=names, grid=grid_of(a), plot=a.get("plot", "bool", False), heat_variant=a.get("heat_variant", "str"),
+                every=a.positive("every", "int"), suffix=a.get("suffix", "str", "indices"), folder=folder_of(a))
+    if spec["plot"] and spec["heat_variant"] == "all":
+        a.fail("plot", "no figures with heat_variant = \"all\" (tumble-analyze draws the run's own heat)")
+    outs = {}
+    for n in names:
+        outs[n] = [in_folder(spec["folder"], f"{n}-{spec['suffix']}.csv")]
+        if spec["plot"]:
+            outs[n] += [in_folder(spec["folder"], f"{n}-{s}.png") for s in ("indices", "populations", "temperatures")]
+    return spec, names, outs, []
+
+
+def analysis_info(a, runs, by_name):
+    names = runs_of(a, runs)
+    return dict(runs=names), names, {n: [f"{n}-info.txt"] for n in names}, []
+
+
+def analysis_exposure(a, runs, by_name):
+    names = runs_of(a, runs)
+    spec = dict(runs=names, every=a.positive("every", "int", 5))
+    return spec, names, {n: [f"{n}-exposure.csv"] for n in names}, []
+
+
+def analysis_field_map(a, runs, by_name):
+    names = runs_of(a, runs)
+    spec = dict(runs=names, grid=grid_of(a), from_fraction=a.get("from_fraction", "number", 0.5))
+    if not 0 <= spec["from_fraction"] < 1:
+        a.fail("from_fraction", "expected a fraction of the frames in [0, 1)")
+    outs = {n: [f"{n}-map.csv", f"{n}-map-temperature.png", f"{n}-radial.csv", f"{n}-radial.png"] for n in names}
+    return spec, names, outs, []
+
+
+def analysis_images(a, runs, by_name):
+    names = runs_of(a, runs)
+    every = a.positive("every_s", "number", 20.0)
+    colours = a.get("colors", "strings", ["species", "temperature"])
+    for c in colours:
+        if c not in ("species", "temperature"):
+            a.fail("colors", f"'{c}': species or temperature")
+    spec = dict(runs=names, every_s=every, colors=colours, size=a.get("size", "str", "800x640"),
+                temperature_range=a.get("temperature_range", "str"))
+    outs = {}
+    for n in names:
+        run = by_name[n]
+        times = [k * every for k in range(int(run.duration_s / every + 1e-9) + 1)]
+        spec.setdefault("times", {})[n] = times
+        outs[n] = [f"{n}-{c}-t{t:g}.png" for t in times for c in colours]
+    return spec, names, outs, []
+
+
+def analysis_runs_plot(a, runs, by_name):
+    names = runs_of(a, runs, all_needed=True)
+    if len(names) < 2:
+        a.fail("runs", "a plot of several runs needs two or more")
+    prefix = a.get("prefix", "str", required=True)
+    spec = dict(runs=names, grid=grid_of(a), prefix=prefix)
+    return spec, names, [f"{prefix}-{s}.png" for s in ("indices", "populations", "temperatures")], []
+
+
+def indices_csv_of(analyses, run, a, key):
+    """The CSV an earlier indices analysis writes for run (with no heat variant, suffix 'indices')."""
+    for other in analyses:
+        if other.kind == "indices" and run in other.runs and other.spec["suffix"] == "indices" \
+                and not other.spec["heat_variant"] and not other.spec["folder"]:
+            return f"{run}-indices.csv"
+    if a.keep is not None:
+        raise LeftOut()
+    a.fail(key, f"the run '{run}' has no indices analysis before this one (kind = \"indices\", no heat_variant)")
+
+
+def analysis_claims(a, runs, by_name, analyses):
+    beds = {}
+    for bed in ("mono", "bi_density", "bi_size"):
+        beds[bed] = a.get(bed, "str", required=True)
+        if beds[bed] not in by_name:
+            a.fail(bed, f"no run '{beds[bed]}' in the campaign")
+    if a.keep is not None and any(b not in a.keep for b in beds.values()):
+        raise LeftOut()
+    ins = [indices_csv_of(analyses, beds[b], a, b) for b in ("mono", "bi_density", "bi_size")]
+    return dict(beds=beds), [], ["claims.md"], ins
+
+
+def analysis_heat_variant_table(a, runs, by_name, analyses):
+    names = runs_of(a, runs)
+    out = a.get("out", "str", "sensitivity-heat-variants.md")
+    ins, beds = [], {}
+    for n in names:
+        if not by_name[n].variants:
+            a.fail("runs", f"the run '{n}' has no heat variants")
+        csv = None
+        for other in analyses:
+            if other.kind == "indices" and n in other.runs and other.spec["heat_variant"] == "all":
+                csv = in_folder(other.spec["folder"], f"{n}-{other.spec['suffix']}.csv")
+        if csv is None and a.keep is not None:
+            raise LeftOut()
+        if csv is None:
+            a.fail("runs", f"the run '{n}' has no indices analysis with heat_variant = \"all\" before this one")
+        ins.append(csv)
+        beds[n] = os.path.splitext(os.path.basename(by_name[n].case))[0]
+    spec = dict(runs=names, beds=beds, csvs=ins, duration_s=max(by_name[n].duration_s for n in names))
+    return spec, [], [out], ins
+
+
+def analysis_sensitivity_table(a, runs, by_name, analyses):
+    """sensitivity_tables.py's mechanical variants (each beside its base) and grids."""
+    out = a.get("out", "str", "sensitivity.md")
+    spec = dict(variants=[], grids=[], bases=[])
+    ins = []
+
+    def csv_for(run, key, grid=None):
+        for other in analyses:
+            if other.kind == "indices" and run in other.runs and not other.spec["heat_variant"] \
+                    and (grid is None or other.spec["grid"] == grid):
+                return in_folder(other.spec["folder"], f"{run}-{other.spec['suffix']}.csv"), other.spec["grid"]
+        if a.keep is not None:
+            raise LeftOut()
+        a.fail(key, f"the run '{run}' has no indices analysis" + (f" over {grid}" if grid else "") + " before this one")
+
+    for i, t in enumerate(a.get("compare", "tables", [])):
+        c = Reader(a.file, f"{a.where}.compare[{i}]", t)
+        run, base = c.get("run", "str", required=True), c.get("base", "str", required=True)
+        c.done()
+        for key, n in (("run", run), ("base", base)):
+            if n not in by_name:
+                c.fail(key, f"no run '{n}' in the campaign")
+        if a.keep is not None and (run not in a.keep or base not in a.keep):
+            continue
+        bed = os.path.splitext(os.path.basename(by_name[base].case))[0]
+        extra = [o for o in by_name[run].overrides if o not in by_name[base].overrides]
+        rcsv, _ = csv_for(run, "compare")
+        bcsv, _ = csv_for(base, "compare")
+        spec["variants"].append(f"{run}|{bed}|{' '.join(extra)}|{rcsv}")
+        spec["bases"].append(f"{bed}|{bcsv}")
+        ins += [rcsv, bcsv]
+    try:
+        grid_runs = runs_of(a, runs, "grid_runs", required=False)
+    except LeftOut:
+        grid_runs = []
+    for n in grid_runs:
+        bed = os.path.splitext(os.path.basename(by_name[n].case))[0]
+        for other in analyses:
+            if other.kind == "indices" and n in other.runs and not other.spec["heat_variant"] \
+                    and (other.spec["suffix"] == "indices" or other.spec["suffix"].startswith("grid-")):
+                csv = in_folder(other.spec["folder"], f"{n}-{other.spec['suffix']}.csv")
+                spec["grids"].append(f"{bed}|{other.spec['grid']}|{csv}")
+                ins.append(csv)
+    if not spec["variants"] and not spec["grids"]:
+        if a.keep is not None:
+            raise LeftOut()
+        a.fail("compare", "nothing to tabulate (no compare and no grid_runs)")
+    spec["bases"] = sorted(set(spec["bases"]))
+    spec["duration_s"] = a.positive("duration_s", "number", max(r.duration_s for r in runs))
+    return spec, [], [out], sorted(set(ins))
+
+
+def analysis_sweep_figure(a, runs, by_name, analyses):
+    sweep = a.get("sweep", "int", 0)
+    members = [r for r in runs if r.sweep == sweep]
+    if not members:
+        a.fail("sweep", f"no sweep {sweep} in the campaign (sweeps are counted from 0)")
+    if a.keep is not None and any(r.name not in a.keep for r in members):
+        raise LeftOut()
+    axes = list(members[0].axes)
+    if len(axes) != 2:
+        a.fail("sweep", f"the figure takes a sweep of two axes (this one has {len(axes)})")
+    x = a.get("x", "str", axes[0])
+    if x not in axes:
+        a.fail("x", f"'{x}' is no axis of the sweep ({', '.join(axes)})")
+    prefix = a.get("prefix", "str", required=True)
+    ins = [indices_csv_of(analyses, r.name, a, "sweep") for r in members]
+    spec = dict(sweep=sweep, x=x, series=[ax for ax in axes if ax != x][0], prefix=prefix,
+                x_label=a.get("x_label", "str", x), population=a.get("population", "str", ""), series_label=a.get("series_label", "str", ""),
+                runs={r.name: r.axes for r in members}, csvs=dict(zip([r.name for r in members], ins)))
+    return spec, [], [f"{prefix}.png", f"{prefix}.csv"], ins
+
+
+def analysis_report(a, runs, by_name):
+    names = runs_of(a, runs)
+    spec = dict(runs=names, grid=grid_of(a))
+    return spec, names, {n: [f"{n}-report/report.html"] for n in names}, []
+
+
+# One table of the analysis kinds: name -> (reader, whether it reads other analyses' results).
+ANALYSIS_KINDS = {
+    "indices": (analysis_indices, False),
+    "info": (analysis_info, False),
+    "exposure": (analysis_exposure, False),
+    "field-map": (analysis_field_map, False),
+    "images": (analysis_images, False),
+    "runs-plot": (analysis_runs_plot, False),
+    "report": (analysis_report, False),
+    "claims": (analysis_claims, True),
+    "heat-variant-table": (analysis_heat_variant_table, True),
+    "sensitivity-table": (analysis_sensitivity_table, True),
+    "sweep-figure": (analysis_sweep_figure, True),
+}
+
+
+def read_analyses(file, doc, runs, keep=None):
+    """The analyses; with keep (a set of run names), only those that these runs can make."""
+    by_name = {r.name: r for r in runs}
+    analyses, written = [], {}
+    for i, table in enumerate(doc.get("analyses", [])):
+        a = Reader(file, f"analyses[{i}]", table, keep)
+        kind = a.get("kind", "str", required=True)
+        if kind not in ANALYSIS_KINDS:
+            near = difflib.get_close_matches(kind, ANALYSIS_KINDS, n=1)
+            a.fail("kind", f"unknown kind '{kind}'" + (f" (did you mean '{near[0]}'?)" if near else
+                                                       f" (known: {', '.join(ANALYSIS_KINDS)})"))
+        reader, reads_results = ANALYSIS_KINDS[kind]
+        try:
+            spec, names, outs, ins = reader(a, runs, by_name, analyses) if reads_results else reader(a, runs, by_name)
+        except LeftOut:
+            continue
+        a.done()
+        per_run = outs if isinstance(outs, dict) else None
+        outs = [o for n in names for o in per_run[n]] if per_run else outs
+        for o in outs:
+            if o in written:
+                a.fail(None, f"writes {o}, which analyses[{written[o]}] writes too")
+            written[o] = i
+        analyses.append(Analysis(i, kind, spec, names, outs, ins, per_run))
+    return analyses
+
+
+def load(path, root, only=None, duration_s=None, threads=None):
+    """The campaign in path (root: the repository), optionally cut to the runs named in only (and
+    the analyses that need no other run), every duration replaced by duration_s, every run's threads
+    by threads."""
+    file = os.path.relpath(path, root) if os.path.isabs(path) and path.startswith(root + os.sep) else path
+    try:
+        with open(path, "rb") as f:
+            doc = tomllib.load(f)
+    except FileNotFoundError:
+        raise CampaignError(f"{file}: no such campaign file")
+    except tomllib.TOMLDecodeError as e:
+        raise CampaignError(f"{file}: not TOML: {e}")
+    top = Reader(file, "", doc)
+    c = Reader(file, "campaign", top.get("campaign", "table", required=True))
+    for key in ("runs", "sweeps", "analyses"):
+        top.get(key, "tables", [])
+    top.done()
+    stem = os.path.splitext(os.path.basename(path))[0]
+    description = c.get("description", "str", required=True)
+    runs_folder = c.get("runs_folder", "str", f"out/campaigns/{stem}")
+    results_folder = c.get("results_folder", "str", f"{runs_folder}/results")
+    defaults = dict(duration_s=c.positive("duration_s", "number"), segment_s=c.positive("segment_s", "number"),
+                    threads=c.positive("threads", "int", 1), ranks=c.positive("ranks", "int", 1),
+                    memory_mb=c.positive("memory_mb", "int", 2000))
+    c.done()
+    runs = read_runs(file, root, doc, defaults)
+    if not runs:
+        raise CampaignError(f"{file}: runs: the campaign has no run ([[runs]] or [[sweeps]])")
+    analyses = read_analyses(file, doc, runs)
+    if duration_s is not None:
+        for r in runs:
+            r.duration_s = float(duration_s)
+    if threads is not None:
+        for r in runs:
+            r.threads = int(threads)
+    if only:
+        known = {r.name for r in runs}
+        for n in only:
+            if n not in known:
+                raise CampaignError(f"{file}: --only: no run '{n}' in the campaign (runs: {', '.join(sorted(known))})")
+        analyses = read_analyses(file, doc, runs, keep=set(only))
+        runs = [r for r in runs if r.name in only]
+    return Campaign(path, file, root, description, runs_folder, results_folder, runs, analyses)
+
+
+def describe(c):
+    lines = [f"campaign {os.path.basename(c.path)}: {c.description}",
+             f"  runs in {c.runs_folder}, results in {c.results_folder}"]
+    for r in c.runs:
+        ends = r.segment_ends()
+        lines.append(f"  run {r.name}: cases/{r.case}, {r.duration_s:g} s in {len(ends)} segment(s), "
+                     f"{r.threads} thread(s) x {r.ranks} rank(s), {r.memory_mb} MB"
+                     + (f", seed {r.seed}" if r.seed is not None else "")
+                     + (f", set {' '.join(r.overrides)}" if r.overrides else "")
+                     + (f", {len(r.variants)} heat variant(s)" if r.variants else ""))
+    for a in c.analyses:
+        lines.append(f"  analysis {a.index} ({a.kind}): {', '.join(a.outputs[:3])}{' ...' if len(a.outputs) > 3 else ''}")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3 or sys.argv[1] != "check":
+        sys.exit("usage: campaign.py check CAMPAIGN.toml")
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        print(describe(load(sys.argv[2], os.path.dirname(os.path.dirname(here)))))
+    except CampaignError as e:
+        print(e, file=sys.stderr)
+        sys.exit(2)

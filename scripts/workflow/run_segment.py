@@ -1,0 +1,119 @@
+"""One job of a campaign: take a run to the end of a segment, in the runs folder (the job's working
+directory), and leave the segment's marker file.
+
+    run_segment.py --campaign FILE --root REPO --bin DIR --run NAME --end S --threads N --ranks N --marker FILE
+
+- No log yet: a new run, `tumble-sim CASE --set ... --variant ... --out NAME.h5 --duration S`;
+  NAME.run.json records the run's identity (case, seed, overrides, variants) beside it.
+- A log that has reached S already: nothing to run.
+- A log with checkpoints: `tumble-sim --resume NAME.h5 --duration S` (from its newest good one,
+  extended when S grows): an interrupted campaign loses at most a checkpoint interval per run.
+- A log this campaign made that never reached its first checkpoint: started again.
+- A log made otherwise (no NAME.run.json), or with another identity: refused, one line, nothing
+  touched: the user moves it away or renames the run.
+
+Ranks > 1: tumble-sim under `mpirun -np N` (TUMBLE_MPIRUN names another launcher, e.g. srun).
+tumble-sim's lines go to NAME.out; a failure prints the run's name and its last lines, exit 1.
+Each finished segment adds a line to runs.txt (date, run, commit, command, rate).
+"""
+import argparse
+import datetime
+import glob
+import json
+import os
+import re
+import shlex
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import campaign as cp  # noqa: E402
+
+
+def fail(message):
+    print(f"campaign: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def reached(bin_dir, log):
+    """The simulated time of the log's last frame, or None when it has none or cannot be read."""
+    if not os.path.exists(log):
+        return None
+    p = subprocess.run([os.path.join(bin_dir, "tumble-analyze"), "info", log], capture_output=True, text=True)
+    m = re.search(r"^frames: \d+, t = \S+ \.\. (\S+) s", p.stdout, re.M)
+    return float(m.group(1)) if p.returncode == 0 and m else None
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    for key in ("campaign", "root", "bin", "run", "marker"):
+        ap.add_argument(f"--{key}", required=True)
+    ap.add_argument("--end", type=float, required=True)
+    ap.add_argument("--threads", type=int, required=True)
+    ap.add_argument("--ranks", type=int, required=True)
+    a = ap.parse_args()
+    try:
+        run = cp.load(a.campaign, a.root).run(a.run)
+    except cp.CampaignError as e:
+        fail(str(e))
+    log, spec_file, out = run.log(), f"{run.name}.run.json", f"{run.name}.out"
+    identity = run.identity()
+    where = os.getcwd()
+
+    if os.path.exists(log):
+        if not os.path.exists(spec_file):
+            fail(f"run {run.name}: {where}/{log} exists and this campaign did not make it (no {spec_file} beside it); "
+                 "move it away or rename the run")
+        with open(spec_file) as f:
+            made = json.load(f)
+        changed = [k for k in identity if made.get(k) != identity[k]]
+        if changed:
+            fail(f"run {run.name}: {where}/{log} was made with another {', '.join(changed)} "
+                 f"({'; '.join(f'{k}: {made.get(k)!r} then, {identity[k]!r} now' for k in changed)}); "
+                 "move it away or rename the run")
+    t = reached(a.bin, log)
+    sim = os.path.join(a.bin, "tumble-sim")
+    if t is not None and t >= a.end - 0.01:
+        summary = f"reached t = {t:g} s already"
+        command = None
+    elif os.path.exists(log) and glob.glob(glob.escape(log) + ".ckpt.*"):
+        command = [sim, "--resume", log, "--duration", f"{a.end:g}", "--threads", str(a.threads)]
+    else:
+        # A new run, or one of ours that never reached a checkpoint: it starts (again).
+        with open(spec_file + ".tmp", "w") as f:
+            json.dump(identity, f, indent=1, sort_keys=True)
+        os.replace(spec_file + ".tmp", spec_file)
+        command = [sim] + run.sim_arguments(a.root) + ["--out", log, "--duration", f"{a.end:g}", "--threads",
+                                                       str(a.threads)] + (["--force"] if os.path.exists(log) else [])
+    if command is not None:
+        if a.ranks > 1:
+            command = shlex.split(os.environ.get("TUMBLE_MPIRUN", "mpirun")) + ["-np", str(a.ranks)] + command
+        print(f"campaign: run {run.name} to {a.end:g} s: {shlex.join(command)}", flush=True)
+        with open(out, "a") as f:
+            f.write(f"# campaign {os.path.basename(a.campaign)}: {shlex.join(command)}\n")
+            f.flush()
+            status = subprocess.run(command, stdout=f, stderr=subprocess.STDOUT).returncode
+        if status != 0:
+            with open(out, errors="replace") as f:
+                last = f.readlines()[-5:]
+            fail(f"run {run.name} failed (tumble-sim exit {status}); its last lines, from {where}/{out}:\n"
+                 + "".join("  " + line for line in last).rstrip())
+        with open(out, errors="replace") as f:
+            lines = [line for line in f if line.startswith("tumble-sim: simulated")]
+        summary = lines[-1].strip().removeprefix("tumble-sim: ") if lines else "done"
+        t = reached(a.bin, log)
+        if t is None or t < a.end - 0.01:
+            fail(f"run {run.name}: tumble-sim ended at t = {t} s, short of the segment's {a.end:g} s")
+        commit = subprocess.run(["git", "-C", a.root, "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True).stdout.strip() or "unknown"
+        with open("runs.txt", "a") as f:
+            stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+            f.write(f"{stamp} {run.name} commit {commit}: {shlex.join(command)} => {summary}\n")
+    print(f"campaign: run {run.name}: {summary}")
+    with open(a.marker, "w") as f:
+        json.dump({"run": run.name, "end_s": a.end, "reached_s": t, "summary": summary}, f)
+        f.write("\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,210 @@
+#!/usr/bin/env bash
+# The campaigns on Snakemake (scripts/campaign, scripts/workflow/), on the built programs and the
+# quick campaign's tiny beds (cases/campaigns/quick.toml). One mode per CTest test:
+#   quick    the campaign end to end through scripts/reproduce --quick (every analysis kind), then
+#            again through scripts/campaign: nothing to redo; a longer --duration redoes only the
+#            runs' new segments and what depends on them
+#   kill     the campaign killed (SIGKILL, Snakemake and its jobs) in the middle of a run, after
+#            a checkpoint, and run again: it goes on from the checkpoint and ends with the frames
+#            of an unbroken run, bit for bit
+#   cluster  the same jobs through a stand-in sbatch (scripts/campaign --slurm) that runs each
+#            submitted job script on this machine and prints a job id: threads, memory and ranks
+#            declared, the 2-rank run started with mpirun -np 2
+#   bad      bad campaign files: one line each naming the file and the field, exit 2, nothing run
+#   failing  a run that fails stops what depends on it, names itself and shows its last lines,
+#            and costs no log; the other runs go on
+#   usage: run_campaigns.sh MODE BIN SOURCE
+set -euo pipefail
+MODE=$1 BIN=$(cd "$2" && pwd) SRC=$(cd "$3" && pwd)
+W=$(mktemp -d)
+trap 'rm -rf "$W"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+campaign() { "$SRC/scripts/campaign" "$@"; }
+PY=/usr/bin/python3
+
+# Every dataset under /particles and /observables of two logs the same, bit for bit.
+same_frames() {
+  "$PY" - "$1" "$2" <<'EOF'
+import sys, h5py, numpy as np
+a, b = (h5py.File(p, "r") for p in sys.argv[1:3])
+def walk(f):
+    found = []
+    for top in ("particles", "observables"):
+        f[top].visititems(lambda n, o: found.append(f"{top}/{n}") if isinstance(o, h5py.Dataset) else None)
+    return sorted(found)
+na, nb = walk(a), walk(b)
+if na != nb:
+    sys.exit(f"different datasets: {sorted(set(na) ^ set(nb))[:5]}")
+for n in na:
+    if a[n].shape != b[n].shape or not np.array_equal(a[n][()], b[n][()], equal_nan=True):
+        sys.exit(f"{n} differs")
+print(f"{len(na)} datasets the same")
+EOF
+}
+
+case "$MODE" in
+quick)
+  "$SRC/scripts/reproduce" --quick --bin "$BIN" --threads 1 --jobs 2 --runs "$W/runs" --results "$W/results" \
+    > "$W/first.txt" 2>&1 || { tail -n 30 "$W/first.txt"; fail "the first invocation failed"; }
+  R="$W/results"
+  for bed in mono bi-density bi-size; do
+    for f in "$bed-indices.csv" "$bed-indices.png" "$bed-populations.png" "$bed-temperatures.png" "$bed-exposure.csv" \
+             "$bed-map.csv" "$bed-radial.csv" "$bed-species-t0.png" "$bed-temperature-t0.3.png" "$bed-info.txt"; do
+      [ -s "$R/$f" ] || fail "no $f"
+    done
+  done
+  for f in beds-indices.png claims.md sensitivity.md sensitivity-heat-variants.md bi-size-report/report.html; do
+    [ -s "$R/$f" ] || fail "no $f"
+  done
+  [ "$(grep -c '^[1-6]\. \*\*' "$R/claims.md")" = 6 ] || fail "claims.md does not give six claims"
+  grep -q 'every claim is inconclusive' "$R/claims.md" || fail "a 0.3 s run must leave every claim inconclusive"
+  for v in edem liggghts softened baffles-adiabatic rear-heated; do
+    [ "$(grep -c "^| $v |" "$R/sensitivity-heat-variants.md")" = 2 ] || fail "sensitivity-heat-variants.md needs a row for $v for each bed"
+  done
+  grep -q "^| bi-density-baffle1mm |" "$R/sensitivity.md" || fail "sensitivity.md has no row for bi-density-baffle1mm"
+  [ "$(grep -c '^| bi-\(density\|size\) | `c' "$R/sensitivity.md")" = 6 ] || fail "sensitivity.md needs three grids for each bi-bed"
+  # The heat is passive and at 0.3 s nearly all of it came from the walls, whose conductance the
+  # softened-modulus correction scales by c = (E*_sim / E*_real)^(1/3) = 0.113 for CA against steel.
+  ratio=$(sed -n 's/^| softened |.*| \([0-9.]*\), [0-9.]* |$/\1/p' "$R/sensitivity-heat-variants.md" | head -n 1)
+  awk -v r="$ratio" 'BEGIN { exit !(r > 0.09 && r < 0.14) }' || fail "softened-modulus rise ratio $ratio, expected about 0.113"
+  # Five runs of two segments each.
+  [ "$(wc -l < "$W/runs/runs.txt")" = 10 ] || fail "runs.txt should list 10 segments: $(cat "$W/runs/runs.txt")"
+  grep -q "mono-2ranks.*mpirun -np 2" "$W/runs/runs.txt" || fail "the 2-rank run was not started with mpirun -np 2"
+  campaign quick --bin "$BIN" --runs "$W/runs" --results "$W/results" > "$W/second.txt" 2>&1 \
+    || { tail -n 20 "$W/second.txt"; fail "the second invocation failed"; }
+  grep -q "Nothing to be done" "$W/second.txt" || fail "the second invocation redid something: $(grep -c 'rule ' "$W/second.txt") jobs"
+  # Longer: each run gets one more segment (resumed, not rerun) and every analysis is redone.
+  campaign quick --bin "$BIN" --runs "$W/runs" --results "$W/results" --duration 0.35 --only bi-size \
+    > "$W/third.txt" 2>&1 || { tail -n 20 "$W/third.txt"; fail "the longer invocation failed"; }
+  [ "$(grep -c " bi-size commit " "$W/runs/runs.txt")" = 3 ] || fail "--duration 0.35 should add one segment of bi-size"
+  tail -n 1 "$W/runs/runs.txt" | grep -q -- "--resume bi-size.h5 --duration 0.35" || fail "the new segment did not resume: $(tail -n 1 "$W/runs/runs.txt")"
+  grep -q "analysis .* (report)" "$W/third.txt" || fail "the report of bi-size was not redone"
+  ! grep -q "analysis .* (claims)" "$W/third.txt" || fail "--only bi-size redid the claims, which need all three beds"
+  echo "quick campaign: all outputs present; a rerun did nothing; a longer one resumed"
+  ;;
+kill)
+  # The unbroken run.
+  campaign quick --bin "$BIN" --only bi-size --runs "$W/unbroken" --results "$W/unbroken-results" > "$W/unbroken.txt" 2>&1 \
+    || { tail -n 20 "$W/unbroken.txt"; fail "the unbroken campaign failed"; }
+  # The same, killed (the whole process group: Snakemake, the job, tumble-sim) once the run has
+  # written a checkpoint and before it has finished.
+  mkdir -p "$W/killed"
+  setsid "$SRC/scripts/campaign" quick --bin "$BIN" --only bi-size --runs "$W/killed" --results "$W/killed-results" \
+    > "$W/killed.txt" 2>&1 &
+  leader=$!
+  for _ in $(seq 1 6000); do
+    compgen -G "$W/killed/bi-size.h5.ckpt.*" > /dev/null && break
+    kill -0 "$leader" 2>/dev/null || break
+    sleep 0.01
+  done
+  compgen -G "$W/killed/bi-size.h5.ckpt.*" > /dev/null || { tail -n 20 "$W/killed.txt"; fail "no checkpoint before the campaign ended"; }
+  kill -KILL -- "-$leader" 2>/dev/null || true
+  wait "$leader" 2>/dev/null || true
+  [ ! -e "$W/killed/bi-size.to-0.3s.done" ] || fail "the run had finished before the kill: nothing was tested"
+  reached=$(cd "$W/killed" && ls bi-size.h5.ckpt.* | tail -n 1)
+  campaign quick --bin "$BIN" --only bi-size --runs "$W/killed" --results "$W/killed-results" > "$W/rerun.txt" 2>&1 \
+    || { tail -n 20 "$W/rerun.txt"; fail "the rerun failed"; }
+  grep -q -- "--resume bi-size.h5" "$W/rerun.txt" || fail "the rerun did not resume from the checkpoint: $(grep 'campaign: run' "$W/rerun.txt")"
+  same_frames "$W/unbroken/bi-size.h5" "$W/killed/bi-size.h5" || fail "killed and rerun, the log differs from the unbroken run's"
+  cmp -s "$W/unbroken-results/bi-size-indices.csv" "$W/killed-results/bi-size-indices.csv" \
+    || fail "killed and rerun, the index table differs from the unbroken run's"
+  echo "killed with the newest checkpoint ${reached} and rerun: resumed; the frames and the index table are the unbroken run's"
+  ;;
+cluster)
+  # A stand-in sbatch: records its options, runs the job script in the background as Slurm would on
+  # a node, prints a job id (--parsable).
+  mkdir -p "$W/path"
+  cat > "$W/path/sbatch" <<EOF
+#!/usr/bin/env bash
+echo "\$*" >> "$W/sbatch-calls.txt"
+id=\$(( 1000 + \$(wc -l < "$W/sbatch-calls.txt") ))
+nohup bash "\${@: -1}" > "$W/job-\$id.txt" 2>&1 < /dev/null &
+echo \$id
+EOF
+  chmod +x "$W/path/sbatch"
+  PATH="$W/path:$PATH" campaign quick --bin "$BIN" --only bi-size,mono-2ranks --runs "$W/runs" --results "$W/results" \
+    --slurm -- --latency-wait 10 > "$W/cluster.txt" 2>&1 || { tail -n 30 "$W/cluster.txt"; cat "$W"/job-*.txt | tail -n 30; fail "the campaign through sbatch failed"; }
+  [ -s "$W/sbatch-calls.txt" ] || fail "sbatch was never called"
+  grep -q "Submitted job .* with external jobid '10" "$W/cluster.txt" || fail "Snakemake did not take sbatch's job ids"
+  # Two runs of two segments; bi-size's own analyses, a job each (info, indices over three grids,
+  # exposure, field map, images, report); and the sensitivity table of its grids.
+  n=$(wc -l < "$W/sbatch-calls.txt")
+  [ "$n" = 13 ] || fail "expected 13 jobs submitted, got $n: $(cat "$W/sbatch-calls.txt")"
+  grep -q -- "--job-name=tumble-run_mono_2ranks_0 --ntasks=2 --cpus-per-task=1 --mem=1000M" "$W/sbatch-calls.txt" \
+    || fail "the 2-rank run's job did not declare its ranks and memory: $(grep mono_2ranks "$W/sbatch-calls.txt" | head -n 1)"
+  grep -q -- "--job-name=tumble-run_bi_size_1 --ntasks=1 --cpus-per-task=1 --mem=500M" "$W/sbatch-calls.txt" \
+    || fail "the bi-size run's job did not declare its threads and memory"
+  grep -q "mpirun -np 2 .*tumble-sim" "$W/runs/mono-2ranks.out" || fail "the 2-rank run was not started with mpirun -np 2"
+  [ -s "$W/results/bi-size-report/report.html" ] || fail "the analyses did not run through sbatch"
+  [ -e "$W/runs/bi-size.to-0.3s.done" ] && [ -e "$W/runs/mono-2ranks.to-0.3s.done" ] || fail "a run did not finish"
+  echo "cluster: $n jobs through the stand-in sbatch, ranks and memory declared, mpirun -np 2"
+  ;;
+bad)
+  mkdir -p "$W/c"
+  base() { sed -n '/^\[campaign\]/,$p' "$SRC/cases/campaigns/quick.toml" | sed '/^#/d'; }
+  # NAME|EXPECTED (grep -E)|EDIT (a sed script on the quick campaign, or =TEXT for the whole file)
+  rows=(
+    "unknown-key|bad-unknown-key.toml: campaign.segmnt_s: unknown key \(did you mean 'segment_s'\?\)|s/^segment_s = /segmnt_s = /"
+    "no-case|bad-no-case.toml: runs\[0\].case: no case file cases/nope.toml|0,/^case = \"mono.toml\"/s//case = \"nope.toml\"/"
+    "twice|bad-twice.toml: runs: the run name 'mono' is used twice|s/^name = \"bi-size\"/name = \"mono\"/"
+    "override|bad-override.toml: runs\[0\].set\[0\]: expected KEY=VALUE|0,/drum.inner_diameter_m=0.1/s//drum.inner_diameter_m/"
+    "duration|bad-duration.toml: campaign.duration_s: expected a positive number, got -1|s/^duration_s = 0.3/duration_s = -1/"
+    "kind|bad-kind.toml: analyses\[1\].kind: unknown kind 'indice' \(did you mean 'indices'\?\)|0,/^kind = \"indices\"/s//kind = \"indice\"/"
+    "run-name|bad-run-name.toml: analyses\[0\].runs: no run 'bi-sise' in the campaign \(did you mean 'bi-size'\?\)|0,/^runs = \[\"mono\", \"bi-density\", \"bi-size\"\]/s//runs = [\"mono\", \"bi-density\", \"bi-sise\"]/"
+    "variant|bad-variant.toml: runs: mono: tumble-sim: .*heat.variants\[0\].set: materials.CA.density_kg_m3 is not a heat-only key|s/^variants_file = .*/variants = [\"edem:materials.CA.density_kg_m3=1000\"]/"
+    "case-value|bad-case-value.toml: runs: mono: .*drum.speed_rpm|0,/populations.CA-3.count=870\"\]/s//populations.CA-3.count=870\", \"drum.speed_rpm=-5\"]/"
+    "claims|bad-claims.toml: analyses\[11\].mono: missing \(required\)|/^mono = \"mono\"/d"
+    "toml|bad-toml.toml: not TOML|=[campaign\ndescription = \"x\n"
+    "sweep|bad-sweep.toml: sweeps\[0\].name: 'fill\{fill\}' does not contain \{rpm\}|=[campaign]\ndescription = \"s\"\nduration_s = 1\n[[sweeps]]\nname = \"fill{fill}\"\ncase = \"small-drum.toml\"\n[sweeps.axes.fill]\n\"15\" = []\n[sweeps.axes.rpm]\n\"15\" = []\n"
+  )
+  for row in "${rows[@]}"; do
+    IFS='|' read -r name expected edit <<< "$row"
+    f="$W/c/bad-$name.toml"
+    if [[ "$edit" == =* ]]; then printf "${edit#=}" > "$f"; else base | sed -e "$edit" > "$f"; fi
+    if campaign "$f" --bin "$BIN" --runs "$W/runs-$name" --results "$W/results-$name" > "$W/out-$name.txt" 2>&1; then
+      fail "$name: the bad campaign was accepted"
+    else
+      status=$?
+    fi
+    [ "$status" = 2 ] || fail "$name: exit $status, expected 2: $(cat "$W/out-$name.txt")"
+    [ "$(wc -l < "$W/out-$name.txt")" = 1 ] || fail "$name: more than one line: $(cat "$W/out-$name.txt")"
+    grep -Eq "$expected" "$W/out-$name.txt" || fail "$name: got '$(cat "$W/out-$name.txt")', expected /$expected/"
+    ! compgen -G "$W/runs-$name/*.h5" > /dev/null || fail "$name: something ran"
+  done
+  if campaign nope --bin "$BIN" > "$W/nope.txt" 2>&1; then fail "campaign nope accepted"; fi
+  grep -q "no campaign 'nope'" "$W/nope.txt" || fail "campaign nope: $(cat "$W/nope.txt")"
+  if campaign quick --bin "$BIN" --cores 0 > "$W/cores.txt" 2>&1; then fail "--cores 0 accepted"; fi
+  grep -q -- "--cores 0: expected a positive whole number" "$W/cores.txt" || fail "--cores 0: $(cat "$W/cores.txt")"
+  if "$SRC/scripts/reproduce" --beds mono,nope --bin "$BIN" > "$W/beds.txt" 2>&1; then fail "reproduce --beds nope accepted"; fi
+  grep -q "no case cases/nope.toml" "$W/beds.txt" || fail "reproduce --beds nope: $(cat "$W/beds.txt")"
+  # A log the campaign did not make is never touched, nor one made with other settings.
+  mkdir -p "$W/foreign"
+  echo "someone's data" > "$W/foreign/bi-size.h5"
+  if campaign quick --bin "$BIN" --only bi-size --runs "$W/foreign" --results "$W/foreign-results" > "$W/foreign.txt" 2>&1; then
+    fail "a foreign bi-size.h5 was run over"
+  fi
+  grep -q "bi-size.h5 exists and this campaign did not make it" "$W/foreign.txt" || fail "foreign log: $(tail -n 5 "$W/foreign.txt")"
+  [ "$(cat "$W/foreign/bi-size.h5")" = "someone's data" ] || fail "the foreign log was changed"
+  echo "bad campaigns: ${#rows[@]} files, one line each, nothing run; a foreign log untouched"
+  ;;
+failing)
+  # A tumble-sim that passes --check and fails on the run, beside the real analysis programs.
+  mkdir -p "$W/failing"
+  cat > "$W/failing/tumble-sim" <<EOF
+#!/bin/sh
+for a in "\$@"; do [ "\$a" = --check ] && exec "$BIN/tumble-sim" "\$@"; done
+case "\$*" in *mono.toml*) echo "tumble-sim: deliberately failing" >&2; exit 1 ;; esac
+exec "$BIN/tumble-sim" "\$@"
+EOF
+  chmod +x "$W/failing/tumble-sim"
+  ln -s "$BIN/tumble-analyze" "$BIN/tumble-render" "$W/failing/"
+  if campaign quick --bin "$W/failing" --only mono,bi-size --cores 2 --runs "$W/runs" --results "$W/results" \
+      > "$W/failing.txt" 2>&1; then fail "a failing run did not fail the campaign"; fi
+  grep -q "campaign: run mono failed (tumble-sim exit 1)" "$W/failing.txt" || fail "the failed run was not named: $(tail -n 5 "$W/failing.txt")"
+  grep -q "deliberately failing" "$W/failing.txt" || fail "the failed run's last lines were not shown"
+  [ ! -e "$W/results/mono-indices.csv" ] || fail "an analysis of the failed run ran"
+  [ -s "$W/results/bi-size-indices.csv" ] || fail "the other run's analyses did not go on (--keep-going)"
+  echo "failing run: named with its last lines, its analyses not run, the others done"
+  ;;
+*) fail "unknown mode $MODE" ;;
+esac
