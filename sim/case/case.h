@@ -83,6 +83,9 @@ struct HeatSettings {
   // Scale the contact radius used for heat from the simulated to the real modulus
   // (heat/conductance.h, softened_modulus_factor); off as in the paper.
   bool softened_modulus_correction;
+  // What a wall contributes to a bead-wall contact's lambda_ij and R_ij (case/models.h).
+  WallConductivity wall_conductivity;
+  WallRadius wall_radius;
   std::vector<HeatVariantSpec> variants; // [[heat.variants]] and --variant, in that order
 };
 

@@ -528,7 +528,8 @@ void read_heat_variants(TableReader& heat, Case& c) {
   }
 }
 
-// [heat]: the conductance law, the initial temperature, the softened-modulus correction.
+// [heat]: the conductance law, the initial temperature, the softened-modulus correction, what a
+// wall contributes to lambda_ij and R_ij.
 void read_heat(TableReader& top, Case& c) {
   const std::string& file = top.file();
   TableReader r(top.table("heat"), "heat", file);
@@ -537,6 +538,11 @@ void read_heat(TableReader& top, Case& c) {
       r.model("conductance_model", conductance_models, std::optional{ConductanceModel::paper});
   c.heat.initial_temperature_k = r.celsius("initial_temperature_c", r.number("initial_temperature_c"));
   c.heat.softened_modulus_correction = r.boolean_or("softened_modulus_correction", false);
+  c.heat.wall_conductivity = r.model("wall_conductivity", wall_conductivities, std::optional{WallConductivity::harmonic});
+  c.heat.wall_radius = r.model("wall_radius", wall_radii, std::optional{WallRadius::plane});
+  if (c.heat.wall_radius != WallRadius::plane && c.heat.conductance_model == ConductanceModel::liggghts)
+    throw InputError(file + ": heat.wall_radius: '" + std::string(name_of(wall_radii, c.heat.wall_radius)) +
+                     "' applies to the paper's and EDEM's laws (R_ij, R*); the liggghts law takes the overlap circle on the wall's plane");
   if (r.find("variants")) read_heat_variants(r, c);
   r.finish();
 }

@@ -61,7 +61,9 @@ void print_populations_and_drum(std::ostream& out, const Case& c, const DerivedC
 
 void print_models(std::ostream& out, const Case& c) {
   out << "heat: " << (c.heat.enabled ? "on" : "off") << ", conductance "
-      << name_of(conductance_models, c.heat.conductance_model) << ", beads start at "
+      << name_of(conductance_models, c.heat.conductance_model) << " (walls: lambda "
+      << name_of(wall_conductivities, c.heat.wall_conductivity) << ", radius " << name_of(wall_radii, c.heat.wall_radius)
+      << "), beads start at "
       << g(c.heat.initial_temperature_k - kelvin_offset) << " C\n";
   out << "contact: attractive damped normal force "
       << (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept") << ", Coulomb limit on "

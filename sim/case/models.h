@@ -14,6 +14,23 @@ inline constexpr std::array<NamedValue<ConductanceModel>, 3> conductance_models{
     {ConductanceModel::liggghts, "liggghts", "h = 4 k_i k_j/(k_i+k_j) sqrt(A_c) (LIGGGHTS)"},
 }};
 
+// A bead-wall contact's conductivity lambda_ij and radius R_ij in the conductance laws: the paper
+// and EDEM's manual say "harmonic mean" and "heat conduction for geometry" without saying what the
+// wall contributes (issue 29: the paper's open inputs). Ours: the harmonic mean of the bead's and
+// the wall material's conductivities, and the wall a plane (R_j infinite).
+enum class WallConductivity { harmonic, bead, wall };
+inline constexpr std::array<NamedValue<WallConductivity>, 3> wall_conductivities{{
+    {WallConductivity::harmonic, "harmonic", "lambda_ij = 2 lambda_bead lambda_wall / (lambda_bead + lambda_wall)"},
+    {WallConductivity::bead, "bead", "lambda_ij = lambda_bead (the wall conducts as the bead)"},
+    {WallConductivity::wall, "wall", "lambda_ij = lambda_wall (the wall material's own)"},
+}};
+enum class WallRadius { plane, bead, drum };
+inline constexpr std::array<NamedValue<WallRadius>, 3> wall_radii{{
+    {WallRadius::plane, "plane", "R_wall infinite: R_ij = 2 R (paper), R* = R (EDEM)"},
+    {WallRadius::bead, "bead", "R_wall = R, the bead's: R_ij = R, R* = R/2"},
+    {WallRadius::drum, "drum", "the cylinder's concave R_d: R_ij = 2 R R_d / (R_d - R), other parts planes"},
+}};
+
 // design.md, tangential: what Coulomb's limit mu_s |F_n| caps (contact/contact_law.h).
 enum class CoulombLimit { total, spring };
 inline constexpr std::array<NamedValue<CoulombLimit>, 2> coulomb_limits{{

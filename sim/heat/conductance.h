@@ -1,6 +1,7 @@
 #pragma once
 // Contact conductance laws (design.md, Heat; paper eqs. 3-5). Heat flows dQ_ij = K_ij (T_j - T_i).
 #include <cmath>
+#include <limits>
 
 #include "case/models.h"
 
@@ -29,6 +30,33 @@ inline double conductance_coefficient(ConductanceModel model, double lambda_i, d
   case ConductanceModel::liggghts: return 2 * lambda * std::sqrt(3.14159265358979323846);
   }
   return 0;
+}
+
+// What a wall brings to a bead-wall contact's law (case/models.h, heat.wall_conductivity and
+// heat.wall_radius): the conductivity lambda_j and the radius R_j put beside the bead's in
+// conductance_coefficient. The harmonic mean of lambda with itself is lambda, so "bead" and "wall"
+// give lambda_ij = the bead's or the wall's own. The cylinder seen from inside is concave: its
+// radius enters as -R_d, so that R_ij = 2 R R_d / (R_d - R) and R* = R R_d / (R_d - R), a little
+// over the plane's 2 R and R (Johnson, Contact Mechanics, 1985, sec. 4.2: conforming surfaces).
+inline double wall_conductivity_of(WallConductivity mode, double lambda_bead, double lambda_wall) {
+  switch (mode) {
+  case WallConductivity::harmonic: return lambda_wall;
+  case WallConductivity::bead: return lambda_bead;
+  case WallConductivity::wall: return lambda_wall;
+  }
+  return lambda_wall;
+}
+// The bead's own conductivity in the same call: lambda_wall when the wall's alone counts.
+inline double bead_conductivity_of(WallConductivity mode, double lambda_bead, double lambda_wall) {
+  return mode == WallConductivity::wall ? lambda_wall : lambda_bead;
+}
+inline double wall_radius_of(WallRadius mode, bool is_cylinder, double r_bead, double drum_radius) {
+  switch (mode) {
+  case WallRadius::plane: return std::numeric_limits<double>::infinity();
+  case WallRadius::bead: return r_bead;
+  case WallRadius::drum: return is_cylinder ? -drum_radius : std::numeric_limits<double>::infinity();
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 // Radius^2 of the circle where two spheres' surfaces intersect, a^2 = R_i^2 - x^2 with

@@ -3,8 +3,11 @@
 
 #include <cmath>
 
+#include "case/case_loader.h"
+#include "core/pair_mixing.h"
 #include "core/simulation.h"
 #include "heat/conductance.h"
+#include "support/paths.h"
 #include "support/test_case.h"
 
 using namespace tumble;
@@ -151,4 +154,42 @@ TEST_CASE("the softened-modulus correction scales conductance by (E*_sim / E*_re
   CHECK(plain > 0);
   CHECK(corrected / plain == Approx(0.1).epsilon(1e-6));
   CHECK(softened_modulus_factor(1.0, 1000.0) == Approx(0.1).epsilon(1e-15));
+}
+
+// What a wall brings to a bead-wall contact (heat.wall_conductivity, heat.wall_radius): each
+// reading's coefficient against the default's, by the formulas of heat/conductance.h, on the
+// mono bed (CA 0.36 W/mK, 3 mm beads, steel 15 W/mK, R_d = 0.15 m).
+TEST_CASE("the wall's conductivity and radius readings scale the bead-wall coefficient as their formulas say",
+          "[verification][heat]") {
+  const std::string mono = source_path("cases/mono.toml");
+  auto coefficient = [&](std::vector<std::string> overrides, WallPart part) {
+    const Case c = load_case_file(mono, overrides);
+    const HeatModel h = heat_model_of(c);
+    return h.bead_wall_conductance[static_cast<std::size_t>(part)]; // species 0
+  };
+  const double lambda_ca = 0.36, lambda_steel = 15.0, r = 0.0015, r_d = 0.15;
+  const double harmonic = 2 * lambda_ca * lambda_steel / (lambda_ca + lambda_steel);
+  for (const std::string law : {"paper", "edem"}) {
+    INFO("law " << law);
+    const std::string l = "heat.conductance_model=" + law;
+    const double base = coefficient({l}, WallPart::cylinder);
+    CHECK(base > 0);
+    CHECK(coefficient({l, "heat.wall_conductivity=bead"}, WallPart::cylinder) / base == Approx(lambda_ca / harmonic).epsilon(1e-12));
+    CHECK(coefficient({l, "heat.wall_conductivity=wall"}, WallPart::cylinder) / base == Approx(lambda_steel / harmonic).epsilon(1e-12));
+    // R_wall = R: R_ij from 2R to R (paper), R* from R to R/2 (EDEM): both sqrt(1/2).
+    CHECK(coefficient({l, "heat.wall_radius=bead"}, WallPart::baffles) / coefficient({l}, WallPart::baffles) ==
+          Approx(std::sqrt(0.5)).epsilon(1e-12));
+    // The concave cylinder: R_ij = 2 R R_d / (R_d - R), R* = R R_d / (R_d - R); the plates stay planes.
+    CHECK(coefficient({l, "heat.wall_radius=drum"}, WallPart::cylinder) / base == Approx(std::sqrt(r_d / (r_d - r))).epsilon(1e-12));
+    CHECK(coefficient({l, "heat.wall_radius=drum"}, WallPart::baffles) == coefficient({l}, WallPart::baffles));
+  }
+  CHECK_THROWS_WITH(load_case_file(mono, {"heat.conductance_model=liggghts", "heat.wall_radius=bead"}),
+                    Catch::Contains("heat.wall_radius: 'bead' applies to the paper's and EDEM's laws"));
+  CHECK_THROWS_WITH(load_case_file(mono, {"heat.wall_conductivity=steel"}), Catch::Contains("heat.wall_conductivity"));
+  // Heat-only: a variant may set them, riding on the run's trajectory.
+  const Case v = load_case_file(mono, {}, {"wall-bead:heat.wall_conductivity=bead,heat.wall_radius=bead"});
+  const RunParameters run = resolve_run(v);
+  REQUIRE(run.heat_variants.size() == 1);
+  CHECK(run.heat_variants[0].model == heat_model_of(load_case_file(mono, {"heat.wall_conductivity=bead", "heat.wall_radius=bead"})));
+  CHECK(run.heat_variants[0].model != run.heat);
 }
