@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The paper's six claims checked against tumble-analyze's index tables of the three beds.
 
-    python3 scripts/paper_claims.py MONO.csv BI-DENSITY.csv BI-SIZE.csv [--initial 2.0]
+    python3 scripts/paper_claims.py MONO.csv BI-DENSITY.csv BI-SIZE.csv [--initial 2.0] [--heat-variant NAME]
 
 Prints a Markdown section: for each claim holds / does not hold / inconclusive, with the numbers
 and the time window behind it. The tables are tumble-analyze's CSV (one log each, one row per
@@ -17,10 +17,19 @@ import sys
 import numpy as np
 
 
-def read_table(path):
+def read_table(path, heat_variant=None):
+    """A bed's index table as columns; with heat_variant, that reading's thermal columns
+    (COLUMN@NAME, tumble-analyze --heat-variant all) in place of the run's own."""
     rows = list(csv.DictReader(line for line in open(path) if not line.startswith("#")))
     if not rows:
         raise SystemExit(f"{path}: no rows (is it tumble-analyze's CSV?)")
+    if heat_variant:
+        suffix = "@" + heat_variant
+        if not any(k.endswith(suffix) for k in rows[0]):
+            raise SystemExit(f"{path}: no heat variant '{heat_variant}' (no column ending in {suffix})")
+        rows = [{k: r[k + suffix] if k + suffix in r else v for k, v in r.items() if "@" not in k} for r in rows]
+    else:
+        rows = [{k: v for k, v in r.items() if "@" not in k} for r in rows]
     cols = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "log"}
     pops = [k[len("tsi_"):-len("_k")] for k in rows[0] if k.startswith("tsi_") and k != "tsi_k"]
     return cols, pops
@@ -34,35 +43,31 @@ def verdict(fraction, holds=0.9, fails=0.1):
     return "inconclusive"
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("mono")
-    ap.add_argument("bi_density")
-    ap.add_argument("bi_size")
-    ap.add_argument("--initial", type=float, default=2.0, help="the 'very short initial period' left out, s")
-    a = ap.parse_args()
-    (mono, _), (bd, bd_pops), (bs, bs_pops) = (read_table(p) for p in (a.mono, a.bi_density, a.bi_size))
+def judge(tables, initial=2.0):
+    """The six claims on the three beds' tables ((columns, populations) of mono, bi-density,
+    bi-size): the opening line and, per claim, (number, claim, verdict, the numbers behind it)."""
+    (mono, _), (bd, bd_pops), (bs, bs_pops) = tables
     if len(bd_pops) != 2 or len(bs_pops) != 2:
         raise SystemExit("bi-density and bi-size tables need two populations each (tumble-analyze's default: one per species)")
+    verdicts = []
     end = min(mono["time_s"][-1], bd["time_s"][-1], bs["time_s"][-1])
     t = bd["time_s"] if bd["time_s"][-1] <= end + 1e-9 else mono["time_s"]
     t = t[(t <= end + 1e-9)]
     at = lambda table, col: np.interp(t, table["time_s"], table[col])
-    late = t >= a.initial
-    span = end - a.initial
+    late = t >= initial
+    span = end - initial
     short = span < 5.0
-    out = [f"Common span t = 0 .. {end:.1f} s; the initial period left out: t < {a.initial:g} s"
-           + (" (under 5 s remain: every claim is inconclusive for now)" if short else "") + ".", ""]
+    opening = (f"Common span t = 0 .. {end:.1f} s; the initial period left out: t < {initial:g} s"
+               + (" (under 5 s remain: every claim is inconclusive for now)" if short else "") + ".")
 
     def claim(n, text, fraction, detail, holds=0.9, fails=0.1):
-        v = "inconclusive" if short else verdict(fraction, holds, fails)
-        out.append(f"{n}. **{text}** — {v}. {detail}")
+        verdicts.append((n, text, "inconclusive" if short else verdict(fraction, holds, fails), detail))
 
     tsi_m, tsi_d, tsi_s = at(mono, "tsi_k"), at(bd, "tsi_k"), at(bs, "tsi_k")
     # 1. TSI largest for the bi-density bed, except for a very short initial period.
     f1 = float(np.mean(((tsi_d > tsi_m) & (tsi_d > tsi_s))[late])) if late.any() else 0.0
     claim(1, "Except for a very short initial period, TSI is largest for the bi-density bed", f1,
-          f"Bi-density TSI above both others in {100 * f1:.0f} % of the frames with t ≥ {a.initial:g} s "
+          f"Bi-density TSI above both others in {100 * f1:.0f} % of the frames with t ≥ {initial:g} s "
           f"(holds ≥ 90 %, does not hold ≤ 10 %); at t = {end:.1f} s: mono {tsi_m[-1]:.3f} K, "
           f"bi-density {tsi_d[-1]:.3f} K, bi-size {tsi_s[-1]:.3f} K.")
 
@@ -77,9 +82,9 @@ def main():
               f"The MSIs first come within 15 % of each other at t = {t_star:.1f} s; after that the bi-size TSI is below "
               f"the mono TSI in {100 * f2:.0f} % of the frames (holds ≥ 90 %, does not hold ≤ 10 %).")
     else:
-        out.append(f"2. **Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI** — "
-                   f"inconclusive. The two MSIs never come within 15 % of each other after {a.initial:g} s "
-                   f"(at {end:.1f} s: bi-size {msi_s[-1]:.3f}, bi-density {msi_d[-1]:.3f}).")
+        verdicts.append((2, "Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI",
+                         "inconclusive", f"The two MSIs never come within 15 % of each other after {initial:g} s "
+                         f"(at {end:.1f} s: bi-size {msi_s[-1]:.3f}, bi-density {msi_d[-1]:.3f})."))
 
     # 3. Near the end, bi-density TSI significantly above bi-size TSI while their MSIs are close.
     tail = t >= end - 0.2 * end
@@ -96,14 +101,14 @@ def main():
     tsi_small = at(bs, f"tsi_{small}_k")
     rel4 = float(np.sqrt(np.mean(((tsi_small - tsi_s) / np.maximum(tsi_s, 1e-12))[late] ** 2))) if late.any() else 1.0
     claim(4, "In the bi-size bed, the small beads' TSI′ follows the overall TSI closely", 1.0 if rel4 < 0.1 else 0.0 if rel4 > 0.3 else 0.5,
-          f"RMS relative difference of TSI′ ({small}) from TSI over t ≥ {a.initial:g} s: {100 * rel4:.1f} % "
+          f"RMS relative difference of TSI′ ({small}) from TSI over t ≥ {initial:g} s: {100 * rel4:.1f} % "
           f"(holds under 10 %, does not hold above 30 %).")
 
     # 5. Bi-density: the overall TSI is practically the mean of the two TSI'.
     mean_pop = 0.5 * (at(bd, f"tsi_{bd_pops[0]}_k") + at(bd, f"tsi_{bd_pops[1]}_k"))
     rel5 = float(np.sqrt(np.mean(((mean_pop - tsi_d) / np.maximum(tsi_d, 1e-12))[late] ** 2))) if late.any() else 1.0
     claim(5, "In the bi-density bed, the overall TSI is practically the mean of the two TSI′", 1.0 if rel5 < 0.05 else 0.0 if rel5 > 0.2 else 0.5,
-          f"RMS relative difference of the mean TSI′ from TSI over t ≥ {a.initial:g} s: {100 * rel5:.1f} % "
+          f"RMS relative difference of the mean TSI′ from TSI over t ≥ {initial:g} s: {100 * rel5:.1f} % "
           f"(holds under 5 %, does not hold above 20 %).")
 
     # 6. The bi-size mean temperature rises fastest, and the gap grows with time.
@@ -116,11 +121,23 @@ def main():
     slope = float(np.polyfit(t[late], gap[late], 1)[0]) if late.sum() > 2 else 0.0
     grows = slope * span > 0.1 * abs(float(np.mean(gap[late]))) if late.any() else False
     claim(6, "The bi-size bed's mean temperature rises fastest, and the gap grows with time", f6 if grows else 0.0,
-          f"Bi-size mean temperature above both others in {100 * f6:.0f} % of the frames with t ≥ {a.initial:g} s; the gap to "
-          f"the next bed is {gap_start * 1e3:.1f} mK at {a.initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.1f} s, its trend "
+          f"Bi-size mean temperature above both others in {100 * f6:.0f} % of the frames with t ≥ {initial:g} s; the gap to "
+          f"the next bed is {gap_start * 1e3:.1f} mK at {initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.1f} s, its trend "
           f"{slope * 1e3:+.2f} mK/s ({'growing' if grows else 'not growing'}: growing when the trend over the span exceeds "
           f"10 % of the mean gap).")
-    print("\n".join(out))
+    return opening, verdicts
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("mono")
+    ap.add_argument("bi_density")
+    ap.add_argument("bi_size")
+    ap.add_argument("--initial", type=float, default=2.0, help="the 'very short initial period' left out, s")
+    ap.add_argument("--heat-variant", help="judge this heat variant's reading (the tables' COLUMN@NAME columns)")
+    a = ap.parse_args()
+    opening, verdicts = judge([read_table(p, a.heat_variant) for p in (a.mono, a.bi_density, a.bi_size)], a.initial)
+    print("\n".join([opening, ""] + [f"{n}. **{text}** — {v}. {detail}" for n, text, v, detail in verdicts]))
     return 0
 
 

@@ -73,6 +73,8 @@ add_test(NAME "python: docs/examples/read_log.py matches tumble-analyze to 1e-6 
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_read_log.sh ${CMAKE_BINARY_DIR}/bin ${TUMBLE_PYTHON3} ${PROJECT_SOURCE_DIR})
 add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds were built for"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_claims.py)
+add_test(NAME "python: scripts/ensemble_claims.py judges the ensemble by its stated rule"
+         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_claims.py)
 
 # No function of sim/, analysis/ or render/ over 60 lines (style.md): the scanner checked on
 # made-up sources of known lengths, then the tree.
@@ -83,7 +85,8 @@ add_test(NAME "style: no function outside tests runs over 60 lines"
 # quick campaign's tiny beds: end to end through scripts/reproduce --quick (every analysis kind,
 # then a rerun that does nothing, then a longer one that only resumes); killed mid-run and rerun
 # (the unbroken run's frames, bit for bit); through a stand-in sbatch (threads, memory, ranks
-# declared; mpirun -np 2); bad campaign files; a failing run. About 35, 25, 55, 7 and 10 s.
+# declared; mpirun -np 2); bad campaign files; a failing run; the ensembles' statistics and
+# claims (issue 29). About 35, 25, 55, 7, 10 and 20 s.
 # The quick campaign has a 2-rank run: OpenMPI's settings for root and two cores.
 set(TUMBLE_CAMPAIGN_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 foreach(mode_title
@@ -91,7 +94,8 @@ foreach(mode_title
     "kill|a campaign killed mid-run and rerun ends with the unbroken run's frames"
     "cluster|a campaign through a stand-in sbatch declares threads, memory and ranks"
     "bad|bad campaign files get one line each, before anything runs"
-    "failing|a failing run names itself, stops what depends on it, and the rest goes on")
+    "failing|a failing run names itself, stops what depends on it, and the rest goes on"
+    "ensemble|the ensembles' statistics match the realizations and every reading's claims are judged")
   string(REPLACE "|" ";" parts "${mode_title}")
   list(GET parts 0 mode)
   list(GET parts 1 title)

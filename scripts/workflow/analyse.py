@@ -149,6 +149,22 @@ def sweep_figure(a, s):
         sys.exit(f"campaign: scripts/sweep_figure.py failed:\n{p.stderr.strip()}")
 
 
+def ensemble_stats(a, s):
+    command = [sys.executable, os.path.join(a.root, "scripts", "ensemble_stats.py"), "--bed", s["bed"],
+               "--out", result(a, f"ensemble-{s['bed']}"), *[result(a, c) for c in s["csvs"]]]
+    p = subprocess.run(command, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"campaign: scripts/ensemble_stats.py failed:\n{p.stderr.strip()}")
+
+
+def ensemble_claims(a, s):
+    args = ["--initial", f"{s['initial_s']:g}"]
+    for r in s["realizations"]:
+        name, *csvs = r.split("|")
+        args += ["--realization", "|".join([name] + [result(a, c) for c in csvs])]
+    python(a, "ensemble_claims.py", args, result(a, a.outputs[0]))
+
+
 def main():
     ap = argparse.ArgumentParser()
     for key in ("campaign", "root", "bin", "results"):
@@ -176,6 +192,7 @@ def main():
         "report": lambda: report(a, s), "claims": lambda: claims(a, s),
         "heat-variant-table": lambda: heat_variant_table(a, s, campaign),
         "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
+        "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),
     }[an.kind]()
     missing = [o for o in a.outputs if not os.path.exists(result(a, o))]
     if missing:

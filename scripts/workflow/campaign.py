@@ -502,6 +502,57 @@ def analysis_sweep_figure(a, runs, by_name, analyses):
     return spec, [], [f"{prefix}.png", f"{prefix}.csv"], ins
 
 
+def readings_csv_of(analyses, run, a, key):
+    """The index table of run with every heat variant's columns (an earlier indices analysis with
+    heat_variant = "all"), or else its plain one."""
+    found = None
+    for other in analyses:
+        if other.kind == "indices" and run in other.runs and other.spec["grid"] == "cartesian:10mm":
+            path = in_folder(other.spec["folder"], f"{run}-{other.spec['suffix']}.csv")
+            if other.spec["heat_variant"] == "all":
+                return path
+            if not other.spec["heat_variant"] and found is None:
+                found = path
+    if found:
+        return found
+    if a.keep is not None:
+        raise LeftOut()
+    a.fail(key, f"the run '{run}' has no indices analysis over cartesian:10mm before this one")
+
+
+def analysis_ensemble_stats(a, runs, by_name, analyses):
+    bed = a.get("bed", "str", required=True)
+    names = runs_of(a, runs, all_needed=True)
+    if len(names) < 2:
+        a.fail("runs", "an ensemble needs two or more realizations")
+    cases = {by_name[n].case for n in names}
+    if len(cases) > 1:
+        a.fail("runs", f"the realizations of one bed share its case (these have {', '.join(sorted(cases))})")
+    ins = [readings_csv_of(analyses, n, a, "runs") for n in names]
+    return dict(bed=bed, runs=names, csvs=ins), [], [f"ensemble-{bed}.csv", f"ensemble-{bed}.png"], ins
+
+
+def analysis_ensemble_claims(a, runs, by_name, analyses):
+    out = a.get("out", "str", "ensemble-claims.md")
+    realizations, ins = [], []
+    for i, t in enumerate(a.get("realizations", "tables", required=True)):
+        r = Reader(a.file, f"{a.where}.realizations[{i}]", t, a.keep)
+        name = r.get("name", "str", required=True)
+        beds = [r.get(k, "str", required=True) for k in ("mono", "bi_density", "bi_size")]
+        r.done()
+        for k, n in zip(("mono", "bi_density", "bi_size"), beds):
+            if n not in by_name:
+                r.fail(k, f"no run '{n}' in the campaign")
+        if a.keep is not None and any(n not in a.keep for n in beds):
+            raise LeftOut()
+        csvs = [readings_csv_of(analyses, n, r, "runs") for n in beds]
+        realizations.append(f"{name}|" + "|".join(csvs))
+        ins += csvs
+    if not realizations:
+        a.fail("realizations", "none")
+    return dict(realizations=realizations, initial_s=a.positive("initial_s", "number", 2.0)), [], [out], ins
+
+
 def analysis_report(a, runs, by_name):
     names = runs_of(a, runs)
     spec = dict(runs=names, grid=grid_of(a))
@@ -521,6 +572,8 @@ ANALYSIS_KINDS = {
     "heat-variant-table": (analysis_heat_variant_table, True),
     "sensitivity-table": (analysis_sensitivity_table, True),
     "sweep-figure": (analysis_sweep_figure, True),
+    "ensemble-stats": (analysis_ensemble_stats, True),
+    "ensemble-claims": (analysis_ensemble_claims, True),
 }
 
 

@@ -13,6 +13,8 @@
 #   bad      bad campaign files: one line each naming the file and the field, exit 2, nothing run
 #   failing  a run that fails stops what depends on it, names itself and shows its last lines,
 #            and costs no log; the other runs go on
+#   ensemble the ensembles' pipeline (cases/campaigns/quick-ensembles.toml): each bed's statistics
+#            across realizations against the tables, the claims per realization and ensemble
 #   usage: run_campaigns.sh MODE BIN SOURCE
 set -euo pipefail
 MODE=$1 BIN=$(cd "$2" && pwd) SRC=$(cd "$3" && pwd)
@@ -205,6 +207,41 @@ EOF
   [ ! -e "$W/results/mono-indices.csv" ] || fail "an analysis of the failed run ran"
   [ -s "$W/results/bi-size-indices.csv" ] || fail "the other run's analyses did not go on (--keep-going)"
   echo "failing run: named with its last lines, its analyses not run, the others done"
+  ;;
+ensemble)
+  campaign quick-ensembles --bin "$BIN" --cores 2 --runs "$W/runs" --results "$W/results" > "$W/ensemble.txt" 2>&1 \
+    || { tail -n 30 "$W/ensemble.txt"; fail "the quick-ensembles campaign failed"; }
+  R="$W/results"
+  for bed in mono bi-density bi-size; do
+    for f in "ensemble-$bed.csv" "ensemble-$bed.png" "$bed-r1-indices.csv" "$bed-r2-indices.csv"; do [ -s "$R/$f" ] || fail "no $f"; done
+  done
+  # The statistics against the realizations' own tables, computed here independently: at every
+  # frame, the mean, the sample sd (n - 1 = 1: |a - b| / sqrt 2), min and max of two numbers, for
+  # the run's own TSI and a variant's mean temperature.
+  "$PY" - "$R" <<'EOF2' || fail "the ensemble statistics differ from the realizations' tables"
+import csv, math, sys
+R = sys.argv[1]
+def rows(p):
+    return list(csv.DictReader(l for l in open(p) if not l.startswith("#")))
+for bed in ("mono", "bi-density", "bi-size"):
+    e, a, b = rows(f"{R}/ensemble-{bed}.csv"), rows(f"{R}/{bed}-r1-indices.csv"), rows(f"{R}/{bed}-r2-indices.csv")
+    assert len(e) == min(len(a), len(b)), (bed, len(e))
+    for col in ("tsi_k", "t_mean_c@edem", "tsi_k@wall-lambda-bead"):
+        for re_, ra, rb in zip(e, a, b):
+            x, y = float(ra[col]), float(rb[col])
+            for q, want in (("mean", (x + y) / 2), ("sd", abs(x - y) / math.sqrt(2)), ("min", min(x, y)), ("max", max(x, y))):
+                got = float(re_[f"{col}_{q}"])
+                assert abs(got - want) <= 1e-8 * max(1.0, abs(want)), (bed, col, q, got, want)
+print("ensemble statistics match")
+EOF2
+  C="$R/ensemble-claims.md"
+  [ "$(grep -c '^| [1-6]\. ' "$C")" = 6 ] || fail "ensemble-claims.md does not judge six claims for the bed's own reading"
+  for reading in "the bed’s own" edem wall-lambda-bead; do
+    grep -q "^| $reading | " "$C" || fail "ensemble-claims.md has no row for the reading $reading"
+  done
+  # At 0.3 s every claim is inconclusive in both realizations, hence on the ensemble (0/0/2).
+  [ "$(grep -o 'inconclusive (0/0/2)' "$C" | wc -l)" = 18 ] || fail "expected every reading's six claims inconclusive (0/0/2)"
+  echo "ensembles: statistics match the realizations, the claims judged for three readings"
   ;;
 *) fail "unknown mode $MODE" ;;
 esac
