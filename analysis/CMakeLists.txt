@@ -25,3 +25,30 @@ target_link_libraries(tumble_analysis INTERFACE tumble_pipeline tumble_info)
 add_executable(tumble-analyze main.cpp)
 target_link_libraries(tumble-analyze PRIVATE tumble_report tumble_plots tumble_info tumble_pipeline CLI11::CLI11 tumble_warnings)
 vtk_module_autoinit(TARGETS tumble_plots tumble_report tumble-analyze MODULES ${VTK_LIBRARIES})
+
+# The Python module `tumble` (analysis/python/, docs/python.md): built when Debian's pybind11-dev
+# and Python's headers are there, into build/python/ (importable from there: PYTHONPATH), and
+# installed by `cmake --install` into the site-packages of the Python it was built for
+# (/usr/bin/python3 by default). Its libraries are compiled position-independent for it.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(Python_FOUND AND pybind11_FOUND)
+  set(TUMBLE_HAVE_PYTHON ON PARENT_SCOPE)
+  set(TUMBLE_HAVE_PYTHON ON)
+  foreach(lib tumble_pipeline tumble_exposure tumble_grid tumble_indices tumble_maps tumble_options tumble_populations
+              tumble_profiles tumble_log tumble_common)
+    set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endforeach()
+  pybind11_add_module(tumble_python MODULE python/tumble_module.cpp)
+  set_target_properties(tumble_python PROPERTIES OUTPUT_NAME tumble LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_include_directories(tumble_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(tumble_python PRIVATE tumble_pipeline tumble_version tumble_warnings)
+  install(TARGETS tumble_python LIBRARY DESTINATION ${Python_SITEARCH})
+  message(STATUS "tumble: the Python module for ${Python_EXECUTABLE} (build/python/, installed to ${Python_SITEARCH})")
+else()
+  message(STATUS "tumble: no Python module (needs pybind11-dev and python3-dev: scripts/setup.sh installs them)")
+endif()

@@ -86,6 +86,9 @@ void add_grid_options(CLI::App& app, AnalyzeCommand& c) {
 
 void add_output_options(CLI::App& app, AnalyzeCommand& c) {
   app.add_option("--csv", c.csv, "write the table here");
+  app.add_option("--digits", c.o.csv_digits, "significant digits of the table's numbers (17: every double exactly)")
+      ->check(CLI::Range(6, 17))
+      ->capture_default_str();
   app.add_option("--plot", c.plot, "write PREFIX-indices.png, PREFIX-populations.png, PREFIX-temperatures.png");
   app.add_option("--bead-stats", c.bead_stats,
                  "wall exposure per population and frame: PREFIX.csv (contact time, episodes, wall heat, their correlation "

@@ -73,6 +73,14 @@ add_test(NAME "python: docs/examples/read_log.py matches tumble-analyze to 1e-6 
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_read_log.sh ${CMAKE_BINARY_DIR}/bin ${TUMBLE_PYTHON3} ${PROJECT_SOURCE_DIR})
 add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds were built for"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_claims.py)
+# The Python module (analysis/python/, when built): its index tables against tumble-analyze's CSV
+# bit for bit on a fresh run, the arrays, errors, a closed log, a growing log, the GIL (pytest).
+if(TUMBLE_HAVE_PYTHON)
+  add_test(NAME "python: the tumble module equals tumble-analyze bit for bit; arrays, errors, a growing log, the GIL"
+           COMMAND ${TUMBLE_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+  set_tests_properties("python: the tumble module equals tumble-analyze bit for bit; arrays, errors, a growing log, the GIL"
+                       PROPERTIES ENVIRONMENT "TUMBLE_BIN=${CMAKE_BINARY_DIR}/bin;PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()
 add_test(NAME "python: scripts/ensemble_claims.py judges the ensemble by its stated rule"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_claims.py)
 

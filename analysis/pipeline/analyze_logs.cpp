@@ -221,6 +221,15 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
   return results;
 }
 
+std::vector<std::string> index_column_names(const std::vector<std::string>& populations) {
+  std::vector<std::string> columns = {"frame", "time_s", "beads", "cells_used", "beads_per_cell_mean", "beads_per_cell_min",
+                                      "t_mean_c", "tsi_k", "var_within_k2", "var_between_k2"};
+  for (const auto& p : populations)
+    for (const std::string& column : {"count_" + p, "fraction_" + p, "msi_" + p, "msi_floor_" + p, "t_mean_" + p + "_c", "tsi_" + p + "_k"})
+      columns.push_back(column);
+  return columns;
+}
+
 void write_csv(std::ostream& out, const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
   {
     out << "# tumble-analyze " << version_string << "\n";
@@ -239,11 +248,9 @@ void write_csv(std::ostream& out, const std::vector<LogAnalysis>& results, const
       if (a.population_names != names)
         throw InputError(a.log + ": its populations (" + std::to_string(a.population_names.size()) +
                          ") differ from the first log's; give --population rules that fit every log");
-    out << "log,frame,time_s,beads,cells_used,beads_per_cell_mean,beads_per_cell_min,t_mean_c,tsi_k,var_within_k2,var_between_k2";
-    for (const auto& p : names)
-      for (const std::string& column : {"count_" + p, "fraction_" + p, "msi_" + p, "msi_floor_" + p, "t_mean_" + p + "_c", "tsi_" + p + "_k"})
-        out << "," << csv_field(column);
-    out << "\n" << std::setprecision(9);
+    out << "log";
+    for (const std::string& column : index_column_names(names)) out << "," << csv_field(column);
+    out << "\n" << std::setprecision(o.csv_digits);
     for (const auto& a : results) {
       for (const auto& r : a.rows) {
         out << csv_field(a.log) << "," << r.frame << "," << r.time_s << "," << r.beads << "," << r.cells_used << "," << r.mean_beads_in_cell

@@ -20,6 +20,9 @@ struct AnalysisOptions {
   // The heat the logs are read with: "" the run's own, a heat variant's name (pipeline/
   // heat_variant_tables.h; "all" is spread over the channels by the caller).
   std::string heat_variant;
+  // Significant digits of the CSV's numbers: 9 (the default), up to 17, which round-trips every
+  // double (the Python module's tests compare its arrays with the CSV bit for bit).
+  int csv_digits = 9;
 };
 
 struct PopulationRow {
@@ -47,6 +50,10 @@ using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 
 std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, const AnalysisOptions& options,
                                       const ProgressFn& progress = {});
+
+// The index table's columns after "log" (the CSV's header and the Python module's names), for
+// the populations named.
+std::vector<std::string> index_column_names(const std::vector<std::string>& populations);
 
 // CSV with '#' header comments (tool version, logs, grid, populations, options) and named columns.
 void write_csv(const std::string& path, const std::vector<LogAnalysis>& results, const AnalysisOptions& options);

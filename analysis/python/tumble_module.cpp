@@ -1,0 +1,385 @@
+// The Python module `tumble` (pybind11): tumble's log reader and analysis libraries, the same code
+// as tumble-analyze, for notebooks and scripts. docs/python.md is its guide.
+//   log = tumble.open("run.h5")             the header, parameters, frame times, per-frame arrays
+//   log.indices(grid="cartesian:10mm")      tumble-analyze's index table as named numpy columns
+//   tumble.msi(...), tumble.tsi(...)        the index functions on plain arrays
+// Errors are tumble.Error (a ValueError) with the programs' one-line messages. Arrays are numpy's
+// own (each owns a buffer the reader filled, moved, not copied): they outlive the log.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "indices/segregation_indices.h"
+#include "log/log_reader.h"
+#include "pipeline/analyze_logs.h"
+#include "tumble/version.h"
+
+namespace py = pybind11;
+using namespace tumble;
+
+namespace {
+
+// A vector handed to numpy without a copy: numpy's array owns it through a capsule.
+template <typename T>
+py::array_t<T> to_numpy(std::vector<T>&& values, std::vector<py::ssize_t> shape) {
+  auto* owned = new std::vector<T>(std::move(values));
+  py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(shape, owned->data(), free_it);
+}
+template <typename T>
+py::array_t<T> to_numpy(std::vector<T>&& values) {
+  const auto n = static_cast<py::ssize_t>(values.size());
+  return to_numpy(std::move(values), {n});
+}
+
+// "key = value" lines (the log's case_values) as a dict of whole numbers, numbers, booleans and
+// strings ("populations[0].count": 870, "drum.speed_rpm": 2.0).
+py::dict parameters_of(const std::vector<std::string>& lines) {
+  py::dict out;
+  for (const auto& line : lines) {
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) continue;
+    const std::string key = line.substr(0, eq), value = line.substr(eq + 3);
+    if (value == "true" || value == "false") {
+      out[py::str(key)] = value == "true";
+      continue;
+    }
+    if (value.size() >= 2 && value.front() == '"' && value.back() == '"') {
+      out[py::str(key)] = value.substr(1, value.size() - 2);
+      continue;
+    }
+    try {
+      std::size_t used = 0;
+      if (value.find_first_not_of("-0123456789") == std::string::npos) { // a whole number stays one
+        const long long whole = std::stoll(value, &used);
+        if (used == value.size()) {
+          out[py::str(key)] = whole;
+          continue;
+        }
+      }
+      const double number = std::stod(value, &used);
+      if (used == value.size()) {
+        out[py::str(key)] = number;
+        continue;
+      }
+    } catch (const std::exception&) {
+    }
+    out[py::str(key)] = value;
+  }
+  return out;
+}
+
+// A log opened for reading; close() (or leaving a `with` block) releases the file.
+class Log {
+public:
+  explicit Log(const std::string& path) : reader_(std::make_unique<LogReader>(path)), path_(path) {}
+
+  const LogReader& reader() const {
+    if (!reader_) throw InputError(path_ + ": the log is closed");
+    return *reader_;
+  }
+  LogReader& reader() {
+    if (!reader_) throw InputError(path_ + ": the log is closed");
+    return *reader_;
+  }
+  void close() { reader_.reset(); }
+  bool closed() const { return !reader_; }
+  const std::string& path() const { return path_; }
+
+  std::size_t frame_index(long long frame, LogGroup group = LogGroup::run) const {
+    const auto n = static_cast<long long>(reader().frame_count(group));
+    const long long f = frame < 0 ? n + frame : frame;
+    if (f < 0 || f >= n)
+      throw InputError(path_ + ": frame " + std::to_string(frame) + ": the log has " + std::to_string(n) +
+                       " frames (0 .. " + std::to_string(n - 1) + ", or -1 for the last)");
+    return static_cast<std::size_t>(f);
+  }
+
+private:
+  std::unique_ptr<LogReader> reader_;
+  std::string path_;
+};
+
+py::dict header_of(const LogReader& r) {
+  const LogHeader& h = r.header();
+  py::dict d;
+  d["program_version"] = h.program_version;
+  d["command_line"] = h.command_line;
+  d["case_name"] = h.case_name;
+  d["run_id"] = h.run_id;
+  d["format"] = std::to_string(r.format_version()) + "." + std::to_string(h.format_minor_version);
+  d["finished"] = r.finished();
+  d["storage"] = std::string(name_of(log_storage_modes, h.storage));
+  d["position_precision_m"] = h.position_precision_m;
+  d["temperature_precision_k"] = h.temperature_precision_k;
+  d["normal_force_model"] = h.normal_force_model;
+  d["conductance_model"] = h.conductance_model;
+  d["initial_temperature_k"] = h.initial_temperature_k;
+  d["wall_temperature_k"] = h.wall_temperature_k;
+  d["wall_names"] = h.wall_names;
+  py::dict drum;
+  drum["inner_radius_m"] = h.drum.inner_radius_m;
+  drum["depth_m"] = h.drum.depth_m;
+  drum["speed_rad_s"] = h.drum.speed_rad_s;
+  drum["baffle_count"] = h.drum.baffle_count;
+  drum["baffle_height_m"] = h.drum.baffle_height_m;
+  drum["baffle_thickness_m"] = h.drum.baffle_thickness_m;
+  d["drum"] = drum;
+  py::list species;
+  for (const auto& s : h.species) {
+    py::dict sp;
+    sp["name"] = s.name, sp["population"] = s.population, sp["material"] = s.material, sp["density_kg_m3"] = s.density_kg_m3;
+    species.append(sp);
+  }
+  d["species"] = species;
+  py::list variants;
+  for (const auto& v : h.heat_variants) {
+    py::dict hv;
+    hv["name"] = v.name, hv["overrides"] = v.overrides, hv["conductance_model"] = v.conductance_model;
+    hv["parameters"] = parameters_of(v.case_values);
+    variants.append(hv);
+  }
+  d["heat_variants"] = variants;
+  py::list series;
+  for (const auto& s : h.bead_series) series.append(s.name);
+  d["fields"] = series;
+  return d;
+}
+
+// The index table (tumble-analyze's CSV, the same code) as a dict of numpy columns in the CSV's
+// order, one row per frame.
+py::dict index_table(const std::vector<LogAnalysis>& results) {
+  const LogAnalysis& a = results.front();
+  const std::vector<std::string> names = index_column_names(a.population_names);
+  std::vector<std::vector<double>> columns(names.size());
+  for (const auto& row : a.rows) {
+    std::size_t c = 0;
+    for (double v : {static_cast<double>(row.frame), row.time_s, static_cast<double>(row.beads), static_cast<double>(row.cells_used),
+                     row.mean_beads_in_cell, static_cast<double>(row.min_beads_in_cell), row.t_mean_c, row.tsi_k,
+                     row.var_within_k2, row.var_between_k2})
+      columns[c++].push_back(v);
+    for (const auto& p : row.populations)
+      for (double v : {static_cast<double>(p.count), p.fraction, p.msi, p.msi_floor, p.t_mean_c, p.tsi_k}) columns[c++].push_back(v);
+  }
+  py::dict out;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    const bool whole = c == 0 || c == 2 || c == 3 || c == 5 || (c >= 10 && (c - 10) % 6 == 0);
+    if (whole) {
+      std::vector<std::int64_t> ints(columns[c].begin(), columns[c].end());
+      out[py::str(names[c])] = to_numpy(std::move(ints));
+    } else {
+      out[py::str(names[c])] = to_numpy(std::move(columns[c]));
+    }
+  }
+  return out;
+}
+
+const char* module_doc = R"doc(tumble: DEM logs of beads in a rotating, contact-heated drum, read and analysed from Python.
+
+The same C++ libraries as tumble-analyze (not a reimplementation): the numbers are the program's.
+
+    import tumble
+    log = tumble.open("run.h5")        # a Log: header, parameters, times, per-frame arrays
+    t = log.indices(grid="cartesian:10mm", frame="drum")   # dict of numpy columns, as the CSV
+    tumble.msi(pop_counts, cell_counts, bed_fraction)      # the index functions on plain arrays
+
+Errors are tumble.Error (a ValueError) carrying the programs' one-line messages.
+)doc";
+
+} // namespace
+
+PYBIND11_MODULE(tumble, m) {
+  m.doc() = module_doc;
+  m.attr("__version__") = version_string;
+  auto error = py::register_exception<InputError>(m, "Error", PyExc_ValueError);
+  error.doc() = "A bad log, path, grid or option: the message is tumble's one line (file, field, reason).";
+
+  py::class_<Log>(m, "Log", "A tumble log (HDF5, H5MD layout) opened for reading: tumble.open(path).")
+      .def_property_readonly("path", &Log::path, "the file's path as given")
+      .def_property_readonly("closed", &Log::closed)
+      .def("close", &Log::close, "release the file; arrays already returned stay valid")
+      .def("__enter__", [](Log& l) -> Log& { return l; }, py::return_value_policy::reference)
+      .def("__exit__", [](Log& l, py::args) { l.close(); })
+      .def_property_readonly("header", [](const Log& l) { return header_of(l.reader()); },
+                             "dict: program, command line, format, storage, precisions, models, drum, species, "
+                             "heat variants, the per-bead fields")
+      .def_property_readonly("parameters", [](const Log& l) { return parameters_of(l.reader().header().case_values); },
+                             "dict: every key of the resolved case (\"drum.speed_rpm\": 2.0, ...)")
+      .def_property_readonly("case_text", [](const Log& l) { return l.reader().header().case_text; },
+                             "the resolved case as TOML: rerun with tumble-sim")
+      .def_property_readonly("particle_count", [](const Log& l) { return l.reader().particle_count(); })
+      .def_property_readonly("frame_count", [](const Log& l) { return l.reader().frame_count(); })
+      .def_property_readonly("times", [](const Log& l) { return to_numpy(std::vector<double>(l.reader().times())); },
+                             "the run frames' simulated times, s (after settling)")
+      .def_property_readonly("steps", [](const Log& l) { return to_numpy(std::vector<std::int64_t>(l.reader().steps())); })
+      .def_property_readonly("radius", [](const Log& l) { return to_numpy(std::vector<double>(l.reader().header().radius_m)); },
+                             "per bead, m")
+      .def_property_readonly("species", [](const Log& l) { return to_numpy(std::vector<std::int32_t>(l.reader().header().species_of)); },
+                             "per bead: the index into header['species']")
+      .def_property_readonly("drum_angle", [](const Log& l) { return to_numpy(l.reader().drum_angle()); },
+                             "per run frame, rad")
+      .def(
+          "positions",
+          [](const Log& l, long long frame, const std::string& in_frame) {
+            const std::size_t f = l.frame_index(frame);
+            if (in_frame != "lab" && in_frame != "drum")
+              throw InputError("positions: frame of reference '" + in_frame + "': lab or drum");
+            std::vector<float> xyz;
+            l.reader().read_position(f, xyz);
+            if (in_frame == "drum") { // turning with the drum: rotate by -theta (analysis/grid)
+              const double theta = l.reader().drum_angle()[f], c = std::cos(theta), s = std::sin(theta);
+              for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) {
+                const double x = xyz[i], y = xyz[i + 1];
+                xyz[i] = static_cast<float>(x * c + y * s), xyz[i + 1] = static_cast<float>(-x * s + y * c);
+              }
+            }
+            const auto n = static_cast<py::ssize_t>(xyz.size() / 3);
+            return to_numpy(std::move(xyz), {n, 3});
+          },
+          py::arg("frame"), py::arg("frame_of_reference") = "lab",
+          "bead centres of a run frame (-1: the last), m, float32 N x 3, in the lab or the drum's turning frame")
+      .def(
+          "temperatures",
+          [](Log& l, long long frame, const std::optional<std::string>& heat_variant) {
+            const std::size_t f = l.frame_index(frame);
+            l.reader().select_heat_variant(heat_variant.value_or(""));
+            std::vector<float> kelvin;
+            l.reader().read_temperature(f, kelvin);
+            l.reader().select_heat_variant("");
+            return to_numpy(std::move(kelvin));
+          },
+          py::arg("frame"), py::arg("heat_variant") = py::none(),
+          "bead temperatures of a run frame, K, float32; heat_variant: a variant's (header['heat_variants'])")
+      .def(
+          "field",
+          [](const Log& l, const std::string& name, long long frame) -> py::object {
+            const LogHeader& h = l.reader().header();
+            const std::ptrdiff_t k = h.series_index(name);
+            if (k < 0) throw InputError(l.path() + ": no per-bead field '" + name + "' (header['fields'] lists them)");
+            const std::size_t f = l.frame_index(frame);
+            const BeadSeries& s = h.bead_series[static_cast<std::size_t>(k)];
+            const auto n = static_cast<py::ssize_t>(l.reader().particle_count());
+            const py::ssize_t width = s.shape == SeriesShape::scalar ? 1 : s.shape == SeriesShape::vector ? 3 : static_cast<py::ssize_t>(h.wall_names.size());
+            std::vector<py::ssize_t> shape = width == 1 ? std::vector<py::ssize_t>{n} : std::vector<py::ssize_t>{n, width};
+            if (s.counts) {
+              std::vector<std::uint32_t> counts;
+              l.reader().read_series_counts(static_cast<std::size_t>(k), f, counts);
+              return to_numpy(std::move(counts), shape);
+            }
+            std::vector<float> values;
+            l.reader().read_series(static_cast<std::size_t>(k), f, values);
+            return to_numpy(std::move(values), shape);
+          },
+          py::arg("name"), py::arg("frame"),
+          "any per-bead field of a run frame by its name (header['fields']: wall_contact_time, wall_heat_received, "
+          "temperature@VARIANT, ...): float32, or uint32 counts; one column per wall part where it has them")
+      .def(
+          "observables",
+          [](const Log& l) {
+            py::dict d;
+            d["drum_angle"] = to_numpy(l.reader().drum_angle());
+            d["kinetic_energy"] = to_numpy(l.reader().kinetic_energy());
+            d["mean_temperature"] = to_numpy(l.reader().mean_temperature());
+            d["energy_residual"] = to_numpy(l.reader().energy_residual());
+            d["contacts"] = to_numpy(l.reader().contacts());
+            const auto walls = l.reader().wall_heat();
+            const auto parts = static_cast<py::ssize_t>(l.reader().header().wall_names.size());
+            std::vector<double> flat;
+            for (const auto& row : walls) flat.insert(flat.end(), row.begin(), row.end());
+            d["wall_heat"] = to_numpy(std::move(flat), {static_cast<py::ssize_t>(walls.size()), parts});
+            return d;
+          },
+          "per run frame: drum angle (rad), kinetic energy (J), mean temperature (K), energy-balance residual (J), "
+          "contacts, and each wall part's heat given (J, frames x parts, header['wall_names'])")
+      .def(
+          "indices",
+          [](const Log& l, const std::string& grid, const std::string& frame_of_reference, const std::string& box,
+             const std::vector<std::string>& populations, const std::string& frames, std::size_t every, std::size_t min_beads,
+             const std::optional<std::string>& heat_variant, const std::string& tsi_reference, const std::optional<py::function>& progress) {
+            AnalysisOptions o;
+            o.grid = grid, o.grid_frame = frame_of_reference, o.grid_box = box, o.populations = populations;
+            o.frames = frames, o.every = every, o.min_beads = min_beads, o.heat_variant = heat_variant.value_or("");
+            if (tsi_reference != "bed" && tsi_reference != "population")
+              throw InputError("indices: tsi_reference '" + tsi_reference + "': bed or population");
+            o.tsi_around_population_mean = tsi_reference == "population";
+            if (o.heat_variant == "all")
+              throw InputError("indices: heat_variant='all': give one variant's name (header['heat_variants']) a call");
+            ProgressFn report;
+            if (progress)
+              report = [&progress](std::size_t done, std::size_t total) {
+                py::gil_scoped_acquire hold;
+                (*progress)(done, total);
+              };
+            l.reader(); // refuses a closed log
+            std::vector<LogAnalysis> results;
+            {
+              py::gil_scoped_release free;
+              results = analyze_logs({l.path()}, o, report);
+            }
+            return index_table(results);
+          },
+          py::arg("grid") = "cartesian:10mm", py::arg("frame_of_reference") = "lab", py::arg("box") = "",
+          py::arg("populations") = std::vector<std::string>{}, py::arg("frames") = "all", py::arg("every") = 1,
+          py::arg("min_beads") = 10, py::arg("heat_variant") = py::none(), py::arg("tsi_reference") = "bed",
+          py::arg("progress") = py::none(),
+          R"doc(The index table of tumble-analyze (the same code, the same numbers): a dict of numpy columns,
+one row per frame, named and ordered as the CSV's (frame, time_s, ..., msi_<pop>, tsi_<pop>_k).
+
+grid: cartesian:Nmm | cylindrical:NmmxMdeg | cells:FILE; frame_of_reference: lab | drum; box: the
+grid's box as tumble-analyze --box; populations: NAME=RULE strings (default: one per species);
+frames: all | last | N | A:B; every: every Nth; min_beads: a cell counts from this many beads;
+heat_variant: a variant's name; tsi_reference: TSI' around the bed's mean (paper eq. 8 read
+literally) or the population's. The GIL is released while it runs; progress(done, total) is
+called after each frame.
+  MSI' (paper eq. 6) = sqrt(1/(N-1) sum_i (C'_i - <C>)^2) over the N cells with >= min_beads beads;
+  TSI (eq. 7) the beds' temperatures' sample standard deviation; TSI' (eq. 8) a population's.)doc");
+
+  m.def(
+      "open", [](const std::string& path) { return Log(path); }, py::arg("path"),
+      "open a tumble log for reading (a log still being written is read as far as it has got)");
+
+  m.def(
+      "msi",
+      [](const std::vector<std::size_t>& population_in_cell, const std::vector<std::size_t>& beads_in_cell, double bed_fraction,
+         std::size_t min_beads) {
+        if (population_in_cell.size() != beads_in_cell.size())
+          throw InputError("msi: population_in_cell and beads_in_cell differ in length (" + std::to_string(population_in_cell.size()) +
+                           " and " + std::to_string(beads_in_cell.size()) + ")");
+        const MixingIndex x = mixing_index(population_in_cell, beads_in_cell, bed_fraction, min_beads);
+        py::dict d;
+        d["msi"] = x.msi, d["random_floor"] = x.random_floor, d["cells_used"] = x.cells_used;
+        d["mean_beads"] = x.mean_beads, d["min_beads"] = x.min_beads;
+        return d;
+      },
+      py::arg("population_in_cell"), py::arg("beads_in_cell"), py::arg("bed_fraction"), py::arg("min_beads") = 10,
+      R"doc(MSI' of one population (paper eq. 6) from per-cell counts:
+    MSI' = sqrt( 1/(N-1) sum_i (C'_i - <C>)^2 ),  C'_i = n_pop,i / n_i,
+over the N cells holding at least min_beads beads, <C> the population's fraction in the whole bed;
+with the random-mixture floor sqrt(<C>(1-<C>) mean(1/n_i)) over the same cells. A dict: msi,
+random_floor, cells_used, mean_beads, min_beads (msi NaN when fewer than two cells count).)doc");
+  m.def(
+      "tsi", [](const std::vector<double>& temperatures) { return spread(temperatures).std_dev; }, py::arg("temperatures"),
+      "TSI (paper eq. 7): the sample standard deviation (N-1) of the bead temperatures, K");
+  m.def("tsi_population", &tsi_population, py::arg("temperatures"), py::arg("reference"),
+        "TSI' (paper eq. 8): sqrt( 1/(M-1) sum_j (T_j - reference)^2 ) over one population's M beads; the paper's "
+        "reference read literally is the bed's mean temperature");
+  m.def(
+      "variance_split",
+      [](const std::vector<std::vector<double>>& populations) {
+        const VarianceSplit v = variance_split(populations);
+        py::dict d;
+        d["total"] = v.total, d["within"] = v.within, d["between"] = v.between;
+        return d;
+      },
+      py::arg("populations"),
+      "the bed's temperature variance (dividing by N) split exactly: sigma^2 = sum_k w_k sigma_k^2 + sum_k w_k (Tbar_k - Tbar)^2, "
+      "w_k = M_k / N; a dict total, within, between");
+}
