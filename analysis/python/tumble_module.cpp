@@ -188,22 +188,119 @@ The same C++ libraries as tumble-analyze (not a reimplementation): the numbers a
 
     import tumble
     log = tumble.open("run.h5")        # a Log: header, parameters, times, per-frame arrays
-    t = log.indices(grid="cartesian:10mm", frame="drum")   # dict of numpy columns, as the CSV
+    t = log.indices(grid="cartesian:10mm", frame_of_reference="drum")   # numpy columns, as the CSV
     tumble.msi(pop_counts, cell_counts, bed_fraction)      # the index functions on plain arrays
 
 Errors are tumble.Error (a ValueError) carrying the programs' one-line messages.
 )doc";
 
-} // namespace
+// Bead centres of a run frame in the lab or the drum's turning frame (rotated by -theta, as
+// analysis/grid does).
+py::array_t<float> positions_of(const Log& l, long long frame, const std::string& in_frame) {
+  const std::size_t f = l.frame_index(frame);
+  if (in_frame != "lab" && in_frame != "drum") throw InputError("positions: frame of reference '" + in_frame + "': lab or drum");
+  std::vector<float> xyz;
+  l.reader().read_position(f, xyz);
+  if (in_frame == "drum") {
+    const double theta = l.reader().drum_angle()[f], c = std::cos(theta), s = std::sin(theta);
+    for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) {
+      const double x = xyz[i], y = xyz[i + 1];
+      xyz[i] = static_cast<float>(x * c + y * s), xyz[i + 1] = static_cast<float>(-x * s + y * c);
+    }
+  }
+  const auto n = static_cast<py::ssize_t>(xyz.size() / 3);
+  return to_numpy(std::move(xyz), {n, 3});
+}
 
-PYBIND11_MODULE(tumble, m) {
-  m.doc() = module_doc;
-  m.attr("__version__") = version_string;
-  auto error = py::register_exception<InputError>(m, "Error", PyExc_ValueError);
-  error.doc() = "A bad log, path, grid or option: the message is tumble's one line (file, field, reason).";
+py::array_t<float> temperatures_of(Log& l, long long frame, const std::optional<std::string>& heat_variant) {
+  const std::size_t f = l.frame_index(frame);
+  l.reader().select_heat_variant(heat_variant.value_or(""));
+  std::vector<float> kelvin;
+  l.reader().read_temperature(f, kelvin);
+  l.reader().select_heat_variant("");
+  return to_numpy(std::move(kelvin));
+}
 
-  py::class_<Log>(m, "Log", "A tumble log (HDF5, H5MD layout) opened for reading: tumble.open(path).")
-      .def_property_readonly("path", &Log::path, "the file's path as given")
+// Any per-bead series by name: float32 or uint32 counts, N, N x 3 or N x walls.
+py::object field_of(const Log& l, const std::string& name, long long frame) {
+  const LogHeader& h = l.reader().header();
+  const std::ptrdiff_t k = h.series_index(name);
+  if (k < 0) throw InputError(l.path() + ": no per-bead field '" + name + "' (header['fields'] lists them)");
+  const std::size_t f = l.frame_index(frame);
+  const BeadSeries& s = h.bead_series[static_cast<std::size_t>(k)];
+  const auto n = static_cast<py::ssize_t>(l.reader().particle_count());
+  const py::ssize_t width = s.shape == SeriesShape::scalar   ? 1
+                            : s.shape == SeriesShape::vector ? 3
+                                                             : static_cast<py::ssize_t>(h.wall_names.size());
+  const std::vector<py::ssize_t> shape = width == 1 ? std::vector<py::ssize_t>{n} : std::vector<py::ssize_t>{n, width};
+  if (s.counts) {
+    std::vector<std::uint32_t> counts;
+    l.reader().read_series_counts(static_cast<std::size_t>(k), f, counts);
+    return to_numpy(std::move(counts), shape);
+  }
+  std::vector<float> values;
+  l.reader().read_series(static_cast<std::size_t>(k), f, values);
+  return to_numpy(std::move(values), shape);
+}
+
+py::dict observables_of(const Log& l) {
+  py::dict d;
+  d["drum_angle"] = to_numpy(l.reader().drum_angle());
+  d["kinetic_energy"] = to_numpy(l.reader().kinetic_energy());
+  d["mean_temperature"] = to_numpy(l.reader().mean_temperature());
+  d["energy_residual"] = to_numpy(l.reader().energy_residual());
+  d["contacts"] = to_numpy(l.reader().contacts());
+  const auto walls = l.reader().wall_heat();
+  const auto parts = static_cast<py::ssize_t>(l.reader().header().wall_names.size());
+  std::vector<double> flat;
+  for (const auto& row : walls) flat.insert(flat.end(), row.begin(), row.end());
+  d["wall_heat"] = to_numpy(std::move(flat), {static_cast<py::ssize_t>(walls.size()), parts});
+  return d;
+}
+
+// Log.indices: the options as tumble-analyze's, the pipeline run without the GIL.
+py::dict indices_of(const Log& l, const std::string& grid, const std::string& frame_of_reference, const std::string& box,
+                    const std::vector<std::string>& populations, const std::string& frames, std::size_t every,
+                    std::size_t min_beads, const std::optional<std::string>& heat_variant, const std::string& tsi_reference,
+                    const std::optional<py::function>& progress) {
+  AnalysisOptions o;
+  o.grid = grid, o.grid_frame = frame_of_reference, o.grid_box = box, o.populations = populations;
+  o.frames = frames, o.every = every, o.min_beads = min_beads, o.heat_variant = heat_variant.value_or("");
+  if (tsi_reference != "bed" && tsi_reference != "population")
+    throw InputError("indices: tsi_reference '" + tsi_reference + "': bed or population");
+  o.tsi_around_population_mean = tsi_reference == "population";
+  if (o.heat_variant == "all")
+    throw InputError("indices: heat_variant='all': give one variant's name (header['heat_variants']) a call");
+  ProgressFn report;
+  if (progress)
+    report = [&progress](std::size_t done, std::size_t total) {
+      py::gil_scoped_acquire hold;
+      (*progress)(done, total);
+    };
+  l.reader(); // refuses a closed log
+  std::vector<LogAnalysis> results;
+  {
+    py::gil_scoped_release free;
+    results = analyze_logs({l.path()}, o, report);
+  }
+  return index_table(results);
+}
+
+const char* indices_doc = R"doc(The index table of tumble-analyze (the same code, the same numbers): a dict of numpy columns,
+one row per frame, named and ordered as the CSV's (frame, time_s, ..., msi_<pop>, tsi_<pop>_k).
+
+grid: cartesian:Nmm | cylindrical:NmmxMdeg | cells:FILE; frame_of_reference: lab | drum; box: the
+grid's box as tumble-analyze --box; populations: NAME=RULE strings (default: one per species);
+frames: all | last | N | A:B; every: every Nth; min_beads: a cell counts from this many beads;
+heat_variant: a variant's name; tsi_reference: TSI' around the bed's mean (paper eq. 8 read
+literally) or the population's. The GIL is released while it runs; progress(done, total) is
+called after each frame.
+  MSI' (paper eq. 6) = sqrt(1/(N-1) sum_i (C'_i - <C>)^2) over the N cells with >= min_beads beads;
+  TSI (eq. 7) the beds' temperatures' sample standard deviation; TSI' (eq. 8) a population's.)doc";
+
+// The Log class: what the file holds (header, parameters, per-bead constants, times).
+void bind_log_header(py::class_<Log>& c) {
+  c.def_property_readonly("path", &Log::path, "the file's path as given")
       .def_property_readonly("closed", &Log::closed)
       .def("close", &Log::close, "release the file; arrays already returned stay valid")
       .def("__enter__", [](Log& l) -> Log& { return l; }, py::return_value_policy::reference)
@@ -224,143 +321,51 @@ PYBIND11_MODULE(tumble, m) {
                              "per bead, m")
       .def_property_readonly("species", [](const Log& l) { return to_numpy(std::vector<std::int32_t>(l.reader().header().species_of)); },
                              "per bead: the index into header['species']")
-      .def_property_readonly("drum_angle", [](const Log& l) { return to_numpy(l.reader().drum_angle()); },
-                             "per run frame, rad")
-      .def(
-          "positions",
-          [](const Log& l, long long frame, const std::string& in_frame) {
-            const std::size_t f = l.frame_index(frame);
-            if (in_frame != "lab" && in_frame != "drum")
-              throw InputError("positions: frame of reference '" + in_frame + "': lab or drum");
-            std::vector<float> xyz;
-            l.reader().read_position(f, xyz);
-            if (in_frame == "drum") { // turning with the drum: rotate by -theta (analysis/grid)
-              const double theta = l.reader().drum_angle()[f], c = std::cos(theta), s = std::sin(theta);
-              for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) {
-                const double x = xyz[i], y = xyz[i + 1];
-                xyz[i] = static_cast<float>(x * c + y * s), xyz[i + 1] = static_cast<float>(-x * s + y * c);
-              }
-            }
-            const auto n = static_cast<py::ssize_t>(xyz.size() / 3);
-            return to_numpy(std::move(xyz), {n, 3});
-          },
-          py::arg("frame"), py::arg("frame_of_reference") = "lab",
-          "bead centres of a run frame (-1: the last), m, float32 N x 3, in the lab or the drum's turning frame")
-      .def(
-          "temperatures",
-          [](Log& l, long long frame, const std::optional<std::string>& heat_variant) {
-            const std::size_t f = l.frame_index(frame);
-            l.reader().select_heat_variant(heat_variant.value_or(""));
-            std::vector<float> kelvin;
-            l.reader().read_temperature(f, kelvin);
-            l.reader().select_heat_variant("");
-            return to_numpy(std::move(kelvin));
-          },
-          py::arg("frame"), py::arg("heat_variant") = py::none(),
-          "bead temperatures of a run frame, K, float32; heat_variant: a variant's (header['heat_variants'])")
-      .def(
-          "field",
-          [](const Log& l, const std::string& name, long long frame) -> py::object {
-            const LogHeader& h = l.reader().header();
-            const std::ptrdiff_t k = h.series_index(name);
-            if (k < 0) throw InputError(l.path() + ": no per-bead field '" + name + "' (header['fields'] lists them)");
-            const std::size_t f = l.frame_index(frame);
-            const BeadSeries& s = h.bead_series[static_cast<std::size_t>(k)];
-            const auto n = static_cast<py::ssize_t>(l.reader().particle_count());
-            const py::ssize_t width = s.shape == SeriesShape::scalar ? 1 : s.shape == SeriesShape::vector ? 3 : static_cast<py::ssize_t>(h.wall_names.size());
-            std::vector<py::ssize_t> shape = width == 1 ? std::vector<py::ssize_t>{n} : std::vector<py::ssize_t>{n, width};
-            if (s.counts) {
-              std::vector<std::uint32_t> counts;
-              l.reader().read_series_counts(static_cast<std::size_t>(k), f, counts);
-              return to_numpy(std::move(counts), shape);
-            }
-            std::vector<float> values;
-            l.reader().read_series(static_cast<std::size_t>(k), f, values);
-            return to_numpy(std::move(values), shape);
-          },
-          py::arg("name"), py::arg("frame"),
-          "any per-bead field of a run frame by its name (header['fields']: wall_contact_time, wall_heat_received, "
-          "temperature@VARIANT, ...): float32, or uint32 counts; one column per wall part where it has them")
-      .def(
-          "observables",
-          [](const Log& l) {
-            py::dict d;
-            d["drum_angle"] = to_numpy(l.reader().drum_angle());
-            d["kinetic_energy"] = to_numpy(l.reader().kinetic_energy());
-            d["mean_temperature"] = to_numpy(l.reader().mean_temperature());
-            d["energy_residual"] = to_numpy(l.reader().energy_residual());
-            d["contacts"] = to_numpy(l.reader().contacts());
-            const auto walls = l.reader().wall_heat();
-            const auto parts = static_cast<py::ssize_t>(l.reader().header().wall_names.size());
-            std::vector<double> flat;
-            for (const auto& row : walls) flat.insert(flat.end(), row.begin(), row.end());
-            d["wall_heat"] = to_numpy(std::move(flat), {static_cast<py::ssize_t>(walls.size()), parts});
-            return d;
-          },
-          "per run frame: drum angle (rad), kinetic energy (J), mean temperature (K), energy-balance residual (J), "
-          "contacts, and each wall part's heat given (J, frames x parts, header['wall_names'])")
-      .def(
-          "indices",
-          [](const Log& l, const std::string& grid, const std::string& frame_of_reference, const std::string& box,
-             const std::vector<std::string>& populations, const std::string& frames, std::size_t every, std::size_t min_beads,
-             const std::optional<std::string>& heat_variant, const std::string& tsi_reference, const std::optional<py::function>& progress) {
-            AnalysisOptions o;
-            o.grid = grid, o.grid_frame = frame_of_reference, o.grid_box = box, o.populations = populations;
-            o.frames = frames, o.every = every, o.min_beads = min_beads, o.heat_variant = heat_variant.value_or("");
-            if (tsi_reference != "bed" && tsi_reference != "population")
-              throw InputError("indices: tsi_reference '" + tsi_reference + "': bed or population");
-            o.tsi_around_population_mean = tsi_reference == "population";
-            if (o.heat_variant == "all")
-              throw InputError("indices: heat_variant='all': give one variant's name (header['heat_variants']) a call");
-            ProgressFn report;
-            if (progress)
-              report = [&progress](std::size_t done, std::size_t total) {
-                py::gil_scoped_acquire hold;
-                (*progress)(done, total);
-              };
-            l.reader(); // refuses a closed log
-            std::vector<LogAnalysis> results;
-            {
-              py::gil_scoped_release free;
-              results = analyze_logs({l.path()}, o, report);
-            }
-            return index_table(results);
-          },
-          py::arg("grid") = "cartesian:10mm", py::arg("frame_of_reference") = "lab", py::arg("box") = "",
-          py::arg("populations") = std::vector<std::string>{}, py::arg("frames") = "all", py::arg("every") = 1,
-          py::arg("min_beads") = 10, py::arg("heat_variant") = py::none(), py::arg("tsi_reference") = "bed",
-          py::arg("progress") = py::none(),
-          R"doc(The index table of tumble-analyze (the same code, the same numbers): a dict of numpy columns,
-one row per frame, named and ordered as the CSV's (frame, time_s, ..., msi_<pop>, tsi_<pop>_k).
+      .def_property_readonly("drum_angle", [](const Log& l) { return to_numpy(l.reader().drum_angle()); }, "per run frame, rad");
+}
 
-grid: cartesian:Nmm | cylindrical:NmmxMdeg | cells:FILE; frame_of_reference: lab | drum; box: the
-grid's box as tumble-analyze --box; populations: NAME=RULE strings (default: one per species);
-frames: all | last | N | A:B; every: every Nth; min_beads: a cell counts from this many beads;
-heat_variant: a variant's name; tsi_reference: TSI' around the bed's mean (paper eq. 8 read
-literally) or the population's. The GIL is released while it runs; progress(done, total) is
-called after each frame.
-  MSI' (paper eq. 6) = sqrt(1/(N-1) sum_i (C'_i - <C>)^2) over the N cells with >= min_beads beads;
-  TSI (eq. 7) the beds' temperatures' sample standard deviation; TSI' (eq. 8) a population's.)doc");
+// The Log class: per-frame arrays and the analyses.
+void bind_log_frames(py::class_<Log>& c) {
+  c.def("positions", &positions_of, py::arg("frame"), py::arg("frame_of_reference") = "lab",
+        "bead centres of a run frame (-1: the last), m, float32 N x 3, in the lab or the drum's turning frame")
+      .def("temperatures", &temperatures_of, py::arg("frame"), py::arg("heat_variant") = py::none(),
+           "bead temperatures of a run frame, K, float32; heat_variant: a variant's (header['heat_variants'])")
+      .def("field", &field_of, py::arg("name"), py::arg("frame"),
+           "any per-bead field of a run frame by its name (header['fields']: wall_contact_time, wall_heat_received, "
+           "temperature@VARIANT, ...): float32, or uint32 counts; one column per wall part where it has them")
+      .def("observables", &observables_of,
+           "per run frame: drum angle (rad), kinetic energy (J), mean temperature (K), energy-balance residual (J), "
+           "contacts, and each wall part's heat given (J, frames x parts, header['wall_names'])")
+      .def("indices", &indices_of, py::arg("grid") = "cartesian:10mm", py::arg("frame_of_reference") = "lab",
+           py::arg("box") = "", py::arg("populations") = std::vector<std::string>{}, py::arg("frames") = "all",
+           py::arg("every") = 1, py::arg("min_beads") = 10, py::arg("heat_variant") = py::none(),
+           py::arg("tsi_reference") = "bed", py::arg("progress") = py::none(), indices_doc);
+}
 
-  m.def(
-      "open", [](const std::string& path) { return Log(path); }, py::arg("path"),
-      "open a tumble log for reading (a log still being written is read as far as it has got)");
+py::dict msi_of(const std::vector<std::size_t>& population_in_cell, const std::vector<std::size_t>& beads_in_cell,
+                double bed_fraction, std::size_t min_beads) {
+  if (population_in_cell.size() != beads_in_cell.size())
+    throw InputError("msi: population_in_cell and beads_in_cell differ in length (" + std::to_string(population_in_cell.size()) +
+                     " and " + std::to_string(beads_in_cell.size()) + ")");
+  const MixingIndex x = mixing_index(population_in_cell, beads_in_cell, bed_fraction, min_beads);
+  py::dict d;
+  d["msi"] = x.msi, d["random_floor"] = x.random_floor, d["cells_used"] = x.cells_used;
+  d["mean_beads"] = x.mean_beads, d["min_beads"] = x.min_beads;
+  return d;
+}
 
-  m.def(
-      "msi",
-      [](const std::vector<std::size_t>& population_in_cell, const std::vector<std::size_t>& beads_in_cell, double bed_fraction,
-         std::size_t min_beads) {
-        if (population_in_cell.size() != beads_in_cell.size())
-          throw InputError("msi: population_in_cell and beads_in_cell differ in length (" + std::to_string(population_in_cell.size()) +
-                           " and " + std::to_string(beads_in_cell.size()) + ")");
-        const MixingIndex x = mixing_index(population_in_cell, beads_in_cell, bed_fraction, min_beads);
-        py::dict d;
-        d["msi"] = x.msi, d["random_floor"] = x.random_floor, d["cells_used"] = x.cells_used;
-        d["mean_beads"] = x.mean_beads, d["min_beads"] = x.min_beads;
-        return d;
-      },
-      py::arg("population_in_cell"), py::arg("beads_in_cell"), py::arg("bed_fraction"), py::arg("min_beads") = 10,
-      R"doc(MSI' of one population (paper eq. 6) from per-cell counts:
+py::dict variance_split_of(const std::vector<std::vector<double>>& populations) {
+  const VarianceSplit v = variance_split(populations);
+  py::dict d;
+  d["total"] = v.total, d["within"] = v.within, d["between"] = v.between;
+  return d;
+}
+
+// The index functions on plain arrays (indices/segregation_indices.h), with their equations.
+void bind_index_functions(py::module_& m) {
+  m.def("msi", &msi_of, py::arg("population_in_cell"), py::arg("beads_in_cell"), py::arg("bed_fraction"),
+        py::arg("min_beads") = 10,
+        R"doc(MSI' of one population (paper eq. 6) from per-cell counts:
     MSI' = sqrt( 1/(N-1) sum_i (C'_i - <C>)^2 ),  C'_i = n_pop,i / n_i,
 over the N cells holding at least min_beads beads, <C> the population's fraction in the whole bed;
 with the random-mixture floor sqrt(<C>(1-<C>) mean(1/n_i)) over the same cells. A dict: msi,
@@ -371,15 +376,23 @@ random_floor, cells_used, mean_beads, min_beads (msi NaN when fewer than two cel
   m.def("tsi_population", &tsi_population, py::arg("temperatures"), py::arg("reference"),
         "TSI' (paper eq. 8): sqrt( 1/(M-1) sum_j (T_j - reference)^2 ) over one population's M beads; the paper's "
         "reference read literally is the bed's mean temperature");
+  m.def("variance_split", &variance_split_of, py::arg("populations"),
+        "the bed's temperature variance (dividing by N) split exactly: sigma^2 = sum_k w_k sigma_k^2 + "
+        "sum_k w_k (Tbar_k - Tbar)^2, w_k = M_k / N; a dict total, within, between");
+}
+
+} // namespace
+
+PYBIND11_MODULE(tumble, m) {
+  m.doc() = module_doc;
+  m.attr("__version__") = version_string;
+  auto error = py::register_exception<InputError>(m, "Error", PyExc_ValueError);
+  error.doc() = "A bad log, path, grid or option: the message is tumble's one line (file, field, reason).";
+  py::class_<Log> log(m, "Log", "A tumble log (HDF5, H5MD layout) opened for reading: tumble.open(path).");
+  bind_log_header(log);
+  bind_log_frames(log);
   m.def(
-      "variance_split",
-      [](const std::vector<std::vector<double>>& populations) {
-        const VarianceSplit v = variance_split(populations);
-        py::dict d;
-        d["total"] = v.total, d["within"] = v.within, d["between"] = v.between;
-        return d;
-      },
-      py::arg("populations"),
-      "the bed's temperature variance (dividing by N) split exactly: sigma^2 = sum_k w_k sigma_k^2 + sum_k w_k (Tbar_k - Tbar)^2, "
-      "w_k = M_k / N; a dict total, within, between");
+      "open", [](const std::string& path) { return Log(path); }, py::arg("path"),
+      "open a tumble log for reading (a log still being written is read as far as it has got)");
+  bind_index_functions(m);
 }
