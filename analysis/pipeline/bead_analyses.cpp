@@ -92,6 +92,7 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
   const std::size_t n = log.particle_count();
   BeadAnalyses a;
   a.log = path;
+  a.csv_digits = o.csv_digits;
   for (const auto& p : select_populations(o.populations, log.header(), log.path())) {
     a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
     a.members.push_back(p.member);
@@ -149,7 +150,7 @@ void write_bead_stats_csv(std::ostream& out, const BeadAnalyses& a) {
                             "wall_heat_j", "heat_from_beads_j", "wall_share", "pearson_r", "spearman_rho", "slope_k_per_s",
                             "intercept_k"})
       out << "," << csv_field(col + ("_" + p));
-  out << "\n" << std::setprecision(9);
+  out << "\n" << std::setprecision(a.csv_digits);
   for (const auto& f : b.frames) {
     out << f.frame << "," << f.time_s << "," << f.direct_wall_share;
     for (const auto& r : f.populations)
@@ -171,7 +172,7 @@ void write_radial_profile_csv(std::ostream& out, const BeadAnalyses& a) {
          " window; fraction_<pop> = n_pop / n in the bin\n";
   out << "first_frame,last_frame,from_s,to_s,r_from_m,r_to_m,beads_per_frame,t_mean_c";
   for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p) << "," << csv_field("t_mean_" + p + "_c");
-  out << "\n" << std::setprecision(9);
+  out << "\n" << std::setprecision(a.csv_digits);
   for (const auto& pr : a.radial->profiles) {
     const RadialProfile& rp = pr.profile;
     std::size_t last = 0; // leave out the empty bins beyond the bed
@@ -199,7 +200,7 @@ void write_field_map_csv(std::ostream& out, const BeadAnalyses& a) {
   out << "# shape: box x0 x1 y0 y1 (m) or sector r0 r1 theta0 theta1 (m, rad); fraction_<pop> = C'_pop (pooled n_pop / n)\n";
   out << "cell,shape,a0,a1,b0,b1,beads_per_frame,t_mean_c";
   for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p);
-  out << "\n" << std::setprecision(9);
+  out << "\n" << std::setprecision(a.csv_digits);
   for (std::size_t k = 0; k < m.map.cells(); ++k) {
     const CellShape s = m.grid.shape(k);
     out << k << "," << (s.sector ? "sector" : "box") << "," << s.a0 << "," << s.a1 << "," << s.b0 << "," << s.b1 << ","

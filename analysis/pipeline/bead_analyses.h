@@ -61,6 +61,7 @@ struct BeadAnalyses {
   std::optional<BeadStatsResult> bead_stats;
   std::optional<RadialResult> radial;
   std::optional<FieldMapResult> field_map;
+  int csv_digits = 9; // the options' (AnalysisOptions::csv_digits), for the tables below
 };
 
 // Checks the options against the log first (a log without wall exposure, a grid a map cannot

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "indices/segregation_indices.h"
 #include "log/log_reader.h"
 #include "pipeline/analyze_logs.h"
+#include "pipeline/bead_analyses.h"
 #include "tumble/version.h"
 
 namespace py = pybind11;
@@ -286,6 +288,113 @@ py::dict indices_of(const Log& l, const std::string& grid, const std::string& fr
   return index_table(results);
 }
 
+// A table the analyses write as CSV (their writers: one place for the columns), taken back as
+// numpy columns: written at 17 significant digits, every double comes back exactly; a column of
+// words (a field map's cell shape) as a list of strings.
+py::dict columns_of_csv(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, header;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') {
+      header = line;
+      break;
+    }
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream ls(l);
+    while (std::getline(ls, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> names = split(header);
+  std::vector<std::vector<std::string>> cells(names.size());
+  while (std::getline(in, line)) {
+    const auto row = split(line);
+    for (std::size_t c = 0; c < names.size() && c < row.size(); ++c) cells[c].push_back(row[c]);
+  }
+  py::dict out;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    std::vector<double> values;
+    bool numbers = true;
+    for (const auto& v : cells[c]) {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      numbers = numbers && !v.empty() && end == v.c_str() + v.size();
+      values.push_back(x);
+    }
+    if (numbers) out[py::str(names[c])] = to_numpy(std::move(values));
+    else out[py::str(names[c])] = cells[c];
+  }
+  return out;
+}
+
+// Log.bead_stats, .radial_profile, .field_map: one per-bead analysis (pipeline/bead_analyses.h),
+// without the GIL, its table as tumble-analyze writes it.
+py::dict bead_table(const Log& l, AnalysisOptions o, const BeadAnalysisRequest& request,
+                    void (*write)(std::ostream&, const BeadAnalyses&)) {
+  o.csv_digits = 17;
+  if (o.heat_variant == "all") throw InputError("heat_variant='all': give one variant's name a call");
+  l.reader(); // refuses a closed log
+  std::ostringstream text;
+  {
+    py::gil_scoped_release free;
+    const BeadAnalyses a = run_bead_analyses(l.path(), o, request);
+    write(text, a);
+  }
+  return columns_of_csv(text.str());
+}
+
+AnalysisOptions frame_options(const std::vector<std::string>& populations, const std::string& frames, std::size_t every,
+                              const std::optional<std::string>& heat_variant) {
+  AnalysisOptions o;
+  o.populations = populations, o.frames = frames, o.every = every, o.heat_variant = heat_variant.value_or("");
+  return o;
+}
+
+py::dict bead_stats_of(const Log& l, const std::vector<std::string>& populations, const std::string& frames, std::size_t every,
+                       const std::optional<std::string>& heat_variant) {
+  BeadAnalysisRequest r;
+  r.bead_stats = true;
+  return bead_table(l, frame_options(populations, frames, every, heat_variant), r, &write_bead_stats_csv);
+}
+
+py::dict radial_profile_of(const Log& l, double bin_m, bool per_frame, const std::vector<std::string>& populations,
+                           const std::string& frames, std::size_t every, const std::optional<std::string>& heat_variant) {
+  if (!(bin_m > 0)) throw InputError("radial_profile: bin_m " + std::to_string(bin_m) + ": expected a positive width, m");
+  BeadAnalysisRequest r;
+  r.radial_profile = true, r.radial_bin_m = bin_m, r.radial_per_frame = per_frame;
+  return bead_table(l, frame_options(populations, frames, every, heat_variant), r, &write_radial_profile_csv);
+}
+
+py::dict field_map_of(const Log& l, const std::string& grid, const std::string& frame_of_reference, const std::string& box,
+                      std::size_t min_beads, const std::vector<std::string>& populations, const std::string& frames,
+                      std::size_t every, const std::optional<std::string>& heat_variant) {
+  AnalysisOptions o = frame_options(populations, frames, every, heat_variant);
+  o.grid = grid, o.grid_frame = frame_of_reference, o.grid_box = box, o.min_beads = min_beads;
+  BeadAnalysisRequest r;
+  r.field_map = true;
+  return bead_table(l, o, r, &write_field_map_csv);
+}
+
+// The Log class: the per-bead analyses, each tumble-analyze's table as numpy columns.
+void bind_log_bead_analyses(py::class_<Log>& c) {
+  c.def("bead_stats", &bead_stats_of, py::arg("populations") = std::vector<std::string>{}, py::arg("frames") = "all",
+        py::arg("every") = 1, py::arg("heat_variant") = py::none(),
+        "tumble-analyze --bead-stats: per population and frame the wall exposure (contact time t_w, episodes n_w, "
+        "heat from the walls Q_w), the heat content H = m c dT, the wall's share, and Pearson's r, Spearman's rho "
+        "and the least-squares slope of dT against t_w; a dict of numpy columns, as its CSV")
+      .def("radial_profile", &radial_profile_of, py::arg("bin_m") = 0.005, py::arg("per_frame") = false,
+           py::arg("populations") = std::vector<std::string>{}, py::arg("frames") = "all", py::arg("every") = 1,
+           py::arg("heat_variant") = py::none(),
+           "tumble-analyze --radial-profile: number fraction of each population and mean temperature against the "
+           "distance from the bed's centroid, pooled over the frames (or per frame); a dict of numpy columns")
+      .def("field_map", &field_map_of, py::arg("grid") = "cartesian:10mm", py::arg("frame_of_reference") = "lab",
+           py::arg("box") = "", py::arg("min_beads") = 10, py::arg("populations") = std::vector<std::string>{},
+           py::arg("frames") = "all", py::arg("every") = 1, py::arg("heat_variant") = py::none(),
+           "tumble-analyze --field-map: per cell of the grid, C' of each population and the mean temperature pooled "
+           "over the frames; a dict of numpy columns (shape: box or sector, a0 a1 b0 b1 its bounds)");
+}
+
 const char* indices_doc = R"doc(The index table of tumble-analyze (the same code, the same numbers): a dict of numpy columns,
 one row per frame, named and ordered as the CSV's (frame, time_s, ..., msi_<pop>, tsi_<pop>_k).
 
@@ -391,6 +500,7 @@ PYBIND11_MODULE(tumble, m) {
   py::class_<Log> log(m, "Log", "A tumble log (HDF5, H5MD layout) opened for reading: tumble.open(path).");
   bind_log_header(log);
   bind_log_frames(log);
+  bind_log_bead_analyses(log);
   m.def(
       "open", [](const std::string& path) { return Log(path); }, py::arg("path"),
       "open a tumble log for reading (a log still being written is read as far as it has got)");

@@ -200,3 +200,38 @@ def test_the_worked_example_runs_and_its_numbers_are_the_modules(run, tmp_path):
     want = t["msi_CA-3"] - t["msi_floor_CA-3"]
     assert rows[2][0] == "10"
     assert [float(v) for v in rows[2][1:]] == pytest.approx(list(want), rel=1e-8, nan_ok=True)
+
+
+def analyze_table(log, tmp, option, *args):
+    """tumble-analyze's per-bead table (--bead-stats, --radial-profile, --field-map) at 17 digits."""
+    prefix = str(tmp / "b")
+    subprocess.run([os.path.join(BIN, "tumble-analyze"), log, option, prefix, "--digits", "17", "--force", "--quiet", *args],
+                   check=True, capture_output=True)
+    return list(csv.DictReader(line for line in open(prefix + ".csv") if not line.startswith("#")))
+
+
+BEAD_CASES = [
+    ("bead_stats", {}, "--bead-stats", []),
+    ("bead_stats", {"frames": "2:5", "every": 2, "heat_variant": "edem"}, "--bead-stats", ["--frames", "2:5", "--every", "2", "--heat-variant", "edem"]),
+    ("radial_profile", {}, "--radial-profile", []),
+    ("radial_profile", {"bin_m": 0.004, "per_frame": True}, "--radial-profile", ["--radial-bin", "4mm", "--per-frame"]),
+    ("field_map", {}, "--field-map", []),
+    ("field_map", {"grid": "cylindrical:10mmx30deg", "frame_of_reference": "drum", "min_beads": 3},
+     "--field-map", ["--grid", "cylindrical:10mmx30deg", "--grid-frame", "drum", "--min-beads", "3"]),
+]
+
+
+@pytest.mark.parametrize("method,kwargs,option,args", BEAD_CASES)
+def test_bead_analyses_equal_the_csv_bit_for_bit(run, tmp_path, method, kwargs, option, args):
+    rows = analyze_table(run, tmp_path, option, *args)
+    with tumble.open(run) as log:
+        table = getattr(log, method)(**kwargs)
+    assert list(table) == list(rows[0])
+    for column, values in table.items():
+        assert len(values) == len(rows), column
+        for v, r in zip(values, rows):
+            if isinstance(v, str):
+                assert v == r[column], column
+            else:
+                want = float(r[column])
+                assert (math.isnan(want) and math.isnan(v)) or float(v) == want, (column, v, r[column])
