@@ -38,4 +38,25 @@ tumble_build() {
     cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
   fi
   cmake --build "$BUILD" --parallel "$(nproc)"
+  tumble_python_path
+}
+
+# The Python module (build/python/tumble*.so) made importable by /usr/bin/python3 after the build,
+# as an editable install does: a .pth file in the user's site-packages naming this build's folder
+# (the last build set up wins; not a sanitized build). A file of that name that this script did
+# not write is left alone.
+# `sudo cmake --install build` installs the module itself instead.
+tumble_python_path() {
+  compgen -G "$BUILD/python/tumble*.so" > /dev/null || return 0
+  grep -q -- "-fsanitize" "$BUILD/CMakeCache.txt" 2> /dev/null && return 0 # a sanitized module loads only under ASan
+  local site pth tmp marker="# tumble: written by scripts/setup.sh for the module of the build below"
+  site=$(/usr/bin/python3 -m site --user-site 2> /dev/null) || return 0
+  pth="$site/tumble-build.pth"
+  if [ -e "$pth" ] && [ "$(head -n 1 "$pth")" != "$marker" ]; then
+    echo "tumble: $pth was not written by tumble: left as it is (PYTHONPATH=$BUILD/python for the module)" >&2
+    return 0
+  fi
+  mkdir -p "$site"
+  tmp=$(mktemp "$site/.tumble-build.pth.XXXXXX") || return 0
+  printf '%s\n%s\n' "$marker" "$BUILD/python" > "$tmp" && mv "$tmp" "$pth"
 }
