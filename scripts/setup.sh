@@ -58,5 +58,5 @@ tumble_python_path() {
   fi
   mkdir -p "$site"
   tmp=$(mktemp "$site/.tumble-build.pth.XXXXXX") || return 0
-  printf '%s\n%s\n' "$marker" "$BUILD/python" > "$tmp" && mv "$tmp" "$pth"
+  printf '%s\n%s\n' "$marker" "$BUILD/python" > "$tmp" && chmod 644 "$tmp" && mv "$tmp" "$pth"
 }
