@@ -184,6 +184,15 @@ py::dict index_table(const std::vector<LogAnalysis>& results) {
   return out;
 }
 
+// progress(done, total) after each frame, with the GIL taken back for the call.
+ProgressFn progress_of(const std::optional<py::function>& progress) {
+  if (!progress) return {};
+  return [progress](std::size_t done, std::size_t total) {
+    py::gil_scoped_acquire hold;
+    (*progress)(done, total);
+  };
+}
+
 const char* module_doc = R"doc(tumble: DEM logs of beads in a rotating, contact-heated drum, read and analysed from Python.
 
 The same C++ libraries as tumble-analyze (not a reimplementation): the numbers are the program's.
@@ -273,12 +282,7 @@ py::dict indices_of(const Log& l, const std::string& grid, const std::string& fr
   o.tsi_around_population_mean = tsi_reference == "population";
   if (o.heat_variant == "all")
     throw InputError("indices: heat_variant='all': give one variant's name (header['heat_variants']) a call");
-  ProgressFn report;
-  if (progress)
-    report = [&progress](std::size_t done, std::size_t total) {
-      py::gil_scoped_acquire hold;
-      (*progress)(done, total);
-    };
+  const ProgressFn report = progress_of(progress);
   l.reader(); // refuses a closed log
   std::vector<LogAnalysis> results;
   {
@@ -331,14 +335,15 @@ py::dict columns_of_csv(const std::string& text) {
 // Log.bead_stats, .radial_profile, .field_map: one per-bead analysis (pipeline/bead_analyses.h),
 // without the GIL, its table as tumble-analyze writes it.
 py::dict bead_table(const Log& l, AnalysisOptions o, const BeadAnalysisRequest& request,
-                    void (*write)(std::ostream&, const BeadAnalyses&)) {
+                    void (*write)(std::ostream&, const BeadAnalyses&), const std::optional<py::function>& progress) {
   o.csv_digits = 17;
   if (o.heat_variant == "all") throw InputError("heat_variant='all': give one variant's name a call");
   l.reader(); // refuses a closed log
+  const ProgressFn report = progress_of(progress);
   std::ostringstream text;
   {
     py::gil_scoped_release free;
-    const BeadAnalyses a = run_bead_analyses(l.path(), o, request);
+    const BeadAnalyses a = run_bead_analyses(l.path(), o, request, report);
     write(text, a);
   }
   return columns_of_csv(text.str());
@@ -352,45 +357,48 @@ AnalysisOptions frame_options(const std::vector<std::string>& populations, const
 }
 
 py::dict bead_stats_of(const Log& l, const std::vector<std::string>& populations, const std::string& frames, std::size_t every,
-                       const std::optional<std::string>& heat_variant) {
+                       const std::optional<std::string>& heat_variant, const std::optional<py::function>& progress) {
   BeadAnalysisRequest r;
   r.bead_stats = true;
-  return bead_table(l, frame_options(populations, frames, every, heat_variant), r, &write_bead_stats_csv);
+  return bead_table(l, frame_options(populations, frames, every, heat_variant), r, &write_bead_stats_csv, progress);
 }
 
 py::dict radial_profile_of(const Log& l, double bin_m, bool per_frame, const std::vector<std::string>& populations,
-                           const std::string& frames, std::size_t every, const std::optional<std::string>& heat_variant) {
+                           const std::string& frames, std::size_t every, const std::optional<std::string>& heat_variant,
+                           const std::optional<py::function>& progress) {
   if (!(bin_m > 0)) throw InputError("radial_profile: bin_m " + std::to_string(bin_m) + ": expected a positive width, m");
   BeadAnalysisRequest r;
   r.radial_profile = true, r.radial_bin_m = bin_m, r.radial_per_frame = per_frame;
-  return bead_table(l, frame_options(populations, frames, every, heat_variant), r, &write_radial_profile_csv);
+  return bead_table(l, frame_options(populations, frames, every, heat_variant), r, &write_radial_profile_csv, progress);
 }
 
 py::dict field_map_of(const Log& l, const std::string& grid, const std::string& frame_of_reference, const std::string& box,
                       std::size_t min_beads, const std::vector<std::string>& populations, const std::string& frames,
-                      std::size_t every, const std::optional<std::string>& heat_variant) {
+                      std::size_t every, const std::optional<std::string>& heat_variant,
+                      const std::optional<py::function>& progress) {
   AnalysisOptions o = frame_options(populations, frames, every, heat_variant);
   o.grid = grid, o.grid_frame = frame_of_reference, o.grid_box = box, o.min_beads = min_beads;
   BeadAnalysisRequest r;
   r.field_map = true;
-  return bead_table(l, o, r, &write_field_map_csv);
+  return bead_table(l, o, r, &write_field_map_csv, progress);
 }
 
 // The Log class: the per-bead analyses, each tumble-analyze's table as numpy columns.
 void bind_log_bead_analyses(py::class_<Log>& c) {
   c.def("bead_stats", &bead_stats_of, py::arg("populations") = std::vector<std::string>{}, py::arg("frames") = "all",
-        py::arg("every") = 1, py::arg("heat_variant") = py::none(),
+        py::arg("every") = 1, py::arg("heat_variant") = py::none(), py::arg("progress") = py::none(),
         "tumble-analyze --bead-stats: per population and frame the wall exposure (contact time t_w, episodes n_w, "
         "heat from the walls Q_w), the heat content H = m c dT, the wall's share, and Pearson's r, Spearman's rho "
         "and the least-squares slope of dT against t_w; a dict of numpy columns, as its CSV")
       .def("radial_profile", &radial_profile_of, py::arg("bin_m") = 0.005, py::arg("per_frame") = false,
            py::arg("populations") = std::vector<std::string>{}, py::arg("frames") = "all", py::arg("every") = 1,
-           py::arg("heat_variant") = py::none(),
+           py::arg("heat_variant") = py::none(), py::arg("progress") = py::none(),
            "tumble-analyze --radial-profile: number fraction of each population and mean temperature against the "
            "distance from the bed's centroid, pooled over the frames (or per frame); a dict of numpy columns")
       .def("field_map", &field_map_of, py::arg("grid") = "cartesian:10mm", py::arg("frame_of_reference") = "lab",
            py::arg("box") = "", py::arg("min_beads") = 10, py::arg("populations") = std::vector<std::string>{},
            py::arg("frames") = "all", py::arg("every") = 1, py::arg("heat_variant") = py::none(),
+           py::arg("progress") = py::none(),
            "tumble-analyze --field-map: per cell of the grid, C' of each population and the mean temperature pooled "
            "over the frames; a dict of numpy columns (shape: box or sector, a0 a1 b0 b1 its bounds)");
 }

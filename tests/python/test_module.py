@@ -235,3 +235,10 @@ def test_bead_analyses_equal_the_csv_bit_for_bit(run, tmp_path, method, kwargs, 
             else:
                 want = float(r[column])
                 assert (math.isnan(want) and math.isnan(v)) or float(v) == want, (column, v, r[column])
+
+
+def test_the_bead_analyses_report_progress(run):
+    calls = []
+    with tumble.open(run) as log:
+        log.field_map(frames="1:3", progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(1, 3), (2, 3), (3, 3)]
