@@ -18,6 +18,9 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "workflow"))
+from publish import publish, publish_figure  # noqa: E402
+
 SKIP = {"log", "frame", "time_s", "beads", "cells_used"}
 
 
@@ -45,14 +48,14 @@ def stats(tables):
 
 def write_csv(path, bed, k, times, s):
     columns = list(s)
-    with open(path + ".tmp", "w", newline="") as f:
+    def write(f):
         f.write(f"# made by scripts/ensemble_stats.py: the bed {bed}, {k} realizations; for each index COLUMN "
                 "its mean, sd (n - 1), min and max across them at each frame time\n")
         w = csv.writer(f)
         w.writerow(["time_s", "realizations"] + [f"{c}_{q}" for c in columns for q in ("mean", "sd", "min", "max")])
         for i, t in enumerate(times):
             w.writerow([f"{t:.9g}", k] + [f"{s[c][q][i]:.9g}" for c in columns for q in range(4)])
-    os.replace(path + ".tmp", path)
+    publish(path, write)
 
 
 def figure(path, bed, k, times, s):
@@ -86,8 +89,7 @@ def figure(path, bed, k, times, s):
         ax.grid(alpha=0.3)
         ax.legend()
     fig.suptitle(f"{bed}: the mean of {k} realizations, the band their min-max")
-    fig.savefig(path + ".tmp.png", dpi=100)
-    os.replace(path + ".tmp.png", path)
+    publish_figure(path, fig, dpi=100)
 
 
 def main():

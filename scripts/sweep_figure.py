@@ -17,6 +17,9 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "workflow"))
+from publish import publish, publish_figure  # noqa: E402
+
 
 def final(rows, col):
     values = np.array([float(r[col]) for r in rows])
@@ -51,12 +54,12 @@ def main():
         points.append(dict(run=name, x=float(x), series=series, population=pop, time_s=float(rows[-1]["time_s"]),
                            msi=msi, msi_sd=msi_sd, msi_floor=floor, tsi_k=tsi, tsi_sd_k=tsi_sd))
     points.sort(key=lambda p: (p["series"], p["x"]))
-    with open(a.out + ".csv.tmp", "w", newline="") as f:
+    def write(f):
         f.write(f"# made by scripts/sweep_figure.py: final = the mean over the last 10 % of the frames (sd over them)\n")
         w = csv.DictWriter(f, fieldnames=list(points[0]))
         w.writeheader()
         w.writerows(points)
-    os.replace(a.out + ".csv.tmp", a.out + ".csv")
+    publish(a.out + ".csv", write)
 
     import matplotlib
     matplotlib.use("Agg")
@@ -78,8 +81,7 @@ def main():
         ax.grid(alpha=0.3)
         ax.legend()
     fig.suptitle(f"final indices at t = {max(p['time_s'] for p in points):.1f} s (mean and sd over the last 10 % of frames)")
-    fig.savefig(a.out + ".png.tmp.png", dpi=110)
-    os.replace(a.out + ".png.tmp.png", a.out + ".png")
+    publish_figure(a.out + ".png", fig, dpi=110)
 
 
 if __name__ == "__main__":

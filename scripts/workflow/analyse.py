@@ -11,9 +11,11 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign as cp  # noqa: E402
+from publish import publish  # noqa: E402
 
 
 def program(a, name, *args):
@@ -27,13 +29,16 @@ def program(a, name, *args):
 
 def python(a, script, args, out):
     command = [sys.executable, os.path.join(a.root, "scripts", script), *args]
-    p = subprocess.run(command, capture_output=True, text=True)
+    # The Python module of the programs' build, where there is one beside them.
+    module = os.path.join(a.bin, "..", "python")
+    env = dict(os.environ)
+    if os.path.isdir(module):
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [os.path.abspath(module), env.get("PYTHONPATH")]))
+    p = subprocess.run(command, capture_output=True, text=True, env=env)
     if p.returncode != 0:
         print(f"campaign: scripts/{script} failed:\n{p.stderr.strip()}", file=sys.stderr)
         sys.exit(1)
-    with open(out + ".tmp", "w") as f:
-        f.write(p.stdout)
-    os.replace(out + ".tmp", out)
+    publish(out, lambda f: f.write(p.stdout))
 
 
 def frames_of(a, log):
@@ -113,14 +118,13 @@ def claims(a, s):
 
 def heat_variant_table(a, s, campaign):
     args = ["--duration", f"{s['duration_s']:g}"]
-    for run, csv in zip(s["runs"], s["csvs"]):
-        variants = os.path.join(a.results, f".{run}-variants.txt")
-        with open(variants, "w") as f:
-            f.write("".join(v + "\n" for v in campaign.run(run).variants))
-        args += ["--heat-variants", f"{s['beds'][run]}|{result(a, csv)}|{variants}"]
-    python(a, "sensitivity_tables.py", args, result(a, a.outputs[0]))
-    for run in s["runs"]:
-        os.remove(os.path.join(a.results, f".{run}-variants.txt"))
+    with tempfile.TemporaryDirectory(prefix="tumble-variants.") as scratch:  # each run's variants, a line each
+        for run, csv in zip(s["runs"], s["csvs"]):
+            variants = os.path.join(scratch, f"{run}.txt")
+            with open(variants, "w") as f:
+                f.write("".join(v + "\n" for v in campaign.run(run).variants))
+            args += ["--heat-variants", f"{s['beds'][run]}|{result(a, csv)}|{variants}"]
+        python(a, "sensitivity_tables.py", args, result(a, a.outputs[0]))
 
 
 def sensitivity_table(a, s):
@@ -165,6 +169,13 @@ def ensemble_claims(a, s):
     python(a, "ensemble_claims.py", args, result(a, a.outputs[0]))
 
 
+def penetration_model(a, s):
+    args = ["--times", s["times"]]
+    for run, csv in zip(s["runs"], s["csvs"]):
+        args += ["--bed", f"{run}|{os.path.abspath(run + '.h5')}|{result(a, csv)}"]
+    python(a, "penetration_model.py", args, result(a, a.outputs[0]))
+
+
 def main():
     ap = argparse.ArgumentParser()
     for key in ("campaign", "root", "bin", "results"):
@@ -193,6 +204,7 @@ def main():
         "heat-variant-table": lambda: heat_variant_table(a, s, campaign),
         "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
         "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),
+        "penetration-model": lambda: penetration_model(a, s),
     }[an.kind]()
     missing = [o for o in a.outputs if not os.path.exists(result(a, o))]
     if missing:

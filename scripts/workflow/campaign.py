@@ -553,6 +553,13 @@ def analysis_ensemble_claims(a, runs, by_name, analyses):
     return dict(realizations=realizations, initial_s=a.positive("initial_s", "number", 2.0)), [], [out], ins
 
 
+def analysis_penetration_model(a, runs, by_name, analyses):
+    names = runs_of(a, runs)
+    ins = [readings_csv_of(analyses, n, a, "runs") for n in names]
+    spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "5,10,20,60"))
+    return spec, names, [a.get("out", "str", "penetration-model.md")], ins
+
+
 def analysis_report(a, runs, by_name):
     names = runs_of(a, runs)
     spec = dict(runs=names, grid=grid_of(a))
@@ -574,6 +581,7 @@ ANALYSIS_KINDS = {
     "sweep-figure": (analysis_sweep_figure, True),
     "ensemble-stats": (analysis_ensemble_stats, True),
     "ensemble-claims": (analysis_ensemble_claims, True),
+    "penetration-model": (analysis_penetration_model, True),
 }
 
 

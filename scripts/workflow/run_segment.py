@@ -28,6 +28,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign as cp  # noqa: E402
+from publish import publish  # noqa: E402
 
 
 def fail(message):
@@ -80,9 +81,7 @@ def main():
         command = [sim, "--resume", log, "--duration", f"{a.end:g}", "--threads", str(a.threads)]
     else:
         # A new run, or one of ours that never reached a checkpoint: it starts (again).
-        with open(spec_file + ".tmp", "w") as f:
-            json.dump(identity, f, indent=1, sort_keys=True)
-        os.replace(spec_file + ".tmp", spec_file)
+        publish(spec_file, lambda f: json.dump(identity, f, indent=1, sort_keys=True))
         command = [sim] + run.sim_arguments(a.root) + ["--out", log, "--duration", f"{a.end:g}", "--threads",
                                                        str(a.threads)] + (["--force"] if os.path.exists(log) else [])
     if command is not None:

@@ -55,11 +55,16 @@ quick)
       [ -s "$R/$f" ] || fail "no $f"
     done
   done
-  for f in beds-indices.png claims.md sensitivity.md sensitivity-heat-variants.md bi-size-report/report.html; do
+  for f in beds-indices.png claims.md sensitivity.md sensitivity-heat-variants.md bi-size-report/report.html penetration-model.md; do
     [ -s "$R/$f" ] || fail "no $f"
   done
   [ "$(grep -c '^[1-6]\. \*\*' "$R/claims.md")" = 6 ] || fail "claims.md does not give six claims"
   grep -q 'every claim is inconclusive' "$R/claims.md" || fail "a 0.3 s run must leave every claim inconclusive"
+  # The penetration model read each bed's resolved case from its log (the tiny drum: a fill of
+  # the paper's 13 %, with the overrides) and set the DEM's rise beside it.
+  for bed in mono bi-density bi-size; do
+    grep -q "^| $bed | 0.1[23][0-9] | " "$R/penetration-model.md" || fail "penetration-model.md: no row for $bed at the tiny drum's fill: $(cat "$R/penetration-model.md")"
+  done
   for v in edem liggghts softened baffles-adiabatic rear-heated; do
     [ "$(grep -c "^| $v |" "$R/sensitivity-heat-variants.md")" = 2 ] || fail "sensitivity-heat-variants.md needs a row for $v for each bed"
   done
@@ -129,9 +134,9 @@ EOF
   [ -s "$W/sbatch-calls.txt" ] || fail "sbatch was never called"
   grep -q "Submitted job .* with external jobid '10" "$W/cluster.txt" || fail "Snakemake did not take sbatch's job ids"
   # Two runs of two segments; bi-size's own analyses, a job each (info, indices over three grids,
-  # exposure, field map, images, report); and the sensitivity table of its grids.
+  # exposure, field map, images, report); the sensitivity table of its grids and its penetration model.
   n=$(wc -l < "$W/sbatch-calls.txt")
-  [ "$n" = 13 ] || fail "expected 13 jobs submitted, got $n: $(cat "$W/sbatch-calls.txt")"
+  [ "$n" = 14 ] || fail "expected 14 jobs submitted, got $n: $(cat "$W/sbatch-calls.txt")"
   grep -q -- "--job-name=tumble-run_mono_2ranks_0 --ntasks=2 --cpus-per-task=1 --mem=1000M" "$W/sbatch-calls.txt" \
     || fail "the 2-rank run's job did not declare its ranks and memory: $(grep mono_2ranks "$W/sbatch-calls.txt" | head -n 1)"
   grep -q -- "--job-name=tumble-run_bi_size_1 --ntasks=1 --cpus-per-task=1 --mem=500M" "$W/sbatch-calls.txt" \
