@@ -176,6 +176,13 @@ def penetration_model(a, s):
     python(a, "penetration_model.py", args, result(a, a.outputs[0]))
 
 
+def exposure_tables(a, s):
+    args = ["--times", s["times"]]
+    for run, csv in zip(s["runs"], s["csvs"]):
+        args += ["--bed", f"{run}|{result(a, csv)}"]
+    python(a, "exposure_tables.py", args, result(a, a.outputs[0]))
+
+
 def main():
     ap = argparse.ArgumentParser()
     for key in ("campaign", "root", "bin", "results"):
@@ -204,7 +211,7 @@ def main():
         "heat-variant-table": lambda: heat_variant_table(a, s, campaign),
         "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
         "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),
-        "penetration-model": lambda: penetration_model(a, s),
+        "penetration-model": lambda: penetration_model(a, s), "exposure-tables": lambda: exposure_tables(a, s),
     }[an.kind]()
     missing = [o for o in a.outputs if not os.path.exists(result(a, o))]
     if missing:

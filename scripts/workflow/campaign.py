@@ -560,6 +560,19 @@ def analysis_penetration_model(a, runs, by_name, analyses):
     return spec, names, [a.get("out", "str", "penetration-model.md")], ins
 
 
+def analysis_exposure_tables(a, runs, by_name, analyses):
+    names = runs_of(a, runs)
+    ins = []
+    for n in names:
+        if not any(o.kind == "exposure" and n in o.runs for o in analyses):
+            if a.keep is not None:
+                raise LeftOut()
+            a.fail("runs", f"the run '{n}' has no exposure analysis before this one")
+        ins.append(f"{n}-exposure.csv")
+    spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "10,20,40,60"))
+    return spec, [], [a.get("out", "str", "exposure-tables.md")], ins
+
+
 def analysis_report(a, runs, by_name):
     names = runs_of(a, runs)
     spec = dict(runs=names, grid=grid_of(a))
@@ -582,6 +595,7 @@ ANALYSIS_KINDS = {
     "ensemble-stats": (analysis_ensemble_stats, True),
     "ensemble-claims": (analysis_ensemble_claims, True),
     "penetration-model": (analysis_penetration_model, True),
+    "exposure-tables": (analysis_exposure_tables, True),
 }
 
 
