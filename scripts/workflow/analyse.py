@@ -85,16 +85,29 @@ def field_map(a, s):
                 "--field-map", result(a, f"{run}-map"), "--radial-profile", result(a, f"{run}-radial"), "--force", "--quiet")
 
 
+def run_temperature_range(log):
+    """--range for all of a run's images alike: the beds' initial temperature to the 99th
+    percentile of the last frame's (so that a bed warmed by under 1 K is not uniformly dark)."""
+    import h5py
+    import numpy as np
+    with h5py.File(log, "r") as f:
+        last = f["particles/beads/temperature/value"][-1].astype(np.float64)
+        t0 = float(f["parameters/tumble"].attrs["initial_temperature_k"])
+    hi = max(float(np.percentile(last, 99)), t0 + 0.01)
+    return f"{t0 - 273.15:.3f}:{hi - 273.15:.3f}"
+
+
 def images(a, s):
     for run in s["runs"]:
         n, t_last = frames_of(a, f"{run}.h5")
+        t_range = run_temperature_range(f"{run}.h5") if s["temperature_range"] == "run" else s["temperature_range"]
         for t in s["times"][run]:
             frame = min(n - 1, round(t / t_last * (n - 1))) if t_last > 0 else 0  # frames evenly spaced in time
             for colour in s["colors"]:
                 args = [f"{run}.h5", "--frame", frame, "--color", colour, "--size", s["size"],
                         "--out", result(a, f"{run}-{colour}-t{t:g}.png"), "--force", "--quiet"]
-                if colour == "temperature" and s["temperature_range"]:
-                    args += ["--range", s["temperature_range"]]
+                if colour == "temperature" and t_range:
+                    args += ["--range", t_range]
                 program(a, "tumble-render", *args)
 
 

@@ -365,8 +365,10 @@ def analysis_images(a, runs, by_name):
     for c in colours:
         if c not in ("species", "temperature"):
             a.fail("colors", f"'{c}': species or temperature")
-    spec = dict(runs=names, every_s=every, colors=colours, size=a.get("size", "str", "800x640"),
-                temperature_range=a.get("temperature_range", "str"))
+    t_range = a.get("temperature_range", "str")
+    if t_range and t_range not in ("auto", "run") and not re.match(r"^-?[0-9.]+:-?[0-9.]+$", t_range):
+        a.fail("temperature_range", f"'{t_range}': T0:T1 in C, auto (each image's own) or run (one range for the run's images)")
+    spec = dict(runs=names, every_s=every, colors=colours, size=a.get("size", "str", "800x640"), temperature_range=t_range)
     outs = {}
     for n in names:
         run = by_name[n]
