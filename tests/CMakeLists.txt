@@ -81,6 +81,8 @@ if(TUMBLE_HAVE_PYTHON)
   set_tests_properties("python: the tumble module equals tumble-analyze bit for bit; arrays, errors, a growing log, the GIL"
                        PROPERTIES ENVIRONMENT "TUMBLE_BIN=${CMAKE_BINARY_DIR}/bin;PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
+add_test(NAME "python: scripts/penetration_model.py follows its equations and scalings"
+         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_penetration_model.py)
 add_test(NAME "python: scripts/ensemble_claims.py judges the ensemble by its stated rule"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_claims.py)
 
