@@ -27,8 +27,9 @@ Prints Markdown. The model, for a bed heated only through solid contacts (no gas
   M c dT/dt = alpha A (T_w - T): T - T_0 = (T_w - T_0)(1 - exp(-alpha A t / (M c))).
 
 Open quantities and their ranges (every combination is run; the table gives the nominal and the
-span): the coordination number Z = 5, 6, 7; the wall layer's area coverage phi_A = 0.45, 0.55,
-0.65; the pressures' factor against the hydrostatic 0.5, 1, 1.5 (a granular bed's wall stress is
+span): the coordination number Z = 4, 4.6, 6 (4.6: the DEM's own, 2 x contacts / beads in the
+three flowing beds at 20 s, 4.45-4.72; 6 a bed at rest); the wall layer's area coverage phi_A =
+0.45, 0.55, 0.65; the pressures' factor against the hydrostatic 0.5, 1, 1.5 (a granular bed's wall stress is
 not hydrostatic; K grows only as its cube root). Mixtures: the beads' number-weighted means.
 """
 import argparse
@@ -167,8 +168,8 @@ def main():
         case = read_case(case_path)
         t0 = case["heat"]["initial_temperature_c"]
         tw = case["walls"]["cylinder"]["temperature_c"]
-        nominal = model(case, 6, 0.55, 1.0)
-        spans = [model(case, z, c, pf) for z, c, pf in itertools.product((5, 6, 7), (0.45, 0.55, 0.65), (0.5, 1.0, 1.5))]
+        nominal = model(case, 4.6, 0.55, 1.0)
+        spans = [model(case, z, c, pf) for z, c, pf in itertools.product((4.0, 4.6, 6.0), (0.45, 0.55, 0.65), (0.5, 1.0, 1.5))]
         cells, last_ratio = [], "-"
         for t in times:
             rise = lambda m: (tw - t0) * (1 - math.exp(-m["rate"] * t))
