@@ -77,6 +77,11 @@ quick)
   # Five runs of two segments each.
   [ "$(wc -l < "$W/runs/runs.txt")" = 10 ] || fail "runs.txt should list 10 segments: $(cat "$W/runs/runs.txt")"
   grep -q "mono-2ranks.*mpirun -np 2" "$W/runs/runs.txt" || fail "the 2-rank run was not started with mpirun -np 2"
+  # --status reads where the runs stand, running nothing.
+  campaign quick --bin "$BIN" --runs "$W/runs" --results "$W/results" --status > "$W/status.txt" 2>&1 \
+    || { cat "$W/status.txt"; fail "--status failed"; }
+  grep -q "5/5 runs done" "$W/status.txt" || fail "--status: $(tail -n 2 "$W/status.txt")"
+  [ "$(grep -c 'of 0.3 s, 2/2 segments  (done)' "$W/status.txt")" = 5 ] || fail "--status: $(cat "$W/status.txt")"
   campaign quick --bin "$BIN" --runs "$W/runs" --results "$W/results" > "$W/second.txt" 2>&1 \
     || { tail -n 20 "$W/second.txt"; fail "the second invocation failed"; }
   grep -q "Nothing to be done" "$W/second.txt" || fail "the second invocation redid something: $(grep -c 'rule ' "$W/second.txt") jobs"
