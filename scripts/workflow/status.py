@@ -4,6 +4,7 @@ segments done, and the run's duration; then the analyses' outputs present. Reads
     status.py CAMPAIGN.toml REPO BIN RUNS RESULTS [--only RUN,RUN] [--duration S]
 """
 import os
+import signal
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -12,6 +13,7 @@ from run_segment import reached  # noqa: E402
 
 
 def main():
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `--status | head` ends quietly
     file, root, bin_dir, runs, results = sys.argv[1:6]
     rest = sys.argv[6:]
     only = rest[rest.index("--only") + 1].split(",") if "--only" in rest else None
