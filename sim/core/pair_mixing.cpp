@@ -104,12 +104,11 @@ HeatModel heat_model_of(const Case& c) {
     for (const auto& part : wall_parts) {
       const auto p = static_cast<std::size_t>(part.value);
       const Material& mw = c.materials[c.drum.walls[p].material];
-      const double lambda_b = ma.thermal_conductivity_w_mk, lambda_w = mw.thermal_conductivity_w_mk;
-      const WallConductivity wc = c.heat.wall_conductivity;
+      const double lambda = wall_contact_conductivity(c.heat.wall_conductivity, ma.thermal_conductivity_w_mk,
+                                                      mw.thermal_conductivity_w_mk);
       const double r_wall = wall_radius_of(c.heat.wall_radius, part.value == WallPart::cylinder, ra, c.drum.inner_radius_m);
       h.bead_wall_conductance.push_back(
-          h.wall_fixed[p] ? conductance_coefficient(h.conductance, bead_conductivity_of(wc, lambda_b, lambda_w),
-                                                    wall_conductivity_of(wc, lambda_b, lambda_w), ra, r_wall) *
+          h.wall_fixed[p] ? law_coefficient(h.conductance, lambda, ra, r_wall) *
                                 (corrected ? softened_modulus_factor(ma, mw) : 1.0)
                           : 0.0);
     }

@@ -18,9 +18,8 @@ inline double harmonic_mean(double a, double b) { // 2ab/(a+b); b infinite gives
 //                 cube root is the contact radius sqrt(R* delta) (Batchelor & O'Brien's 2 k a).
 //   LIGGGHTS:     h = 4 k_i k_j/(k_i+k_j) sqrt(A_c), A_c = pi a^2 the area of the geometric
 //                 overlap circle, a^2 = [distance-based exact formula] (see overlap_circle_area).
-inline double conductance_coefficient(ConductanceModel model, double lambda_i, double lambda_j,
-                                      double r_i, double r_j) {
-  const double lambda = harmonic_mean(lambda_i, lambda_j);
+// The same from the contact's conductivity lambda_ij itself (a wall's: wall_contact_conductivity).
+inline double law_coefficient(ConductanceModel model, double lambda, double r_i, double r_j) {
   switch (model) {
   case ConductanceModel::paper: return 2 * lambda * std::sqrt(harmonic_mean(r_i, r_j));
   case ConductanceModel::edem: {
@@ -31,24 +30,24 @@ inline double conductance_coefficient(ConductanceModel model, double lambda_i, d
   }
   return 0;
 }
+inline double conductance_coefficient(ConductanceModel model, double lambda_i, double lambda_j,
+                                      double r_i, double r_j) {
+  return law_coefficient(model, harmonic_mean(lambda_i, lambda_j), r_i, r_j);
+}
 
 // What a wall brings to a bead-wall contact's law (case/models.h, heat.wall_conductivity and
-// heat.wall_radius): the conductivity lambda_j and the radius R_j put beside the bead's in
-// conductance_coefficient. The harmonic mean of lambda with itself is lambda, so "bead" and "wall"
-// give lambda_ij = the bead's or the wall's own. The cylinder seen from inside is concave: its
-// radius enters as -R_d, so that R_ij = 2 R R_d / (R_d - R) and R* = R R_d / (R_d - R), a little
-// over the plane's 2 R and R (Johnson, Contact Mechanics, 1985, sec. 4.2: conforming surfaces).
-inline double wall_conductivity_of(WallConductivity mode, double lambda_bead, double lambda_wall) {
+// heat.wall_radius): the contact's conductivity lambda_ij, and the radius R_j put beside the
+// bead's. lambda_ij = 2 lambda_b lambda_w / (lambda_b + lambda_w) (the paper's harmonic mean), the
+// bead's own, or the wall's. The cylinder seen from inside is concave: its radius enters as -R_d,
+// so that R_ij = 2 R R_d / (R_d - R) and R* = R R_d / (R_d - R), a little over the plane's 2 R and
+// R (Johnson, Contact Mechanics, 1985, sec. 4.2: conforming surfaces).
+inline double wall_contact_conductivity(WallConductivity mode, double lambda_bead, double lambda_wall) {
   switch (mode) {
-  case WallConductivity::harmonic: return lambda_wall;
+  case WallConductivity::harmonic: return harmonic_mean(lambda_bead, lambda_wall);
   case WallConductivity::bead: return lambda_bead;
   case WallConductivity::wall: return lambda_wall;
   }
-  return lambda_wall;
-}
-// The bead's own conductivity in the same call: lambda_wall when the wall's alone counts.
-inline double bead_conductivity_of(WallConductivity mode, double lambda_bead, double lambda_wall) {
-  return mode == WallConductivity::wall ? lambda_wall : lambda_bead;
+  return harmonic_mean(lambda_bead, lambda_wall);
 }
 inline double wall_radius_of(WallRadius mode, bool is_cylinder, double r_bead, double drum_radius) {
   switch (mode) {
