@@ -8,7 +8,6 @@ tables name the logs by their file names; the results go to the results folder.
 """
 import argparse
 import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -16,6 +15,7 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign as cp  # noqa: E402
 from publish import publish  # noqa: E402
+from run_segment import log_frames  # noqa: E402
 
 
 def program(a, name, *args):
@@ -27,9 +27,10 @@ def program(a, name, *args):
     return p.stdout
 
 
-def python(a, script, args, out):
+def run_script(a, script, args):
+    """One of scripts/, with the Python module of the programs' build where there is one beside
+    them; its standard output, or the campaign stops with its error."""
     command = [sys.executable, os.path.join(a.root, "scripts", script), *args]
-    # The Python module of the programs' build, where there is one beside them.
     module = os.path.join(a.bin, "..", "python")
     env = dict(os.environ)
     if os.path.isdir(module):
@@ -38,15 +39,21 @@ def python(a, script, args, out):
     if p.returncode != 0:
         print(f"campaign: scripts/{script} failed:\n{p.stderr.strip()}", file=sys.stderr)
         sys.exit(1)
-    publish(out, lambda f: f.write(p.stdout))
+    return p.stdout
+
+
+def python(a, script, args, out):
+    """A script whose standard output is the result file out."""
+    text = run_script(a, script, args)
+    publish(out, lambda f: f.write(text))
 
 
 def frames_of(a, log):
     """(frame count, last frame's time) from tumble-analyze info."""
-    m = re.search(r"^frames: (\d+), t = \S+ \.\. (\S+) s", program(a, "tumble-analyze", "info", log), re.M)
-    if not m:
+    frames = log_frames(a.bin, log)
+    if not frames:
         sys.exit(f"campaign: {log}: tumble-analyze info gave no frame count")
-    return int(m.group(1)), float(m.group(2))
+    return frames
 
 
 def result(a, name):
@@ -160,18 +167,12 @@ def sweep_figure(a, s):
             "--out", result(a, s["prefix"])]
     for run, axes in s["runs"].items():
         args += ["--run", f"{run}|{axes[s['x']]}|{axes[s['series']]}|{result(a, s['csvs'][run])}"]
-    command = [sys.executable, os.path.join(a.root, "scripts", "sweep_figure.py"), *args]
-    p = subprocess.run(command, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"campaign: scripts/sweep_figure.py failed:\n{p.stderr.strip()}")
+    run_script(a, "sweep_figure.py", args)
 
 
 def ensemble_stats(a, s):
-    command = [sys.executable, os.path.join(a.root, "scripts", "ensemble_stats.py"), "--bed", s["bed"],
-               "--out", result(a, f"ensemble-{s['bed']}"), *[result(a, c) for c in s["csvs"]]]
-    p = subprocess.run(command, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"campaign: scripts/ensemble_stats.py failed:\n{p.stderr.strip()}")
+    run_script(a, "ensemble_stats.py", ["--bed", s["bed"], "--out", result(a, f"ensemble-{s['bed']}"),
+                                        *[result(a, c) for c in s["csvs"]]])
 
 
 def ensemble_claims(a, s):

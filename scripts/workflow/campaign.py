@@ -387,15 +387,27 @@ def analysis_runs_plot(a, runs, by_name):
     return spec, names, [f"{prefix}-{s}.png" for s in ("indices", "populations", "temperatures")], []
 
 
-def indices_csv_of(analyses, run, a, key):
-    """The CSV an earlier indices analysis writes for run (with no heat variant, suffix 'indices')."""
-    for other in analyses:
-        if other.kind == "indices" and run in other.runs and other.spec["suffix"] == "indices" \
-                and not other.spec["heat_variant"] and not other.spec["folder"]:
-            return f"{run}-indices.csv"
+def indices_tables(analyses, run):
+    """The index tables earlier indices analyses write for run: (the analysis's spec, the table's
+    path in the results folder), in the campaign's order."""
+    return [(o.spec, in_folder(o.spec["folder"], f"{run}-{o.spec['suffix']}.csv"))
+            for o in analyses if o.kind == "indices" and run in o.runs]
+
+
+def no_table(a, key, reason):
+    """An analysis without the table it reads: left out of a campaign cut to some runs (the table's
+    analysis was), else the campaign file's error."""
     if a.keep is not None:
         raise LeftOut()
-    a.fail(key, f"the run '{run}' has no indices analysis before this one (kind = \"indices\", no heat_variant)")
+    a.fail(key, reason)
+
+
+def indices_csv_of(analyses, run, a, key):
+    """The CSV an earlier indices analysis writes for run (with no heat variant, suffix 'indices')."""
+    for spec, path in indices_tables(analyses, run):
+        if spec["suffix"] == "indices" and not spec["heat_variant"] and not spec["folder"]:
+            return path
+    no_table(a, key, f"the run '{run}' has no indices analysis before this one (kind = \"indices\", no heat_variant)")
 
 
 def analysis_claims(a, runs, by_name, analyses):
@@ -417,15 +429,10 @@ def analysis_heat_variant_table(a, runs, by_name, analyses):
     for n in names:
         if not by_name[n].variants:
             a.fail("runs", f"the run '{n}' has no heat variants")
-        csv = None
-        for other in analyses:
-            if other.kind == "indices" and n in other.runs and other.spec["heat_variant"] == "all":
-                csv = in_folder(other.spec["folder"], f"{n}-{other.spec['suffix']}.csv")
-        if csv is None and a.keep is not None:
-            raise LeftOut()
-        if csv is None:
-            a.fail("runs", f"the run '{n}' has no indices analysis with heat_variant = \"all\" before this one")
-        ins.append(csv)
+        every_reading = [path for spec, path in indices_tables(analyses, n) if spec["heat_variant"] == "all"]
+        if not every_reading:
+            no_table(a, "runs", f"the run '{n}' has no indices analysis with heat_variant = \"all\" before this one")
+        ins.append(every_reading[-1])
         beds[n] = os.path.splitext(os.path.basename(by_name[n].case))[0]
     spec = dict(runs=names, beds=beds, csvs=ins, duration_s=max(by_name[n].duration_s for n in names))
     return spec, [], [out], ins
@@ -437,14 +444,11 @@ def analysis_sensitivity_table(a, runs, by_name, analyses):
     spec = dict(variants=[], grids=[], bases=[])
     ins = []
 
-    def csv_for(run, key, grid=None):
-        for other in analyses:
-            if other.kind == "indices" and run in other.runs and not other.spec["heat_variant"] \
-                    and (grid is None or other.spec["grid"] == grid):
-                return in_folder(other.spec["folder"], f"{run}-{other.spec['suffix']}.csv"), other.spec["grid"]
-        if a.keep is not None:
-            raise LeftOut()
-        a.fail(key, f"the run '{run}' has no indices analysis" + (f" over {grid}" if grid else "") + " before this one")
+    def csv_for(run, key):
+        for spec, path in indices_tables(analyses, run):
+            if not spec["heat_variant"]:
+                return path
+        no_table(a, key, f"the run '{run}' has no indices analysis before this one")
 
     for i, t in enumerate(a.get("compare", "tables", [])):
         c = Reader(a.file, f"{a.where}.compare[{i}]", t)
@@ -457,8 +461,7 @@ def analysis_sensitivity_table(a, runs, by_name, analyses):
             continue
         bed = os.path.splitext(os.path.basename(by_name[base].case))[0]
         extra = [o for o in by_name[run].overrides if o not in by_name[base].overrides]
-        rcsv, _ = csv_for(run, "compare")
-        bcsv, _ = csv_for(base, "compare")
+        rcsv, bcsv = csv_for(run, "compare"), csv_for(base, "compare")
         spec["variants"].append(f"{run}|{bed}|{' '.join(extra)}|{rcsv}")
         spec["bases"].append(f"{bed}|{bcsv}")
         ins += [rcsv, bcsv]
@@ -468,11 +471,9 @@ def analysis_sensitivity_table(a, runs, by_name, analyses):
         grid_runs = []
     for n in grid_runs:
         bed = os.path.splitext(os.path.basename(by_name[n].case))[0]
-        for other in analyses:
-            if other.kind == "indices" and n in other.runs and not other.spec["heat_variant"] \
-                    and (other.spec["suffix"] == "indices" or other.spec["suffix"].startswith("grid-")):
-                csv = in_folder(other.spec["folder"], f"{n}-{other.spec['suffix']}.csv")
-                spec["grids"].append(f"{bed}|{other.spec['grid']}|{csv}")
+        for table, csv in indices_tables(analyses, n):
+            if not table["heat_variant"] and (table["suffix"] == "indices" or table["suffix"].startswith("grid-")):
+                spec["grids"].append(f"{bed}|{table['grid']}|{csv}")
                 ins.append(csv)
     if not spec["variants"] and not spec["grids"]:
         if a.keep is not None:
@@ -506,20 +507,13 @@ def analysis_sweep_figure(a, runs, by_name, analyses):
 
 def readings_csv_of(analyses, run, a, key):
     """The index table of run with every heat variant's columns (an earlier indices analysis with
-    heat_variant = "all"), or else its plain one."""
-    found = None
-    for other in analyses:
-        if other.kind == "indices" and run in other.runs and other.spec["grid"] == "cartesian:10mm":
-            path = in_folder(other.spec["folder"], f"{run}-{other.spec['suffix']}.csv")
-            if other.spec["heat_variant"] == "all":
+    heat_variant = "all"), or else its plain one; over cartesian:10mm."""
+    tables = [(spec, path) for spec, path in indices_tables(analyses, run) if spec["grid"] == "cartesian:10mm"]
+    for wanted in ("all", None):
+        for spec, path in tables:
+            if spec["heat_variant"] == wanted:
                 return path
-            if not other.spec["heat_variant"] and found is None:
-                found = path
-    if found:
-        return found
-    if a.keep is not None:
-        raise LeftOut()
-    a.fail(key, f"the run '{run}' has no indices analysis over cartesian:10mm before this one")
+    no_table(a, key, f"the run '{run}' has no indices analysis over cartesian:10mm before this one")
 
 
 def analysis_ensemble_stats(a, runs, by_name, analyses):

@@ -36,13 +36,20 @@ def fail(message):
     sys.exit(1)
 
 
-def reached(bin_dir, log):
-    """The simulated time of the log's last frame, or None when it has none or cannot be read."""
+def log_frames(bin_dir, log):
+    """(the run frames' count, the last one's time) from tumble-analyze info, or None when the log
+    is not there, has no frame or cannot be read."""
     if not os.path.exists(log):
         return None
     p = subprocess.run([os.path.join(bin_dir, "tumble-analyze"), "info", log], capture_output=True, text=True)
-    m = re.search(r"^frames: \d+, t = \S+ \.\. (\S+) s", p.stdout, re.M)
-    return float(m.group(1)) if p.returncode == 0 and m else None
+    m = re.search(r"^frames: (\d+), t = \S+ \.\. (\S+) s", p.stdout, re.M)
+    return (int(m.group(1)), float(m.group(2))) if p.returncode == 0 and m else None
+
+
+def reached(bin_dir, log):
+    """The simulated time of the log's last frame, or None."""
+    frames = log_frames(bin_dir, log)
+    return frames[1] if frames else None
 
 
 def main():
