@@ -230,6 +230,18 @@ std::vector<std::string> index_column_names(const std::vector<std::string>& popu
   return columns;
 }
 
+std::vector<double> index_row_values(const FrameRow& r) {
+  std::vector<double> v = {static_cast<double>(r.frame), r.time_s, static_cast<double>(r.beads), static_cast<double>(r.cells_used),
+                           r.mean_beads_in_cell, static_cast<double>(r.min_beads_in_cell), r.t_mean_c, r.tsi_k,
+                           r.var_within_k2, r.var_between_k2};
+  for (const auto& p : r.populations)
+    for (double x : {static_cast<double>(p.count), p.fraction, p.msi, p.msi_floor, p.t_mean_c, p.tsi_k}) v.push_back(x);
+  return v;
+}
+
+// frame, beads, cells_used, beads_per_cell_min, and each population's count.
+bool index_column_is_count(std::size_t c) { return c == 0 || c == 2 || c == 3 || c == 5 || (c >= 10 && (c - 10) % 6 == 0); }
+
 void write_csv(std::ostream& out, const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
   {
     out << "# tumble-analyze " << version_string << "\n";
@@ -253,10 +265,13 @@ void write_csv(std::ostream& out, const std::vector<LogAnalysis>& results, const
     out << "\n" << std::setprecision(o.csv_digits);
     for (const auto& a : results) {
       for (const auto& r : a.rows) {
-        out << csv_field(a.log) << "," << r.frame << "," << r.time_s << "," << r.beads << "," << r.cells_used << "," << r.mean_beads_in_cell
-            << "," << r.min_beads_in_cell << "," << r.t_mean_c << "," << r.tsi_k << "," << r.var_within_k2 << "," << r.var_between_k2;
-        for (const auto& p : r.populations)
-          out << "," << p.count << "," << p.fraction << "," << p.msi << "," << p.msi_floor << "," << p.t_mean_c << "," << p.tsi_k;
+        out << csv_field(a.log);
+        const std::vector<double> values = index_row_values(r);
+        for (std::size_t c = 0; c < values.size(); ++c) {
+          out << ",";
+          if (index_column_is_count(c)) out << static_cast<long long>(values[c]);
+          else out << values[c];
+        }
         out << "\n";
       }
     }

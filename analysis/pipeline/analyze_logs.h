@@ -52,8 +52,11 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
                                       const ProgressFn& progress = {});
 
 // The index table's columns after "log" (the CSV's header and the Python module's names), for
-// the populations named.
+// the populations named; a row's values in the same order, and which of the columns are counts
+// (written as whole numbers). The CSV and the Python module both build their tables from these.
 std::vector<std::string> index_column_names(const std::vector<std::string>& populations);
+std::vector<double> index_row_values(const FrameRow& row);
+bool index_column_is_count(std::size_t column);
 
 // CSV with '#' header comments (tool version, logs, grid, populations, options) and named columns.
 void write_csv(const std::string& path, const std::vector<LogAnalysis>& results, const AnalysisOptions& options);

@@ -167,18 +167,12 @@ py::dict index_table(const std::vector<LogAnalysis>& results) {
   const std::vector<std::string> names = index_column_names(a.population_names);
   std::vector<std::vector<double>> columns(names.size());
   for (const auto& row : a.rows) {
-    std::size_t c = 0;
-    for (double v : {static_cast<double>(row.frame), row.time_s, static_cast<double>(row.beads), static_cast<double>(row.cells_used),
-                     row.mean_beads_in_cell, static_cast<double>(row.min_beads_in_cell), row.t_mean_c, row.tsi_k,
-                     row.var_within_k2, row.var_between_k2})
-      columns[c++].push_back(v);
-    for (const auto& p : row.populations)
-      for (double v : {static_cast<double>(p.count), p.fraction, p.msi, p.msi_floor, p.t_mean_c, p.tsi_k}) columns[c++].push_back(v);
+    const std::vector<double> values = index_row_values(row);
+    for (std::size_t c = 0; c < names.size(); ++c) columns[c].push_back(values[c]);
   }
   py::dict out;
   for (std::size_t c = 0; c < names.size(); ++c) {
-    const bool whole = c == 0 || c == 2 || c == 3 || c == 5 || (c >= 10 && (c - 10) % 6 == 0);
-    if (whole) {
+    if (index_column_is_count(c)) {
       std::vector<std::int64_t> ints(columns[c].begin(), columns[c].end());
       out[py::str(names[c])] = to_numpy(std::move(ints));
     } else {
