@@ -48,6 +48,7 @@ void add_options(CLI::App& app, SimCommand& c) {
   app.add_option("--threads", c.run.threads, "threads of the core's team (default: all cores the process may use)")
       ->check(CLI::Range(1, 1024));
   app.add_flag("--quiet", c.run.quiet, "no progress lines");
+  app.add_flag("--profile", c.run.profile, "after the run, each rank's wall time per phase of the step (ms per step)");
 #if TUMBLE_MPI
   app.add_option("--rebalance-threshold", c.rebalance_threshold,
                  "under mpirun: make the sub-domains anew when the most beads on a rank exceed the mean by this factor")
@@ -99,7 +100,7 @@ int dispatch(SimCommand& c, const std::function<void()>& decompose) {
   if (!c.duration.empty()) c.run.duration_s = tumble::parse_number(c.duration, "--duration", 0, 1e7);
   if (!c.resume.empty()) {
     if (!c.case_path.empty() || !c.overrides.empty() || !c.variants.empty() || c.check || !c.run.log_path.empty() || c.run.overwrite)
-      throw tumble::InputError("--resume LOG.h5 takes only --duration, --threads and --quiet (the case is the log's own)");
+      throw tumble::InputError("--resume LOG.h5 takes only --duration, --threads, --quiet and --profile (the case is the log's own)");
     c.run.log_path = c.resume;
     decompose();
     return tumble::resume_run(c.run);

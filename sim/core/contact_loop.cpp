@@ -12,8 +12,10 @@
 
 namespace tumble {
 
-void ContactLoop::ForeignWindow::reset(std::size_t from, std::size_t to, std::size_t heat_channels) {
+void ContactLoop::ForeignWindow::reset(std::size_t from, std::size_t to, std::pair<std::size_t, std::size_t> ghosts,
+                                       std::size_t heat_channels) {
   begin = from, end = std::max(from, to);
+  ghost_begin = ghosts.first, ghost_end = std::max(ghosts.first, ghosts.second);
   force.assign(size(), Vec3::Zero());
   torque.assign(size(), Vec3::Zero());
   roll.assign(size(), 0.0);
@@ -46,8 +48,9 @@ public:
     rate.assign(channels_.size(), {});
   }
 
-  // The block's rows' sums to zero, and its window [row_end, window_end) made empty.
-  void clear_rows(std::size_t row_begin, std::size_t window_end);
+  // The block's rows' sums to zero, and its window (later owned beads [row_end, window_end),
+  // the ghosts it touches) made empty.
+  void clear_rows(std::size_t row_begin, std::size_t window_end, std::pair<std::size_t, std::size_t> ghosts);
   // Gravity, then row i's bead-bead contacts, then bead i's wall contacts.
   void gather_bead(std::size_t i) {
     const BeadMotion bi{p_.velocity[i], p_.angular_velocity[i], p_.radius[i]};
@@ -94,8 +97,8 @@ private:
   double lane_heat_[batch_capacity]; // one heat channel's flows of a batch
 };
 
-void BlockPass::clear_rows(std::size_t row_begin, std::size_t window_end) {
-  far_.reset(row_end_, window_end, s_.heat ? channels_.size() : 0);
+void BlockPass::clear_rows(std::size_t row_begin, std::size_t window_end, std::pair<std::size_t, std::size_t> ghosts) {
+  far_.reset(row_end_, window_end, ghosts, s_.heat ? channels_.size() : 0);
   std::fill(force_ + row_begin, force_ + row_end_, Vec3::Zero());
   std::fill(torque_ + row_begin, torque_ + row_end_, Vec3::Zero());
   if (s_.heat)
@@ -150,7 +153,7 @@ void BlockPass::add_to_partner(std::uint32_t j, const ContactResult& c) {
   if (j < row_end_) {
     force_[j] -= c.force, torque_[j] += c.torque_j, roll_[j] += c.roll_j;
   } else {
-    const std::size_t w = j - far_.begin;
+    const std::size_t w = far_.slot(j);
     far_.force[w] -= c.force, far_.torque[w] += c.torque_j, far_.roll[w] += c.roll_j;
   }
 }
@@ -166,7 +169,7 @@ void BlockPass::scatter_pair_heat() {
       c.heat_flow[pairs_.i[l]] += q;
       const std::uint32_t j = pairs_.j[l];
       if (j < row_end_) c.heat_flow[j] -= q;
-      else far_heat[j - far_.begin] -= q;
+      else far_heat[far_.slot(j)] -= q;
     }
   }
 }
@@ -238,7 +241,7 @@ void BlockPass::scatter_wall_heat() {
 } // namespace
 
 void ContactLoop::sum_blocks(ThreadTeam& team, const ContactBed& bed, const ContactStep& step) {
-  plan_for(bed.pairs);
+  plan_for(bed.pairs, bed.owned);
   const std::size_t blocks = block_count;
   block_heat_rate_.resize(blocks);
   block_contacts_.resize(blocks);
@@ -247,7 +250,7 @@ void ContactLoop::sum_blocks(ThreadTeam& team, const ContactBed& bed, const Cont
   team.run_chunks(blocks, [&](std::size_t block) {
     const std::size_t row_begin = block_row_[block], row_end = block_row_[block + 1];
     BlockPass pass(models_, bed, step, baffles, row_end, foreign_[block], block_heat_rate_[block]);
-    pass.clear_rows(row_begin, window_end_[block]);
+    pass.clear_rows(row_begin, window_end_[block], ghost_window_[block]);
     for (std::size_t i = row_begin; i < std::min(row_end, bed.owned); ++i) pass.gather_bead(i); // a ghost's row is empty
     pass.flush();
     block_contacts_[block] = pass.contacts;
@@ -260,17 +263,23 @@ void ContactLoop::add_windows(std::size_t block, const ContactBed& bed, bool hea
   const std::size_t row_begin = block_row_[block], row_end = block_row_[block + 1];
   for (std::size_t u = 0; u < block; ++u) {
     const ForeignWindow& far = foreign_[u];
-    const std::size_t lo = std::max(row_begin, far.begin), hi = std::min(row_end, far.end);
-    for (std::size_t i = lo; i < hi; ++i) {
-      p.force[i] += far.force[i - far.begin];
-      p.torque[i] += far.torque[i - far.begin];
-      bed.rolling[i] += far.roll[i - far.begin];
-    }
-    if (!heat) continue;
-    for (std::size_t k = 0; k < bed.heat.size(); ++k) {
-      double* const q = bed.heat[k].heat_flow->data();
-      const double* const from = far.heat.data() + k * far.size(); // bead far.begin + w at from[w]
-      for (std::size_t i = lo; i < hi; ++i) q[i] += from[i - far.begin];
+    // The window's two spans (later owned beads, ghosts) where they cover this block's rows.
+    const std::size_t span_begin[2] = {far.begin, far.ghost_begin}, span_end[2] = {far.end, far.ghost_end};
+    for (int span = 0; span < 2; ++span) {
+      const std::size_t lo = std::max(row_begin, span_begin[span]), hi = std::min(row_end, span_end[span]);
+      if (lo >= hi) continue;
+      const std::size_t at = far.slot(lo); // bead i's sums at at + (i - lo)
+      for (std::size_t i = lo; i < hi; ++i) {
+        p.force[i] += far.force[at + i - lo];
+        p.torque[i] += far.torque[at + i - lo];
+        bed.rolling[i] += far.roll[at + i - lo];
+      }
+      if (!heat) continue;
+      for (std::size_t k = 0; k < bed.heat.size(); ++k) {
+        double* const q = bed.heat[k].heat_flow->data();
+        const double* const from = far.heat.data() + k * far.size() + at;
+        for (std::size_t i = lo; i < hi; ++i) q[i] += from[i - lo];
+      }
     }
   }
 }
@@ -303,9 +312,14 @@ std::array<double, wall_part_count> ContactLoop::wall_heat_rate(std::size_t chan
 
 // ---- the blocks --------------------------------------------------------------------------------
 
-void ContactLoop::plan_for(const NeighborList& list) {
-  if (planned_build_ == list.generation() && block_row_.size() == block_count + 1) return;
+void ContactLoop::plan_for(const NeighborList& list, std::size_t owned) {
+  owned = std::min(owned, list.rows());
+  if (planned_build_ == list.generation() && block_row_.size() == block_count + 1) {
+    if (windows_owned_ != owned) set_windows(list, owned); // a restored rank's blocks, planned before it knew its beads
+    return;
+  }
   balance(list);
+  set_windows(list, owned);
   planned_build_ = list.generation();
 }
 
@@ -315,8 +329,8 @@ void ContactLoop::restore_blocks(const NeighborList& list, std::vector<std::size
   if (block_rows.size() == block_row_.size() && block_rows.front() == 0 && block_rows.back() == list.rows() &&
       std::is_sorted(block_rows.begin(), block_rows.end())) {
     block_row_ = std::move(block_rows);
-    set_windows(list);
   }
+  set_windows(list, list.rows()); // set anew by the first pass if some rows are ghosts'
 }
 
 // Split the rows so that each block gets as much work, counted as 2 per bead (integration,
@@ -340,20 +354,29 @@ void ContactLoop::balance(const NeighborList& list) {
     const auto at = std::lower_bound(row_work.begin(), row_work.end(), target) - row_work.begin();
     block_row_[b] = std::clamp(static_cast<std::size_t>(at), block_row_[b - 1], n);
   }
-  set_windows(list);
 }
 
-void ContactLoop::set_windows(const NeighborList& list) {
+// Each block's window: its rows' partners beyond its rows (a row's partners are sorted), the
+// owned ones up to window_end_, the ghosts (index >= owned) in ghost_window_.
+void ContactLoop::set_windows(const NeighborList& list, std::size_t owned) {
   const std::size_t blocks = block_row_.size() - 1;
   const std::size_t* const offset = list.offsets();
   const std::uint32_t* const partner = list.partners();
   window_end_.assign(blocks, 0);
+  ghost_window_.assign(blocks, {owned, owned});
   for (std::size_t b = 0; b < blocks; ++b) {
-    std::size_t end = block_row_[b + 1];
-    for (std::size_t i = block_row_[b]; i < block_row_[b + 1]; ++i)
-      if (offset[i + 1] > offset[i]) end = std::max<std::size_t>(end, partner[offset[i + 1] - 1] + 1);
+    std::size_t end = block_row_[b + 1], ghost_lo = SIZE_MAX, ghost_hi = 0;
+    for (std::size_t i = block_row_[b]; i < block_row_[b + 1]; ++i) {
+      const std::uint32_t* const first = partner + offset[i];
+      const std::uint32_t* const last = partner + offset[i + 1];
+      const std::uint32_t* const ghosts = std::lower_bound(first, last, owned);
+      if (ghosts > first) end = std::max<std::size_t>(end, ghosts[-1] + 1u);
+      if (ghosts < last) ghost_lo = std::min<std::size_t>(ghost_lo, *ghosts), ghost_hi = std::max<std::size_t>(ghost_hi, last[-1] + 1u);
+    }
     window_end_[b] = end;
+    if (ghost_lo < ghost_hi) ghost_window_[b] = {std::max(ghost_lo, block_row_[b + 1]), ghost_hi};
   }
+  windows_owned_ = owned;
 }
 
 } // namespace tumble

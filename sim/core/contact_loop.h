@@ -57,14 +57,17 @@ public:
 
   explicit ContactLoop(ContactModels models) : models_(models) {}
 
-  // The blocks for the list as built now (balanced by the work of its rows), unless they are.
-  void plan_for(const NeighborList& list);
+  // The blocks for the list as built now (balanced by the work of its rows), unless they are,
+  // and their windows for a bed whose beads [0, owned) have rows (the rest: a decomposed run's ghosts).
+  void plan_for(const NeighborList& list, std::size_t owned = SIZE_MAX);
   // Takes saved blocks back (a checkpoint: balanced by the contacts live at the build, which
   // have changed since); blocks that do not fit the list are balanced anew.
   void restore_blocks(const NeighborList& list, std::vector<std::size_t> block_rows);
   const std::vector<std::size_t>& block_rows() const { return block_row_; }
-  // Each block's rows reach partners up to here (its window's end).
+  // Each block's rows reach owned partners up to here (its window's end), and ghosts in
+  // [ghost_windows()[b].first, .second) (empty in a serial run).
   const std::vector<std::size_t>& window_ends() const { return window_end_; }
+  const std::vector<std::pair<std::size_t, std::size_t>>& ghost_windows() const { return ghost_window_; }
 
   void sum_blocks(ThreadTeam& team, const ContactBed& bed, const ContactStep& step);
   void add_windows(std::size_t block, const ContactBed& bed, bool heat) const;
@@ -76,23 +79,30 @@ public:
   // W from each wall part into heat channel c, the last pass.
   std::array<double, wall_part_count> wall_heat_rate(std::size_t channel) const;
 
-  // A block's sums for beads beyond its rows, [begin, end): heat flows channel after channel.
+  // A block's sums for beads beyond its rows: later owned beads [begin, end), then (a decomposed
+  // run) the ghosts it touches, [ghost_begin, ghost_end): two spans, because the ghosts come
+  // after every owned bead and one span would reach from the block's rows over all the later
+  // owned beads to them. Heat flows channel after channel.
   struct ForeignWindow {
-    std::size_t begin = 0, end = 0;
+    std::size_t begin = 0, end = 0, ghost_begin = 0, ghost_end = 0;
     std::vector<Vec3> force, torque;
     std::vector<double> heat, roll;
-    std::size_t size() const { return end - begin; }
-    void reset(std::size_t from, std::size_t to, std::size_t heat_channels);
+    std::size_t size() const { return (end - begin) + (ghost_end - ghost_begin); }
+    // Where bead j's sums are (j in one of the spans).
+    std::size_t slot(std::size_t j) const { return j < end ? j - begin : (end - begin) + (j - ghost_begin); }
+    void reset(std::size_t from, std::size_t to, std::pair<std::size_t, std::size_t> ghosts, std::size_t heat_channels);
   };
 
 private:
   void balance(const NeighborList& list);
-  void set_windows(const NeighborList& list);
+  void set_windows(const NeighborList& list, std::size_t owned);
 
   ContactModels models_;
   std::size_t planned_build_ = 0; // the list's build the blocks were balanced for (0: none)
   std::vector<std::size_t> block_row_;   // block_count + 1 row bounds
   std::vector<std::size_t> window_end_;  // per block
+  std::vector<std::pair<std::size_t, std::size_t>> ghost_window_; // per block
+  std::size_t windows_owned_ = 0;        // the owned beads the windows were set for
   std::vector<ForeignWindow> foreign_;
   std::vector<std::vector<std::array<double, wall_part_count>>> block_heat_rate_; // [block][channel]
   std::vector<std::size_t> block_contacts_;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <thread>
@@ -56,6 +57,43 @@ void print_summary(const Simulation& sim, const LogWriter& log, const RunOptions
                sim.threads() == 1 ? "" : "s", sim.neighbor_builds(), busy_note(sim, t.solo_steps, t.steps).c_str(),
                log.frame_count(LogGroup::run), o.log_path.c_str(), t.worst_residual);
   if (sim.domain()) std::fprintf(stderr, "tumble-sim: %s\n", sim.domain()->summary().c_str());
+}
+
+// Where the rotating steps' wall time went, per phase, on each rank (a collective call in a
+// decomposed run; rank 0 prints): ms per step on each rank, and each phase's share of rank 0's.
+void print_step_profile(const Simulation& sim) {
+  const StepProfile& mine = sim.step_profile();
+  const auto& s = mine.seconds();
+  std::vector<std::array<double, StepProfile::phases>> ranks{s};
+  if (sim.domain()) {
+    const std::string bytes(reinterpret_cast<const char*>(s.data()), sizeof s);
+    const std::vector<std::string> all = sim.domain()->gather_bytes(bytes);
+    if (sim.domain()->rank() != 0) return;
+    ranks.assign(all.size(), {});
+    for (std::size_t r = 0; r < all.size(); ++r)
+      if (all[r].size() == sizeof s) std::memcpy(ranks[r].data(), all[r].data(), sizeof s);
+  }
+  const double steps = static_cast<double>(std::max<std::uint64_t>(1, mine.steps()));
+  double total0 = 0;
+  for (double t : ranks[0]) total0 += t;
+  std::string head = "tumble-sim: profile of " + std::to_string(mine.steps()) + " steps, ms per step";
+  for (std::size_t r = 0; r < ranks.size(); ++r) head += r ? ", rank " + std::to_string(r) : sim.domain() ? " on rank 0" : "";
+  std::fprintf(stderr, "%s (share of rank 0's):\n", head.c_str());
+  for (std::size_t p = 0; p <= StepProfile::phases; ++p) {
+    const bool total = p == StepProfile::phases;
+    std::string line;
+    char cell[48];
+    for (const auto& r : ranks) {
+      double v = 0;
+      if (total) for (double t : r) v += t;
+      else v = r[p];
+      std::snprintf(cell, sizeof cell, " %9.4f", 1e3 * v / steps);
+      line += cell;
+    }
+    const double v0 = total ? total0 : ranks[0][p];
+    std::fprintf(stderr, "tumble-sim:   %-16s%s  (%4.1f %%)\n", total ? "whole step" : step_phase_names[p], line.c_str(),
+                 total0 > 0 ? 100 * v0 / total0 : 0.0);
+  }
 }
 
 // The largest |energy residual| so far relative to the heat the walls have exchanged, over every
@@ -192,9 +230,11 @@ int tumble(Simulation& sim, FrameOutput& frames, LogWriter* log, const RunOption
       {every_step, [&] { progress.update(sim.time(), sim.step_count()); }},
   };
   catch_stop_signals();
+  sim.reset_step_profile();
   if (const int sig = step_until(sim, [&] { return sim.step_count() >= total_steps; }, outputs))
     return stop_rotation(sim, checkpoint, log, o, sig);
   progress.finish();
+  if (o.profile) print_step_profile(sim);
   tally.wall_s = seconds_since(run_start);
   tally.beads = sim.bead_count();
   if (!log) return 0;

@@ -16,6 +16,7 @@ struct RunOptions {
   int threads = 0;        // 0: every CPU the machine has
   std::string command_line;
   bool quiet = false;     // no progress lines
+  bool profile = false;   // after the run, each rank's wall time per phase of the step (core/step_profile.h)
   // A decomposed run (sim/parallel): this rank's link to the others; rank 0 writes the log and
   // the checkpoints, every rank steps its sub-domain. Null: the whole bed here.
   DomainLink* domain = nullptr;

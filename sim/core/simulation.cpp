@@ -104,6 +104,7 @@ void Simulation::restore_counters(double time, std::int64_t step, double drum_an
 // bead's sums are complete (the same arithmetic as a pass of their own, without walking the beads
 // again).
 void Simulation::step() {
+  profile_.lap(StepPhase::outputs); // since the last step: its outputs
   kick_and_drift(0.5 * dt_, dt_);
   refresh_neighbors();
   const SecondHalfKick kick{0.5 * dt_, heat_on_ ? dt_ : 0.0};
@@ -112,6 +113,7 @@ void Simulation::step() {
   time_ += dt_;
   ++step_;
   if (state_not_finite_.load(std::memory_order_relaxed)) stop_at_non_finite_state();
+  profile_.count_step();
   team_.step_done(); // the team's self-timing (shared or solo); no effect on any result
 }
 
@@ -172,7 +174,9 @@ bool Simulation::skin_may_be_closed() const {
   double first = -HUGE_VAL, second = -HUGE_VAL;
   for (const auto& d : member_excess_)
     for (double e : d) keep_two_largest(e, first, second);
+  profile_.lap(StepPhase::kick_and_drift);
   if (domain_) domain_->two_largest(first, second); // the two may be on different ranks
+  profile_.lap(StepPhase::skin_check);
   return first + second > 0;
 }
 
@@ -272,7 +276,7 @@ void Simulation::count_wall_heat(double dt_heat) {
 
 void Simulation::refresh_neighbors() {
   if (rebuild_due_) refresh_neighbors_now();
-  else if (domain_) domain_->update_ghosts(*this);
+  else if (domain_) domain_->update_ghosts(*this), profile_.lap(StepPhase::ghost_motion);
 }
 
 // A build; the first at or after next_sort_step_ puts the beads in cell order before it (LAMMPS's
@@ -282,15 +286,18 @@ void Simulation::refresh_neighbors() {
 void Simulation::refresh_neighbors_now(bool replicated) {
   if (domain_) {
     domain_->redistribute(*this, replicated); // allowance_scratch_: owned beads' and ghosts'
+    profile_.lap(StepPhase::redistribution);
     const std::size_t n = particles_.size();
     rolling_.assign(n, 0.0);
     walls_.refresh_touching();
     neighbors_.build(particles_.position, particles_.radius, allowance_scratch_, owned_, particles_.id.data());
+    profile_.lap(StepPhase::list_build);
     return;
   }
   if (sort_interval_ > 0 && step_ >= next_sort_step_) reorder_beads();
   neighbor_allowances(allowance_scratch_);
   neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
+  profile_.lap(StepPhase::list_build);
 }
 
 void Simulation::attach(DomainLink* link, bool replicated) {
@@ -339,6 +346,7 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
   const ContactBed bed{particles_, rolling_, neighbors_, walls_, owned_, heat_};
   const ContactStep step{dt_, drum_speed_, drum_angle_, gravity_, heat_on_, step_exposure};
   contact_loop_.sum_blocks(team_, bed, step);
+  profile_.lap(StepPhase::contacts);
   const std::size_t blocks = ContactLoop::block_count;
   auto add_windows = [&](std::size_t block) { contact_loop_.add_windows(block, bed, heat_on_); };
   auto finish_block = [&](std::size_t block) {
@@ -348,11 +356,14 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
   };
   if (domain_) {
     team_.run_chunks(blocks, add_windows);
+    profile_.lap(StepPhase::contacts);
     domain_->return_ghost_sums(*this);
+    profile_.lap(StepPhase::ghost_sums);
     team_.run_chunks(blocks, finish_block);
   } else {
     team_.run_chunks(blocks, [&](std::size_t block) { add_windows(block), finish_block(block); });
   }
+  profile_.lap(StepPhase::kick_and_heat);
   contacts_ = contact_loop_.contacts();
   for (std::size_t c = 0; c < heat_.size(); ++c) heat_[c].wall_heat_rate = contact_loop_.wall_heat_rate(c);
 }

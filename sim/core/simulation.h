@@ -18,6 +18,7 @@
 #include "core/pair_tables.h"
 #include "core/run_parameters.h"
 #include "core/particles.h"
+#include "core/step_profile.h"
 #include "core/wall_overlaps.h"
 #include "neighbor/neighbor_list.h"
 #include "walls/drum_walls.h"
@@ -70,6 +71,9 @@ public:
   int threads() const { return threads_; }
   // Steps the team ran on one thread because that was faster (another process had a core).
   std::uint64_t solo_steps() const { return team_.solo_steps(); }
+  // This rank's wall time per phase of the steps since the last reset (core/step_profile.h).
+  const StepProfile& step_profile() const { return profile_; }
+  void reset_step_profile() { profile_.reset(); }
 
   // The observables are the whole bed's: with a DomainLink attached each is a collective call
   // (every rank calls it, in the same order), summed over the ranks' owned beads.
@@ -185,6 +189,7 @@ private:
   bool rebuild_due_ = false;
   std::size_t contacts_ = 0;
   Vec3 gravity_;
+  mutable StepProfile profile_; // laps only: no effect on any result
   DomainLink* domain_ = nullptr;
   std::size_t owned_ = 0; // the whole bed without a link
 };

@@ -162,15 +162,22 @@ void NeighborList::renumber(const std::vector<std::uint32_t>& new_of_old) {
   ++generation_;
 }
 
+// Counted into rows, then each row (a few entries) sorted by partner.
 void NeighborList::carry(std::size_t n, std::vector<Carried> contacts) {
-  std::sort(contacts.begin(), contacts.end(),
-            [](const Carried& a, const Carried& b) { return a.row != b.row ? a.row < b.row : a.partner < b.partner; });
   row_offset_.assign(n + 1, 0);
   for (const auto& c : contacts) ++row_offset_[c.row + 1];
   for (std::size_t i = 0; i < n; ++i) row_offset_[i + 1] += row_offset_[i];
   partner_.resize(contacts.size());
   tangential_overlap_.resize(contacts.size());
-  for (std::size_t k = 0; k < contacts.size(); ++k) partner_[k] = contacts[k].partner, tangential_overlap_[k] = contacts[k].tangential_overlap;
+  std::vector<std::size_t> at(row_offset_.begin(), row_offset_.end() - 1);
+  for (const Carried& c : contacts) {
+    const std::size_t k = at[c.row]++;
+    partner_[k] = c.partner, tangential_overlap_[k] = c.tangential_overlap;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = row_offset_[i] + 1; k < row_offset_[i + 1]; ++k) // insertion sort of the row
+      for (std::size_t m = k; m > row_offset_[i] && partner_[m - 1] > partner_[m]; --m)
+        std::swap(partner_[m - 1], partner_[m]), std::swap(tangential_overlap_[m - 1], tangential_overlap_[m]);
   position_at_build_.clear();
   ++generation_;
 }

@@ -32,6 +32,37 @@ Vec3 get3(const double*& p) {
   return v;
 }
 
+// A bead's index here by its log number: open addressing over twice as many slots as beads (a
+// table sized by this rank's beads, never by the bed's).
+class IndexOfId {
+public:
+  IndexOfId(const std::uint32_t* id, std::size_t n) {
+    std::size_t slots = 16;
+    while (slots < 2 * n) slots *= 2;
+    mask_ = slots - 1;
+    key_.assign(slots, empty);
+    value_.resize(slots);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t s = slot_of(id[i]);
+      while (key_[s] != empty && key_[s] != id[i]) s = (s + 1) & mask_;
+      key_[s] = id[i], value_[s] = static_cast<std::uint32_t>(i);
+    }
+  }
+  // The index of the bead with log number `id`, or -1.
+  std::int64_t find(std::uint32_t id) const {
+    for (std::size_t s = slot_of(id);; s = (s + 1) & mask_) {
+      if (key_[s] == id) return value_[s];
+      if (key_[s] == empty) return -1;
+    }
+  }
+
+private:
+  static constexpr std::uint32_t empty = 0xFFFFFFFFu; // no bead's log number (fewer than 2^32 beads)
+  std::size_t slot_of(std::uint32_t id) const { return (static_cast<std::uint64_t>(id) * 0x9E3779B97F4A7C15ull >> 32) & mask_; }
+  std::size_t mask_ = 0;
+  std::vector<std::uint32_t> key_, value_;
+};
+
 // What travels, per bead, is the registry's (core/bead_fields.h): a migrating bead's `migrate`
 // fields; a ghost at a build its `ghost_build` fields and its allowance; each step a ghost's
 // `ghost_step` fields out and its `sums_back` fields and rolling sum back, added to the owner's.
@@ -194,22 +225,30 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
     for (std::size_t i = 0; i < owned; ++i) r = std::max(r, p.radius[i]);
     halo_ = 2 * max(r) + 2 * list.max_allowance();
   }
-  // 1. The live contacts of the owned beads' rows, by log numbers (each travels with its lower).
+  // 1. The live contacts of the owned beads' rows, by log numbers, grouped by the owned bead of
+  // the lower log number (each travels with it; an owned-ghost pair is listed only where that is
+  // the owned bead): counted, then placed, in the list's order.
   carried_.clear();
+  contact_start_.assign(owned + 1, 0);
   const std::size_t* const row_offset = list.offsets();
   const std::uint32_t* const partner = list.partners();
   const Vec3* const xi = list.tangential_overlaps();
-  if (list.rows() == p.size())
+  if (list.rows() == p.size()) {
+    auto lower = [&](std::size_t i, std::uint32_t j) { return p.id[i] < p.id[j] ? static_cast<std::uint32_t>(i) : j; };
+    for (std::size_t i = 0; i < owned; ++i)
+      for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k)
+        if (!xi[k].isZero(0)) ++contact_start_[lower(i, partner[k]) + 1];
+    for (std::size_t i = 0; i < owned; ++i) contact_start_[i + 1] += contact_start_[i];
+    carried_.resize(contact_start_[owned]);
+    std::vector<std::size_t> at(contact_start_.begin(), contact_start_.end() - 1);
     for (std::size_t i = 0; i < owned; ++i)
       for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k) {
         const Vec3& h = xi[k];
         if (h.isZero(0)) continue;
         const std::uint32_t a = p.id[i], b = p.id[partner[k]];
-        carried_.push_back({std::min(a, b), std::max(a, b), a < b ? h : Vec3(-h)});
+        carried_[at[lower(i, partner[k])]++] = {std::min(a, b), std::max(a, b), a < b ? h : Vec3(-h)};
       }
-  std::sort(carried_.begin(), carried_.end(), [](const Contact& x, const Contact& y) {
-    return x.lo != y.lo ? x.lo < y.lo : x.hi < y.hi;
-  });
+  }
   // 2. Rebalance when the owned counts have drifted apart (and at the start).
   if (cuts_.empty() || replicated) {
     make_cuts(sim, replicated);
@@ -225,13 +264,12 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
   imbalance_ = mean > 0 ? most / mean : 1.0;
 }
 
-// The carried contacts of the bead with log number `id` (carried_ is sorted by lo).
+// The carried contacts of the owned bead at index i (before migration: carried_ is grouped by it).
 std::pair<std::vector<MpiDomain::Contact>::const_iterator, std::vector<MpiDomain::Contact>::const_iterator>
-MpiDomain::contacts_of(std::uint32_t id) const {
-  const auto lo = std::lower_bound(carried_.begin(), carried_.end(), id, [](const Contact& c, std::uint32_t v) { return c.lo < v; });
-  auto hi = lo;
-  while (hi != carried_.end() && hi->lo == id) ++hi;
-  return {lo, hi};
+MpiDomain::contacts_of(std::size_t i) const {
+  if (i + 1 >= contact_start_.size()) return {carried_.end(), carried_.end()};
+  const auto begin = carried_.begin();
+  return {begin + static_cast<std::ptrdiff_t>(contact_start_[i]), begin + static_cast<std::ptrdiff_t>(contact_start_[i + 1])};
 }
 
 // Moves each owned bead whose position is in another rank's box there, with its whole state and
@@ -249,7 +287,7 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
     if (dest[i] == rank_) keep.push_back(static_cast<std::uint32_t>(i));
   std::vector<Contact> staying;
   for (const std::uint32_t i : keep) {
-    const auto [c0, c1] = contacts_of(p.id[i]);
+    const auto [c0, c1] = contacts_of(i);
     staying.insert(staying.end(), c0, c1);
   }
   carried_.swap(staying);
@@ -271,7 +309,7 @@ void MpiDomain::pack_leavers(const Simulation& sim, const std::vector<int>& dest
     std::vector<double>& b = out[static_cast<std::size_t>(dest[i])];
     bead_field::pack(p, i, bead_field::migrate, b);
     for (std::size_t s = 0; s < slots; ++s) put(b, wall_xi[i * slots + s]);
-    const auto [c0, c1] = contacts_of(p.id[i]);
+    const auto [c0, c1] = contacts_of(i);
     b.push_back(static_cast<double>(c1 - c0));
     for (auto c = c0; c != c1; ++c) b.push_back(double(c->hi)), put(b, c->tangential_overlap);
   }
@@ -370,17 +408,11 @@ void MpiDomain::make_ghosts(Simulation& sim) {
 void MpiDomain::carry_contacts(Simulation& sim) const {
   const Particles& p = sim.particles();
   const std::size_t n = p.size();
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> local(n); // (log number, index), sorted
-  for (std::size_t i = 0; i < n; ++i) local[i] = {p.id[i], static_cast<std::uint32_t>(i)};
-  std::sort(local.begin(), local.end());
-  auto index_of = [&](std::uint32_t id) -> std::int64_t {
-    const auto it = std::lower_bound(local.begin(), local.end(), std::make_pair(id, 0u));
-    return it != local.end() && it->first == id ? static_cast<std::int64_t>(it->second) : -1;
-  };
+  const IndexOfId local(p.id.data(), n);
   std::vector<NeighborList::Carried> contacts;
   contacts.reserve(carried_.size());
   for (const Contact& c : carried_) {
-    const std::int64_t a = index_of(c.lo), b = index_of(c.hi);
+    const std::int64_t a = local.find(c.lo), b = local.find(c.hi);
     if (a < 0 || b < 0) continue; // its partner is out of reach: the pair cannot be touching
     const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
     contacts.push_back({std::min(ua, ub), std::max(ua, ub), ua < ub ? c.tangential_overlap : Vec3(-c.tangential_overlap)});

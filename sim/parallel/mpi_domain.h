@@ -90,8 +90,9 @@ private:
   std::vector<int> neighbor_ranks_;             // ranks whose boxes are within the halo of this one
   std::vector<std::vector<std::uint32_t>> send_; // per neighbour rank: owned beads it holds as ghosts
   std::vector<std::size_t> ghost_begin_;         // per neighbour rank: its ghosts' first index here (+ end)
-  std::vector<Contact> carried_;
-  std::pair<std::vector<Contact>::const_iterator, std::vector<Contact>::const_iterator> contacts_of(std::uint32_t id) const;
+  std::vector<Contact> carried_;          // at a build: grouped by their owned bead (contact_start_), then flat
+  std::vector<std::size_t> contact_start_; // per owned bead before migration: its first contact in carried_ (+ end)
+  std::pair<std::vector<Contact>::const_iterator, std::vector<Contact>::const_iterator> contacts_of(std::size_t i) const;
   std::size_t beads_arrived_ = 0, contacts_arrived_ = 0;
   std::size_t rebalances_ = 0, ghosts_ = 0, ghost_steps_ = 0, builds_ = 0, ghost_sum_ = 0;
   bool started_ = false;

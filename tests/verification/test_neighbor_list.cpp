@@ -85,6 +85,54 @@ TEST_CASE("the neighbour list holds exactly the pairs an all-pairs search finds,
   }
 }
 
+TEST_CASE("a decomposed bed's blocks: each partner in the block's rows, its window of later owned beads or its ghost window",
+          "[verification][neighbor]") {
+  // The beads with x above the middle are ghosts, after the owned ones (as a rank holds them);
+  // ids at random, so that an owned-ghost pair is listed only where the owned bead's id is lower.
+  Bed bed = random_bed(1500, 13);
+  std::vector<std::size_t> order(bed.x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_partition(order.begin(), order.end(), [&](std::size_t i) { return bed.x[i].x() < 0.015; });
+  Bed ranked;
+  for (std::size_t i : order) ranked.x.push_back(bed.x[i]), ranked.r.push_back(bed.r[i]);
+  const std::size_t owned = static_cast<std::size_t>(
+      std::count_if(ranked.x.begin(), ranked.x.end(), [](const Vec3& x) { return x.x() < 0.015; }));
+  REQUIRE(owned > 0);
+  REQUIRE(owned < ranked.x.size());
+  std::vector<std::uint32_t> id(ranked.x.size());
+  for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<std::uint32_t>(i);
+  Random rng(3);
+  for (std::size_t i = id.size() - 1; i > 0; --i) std::swap(id[i], id[static_cast<std::size_t>(rng.uniform() * (i + 1)) % (i + 1)]);
+  ThreadTeam team(1);
+  NeighborList nl;
+  nl.configure(0.003, 0.0006, &team);
+  nl.build(ranked.x, ranked.r, {}, owned, id.data());
+  ContactLoop loop{ContactModels{}};
+  loop.plan_for(nl, owned);
+  const std::vector<std::size_t>& block_row = loop.block_rows();
+  std::size_t ghost_partners = 0, window_total = 0, one_span_total = 0;
+  for (std::size_t b = 0; b + 1 < block_row.size(); ++b) {
+    const auto [ghost_begin, ghost_end] = loop.ghost_windows()[b];
+    CHECK(loop.window_ends()[b] <= std::max(owned, block_row[b + 1])); // the owned window never reaches the ghosts
+    CHECK(ghost_begin >= owned);
+    window_total += loop.window_ends()[b] - block_row[b + 1] + (ghost_end > ghost_begin ? ghost_end - ghost_begin : 0);
+    std::size_t reach = block_row[b + 1]; // one span: from the rows to the farthest partner
+    for (std::size_t i = block_row[b]; i < block_row[b + 1]; ++i)
+      for (std::size_t k = nl.offsets()[i]; k < nl.offsets()[i + 1]; ++k) {
+        const std::size_t j = nl.partners()[k];
+        reach = std::max(reach, j + 1);
+        if (j >= owned) ++ghost_partners;
+        const bool in_rows = j < block_row[b + 1], in_window = j < loop.window_ends()[b],
+                   in_ghost_window = j >= ghost_begin && j < ghost_end;
+        CHECK((in_rows || in_window || in_ghost_window));
+      }
+    one_span_total += reach - block_row[b + 1];
+  }
+  CHECK(ghost_partners > 0);
+  // The two spans leave out the owned beads between a block's reach and the ghosts.
+  CHECK(window_total < one_span_total);
+}
+
 TEST_CASE("contact tangential overlap ξ follows its pair across rebuilds and a renumbering of the beads", "[verification][neighbor]") {
   Bed bed = random_bed(800, 12);
   ThreadTeam team(2);
