@@ -161,7 +161,7 @@ std::uintmax_t require_regular_file(const std::string& path, const std::string& 
   return static_cast<std::uintmax_t>(st.st_size);
 }
 
-std::string read_regular_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes) {
+OpenedInput open_regular_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes) {
   require_regular_file(path, what);
   // O_NONBLOCK: were the name swapped for a FIFO since, opening it does not wait for a writer.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
@@ -178,7 +178,13 @@ std::string read_regular_file(const std::string& path, const std::string& what, 
     else std::snprintf(limit, sizeof limit, "%g kB", static_cast<double>(max_bytes) / 1000);
     throw InputError(path + ": larger than " + std::string(limit) + ": not a " + what);
   }
-  std::string data(static_cast<std::size_t>(st.st_size), '\0');
+  return {fd, static_cast<std::uintmax_t>(st.st_size)};
+}
+
+std::string read_regular_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes) {
+  const OpenedInput in = open_regular_file(path, what, max_bytes);
+  const int fd = in.fd;
+  std::string data(static_cast<std::size_t>(in.size), '\0');
   std::size_t done = 0;
   while (done < data.size()) {
     const ssize_t r = ::read(fd, data.data() + done, data.size() - done);

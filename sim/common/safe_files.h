@@ -61,6 +61,14 @@ private:
   int fd_ = -1;
 };
 
+// An input file opened for reading: a regular file (as read_regular_file checks it) of at most
+// `max_bytes`; its descriptor (the caller closes it) and size.
+struct OpenedInput {
+  int fd = -1;
+  std::uintmax_t size = 0;
+};
+OpenedInput open_regular_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes);
+
 // An input file read whole: a regular file (a FIFO, device or folder is refused without opening
 // it for reading), at most `max_bytes`. `what` names the file in the error ("PATH: what: ...").
 std::string read_regular_file(const std::string& path, const std::string& what, std::uintmax_t max_bytes);

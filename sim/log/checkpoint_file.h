@@ -7,7 +7,9 @@
 //   "TUMBLECK" | u32 format | u64 payload bytes | payload | u64 FNV-1a of the payload
 //   payload: records of [u32 name bytes][name][u64 value bytes][value]
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <memory>
 
 #include "common/error.h"
 #include <optional>
@@ -37,8 +39,31 @@ std::vector<CheckpointEntry> list_checkpoints(const std::string& log_path);
 // The most bytes a checkpoint of `beads` beads can hold (every rank's part included).
 std::uintmax_t checkpoint_size_bound(std::size_t beads, std::size_t heat_variants = 0);
 // Reads one, refusing a file larger than `max_bytes` unread (throws InputError when it is not a
-// valid checkpoint).
-CheckpointRecords read_checkpoint(const std::string& path, std::uintmax_t max_bytes);
+// valid checkpoint). The file is read in pieces: every byte is checked, but only the records that
+// `keep` takes (all, without it) are held, so that a rank of a decomposed run holds its own part.
+CheckpointRecords read_checkpoint(const std::string& path, std::uintmax_t max_bytes,
+                                  const std::function<bool(const std::string&)>& keep = {});
+
+// A checkpoint written record by record, as write_checkpoint writes one (its layout, the run's
+// identity, the temporary, fsync and rename, the older ones removed): a decomposed run's rank 0
+// adds each rank's part as it arrives, never holding the whole bed's.
+class CheckpointWriter {
+public:
+  CheckpointWriter(const std::string& log_path, const std::string& run_id, std::int64_t step);
+  ~CheckpointWriter();
+  CheckpointWriter(const CheckpointWriter&) = delete;
+  CheckpointWriter& operator=(const CheckpointWriter&) = delete;
+  void add(const std::string& name, const char* value, std::size_t size);
+  void add(const std::string& name, const std::vector<char>& value) { add(name, value.data(), value.size()); }
+  // Every record of a payload (checkpoint_payload's layout), each named `prefix` + its name.
+  void add_payload(const char* data, std::size_t size, const std::string& prefix, const std::string& where);
+  // The file finished and in place; all but the newest `keep` checkpoints of the run removed.
+  void commit(int keep = 2);
+
+private:
+  struct File;
+  std::unique_ptr<File> file_;
+};
 // A new run at `log_path` may replace the checkpoints beside it only with --force, and never a
 // file with a checkpoint's name that is not one: refused in one line starting with `option`.
 void check_checkpoints_replaceable(const std::string& log_path, bool force, const std::string& option);
