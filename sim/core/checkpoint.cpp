@@ -1,5 +1,7 @@
 #include "core/checkpoint.h"
 
+#include <memory>
+
 #include "common/error.h"
 #include "log/log_types.h"
 
@@ -151,6 +153,27 @@ CheckpointRecords gather_rank_records(DomainLink& domain, const CheckpointRecord
   }
   merged["ranks"] = record_of_value(static_cast<std::int32_t>(parts.size()));
   return merged;
+}
+
+void write_rank_checkpoint(DomainLink& domain, const std::string& log_path, const std::string& run_id, std::int64_t step,
+                           const CheckpointRecords& local) {
+  std::unique_ptr<CheckpointWriter> file;
+  if (domain.rank() == 0) file = std::make_unique<CheckpointWriter>(log_path, run_id, step);
+  domain.each_rank_bytes(checkpoint_payload(local), [&](int k, const std::string& part) {
+    if (k == 0)
+      for (const char* name : shared_records) file->add(name, local.at(name));
+    file->add_payload(part.data(), part.size(), rank_prefix(k), "rank " + std::to_string(k) + "'s checkpoint records");
+  });
+  if (!file) return;
+  file->add("ranks", record_of_value(static_cast<std::int32_t>(domain.ranks())));
+  file->commit();
+}
+
+std::function<bool(const std::string&)> checkpoint_part_filter(int rank) {
+  const std::string mine = rank >= 0 ? rank_prefix(rank) : std::string();
+  return [mine](const std::string& name) {
+    return name.find('/') == std::string::npos || (!mine.empty() && name.compare(0, mine.size(), mine) == 0);
+  };
 }
 
 int checkpoint_ranks(const CheckpointRecords& r, const std::string& path) {

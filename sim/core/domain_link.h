@@ -9,6 +9,7 @@
 // move to their owners with all their state and contacts (redistribute). The sums a ghost took in
 // the contact loop go back to its owner (return_ghost_sums) before the second half kick.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,10 @@ public:
   virtual void barrier() = 0;
   // Every rank's bytes, on rank 0 in rank order (empty elsewhere).
   virtual std::vector<std::string> gather_bytes(const std::string& local) = 0;
+  // Every rank's bytes to rank 0 one rank at a time, in rank order: rank 0 calls `on_rank0(k,
+  // bytes)` for its own and then each other rank's as it arrives, holding no more than one
+  // other rank's at once (a checkpoint's parts). Collective.
+  virtual void each_rank_bytes(const std::string& local, const std::function<void(int, const std::string&)>& on_rank0) = 0;
 
   // The beads to their owners (the sub-domains rebalanced first when they have drifted out of
   // balance), each with its state, wall ξ and contacts; owned beads in cell order; then

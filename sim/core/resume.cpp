@@ -112,7 +112,7 @@ struct FoundCheckpoint {
 
 // Newest first, the first that is whole and of this run (its run_id the log's); each read only
 // when no larger than a checkpoint of this many beads can be.
-FoundCheckpoint find_checkpoint(const std::string& path, bool say_skips) {
+FoundCheckpoint find_checkpoint(const std::string& path, bool say_skips, const DomainLink* domain) {
   const LogReader old(path);
   const auto entries = list_checkpoints(path);
   if (entries.empty()) no_checkpoint(path, old);
@@ -121,7 +121,7 @@ FoundCheckpoint find_checkpoint(const std::string& path, bool say_skips) {
   for (const auto& e : entries) {
     if (!e.tumble_file) continue; // a file with a checkpoint's name, not one: not ours to read
     try {
-      found.records = read_checkpoint(e.path, bound);
+      found.records = read_checkpoint(e.path, bound, checkpoint_part_filter()); // the top records: the run's, and "ranks"
     } catch (const InputError& err) {
       if (say_skips) std::fprintf(stderr, "tumble-sim: skipping %s\n", err.what());
       continue;
@@ -134,6 +134,12 @@ FoundCheckpoint find_checkpoint(const std::string& path, bool say_skips) {
     break;
   }
   if (found.path.empty()) throw InputError(path + ": every checkpoint beside this log is damaged or of another run; it cannot be resumed");
+  // A decomposed run's checkpoint: on as many ranks, each reads its own part alone; on another
+  // count, every part (the bed is split anew).
+  const int ranks_then = checkpoint_ranks(found.records, found.path), ranks_now = domain ? domain->ranks() : 1;
+  if (ranks_then > 1)
+    found.records = read_checkpoint(found.path, bound, ranks_then == ranks_now ? checkpoint_part_filter(domain->rank())
+                                                                               : std::function<bool(const std::string&)>());
   const CheckpointInfo info = checkpoint_info(found.records, found.path);
   if (info.case_text != old.header().case_text)
     throw InputError(found.path + ": this checkpoint was made by a different case than " + path + "; refusing to resume");
@@ -193,7 +199,7 @@ int resume_run(const RunOptions& o) {
     lock = WriterLock::lock(path, path);
     check_sidecar_is_the_logs(path);
   }
-  FoundCheckpoint found = find_checkpoint(path, writes);
+  FoundCheckpoint found = find_checkpoint(path, writes, domain);
   const CheckpointInfo info = checkpoint_info(found.records, found.path);
   const RunParameters params = resolve_run(load_case_text(info.case_text, path + " (its stored case)"));
   const double duration = o.duration_s >= 0 ? o.duration_s : info.duration_s;

@@ -155,7 +155,7 @@ void begin_rotation(Simulation& sim, FrameOutput& frames) {
 // The checkpoints of the rotating phase: on their trigger, considered at each frame step (the
 // wall-clock interval as rank 0 sees it, in a decomposed run), at t = 0 of a fresh run (so that
 // settling is never lost) and on a stop signal. A decomposed run's checkpoint holds every rank's
-// part (core/checkpoint.h), written by rank 0.
+// part (core/checkpoint.h), written by rank 0 as each arrives.
 class CheckpointOutput {
 public:
   CheckpointOutput(Simulation& sim, LogWriter* log, double duration, const PeriodicTrigger& frame_due)
@@ -165,8 +165,10 @@ public:
   void write() {
     CheckpointRecords records =
         checkpoint_records(sim_, sim_.parameters().header.case_text, log_ ? log_->frame_count(LogGroup::run) : 0, duration_);
-    if (sim_.domain()) records = gather_rank_records(*sim_.domain(), records);
-    if (log_) write_checkpoint(log_->path(), log_->run_id(), sim_.step_count(), records);
+    if (sim_.domain())
+      write_rank_checkpoint(*sim_.domain(), log_ ? log_->path() : "", log_ ? log_->run_id() : "", sim_.step_count(), records);
+    else if (log_)
+      write_checkpoint(log_->path(), log_->run_id(), sim_.step_count(), records);
     due_.written();
   }
   // Due at a frame step when its trigger says so (on every rank alike).

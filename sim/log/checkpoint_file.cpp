@@ -72,6 +72,26 @@ CheckpointRecords parse_checkpoint_payload(const char* data, std::size_t size, c
   return out;
 }
 
+namespace {
+// Throws unless the payload is whole records (checkpoint_payload's layout) to its last byte.
+void parse_checkpoint_payload_layout(const char* data, std::size_t size, const std::string& where) {
+  std::size_t at = 0;
+  while (at < size) {
+    std::uint32_t nl;
+    std::uint64_t vl;
+    if (size - at < 4) throw InputError(where + ": checkpoint layout is broken");
+    std::memcpy(&nl, data + at, 4);
+    at += 4;
+    if (nl > size - at || size - at - nl < 8) throw InputError(where + ": checkpoint layout is broken");
+    at += nl;
+    std::memcpy(&vl, data + at, 8);
+    at += 8;
+    if (vl > size - at) throw InputError(where + ": checkpoint layout is broken");
+    at += static_cast<std::size_t>(vl);
+  }
+}
+} // namespace
+
 struct CheckpointWriter::File {
   File(const std::string& log_path, const std::string& run_id, std::int64_t step)
       : log_path(log_path), run_id(run_id), target(target_of(log_path, step)),
@@ -120,6 +140,7 @@ void CheckpointWriter::add(const std::string& name, const char* value, std::size
 }
 
 void CheckpointWriter::add_payload(const char* data, std::size_t size, const std::string& prefix, const std::string& where) {
+  parse_checkpoint_payload_layout(data, size, where); // whole, before any record of it is added
   std::size_t at = 0;
   while (at < size) {
     std::uint32_t nl;

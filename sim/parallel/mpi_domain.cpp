@@ -118,21 +118,27 @@ void MpiDomain::barrier() {
 }
 
 std::vector<std::string> MpiDomain::gather_bytes(const std::string& local) {
+  std::vector<std::string> parts;
+  each_rank_bytes(local, [&](int, const std::string& bytes) { parts.push_back(bytes); });
+  return parts;
+}
+
+void MpiDomain::each_rank_bytes(const std::string& local, const std::function<void(int, const std::string&)>& on_rank0) {
   const std::uint64_t n = local.size();
   std::vector<std::uint64_t> sizes(static_cast<std::size_t>(size_));
   check(MPI_Gather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, comm_), "gathering sizes");
-  std::vector<std::string> parts;
+  // Point to point, in chunks: a checkpoint's parts may pass the 2 GiB an int count can hold.
   if (rank_ == 0) {
-    parts.resize(sizes.size());
-    parts[0] = local;
+    on_rank0(0, local);
+    std::string part;
     for (int r = 1; r < size_; ++r) {
-      parts[r].resize(sizes[r]);
-      // Point to point: a checkpoint's parts may pass the 2 GiB an int count of Gatherv can hold.
-      for (std::uint64_t at = 0; at < sizes[r];) {
-        const int chunk = static_cast<int>(std::min<std::uint64_t>(sizes[r] - at, 1u << 30));
-        check(MPI_Recv(parts[r].data() + at, chunk, MPI_BYTE, r, 7, comm_, MPI_STATUS_IGNORE), "gathering a checkpoint");
+      part.assign(sizes[static_cast<std::size_t>(r)], '\0');
+      for (std::uint64_t at = 0; at < part.size();) {
+        const int chunk = static_cast<int>(std::min<std::uint64_t>(part.size() - at, 1u << 30));
+        check(MPI_Recv(part.data() + at, chunk, MPI_BYTE, r, 7, comm_, MPI_STATUS_IGNORE), "gathering a checkpoint");
         at += static_cast<std::uint64_t>(chunk);
       }
+      on_rank0(r, part);
     }
   } else {
     for (std::uint64_t at = 0; at < n;) {
@@ -141,7 +147,6 @@ std::vector<std::string> MpiDomain::gather_bytes(const std::string& local) {
       at += static_cast<std::uint64_t>(chunk);
     }
   }
-  return parts;
 }
 
 void MpiDomain::gather_in_id_order(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field,

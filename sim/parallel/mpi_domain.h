@@ -38,6 +38,7 @@ public:
   void two_largest(double& first, double& second) override;
   void barrier() override;
   std::vector<std::string> gather_bytes(const std::string& local) override;
+  void each_rank_bytes(const std::string& local, const std::function<void(int, const std::string&)>& on_rank0) override;
 
   void redistribute(Simulation& sim, bool replicated) override;
   void update_ghosts(Simulation& sim) override;
