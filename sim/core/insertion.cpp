@@ -87,7 +87,7 @@ private:
 
 } // namespace
 
-void Simulation::insert_beads() {
+std::vector<std::int32_t> Simulation::insert_beads(int part, int parts) {
   const DrumGeometry& drum = params_.drum;
   Random rng(params_.seed);
   const std::vector<int> species = shuffled_species(params_, rng);
@@ -136,14 +136,21 @@ void Simulation::insert_beads() {
       throw InputError(params_.source + ": populations: could not insert bead " + std::to_string(failed) +
                        " without overlap, even with the largest beads first: the bed is too dense for random insertion");
   }
+  // Log numbers in cell order; this part's contiguous share of them placed here.
   const std::vector<std::size_t> order = placed.cell_order();
-  std::vector<int> sorted_species(order.size());
-  std::vector<Vec3> sorted_position(order.size());
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    sorted_species[i] = placed_species[order[i]];
-    sorted_position[i] = placed.position[order[i]];
+  std::vector<std::int32_t> species_by_id(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) species_by_id[i] = placed_species[order[i]];
+  const std::size_t n = order.size(), parts_n = static_cast<std::size_t>(std::max(1, parts));
+  const std::size_t begin = n * static_cast<std::size_t>(part) / parts_n, end = n * static_cast<std::size_t>(part + 1) / parts_n;
+  std::vector<int> share_species(end - begin);
+  std::vector<Vec3> share_position(end - begin);
+  for (std::size_t i = begin; i < end; ++i) {
+    share_species[i - begin] = species_by_id[i];
+    share_position[i - begin] = placed.position[order[i]];
   }
-  place_beads(sorted_species, sorted_position);
+  placed = PlacedBeads(drum, max_r, gap, 0); // the whole bed's positions go before the share's state is made
+  place_beads(share_species, share_position, static_cast<std::uint32_t>(begin));
+  return species_by_id;
 }
 
 } // namespace tumble

@@ -251,17 +251,18 @@ int run_case(const Case& c, const RunOptions& o) {
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   Simulation sim(params, threads);
   const double duration = o.duration_s >= 0 ? o.duration_s : params.schedule.duration_s;
-  sim.insert_beads(); // every rank of a decomposed run inserts the whole bed (seeded), then keeps its part
+  // Every rank of a decomposed run finds the same bed (seeded) and places its share of it alone.
+  const std::vector<std::int32_t> species_by_id = o.domain ? sim.insert_beads(o.domain->rank(), o.domain->ranks()) : sim.insert_beads();
   const bool writes = !o.domain || o.domain->rank() == 0;
   // Every rank has checked the output paths (tumble-sim's main) before rank 0 creates the log: a
   // rank checking after it would find the log there, refuse, and leave the others waiting.
   if (o.domain) o.domain->barrier();
   std::optional<LogWriter> log;
   if (writes) {
-    log.emplace(LogWriter::create(o.log_path, make_header(params, sim, o), o.overwrite));
+    log.emplace(LogWriter::create(o.log_path, make_header(params, sim, o, species_by_id), o.overwrite));
     remove_checkpoints(o.log_path); // a new run: no checkpoint of an older one may stay beside it
   }
-  if (o.domain) sim.attach(o.domain);
+  if (o.domain) sim.attach_share(o.domain);
   LogWriter* const log_here = log ? &*log : nullptr;
   FrameOutput frames(params.source, log_here, params.schedule.write_velocities);
   catch_stop_signals();

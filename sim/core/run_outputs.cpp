@@ -28,7 +28,8 @@ std::string new_run_id() {
   return buf;
 }
 
-LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOptions& o) {
+LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOptions& o,
+                      const std::vector<std::int32_t>& species_by_id) {
   LogHeader h = r.header;
   h.command_line = o.command_line;
   h.run_id = new_run_id();
@@ -47,8 +48,14 @@ LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOp
   h.wall_heat_precision_j = wall_heat_precision(r.heat);
   for (std::size_t v = 0; v < h.heat_variants.size(); ++v) h.heat_variants[v].wall_heat_precision_j = wall_heat_precision(r.heat_variants[v].model);
   const Particles& pa = sim.particles();
-  pa.in_id_order(pa.radius, h.radius_m);
-  pa.in_id_order(pa.species, h.species_of);
+  if (species_by_id.empty()) {
+    pa.in_id_order(pa.radius, h.radius_m);
+    pa.in_id_order(pa.species, h.species_of);
+  } else {
+    h.species_of = species_by_id;
+    h.radius_m.resize(species_by_id.size());
+    for (std::size_t i = 0; i < species_by_id.size(); ++i) h.radius_m[i] = r.species[static_cast<std::size_t>(species_by_id[i])].radius_m;
+  }
   h.bead_series = logged_series(pa, h);
   return h;
 }

@@ -60,7 +60,10 @@ int step_until(Simulation& sim, const std::function<bool()>& done, const std::ve
 
 // The log's header: the run's parameters' (from its case), the freshly inserted beads, a new run
 // identity.
-LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOptions& o);
+// `species_by_id`: every bead's species in log order (insert_beads'), where this process holds a
+// share of the bed; empty: the simulation's own beads are the bed.
+LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOptions& o,
+                      const std::vector<std::int32_t>& species_by_id = {});
 
 // Frames: the simulation's arrays gathered from cell order into the log's bead order and appended:
 // position, and in run frames every per-bead field the registry flags for the log

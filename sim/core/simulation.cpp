@@ -65,9 +65,10 @@ void Simulation::add_heat_channels() {
   }
 }
 
-void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position) {
+void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, std::uint32_t first_id) {
   const std::size_t n = position.size();
   particles_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) particles_.id[i] = first_id + static_cast<std::uint32_t>(i);
   for (std::size_t i = 0; i < n; ++i) {
     const int s = species[i];
     const SpeciesParameters& sp = params_.species[static_cast<std::size_t>(s)];
@@ -303,6 +304,12 @@ void Simulation::refresh_neighbors_now(bool replicated) {
 void Simulation::attach(DomainLink* link, bool replicated) {
   domain_ = link;
   if (replicated) refresh_neighbors_now(true);
+}
+
+void Simulation::attach_share(DomainLink* link) {
+  domain_ = link;
+  refresh_neighbors_now(false);
+  compute_forces_and_heat(false);
 }
 
 void Simulation::sort_beads() {

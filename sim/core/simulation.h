@@ -33,10 +33,15 @@ public:
   Simulation& operator=(const Simulation&) = delete;
 
   // Places the case's populations at random, without overlap, randomly mixed, in the lower part
-  // of the still drum (seeded: the same seed gives the same beds).
-  void insert_beads();
-  // Places beads explicitly (tests): species per bead, positions; velocities zero.
-  void place_beads(const std::vector<int>& species, const std::vector<Vec3>& position);
+  // of the still drum (seeded: the same seed gives the same beds). Returns every bead's species
+  // in log order. With `part` of `parts` (a decomposed run's rank of its ranks), only that share
+  // of the bed is placed here: a contiguous run of the beds' cell order, with their log numbers.
+  // Every rank finds the same positions (about 40 B a bead while inserting) but holds the state
+  // of its share alone; attach_share() then hands each bead to its owner.
+  std::vector<std::int32_t> insert_beads(int part = 0, int parts = 1);
+  // Places beads explicitly (tests): species per bead, positions; velocities zero; log numbers
+  // from `first_id` on.
+  void place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, std::uint32_t first_id = 0);
 
   void step(); // one time step: the phases in order, each a call
 
@@ -98,6 +103,10 @@ public:
   // Splits the bed held whole here over the link's ranks (or takes back a restored rank's part
   // with `replicated` false), and builds the neighbour list over owned beads and ghosts.
   void attach(DomainLink* link, bool replicated = true);
+  // Splits a bed of which each rank holds some share (insert_beads' part, any share) over the
+  // link's sub-domains: the beads to their owners with their state, the ghosts, the list, and
+  // this step's forces and heat flows anew with the ghosts. Collective.
+  void attach_share(DomainLink* link);
   DomainLink* domain() const { return domain_; }
   std::size_t owned() const { return owned_; } // beads [0, owned) are this rank's
   void set_owned(std::size_t n) { owned_ = n; }

@@ -255,9 +255,8 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
       }
   }
   // 2. Rebalance when the owned counts have drifted apart (and at the start).
-  if (cuts_.empty() || replicated) {
+  if (cuts_.empty() || replicated) { // the first cuts (a fresh start, or the bed split anew)
     make_cuts(sim, replicated);
-    if (!replicated) ++rebalances_;
   } else {
     const double n = static_cast<double>(owned), most = max(n), mean = sum(n) / size_;
     if (mean > 0 && most / mean > threshold_) make_cuts(sim, false), ++rebalances_;

@@ -140,6 +140,46 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
   }
 }
 
+TEST_CASE("a bed inserted in shares, one per rank, is the bed inserted whole, and steps as it does", "[mpi]") {
+  const Case c = test_case(bed_spec());
+  Simulation alone(resolve_run(c), 1), split(resolve_run(c), 1);
+  const std::vector<std::int32_t> species = alone.insert_beads();
+  MpiDomain domain(MPI_COMM_WORLD, 1.1);
+  const std::vector<std::int32_t> species_seen = split.insert_beads(domain.rank(), domain.ranks());
+  CHECK(species_seen == species); // every rank knows the whole bed's species (the log's header)
+  // Before the split this rank holds its share alone: a contiguous run of log numbers.
+  const std::size_t share = split.particles().size();
+  CHECK(share <= species.size() / static_cast<std::size_t>(domain.ranks()) + 1);
+  CHECK(domain.sum(static_cast<std::uint64_t>(share)) == species.size());
+  split.attach_share(&domain);
+  REQUIRE(split.bead_count() == alone.bead_count());
+  REQUIRE(domain.ghosts() > 0);
+  const auto x = whole(split, split.particles().position);
+  const auto s = whole(split, split.particles().species);
+  const auto f = whole(split, split.particles().force);
+  if (world_rank() == 0) {
+    std::vector<Vec3> x0, f0;
+    std::vector<std::int32_t> s0;
+    alone.particles().in_id_order(alone.particles().position, x0);
+    alone.particles().in_id_order(alone.particles().species, s0);
+    alone.particles().in_id_order(alone.particles().force, f0);
+    CHECK(largest_difference(x, x0) == 0); // the same positions, bit for bit
+    CHECK(s == s0);
+    CHECK(s0 == species);
+    double scale = 0;
+    for (const Vec3& v : f0) scale = std::max(scale, v.norm());
+    CHECK(largest_difference(f, f0) <= 1e-10 * scale); // the forces at rest, with the ghosts' share
+  }
+  // Falling together: the same beds 300 steps on (round-off apart, as in the case above).
+  for (int step = 0; step < 300; ++step) alone.step(), split.step();
+  const auto x1 = whole(split, split.particles().position);
+  if (world_rank() == 0) {
+    std::vector<Vec3> x0;
+    alone.particles().in_id_order(alone.particles().position, x0);
+    CHECK(largest_difference(x1, x0) <= 1e-9);
+  }
+}
+
 TEST_CASE("the sub-domains are made anew when the bed shifts", "[mpi]") {
   const Case c = test_case(bed_spec());
   Simulation split(resolve_run(c), 1);
