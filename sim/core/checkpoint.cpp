@@ -156,13 +156,16 @@ CheckpointRecords gather_rank_records(DomainLink& domain, const CheckpointRecord
 }
 
 void write_rank_checkpoint(DomainLink& domain, const std::string& log_path, const std::string& run_id, std::int64_t step,
-                           const CheckpointRecords& local) {
+                           CheckpointRecords local) {
   std::unique_ptr<CheckpointWriter> file;
-  if (domain.rank() == 0) file = std::make_unique<CheckpointWriter>(log_path, run_id, step);
-  domain.each_rank_bytes(checkpoint_payload(local), [&](int k, const std::string& part) {
-    if (k == 0)
-      for (const char* name : shared_records) file->add(name, local.at(name));
-    file->add_payload(part.data(), part.size(), rank_prefix(k), "rank " + std::to_string(k) + "'s checkpoint records");
+  if (domain.rank() == 0) {
+    file = std::make_unique<CheckpointWriter>(log_path, run_id, step);
+    for (const char* name : shared_records) file->add(name, local.at(name));
+    file->take(local, rank_prefix(0));
+  }
+  const std::string part = domain.rank() == 0 ? std::string() : take_checkpoint_payload(local);
+  domain.each_rank_bytes(part, [&](int k, const std::string& arrived) {
+    if (k > 0) file->add_payload(arrived.data(), arrived.size(), rank_prefix(k), "rank " + std::to_string(k) + "'s checkpoint records");
   });
   if (!file) return;
   file->add("ranks", record_of_value(static_cast<std::int32_t>(domain.ranks())));

@@ -35,10 +35,10 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
 // owned beads first, then its ghosts, its neighbour list over both, "domain_owned" and the
 // decomposition's "domain_state"). Collective; the merged records on rank 0, empty elsewhere.
 CheckpointRecords gather_rank_records(DomainLink& domain, const CheckpointRecords& local);
-// The same written straight to LOG.ckpt.<step>, each rank's part as it reaches rank 0 (which
-// never holds more than its own and one other's): `log_path` and `run_id` on rank 0. Collective.
+// The same written straight to LOG.ckpt.<step>: rank 0's part first, then each other rank's as
+// it arrives (rank 0 never holds more than one part; each record freed once written or sent): `log_path` and `run_id` on rank 0. Collective.
 void write_rank_checkpoint(DomainLink& domain, const std::string& log_path, const std::string& run_id, std::int64_t step,
-                           const CheckpointRecords& local);
+                           CheckpointRecords local);
 // Which records of a checkpoint a rank reads: the top ones (the run's counters, "ranks"), and
 // with rank >= 0 that rank's own part too.
 std::function<bool(const std::string&)> checkpoint_part_filter(int rank = -1);

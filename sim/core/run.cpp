@@ -166,9 +166,9 @@ public:
     CheckpointRecords records =
         checkpoint_records(sim_, sim_.parameters().header.case_text, log_ ? log_->frame_count(LogGroup::run) : 0, duration_);
     if (sim_.domain())
-      write_rank_checkpoint(*sim_.domain(), log_ ? log_->path() : "", log_ ? log_->run_id() : "", sim_.step_count(), records);
+      write_rank_checkpoint(*sim_.domain(), log_ ? log_->path() : "", log_ ? log_->run_id() : "", sim_.step_count(), std::move(records));
     else if (log_)
-      write_checkpoint(log_->path(), log_->run_id(), sim_.step_count(), records);
+      write_checkpoint(log_->path(), log_->run_id(), sim_.step_count(), std::move(records));
     due_.written();
   }
   // Due at a frame step when its trigger says so (on every rank alike).

@@ -51,6 +51,20 @@ std::string checkpoint_payload(const CheckpointRecords& records) {
   return payload;
 }
 
+std::string take_checkpoint_payload(CheckpointRecords& records) {
+  std::string payload;
+  std::size_t bytes = 0;
+  for (const auto& [name, value] : records) bytes += 12 + name.size() + value.size();
+  payload.reserve(bytes);
+  for (auto it = records.begin(); it != records.end(); it = records.erase(it)) {
+    put(payload, static_cast<std::uint32_t>(it->first.size()));
+    payload += it->first;
+    put(payload, static_cast<std::uint64_t>(it->second.size()));
+    payload.append(it->second.data(), it->second.size());
+  }
+  return payload;
+}
+
 CheckpointRecords parse_checkpoint_payload(const char* data, std::size_t size, const std::string& where) {
   CheckpointRecords out;
   std::size_t at = 0;
@@ -139,6 +153,10 @@ void CheckpointWriter::add(const std::string& name, const char* value, std::size
   f.payload(value, size);
 }
 
+void CheckpointWriter::take(CheckpointRecords& records, const std::string& prefix) {
+  for (auto it = records.begin(); it != records.end(); it = records.erase(it)) add(prefix + it->first, it->second);
+}
+
 void CheckpointWriter::add_payload(const char* data, std::size_t size, const std::string& prefix, const std::string& where) {
   parse_checkpoint_payload_layout(data, size, where); // whole, before any record of it is added
   std::size_t at = 0;
@@ -195,7 +213,7 @@ void write_checkpoint(const std::string& log_path, const std::string& run_id, st
                       int keep) {
   CheckpointWriter w(log_path, run_id, step);
   records[run_id_record] = std::vector<char>(run_id.begin(), run_id.end());
-  for (const auto& [name, value] : records) w.add(name, value);
+  w.take(records); // each record freed once written
   w.commit(keep);
 }
 

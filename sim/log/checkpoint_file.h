@@ -55,6 +55,8 @@ public:
   CheckpointWriter& operator=(const CheckpointWriter&) = delete;
   void add(const std::string& name, const char* value, std::size_t size);
   void add(const std::string& name, const std::vector<char>& value) { add(name, value.data(), value.size()); }
+  // Every record, each named `prefix` + its name and erased once written.
+  void take(CheckpointRecords& records, const std::string& prefix = "");
   // Every record of a payload (checkpoint_payload's layout), each named `prefix` + its name.
   void add_payload(const char* data, std::size_t size, const std::string& prefix, const std::string& where);
   // The file finished and in place; all but the newest `keep` checkpoints of the run removed.
@@ -70,6 +72,9 @@ void check_checkpoints_replaceable(const std::string& log_path, bool force, cons
 // The payload alone, records as bytes and back (`where` names the source in an error): what a
 // file holds between its header and checksum, and how a decomposed run's ranks send theirs.
 std::string checkpoint_payload(const CheckpointRecords& records);
+// The same, each record erased from `records` once it is in the payload: the two are never both
+// whole in memory (a rank's part of a checkpoint on its way to rank 0).
+std::string take_checkpoint_payload(CheckpointRecords& records);
 CheckpointRecords parse_checkpoint_payload(const char* data, std::size_t size, const std::string& where);
 // Removes every checkpoint file beside a log (files that are not checkpoints stay).
 void remove_checkpoints(const std::string& log_path);
