@@ -163,10 +163,18 @@ void write_rank_checkpoint(DomainLink& domain, const std::string& log_path, cons
     for (const char* name : shared_records) file->add(name, local.at(name));
     file->take(local, rank_prefix(0));
   }
-  const std::string part = domain.rank() == 0 ? std::string() : take_checkpoint_payload(local);
-  domain.each_rank_bytes(part, [&](int k, const std::string& arrived) {
-    if (k > 0) file->add_payload(arrived.data(), arrived.size(), rank_prefix(k), "rank " + std::to_string(k) + "'s checkpoint records");
-  });
+  // The other ranks' records one at a time, each freed once sent.
+  domain.pieces_to_rank0(
+      [&](std::string& piece) {
+        if (local.empty()) return false;
+        CheckpointRecords one;
+        one.insert(local.extract(local.begin()));
+        piece = take_checkpoint_payload(one);
+        return true;
+      },
+      [&](int k, const std::string& arrived) {
+        file->add_payload(arrived.data(), arrived.size(), rank_prefix(k), "rank " + std::to_string(k) + "'s checkpoint records");
+      });
   if (!file) return;
   file->add("ranks", record_of_value(static_cast<std::int32_t>(domain.ranks())));
   file->commit();

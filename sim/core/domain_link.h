@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "common/vec3.h"
+
 namespace tumble {
 
 class Simulation;
@@ -34,10 +36,16 @@ public:
   virtual void barrier() = 0;
   // Every rank's bytes, on rank 0 in rank order (empty elsewhere).
   virtual std::vector<std::string> gather_bytes(const std::string& local) = 0;
-  // Every rank's bytes to rank 0 one rank at a time, in rank order: rank 0 calls `on_rank0(k,
-  // bytes)` for its own and then each other rank's as it arrives, holding no more than one
-  // other rank's at once (a checkpoint's parts). Collective.
-  virtual void each_rank_bytes(const std::string& local, const std::function<void(int, const std::string&)>& on_rank0) = 0;
+  // Every other rank's pieces to rank 0, rank by rank in rank order, one piece at a time: each
+  // rank but 0 sends what `next_piece` gives until it returns false; rank 0 calls
+  // `on_rank0(k, piece)` for each as it arrives, holding one at a time (a checkpoint's records).
+  // Collective.
+  virtual void pieces_to_rank0(const std::function<bool(std::string&)>& next_piece,
+                               const std::function<void(int, const std::string&)>& on_rank0) = 0;
+
+  // Makes the sub-domains from these positions (the whole bed's, alike on every rank: no
+  // message) and returns the rank each falls to: a fresh bed is then placed on its owners.
+  virtual std::vector<int> cut_for(const std::vector<Vec3>& positions) = 0;
 
   // The beads to their owners (the sub-domains rebalanced first when they have drifted out of
   // balance), each with its state, wall ξ and contacts; owned beads in cell order; then

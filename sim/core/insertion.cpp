@@ -87,7 +87,7 @@ private:
 
 } // namespace
 
-std::vector<std::int32_t> Simulation::insert_beads(int part, int parts) {
+std::vector<std::int32_t> Simulation::insert_beads(DomainLink* split) {
   const DrumGeometry& drum = params_.drum;
   Random rng(params_.seed);
   const std::vector<int> species = shuffled_species(params_, rng);
@@ -136,20 +136,24 @@ std::vector<std::int32_t> Simulation::insert_beads(int part, int parts) {
       throw InputError(params_.source + ": populations: could not insert bead " + std::to_string(failed) +
                        " without overlap, even with the largest beads first: the bed is too dense for random insertion");
   }
-  // Log numbers in cell order; this part's contiguous share of them placed here.
+  // Log numbers in cell order; with a split, this rank's beads alone placed here.
   const std::vector<std::size_t> order = placed.cell_order();
-  std::vector<std::int32_t> species_by_id(order.size());
-  for (std::size_t i = 0; i < order.size(); ++i) species_by_id[i] = placed_species[order[i]];
-  const std::size_t n = order.size(), parts_n = static_cast<std::size_t>(std::max(1, parts));
-  const std::size_t begin = n * static_cast<std::size_t>(part) / parts_n, end = n * static_cast<std::size_t>(part + 1) / parts_n;
-  std::vector<int> share_species(end - begin);
-  std::vector<Vec3> share_position(end - begin);
-  for (std::size_t i = begin; i < end; ++i) {
-    share_species[i - begin] = species_by_id[i];
-    share_position[i - begin] = placed.position[order[i]];
+  const std::size_t n = order.size();
+  std::vector<std::int32_t> species_by_id(n);
+  std::vector<Vec3> position_by_id(n);
+  for (std::size_t i = 0; i < n; ++i) species_by_id[i] = placed_species[order[i]], position_by_id[i] = placed.position[order[i]];
+  placed = PlacedBeads(drum, max_r, gap, 0); // freed before the beads' state is made
+  std::vector<int> mine_species;
+  std::vector<Vec3> mine_position;
+  std::vector<std::uint32_t> mine_id;
+  const std::vector<int> owner = split ? split->cut_for(position_by_id) : std::vector<int>();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (split && owner[i] != split->rank()) continue;
+    mine_species.push_back(species_by_id[i]), mine_position.push_back(position_by_id[i]);
+    mine_id.push_back(static_cast<std::uint32_t>(i));
   }
-  placed = PlacedBeads(drum, max_r, gap, 0); // the whole bed's positions go before the share's state is made
-  place_beads(share_species, share_position, static_cast<std::uint32_t>(begin));
+  position_by_id = {};
+  place_beads(mine_species, mine_position, mine_id);
   return species_by_id;
 }
 

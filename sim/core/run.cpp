@@ -251,8 +251,8 @@ int run_case(const Case& c, const RunOptions& o) {
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   Simulation sim(params, threads);
   const double duration = o.duration_s >= 0 ? o.duration_s : params.schedule.duration_s;
-  // Every rank of a decomposed run finds the same bed (seeded) and places its share of it alone.
-  const std::vector<std::int32_t> species_by_id = o.domain ? sim.insert_beads(o.domain->rank(), o.domain->ranks()) : sim.insert_beads();
+  // Every rank of a decomposed run finds the same bed (seeded) and places its own beads alone.
+  const std::vector<std::int32_t> species_by_id = sim.insert_beads(o.domain);
   const bool writes = !o.domain || o.domain->rank() == 0;
   // Every rank has checked the output paths (tumble-sim's main) before rank 0 creates the log: a
   // rank checking after it would find the log there, refuse, and leave the others waiting.

@@ -182,6 +182,9 @@ void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
     f.heat_variants.push_back({sim.mean_temperature(c), std::vector<double>(q.begin(), q.end()), sim.energy_residual(c)});
   }
   if (log_) log_->append(group, f);
+  // The whole bed's fields (on rank 0 of a decomposed run) are not kept between frames.
+  position_ = {};
+  series_.clear();
   if (const auto id = sim.escaped_bead_id(); id >= 0) {
     std::ostringstream s;
     s << source_ << ": bead " << id << " left the drum at t = " << sim.time() << " s";

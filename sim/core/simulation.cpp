@@ -65,10 +65,10 @@ void Simulation::add_heat_channels() {
   }
 }
 
-void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, std::uint32_t first_id) {
+void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids) {
   const std::size_t n = position.size();
   particles_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) particles_.id[i] = first_id + static_cast<std::uint32_t>(i);
+  if (!ids.empty()) std::copy(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(std::min(n, ids.size())), particles_.id.begin());
   for (std::size_t i = 0; i < n; ++i) {
     const int s = species[i];
     const SpeciesParameters& sp = params_.species[static_cast<std::size_t>(s)];

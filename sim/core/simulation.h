@@ -34,14 +34,14 @@ public:
 
   // Places the case's populations at random, without overlap, randomly mixed, in the lower part
   // of the still drum (seeded: the same seed gives the same beds). Returns every bead's species
-  // in log order. With `part` of `parts` (a decomposed run's rank of its ranks), only that share
-  // of the bed is placed here: a contiguous run of the beds' cell order, with their log numbers.
-  // Every rank finds the same positions (about 40 B a bead while inserting) but holds the state
-  // of its share alone; attach_share() then hands each bead to its owner.
-  std::vector<std::int32_t> insert_beads(int part = 0, int parts = 1);
+  // in log order. With `split` (a decomposed run's link), the sub-domains are cut from the bed's
+  // positions and only this rank's beads are placed here, with their log numbers: every rank
+  // finds the same positions (about 40 B a bead while inserting) but holds the state of its own
+  // beads alone; attach_share() then makes the ghosts.
+  std::vector<std::int32_t> insert_beads(DomainLink* split = nullptr);
   // Places beads explicitly (tests): species per bead, positions; velocities zero; log numbers
-  // from `first_id` on.
-  void place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, std::uint32_t first_id = 0);
+  // `ids` (empty: 0, 1, ...).
+  void place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids = {});
 
   void step(); // one time step: the phases in order, each a call
 

@@ -119,33 +119,51 @@ void MpiDomain::barrier() {
 
 std::vector<std::string> MpiDomain::gather_bytes(const std::string& local) {
   std::vector<std::string> parts;
-  each_rank_bytes(local, [&](int, const std::string& bytes) { parts.push_back(bytes); });
+  if (rank_ == 0) parts.push_back(local);
+  bool sent = false;
+  // One piece a rank, led by a byte so that an empty part still arrives.
+  pieces_to_rank0([&](std::string& piece) { return !sent && (piece = "+" + local, sent = true); },
+                  [&](int, const std::string& piece) { parts.push_back(piece.substr(1)); });
   return parts;
 }
 
-void MpiDomain::each_rank_bytes(const std::string& local, const std::function<void(int, const std::string&)>& on_rank0) {
-  const std::uint64_t n = local.size();
-  std::vector<std::uint64_t> sizes(static_cast<std::size_t>(size_));
-  check(MPI_Gather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, comm_), "gathering sizes");
-  // Point to point, in chunks: a checkpoint's parts may pass the 2 GiB an int count can hold.
-  if (rank_ == 0) {
-    on_rank0(0, local);
-    std::string part;
-    for (int r = 1; r < size_; ++r) {
-      part.assign(sizes[static_cast<std::size_t>(r)], '\0');
-      for (std::uint64_t at = 0; at < part.size();) {
-        const int chunk = static_cast<int>(std::min<std::uint64_t>(part.size() - at, 1u << 30));
-        check(MPI_Recv(part.data() + at, chunk, MPI_BYTE, r, 7, comm_, MPI_STATUS_IGNORE), "gathering a checkpoint");
-        at += static_cast<std::uint64_t>(chunk);
-      }
-      on_rank0(r, part);
-    }
-  } else {
+// Each piece as its size, then its bytes in chunks (a piece may pass the 2 GiB an int count can
+// hold); a size of 0 ends a rank's pieces (an empty piece is sent as none).
+void MpiDomain::pieces_to_rank0(const std::function<bool(std::string&)>& next_piece,
+                                const std::function<void(int, const std::string&)>& on_rank0) {
+  auto chunks = [](std::uint64_t n, auto&& transfer) {
     for (std::uint64_t at = 0; at < n;) {
       const int chunk = static_cast<int>(std::min<std::uint64_t>(n - at, 1u << 30));
-      check(MPI_Send(const_cast<char*>(local.data()) + at, chunk, MPI_BYTE, 0, 7, comm_), "sending a checkpoint");
+      transfer(at, chunk);
       at += static_cast<std::uint64_t>(chunk);
     }
+  };
+  if (rank_ == 0) {
+    std::string piece;
+    for (int r = 1; r < size_; ++r)
+      for (;;) {
+        std::uint64_t n = 0;
+        check(MPI_Recv(&n, 1, MPI_UINT64_T, r, 7, comm_, MPI_STATUS_IGNORE), "gathering a checkpoint");
+        if (n == 0) break;
+        piece.assign(n, '\0');
+        chunks(n, [&](std::uint64_t at, int chunk) {
+          check(MPI_Recv(piece.data() + at, chunk, MPI_BYTE, r, 8, comm_, MPI_STATUS_IGNORE), "gathering a checkpoint");
+        });
+        on_rank0(r, piece);
+      }
+    return;
+  }
+  std::string piece;
+  for (;;) {
+    piece.clear();
+    const bool more = next_piece(piece);
+    const std::uint64_t n = more ? piece.size() : 0;
+    if (more && n == 0) continue;
+    check(MPI_Send(&n, 1, MPI_UINT64_T, 0, 7, comm_), "sending a checkpoint");
+    if (n == 0) break;
+    chunks(n, [&](std::uint64_t at, int chunk) {
+      check(MPI_Send(piece.data() + at, chunk, MPI_BYTE, 0, 8, comm_), "sending a checkpoint");
+    });
   }
 }
 
@@ -212,6 +230,13 @@ void MpiDomain::make_cuts(const Simulation& sim, bool replicated) {
   find_neighbor_ranks();
 }
 
+std::vector<int> MpiDomain::cut_for(const std::vector<Vec3>& positions) {
+  cuts_ = Bisection::of(positions, size_);
+  std::vector<int> owner(positions.size());
+  for (std::size_t i = 0; i < positions.size(); ++i) owner[i] = cuts_.owner(positions[i]);
+  return owner; // the neighbour ranks follow at the first redistribution, once the halo is known
+}
+
 void MpiDomain::find_neighbor_ranks() {
   neighbor_ranks_.clear();
   const Box mine = cuts_.box(rank_);
@@ -229,6 +254,7 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
     double r = 0;
     for (std::size_t i = 0; i < owned; ++i) r = std::max(r, p.radius[i]);
     halo_ = 2 * max(r) + 2 * list.max_allowance();
+    if (!cuts_.empty()) find_neighbor_ranks(); // cuts made before the halo was known (cut_for)
   }
   // 1. The live contacts of the owned beads' rows, by log numbers, grouped by the owned bead of
   // the lower log number (each travels with it; an owned-ghost pair is listed only where that is

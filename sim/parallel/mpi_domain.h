@@ -38,8 +38,10 @@ public:
   void two_largest(double& first, double& second) override;
   void barrier() override;
   std::vector<std::string> gather_bytes(const std::string& local) override;
-  void each_rank_bytes(const std::string& local, const std::function<void(int, const std::string&)>& on_rank0) override;
+  void pieces_to_rank0(const std::function<bool(std::string&)>& next_piece,
+                       const std::function<void(int, const std::string&)>& on_rank0) override;
 
+  std::vector<int> cut_for(const std::vector<Vec3>& positions) override;
   void redistribute(Simulation& sim, bool replicated) override;
   void update_ghosts(Simulation& sim) override;
   void return_ghost_sums(Simulation& sim) override;

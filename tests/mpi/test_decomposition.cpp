@@ -140,18 +140,19 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
   }
 }
 
-TEST_CASE("a bed inserted in shares, one per rank, is the bed inserted whole, and steps as it does", "[mpi]") {
+TEST_CASE("a bed inserted on its owners, each rank placing its own beads, is the bed inserted whole, and steps as it does", "[mpi]") {
   const Case c = test_case(bed_spec());
   Simulation alone(resolve_run(c), 1), split(resolve_run(c), 1);
   const std::vector<std::int32_t> species = alone.insert_beads();
   MpiDomain domain(MPI_COMM_WORLD, 1.1);
-  const std::vector<std::int32_t> species_seen = split.insert_beads(domain.rank(), domain.ranks());
+  const std::vector<std::int32_t> species_seen = split.insert_beads(&domain);
   CHECK(species_seen == species); // every rank knows the whole bed's species (the log's header)
-  // Before the split this rank holds its share alone: a contiguous run of log numbers.
+  // Before the ghosts are made this rank holds its own beads alone, about its share.
   const std::size_t share = split.particles().size();
-  CHECK(share <= species.size() / static_cast<std::size_t>(domain.ranks()) + 1);
+  CHECK(share <= 1.1 * static_cast<double>(species.size()) / domain.ranks());
   CHECK(domain.sum(static_cast<std::uint64_t>(share)) == species.size());
   split.attach_share(&domain);
+  CHECK(domain.sum(static_cast<double>(domain.beads_arrived())) == 0); // each bead was placed on its owner
   REQUIRE(split.bead_count() == alone.bead_count());
   REQUIRE(domain.ghosts() > 0);
   const auto x = whole(split, split.particles().position);
