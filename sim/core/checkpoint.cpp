@@ -70,7 +70,7 @@ CheckpointInfo checkpoint_info(const CheckpointRecords& r, const std::string& pa
           record_value<double>(r, "duration", path), record_string(r, "case_text", path)};
 }
 
-void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::string& path, bool part_of_bed) {
+void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string& path, bool part_of_bed) {
   Particles& p = sim.particles();
   const std::size_t n = p.size();
   if (record_as<std::int32_t>(r, "species", path) != p.species)
@@ -100,15 +100,18 @@ void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::
       throw InputError(path + ": checkpoint record '" + record + "' holds " + std::to_string(values.size()) + " beads, the case " +
                        std::to_string(n));
     v = std::move(values);
+    r.erase(record);
   });
   auto wall = record_as<Vec3>(r, "wall_history", path);
   WallOverlaps& walls = sim.wall_overlaps();
   if (wall.size() != walls.tangential_overlap.size()) throw InputError(path + ": checkpoint wall contacts do not match the drum");
   walls.tangential_overlap = std::move(wall);
+  r.erase("wall_history");
   walls.refresh_touching();
   auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
   auto partners = record_as<std::uint32_t>(r, "nl_neighbor", path);
   auto xi = record_as<Vec3>(r, "nl_history", path);
+  r.erase("nl_row_offset"), r.erase("nl_neighbor"), r.erase("nl_history");
   if (offsets.size() != n + 1 || offsets.back() != partners.size() || xi.size() != partners.size())
     throw InputError(path + ": checkpoint neighbour list is inconsistent");
   // Absent (older checkpoints) or empty: skin/2 for every bead.

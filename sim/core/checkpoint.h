@@ -27,7 +27,8 @@ CheckpointInfo checkpoint_info(const CheckpointRecords& r, const std::string& pa
 // The simulation must have been made from the same case; throws InputError on a mismatch.
 // `part_of_bed`: the records are one rank's part of a decomposed run (its owned beads and ghosts,
 // whose ids are the bed's).
-void restore_checkpoint(Simulation& sim, const CheckpointRecords& r, const std::string& path, bool part_of_bed = false);
+// The records are taken by value: each per-bead record is freed once in the state.
+void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string& path, bool part_of_bed = false);
 
 // ---- decomposed runs (core/domain_link.h) ----
 // One checkpoint file holds every rank's records: the run's counters at the top ("step", "time",

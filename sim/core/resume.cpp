@@ -158,13 +158,16 @@ void restore_state(Simulation& sim, CheckpointRecords records, const std::string
   if (ranks_then > 1 && !own_part) records = whole_bed_records(records, path, sim.particles());
   else if (own_part) records = rank_records(records, domain->rank(), path);
   const auto species = record_as<std::int32_t>(records, "species", path);
-  sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", path));
-  restore_checkpoint(sim, records, path, own_part);
+  sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", path), {}, true);
+  // Each record is freed as it is taken into the state (the domain's state kept for below).
+  const std::uint64_t owned = own_part ? record_value<std::uint64_t>(records, "domain_owned", path) : 0;
+  const std::vector<double> domain_state = own_part ? record_as<double>(records, "domain_state", path) : std::vector<double>();
+  restore_checkpoint(sim, std::move(records), path, own_part);
   sim.set_drum_speed(sim.parameters().drum_speed_rad_s);
   sim.set_heat(sim.parameters().heat_enabled);
   if (own_part) {
-    sim.set_owned(static_cast<std::size_t>(record_value<std::uint64_t>(records, "domain_owned", path)));
-    domain->restore_state(record_as<double>(records, "domain_state", path), sim);
+    sim.set_owned(static_cast<std::size_t>(owned));
+    domain->restore_state(domain_state, sim);
     sim.attach(domain, false);
   } else if (domain) {
     // Every rank holds the whole bed: the walls' heat so far is counted once, on rank 0.

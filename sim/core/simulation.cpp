@@ -65,7 +65,8 @@ void Simulation::add_heat_channels() {
   }
 }
 
-void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids) {
+void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids,
+                             bool for_checkpoint) {
   const std::size_t n = position.size();
   particles_.resize(n);
   if (!ids.empty()) std::copy(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(std::min(n, ids.size())), particles_.id.begin());
@@ -85,8 +86,9 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
   rolling_.assign(n, 0.0);
   owned_ = n;
   neighbors_.clear();
-  neighbors_.build(particles_.position, particles_.radius);
   next_sort_step_ = 0; // the first rebuild sorts
+  if (for_checkpoint) return;
+  neighbors_.build(particles_.position, particles_.radius);
   compute_forces_and_heat(false);
 }
 

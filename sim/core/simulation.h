@@ -40,8 +40,10 @@ public:
   // beads alone; attach_share() then makes the ghosts.
   std::vector<std::int32_t> insert_beads(DomainLink* split = nullptr);
   // Places beads explicitly (tests): species per bead, positions; velocities zero; log numbers
-  // `ids` (empty: 0, 1, ...).
-  void place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids = {});
+  // `ids` (empty: 0, 1, ...); then the neighbour list and this step's sums, unless
+  // `for_checkpoint` (the caller restores both from a checkpoint next).
+  void place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids = {},
+                   bool for_checkpoint = false);
 
   void step(); // one time step: the phases in order, each a call
 
