@@ -153,7 +153,7 @@ std::vector<std::int32_t> Simulation::insert_beads(DomainLink* split) {
     mine_id.push_back(static_cast<std::uint32_t>(i));
   }
   position_by_id = {};
-  place_beads(mine_species, mine_position, mine_id);
+  place_beads(mine_species, mine_position, mine_id, split != nullptr); // a split bed's list and sums: attach_share's
   return species_by_id;
 }
 

@@ -120,17 +120,17 @@ double precision_for(const LogHeader& h, const std::string& name, const std::str
   return v >= 0 ? h.heat_variants[static_cast<std::size_t>(v)].wall_heat_precision_j : h.wall_heat_precision_j;
 }
 
-// A field in bead-id order, as bytes of its elements (doubles, or uint32 counts), contiguous.
+// A field in bead-id order, as bytes of its elements (doubles, or uint32 counts), contiguous:
+// straight into the bytes (a decomposed run's gather writes them), without a copy between.
 template <class T> void gather_bytes(const Simulation& sim, const std::vector<T>& field, std::vector<unsigned char>& bytes) {
-  std::vector<T> ordered;
-  sim.in_id_order(field, ordered);
   if constexpr (std::is_integral_v<T> && !std::is_same_v<T, std::uint32_t>) {
+    std::vector<T> ordered;
+    sim.in_id_order(field, ordered);
     const std::vector<std::uint32_t> counts(ordered.begin(), ordered.end());
     bytes.resize(counts.size() * sizeof(std::uint32_t));
     if (!counts.empty()) std::memcpy(bytes.data(), counts.data(), bytes.size());
   } else {
-    bytes.resize(ordered.size() * sizeof(T));
-    if (!ordered.empty()) std::memcpy(bytes.data(), static_cast<const void*>(ordered.data()), bytes.size());
+    sim.in_id_order_bytes(field, bytes);
   }
 }
 

@@ -41,7 +41,7 @@ public:
   std::vector<std::int32_t> insert_beads(DomainLink* split = nullptr);
   // Places beads explicitly (tests): species per bead, positions; velocities zero; log numbers
   // `ids` (empty: 0, 1, ...); then the neighbour list and this step's sums, unless
-  // `for_checkpoint` (the caller restores both from a checkpoint next).
+  // `for_checkpoint` (the caller restores both from a checkpoint next, or attach_share makes them).
   void place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids = {},
                    bool for_checkpoint = false);
 
@@ -121,6 +121,12 @@ public:
   // Reorders (or, with fewer indices, keeps only) the beads: every per-bead array and the wall
   // ξ; the new bead i is the old order[i]. The neighbour list is the caller's business.
   void permute_beads(const std::vector<std::uint32_t>& order);
+  // The same as the bytes of the values, in bead-id order; with a link, on rank 0 only.
+  template <class T> void in_id_order_bytes(const std::vector<T>& field, std::vector<unsigned char>& bytes) const {
+    if (domain_) return domain_->gather_in_id_order(particles_.id, owned_, field.data(), sizeof(T), bytes);
+    bytes.resize(field.size() * sizeof(T));
+    for (std::size_t i = 0; i < field.size(); ++i) std::memcpy(&bytes[particles_.id[i] * sizeof(T)], &field[i], sizeof(T));
+  }
   // A bead's field values in bead-id order (the log's order); with a link, on rank 0 only.
   template <class T> void in_id_order(const std::vector<T>& field, std::vector<T>& out) const {
     if (!domain_) return particles_.in_id_order(field, out);

@@ -167,36 +167,41 @@ void MpiDomain::pieces_to_rank0(const std::function<bool(std::string&)>& next_pi
   }
 }
 
+// Each rank's (id, value) records to rank 0, which places them one rank at a time: it holds the
+// whole field and one rank's records, never every rank's at once.
 void MpiDomain::gather_in_id_order(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field,
                                    std::size_t bytes_per_bead, std::vector<unsigned char>& out) {
   const std::size_t record = sizeof(std::uint32_t) + bytes_per_bead;
-  std::vector<unsigned char> mine(owned * record);
   const auto* f = static_cast<const unsigned char*>(field);
-  for (std::size_t i = 0; i < owned; ++i) {
-    std::memcpy(&mine[i * record], &id[i], sizeof(std::uint32_t));
-    std::memcpy(&mine[i * record + sizeof(std::uint32_t)], f + i * bytes_per_bead, bytes_per_bead);
-  }
-  const int count = static_cast<int>(mine.size());
-  std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
-  check(MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_), "gathering a frame");
-  std::vector<unsigned char> all;
-  if (rank_ == 0) {
-    long long total = 0;
-    for (int r = 0; r < size_; ++r) displs[r] = static_cast<int>(total), total += counts[r];
-    all.resize(static_cast<std::size_t>(total));
-  }
-  check(MPI_Gatherv(mine.data(), count, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, comm_),
-        "gathering a frame");
+  const std::uint64_t total = sum(static_cast<std::uint64_t>(owned));
   out.clear();
-  if (rank_ != 0) return;
-  const std::size_t n = all.size() / record;
-  out.assign(n * bytes_per_bead, 0);
-  for (std::size_t k = 0; k < n; ++k) {
-    std::uint32_t b = 0;
-    std::memcpy(&b, &all[k * record], sizeof b);
-    if (b >= n) throw std::runtime_error("a gathered frame names bead " + std::to_string(b) + " of " + std::to_string(n));
-    std::memcpy(&out[b * bytes_per_bead], &all[k * record + sizeof(std::uint32_t)], bytes_per_bead);
+  auto place = [&](const unsigned char* records, std::size_t count) {
+    for (std::size_t k = 0; k < count; ++k) {
+      std::uint32_t b = 0;
+      std::memcpy(&b, records + k * record, sizeof b);
+      if (b >= total) throw std::runtime_error("a gathered frame names bead " + std::to_string(b) + " of " + std::to_string(total));
+      std::memcpy(&out[b * bytes_per_bead], records + k * record + sizeof b, bytes_per_bead);
+    }
+  };
+  if (rank_ == 0) {
+    out.assign(static_cast<std::size_t>(total) * bytes_per_bead, 0);
+    for (std::size_t i = 0; i < owned; ++i) std::memcpy(&out[id[i] * bytes_per_bead], f + i * bytes_per_bead, bytes_per_bead);
   }
+  bool sent = false;
+  pieces_to_rank0(
+      [&](std::string& piece) {
+        if (sent) return false;
+        piece.resize(1 + owned * record);
+        piece[0] = '+'; // never empty
+        for (std::size_t i = 0; i < owned; ++i) {
+          std::memcpy(&piece[1 + i * record], &id[i], sizeof(std::uint32_t));
+          std::memcpy(&piece[1 + i * record + sizeof(std::uint32_t)], f + i * bytes_per_bead, bytes_per_bead);
+        }
+        return sent = true;
+      },
+      [&](int, const std::string& piece) {
+        place(reinterpret_cast<const unsigned char*>(piece.data()) + 1, (piece.size() - 1) / record);
+      });
 }
 
 // ---- the decomposition --------------------------------------------------------------------------
