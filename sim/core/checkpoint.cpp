@@ -70,6 +70,33 @@ CheckpointInfo checkpoint_info(const CheckpointRecords& r, const std::string& pa
           record_value<double>(r, "duration", path), record_string(r, "case_text", path)};
 }
 
+namespace {
+// The neighbour list as it was at the checkpoint, and the contact loop's blocks for it; the
+// list's records freed once taken.
+void restore_neighbor_list(Simulation& sim, CheckpointRecords& r, const std::string& path) {
+  const std::size_t n = sim.particles().size();
+  auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
+  auto partners = record_as<std::uint32_t>(r, "nl_neighbor", path);
+  auto xi = record_as<Vec3>(r, "nl_history", path);
+  r.erase("nl_row_offset"), r.erase("nl_neighbor"), r.erase("nl_history");
+  if (offsets.size() != n + 1 || offsets.back() != partners.size() || xi.size() != partners.size())
+    throw InputError(path + ": checkpoint neighbour list is inconsistent");
+  // Absent (older checkpoints) or empty: skin/2 for every bead.
+  auto allowances = r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{};
+  if (!allowances.empty() && allowances.size() != n)
+    throw InputError(path + ": checkpoint neighbour allowances do not match the beads");
+  // Empty build positions (a decomposed run's checkpoint taken whole): rebuilt at the next step.
+  auto built = record_as<Vec3>(r, "nl_build_positions", path);
+  if (!built.empty() && built.size() != n) throw InputError(path + ": checkpoint neighbour build positions do not match the beads");
+  sim.neighbors().restore(std::move(offsets), std::move(partners), std::move(xi), std::move(built),
+                          record_value<std::uint64_t>(r, "nl_builds", path), std::move(allowances));
+  // The contact loop's blocks were balanced by the contacts live at the build, which have
+  // changed since: the saved blocks come back, or the sums would be added in another order.
+  sim.contact_loop().restore_blocks(
+      sim.neighbors(), r.count("nl_block_row") ? record_as<std::size_t>(r, "nl_block_row", path) : std::vector<std::size_t>{});
+}
+} // namespace
+
 void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string& path, bool part_of_bed) {
   Particles& p = sim.particles();
   const std::size_t n = p.size();
@@ -108,25 +135,7 @@ void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string&
   walls.tangential_overlap = std::move(wall);
   r.erase("wall_history");
   walls.refresh_touching();
-  auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
-  auto partners = record_as<std::uint32_t>(r, "nl_neighbor", path);
-  auto xi = record_as<Vec3>(r, "nl_history", path);
-  r.erase("nl_row_offset"), r.erase("nl_neighbor"), r.erase("nl_history");
-  if (offsets.size() != n + 1 || offsets.back() != partners.size() || xi.size() != partners.size())
-    throw InputError(path + ": checkpoint neighbour list is inconsistent");
-  // Absent (older checkpoints) or empty: skin/2 for every bead.
-  auto allowances = r.count("nl_allowance") ? record_as<double>(r, "nl_allowance", path) : std::vector<double>{};
-  if (!allowances.empty() && allowances.size() != n)
-    throw InputError(path + ": checkpoint neighbour allowances do not match the beads");
-  // Empty build positions (a decomposed run's checkpoint taken whole): rebuilt at the next step.
-  auto built = record_as<Vec3>(r, "nl_build_positions", path);
-  if (!built.empty() && built.size() != n) throw InputError(path + ": checkpoint neighbour build positions do not match the beads");
-  sim.neighbors().restore(std::move(offsets), std::move(partners), std::move(xi), std::move(built),
-                          record_value<std::uint64_t>(r, "nl_builds", path), std::move(allowances));
-  // The contact loop's blocks were balanced by the contacts live at the build, which have
-  // changed since: the saved blocks come back, or the sums would be added in another order.
-  sim.contact_loop().restore_blocks(
-      sim.neighbors(), r.count("nl_block_row") ? record_as<std::size_t>(r, "nl_block_row", path) : std::vector<std::size_t>{});
+  restore_neighbor_list(sim, r, path);
   restore_counters_and_ledgers(sim, r, path);
   sim.restore_contacts(record_value<std::uint64_t>(r, "contacts", path));
   if (r.count("next_sort_step")) sim.restore_next_sort_step(record_value<std::int64_t>(r, "next_sort_step", path));

@@ -87,6 +87,23 @@ private:
 
 } // namespace
 
+// The inserted bed in log order; with a split, only the beads of this rank's sub-domain (cut
+// from these positions) are placed, with their log numbers.
+void Simulation::place_own_beads(const std::vector<std::int32_t>& species_by_id, std::vector<Vec3> position_by_id, DomainLink* split) {
+  const std::size_t n = species_by_id.size();
+  std::vector<int> mine_species;
+  std::vector<Vec3> mine_position;
+  std::vector<std::uint32_t> mine_id;
+  const std::vector<int> owner = split ? split->cut_for(position_by_id) : std::vector<int>();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (split && owner[i] != split->rank()) continue;
+    mine_species.push_back(species_by_id[i]), mine_position.push_back(position_by_id[i]);
+    mine_id.push_back(static_cast<std::uint32_t>(i));
+  }
+  position_by_id = {};
+  place_beads(mine_species, mine_position, mine_id, split != nullptr); // a split bed's list and sums: attach_share's
+}
+
 std::vector<std::int32_t> Simulation::insert_beads(DomainLink* split) {
   const DrumGeometry& drum = params_.drum;
   Random rng(params_.seed);
@@ -138,22 +155,11 @@ std::vector<std::int32_t> Simulation::insert_beads(DomainLink* split) {
   }
   // Log numbers in cell order; with a split, this rank's beads alone placed here.
   const std::vector<std::size_t> order = placed.cell_order();
-  const std::size_t n = order.size();
-  std::vector<std::int32_t> species_by_id(n);
-  std::vector<Vec3> position_by_id(n);
-  for (std::size_t i = 0; i < n; ++i) species_by_id[i] = placed_species[order[i]], position_by_id[i] = placed.position[order[i]];
+  std::vector<std::int32_t> species_by_id(order.size());
+  std::vector<Vec3> position_by_id(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) species_by_id[i] = placed_species[order[i]], position_by_id[i] = placed.position[order[i]];
   placed = PlacedBeads(drum, max_r, gap, 0); // freed before the beads' state is made
-  std::vector<int> mine_species;
-  std::vector<Vec3> mine_position;
-  std::vector<std::uint32_t> mine_id;
-  const std::vector<int> owner = split ? split->cut_for(position_by_id) : std::vector<int>();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (split && owner[i] != split->rank()) continue;
-    mine_species.push_back(species_by_id[i]), mine_position.push_back(position_by_id[i]);
-    mine_id.push_back(static_cast<std::uint32_t>(i));
-  }
-  position_by_id = {};
-  place_beads(mine_species, mine_position, mine_id, split != nullptr); // a split bed's list and sums: attach_share's
+  place_own_beads(species_by_id, std::move(position_by_id), split);
   return species_by_id;
 }
 

@@ -162,6 +162,7 @@ public:
   void sort_beads();
 
 private:
+  void place_own_beads(const std::vector<std::int32_t>& species_by_id, std::vector<Vec3> position_by_id, DomainLink* split);
   void kick_and_drift(double h, double dt); // v += F/m h, omega += tau/I h; x += v dt; drum turns
   void refresh_neighbors();                 // rebuild (and re-sort) when two beads may have closed the skin
   void refresh_neighbors_now(bool replicated = false);

@@ -65,30 +65,10 @@ std::string take_checkpoint_payload(CheckpointRecords& records) {
   return payload;
 }
 
-CheckpointRecords parse_checkpoint_payload(const char* data, std::size_t size, const std::string& where) {
-  CheckpointRecords out;
-  std::size_t at = 0;
-  while (at < size) {
-    std::uint32_t nl;
-    std::uint64_t vl;
-    if (at + 4 > size) throw InputError(where + ": checkpoint layout is broken");
-    std::memcpy(&nl, data + at, 4);
-    at += 4;
-    if (at + nl + 8 > size) throw InputError(where + ": checkpoint layout is broken");
-    std::string name(data + at, nl);
-    at += nl;
-    std::memcpy(&vl, data + at, 8);
-    at += 8;
-    if (at + vl > size) throw InputError(where + ": checkpoint layout is broken");
-    out[name] = std::vector<char>(data + at, data + at + vl);
-    at += vl;
-  }
-  return out;
-}
-
 namespace {
-// Throws unless the payload is whole records (checkpoint_payload's layout) to its last byte.
-void parse_checkpoint_payload_layout(const char* data, std::size_t size, const std::string& where) {
+// Each record of a payload (checkpoint_payload's layout) to visit(name, value, value bytes), in
+// order; throws at the first that does not fit in what is left (a layout cut short or broken).
+template <class Visit> void for_each_payload_record(const char* data, std::size_t size, const std::string& where, Visit&& visit) {
   std::size_t at = 0;
   while (at < size) {
     std::uint32_t nl;
@@ -97,14 +77,24 @@ void parse_checkpoint_payload_layout(const char* data, std::size_t size, const s
     std::memcpy(&nl, data + at, 4);
     at += 4;
     if (nl > size - at || size - at - nl < 8) throw InputError(where + ": checkpoint layout is broken");
+    const std::string name(data + at, nl);
     at += nl;
     std::memcpy(&vl, data + at, 8);
     at += 8;
     if (vl > size - at) throw InputError(where + ": checkpoint layout is broken");
+    visit(name, data + at, static_cast<std::size_t>(vl));
     at += static_cast<std::size_t>(vl);
   }
 }
 } // namespace
+
+CheckpointRecords parse_checkpoint_payload(const char* data, std::size_t size, const std::string& where) {
+  CheckpointRecords out;
+  for_each_payload_record(data, size, where, [&](const std::string& name, const char* value, std::size_t bytes) {
+    out[name] = std::vector<char>(value, value + bytes);
+  });
+  return out;
+}
 
 struct CheckpointWriter::File {
   File(const std::string& log_path, const std::string& run_id, std::int64_t step)
@@ -158,23 +148,9 @@ void CheckpointWriter::take(CheckpointRecords& records, const std::string& prefi
 }
 
 void CheckpointWriter::add_payload(const char* data, std::size_t size, const std::string& prefix, const std::string& where) {
-  parse_checkpoint_payload_layout(data, size, where); // whole, before any record of it is added
-  std::size_t at = 0;
-  while (at < size) {
-    std::uint32_t nl;
-    std::uint64_t vl;
-    if (at + 4 > size) throw InputError(where + ": checkpoint layout is broken");
-    std::memcpy(&nl, data + at, 4);
-    at += 4;
-    if (nl > size - at || size - at - nl < 8) throw InputError(where + ": checkpoint layout is broken");
-    const std::string name(data + at, nl);
-    at += nl;
-    std::memcpy(&vl, data + at, 8);
-    at += 8;
-    if (vl > size - at) throw InputError(where + ": checkpoint layout is broken");
-    add(prefix + name, data + at, static_cast<std::size_t>(vl));
-    at += static_cast<std::size_t>(vl);
-  }
+  for_each_payload_record(data, size, where, [](const std::string&, const char*, std::size_t) {}); // whole, before any is added
+  for_each_payload_record(data, size, where,
+                          [&](const std::string& name, const char* value, std::size_t bytes) { add(prefix + name, value, bytes); });
 }
 
 void CheckpointWriter::commit(int keep) {
