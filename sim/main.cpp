@@ -123,10 +123,10 @@ std::string command_line_of(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  // Blocks of 1 MiB and more (a frame's gathered field, a checkpoint's records) are mapped on
+  // Blocks of 4 MiB and more (a frame's gathered field, a checkpoint's records) are mapped on
   // their own and go back to the system when freed, instead of glibc raising its threshold to
   // the largest freed block and keeping such blocks in the heap.
-  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
   SimCommand command;
   command.run.command_line = command_line_of(argc, argv);
   CLI::App app{"tumble-sim: DEM of beads in a rotating, baffled, contact-heated drum"};
