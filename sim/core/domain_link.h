@@ -38,7 +38,8 @@ public:
   virtual std::vector<std::string> gather_bytes(const std::string& local) = 0;
   // Every other rank's pieces to rank 0, rank by rank in rank order, one piece at a time: each
   // rank but 0 sends what `next_piece` gives until it returns false; rank 0 calls
-  // `on_rank0(k, piece)` for each as it arrives, holding one at a time (a checkpoint's records).
+  // `on_rank0(k, piece)` for each as it arrives (an empty one too), holding one at a time (a
+  // checkpoint's records, a frame's field).
   // Collective.
   virtual void pieces_to_rank0(const std::function<bool(std::string&)>& next_piece,
                                const std::function<void(int, const std::string&)>& on_rank0) = 0;

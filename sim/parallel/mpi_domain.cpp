@@ -3,7 +3,7 @@
 // the beads moved to their owners (Alltoallv: after a rebalance any rank may send to any), put in
 // cell order, then the ghosts sent to the neighbour ranks and the contacts put back. Every other
 // step: the ghosts' motion out and their sums back, to and from the neighbour ranks only.
-// This file is long (about 540 lines) because it is the whole of what one rank does with the
+// This file is long (about 610 lines) because it is the whole of what one rank does with the
 // others, and each part packs and unpacks the same per-bead records: the reductions and gathers,
 // the cuts and their neighbour ranks, migration, ghosts, the per-step exchanges, the checkpoint
 // state and the session; the cuts themselves are parallel/bisection.*.
@@ -121,14 +121,13 @@ std::vector<std::string> MpiDomain::gather_bytes(const std::string& local) {
   std::vector<std::string> parts;
   if (rank_ == 0) parts.push_back(local);
   bool sent = false;
-  // One piece a rank, led by a byte so that an empty part still arrives.
-  pieces_to_rank0([&](std::string& piece) { return !sent && (piece = "+" + local, sent = true); },
-                  [&](int, const std::string& piece) { parts.push_back(piece.substr(1)); });
+  pieces_to_rank0([&](std::string& piece) { return !sent && (piece = local, sent = true); },
+                  [&](int, const std::string& piece) { parts.push_back(piece); });
   return parts;
 }
 
-// Each piece as its size, then its bytes in chunks (a piece may pass the 2 GiB an int count can
-// hold); a size of 0 ends a rank's pieces (an empty piece is sent as none).
+// Each piece as its size + 1, then its bytes in chunks (a piece may pass the 2 GiB an int count
+// can hold); a 0 ends a rank's pieces, so an empty piece arrives as one.
 void MpiDomain::pieces_to_rank0(const std::function<bool(std::string&)>& next_piece,
                                 const std::function<void(int, const std::string&)>& on_rank0) {
   auto chunks = [](std::uint64_t n, auto&& transfer) {
@@ -142,9 +141,10 @@ void MpiDomain::pieces_to_rank0(const std::function<bool(std::string&)>& next_pi
     std::string piece;
     for (int r = 1; r < size_; ++r)
       for (;;) {
-        std::uint64_t n = 0;
-        check(MPI_Recv(&n, 1, MPI_UINT64_T, r, 7, comm_, MPI_STATUS_IGNORE), "gathering a checkpoint");
-        if (n == 0) break;
+        std::uint64_t head = 0;
+        check(MPI_Recv(&head, 1, MPI_UINT64_T, r, 7, comm_, MPI_STATUS_IGNORE), "gathering a checkpoint");
+        if (head == 0) break;
+        const std::uint64_t n = head - 1;
         piece.assign(n, '\0');
         chunks(n, [&](std::uint64_t at, int chunk) {
           check(MPI_Recv(piece.data() + at, chunk, MPI_BYTE, r, 8, comm_, MPI_STATUS_IGNORE), "gathering a checkpoint");
@@ -157,10 +157,9 @@ void MpiDomain::pieces_to_rank0(const std::function<bool(std::string&)>& next_pi
   for (;;) {
     piece.clear();
     const bool more = next_piece(piece);
-    const std::uint64_t n = more ? piece.size() : 0;
-    if (more && n == 0) continue;
-    check(MPI_Send(&n, 1, MPI_UINT64_T, 0, 7, comm_), "sending a checkpoint");
-    if (n == 0) break;
+    const std::uint64_t n = piece.size(), head = more ? n + 1 : 0;
+    check(MPI_Send(&head, 1, MPI_UINT64_T, 0, 7, comm_), "sending a checkpoint");
+    if (!more) break;
     chunks(n, [&](std::uint64_t at, int chunk) {
       check(MPI_Send(piece.data() + at, chunk, MPI_BYTE, 0, 8, comm_), "sending a checkpoint");
     });
@@ -191,16 +190,15 @@ void MpiDomain::gather_in_id_order(const std::vector<std::uint32_t>& id, std::si
   pieces_to_rank0(
       [&](std::string& piece) {
         if (sent) return false;
-        piece.resize(1 + owned * record);
-        piece[0] = '+'; // never empty
+        piece.resize(owned * record);
         for (std::size_t i = 0; i < owned; ++i) {
-          std::memcpy(&piece[1 + i * record], &id[i], sizeof(std::uint32_t));
-          std::memcpy(&piece[1 + i * record + sizeof(std::uint32_t)], f + i * bytes_per_bead, bytes_per_bead);
+          std::memcpy(&piece[i * record], &id[i], sizeof(std::uint32_t));
+          std::memcpy(&piece[i * record + sizeof(std::uint32_t)], f + i * bytes_per_bead, bytes_per_bead);
         }
         return sent = true;
       },
       [&](int, const std::string& piece) {
-        place(reinterpret_cast<const unsigned char*>(piece.data()) + 1, (piece.size() - 1) / record);
+        place(reinterpret_cast<const unsigned char*>(piece.data()), piece.size() / record);
       });
 }
 
