@@ -1,6 +1,5 @@
 // tumble-sim: runs a case (insert, settle, tumble) and writes its particle log. The command
 // line fills SimCommand; dispatch() checks it and runs one of --check, a run, --resume.
-#include <malloc.h>
 #include <cerrno>
 #include <cstring>
 #include <iostream>
@@ -123,10 +122,6 @@ std::string command_line_of(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  // Blocks of 4 MiB and more (a frame's gathered field, a checkpoint's records) are mapped on
-  // their own and go back to the system when freed, instead of glibc raising its threshold to
-  // the largest freed block and keeping such blocks in the heap.
-  mallopt(M_MMAP_THRESHOLD, 4 << 20);
   SimCommand command;
   command.run.command_line = command_line_of(argc, argv);
   CLI::App app{"tumble-sim: DEM of beads in a rotating, baffled, contact-heated drum"};

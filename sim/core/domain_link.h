@@ -58,6 +58,15 @@ public:
   // The ghosts' force, torque, rolling and heat sums added to their owners' beads.
   virtual void return_ghost_sums(Simulation& sim) = 0;
 
+  // Rank 0's bytes on every rank (returned). Collective.
+  virtual std::string broadcast_bytes(const std::string& from_rank0) = 0;
+  // The owned beads' values of one per-bead field (bytes per bead) to the ranks that own their
+  // bead-id slabs: slab s (beads [s * slab_beads, (s + 1) * slab_beads) of the bed's `beads`) is
+  // rank s mod ranks'. `out` holds this rank's slabs in order, each its beads' values in bead-id
+  // order (a decomposed run's frame, written by slab: log/frame_chunks.h). Collective.
+  virtual void to_slabs(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field, std::size_t bytes_per_bead,
+                        std::uint64_t slab_beads, std::uint64_t beads, std::vector<unsigned char>& out) = 0;
+
   // The owned beads' values of one per-bead field (bytes per bead), gathered on rank 0 in
   // bead-id order (`out` holds all beads there, nothing elsewhere).
   virtual void gather_in_id_order(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field,

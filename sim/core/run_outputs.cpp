@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "common/error.h"
+#include "common/machine.h"
 
 namespace tumble {
 
@@ -145,12 +146,97 @@ std::vector<BeadSeries> logged_series(const Particles& p, const LogHeader& h) {
   return out;
 }
 
-void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
+namespace {
+
+// A field as the log takes it: its values' bytes (doubles, or uint32 counts: a whole-number field
+// of another type converted into `counts`) and their size a bead.
+template <class T> std::pair<const void*, std::size_t> logged_bytes(const std::vector<T>& v, std::size_t owned, std::vector<std::uint32_t>& counts) {
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, std::uint32_t>) {
+    counts.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(owned));
+    return {counts.data(), sizeof(std::uint32_t)};
+  } else {
+    return {v.data(), sizeof(T)};
+  }
+}
+
+// One encoded chunk on its way to rank 0: where it goes, then its bytes.
+struct ChunkPiece {
+  std::uint64_t d = 0, slab = 0, part = 0;
+  EncodedChunk chunk;
+};
+std::string to_piece(const ChunkPiece& c) {
+  std::string out(3 * sizeof(std::uint64_t) + sizeof(std::uint32_t), '\0');
+  std::memcpy(&out[0], &c.d, 8), std::memcpy(&out[8], &c.slab, 8), std::memcpy(&out[16], &c.part, 8);
+  std::memcpy(&out[24], &c.chunk.filter_mask, 4);
+  return out + c.chunk.bytes;
+}
+ChunkPiece from_piece(const std::string& piece) {
+  ChunkPiece c;
+  if (piece.size() < 28) throw std::runtime_error("a frame chunk from another rank is cut short");
+  std::memcpy(&c.d, &piece[0], 8), std::memcpy(&c.slab, &piece[8], 8), std::memcpy(&c.part, &piece[16], 8);
+  std::memcpy(&c.chunk.filter_mask, &piece[24], 4);
+  c.chunk.bytes = piece.substr(28);
+  return c;
+}
+
+} // namespace
+
+// Each field to its slabs' ranks, every rank's chunks of it encoded there (at the same time on
+// every rank), then every chunk to rank 0, one at a time, and stored as it is.
+void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
+  DomainLink& link = *sim.domain();
+  if (!encoder_) {
+    layout_ = FrameChunkLayout::from_bytes(link.broadcast_bytes(log_ ? log_->chunk_layout().to_bytes() : std::string()));
+    encoder_.emplace(layout_);
+  }
   const Particles& p = sim.particles();
-  FrameView f;
-  f.step = sim.step_count();
-  f.time_s = time;
-  f.drum_angle_rad = sim.drum_angle();
+  const auto& datasets = layout_.group(group);
+  const std::size_t rank = static_cast<std::size_t>(link.rank()), ranks = static_cast<std::size_t>(link.ranks());
+  std::vector<ChunkPiece> mine;
+  std::vector<bool> written(datasets.size(), false);
+  std::vector<unsigned char> slabs;
+  auto encode = [&](const std::string& name, const void* values, std::size_t bytes_per_bead) {
+    std::size_t d = 0;
+    while (d < datasets.size() && datasets[d].name != name) ++d;
+    if (d == datasets.size()) throw InputError((log_ ? log_->path() : source_) + ": the log has no series '" + name + "' for this run's frames");
+    const std::size_t element = datasets[d].counts ? sizeof(std::uint32_t) : sizeof(double);
+    if (bytes_per_bead != bead_width(datasets[d]) * element) throw std::logic_error("frame field " + name + ": not the log's shape");
+    link.to_slabs(p.id, sim.owned(), values, bytes_per_bead, layout_.slab_beads, layout_.beads, slabs);
+    std::size_t at = 0;
+    for (std::size_t s = rank; s < layout_.slabs(); s += ranks) {
+      const std::size_t n = layout_.beads_in(s);
+      for (std::size_t part = 0; part < chunks_per_slab(datasets[d]); ++part)
+        mine.push_back({d, s, part, encoder_->encode(group, d, part, slabs.data() + at, n)});
+      at += n * bytes_per_bead;
+    }
+    written[d] = true;
+  };
+  encode("position", p.position.data(), sizeof(Vec3));
+  if (group == LogGroup::run) {
+    std::vector<std::uint32_t> counts;
+    for_each_logged(p, velocities_, [&](const char* name, const auto& v, const char*) {
+      const auto [bytes, size] = logged_bytes(v, sim.owned(), counts);
+      encode(name, bytes, size);
+    });
+  }
+  slabs = {};
+  if (log_) {
+    for (std::size_t d = 0; d < written.size(); ++d)
+      if (!written[d]) throw InputError(log_->path() + ": this run's frames have no field for the log's series '" + datasets[d].name + "'");
+    log_->begin_frame(group);
+    for (const ChunkPiece& c : mine) log_->write_chunk(group, c.d, c.slab, c.part, c.chunk);
+  }
+  std::size_t next = 0;
+  link.pieces_to_rank0([&](std::string& piece) { return next < mine.size() && (piece = to_piece(mine[next++]), true); },
+                       [&](int, const std::string& piece) {
+                         const ChunkPiece c = from_piece(piece);
+                         log_->write_chunk(group, c.d, c.slab, c.part, c.chunk);
+                       });
+}
+
+// A lone run's frame: each field in bead-id order, as the log takes it, into `f`.
+void FrameOutput::write_bead_values(LogGroup group, const Simulation& sim, FrameView& f) {
+  const Particles& p = sim.particles();
   sim.in_id_order(p.position, position_);
   f.position = position_.empty() ? nullptr : position_.data()->data();
   if (group == LogGroup::run) {
@@ -171,6 +257,17 @@ void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
       ++k;
     });
   }
+}
+
+void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
+  const Particles& p = sim.particles();
+  FrameView f;
+  f.step = sim.step_count();
+  f.time_s = time;
+  f.drum_angle_rad = sim.drum_angle();
+  const bool by_slabs = sim.domain() && sim.domain()->ranks() > 1;
+  if (by_slabs) write_by_slabs(group, sim);
+  else write_bead_values(group, sim, f);
   f.kinetic_energy_j = sim.kinetic_energy();
   f.mean_temperature_k = sim.mean_temperature();
   const auto wall_heat = sim.total_wall_heat();
@@ -181,10 +278,12 @@ void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
     const auto q = sim.total_wall_heat(c);
     f.heat_variants.push_back({sim.mean_temperature(c), std::vector<double>(q.begin(), q.end()), sim.energy_residual(c)});
   }
-  if (log_) log_->append(group, f);
-  // The whole bed's fields (on rank 0 of a decomposed run) are not kept between frames.
+  if (log_ && by_slabs) log_->end_frame(group, f);
+  else if (log_) log_->append(group, f);
+  // The whole bed's fields are not kept between frames.
   position_ = {};
   series_.clear();
+  return_freed_memory();
   if (const auto id = sim.escaped_bead_id(); id >= 0) {
     std::ostringstream s;
     s << source_ << ": bead " << id << " left the drum at t = " << sim.time() << " s";

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "core/run.h"
 #include "core/run_parameters.h"
 #include "core/simulation.h"
+#include "log/frame_chunks.h"
 #include "log/log_writer.h"
 
 namespace tumble {
@@ -68,9 +70,11 @@ LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOp
 // Frames: the simulation's arrays gathered from cell order into the log's bead order and appended:
 // position, and in run frames every per-bead field the registry flags for the log
 // (core/bead_fields.h: frame, frame_velocities when the case logs velocities), in its order;
-// every frame also checks that no bead has left the drum (InputError naming the case). A
-// decomposed run gathers the frame on rank 0, the only one with a log (`log` null elsewhere);
-// every rank calls write().
+// every frame also checks that no bead has left the drum (InputError naming the case). In a
+// decomposed run only rank 0 has the log (`log` null elsewhere) and every rank calls write():
+// no rank gathers the frame; each field goes to the ranks that own its bead-id slabs, which
+// encode their chunks with the log's filters, and rank 0 stores the chunks as they come
+// (log/frame_chunks.h).
 class FrameOutput {
 public:
   FrameOutput(std::string source, LogWriter* log, bool velocities)
@@ -78,11 +82,15 @@ public:
   void write(LogGroup group, const Simulation& sim, double time);
 
 private:
+  void write_bead_values(LogGroup group, const Simulation& sim, FrameView& f);
+  void write_by_slabs(LogGroup group, const Simulation& sim);
   std::string source_; // the case file, named when a bead leaves the drum
   LogWriter* log_;
   bool velocities_;
   std::vector<Vec3> position_;
   std::vector<std::vector<unsigned char>> series_; // each logged field in bead-id order, as the log takes it
+  FrameChunkLayout layout_;                        // a decomposed run's: the log's, from rank 0
+  std::optional<ChunkEncoder> encoder_;
 };
 
 // The log's per-bead series of the run frames: the registry's frame fields (and its

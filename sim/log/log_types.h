@@ -72,6 +72,10 @@ struct LogHeader {
   double position_precision_m = 1e-6;
   double temperature_precision_k = 1e-3;
   bool write_velocities = false;
+  // Beads per chunk of the per-bead frame datasets (the bed, when it has fewer): a decomposed
+  // run's frames are written by slabs of as many beads (log/frame_chunks.h). Not a case setting:
+  // the file holds it in each dataset's chunk; tests make it small to have several slabs.
+  std::uint64_t frame_chunk_beads = 1u << 18;
   // Per-bead wall exposure (contact time and episodes per wall part, heat from the walls); false
   // for a 1.0 log. Quantized at these precisions in quantized mode.
   bool wall_exposure = true;

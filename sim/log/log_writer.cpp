@@ -9,6 +9,7 @@
 #include "log/log_writer.h"
 
 #include "log/bead_series.h"
+#include "log/frame_chunks.h"
 
 #include "common/output_path.h"
 #include "common/safe_files.h"
@@ -32,7 +33,6 @@ using h5::Handle;
 
 namespace {
 
-constexpr hsize_t particle_chunk_cap = 1u << 18;
 constexpr hsize_t scalar_chunk = 256;
 
 // A per-frame dataset: value [frames][inner...], appended one frame at a time.
@@ -73,10 +73,17 @@ Handle create_series_dataset(hid_t group, const char* name, hid_t file_type,
                std::string("create dataset ") + name);
 }
 
-void append_rows(Series& s, std::size_t frame, hid_t mem_type, const void* data) {
-  std::vector<hsize_t> dims{frame + 1}, start{frame}, count{1};
-  for (auto d : s.inner) dims.push_back(d), start.push_back(0), count.push_back(d);
+void extend_to(Series& s, std::size_t frames) {
+  std::vector<hsize_t> dims{frames};
+  for (auto d : s.inner) dims.push_back(d);
   check_status(H5Dset_extent(s.value, dims.data()), "extend dataset");
+}
+
+// Frame `frame`'s row, the dataset extended to hold it.
+void append_rows(Series& s, std::size_t frame, hid_t mem_type, const void* data) {
+  std::vector<hsize_t> start{frame}, count{1};
+  for (auto d : s.inner) start.push_back(0), count.push_back(d);
+  extend_to(s, frame + 1);
   Handle fspace = check(H5Dget_space(s.value), "space");
   check_status(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
                "select");
@@ -271,7 +278,7 @@ Handle create_particle_group(hid_t particles, const char* name, bool run, const 
   const std::size_t n = h.radius_m.size();
   const bool quantized = h.storage == LogStorage::quantized;
   auto digits = [&](double precision) { return quantized ? decimal_digits(precision) : -1; };
-  const hsize_t nc = std::min<hsize_t>(n, particle_chunk_cap);
+  const hsize_t nc = std::min<hsize_t>(n, std::max<std::uint64_t>(1, h.frame_chunk_beads));
   Handle g = check(H5Gcreate2(particles, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
   Handle box = check(H5Gcreate2(g, ls::box, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "box");
   h5::write_int_attr(box, "dimension", 3);
@@ -441,23 +448,112 @@ void LogWriter::append(LogGroup group, const FrameView& fr) {
 void LogWriter::append_frame(LogGroup group, const FrameView& fr) {
   Impl& m = *impl_;
   if (group == LogGroup::settling) {
-    const std::size_t k = m.settle_frames;
-    append_rows(m.settle_position, k, H5T_NATIVE_DOUBLE, fr.position);
-    append_rows(m.settle_step, k, H5T_NATIVE_INT64, &fr.step);
-    append_rows(m.settle_time, k, H5T_NATIVE_DOUBLE, &fr.time_s);
-    m.settle_frames = k + 1;
+    append_rows(m.settle_position, m.settle_frames, H5T_NATIVE_DOUBLE, fr.position);
   } else {
-    if (fr.wall_heat_j.size() != m.walls) throw std::invalid_argument("frame: wall heat count");
     if (fr.bead_values.size() != m.series.size()) throw std::invalid_argument("frame: per-bead series count");
-    if (fr.heat_variants.size() != m.variants.size()) throw std::invalid_argument("frame: heat variant count");
-    for (const auto& v : fr.heat_variants)
-      if (v.wall_heat_j.size() != m.walls) throw std::invalid_argument("frame: a heat variant's wall heat count");
     for (const void* v : fr.bead_values)
       if (!v) throw std::invalid_argument("frame: a per-bead series is missing");
     const std::size_t k = m.run_frames;
     append_rows(m.position, k, H5T_NATIVE_DOUBLE, fr.position);
     for (std::size_t s = 0; s < m.series.size(); ++s)
       append_rows(m.series[s], k, m.series_info[s].counts ? H5T_NATIVE_UINT32 : H5T_NATIVE_DOUBLE, fr.bead_values[s]);
+  }
+  finish_frame(group, fr);
+}
+
+// ---- a frame whose per-bead chunks were encoded elsewhere (log/frame_chunks.h) ------------------
+
+namespace {
+// A dataset's description for the layout: its file type and creation list as bytes.
+FrameChunkLayout::Dataset describe_dataset(const std::string& name, hid_t dataset, const std::vector<hsize_t>& inner) {
+  FrameChunkLayout::Dataset d;
+  d.name = name;
+  Handle type = check(H5Dget_type(dataset), "type");
+  Handle dcpl = check(H5Dget_create_plist(dataset), "dcpl");
+  std::size_t n = 0;
+  check_status(H5Tencode(type, nullptr, &n), "encode type");
+  d.type.resize(n);
+  check_status(H5Tencode(type, d.type.data(), &n), "encode type");
+  n = 0;
+  check_status(H5Pencode(dcpl, nullptr, &n), "encode dcpl");
+  d.creation.resize(n);
+  check_status(H5Pencode(dcpl, d.creation.data(), &n), "encode dcpl");
+  std::vector<hsize_t> chunk(inner.size() + 1);
+  if (H5Pget_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()) != static_cast<int>(chunk.size()))
+    throw std::runtime_error("a frame dataset is not chunked by frame");
+  d.inner.assign(inner.begin(), inner.end());
+  d.chunk.assign(chunk.begin() + 1, chunk.end());
+  d.counts = H5Tget_class(type) == H5T_INTEGER;
+  return d;
+}
+} // namespace
+
+FrameChunkLayout LogWriter::chunk_layout() const {
+  const Impl& m = *impl_;
+  FrameChunkLayout l;
+  l.beads = m.particles;
+  l.run.push_back(describe_dataset(ls::position, m.position.value, m.position.inner));
+  for (std::size_t s = 0; s < m.series.size(); ++s) l.run.push_back(describe_dataset(m.series_info[s].name, m.series[s].value, m.series[s].inner));
+  l.settling.push_back(describe_dataset(ls::position, m.settle_position.value, m.settle_position.inner));
+  l.slab_beads = l.run.front().chunk.front();
+  for (const auto* g : {&l.run, &l.settling})
+    for (const auto& d : *g)
+      if (d.chunk.front() != l.slab_beads) throw std::runtime_error(m.path + ": the frame datasets' chunks differ in beads");
+  return l;
+}
+
+void LogWriter::begin_frame(LogGroup group) {
+  Impl& m = *impl_;
+  try {
+    if (group == LogGroup::settling) return extend_to(m.settle_position, m.settle_frames + 1);
+    extend_to(m.position, m.run_frames + 1);
+    for (Series& s : m.series) extend_to(s, m.run_frames + 1);
+  } catch (const std::runtime_error& e) {
+    throw InputError(write_failure(m.path, std::string("log frame: ") + e.what()));
+  }
+}
+
+void LogWriter::write_chunk(LogGroup group, std::size_t d, std::size_t slab, std::size_t part, const EncodedChunk& c) {
+  Impl& m = *impl_;
+  Series* s = group == LogGroup::settling ? (d == 0 ? &m.settle_position : nullptr)
+              : d == 0                    ? &m.position
+              : d <= m.series.size()      ? &m.series[d - 1]
+                                          : nullptr;
+  if (!s) throw std::invalid_argument("log chunk: no dataset " + std::to_string(d));
+  std::vector<hsize_t> chunk(s->inner.size() + 1);
+  Handle dcpl = check(H5Dget_create_plist(s->value), "dcpl");
+  H5Pget_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+  std::vector<hsize_t> offset{group == LogGroup::settling ? m.settle_frames : m.run_frames, slab * chunk[1]};
+  if (s->inner.size() > 1) offset.push_back(part * chunk[2]);
+  if (offset[1] >= s->inner[0] || (offset.size() > 2 && offset[2] >= s->inner[1]))
+    throw std::invalid_argument("log chunk: slab or part out of range");
+  if (H5Dwrite_chunk(s->value, H5P_DEFAULT, c.filter_mask, offset.data(), c.bytes.size(), c.bytes.data()) < 0)
+    throw InputError(write_failure(m.path, "log frame: a chunk"));
+}
+
+void LogWriter::end_frame(LogGroup group, const FrameView& fr) {
+  try {
+    finish_frame(group, fr);
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const InputError*>(&e)) throw;
+    throw InputError(write_failure(impl_->path, std::string("log frame: ") + e.what()));
+  }
+}
+
+// The frame's step, time and observables (its per-bead rows written), then the flush.
+void LogWriter::finish_frame(LogGroup group, const FrameView& fr) {
+  Impl& m = *impl_;
+  if (group == LogGroup::settling) {
+    const std::size_t k = m.settle_frames;
+    append_rows(m.settle_step, k, H5T_NATIVE_INT64, &fr.step);
+    append_rows(m.settle_time, k, H5T_NATIVE_DOUBLE, &fr.time_s);
+    m.settle_frames = k + 1;
+  } else {
+    if (fr.wall_heat_j.size() != m.walls) throw std::invalid_argument("frame: wall heat count");
+    if (fr.heat_variants.size() != m.variants.size()) throw std::invalid_argument("frame: heat variant count");
+    for (const auto& v : fr.heat_variants)
+      if (v.wall_heat_j.size() != m.walls) throw std::invalid_argument("frame: a heat variant's wall heat count");
+    const std::size_t k = m.run_frames;
     append_rows(m.drum_angle, k, H5T_NATIVE_DOUBLE, &fr.drum_angle_rad);
     append_rows(m.kinetic_energy, k, H5T_NATIVE_DOUBLE, &fr.kinetic_energy_j);
     append_rows(m.mean_temperature, k, H5T_NATIVE_DOUBLE, &fr.mean_temperature_k);

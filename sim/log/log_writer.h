@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/safe_files.h"
+#include "log/frame_chunks.h"
 #include "log/log_types.h"
 
 namespace tumble {
@@ -29,6 +30,15 @@ public:
   ~LogWriter(); // closes (without marking the run finished)
 
   void append(LogGroup group, const FrameView& frame);
+  // The same frame in three calls, its per-bead values as chunks encoded elsewhere
+  // (log/frame_chunks.h; a decomposed run's ranks): begin_frame extends the group's per-bead
+  // datasets by a frame; write_chunk stores chunk `part` of slab `slab` of dataset `d` of the
+  // layout's group, as it is; end_frame writes the frame's step, time and observables (FrameView's
+  // per-bead pointers unused) and flushes. Until end_frame the frame is not in the log.
+  FrameChunkLayout chunk_layout() const;
+  void begin_frame(LogGroup group);
+  void write_chunk(LogGroup group, std::size_t d, std::size_t slab, std::size_t part, const EncodedChunk& chunk);
+  void end_frame(LogGroup group, const FrameView& frame);
   std::size_t frame_count(LogGroup group) const;
   const std::string& path() const;
   const std::string& run_id() const; // the header's run_id, which its checkpoints carry
@@ -42,6 +52,7 @@ public:
 
 private:
   void append_frame(LogGroup group, const FrameView& frame);
+  void finish_frame(LogGroup group, const FrameView& frame);
   struct Impl;
   explicit LogWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

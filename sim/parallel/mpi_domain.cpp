@@ -202,6 +202,63 @@ void MpiDomain::gather_in_id_order(const std::vector<std::uint32_t>& id, std::si
       });
 }
 
+std::string MpiDomain::broadcast_bytes(const std::string& from_rank0) {
+  std::uint64_t n = from_rank0.size();
+  check(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, comm_), "a broadcast");
+  std::string out = rank_ == 0 ? from_rank0 : std::string(n, '\0');
+  for (std::uint64_t at = 0; at < n;) {
+    const int chunk = static_cast<int>(std::min<std::uint64_t>(n - at, 1u << 30));
+    check(MPI_Bcast(out.data() + at, chunk, MPI_BYTE, 0, comm_), "a broadcast");
+    at += static_cast<std::uint64_t>(chunk);
+  }
+  return out;
+}
+
+// (id, value) records, sorted by destination by counting, in one all-to-all (a record is one
+// element of an MPI type, so an int count holds 2^31 beads a pair of ranks); each rank places
+// what it receives in its slabs.
+void MpiDomain::to_slabs(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field, std::size_t bytes_per_bead,
+                         std::uint64_t slab_beads, std::uint64_t beads, std::vector<unsigned char>& out) {
+  if (slab_beads == 0) throw std::invalid_argument("to_slabs: slabs of no beads");
+  const std::size_t record = sizeof(std::uint32_t) + bytes_per_bead, ranks = static_cast<std::size_t>(size_);
+  const auto* f = static_cast<const unsigned char*>(field);
+  auto owner = [&](std::uint64_t b) { return static_cast<std::size_t>((b / slab_beads) % ranks); };
+  std::vector<int> send_n(ranks, 0), recv_n(ranks, 0), send_at(ranks, 0), recv_at(ranks, 0);
+  for (std::size_t i = 0; i < owned; ++i) ++send_n[owner(id[i])];
+  check(MPI_Alltoall(send_n.data(), 1, MPI_INT, recv_n.data(), 1, MPI_INT, comm_), "a frame's slab counts");
+  for (std::size_t r = 1; r < ranks; ++r) send_at[r] = send_at[r - 1] + send_n[r - 1], recv_at[r] = recv_at[r - 1] + recv_n[r - 1];
+  std::vector<unsigned char> send(owned * record);
+  std::vector<int> next(send_at);
+  for (std::size_t i = 0; i < owned; ++i) {
+    unsigned char* at = &send[static_cast<std::size_t>(next[owner(id[i])]++) * record];
+    std::memcpy(at, &id[i], sizeof(std::uint32_t));
+    std::memcpy(at + sizeof(std::uint32_t), f + i * bytes_per_bead, bytes_per_bead);
+  }
+  const std::size_t arriving = static_cast<std::size_t>(recv_at.back() + recv_n.back());
+  std::vector<unsigned char> recv(arriving * record);
+  MPI_Datatype rec;
+  check(MPI_Type_contiguous(static_cast<int>(record), MPI_BYTE, &rec), "a frame's record type");
+  check(MPI_Type_commit(&rec), "a frame's record type");
+  const int sent = MPI_Alltoallv(send.data(), send_n.data(), send_at.data(), rec, recv.data(), recv_n.data(), recv_at.data(), rec, comm_);
+  MPI_Type_free(&rec);
+  check(sent, "a frame's slabs");
+  send = {};
+  // This rank's slabs r, r + ranks, ...: all full but the bed's last.
+  std::uint64_t mine = 0;
+  for (std::uint64_t s = static_cast<std::uint64_t>(rank_); s * slab_beads < beads; s += ranks) mine += std::min(slab_beads, beads - s * slab_beads);
+  if (arriving != mine)
+    throw std::runtime_error("a frame's slabs: " + std::to_string(arriving) + " beads arrived for " + std::to_string(mine));
+  out.assign(static_cast<std::size_t>(mine) * bytes_per_bead, 0);
+  for (std::size_t k = 0; k < arriving; ++k) {
+    std::uint32_t b = 0;
+    std::memcpy(&b, &recv[k * record], sizeof b);
+    if (b >= beads || owner(b) != static_cast<std::size_t>(rank_))
+      throw std::runtime_error("a frame's slabs: bead " + std::to_string(b) + " arrived at the wrong rank");
+    const std::uint64_t local = (b / slab_beads) / ranks * slab_beads + b % slab_beads;
+    std::memcpy(&out[static_cast<std::size_t>(local) * bytes_per_bead], &recv[k * record + sizeof b], bytes_per_bead);
+  }
+}
+
 // ---- the decomposition --------------------------------------------------------------------------
 
 // New cuts from the owned beads' positions: all of them up to 2^17 beads in the bed, else every

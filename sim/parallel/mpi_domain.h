@@ -45,6 +45,9 @@ public:
   void redistribute(Simulation& sim, bool replicated) override;
   void update_ghosts(Simulation& sim) override;
   void return_ghost_sums(Simulation& sim) override;
+  std::string broadcast_bytes(const std::string& from_rank0) override;
+  void to_slabs(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field, std::size_t bytes_per_bead,
+                std::uint64_t slab_beads, std::uint64_t beads, std::vector<unsigned char>& out) override;
   void gather_in_id_order(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field,
                           std::size_t bytes_per_bead, std::vector<unsigned char>& out) override;
   std::vector<double> state() const override;

@@ -14,7 +14,16 @@
 #include <cmath>
 #include <cstdio>
 
+#include <hdf5.h>
+
+#include <algorithm>
+#include <optional>
+#include <tuple>
+
 #include "core/checkpoint.h"
+#include "core/run_outputs.h"
+#include "log/log_reader.h"
+#include "support/temp_dir.h"
 #include "core/random.h"
 #include "core/simulation.h"
 #include "parallel/mpi_domain.h"
@@ -244,6 +253,100 @@ TEST_CASE("a field registered at run time migrates with its beads and reaches th
     layout.add_field("test_absent", checkpoint); // registered now, not in the checkpoint: one line
     CHECK_THROWS_WITH(whole_bed_records(whole, "memory", layout), "memory: checkpoint record 'test_absent' is missing");
   }
+}
+
+namespace {
+// Every per-bead dataset's chunks of frame `frame` in a log: (dataset, mask, bytes), in order.
+std::vector<std::tuple<std::string, std::uint32_t, std::string>> frame_chunks(const std::string& log, LogGroup g, hsize_t frame) {
+  const hid_t f = H5Fopen(log.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  std::vector<std::string> paths{g == LogGroup::run ? "/particles/beads/position/value" : "/particles/settling/position/value"};
+  if (g == LogGroup::run)
+    for (const char* name : {"temperature", "velocity", "angular_velocity", "wall_contact_time", "wall_contact_episodes", "wall_heat_received"})
+      paths.push_back(std::string("/particles/beads/") + name + "/value");
+  std::vector<std::tuple<std::string, std::uint32_t, std::string>> out;
+  for (const std::string& path : paths) {
+    const hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
+    REQUIRE(d >= 0);
+    const hid_t space = H5Dget_space(d), dcpl = H5Dget_create_plist(d);
+    const int rank = H5Sget_simple_extent_ndims(space);
+    std::vector<hsize_t> dims(rank), chunk(rank);
+    H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+    H5Pget_chunk(dcpl, rank, chunk.data());
+    for (hsize_t b = 0; b < dims[1]; b += chunk[1])
+      for (hsize_t c = 0; c < (rank > 2 ? dims[2] : 1); c += rank > 2 ? chunk[2] : 1) {
+        std::vector<hsize_t> at{frame, b};
+        if (rank > 2) at.push_back(c);
+        hsize_t size = 0;
+        REQUIRE(H5Dget_chunk_storage_size(d, at.data(), &size) >= 0);
+        std::tuple<std::string, std::uint32_t, std::string> one{path, 0, std::string(size, '\0')};
+        REQUIRE(H5Dread_chunk(d, H5P_DEFAULT, at.data(), &std::get<1>(one), std::get<2>(one).data()) >= 0);
+        out.push_back(std::move(one));
+      }
+    H5Pclose(dcpl), H5Sclose(space), H5Dclose(d);
+  }
+  H5Fclose(f);
+  return out;
+}
+} // namespace
+
+TEST_CASE("a decomposed run's frames, written by bead-id slabs with no rank gathering them, are the lone run's, chunk for chunk",
+          "[mpi][frames]") {
+  const Case c = test_case(bed_spec());
+  const RunParameters run = resolve_run(c);
+  Simulation alone(run, 1), split(run, 1);
+  alone.insert_beads();
+  MpiDomain domain(MPI_COMM_WORLD, 1.1);
+  const std::vector<std::int32_t> species = split.insert_beads(&domain);
+  split.attach_share(&domain);
+  // Chunks of 400 beads: the 1 500 beads in four slabs, the last an edge slab of 300, so every
+  // rank (of 2 or 4) encodes slabs and sends them.
+  LogHeader h = make_header(run, alone, RunOptions{});
+  h.write_velocities = true;
+  h.bead_series = logged_series(alone.particles(), h);
+  h.frame_chunk_beads = 400;
+  // The logs on rank 0, in a directory only it makes (and removes).
+  std::optional<TempDir> dir;
+  std::optional<LogWriter> lone_log, split_log;
+  if (domain.rank() == 0) {
+    dir.emplace();
+    lone_log.emplace(LogWriter::create(dir->file("lone.h5"), h, false));
+    split_log.emplace(LogWriter::create(dir->file("split.h5"), h, false));
+  }
+  FrameOutput lone_frames("bed", lone_log ? &*lone_log : nullptr, true), split_frames("bed", split_log ? &*split_log : nullptr, true);
+  if (domain.rank() == 0) lone_frames.write(LogGroup::settling, alone, 0.0), lone_frames.write(LogGroup::run, alone, 0.0);
+  split_frames.write(LogGroup::settling, split, 0.0), split_frames.write(LogGroup::run, split, 0.0);
+  // Falling together, each rank's beads in cell order, not bead-id order; then a frame of the moved beds.
+  alone.set_drum_speed(4.0), split.set_drum_speed(4.0);
+  for (int step = 0; step < 300; ++step) alone.step(), split.step();
+  const std::vector<std::uint32_t>& ids = split.particles().id;
+  const bool out_of_order = !std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(split.owned()));
+  CHECK(domain.any(out_of_order));
+  if (domain.rank() == 0) lone_frames.write(LogGroup::run, alone, 1.0);
+  split_frames.write(LogGroup::run, split, 1.0);
+  if (domain.rank() != 0) return;
+  lone_log->close(true), split_log->close(true);
+  // At rest the two beds are one bed bit for bit: so is every chunk of both frames.
+  for (const LogGroup g : {LogGroup::settling, LogGroup::run}) {
+    const auto a = frame_chunks(dir->file("lone.h5"), g, 0), b = frame_chunks(dir->file("split.h5"), g, 0);
+    REQUIRE(a.size() == b.size());
+    CHECK(a.size() >= 4 * 3);
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      INFO(std::get<0>(a[k]) << " chunk " << k);
+      CHECK(std::get<1>(a[k]) == std::get<1>(b[k]));
+      CHECK(std::get<2>(a[k]) == std::get<2>(b[k]));
+    }
+  }
+  // 300 steps on they are round-off apart (1e-9 m, the case above): every bead where the lone
+  // run has it, to float32's step, far below a bead put in another's place (3 mm).
+  const LogReader la(dir->file("lone.h5")), lb(dir->file("split.h5"));
+  REQUIRE(lb.frame_count() == 2);
+  std::vector<float> xa, xb;
+  la.read_position(1, xa), lb.read_position(1, xb);
+  REQUIRE(xa.size() == xb.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < xa.size(); ++i) worst = std::max(worst, std::abs(static_cast<double>(xa[i]) - xb[i]));
+  CHECK(worst <= 1e-7);
 }
 
 int main(int argc, char** argv) {

@@ -1,0 +1,155 @@
+// Frame chunks encoded away from the writer (log/frame_chunks.h): a log whose frames were stored
+// as chunks a ChunkEncoder made holds, chunk for chunk, the bytes of a log a lone writer appended
+// the same values to, in both storage modes, with an edge slab, and reads the same.
+#include <catch2/catch.hpp>
+
+#include <hdf5.h>
+
+#include <string>
+#include <vector>
+
+#include "log/frame_chunks.h"
+#include "log/log_reader.h"
+#include "log/log_writer.h"
+#include "support/synthetic_log.h"
+#include "support/temp_dir.h"
+
+using namespace tumble;
+using namespace tumble::test;
+
+namespace {
+
+// Every chunk of a dataset: its filter mask and stored bytes, in offset order.
+std::vector<std::pair<std::uint32_t, std::string>> chunks_of(hid_t file, const std::string& path) {
+  const hid_t d = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  REQUIRE(d >= 0);
+  const hid_t space = H5Dget_space(d), dcpl = H5Dget_create_plist(d);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(rank), chunk(rank), at(rank, 0);
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  REQUIRE(H5Pget_chunk(dcpl, rank, chunk.data()) == rank);
+  std::vector<std::pair<std::uint32_t, std::string>> out;
+  for (bool more = dims[0] > 0; more;) {
+    hsize_t size = 0;
+    REQUIRE(H5Dget_chunk_storage_size(d, at.data(), &size) >= 0);
+    std::pair<std::uint32_t, std::string> c{0, std::string(size, '\0')};
+    REQUIRE(H5Dread_chunk(d, H5P_DEFAULT, at.data(), &c.first, c.second.data()) >= 0);
+    out.push_back(std::move(c));
+    more = false;
+    for (int k = rank - 1; k >= 0 && !more; --k) {
+      at[k] += chunk[k];
+      if (at[k] < dims[k]) more = true;
+      else at[k] = 0;
+    }
+  }
+  H5Pclose(dcpl), H5Sclose(space), H5Dclose(d);
+  return out;
+}
+
+// The frame's values of dataset `d` of the run group (position, then the header's series).
+const void* values_of(const OwnedFrame& f, std::size_t d) { return d == 0 ? static_cast<const void*>(f.position.data()) : f.view.bead_values[d - 1]; }
+
+// Writes the same frames both ways: `lone` by append, `chunked` through a ChunkEncoder made from
+// the layout's bytes, slab by slab.
+void write_both(const std::string& lone, const std::string& chunked, const LogHeader& h, std::size_t n, bool velocities) {
+  LogWriter a = LogWriter::create(lone, h, false), b = LogWriter::create(chunked, h, false);
+  const FrameChunkLayout layout = FrameChunkLayout::from_bytes(b.chunk_layout().to_bytes());
+  REQUIRE(layout.beads == n);
+  ChunkEncoder encoder(layout);
+  auto store = [&](LogGroup g, const OwnedFrame& f) {
+    b.begin_frame(g);
+    const auto& datasets = layout.group(g);
+    for (std::size_t d = 0; d < datasets.size(); ++d) {
+      const std::size_t bytes = bead_width(datasets[d]) * (datasets[d].counts ? 4 : 8);
+      for (std::size_t s = 0; s < layout.slabs(); ++s)
+        for (std::size_t part = 0; part < chunks_per_slab(datasets[d]); ++part) {
+          const auto* v = static_cast<const unsigned char*>(values_of(f, d)) + s * layout.slab_beads * bytes;
+          b.write_chunk(g, d, s, part, encoder.encode(g, d, part, v, layout.beads_in(s)));
+        }
+    }
+    b.end_frame(g, f.view);
+  };
+  const OwnedFrame settled = synthetic_frame(n, 9, velocities);
+  a.append(LogGroup::settling, settled.view);
+  store(LogGroup::settling, settled);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const OwnedFrame f = synthetic_frame(n, k + 1, velocities);
+    a.append(LogGroup::run, f.view);
+    store(LogGroup::run, f);
+  }
+  a.close(true), b.close(true);
+}
+
+void require_same_chunks(const std::string& lone, const std::string& chunked, const LogHeader& h) {
+  const hid_t fa = H5Fopen(lone.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), fb = H5Fopen(chunked.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(fa >= 0);
+  REQUIRE(fb >= 0);
+  std::vector<std::string> paths{"/particles/beads/position/value", "/particles/settling/position/value"};
+  for (const BeadSeries& s : h.bead_series) paths.push_back("/particles/beads/" + s.name + "/value");
+  for (const std::string& p : paths) {
+    INFO(p);
+    const auto ca = chunks_of(fa, p), cb = chunks_of(fb, p);
+    REQUIRE(ca.size() == cb.size());
+    REQUIRE(!ca.empty());
+    for (std::size_t c = 0; c < ca.size(); ++c) {
+      INFO("chunk " << c);
+      CHECK(ca[c].first == cb[c].first);
+      CHECK(ca[c].second == cb[c].second);
+    }
+  }
+  H5Fclose(fa), H5Fclose(fb);
+}
+
+} // namespace
+
+TEST_CASE("chunks encoded away from the writer are the lone writer's, byte for byte", "[log][frame-chunks]") {
+  TempDir dir;
+  // 300 001 beads: a full slab of 2^18 and an edge slab of 37 857; 1 000: one slab, the bed.
+  for (const std::size_t n : {std::size_t{1000}, std::size_t{300001}}) {
+    for (const LogStorage storage : {LogStorage::lossless, LogStorage::quantized}) {
+      const bool velocities = n == 1000;
+      LogHeader h = synthetic_header(n, storage);
+      h.write_velocities = velocities;
+      set_standard_series(h);
+      const std::string tag = std::to_string(n) + (storage == LogStorage::quantized ? "q" : "l");
+      INFO(tag);
+      const std::string lone = dir.file("lone" + tag + ".h5"), chunked = dir.file("chunked" + tag + ".h5");
+      write_both(lone, chunked, h, n, velocities);
+      require_same_chunks(lone, chunked, h);
+      const LogReader ra(lone), rb(chunked);
+      REQUIRE(rb.frame_count() == 2);
+      std::vector<float> xa, xb;
+      ra.read_position(1, xa), rb.read_position(1, xb);
+      CHECK(xa == xb);
+      ra.read_position(0, xa, LogGroup::settling), rb.read_position(0, xb, LogGroup::settling);
+      CHECK(xa == xb);
+      std::vector<std::uint32_t> ea, eb;
+      ra.read_wall_contact_episodes(1, ea), rb.read_wall_contact_episodes(1, eb);
+      CHECK(ea == eb);
+    }
+  }
+}
+
+TEST_CASE("a frame chunk layout's bytes are checked when read", "[log][frame-chunks]") {
+  TempDir dir;
+  LogWriter w = LogWriter::create(dir.file("l.h5"), synthetic_header(10), false);
+  const std::string bytes = w.chunk_layout().to_bytes();
+  const FrameChunkLayout back = FrameChunkLayout::from_bytes(bytes);
+  CHECK(back.beads == 10);
+  CHECK(back.slab_beads == 10);
+  REQUIRE(back.run.size() == 1 + synthetic_header(10).bead_series.size());
+  CHECK(back.run[0].name == "position");
+  CHECK(chunks_per_slab(back.run[0]) == 3);
+  CHECK(bead_width(back.run.back()) == 1);
+  CHECK_THROWS(FrameChunkLayout::from_bytes(bytes.substr(0, bytes.size() - 1)));
+  CHECK_THROWS(FrameChunkLayout::from_bytes(bytes + "x"));
+  CHECK_THROWS(FrameChunkLayout::from_bytes("not a layout"));
+  // A chunk outside the dataset is refused, not written.
+  ChunkEncoder e(back);
+  const std::vector<double> t(10, 300.0);
+  const EncodedChunk c = e.encode(LogGroup::run, 1, 0, t.data(), 10);
+  w.begin_frame(LogGroup::run);
+  CHECK_THROWS(w.write_chunk(LogGroup::run, 1, 1, 0, c));
+  CHECK_THROWS(w.write_chunk(LogGroup::run, 99, 0, 0, c));
+  CHECK_THROWS(e.encode(LogGroup::run, 0, 3, t.data(), 10));
+}
