@@ -153,20 +153,6 @@ const char* const shared_records[] = {"case_text", "step", "time", "drum_angle",
 
 } // namespace
 
-CheckpointRecords gather_rank_records(DomainLink& domain, const CheckpointRecords& local) {
-  const auto parts = domain.gather_bytes(checkpoint_payload(local));
-  CheckpointRecords merged;
-  if (parts.empty()) return merged;
-  for (std::size_t k = 0; k < parts.size(); ++k) {
-    CheckpointRecords r = parse_checkpoint_payload(parts[k].data(), parts[k].size(), "rank " + std::to_string(k) + "'s checkpoint records");
-    if (k == 0)
-      for (const char* name : shared_records) merged[name] = r.at(name);
-    for (auto& [name, value] : r) merged[rank_prefix(static_cast<int>(k)) + name] = std::move(value);
-  }
-  merged["ranks"] = record_of_value(static_cast<std::int32_t>(parts.size()));
-  return merged;
-}
-
 void write_rank_checkpoint(DomainLink& domain, const std::string& log_path, const std::string& run_id, std::int64_t step,
                            CheckpointRecords local) {
   std::unique_ptr<CheckpointWriter> file;

@@ -34,10 +34,8 @@ void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string&
 // One checkpoint file holds every rank's records: the run's counters at the top ("step", "time",
 // "case_text", ... as a lone run's), "ranks", and rank k's own records under "rank<k>/" (its
 // owned beads first, then its ghosts, its neighbour list over both, "domain_owned" and the
-// decomposition's "domain_state"). Collective; the merged records on rank 0, empty elsewhere.
-CheckpointRecords gather_rank_records(DomainLink& domain, const CheckpointRecords& local);
-// The same written straight to LOG.ckpt.<step>: rank 0's part first, then each other rank's as
-// it arrives (rank 0 never holds more than one part; each record freed once written or sent): `log_path` and `run_id` on rank 0. Collective.
+// decomposition's "domain_state"). Written straight to LOG.ckpt.<step>: rank 0's part first,
+// then each other rank's as it arrives (rank 0 never holds more than one part; each record freed once written or sent): `log_path` and `run_id` on rank 0. Collective.
 void write_rank_checkpoint(DomainLink& domain, const std::string& log_path, const std::string& run_id, std::int64_t step,
                            CheckpointRecords local);
 // Which records of a checkpoint a rank reads: the top ones (the run's counters, "ranks"), and

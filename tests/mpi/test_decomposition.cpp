@@ -240,8 +240,14 @@ TEST_CASE("a field registered at run time migrates with its beads and reaches th
   // Checkpointed on these ranks and taken whole (a resume on another rank count): the field comes
   // back in bead-id order, every bead's own value.
   split.particles().extra_fields.at(0).sets |= checkpoint;
-  const CheckpointRecords whole = gather_rank_records(domain, checkpoint_records(split, c.effective_toml, 0, 1.0));
+  std::optional<TempDir> dir;
+  if (domain.rank() == 0) dir.emplace();
+  const std::string log = dir ? dir->file("memory.h5") : std::string();
+  write_rank_checkpoint(domain, log, "test-run", 0, checkpoint_records(split, c.effective_toml, 0, 1.0));
   if (domain.rank() == 0) {
+    const std::vector<CheckpointEntry> written = list_checkpoints(log);
+    REQUIRE(written.size() == 1);
+    const CheckpointRecords whole = read_checkpoint(written.front().path, checkpoint_size_bound(1500));
     Particles layout;
     layout.add_field("test_tag", checkpoint);
     const CheckpointRecords bed = whole_bed_records(whole, "memory", layout);
