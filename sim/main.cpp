@@ -1,5 +1,6 @@
 // tumble-sim: runs a case (insert, settle, tumble) and writes its particle log. The command
 // line fills SimCommand; dispatch() checks it and runs one of --check, a run, --resume.
+#include <malloc.h>
 #include <cerrno>
 #include <cstring>
 #include <iostream>
@@ -122,6 +123,13 @@ std::string command_line_of(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  // Blocks of 4 MiB and more (a frame's fields, a checkpoint's records) are mapped on their own
+  // and go back to the system when freed, instead of glibc raising its threshold to the largest
+  // freed block and keeping such blocks in the heap. Setting it turns glibc's trim threshold from
+  // dynamic to fixed at 128 kB, which gave the heap's top back at every neighbour-list build and
+  // faulted it in again (the 2-rank flow's redistribution 0.16 -> 0.24 ms a step): 32 MiB.
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+  mallopt(M_TRIM_THRESHOLD, 32 << 20);
   SimCommand command;
   command.run.command_line = command_line_of(argc, argv);
   CLI::App app{"tumble-sim: DEM of beads in a rotating, baffled, contact-heated drum"};

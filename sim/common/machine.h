@@ -2,7 +2,6 @@
 // What this machine lets a program use, asked in one place: the CPUs of the process's affinity
 // mask and the physical memory, and the one rule for an up-front memory estimate.
 #include <algorithm>
-#include <malloc.h>
 #include <sched.h>
 #include <unistd.h>
 
@@ -28,12 +27,5 @@ inline bool exceeds_memory(double bytes) {
   const double physical = physical_memory_bytes();
   return physical > 0 && bytes > 0.8 * physical;
 }
-
-// Gives the memory freed since back to the system (glibc keeps freed blocks in its heap, and a
-// large one freed raises the size below which it maps none apart): called after the outputs that
-// free large buffers, a frame's fields and a checkpoint's records. In place of a low mmap
-// threshold, which mapped and unmapped the redistribution's buffers at every neighbour-list
-// build (0.16 -> 0.24 ms a step in the 2-rank flow).
-inline void return_freed_memory() { ::malloc_trim(0); }
 
 } // namespace tumble

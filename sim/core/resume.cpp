@@ -163,7 +163,6 @@ void restore_state(Simulation& sim, CheckpointRecords records, const std::string
   const std::uint64_t owned = own_part ? record_value<std::uint64_t>(records, "domain_owned", path) : 0;
   const std::vector<double> domain_state = own_part ? record_as<double>(records, "domain_state", path) : std::vector<double>();
   restore_checkpoint(sim, std::move(records), path, own_part);
-  return_freed_memory();
   sim.set_drum_speed(sim.parameters().drum_speed_rad_s);
   sim.set_heat(sim.parameters().heat_enabled);
   if (own_part) {

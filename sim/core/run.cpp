@@ -4,8 +4,6 @@
 // writes both the settling and the run frames.
 #include "core/run.h"
 
-#include "common/machine.h"
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -171,7 +169,6 @@ public:
       write_rank_checkpoint(*sim_.domain(), log_ ? log_->path() : "", log_ ? log_->run_id() : "", sim_.step_count(), std::move(records));
     else if (log_)
       write_checkpoint(log_->path(), log_->run_id(), sim_.step_count(), std::move(records));
-    return_freed_memory();
     due_.written();
   }
   // Due at a frame step when its trigger says so (on every rank alike).

@@ -9,7 +9,6 @@
 #include <type_traits>
 
 #include "common/error.h"
-#include "common/machine.h"
 
 namespace tumble {
 
@@ -185,10 +184,10 @@ ChunkPiece from_piece(const std::string& piece) {
 // every rank), then every chunk to rank 0, one at a time, and stored as it is.
 void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
   DomainLink& link = *sim.domain();
-  if (!encoder_) {
-    layout_ = FrameChunkLayout::from_bytes(link.broadcast_bytes(log_ ? log_->chunk_layout().to_bytes() : std::string()));
-    encoder_.emplace(layout_);
-  }
+  if (layout_.beads == 0) layout_ = FrameChunkLayout::from_bytes(link.broadcast_bytes(log_ ? log_->chunk_layout().to_bytes() : std::string()));
+  // Made for each frame: its memory file, which grows as chunks are rewritten, goes with it.
+  ChunkEncoder encoder(layout_);
+  if (log_) log_->begin_frame(group);
   const Particles& p = sim.particles();
   const auto& datasets = layout_.group(group);
   const std::size_t rank = static_cast<std::size_t>(link.rank()), ranks = static_cast<std::size_t>(link.ranks());
@@ -205,8 +204,11 @@ void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
     std::size_t at = 0;
     for (std::size_t s = rank; s < layout_.slabs(); s += ranks) {
       const std::size_t n = layout_.beads_in(s);
-      for (std::size_t part = 0; part < chunks_per_slab(datasets[d]); ++part)
-        mine.push_back({d, s, part, encoder_->encode(group, d, part, slabs.data() + at, n)});
+      for (std::size_t part = 0; part < chunks_per_slab(datasets[d]); ++part) {
+        EncodedChunk c = encoder.encode(group, d, part, slabs.data() + at, n);
+        if (log_) log_->write_chunk(group, d, s, part, c); // rank 0's own, stored at once
+        else mine.push_back({d, s, part, std::move(c)});
+      }
       at += n * bytes_per_bead;
     }
     written[d] = true;
@@ -220,14 +222,11 @@ void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
     });
   }
   slabs = {};
-  if (log_) {
+  if (log_)
     for (std::size_t d = 0; d < written.size(); ++d)
       if (!written[d]) throw InputError(log_->path() + ": this run's frames have no field for the log's series '" + datasets[d].name + "'");
-    log_->begin_frame(group);
-    for (const ChunkPiece& c : mine) log_->write_chunk(group, c.d, c.slab, c.part, c.chunk);
-  }
   std::size_t next = 0;
-  link.pieces_to_rank0([&](std::string& piece) { return next < mine.size() && (piece = to_piece(mine[next++]), true); },
+  link.pieces_to_rank0([&](std::string& piece) { return next < mine.size() && (piece = to_piece(mine[next]), mine[next++] = {}, true); },
                        [&](int, const std::string& piece) {
                          const ChunkPiece c = from_piece(piece);
                          log_->write_chunk(group, c.d, c.slab, c.part, c.chunk);
@@ -283,7 +282,6 @@ void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
   // The whole bed's fields are not kept between frames.
   position_ = {};
   series_.clear();
-  return_freed_memory();
   if (const auto id = sim.escaped_bead_id(); id >= 0) {
     std::ostringstream s;
     s << source_ << ": bead " << id << " left the drum at t = " << sim.time() << " s";

@@ -7,7 +7,6 @@
 #include <csignal>
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,8 +88,7 @@ private:
   bool velocities_;
   std::vector<Vec3> position_;
   std::vector<std::vector<unsigned char>> series_; // each logged field in bead-id order, as the log takes it
-  FrameChunkLayout layout_;                        // a decomposed run's: the log's, from rank 0
-  std::optional<ChunkEncoder> encoder_;
+  FrameChunkLayout layout_; // a decomposed run's: the log's, from rank 0
 };
 
 // The log's per-bead series of the run frames: the registry's frame fields (and its
