@@ -19,7 +19,9 @@ need 2 '^flowing, busy machine, [12] thread\(s\): [0-9.e+]+' "the busy machine's
 need 2 '^(quantized|lossless): .*bytes per particle-frame' "the log sizes"
 need 2 '^every [12]: [0-9]+ frames in .* particle-frames/s' "the analysis rates"
 need 1 's per image in a sequence of 5; .* for one image' "the render times"
+need 1 '^big, 1 rank\(s\): peak GB per process starting and running: [0-9.]+; resuming: [0-9.]+; a frame: [0-9.]+ s' "the big bed's memory and frame"
 if grep -q 'TUMBLE_HAVE_MPI:INTERNAL=ON' "$build/CMakeCache.txt"; then
   need 3 '^round 1: .*: [0-9.e+]+ particle-steps/s' "the MPI rounds"
+  need 1 '^big, 2 rank\(s\): peak GB per process starting and running: [0-9.]+ [0-9.]+; resuming: [0-9.]+ [0-9.]+; a frame: [0-9.]+ s' "the big bed on 2 ranks"
 fi
 echo "1 passed, 0 failed"
