@@ -120,8 +120,9 @@ double precision_for(const LogHeader& h, const std::string& name, const std::str
   return v >= 0 ? h.heat_variants[static_cast<std::size_t>(v)].wall_heat_precision_j : h.wall_heat_precision_j;
 }
 
-// A field in bead-id order, as bytes of its elements (doubles, or uint32 counts), contiguous:
-// straight into the bytes (a decomposed run's gather writes them), without a copy between.
+// A lone run's field in bead-id order, as bytes of its elements (doubles, or uint32 counts),
+// contiguous: placed straight into the bytes, without a copy between (a decomposed run's frames
+// go by slabs instead: write_by_slabs).
 template <class T> void gather_bytes(const Simulation& sim, const std::vector<T>& field, std::vector<unsigned char>& bytes) {
   if constexpr (std::is_integral_v<T> && !std::is_same_v<T, std::uint32_t>) {
     std::vector<T> ordered;
