@@ -49,7 +49,8 @@ public:
   virtual std::vector<int> cut_for(const std::vector<Vec3>& positions) = 0;
 
   // The beads to their owners (the sub-domains rebalanced first when they have drifted out of
-  // balance), each with its state, wall ξ and contacts; owned beads in cell order; then
+  // balance), each with its state, wall ξ and contacts; owned beads in cell order when the re-sort is due
+  // (Simulation::cell_order_due), else the staying ones in their order and the arrivals after; then
   // the ghosts (the allowances of the next build are asked of the simulation in between).
   // `replicated`: every rank holds the whole bed (a fresh or serial start) and keeps its share.
   virtual void redistribute(Simulation& sim, bool replicated) = 0;

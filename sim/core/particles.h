@@ -1,5 +1,6 @@
 #pragma once
 // Bead state as arrays per field (style.md; Chrono DEM-Engine's layout), named as in the paper.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -73,9 +74,12 @@ struct Particles {
   }
 
 private:
+  // The new array keeps the old one's length as its capacity: a decomposed run's ghosts, put
+  // back after the owned beads at every build, then take no reallocation.
   template <class T> static void permute_one(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
-    std::vector<T> out(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) out[i] = v[order[i]];
+    std::vector<T> out;
+    out.reserve(std::max(order.size(), v.size()));
+    for (const std::uint32_t i : order) out.push_back(v[i]);
     v.swap(out);
   }
 

@@ -284,8 +284,9 @@ void Simulation::refresh_neighbors() {
 
 // A build; the first at or after next_sort_step_ puts the beads in cell order before it (LAMMPS's
 // atom_modify sort): neighbours then lie close in memory, and the mixing bed does not scatter them.
-// A decomposed run instead moves the beads to their owners, in cell order, and makes the ghosts
-// (core/domain_link.h) at every build; the list then holds owned-owned and owned-ghost pairs.
+// A decomposed run instead moves the beads to their owners (in cell order on the same schedule)
+// and makes the ghosts (core/domain_link.h) at every build; the list then holds owned-owned and
+// owned-ghost pairs.
 void Simulation::refresh_neighbors_now(bool replicated) {
   if (domain_) {
     domain_->redistribute(*this, replicated); // allowance_scratch_: owned beads' and ghosts'
@@ -297,7 +298,7 @@ void Simulation::refresh_neighbors_now(bool replicated) {
     profile_.lap(StepPhase::list_build);
     return;
   }
-  if (sort_interval_ > 0 && step_ >= next_sort_step_) reorder_beads();
+  if (cell_order_due()) reorder_beads();
   neighbor_allowances(allowance_scratch_);
   neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
   profile_.lap(StepPhase::list_build);
@@ -330,7 +331,7 @@ void Simulation::reorder_beads() {
   permute_beads(order);
   walls_.refresh_touching();
   neighbors_.renumber(new_of_old);
-  next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_);
+  cell_order_done();
 }
 
 void Simulation::permute_beads(const std::vector<std::uint32_t>& order) {

@@ -25,8 +25,10 @@ struct WallOverlaps {
   }
   // The bead at new index i is the one at old index order[i] (fewer indices: only those kept).
   void permute(const std::vector<std::uint32_t>& order) {
-    std::vector<Vec3> out(order.size() * width());
-    for (std::size_t i = 0; i < order.size(); ++i) std::copy_n(of(order[i]), width(), &out[i * width()]);
+    std::vector<Vec3> out;
+    out.reserve(std::max(order.size() * width(), tangential_overlap.size())); // as Particles::permute
+    if (width() > 0)
+      for (const std::uint32_t i : order) out.insert(out.end(), of(i), of(i) + width());
     tangential_overlap.swap(out);
   }
   // After ξ was set from outside (a checkpoint, a migration): which beads may hold one.

@@ -1,7 +1,7 @@
 // The MPI domain decomposition (parallel/mpi_domain.h). At a neighbour-list build: the contacts
 // taken out of the list by log numbers, the sub-domains rebalanced if they drifted out of balance,
 // the beads moved to their owners (Alltoallv: after a rebalance any rank may send to any), put in
-// cell order, then the ghosts sent to the neighbour ranks and the contacts put back. Every other
+// cell order when the re-sort is due, then the ghosts sent to the neighbour ranks and the contacts put back. Every other
 // step: the ghosts' motion out and their sums back, to and from the neighbour ranks only.
 // This file is long (about 670 lines) because it is the whole of what one rank does with the
 // others, and each part packs and unpacks the same per-bead records: the reductions and gathers,
@@ -318,27 +318,27 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
   }
   // 1. The live contacts of the owned beads' rows, by log numbers, grouped by the owned bead of
   // the lower log number (each travels with it; an owned-ghost pair is listed only where that is
-  // the owned bead): counted, then placed, in the list's order.
+  // the owned bead): found in one pass over the list, then grouped by a counting sort, in the
+  // list's order.
   carried_.clear();
   contact_start_.assign(owned + 1, 0);
   const std::size_t* const row_offset = list.offsets();
   const std::uint32_t* const partner = list.partners();
   const Vec3* const xi = list.tangential_overlaps();
   if (list.rows() == p.size()) {
-    auto lower = [&](std::size_t i, std::uint32_t j) { return p.id[i] < p.id[j] ? static_cast<std::uint32_t>(i) : j; };
-    for (std::size_t i = 0; i < owned; ++i)
-      for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k)
-        if (!xi[k].isZero(0)) ++contact_start_[lower(i, partner[k]) + 1];
-    for (std::size_t i = 0; i < owned; ++i) contact_start_[i + 1] += contact_start_[i];
-    carried_.resize(contact_start_[owned]);
-    std::vector<std::size_t> at(contact_start_.begin(), contact_start_.end() - 1);
+    found_.clear();
     for (std::size_t i = 0; i < owned; ++i)
       for (std::size_t k = row_offset[i]; k < row_offset[i + 1]; ++k) {
         const Vec3& h = xi[k];
         if (h.isZero(0)) continue;
-        const std::uint32_t a = p.id[i], b = p.id[partner[k]];
-        carried_[at[lower(i, partner[k])]++] = {std::min(a, b), std::max(a, b), a < b ? h : Vec3(-h)};
+        const std::uint32_t j = partner[k], a = p.id[i], b = p.id[j];
+        found_.push_back({a < b ? static_cast<std::uint32_t>(i) : j, {std::min(a, b), std::max(a, b), a < b ? h : Vec3(-h)}});
       }
+    for (const auto& f : found_) ++contact_start_[f.bead + 1];
+    for (std::size_t i = 0; i < owned; ++i) contact_start_[i + 1] += contact_start_[i];
+    carried_.resize(contact_start_[owned]);
+    std::vector<std::size_t> at(contact_start_.begin(), contact_start_.end() - 1);
+    for (const auto& f : found_) carried_[at[f.bead]++] = f.contact;
   }
   // 2. Rebalance when the owned counts have drifted apart (and at the start).
   if (cuts_.empty() || replicated) { // the first cuts (a fresh start, or the bed split anew)
@@ -347,7 +347,7 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
     const double n = static_cast<double>(owned), most = max(n), mean = sum(n) / size_;
     if (mean > 0 && most / mean > threshold_) make_cuts(sim, false), ++rebalances_;
   }
-  // 3. The beads to their owners, in cell order; 4. the ghosts.
+  // 3. The beads to their owners (in cell order when the re-sort is due); 4. the ghosts.
   migrate(sim, replicated);
   make_ghosts(sim);
   const double n = static_cast<double>(sim.owned()), most = max(n), mean = sum(n) / size_;
@@ -363,7 +363,9 @@ MpiDomain::contacts_of(std::size_t i) const {
 }
 
 // Moves each owned bead whose position is in another rank's box there, with its whole state and
-// the contacts it carries; then puts the owned beads in cell order.
+// the contacts it carries. The arrivals are put after every bead here (owned and ghosts); then one
+// permutation keeps the staying beads, in their order, and the arrivals after them, or all of
+// them in cell order when the simulation's re-sort is due (contact.sort_interval_steps).
 void MpiDomain::migrate(Simulation& sim, bool replicated) {
   Particles& p = sim.particles();
   const std::size_t owned = sim.owned();
@@ -371,22 +373,30 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
   for (std::size_t i = 0; i < owned; ++i) dest[i] = cuts_.owner(p.position[i]);
   std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
   if (!replicated) pack_leavers(sim, dest, out);
-  // The beads that stay, in their order; the contacts they carry stay too.
   std::vector<std::uint32_t> keep;
+  keep.reserve(owned);
+  std::vector<Contact> staying; // the contacts the staying beads carry stay too
   for (std::size_t i = 0; i < owned; ++i)
-    if (dest[i] == rank_) keep.push_back(static_cast<std::uint32_t>(i));
-  std::vector<Contact> staying;
-  for (const std::uint32_t i : keep) {
-    const auto [c0, c1] = contacts_of(i);
-    staying.insert(staying.end(), c0, c1);
-  }
+    if (dest[i] == rank_) {
+      keep.push_back(static_cast<std::uint32_t>(i));
+      const auto [c0, c1] = contacts_of(i);
+      staying.insert(staying.end(), c0, c1);
+    }
   carried_.swap(staying);
-  sim.permute_beads(keep); // the staying beads only: the leavers and the ghosts are dropped
-  std::size_t n = keep.size();
-  if (!replicated) n = unpack_arrivals(sim, exchange_all(out), n);
-  // Cell order (the contact loop's caches); contacts are by log number, so nothing to renumber.
-  sim.permute_beads(sim.neighbors().spatial_order(p.position));
-  sim.set_owned(n);
+  const std::size_t here = p.size();
+  const std::size_t end = replicated ? here : unpack_arrivals(sim, exchange_all(out), here);
+  for (std::size_t i = here; i < end; ++i) keep.push_back(static_cast<std::uint32_t>(i));
+  if (sim.cell_order_due()) { // the contact loop's caches; contacts are by log number, so nothing to renumber
+    std::vector<Vec3> kept_position(keep.size());
+    for (std::size_t k = 0; k < keep.size(); ++k) kept_position[k] = p.position[keep[k]];
+    const std::vector<std::uint32_t> order = sim.neighbors().spatial_order(kept_position);
+    std::vector<std::uint32_t> sorted(keep.size());
+    for (std::size_t k = 0; k < keep.size(); ++k) sorted[k] = keep[order[k]];
+    keep.swap(sorted);
+    sim.cell_order_done();
+  }
+  sim.permute_beads(keep); // the leavers and the ghosts are dropped
+  sim.set_owned(keep.size());
 }
 
 // Packs each leaving bead for its rank: [fields..., wall ξ, contacts, (hi, ξ) per contact].
@@ -422,19 +432,28 @@ std::vector<double> MpiDomain::exchange_all(const std::vector<std::vector<double
   return recvbuf;
 }
 
-// The arrived beads after the n staying ones, with their wall ξ and contacts; the new count.
+// The arrived beads after the first n, with their wall ξ and contacts; the new count.
 std::size_t MpiDomain::unpack_arrivals(Simulation& sim, const std::vector<double>& arrived, std::size_t n) {
   Particles& p = sim.particles();
   std::vector<Vec3>& wall_xi = sim.wall_overlaps().tangential_overlap;
   const std::size_t slots = sim.wall_overlaps().width();
+  // Counted first (a record: the fields, the wall ξ, its contacts' count, then (hi, ξ) each), so
+  // that the arrays grow once.
+  const std::size_t fixed = bead_field::doubles_in(p, bead_field::migrate) + 3 * slots;
+  std::size_t arrivals = 0;
+  for (const double* q = arrived.data(); q < arrived.data() + arrived.size(); ++arrivals) {
+    q += fixed;
+    q += 1 + 4 * static_cast<std::size_t>(*q);
+  }
+  p.extend(n + arrivals);
+  wall_xi.resize((n + arrivals) * slots, Vec3::Zero());
   const double* q = arrived.data();
   const double* const end = q + arrived.size();
   while (q < end) {
     const std::size_t i = n++;
     ++beads_arrived_;
-    p.extend(n);
     bead_field::unpack(p, i, bead_field::migrate, q);
-    for (std::size_t s = 0; s < slots; ++s) wall_xi.push_back(get3(q));
+    for (std::size_t s = 0; s < slots; ++s) wall_xi[i * slots + s] = get3(q);
     const auto contacts = static_cast<std::size_t>(*q++);
     for (std::size_t c = 0; c < contacts; ++c) {
       const auto hi = static_cast<std::uint32_t>(*q++);

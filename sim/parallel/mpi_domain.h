@@ -98,6 +98,11 @@ private:
   std::vector<std::size_t> ghost_begin_;         // per neighbour rank: its ghosts' first index here (+ end)
   std::vector<Contact> carried_;          // at a build: grouped by their owned bead (contact_start_), then flat
   std::vector<std::size_t> contact_start_; // per owned bead before migration: its first contact in carried_ (+ end)
+  struct FoundContact {
+    std::uint32_t bead; // the owned bead it goes with (of the lower log number)
+    Contact contact;
+  };
+  std::vector<FoundContact> found_; // scratch
   std::pair<std::vector<Contact>::const_iterator, std::vector<Contact>::const_iterator> contacts_of(std::size_t i) const;
   std::size_t beads_arrived_ = 0, contacts_arrived_ = 0;
   std::size_t rebalances_ = 0, ghosts_ = 0, ghost_steps_ = 0, builds_ = 0, ghost_sum_ = 0;
