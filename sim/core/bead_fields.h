@@ -65,11 +65,16 @@ template <class T> struct Packing;
 template <> struct Packing<double> {
   static constexpr std::size_t doubles = 1;
   static void put(std::vector<double>& b, double v) { b.push_back(v); }
+  static void write(double*& w, double v) { *w++ = v; }
   static double get(const double*& q) { return *q++; }
 };
 template <> struct Packing<Vec3> {
   static constexpr std::size_t doubles = 3;
   static void put(std::vector<double>& b, const Vec3& v) { b.insert(b.end(), {v.x(), v.y(), v.z()}); }
+  static void write(double*& w, const Vec3& v) {
+    w[0] = v.x(), w[1] = v.y(), w[2] = v.z();
+    w += 3;
+  }
   static Vec3 get(const double*& q) {
     const Vec3 v(q[0], q[1], q[2]);
     q += 3;
@@ -82,12 +87,16 @@ struct Packing<I> { // integers of up to 32 bits are exact as doubles
   static_assert(sizeof(I) <= 4);
   static constexpr std::size_t doubles = 1;
   static void put(std::vector<double>& b, I v) { b.push_back(static_cast<double>(v)); }
+  static void write(double*& w, I v) { *w++ = static_cast<double>(v); }
   static I get(const double*& q) { return static_cast<I>(*q++); }
 };
 template <class T, std::size_t W> struct Packing<std::array<T, W>> {
   static constexpr std::size_t doubles = W * Packing<T>::doubles;
   static void put(std::vector<double>& b, const std::array<T, W>& v) {
     for (const T& x : v) Packing<T>::put(b, x);
+  }
+  static void write(double*& w, const std::array<T, W>& v) {
+    for (const T& x : v) Packing<T>::write(w, x);
   }
   static std::array<T, W> get(const double*& q) {
     std::array<T, W> v;
@@ -106,6 +115,12 @@ template <class T> T zero() {
 template <class P> void pack(const P& p, std::size_t i, unsigned set, std::vector<double>& b) {
   for_each(p, [&](const char*, const auto& v, unsigned sets) {
     if (sets & set) Packing<std::decay_t<decltype(v[0])>>::put(b, v[i]);
+  });
+}
+// The same into a buffer already sized for it (doubles_in per bead): the per-step exchanges.
+template <class P> void pack_into(const P& p, std::size_t i, unsigned set, double*& w) {
+  for_each(p, [&](const char*, const auto& v, unsigned sets) {
+    if (sets & set) Packing<std::decay_t<decltype(v[0])>>::write(w, v[i]);
   });
 }
 template <class P> void unpack(P& p, std::size_t i, unsigned set, const double*& q) {

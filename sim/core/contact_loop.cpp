@@ -289,9 +289,8 @@ std::pair<std::size_t, std::size_t> ContactLoop::owned_rows(std::size_t block, s
 }
 
 // Rolling friction: each bead's summed magnitude along -omega, limited once (contact_law.h).
-void ContactLoop::finish_block(std::size_t block, const ContactBed& bed, double dt) const {
+void ContactLoop::finish_rows(std::size_t row_begin, std::size_t row_end, const ContactBed& bed, double dt) const {
   Particles& p = bed.beads;
-  const auto [row_begin, row_end] = owned_rows(block, bed.owned);
   for (std::size_t i = row_begin; i < row_end; ++i)
     if (bed.rolling[i] > 0)
       p.torque[i] += rolling_torque(bed.rolling[i], spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));

@@ -6,7 +6,9 @@
 //                  into batches, evaluates them (contact/contact_batch.h) and scatters the
 //                  results into its own rows and its own window of later beads;
 //   add_windows    each bead adds the earlier blocks' windows that cover it, in block order;
-//   finish_block   rolling friction, each bead's summed magnitude limited once.
+//   finish_rows    rolling friction, each bead's summed magnitude limited once (any run of
+//                  owned rows: a block's, or in a decomposed run those the ghosts' sums do not
+//                  reach, then those they do).
 // The rows are cut into a fixed number of blocks, balanced by work, whatever the thread count:
 // the sums are then added in one order, and 1 and N threads give the same run bit for bit.
 #include <array>
@@ -71,7 +73,7 @@ public:
 
   void sum_blocks(ThreadTeam& team, const ContactBed& bed, const ContactStep& step);
   void add_windows(std::size_t block, const ContactBed& bed, bool heat) const;
-  void finish_block(std::size_t block, const ContactBed& bed, double dt) const;
+  void finish_rows(std::size_t begin, std::size_t end, const ContactBed& bed, double dt) const;
   // A block's owned rows, [first, second).
   std::pair<std::size_t, std::size_t> owned_rows(std::size_t block, std::size_t owned) const;
 

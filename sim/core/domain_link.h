@@ -7,7 +7,8 @@
 // other ranks within reach of its sub-domain) after them. Between neighbour-list builds the ghost
 // set is fixed and only its motion and temperature travel (update_ghosts); at a build the beads
 // move to their owners with all their state and contacts (redistribute). The sums a ghost took in
-// the contact loop go back to its owner (return_ghost_sums) before the second half kick.
+// the contact loop go back to its owner (send_ghost_sums, add_ghost_sums) before its second half
+// kick; the beads they do not reach take theirs while the sums travel.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -49,15 +50,19 @@ public:
   virtual std::vector<int> cut_for(const std::vector<Vec3>& positions) = 0;
 
   // The beads to their owners (the sub-domains rebalanced first when they have drifted out of
-  // balance), each with its state, wall ξ and contacts; owned beads in cell order when the re-sort is due
-  // (Simulation::cell_order_due), else the staying ones in their order and the arrivals after; then
+  // balance), each with its state, wall ξ and contacts; owned beads in cell order; then
   // the ghosts (the allowances of the next build are asked of the simulation in between).
   // `replicated`: every rank holds the whole bed (a fresh or serial start) and keeps its share.
   virtual void redistribute(Simulation& sim, bool replicated) = 0;
   // The ghosts' positions, velocities, spins and temperatures from their owners.
   virtual void update_ghosts(Simulation& sim) = 0;
-  // The ghosts' force, torque, rolling and heat sums added to their owners' beads.
-  virtual void return_ghost_sums(Simulation& sim) = 0;
+  // The ghosts' force, torque, rolling and heat sums to their owners: sent without waiting,
+  // then (add_ghost_sums) received and added to the owners' beads.
+  virtual void send_ghost_sums(Simulation& sim) = 0;
+  virtual void add_ghost_sums(Simulation& sim) = 0;
+  // The owned beads that are ghosts on another rank (those the sums reach), in index order;
+  // fixed between builds.
+  virtual const std::vector<std::uint32_t>& sum_receivers() const = 0;
 
   // Rank 0's bytes on every rank (returned). Collective.
   virtual std::string broadcast_bytes(const std::string& from_rank0) = 0;

@@ -284,9 +284,8 @@ void Simulation::refresh_neighbors() {
 
 // A build; the first at or after next_sort_step_ puts the beads in cell order before it (LAMMPS's
 // atom_modify sort): neighbours then lie close in memory, and the mixing bed does not scatter them.
-// A decomposed run instead moves the beads to their owners (in cell order on the same schedule)
-// and makes the ghosts (core/domain_link.h) at every build; the list then holds owned-owned and
-// owned-ghost pairs.
+// A decomposed run instead moves the beads to their owners, in cell order, and makes the ghosts
+// (core/domain_link.h) at every build; the list then holds owned-owned and owned-ghost pairs.
 void Simulation::refresh_neighbors_now(bool replicated) {
   if (domain_) {
     domain_->redistribute(*this, replicated); // allowance_scratch_: owned beads' and ghosts'
@@ -298,7 +297,7 @@ void Simulation::refresh_neighbors_now(bool replicated) {
     profile_.lap(StepPhase::list_build);
     return;
   }
-  if (cell_order_due()) reorder_beads();
+  if (sort_interval_ > 0 && step_ >= next_sort_step_) reorder_beads();
   neighbor_allowances(allowance_scratch_);
   neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
   profile_.lap(StepPhase::list_build);
@@ -331,7 +330,7 @@ void Simulation::reorder_beads() {
   permute_beads(order);
   walls_.refresh_touching();
   neighbors_.renumber(new_of_old);
-  cell_order_done();
+  next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_);
 }
 
 void Simulation::permute_beads(const std::vector<std::uint32_t>& order) {
@@ -351,7 +350,8 @@ void Simulation::start_wall_exposure() {
 
 // The contact loop's phases (core/contact_loop.h), then, in a time step, each block's second
 // half kick and heat step; a decomposed run's ghosts hand their whole sums (windows included)
-// to their owners before the kick.
+// to their owners before the kick: while the sums travel, every owned bead they do not reach
+// finishes its step, then the ones they do (the same arithmetic bead by bead).
 void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKick* kick) {
   const ContactBed bed{particles_, rolling_, neighbors_, walls_, owned_, heat_};
   const ContactStep step{dt_, drum_speed_, drum_angle_, gravity_, heat_on_, step_exposure};
@@ -359,19 +359,33 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
   profile_.lap(StepPhase::contacts);
   const std::size_t blocks = ContactLoop::block_count;
   auto add_windows = [&](std::size_t block) { contact_loop_.add_windows(block, bed, heat_on_); };
-  auto finish_block = [&](std::size_t block) {
-    contact_loop_.finish_block(block, bed, dt_);
-    const auto [begin, end] = contact_loop_.owned_rows(block, owned_);
+  auto finish_rows = [&](std::size_t begin, std::size_t end) {
+    contact_loop_.finish_rows(begin, end, bed, dt_);
     if (kick) kick_and_conduct(begin, end, kick->h, kick->dt_heat);
   };
   if (domain_) {
     team_.run_chunks(blocks, add_windows);
     profile_.lap(StepPhase::contacts);
-    domain_->return_ghost_sums(*this);
+    domain_->send_ghost_sums(*this);
     profile_.lap(StepPhase::ghost_sums);
-    team_.run_chunks(blocks, finish_block);
+    const std::vector<std::uint32_t>& receivers = domain_->sum_receivers();
+    team_.run_chunks(blocks, [&](std::size_t block) { // each block's rows between the receivers
+      const auto [begin, end] = contact_loop_.owned_rows(block, owned_);
+      std::size_t i = begin;
+      for (auto r = std::lower_bound(receivers.begin(), receivers.end(), begin); r != receivers.end() && *r < end; ++r)
+        finish_rows(i, *r), i = *r + 1;
+      finish_rows(i, end);
+    });
+    profile_.lap(StepPhase::kick_and_heat);
+    domain_->add_ghost_sums(*this);
+    profile_.lap(StepPhase::ghost_sums);
+    for (const std::uint32_t i : receivers) finish_rows(i, i + 1);
   } else {
-    team_.run_chunks(blocks, [&](std::size_t block) { add_windows(block), finish_block(block); });
+    team_.run_chunks(blocks, [&](std::size_t block) {
+      add_windows(block);
+      const auto [begin, end] = contact_loop_.owned_rows(block, owned_);
+      finish_rows(begin, end);
+    });
   }
   profile_.lap(StepPhase::kick_and_heat);
   contacts_ = contact_loop_.contacts();

@@ -157,11 +157,6 @@ public:
   // The step at or after which the next neighbour build first re-sorts the beads in cell order.
   std::int64_t next_sort_step() const { return next_sort_step_; }
   void restore_next_sort_step(std::int64_t step) { next_sort_step_ = step; }
-  // Whether this build is the one that puts the beads in cell order (contact.sort_interval_steps),
-  // and, once a caller has, the next one booked: for the lone run's re-sort and a decomposed
-  // run's migration alike.
-  bool cell_order_due() const { return sort_interval_ > 0 && step_ >= next_sort_step_; }
-  void cell_order_done() { next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_); }
   // Puts the beads in cell order now (every per-bead array, the wall ξ and the contacts' ξ go
   // with them) and rebuilds the neighbour list.
   void sort_beads();

@@ -1,7 +1,7 @@
 // The MPI domain decomposition (parallel/mpi_domain.h). At a neighbour-list build: the contacts
 // taken out of the list by log numbers, the sub-domains rebalanced if they drifted out of balance,
 // the beads moved to their owners (Alltoallv: after a rebalance any rank may send to any), put in
-// cell order when the re-sort is due, then the ghosts sent to the neighbour ranks and the contacts put back. Every other
+// cell order, then the ghosts sent to the neighbour ranks and the contacts put back. Every other
 // step: the ghosts' motion out and their sums back, to and from the neighbour ranks only.
 // This file is long (about 670 lines) because it is the whole of what one rank does with the
 // others, and each part packs and unpacks the same per-bead records: the reductions and gathers,
@@ -347,7 +347,7 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
     const double n = static_cast<double>(owned), most = max(n), mean = sum(n) / size_;
     if (mean > 0 && most / mean > threshold_) make_cuts(sim, false), ++rebalances_;
   }
-  // 3. The beads to their owners (in cell order when the re-sort is due); 4. the ghosts.
+  // 3. The beads to their owners, in cell order; 4. the ghosts.
   migrate(sim, replicated);
   make_ghosts(sim);
   const double n = static_cast<double>(sim.owned()), most = max(n), mean = sum(n) / size_;
@@ -364,8 +364,9 @@ MpiDomain::contacts_of(std::size_t i) const {
 
 // Moves each owned bead whose position is in another rank's box there, with its whole state and
 // the contacts it carries. The arrivals are put after every bead here (owned and ghosts); then one
-// permutation keeps the staying beads, in their order, and the arrivals after them, or all of
-// them in cell order when the simulation's re-sort is due (contact.sort_interval_steps).
+// permutation keeps the staying beads and the arrivals, in cell order. (At every build: the
+// contact loop's windows of later beads (core/contact_loop.h) would otherwise grow to the end of
+// the arrivals, and measured, the run was slower sorting only every contact.sort_interval_steps.)
 void MpiDomain::migrate(Simulation& sim, bool replicated) {
   Particles& p = sim.particles();
   const std::size_t owned = sim.owned();
@@ -386,16 +387,13 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
   const std::size_t here = p.size();
   const std::size_t end = replicated ? here : unpack_arrivals(sim, exchange_all(out), here);
   for (std::size_t i = here; i < end; ++i) keep.push_back(static_cast<std::uint32_t>(i));
-  if (sim.cell_order_due()) { // the contact loop's caches; contacts are by log number, so nothing to renumber
-    std::vector<Vec3> kept_position(keep.size());
-    for (std::size_t k = 0; k < keep.size(); ++k) kept_position[k] = p.position[keep[k]];
-    const std::vector<std::uint32_t> order = sim.neighbors().spatial_order(kept_position);
-    std::vector<std::uint32_t> sorted(keep.size());
-    for (std::size_t k = 0; k < keep.size(); ++k) sorted[k] = keep[order[k]];
-    keep.swap(sorted);
-    sim.cell_order_done();
-  }
-  sim.permute_beads(keep); // the leavers and the ghosts are dropped
+  // Cell order; contacts are by log number, so nothing to renumber.
+  std::vector<Vec3> kept_position(keep.size());
+  for (std::size_t k = 0; k < keep.size(); ++k) kept_position[k] = p.position[keep[k]];
+  const std::vector<std::uint32_t> order = sim.neighbors().spatial_order(kept_position);
+  std::vector<std::uint32_t> sorted(keep.size());
+  for (std::size_t k = 0; k < keep.size(); ++k) sorted[k] = keep[order[k]];
+  sim.permute_beads(sorted); // the leavers and the ghosts are dropped
   sim.set_owned(keep.size());
 }
 
@@ -478,6 +476,7 @@ void MpiDomain::make_ghosts(Simulation& sim) {
   for (std::size_t i = 0; i < owned; ++i)
     for (std::size_t k = 0; k < ranks; ++k)
       if (boxes[k].distance2(p.position[i]) < halo2) send_[k].push_back(static_cast<std::uint32_t>(i));
+  find_sum_receivers();
   out_.assign(ranks, {});
   for (std::size_t k = 0; k < ranks; ++k)
     for (const std::uint32_t i : send_[k]) {
@@ -532,12 +531,13 @@ void MpiDomain::carry_contacts(Simulation& sim) const {
 void MpiDomain::exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in,
                          const std::vector<std::size_t>* in_sizes) {
   const std::size_t ranks = neighbor_ranks_.size();
-  std::vector<MPI_Request> requests;
-  requests.reserve(4 * ranks);
-  std::vector<std::uint64_t> out_size(ranks), in_size(ranks);
+  std::vector<std::size_t> sizes(ranks);
   if (in_sizes) {
-    for (std::size_t k = 0; k < ranks; ++k) in_size[k] = (*in_sizes)[k];
+    sizes = *in_sizes;
   } else {
+    std::vector<MPI_Request> requests;
+    requests.reserve(2 * ranks);
+    std::vector<std::uint64_t> out_size(ranks), in_size(ranks);
     for (std::size_t k = 0; k < ranks; ++k) {
       out_size[k] = out[k].size();
       requests.emplace_back();
@@ -546,31 +546,44 @@ void MpiDomain::exchange(const std::vector<std::vector<double>>& out, std::vecto
       check(MPI_Isend(&out_size[k], 1, MPI_UINT64_T, neighbor_ranks_[k], 11, comm_, &requests.back()), "the ghosts");
     }
     check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "the ghosts");
-    requests.clear();
+    for (std::size_t k = 0; k < ranks; ++k) sizes[k] = static_cast<std::size_t>(in_size[k]);
   }
+  post_exchange(out, in, sizes);
+  wait_exchange();
+}
+
+void MpiDomain::post_exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in,
+                              const std::vector<std::size_t>& in_sizes) {
+  const std::size_t ranks = neighbor_ranks_.size();
+  posted_.clear();
+  posted_.reserve(2 * ranks);
   for (std::size_t k = 0; k < ranks; ++k) {
-    in[k].resize(in_size[k]);
-    requests.emplace_back();
-    check(MPI_Irecv(in[k].data(), static_cast<int>(in_size[k]), MPI_DOUBLE, neighbor_ranks_[k], 12, comm_, &requests.back()),
+    in[k].resize(in_sizes[k]);
+    posted_.emplace_back();
+    check(MPI_Irecv(in[k].data(), static_cast<int>(in_sizes[k]), MPI_DOUBLE, neighbor_ranks_[k], 12, comm_, &posted_.back()),
           "the ghosts");
-    requests.emplace_back();
-    check(MPI_Isend(out[k].data(), static_cast<int>(out[k].size()), MPI_DOUBLE, neighbor_ranks_[k], 12, comm_, &requests.back()),
+    posted_.emplace_back();
+    check(MPI_Isend(out[k].data(), static_cast<int>(out[k].size()), MPI_DOUBLE, neighbor_ranks_[k], 12, comm_, &posted_.back()),
           "the ghosts");
     ghost_bytes_ += 8.0 * static_cast<double>(out[k].size());
   }
-  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "the ghosts");
+}
+
+void MpiDomain::wait_exchange() {
+  check(MPI_Waitall(static_cast<int>(posted_.size()), posted_.data(), MPI_STATUSES_IGNORE), "the ghosts");
+  posted_.clear();
 }
 
 void MpiDomain::update_ghosts(Simulation& sim) {
   Particles& p = sim.particles();
   const std::size_t ranks = neighbor_ranks_.size();
   out_.resize(ranks), in_.resize(ranks);
-  for (std::size_t k = 0; k < ranks; ++k) {
-    std::vector<double>& b = out_[k];
-    b.clear();
-    for (const std::uint32_t i : send_[k]) bead_field::pack(p, i, bead_field::ghost_step, b);
-  }
   const std::size_t motion = motion_record(p);
+  for (std::size_t k = 0; k < ranks; ++k) {
+    out_[k].resize(send_[k].size() * motion);
+    double* w = out_[k].data();
+    for (const std::uint32_t i : send_[k]) bead_field::pack_into(p, i, bead_field::ghost_step, w);
+  }
   sizes_.resize(ranks);
   for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = (ghost_begin_[k + 1] - ghost_begin_[k]) * motion;
   exchange(out_, in_, &sizes_);
@@ -583,21 +596,28 @@ void MpiDomain::update_ghosts(Simulation& sim) {
   }
 }
 
-void MpiDomain::return_ghost_sums(Simulation& sim) {
+void MpiDomain::send_ghost_sums(Simulation& sim) {
   Particles& p = sim.particles();
-  std::vector<double>& roll = sim.rolling_sums();
+  const std::vector<double>& roll = sim.rolling_sums();
   const std::size_t ranks = neighbor_ranks_.size();
   out_.resize(ranks), in_.resize(ranks);
-  for (std::size_t k = 0; k < ranks; ++k) {
-    std::vector<double>& b = out_[k];
-    b.clear();
-    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g) bead_field::pack(p, g, bead_field::sums_back, b), b.push_back(roll[g]);
-  }
   const std::size_t sums = sums_record(p);
+  for (std::size_t k = 0; k < ranks; ++k) {
+    out_[k].resize((ghost_begin_[k + 1] - ghost_begin_[k]) * sums);
+    double* w = out_[k].data();
+    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g) bead_field::pack_into(p, g, bead_field::sums_back, w), *w++ = roll[g];
+  }
   sizes_.resize(ranks);
   for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = send_[k].size() * sums;
-  exchange(out_, in_, &sizes_);
-  for (std::size_t k = 0; k < ranks; ++k) {
+  post_exchange(out_, in_, sizes_);
+}
+
+void MpiDomain::add_ghost_sums(Simulation& sim) {
+  wait_exchange();
+  Particles& p = sim.particles();
+  std::vector<double>& roll = sim.rolling_sums();
+  const std::size_t sums = sums_record(p);
+  for (std::size_t k = 0; k < neighbor_ranks_.size(); ++k) {
     if (in_[k].size() != send_[k].size() * sums)
       throw std::runtime_error("rank " + std::to_string(neighbor_ranks_[k]) + " returned the wrong number of ghost sums");
     const double* q = in_[k].data();
@@ -606,6 +626,13 @@ void MpiDomain::return_ghost_sums(Simulation& sim) {
       roll[i] += *q++;
     }
   }
+}
+
+void MpiDomain::find_sum_receivers() {
+  receivers_.clear();
+  for (const auto& s : send_) receivers_.insert(receivers_.end(), s.begin(), s.end());
+  std::sort(receivers_.begin(), receivers_.end());
+  receivers_.erase(std::unique(receivers_.begin(), receivers_.end()), receivers_.end());
 }
 
 // ---- checkpoints and the summary ---------------------------------------------------------------
@@ -643,6 +670,7 @@ void MpiDomain::restore_state(const std::vector<double>& v, Simulation& sim) {
   for (const auto& s : send_)
     for (const std::uint32_t i : s)
       if (i >= sim.owned()) throw std::runtime_error("the checkpoint's ghost lists name a bead this rank does not own");
+  find_sum_receivers();
   if (ghost_begin_[ranks] != sim.particles().size())
     throw std::runtime_error("the checkpoint's ghosts do not match this rank's beads");
   ghosts_ = sim.particles().size() - sim.owned();

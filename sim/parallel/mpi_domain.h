@@ -44,7 +44,9 @@ public:
   std::vector<int> cut_for(const std::vector<Vec3>& positions) override;
   void redistribute(Simulation& sim, bool replicated) override;
   void update_ghosts(Simulation& sim) override;
-  void return_ghost_sums(Simulation& sim) override;
+  void send_ghost_sums(Simulation& sim) override;
+  void add_ghost_sums(Simulation& sim) override;
+  const std::vector<std::uint32_t>& sum_receivers() const override { return receivers_; }
   std::string broadcast_bytes(const std::string& from_rank0) override;
   void to_slabs(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field, std::size_t bytes_per_bead,
                 std::uint64_t slab_beads, std::uint64_t beads, std::vector<unsigned char>& out) override;
@@ -83,6 +85,12 @@ private:
   // sizes follow from the ghost lists) in one round of messages, else sizes first.
   void exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in,
                 const std::vector<std::size_t>* in_sizes = nullptr);
+  // The same in two halves, with the sizes known: the messages posted, then waited for (the
+  // buffers untouched in between).
+  void post_exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in,
+                     const std::vector<std::size_t>& in_sizes);
+  void wait_exchange();
+  void find_sum_receivers(); // receivers_ from send_
 
   struct Contact {
     std::uint32_t lo, hi; // log numbers, lo < hi
@@ -95,6 +103,8 @@ private:
   Bisection cuts_;
   std::vector<int> neighbor_ranks_;             // ranks whose boxes are within the halo of this one
   std::vector<std::vector<std::uint32_t>> send_; // per neighbour rank: owned beads it holds as ghosts
+  std::vector<std::uint32_t> receivers_;         // the union of send_, in index order
+  std::vector<MPI_Request> posted_;              // post_exchange's, until wait_exchange
   std::vector<std::size_t> ghost_begin_;         // per neighbour rank: its ghosts' first index here (+ end)
   std::vector<Contact> carried_;          // at a build: grouped by their owned bead (contact_start_), then flat
   std::vector<std::size_t> contact_start_; // per owned bead before migration: its first contact in carried_ (+ end)

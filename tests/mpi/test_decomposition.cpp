@@ -212,56 +212,29 @@ TEST_CASE("the sub-domains are made anew when the bed shifts", "[mpi]") {
   CHECK(static_cast<double>(most) <= 1.25 * 1500.0 / domain.ranks());
 }
 
-TEST_CASE("a decomposed run puts each rank's beads in cell order on the case's schedule, and between re-sorts keeps their order, "
-          "arrivals last",
-          "[mpi]") {
-  TestCaseSpec spec = bed_spec();
-  spec.sort_interval_steps = 150;
-  const Case c = test_case(spec);
+TEST_CASE("a decomposed run puts each rank's beads in cell order at every build, the arrivals among them", "[mpi]") {
+  const Case c = test_case(bed_spec());
   Simulation split(resolve_run(c), 1);
   split.insert_beads();
   split.set_drum_speed(4.0);
   MpiDomain domain(MPI_COMM_WORLD, 1.1);
   split.attach(&domain);
-  std::size_t sorted = 0, kept = 0, arrivals = 0;
-  for (int s = 0; s < 900; ++s) {
-    const Particles& p = split.particles();
-    const std::vector<std::uint32_t> before(p.id.begin(), p.id.begin() + static_cast<std::ptrdiff_t>(split.owned()));
-    const bool due = split.step_count() >= split.next_sort_step();
+  std::size_t builds = 0, out_of_order = 0;
+  for (int s = 0; s < 600; ++s) {
     const std::size_t generation = split.neighbors().generation();
     split.step();
     if (split.neighbors().generation() == generation) continue; // no build this step
-    const std::vector<std::uint32_t> after(p.id.begin(), p.id.begin() + static_cast<std::ptrdiff_t>(split.owned()));
-    if (due) {
-      ++sorted;
-      const std::vector<Vec3> x(p.position.begin(), p.position.begin() + static_cast<std::ptrdiff_t>(split.owned()));
-      const std::vector<std::uint32_t> order = split.neighbors().spatial_order(x);
-      bool in_cell_order = true;
-      for (std::size_t i = 0; i < order.size(); ++i) in_cell_order = in_cell_order && order[i] == i;
-      CHECK(in_cell_order);
-      CHECK(split.next_sort_step() == split.step_count() - 1 + 150);
-    } else {
-      ++kept;
-      // The beads that stayed, in their order, then the ones that arrived.
-      std::vector<std::uint32_t> seen_before(before), stayed;
-      std::sort(seen_before.begin(), seen_before.end());
-      std::vector<std::uint32_t> after_sorted(after);
-      std::sort(after_sorted.begin(), after_sorted.end());
-      for (const std::uint32_t id : before)
-        if (std::binary_search(after_sorted.begin(), after_sorted.end(), id)) stayed.push_back(id);
-      REQUIRE(stayed.size() <= after.size());
-      CHECK(std::equal(stayed.begin(), stayed.end(), after.begin()));
-      for (std::size_t i = stayed.size(); i < after.size(); ++i) {
-        CHECK_FALSE(std::binary_search(seen_before.begin(), seen_before.end(), after[i]));
-        ++arrivals;
-      }
-    }
+    ++builds;
+    const Particles& p = split.particles();
+    const std::vector<Vec3> x(p.position.begin(), p.position.begin() + static_cast<std::ptrdiff_t>(split.owned()));
+    const std::vector<std::uint32_t> order = split.neighbors().spatial_order(x);
+    for (std::size_t i = 0; i < order.size(); ++i) out_of_order += order[i] != i;
   }
-  const double all_arrivals = domain.sum(static_cast<double>(arrivals));
-  INFO("builds: " << sorted << " re-sorting, " << kept << " keeping the order; " << all_arrivals << " arrivals at the latter");
-  CHECK(sorted >= 4);
-  CHECK(kept >= 10);
-  CHECK(all_arrivals > 0);
+  const double arrived = domain.sum(static_cast<double>(domain.beads_arrived()));
+  INFO(builds << " builds; " << arrived << " beads arrived from another rank");
+  CHECK(builds >= 10);
+  CHECK(arrived > 0);
+  CHECK(out_of_order == 0);
   CHECK(split.bead_count() == 1500);
 }
 
