@@ -3,7 +3,7 @@
 // the beads moved to their owners (Alltoallv: after a rebalance any rank may send to any), put in
 // cell order, then the ghosts sent to the neighbour ranks and the contacts put back. Every other
 // step: the ghosts' motion out and their sums back, to and from the neighbour ranks only.
-// This file is long (about 670 lines) because it is the whole of what one rank does with the
+// This file is long (about 710 lines) because it is the whole of what one rank does with the
 // others, and each part packs and unpacks the same per-bead records: the reductions and gathers,
 // the frames' exchange to bead-id slabs, the cuts and their neighbour ranks, migration, ghosts, the per-step exchanges, the checkpoint
 // state and the session; the cuts themselves are parallel/bisection.*.
