@@ -85,6 +85,8 @@ add_test(NAME "python: scripts/penetration_model.py follows its equations and sc
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_penetration_model.py)
 add_test(NAME "python: scripts/ensemble_claims.py judges the ensemble by its stated rule"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_claims.py)
+add_test(NAME "python: scripts/reading_claims.py judges every reading over one span, as paper_claims.py does"
+         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reading_claims.py)
 add_test(NAME "python: scripts/results_page.py puts each analysis file's table on the results page, byte for byte"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_results_page.py)
 

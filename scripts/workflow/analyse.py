@@ -183,6 +183,14 @@ def ensemble_claims(a, s):
     python(a, "ensemble_claims.py", args, result(a, a.outputs[0]))
 
 
+def reading_claims(a, s):
+    args = ["--initial", f"{s['initial_s']:g}"] + (["--until", f"{s['until_s']:g}"] if "until_s" in s else [])
+    for r in s["readings"]:
+        name, *csvs = r.split("|")
+        args += ["--reading", "|".join([name] + [result(a, c) for c in csvs])]
+    python(a, "reading_claims.py", args, result(a, a.outputs[0]))
+
+
 def penetration_model(a, s):
     args = ["--times", s["times"]]
     for run, csv in zip(s["runs"], s["csvs"]):
@@ -225,6 +233,7 @@ def main():
         "heat-variant-table": lambda: heat_variant_table(a, s, campaign),
         "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
         "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),
+        "reading-claims": lambda: reading_claims(a, s),
         "penetration-model": lambda: penetration_model(a, s), "exposure-tables": lambda: exposure_tables(a, s),
     }[an.kind]()
     missing = [o for o in a.outputs if not os.path.exists(result(a, o))]

@@ -528,25 +528,47 @@ def analysis_ensemble_stats(a, runs, by_name, analyses):
     return dict(bed=bed, runs=names, csvs=ins), [], [f"ensemble-{bed}.csv", f"ensemble-{bed}.png"], ins
 
 
-def analysis_ensemble_claims(a, runs, by_name, analyses):
-    out = a.get("out", "str", "ensemble-claims.md")
-    realizations, ins = [], []
-    for i, t in enumerate(a.get("realizations", "tables", required=True)):
-        r = Reader(a.file, f"{a.where}.realizations[{i}]", t, a.keep)
+def bed_triples(a, key, by_name, analyses):
+    """The analysis's list `key` of {name, mono, bi_density, bi_size} (one run of each bed) as
+    ["NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv"] over the runs' index tables, and those tables."""
+    triples, ins = [], []
+    for i, t in enumerate(a.get(key, "tables", required=True)):
+        r = Reader(a.file, f"{a.where}.{key}[{i}]", t, a.keep)
         name = r.get("name", "str", required=True)
         beds = [r.get(k, "str", required=True) for k in ("mono", "bi_density", "bi_size")]
         r.done()
+        if "|" in name:
+            r.fail("name", "must not hold '|'")
         for k, n in zip(("mono", "bi_density", "bi_size"), beds):
             if n not in by_name:
                 r.fail(k, f"no run '{n}' in the campaign")
         if a.keep is not None and any(n not in a.keep for n in beds):
             raise LeftOut()
         csvs = [readings_csv_of(analyses, n, r, "runs") for n in beds]
-        realizations.append(f"{name}|" + "|".join(csvs))
+        triples.append(f"{name}|" + "|".join(csvs))
         ins += csvs
-    if not realizations:
-        a.fail("realizations", "none")
+    if not triples:
+        a.fail(key, "none")
+    return triples, ins
+
+
+def analysis_ensemble_claims(a, runs, by_name, analyses):
+    out = a.get("out", "str", "ensemble-claims.md")
+    realizations, ins = bed_triples(a, "realizations", by_name, analyses)
     return dict(realizations=realizations, initial_s=a.positive("initial_s", "number", 2.0)), [], [out], ins
+
+
+def analysis_reading_claims(a, runs, by_name, analyses):
+    """Readings with runs of their own (a mechanical input) beside the case's own, over one span."""
+    out = a.get("out", "str", "reading-claims.md")
+    readings, ins = bed_triples(a, "readings", by_name, analyses)
+    if len(readings) < 2:
+        a.fail("readings", "two or more (the case's own and the readings beside it)")
+    spec = dict(readings=readings, initial_s=a.positive("initial_s", "number", 2.0))
+    until = a.positive("until_s", "number", None)
+    if until is not None:
+        spec["until_s"] = until
+    return spec, [], [out], ins
 
 
 def analysis_penetration_model(a, runs, by_name, analyses):
@@ -590,6 +612,7 @@ ANALYSIS_KINDS = {
     "sweep-figure": (analysis_sweep_figure, True),
     "ensemble-stats": (analysis_ensemble_stats, True),
     "ensemble-claims": (analysis_ensemble_claims, True),
+    "reading-claims": (analysis_reading_claims, True),
     "penetration-model": (analysis_penetration_model, True),
     "exposure-tables": (analysis_exposure_tables, True),
 }

@@ -167,6 +167,7 @@ bad)
     "variant|bad-variant.toml: runs: mono: tumble-sim: .*heat.variants\[0\].set: materials.CA.density_kg_m3 is not a heat-only key|s/^variants_file = .*/variants = [\"edem:materials.CA.density_kg_m3=1000\"]/"
     "case-value|bad-case-value.toml: runs: mono: .*drum.speed_rpm|0,/populations.CA-3.count=870\"\]/s//populations.CA-3.count=870\", \"drum.speed_rpm=-5\"]/"
     "claims|bad-claims.toml: analyses\[11\].mono: missing \(required\)|/^mono = \"mono\"/d"
+    "readings|bad-readings.toml: analyses\[16\].readings: two or more|\$a[[analyses]]\nkind = \"reading-claims\"\nreadings = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]"
     "toml|bad-toml.toml: not TOML|=[campaign\ndescription = \"x\n"
     "sweep|bad-sweep.toml: sweeps\[0\].name: 'fill\{fill\}' does not contain \{rpm\}|=[campaign]\ndescription = \"s\"\nduration_s = 1\n[[sweeps]]\nname = \"fill{fill}\"\ncase = \"small-drum.toml\"\n[sweeps.axes.fill]\n\"15\" = []\n[sweeps.axes.rpm]\n\"15\" = []\n"
   )
@@ -252,7 +253,10 @@ EOF2
   done
   # At 0.3 s every claim is inconclusive in both realizations, hence on the ensemble (0/0/2).
   [ "$(grep -o 'inconclusive (0/0/2)' "$C" | wc -l)" = 18 ] || fail "expected every reading's six claims inconclusive (0/0/2)"
-  echo "ensembles: statistics match the realizations, the claims judged for three readings"
+  C="$R/reading-claims.md"
+  [ "$(grep -c '^| [1-6]\. .* | inconclusive | inconclusive |$' "$C")" = 6 ] || fail "reading-claims.md does not judge six claims under both readings"
+  grep -q "all cut at t = 0.2 s" "$C" || fail "reading-claims.md is not cut at until_s = 0.2 s"
+  echo "ensembles: statistics match the realizations, the claims judged for three readings, the readings table cut at 0.2 s"
   ;;
 *) fail "unknown mode $MODE" ;;
 esac
