@@ -40,6 +40,7 @@ constexpr hsize_t scalar_chunk = 256;
 struct Series {
   Handle value;
   std::vector<hsize_t> inner; // dims after the frame axis
+  std::vector<hsize_t> chunk; // the dataset's chunk shape, read at its first write_chunk
 };
 
 Handle file_access() {
@@ -521,9 +522,14 @@ void LogWriter::write_chunk(LogGroup group, std::size_t d, std::size_t slab, std
               : d <= m.series.size()      ? &m.series[d - 1]
                                           : nullptr;
   if (!s) throw std::invalid_argument("log chunk: no dataset " + std::to_string(d));
-  std::vector<hsize_t> chunk(s->inner.size() + 1);
-  Handle dcpl = check(H5Dget_create_plist(s->value), "dcpl");
-  H5Pget_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+  if (s->chunk.empty()) {
+    std::vector<hsize_t> shape(s->inner.size() + 1);
+    Handle dcpl = check(H5Dget_create_plist(s->value), "dcpl");
+    if (H5Pget_chunk(dcpl, static_cast<int>(shape.size()), shape.data()) != static_cast<int>(shape.size()))
+      throw InputError(write_failure(m.path, "log frame: a per-bead dataset's chunk shape"));
+    s->chunk = std::move(shape);
+  }
+  const std::vector<hsize_t>& chunk = s->chunk;
   std::vector<hsize_t> offset{group == LogGroup::settling ? m.settle_frames : m.run_frames, slab * chunk[1]};
   if (s->inner.size() > 1) offset.push_back(part * chunk[2]);
   if (offset[1] >= s->inner[0] || (offset.size() > 2 && offset[2] >= s->inner[1]))
