@@ -14,7 +14,8 @@
 #   failing  a run that fails stops what depends on it, names itself and shows its last lines,
 #            and costs no log; the other runs go on
 #   ensemble the ensembles' pipeline (cases/campaigns/quick-ensembles.toml): each bed's statistics
-#            across realizations against the tables, the claims per realization and ensemble
+#            across realizations against the tables, the claims per realization and ensemble; a
+#            finished run's analyses before later runs' segments
 #   usage: run_campaigns.sh MODE BIN SOURCE
 set -euo pipefail
 MODE=$1 BIN=$(cd "$2" && pwd) SRC=$(cd "$3" && pwd)
@@ -224,6 +225,12 @@ ensemble)
   campaign quick-ensembles --bin "$BIN" --cores 2 --runs "$W/runs" --results "$W/results" > "$W/ensemble.txt" 2>&1 \
     || { tail -n 30 "$W/ensemble.txt"; fail "the quick-ensembles campaign failed"; }
   R="$W/results"
+  # An analysis goes before the run segments that are ready with it: on 2 cores the first
+  # realization's index table is made before the last run (bi-size-r2) starts.
+  analysed=$(grep -n "analysis 0 (indices) of mono-r1$" "$W/ensemble.txt" | head -n 1 | cut -d: -f1)
+  started=$(grep -n "run bi-size-r2 to " "$W/ensemble.txt" | head -n 1 | cut -d: -f1)
+  [ -n "$analysed" ] && [ -n "$started" ] || fail "the campaign's log does not name both jobs"
+  [ "$analysed" -lt "$started" ] || fail "mono-r1's index table waited for the last run to start (line $analysed, after $started)"
   for bed in mono bi-density bi-size; do
     for f in "ensemble-$bed.csv" "ensemble-$bed.png" "$bed-r1-indices.csv" "$bed-r2-indices.csv"; do [ -s "$R/$f" ] || fail "no $f"; done
   done
