@@ -59,7 +59,7 @@ def main():
                             for _, paths in realizations]
     own = results[None]
     claims = [(n, text) for n, text, _, _ in own[0][1]]
-    out = [f"{k} realizations ({', '.join(name for name, _ in realizations)}); "
+    out = [f"{k} realization{'s' if k != 1 else ''} ({', '.join(name for name, _ in realizations)}); "
            f"{own[0][0][0].lower() + own[0][0][1:]}",
            "",
            "Each claim is judged in each realization by `scripts/paper_claims.py`'s thresholds, then on the "

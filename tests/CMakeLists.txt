@@ -109,7 +109,7 @@ foreach(mode_title
     "cluster|a campaign through a stand-in sbatch declares threads, memory and ranks"
     "bad|bad campaign files get one line each, before anything runs"
     "failing|a failing run names itself, stops what depends on it, and the rest goes on"
-    "ensemble|the ensembles' statistics match the realizations and every reading's claims are judged")
+    "ensemble|the ensembles' statistics match the realizations and every reading's claims are judged; analyses first, extensions last, tables cut at until_s")
   string(REPLACE "|" ";" parts "${mode_title}")
   list(GET parts 0 mode)
   list(GET parts 1 title)

@@ -60,9 +60,44 @@ def result(a, name):
     return os.path.join(a.results, name)
 
 
+def cut_table(lines, until_s):
+    """An index table's lines cut at until_s: its comments and header, then the frames up to the
+    one nearest until_s (t <= until_s + half the frame interval, the median step of its times),
+    with a comment saying so (nothing in it depends on how far the log has gone past until_s, so
+    the table is the same, byte for byte, however far the run is extended). A run's segment ends
+    within a step or so of its end time, so the frame a segment to until_s ended on is kept, and
+    none of a later segment's."""
+    comments = [ln for ln in lines if ln.startswith("#")]
+    body = [ln for ln in lines if not ln.startswith("#")]
+    if not body:
+        sys.exit("campaign: an index table without a header")
+    header, rows = body[0], body[1:]
+    column = header.rstrip("\n").split(",").index("time_s")
+    times = [float(r.split(",")[column]) for r in rows]
+    steps = sorted(b - a for a, b in zip(times, times[1:]))
+    half = steps[len(steps) // 2] / 2 if steps else 0.0
+    kept = [r for r, t in zip(rows, times) if t <= until_s + half]
+    note = f"# cut at t = {until_s:g} s: the frames with t <= {until_s:g} s + half the frame interval, {len(kept)} frames\n"
+    return comments + [note, header] + kept
+
+
 def indices(a, s):
     for run in s["runs"]:
-        args = [f"{run}.h5", "--grid", s["grid"], "--csv", result(a, cp.in_folder(s["folder"], f"{run}-{s['suffix']}.csv"))]
+        out = result(a, cp.in_folder(s["folder"], f"{run}-{s['suffix']}.csv"))
+        if "until_s" in s:  # the whole log's table into a unique temporary, then its frames to until_s
+            fd, whole = tempfile.mkstemp(prefix=f".{os.path.basename(out)}.", suffix=".whole", dir=os.path.dirname(out))
+            os.close(fd)
+            try:
+                program(a, "tumble-analyze", f"{run}.h5", "--grid", s["grid"], "--csv", whole, *(
+                    ["--heat-variant", s["heat_variant"]] if s["heat_variant"] else []), *(
+                    ["--every", s["every"]] if s["every"] else []), "--force", "--quiet")
+                with open(whole, newline="") as f:
+                    lines = cut_table(f.readlines(), s["until_s"])
+            finally:
+                os.unlink(whole)
+            publish(out, lambda f: f.writelines(lines))
+            continue
+        args = [f"{run}.h5", "--grid", s["grid"], "--csv", out]
         if s["plot"]:
             args += ["--plot", result(a, cp.in_folder(s["folder"], run))]
         if s["heat_variant"]:

@@ -17,6 +17,11 @@ The schema (every key is checked; an unknown one is named with the nearest known
     [[sweeps]]   the runs of a grid: name = "fill{fill}-rpm{rpm}", the keys of a run, and
                  [sweeps.axes.AXIS] tables of VALUE = ["KEY=VALUE", ...] (every combination)
     [[analyses]] kind (ANALYSIS_KINDS) and its keys
+
+A run whose duration_s is past the campaign's extends it: its segments past the campaign's
+duration go after every run's segments up to it, and an analysis can read a run to a time
+(indices, penetration-model: until_s), waiting only for the segment that reaches it. An analysis
+that reads index tables takes the first over cartesian:10mm, or the one of the given suffix.
 """
 import difflib
 import hashlib
@@ -64,6 +69,13 @@ class Run:
         """The file a segment leaves when it has reached end_s (in the runs folder)."""
         return f"{self.name}.to-{end_s:g}s.done"
 
+    def marker_by(self, until_s=None):
+        """The marker of the first segment that reaches until_s (None: the last segment's)."""
+        ends = self.segment_ends()
+        if until_s is not None:
+            ends = [e for e in ends if e >= until_s - 1e-9] or ends[-1:]
+        return self.marker(ends[0] if until_s is not None else ends[-1])
+
     def log(self):
         return f"{self.name}.h5"
 
@@ -86,6 +98,7 @@ class Analysis:
     def __init__(self, index, kind, spec, runs, outputs, inputs, per_run=None):
         self.index, self.kind, self.spec = index, kind, spec
         self.runs, self.outputs, self.inputs, self.per_run = runs, outputs, inputs, per_run
+        self.until_s = spec.get("until_s")  # it reads its runs to this time: waits for that segment only
 
     def jobs(self):
         """(rule name, runs read, outputs, the run it is cut to or None): an analysis of each run
@@ -101,10 +114,16 @@ class Analysis:
 
 
 class Campaign:
-    def __init__(self, path, file, root, description, runs_folder, results_folder, runs, analyses):
+    def __init__(self, path, file, root, description, runs_folder, results_folder, runs, analyses, duration_s=None):
         self.path, self.file, self.root, self.description = path, file, root, description
         self.runs_folder, self.results_folder = runs_folder, results_folder
         self.runs, self.analyses = runs, analyses
+        self.duration_s = duration_s  # the campaign's own: a run's segments past it are its extension
+
+    def extends(self, end_s):
+        """Whether a segment ending at end_s extends its run past the campaign's duration: such
+        segments go after every run's segments up to it."""
+        return self.duration_s is not None and end_s > self.duration_s + 1e-9
 
     def run(self, name):
         for r in self.runs:
@@ -330,12 +349,27 @@ def analysis_indices(a, runs, by_name):
                 every=a.positive("every", "int"), suffix=a.get("suffix", "str", "indices"), folder=folder_of(a))
     if spec["plot"] and spec["heat_variant"] == "all":
         a.fail("plot", "no figures with heat_variant = \"all\" (tumble-analyze draws the run's own heat)")
+    until_of(a, names, by_name, spec)
+    if "until_s" in spec and spec["plot"]:
+        a.fail("plot", "no figures with until_s (tumble-analyze draws the whole log)")
     outs = {}
     for n in names:
         outs[n] = [in_folder(spec["folder"], f"{n}-{spec['suffix']}.csv")]
         if spec["plot"]:
             outs[n] += [in_folder(spec["folder"], f"{n}-{s}.png") for s in ("indices", "populations", "temperatures")]
     return spec, names, outs, []
+
+
+def until_of(a, names, by_name, spec):
+    """The optional until_s: the analysis reads its runs to that time, so that a run extended past
+    it (a longer duration_s) leaves the result as it was; it waits for the segment reaching it."""
+    until = a.positive("until_s", "number")
+    if until is None:
+        return
+    for n in names:
+        if until > by_name[n].duration_s + 1e-9:
+            a.fail("until_s", f"{until:g} s: past the run '{n}', whose duration_s is {by_name[n].duration_s:g} s")
+    spec["until_s"] = until
 
 
 def analysis_info(a, runs, by_name):
@@ -505,15 +539,18 @@ def analysis_sweep_figure(a, runs, by_name, analyses):
     return spec, [], [f"{prefix}.png", f"{prefix}.csv"], ins
 
 
-def readings_csv_of(analyses, run, a, key):
+def readings_csv_of(analyses, run, a, key, suffix=None):
     """The index table of run with every heat variant's columns (an earlier indices analysis with
-    heat_variant = "all"), or else its plain one; over cartesian:10mm."""
-    tables = [(spec, path) for spec, path in indices_tables(analyses, run) if spec["grid"] == "cartesian:10mm"]
+    heat_variant = "all"), or else its plain one; over cartesian:10mm; the first such, or the one
+    with the given suffix."""
+    tables = [(spec, path) for spec, path in indices_tables(analyses, run)
+              if spec["grid"] == "cartesian:10mm" and suffix in (None, spec["suffix"])]
     for wanted in ("all", None):
         for spec, path in tables:
             if spec["heat_variant"] == wanted:
                 return path
-    no_table(a, key, f"the run '{run}' has no indices analysis over cartesian:10mm before this one")
+    no_table(a, key, f"the run '{run}' has no indices analysis over cartesian:10mm"
+             + (f" with suffix '{suffix}'" if suffix else "") + " before this one")
 
 
 def analysis_ensemble_stats(a, runs, by_name, analyses):
@@ -524,7 +561,8 @@ def analysis_ensemble_stats(a, runs, by_name, analyses):
     cases = {by_name[n].case for n in names}
     if len(cases) > 1:
         a.fail("runs", f"the realizations of one bed share its case (these have {', '.join(sorted(cases))})")
-    ins = [readings_csv_of(analyses, n, a, "runs") for n in names]
+    suffix = a.get("suffix", "str")
+    ins = [readings_csv_of(analyses, n, a, "runs", suffix) for n in names]
     return dict(bed=bed, runs=names, csvs=ins), [], [f"ensemble-{bed}.csv", f"ensemble-{bed}.png"], ins
 
 
@@ -532,6 +570,7 @@ def bed_triples(a, key, by_name, analyses):
     """The analysis's list `key` of {name, mono, bi_density, bi_size} (one run of each bed) as
     ["NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv"] over the runs' index tables, and those tables."""
     triples, ins = [], []
+    suffix = a.get("suffix", "str")
     for i, t in enumerate(a.get(key, "tables", required=True)):
         r = Reader(a.file, f"{a.where}.{key}[{i}]", t, a.keep)
         name = r.get("name", "str", required=True)
@@ -544,7 +583,7 @@ def bed_triples(a, key, by_name, analyses):
                 r.fail(k, f"no run '{n}' in the campaign")
         if a.keep is not None and any(n not in a.keep for n in beds):
             raise LeftOut()
-        csvs = [readings_csv_of(analyses, n, r, "runs") for n in beds]
+        csvs = [readings_csv_of(analyses, n, r, "runs", suffix) for n in beds]
         triples.append(f"{name}|" + "|".join(csvs))
         ins += csvs
     if not triples:
@@ -573,8 +612,10 @@ def analysis_reading_claims(a, runs, by_name, analyses):
 
 def analysis_penetration_model(a, runs, by_name, analyses):
     names = runs_of(a, runs)
-    ins = [readings_csv_of(analyses, n, a, "runs") for n in names]
+    suffix = a.get("suffix", "str")
+    ins = [readings_csv_of(analyses, n, a, "runs", suffix) for n in names]
     spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "5,10,20,60"))
+    until_of(a, names, by_name, spec)  # the log is read for its case; the tables, cut or not, are ins
     return spec, names, [a.get("out", "str", "penetration-model.md")], ins
 
 
@@ -674,7 +715,9 @@ def load(path, root, only=None, duration_s=None, threads=None):
     if not runs:
         raise CampaignError(f"{file}: runs: the campaign has no run ([[runs]] or [[sweeps]])")
     analyses = read_analyses(file, doc, runs)
+    main_s = defaults["duration_s"]
     if duration_s is not None:
+        main_s = float(duration_s)
         for r in runs:
             r.duration_s = float(duration_s)
     if threads is not None:
@@ -687,7 +730,7 @@ def load(path, root, only=None, duration_s=None, threads=None):
                 raise CampaignError(f"{file}: --only: no run '{n}' in the campaign (runs: {', '.join(sorted(known))})")
         analyses = read_analyses(file, doc, runs, keep=set(only))
         runs = [r for r in runs if r.name in only]
-    return Campaign(path, file, root, description, runs_folder, results_folder, runs, analyses)
+    return Campaign(path, file, root, description, runs_folder, results_folder, runs, analyses, main_s)
 
 
 def describe(c):
@@ -699,9 +742,11 @@ def describe(c):
                      f"{r.threads} thread(s) x {r.ranks} rank(s), {r.memory_mb} MB"
                      + (f", seed {r.seed}" if r.seed is not None else "")
                      + (f", set {' '.join(r.overrides)}" if r.overrides else "")
-                     + (f", {len(r.variants)} heat variant(s)" if r.variants else ""))
+                     + (f", {len(r.variants)} heat variant(s)" if r.variants else "")
+                     + (f"; past the campaign's {c.duration_s:g} s after every other run" if c.extends(ends[-1]) else ""))
     for a in c.analyses:
-        lines.append(f"  analysis {a.index} ({a.kind}): {', '.join(a.outputs[:3])}{' ...' if len(a.outputs) > 3 else ''}")
+        lines.append(f"  analysis {a.index} ({a.kind}): {', '.join(a.outputs[:3])}{' ...' if len(a.outputs) > 3 else ''}"
+                     + (f" (its runs to {a.until_s:g} s)" if a.until_s is not None else ""))
     return "\n".join(lines)
 
 

@@ -15,7 +15,8 @@
 #            and costs no log; the other runs go on
 #   ensemble the ensembles' pipeline (cases/campaigns/quick-ensembles.toml): each bed's statistics
 #            across realizations against the tables, the claims per realization and ensemble; a
-#            finished run's analyses before later runs' segments
+#            finished run's analyses before later runs' segments; the first realization extended
+#            past the campaign's duration after every other run, its tables cut at it unchanged
 #   usage: run_campaigns.sh MODE BIN SOURCE
 set -euo pipefail
 MODE=$1 BIN=$(cd "$2" && pwd) SRC=$(cd "$3" && pwd)
@@ -168,6 +169,7 @@ bad)
     "variant|bad-variant.toml: runs: mono: tumble-sim: .*heat.variants\[0\].set: materials.CA.density_kg_m3 is not a heat-only key|s/^variants_file = .*/variants = [\"edem:materials.CA.density_kg_m3=1000\"]/"
     "case-value|bad-case-value.toml: runs: mono: .*drum.speed_rpm|0,/populations.CA-3.count=870\"\]/s//populations.CA-3.count=870\", \"drum.speed_rpm=-5\"]/"
     "claims|bad-claims.toml: analyses\[11\].mono: missing \(required\)|/^mono = \"mono\"/d"
+    "until|bad-until.toml: analyses\[1\].until_s: 1 s: past the run 'mono', whose duration_s is 0.3 s|0,/^plot = true/s//until_s = 1/"
     "readings|bad-readings.toml: analyses\[16\].readings: two or more|\$a[[analyses]]\nkind = \"reading-claims\"\nreadings = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]"
     "toml|bad-toml.toml: not TOML|=[campaign\ndescription = \"x\n"
     "sweep|bad-sweep.toml: sweeps\[0\].name: 'fill\{fill\}' does not contain \{rpm\}|=[campaign]\ndescription = \"s\"\nduration_s = 1\n[[sweeps]]\nname = \"fill{fill}\"\ncase = \"small-drum.toml\"\n[sweeps.axes.fill]\n\"15\" = []\n[sweeps.axes.rpm]\n\"15\" = []\n"
@@ -231,6 +233,27 @@ ensemble)
   started=$(grep -n "run bi-size-r2 to " "$W/ensemble.txt" | head -n 1 | cut -d: -f1)
   [ -n "$analysed" ] && [ -n "$started" ] || fail "the campaign's log does not name both jobs"
   [ "$analysed" -lt "$started" ] || fail "mono-r1's index table waited for the last run to start (line $analysed, after $started)"
+  # The first realization's extension (0.3 to 0.45 s, past the campaign's duration) goes after
+  # every run's 0.3 s, and the tables cut at 0.3 s do not wait for it.
+  extended=$(grep -n "run mono-r1 to 0.45 s" "$W/ensemble.txt" | head -n 1 | cut -d: -f1)
+  last_main=$(grep -n "run bi-size-r2 to 0.3 s" "$W/ensemble.txt" | head -n 1 | cut -d: -f1)
+  [ -n "$extended" ] && [ -n "$last_main" ] || fail "the campaign's log does not name the extension and the last run"
+  [ "$last_main" -lt "$extended" ] || fail "mono-r1's extension went before bi-size-r2's 0.3 s (line $extended, before $last_main)"
+  [ "$analysed" -lt "$extended" ] || fail "mono-r1's table cut at 0.3 s waited for the extension"
+  # The cut table is the whole one's frames to the one nearest 0.3 s, row for row.
+  "$PY" - "$R" <<'EOF3' || fail "a table cut at until_s is not the whole table's first frames"
+import sys
+R = sys.argv[1]
+def body(p):
+    return [l for l in open(p) if not l.startswith("#")]
+for bed in ("mono", "bi-density", "bi-size"):
+    cut, whole = body(f"{R}/{bed}-r1-indices.csv"), body(f"{R}/{bed}-r1-indices-long.csv")
+    t = lambda row: float(row.split(",")[2])
+    assert whole[0] == cut[0] and whole[0].split(",")[2] == "time_s", bed
+    assert cut[1:] == whole[1:len(cut)], bed
+    assert t(whole[-1]) > 0.4 and abs(t(cut[-1]) - 0.3) < 0.02 and t(whole[len(cut)]) > 0.3 + 0.02, (bed, t(cut[-1]))
+print("cut tables are the whole tables' frames to 0.3 s")
+EOF3
   for bed in mono bi-density bi-size; do
     for f in "ensemble-$bed.csv" "ensemble-$bed.png" "$bed-r1-indices.csv" "$bed-r2-indices.csv"; do [ -s "$R/$f" ] || fail "no $f"; done
   done
@@ -263,6 +286,9 @@ EOF2
   C="$R/reading-claims.md"
   [ "$(grep -c '^| [1-6]\. .* | inconclusive | inconclusive |$' "$C")" = 6 ] || fail "reading-claims.md does not judge six claims under both readings"
   grep -q "all cut at t = 0.2 s" "$C" || fail "reading-claims.md is not cut at until_s = 0.2 s"
+  C="$R/claims-long.md"
+  [ "$(grep -c '^| [1-6]\. ' "$C")" = 6 ] || fail "claims-long.md does not judge six claims"
+  grep -q "0.45 s\|0.4[0-9] s" "$C" || fail "claims-long.md does not judge the extended runs to 0.45 s: $(head -n 3 "$C")"
   echo "ensembles: statistics match the realizations, the claims judged for three readings, the readings table cut at 0.2 s"
   ;;
 *) fail "unknown mode $MODE" ;;
