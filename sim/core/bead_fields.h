@@ -64,13 +64,11 @@ template <class P, class Visit> void for_each(P& p, Visit&& visit) {
 template <class T> struct Packing;
 template <> struct Packing<double> {
   static constexpr std::size_t doubles = 1;
-  static void put(std::vector<double>& b, double v) { b.push_back(v); }
   static void write(double*& w, double v) { *w++ = v; }
   static double get(const double*& q) { return *q++; }
 };
 template <> struct Packing<Vec3> {
   static constexpr std::size_t doubles = 3;
-  static void put(std::vector<double>& b, const Vec3& v) { b.insert(b.end(), {v.x(), v.y(), v.z()}); }
   static void write(double*& w, const Vec3& v) {
     w[0] = v.x(), w[1] = v.y(), w[2] = v.z();
     w += 3;
@@ -86,15 +84,11 @@ template <class I>
 struct Packing<I> { // integers of up to 32 bits are exact as doubles
   static_assert(sizeof(I) <= 4);
   static constexpr std::size_t doubles = 1;
-  static void put(std::vector<double>& b, I v) { b.push_back(static_cast<double>(v)); }
   static void write(double*& w, I v) { *w++ = static_cast<double>(v); }
   static I get(const double*& q) { return static_cast<I>(*q++); }
 };
 template <class T, std::size_t W> struct Packing<std::array<T, W>> {
   static constexpr std::size_t doubles = W * Packing<T>::doubles;
-  static void put(std::vector<double>& b, const std::array<T, W>& v) {
-    for (const T& x : v) Packing<T>::put(b, x);
-  }
   static void write(double*& w, const std::array<T, W>& v) {
     for (const T& x : v) Packing<T>::write(w, x);
   }
@@ -111,17 +105,28 @@ template <class T> T zero() {
   else return T{};
 }
 
-// The fields of a set, one bead at a time, into and out of a buffer of doubles.
-template <class P> void pack(const P& p, std::size_t i, unsigned set, std::vector<double>& b) {
+// How many doubles one bead's fields of a set take.
+template <class P> std::size_t doubles_in(const P& p, unsigned set) {
+  std::size_t n = 0;
   for_each(p, [&](const char*, const auto& v, unsigned sets) {
-    if (sets & set) Packing<std::decay_t<decltype(v[0])>>::put(b, v[i]);
+    if (sets & set) n += Packing<std::decay_t<decltype(v[0])>>::doubles;
   });
+  return n;
 }
-// The same into a buffer already sized for it (doubles_in per bead): the per-step exchanges.
+
+// The fields of a set, one bead at a time, into and out of a buffer of doubles: into one already
+// sized for it (doubles_in per bead), as the per-step exchanges pack ...
 template <class P> void pack_into(const P& p, std::size_t i, unsigned set, double*& w) {
   for_each(p, [&](const char*, const auto& v, unsigned sets) {
     if (sets & set) Packing<std::decay_t<decltype(v[0])>>::write(w, v[i]);
   });
+}
+// ... or appended to a growing one (migration, the ghosts at a build).
+template <class P> void pack(const P& p, std::size_t i, unsigned set, std::vector<double>& b) {
+  const std::size_t at = b.size();
+  b.resize(at + doubles_in(p, set));
+  double* w = b.data() + at;
+  pack_into(p, i, set, w);
 }
 template <class P> void unpack(P& p, std::size_t i, unsigned set, const double*& q) {
   for_each(p, [&](const char*, auto& v, unsigned sets) {
@@ -135,13 +140,4 @@ template <class P> void unpack_adding(P& p, std::size_t i, unsigned set, const d
       if (sets & set) v[i] += Packing<std::decay_t<decltype(v[0])>>::get(q);
   });
 }
-// How many doubles one bead's fields of a set take.
-template <class P> std::size_t doubles_in(const P& p, unsigned set) {
-  std::size_t n = 0;
-  for_each(p, [&](const char*, const auto& v, unsigned sets) {
-    if (sets & set) n += Packing<std::decay_t<decltype(v[0])>>::doubles;
-  });
-  return n;
-}
-
 } // namespace tumble::bead_field
