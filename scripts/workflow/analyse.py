@@ -218,6 +218,14 @@ def ensemble_claims(a, s):
     python(a, "ensemble_claims.py", args, result(a, a.outputs[0]))
 
 
+def ensemble_answer(a, s):
+    args = ["--window", f"{s['window_s']:g}"]
+    for r in s["realizations"]:
+        name, *csvs = r.split("|")
+        args += ["--realization", "|".join([name] + [result(a, c) for c in csvs])]
+    python(a, "ensemble_answer.py", args, result(a, a.outputs[0]))
+
+
 def reading_claims(a, s):
     args = ["--initial", f"{s['initial_s']:g}"] + (["--until", f"{s['until_s']:g}"] if "until_s" in s else [])
     for r in s["readings"]:
@@ -268,7 +276,7 @@ def main():
         "heat-variant-table": lambda: heat_variant_table(a, s, campaign),
         "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
         "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),
-        "reading-claims": lambda: reading_claims(a, s),
+        "reading-claims": lambda: reading_claims(a, s), "answer": lambda: ensemble_answer(a, s),
         "penetration-model": lambda: penetration_model(a, s), "exposure-tables": lambda: exposure_tables(a, s),
     }[an.kind]()
     missing = [o for o in a.outputs if not os.path.exists(result(a, o))]

@@ -597,6 +597,13 @@ def analysis_ensemble_claims(a, runs, by_name, analyses):
     return dict(realizations=realizations, initial_s=a.positive("initial_s", "number", 2.0)), [], [out], ins
 
 
+def analysis_answer(a, runs, by_name, analyses):
+    """The paper's question on the ensemble (scripts/ensemble_answer.py): one paragraph and a table."""
+    out = a.get("out", "str", "answer.md")
+    realizations, ins = bed_triples(a, "realizations", by_name, analyses)
+    return dict(realizations=realizations, window_s=a.positive("window_s", "number", 5.0)), [], [out], ins
+
+
 def analysis_reading_claims(a, runs, by_name, analyses):
     """Readings with runs of their own (a mechanical input) beside the case's own, over one span."""
     out = a.get("out", "str", "reading-claims.md")
@@ -652,6 +659,7 @@ ANALYSIS_KINDS = {
     "sensitivity-table": (analysis_sensitivity_table, True),
     "sweep-figure": (analysis_sweep_figure, True),
     "ensemble-stats": (analysis_ensemble_stats, True),
+    "answer": (analysis_answer, True),
     "ensemble-claims": (analysis_ensemble_claims, True),
     "reading-claims": (analysis_reading_claims, True),
     "penetration-model": (analysis_penetration_model, True),

@@ -16,7 +16,8 @@
 #   ensemble the ensembles' pipeline (cases/campaigns/quick-ensembles.toml): each bed's statistics
 #            across realizations against the tables, the claims per realization and ensemble; a
 #            finished run's analyses before later runs' segments; the first realization extended
-#            past the campaign's duration after every other run, its tables cut at it unchanged
+#            past the campaign's duration after every other run, its tables cut at it unchanged;
+#            the answer to the paper's question over the realizations
 #   usage: run_campaigns.sh MODE BIN SOURCE
 set -euo pipefail
 MODE=$1 BIN=$(cd "$2" && pwd) SRC=$(cd "$3" && pwd)
@@ -286,6 +287,12 @@ EOF2
   C="$R/reading-claims.md"
   [ "$(grep -c '^| [1-6]\. .* | inconclusive | inconclusive |$' "$C")" = 6 ] || fail "reading-claims.md does not judge six claims under both readings"
   grep -q "all cut at t = 0.2 s" "$C" || fail "reading-claims.md is not cut at until_s = 0.2 s"
+  # The answer: the three beds over both realizations, each bi-bed against the mono bed.
+  C="$R/answer.md"
+  grep -q "^\*\*Does mechanical segregation enhance thermal segregation?\*\* On 2 realizations of each bed (r1, r2)" "$C" \
+    || fail "answer.md does not open with the question on two realizations: $(head -c 300 "$C")"
+  [ "$(grep -c '^| \(mono\|bi-density\|bi-size\) | ' "$C")" = 3 ] || fail "answer.md does not table the three beds"
+  [ "$(grep -o "the bi-[a-z]* bed's temperatures spread" "$C" | wc -l)" = 2 ] || fail "answer.md does not set both bi-beds against the mono bed"
   C="$R/claims-long.md"
   [ "$(grep -c '^| [1-6]\. ' "$C")" = 6 ] || fail "claims-long.md does not judge six claims"
   grep -q "0.45 s\|0.4[0-9] s" "$C" || fail "claims-long.md does not judge the extended runs to 0.45 s: $(head -n 3 "$C")"

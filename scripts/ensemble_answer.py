@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""The paper's question answered on the ensemble: does mechanical segregation enhance thermal
+segregation in these beds, and by how much?
+
+    python3 scripts/ensemble_answer.py [--window 5] --realization NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv ...
+
+Each realization is a triple of tumble-analyze index tables. Per bed and realization, averaged
+over the frames of the last --window seconds of the tables' common span (which smooths a frame's
+jitter):
+- TSI, the spread of the beads' temperatures (paper eq. 7);
+- the mean rise ΔT̄, the bed's mean temperature less its first frame's;
+- TSI / ΔT̄, the spread per kelvin of heating, which compares beds that take heat at different
+  rates;
+- σ²_between / σ², the share of the temperature variance due to the populations' different mean
+  temperatures (σ² = σ²_within + σ²_between, design.md: the thermal footprint of segregation);
+- MSI′ of the first population (paper eq. 6).
+Across the realizations: the mean, the sample standard deviation and the min–max. Each
+bi-dispersed bed against the mono bed: the difference of the mean TSI / ΔT̄ with its standard
+error √(sd_a²/n + sd_b²/n), called larger (smaller) when the difference exceeds twice its standard
+error, else not distinguished; with one realization there is no standard error and nothing is
+called. Prints Markdown: one paragraph, then the table.
+"""
+import argparse
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_claims  # noqa: E402
+
+BEDS = ("mono", "bi-density", "bi-size")
+
+
+def window_measures(cols, pops, t0, t1):
+    """The measures of one bed's table averaged over its frames with t0 <= t <= t1."""
+    t = cols["time_s"]
+    m = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+    if not m.any():
+        raise SystemExit(f"no frame between t = {t0:g} and {t1:g} s")
+    tsi = float(np.mean(cols["tsi_k"][m]))
+    rise = float(np.mean(cols["t_mean_c"][m]) - cols["t_mean_c"][0])
+    within, between = float(np.mean(cols["var_within_k2"][m])), float(np.mean(cols["var_between_k2"][m]))
+    return {"tsi": tsi, "rise": rise, "ratio": tsi / rise if rise > 0 else math.nan,
+            "share": between / (within + between) if within + between > 0 else math.nan,
+            "msi": float(np.mean(cols[f"msi_{pops[0]}"][m])) if len(pops) > 1 else math.nan}
+
+
+def spread(values):
+    """(mean, sample sd or nan for one value, min, max)."""
+    v = np.array(values, dtype=float)
+    return float(v.mean()), float(v.std(ddof=1)) if len(v) > 1 else math.nan, float(v.min()), float(v.max())
+
+
+def against_mono(stats, n, bed):
+    """The bed's TSI / ΔT̄ against the mono bed's: (difference, standard error, its relative size, word)."""
+    (mb, sb, _, _), (mm, sm, _, _) = stats[bed]["ratio"], stats["mono"]["ratio"]
+    d = mb - mm
+    se = math.sqrt(sb * sb / n + sm * sm / n) if n > 1 else math.nan
+    word = ("not called (one realization)" if n < 2 else "larger" if d > 2 * se else "smaller" if d < -2 * se
+            else "not distinguished from it")
+    return d, se, d / mm if mm else math.nan, word
+
+
+def fmt(s, digits):
+    mean, sd, lo, hi = s
+    if math.isnan(mean):
+        return "–"
+    sd_text = "" if math.isnan(sd) else f" ± {sd:.{digits}f}"
+    return f"{mean:.{digits}f}{sd_text} ({lo:.{digits}f}–{hi:.{digits}f})"
+
+
+def answer(realizations, window):
+    """The paragraph and the table, as Markdown lines."""
+    tables = [(name, [paper_claims.read_table(p) for p in paths]) for name, paths in realizations]
+    end = min(cols["time_s"][-1] for _, beds in tables for cols, _ in beds)
+    t0 = max(0.0, end - window)
+    per_bed = {bed: [window_measures(cols, pops, t0, end) for _, beds in tables for b, (cols, pops) in zip(BEDS, beds)
+                     if b == bed] for bed in BEDS}
+    n = len(tables)
+    stats = {bed: {k: spread([m[k] for m in per_bed[bed]]) for k in ("tsi", "rise", "ratio", "share", "msi")}
+             for bed in BEDS}
+    r = lambda bed: fmt(stats[bed]["ratio"], 2)
+    lines = [f"**Does mechanical segregation enhance thermal segregation?** On {n} realization{'s' if n != 1 else ''} "
+             f"of each bed ({', '.join(name for name, _ in tables)}), averaged over t = {t0:.1f}–{end:.1f} s "
+             f"(mean ± sd (min–max) across the realizations):"]
+    for bed in ("bi-density", "bi-size"):
+        d, se, rel, word = against_mono(stats, n, bed)
+        se_text = "" if math.isnan(se) else f" ± {se:.2f}"
+        lines.append(f"the {bed} bed's temperatures spread {r(bed)} per kelvin of heating (TSI / ΔT̄) against the "
+                     f"mono bed's {r('mono')}: {word} (difference {d:+.2f}{se_text}, {100 * rel:+.0f} %); the "
+                     f"populations' different mean temperatures hold {fmt(stats[bed]['share'], 3)} of its temperature "
+                     f"variance, at MSI′ {fmt(stats[bed]['msi'], 3)}"
+                     + (";" if bed == "bi-density" else "."))
+    order = sorted(BEDS, key=lambda b: -stats[b]["tsi"][0])
+    tsis = ", ".join(f"{b} {stats[b]['tsi'][0]:.3f} K" for b in order)
+    rises = ", ".join(f"{b} {stats[b]['rise'][0]:.3f} K" for b in BEDS)
+    lines.append(f"In raw TSI the beds stand {' > '.join(order)} ({tsis}), as they heat by {rises}. A difference "
+                 "is called when it exceeds twice its standard error (√(sd²/n + sd²/n)).")
+    table = ["", "| bed | TSI (K) | mean rise ΔT̄ (K) | TSI / ΔT̄ | σ²_between / σ² | MSI′ (first population) |",
+             "|---|---|---|---|---|---|"]
+    for bed in BEDS:
+        s = stats[bed]
+        table.append(f"| {bed} | {fmt(s['tsi'], 3)} | {fmt(s['rise'], 3)} | {fmt(s['ratio'], 2)} | "
+                     f"{fmt(s['share'], 3)} | {fmt(s['msi'], 3)} |")
+    return [" ".join(lines)] + table
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--realization", action="append", required=True)
+    ap.add_argument("--window", type=float, default=5.0)
+    a = ap.parse_args()
+    if not a.window > 0:
+        sys.exit(f"ensemble_answer.py: --window {a.window:g}: must be a positive time in s")
+    realizations = []
+    for spec in a.realization:
+        parts = spec.split("|")
+        if len(parts) != 4:
+            sys.exit(f"ensemble_answer.py: --realization {spec}: expected NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv")
+        realizations.append((parts[0], parts[1:]))
+    print("\n".join(answer(realizations, a.window)))
+
+
+if __name__ == "__main__":
+    main()

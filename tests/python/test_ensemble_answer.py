@@ -1,0 +1,53 @@
+"""scripts/ensemble_answer.py on made-up beds whose answer is known: linear heating and spreading,
+so that TSI / ΔT̄ over the window is the ratio of the slopes, the between-population share is
+v / (w + v) and MSI′ a constant; three realizations with a sd of 0.1 in TSI / ΔT̄, one bi-bed 0.5
+above the mono bed (larger: beyond twice the standard error 0.082), one 0.05 above (not
+distinguished); one realization calls nothing; a bad --window is refused."""
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(os.path.dirname(os.path.dirname(HERE)), "scripts", "ensemble_answer.py")
+
+
+def table(path, pops, heating, spreading, within, between, msi):
+    cols = ["log", "frame", "time_s", "t_mean_c", "tsi_k", "var_within_k2", "var_between_k2"]
+    cols += [c for p in pops for c in (f"msi_{p}", f"tsi_{p}_k")]
+    with open(path, "w") as f:
+        f.write("# made up\n" + ",".join(cols) + "\n")
+        for k in range(11):
+            row = ["x.h5", str(k), f"{k:g}", f"{25 + heating * k:.12g}", f"{spreading * k:.12g}", f"{within}", f"{between}"]
+            row += [v for _ in pops for v in (f"{msi}", "0")]
+            f.write(",".join(row) + "\n")
+
+
+def run(*args):
+    return subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True)
+
+
+with tempfile.TemporaryDirectory() as d:
+    specs = []
+    for r, jitter in (("r1", 0.0), ("r2", 0.1), ("r3", -0.1)):
+        table(f"{d}/m{r}.csv", ["CA-3"], 0.02, 0.02 * (1.0 + jitter), 1.0, 0.0, 0)
+        table(f"{d}/d{r}.csv", ["CA-3", "PP-3"], 0.01, 0.01 * (1.05 + jitter), 0.9, 0.1, 0.2)
+        table(f"{d}/s{r}.csv", ["CA-2", "CA-3"], 0.03, 0.03 * (1.5 + jitter), 0.75, 0.25, 0.3)
+        specs += ["--realization", f"{r}|{d}/m{r}.csv|{d}/d{r}.csv|{d}/s{r}.csv"]
+    p = run("--window", "2", *specs)
+    assert p.returncode == 0, p.stderr
+    out = p.stdout
+    assert "On 3 realizations of each bed (r1, r2, r3), averaged over t = 8.0–10.0 s" in out, out
+    assert "the bi-size bed's temperatures spread 1.50 ± 0.10 (1.40–1.60) per kelvin" in out, out
+    assert "against the mono bed's 1.00 ± 0.10 (0.90–1.10): larger (difference +0.50 ± 0.08, +50 %)" in out, out
+    assert "the bi-density bed's temperatures spread 1.05 ± 0.10 (0.95–1.15)" in out, out
+    assert "not distinguished from it (difference +0.05 ± 0.08, +5 %)" in out, out
+    assert "| bi-size | " in out and "| 0.250 ± 0.000 (0.250–0.250) | 0.300 ± 0.000 (0.300–0.300) |" in out, out
+    assert "| bi-density | " in out and "| 0.100 ± 0.000 (0.100–0.100) | 0.200 ± 0.000 (0.200–0.200) |" in out, out
+    # TSI at the window's mean time 9 s: 0.02 * 9 = 0.180 K for r1's mono bed; the mean rise 0.180 K.
+    assert "| mono | 0.180 ± 0.018 (0.162–0.198) | 0.180 ± 0.000 (0.180–0.180) | 1.00 ± 0.10 (0.90–1.10) |" in out, out
+    one = run("--realization", specs[1])
+    assert one.returncode == 0 and "not called (one realization)" in one.stdout and "larger" not in one.stdout, one.stdout
+    bad = run("--window", "0", *specs)
+    assert bad.returncode != 0 and "--window 0: must be a positive time in s" in bad.stderr, bad.stderr
+print("ensemble_answer.py: slopes, shares and MSI′ as made up; larger beyond 2 SE, not distinguished within; one realization calls nothing")
