@@ -114,12 +114,7 @@ def main():
     a = ap.parse_args()
     if not a.window > 0:
         sys.exit(f"ensemble_answer.py: --window {a.window:g}: must be a positive time in s")
-    realizations = []
-    for spec in a.realization:
-        parts = spec.split("|")
-        if len(parts) != 4:
-            sys.exit(f"ensemble_answer.py: --realization {spec}: expected NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv")
-        realizations.append((parts[0], parts[1:]))
+    realizations = paper_claims.bed_triples(a.realization, "--realization", "ensemble_answer.py")
     print("\n".join(answer(realizations, a.window)))
 
 

@@ -44,12 +44,7 @@ def main():
     ap.add_argument("--realization", action="append", required=True)
     ap.add_argument("--initial", type=float, default=2.0)
     a = ap.parse_args()
-    realizations = []
-    for spec in a.realization:
-        parts = spec.split("|")
-        if len(parts) != 4:
-            sys.exit(f"--realization {spec}: expected NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv")
-        realizations.append((parts[0], parts[1:]))
+    realizations = paper_claims.bed_triples(a.realization, "--realization", "ensemble_claims.py")
     common = set.intersection(*[variants_of(p) for _, paths in realizations for p in paths])
     readings = [None] + sorted(common)
     k = len(realizations)

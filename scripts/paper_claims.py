@@ -12,6 +12,7 @@ output; "inconclusive" means the numbers fall between them or the common span is
 """
 import argparse
 import csv
+import os
 import sys
 
 import numpy as np
@@ -33,6 +34,22 @@ def read_table(path, heat_variant=None):
     cols = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "log"}
     pops = [k[len("tsi_"):-len("_k")] for k in rows[0] if k.startswith("tsi_") and k != "tsi_k"]
     return cols, pops
+
+
+def bed_triples(specs, option, script):
+    """Each NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv (a triple of the beds' index tables, as the
+    ensemble and readings scripts take them) as (name, [paths]); a malformed one or a missing file
+    ends the script with one line naming it, the option and the reason."""
+    triples = []
+    for spec in specs:
+        parts = spec.split("|")
+        if len(parts) != 4 or not parts[0]:
+            sys.exit(f"{script}: {option} {spec}: expected NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv")
+        for path in parts[1:]:
+            if not os.path.isfile(path):
+                sys.exit(f"{script}: {option} {parts[0]}: {path}: no such file")
+        triples.append((parts[0], parts[1:]))
+    return triples
 
 
 def verdict(fraction, holds=0.9, fails=0.1):

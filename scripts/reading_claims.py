@@ -62,15 +62,8 @@ def main():
     a = ap.parse_args()
     if a.until is not None and not a.until > 0:
         sys.exit(f"reading_claims.py: --until {a.until:g}: must be a positive time in s")
-    readings = []
-    for spec in a.reading:
-        parts = spec.split("|")
-        if len(parts) != 4 or not parts[0]:
-            sys.exit(f"reading_claims.py: --reading {spec}: expected NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv")
-        for p in parts[1:]:
-            if not os.path.isfile(p):
-                sys.exit(f"reading_claims.py: --reading {parts[0]}: {p}: no such file")
-        readings.append((parts[0], [paper_claims.read_table(p) for p in parts[1:]]))
+    readings = [(name, [paper_claims.read_table(p) for p in paths])
+                for name, paths in paper_claims.bed_triples(a.reading, "--reading", "reading_claims.py")]
     end, judged = judge_readings(readings, a.initial, a.until)
     print(markdown(end, judged))
 

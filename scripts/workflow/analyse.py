@@ -210,28 +210,29 @@ def ensemble_stats(a, s):
                                         *[result(a, c) for c in s["csvs"]]])
 
 
-def ensemble_claims(a, s):
-    args = ["--initial", f"{s['initial_s']:g}"]
-    for r in s["realizations"]:
+def triple_args(a, option, triples):
+    """NAME|MONO|BI-DENSITY|BI-SIZE triples (campaign.bed_triples') as the scripts' options, with
+    the tables' paths in the results folder."""
+    args = []
+    for r in triples:
         name, *csvs = r.split("|")
-        args += ["--realization", "|".join([name] + [result(a, c) for c in csvs])]
+        args += [option, "|".join([name] + [result(a, c) for c in csvs])]
+    return args
+
+
+def ensemble_claims(a, s):
+    args = ["--initial", f"{s['initial_s']:g}"] + triple_args(a, "--realization", s["realizations"])
     python(a, "ensemble_claims.py", args, result(a, a.outputs[0]))
 
 
 def ensemble_answer(a, s):
-    args = ["--window", f"{s['window_s']:g}"]
-    for r in s["realizations"]:
-        name, *csvs = r.split("|")
-        args += ["--realization", "|".join([name] + [result(a, c) for c in csvs])]
+    args = ["--window", f"{s['window_s']:g}"] + triple_args(a, "--realization", s["realizations"])
     python(a, "ensemble_answer.py", args, result(a, a.outputs[0]))
 
 
 def reading_claims(a, s):
     args = ["--initial", f"{s['initial_s']:g}"] + (["--until", f"{s['until_s']:g}"] if "until_s" in s else [])
-    for r in s["readings"]:
-        name, *csvs = r.split("|")
-        args += ["--reading", "|".join([name] + [result(a, c) for c in csvs])]
-    python(a, "reading_claims.py", args, result(a, a.outputs[0]))
+    python(a, "reading_claims.py", args + triple_args(a, "--reading", s["readings"]), result(a, a.outputs[0]))
 
 
 def penetration_model(a, s):
