@@ -165,6 +165,12 @@ def report(a, s):
                 "--force", "--quiet")
 
 
+def runs_table(a, s):
+    args = ["--campaign", a.campaign, "--root", a.root] + (["--until", f"{s['until_s']:g}"] if "until_s" in s else [])
+    python(a, "runs_table.py", args + (["--duration", f"{a.duration:g}"] if a.duration else []) + s["runs"],
+           result(a, a.outputs[0]))
+
+
 def claims(a, s):
     b = s["beds"]
     python(a, "paper_claims.py", [result(a, f"{b[k]}-indices.csv") for k in ("mono", "bi_density", "bi_size")],
@@ -273,7 +279,7 @@ def main():
     {
         "indices": lambda: indices(a, s), "info": lambda: info(a, s), "exposure": lambda: exposure(a, s),
         "field-map": lambda: field_map(a, s), "images": lambda: images(a, s), "runs-plot": lambda: runs_plot(a, s),
-        "report": lambda: report(a, s), "claims": lambda: claims(a, s),
+        "report": lambda: report(a, s), "claims": lambda: claims(a, s), "runs-table": lambda: runs_table(a, s),
         "heat-variant-table": lambda: heat_variant_table(a, s, campaign),
         "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
         "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),

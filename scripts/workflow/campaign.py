@@ -361,14 +361,16 @@ def analysis_indices(a, runs, by_name):
 
 
 def until_of(a, names, by_name, spec):
-    """The optional until_s: the analysis reads its runs to that time, so that a run extended past
-    it (a longer duration_s) leaves the result as it was; it waits for the segment reaching it."""
+    """The optional until_s: the analysis reads its runs to that time (a shorter run to its end), so
+    that a run extended past it (a longer duration_s) leaves the result as it was; it waits for
+    the segment reaching it. Past every run's end it would cut nothing: refused."""
     until = a.positive("until_s", "number")
     if until is None:
         return
-    for n in names:
-        if until > by_name[n].duration_s + 1e-9:
-            a.fail("until_s", f"{until:g} s: past the run '{n}', whose duration_s is {by_name[n].duration_s:g} s")
+    longest = max(names, key=lambda n: by_name[n].duration_s)
+    if until > by_name[longest].duration_s + 1e-9:
+        a.fail("until_s", f"{until:g} s: past every run's end (the longest, '{longest}', has duration_s "
+                          f"{by_name[longest].duration_s:g} s)")
     spec["until_s"] = until
 
 
@@ -639,6 +641,14 @@ def analysis_exposure_tables(a, runs, by_name, analyses):
     return spec, [], [a.get("out", "str", "exposure-tables.md")], ins
 
 
+def analysis_runs_table(a, runs, by_name):
+    """The runs as a table, from their segments' markers (scripts/runs_table.py)."""
+    names = runs_of(a, runs)
+    spec = dict(runs=names)
+    until_of(a, names, by_name, spec)
+    return spec, names, [a.get("out", "str", "runs.md")], []
+
+
 def analysis_report(a, runs, by_name):
     names = runs_of(a, runs)
     spec = dict(runs=names, grid=grid_of(a))
@@ -654,6 +664,7 @@ ANALYSIS_KINDS = {
     "images": (analysis_images, False),
     "runs-plot": (analysis_runs_plot, False),
     "report": (analysis_report, False),
+    "runs-table": (analysis_runs_table, False),
     "claims": (analysis_claims, True),
     "heat-variant-table": (analysis_heat_variant_table, True),
     "sensitivity-table": (analysis_sensitivity_table, True),

@@ -17,7 +17,7 @@
 #            across realizations against the tables, the claims per realization and ensemble; a
 #            finished run's analyses before later runs' segments; the first realization extended
 #            past the campaign's duration after every other run, its tables cut at it unchanged;
-#            the answer to the paper's question over the realizations
+#            the answer to the paper's question over the realizations; the runs table
 #   usage: run_campaigns.sh MODE BIN SOURCE
 set -euo pipefail
 MODE=$1 BIN=$(cd "$2" && pwd) SRC=$(cd "$3" && pwd)
@@ -170,7 +170,7 @@ bad)
     "variant|bad-variant.toml: runs: mono: tumble-sim: .*heat.variants\[0\].set: materials.CA.density_kg_m3 is not a heat-only key|s/^variants_file = .*/variants = [\"edem:materials.CA.density_kg_m3=1000\"]/"
     "case-value|bad-case-value.toml: runs: mono: .*drum.speed_rpm|0,/populations.CA-3.count=870\"\]/s//populations.CA-3.count=870\", \"drum.speed_rpm=-5\"]/"
     "claims|bad-claims.toml: analyses\[11\].mono: missing \(required\)|/^mono = \"mono\"/d"
-    "until|bad-until.toml: analyses\[1\].until_s: 1 s: past the run 'mono', whose duration_s is 0.3 s|0,/^plot = true/s//until_s = 1/"
+    "until|bad-until.toml: analyses\[1\].until_s: 1 s: past every run's end \(the longest, 'mono', has duration_s 0.3 s\)|0,/^plot = true/s//until_s = 1/"
     "readings|bad-readings.toml: analyses\[16\].readings: two or more|\$a[[analyses]]\nkind = \"reading-claims\"\nreadings = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]"
     "toml|bad-toml.toml: not TOML|=[campaign\ndescription = \"x\n"
     "sweep|bad-sweep.toml: sweeps\[0\].name: 'fill\{fill\}' does not contain \{rpm\}|=[campaign]\ndescription = \"s\"\nduration_s = 1\n[[sweeps]]\nname = \"fill{fill}\"\ncase = \"small-drum.toml\"\n[sweeps.axes.fill]\n\"15\" = []\n[sweeps.axes.rpm]\n\"15\" = []\n"
@@ -293,6 +293,9 @@ EOF2
     || fail "answer.md does not open with the question on two realizations: $(head -c 300 "$C")"
   [ "$(grep -c '^| \(mono\|bi-density\|bi-size\) | ' "$C")" = 3 ] || fail "answer.md does not table the three beds"
   [ "$(grep -o "the bi-[a-z]* bed's temperatures spread" "$C" | wc -l)" = 2 ] || fail "answer.md does not set both bi-beds against the mono bed"
+  # The runs table, to 0.3 s: every run's one segment there, the extension left out.
+  [ "$(grep -c '^| [a-z-]*-r[12] | `cases/[a-z-]*.toml` | [12] | .* | 1/1 | 0.[23][0-9]* | ' "$R/runs.md")" = 6 ] \
+    || fail "runs.md does not list the six runs with their one segment to 0.3 s: $(cat "$R/runs.md")"
   C="$R/claims-long.md"
   [ "$(grep -c '^| [1-6]\. ' "$C")" = 6 ] || fail "claims-long.md does not judge six claims"
   grep -q "0.45 s\|0.4[0-9] s" "$C" || fail "claims-long.md does not judge the extended runs to 0.45 s: $(head -n 3 "$C")"
