@@ -507,8 +507,11 @@ def analysis_sensitivity_table(a, runs, by_name, analyses):
         grid_runs = []
     for n in grid_runs:
         bed = os.path.splitext(os.path.basename(by_name[n].case))[0]
+        grids = set()  # each grid once: the run's first table over it
         for table, csv in indices_tables(analyses, n):
-            if not table["heat_variant"] and (table["suffix"] == "indices" or table["suffix"].startswith("grid-")):
+            if not table["heat_variant"] and (table["suffix"] == "indices" or table["suffix"].startswith("grid-")) \
+                    and table["grid"] not in grids:
+                grids.add(table["grid"])
                 spec["grids"].append(f"{bed}|{table['grid']}|{csv}")
                 ins.append(csv)
     if not spec["variants"] and not spec["grids"]:

@@ -203,7 +203,18 @@ bad)
   fi
   grep -q "bi-size.h5 exists and this campaign did not make it" "$W/foreign.txt" || fail "foreign log: $(tail -n 5 "$W/foreign.txt")"
   [ "$(cat "$W/foreign/bi-size.h5")" = "someone's data" ] || fail "the foreign log was changed"
-  echo "bad campaigns: ${#rows[@]} files, one line each, nothing run; a foreign log untouched"
+  # The paper campaign's grid table lists each bed's grids once (its BED-indices.csv and its
+  # grid-cartesian-10mm table are over the same grid).
+  "$PY" - "$SRC" <<'EOF4' || fail "the paper campaign's grid table lists a grid twice"
+import collections, os, sys
+sys.path.insert(0, os.path.join(sys.argv[1], "scripts", "workflow"))
+import campaign as cp
+c = cp.load(os.path.join(sys.argv[1], "cases", "campaigns", "paper.toml"), sys.argv[1])
+grids = [g.rsplit("|", 1)[0] for a in c.analyses if a.kind == "sensitivity-table" for g in a.spec["grids"]]
+twice = [g for g, n in collections.Counter(grids).items() if n > 1]
+assert grids and not twice, twice
+EOF4
+  echo "bad campaigns: ${#rows[@]} files, one line each, nothing run; a foreign log untouched; the paper's grids each once"
   ;;
 failing)
   # A tumble-sim that passes --check and fails on the run, beside the real analysis programs.
