@@ -248,6 +248,13 @@ def penetration_model(a, s):
     python(a, "penetration_model.py", args, result(a, a.outputs[0]))
 
 
+def indices_table(a, s):
+    args = ["--times", s["times"]]
+    for run, csv in zip(s["runs"], s["csvs"]):
+        args += ["--bed", f"{run}|{result(a, csv)}"]
+    python(a, "indices_table.py", args, result(a, a.outputs[0]))
+
+
 def exposure_tables(a, s):
     args = ["--times", s["times"]]
     for run, csv in zip(s["runs"], s["csvs"]):
@@ -285,6 +292,7 @@ def main():
         "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),
         "reading-claims": lambda: reading_claims(a, s), "answer": lambda: ensemble_answer(a, s),
         "penetration-model": lambda: penetration_model(a, s), "exposure-tables": lambda: exposure_tables(a, s),
+        "indices-table": lambda: indices_table(a, s),
     }[an.kind]()
     missing = [o for o in a.outputs if not os.path.exists(result(a, o))]
     if missing:

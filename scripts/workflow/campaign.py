@@ -631,6 +631,15 @@ def analysis_penetration_model(a, runs, by_name, analyses):
     return spec, names, [a.get("out", "str", "penetration-model.md")], ins
 
 
+def analysis_indices_table(a, runs, by_name, analyses):
+    """The runs' indices at chosen times, a table each (scripts/indices_table.py)."""
+    names = runs_of(a, runs)
+    suffix = a.get("suffix", "str")
+    ins = [readings_csv_of(analyses, n, a, "runs", suffix) for n in names]
+    spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "10,20,40,60"))
+    return spec, [], [a.get("out", "str", "indices-tables.md")], ins
+
+
 def analysis_exposure_tables(a, runs, by_name, analyses):
     names = runs_of(a, runs)
     ins = []
@@ -678,6 +687,7 @@ ANALYSIS_KINDS = {
     "reading-claims": (analysis_reading_claims, True),
     "penetration-model": (analysis_penetration_model, True),
     "exposure-tables": (analysis_exposure_tables, True),
+    "indices-table": (analysis_indices_table, True),
 }
 
 

@@ -58,10 +58,16 @@ quick)
       [ -s "$R/$f" ] || fail "no $f"
     done
   done
-  for f in beds-indices.png claims.md sensitivity.md sensitivity-heat-variants.md bi-size-report/report.html penetration-model.md exposure-tables.md; do
+  for f in beds-indices.png claims.md sensitivity.md sensitivity-heat-variants.md bi-size-report/report.html penetration-model.md exposure-tables.md beds-table.md; do
     [ -s "$R/$f" ] || fail "no $f"
   done
   [ "$(grep -c '^[1-6]\. \*\*' "$R/claims.md")" = 6 ] || fail "claims.md does not give six claims"
+  # The beds' table: each bed's TSI at 0.3 s is its index table's at the frame nearest 0.3 s.
+  for bed in mono bi-density bi-size; do
+    want=$(grep -v '^#' "$R/$bed-indices.csv" | awk -F, 'NR > 1 { d = $3 - 0.3; if (d < 0) d = -d; if (best == "" || d < best) { best = d; v = $9 } } END { printf "%.3f", v }')
+    sed -n "/^#### $bed\$/,/^#### /p" "$R/beds-table.md" | grep -q "^| 0.3 s | .* | $want K |" \
+      || fail "beds-table.md: $bed's TSI at 0.3 s is not its table's $want K: $(cat "$R/beds-table.md")"
+  done
   grep -q 'every claim is inconclusive' "$R/claims.md" || fail "a 0.3 s run must leave every claim inconclusive"
   # The penetration model read each bed's resolved case from its log (the tiny drum: a fill of
   # the paper's 13 %, with the overrides) and set the DEM's rise beside it.
@@ -171,7 +177,7 @@ bad)
     "case-value|bad-case-value.toml: runs: mono: .*drum.speed_rpm|0,/populations.CA-3.count=870\"\]/s//populations.CA-3.count=870\", \"drum.speed_rpm=-5\"]/"
     "claims|bad-claims.toml: analyses\[11\].mono: missing \(required\)|/^mono = \"mono\"/d"
     "until|bad-until.toml: analyses\[1\].until_s: 1 s: past every run's end \(the longest, 'mono', has duration_s 0.3 s\)|0,/^plot = true/s//until_s = 1/"
-    "readings|bad-readings.toml: analyses\[16\].readings: two or more|\$a[[analyses]]\nkind = \"reading-claims\"\nreadings = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]"
+    "readings|bad-readings.toml: analyses\[17\].readings: two or more|\$a[[analyses]]\nkind = \"reading-claims\"\nreadings = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]"
     "toml|bad-toml.toml: not TOML|=[campaign\ndescription = \"x\n"
     "sweep|bad-sweep.toml: sweeps\[0\].name: 'fill\{fill\}' does not contain \{rpm\}|=[campaign]\ndescription = \"s\"\nduration_s = 1\n[[sweeps]]\nname = \"fill{fill}\"\ncase = \"small-drum.toml\"\n[sweeps.axes.fill]\n\"15\" = []\n[sweeps.axes.rpm]\n\"15\" = []\n"
   )
