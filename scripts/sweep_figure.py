@@ -8,7 +8,8 @@ of the sweep, a line for each value of the other; and the same numbers as a CSV.
 
 CSV: each run's tumble-analyze index table. "Final" is the mean over the last 10 % of the frames
 (at least 3), with the standard deviation of those frames as the error bar: a single frame's MSI'
-jitters by about 0.01. Writes PREFIX.png and PREFIX.csv.
+jitters by about 0.01. Writes PREFIX.png, PREFIX.csv and PREFIX.md (the same numbers as a
+Markdown table, for the results page).
 """
 import argparse
 import csv
@@ -60,6 +61,12 @@ def main():
         w.writeheader()
         w.writerows(points)
     publish(a.out + ".csv", write)
+    pop = points[0]["population"]
+    table = [f"| {a.x_label or a.x} | {a.series_label or a.series} | final MSI′ {pop} (sd), floor | final TSI (sd), K |",
+             "|---|---|---|---|"]
+    table += [f"| {p['x']:g} | {p['series']} | {p['msi']:.3f} ({p['msi_sd']:.3f}), {p['msi_floor']:.3f} | "
+              f"{p['tsi_k']:.3f} ({p['tsi_sd_k']:.3f}) |" for p in points]
+    publish(a.out + ".md", lambda f: f.write("\n".join(table) + "\n"))
 
     import matplotlib
     matplotlib.use("Agg")
@@ -73,7 +80,6 @@ def main():
         left.plot([p["x"] for p in ps], [p["msi_floor"] for p in ps], ls=":", color=line[0].get_color())
         right.errorbar([p["x"] for p in ps], [p["tsi_k"] for p in ps], yerr=[p["tsi_sd_k"] for p in ps],
                        marker="o", capsize=3, label=label)
-    pop = points[0]["population"]
     left.set_ylabel(f"final MSI' of {pop} (dotted: random-mixture floor)")
     right.set_ylabel("final TSI (K)")
     for ax in (left, right):

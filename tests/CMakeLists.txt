@@ -91,6 +91,8 @@ add_test(NAME "python: scripts/results_page.py puts each analysis file's table o
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_results_page.py)
 add_test(NAME "python: scripts/ensemble_answer.py answers on made-up beds as they were built to, calling a difference beyond 2 SE"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_answer.py)
+add_test(NAME "python: scripts/sweep_figure.py's final indices, in its CSV and table, as made-up runs were built for"
+         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep_figure.py)
 add_test(NAME "python: scripts/exposure_tables.py sums the walls' heat budget as made-up beds were built for"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_exposure_tables.py)
 

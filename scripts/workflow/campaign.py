@@ -541,7 +541,7 @@ def analysis_sweep_figure(a, runs, by_name, analyses):
     spec = dict(sweep=sweep, x=x, series=[ax for ax in axes if ax != x][0], prefix=prefix,
                 x_label=a.get("x_label", "str", x), population=a.get("population", "str", ""), series_label=a.get("series_label", "str", ""),
                 runs={r.name: r.axes for r in members}, csvs=dict(zip([r.name for r in members], ins)))
-    return spec, [], [f"{prefix}.png", f"{prefix}.csv"], ins
+    return spec, [], [f"{prefix}.png", f"{prefix}.csv", f"{prefix}.md"], ins
 
 
 def readings_csv_of(analyses, run, a, key, suffix=None):
