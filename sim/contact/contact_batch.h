@@ -133,19 +133,28 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
   }
 }
 
-// The batch's heat flows under one heat model, lane by lane: contact_heat_flow (paper eq. 4) into
-// i with the species pair's conductance coefficient and the beads' temperatures in that model,
-// q[l] = K (T_j - T_i). One loop for each form of K, so that neither carries the other's branch;
-// every heat model (the run's own and each heat variant) goes through this same loop.
-inline void pair_heat_flows(const BeadBeadBatch& b, ConductanceModel model, const double* coefficient,
-                            const double* temperature, double* q) {
+// The batch's contact conductances under one conductance law with the species pairs'
+// coefficients (heat/conductance.h, contact_conductance), lane by lane: K[l]. One loop for each
+// form of K, so that neither carries the other's branch. Heat models whose bead-bead law and
+// coefficients are the same share one K per contact (HeatChannel::pair_conductance_of).
+inline void pair_conductances(const BeadBeadBatch& b, ConductanceModel model, const double* coefficient, double* k) {
   const int n = b.size;
   for_conductance_form(model, [&](ConductanceModel m) {
 #pragma omp simd
     for (int l = 0; l < n; ++l)
-      q[l] = contact_heat_flow(m, coefficient[b.species_pair[l]], b.overlap[l], b.radius_i[l], b.radius_j[l],
-                               temperature[b.i[l]], temperature[b.j[l]]);
+      k[l] = contact_conductance(m, coefficient[b.species_pair[l]], std::sqrt(b.overlap[l]), b.radius_i[l], b.radius_j[l],
+                                 b.overlap[l]);
   });
+}
+
+// The batch's heat flows in one heat model, lane by lane: paper eq. 4 into i, q[l] = K[l] (T_j - T_i),
+// with the lanes' conductances (pair_conductances) and the beads' temperatures in that model: the
+// same arithmetic as contact_heat_flow, bit for bit. Every heat model (the run's own and each heat
+// variant) goes through this same loop.
+inline void pair_heat_flows(const BeadBeadBatch& b, const double* k, const double* temperature, double* q) {
+  const int n = b.size;
+#pragma omp simd
+  for (int l = 0; l < n; ++l) q[l] = k[l] * (temperature[b.j[l]] - temperature[b.i[l]]);
 }
 
 // Up to `capacity` bead-wall contacts: what each lane reads, and what it gives back.

@@ -30,6 +30,7 @@ struct ChannelArrays {
   const double* temperature;
   double* heat_flow;
   double* wall_heat_flow;
+  std::size_t pair_conductance_of; // HeatChannel's
 };
 
 // One block's pass: its rows' sums go straight into the beads' arrays, a partner beyond the
@@ -44,8 +45,9 @@ public:
         species_(p_.species.data()), row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
         cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force) {
     for (const HeatChannel& c : bed.heat)
-      channels_.push_back({c.model, c.temperature->data(), c.heat_flow->data(), c.wall_heat_flow->data()});
+      channels_.push_back({c.model, c.temperature->data(), c.heat_flow->data(), c.wall_heat_flow->data(), c.pair_conductance_of});
     rate.assign(channels_.size(), {});
+    if (step.heat) lane_conductance_.resize(channels_.size());
   }
 
   // The block's rows' sums to zero, and its window (later owned beads [row_end, window_end),
@@ -95,6 +97,7 @@ private:
   BeadWallBatch walls_;
   WallContact wall_contacts_[max_wall_slots];
   double lane_heat_[batch_capacity]; // one heat channel's flows of a batch
+  std::vector<std::array<double, batch_capacity>> lane_conductance_; // per channel that computes its K: the batch's K
 };
 
 void BlockPass::clear_rows(std::size_t row_begin, std::size_t window_end, std::pair<std::size_t, std::size_t> ghosts) {
@@ -158,11 +161,14 @@ void BlockPass::add_to_partner(std::uint32_t j, const ContactResult& c) {
   }
 }
 
-// Each heat channel's flows of the batch (pair_heat_flows), q into i and -q into j (or its window).
+// Each heat channel's flows of the batch (pair_heat_flows), q into i and -q into j (or its window);
+// each contact's K computed once for the channels that share it.
 void BlockPass::scatter_pair_heat() {
   for (std::size_t k = 0; k < channels_.size(); ++k) {
     const ChannelArrays& c = channels_[k];
-    pair_heat_flows(pairs_, c.model->conductance, c.model->bead_bead_conductance.data(), c.temperature, lane_heat_);
+    double* const conductance = lane_conductance_[c.pair_conductance_of].data();
+    if (c.pair_conductance_of == k) pair_conductances(pairs_, c.model->conductance, c.model->bead_bead_conductance.data(), conductance);
+    pair_heat_flows(pairs_, conductance, c.temperature, lane_heat_);
     double* const far_heat = far_.heat.data() + k * far_.size();
     for (int l = 0; l < pairs_.size; ++l) {
       const double q = lane_heat_[l];

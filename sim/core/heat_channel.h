@@ -23,6 +23,22 @@ struct HeatChannel {
   std::vector<double>* wall_heat_flow = nullptr;     // W from the walls this step
   std::array<double, wall_part_count> wall_heat{};      // J the walls gave this rank's beads since t = 0
   std::array<double, wall_part_count> wall_heat_rate{}; // W this step
+  // The first channel (this one or an earlier) with this one's bead-bead conductance law and
+  // coefficients: the contact loop computes each contact's K once for all the channels that
+  // share it (the variants of the walls' readings share the run's own).
+  std::size_t pair_conductance_of = 0;
 };
+
+// Each channel's pair_conductance_of, from their models.
+inline void share_pair_conductances(std::vector<HeatChannel>& channels) {
+  for (std::size_t k = 0; k < channels.size(); ++k) {
+    const HeatModel& m = *channels[k].model;
+    std::size_t first = 0;
+    while (channels[first].model->conductance != m.conductance ||
+           channels[first].model->bead_bead_conductance != m.bead_bead_conductance)
+      ++first; // ends at k at the latest
+    channels[k].pair_conductance_of = first;
+  }
+}
 
 } // namespace tumble

@@ -63,6 +63,7 @@ void Simulation::add_heat_channels() {
     c.wall_heat_flow = &p.add_field(variant_name("wall_heat_flow", v.name), migrate, "W");
     heat_.push_back(std::move(c));
   }
+  share_pair_conductances(heat_);
 }
 
 void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids,

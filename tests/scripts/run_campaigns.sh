@@ -148,10 +148,10 @@ EOF
   [ -s "$W/sbatch-calls.txt" ] || fail "sbatch was never called"
   grep -q "Submitted job .* with external jobid '10" "$W/cluster.txt" || fail "Snakemake did not take sbatch's job ids"
   # Two runs of two segments; bi-size's own analyses, a job each (info, indices over three grids,
-  # exposure, field map, images, report); the sensitivity table of its grids, its penetration model
-  # and its exposure tables.
+  # exposure, field map, images, report); the sensitivity table of its grids, its penetration model,
+  # its exposure tables and its indices table.
   n=$(wc -l < "$W/sbatch-calls.txt")
-  [ "$n" = 15 ] || fail "expected 15 jobs submitted, got $n: $(cat "$W/sbatch-calls.txt")"
+  [ "$n" = 16 ] || fail "expected 16 jobs submitted, got $n: $(cat "$W/sbatch-calls.txt")"
   grep -q -- "--job-name=tumble-run_mono_2ranks_0 --ntasks=2 --cpus-per-task=1 --mem=1000M" "$W/sbatch-calls.txt" \
     || fail "the 2-rank run's job did not declare its ranks and memory: $(grep mono_2ranks "$W/sbatch-calls.txt" | head -n 1)"
   grep -q -- "--job-name=tumble-run_bi_size_1 --ntasks=1 --cpus-per-task=1 --mem=500M" "$W/sbatch-calls.txt" \

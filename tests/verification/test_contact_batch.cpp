@@ -72,7 +72,9 @@ TEST_CASE("a batch of bead-bead contacts gives what each contact gives alone", "
           REQUIRE(batch.size == lanes);
           evaluate_bead_bead(batch, cap_whole, dt, clip);
           double heat_flow[BeadBeadBatch::capacity];
-          pair_heat_flows(batch, model, conductance, temperature.data(), heat_flow);
+          double pair_conductance[BeadBeadBatch::capacity];
+          pair_conductances(batch, model, conductance, pair_conductance);
+          pair_heat_flows(batch, pair_conductance, temperature.data(), heat_flow);
 
           for (int l = 0; l < lanes; ++l) {
             const Pair& q = pairs[l];
