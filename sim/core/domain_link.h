@@ -5,7 +5,7 @@
 //
 // Each rank's Simulation holds its owned beads at [0, owned) and ghosts (copies of the beads of
 // other ranks within reach of its sub-domain) after them. Between neighbour-list builds the ghost
-// set is fixed and only its motion and temperature travel (update_ghosts); at a build the beads
+// set is fixed and only its motion and temperature travel (post_ghost_motion, finish_ghost_motion); at a build the beads
 // move to their owners with all their state and contacts (redistribute). The sums a ghost took in
 // the contact loop go back to its owner (send_ghost_sums, add_ghost_sums) before its second half
 // kick; the beads they do not reach take theirs while the sums travel.
@@ -54,8 +54,11 @@ public:
   // the ghosts (the allowances of the next build are asked of the simulation in between).
   // `replicated`: every rank holds the whole bed (a fresh or serial start) and keeps its share.
   virtual void redistribute(Simulation& sim, bool replicated) = 0;
-  // The ghosts' positions, velocities, spins and temperatures from their owners.
-  virtual void update_ghosts(Simulation& sim) = 0;
+  // The ghosts' positions, velocities, spins and temperatures from their owners, in two halves:
+  // sent without waiting (every rank at every step, after the drift), then (finish_ghost_motion)
+  // received into the ghosts, so that the skin check's collective waits in between.
+  virtual void post_ghost_motion(Simulation& sim) = 0;
+  virtual void finish_ghost_motion(Simulation& sim) = 0;
   // The ghosts' force, torque, rolling and heat sums to their owners: sent without waiting,
   // then (add_ghost_sums) received and added to the owners' beads.
   virtual void send_ghost_sums(Simulation& sim) = 0;

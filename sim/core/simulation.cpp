@@ -168,7 +168,7 @@ void Simulation::kick_and_drift(double h, double dt) {
   // A list not built for these beads (a decomposed run: on any rank) counts as closed: one
   // collective call decides.
   if (!built_for_these) member_excess_.assign(1, {HUGE_VAL, HUGE_VAL});
-  rebuild_due_ = skin_may_be_closed();
+  profile_.lap(StepPhase::kick_and_drift);
 }
 
 // A pair that is not in the list was at least R_i + R_j + a_i + a_j apart at the build; it can
@@ -178,7 +178,6 @@ bool Simulation::skin_may_be_closed() const {
   double first = -HUGE_VAL, second = -HUGE_VAL;
   for (const auto& d : member_excess_)
     for (double e : d) keep_two_largest(e, first, second);
-  profile_.lap(StepPhase::kick_and_drift);
   if (domain_) domain_->two_largest(first, second); // the two may be on different ranks
   profile_.lap(StepPhase::skin_check);
   return first + second > 0;
@@ -278,9 +277,14 @@ void Simulation::count_wall_heat(double dt_heat) {
       for (std::size_t w = 0; w < wall_part_count; ++w) c.wall_heat[w] += dt_heat * c.wall_heat_rate[w];
 }
 
+// A decomposed run's ghosts get their owners' new motion at every step, sent before the skin
+// check's collective and received after it, so that the two waits for the other ranks overlap; at
+// a build the ghosts are then made anew.
 void Simulation::refresh_neighbors() {
+  if (domain_) domain_->post_ghost_motion(*this), profile_.lap(StepPhase::ghost_motion);
+  rebuild_due_ = skin_may_be_closed();
+  if (domain_) domain_->finish_ghost_motion(*this), profile_.lap(StepPhase::ghost_motion);
   if (rebuild_due_) refresh_neighbors_now();
-  else if (domain_) domain_->update_ghosts(*this), profile_.lap(StepPhase::ghost_motion);
 }
 
 // A build; the first at or after next_sort_step_ puts the beads in cell order before it (LAMMPS's

@@ -574,7 +574,7 @@ void MpiDomain::wait_exchange() {
   posted_.clear();
 }
 
-void MpiDomain::update_ghosts(Simulation& sim) {
+void MpiDomain::post_ghost_motion(Simulation& sim) {
   Particles& p = sim.particles();
   const std::size_t ranks = neighbor_ranks_.size();
   out_.resize(ranks), in_.resize(ranks);
@@ -586,7 +586,14 @@ void MpiDomain::update_ghosts(Simulation& sim) {
   }
   sizes_.resize(ranks);
   for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = (ghost_begin_[k + 1] - ghost_begin_[k]) * motion;
-  exchange(out_, in_, &sizes_);
+  post_exchange(out_, in_, sizes_);
+}
+
+void MpiDomain::finish_ghost_motion(Simulation& sim) {
+  wait_exchange();
+  Particles& p = sim.particles();
+  const std::size_t ranks = neighbor_ranks_.size();
+  const std::size_t motion = motion_record(p);
   ++ghost_steps_;
   for (std::size_t k = 0; k < ranks; ++k) {
     if (in_[k].size() != (ghost_begin_[k + 1] - ghost_begin_[k]) * motion)

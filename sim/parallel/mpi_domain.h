@@ -43,7 +43,8 @@ public:
 
   std::vector<int> cut_for(const std::vector<Vec3>& positions) override;
   void redistribute(Simulation& sim, bool replicated) override;
-  void update_ghosts(Simulation& sim) override;
+  void post_ghost_motion(Simulation& sim) override;
+  void finish_ghost_motion(Simulation& sim) override;
   void send_ghost_sums(Simulation& sim) override;
   void add_ghost_sums(Simulation& sim) override;
   const std::vector<std::uint32_t>& sum_receivers() const override { return receivers_; }
