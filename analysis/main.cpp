@@ -151,6 +151,14 @@ tumble::BeadAnalysisRequest bead_request(const AnalyzeCommand& c, std::vector<st
   return req;
 }
 
+// Each log's frame count now: every heat channel of --heat-variant all is read over these frames,
+// so that a log still being written gives tables that line up.
+std::vector<std::size_t> frames_now(const std::vector<std::string>& logs) {
+  std::vector<std::size_t> held;
+  for (const auto& path : logs) held.push_back(tumble::LogReader(path).frame_count());
+  return held;
+}
+
 // A table of each heat channel's analyses as one (--heat-variant all).
 template <class Analyses, class Write>
 std::string merged_table(const std::vector<Analyses>& each, const std::vector<std::string>& channels, Write write) {
@@ -178,10 +186,12 @@ void write_bead_analyses(const AnalyzeCommand& c, tumble::OutputSet& outputs, co
   const tumble::BeadAnalysisRequest req = bead_request(c, written);
   for (const auto& [option, path] : written) outputs.add(option, path);
   const std::vector<std::string> channels = tumble::heat_channels_of(c.logs, c.o.heat_variant);
+  const std::vector<std::size_t> held = frames_now(c.logs);
   std::vector<tumble::BeadAnalyses> each; // one per heat channel; the figures are the first's
   for (const std::string& channel : channels) {
     tumble::AnalysisOptions o = c.o;
     o.heat_variant = channel;
+    o.frames_held = held;
     each.push_back(tumble::run_bead_analyses(c.logs[0], o, req, progress));
   }
   const tumble::BeadAnalyses& a = each.front();
@@ -215,10 +225,12 @@ void write_indices_of_every_heat(const AnalyzeCommand& c, const tumble::Progress
     throw tumble::InputError(std::string(c.plot.empty() ? "--report" : "--plot") +
                              " with --heat-variant all: figures show one reading; give one variant's name (or none for the run's own)");
   const std::vector<std::string> channels = tumble::heat_channels_of(c.logs, "all");
+  const std::vector<std::size_t> held = frames_now(c.logs);
   std::vector<std::vector<tumble::LogAnalysis>> each;
   for (const std::string& channel : channels) {
     tumble::AnalysisOptions o = c.o;
     o.heat_variant = channel;
+    o.frames_held = held;
     each.push_back(tumble::analyze_logs(c.logs, o, progress));
   }
   const auto write = [&](std::ostream& out, const std::vector<tumble::LogAnalysis>& r) { tumble::write_csv(out, r, c.o); };

@@ -181,13 +181,17 @@ private:
 
 } // namespace
 
+std::size_t frames_held(std::size_t frame_count, const AnalysisOptions& o, std::size_t k) {
+  return k < o.frames_held.size() ? std::min(frame_count, o.frames_held[k]) : frame_count;
+}
+
 std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, const AnalysisOptions& o, const ProgressFn& progress) {
   if (o.min_beads == 0) throw InputError("--min-beads 0: must be at least 1");
   std::vector<Plan> plans;
   std::size_t total = 0, done = 0;
   for (const auto& path : logs) { // check every log and option before the long work
     LogReader r = open_for_heat(path, o.heat_variant);
-    auto frames = select_frames_every(o.frames, o.every, r.frame_count(), path);
+    auto frames = select_frames_every(o.frames, o.every, frames_held(r.frame_count(), o, plans.size()), path);
     total += frames.size();
     plans.push_back({std::move(r), std::move(frames)});
   }

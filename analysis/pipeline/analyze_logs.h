@@ -23,7 +23,14 @@ struct AnalysisOptions {
   // Significant digits of the CSV's numbers: 9 (the default), up to 17, which round-trips every
   // double (the Python module's tests compare its arrays with the CSV bit for bit).
   int csv_digits = 9;
+  // Per log, in the order given: the frames to read it as holding (its first frames_held[k]), so
+  // that --heat-variant all reads every channel of a log still being written over the same frames
+  // (main.cpp counts them once, before the first channel); empty: each log's own count.
+  std::vector<std::size_t> frames_held;
 };
+
+// The frames log k of the analysis holds for it: its own count, or fewer (AnalysisOptions::frames_held).
+std::size_t frames_held(std::size_t frame_count, const AnalysisOptions& o, std::size_t k);
 
 struct PopulationRow {
   std::size_t count;

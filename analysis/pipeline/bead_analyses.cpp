@@ -97,7 +97,7 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
     a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
     a.members.push_back(p.member);
   }
-  const auto frames = select_frames_every(o.frames, o.every, log.frame_count(), log.path());
+  const auto frames = select_frames_every(o.frames, o.every, frames_held(log.frame_count(), o, 0), log.path());
   check_request(log, req);
   ExposureSetup setup;
   start_results(a, log, o, req, setup);

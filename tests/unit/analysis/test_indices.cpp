@@ -206,6 +206,29 @@ TEST_CASE("one log under two grids: two MSIs, one TSI; frame ranges are checked"
   CHECK(analyze_logs({log}, o)[0].rows.at(0).frame == 5);
 }
 
+TEST_CASE("a log read as holding its first frames only (each channel of a log being written alike)", "[analysis][variants]") {
+  TempDir dir;
+  const std::string log = dir.file("growing.h5"), other = dir.file("other.h5");
+  write_synthetic_log(log, 400, 6);
+  write_synthetic_log(other, 400, 6);
+  AnalysisOptions o;
+  o.min_beads = 1;
+  o.frames_held = {4, 9}; // the first log as if 4 frames had been written; the second's own 6 (9 is more than it holds)
+  const auto r = analyze_logs({log, other}, o);
+  REQUIRE(r[0].rows.size() == 4);
+  CHECK(r[0].rows.back().frame == 3);
+  CHECK(r[1].rows.size() == 6);
+  // The same rows as the whole log's first four, and --frames counts within them.
+  AnalysisOptions all = o;
+  all.frames_held.clear();
+  const auto whole = analyze_logs({log}, all)[0].rows;
+  CHECK(r[0].rows[3].tsi_k == whole[3].tsi_k);
+  o.frames = "last";
+  CHECK(analyze_logs({log}, o)[0].rows.at(0).frame == 3);
+  o.frames = "2:5";
+  CHECK_THROWS_WITH(analyze_logs({log}, o), "--frames 2:5: no frame 5 in " + log + " (frames 0..3)");
+}
+
 TEST_CASE("logs of earlier format versions still read (kept fixtures)", "[analysis][log]") {
   // tests/fixtures/log-format-1.h5: write_synthetic_log(path, 6, 2, quantized) by format 1.
   const LogReader r(source_path("tests/fixtures/log-format-1.h5"));
