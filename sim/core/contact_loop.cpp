@@ -38,12 +38,14 @@ struct ChannelArrays {
 class BlockPass {
 public:
   BlockPass(const ContactModels& models, const ContactBed& bed, const ContactStep& step, const BaffleDirections& baffles,
-            std::size_t row_end, ContactLoop::ForeignWindow& far, std::vector<std::array<double, wall_part_count>>& rate)
+            std::size_t row_end, ContactLoop::ForeignWindow& far, std::vector<std::array<double, wall_part_count>>& rate,
+            std::vector<std::array<double, batch_capacity>>& lane_conductance)
       : rate(rate), m_(models), bed_(bed), p_(bed.beads), s_(step), baffles_(baffles), row_end_(row_end), far_(far),
         force_(p_.force.data()), torque_(p_.torque.data()), roll_(bed.rolling.data()),
         tangential_overlap_(bed.pairs.tangential_overlaps()), position_(p_.position.data()), radius_(p_.radius.data()),
         species_(p_.species.data()), row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
-        cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force) {
+        cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force),
+        lane_conductance_(lane_conductance) {
     for (const HeatChannel& c : bed.heat)
       channels_.push_back({c.model, c.temperature->data(), c.heat_flow->data(), c.wall_heat_flow->data(), c.pair_conductance_of});
     rate.assign(channels_.size(), {});
@@ -97,7 +99,7 @@ private:
   BeadWallBatch walls_;
   WallContact wall_contacts_[max_wall_slots];
   double lane_heat_[batch_capacity]; // one heat channel's flows of a batch
-  std::vector<std::array<double, batch_capacity>> lane_conductance_; // per channel that computes its K: the batch's K
+  std::vector<std::array<double, batch_capacity>>& lane_conductance_; // per channel that computes its K: the batch's K
 };
 
 void BlockPass::clear_rows(std::size_t row_begin, std::size_t window_end, std::pair<std::size_t, std::size_t> ghosts) {
@@ -252,10 +254,11 @@ void ContactLoop::sum_blocks(ThreadTeam& team, const ContactBed& bed, const Cont
   block_heat_rate_.resize(blocks);
   block_contacts_.resize(blocks);
   foreign_.resize(blocks);
+  block_lane_conductance_.resize(blocks);
   const BaffleDirections baffles(*models_.drum, step.drum_angle);
   team.run_chunks(blocks, [&](std::size_t block) {
     const std::size_t row_begin = block_row_[block], row_end = block_row_[block + 1];
-    BlockPass pass(models_, bed, step, baffles, row_end, foreign_[block], block_heat_rate_[block]);
+    BlockPass pass(models_, bed, step, baffles, row_end, foreign_[block], block_heat_rate_[block], block_lane_conductance_[block]);
     pass.clear_rows(row_begin, window_end_[block], ghost_window_[block]);
     for (std::size_t i = row_begin; i < std::min(row_end, bed.owned); ++i) pass.gather_bead(i); // a ghost's row is empty
     pass.flush();

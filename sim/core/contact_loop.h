@@ -19,6 +19,7 @@
 #include "common/drum_geometry.h"
 #include "common/thread_team.h"
 #include "common/vec3.h"
+#include "contact/contact_batch.h"
 #include "core/heat_channel.h"
 #include "core/pair_tables.h"
 #include "core/particles.h"
@@ -107,6 +108,9 @@ private:
   std::size_t windows_owned_ = 0;        // the owned beads the windows were set for
   std::vector<ForeignWindow> foreign_;
   std::vector<std::vector<std::array<double, wall_part_count>>> block_heat_rate_; // [block][channel]
+  // [block][channel]: a batch's K for the channels that compute it (scratch kept across steps,
+  // so that no pass allocates it)
+  std::vector<std::vector<std::array<double, batch_capacity>>> block_lane_conductance_;
   std::vector<std::size_t> block_contacts_;
   std::vector<std::size_t> row_work_; // balance()'s scratch: the rows' cumulative work
 };

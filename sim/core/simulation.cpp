@@ -282,9 +282,9 @@ void Simulation::count_wall_heat(double dt_heat) {
 // a build the ghosts are then made anew.
 void Simulation::refresh_neighbors() {
   if (domain_) domain_->post_ghost_motion(*this), profile_.lap(StepPhase::ghost_motion);
-  rebuild_due_ = skin_may_be_closed();
+  const bool rebuild_due = skin_may_be_closed();
   if (domain_) domain_->finish_ghost_motion(*this), profile_.lap(StepPhase::ghost_motion);
-  if (rebuild_due_) refresh_neighbors_now();
+  if (rebuild_due) refresh_neighbors_now();
 }
 
 // A build; the first at or after next_sort_step_ puts the beads in cell order before it (LAMMPS's

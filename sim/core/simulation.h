@@ -204,7 +204,6 @@ private:
   double drum_angle_ = 0;
   double drum_speed_ = 0;
   bool heat_on_ = false;
-  bool rebuild_due_ = false;
   std::size_t contacts_ = 0;
   Vec3 gravity_;
   mutable StepProfile profile_; // laps only: no effect on any result
