@@ -84,6 +84,74 @@ std::vector<FrameChunkLayout::Dataset> take_group(Cursor& c) {
 
 } // namespace
 
+FrameChunkLayout::Dataset describe_frame_dataset(const std::string& name, std::int64_t dataset,
+                                                 const std::vector<std::uint64_t>& inner) {
+  FrameChunkLayout::Dataset d;
+  d.name = name;
+  Handle type = check(H5Dget_type(dataset), "type");
+  Handle dcpl = check(H5Dget_create_plist(dataset), "dcpl");
+  std::size_t n = 0;
+  check_status(H5Tencode(type, nullptr, &n), "encode type");
+  d.type.resize(n);
+  check_status(H5Tencode(type, d.type.data(), &n), "encode type");
+  n = 0;
+  check_status(H5Pencode(dcpl, nullptr, &n), "encode dcpl");
+  d.creation.resize(n);
+  check_status(H5Pencode(dcpl, d.creation.data(), &n), "encode dcpl");
+  std::vector<hsize_t> chunk(inner.size() + 1);
+  if (H5Pget_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()) != static_cast<int>(chunk.size()))
+    throw std::runtime_error("a frame dataset is not chunked by frame");
+  d.inner.assign(inner.begin(), inner.end());
+  d.chunk.assign(chunk.begin() + 1, chunk.end());
+  d.counts = H5Tget_class(type) == H5T_INTEGER;
+  return d;
+}
+
+bool same_encoding(const FrameChunkLayout& a, const FrameChunkLayout& b) {
+  auto same = [](const std::vector<FrameChunkLayout::Dataset>& x, const std::vector<FrameChunkLayout::Dataset>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (x[i].name != y[i].name || x[i].type != y[i].type || x[i].creation != y[i].creation || x[i].inner != y[i].inner ||
+          x[i].chunk != y[i].chunk || x[i].counts != y[i].counts)
+        return false;
+    return true;
+  };
+  return a.beads == b.beads && a.slab_beads == b.slab_beads && same(a.run, b.run) && same(a.settling, b.settling);
+}
+
+std::uint32_t fletcher32(const unsigned char* data, std::size_t size) {
+  std::uint32_t sum1 = 0, sum2 = 0;
+  for (std::size_t words = size / 2; words > 0;) {
+    const std::size_t run = std::min<std::size_t>(words, 360); // the most sums that cannot overflow
+    words -= run;
+    for (std::size_t k = 0; k < run; ++k, data += 2) {
+      sum1 += (static_cast<std::uint32_t>(data[0]) << 8) | data[1];
+      sum2 += sum1;
+    }
+    sum1 = (sum1 & 0xffff) + (sum1 >> 16);
+    sum2 = (sum2 & 0xffff) + (sum2 >> 16);
+  }
+  if (size % 2) {
+    sum1 += static_cast<std::uint32_t>(*data) << 8;
+    sum2 += sum1;
+    sum1 = (sum1 & 0xffff) + (sum1 >> 16);
+    sum2 = (sum2 & 0xffff) + (sum2 >> 16);
+  }
+  sum1 = (sum1 & 0xffff) + (sum1 >> 16);
+  sum2 = (sum2 & 0xffff) + (sum2 >> 16);
+  return (sum2 << 16) | sum1;
+}
+
+bool fletcher32_matches(const std::string& bytes) {
+  if (bytes.size() < 4) return false;
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  const std::size_t n = bytes.size() - 4;
+  const std::uint32_t stored = p[n] | (p[n + 1] << 8) | (p[n + 2] << 16) | (static_cast<std::uint32_t>(p[n + 3]) << 24);
+  const std::uint32_t sum = fletcher32(p, n);
+  const std::uint32_t swapped = ((sum & 0x00ff00ffu) << 8) | ((sum >> 8) & 0x00ff00ffu);
+  return stored == sum || stored == swapped;
+}
+
 std::string FrameChunkLayout::to_bytes() const {
   std::string out(layout_tag, sizeof layout_tag);
   put_u64(out, beads);

@@ -53,6 +53,24 @@ struct EncodedChunk {
   std::string bytes;             // as the file stores them
 };
 
+// A per-bead frame dataset (its hid_t) as a layout describes it; `inner` its dimensions after the
+// frame axis. std::runtime_error if it is not chunked by frame.
+FrameChunkLayout::Dataset describe_frame_dataset(const std::string& name, std::int64_t dataset,
+                                                 const std::vector<std::uint64_t>& inner);
+// Whether a chunk stored under one layout is, as it is, a chunk of the other: the same beads and
+// slab, and each dataset's name, type, shape, chunk and filters the same (a log cut back on
+// resume copies its chunks only then: tumble-sim --resume).
+bool same_encoding(const FrameChunkLayout& a, const FrameChunkLayout& b);
+
+// HDF5's Fletcher-32 checksum of a filtered chunk (the last filter of every per-bead dataset,
+// log_writer.cpp): Fletcher (1982), "An arithmetic checksum for serial transmissions", IEEE Trans.
+// Commun. 30(1), over big-endian 16-bit words, an odd last byte as the high byte of a word, both
+// sums folded to 16 bits (HDF5's H5_checksum_fletcher32). The filter appends it to the chunk
+// little-endian; its reader also takes the value with the bytes of each 16-bit half swapped (files
+// of HDF5 1.6.2 and earlier). `bytes` is the whole stored chunk, checksum included.
+std::uint32_t fletcher32(const unsigned char* data, std::size_t size);
+bool fletcher32_matches(const std::string& bytes);
+
 // Runs a layout's filters on chunks, in a file of its own kept in memory (HDF5's core driver).
 class ChunkEncoder {
 public:

@@ -518,6 +518,77 @@ std::vector<std::vector<double>> LogReader::wall_heat() const {
   return out;
 }
 
+FrameChunkLayout LogReader::chunk_layout() const {
+  const Impl& m = *impl_;
+  FrameChunkLayout l;
+  l.beads = m.n;
+  const std::uint64_t n = m.n, walls = m.own_header.wall_names.size();
+  try {
+    l.run.push_back(describe_frame_dataset(log_schema::position, m.position, {n, 3}));
+    for (std::size_t k = 0; k < m.own_header.bead_series.size(); ++k) {
+      const BeadSeries& b = m.own_header.bead_series[k];
+      const std::vector<hsize_t> inner = series_dims(b, n, walls);
+      l.run.push_back(describe_frame_dataset(b.name, m.series[k], std::vector<std::uint64_t>(inner.begin(), inner.end())));
+    }
+    l.settling.push_back(describe_frame_dataset(log_schema::position, m.settle_position, {n, 3}));
+  } catch (const std::runtime_error& e) {
+    m.fail(std::string("its frame datasets' layout: ") + e.what() + " (file corrupted)");
+  }
+  l.slab_beads = l.run.front().chunk.front();
+  for (const auto* g : {&l.run, &l.settling})
+    for (const auto& d : *g)
+      if (d.chunk.empty() || d.chunk.front() != l.slab_beads || l.slab_beads == 0)
+        m.fail("its frame datasets' chunks differ in beads (not a log this tumble wrote)");
+  return l;
+}
+
+EncodedChunk LogReader::read_chunk(LogGroup g, std::size_t d, std::size_t frame, std::size_t slab, std::size_t part) const {
+  const Impl& m = *impl_;
+  h5::silence_errors();
+  const bool run = g == LogGroup::run;
+  const std::size_t datasets = run ? 1 + m.own_header.bead_series.size() : 1;
+  if (d >= datasets) throw std::invalid_argument("log chunk: no dataset " + std::to_string(d));
+  const hid_t dataset = d == 0 ? (run ? hid_t(m.position) : hid_t(m.settle_position)) : hid_t(m.series[d - 1]);
+  const std::string what = d == 0 ? std::string(run ? "position" : "settling position") : m.own_header.bead_series[d - 1].name;
+  const std::size_t frames = run ? m.run_frames : m.settle_frames;
+  if (frame >= frames) m.fail(what + ": no frame " + std::to_string(frame) + " (the log has " + std::to_string(frames) + ")");
+  Handle dcpl(H5Dget_create_plist(dataset)), type(H5Dget_type(dataset)), space(H5Dget_space(dataset));
+  hsize_t chunk[3] = {0, 0, 0}, dims[3] = {0, 0, 0};
+  const int rank = space.valid() ? H5Sget_simple_extent_dims(space, dims, nullptr) : -1;
+  if (!dcpl.valid() || !type.valid() || rank < 2 || rank > 3 || H5Pget_chunk(dcpl, rank, chunk) != rank || chunk[1] == 0 ||
+      (rank == 3 && chunk[2] == 0))
+    m.fail(what + ": cannot read its chunk layout (file corrupted)");
+  std::vector<hsize_t> offset{frame, slab * chunk[1]};
+  if (rank == 3) offset.push_back(part * chunk[2]);
+  if (offset[1] >= dims[1] || (rank == 3 ? offset[2] >= dims[2] : part != 0))
+    throw std::invalid_argument("log chunk: slab or part out of range");
+  // Filtered, a chunk is at most its values' bytes plus the filters' headers (deflate's worst
+  // case adds 5 bytes in 16 KiB; scale-offset about 21 bytes; the checksum 4).
+  const std::uint64_t values = chunk[0] * chunk[1] * (rank == 3 ? chunk[2] : 1) * H5Tget_size(type);
+  const std::uint64_t bound = values + values / 256 + 1024;
+  hsize_t size = 0;
+  const std::string where = what + " of frame " + std::to_string(frame) + ", slab " + std::to_string(slab);
+  if (H5Dget_chunk_storage_size(dataset, offset.data(), &size) < 0 || size == 0)
+    m.fail("cannot find the chunk of " + where + " (file truncated or corrupted)");
+  if (size > bound)
+    m.fail("the chunk of " + where + " claims " + std::to_string(size) + " bytes, more than its values can take (" +
+           std::to_string(bound) + "): file corrupted");
+  EncodedChunk out;
+  out.bytes.resize(size);
+  if (H5Dread_chunk(dataset, H5P_DEFAULT, offset.data(), &out.filter_mask, out.bytes.data()) < 0)
+    m.fail("cannot read the chunk of " + where + " (file truncated or corrupted)");
+  // The checksum is the last filter's (log_writer.cpp), unless the chunk skipped it.
+  const int filters = H5Pget_nfilters(dcpl);
+  unsigned flags = 0, config = 0;
+  std::size_t elements = 0;
+  const bool checksummed = filters > 0 && !(out.filter_mask & (1u << (filters - 1))) &&
+                           H5Pget_filter2(dcpl, static_cast<unsigned>(filters - 1), &flags, &elements, nullptr, 0, nullptr, &config) ==
+                               H5Z_FILTER_FLETCHER32;
+  if (checksummed && !fletcher32_matches(out.bytes))
+    m.fail("the chunk of " + where + " fails its checksum (data corrupted)");
+  return out;
+}
+
 std::vector<DatasetSize> LogReader::dataset_sizes() const {
   std::vector<DatasetSize> out;
   auto add = [&](const char* label, hid_t d, std::size_t elem_bytes) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "log/frame_chunks.h"
 #include "log/log_types.h"
 
 namespace tumble {
@@ -68,6 +69,14 @@ public:
   // an InputError naming the variants the log has. The mechanics are the run's either way.
   void select_heat_variant(const std::string& name);
   const std::string& heat_variant() const; // "" for the run's own
+
+  // The per-bead frame datasets as a layout (log/frame_chunks.h; position, then header().bead_series
+  // of the run's own), and one chunk of one as the file stores it: what a log cut back on resume
+  // copies, undecoded, into a log of the same layout (same_encoding). The chunk's stored size is
+  // checked against the most its values can take once filtered, and its Fletcher-32 checksum
+  // against its bytes; either failing is an InputError naming the frame and the dataset.
+  FrameChunkLayout chunk_layout() const;
+  EncodedChunk read_chunk(LogGroup group, std::size_t dataset, std::size_t frame, std::size_t slab, std::size_t part) const;
 
   std::vector<DatasetSize> dataset_sizes() const;
   std::uint64_t file_bytes() const;

@@ -17,8 +17,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "common/error.h"
@@ -391,9 +393,22 @@ LogWriter LogWriter::create_unpublished(const std::string& path, const LogHeader
   return LogWriter(std::move(impl));
 }
 
+// Frames appended before it (a log cut back on resume) were not flushed one by one: the file is
+// flushed and synced here, then renamed, and the folder synced, so that the log it replaces is gone
+// only once the new one is on disk, a power loss included.
 void LogWriter::publish(bool replace) {
   Impl& m = *impl_;
   if (m.target.empty()) return;
+  try {
+    check_status(H5Fflush(m.file, H5F_SCOPE_GLOBAL), "flush log");
+    void* handle = nullptr;
+    if (H5Fget_vfd_handle(m.file, H5P_DEFAULT, &handle) < 0 || !handle || ::fsync(*static_cast<int*>(handle)) != 0)
+      throw std::runtime_error(std::string("syncing the log to disk: ") + std::strerror(errno));
+  } catch (const std::exception& e) {
+    const std::string target = m.target;
+    m.discard(); // closed, and the temporary removed
+    throw InputError(write_failure(target, e.what()));
+  }
   try {
     publish_file(m.path, m.target, replace, "");
   } catch (...) {
@@ -401,6 +416,8 @@ void LogWriter::publish(bool replace) {
     m.close_all();
     throw;
   }
+  const std::string folder = fs::path(m.target).parent_path().empty() ? "." : fs::path(m.target).parent_path().string();
+  if (const int dfd = ::open(folder.c_str(), O_RDONLY | O_CLOEXEC); dfd >= 0) ::fsync(dfd), ::close(dfd);
   m.path = m.target;
   m.target.clear();
   m.replace_sidecar = replace;
@@ -465,38 +482,16 @@ void LogWriter::append_frame(LogGroup group, const FrameView& fr) {
 
 // ---- a frame whose per-bead chunks were encoded elsewhere (log/frame_chunks.h) ------------------
 
-namespace {
-// A dataset's description for the layout: its file type and creation list as bytes.
-FrameChunkLayout::Dataset describe_dataset(const std::string& name, hid_t dataset, const std::vector<hsize_t>& inner) {
-  FrameChunkLayout::Dataset d;
-  d.name = name;
-  Handle type = check(H5Dget_type(dataset), "type");
-  Handle dcpl = check(H5Dget_create_plist(dataset), "dcpl");
-  std::size_t n = 0;
-  check_status(H5Tencode(type, nullptr, &n), "encode type");
-  d.type.resize(n);
-  check_status(H5Tencode(type, d.type.data(), &n), "encode type");
-  n = 0;
-  check_status(H5Pencode(dcpl, nullptr, &n), "encode dcpl");
-  d.creation.resize(n);
-  check_status(H5Pencode(dcpl, d.creation.data(), &n), "encode dcpl");
-  std::vector<hsize_t> chunk(inner.size() + 1);
-  if (H5Pget_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()) != static_cast<int>(chunk.size()))
-    throw std::runtime_error("a frame dataset is not chunked by frame");
-  d.inner.assign(inner.begin(), inner.end());
-  d.chunk.assign(chunk.begin() + 1, chunk.end());
-  d.counts = H5Tget_class(type) == H5T_INTEGER;
-  return d;
-}
-} // namespace
-
 FrameChunkLayout LogWriter::chunk_layout() const {
   const Impl& m = *impl_;
   FrameChunkLayout l;
   l.beads = m.particles;
-  l.run.push_back(describe_dataset(ls::position, m.position.value, m.position.inner));
-  for (std::size_t s = 0; s < m.series.size(); ++s) l.run.push_back(describe_dataset(m.series_info[s].name, m.series[s].value, m.series[s].inner));
-  l.settling.push_back(describe_dataset(ls::position, m.settle_position.value, m.settle_position.inner));
+  auto describe = [](const std::string& name, const Series& s) {
+    return describe_frame_dataset(name, s.value, std::vector<std::uint64_t>(s.inner.begin(), s.inner.end()));
+  };
+  l.run.push_back(describe(ls::position, m.position));
+  for (std::size_t s = 0; s < m.series.size(); ++s) l.run.push_back(describe(m.series_info[s].name, m.series[s]));
+  l.settling.push_back(describe(ls::position, m.settle_position));
   l.slab_beads = l.run.front().chunk.front();
   for (const auto* g : {&l.run, &l.settling})
     for (const auto& d : *g)
@@ -577,7 +572,9 @@ void LogWriter::finish_frame(LogGroup group, const FrameView& fr) {
     append_rows(m.run_time, k, H5T_NATIVE_DOUBLE, &fr.time_s);
     m.run_frames = k + 1;
   }
-  check_status(H5Fflush(m.file, H5F_SCOPE_GLOBAL), "flush log");
+  // A frame is in the log once flushed; an unpublished log (a cut back one) is flushed whole when
+  // it is published.
+  if (m.target.empty()) check_status(H5Fflush(m.file, H5F_SCOPE_GLOBAL), "flush log");
 }
 
 void LogWriter::close(bool finished, bool xdmf) {

@@ -1,13 +1,16 @@
 // Frame chunks encoded away from the writer (log/frame_chunks.h): a log whose frames were stored
 // as chunks a ChunkEncoder made holds, chunk for chunk, the bytes of a log a lone writer appended
-// the same values to, in both storage modes, with an edge slab, and reads the same.
+// the same values to, in both storage modes, with an edge slab, and reads the same. A log's
+// stored chunks copied as they are (a resume's cut) make the same log; a damaged one is refused.
 #include <catch2/catch.hpp>
 
 #include <hdf5.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "common/error.h"
 #include "log/frame_chunks.h"
 #include "log/log_reader.h"
 #include "log/log_writer.h"
@@ -152,4 +155,88 @@ TEST_CASE("a frame chunk layout's bytes are checked when read", "[log][frame-chu
   CHECK_THROWS(w.write_chunk(LogGroup::run, 1, 1, 0, c));
   CHECK_THROWS(w.write_chunk(LogGroup::run, 99, 0, 0, c));
   CHECK_THROWS(e.encode(LogGroup::run, 0, 3, t.data(), 10));
+}
+
+// A log's stored chunks read back (LogReader::read_chunk) and written into a log of the same
+// layout: the copy a resume makes when it cuts a log back (core/resume.cpp), undecoded.
+TEST_CASE("a log's chunks copied as stored make the same log, and a damaged chunk is refused", "[log][frame-chunks]") {
+  TempDir dir;
+  for (const LogStorage storage : {LogStorage::lossless, LogStorage::quantized}) {
+    const std::size_t n = 1000;
+    LogHeader h = synthetic_header(n, storage);
+    h.write_velocities = true;
+    set_standard_series(h);
+    const std::string tag = storage == LogStorage::quantized ? "q" : "l";
+    INFO(tag);
+    const std::string from = dir.file("from" + tag + ".h5"), to = dir.file("to" + tag + ".h5"), unused = dir.file("unused" + tag + ".h5");
+    write_both(from, unused, h, n, true);
+    {
+      const LogReader old(from);
+      LogWriter w = LogWriter::create(to, old.header(), false);
+      const FrameChunkLayout layout = w.chunk_layout();
+      REQUIRE(same_encoding(old.chunk_layout(), layout));
+      for (const LogGroup g : {LogGroup::settling, LogGroup::run})
+        for (std::size_t k = 0; k < old.frame_count(g); ++k) {
+          w.begin_frame(g);
+          for (std::size_t d = 0; d < layout.group(g).size(); ++d)
+            for (std::size_t part = 0; part < chunks_per_slab(layout.group(g)[d]); ++part)
+              w.write_chunk(g, d, 0, part, old.read_chunk(g, d, k, 0, part));
+          FrameView f;
+          f.step = old.steps(g)[k], f.time_s = old.times(g)[k], f.wall_heat_j.assign(old.header().wall_names.size(), 0.0);
+          w.end_frame(g, f);
+        }
+      CHECK_THROWS_AS(old.read_chunk(LogGroup::run, 0, old.frame_count(), 0, 0), InputError); // no such frame
+      w.close(true);
+    }
+    require_same_chunks(from, to, h);
+    // Another layout (the other storage mode) is not the same encoding.
+    LogHeader other = h;
+    other.storage = storage == LogStorage::quantized ? LogStorage::lossless : LogStorage::quantized;
+    const LogWriter w2 = LogWriter::create(dir.file("other" + tag + ".h5"), other, false);
+    CHECK_FALSE(same_encoding(LogReader(from).chunk_layout(), w2.chunk_layout()));
+  }
+
+  // One byte of a stored chunk flipped in the file: its checksum fails, with the frame named.
+  const std::string log = dir.file("froml.h5");
+  haddr_t at = 0;
+  {
+    const hid_t f = H5Fopen(log.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t d = H5Dopen2(f, "/particles/beads/temperature/value", H5P_DEFAULT);
+    const hsize_t offset[2] = {1, 0};
+    unsigned mask = 0;
+    hsize_t size = 0;
+    REQUIRE(H5Dget_chunk_info_by_coord(d, offset, &mask, &at, &size) >= 0);
+    REQUIRE(size > 16);
+    H5Dclose(d), H5Fclose(f);
+  }
+  const std::size_t temperature = 1 + static_cast<std::size_t>(LogReader(log).header().series_index("temperature"));
+  REQUIRE_NOTHROW(LogReader(log).read_chunk(LogGroup::run, temperature, 1, 0, 0));
+  {
+    std::FILE* f = std::fopen(log.c_str(), "r+b");
+    REQUIRE(f);
+    std::fseek(f, static_cast<long>(at + 8), SEEK_SET);
+    const int c = std::fgetc(f);
+    std::fseek(f, static_cast<long>(at + 8), SEEK_SET);
+    std::fputc(c ^ 0x10, f);
+    std::fclose(f);
+  }
+  const LogReader damaged(log);
+  CHECK_THROWS_WITH(damaged.read_chunk(LogGroup::run, temperature, 1, 0, 0), Catch::Contains("of frame 1") && Catch::Contains("checksum"));
+  CHECK_NOTHROW(damaged.read_chunk(LogGroup::run, temperature, 0, 0, 0)); // the other frames' are whole
+}
+
+TEST_CASE("HDF5's Fletcher-32: the sums of big-endian 16-bit words, an odd last byte high", "[log][frame-chunks]") {
+  // By hand: "abcd" is the words 0x6162, 0x6364: sum1 = 0xc4c6, sum2 = 0x6162 + 0xc4c6 = 0x12628 -> 0x2629.
+  const unsigned char abcd[] = {'a', 'b', 'c', 'd'};
+  CHECK(fletcher32(abcd, 4) == 0x2629c4c6u);
+  // "abcde": then 0x6500, sum1 = 0x129c6, sum2 = 0x2629 + 0x129c6 = 0x14fef, folded 0x29c7 and 0x4ff0.
+  const unsigned char abcde[] = {'a', 'b', 'c', 'd', 'e'};
+  CHECK(fletcher32(abcde, 5) == 0x4ff029c7u);
+  // Appended little-endian, the chunk matches; one bit off, it does not.
+  std::string chunk = "abcd";
+  for (int b = 0; b < 4; ++b) chunk.push_back(static_cast<char>((0x2629c4c6u >> (8 * b)) & 0xff));
+  CHECK(fletcher32_matches(chunk));
+  chunk[1] ^= 1;
+  CHECK_FALSE(fletcher32_matches(chunk));
+  CHECK_FALSE(fletcher32_matches("abc"));
 }
