@@ -39,17 +39,18 @@ class BlockPass {
 public:
   BlockPass(const ContactModels& models, const ContactBed& bed, const ContactStep& step, const BaffleDirections& baffles,
             std::size_t row_end, ContactLoop::ForeignWindow& far, std::vector<std::array<double, wall_part_count>>& rate,
-            std::vector<std::array<double, batch_capacity>>& lane_conductance)
+            std::vector<std::array<double, batch_capacity>>& lane_conductance,
+            std::vector<std::array<double, batch_capacity>>& lane_heat)
       : rate(rate), m_(models), bed_(bed), p_(bed.beads), s_(step), baffles_(baffles), row_end_(row_end), far_(far),
         force_(p_.force.data()), torque_(p_.torque.data()), roll_(bed.rolling.data()),
         tangential_overlap_(bed.pairs.tangential_overlaps()), position_(p_.position.data()), radius_(p_.radius.data()),
         species_(p_.species.data()), row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
         cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force),
-        lane_conductance_(lane_conductance) {
+        lane_conductance_(lane_conductance), lane_heat_(lane_heat) {
     for (const HeatChannel& c : bed.heat)
       channels_.push_back({c.model, c.temperature->data(), c.heat_flow->data(), c.wall_heat_flow->data(), c.pair_conductance_of});
     rate.assign(channels_.size(), {});
-    if (step.heat) lane_conductance_.resize(channels_.size());
+    if (step.heat) lane_conductance_.resize(channels_.size()), lane_heat_.resize(channels_.size());
   }
 
   // The block's rows' sums to zero, and its window (later owned beads [row_end, window_end),
@@ -72,6 +73,8 @@ private:
   void scatter_pairs();
   void add_to_partner(std::uint32_t j, const ContactResult& c);
   void scatter_pair_heat();
+  template <std::size_t Fixed>
+  void scatter_lane_heat(std::size_t channels);
   void gather_walls(std::size_t i, const BeadMotion& bi, int si);
   void scatter_walls();
   void scatter_wall_heat();
@@ -98,7 +101,7 @@ private:
   BeadBeadBatch pairs_;
   BeadWallBatch walls_;
   WallContact wall_contacts_[max_wall_slots];
-  double lane_heat_[batch_capacity]; // one heat channel's flows of a batch
+  std::vector<std::array<double, batch_capacity>>& lane_heat_; // each heat channel's flows of a batch (pairs or walls)
   std::vector<std::array<double, batch_capacity>>& lane_conductance_; // per channel that computes its K: the batch's K
 };
 
@@ -164,20 +167,37 @@ void BlockPass::add_to_partner(std::uint32_t j, const ContactResult& c) {
 }
 
 // Each heat channel's flows of the batch (pair_heat_flows), q into i and -q into j (or its window);
-// each contact's K computed once for the channels that share it.
+// each contact's K computed once for the channels that share it. The flows are computed channel by
+// channel, then scattered lane by lane across the channels: a run of lanes on one bead i then
+// adds into as many independent sums as there are channels, not into one chain (each sum takes
+// its lanes in lane order, as channel by channel did: the same arithmetic).
 void BlockPass::scatter_pair_heat() {
-  for (std::size_t k = 0; k < channels_.size(); ++k) {
+  const std::size_t channels = channels_.size();
+  for (std::size_t k = 0; k < channels; ++k) {
     const ChannelArrays& c = channels_[k];
     double* const conductance = lane_conductance_[c.pair_conductance_of].data();
     if (c.pair_conductance_of == k) pair_conductances(pairs_, c.model->conductance, c.model->bead_bead_conductance.data(), conductance);
-    pair_heat_flows(pairs_, conductance, c.temperature, lane_heat_);
-    double* const far_heat = far_.heat.data() + k * far_.size();
-    for (int l = 0; l < pairs_.size; ++l) {
-      const double q = lane_heat_[l];
-      c.heat_flow[pairs_.i[l]] += q;
-      const std::uint32_t j = pairs_.j[l];
-      if (j < row_end_) c.heat_flow[j] -= q;
-      else far_heat[far_.slot(j)] -= q;
+    pair_heat_flows(pairs_, conductance, c.temperature, lane_heat_[k].data());
+  }
+  if (channels == 1) scatter_lane_heat<1>(channels);
+  else scatter_lane_heat<0>(channels);
+}
+
+// The batch's flows of `channels` channels (`Fixed` of them when not 0: the run's own alone, its
+// loops then the single channel's) onto i and j, lane by lane.
+template <std::size_t Fixed>
+void BlockPass::scatter_lane_heat(std::size_t channels) {
+  const std::size_t count = Fixed ? Fixed : channels;
+  const std::size_t far_size = far_.size();
+  double* const far_heat = far_.heat.data();
+  for (int l = 0; l < pairs_.size; ++l) {
+    const std::uint32_t i = pairs_.i[l], j = pairs_.j[l];
+    for (std::size_t k = 0; k < count; ++k) channels_[k].heat_flow[i] += lane_heat_[k][l];
+    if (j < row_end_) {
+      for (std::size_t k = 0; k < count; ++k) channels_[k].heat_flow[j] -= lane_heat_[k][l];
+    } else {
+      const std::size_t w = far_.slot(j);
+      for (std::size_t k = 0; k < count; ++k) far_heat[k * far_size + w] -= lane_heat_[k][l];
     }
   }
 }
@@ -230,18 +250,22 @@ void BlockPass::scatter_walls() {
 }
 
 // Each heat channel's flows of the wall batch (wall_heat_flows) into the bead, its heat from the
-// walls, and the wall part's rate.
+// walls, and the wall part's rate: computed channel by channel, added lane by lane across the
+// channels (each sum in lane order, as for the pairs: scatter_pair_heat).
 void BlockPass::scatter_wall_heat() {
-  for (std::size_t k = 0; k < channels_.size(); ++k) {
-    const ChannelArrays& c = channels_[k];
-    const HeatModel& h = *c.model;
+  const std::size_t channels = channels_.size();
+  for (std::size_t k = 0; k < channels; ++k) {
+    const HeatModel& h = *channels_[k].model;
     wall_heat_flows(walls_, h.conductance, h.bead_wall_conductance.data(), h.wall_fixed.data(), h.wall_temperature_k.data(),
-                    c.temperature, lane_heat_);
-    for (int l = 0; l < walls_.size; ++l) {
-      const std::uint32_t i = walls_.bead[l];
-      const double q = lane_heat_[l];
-      c.heat_flow[i] += q, c.wall_heat_flow[i] += q;
-      rate[k][static_cast<std::size_t>(walls_.part[l])] += q;
+                    channels_[k].temperature, lane_heat_[k].data());
+  }
+  for (int l = 0; l < walls_.size; ++l) {
+    const std::uint32_t i = walls_.bead[l];
+    const auto part = static_cast<std::size_t>(walls_.part[l]);
+    for (std::size_t k = 0; k < channels; ++k) {
+      const double q = lane_heat_[k][l];
+      channels_[k].heat_flow[i] += q, channels_[k].wall_heat_flow[i] += q;
+      rate[k][part] += q;
     }
   }
 }
@@ -255,10 +279,12 @@ void ContactLoop::sum_blocks(ThreadTeam& team, const ContactBed& bed, const Cont
   block_contacts_.resize(blocks);
   foreign_.resize(blocks);
   block_lane_conductance_.resize(blocks);
+  block_lane_heat_.resize(blocks);
   const BaffleDirections baffles(*models_.drum, step.drum_angle);
   team.run_chunks(blocks, [&](std::size_t block) {
     const std::size_t row_begin = block_row_[block], row_end = block_row_[block + 1];
-    BlockPass pass(models_, bed, step, baffles, row_end, foreign_[block], block_heat_rate_[block], block_lane_conductance_[block]);
+    BlockPass pass(models_, bed, step, baffles, row_end, foreign_[block], block_heat_rate_[block], block_lane_conductance_[block],
+                   block_lane_heat_[block]);
     pass.clear_rows(row_begin, window_end_[block], ghost_window_[block]);
     for (std::size_t i = row_begin; i < std::min(row_end, bed.owned); ++i) pass.gather_bead(i); // a ghost's row is empty
     pass.flush();

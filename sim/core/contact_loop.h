@@ -111,6 +111,7 @@ private:
   // [block][channel]: a batch's K for the channels that compute it (scratch kept across steps,
   // so that no pass allocates it)
   std::vector<std::vector<std::array<double, batch_capacity>>> block_lane_conductance_;
+  std::vector<std::vector<std::array<double, batch_capacity>>> block_lane_heat_; // per block: each channel's flows of a batch
   std::vector<std::size_t> block_contacts_;
   std::vector<std::size_t> row_work_; // balance()'s scratch: the rows' cumulative work
 };
