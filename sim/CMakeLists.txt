@@ -9,7 +9,7 @@ target_compile_options(tumble_common PRIVATE ${TUMBLE_CORE_FLAGS})
 
 # The log library (with the checkpoint files and XDMF): the bottom beside common, linked by sim/,
 # analysis/ and render/.
-tumble_folder_library(tumble_log log SOURCES log/h5_handle.cpp log/bead_series.cpp log/frame_chunks.cpp log/log_writer.cpp log/log_reader.cpp log/xdmf.cpp
+tumble_folder_library(tumble_log log SOURCES log/h5_handle.cpp log/bead_series.cpp log/frame_chunks.cpp log/log_writer.cpp log/log_reader.cpp log/log_copy.cpp log/xdmf.cpp
                       log/checkpoint_file.cpp LINKS tumble_common ${HDF5_C_LIBRARIES})
 target_include_directories(tumble_log PUBLIC ${HDF5_INCLUDE_DIRS})
 

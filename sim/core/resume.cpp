@@ -12,30 +12,18 @@
 #include "core/checkpoint.h"
 #include "core/run_phases.h"
 #include "log/checkpoint_file.h"
+#include "log/log_copy.h"
 #include "log/log_reader.h"
 #include "log/log_writer.h"
 
 namespace tumble {
 namespace {
 
-// Copies frame k of a group's per-bead datasets as the old log stores them, chunk by chunk, into
-// a log of the same layout (same_encoding): nothing decoded or encoded again; each chunk checked
-// (its size and checksum: LogReader::read_chunk).
-void copy_frame_chunks(const LogReader& old, LogWriter& w, const FrameChunkLayout& layout, LogGroup g, std::size_t k) {
-  w.begin_frame(g);
-  const auto& datasets = layout.group(g);
-  for (std::size_t d = 0; d < datasets.size(); ++d)
-    for (std::size_t slab = 0; slab < layout.slabs(); ++slab)
-      for (std::size_t part = 0; part < chunks_per_slab(datasets[d]); ++part)
-        w.write_chunk(g, d, slab, part, old.read_chunk(g, d, k, slab, part));
-}
-
 // Cuts a log back to its first `frames` run frames by copying them (and the settling frames) into a
 // new file (a name of its own, made exclusively) that then replaces it, and goes on writing: HDF5
 // cannot shrink a file, and a log whose writer was killed cannot be reopened for writing in
-// place. The per-bead values are copied as stored chunks when the new log lays them out the same
-// way (always, for a log of this tumble-sim), else read and written again; the new file is synced
-// before it replaces the log. On any failure the new file is removed and the log is as it was.
+// place. Its chunks are copied as stored (log/log_copy.h); the new file is synced before it
+// replaces the log (LogWriter::publish). On any failure it is removed and the log is as it was.
 LogWriter cut_log_back(const std::string& path, std::size_t frames, const std::string& command_line) {
   std::optional<LogWriter> cut;
   {
@@ -43,62 +31,7 @@ LogWriter cut_log_back(const std::string& path, std::size_t frames, const std::s
     LogHeader h = old.header(); // its per-bead series and heat variants too, whatever they are
     h.command_line += " ; resumed: " + command_line;
     cut.emplace(LogWriter::create_unpublished(path, h));
-    LogWriter& w = *cut;
-    const FrameChunkLayout layout = w.chunk_layout();
-    const bool as_stored = same_encoding(old.chunk_layout(), layout);
-    std::vector<float> buf;
-    std::vector<double> pos;
-    auto widen = [](const std::vector<float>& f, std::vector<double>& d) { d.assign(f.begin(), f.end()); };
-    for (std::size_t k = 0; k < old.frame_count(LogGroup::settling); ++k) {
-      FrameView f;
-      f.step = old.steps(LogGroup::settling)[k];
-      f.time_s = old.times(LogGroup::settling)[k];
-      if (as_stored) {
-        copy_frame_chunks(old, w, layout, LogGroup::settling, k);
-        w.end_frame(LogGroup::settling, f);
-        continue;
-      }
-      old.read_position(k, buf, LogGroup::settling);
-      widen(buf, pos);
-      f.position = pos.data();
-      w.append(LogGroup::settling, f);
-    }
-    const auto angle = old.drum_angle(), ke = old.kinetic_energy(), mt = old.mean_temperature(), res = old.energy_residual();
-    const auto contacts = old.contacts();
-    const auto heat = old.wall_heat();
-    // Each heat variant's observables (the reader's view of that variant, then the run's again).
-    struct VariantObservables {
-      std::vector<double> mean_temperature, energy_residual;
-      std::vector<std::vector<double>> wall_heat;
-    };
-    std::vector<VariantObservables> variants;
-    for (const HeatVariantInfo& v : h.heat_variants) {
-      old.select_heat_variant(v.name);
-      variants.push_back({old.mean_temperature(), old.energy_residual(), old.wall_heat()});
-    }
-    old.select_heat_variant("");
-    const std::size_t series = h.bead_series.size();
-    std::vector<std::vector<double>> values(series);
-    std::vector<std::vector<std::uint32_t>> counts(series);
-    for (std::size_t k = 0; k < frames; ++k) {
-      FrameView f;
-      f.step = old.steps()[k], f.time_s = old.times()[k], f.drum_angle_rad = angle[k];
-      f.kinetic_energy_j = ke[k], f.mean_temperature_k = mt[k], f.wall_heat_j = heat[k];
-      f.contacts = contacts[k], f.energy_residual_j = res[k];
-      for (const VariantObservables& v : variants) f.heat_variants.push_back({v.mean_temperature[k], v.wall_heat[k], v.energy_residual[k]});
-      if (as_stored) {
-        copy_frame_chunks(old, w, layout, LogGroup::run, k);
-        w.end_frame(LogGroup::run, f);
-        continue;
-      }
-      old.read_position(k, buf), widen(buf, pos);
-      f.position = pos.data();
-      for (std::size_t s = 0; s < series; ++s) {
-        if (h.bead_series[s].counts) old.read_series_counts(s, k, counts[s]), f.bead_values.push_back(counts[s].data());
-        else old.read_series(s, k, buf), widen(buf, values[s]), f.bead_values.push_back(values[s].data());
-      }
-      w.append(LogGroup::run, f);
-    }
+    copy_frames(old, *cut, frames);
   }
   cut->publish(true);
   return std::move(*cut);

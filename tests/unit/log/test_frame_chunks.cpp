@@ -12,6 +12,7 @@
 
 #include "common/error.h"
 #include "log/frame_chunks.h"
+#include "log/log_copy.h"
 #include "log/log_reader.h"
 #include "log/log_writer.h"
 #include "support/synthetic_log.h"
@@ -157,8 +158,8 @@ TEST_CASE("a frame chunk layout's bytes are checked when read", "[log][frame-chu
   CHECK_THROWS(e.encode(LogGroup::run, 0, 3, t.data(), 10));
 }
 
-// A log's stored chunks read back (LogReader::read_chunk) and written into a log of the same
-// layout: the copy a resume makes when it cuts a log back (core/resume.cpp), undecoded.
+// A log's frames copied into a log made with its header (log/log_copy.h, a resume's cut): as
+// stored, chunk for chunk the same log; decoded, the same values.
 TEST_CASE("a log's chunks copied as stored make the same log, and a damaged chunk is refused", "[log][frame-chunks]") {
   TempDir dir;
   for (const LogStorage storage : {LogStorage::lossless, LogStorage::quantized}) {
@@ -168,32 +169,47 @@ TEST_CASE("a log's chunks copied as stored make the same log, and a damaged chun
     set_standard_series(h);
     const std::string tag = storage == LogStorage::quantized ? "q" : "l";
     INFO(tag);
-    const std::string from = dir.file("from" + tag + ".h5"), to = dir.file("to" + tag + ".h5"), unused = dir.file("unused" + tag + ".h5");
+    const std::string from = dir.file("from" + tag + ".h5"), unused = dir.file("unused" + tag + ".h5");
     write_both(from, unused, h, n, true);
-    {
-      const LogReader old(from);
-      LogWriter w = LogWriter::create(to, old.header(), false);
-      const FrameChunkLayout layout = w.chunk_layout();
-      REQUIRE(same_encoding(old.chunk_layout(), layout));
-      for (const LogGroup g : {LogGroup::settling, LogGroup::run})
-        for (std::size_t k = 0; k < old.frame_count(g); ++k) {
-          w.begin_frame(g);
-          for (std::size_t d = 0; d < layout.group(g).size(); ++d)
-            for (std::size_t part = 0; part < chunks_per_slab(layout.group(g)[d]); ++part)
-              w.write_chunk(g, d, 0, part, old.read_chunk(g, d, k, 0, part));
-          FrameView f;
-          f.step = old.steps(g)[k], f.time_s = old.times(g)[k], f.wall_heat_j.assign(old.header().wall_names.size(), 0.0);
-          w.end_frame(g, f);
-        }
-      CHECK_THROWS_AS(old.read_chunk(LogGroup::run, 0, old.frame_count(), 0, 0), InputError); // no such frame
-      w.close(true);
+    for (const FrameCopy how : {FrameCopy::as_stored, FrameCopy::decoded}) {
+      const std::string to = dir.file("to" + tag + (how == FrameCopy::as_stored ? "s" : "d") + ".h5");
+      {
+        LogReader old(from);
+        REQUIRE(old.frame_count() == 2);
+        LogWriter w = LogWriter::create(to, old.header(), false);
+        CHECK(copy_frames(old, w, 2, how) == (how == FrameCopy::as_stored));
+        CHECK_THROWS_AS(old.read_chunk(LogGroup::run, 0, old.frame_count(), 0, 0), InputError); // no such frame
+        w.close(true);
+      }
+      if (how == FrameCopy::as_stored) require_same_chunks(from, to, h);
+      const LogReader a(from), b(to);
+      REQUIRE(b.frame_count() == 2);
+      REQUIRE(b.frame_count(LogGroup::settling) == 1);
+      CHECK(a.steps() == b.steps());
+      CHECK(a.mean_temperature() == b.mean_temperature());
+      std::vector<float> xa, xb;
+      for (std::size_t s = 0; s < h.bead_series.size(); ++s) {
+        if (h.bead_series[s].counts) continue;
+        INFO(h.bead_series[s].name);
+        a.read_series(s, 1, xa), b.read_series(s, 1, xb);
+        CHECK(xa == xb);
+      }
+      a.read_position(1, xa), b.read_position(1, xb);
+      CHECK(xa == xb);
+      a.read_position(0, xa, LogGroup::settling), b.read_position(0, xb, LogGroup::settling);
+      CHECK(xa == xb);
+      std::vector<std::uint32_t> ea, eb;
+      a.read_wall_contact_episodes(1, ea), b.read_wall_contact_episodes(1, eb);
+      CHECK(ea == eb);
     }
-    require_same_chunks(from, to, h);
-    // Another layout (the other storage mode) is not the same encoding.
+    // Another layout (the other storage mode) is not the same encoding: copied decoded.
     LogHeader other = h;
     other.storage = storage == LogStorage::quantized ? LogStorage::lossless : LogStorage::quantized;
-    const LogWriter w2 = LogWriter::create(dir.file("other" + tag + ".h5"), other, false);
-    CHECK_FALSE(same_encoding(LogReader(from).chunk_layout(), w2.chunk_layout()));
+    LogWriter w2 = LogWriter::create(dir.file("other" + tag + ".h5"), other, false);
+    LogReader old(from);
+    CHECK_FALSE(same_encoding(old.chunk_layout(), w2.chunk_layout()));
+    CHECK_FALSE(copy_frames(old, w2, 2));
+    CHECK(w2.frame_count(LogGroup::run) == 2);
   }
 
   // One byte of a stored chunk flipped in the file: its checksum fails, with the frame named.
