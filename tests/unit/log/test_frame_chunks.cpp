@@ -104,6 +104,29 @@ void require_same_chunks(const std::string& lone, const std::string& chunked, co
   H5Fclose(fa), H5Fclose(fb);
 }
 
+// The two logs (of write_both's two run frames and one settling frame) read the same: steps,
+// mean temperature, every value series and the counts of frame 1, the positions of both groups.
+void require_same_values(const LogReader& a, const LogReader& b, const LogHeader& h) {
+  REQUIRE(b.frame_count() == 2);
+  REQUIRE(b.frame_count(LogGroup::settling) == 1);
+  CHECK(a.steps() == b.steps());
+  CHECK(a.mean_temperature() == b.mean_temperature());
+  std::vector<float> xa, xb;
+  for (std::size_t s = 0; s < h.bead_series.size(); ++s) {
+    if (h.bead_series[s].counts) continue;
+    INFO(h.bead_series[s].name);
+    a.read_series(s, 1, xa), b.read_series(s, 1, xb);
+    CHECK(xa == xb);
+  }
+  a.read_position(1, xa), b.read_position(1, xb);
+  CHECK(xa == xb);
+  a.read_position(0, xa, LogGroup::settling), b.read_position(0, xb, LogGroup::settling);
+  CHECK(xa == xb);
+  std::vector<std::uint32_t> ea, eb;
+  a.read_wall_contact_episodes(1, ea), b.read_wall_contact_episodes(1, eb);
+  CHECK(ea == eb);
+}
+
 } // namespace
 
 TEST_CASE("chunks encoded away from the writer are the lone writer's, byte for byte", "[log][frame-chunks]") {
@@ -120,16 +143,7 @@ TEST_CASE("chunks encoded away from the writer are the lone writer's, byte for b
       const std::string lone = dir.file("lone" + tag + ".h5"), chunked = dir.file("chunked" + tag + ".h5");
       write_both(lone, chunked, h, n, velocities);
       require_same_chunks(lone, chunked, h);
-      const LogReader ra(lone), rb(chunked);
-      REQUIRE(rb.frame_count() == 2);
-      std::vector<float> xa, xb;
-      ra.read_position(1, xa), rb.read_position(1, xb);
-      CHECK(xa == xb);
-      ra.read_position(0, xa, LogGroup::settling), rb.read_position(0, xb, LogGroup::settling);
-      CHECK(xa == xb);
-      std::vector<std::uint32_t> ea, eb;
-      ra.read_wall_contact_episodes(1, ea), rb.read_wall_contact_episodes(1, eb);
-      CHECK(ea == eb);
+      require_same_values(LogReader(lone), LogReader(chunked), h);
     }
   }
 }
@@ -182,25 +196,7 @@ TEST_CASE("a log's chunks copied as stored make the same log, and a damaged chun
         w.close(true);
       }
       if (how == FrameCopy::as_stored) require_same_chunks(from, to, h);
-      const LogReader a(from), b(to);
-      REQUIRE(b.frame_count() == 2);
-      REQUIRE(b.frame_count(LogGroup::settling) == 1);
-      CHECK(a.steps() == b.steps());
-      CHECK(a.mean_temperature() == b.mean_temperature());
-      std::vector<float> xa, xb;
-      for (std::size_t s = 0; s < h.bead_series.size(); ++s) {
-        if (h.bead_series[s].counts) continue;
-        INFO(h.bead_series[s].name);
-        a.read_series(s, 1, xa), b.read_series(s, 1, xb);
-        CHECK(xa == xb);
-      }
-      a.read_position(1, xa), b.read_position(1, xb);
-      CHECK(xa == xb);
-      a.read_position(0, xa, LogGroup::settling), b.read_position(0, xb, LogGroup::settling);
-      CHECK(xa == xb);
-      std::vector<std::uint32_t> ea, eb;
-      a.read_wall_contact_episodes(1, ea), b.read_wall_contact_episodes(1, eb);
-      CHECK(ea == eb);
+      require_same_values(LogReader(from), LogReader(to), h);
     }
     // Another layout (the other storage mode) is not the same encoding: copied decoded.
     LogHeader other = h;
