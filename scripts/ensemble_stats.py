@@ -9,7 +9,8 @@ its mean, sample standard deviation (n - 1), minimum and maximum across the real
 frame times they share (the realizations of a case share their time step and frame times: a
 table whose times differ from the first's by more than a micro-second is refused; the tables
 are cut to the shortest). And PREFIX.png: the paper's Figs. 1-3 for the bed with bands, MSI' of
-each population, TSI, and the mean temperature rise, the mean as a line, the min-max as a band.
+each population (a bed of two or more), TSI (and each population's TSI'), and the mean temperature
+rise, the mean as a line, the min-max as a band.
 """
 import argparse
 import csv
@@ -63,27 +64,32 @@ def figure(path, bed, k, times, s):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     pops = [c[4:] for c in s if c.startswith("msi_") and not c.startswith("msi_floor_") and "@" not in c]
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4), constrained_layout=True)
-    for p in pops:
-        mean, _, lo, hi = s[f"msi_{p}"]
-        line, = axes[0].plot(times, mean, label=f"MSI' {p}")
-        axes[0].fill_between(times, lo, hi, color=line.get_color(), alpha=0.25)
-        axes[0].plot(times, s[f"msi_floor_{p}"][0], ls=":", color=line.get_color())
-    axes[0].set_ylabel("MSI' (dotted: random-mixture floor)")
+    # A bed of one population has no mechanical segregation, and its one TSI' is its TSI: no MSI'
+    # panel, no TSI' line.
+    mixed = len(pops) > 1
+    fig, axes = plt.subplots(1, 3 if mixed else 2, figsize=(15 if mixed else 10, 4), constrained_layout=True)
+    if mixed:
+        for p in pops:
+            mean, _, lo, hi = s[f"msi_{p}"]
+            line, = axes[0].plot(times, mean, label=f"MSI' {p}")
+            axes[0].fill_between(times, lo, hi, color=line.get_color(), alpha=0.25)
+            axes[0].plot(times, s[f"msi_floor_{p}"][0], ls=":", color=line.get_color())
+        axes[0].set_ylabel("MSI' (dotted: random-mixture floor)")
+    tsi_ax, rise_ax = axes[-2], axes[-1]
     mean, _, lo, hi = s["tsi_k"]
-    axes[1].plot(times, mean, label="TSI")
-    axes[1].fill_between(times, lo, hi, alpha=0.25)
-    for p in pops:
+    tsi_ax.plot(times, mean, label="TSI")
+    tsi_ax.fill_between(times, lo, hi, alpha=0.25)
+    for p in pops if mixed else []:
         if f"tsi_{p}_k" in s:
             m, _, l, h = s[f"tsi_{p}_k"]
-            line, = axes[1].plot(times, m, ls="--", label=f"TSI' {p}")
-            axes[1].fill_between(times, l, h, color=line.get_color(), alpha=0.15)
-    axes[1].set_ylabel("TSI, TSI' (K)")
+            line, = tsi_ax.plot(times, m, ls="--", label=f"TSI' {p}")
+            tsi_ax.fill_between(times, l, h, color=line.get_color(), alpha=0.15)
+    tsi_ax.set_ylabel("TSI, TSI' (K)" if mixed else "TSI (K)")
     t0 = s["t_mean_c"][0][0]
     mean, _, lo, hi = s["t_mean_c"]
-    axes[2].plot(times, mean - t0, label="mean rise")
-    axes[2].fill_between(times, lo - t0, hi - t0, alpha=0.25)
-    axes[2].set_ylabel("mean temperature rise (K)")
+    rise_ax.plot(times, mean - t0, label="mean rise")
+    rise_ax.fill_between(times, lo - t0, hi - t0, alpha=0.25)
+    rise_ax.set_ylabel("mean temperature rise (K)")
     for ax in axes:
         ax.set_xlabel("t (s)")
         ax.grid(alpha=0.3)
