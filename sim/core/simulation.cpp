@@ -226,6 +226,9 @@ void Simulation::conduct(const HeatChannel& c, std::size_t begin, std::size_t en
   const double* const thermal_mass = c.model->thermal_mass_j_k.data();
   const std::int32_t* const species = particles_.species.data();
   int not_finite = 0; // the state's check: 0 K < T < 1e30 K, the walls' heat finite
+  // The arrays are distinct fields (bead_fields.h): no element is read after another is written,
+  // so the lanes may go together (each lane the same arithmetic as alone).
+#pragma omp simd reduction(| : not_finite)
   for (std::size_t i = begin; i < end; ++i) {
     t[i] += dt_heat * q[i] / thermal_mass[species[i]];
     received[i] += dt_heat * from_walls[i];
