@@ -46,7 +46,7 @@ public:
         tangential_overlap_(bed.pairs.tangential_overlaps()), position_(p_.position.data()), radius_(p_.radius.data()),
         species_(p_.species.data()), row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
         cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force),
-        lane_conductance_(lane_conductance), lane_heat_(lane_heat) {
+        lane_heat_(lane_heat), lane_conductance_(lane_conductance) {
     for (const HeatChannel& c : bed.heat)
       channels_.push_back({c.model, c.temperature->data(), c.heat_flow->data(), c.wall_heat_flow->data(), c.pair_conductance_of});
     rate.assign(channels_.size(), {});
