@@ -1,7 +1,8 @@
 // The log reader: opens any tumble log (finished, being written, or cut short by a kill) and
-// checks it before anything is sized by it. This file is long (about 550 lines) because the
+// checks it before anything is sized by it. This file is long (about 620 lines) because the
 // checks live beside what they guard: the layout, version and shapes of every series, that the
-// file stores what its header declares, and every value a frame read returns.
+// file stores what its header declares, every value a frame read returns, and every stored chunk
+// a resume's copy reads as it is (its size and checksum: read_chunk).
 #include "log/log_reader.h"
 
 #include "log/bead_series.h"
