@@ -107,6 +107,15 @@ FrameChunkLayout::Dataset describe_frame_dataset(const std::string& name, std::i
   return d;
 }
 
+std::uint64_t common_slab_beads(const FrameChunkLayout& l) {
+  if (l.run.empty() || l.run.front().chunk.empty()) return 0;
+  const std::uint64_t slab = l.run.front().chunk.front();
+  for (const auto* g : {&l.run, &l.settling})
+    for (const auto& d : *g)
+      if (d.chunk.empty() || d.chunk.front() != slab) return 0;
+  return slab;
+}
+
 bool same_encoding(const FrameChunkLayout& a, const FrameChunkLayout& b) {
   auto same = [](const std::vector<FrameChunkLayout::Dataset>& x, const std::vector<FrameChunkLayout::Dataset>& y) {
     if (x.size() != y.size()) return false;

@@ -57,6 +57,9 @@ struct EncodedChunk {
 // frame axis. std::runtime_error if it is not chunked by frame.
 FrameChunkLayout::Dataset describe_frame_dataset(const std::string& name, std::int64_t dataset,
                                                  const std::vector<std::uint64_t>& inner);
+// The beads of a slab: the run position's chunk's, when every dataset's chunk holds as many (else
+// 0: not a layout this tumble writes).
+std::uint64_t common_slab_beads(const FrameChunkLayout& layout);
 // Whether a chunk stored under one layout is, as it is, a chunk of the other: the same beads and
 // slab, and each dataset's name, type, shape, chunk and filters the same (a log cut back on
 // resume copies its chunks only then: tumble-sim --resume).

@@ -535,11 +535,8 @@ FrameChunkLayout LogReader::chunk_layout() const {
   } catch (const std::runtime_error& e) {
     m.fail(std::string("its frame datasets' layout: ") + e.what() + " (file corrupted)");
   }
-  l.slab_beads = l.run.front().chunk.front();
-  for (const auto* g : {&l.run, &l.settling})
-    for (const auto& d : *g)
-      if (d.chunk.empty() || d.chunk.front() != l.slab_beads || l.slab_beads == 0)
-        m.fail("its frame datasets' chunks differ in beads (not a log this tumble wrote)");
+  l.slab_beads = common_slab_beads(l);
+  if (l.slab_beads == 0) m.fail("its frame datasets' chunks differ in beads (not a log this tumble wrote)");
   return l;
 }
 

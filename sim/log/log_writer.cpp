@@ -492,10 +492,8 @@ FrameChunkLayout LogWriter::chunk_layout() const {
   l.run.push_back(describe(ls::position, m.position));
   for (std::size_t s = 0; s < m.series.size(); ++s) l.run.push_back(describe(m.series_info[s].name, m.series[s]));
   l.settling.push_back(describe(ls::position, m.settle_position));
-  l.slab_beads = l.run.front().chunk.front();
-  for (const auto* g : {&l.run, &l.settling})
-    for (const auto& d : *g)
-      if (d.chunk.front() != l.slab_beads) throw std::runtime_error(m.path + ": the frame datasets' chunks differ in beads");
+  l.slab_beads = common_slab_beads(l);
+  if (l.slab_beads == 0) throw std::runtime_error(m.path + ": the frame datasets' chunks differ in beads");
   return l;
 }
 
