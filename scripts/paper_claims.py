@@ -60,9 +60,12 @@ def verdict(fraction, holds=0.9, fails=0.1):
     return "inconclusive"
 
 
-def judge(tables, initial=2.0):
+def judge(tables, initial=2.0, measures=None):
     """The six claims on the three beds' tables ((columns, populations) of mono, bi-density,
-    bi-size): the opening line and, per claim, (number, claim, verdict, the numbers behind it)."""
+    bi-size): the opening line and, per claim, (number, claim, verdict, the numbers behind it).
+    With a dict as measures, each claim's deciding number goes in it as measures[number] =
+    (value, what it is, +1 if a larger value is nearer the claim holding else -1)."""
+    measures = {} if measures is None else measures
     (mono, _), (bd, bd_pops), (bs, bs_pops) = tables
     if len(bd_pops) != 2 or len(bs_pops) != 2:
         raise SystemExit("bi-density and bi-size tables need two populations each (tumble-analyze's default: one per species)")
@@ -83,6 +86,7 @@ def judge(tables, initial=2.0):
     tsi_m, tsi_d, tsi_s = at(mono, "tsi_k"), at(bd, "tsi_k"), at(bs, "tsi_k")
     # 1. TSI largest for the bi-density bed, except for a very short initial period.
     f1 = float(np.mean(((tsi_d > tsi_m) & (tsi_d > tsi_s))[late])) if late.any() else 0.0
+    measures[1] = (f1, "the fraction of frames with the bi-density TSI above both others (holds at 0.9)", +1)
     claim(1, "Except for a very short initial period, TSI is largest for the bi-density bed", f1,
           f"Bi-density TSI above both others in {100 * f1:.0f} % of the frames with t ≥ {initial:g} s "
           f"(holds ≥ 90 %, does not hold ≤ 10 %); at t = {end:.1f} s: mono {tsi_m[-1]:.3f} K, "
@@ -95,6 +99,7 @@ def judge(tables, initial=2.0):
         t_star = float(t[late][np.argmax(close[late])])
         after = t >= t_star
         f2 = float(np.mean((tsi_s < tsi_m)[after]))
+        measures[2] = (f2, "the fraction of frames, once the MSIs are close, with the bi-size TSI below the mono TSI (holds at 0.9)", +1)
         claim(2, "Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI", f2,
               f"The MSIs first come within 15 % of each other at t = {t_star:.1f} s; after that the bi-size TSI is below "
               f"the mono TSI in {100 * f2:.0f} % of the frames (holds ≥ 90 %, does not hold ≤ 10 %).")
@@ -108,6 +113,7 @@ def judge(tables, initial=2.0):
     msi_close = float(np.mean(close[tail]))
     ratio = float(np.mean(tsi_d[tail] / np.maximum(tsi_s[tail], 1e-12)))
     f3 = msi_close if ratio > 1.1 else 0.0
+    measures[3] = (ratio, "the TSI ratio bi-density / bi-size near the end (significant above 1.1, with the MSIs close)", +1)
     claim(3, "Near the end the bi-density TSI is significantly above the bi-size TSI while their MSIs are close", f3,
           f"Over the last 20 % of the span (t ≥ {end - 0.2 * end:.1f} s): MSIs within 15 % in {100 * msi_close:.0f} % "
           f"of the frames, TSI bi-density / bi-size = {ratio:.2f} (significant: above 1.1).")
@@ -117,6 +123,7 @@ def judge(tables, initial=2.0):
     small = bs_pops[0] if float(bs[f"count_{bs_pops[0]}"][0]) > float(bs[f"count_{bs_pops[1]}"][0]) else bs_pops[1]
     tsi_small = at(bs, f"tsi_{small}_k")
     rel4 = float(np.sqrt(np.mean(((tsi_small - tsi_s) / np.maximum(tsi_s, 1e-12))[late] ** 2))) if late.any() else 1.0
+    measures[4] = (rel4, "the RMS relative difference of the small beads' TSI′ from TSI (holds under 0.1)", -1)
     claim(4, "In the bi-size bed, the small beads' TSI′ follows the overall TSI closely", 1.0 if rel4 < 0.1 else 0.0 if rel4 > 0.3 else 0.5,
           f"RMS relative difference of TSI′ ({small}) from TSI over t ≥ {initial:g} s: {100 * rel4:.1f} % "
           f"(holds under 10 %, does not hold above 30 %).")
@@ -124,6 +131,7 @@ def judge(tables, initial=2.0):
     # 5. Bi-density: the overall TSI is practically the mean of the two TSI'.
     mean_pop = 0.5 * (at(bd, f"tsi_{bd_pops[0]}_k") + at(bd, f"tsi_{bd_pops[1]}_k"))
     rel5 = float(np.sqrt(np.mean(((mean_pop - tsi_d) / np.maximum(tsi_d, 1e-12))[late] ** 2))) if late.any() else 1.0
+    measures[5] = (rel5, "the RMS relative difference of the mean TSI′ from TSI (holds under 0.05)", -1)
     claim(5, "In the bi-density bed, the overall TSI is practically the mean of the two TSI′", 1.0 if rel5 < 0.05 else 0.0 if rel5 > 0.2 else 0.5,
           f"RMS relative difference of the mean TSI′ from TSI over t ≥ {initial:g} s: {100 * rel5:.1f} % "
           f"(holds under 5 %, does not hold above 20 %).")
@@ -137,6 +145,7 @@ def judge(tables, initial=2.0):
     gap_start = float(gap[late][0]) if late.any() else float(gap[0])
     slope = float(np.polyfit(t[late], gap[late], 1)[0]) if late.sum() > 2 else 0.0
     grows = slope * span > 0.1 * abs(float(np.mean(gap[late]))) if late.any() else False
+    measures[6] = (f6 if grows else 0.0, "the fraction of frames with the bi-size bed the warmest, 0 if the gap does not grow (holds at 0.9)", +1)
     claim(6, "The bi-size bed's mean temperature rises fastest, and the gap grows with time", f6 if grows else 0.0,
           f"Bi-size mean temperature above both others in {100 * f6:.0f} % of the frames with t ≥ {initial:g} s; the gap to "
           f"the next bed is {gap_start * 1e3:.1f} mK at {initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.1f} s, its trend "

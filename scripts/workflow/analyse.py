@@ -241,6 +241,12 @@ def reading_claims(a, s):
     python(a, "reading_claims.py", args + triple_args(a, "--reading", s["readings"]), result(a, a.outputs[0]))
 
 
+def reading_combinations(a, s):
+    args = ["--initial", f"{s['initial_s']:g}"] + [f"--variant={v}" for v in s["variants"]]
+    args += triple_args(a, "--realization", s["realizations"]) + [f"--check={result(a, c)}" for c in s["checks"]]
+    python(a, "reading_combinations.py", args, result(a, a.outputs[0]))
+
+
 def penetration_model(a, s):
     args = ["--times", s["times"]]
     for run, csv in zip(s["runs"], s["csvs"]):
@@ -291,6 +297,7 @@ def main():
         "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
         "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),
         "reading-claims": lambda: reading_claims(a, s), "answer": lambda: ensemble_answer(a, s),
+        "reading-combinations": lambda: reading_combinations(a, s),
         "penetration-model": lambda: penetration_model(a, s), "exposure-tables": lambda: exposure_tables(a, s),
         "indices-table": lambda: indices_table(a, s),
     }[an.kind]()

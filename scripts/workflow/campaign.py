@@ -12,7 +12,8 @@ The schema (every key is checked; an unknown one is named with the nearest known
     [campaign]   description; runs_folder, results_folder (relative to the repository); and the
                  runs' defaults: duration_s, segment_s, threads, ranks, memory_mb
     [[runs]]     name, case (in cases/), and optionally duration_s, seed, set = ["KEY=VALUE"],
-                 variants = ["NAME:KEY=VALUE,..."], variants_file, segment_s, threads, ranks,
+                 variants = ["NAME:KEY=VALUE,..."], variants_file (a file of such lines, or a
+                 list of files), segment_s, threads, ranks,
                  memory_mb
     [[sweeps]]   the runs of a grid: name = "fill{fill}-rpm{rpm}", the keys of a run, and
                  [sweeps.axes.AXIS] tables of VALUE = ["KEY=VALUE", ...] (every combination)
@@ -227,8 +228,9 @@ def read_run_keys(r, root, defaults, name):
     variants = list(r.get("variants", "strings", []))
     for i, v in enumerate(variants):
         check_variant(r, "variants", v, i)
-    vfile = r.get("variants_file", "str")
-    if vfile:
+    # variants_file: one file of tumble-sim --variant lines, or a list of them.
+    vfiles = r.get("variants_file", "strings" if isinstance(r.table.get("variants_file"), list) else "str")
+    for vfile in [vfiles] if isinstance(vfiles, str) else vfiles or []:
         variants += read_variants_file(r, root, vfile)
     names = [v.split(":", 1)[0] for v in variants]
     for v in names:
@@ -622,6 +624,32 @@ def analysis_reading_claims(a, runs, by_name, analyses):
     return spec, [], [out], ins
 
 
+def analysis_reading_combinations(a, runs, by_name, analyses):
+    """Every combination of the thermal readings the realizations carry, estimated from the single
+    readings (scripts/reading_combinations.py); checked against the runs that carry a combination as
+    a heat variant of its own (checks)."""
+    out = a.get("out", "str", "reading-combinations.md")
+    realizations, ins = bed_triples(a, "realizations", by_name, analyses)
+    checks = a.get("checks", "strings", [])
+    for i, n in enumerate(checks):
+        if n not in by_name:
+            a.fail(f"checks[{i}]", f"no run '{n}' in the campaign")
+        if not by_name[n].variants:
+            a.fail(f"checks[{i}]", f"the run '{n}' carries no heat variant")
+    if a.keep is not None and any(n not in a.keep for n in checks):
+        raise LeftOut()
+    check_csvs = [readings_csv_of(analyses, n, a, "checks") for n in checks]
+    names = [t.split("|", 1)[0] for t in realizations]
+    beds = [n for t in a.get("realizations", "tables") for n in (t["mono"], t["bi_density"], t["bi_size"])]
+    # The readings as the runs carry them (tumble-sim --variant lines), each once.
+    variants = sorted({v for n in beds + checks for v in by_name[n].variants})
+    if not variants:
+        a.fail("realizations", f"the runs of {', '.join(names)} carry no heat variant")
+    spec = dict(realizations=realizations, checks=check_csvs, variants=variants,
+                initial_s=a.positive("initial_s", "number", 2.0))
+    return spec, [], [out], ins + check_csvs
+
+
 def analysis_penetration_model(a, runs, by_name, analyses):
     names = runs_of(a, runs)
     suffix = a.get("suffix", "str")
@@ -685,6 +713,7 @@ ANALYSIS_KINDS = {
     "answer": (analysis_answer, True),
     "ensemble-claims": (analysis_ensemble_claims, True),
     "reading-claims": (analysis_reading_claims, True),
+    "reading-combinations": (analysis_reading_combinations, True),
     "penetration-model": (analysis_penetration_model, True),
     "exposure-tables": (analysis_exposure_tables, True),
     "indices-table": (analysis_indices_table, True),

@@ -46,30 +46,35 @@ def table_rows(text, names):
     return [[c.strip() for c in row.strip("|").split("|")[1:]] for row in rows]
 
 
-with tempfile.TemporaryDirectory() as d:
-    os.mkdir(os.path.join(d, "good")), os.mkdir(os.path.join(d, "bad"))
-    good = beds(os.path.join(d, "good"), np.arange(0, 60.05, 0.1), True)
-    bad = beds(os.path.join(d, "bad"), np.arange(0, 40.05, 0.1), False)
-    r = run("--reading", "good|" + "|".join(good), "--reading", "bad|" + "|".join(bad))
-    assert r.returncode == 0, r.stderr
-    assert "all cut at t = 40.0 s" in r.stdout, r.stdout
-    # Each verdict is paper_claims.py's on the tables cut at 40 s.
-    cut = lambda paths, end: [(lambda c, p: ({k: v[c["time_s"] <= end + 1e-9] for k, v in c.items()}, p))(*paper_claims.read_table(x)) for x in paths]
-    want_good = [v for _, _, v, _ in paper_claims.judge(cut(good, 40.0))[1]]
-    want_bad = [v for _, _, v, _ in paper_claims.judge(cut(bad, 40.0))[1]]
-    assert want_bad == ["does not hold"] * 6, want_bad
-    assert table_rows(r.stdout, 2) == [[g, b] for g, b in zip(want_good, want_bad)], r.stdout
-    # The good beds to 40 s still hold all six (their MSIs meet by 30 s).
-    assert want_good == ["holds"] * 6, want_good
-    assert "Readings under which all six claims hold: good." in r.stdout, r.stdout
-    # --until cuts every reading: at 4 s under 5 s remain after the initial period, so all inconclusive.
-    r = run("--until", "4", "--reading", "good|" + "|".join(good), "--reading", "bad|" + "|".join(bad))
-    assert r.returncode == 0 and "all cut at t = 4.0 s" in r.stdout, r.stdout + r.stderr
-    assert table_rows(r.stdout, 2) == [["inconclusive", "inconclusive"]] * 6, r.stdout
-    assert "Readings under which all six claims hold: none." in r.stdout
-    for args, reason in [(["--until", "0", "--reading", "good|" + "|".join(good)], "must be a positive time"),
-                         (["--reading", "good|" + "|".join(good[:2])], "expected NAME|MONO.csv"),
-                         (["--reading", "good|" + "|".join(good[:2] + [os.path.join(d, "none.csv")])], "none.csv: no such file")]:
-        r = run(*args)
-        assert r.returncode == 1 and r.stderr.count("\n") == 1 and reason in r.stderr, (args, r.stderr)
-print("reading_claims.py: readings judged over one span, each verdict paper_claims.py's, bad arguments refused")
+def main():
+    with tempfile.TemporaryDirectory() as d:
+        os.mkdir(os.path.join(d, "good")), os.mkdir(os.path.join(d, "bad"))
+        good = beds(os.path.join(d, "good"), np.arange(0, 60.05, 0.1), True)
+        bad = beds(os.path.join(d, "bad"), np.arange(0, 40.05, 0.1), False)
+        r = run("--reading", "good|" + "|".join(good), "--reading", "bad|" + "|".join(bad))
+        assert r.returncode == 0, r.stderr
+        assert "all cut at t = 40.0 s" in r.stdout, r.stdout
+        # Each verdict is paper_claims.py's on the tables cut at 40 s.
+        cut = lambda paths, end: [(lambda c, p: ({k: v[c["time_s"] <= end + 1e-9] for k, v in c.items()}, p))(*paper_claims.read_table(x)) for x in paths]
+        want_good = [v for _, _, v, _ in paper_claims.judge(cut(good, 40.0))[1]]
+        want_bad = [v for _, _, v, _ in paper_claims.judge(cut(bad, 40.0))[1]]
+        assert want_bad == ["does not hold"] * 6, want_bad
+        assert table_rows(r.stdout, 2) == [[g, b] for g, b in zip(want_good, want_bad)], r.stdout
+        # The good beds to 40 s still hold all six (their MSIs meet by 30 s).
+        assert want_good == ["holds"] * 6, want_good
+        assert "Readings under which all six claims hold: good." in r.stdout, r.stdout
+        # --until cuts every reading: at 4 s under 5 s remain after the initial period, so all inconclusive.
+        r = run("--until", "4", "--reading", "good|" + "|".join(good), "--reading", "bad|" + "|".join(bad))
+        assert r.returncode == 0 and "all cut at t = 4.0 s" in r.stdout, r.stdout + r.stderr
+        assert table_rows(r.stdout, 2) == [["inconclusive", "inconclusive"]] * 6, r.stdout
+        assert "Readings under which all six claims hold: none." in r.stdout
+        for args, reason in [(["--until", "0", "--reading", "good|" + "|".join(good)], "must be a positive time"),
+                             (["--reading", "good|" + "|".join(good[:2])], "expected NAME|MONO.csv"),
+                             (["--reading", "good|" + "|".join(good[:2] + [os.path.join(d, "none.csv")])], "none.csv: no such file")]:
+            r = run(*args)
+            assert r.returncode == 1 and r.stderr.count("\n") == 1 and reason in r.stderr, (args, r.stderr)
+    print("reading_claims.py: readings judged over one span, each verdict paper_claims.py's, bad arguments refused")
+
+
+if __name__ == "__main__":
+    main()

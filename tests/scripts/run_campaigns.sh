@@ -174,6 +174,8 @@ bad)
     "kind|bad-kind.toml: analyses\[1\].kind: unknown kind 'indice' \(did you mean 'indices'\?\)|0,/^kind = \"indices\"/s//kind = \"indice\"/"
     "run-name|bad-run-name.toml: analyses\[0\].runs: no run 'bi-sise' in the campaign \(did you mean 'bi-size'\?\)|0,/^runs = \[\"mono\", \"bi-density\", \"bi-size\"\]/s//runs = [\"mono\", \"bi-density\", \"bi-sise\"]/"
     "variant|bad-variant.toml: runs: mono: tumble-sim: .*heat.variants\[0\].set: materials.CA.density_kg_m3 is not a heat-only key|s/^variants_file = .*/variants = [\"edem:materials.CA.density_kg_m3=1000\"]/"
+    "variants-files|bad-variants-files.toml: runs\[0\].variants_file: no file cases/campaigns/nope.txt \(relative to the repository\)|0,/^variants_file = \(.*\)/s//variants_file = [\1, \"cases\/campaigns\/nope.txt\"]/"
+    "combination-checks|bad-combination-checks.toml: analyses\[17\].checks\[0\]: the run 'bi-size' carries no heat variant|\$a[[analyses]]\nkind = \"reading-combinations\"\nrealizations = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]\nchecks = [\"bi-size\"]"
     "case-value|bad-case-value.toml: runs: mono: .*drum.speed_rpm|0,/populations.CA-3.count=870\"\]/s//populations.CA-3.count=870\", \"drum.speed_rpm=-5\"]/"
     "claims|bad-claims.toml: analyses\[11\].mono: missing \(required\)|/^mono = \"mono\"/d"
     "until|bad-until.toml: analyses\[1\].until_s: 1 s: past every run's end \(the longest, 'mono', has duration_s 0.3 s\)|0,/^plot = true/s//until_s = 1/"
@@ -316,7 +318,14 @@ EOF2
   C="$R/claims-long.md"
   [ "$(grep -c '^| [1-6]\. ' "$C")" = 6 ] || fail "claims-long.md does not judge six claims"
   grep -q "0.45 s\|0.4[0-9] s" "$C" || fail "claims-long.md does not judge the extended runs to 0.45 s: $(head -n 3 "$C")"
-  echo "ensembles: statistics match the realizations, the claims judged for three readings, the readings table cut at 0.2 s"
+  # The combinations: the two singles of two inputs, four with the bed's own; the combination that
+  # bi-size-r2 carries set beside its estimate, an error for each thermal column the claims use.
+  C="$R/reading-combinations.md"
+  grep -q "^4 combinations of 2 single readings of 2 inputs" "$C" || fail "reading-combinations.md does not combine the two readings: $(head -c 300 "$C")"
+  [ "$(grep -c '^| [1-6]\. ' "$C")" = 6 ] || fail "reading-combinations.md does not judge six claims"
+  grep -q "^| bi-size-r2-indices.csv | edem-bead | edem + wall-lambda-bead | t_mean_c [0-9.]* %, tsi_k [0-9.]* %, " "$C" \
+    || fail "reading-combinations.md does not check the estimate against bi-size-r2's edem-bead: $(tail -n 3 "$C")"
+  echo "ensembles: statistics match the realizations, the claims judged for three readings, the readings table cut at 0.2 s, the combinations checked"
   ;;
 *) fail "unknown mode $MODE" ;;
 esac
