@@ -1,5 +1,7 @@
 # The analysis layers, one library per folder (tumble_folder_library, top CMakeLists.txt). Of
-# sim/ they use the log library and common only: the drum, the species and the case come from the log.
+# sim/ they use the log library and common only: the drum, the species and the case come from the
+# log. The penetration model alone also reads the log's stored case (sim/case) and mixes its
+# contact conductances as the simulator does (sim/contact/contact_conductance.h, header-only).
 tumble_folder_library(tumble_options options SOURCES options/common_parse.cpp LINKS tumble_common)
 tumble_folder_library(tumble_grid grid SOURCES grid/control_volumes.cpp LINKS tumble_options tumble_log tumble_common)
 tumble_folder_library(tumble_populations populations SOURCES populations/population_rules.cpp
@@ -12,18 +14,21 @@ tumble_folder_library(tumble_pipeline pipeline SOURCES pipeline/analyze_logs.cpp
                       LINKS tumble_exposure tumble_grid tumble_indices tumble_log tumble_maps tumble_options tumble_populations
                             tumble_profiles tumble_common tumble_version)
 tumble_folder_library(tumble_info info SOURCES info/log_info.cpp LINKS tumble_log)
+tumble_folder_library(tumble_penetration penetration SOURCES penetration/penetration_model.cpp
+                      LINKS tumble_pipeline tumble_options tumble_log tumble_contact tumble_case tumble_common tumble_version)
 # Figures and the report draw with the graphics library (render/graphics).
-tumble_folder_library(tumble_plots plot SOURCES plot/paper_figures.cpp plot/bead_figures.cpp
-                      LINKS tumble_pipeline tumble_graphics tumble_common)
+tumble_folder_library(tumble_plots plot SOURCES plot/paper_figures.cpp plot/bead_figures.cpp plot/penetration_figure.cpp
+                      LINKS tumble_pipeline tumble_penetration tumble_graphics tumble_common)
 tumble_folder_library(tumble_report report SOURCES report/run_report.cpp
                       LINKS tumble_plots tumble_pipeline tumble_log tumble_options tumble_common tumble_version)
 
 # The analysis layer as a whole, for the tests.
 add_library(tumble_analysis INTERFACE)
-target_link_libraries(tumble_analysis INTERFACE tumble_pipeline tumble_info)
+target_link_libraries(tumble_analysis INTERFACE tumble_pipeline tumble_info tumble_penetration)
 
 add_executable(tumble-analyze main.cpp)
-target_link_libraries(tumble-analyze PRIVATE tumble_report tumble_plots tumble_info tumble_pipeline CLI11::CLI11 tumble_warnings)
+target_link_libraries(tumble-analyze PRIVATE tumble_report tumble_plots tumble_info tumble_penetration tumble_pipeline CLI11::CLI11
+                      tumble_warnings)
 vtk_module_autoinit(TARGETS tumble_plots tumble_report tumble-analyze MODULES ${VTK_LIBRARIES})
 
 # The Python module `tumble` (analysis/python/, docs/python.md): built when Debian's pybind11-dev

@@ -18,9 +18,11 @@
 #include "options/common_parse.h"
 #include "pipeline/analyze_logs.h"
 #include "pipeline/bead_analyses.h"
+#include "penetration/penetration_model.h"
 #include "pipeline/heat_variant_tables.h"
 #include "plot/bead_figures.h"
 #include "plot/paper_figures.h"
+#include "plot/penetration_figure.h"
 #include "report/run_report.h"
 
 namespace {
@@ -49,7 +51,8 @@ struct AnalyzeCommand {
   std::vector<std::string> logs;
   tumble::AnalysisOptions o;
   std::string csv, plot, reference = "bed";
-  std::string bead_stats, radial_profile, radial_bin = "5mm", field_map;
+  std::string bead_stats, radial_profile, radial_bin = "5mm", field_map, penetration;
+  double steady_from_s = 2.0;
   bool radial_per_frame = false, quiet = false, force = false;
   std::string report;
   tumble::ReportInputs report_inputs;
@@ -101,6 +104,14 @@ void add_output_options(CLI::App& app, AnalyzeCommand& c) {
   app.add_option("--field-map", c.field_map,
                  "per cell of --grid, C' of each population and the mean temperature pooled over the frames chosen: "
                  "PREFIX.csv, PREFIX-fraction-<pop>.png, PREFIX-temperature.png");
+  app.add_option("--penetration", c.penetration,
+                 "the penetration model (Schluender and Mollekopf) from the log's own bed beside its mean temperature: "
+                 "PREFIX.csv (per frame: wetted arc, contact time, heated area, solid fraction, coordination, the contact "
+                 "network's conductivity, the coefficients, the DEM's own), PREFIX-summary.csv (their means, the time "
+                 "constants), PREFIX.png, the time constants on standard output");
+  app.add_option("--steady-from", c.steady_from_s, "with --penetration: the model's inputs are the means over the frames from this time (s)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--report", c.report,
                  "write DIR/report.html (one self-contained page: the runs, indices, figures, field maps, images, movie) "
                  "and DIR/indices.csv beside it");
@@ -270,6 +281,22 @@ void write_indices(const AnalyzeCommand& c, const tumble::ProgressFn& progress) 
   }
 }
 
+// --penetration: one log, one heat channel; the table, the figure, the time constants.
+void write_penetration(const AnalyzeCommand& c, tumble::OutputSet& outputs, const tumble::ProgressFn& progress) {
+  if (c.logs.size() != 1) throw tumble::InputError("--penetration takes one log (got " + std::to_string(c.logs.size()) + ")");
+  outputs.add("--penetration", c.penetration + ".csv");
+  outputs.add("--penetration", c.penetration + ".png");
+  outputs.add("--penetration", c.penetration + "-summary.csv");
+  const tumble::PenetrationResult r = tumble::run_penetration_model(c.logs[0], c.o, c.steady_from_s, progress);
+  tumble::write_penetration_csv(c.penetration + ".csv", r, c.o.csv_digits);
+  tumble::write_penetration_summary_csv(c.penetration + "-summary.csv", r, c.o.csv_digits);
+  tumble::write_penetration_figure(c.penetration + ".png", r);
+  std::cout << "penetration model of " << r.log << ": " << tumble::penetration_summary(r);
+  std::cout.flush();
+  if (!std::cout) throw tumble::InputError("standard output: cannot write the summary");
+  for (const char* suffix : {".csv", "-summary.csv", ".png"}) std::cerr << "tumble-analyze: wrote " << c.penetration << suffix << "\n";
+}
+
 int dispatch(AnalyzeCommand& c) {
   tumble::replace_existing_outputs() = c.force;
   if (c.info->parsed()) {
@@ -292,6 +319,12 @@ int dispatch(AnalyzeCommand& c) {
     line.show(buf, done == total);
   };
   if (c.radial_per_frame && c.radial_profile.empty()) throw tumble::InputError("--per-frame: only with --radial-profile");
+  if (!c.penetration.empty()) {
+    write_penetration(c, outputs, progress);
+    if (c.csv.empty() && c.plot.empty() && c.report.empty() && c.bead_stats.empty() && c.radial_profile.empty() &&
+        c.field_map.empty())
+      return 0;
+  }
   if (!c.bead_stats.empty() || !c.radial_profile.empty() || !c.field_map.empty()) {
     write_bead_analyses(c, outputs, progress);
     if (c.csv.empty() && c.plot.empty() && c.report.empty()) return 0;

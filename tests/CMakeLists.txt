@@ -44,7 +44,7 @@ catch_discover_tests(tumble_verification_tests TEST_PREFIX "verification: ")
 # Tier 3: end-to-end tests of the three programs.
 file(GLOB E2E_SOURCES CONFIGURE_DEPENDS e2e/*.cpp)
 add_executable(tumble_e2e_tests ${E2E_SOURCES})
-target_link_libraries(tumble_e2e_tests PRIVATE tumble_test_main tumble_log tumble_case tumble_warnings)
+target_link_libraries(tumble_e2e_tests PRIVATE tumble_test_main tumble_log tumble_case tumble_penetration tumble_warnings)
 add_dependencies(tumble_e2e_tests tumble-sim tumble-analyze tumble-render)
 catch_discover_tests(tumble_e2e_tests TEST_PREFIX "e2e: ")
 

@@ -4,15 +4,9 @@
 #include <iomanip>
 #include <limits>
 
-#include "heat/conductance.h"
+#include "contact/contact_conductance.h"
 
 namespace tumble {
-
-double softened_modulus_factor(const Material& a, const Material& b) {
-  return softened_modulus_factor(
-      effective_modulus(a.youngs_modulus_pa, a.poisson_ratio, b.youngs_modulus_pa, b.poisson_ratio),
-      effective_modulus(a.real_youngs_modulus_pa, a.poisson_ratio, b.real_youngs_modulus_pa, b.poisson_ratio));
-}
 
 void print_softened_modulus_factors(std::ostream& out, const Case& c) {
   out << "softened-modulus correction of conductance (heat.softened_modulus_correction): "
@@ -80,7 +74,6 @@ HeatModel heat_model_of(const Case& c) {
   HeatModel h;
   h.conductance = c.heat.conductance_model;
   h.initial_temperature_k = c.heat.initial_temperature_k;
-  const bool corrected = c.heat.softened_modulus_correction;
   for (const auto& part : wall_parts) {
     const auto p = static_cast<std::size_t>(part.value);
     const WallSpec& w = c.drum.walls[p];
@@ -90,28 +83,13 @@ HeatModel heat_model_of(const Case& c) {
   const std::size_t species = c.populations.size();
   for (std::size_t a = 0; a < species; ++a) {
     const Population& pa = c.populations[a];
-    const Material& ma = c.material_of(pa);
-    const double ra = pa.diameter_m / 2;
-    const double heat_capacity = ma.heat_capacity_j_kgk;
+    const double heat_capacity = c.material_of(pa).heat_capacity_j_kgk;
     h.thermal_mass_j_k.push_back(std::isnan(heat_capacity) ? 0.0 : species_mass(c, pa) * heat_capacity);
-    for (std::size_t b = 0; b < species; ++b) {
-      const Material& mb = c.material_of(c.populations[b]);
-      h.bead_bead_conductance.push_back(
-          conductance_coefficient(h.conductance, ma.thermal_conductivity_w_mk, mb.thermal_conductivity_w_mk, ra,
-                                  c.populations[b].diameter_m / 2) *
-          (corrected ? softened_modulus_factor(ma, mb) : 1.0));
-    }
-    for (const auto& part : wall_parts) {
-      const auto p = static_cast<std::size_t>(part.value);
-      const Material& mw = c.materials[c.drum.walls[p].material];
-      const double lambda = wall_contact_conductivity(c.heat.wall_conductivity, ma.thermal_conductivity_w_mk,
-                                                      mw.thermal_conductivity_w_mk);
-      const double r_wall = wall_radius_of(c.heat.wall_radius, part.value == WallPart::cylinder, ra, c.drum.inner_radius_m);
-      h.bead_wall_conductance.push_back(
-          h.wall_fixed[p] ? law_coefficient(h.conductance, lambda, ra, r_wall) *
-                                (corrected ? softened_modulus_factor(ma, mw) : 1.0)
-                          : 0.0);
-    }
+    for (std::size_t b = 0; b < species; ++b) h.bead_bead_conductance.push_back(bead_bead_conductance_coefficient(c, a, b));
+    for (const auto& part : wall_parts)
+      h.bead_wall_conductance.push_back(h.wall_fixed[static_cast<std::size_t>(part.value)]
+                                            ? bead_wall_conductance_coefficient(c, a, part.value)
+                                            : 0.0);
   }
   return h;
 }

@@ -7,6 +7,7 @@
 #include "case/case.h"
 #include "core/heat_model.h"
 #include "core/pair_tables.h"
+#include "contact/contact_conductance.h" // softened_modulus_factor, the coefficients
 
 namespace tumble {
 
@@ -15,8 +16,6 @@ PairTables make_pair_tables(const Case& c);
 // species-wall pair, its walls' thermal roles, each species' m c, its initial temperature.
 HeatModel heat_model_of(const Case& c);
 
-// The softened-modulus factor c (heat/conductance.h) of one bead-bead or bead-wall material pair.
-double softened_modulus_factor(const Material& a, const Material& b);
 // `tumble-sim --check`: c per species pair and species-wall pair, and whether the case applies it.
 void print_softened_modulus_factors(std::ostream& out, const Case& c);
 

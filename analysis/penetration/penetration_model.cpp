@@ -1,0 +1,404 @@
+#include "penetration/penetration_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "case/case_loader.h"
+#include "common/error.h"
+#include "common/output_path.h"
+#include "common/text_escape.h"
+#include "common/units.h"
+#include "contact/contact_conductance.h"
+#include "log/log_reader.h"
+#include "options/common_parse.h"
+#include "pipeline/heat_variant_tables.h"
+#include "tumble/version.h"
+
+namespace tumble {
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+const double nan = std::nan("");
+} // namespace
+
+double penetration_coefficient(double lambda_w_mk, double volumetric_heat_capacity_j_m3k, double contact_time_s) {
+  return 2 * std::sqrt(lambda_w_mk * volumetric_heat_capacity_j_m3k / (pi * contact_time_s));
+}
+
+double series_coefficient(double alpha_ws, double alpha_bed) { return 1 / (1 / alpha_ws + 1 / alpha_bed); }
+
+double network_conductivity(double sum_conductance_length2, double volume_m3) { return sum_conductance_length2 / (3 * volume_m3); }
+
+double segment_area(double radius_m, double half_angle_rad) {
+  return radius_m * radius_m * (2 * half_angle_rad - std::sin(2 * half_angle_rad)) / 2;
+}
+
+double wetted_half_angle(std::vector<double> angles) {
+  if (angles.size() < 3) return nan;
+  double s = 0, c = 0;
+  for (double a : angles) s += std::sin(a), c += std::cos(a);
+  const double mean = std::atan2(s, c);
+  for (double& a : angles) a = std::remainder(a - mean, 2 * pi);
+  std::sort(angles.begin(), angles.end());
+  const auto at = [&](double q) { // linear between the order statistics
+    const double x = q * static_cast<double>(angles.size() - 1);
+    const auto k = static_cast<std::size_t>(x);
+    const double w = x - static_cast<double>(k);
+    return k + 1 < angles.size() ? angles[k] * (1 - w) + angles[k + 1] * w : angles[k];
+  };
+  // Beads spread evenly along an arc of 2 eps put 96 % of it between those percentiles.
+  return (at(0.98) - at(0.02)) / (2 * 0.96);
+}
+
+double model_mean_temperature(double t0_k, double tw_k, double tau_s, double t_s) {
+  return tw_k - (tw_k - t0_k) * std::exp(-t_s / tau_s);
+}
+
+double fitted_time_constant(const std::vector<double>& t, const std::vector<double>& temperature, double t0_k, double tw_k) {
+  double sty = 0, stt = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (!(t[k] > 0)) continue;
+    const double y = -std::log((tw_k - temperature[k]) / (tw_k - t0_k));
+    sty += t[k] * y, stt += t[k] * t[k];
+  }
+  return stt > 0 && sty > 0 ? stt / sty : nan;
+}
+
+namespace {
+
+// Bead pairs whose spheres overlap, each once: a grid of cells one largest diameter wide, each
+// bead against the later beads of its own and the neighbouring cells.
+template <class F> void for_each_overlap(const std::vector<float>& xyz, const std::vector<double>& radius, F f) {
+  const std::size_t n = radius.size();
+  if (n < 2) return;
+  const double cell = 2 * *std::max_element(radius.begin(), radius.end());
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], double(xyz[3 * i + d])), hi[d] = std::max(hi[d], double(xyz[3 * i + d]));
+  long dim[3];
+  for (int d = 0; d < 3; ++d) dim[d] = std::max(1L, static_cast<long>((hi[d] - lo[d]) / cell) + 1);
+  const auto coord = [&](std::size_t i, int d) { return std::min(dim[d] - 1, static_cast<long>((xyz[3 * i + d] - lo[d]) / cell)); };
+  const auto index = [&](long x, long y, long z) { return static_cast<std::size_t>((z * dim[1] + y) * dim[0] + x); };
+  const std::size_t cells = index(dim[0] - 1, dim[1] - 1, dim[2] - 1) + 1;
+  std::vector<std::size_t> start(cells + 1, 0), order(n);
+  for (std::size_t i = 0; i < n; ++i) ++start[index(coord(i, 0), coord(i, 1), coord(i, 2)) + 1];
+  for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order[fill[index(coord(i, 0), coord(i, 1), coord(i, 2))]++] = i;
+  for (std::size_t i = 0; i < n; ++i) {
+    const long cx = coord(i, 0), cy = coord(i, 1), cz = coord(i, 2);
+    for (long z = std::max(0L, cz - 1); z <= std::min(dim[2] - 1, cz + 1); ++z)
+      for (long y = std::max(0L, cy - 1); y <= std::min(dim[1] - 1, cy + 1); ++y)
+        for (long x = std::max(0L, cx - 1); x <= std::min(dim[0] - 1, cx + 1); ++x) {
+          const std::size_t c = index(x, y, z);
+          for (std::size_t k = start[c]; k < start[c + 1]; ++k) {
+            const std::size_t j = order[k];
+            if (j <= i) continue;
+            const double dx = double(xyz[3 * j]) - xyz[3 * i], dy = double(xyz[3 * j + 1]) - xyz[3 * i + 1],
+                         dz = double(xyz[3 * j + 2]) - xyz[3 * i + 2];
+            const double d = std::sqrt(dx * dx + dy * dy + dz * dz), overlap = radius[i] + radius[j] - d;
+            if (overlap > 0) f(i, j, d, overlap);
+          }
+        }
+  }
+}
+
+} // namespace
+
+ContactNetwork contact_network(const std::vector<float>& xyz, const std::vector<double>& radius,
+                               const std::vector<std::int32_t>& species_of, const std::vector<double>& pair_coefficient,
+                               ConductanceModel law) {
+  const auto species = static_cast<std::size_t>(std::lround(std::sqrt(static_cast<double>(pair_coefficient.size()))));
+  ContactNetwork net;
+  for_each_overlap(xyz, radius, [&](std::size_t i, std::size_t j, double d, double overlap) {
+    const auto a = static_cast<std::size_t>(species_of[i]), b = static_cast<std::size_t>(species_of[j]);
+    net.sum_conductance_length2 +=
+        contact_conductance(law, pair_coefficient[a * species + b], std::sqrt(overlap), radius[i], radius[j], overlap) * d * d;
+    ++net.contacts;
+  });
+  return net;
+}
+
+WallLayer cylinder_layer(const std::vector<float>& xyz, const std::vector<double>& radius,
+                         const std::vector<std::int32_t>& species_of, const std::vector<double>& cylinder_coefficient,
+                         ConductanceModel law, double drum_radius_m) {
+  WallLayer layer;
+  for (std::size_t i = 0; i < radius.size(); ++i) {
+    const double x = xyz[3 * i], y = xyz[3 * i + 1], r = radius[i];
+    const double overlap = std::hypot(x, y) + r - drum_radius_m; // into the concave cylinder
+    if (!(overlap > 0)) continue;
+    layer.angles_rad.push_back(std::atan2(y, x));
+    layer.conductance_w_k += contact_conductance(law, cylinder_coefficient[static_cast<std::size_t>(species_of[i])],
+                                                 std::sqrt(overlap), r, HUGE_VAL, overlap);
+  }
+  return layer;
+}
+
+namespace {
+
+// What the model takes from the log's case (its heat channel's own, for a heat variant).
+struct PenetrationSetup {
+  ConductanceModel law = ConductanceModel::paper;
+  std::vector<std::size_t> population_of_species; // the log's species -> the case's population
+  std::vector<double> pair_coefficient;            // [species a * S + b]
+  std::vector<double> cylinder_coefficient;        // [species]
+  std::vector<char> heated;                        // per log wall name
+  std::size_t cylinder = 0;                        // the cylinder's index among the log's wall names
+  double tw_k = 0, t0_k = 0, radius_m = 0, depth_m = 0, omega = 0;
+  std::vector<double> thermal_mass; // per bead, J/K
+};
+
+PenetrationSetup penetration_setup(const LogReader& log, const std::string& channel) {
+  const LogHeader& h = log.header();
+  const std::ptrdiff_t v = channel.empty() ? -1 : h.heat_variant_index(channel);
+  const std::string& text = v < 0 ? h.case_text : h.heat_variants[static_cast<std::size_t>(v)].case_text;
+  if (text.empty()) throw InputError("--penetration: " + log.path() + " holds no case text to take the materials from");
+  const Case c = load_case_text(text, log.path() + " (its stored case" + (channel.empty() ? "" : ", heat variant " + channel) + ")");
+  PenetrationSetup s;
+  s.law = c.heat.conductance_model;
+  const std::size_t species = h.species.size();
+  for (const auto& sp : h.species) {
+    std::size_t p = 0;
+    while (p < c.populations.size() && c.populations[p].name != sp.name) ++p;
+    if (p == c.populations.size())
+      throw InputError("--penetration: " + log.path() + ": the species " + sp.name + " is no population of its stored case");
+    s.population_of_species.push_back(p);
+  }
+  for (std::size_t a = 0; a < species; ++a) {
+    for (std::size_t b = 0; b < species; ++b)
+      s.pair_coefficient.push_back(bead_bead_conductance_coefficient(c, s.population_of_species[a], s.population_of_species[b]));
+    s.cylinder_coefficient.push_back(bead_wall_conductance_coefficient(c, s.population_of_species[a], WallPart::cylinder));
+  }
+  bool found_cylinder = false;
+  for (std::size_t w = 0; w < h.wall_names.size(); ++w) {
+    const WallPart* part = nullptr;
+    for (const auto& wp : wall_parts)
+      if (h.wall_names[w] == wp.name) part = &wp.value;
+    if (!part) throw InputError("--penetration: " + log.path() + ": unknown wall part '" + h.wall_names[w] + "'");
+    const WallSpec& spec = c.drum.walls[static_cast<std::size_t>(*part)];
+    s.heated.push_back(spec.thermal == WallThermal::fixed && !(*part == WallPart::baffles && c.drum.baffle_count == 0));
+    if (*part == WallPart::cylinder) s.cylinder = w, found_cylinder = true;
+  }
+  if (!found_cylinder || !s.heated[s.cylinder])
+    throw InputError("--penetration: " + log.path() + ": its cylinder is not heated (the model heats the bed through its wetted cylinder)");
+  s.tw_k = c.drum.walls[static_cast<std::size_t>(WallPart::cylinder)].temperature_k;
+  s.t0_k = c.heat.initial_temperature_k;
+  s.radius_m = c.drum.inner_radius_m, s.depth_m = c.drum.depth_m, s.omega = std::abs(c.drum.speed_rad_s);
+  if (!(s.omega > 0)) throw InputError("--penetration: " + log.path() + ": the drum does not turn (drum.speed_rpm = 0): no passes");
+  for (std::size_t i = 0; i < h.radius_m.size(); ++i) {
+    const Population& p = c.populations[s.population_of_species[static_cast<std::size_t>(h.species_of[i])]];
+    const double r = h.radius_m[i];
+    const double cp = c.material_of(p).heat_capacity_j_kgk;
+    if (!(cp > 0)) throw InputError("--penetration: " + log.path() + ": the population " + p.name + " has no heat capacity");
+    s.thermal_mass.push_back(c.material_of(p).density_kg_m3 * 4.0 / 3.0 * pi * r * r * r * cp);
+  }
+  return s;
+}
+
+PenetrationResult::Mean mean_sd(const std::vector<double>& x) {
+  std::vector<double> v;
+  for (double a : x)
+    if (std::isfinite(a)) v.push_back(a);
+  if (v.empty()) return {nan, nan};
+  double m = 0;
+  for (double a : v) m += a;
+  m /= static_cast<double>(v.size());
+  double ss = 0;
+  for (double a : v) ss += (a - m) * (a - m);
+  return {m, v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0};
+}
+
+// The frame's model inputs from the beads' positions (no history needed).
+void measure_bed(PenetrationFrame& row, const PenetrationSetup& s, const LogHeader& h, const std::vector<float>& xyz) {
+  double bead_volume = 0, mc = 0;
+  for (double r : h.radius_m) bead_volume += 4.0 / 3.0 * pi * r * r * r;
+  for (double m : s.thermal_mass) mc += m;
+  WallLayer layer = cylinder_layer(xyz, h.radius_m, h.species_of, s.cylinder_coefficient, s.law, s.radius_m);
+  row.wall_contacts = layer.angles_rad.size();
+  row.half_angle_rad = wetted_half_angle(std::move(layer.angles_rad));
+  row.contact_time_s = 2 * row.half_angle_rad / s.omega;
+  row.cylinder_area_m2 = 2 * row.half_angle_rad * s.radius_m * s.depth_m;
+  row.bed_volume_m3 = segment_area(s.radius_m, row.half_angle_rad) * s.depth_m;
+  row.solid_fraction = bead_volume / row.bed_volume_m3;
+  const ContactNetwork net = contact_network(xyz, h.radius_m, h.species_of, s.pair_coefficient, s.law);
+  row.coordination = 2.0 * static_cast<double>(net.contacts) / static_cast<double>(h.radius_m.size());
+  row.lambda_bed_w_mk = network_conductivity(net.sum_conductance_length2, row.bed_volume_m3);
+  row.heat_capacity_j_m3k = mc / row.bed_volume_m3;
+  row.alpha_ws = layer.conductance_w_k / row.cylinder_area_m2;
+  row.alpha_bed = penetration_coefficient(row.lambda_bed_w_mk, row.heat_capacity_j_m3k, row.contact_time_s);
+  row.alpha = series_coefficient(row.alpha_ws, row.alpha_bed);
+}
+
+} // namespace
+
+PenetrationResult run_penetration_model(const std::string& path, const AnalysisOptions& o, double steady_from_s,
+                                        const ProgressFn& progress) {
+  if (o.heat_variant == "all")
+    throw InputError("--penetration with --heat-variant all: the model reads one heat; give one variant's name (or none)");
+  const LogReader log = open_for_heat(path, o.heat_variant);
+  if (!log.has_wall_exposure())
+    throw InputError("--penetration: " + path + " has no wall exposure (a log of format 1.0): rerun its case");
+  const LogHeader& h = log.header();
+  const PenetrationSetup s = penetration_setup(log, o.heat_variant);
+  const auto frames = select_frames_every(o.frames, o.every, frames_held(log.frame_count(), o, 0), log.path());
+  PenetrationResult r;
+  r.log = path, r.heat_variant = o.heat_variant, r.steady_from_s = steady_from_s;
+  r.conductance_model = std::string(name_of(conductance_models, s.law));
+  r.t0_k = s.t0_k, r.tw_k = s.tw_k, r.speed_rad_s = s.omega;
+  for (double m : s.thermal_mass) r.thermal_mass_j_k += m;
+  const std::vector<std::vector<double>> wall_heat = log.wall_heat();
+  const std::size_t n = log.particle_count(), walls = h.wall_names.size();
+  std::vector<float> xyz, temp, contact, contact_before;
+  std::vector<std::uint32_t> episodes, episodes_before;
+  std::size_t before = 0, done = 0;
+  bool have_before = false;
+  for (std::size_t f : frames) {
+    log.read_position(f, xyz);
+    log.read_temperature(f, temp);
+    log.read_wall_contact_time(f, contact);
+    log.read_wall_contact_episodes(f, episodes);
+    PenetrationFrame row{};
+    row.frame = f, row.time_s = log.times()[f];
+    double mct = 0;
+    for (std::size_t i = 0; i < n; ++i) mct += s.thermal_mass[i] * temp[i];
+    row.mean_temperature_k = mct / r.thermal_mass_j_k; // by heat capacity: what M c dT/dt balances
+    measure_bed(row, s, h, xyz);
+    row.heated_area_m2 = row.wall_heat_rate_w = row.first_layer_k = row.alpha_ws_dem = row.alpha_dem = row.wall_episode_s = nan;
+    if (have_before) {
+      // The beads' contact time with each part over the interval: the heated parts' against the
+      // cylinder's scales the wetted cylinder to every heated part under the bed.
+      double heated_time = 0, cylinder_time = 0, layer = 0, new_episodes = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t w = 0; w < walls; ++w) {
+          if (!s.heated[w]) continue;
+          const double dt = double(contact[i * walls + w]) - contact_before[i * walls + w];
+          if (!(dt > 0)) continue;
+          heated_time += dt, layer += dt * temp[i];
+          new_episodes += double(episodes[i * walls + w]) - double(episodes_before[i * walls + w]);
+          if (w == s.cylinder) cylinder_time += dt;
+        }
+      double heat = 0;
+      for (std::size_t w = 0; w < walls; ++w)
+        if (s.heated[w]) heat += wall_heat[f][w] - wall_heat[before][w];
+      const double interval = row.time_s - log.times()[before];
+      if (cylinder_time > 0 && interval > 0) {
+        row.heated_area_m2 = row.cylinder_area_m2 * heated_time / cylinder_time;
+        row.wall_heat_rate_w = heat / interval;
+        row.first_layer_k = layer / heated_time;
+        row.alpha_ws_dem = row.wall_heat_rate_w / (row.heated_area_m2 * (s.tw_k - row.first_layer_k));
+        row.alpha_dem = row.wall_heat_rate_w / (row.heated_area_m2 * (s.tw_k - row.mean_temperature_k));
+        row.wall_episode_s = new_episodes > 0 ? heated_time / new_episodes : nan;
+      }
+    }
+    r.frames.push_back(row);
+    before = f, have_before = true;
+    contact_before.swap(contact), episodes_before.swap(episodes);
+    if (progress) progress(++done, frames.size());
+  }
+  // The means over the steady frames, the model's coefficient and time constants.
+  std::vector<double> col[12];
+  for (const auto& row : r.frames) {
+    if (row.time_s < steady_from_s) continue;
+    ++r.steady_frames;
+    const double v[12] = {row.half_angle_rad, row.contact_time_s, row.heated_area_m2, row.solid_fraction, row.coordination,
+                          row.lambda_bed_w_mk, row.heat_capacity_j_m3k, row.alpha_ws, row.alpha_bed, row.alpha_ws_dem,
+                          row.alpha_dem, row.wall_episode_s};
+    for (int k = 0; k < 12; ++k) col[k].push_back(v[k]);
+  }
+  if (r.steady_frames < 2)
+    throw InputError("--penetration: " + path + ": " + std::to_string(r.steady_frames) + " frame(s) chosen at t >= " +
+                     std::to_string(steady_from_s) + " s; the model's means need two or more (--steady-from, --frames)");
+  PenetrationResult::Mean* m[12] = {&r.half_angle, &r.contact_time, &r.heated_area, &r.solid_fraction, &r.coordination,
+                                    &r.lambda_bed, &r.heat_capacity, &r.alpha_ws, &r.alpha_bed, &r.alpha_ws_dem,
+                                    &r.alpha_dem, &r.wall_episode};
+  for (int k = 0; k < 12; ++k) *m[k] = mean_sd(col[k]);
+  r.alpha = series_coefficient(r.alpha_ws.mean, r.alpha_bed.mean);
+  r.tau_model_s = r.thermal_mass_j_k / (r.alpha * r.heated_area.mean);
+  r.tau_dem_steady_s = r.thermal_mass_j_k / (r.alpha_dem.mean * r.heated_area.mean);
+  std::vector<double> t, temperature;
+  for (const auto& row : r.frames) t.push_back(row.time_s), temperature.push_back(row.mean_temperature_k);
+  r.tau_dem_s = fitted_time_constant(t, temperature, r.t0_k, r.tw_k);
+  return r;
+}
+
+namespace {
+
+void write_comments(std::ostream& out, const PenetrationResult& r) {
+  out << "# tumble-analyze " << version_string << "\n# log " << r.log << "\n"
+      << "# the penetration model (Schluender and Mollekopf 1984) from the log's own bed; heat: "
+      << (r.heat_variant.empty() ? "the run's own" : "heat variant " + r.heat_variant) << ", conductance law " << r.conductance_model
+      << "\n";
+  std::istringstream summary(penetration_summary(r));
+  for (std::string line; std::getline(summary, line);) out << "# " << line << "\n";
+}
+
+} // namespace
+
+std::string penetration_summary(const PenetrationResult& r) {
+  std::ostringstream s;
+  s << std::setprecision(4);
+  const auto pm = [&](const PenetrationResult::Mean& x, double scale = 1) {
+    std::ostringstream t;
+    t << std::setprecision(4) << x.mean * scale << " +- " << std::setprecision(2) << x.sd * scale;
+    return t.str();
+  };
+  s << "the beads' heat capacity M c = " << r.thermal_mass_j_k << " J/K, walls at " << r.tw_k - kelvin_offset << " C, from "
+    << r.t0_k - kelvin_offset << " C; over " << r.steady_frames << " frames at t >= " << r.steady_from_s << " s: wetted half-angle " << pm(r.half_angle, 180 / pi)
+    << " deg, contact time per pass " << pm(r.contact_time) << " s, heated area " << pm(r.heated_area) << " m2, solid fraction "
+    << pm(r.solid_fraction) << ", coordination " << pm(r.coordination) << ", lambda_bed " << pm(r.lambda_bed)
+    << " W/mK, (rho c)_bed " << pm(r.heat_capacity, 1e-6) << " MJ/m3K; alpha_ws " << pm(r.alpha_ws) << ", alpha_bed "
+    << pm(r.alpha_bed) << ", alpha " << r.alpha << " W/m2K; the DEM's alpha " << pm(r.alpha_dem) << " W/m2K (its wall-to-first-layer "
+    << pm(r.alpha_ws_dem) << "), beads' stay at a heated wall " << pm(r.wall_episode) << " s\n"
+    << "time constants: model " << std::setprecision(5) << r.tau_model_s << " s, DEM " << r.tau_dem_s
+    << " s (fitted to its mean temperature), " << r.tau_dem_steady_s << " s (from its alpha); DEM / model "
+    << std::setprecision(3) << r.tau_model_s / r.tau_dem_s << " in heating rate\n";
+  return s.str();
+}
+
+void write_penetration_csv(std::ostream& out, const PenetrationResult& r, int digits) {
+  write_comments(out, r);
+  out << "frame,time_s,t_mean_c,t_model_c,half_angle_deg,contact_time_s,cylinder_area_m2,heated_area_m2,bed_volume_m3,"
+         "solid_fraction,coordination,lambda_bed_w_mk,heat_capacity_j_m3k,alpha_ws_w_m2k,alpha_bed_w_m2k,alpha_w_m2k,"
+         "wall_contacts,wall_heat_rate_w,first_layer_c,alpha_ws_dem_w_m2k,alpha_dem_w_m2k,wall_episode_s\n";
+  out << std::setprecision(digits);
+  for (const auto& f : r.frames) {
+    out << f.frame << ',' << f.time_s << ',' << f.mean_temperature_k - kelvin_offset << ','
+        << model_mean_temperature(r.t0_k, r.tw_k, r.tau_model_s, f.time_s) - kelvin_offset << ',' << f.half_angle_rad * 180 / pi << ','
+        << f.contact_time_s << ',' << f.cylinder_area_m2 << ',' << f.heated_area_m2 << ',' << f.bed_volume_m3 << ','
+        << f.solid_fraction << ',' << f.coordination << ',' << f.lambda_bed_w_mk << ',' << f.heat_capacity_j_m3k << ','
+        << f.alpha_ws << ',' << f.alpha_bed << ',' << f.alpha << ',' << f.wall_contacts << ',' << f.wall_heat_rate_w << ','
+        << f.first_layer_k - kelvin_offset << ',' << f.alpha_ws_dem << ',' << f.alpha_dem << ',' << f.wall_episode_s << '\n';
+  }
+}
+
+void write_penetration_summary_csv(std::ostream& out, const PenetrationResult& r, int digits) {
+  write_comments(out, r);
+  const std::pair<const char*, const PenetrationResult::Mean*> means[] = {
+      {"half_angle_deg", &r.half_angle}, {"contact_time_s", &r.contact_time}, {"heated_area_m2", &r.heated_area},
+      {"solid_fraction", &r.solid_fraction}, {"coordination", &r.coordination}, {"lambda_bed_w_mk", &r.lambda_bed},
+      {"heat_capacity_j_m3k", &r.heat_capacity}, {"alpha_ws_w_m2k", &r.alpha_ws}, {"alpha_bed_w_m2k", &r.alpha_bed},
+      {"alpha_ws_dem_w_m2k", &r.alpha_ws_dem}, {"alpha_dem_w_m2k", &r.alpha_dem}, {"wall_episode_s", &r.wall_episode}};
+  out << "log,heat,conductance_model,steady_from_s,steady_frames,thermal_mass_j_k,t0_c,tw_c";
+  for (const auto& [name, m] : means) out << ',' << name << "_mean," << name << "_sd";
+  out << ",alpha_w_m2k,tau_model_s,tau_dem_s,tau_dem_alpha_s\n" << std::setprecision(digits);
+  out << csv_field(r.log) << ',' << csv_field(r.heat_variant.empty() ? "own" : r.heat_variant) << ',' << r.conductance_model << ','
+      << r.steady_from_s << ',' << r.steady_frames << ',' << r.thermal_mass_j_k << ',' << r.t0_k - kelvin_offset << ','
+      << r.tw_k - kelvin_offset;
+  for (const auto& [name, m] : means) {
+    const double scale = std::string(name) == "half_angle_deg" ? 180 / pi : 1.0;
+    out << ',' << m->mean * scale << ',' << m->sd * scale;
+  }
+  out << ',' << r.alpha << ',' << r.tau_model_s << ',' << r.tau_dem_s << ',' << r.tau_dem_steady_s << '\n';
+}
+
+void write_penetration_summary_csv(const std::string& path, const PenetrationResult& r, int digits) {
+  write_text_file(path, "penetration summary", [&](std::ostream& out) { write_penetration_summary_csv(out, r, digits); });
+}
+
+void write_penetration_csv(const std::string& path, const PenetrationResult& r, int digits) {
+  write_text_file(path, "penetration model", [&](std::ostream& out) { write_penetration_csv(out, r, digits); });
+}
+
+} // namespace tumble
