@@ -87,6 +87,8 @@ add_test(NAME "python: scripts/ensemble_claims.py judges the ensemble by its sta
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_claims.py)
 add_test(NAME "python: scripts/reading_claims.py judges every reading over one span, as paper_claims.py does"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reading_claims.py)
+add_test(NAME "python: scripts/penetration_table.py tables tumble-analyze --penetration's numbers as they are"
+         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_penetration_table.py)
 add_test(NAME "python: scripts/reading_combinations.py estimates a combination of readings from its singles, judges it and checks it"
          COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reading_combinations.py)
 add_test(NAME "python: scripts/results_page.py puts each analysis file's table on the results page, byte for byte"

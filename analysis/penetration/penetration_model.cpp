@@ -317,6 +317,9 @@ PenetrationResult run_penetration_model(const std::string& path, const AnalysisO
   r.alpha = series_coefficient(r.alpha_ws.mean, r.alpha_bed.mean);
   r.tau_model_s = r.thermal_mass_j_k / (r.alpha * r.heated_area.mean);
   r.tau_dem_steady_s = r.thermal_mass_j_k / (r.alpha_dem.mean * r.heated_area.mean);
+  r.alpha_bed_renewed = penetration_coefficient(r.lambda_bed.mean, r.heat_capacity.mean, r.wall_episode.mean);
+  r.alpha_renewed = series_coefficient(r.alpha_ws.mean, r.alpha_bed_renewed);
+  r.tau_renewed_s = r.thermal_mass_j_k / (r.alpha_renewed * r.heated_area.mean);
   std::vector<double> t, temperature;
   for (const auto& row : r.frames) t.push_back(row.time_s), temperature.push_back(row.mean_temperature_k);
   r.tau_dem_s = fitted_time_constant(t, temperature, r.t0_k, r.tw_k);
@@ -351,7 +354,9 @@ std::string penetration_summary(const PenetrationResult& r) {
     << " W/mK, (rho c)_bed " << pm(r.heat_capacity, 1e-6) << " MJ/m3K; alpha_ws " << pm(r.alpha_ws) << ", alpha_bed "
     << pm(r.alpha_bed) << ", alpha " << r.alpha << " W/m2K; the DEM's alpha " << pm(r.alpha_dem) << " W/m2K (its wall-to-first-layer "
     << pm(r.alpha_ws_dem) << "), beads' stay at a heated wall " << pm(r.wall_episode) << " s\n"
-    << "time constants: model " << std::setprecision(5) << r.tau_model_s << " s, DEM " << r.tau_dem_s
+    << "renewed at the beads' stay: alpha_bed " << r.alpha_bed_renewed << ", alpha " << r.alpha_renewed << " W/m2K\n"
+    << "time constants: model " << std::setprecision(5) << r.tau_model_s << " s (renewed at the beads' stay: " << r.tau_renewed_s
+    << " s), DEM " << r.tau_dem_s
     << " s (fitted to its mean temperature), " << r.tau_dem_steady_s << " s (from its alpha); DEM / model "
     << std::setprecision(3) << r.tau_model_s / r.tau_dem_s << " in heating rate\n";
   return s.str();
@@ -359,13 +364,14 @@ std::string penetration_summary(const PenetrationResult& r) {
 
 void write_penetration_csv(std::ostream& out, const PenetrationResult& r, int digits) {
   write_comments(out, r);
-  out << "frame,time_s,t_mean_c,t_model_c,half_angle_deg,contact_time_s,cylinder_area_m2,heated_area_m2,bed_volume_m3,"
+  out << "frame,time_s,t_mean_c,t_model_c,t_renewed_c,half_angle_deg,contact_time_s,cylinder_area_m2,heated_area_m2,bed_volume_m3,"
          "solid_fraction,coordination,lambda_bed_w_mk,heat_capacity_j_m3k,alpha_ws_w_m2k,alpha_bed_w_m2k,alpha_w_m2k,"
          "wall_contacts,wall_heat_rate_w,first_layer_c,alpha_ws_dem_w_m2k,alpha_dem_w_m2k,wall_episode_s\n";
   out << std::setprecision(digits);
   for (const auto& f : r.frames) {
     out << f.frame << ',' << f.time_s << ',' << f.mean_temperature_k - kelvin_offset << ','
-        << model_mean_temperature(r.t0_k, r.tw_k, r.tau_model_s, f.time_s) - kelvin_offset << ',' << f.half_angle_rad * 180 / pi << ','
+        << model_mean_temperature(r.t0_k, r.tw_k, r.tau_model_s, f.time_s) - kelvin_offset << ','
+        << model_mean_temperature(r.t0_k, r.tw_k, r.tau_renewed_s, f.time_s) - kelvin_offset << ',' << f.half_angle_rad * 180 / pi << ','
         << f.contact_time_s << ',' << f.cylinder_area_m2 << ',' << f.heated_area_m2 << ',' << f.bed_volume_m3 << ','
         << f.solid_fraction << ',' << f.coordination << ',' << f.lambda_bed_w_mk << ',' << f.heat_capacity_j_m3k << ','
         << f.alpha_ws << ',' << f.alpha_bed << ',' << f.alpha << ',' << f.wall_contacts << ',' << f.wall_heat_rate_w << ','
@@ -382,7 +388,8 @@ void write_penetration_summary_csv(std::ostream& out, const PenetrationResult& r
       {"alpha_ws_dem_w_m2k", &r.alpha_ws_dem}, {"alpha_dem_w_m2k", &r.alpha_dem}, {"wall_episode_s", &r.wall_episode}};
   out << "log,heat,conductance_model,steady_from_s,steady_frames,thermal_mass_j_k,t0_c,tw_c";
   for (const auto& [name, m] : means) out << ',' << name << "_mean," << name << "_sd";
-  out << ",alpha_w_m2k,tau_model_s,tau_dem_s,tau_dem_alpha_s\n" << std::setprecision(digits);
+  out << ",alpha_w_m2k,tau_model_s,tau_dem_s,tau_dem_alpha_s,alpha_bed_renewed_w_m2k,alpha_renewed_w_m2k,tau_renewed_s\n"
+      << std::setprecision(digits);
   out << csv_field(r.log) << ',' << csv_field(r.heat_variant.empty() ? "own" : r.heat_variant) << ',' << r.conductance_model << ','
       << r.steady_from_s << ',' << r.steady_frames << ',' << r.thermal_mass_j_k << ',' << r.t0_k - kelvin_offset << ','
       << r.tw_k - kelvin_offset;
@@ -390,7 +397,8 @@ void write_penetration_summary_csv(std::ostream& out, const PenetrationResult& r
     const double scale = std::string(name) == "half_angle_deg" ? 180 / pi : 1.0;
     out << ',' << m->mean * scale << ',' << m->sd * scale;
   }
-  out << ',' << r.alpha << ',' << r.tau_model_s << ',' << r.tau_dem_s << ',' << r.tau_dem_steady_s << '\n';
+  out << ',' << r.alpha << ',' << r.tau_model_s << ',' << r.tau_dem_s << ',' << r.tau_dem_steady_s << ',' << r.alpha_bed_renewed
+      << ',' << r.alpha_renewed << ',' << r.tau_renewed_s << '\n';
 }
 
 void write_penetration_summary_csv(const std::string& path, const PenetrationResult& r, int digits) {

@@ -115,6 +115,10 @@ struct PenetrationResult {
       alpha_bed, alpha_ws_dem, alpha_dem, wall_episode;
   double alpha = 0;        // series_coefficient of the means
   double tau_model_s = 0;  // M c / (alpha A)
+  // The same model with the wall layer renewed at the beads' own stay at the wall (the mean
+  // wall_episode in place of t_c: the DEM's beads slide and roll along the wall and leave it long
+  // before the wall element leaves the bed).
+  double alpha_bed_renewed = 0, alpha_renewed = 0, tau_renewed_s = 0;
   double tau_dem_s = 0;    // fitted to the DEM's T(t) over every frame chosen
   double tau_dem_steady_s = 0; // from the DEM's alpha: M c / (alpha_dem A)
 };

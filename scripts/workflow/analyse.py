@@ -7,6 +7,7 @@ tables name the logs by their file names; the results go to the results folder.
 (--only and --duration: as the campaign was cut and set for this invocation, scripts/campaign's.)
 """
 import argparse
+import csv
 import os
 import subprocess
 import sys
@@ -247,11 +248,26 @@ def reading_combinations(a, s):
     python(a, "reading_combinations.py", args, result(a, a.outputs[0]))
 
 
+def last_frame_of(table):
+    """The frame index of an index table's last row (a table cut at until_s ends there)."""
+    with open(table, newline="") as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    if not rows or "frame" not in rows[0]:
+        sys.exit(f"campaign: {table}: no frames (is it tumble-analyze's index table?)")
+    return int(rows[-1]["frame"])
+
+
 def penetration_model(a, s):
     args = ["--times", s["times"]]
-    for run, csv in zip(s["runs"], s["csvs"]):
-        args += ["--bed", f"{run}|{os.path.abspath(run + '.h5')}|{result(a, csv)}"]
+    measured = ["--times", s["times"]]
+    for run, table in zip(s["runs"], s["csvs"]):
+        args += ["--bed", f"{run}|{os.path.abspath(run + '.h5')}|{result(a, table)}"]
+        prefix = result(a, f"{run}-penetration")
+        program(a, "tumble-analyze", f"{run}.h5", "--frames", f"0:{last_frame_of(result(a, table))}", "--penetration", prefix,
+                "--steady-from", f"{s['steady_from_s']:g}", "--force", "--quiet")
+        measured += ["--bed", f"{run}|{prefix}-summary.csv|{prefix}.csv"]
     python(a, "penetration_model.py", args, result(a, a.outputs[0]))
+    python(a, "penetration_table.py", measured, result(a, a.outputs[1]))
 
 
 def indices_table(a, s):

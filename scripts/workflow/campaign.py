@@ -651,12 +651,21 @@ def analysis_reading_combinations(a, runs, by_name, analyses):
 
 
 def analysis_penetration_model(a, runs, by_name, analyses):
+    """The penetration model beside the DEM: from each case alone over its open quantities' ranges
+    (scripts/penetration_model.py, `out`), and from each log's own bed (tumble-analyze --penetration
+    over the frames of its index table: RUN-penetration.csv, -summary.csv, .png; their table
+    `measured_out`, scripts/penetration_table.py)."""
     names = runs_of(a, runs)
     suffix = a.get("suffix", "str")
     ins = [readings_csv_of(analyses, n, a, "runs", suffix) for n in names]
-    spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "5,10,20,60"))
+    spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "5,10,20,60"),
+                steady_from_s=a.get("steady_from_s", "number", 2.0))
+    if spec["steady_from_s"] < 0:
+        a.fail("steady_from_s", f"expected a time >= 0, got {spec['steady_from_s']!r}")
     until_of(a, names, by_name, spec)  # the log is read for its case; the tables, cut or not, are ins
-    return spec, names, [a.get("out", "str", "penetration-model.md")], ins
+    outs = [a.get("out", "str", "penetration-model.md"), a.get("measured_out", "str", "penetration-measured.md")]
+    outs += [f"{n}-penetration{x}" for n in names for x in (".csv", "-summary.csv", ".png")]
+    return spec, names, outs, ins
 
 
 def analysis_indices_table(a, runs, by_name, analyses):

@@ -73,6 +73,9 @@ quick)
   # the paper's 13 %, with the overrides) and set the DEM's rise beside it.
   for bed in mono bi-density bi-size; do
     grep -q "^| $bed | 0.1[23][0-9] | " "$R/penetration-model.md" || fail "penetration-model.md: no row for $bed at the tiny drum's fill: $(cat "$R/penetration-model.md")"
+    # And from its log's own bed: the frame table, its summary, the figure, a row of each table.
+    for f in "$bed-penetration.csv" "$bed-penetration-summary.csv" "$bed-penetration.png"; do [ -s "$R/$f" ] || fail "no $f"; done
+    [ "$(grep -c "^| $bed | [0-9]" "$R/penetration-measured.md")" = 2 ] || fail "penetration-measured.md: no two rows for $bed: $(cat "$R/penetration-measured.md")"
   done
   for v in edem liggghts softened baffles-adiabatic rear-heated; do
     [ "$(grep -c "^| $v |" "$R/sensitivity-heat-variants.md")" = 2 ] || fail "sensitivity-heat-variants.md needs a row for $v for each bed"
