@@ -73,10 +73,13 @@ namespace {
 template <class F> void for_each_overlap(const std::vector<float>& xyz, const std::vector<double>& radius, F f) {
   const std::size_t n = radius.size();
   if (n < 2) return;
-  const double cell = 2 * *std::max_element(radius.begin(), radius.end());
   double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
   for (std::size_t i = 0; i < n; ++i)
     for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], double(xyz[3 * i + d])), hi[d] = std::max(hi[d], double(xyz[3 * i + d]));
+  // Cells a largest diameter wide, but no more than about 8 per bead (a bead flung far away must
+  // not make the grid huge).
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double cell = std::max(2 * *std::max_element(radius.begin(), radius.end()), extent / std::cbrt(8.0 * static_cast<double>(n)));
   long dim[3];
   for (int d = 0; d < 3; ++d) dim[d] = std::max(1L, static_cast<long>((hi[d] - lo[d]) / cell) + 1);
   const auto coord = [&](std::size_t i, int d) { return std::min(dim[d] - 1, static_cast<long>((xyz[3 * i + d] - lo[d]) / cell)); };
@@ -231,76 +234,40 @@ void measure_bed(PenetrationFrame& row, const PenetrationSetup& s, const LogHead
   row.alpha = series_coefficient(row.alpha_ws, row.alpha_bed);
 }
 
-} // namespace
-
-PenetrationResult run_penetration_model(const std::string& path, const AnalysisOptions& o, double steady_from_s,
-                                        const ProgressFn& progress) {
-  if (o.heat_variant == "all")
-    throw InputError("--penetration with --heat-variant all: the model reads one heat; give one variant's name (or none)");
-  const LogReader log = open_for_heat(path, o.heat_variant);
-  if (!log.has_wall_exposure())
-    throw InputError("--penetration: " + path + " has no wall exposure (a log of format 1.0): rerun its case");
-  const LogHeader& h = log.header();
-  const PenetrationSetup s = penetration_setup(log, o.heat_variant);
-  const auto frames = select_frames_every(o.frames, o.every, frames_held(log.frame_count(), o, 0), log.path());
-  PenetrationResult r;
-  r.log = path, r.heat_variant = o.heat_variant, r.steady_from_s = steady_from_s;
-  r.conductance_model = std::string(name_of(conductance_models, s.law));
-  r.t0_k = s.t0_k, r.tw_k = s.tw_k, r.speed_rad_s = s.omega;
-  for (double m : s.thermal_mass) r.thermal_mass_j_k += m;
-  const std::vector<std::vector<double>> wall_heat = log.wall_heat();
-  const std::size_t n = log.particle_count(), walls = h.wall_names.size();
-  std::vector<float> xyz, temp, contact, contact_before;
-  std::vector<std::uint32_t> episodes, episodes_before;
-  std::size_t before = 0, done = 0;
-  bool have_before = false;
-  for (std::size_t f : frames) {
-    log.read_position(f, xyz);
-    log.read_temperature(f, temp);
-    log.read_wall_contact_time(f, contact);
-    log.read_wall_contact_episodes(f, episodes);
-    PenetrationFrame row{};
-    row.frame = f, row.time_s = log.times()[f];
-    double mct = 0;
-    for (std::size_t i = 0; i < n; ++i) mct += s.thermal_mass[i] * temp[i];
-    row.mean_temperature_k = mct / r.thermal_mass_j_k; // by heat capacity: what M c dT/dt balances
-    measure_bed(row, s, h, xyz);
-    row.heated_area_m2 = row.wall_heat_rate_w = row.first_layer_k = row.alpha_ws_dem = row.alpha_dem = row.wall_episode_s = nan;
-    if (have_before) {
-      // The beads' contact time with each part over the interval: the heated parts' against the
-      // cylinder's scales the wetted cylinder to every heated part under the bed.
-      double heated_time = 0, cylinder_time = 0, layer = 0, new_episodes = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t w = 0; w < walls; ++w) {
-          if (!s.heated[w]) continue;
-          const double dt = double(contact[i * walls + w]) - contact_before[i * walls + w];
-          if (!(dt > 0)) continue;
-          heated_time += dt, layer += dt * temp[i];
-          new_episodes += double(episodes[i * walls + w]) - double(episodes_before[i * walls + w]);
-          if (w == s.cylinder) cylinder_time += dt;
-        }
-      double heat = 0;
-      for (std::size_t w = 0; w < walls; ++w)
-        if (s.heated[w]) heat += wall_heat[f][w] - wall_heat[before][w];
-      const double interval = row.time_s - log.times()[before];
-      if (cylinder_time > 0 && interval > 0) {
-        row.heated_area_m2 = row.cylinder_area_m2 * heated_time / cylinder_time;
-        row.wall_heat_rate_w = heat / interval;
-        row.first_layer_k = layer / heated_time;
-        row.alpha_ws_dem = row.wall_heat_rate_w / (row.heated_area_m2 * (s.tw_k - row.first_layer_k));
-        row.alpha_dem = row.wall_heat_rate_w / (row.heated_area_m2 * (s.tw_k - row.mean_temperature_k));
-        row.wall_episode_s = new_episodes > 0 ? heated_time / new_episodes : nan;
-      }
+// The DEM's own over the interval since the frame before: the heated parts' heat into the bed,
+// the beads' contact time with them (against the cylinder's, it scales the wetted cylinder to
+// every heated part under the bed), the first layer's temperature by contact time, the episodes.
+struct FrameExposure {
+  std::vector<float> contact;
+  std::vector<std::uint32_t> episodes;
+};
+void add_dem_interval(PenetrationFrame& row, const PenetrationSetup& s, const FrameExposure& now, const FrameExposure& before,
+                      const std::vector<float>& temp, double heat_j, double interval_s) {
+  const std::size_t walls = s.heated.size(), n = temp.size();
+  double heated_time = 0, cylinder_time = 0, layer = 0, new_episodes = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t w = 0; w < walls; ++w) {
+      if (!s.heated[w]) continue;
+      const double dt = double(now.contact[i * walls + w]) - before.contact[i * walls + w];
+      if (!(dt > 0)) continue;
+      heated_time += dt, layer += dt * temp[i];
+      new_episodes += double(now.episodes[i * walls + w]) - double(before.episodes[i * walls + w]);
+      if (w == s.cylinder) cylinder_time += dt;
     }
-    r.frames.push_back(row);
-    before = f, have_before = true;
-    contact_before.swap(contact), episodes_before.swap(episodes);
-    if (progress) progress(++done, frames.size());
-  }
-  // The means over the steady frames, the model's coefficient and time constants.
+  if (!(cylinder_time > 0 && interval_s > 0)) return;
+  row.heated_area_m2 = row.cylinder_area_m2 * heated_time / cylinder_time;
+  row.wall_heat_rate_w = heat_j / interval_s;
+  row.first_layer_k = layer / heated_time;
+  row.alpha_ws_dem = row.wall_heat_rate_w / (row.heated_area_m2 * (s.tw_k - row.first_layer_k));
+  row.alpha_dem = row.wall_heat_rate_w / (row.heated_area_m2 * (s.tw_k - row.mean_temperature_k));
+  row.wall_episode_s = new_episodes > 0 ? heated_time / new_episodes : nan;
+}
+
+// The means over the steady frames, the model's coefficients and both time constants.
+void finish_model(PenetrationResult& r) {
   std::vector<double> col[12];
   for (const auto& row : r.frames) {
-    if (row.time_s < steady_from_s) continue;
+    if (row.time_s < r.steady_from_s) continue;
     ++r.steady_frames;
     const double v[12] = {row.half_angle_rad, row.contact_time_s, row.heated_area_m2, row.solid_fraction, row.coordination,
                           row.lambda_bed_w_mk, row.heat_capacity_j_m3k, row.alpha_ws, row.alpha_bed, row.alpha_ws_dem,
@@ -308,8 +275,8 @@ PenetrationResult run_penetration_model(const std::string& path, const AnalysisO
     for (int k = 0; k < 12; ++k) col[k].push_back(v[k]);
   }
   if (r.steady_frames < 2)
-    throw InputError("--penetration: " + path + ": " + std::to_string(r.steady_frames) + " frame(s) chosen at t >= " +
-                     std::to_string(steady_from_s) + " s; the model's means need two or more (--steady-from, --frames)");
+    throw InputError("--penetration: " + r.log + ": " + std::to_string(r.steady_frames) + " frame(s) chosen at t >= " +
+                     std::to_string(r.steady_from_s) + " s; the model's means need two or more (--steady-from, --frames)");
   PenetrationResult::Mean* m[12] = {&r.half_angle, &r.contact_time, &r.heated_area, &r.solid_fraction, &r.coordination,
                                     &r.lambda_bed, &r.heat_capacity, &r.alpha_ws, &r.alpha_bed, &r.alpha_ws_dem,
                                     &r.alpha_dem, &r.wall_episode};
@@ -323,6 +290,54 @@ PenetrationResult run_penetration_model(const std::string& path, const AnalysisO
   std::vector<double> t, temperature;
   for (const auto& row : r.frames) t.push_back(row.time_s), temperature.push_back(row.mean_temperature_k);
   r.tau_dem_s = fitted_time_constant(t, temperature, r.t0_k, r.tw_k);
+}
+
+} // namespace
+
+// The phases: the case's conductances and heat capacities; per frame, the bed's inputs from the
+// beads' positions and the DEM's own over the interval; the means and time constants.
+PenetrationResult run_penetration_model(const std::string& path, const AnalysisOptions& o, double steady_from_s,
+                                        const ProgressFn& progress) {
+  if (o.heat_variant == "all")
+    throw InputError("--penetration with --heat-variant all: the model reads one heat; give one variant's name (or none)");
+  const LogReader log = open_for_heat(path, o.heat_variant);
+  if (!log.has_wall_exposure())
+    throw InputError("--penetration: " + path + " has no wall exposure (a log of format 1.0): rerun its case");
+  const PenetrationSetup s = penetration_setup(log, o.heat_variant);
+  const auto frames = select_frames_every(o.frames, o.every, frames_held(log.frame_count(), o, 0), log.path());
+  PenetrationResult r;
+  r.log = path, r.heat_variant = o.heat_variant, r.steady_from_s = steady_from_s;
+  r.conductance_model = std::string(name_of(conductance_models, s.law));
+  r.t0_k = s.t0_k, r.tw_k = s.tw_k, r.speed_rad_s = s.omega;
+  for (double m : s.thermal_mass) r.thermal_mass_j_k += m;
+  const std::vector<std::vector<double>> wall_heat = log.wall_heat();
+  std::vector<float> xyz, temp;
+  FrameExposure now, before;
+  std::size_t previous = 0, done = 0;
+  for (std::size_t f : frames) {
+    log.read_position(f, xyz);
+    log.read_temperature(f, temp);
+    log.read_wall_contact_time(f, now.contact);
+    log.read_wall_contact_episodes(f, now.episodes);
+    PenetrationFrame row{};
+    row.frame = f, row.time_s = log.times()[f];
+    double mct = 0;
+    for (std::size_t i = 0; i < temp.size(); ++i) mct += s.thermal_mass[i] * temp[i];
+    row.mean_temperature_k = mct / r.thermal_mass_j_k; // by heat capacity: what M c dT/dt balances
+    measure_bed(row, s, log.header(), xyz);
+    row.heated_area_m2 = row.wall_heat_rate_w = row.first_layer_k = row.alpha_ws_dem = row.alpha_dem = row.wall_episode_s = nan;
+    if (done > 0) {
+      double heat = 0;
+      for (std::size_t w = 0; w < s.heated.size(); ++w)
+        if (s.heated[w]) heat += wall_heat[f][w] - wall_heat[previous][w];
+      add_dem_interval(row, s, now, before, temp, heat, row.time_s - log.times()[previous]);
+    }
+    r.frames.push_back(row);
+    previous = f;
+    std::swap(now, before);
+    if (progress) progress(++done, frames.size());
+  }
+  finish_model(r);
   return r;
 }
 
