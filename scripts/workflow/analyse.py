@@ -262,10 +262,13 @@ def penetration_model(a, s):
     measured = ["--times", s["times"]]
     for run, table in zip(s["runs"], s["csvs"]):
         args += ["--bed", f"{run}|{os.path.abspath(run + '.h5')}|{result(a, table)}"]
-        prefix = result(a, f"{run}-penetration")
-        program(a, "tumble-analyze", f"{run}.h5", "--frames", f"0:{last_frame_of(result(a, table))}", "--penetration", prefix,
-                "--steady-from", f"{s['steady_from_s']:g}", "--force", "--quiet")
-        measured += ["--bed", f"{run}|{prefix}-summary.csv|{prefix}.csv"]
+        for channel in s.get("channels", {}).get(run, [""]):
+            name = run + (f"@{channel}" if channel else "")
+            prefix = result(a, f"{name}-penetration")
+            program(a, "tumble-analyze", f"{run}.h5", "--frames", f"0:{last_frame_of(result(a, table))}", "--penetration",
+                    prefix, "--steady-from", f"{s['steady_from_s']:g}", *(["--heat-variant", channel] if channel else []),
+                    "--force", "--quiet")
+            measured += ["--bed", f"{name}|{prefix}-summary.csv|{prefix}.csv"]
     python(a, "penetration_model.py", args, result(a, a.outputs[0]))
     python(a, "penetration_table.py", measured, result(a, a.outputs[1]))
 

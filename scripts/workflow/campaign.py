@@ -663,8 +663,19 @@ def analysis_penetration_model(a, runs, by_name, analyses):
     if spec["steady_from_s"] < 0:
         a.fail("steady_from_s", f"expected a time >= 0, got {spec['steady_from_s']!r}")
     until_of(a, names, by_name, spec)  # the log is read for its case; the tables, cut or not, are ins
+    # heat_variants: the measured model under these heat variants of each run too ("all": every one).
+    wanted = a.get("heat_variants", "strings", [])
+    channels = {n: [""] for n in names}
+    for n in names:
+        carried = [v.split(":", 1)[0] for v in by_name[n].variants]
+        for v in (carried if wanted == ["all"] else wanted):
+            if v not in carried:
+                a.fail("heat_variants", f"the run '{n}' carries no heat variant '{v}'")
+            channels[n].append(v)
+    spec["channels"] = channels
     outs = [a.get("out", "str", "penetration-model.md"), a.get("measured_out", "str", "penetration-measured.md")]
-    outs += [f"{n}-penetration{x}" for n in names for x in (".csv", "-summary.csv", ".png")]
+    outs += [f"{n}{'@' + v if v else ''}-penetration{x}" for n in names for v in channels[n]
+             for x in (".csv", "-summary.csv", ".png")]
     return spec, names, outs, ins
 
 

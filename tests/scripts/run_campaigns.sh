@@ -77,6 +77,14 @@ quick)
     for f in "$bed-penetration.csv" "$bed-penetration-summary.csv" "$bed-penetration.png"; do [ -s "$R/$f" ] || fail "no $f"; done
     [ "$(grep -c "^| $bed | [0-9]" "$R/penetration-measured.md")" = 2 ] || fail "penetration-measured.md: no two rows for $bed: $(cat "$R/penetration-measured.md")"
   done
+  # Under the heat variants the runs carry (mono and bi-density: the sensitivity set; bi-size none).
+  for v in edem liggghts softened baffles-adiabatic rear-heated; do
+    for bed in mono bi-density; do
+      [ -s "$R/$bed@$v-penetration-summary.csv" ] || fail "no $bed@$v-penetration-summary.csv"
+      [ "$(grep -c "^| $bed@$v | [0-9]" "$R/penetration-measured.md")" = 2 ] || fail "penetration-measured.md: no two rows for $bed@$v"
+    done
+  done
+  ! compgen -G "$R/bi-size@*" > /dev/null || fail "bi-size carries no heat variant, yet has a penetration table of one"
   for v in edem liggghts softened baffles-adiabatic rear-heated; do
     [ "$(grep -c "^| $v |" "$R/sensitivity-heat-variants.md")" = 2 ] || fail "sensitivity-heat-variants.md needs a row for $v for each bed"
   done
@@ -179,6 +187,7 @@ bad)
     "variant|bad-variant.toml: runs: mono: tumble-sim: .*heat.variants\[0\].set: materials.CA.density_kg_m3 is not a heat-only key|s/^variants_file = .*/variants = [\"edem:materials.CA.density_kg_m3=1000\"]/"
     "variants-files|bad-variants-files.toml: runs\[0\].variants_file: no file cases/campaigns/nope.txt \(relative to the repository\)|0,/^variants_file = \(.*\)/s//variants_file = [\1, \"cases\/campaigns\/nope.txt\"]/"
     "combination-checks|bad-combination-checks.toml: analyses\[17\].checks\[0\]: the run 'bi-size' carries no heat variant|\$a[[analyses]]\nkind = \"reading-combinations\"\nrealizations = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]\nchecks = [\"bi-size\"]"
+    "penetration-variant|bad-penetration-variant.toml: analyses\[17\].heat_variants: the run 'bi-size' carries no heat variant 'edem'|\$a[[analyses]]\nkind = \"penetration-model\"\nruns = [\"bi-size\"]\nheat_variants = [\"edem\"]"
     "case-value|bad-case-value.toml: runs: mono: .*drum.speed_rpm|0,/populations.CA-3.count=870\"\]/s//populations.CA-3.count=870\", \"drum.speed_rpm=-5\"]/"
     "claims|bad-claims.toml: analyses\[11\].mono: missing \(required\)|/^mono = \"mono\"/d"
     "until|bad-until.toml: analyses\[1\].until_s: 1 s: past every run's end \(the longest, 'mono', has duration_s 0.3 s\)|0,/^plot = true/s//until_s = 1/"
