@@ -142,10 +142,28 @@ def read_case(path):
         return tomllib.load(f)
 
 
-def dem_rise(path, t):
+def bead_heat_capacities(case):
+    """Each population's m c per bead (J/K), by name."""
+    mats = case["materials"]
+    return {p["name"]: mats[p["material"]]["density_kg_m3"] * 4 / 3 * math.pi * (p["diameter_m"] / 2) ** 3
+            * mats[p["material"]]["heat_capacity_j_kgk"] for p in case["populations"]}
+
+
+def dem_rise(path, t, case):
+    """The DEM's mean temperature rise at t, by heat capacity (what M c dT/dt = alpha A (T_w - T)
+    balances): the populations' means (t_mean_POP_c) weighted by their beads' count and m c. The
+    table's t_mean_c, the count mean of paper eq. 7, differs from it where the populations' m c do
+    (the bi-size bed: a large bead holds 3.4 times a small one's)."""
     rows = list(csv.DictReader(line for line in open(path) if not line.startswith("#")))
     times = np.array([float(r["time_s"]) for r in rows])
-    temp = np.array([float(r["t_mean_c"]) for r in rows])
+    mc = bead_heat_capacities(case)
+    pops = [k[len("t_mean_"):-len("_c")] for k in rows[0]
+            if k.startswith("t_mean_") and k.endswith("_c") and k != "t_mean_c" and "@" not in k]
+    if not pops or any(p not in mc for p in pops):
+        sys.exit(f"penetration_model.py: {path}: its populations ({', '.join(pops)}) are not the case's "
+                 f"({', '.join(mc)}); the mean by heat capacity needs each one's")
+    weight = {p: float(rows[0][f"count_{p}"]) * mc[p] for p in pops}
+    temp = np.array([sum(weight[p] * float(r[f"t_mean_{p}_c"]) for p in pops) / sum(weight.values()) for r in rows])
     if t > times[-1] + 0.06:
         return None
     return float(np.interp(t, times, temp) - temp[0])
@@ -174,7 +192,7 @@ def main():
         for t in times:
             rise = lambda m: (tw - t0) * (1 - math.exp(-m["rate"] * t))
             lo, hi = min(rise(m) for m in spans), max(rise(m) for m in spans)
-            dem = dem_rise(csv_path, t) if csv_path != "-" and os.path.exists(csv_path) else None
+            dem = dem_rise(csv_path, t, case) if csv_path != "-" and os.path.exists(csv_path) else None
             cells.append(f"{rise(nominal):.3f} ({lo:.3f}–{hi:.3f}) / {'-' if dem is None else f'{dem:.3f}'}")
             if dem is not None:
                 last_ratio = f"{dem / rise(nominal):.2f} ({dem / hi:.2f}–{dem / lo:.2f})"
