@@ -234,6 +234,8 @@ def ensemble_claims(a, s):
 
 def ensemble_answer(a, s):
     args = ["--window", f"{s['window_s']:g}"] + triple_args(a, "--realization", s["realizations"])
+    for bed, run in s.get("cases", {}).items():  # each bed's m c from its run's resolved case
+        args += ["--case", f"{bed}|{os.path.abspath(run + '.h5')}"]
     python(a, "ensemble_answer.py", args, result(a, a.outputs[0]))
 
 

@@ -608,7 +608,13 @@ def analysis_answer(a, runs, by_name, analyses):
     """The paper's question on the ensemble (scripts/ensemble_answer.py): one paragraph and a table."""
     out = a.get("out", "str", "answer.md")
     realizations, ins = bed_triples(a, "realizations", by_name, analyses)
-    return dict(realizations=realizations, window_s=a.positive("window_s", "number", 5.0)), [], [out], ins
+    # Each bed's populations' m c, for the rise by heat content: from its first realization's log.
+    first = a.get("realizations", "tables")[0]
+    cases = {"mono": first["mono"], "bi-density": first["bi_density"], "bi-size": first["bi_size"]}
+    spec = dict(realizations=realizations, window_s=a.positive("window_s", "number", 5.0), cases=cases)
+    # (The logs are read for their cases alone, written when they were made: the tables, which
+    # exist only once their logs do, are the inputs, so the answer waits for no extension.)
+    return spec, [], [out], ins
 
 
 def analysis_reading_claims(a, runs, by_name, analyses):

@@ -324,6 +324,8 @@ EOF2
     || fail "answer.md does not open with the question on two realizations: $(head -c 300 "$C")"
   [ "$(grep -c '^| \(mono\|bi-density\|bi-size\) | ' "$C")" = 3 ] || fail "answer.md does not table the three beds"
   [ "$(grep -o "the bi-[a-z]* bed's temperatures spread" "$C" | wc -l)" = 2 ] || fail "answer.md does not set both bi-beds against the mono bed"
+  # ... per kelvin of the count mean's rise and of the heat content's (each bed's m c from its first log).
+  [ "$(grep -o "per kelvin of heat taken (TSI / ΔT̄_H" "$C" | wc -l)" = 2 ] || fail "answer.md does not compare the bi-beds by heat content"
   # The runs table, to 0.3 s: every run's one segment there, the extension left out.
   [ "$(grep -c '^| [a-z-]*-r[12] | `cases/[a-z-]*.toml` | [12] | .* | 1/1 | 0.[23][0-9]* | ' "$R/runs.md")" = 6 ] \
     || fail "runs.md does not list the six runs with their one segment to 0.3 s: $(cat "$R/runs.md")"
