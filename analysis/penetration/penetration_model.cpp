@@ -1,8 +1,14 @@
+// The penetration model from a log's own bed (penetration/penetration_model.h). This file is long
+// (about 420 lines) because the model's pure formulas, the two measurements of a frame's beads
+// (their overlaps, the wall layer), what it takes from the log's stored case, the per-frame and
+// interval measurements, and the two tables it writes all turn on one result struct, and each is
+// short.
 #include "penetration/penetration_model.h"
 
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "case/case_loader.h"
@@ -11,6 +17,7 @@
 #include "common/text_escape.h"
 #include "common/units.h"
 #include "contact/contact_conductance.h"
+#include "indices/segregation_indices.h"
 #include "log/log_reader.h"
 #include "options/common_parse.h"
 #include "pipeline/heat_variant_tables.h"
@@ -151,6 +158,8 @@ struct PenetrationSetup {
   std::size_t cylinder = 0;                        // the cylinder's index among the log's wall names
   double tw_k = 0, t0_k = 0, radius_m = 0, depth_m = 0, omega = 0;
   std::vector<double> thermal_mass; // per bead, J/K
+  double thermal_mass_total = 0;    // M c, J/K
+  double bead_volume_m3 = 0;        // the beads' own volume
 };
 
 PenetrationSetup penetration_setup(const LogReader& log, const std::string& channel) {
@@ -176,9 +185,7 @@ PenetrationSetup penetration_setup(const LogReader& log, const std::string& chan
   }
   bool found_cylinder = false;
   for (std::size_t w = 0; w < h.wall_names.size(); ++w) {
-    const WallPart* part = nullptr;
-    for (const auto& wp : wall_parts)
-      if (h.wall_names[w] == wp.name) part = &wp.value;
+    const std::optional<WallPart> part = value_of(wall_parts, h.wall_names[w]);
     if (!part) throw InputError("--penetration: " + log.path() + ": unknown wall part '" + h.wall_names[w] + "'");
     const WallSpec& spec = c.drum.walls[static_cast<std::size_t>(*part)];
     s.heated.push_back(spec.thermal == WallThermal::fixed && !(*part == WallPart::baffles && c.drum.baffle_count == 0));
@@ -196,39 +203,34 @@ PenetrationSetup penetration_setup(const LogReader& log, const std::string& chan
     const double cp = c.material_of(p).heat_capacity_j_kgk;
     if (!(cp > 0)) throw InputError("--penetration: " + log.path() + ": the population " + p.name + " has no heat capacity");
     s.thermal_mass.push_back(c.material_of(p).density_kg_m3 * 4.0 / 3.0 * pi * r * r * r * cp);
+    s.thermal_mass_total += s.thermal_mass.back();
+    s.bead_volume_m3 += 4.0 / 3.0 * pi * r * r * r;
   }
   return s;
 }
 
+// The finite values' mean and sample sd (indices/segregation_indices.h: spread); one value: sd 0.
 PenetrationResult::Mean mean_sd(const std::vector<double>& x) {
   std::vector<double> v;
   for (double a : x)
     if (std::isfinite(a)) v.push_back(a);
-  if (v.empty()) return {nan, nan};
-  double m = 0;
-  for (double a : v) m += a;
-  m /= static_cast<double>(v.size());
-  double ss = 0;
-  for (double a : v) ss += (a - m) * (a - m);
-  return {m, v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0};
+  const Spread s = spread(v);
+  return {s.mean, v.size() == 1 ? 0.0 : s.std_dev};
 }
 
 // The frame's model inputs from the beads' positions (no history needed).
 void measure_bed(PenetrationFrame& row, const PenetrationSetup& s, const LogHeader& h, const std::vector<float>& xyz) {
-  double bead_volume = 0, mc = 0;
-  for (double r : h.radius_m) bead_volume += 4.0 / 3.0 * pi * r * r * r;
-  for (double m : s.thermal_mass) mc += m;
   WallLayer layer = cylinder_layer(xyz, h.radius_m, h.species_of, s.cylinder_coefficient, s.law, s.radius_m);
   row.wall_contacts = layer.angles_rad.size();
   row.half_angle_rad = wetted_half_angle(std::move(layer.angles_rad));
   row.contact_time_s = 2 * row.half_angle_rad / s.omega;
   row.cylinder_area_m2 = 2 * row.half_angle_rad * s.radius_m * s.depth_m;
   row.bed_volume_m3 = segment_area(s.radius_m, row.half_angle_rad) * s.depth_m;
-  row.solid_fraction = bead_volume / row.bed_volume_m3;
+  row.solid_fraction = s.bead_volume_m3 / row.bed_volume_m3;
   const ContactNetwork net = contact_network(xyz, h.radius_m, h.species_of, s.pair_coefficient, s.law);
   row.coordination = 2.0 * static_cast<double>(net.contacts) / static_cast<double>(h.radius_m.size());
   row.lambda_bed_w_mk = network_conductivity(net.sum_conductance_length2, row.bed_volume_m3);
-  row.heat_capacity_j_m3k = mc / row.bed_volume_m3;
+  row.heat_capacity_j_m3k = s.thermal_mass_total / row.bed_volume_m3;
   row.alpha_ws = layer.conductance_w_k / row.cylinder_area_m2;
   row.alpha_bed = penetration_coefficient(row.lambda_bed_w_mk, row.heat_capacity_j_m3k, row.contact_time_s);
   row.alpha = series_coefficient(row.alpha_ws, row.alpha_bed);
@@ -308,8 +310,7 @@ PenetrationResult run_penetration_model(const std::string& path, const AnalysisO
   PenetrationResult r;
   r.log = path, r.heat_variant = o.heat_variant, r.steady_from_s = steady_from_s;
   r.conductance_model = std::string(name_of(conductance_models, s.law));
-  r.t0_k = s.t0_k, r.tw_k = s.tw_k, r.speed_rad_s = s.omega;
-  for (double m : s.thermal_mass) r.thermal_mass_j_k += m;
+  r.t0_k = s.t0_k, r.tw_k = s.tw_k, r.speed_rad_s = s.omega, r.thermal_mass_j_k = s.thermal_mass_total;
   const std::vector<std::vector<double>> wall_heat = log.wall_heat();
   std::vector<float> xyz, temp;
   FrameExposure now, before;
