@@ -302,7 +302,9 @@ def read_runs(file, root, doc, defaults):
 def runs_of(a, campaign_runs, key="runs", required=True, all_needed=False):
     """The runs an analysis names ("*": all), checked against the campaign's. When the campaign is
     cut to some runs (load's only), the others are left out, and an analysis left with none, or
-    short of one it needs (all_needed), is itself left out."""
+    short of one it needs (all_needed), is itself left out. all_needed is for every analysis that
+    writes one file over its runs (a table of them all): cut to some, it would write a part of the
+    table under the whole one's name, which the uncut campaign would then take as up to date."""
     names = a.get(key, "strings", None, required=required)
     if names is None:
         return []
@@ -461,7 +463,7 @@ def analysis_claims(a, runs, by_name, analyses):
 
 
 def analysis_heat_variant_table(a, runs, by_name, analyses):
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, all_needed=True)
     out = a.get("out", "str", "sensitivity-heat-variants.md")
     ins, beds = [], {}
     for n in names:
@@ -496,17 +498,14 @@ def analysis_sensitivity_table(a, runs, by_name, analyses):
             if n not in by_name:
                 c.fail(key, f"no run '{n}' in the campaign")
         if a.keep is not None and (run not in a.keep or base not in a.keep):
-            continue
+            raise LeftOut()  # one table over every comparison: not a part of it under its name
         bed = os.path.splitext(os.path.basename(by_name[base].case))[0]
         extra = [o for o in by_name[run].overrides if o not in by_name[base].overrides]
         rcsv, bcsv = csv_for(run, "compare"), csv_for(base, "compare")
         spec["variants"].append(f"{run}|{bed}|{' '.join(extra)}|{rcsv}")
         spec["bases"].append(f"{bed}|{bcsv}")
         ins += [rcsv, bcsv]
-    try:
-        grid_runs = runs_of(a, runs, "grid_runs", required=False)
-    except LeftOut:
-        grid_runs = []
+    grid_runs = runs_of(a, runs, "grid_runs", required=False, all_needed=True)
     for n in grid_runs:
         bed = os.path.splitext(os.path.basename(by_name[n].case))[0]
         grids = set()  # each grid once: the run's first table over it
@@ -661,7 +660,7 @@ def analysis_penetration_model(a, runs, by_name, analyses):
     (scripts/penetration_model.py, `out`), and from each log's own bed (tumble-analyze --penetration
     over the frames of its index table: RUN-penetration.csv, -summary.csv, .png; their table
     `measured_out`, scripts/penetration_table.py)."""
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, all_needed=True)
     suffix = a.get("suffix", "str")
     ins = [readings_csv_of(analyses, n, a, "runs", suffix) for n in names]
     spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "5,10,20,60"),
@@ -687,7 +686,7 @@ def analysis_penetration_model(a, runs, by_name, analyses):
 
 def analysis_indices_table(a, runs, by_name, analyses):
     """The runs' indices at chosen times, a table each (scripts/indices_table.py)."""
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, all_needed=True)
     suffix = a.get("suffix", "str")
     ins = [readings_csv_of(analyses, n, a, "runs", suffix) for n in names]
     spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "10,20,40,60"))
@@ -695,7 +694,7 @@ def analysis_indices_table(a, runs, by_name, analyses):
 
 
 def analysis_exposure_tables(a, runs, by_name, analyses):
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, all_needed=True)
     ins = []
     for n in names:
         if not any(o.kind == "exposure" and n in o.runs for o in analyses):
@@ -709,7 +708,7 @@ def analysis_exposure_tables(a, runs, by_name, analyses):
 
 def analysis_runs_table(a, runs, by_name):
     """The runs as a table, from their segments' markers (scripts/runs_table.py)."""
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, all_needed=True)
     spec = dict(runs=names)
     until_of(a, names, by_name, spec)
     return spec, names, [a.get("out", "str", "runs.md")], []

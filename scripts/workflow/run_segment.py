@@ -5,7 +5,8 @@ directory), and leave the segment's marker file.
 
 - No log yet: a new run, `tumble-sim CASE --set ... --variant ... --out NAME.h5 --duration S`;
   NAME.run.json records the run's identity (case, seed, overrides, variants) beside it.
-- A log that has reached S already: nothing to run.
+- A log that has reached S already: nothing to run; the marker takes the segment's closing line
+  from runs.txt, where it was recorded when the segment ran.
 - A log with checkpoints: `tumble-sim --resume NAME.h5 --duration S` (from its newest good one,
   extended when S grows): an interrupted campaign loses at most a checkpoint interval per run.
 - A log this campaign made that never reached its first checkpoint: started again.
@@ -52,6 +53,30 @@ def reached(bin_dir, log):
     return frames[1] if frames else None
 
 
+def recorded_summary(run_name, end, record="runs.txt"):
+    """The closing line that runs.txt recorded for the run's segment to end (its last record: a
+    line `DATE RUN commit C: COMMAND => SUMMARY` whose COMMAND has --duration END), or None. A
+    segment redone with the log already past its end (Snakemake redoes a job whose command changed:
+    another --bin, --threads) keeps the rate and residual it was run with."""
+    found = None
+    if not os.path.exists(record):
+        return None
+    with open(record, errors="replace") as f:
+        for line in f:
+            fields = line.rstrip("\n").split(" ", 2)
+            if len(fields) < 3 or fields[1] != run_name or " => " not in fields[2] or ": " not in fields[2]:
+                continue
+            command, summary = fields[2].split(": ", 1)[1].split(" => ", 1)
+            try:
+                words = shlex.split(command)
+                duration = float(words[words.index("--duration") + 1])
+            except (ValueError, IndexError):
+                continue
+            if abs(duration - end) < 1e-9:
+                found = summary
+    return found
+
+
 def main():
     ap = argparse.ArgumentParser()
     for key in ("campaign", "root", "bin", "run", "marker"):
@@ -82,7 +107,7 @@ def main():
     t = reached(a.bin, log)
     sim = os.path.join(a.bin, "tumble-sim")
     if t is not None and t >= a.end - 0.01:
-        summary = f"reached t = {t:g} s already"
+        summary = recorded_summary(run.name, a.end) or f"reached t = {t:g} s already"
         command = None
     elif os.path.exists(log) and glob.glob(glob.escape(log) + ".ckpt.*"):
         command = [sim, "--resume", log, "--duration", f"{a.end:g}", "--threads", str(a.threads)]

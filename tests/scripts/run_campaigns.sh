@@ -112,7 +112,24 @@ quick)
   tail -n 1 "$W/runs/runs.txt" | grep -q -- "--resume bi-size.h5 --duration 0.35" || fail "the new segment did not resume: $(tail -n 1 "$W/runs/runs.txt")"
   grep -q "analysis .* (report)" "$W/third.txt" || fail "the report of bi-size was not redone"
   ! grep -q "analysis .* (claims)" "$W/third.txt" || fail "--only bi-size redid the claims, which need all three beds"
-  echo "quick campaign: all outputs present; a rerun did nothing; a longer one resumed"
+  # Nor any table over several runs: cut to bi-size it would be a part of the table under the
+  # whole one's name, which the uncut campaign would take as up to date.
+  ! grep -E "analysis .* \((runs-plot|penetration-model|exposure-tables|indices-table|sensitivity-table|heat-variant-table)\)" "$W/third.txt" \
+    || fail "--only bi-size remade a table over several runs from bi-size alone"
+  for bed in mono bi-density bi-size; do
+    grep -q "^#### $bed\$" "$W/results/beds-table.md" || fail "beds-table.md lost the $bed bed's table"
+  done
+  # Another thread count changes the segments' commands, so Snakemake redoes them with the log
+  # already past their ends: nothing runs, and each marker keeps the rate its segment ran at (from
+  # runs.txt), which the runs' tables read.
+  campaign quick --bin "$BIN" --runs "$W/runs" --results "$W/results" --threads 2 --only mono > "$W/fourth.txt" 2>&1 \
+    || { tail -n 20 "$W/fourth.txt"; fail "the invocation with --threads 2 failed"; }
+  ! grep -q "campaign: run mono to .*tumble-sim" "$W/fourth.txt" || fail "--threads 2 ran the finished mono run again"
+  grep -q "campaign: run mono: simulated" "$W/fourth.txt" || fail "--threads 2 did not redo mono's segments: $(grep 'campaign: run' "$W/fourth.txt")"
+  for marker in "$W"/runs/mono.to-*.done; do
+    grep -q "particle-steps/s on 1 thread" "$marker" || fail "$(basename "$marker") lost its segment's rate: $(cat "$marker")"
+  done
+  echo "quick campaign: all outputs present; a rerun did nothing; a longer one resumed; another thread count kept the segments' rates"
   ;;
 kill)
   # The unbroken run.
@@ -159,10 +176,13 @@ EOF
   [ -s "$W/sbatch-calls.txt" ] || fail "sbatch was never called"
   grep -q "Submitted job .* with external jobid '10" "$W/cluster.txt" || fail "Snakemake did not take sbatch's job ids"
   # Two runs of two segments; bi-size's own analyses, a job each (info, indices over three grids,
-  # exposure, field map, images, report); the sensitivity table of its grids, its penetration model,
-  # its exposure tables and its indices table.
+  # exposure, field map, images, report). Not the tables over several runs (the sensitivity table,
+  # the penetration model, the exposure and indices tables): cut to bi-size, each would be a part
+  # of its table under the whole one's name.
   n=$(wc -l < "$W/sbatch-calls.txt")
-  [ "$n" = 16 ] || fail "expected 16 jobs submitted, got $n: $(cat "$W/sbatch-calls.txt")"
+  [ "$n" = 12 ] || fail "expected 12 jobs submitted, got $n: $(cat "$W/sbatch-calls.txt")"
+  ! grep -E "job-name=tumble-analysis_[0-9]+_(sensitivity_table|penetration_model|exposure_tables|indices_table)" "$W/sbatch-calls.txt" \
+    || fail "a table over several runs was submitted from bi-size alone"
   grep -q -- "--job-name=tumble-run_mono_2ranks_0 --ntasks=2 --cpus-per-task=1 --mem=1000M" "$W/sbatch-calls.txt" \
     || fail "the 2-rank run's job did not declare its ranks and memory: $(grep mono_2ranks "$W/sbatch-calls.txt" | head -n 1)"
   grep -q -- "--job-name=tumble-run_bi_size_1 --ntasks=1 --cpus-per-task=1 --mem=500M" "$W/sbatch-calls.txt" \
