@@ -129,7 +129,16 @@ quick)
   for marker in "$W"/runs/mono.to-*.done; do
     grep -q "particle-steps/s on 1 thread" "$marker" || fail "$(basename "$marker") lost its segment's rate: $(cat "$marker")"
   done
-  echo "quick campaign: all outputs present; a rerun did nothing; a longer one resumed; another thread count kept the segments' rates"
+  # A campaign killed during an analysis leaves Snakemake's mark of an incomplete output (a record
+  # named by the output's path in URL-safe base64); the next invocation does that analysis again
+  # rather than refusing (--rerun-incomplete).
+  mark="$W/runs/.snakemake/incomplete/$(printf '%s' "$W/results/beds-table.md" | base64 -w0 | tr '+/' '-_')"
+  [ -d "$(dirname "$mark")" ] || fail "no Snakemake record folder $(dirname "$mark")"
+  : > "$mark"
+  campaign quick --bin "$BIN" --runs "$W/runs" --results "$W/results" > "$W/fifth.txt" 2>&1 \
+    || { tail -n 20 "$W/fifth.txt"; fail "the campaign refused to go on after an analysis killed half-way"; }
+  grep -q "analysis .* (indices-table)" "$W/fifth.txt" || fail "the half-made indices table was not done again: $(grep -c 'analysis' "$W/fifth.txt") analyses"
+  echo "quick campaign: all outputs present; a rerun did nothing; a longer one resumed; another thread count kept the segments' rates; a half-made analysis was done again"
   ;;
 kill)
   # The unbroken run.
