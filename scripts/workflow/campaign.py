@@ -299,12 +299,12 @@ def read_runs(file, root, doc, defaults):
 # The analyses. Each kind: its keys (read by the reader), the runs it reads, the files it writes
 # and the result files it reads; analyse.py does the work.
 
-def runs_of(a, campaign_runs, key="runs", required=True, all_needed=False):
+def runs_of(a, campaign_runs, key="runs", required=True, per_run=False):
     """The runs an analysis names ("*": all), checked against the campaign's. When the campaign is
-    cut to some runs (load's only), the others are left out, and an analysis left with none, or
-    short of one it needs (all_needed), is itself left out. all_needed is for every analysis that
-    writes one file over its runs (a table of them all): cut to some, it would write a part of the
-    table under the whole one's name, which the uncut campaign would then take as up to date."""
+    cut to some runs (load's only), an analysis short of any of them is left out, unless it writes
+    each run's files apart (per_run), when it is cut to the runs kept (and left out with none). A
+    table over several runs cut to some would be a part of the table under the whole one's name,
+    which the uncut campaign would then take as up to date: so that is the default."""
     names = a.get(key, "strings", None, required=required)
     if names is None:
         return []
@@ -319,7 +319,7 @@ def runs_of(a, campaign_runs, key="runs", required=True, all_needed=False):
         a.fail(key, "no run")
     if a.keep is not None:
         kept = [n for n in names if n in a.keep]
-        if not kept or (all_needed and len(kept) < len(names)):
+        if not kept or (not per_run and len(kept) < len(names)):
             raise LeftOut()
         names = kept
     return list(names)
@@ -348,7 +348,7 @@ def in_folder(folder, name):
 
 
 def analysis_indices(a, runs, by_name):
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, per_run=True)
     spec = dict(runs=names, grid=grid_of(a), plot=a.get("plot", "bool", False), heat_variant=a.get("heat_variant", "str"),
                 every=a.positive("every", "int"), suffix=a.get("suffix", "str", "indices"), folder=folder_of(a))
     if spec["plot"] and spec["heat_variant"] == "all":
@@ -379,18 +379,18 @@ def until_of(a, names, by_name, spec):
 
 
 def analysis_info(a, runs, by_name):
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, per_run=True)
     return dict(runs=names), names, {n: [f"{n}-info.txt"] for n in names}, []
 
 
 def analysis_exposure(a, runs, by_name):
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, per_run=True)
     spec = dict(runs=names, every=a.positive("every", "int", 5))
     return spec, names, {n: [f"{n}-exposure.csv"] for n in names}, []
 
 
 def analysis_field_map(a, runs, by_name):
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, per_run=True)
     spec = dict(runs=names, grid=grid_of(a), from_fraction=a.get("from_fraction", "number", 0.5))
     if not 0 <= spec["from_fraction"] < 1:
         a.fail("from_fraction", "expected a fraction of the frames in [0, 1)")
@@ -399,7 +399,7 @@ def analysis_field_map(a, runs, by_name):
 
 
 def analysis_images(a, runs, by_name):
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, per_run=True)
     every = a.positive("every_s", "number", 20.0)
     colours = a.get("colors", "strings", ["species", "temperature"])
     for c in colours:
@@ -419,7 +419,7 @@ def analysis_images(a, runs, by_name):
 
 
 def analysis_runs_plot(a, runs, by_name):
-    names = runs_of(a, runs, all_needed=True)
+    names = runs_of(a, runs)
     if len(names) < 2:
         a.fail("runs", "a plot of several runs needs two or more")
     prefix = a.get("prefix", "str", required=True)
@@ -463,7 +463,7 @@ def analysis_claims(a, runs, by_name, analyses):
 
 
 def analysis_heat_variant_table(a, runs, by_name, analyses):
-    names = runs_of(a, runs, all_needed=True)
+    names = runs_of(a, runs)
     out = a.get("out", "str", "sensitivity-heat-variants.md")
     ins, beds = [], {}
     for n in names:
@@ -505,7 +505,7 @@ def analysis_sensitivity_table(a, runs, by_name, analyses):
         spec["variants"].append(f"{run}|{bed}|{' '.join(extra)}|{rcsv}")
         spec["bases"].append(f"{bed}|{bcsv}")
         ins += [rcsv, bcsv]
-    grid_runs = runs_of(a, runs, "grid_runs", required=False, all_needed=True)
+    grid_runs = runs_of(a, runs, "grid_runs", required=False)
     for n in grid_runs:
         bed = os.path.splitext(os.path.basename(by_name[n].case))[0]
         grids = set()  # each grid once: the run's first table over it
@@ -561,7 +561,7 @@ def readings_csv_of(analyses, run, a, key, suffix=None):
 
 def analysis_ensemble_stats(a, runs, by_name, analyses):
     bed = a.get("bed", "str", required=True)
-    names = runs_of(a, runs, all_needed=True)
+    names = runs_of(a, runs)
     if len(names) < 2:
         a.fail("runs", "an ensemble needs two or more realizations")
     cases = {by_name[n].case for n in names}
@@ -660,7 +660,7 @@ def analysis_penetration_model(a, runs, by_name, analyses):
     (scripts/penetration_model.py, `out`), and from each log's own bed (tumble-analyze --penetration
     over the frames of its index table: RUN-penetration.csv, -summary.csv, .png; their table
     `measured_out`, scripts/penetration_table.py)."""
-    names = runs_of(a, runs, all_needed=True)
+    names = runs_of(a, runs)
     suffix = a.get("suffix", "str")
     ins = [readings_csv_of(analyses, n, a, "runs", suffix) for n in names]
     spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "5,10,20,60"),
@@ -686,7 +686,7 @@ def analysis_penetration_model(a, runs, by_name, analyses):
 
 def analysis_indices_table(a, runs, by_name, analyses):
     """The runs' indices at chosen times, a table each (scripts/indices_table.py)."""
-    names = runs_of(a, runs, all_needed=True)
+    names = runs_of(a, runs)
     suffix = a.get("suffix", "str")
     ins = [readings_csv_of(analyses, n, a, "runs", suffix) for n in names]
     spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "10,20,40,60"))
@@ -694,7 +694,7 @@ def analysis_indices_table(a, runs, by_name, analyses):
 
 
 def analysis_exposure_tables(a, runs, by_name, analyses):
-    names = runs_of(a, runs, all_needed=True)
+    names = runs_of(a, runs)
     ins = []
     for n in names:
         if not any(o.kind == "exposure" and n in o.runs for o in analyses):
@@ -708,14 +708,14 @@ def analysis_exposure_tables(a, runs, by_name, analyses):
 
 def analysis_runs_table(a, runs, by_name):
     """The runs as a table, from their segments' markers (scripts/runs_table.py)."""
-    names = runs_of(a, runs, all_needed=True)
+    names = runs_of(a, runs)
     spec = dict(runs=names)
     until_of(a, names, by_name, spec)
     return spec, names, [a.get("out", "str", "runs.md")], []
 
 
 def analysis_report(a, runs, by_name):
-    names = runs_of(a, runs)
+    names = runs_of(a, runs, per_run=True)
     spec = dict(runs=names, grid=grid_of(a))
     return spec, names, {n: [f"{n}-report/report.html"] for n in names}, []
 
