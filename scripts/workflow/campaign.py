@@ -574,8 +574,9 @@ def analysis_ensemble_stats(a, runs, by_name, analyses):
 
 def bed_triples(a, key, by_name, analyses):
     """The analysis's list `key` of {name, mono, bi_density, bi_size} (one run of each bed) as
-    ["NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv"] over the runs' index tables, and those tables."""
-    triples, ins = [], []
+    ["NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv"] over the runs' index tables, those tables, and
+    each triple's runs ({"mono": RUN, "bi-density": RUN, "bi-size": RUN})."""
+    triples, ins, runs_of_triples = [], [], []
     suffix = a.get("suffix", "str")
     for i, t in enumerate(a.get(key, "tables", required=True)):
         r = Reader(a.file, f"{a.where}.{key}[{i}]", t, a.keep)
@@ -592,25 +593,24 @@ def bed_triples(a, key, by_name, analyses):
         csvs = [readings_csv_of(analyses, n, r, "runs", suffix) for n in beds]
         triples.append(f"{name}|" + "|".join(csvs))
         ins += csvs
+        runs_of_triples.append(dict(zip(("mono", "bi-density", "bi-size"), beds)))
     if not triples:
         a.fail(key, "none")
-    return triples, ins
+    return triples, ins, runs_of_triples
 
 
 def analysis_ensemble_claims(a, runs, by_name, analyses):
     out = a.get("out", "str", "ensemble-claims.md")
-    realizations, ins = bed_triples(a, "realizations", by_name, analyses)
+    realizations, ins, _ = bed_triples(a, "realizations", by_name, analyses)
     return dict(realizations=realizations, initial_s=a.positive("initial_s", "number", 2.0)), [], [out], ins
 
 
 def analysis_answer(a, runs, by_name, analyses):
     """The paper's question on the ensemble (scripts/ensemble_answer.py): one paragraph and a table."""
     out = a.get("out", "str", "answer.md")
-    realizations, ins = bed_triples(a, "realizations", by_name, analyses)
+    realizations, ins, triples_runs = bed_triples(a, "realizations", by_name, analyses)
     # Each bed's populations' m c, for the rise by heat content: from its first realization's log.
-    first = a.get("realizations", "tables")[0]
-    cases = {"mono": first["mono"], "bi-density": first["bi_density"], "bi-size": first["bi_size"]}
-    spec = dict(realizations=realizations, window_s=a.positive("window_s", "number", 5.0), cases=cases)
+    spec = dict(realizations=realizations, window_s=a.positive("window_s", "number", 5.0), cases=triples_runs[0])
     # (The logs are read for their cases alone, written when they were made: the tables, which
     # exist only once their logs do, are the inputs, so the answer waits for no extension.)
     return spec, [], [out], ins
@@ -619,7 +619,7 @@ def analysis_answer(a, runs, by_name, analyses):
 def analysis_reading_claims(a, runs, by_name, analyses):
     """Readings with runs of their own (a mechanical input) beside the case's own, over one span."""
     out = a.get("out", "str", "reading-claims.md")
-    readings, ins = bed_triples(a, "readings", by_name, analyses)
+    readings, ins, _ = bed_triples(a, "readings", by_name, analyses)
     if len(readings) < 2:
         a.fail("readings", "two or more (the case's own and the readings beside it)")
     spec = dict(readings=readings, initial_s=a.positive("initial_s", "number", 2.0))
@@ -634,7 +634,7 @@ def analysis_reading_combinations(a, runs, by_name, analyses):
     readings (scripts/reading_combinations.py); checked against the runs that carry a combination as
     a heat variant of its own (checks)."""
     out = a.get("out", "str", "reading-combinations.md")
-    realizations, ins = bed_triples(a, "realizations", by_name, analyses)
+    realizations, ins, _ = bed_triples(a, "realizations", by_name, analyses)
     checks = a.get("checks", "strings", [])
     for i, n in enumerate(checks):
         if n not in by_name:
