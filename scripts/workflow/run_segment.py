@@ -6,7 +6,8 @@ directory), and leave the segment's marker file.
 - No log yet: a new run, `tumble-sim CASE --set ... --variant ... --out NAME.h5 --duration S`;
   NAME.run.json records the run's identity (case, seed, overrides, variants) beside it.
 - A log that has reached S already: nothing to run; the marker takes the segment's closing line
-  from runs.txt, where it was recorded when the segment ran.
+  from runs.txt, where it was recorded when the segment ran, and the time of the frame the segment
+  ended on, not the log's last.
 - A log with checkpoints: `tumble-sim --resume NAME.h5 --duration S` (from its newest good one,
   extended when S grows): an interrupted campaign loses at most a checkpoint interval per run.
 - A log this campaign made that never reached its first checkpoint: started again.
@@ -51,6 +52,22 @@ def reached(bin_dir, log):
     """The simulated time of the log's last frame, or None."""
     frames = log_frames(bin_dir, log)
     return frames[1] if frames else None
+
+
+def segment_reached(log, end):
+    """The time of the log's first frame at or past end - 0.01 s (the segment's tolerance, as in
+    main), to tumble-analyze info's 6 significant digits: where a segment to end stopped, since
+    tumble-sim ends a run on the frame at its duration. For a segment redone with the log already
+    past its end, whose marker says how far the segment went, not how far the log has gone since.
+    None when the log has no such frame or cannot be read."""
+    import h5py
+    try:
+        with h5py.File(log, "r") as f:
+            times = f["particles/beads/position/time"][:]
+    except (OSError, KeyError):
+        return None
+    past = times[times >= end - 0.01]
+    return float(f"{past[0]:g}") if len(past) else None
 
 
 def recorded_summary(run_name, end, record="runs.txt"):
@@ -108,6 +125,7 @@ def main():
     sim = os.path.join(a.bin, "tumble-sim")
     if t is not None and t >= a.end - 0.01:
         summary = recorded_summary(run.name, a.end) or f"reached t = {t:g} s already"
+        t = segment_reached(log, a.end) or t
         command = None
     elif os.path.exists(log) and glob.glob(glob.escape(log) + ".ckpt.*"):
         command = [sim, "--resume", log, "--duration", f"{a.end:g}", "--threads", str(a.threads)]

@@ -128,6 +128,10 @@ quick)
   grep -q "campaign: run mono: simulated" "$W/fourth.txt" || fail "--threads 2 did not redo mono's segments: $(grep 'campaign: run' "$W/fourth.txt")"
   for marker in "$W"/runs/mono.to-*.done; do
     grep -q "particle-steps/s on 1 thread" "$marker" || fail "$(basename "$marker") lost its segment's rate: $(cat "$marker")"
+    # ... and the time its segment ended at, not the log's last frame (0.3 s): within a frame
+    # interval (0.1 s) of the segment's end.
+    "$PY" -c 'import json, sys; m = json.load(open(sys.argv[1])); sys.exit(not m["end_s"] - 0.01 <= m["reached_s"] < m["end_s"] + 0.1)' "$marker" \
+      || fail "$(basename "$marker") says its segment reached the log's end: $(cat "$marker")"
   done
   # A campaign killed during an analysis leaves Snakemake's mark of an incomplete output (a record
   # named by the output's path in URL-safe base64); the next invocation does that analysis again
