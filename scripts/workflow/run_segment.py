@@ -33,6 +33,11 @@ import campaign as cp  # noqa: E402
 from publish import publish  # noqa: E402
 
 
+# A log counts as having reached a segment's end S from its first frame at S - END_TOLERANCE_S
+# on (tumble-sim ends a run on the step that reaches its duration, within a time step of it).
+END_TOLERANCE_S = 0.01
+
+
 def fail(message):
     print(f"campaign: {message}", file=sys.stderr)
     sys.exit(1)
@@ -55,18 +60,18 @@ def reached(bin_dir, log):
 
 
 def segment_reached(log, end):
-    """The time of the log's first frame at or past end - 0.01 s (the segment's tolerance, as in
-    main), to tumble-analyze info's 6 significant digits: where a segment to end stopped, since
-    tumble-sim ends a run on the frame at its duration. For a segment redone with the log already
-    past its end, whose marker says how far the segment went, not how far the log has gone since.
-    None when the log has no such frame or cannot be read."""
+    """The time of the log's first frame at or past end - END_TOLERANCE_S, to tumble-analyze info's
+    6 significant digits: the frame a segment to end stopped on, since tumble-sim ends a run on the
+    frame at its duration. For the marker of a segment redone with the log already past its end:
+    how far the segment went, not how far the log has gone since. None when the log has no such
+    frame or cannot be read."""
     import h5py
     try:
         with h5py.File(log, "r") as f:
             times = f["particles/beads/position/time"][:]
     except (OSError, KeyError):
         return None
-    past = times[times >= end - 0.01]
+    past = times[times >= end - END_TOLERANCE_S]
     return float(f"{past[0]:g}") if len(past) else None
 
 
@@ -123,7 +128,7 @@ def main():
                  "move it away or rename the run")
     t = reached(a.bin, log)
     sim = os.path.join(a.bin, "tumble-sim")
-    if t is not None and t >= a.end - 0.01:
+    if t is not None and t >= a.end - END_TOLERANCE_S:
         summary = recorded_summary(run.name, a.end) or f"reached t = {t:g} s already"
         t = segment_reached(log, a.end) or t
         command = None
@@ -151,7 +156,7 @@ def main():
             lines = [line for line in f if line.startswith("tumble-sim: simulated")]
         summary = lines[-1].strip().removeprefix("tumble-sim: ") if lines else "done"
         t = reached(a.bin, log)
-        if t is None or t < a.end - 0.01:
+        if t is None or t < a.end - END_TOLERANCE_S:
             fail(f"run {run.name}: tumble-sim ended at t = {t} s, short of the segment's {a.end:g} s")
         commit = subprocess.run(["git", "-C", a.root, "rev-parse", "--short", "HEAD"], capture_output=True,
                                 text=True).stdout.strip() or "unknown"
