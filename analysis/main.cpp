@@ -42,6 +42,8 @@ void add_report_outputs(tumble::OutputSet& outputs, const std::string& report, c
     if (!fs::is_regular_file(img, ec)) throw tumble::InputError("--report-image " + img + ": no such file");
   if (!inputs.movie.empty() && !fs::is_regular_file(inputs.movie, ec))
     throw tumble::InputError("--report-movie " + inputs.movie + ": no such file");
+  for (const auto& img : inputs.images) tumble::check_report_media(img, "--report-image");
+  if (!inputs.movie.empty()) tumble::check_report_media(inputs.movie, "--report-movie");
   for (const auto& p : tumble::report_paths(report)) outputs.add("--report", p, !fs::is_directory(report, ec));
 }
 
@@ -110,7 +112,7 @@ void add_output_options(CLI::App& app, AnalyzeCommand& c) {
                  "network's conductivity, the coefficients, the DEM's own), PREFIX-summary.csv (their means, the time "
                  "constants), PREFIX.png, the time constants on standard output");
   app.add_option("--steady-from", c.steady_from_s, "with --penetration: the model's inputs are the means over the frames from this time (s)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(tumble::finite_number_in(0, 1e7))
       ->capture_default_str();
   app.add_option("--report", c.report,
                  "write DIR/report.html (one self-contained page: the runs, indices, figures, field maps, images, movie) "
@@ -265,10 +267,20 @@ void write_indices(const AnalyzeCommand& c, const tumble::ProgressFn& progress) 
                                  std::to_string(a.rows.size()) +
                                  " frame; the figures over time need at least two (choose --frames, or leave --plot out)");
   if (!c.report.empty()) {
+    // A folder this command makes is removed again when the report fails (it is then empty: the
+    // report's files are published last, and whole); one that was there is left as it was.
     std::error_code ec;
-    if (!std::filesystem::is_directory(c.report, ec) && !std::filesystem::create_directory(c.report, ec))
+    const bool made = !std::filesystem::is_directory(c.report, ec);
+    if (made && !std::filesystem::create_directory(c.report, ec))
       throw tumble::InputError("--report " + c.report + ": cannot make the folder (" + ec.message() + ")");
-    std::cerr << "tumble-analyze: wrote " << tumble::write_report(c.report, results, c.o, c.report_inputs) << "\n";
+    std::string page;
+    try {
+      page = tumble::write_report(c.report, results, c.o, c.report_inputs);
+    } catch (...) {
+      if (made) std::filesystem::remove(c.report, ec); // only while empty
+      throw;
+    }
+    std::cerr << "tumble-analyze: wrote " << page << "\n";
   }
   if (!c.csv.empty()) tumble::write_csv(c.csv, results, c.o);
   if (!c.plot.empty())

@@ -2,11 +2,13 @@
 // line fills SimCommand; dispatch() checks it and runs one of --check, a run, --resume.
 #include <malloc.h>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
 #include "case/case_loader.h"
 #include "case/case_report.h"
+#include "case/heat_variants.h"
 #include "common/machine.h"
 #include "common/numbers.h"
 #include "common/output_path.h"
@@ -30,6 +32,7 @@ namespace {
 struct SimCommand {
   std::string case_path;
   std::vector<std::string> overrides, variants;
+  std::string variants_file;
   bool check = false;
   std::string resume, duration;
   double rebalance_threshold = 1.1;
@@ -42,6 +45,9 @@ void add_options(CLI::App& app, SimCommand& c) {
   app.add_option("--set", c.overrides, "override a case key, KEY=VALUE (repeatable)");
   app.add_option("--variant", c.variants,
                  "a heat variant riding on the run's trajectory, NAME:KEY=VALUE[,KEY=VALUE...] of heat-only keys (repeatable)");
+  app.add_option("--variants-file", c.variants_file,
+                 "heat variants from a file: one NAME:KEY=VALUE[,KEY=VALUE...] a line (blank lines and # comments skipped), "
+                 "added to the case's and --variant's");
   app.add_flag("--check", c.check, "validate the case and print it resolved, with derived values");
   app.add_option("--out", c.run.log_path, "log file to write (HDF5); an .xmf file is written beside it");
   app.add_flag("--force", c.run.overwrite, "overwrite an existing log");
@@ -53,8 +59,32 @@ void add_options(CLI::App& app, SimCommand& c) {
 #if TUMBLE_MPI
   app.add_option("--rebalance-threshold", c.rebalance_threshold,
                  "under mpirun: make the sub-domains anew when the most beads on a rank exceed the mean by this factor")
-      ->check(CLI::Range(1.0001, 100.0));
+      ->check(tumble::finite_number_in(1.0001, 100.0));
 #endif
+}
+
+// --variants-file: its lines as --variant options, each checked where it stands (FILE: line N: ...).
+void read_variants_file(const std::string& path, std::vector<std::string>& variants) {
+  const std::string text = tumble::read_regular_file(path, "variants file", 1u << 20);
+  std::size_t line_number = 0, start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(start, end - start);
+    start = end + 1, ++line_number;
+    const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    line = line.substr(first, last - first + 1);
+    try {
+      tumble::parse_variant_option(line);
+    } catch (const tumble::InputError& e) {
+      throw tumble::InputError("--variants-file " + path + ": line " + std::to_string(line_number) + ": " + e.what());
+    }
+    variants.push_back(line);
+  }
+  if (variants.size() > tumble::max_heat_variants)
+    throw tumble::InputError("--variants-file " + path + ": " + std::to_string(variants.size()) + " heat variants with --variant's; at most " +
+                             std::to_string(tumble::max_heat_variants));
 }
 
 // --check: the case resolved, with derived values, on standard output.
@@ -100,18 +130,35 @@ int dispatch(SimCommand& c, const std::function<void()>& decompose) {
                              std::to_string(tumble::usable_cpus()) + " CPUs; give at most that many threads");
   if (!c.duration.empty()) c.run.duration_s = tumble::parse_number(c.duration, "--duration", 0, 1e7);
   if (!c.resume.empty()) {
-    if (!c.case_path.empty() || !c.overrides.empty() || !c.variants.empty() || c.check || !c.run.log_path.empty() || c.run.overwrite)
+    if (!c.case_path.empty() || !c.overrides.empty() || !c.variants.empty() || !c.variants_file.empty() || c.check || !c.run.log_path.empty() || c.run.overwrite)
       throw tumble::InputError("--resume LOG.h5 takes only --duration, --threads, --quiet and --profile (the case is the log's own)");
     c.run.log_path = c.resume;
     decompose();
     return tumble::resume_run(c.run);
   }
   if (c.case_path.empty()) throw tumble::InputError("a case file is required (tumble-sim CASE.toml ...), or --resume LOG.h5");
+  if (!c.variants_file.empty()) read_variants_file(c.variants_file, c.variants);
   const tumble::Case loaded = tumble::load_case_file(c.case_path, c.overrides, c.variants);
   if (c.check) return print_check(loaded, tumble::resolve_run(loaded));
   check_run_outputs(c);
   decompose();
   return tumble::run_case(loaded, c.run);
+}
+
+// The command line's size, bounded before anything starts (MPI's singleton start passes it on to
+// a helper, which a system cannot exec past about 128 KiB: E2BIG, in Open MPI's words): one line.
+constexpr std::size_t max_command_line_bytes = 64 * 1024;
+bool command_line_fits(int argc, char** argv) {
+  std::size_t bytes = 0;
+  for (int i = 0; i < argc; ++i) bytes += std::strlen(argv[i]) + 1;
+  if (bytes <= max_command_line_bytes) return true;
+  // Under mpirun every rank meets it: the first says it.
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  if (!rank) rank = std::getenv("PMI_RANK");
+  if (!rank || std::string(rank) == "0")
+    std::cerr << "tumble-sim: the command line is " << bytes << " bytes, more than the " << max_command_line_bytes
+              << " it may be: give many overrides in the case file and many heat variants with --variants-file FILE\n";
+  return false;
 }
 
 std::string command_line_of(int argc, char** argv) {
@@ -130,6 +177,7 @@ int main(int argc, char** argv) {
   // faulted it in again (the 2-rank flow's redistribution 0.16 -> 0.24 ms a step): 32 MiB.
   mallopt(M_MMAP_THRESHOLD, 4 << 20);
   mallopt(M_TRIM_THRESHOLD, 32 << 20);
+  if (!command_line_fits(argc, argv)) return 2;
   SimCommand command;
   command.run.command_line = command_line_of(argc, argv);
   CLI::App app{"tumble-sim: DEM of beads in a rotating, baffled, contact-heated drum"};

@@ -72,33 +72,33 @@ endif()
 add_test(NAME "python: docs/examples/read_log.py matches tumble-analyze to 1e-6 K"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_read_log.sh ${CMAKE_BINARY_DIR}/bin ${TUMBLE_PYTHON3} ${PROJECT_SOURCE_DIR})
 add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds were built for"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_claims.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_paper_claims.py)
 # The Python module (analysis/python/, when built): its index tables against tumble-analyze's CSV
 # bit for bit on a fresh run, the arrays, errors, a closed log, a growing log, the GIL (pytest).
 if(TUMBLE_HAVE_PYTHON)
   add_test(NAME "python: the tumble module equals tumble-analyze bit for bit; arrays, errors, a growing log, the GIL"
-           COMMAND ${TUMBLE_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+           COMMAND ${TUMBLE_PYTHON3} -X dev -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
   set_tests_properties("python: the tumble module equals tumble-analyze bit for bit; arrays, errors, a growing log, the GIL"
                        PROPERTIES ENVIRONMENT "TUMBLE_BIN=${CMAKE_BINARY_DIR}/bin;PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
 add_test(NAME "python: scripts/penetration_model.py follows its equations and scalings"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_penetration_model.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_penetration_model.py)
 add_test(NAME "python: scripts/ensemble_claims.py judges the ensemble by its stated rule"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_claims.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_claims.py)
 add_test(NAME "python: scripts/reading_claims.py judges every reading over one span, as paper_claims.py does"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reading_claims.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reading_claims.py)
 add_test(NAME "python: scripts/penetration_table.py tables tumble-analyze --penetration's numbers as they are"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_penetration_table.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_penetration_table.py)
 add_test(NAME "python: scripts/reading_combinations.py estimates a combination of readings from its singles, judges it and checks it"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reading_combinations.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reading_combinations.py)
 add_test(NAME "python: scripts/results_page.py puts each analysis file's table on the results page, byte for byte"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_results_page.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_results_page.py)
 add_test(NAME "python: scripts/ensemble_answer.py answers on made-up beds as they were built to, calling a difference beyond 2 SE"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_answer.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_ensemble_answer.py)
 add_test(NAME "python: scripts/sweep_figure.py's final indices, in its CSV and table, as made-up runs were built for"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep_figure.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep_figure.py)
 add_test(NAME "python: scripts/exposure_tables.py sums the walls' heat budget as made-up beds were built for"
-         COMMAND ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_exposure_tables.py)
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_exposure_tables.py)
 
 # No function of sim/, analysis/ or render/ over 60 lines (style.md): the scanner checked on
 # made-up sources of known lengths, then the tree.

@@ -23,6 +23,7 @@
 
 #include "common/error.h"
 #include "indices/segregation_indices.h"
+#include "log/h5_handle.h"
 #include "log/log_reader.h"
 #include "pipeline/analyze_logs.h"
 #include "pipeline/bead_analyses.h"
@@ -462,6 +463,13 @@ py::dict msi_of(const std::vector<std::size_t>& population_in_cell, const std::v
   if (population_in_cell.size() != beads_in_cell.size())
     throw InputError("msi: population_in_cell and beads_in_cell differ in length (" + std::to_string(population_in_cell.size()) +
                      " and " + std::to_string(beads_in_cell.size()) + ")");
+  if (!(bed_fraction >= 0 && bed_fraction <= 1))
+    throw InputError("msi: bed_fraction " + std::to_string(bed_fraction) + ": expected the population's share of the bed's beads, in 0..1");
+  if (min_beads < 1) throw InputError("msi: min_beads 0: expected at least 1");
+  for (std::size_t i = 0; i < beads_in_cell.size(); ++i)
+    if (population_in_cell[i] > beads_in_cell[i])
+      throw InputError("msi: cell " + std::to_string(i) + ": population_in_cell " + std::to_string(population_in_cell[i]) +
+                       " is more than its beads_in_cell " + std::to_string(beads_in_cell[i]));
   const MixingIndex x = mixing_index(population_in_cell, beads_in_cell, bed_fraction, min_beads);
   py::dict d;
   d["msi"] = x.msi, d["random_floor"] = x.random_floor, d["cells_used"] = x.cells_used;
@@ -496,9 +504,32 @@ random_floor, cells_used, mean_beads, min_beads (msi NaN when fewer than two cel
         "sum_k w_k (Tbar_k - Tbar)^2, w_k = M_k / N; a dict total, within, between");
 }
 
+// Every function-local static the module's calls reach is made here, at import, under the import's
+// GIL: numpy's C API table (pybind11's npy_api, whose first use imports numpy.core.multiarray and so
+// runs Python code that lets other threads take the GIL) and each dtype the module hands out, and
+// the log library's own (HDF5's set-up). A static first made inside a call would let two threads
+// deadlock: one in the initialiser waiting for the GIL, the other holding the GIL at its guard.
+void make_statics_at_import() {
+  py::module_::import("numpy");
+  (void)py::detail::npy_api::get();
+  (void)py::array_t<float>(0), (void)py::array_t<double>(0), (void)py::array_t<std::uint32_t>(0);
+  (void)py::array_t<std::int32_t>(0), (void)py::array_t<std::int64_t>(0), (void)py::array_t<std::uint64_t>(0);
+  h5::silence_errors();
+}
+
+// A path from Python: a str without NUL (C's file calls would read it cut at the NUL).
+std::string path_argument(const std::string& path, const char* call) {
+  if (path.find('\0') != std::string::npos)
+    throw InputError(std::string(call) + ": the path holds a NUL character (" + std::to_string(path.find('\0')) +
+                     " characters in); a file name cannot");
+  if (path.empty()) throw InputError(std::string(call) + ": an empty path");
+  return path;
+}
+
 } // namespace
 
 PYBIND11_MODULE(tumble, m) {
+  make_statics_at_import();
   m.doc() = module_doc;
   m.attr("__version__") = version_string;
   auto error = py::register_exception<InputError>(m, "Error", PyExc_ValueError);
@@ -508,7 +539,7 @@ PYBIND11_MODULE(tumble, m) {
   bind_log_frames(log);
   bind_log_bead_analyses(log);
   m.def(
-      "open", [](const std::string& path) { return Log(path); }, py::arg("path"),
+      "open", [](const std::string& path) { return Log(path_argument(path, "open")); }, py::arg("path"),
       "open a tumble log for reading (a log still being written is read as far as it has got)");
   bind_index_functions(m);
 }

@@ -55,11 +55,22 @@ std::string read_whole(const std::string& path, const std::string& what) {
   }
 }
 
-std::string data_uri(const std::string& path, const std::string& what) {
+// A media file's MIME type from its name, once its first bytes say it is what the name says (PNG's
+// signature, GIF87a/GIF89a, an MP4's ftyp box); InputError otherwise.
+std::string media_type(const std::string& path, const std::string& what, const std::string& bytes) {
   const std::string ext = fs::path(path).extension().string();
   const std::string type = ext == ".png" ? "image/png" : ext == ".gif" ? "image/gif" : ext == ".mp4" ? "video/mp4" : "";
   if (type.empty()) throw InputError(what + " " + path + ": only .png, .gif and .mp4 can be shown");
-  return "data:" + type + ";base64," + base64(read_whole(path, what));
+  const bool ok = ext == ".png"   ? bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0
+                  : ext == ".gif" ? bytes.compare(0, 6, "GIF87a") == 0 || bytes.compare(0, 6, "GIF89a") == 0
+                                  : bytes.size() >= 8 && bytes.compare(4, 4, "ftyp") == 0;
+  if (!ok) throw InputError(what + " " + path + ": is not a " + ext.substr(1) + " file (its first bytes say otherwise)");
+  return type;
+}
+
+std::string data_uri(const std::string& path, const std::string& what) {
+  const std::string bytes = read_whole(path, what);
+  return "data:" + media_type(path, what, bytes) + ";base64," + base64(bytes);
 }
 
 // A value of the log's resolved case, or "-".
@@ -191,6 +202,10 @@ void write_media(std::ostream& h, const ReportInputs& inputs) {
 
 } // namespace
 
+void check_report_media(const std::string& path, const std::string& what) {
+  media_type(path, what, read_whole(path, what));
+}
+
 std::vector<std::string> report_paths(const std::string& dir) {
   return {(fs::path(dir) / "report.html").string(), (fs::path(dir) / "indices.csv").string()};
 }
@@ -214,8 +229,15 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
   write_field_map_section(h, results, o, scratch);
   write_media(h, inputs);
   h << "</body></html>\n";
+  // The two files are one result: the table goes again when the page cannot be written.
   write_csv(paths[1], results, o);
-  write_text_file(paths[0], "report page", [&](std::ostream& out) { out << h.str(); });
+  try {
+    write_text_file(paths[0], "report page", [&](std::ostream& out) { out << h.str(); });
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(paths[1], ec); // the table this call has just published
+    throw;
+  }
   return paths[0];
 }
 

@@ -19,6 +19,9 @@ struct ReportInputs {
 
 // The files the report writes into `dir` (for checking them before the work).
 std::vector<std::string> report_paths(const std::string& dir);
+// Refuses (one line starting with `what` and the path) a file the report cannot show: not a
+// regular file, not .png, .gif or .mp4, or not what its name says (its first bytes).
+void check_report_media(const std::string& path, const std::string& what);
 // Writes the report; every embedded file is read whole, and a missing one is an InputError
 // naming it. Returns the page's path.
 std::string write_report(const std::string& dir, const std::vector<LogAnalysis>& results, const AnalysisOptions& options,

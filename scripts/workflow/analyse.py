@@ -111,8 +111,7 @@ def indices(a, s):
 def info(a, s):
     for run in s["runs"]:
         text = program(a, "tumble-analyze", "info", f"{run}.h5").splitlines()[:12]
-        with open(result(a, f"{run}-info.txt"), "w") as f:
-            f.write("".join(line + "\n" for line in text if not line.startswith("  made by")))
+        publish(result(a, f"{run}-info.txt"), lambda f: f.write("".join(line + "\n" for line in text if not line.startswith("  made by"))))
 
 
 def exposure(a, s):
@@ -183,8 +182,7 @@ def heat_variant_table(a, s, campaign):
     with tempfile.TemporaryDirectory(prefix="tumble-variants.") as scratch:  # each run's variants, a line each
         for run, csv in zip(s["runs"], s["csvs"]):
             variants = os.path.join(scratch, f"{run}.txt")
-            with open(variants, "w") as f:
-                f.write("".join(v + "\n" for v in campaign.run(run).variants))
+            publish(variants, lambda f: f.write("".join(v + "\n" for v in campaign.run(run).variants)))
             args += ["--heat-variants", f"{s['beds'][run]}|{result(a, csv)}|{variants}"]
         python(a, "sensitivity_tables.py", args, result(a, a.outputs[0]))
 
@@ -245,9 +243,12 @@ def reading_claims(a, s):
 
 
 def reading_combinations(a, s):
-    args = ["--initial", f"{s['initial_s']:g}"] + [f"--variant={v}" for v in s["variants"]]
-    args += triple_args(a, "--realization", s["realizations"]) + [f"--check={result(a, c)}" for c in s["checks"]]
-    python(a, "reading_combinations.py", args, result(a, a.outputs[0]))
+    with tempfile.TemporaryDirectory(prefix="tumble-variants.") as scratch:  # the variants by file, a line each
+        variants = os.path.join(scratch, "variants.txt")
+        publish(variants, lambda f: f.write("".join(v + "\n" for v in s["variants"])))
+        args = ["--initial", f"{s['initial_s']:g}", "--variants", variants]
+        args += triple_args(a, "--realization", s["realizations"]) + [f"--check={result(a, c)}" for c in s["checks"]]
+        python(a, "reading_combinations.py", args, result(a, a.outputs[0]))
 
 
 def last_frame_of(table):

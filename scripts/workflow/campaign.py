@@ -34,6 +34,22 @@ import sys
 import tomllib
 
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+
+# The campaign layer's bounds, checked up front as the programs check theirs, so that no plan
+# grows past what a machine holds: a run's duration as tumble-sim's, the segments of a run, the
+# images of an analysis, the runs of a sweep and of a campaign, the analyses, a name's length.
+MAX_DURATION_S = 1e7
+MAX_SEGMENTS = 10000
+MAX_IMAGES = 10000
+MAX_RUNS = 1000
+MAX_ANALYSES = 1000
+MAX_NAME = 100
+MAX_PATH = 1024
+
+# What a campaign writes lies inside its results folder (or its runs folder, for a run's own
+# files) and is never one of a run's own files there: its log, sidecar, checkpoints, marker,
+# identity, output, variants, the runs' record, the campaign's lock, Snakemake's folder.
+RUN_FILE_RE = re.compile(r"(\.h5|\.xmf|\.done|\.run\.json|\.out|\.variants\.txt|\.ckpt\.[0-9]+)$|^runs\.txt$|^\.campaign\.lock$")
 GRID_RE = re.compile(r"^(cartesian:[0-9.]+mm|cylindrical:[0-9.]+mmx[0-9.]+deg|cells:.+)$")
 
 
@@ -80,16 +96,22 @@ class Run:
     def log(self):
         return f"{self.name}.h5"
 
-    def sim_arguments(self, root):
-        """tumble-sim's arguments for a new run (the case, overrides, seed, variants)."""
+    def sim_arguments(self, root, variants_file=None):
+        """tumble-sim's arguments for a new run (the case, overrides, seed, variants): the variants
+        by the file variants_file (default: variants_file()), which the caller writes."""
         args = [os.path.join(root, "cases", self.case)]
         for o in self.overrides:
             args += ["--set", o]
         if self.seed is not None:
             args += ["--set", f"case.seed={self.seed}"]
-        for v in self.variants:
-            args += ["--variant", v]
+        if self.variants:
+            args += ["--variants-file", variants_file or self.variants_file()]
         return args
+
+    def variants_file(self):
+        """The file of the run's heat variants, a --variant line each (in the runs folder), that
+        tumble-sim reads with --variants-file: a command line of any number stays short."""
+        return f"{self.name}.variants.txt"
 
 
 class Analysis:
@@ -174,12 +196,47 @@ class Reader:
             self.fail(key, f"expected a positive {'whole number' if kind == 'int' else 'number'}, got {value!r}")
         return value
 
+    def at_most(self, key, value, bound, what):
+        if value is not None and value > bound:
+            self.fail(key, f"{value:g} {what}: at most {bound:g}")
+        return value
+
+    def result_name(self, key, default=None, required=False):
+        """A name of files the analysis writes inside the results folder (out, prefix, suffix,
+        folder, measured_out): relative, staying inside after normalisation, printable."""
+        value = self.get(key, "str", default, required)
+        if value is None:
+            return value
+        problem = result_path_problem(value)
+        if problem:
+            self.fail(key, f"{value!r}: {problem}")
+        return value
+
     def done(self):
         for key in self.table:
             if key not in self.asked:
                 near = difflib.get_close_matches(key, sorted(self.asked), n=1)
                 self.fail(key, "unknown key" + (f" (did you mean '{near[0]}'?)" if near else
                                                 f" (known: {', '.join(sorted(self.asked))})"))
+
+
+def result_path_problem(path):
+    """Why path (relative to the results folder) may not be written by a campaign, or None."""
+    if any(ord(ch) < 0x20 or ord(ch) == 0x7f for ch in path):
+        return "holds a control character"
+    if path.startswith("/"):
+        return "an absolute path; a campaign writes only inside its results folder"
+    normal = os.path.normpath(path)
+    if normal == ".." or normal.startswith("../") or normal == ".":
+        return "leads out of the results folder; a campaign writes only inside it"
+    if len(path) > MAX_PATH or any(len(part) > 200 for part in normal.split("/")):
+        return f"longer than {MAX_PATH} characters, or a part of it longer than 200"
+    parts = normal.split("/")
+    if ".snakemake" in parts:
+        return "inside Snakemake's own folder"
+    if RUN_FILE_RE.search(parts[-1]):
+        return "has the name of a run's own file (a log, sidecar, checkpoint, marker or record)"
+    return None
 
 
 def check_override(reader, key, text, index):
@@ -214,9 +271,12 @@ def read_run_keys(r, root, defaults, name):
     case = r.get("case", "str", required=True)
     if not os.path.isfile(os.path.join(root, "cases", case)):
         r.fail("case", f"no case file cases/{case}")
-    duration = r.positive("duration_s", "number", defaults["duration_s"])
+    duration = r.at_most("duration_s", r.positive("duration_s", "number", defaults["duration_s"]), MAX_DURATION_S, "s")
     if duration is None:
         r.fail("duration_s", "missing (give it here or in [campaign])")
+    segment_s = r.positive("segment_s", "number", defaults["segment_s"])
+    if segment_s and duration / segment_s > MAX_SEGMENTS:
+        r.fail("segment_s", f"{segment_s:g} s cuts {duration:g} s into {duration / segment_s:.3g} segments; at most {MAX_SEGMENTS}")
     seed = r.get("seed", "int")
     if seed is not None and seed < 0:
         r.fail("seed", f"expected a whole number >= 0, got {seed}")
@@ -237,7 +297,7 @@ def read_run_keys(r, root, defaults, name):
         if names.count(v) > 1:
             r.fail("variants", f"the heat variant '{v}' is given twice")
     return dict(case=case, duration_s=float(duration), seed=seed, overrides=list(overrides), variants=variants,
-                segment_s=r.positive("segment_s", "number", defaults["segment_s"]),
+                segment_s=segment_s,
                 threads=r.positive("threads", "int", defaults["threads"]),
                 ranks=r.positive("ranks", "int", defaults["ranks"]),
                 memory_mb=r.positive("memory_mb", "int", defaults["memory_mb"]))
@@ -245,11 +305,15 @@ def read_run_keys(r, root, defaults, name):
 
 def read_runs(file, root, doc, defaults):
     runs = []
+    if len(doc.get("runs", [])) > MAX_RUNS:
+        raise CampaignError(f"{file}: runs: {len(doc['runs'])} runs; a campaign has at most {MAX_RUNS}")
     for i, table in enumerate(doc.get("runs", [])):
         r = Reader(file, f"runs[{i}]", table)
         name = r.get("name", "str", required=True)
         if not NAME_RE.match(name):
             r.fail("name", f"'{name}': letters, digits, '.', '_' and '-' only, not first")
+        if len(name) > MAX_NAME:
+            r.fail("name", f"'{name[:40]}...': {len(name)} characters; at most {MAX_NAME} (it names the run's files)")
         keys = read_run_keys(r, root, defaults, name)
         r.done()
         runs.append(Run(name, **keys))
@@ -277,6 +341,9 @@ def read_runs(file, root, doc, defaults):
         unknown = [p for p in re.findall(r"{([^}]*)}", template) if p not in axes_table]
         if unknown:
             r.fail("name", f"'{template}' names {{{unknown[0]}}}, which is no axis")
+        size = math.prod(len(values) for _, values in axes)
+        if size + len(runs) > MAX_RUNS:
+            r.fail("axes", f"the sweep makes {size} runs ({' x '.join(str(len(v)) for _, v in axes)}); a campaign has at most {MAX_RUNS}")
         combos = [({}, [])]
         for axis, values in axes:
             combos = [({**chosen, axis: value}, sets + list(extra)) for chosen, sets in combos for value, extra in values]
@@ -284,6 +351,8 @@ def read_runs(file, root, doc, defaults):
             name = template.format(**chosen)
             if not NAME_RE.match(name):
                 r.fail("name", f"'{name}': letters, digits, '.', '_' and '-' only")
+            if len(name) > MAX_NAME:
+                r.fail("name", f"'{name[:40]}...': {len(name)} characters; at most {MAX_NAME} (it names the run's files)")
             k = dict(keys)
             k["overrides"] = keys["overrides"] + sets
             runs.append(Run(name, axes=chosen, sweep=i, **k))
@@ -338,7 +407,7 @@ def grid_of(a, default="cartesian:10mm"):
 
 def folder_of(a):
     folder = a.get("folder", "str", "")
-    if folder.startswith("/") or ".." in folder.split("/"):
+    if folder and (folder.startswith("/") or ".." in folder.split("/") or result_path_problem(folder + "/x")):
         a.fail("folder", f"'{folder}': a folder inside the results folder")
     return folder
 
@@ -350,7 +419,7 @@ def in_folder(folder, name):
 def analysis_indices(a, runs, by_name):
     names = runs_of(a, runs, per_run=True)
     spec = dict(runs=names, grid=grid_of(a), plot=a.get("plot", "bool", False), heat_variant=a.get("heat_variant", "str"),
-                every=a.positive("every", "int"), suffix=a.get("suffix", "str", "indices"), folder=folder_of(a))
+                every=a.positive("every", "int"), suffix=a.result_name("suffix", "indices"), folder=folder_of(a))
     if spec["plot"] and spec["heat_variant"] == "all":
         a.fail("plot", "no figures with heat_variant = \"all\" (tumble-analyze draws the run's own heat)")
     until_of(a, names, by_name, spec)
@@ -401,6 +470,9 @@ def analysis_field_map(a, runs, by_name):
 def analysis_images(a, runs, by_name):
     names = runs_of(a, runs, per_run=True)
     every = a.positive("every_s", "number", 20.0)
+    for n in names:
+        if by_name[n].duration_s / every + 1 > MAX_IMAGES:
+            a.fail("every_s", f"{every:g} s makes {by_name[n].duration_s / every + 1:.3g} images of the run '{n}'; at most {MAX_IMAGES}")
     colours = a.get("colors", "strings", ["species", "temperature"])
     for c in colours:
         if c not in ("species", "temperature"):
@@ -422,7 +494,7 @@ def analysis_runs_plot(a, runs, by_name):
     names = runs_of(a, runs)
     if len(names) < 2:
         a.fail("runs", "a plot of several runs needs two or more")
-    prefix = a.get("prefix", "str", required=True)
+    prefix = a.result_name("prefix", required=True)
     spec = dict(runs=names, grid=grid_of(a), prefix=prefix)
     return spec, names, [f"{prefix}-{s}.png" for s in ("indices", "populations", "temperatures")], []
 
@@ -464,7 +536,7 @@ def analysis_claims(a, runs, by_name, analyses):
 
 def analysis_heat_variant_table(a, runs, by_name, analyses):
     names = runs_of(a, runs)
-    out = a.get("out", "str", "sensitivity-heat-variants.md")
+    out = a.result_name("out", "sensitivity-heat-variants.md")
     ins, beds = [], {}
     for n in names:
         if not by_name[n].variants:
@@ -480,7 +552,7 @@ def analysis_heat_variant_table(a, runs, by_name, analyses):
 
 def analysis_sensitivity_table(a, runs, by_name, analyses):
     """sensitivity_tables.py's mechanical variants (each beside its base) and grids."""
-    out = a.get("out", "str", "sensitivity.md")
+    out = a.result_name("out", "sensitivity.md")
     spec = dict(variants=[], grids=[], bases=[])
     ins = []
 
@@ -537,7 +609,7 @@ def analysis_sweep_figure(a, runs, by_name, analyses):
     x = a.get("x", "str", axes[0])
     if x not in axes:
         a.fail("x", f"'{x}' is no axis of the sweep ({', '.join(axes)})")
-    prefix = a.get("prefix", "str", required=True)
+    prefix = a.result_name("prefix", required=True)
     ins = [indices_csv_of(analyses, r.name, a, "sweep") for r in members]
     spec = dict(sweep=sweep, x=x, series=[ax for ax in axes if ax != x][0], prefix=prefix,
                 x_label=a.get("x_label", "str", x), population=a.get("population", "str", ""), series_label=a.get("series_label", "str", ""),
@@ -600,14 +672,14 @@ def bed_triples(a, key, by_name, analyses):
 
 
 def analysis_ensemble_claims(a, runs, by_name, analyses):
-    out = a.get("out", "str", "ensemble-claims.md")
+    out = a.result_name("out", "ensemble-claims.md")
     realizations, ins, _ = bed_triples(a, "realizations", by_name, analyses)
     return dict(realizations=realizations, initial_s=a.positive("initial_s", "number", 2.0)), [], [out], ins
 
 
 def analysis_answer(a, runs, by_name, analyses):
     """The paper's question on the ensemble (scripts/ensemble_answer.py): one paragraph and a table."""
-    out = a.get("out", "str", "answer.md")
+    out = a.result_name("out", "answer.md")
     realizations, ins, triples_runs = bed_triples(a, "realizations", by_name, analyses)
     # Each bed's populations' m c, for the rise by heat content: from its first realization's log.
     spec = dict(realizations=realizations, window_s=a.positive("window_s", "number", 5.0), cases=triples_runs[0])
@@ -618,7 +690,7 @@ def analysis_answer(a, runs, by_name, analyses):
 
 def analysis_reading_claims(a, runs, by_name, analyses):
     """Readings with runs of their own (a mechanical input) beside the case's own, over one span."""
-    out = a.get("out", "str", "reading-claims.md")
+    out = a.result_name("out", "reading-claims.md")
     readings, ins, _ = bed_triples(a, "readings", by_name, analyses)
     if len(readings) < 2:
         a.fail("readings", "two or more (the case's own and the readings beside it)")
@@ -633,7 +705,7 @@ def analysis_reading_combinations(a, runs, by_name, analyses):
     """Every combination of the thermal readings the realizations carry, estimated from the single
     readings (scripts/reading_combinations.py); checked against the runs that carry a combination as
     a heat variant of its own (checks)."""
-    out = a.get("out", "str", "reading-combinations.md")
+    out = a.result_name("out", "reading-combinations.md")
     realizations, ins, _ = bed_triples(a, "realizations", by_name, analyses)
     checks = a.get("checks", "strings", [])
     for i, n in enumerate(checks):
@@ -678,7 +750,7 @@ def analysis_penetration_model(a, runs, by_name, analyses):
                 a.fail("heat_variants", f"the run '{n}' carries no heat variant '{v}'")
             channels[n].append(v)
     spec["channels"] = channels
-    outs = [a.get("out", "str", "penetration-model.md"), a.get("measured_out", "str", "penetration-measured.md")]
+    outs = [a.result_name("out", "penetration-model.md"), a.result_name("measured_out", "penetration-measured.md")]
     outs += [f"{n}{'@' + v if v else ''}-penetration{x}" for n in names for v in channels[n]
              for x in (".csv", "-summary.csv", ".png")]
     return spec, names, outs, ins
@@ -690,7 +762,7 @@ def analysis_indices_table(a, runs, by_name, analyses):
     suffix = a.get("suffix", "str")
     ins = [readings_csv_of(analyses, n, a, "runs", suffix) for n in names]
     spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "10,20,40,60"))
-    return spec, [], [a.get("out", "str", "indices-tables.md")], ins
+    return spec, [], [a.result_name("out", "indices-tables.md")], ins
 
 
 def analysis_exposure_tables(a, runs, by_name, analyses):
@@ -703,7 +775,7 @@ def analysis_exposure_tables(a, runs, by_name, analyses):
             a.fail("runs", f"the run '{n}' has no exposure analysis before this one")
         ins.append(f"{n}-exposure.csv")
     spec = dict(runs=names, csvs=ins, times=a.get("times", "str", "10,20,40,60"))
-    return spec, [], [a.get("out", "str", "exposure-tables.md")], ins
+    return spec, [], [a.result_name("out", "exposure-tables.md")], ins
 
 
 def analysis_runs_table(a, runs, by_name):
@@ -711,7 +783,7 @@ def analysis_runs_table(a, runs, by_name):
     names = runs_of(a, runs)
     spec = dict(runs=names)
     until_of(a, names, by_name, spec)
-    return spec, names, [a.get("out", "str", "runs.md")], []
+    return spec, names, [a.result_name("out", "runs.md")], []
 
 
 def analysis_report(a, runs, by_name):
@@ -749,6 +821,8 @@ def read_analyses(file, doc, runs, keep=None):
     """The analyses; with keep (a set of run names), only those that these runs can make."""
     by_name = {r.name: r for r in runs}
     analyses, written = [], {}
+    if len(doc.get("analyses", [])) > MAX_ANALYSES:
+        raise CampaignError(f"{file}: analyses: {len(doc['analyses'])} analyses; a campaign has at most {MAX_ANALYSES}")
     for i, table in enumerate(doc.get("analyses", [])):
         a = Reader(file, f"analyses[{i}]", table, keep)
         kind = a.get("kind", "str", required=True)
@@ -765,6 +839,9 @@ def read_analyses(file, doc, runs, keep=None):
         per_run = outs if isinstance(outs, dict) else None
         outs = [o for n in names for o in per_run[n]] if per_run else outs
         for o in outs:
+            problem = result_path_problem(o)
+            if problem:
+                a.fail(None, f"writes {o!r}, which {problem}")
             if o in written:
                 a.fail(None, f"writes {o}, which analyses[{written[o]}] writes too")
             written[o] = i
@@ -793,6 +870,9 @@ def load(path, root, only=None, duration_s=None, threads=None):
     description = c.get("description", "str", required=True)
     runs_folder = c.get("runs_folder", "str", f"out/campaigns/{stem}")
     results_folder = c.get("results_folder", "str", f"{runs_folder}/results")
+    for key, folder in (("runs_folder", runs_folder), ("results_folder", results_folder)):
+        if any(ord(ch) < 0x20 or ord(ch) == 0x7f for ch in folder) or len(folder) > MAX_PATH:
+            c.fail(key, f"{folder!r}: a folder name without control characters, of at most {MAX_PATH} characters")
     defaults = dict(duration_s=c.positive("duration_s", "number"), segment_s=c.positive("segment_s", "number"),
                     threads=c.positive("threads", "int", 1), ranks=c.positive("ranks", "int", 1),
                     memory_mb=c.positive("memory_mb", "int", 2000))
@@ -803,6 +883,12 @@ def load(path, root, only=None, duration_s=None, threads=None):
     analyses = read_analyses(file, doc, runs)
     main_s = defaults["duration_s"]
     if duration_s is not None:
+        if not (0 < float(duration_s) <= MAX_DURATION_S):
+            raise CampaignError(f"{file}: --duration {duration_s}: expected seconds in (0, {MAX_DURATION_S:g}]")
+        for r in runs:
+            if r.segment_s and float(duration_s) / r.segment_s > MAX_SEGMENTS:
+                raise CampaignError(f"{file}: --duration {duration_s}: cuts the run '{r.name}' into more than {MAX_SEGMENTS} "
+                                    f"segments of {r.segment_s:g} s")
         main_s = float(duration_s)
         for r in runs:
             r.duration_s = float(duration_s)
@@ -836,12 +922,37 @@ def describe(c):
     return "\n".join(lines)
 
 
-if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] != "check":
-        sys.exit("usage: campaign.py check CAMPAIGN.toml")
+def check_path(option, path):
+    """A path the front end is given (the campaign file, --runs, --results): printable, of at most
+    MAX_PATH characters and 255 a part, as the file system takes it; CampaignError otherwise."""
+    if any(ord(ch) < 0x20 or ord(ch) == 0x7f for ch in path):
+        raise CampaignError(f"{option} {path!r}: holds a control character")
+    if len(os.path.abspath(path)) > MAX_PATH or any(len(part.encode()) > 255 for part in path.split("/")):
+        raise CampaignError(f"{option} {path[:60]!r}...: longer than {MAX_PATH} characters, or a part of it longer than 255")
+
+
+def main(argv):
+    """campaign.py check CAMPAIGN.toml [--runs DIR] [--results DIR]: the plan, or the one line."""
+    if len(argv) < 3 or argv[1] != "check" or len(argv) % 2 == 0:
+        sys.exit("usage: campaign.py check CAMPAIGN.toml [--runs DIR] [--results DIR]")
     here = os.path.dirname(os.path.abspath(__file__))
     try:
-        print(describe(load(sys.argv[2], os.path.dirname(os.path.dirname(here)))))
+        check_path("campaign", argv[2])
+        for option, path in zip(argv[3::2], argv[4::2]):
+            if option not in ("--runs", "--results"):
+                sys.exit(f"campaign.py: unknown option {option}")
+            if path:
+                check_path(option, path)
+        c = load(argv[2], os.path.dirname(os.path.dirname(here)))
+        # The longest name a run's files take in the runs folder, checked against the system's.
+        longest = max(len(r.name) for r in c.runs) + len(".h5.ckpt.9999999999999")
+        if longest > 255:
+            raise CampaignError(f"{c.file}: runs: a run's name makes file names longer than 255 characters")
+        print(describe(c))
     except CampaignError as e:
         print(e, file=sys.stderr)
         sys.exit(2)
+
+
+if __name__ == "__main__":
+    main(sys.argv)

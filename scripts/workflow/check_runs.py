@@ -6,10 +6,12 @@ and heat variants), so that a bad run is the case loader's own one line, before 
 import os
 import subprocess
 import sys
+import tempfile
 from concurrent.futures import ThreadPoolExecutor
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign as cp  # noqa: E402
+from publish import publish  # noqa: E402
 
 
 def main():
@@ -22,10 +24,13 @@ def main():
         return 2
 
     def check(run):
-        p = subprocess.run([sim, *run.sim_arguments(root), "--check"], capture_output=True, text=True)
+        variants = os.path.join(scratch, f"{run.name}.variants.txt")
+        publish(variants, lambda f: f.write("".join(v + "\n" for v in run.variants)))
+        p = subprocess.run([sim, *run.sim_arguments(root, variants), "--check"], capture_output=True, text=True)
         return run, p
 
-    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+    with tempfile.TemporaryDirectory(prefix="tumble-check.") as scratch, \
+            ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
         for run, p in pool.map(check, c.runs):
             if p.returncode != 0:
                 line = (p.stderr.strip().splitlines() or ["tumble-sim --check failed"])[0]

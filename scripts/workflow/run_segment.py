@@ -30,7 +30,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign as cp  # noqa: E402
-from publish import publish  # noqa: E402
+from publish import FileRuleError, append_text, open_append, publish  # noqa: E402
 
 
 # A log counts as having reached a segment's end S from its first frame at S - END_TOLERANCE_S
@@ -100,6 +100,13 @@ def recorded_summary(run_name, end, record="runs.txt"):
 
 
 def main():
+    try:
+        segment()
+    except FileRuleError as e:
+        fail(str(e))
+
+
+def segment():
     ap = argparse.ArgumentParser()
     for key in ("campaign", "root", "bin", "run", "marker"):
         ap.add_argument(f"--{key}", required=True)
@@ -137,13 +144,15 @@ def main():
     else:
         # A new run, or one of ours that never reached a checkpoint: it starts (again).
         publish(spec_file, lambda f: json.dump(identity, f, indent=1, sort_keys=True))
+        if run.variants:  # by file: a command line of any number of variants stays short
+            publish(run.variants_file(), lambda f: f.write("".join(v + "\n" for v in run.variants)))
         command = [sim] + run.sim_arguments(a.root) + ["--out", log, "--duration", f"{a.end:g}", "--threads",
                                                        str(a.threads)] + (["--force"] if os.path.exists(log) else [])
     if command is not None:
         if a.ranks > 1:
             command = shlex.split(os.environ.get("TUMBLE_MPIRUN", "mpirun")) + ["-np", str(a.ranks)] + command
         print(f"campaign: run {run.name} to {a.end:g} s: {shlex.join(command)}", flush=True)
-        with open(out, "a") as f:
+        with os.fdopen(open_append(out), "a") as f:
             f.write(f"# campaign {os.path.basename(a.campaign)}: {shlex.join(command)}\n")
             f.flush()
             status = subprocess.run(command, stdout=f, stderr=subprocess.STDOUT).returncode
@@ -160,13 +169,10 @@ def main():
             fail(f"run {run.name}: tumble-sim ended at t = {t} s, short of the segment's {a.end:g} s")
         commit = subprocess.run(["git", "-C", a.root, "rev-parse", "--short", "HEAD"], capture_output=True,
                                 text=True).stdout.strip() or "unknown"
-        with open("runs.txt", "a") as f:
-            stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
-            f.write(f"{stamp} {run.name} commit {commit}: {shlex.join(command)} => {summary}\n")
+        stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+        append_text("runs.txt", f"{stamp} {run.name} commit {commit}: {shlex.join(command)} => {summary}\n")
     print(f"campaign: run {run.name}: {summary}")
-    with open(a.marker, "w") as f:
-        json.dump({"run": run.name, "end_s": a.end, "reached_s": t, "summary": summary}, f)
-        f.write("\n")
+    publish(a.marker, lambda f: f.write(json.dumps({"run": run.name, "end_s": a.end, "reached_s": t, "summary": summary}) + "\n"))
 
 
 if __name__ == "__main__":

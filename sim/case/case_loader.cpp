@@ -502,6 +502,11 @@ void read_walls(TableReader& top, Case& c) {
 // resolved as cases of their own once the run's case is whole (resolve_heat_variants).
 void read_heat_variants(TableReader& heat, Case& c) {
   const toml::array& list = heat.array("variants");
+  // Each variant costs about a tenth of a run and its own series in every frame: a bound, as on
+  // the populations, checked before any is read.
+  if (list.size() > max_heat_variants)
+    throw InputError(heat.file() + ": heat.variants: " + std::to_string(list.size()) + " variants (the case's and --variant's); at most " +
+                     std::to_string(max_heat_variants));
   std::set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = "heat.variants[" + std::to_string(i) + "]";

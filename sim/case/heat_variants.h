@@ -12,6 +12,9 @@
 
 namespace tumble {
 
+// The most heat variants one run carries (the case's and --variant's together).
+inline constexpr std::size_t max_heat_variants = 64;
+
 // Whether a --set key touches only the heat: the conductance law, the softened-modulus
 // correction and the materials' real (shear) moduli it uses, each wall part's thermal condition
 // and temperature, the materials' conductivities and heat capacities, the initial temperature.

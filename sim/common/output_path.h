@@ -1,7 +1,8 @@
 #pragma once
 // Every file our programs write goes through these rules (one helper for all three programs):
 //   - no output is an input of the same command (the log, the case, a cells file),
-//   - an existing file is replaced only with --force, and never a directory,
+//   - an existing file is replaced only with --force, and never a directory, nor a file of a log
+//     another process is writing (the log, its sidecar, its checkpoints), --force or not,
 //   - the folder must exist,
 //   - all outputs are checked before any is written,
 //   - a whole file is written to a temporary of its own beside its target (common/safe_files.h:
@@ -51,6 +52,8 @@ inline void check_output_path(const std::string& option, const std::string& path
   const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
   if (!fs::is_directory(dir, ec)) throw InputError(option + " " + path + ": the folder " + dir.string() + " does not exist");
   if (fs::is_directory(p, ec)) throw InputError(option + " " + path + ": is a directory");
+  // A running log's files are no one else's output, --force or not (the lock binds every writer).
+  refuse_running_log_file(path, option + " " + path);
   // Anything at the name counts, a link to nowhere too (it would be written through).
   const fs::file_status link = fs::symlink_status(p, ec);
   if (fs::exists(link) && !force) throw InputError(option + " " + path + ": exists already (use --force to replace it)");

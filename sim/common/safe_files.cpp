@@ -1,8 +1,11 @@
 // The file system primitives of common/safe_files.h.
 #include "common/safe_files.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <mutex>
+#include <vector>
 #include <cstring>
 #include <fcntl.h>
 #include <random>
@@ -32,6 +35,51 @@ std::string random_letters(std::size_t count) {
 // The one line for a log another process holds the lock of.
 InputError being_written(const std::string& what) {
   return InputError(what + ": is being written by another tumble-sim now (it holds the log's lock); let it end, or stop it, first");
+}
+
+// The locks this process holds (their descriptors): a file under one of them is ours to replace
+// (a run publishing its own log or checkpoints), a file under another process's lock is not.
+std::mutex& held_locks_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::vector<int>& held_locks() {
+  static std::vector<int> fds;
+  return fds;
+}
+void note_held(int fd) {
+  const std::lock_guard<std::mutex> guard(held_locks_mutex());
+  held_locks().push_back(fd);
+}
+void forget_held(int fd) {
+  const std::lock_guard<std::mutex> guard(held_locks_mutex());
+  auto& fds = held_locks();
+  fds.erase(std::remove(fds.begin(), fds.end(), fd), fds.end());
+}
+bool held_by_this_process(const struct stat& file) {
+  const std::lock_guard<std::mutex> guard(held_locks_mutex());
+  for (int fd : held_locks()) {
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && st.st_dev == file.st_dev && st.st_ino == file.st_ino) return true;
+  }
+  return false;
+}
+
+// Whether another process holds a writer's lock on the file `path` names now (not following a
+// link: a link is replaced, never written through).
+bool locked_by_another(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct flock l {};
+  l.l_type = F_RDLCK; // conflicts with any writer's lock
+  l.l_whence = SEEK_SET;
+  bool held = ::fcntl(fd, F_OFD_GETLK, &l) == 0 && l.l_type != F_UNLCK;
+  if (held) {
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && held_by_this_process(st)) held = false;
+  }
+  ::close(fd);
+  return held;
 }
 
 std::string kind_of(mode_t mode) {
@@ -68,6 +116,12 @@ ExclusiveFile create_exclusive_beside(const std::string& target, const std::stri
 void publish_file(const std::string& temp, const std::string& target, bool replace, const std::string& option) {
   const std::string who = option.empty() ? target : option + " " + target;
   if (replace) {
+    try {
+      refuse_running_log_file(target, who); // checked again at the moment of replacing
+    } catch (...) {
+      ::unlink(temp.c_str());
+      throw;
+    }
     if (::rename(temp.c_str(), target.c_str()) != 0) {
       const int e = errno;
       ::unlink(temp.c_str());
@@ -106,7 +160,7 @@ WriterLock& WriterLock::operator=(WriterLock&& o) noexcept {
 }
 
 void WriterLock::release() {
-  if (fd_ >= 0) ::close(fd_); // closing the open file description drops its lock
+  if (fd_ >= 0) forget_held(fd_), ::close(fd_); // closing the open file description drops its lock
   fd_ = -1;
 }
 
@@ -133,6 +187,7 @@ WriterLock WriterLock::lock(const std::string& path, const std::string& what) {
         held.st_ino == named.st_ino) {
       WriterLock w;
       w.fd_ = fd;
+      note_held(fd);
       return w;
     }
     ::close(fd);
@@ -141,14 +196,41 @@ WriterLock WriterLock::lock(const std::string& path, const std::string& what) {
 }
 
 void WriterLock::refuse_if_held(const std::string& path, const std::string& what) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return;
-  struct flock l {};
-  l.l_type = F_RDLCK; // conflicts with any writer's lock
-  l.l_whence = SEEK_SET;
-  const bool held = ::fcntl(fd, F_OFD_GETLK, &l) == 0 && l.l_type != F_UNLCK;
-  ::close(fd);
-  if (held) throw being_written(what);
+  if (locked_by_another(path)) throw being_written(what);
+}
+
+// The files of a log (LOG): LOG itself, its sidecar (LOG with .xmf for its extension), its
+// checkpoints (LOG.ckpt.<step>). `path` is one of a running log's when another process holds
+// the lock of the log it belongs to.
+void refuse_running_log_file(const std::string& path, const std::string& what) {
+  namespace fs = std::filesystem;
+  if (locked_by_another(path)) throw being_written(what);
+  const fs::path p(path);
+  const std::string name = p.filename().string();
+  const fs::path dir = p.parent_path();
+  auto log_of = [&](const std::string& log_name) { return (dir / log_name).string(); };
+  // A checkpoint: LOG.ckpt.<digits> (and its temporaries, which start with '.').
+  if (const auto at = name.rfind(".ckpt."); at != std::string::npos && at > 0 &&
+      name.find_first_not_of("0123456789", at + 6) == std::string::npos && name.size() > at + 6) {
+    const std::string log = log_of(name.substr(0, at));
+    if (locked_by_another(log))
+      throw InputError(what + ": is a checkpoint of " + log + ", which another tumble-sim is writing now (it holds the log's lock)");
+  }
+  // A sidecar: STEM.xmf, of the log STEM or STEM.EXT beside it.
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".xmf") == 0) {
+    const std::string stem = name.substr(0, name.size() - 4);
+    std::error_code ec;
+    std::vector<std::string> candidates{stem};
+    for (fs::directory_iterator it(dir.empty() ? fs::path(".") : dir, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string other = it->path().filename().string();
+      if (other.size() > stem.size() + 1 && other.compare(0, stem.size() + 1, stem + ".") == 0 &&
+          other.find('.', stem.size() + 1) == std::string::npos && other != name)
+        candidates.push_back(other);
+    }
+    for (const auto& c : candidates)
+      if (locked_by_another(log_of(c)))
+        throw InputError(what + ": is the XDMF sidecar of " + log_of(c) + ", which another tumble-sim is writing now (it holds the log's lock)");
+  }
 }
 
 std::uintmax_t require_regular_file(const std::string& path, const std::string& what) {

@@ -8,7 +8,8 @@
 //     (renameat2's RENAME_NOREPLACE, or link() where the file system lacks it), and a symbolic link
 //     at the target is replaced, never written through;
 //   - a log being written holds a lock (an open-file-description lock, which HDF5's own flock
-//     calls do not touch), so a second writer is refused;
+//     calls do not touch), so a second writer is refused, and every writer of every program
+//     refuses to replace it, its sidecar or its checkpoints (refuse_running_log_file);
 //   - an input is opened only when it is a regular file, with its size bounded, and without
 //     blocking on a FIFO.
 #include <cstdint>
@@ -60,6 +61,12 @@ public:
 private:
   int fd_ = -1;
 };
+
+// Refuses (one line starting with `what`) to replace a file of a log another process is writing
+// now: the log itself (it holds the writer's lock), its XDMF sidecar or one of its checkpoints.
+// The invariant: no program replaces, --force or not, a running log's own files. A lock this
+// process holds itself does not count (a run replaces its own files).
+void refuse_running_log_file(const std::string& path, const std::string& what);
 
 // An input file opened for reading: a regular file (as read_regular_file checks it) of at most
 // `max_bytes`; its descriptor (the caller closes it) and size.

@@ -20,6 +20,20 @@ inline std::string csv_field(const std::string& text) {
   return out + "\"";
 }
 
+// A line for the terminal: every control character (a newline, ESC, DEL, …) that a name or path
+// the line quotes could carry shown as \xHH, so that one refusal is one line and sends the
+// terminal no escape sequence. The programs' error lines go through it.
+inline std::string terminal_line(const std::string& text) {
+  static const char hex[] = "0123456789abcdef";
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) out += "\\x", out += hex[u >> 4], out += hex[u & 15];
+    else out += c;
+  }
+  return out;
+}
+
 // Text as XML or HTML character data or attribute value: its five special characters escaped
 // (the .xmf sidecar, the run report).
 inline std::string markup_escaped(const std::string& text) {

@@ -31,6 +31,7 @@ struct LogReader::Impl {
   LogHeader header;
   int format_version = 0;
   bool finished = false;
+  std::vector<std::pair<std::string, std::size_t>> series_frames; // each frame series and the frames it holds
   std::size_t n = 0;
   std::size_t run_frames = 0, settle_frames = 0;
   std::vector<double> run_times, settle_times;
@@ -76,6 +77,13 @@ struct LogReader::Impl {
     Handle t(H5Dget_type(d));
     if (!t.valid() || H5Tget_class(t) != cls) fail(p + ": has the wrong data type");
     return static_cast<std::size_t>(dims[0]);
+  }
+
+  // A frame series checked as check_series does, its frame count recorded (series_frames).
+  std::size_t frame_series(hid_t d, const std::string& p, const std::vector<hsize_t>& inner, H5T_class_t cls) {
+    const std::size_t frames = check_series(d, p, inner, cls);
+    series_frames.emplace_back(p, frames);
+    return frames;
   }
 
   template <class T>
@@ -176,22 +184,13 @@ struct LogReader::Impl {
                                                      H5T_NATIVE_DOUBLE, names.size());
       for (std::size_t i = 0; i < names.size(); ++i) h.species.push_back({names[i], pops[i], mats[i], dens[i]});
       h.wall_names = h5::read_string_list_dataset(t, ls::wall_names);
-      // Names become file names, CSV columns and terminal lines: printable, and no path in them.
-      auto check_names = [&](const std::vector<std::string>& list, const char* what) {
-        for (const auto& name : list)
-          for (char ch : name)
-            if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f || ch == '/')
-              fail(std::string("a ") + what + " name holds a control character or '/' (file corrupted or crafted)");
-      };
-      check_names(names, "species"), check_names(pops, "population"), check_names(mats, "material"), check_names(h.wall_names, "wall");
       Handle d(H5Gopen2(t, ls::drum, H5P_DEFAULT));
       if (!d.valid()) fail("cannot open /parameters/tumble/drum");
       for (const auto& a : ls::drum_numbers) h.drum.*a.field = h5::read_double_attr(d, a.name);
-      h.drum.baffle_count = static_cast<int>(h5::read_int_attr(d, ls::baffle_count));
-      if (!(h.drum.inner_radius_m > 0) || !(h.drum.depth_m > 0) || h.drum.baffle_count < 0 ||
-          h.drum.baffle_count > max_baffles)
-        fail("drum geometry out of range");
+      const auto baffles = h5::read_int_attr(d, ls::baffle_count);
+      h.drum.baffle_count = baffles < 0 || baffles > max_baffles ? -1 : static_cast<int>(baffles);
       if (h.format_minor_version >= 2 && h5::has_link(t, ls::heat_variant_names)) read_heat_variants(t);
+      if (const std::string problem = header_problem(h); !problem.empty()) fail(problem + " (file corrupted or crafted)");
     } catch (const std::runtime_error& e) {
       if (dynamic_cast<const InputError*>(&e)) throw;
       fail(std::string("bad /parameters/tumble: ") + e.what());
@@ -204,6 +203,7 @@ struct LogReader::Impl {
       if (name.empty() || name.find_first_of("/@") != std::string::npos ||
           std::any_of(name.begin(), name.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f; }))
         fail("a heat variant name is empty or holds '/', '@' or a control character (file corrupted or crafted)");
+      if (header.heat_variant_index(name) >= 0) fail("the heat variant name '" + name + "' is given twice (file corrupted or crafted)");
       const std::string p = std::string(ls::heat_variants) + "/" + name;
       if (!h5::has_link(t, p)) fail(std::string(ls::tumble) + "/" + p + " is missing (file corrupted)");
       Handle g(H5Gopen2(t, p.c_str(), H5P_DEFAULT));
@@ -249,10 +249,18 @@ struct LogReader::Impl {
 
   // Every frame series of the run and settling groups and the observables, checked for shape
   // and type; the frames are those complete in all of them.
+  // Every series of a finished log holds every frame of its clock: one that holds fewer is damage,
+  // never a shorter table. (A log still being written is read to the frames all its series hold:
+  // a flush in flight may have grown one before another.)
   void open_frame_series(const std::string& run, const std::string& set) {
     std::size_t frames = open_bead_series(run);
     frames = std::min(frames, open_observables());
-    read_run_clock(run, frames);
+    read_run_clock(run, finished ? SIZE_MAX : frames);
+    if (finished && frames < run_frames)
+      for (const auto& [name, held] : series_frames)
+        if (held < run_frames)
+          fail(name + " holds " + std::to_string(held) + " frames, fewer than the finished log's " + std::to_string(run_frames) +
+               " (file damaged or crafted)");
     read_settling_clock(set);
   }
 
@@ -261,7 +269,7 @@ struct LogReader::Impl {
   // on), any other as the file holds it; the frames all of them hold.
   std::size_t open_bead_series(const std::string& run) {
     position = open_dataset(run + ls::position + "/value");
-    std::size_t frames = check_series(position, "position", {n, 3}, H5T_FLOAT);
+    std::size_t frames = frame_series(position, "position", {n, 3}, H5T_FLOAT);
     const std::size_t walls = header.wall_names.size();
     header.bead_series = list_bead_series(file, run, walls);
     auto require = [&](const char* name, SeriesShape shape, bool counts) {
@@ -291,7 +299,7 @@ struct LogReader::Impl {
     series.clear();
     for (const BeadSeries& b : header.bead_series) {
       series.push_back(open_dataset(run + b.name + "/value"));
-      frames = std::min(frames, check_series(series.back(), b.name, series_dims(b, n, walls), b.counts ? H5T_INTEGER : H5T_FLOAT));
+      frames = std::min(frames, frame_series(series.back(), b.name, series_dims(b, n, walls), b.counts ? H5T_INTEGER : H5T_FLOAT));
     }
     return frames;
   }
@@ -302,19 +310,19 @@ struct LogReader::Impl {
     std::size_t frames = SIZE_MAX;
     for (const char* o : {ls::drum_angle, ls::kinetic_energy, ls::mean_temperature, ls::energy_residual}) {
       Handle d = open_dataset(obs + o + "/value");
-      frames = std::min(frames, check_series(d, o, {}, H5T_FLOAT));
+      frames = std::min(frames, frame_series(d, o, {}, H5T_FLOAT));
     }
     Handle d = open_dataset(obs + ls::contacts + "/value");
-    frames = std::min(frames, check_series(d, ls::contacts, {}, H5T_INTEGER));
+    frames = std::min(frames, frame_series(d, ls::contacts, {}, H5T_INTEGER));
     const hsize_t walls = header.wall_names.size();
     Handle w = open_dataset(obs + ls::wall_heat + "/value");
-    frames = std::min(frames, check_series(w, ls::wall_heat, {walls}, H5T_FLOAT));
+    frames = std::min(frames, frame_series(w, ls::wall_heat, {walls}, H5T_FLOAT));
     for (const HeatVariantInfo& v : header.heat_variants)
       for (const char* o : {ls::mean_temperature, ls::energy_residual, ls::wall_heat}) {
         const std::string name = variant_name(o, v.name);
         Handle d = open_dataset(obs + name + "/value");
         const bool per_wall = std::string_view(o) == ls::wall_heat;
-        frames = std::min(frames, check_series(d, name, per_wall ? std::vector<hsize_t>{walls} : std::vector<hsize_t>{}, H5T_FLOAT));
+        frames = std::min(frames, frame_series(d, name, per_wall ? std::vector<hsize_t>{walls} : std::vector<hsize_t>{}, H5T_FLOAT));
       }
     return frames;
   }
@@ -428,6 +436,72 @@ const std::vector<double>& LogReader::times(LogGroup g) const {
 const std::vector<std::int64_t>& LogReader::steps(LogGroup g) const {
   return g == LogGroup::run ? impl_->run_steps : impl_->settle_steps;
 }
+namespace {
+// A name that becomes a file name, a CSV column and a terminal line: printable, no path in it.
+bool printable_name(const std::string& name) {
+  return !name.empty() && std::none_of(name.begin(), name.end(), [](char ch) {
+    return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f || ch == '/';
+  });
+}
+// `list`'s first name that is not printable or is given twice, as the problem, or "".
+std::string names_problem(const std::vector<std::string>& list, const char* what, bool unique) {
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!printable_name(list[i])) return std::string("a ") + what + " name is empty or holds a control character or '/'";
+    if (unique && std::find(list.begin(), list.begin() + static_cast<std::ptrdiff_t>(i), list[i]) != list.begin() + static_cast<std::ptrdiff_t>(i))
+      return std::string("the ") + what + " name '" + list[i] + "' is given twice";
+  }
+  return "";
+}
+// A header number's problem: not finite, or outside lo..hi (in `unit`).
+std::string number_problem(const char* what, double v, double lo, double hi, const char* unit, bool lo_open = false) {
+  if (!std::isfinite(v)) return std::string(what) + " is not a finite number";
+  if (v < lo || (lo_open && v == lo) || v > hi) {
+    std::ostringstream s;
+    s << what << " " << v << " " << unit << " lies outside " << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
+    return s.str();
+  }
+  return "";
+}
+
+} // namespace
+
+std::string header_problem(const LogHeader& h) {
+  constexpr double hottest_k = 3000 + 273.15; // the case loader's bound
+  std::vector<std::string> checks = {
+      number_problem("the initial temperature", h.initial_temperature_k, 0, hottest_k, "K", true),
+      number_problem("the wall temperature", h.wall_temperature_k, 0, hottest_k, "K", true),
+      number_problem("the position precision", h.position_precision_m, 0, 1, "m", true),
+      number_problem("the temperature precision", h.temperature_precision_k, 0, 100, "K", true),
+      number_problem("the wall contact time precision", h.wall_contact_time_precision_s, 0, 1e3, "s", true),
+      number_problem("the wall heat precision", h.wall_heat_precision_j, 0, 1e6, "J", true),
+      number_problem("the drum radius", h.drum.inner_radius_m, 0, 50, "m", true),
+      number_problem("the drum depth", h.drum.depth_m, 0, 100, "m", true),
+      number_problem("the drum speed", h.drum.speed_rad_s, 0, rad_s_of_rpm(1e4), "rad/s"),
+      number_problem("the baffle thickness", h.drum.baffle_thickness_m, 0, 100, "m"),
+      number_problem("the baffle height", h.drum.baffle_height_m, 0, h.drum.inner_radius_m, "m"),
+      h.drum.baffle_count < 0 || h.drum.baffle_count > max_baffles ? "the baffle count lies outside 0.." + std::to_string(max_baffles) : "",
+      h.drum.baffle_count > 0 && !(h.drum.baffle_height_m < h.drum.inner_radius_m) ? "the baffles are as high as the drum's radius" : "",
+  };
+  std::vector<std::string> species, populations, materials, variants;
+  for (const SpeciesInfo& s : h.species) {
+    species.push_back(s.name), populations.push_back(s.population), materials.push_back(s.material);
+    checks.push_back(number_problem(("the density of species '" + s.name + "'").c_str(), s.density_kg_m3, 1, 1e5, "kg/m3"));
+  }
+  checks.push_back(names_problem(species, "species", true));
+  checks.push_back(names_problem(populations, "population", false));
+  checks.push_back(names_problem(materials, "material", false));
+  checks.push_back(names_problem(h.wall_names, "wall", true));
+  for (const HeatVariantInfo& v : h.heat_variants) {
+    variants.push_back(v.name);
+    checks.push_back(number_problem(("heat variant '" + v.name + "': the initial temperature").c_str(), v.initial_temperature_k, 0, hottest_k, "K", true));
+    checks.push_back(number_problem(("heat variant '" + v.name + "': the wall temperature").c_str(), v.wall_temperature_k, 0, hottest_k, "K", true));
+  }
+  checks.push_back(names_problem(variants, "heat variant", true));
+  for (const std::string& c : checks)
+    if (!c.empty()) return c;
+  return "";
+}
+
 namespace {
 bool finite_value(float v) { return std::isfinite(v); }
 } // namespace

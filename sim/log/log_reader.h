@@ -19,6 +19,14 @@ struct DatasetSize {
   std::uint64_t raw_bytes;
 };
 
+// The one check of a log's header that every reader runs (tumble-analyze, tumble-render, the
+// Python module), before anything is drawn or computed from it: every number finite and within the
+// case loader's physical bounds (temperatures above 0 K and at most 3000 C, the drum's radius
+// and depth at most 100 m, its speed at most 1e4 rpm, baffles that fit it, precisions positive,
+// densities 1..1e5 kg/m3), names printable, without '/', and unique within their kind (species,
+// walls, heat variants). Returns what is wrong ("" when nothing is), to follow "PATH: ".
+std::string header_problem(const LogHeader& h);
+
 class LogReader {
 public:
   explicit LogReader(const std::string& path);

@@ -363,16 +363,19 @@ LogWriter LogWriter::create_unpublished(const std::string& path, const LogHeader
   impl->run_id = h.run_id;
   for (const HeatVariantInfo& v : h.heat_variants) impl->variant_names.push_back(v.name);
 
-  // The new log under a name of its own, made exclusively (H5F_ACC_EXCL: O_CREAT | O_EXCL).
-  std::error_code ec;
+  // The new log under a name of its own, made exclusively (O_CREAT | O_EXCL | O_NOFOLLOW).
   Handle fapl = file_access();
-  impl->path = create_unique_beside(path, ".h5.tmp", [&](const std::string& name) {
-    impl->file = Handle(H5Fcreate(name.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl));
-    if (impl->file.valid()) return true;
-    if (fs::exists(fs::symlink_status(name, ec))) return false;
+  // The name is taken by our own exclusive create (a name someone has is passed over); HDF5 then
+  // writes the file at that name, ours, and a failure there (a full disk) removes it and says so:
+  // a failed HDF5 create leaves its empty file behind, which must not read as a name taken.
+  const ExclusiveFile taken = create_exclusive_beside(path, ".h5.tmp");
+  ::close(taken.fd);
+  impl->file = Handle(H5Fcreate(taken.path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
+  if (!impl->file.valid()) {
+    ::unlink(taken.path.c_str());
     throw InputError(write_failure(path, "cannot create the log file"));
-  });
-  if (impl->path.empty()) throw InputError(path + ": cannot make a temporary file beside it");
+  }
+  impl->path = taken.path;
   try {
     impl->lock = WriterLock::lock(impl->path, path);
     const hid_t f = impl->file;

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <map>
 
+#include <hdf5.h>
+
 #include "support/bad_input_rows.h"
 #include "support/paths.h"
 #include "support/run_command.h"
@@ -201,4 +203,99 @@ TEST_CASE("a full disk is named as such, and leaves no temporary behind", "[e2e]
   CHECK(a.status == 1);
   CHECK(line_count(a.err) == 1);
   for (const auto& e : std::filesystem::directory_iterator(disk.path)) CHECK(e.path().string().find(".tmp") == std::string::npos);
+}
+
+namespace {
+// A finished log's one dataset cut to `frames` frames (a crafted or damaged log).
+void cut_dataset(const std::string& log, const std::string& dataset, hsize_t frames) {
+  const hid_t f = H5Fopen(log.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  const hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  REQUIRE(d >= 0);
+  const hid_t space = H5Dget_space(d);
+  hsize_t dims[2] = {0, 0};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  H5Sclose(space);
+  REQUIRE(rank >= 1);
+  dims[0] = frames;
+  CHECK(H5Dset_extent(d, dims) >= 0);
+  H5Dclose(d);
+  H5Fclose(f);
+}
+} // namespace
+
+// Issue 45's rows: the one header check every reader shares (8, 9), the one number parser for
+// every numeric option (10), the report's one line and no half-made folder (11), a variant's
+// series never cutting the table (13), a refusal that echoes no control character (13), --help
+// into a full stream (13), a command line bounded before MPI starts (5).
+TEST_CASE("every reader refuses a crafted header, every numeric option a NaN, every refusal is one clean line",
+          "[e2e][analyze][render][sim][bad-input]") {
+  TempDir dir;
+  write_synthetic_log_with(dir.file("nan-t0.h5"), 40, 3, [](LogHeader& h) { h.initial_temperature_k = NAN; });
+  write_synthetic_log_with(dir.file("inf-wall.h5"), 40, 3, [](LogHeader& h) { h.wall_temperature_k = INFINITY; });
+  write_synthetic_log_with(dir.file("inf-drum.h5"), 40, 3, [](LogHeader& h) { h.drum.inner_radius_m = INFINITY; });
+  write_synthetic_log_with(dir.file("cold.h5"), 40, 3, [](LogHeader& h) { h.initial_temperature_k = -5; });
+  write_synthetic_log_with(dir.file("fast.h5"), 40, 3, [](LogHeader& h) { h.drum.speed_rad_s = 1e9; });
+  write_synthetic_log_with(dir.file("twins.h5"), 40, 3, [](LogHeader& h) { h.species[1].name = h.species[0].name; });
+  write_synthetic_log_with(dir.file("walls.h5"), 40, 3, [](LogHeader& h) { h.wall_names[1] = h.wall_names[0]; });
+  write_synthetic_variant_log(dir.file("short-variant.h5"), 40, 4);
+  cut_dataset(dir.file("short-variant.h5"), "particles/beads/temperature@warm/value", 2);
+  write_synthetic_log(dir.file("s.h5"), 60, 3);
+  { std::ofstream(dir.file("not.png")) << "not a picture"; }
+  { std::ofstream(dir.file("notes.txt")) << "words"; }
+  const std::string a = analyze + " --quiet --min-beads 2 ", r = render + " --quiet ";
+  std::vector<Row> rows;
+  for (const auto& [log, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"nan-t0.h5", "the initial temperature is not a finite number"},
+           {"inf-wall.h5", "the wall temperature is not a finite number"},
+           {"inf-drum.h5", "the drum radius is not a finite number"},
+           {"cold.h5", "the initial temperature -5 K lies outside"},
+           {"fast.h5", "the drum speed 1e+09 rad/s lies outside"},
+           {"twins.h5", "the species name 'A' is given twice"},
+           {"walls.h5", "the wall name 'cylinder' is given twice"},
+           {"short-variant.h5", "temperature@warm holds 2 frames, fewer than the finished log's 4"}}) {
+    rows.push_back({a + log + " --csv out.csv", 1, log + ": " + expected});
+    rows.push_back({r + log + " --frame 0 --out out.png", 1, log + ": " + expected});
+  }
+  rows.push_back({a + "s.h5 --penetration p --steady-from nan", 2, "--steady-from: nan: expected a finite number"});
+  rows.push_back({a + "s.h5 --penetration p --steady-from inf", 2, "--steady-from: inf: expected a finite number"});
+  rows.push_back({a + "s.h5 --report rep --report-image not.png", 1, "--report-image not.png: is not a png file"});
+  rows.push_back({a + "s.h5 --report rep --report-image notes.txt", 1, "--report-image notes.txt: only .png, .gif and .mp4"});
+  rows.push_back({a + "s.h5 --report rep --report-movie not.png", 1, "--report-movie not.png: is not a png file"});
+  rows.push_back({a + "\"$(printf 's\\033[31m\\n.h5')\" --csv out.csv", 1, "s\\x1b[31m\\x0a.h5: no such file"});
+  rows.push_back({"(" + sim + " --help > /dev/full)", 1, "tumble-sim: standard output: cannot write the help"});
+  rows.push_back({"(" + analyze + " --version > /dev/full)", 1, "tumble-analyze: standard output: cannot write the version"});
+  rows.push_back({"(" + render + " --help > /dev/full)", 1, "tumble-render: standard output: cannot write the help"});
+  // (Two 35 000-character overrides: the shell's own limit is 128 KiB for the one string it runs.)
+  const std::string big(35000, 'x');
+  rows.push_back({sim + " " + source_path("cases/demo.toml") + " --check --set case.name=" + big + " --set case.name=" + big, 2,
+                  "bytes, more than the 65536 it may be"});
+  check_rows(dir, rows);
+  // The report's line, when it fails, is its one refusal (not "wrote" before it), and no folder is left.
+  const auto bad = run_command("cd " + dir.path().string() + " && " + a + "s.h5 --report rep --report-image not.png");
+  CHECK(bad.err.find("wrote") == std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.file("rep")));
+}
+
+TEST_CASE("tumble-sim --variants-file: its lines are --variant's, each checked where it stands; at most 64 variants",
+          "[e2e][sim][bad-input]") {
+  TempDir dir;
+  { std::ofstream(dir.file("ok.txt")) << "# readings\n\nedem:heat.conductance_model=edem\n  warm:heat.initial_temperature_c=30  \n"; }
+  { std::ofstream(dir.file("bad.txt")) << "edem:heat.conductance_model=edem\nwarm\n"; }
+  {
+    std::ofstream many(dir.file("many.txt"));
+    for (int k = 0; k < 65; ++k) many << "t" << k << ":heat.initial_temperature_c=" << 20 + k * 0.1 << "\n";
+  }
+  const std::string demo = source_path("cases/demo.toml");
+  const auto ok = run_command(sim + " " + demo + " --check --variants-file " + dir.file("ok.txt"));
+  INFO(ok.err);
+  CHECK(ok.status == 0);
+  CHECK(ok.out.find("heat variant edem: heat.conductance_model=edem") != std::string::npos);
+  CHECK(ok.out.find("heat variant warm: heat.initial_temperature_c=30") != std::string::npos);
+  check_rows(dir, {
+      {sim + " " + demo + " --check --variants-file bad.txt", 1, "--variants-file bad.txt: line 2: --variant warm: expected NAME:KEY=VALUE"},
+      {sim + " " + demo + " --check --variants-file many.txt", 1, "65 heat variants with --variant's; at most 64"},
+      {sim + " " + demo + " --check --variants-file nope.txt", 1, "nope.txt: no such file"},
+      {sim + " --resume x.h5 --variants-file ok.txt", 1, "--resume LOG.h5 takes only"},
+  });
 }

@@ -199,10 +199,23 @@ TEST_CASE("class 3: a log being written is locked: a second writer or a resume i
   REQUIRE(first > 0);
   for (int i = 0; i < 60000 && list_checkpoints(log).size() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   REQUIRE(list_checkpoints(log).size() >= 2);
+  // The lock binds every writer (issue 45): no program replaces the running log, its sidecar or
+  // a checkpoint of it, --force or not.
+  const std::string other = dir.file("other.h5");
+  write_synthetic_log(other, 60, 3);
+  const std::string checkpoint = list_checkpoints(log).front().path, sidecar = dir.file("run.xmf");
+  const std::string a = analyze + " " + other + " --quiet --min-beads 2 --force ", rd = render + " " + other + " --quiet --force ";
   // (The folder changes under the running writer: each refusal is checked by its line alone.)
   for (const auto& [command, expected] : std::vector<std::pair<std::string, std::string>>{
            {sim + " " + demo + " --out " + log + " --force --quiet --duration 0.1", "is being written by another tumble-sim now"},
-           {sim + " --resume " + log + " --quiet", "run.h5: is being written by another tumble-sim now"}}) {
+           {sim + " --resume " + log + " --quiet", "run.h5: is being written by another tumble-sim now"},
+           {a + "--csv " + log, "--csv " + log + ": is being written by another tumble-sim now"},
+           {a + "--csv " + checkpoint, "is a checkpoint of " + log + ", which another tumble-sim is writing now"},
+           {a + "--csv " + sidecar, "is the XDMF sidecar of " + log + ", which another tumble-sim is writing now"},
+           {rd + "--frame 0 --out " + sidecar, "is the XDMF sidecar of " + log},
+           {rd + "--frame 0 --out " + log, "--out " + log + ": is being written by another tumble-sim now"},
+           {rd + "--frame 0 --out " + checkpoint, "is a checkpoint of " + log}}) {
+
     const auto r = run_command(command);
     INFO(command << " -> " << r.status << ": " << r.err);
     CHECK(r.status == 1);
@@ -238,8 +251,9 @@ TEST_CASE("class 4: case files that took the parser down are refused before it r
   text = slurp(demo);
   write_file(dir.file("quote-name.toml"), text.replace(text.find("name = \"CA-3\""), 13, "name = \"CA\\\"3\""));
   write_file(dir.file("raw-nul.toml"), std::string("[case]\nname = \"a") + '\0' + "b\"\n");
+  // (30 000 parts: a command line within tumble-sim's 64 KiB bound, which a longer one meets first.)
   std::string many = "--set " + std::string("a");
-  for (int i = 0; i < 50000; ++i) many += ".a";
+  for (int i = 0; i < 30000; ++i) many += ".a";
   check_rows(dir, {
       {sim + " segments.toml --check", 1, "segments.toml:1: a key of more than 32 dotted parts"},
       {sim + " nested.toml --check", 1, "nested.toml:1: arrays or tables nested more than 32 deep"},
@@ -282,8 +296,8 @@ TEST_CASE("class 4 and 6: logs with impossible values are refused in one line by
       {analyze + " far.h5" + a + "--csv x.csv", 1, "position of frame 2: bead 0 is at (3, "},
       {render + " nan-t.h5 --quiet --frame all --out 'r%d.png'", 1, "temperature of frame 1: bead 5 holds nan"},
       {render + " far.h5 --quiet --frame 2 --out r.png", 1, "outside the drum"},
-      {analyze + " names.h5" + a + "--csv x.csv", 1, "a species name holds a control character or '/'"},
-      {analyze + " slash.h5" + a + "--field-map fm", 1, "a species name holds a control character or '/'"},
+      {analyze + " names.h5" + a + "--csv x.csv", 1, "a species name is empty or holds a control character or '/'"},
+      {analyze + " slash.h5" + a + "--field-map fm", 1, "a species name is empty or holds a control character or '/'"},
       {analyze + " one.h5" + a + "--plot p", 1, "--plot: one.h5 gives 1 frame; the figures over time need at least two"},
       {analyze + " one.h5" + a + "--report rep", 1, "--report: one.h5 gives 1 frame"},
       {analyze + " one.h5" + a + "--csv x.csv --grid cartesian:5.5x5", 1, "'5.5' is neither a whole cell count nor a cell size with its unit"},
@@ -492,6 +506,21 @@ TEST_CASE("class 4: --resume on a nearly full disk: one line, the log as it was,
   CHECK(line_count(r.err) == 1);
   CHECK(r.err.find("the disk is full") != std::string::npos);
   CHECK(r.err.find("internal error") == std::string::npos);
+  CHECK(slurp(moved) == before);
+  check_no_temporaries(disk.path);
+  // A disk with no byte left (issue 45: HDF5's failed create left its empty file each time, and
+  // 64 tries left 64 temporaries, without a word of the disk).
+  {
+    std::ofstream filler(disk.path + "/filler", std::ios::binary);
+    const std::string block(64 * 1024, 'x');
+    while (filler.write(block.data(), static_cast<std::streamsize>(block.size()))) {
+    }
+  }
+  const auto full = run_command(sim + " --resume " + moved + " --duration 0.3 --quiet");
+  INFO(full.err);
+  CHECK(full.status == 1);
+  CHECK(line_count(full.err) == 1);
+  CHECK(full.err.find("the disk is full") != std::string::npos);
   CHECK(slurp(moved) == before);
   check_no_temporaries(disk.path);
 }

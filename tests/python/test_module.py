@@ -242,3 +242,55 @@ def test_the_bead_analyses_report_progress(run):
     with tumble.open(run) as log:
         log.field_map(frames="1:3", progress=lambda done, total: calls.append((done, total)))
     assert calls == [(1, 3), (2, 3), (3, 3)]
+
+
+# Every method of a freshly opened log from several threads at once, in a fresh interpreter each
+# time (a static first made inside a call is made on the first call of a process: issue 45's
+# deadlock was there), under a time-out; 20 times in a row, under python3 -X dev.
+THREADS_SCRIPT = r"""
+import sys, threading
+import tumble
+log = tumble.open(sys.argv[1])
+calls = [
+    lambda: log.indices(), lambda: log.temperatures(0), lambda: log.temperatures(-1, heat_variant="edem"),
+    lambda: log.positions(0), lambda: log.positions(1, frame_of_reference="drum"), lambda: log.field("temperature", 0),
+    lambda: log.observables(), lambda: log.header, lambda: log.parameters, lambda: log.times, lambda: log.steps,
+    lambda: log.radius, lambda: log.species, lambda: log.drum_angle, lambda: log.frame_count, lambda: log.case_text,
+    lambda: log.bead_stats(frames="last"), lambda: log.radial_profile(frames="last"), lambda: log.field_map(frames="last"),
+    lambda: tumble.msi([1, 2], [3, 4], 0.5, 1), lambda: tumble.tsi([1.0, 2.0]),
+]
+errors = []
+def work(k):
+    try:
+        for j in range(len(calls)):
+            calls[(j + k) % len(calls)]()
+    except Exception as e:
+        errors.append(repr(e))
+threads = [threading.Thread(target=work, args=(k,)) for k in range(8)]
+for t in threads:
+    t.start()
+for t in threads:
+    t.join()
+print("errors:", errors)
+sys.exit(1 if errors else 0)
+"""
+
+
+def test_every_method_from_many_threads_on_a_fresh_log_never_hangs(run):
+    import sys
+    for attempt in range(20):
+        p = subprocess.run([sys.executable, "-X", "dev", "-c", THREADS_SCRIPT, run], capture_output=True, text=True, timeout=120)
+        assert p.returncode == 0, f"try {attempt}: {p.stdout} {p.stderr}"
+
+
+def test_bad_arguments_are_one_error(run):
+    with pytest.raises(tumble.Error, match="NUL character"):
+        tumble.open(run + "\x00x")
+    with pytest.raises(tumble.Error, match="bed_fraction 2"):
+        tumble.msi([1, 2], [3, 4], 2.0)
+    with pytest.raises(tumble.Error, match="bed_fraction -1"):
+        tumble.msi([1, 2], [3, 4], -1.0)
+    with pytest.raises(tumble.Error, match="bed_fraction nan"):
+        tumble.msi([1, 2], [3, 4], float("nan"))
+    with pytest.raises(tumble.Error, match="cell 1: population_in_cell 9 is more than its beads_in_cell 4"):
+        tumble.msi([1, 9], [3, 4], 0.5)

@@ -104,6 +104,19 @@ inline void write_synthetic_log(const std::string& path, std::size_t n, std::siz
   w.close(true);
 }
 
+// The same with its header edited first (a crafted log: the writer stores what it is given).
+template <class Edit>
+inline void write_synthetic_log_with(const std::string& path, std::size_t n, std::size_t frames, Edit edit) {
+  LogHeader h = synthetic_header(n);
+  edit(h);
+  LogWriter w = LogWriter::create(path, h, true);
+  for (std::size_t k = 0; k < frames; ++k) {
+    OwnedFrame f = synthetic_frame(n, k);
+    w.append(LogGroup::run, f.view);
+  }
+  w.close(true, false); // (no sidecar: it is made by reading the log back, which its header may fail)
+}
+
 // The same with one heat variant, "warm" (format 1.2): its temperatures 1 K above the run's, its
 // wall heat received and its walls' heat twice the run's.
 inline void write_synthetic_variant_log(const std::string& path, std::size_t n, std::size_t frames,
