@@ -100,6 +100,15 @@ add_test(NAME "python: scripts/sweep_figure.py's final indices, in its CSV and t
 add_test(NAME "python: scripts/exposure_tables.py sums the walls' heat budget as made-up beds were built for"
          COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_exposure_tables.py)
 
+# The campaign scripts keep the programs' file rule (issue 45): outputs confined to the campaign's
+# folders, no write through a planted link (as root), a running log's files never replaced, the
+# plan bounded up front, any path carried to Snakemake. About 15 s.
+add_test(NAME "python: the campaign scripts write only inside their folders, never through a link nor over a running log"
+         COMMAND ${TUMBLE_PYTHON3} -X dev -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_campaign_files.py)
+set_tests_properties("python: the campaign scripts write only inside their folders, never through a link nor over a running log"
+                     PROPERTIES ENVIRONMENT "TUMBLE_BIN=${CMAKE_BINARY_DIR}/bin;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                     PROCESSORS 2)
+
 # No function of sim/, analysis/ or render/ over 60 lines (style.md): the scanner checked on
 # made-up sources of known lengths, then the tree.
 add_test(NAME "style: no function outside tests runs over 60 lines"

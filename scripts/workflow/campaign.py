@@ -884,10 +884,10 @@ def load(path, root, only=None, duration_s=None, threads=None):
     main_s = defaults["duration_s"]
     if duration_s is not None:
         if not (0 < float(duration_s) <= MAX_DURATION_S):
-            raise CampaignError(f"{file}: --duration {duration_s}: expected seconds in (0, {MAX_DURATION_S:g}]")
+            raise CampaignError(f"{file}: --duration {float(duration_s):g}: expected seconds in (0, {MAX_DURATION_S:g}]")
         for r in runs:
             if r.segment_s and float(duration_s) / r.segment_s > MAX_SEGMENTS:
-                raise CampaignError(f"{file}: --duration {duration_s}: cuts the run '{r.name}' into more than {MAX_SEGMENTS} "
+                raise CampaignError(f"{file}: --duration {float(duration_s):g}: cuts the run '{r.name}' into more than {MAX_SEGMENTS} "
                                     f"segments of {r.segment_s:g} s")
         main_s = float(duration_s)
         for r in runs:
@@ -932,18 +932,28 @@ def check_path(option, path):
 
 
 def main(argv):
-    """campaign.py check CAMPAIGN.toml [--runs DIR] [--results DIR]: the plan, or the one line."""
+    """campaign.py check CAMPAIGN.toml [--runs DIR] [--results DIR] [--duration S] [--only RUN,RUN]:
+    the plan as the front end was asked for it, or the one line."""
+    usage = "usage: campaign.py check CAMPAIGN.toml [--runs DIR] [--results DIR] [--duration S] [--only RUN,RUN]"
     if len(argv) < 3 or argv[1] != "check" or len(argv) % 2 == 0:
-        sys.exit("usage: campaign.py check CAMPAIGN.toml [--runs DIR] [--results DIR]")
+        sys.exit(usage)
     here = os.path.dirname(os.path.abspath(__file__))
+    options = dict(zip(argv[3::2], argv[4::2]))
+    if any(o not in ("--runs", "--results", "--duration", "--only") for o in options):
+        sys.exit(usage)
     try:
         check_path("campaign", argv[2])
-        for option, path in zip(argv[3::2], argv[4::2]):
-            if option not in ("--runs", "--results"):
-                sys.exit(f"campaign.py: unknown option {option}")
-            if path:
-                check_path(option, path)
-        c = load(argv[2], os.path.dirname(os.path.dirname(here)))
+        for option in ("--runs", "--results"):
+            if options.get(option):
+                check_path(option, options[option])
+        duration = options.get("--duration") or None
+        if duration is not None:
+            try:
+                duration = float(duration)
+            except ValueError:
+                raise CampaignError(f"--duration {options['--duration']}: expected seconds")
+        only = [n for n in (options.get("--only") or "").split(",") if n] or None
+        c = load(argv[2], os.path.dirname(os.path.dirname(here)), only=only, duration_s=duration)
         # The longest name a run's files take in the runs folder, checked against the system's.
         longest = max(len(r.name) for r in c.runs) + len(".h5.ckpt.9999999999999")
         if longest > 255:

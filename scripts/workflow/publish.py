@@ -87,6 +87,12 @@ def open_append(path):
     """A descriptor open for appending to path (made when missing, mode 0644 less the umask),
     never through a link, and only to a regular file; FileRuleError otherwise."""
     try:
+        st = os.lstat(path)
+        if not stat.S_ISREG(st.st_mode) and not stat.S_ISLNK(st.st_mode):
+            raise FileRuleError(f"{path}: is not a regular file; a campaign appends only to its own files")
+    except FileNotFoundError:
+        pass
+    try:
         fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC, 0o644)
     except OSError as e:
         if os.path.islink(path):

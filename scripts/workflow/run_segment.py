@@ -121,6 +121,10 @@ def segment():
     log, spec_file, out = run.log(), f"{run.name}.run.json", f"{run.name}.out"
     identity = run.identity()
     where = os.getcwd()
+    # The files this job appends to, refused before anything runs when a link or no regular file
+    # stands at their names (it would be written through).
+    for appended in (out, "runs.txt"):
+        os.close(open_append(appended))
 
     if os.path.exists(log):
         if not os.path.exists(spec_file):
