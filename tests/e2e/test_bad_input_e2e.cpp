@@ -258,6 +258,9 @@ TEST_CASE("every reader refuses a crafted header, every numeric option a NaN, ev
     rows.push_back({r + log + " --frame 0 --out out.png", 1, log + ": " + expected});
   }
   rows.push_back({a + "s.h5 --penetration p --steady-from nan", 2, "--steady-from: nan: expected a finite number"});
+  if (run_command(sim + " --help").out.find("--rebalance-threshold") != std::string::npos) // an MPI build
+    rows.push_back({sim + " " + source_path("cases/demo.toml") + " --check --rebalance-threshold nan", 2,
+                    "--rebalance-threshold: nan: expected a finite number"});
   rows.push_back({a + "s.h5 --penetration p --steady-from inf", 2, "--steady-from: inf: expected a finite number"});
   rows.push_back({a + "s.h5 --report rep --report-image not.png", 1, "--report-image not.png: is not a png file"});
   rows.push_back({a + "s.h5 --report rep --report-image notes.txt", 1, "--report-image notes.txt: only .png, .gif and .mp4"});

@@ -16,6 +16,11 @@ add_executable(fuzz_log_reader fuzz_log_reader.cpp)
 target_link_libraries(fuzz_log_reader PRIVATE log_fuzz_lib)
 target_link_options(fuzz_log_reader PRIVATE -fsanitize=fuzzer)
 
+# The one header check every reader runs, against its invariant stated apart (and through a log).
+add_executable(fuzz_log_header fuzz_log_header.cpp)
+target_link_libraries(fuzz_log_header PRIVATE log_fuzz_lib)
+target_link_options(fuzz_log_header PRIVATE -fsanitize=fuzzer)
+
 add_executable(make_log_seeds make_log_seeds.cpp)
 target_include_directories(make_log_seeds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(make_log_seeds PRIVATE log_fuzz_lib)

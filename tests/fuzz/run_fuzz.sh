@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Runs the log-reader fuzzer (two thirds of the time, over fresh seeds, after replaying every
-# kept crashing input in tests/fuzz/regressions) and the case-loader fuzzer (a third, seeded with
-# cases/*.toml) for a bounded time. Usage: run_fuzz.sh FUZZ_BUILD_DIR SECONDS
+# Runs the log-reader fuzzer (half the time, over fresh seeds, after replaying every kept crashing
+# input in tests/fuzz/regressions), the header check's (a sixth) and the case-loader fuzzer (a
+# third, seeded with cases/*.toml) for a bounded time. Usage: run_fuzz.sh FUZZ_BUILD_DIR SECONDS
 set -euo pipefail
 bin="$1"; seconds="$2"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -33,12 +33,19 @@ if [ ${#regressions[@]} -gt 0 ]; then
   "$bin/fuzz_log_reader" -runs=1 "${regressions[@]}"
 fi
 set +e
-"$bin/fuzz_log_reader" -max_total_time="$((seconds * 2 / 3))" -timeout=20 -rss_limit_mb=2048 \
+"$bin/fuzz_log_reader" -max_total_time="$((seconds / 2))" -timeout=20 -rss_limit_mb=2048 \
   -artifact_prefix="$work/artifacts/" -print_final_stats=1 "$work/corpus" > "$work/log" 2>&1
 status=$?
 if [ "$status" -eq 0 ]; then
+  echo "== log header check"
+  mkdir -p "$work/headers"
+  "$bin/fuzz_log_header" -max_total_time="$((seconds / 6))" -timeout=20 -rss_limit_mb=2048 \
+    -artifact_prefix="$work/artifacts/" -print_final_stats=1 "$work/headers" > "$work/log" 2>&1
+  status=$?
+fi
+if [ "$status" -eq 0 ]; then
   echo "== case loader"
-  "$bin/fuzz_case_loader" -max_total_time="$((seconds - seconds * 2 / 3))" -timeout=20 -rss_limit_mb=2048 \
+  "$bin/fuzz_case_loader" -max_total_time="$((seconds - seconds / 2 - seconds / 6))" -timeout=20 -rss_limit_mb=2048 \
     -max_len=65536 -artifact_prefix="$work/artifacts/" -print_final_stats=1 "$work/cases" > "$work/log" 2>&1
   status=$?
 fi
