@@ -39,6 +39,9 @@ struct Population {
   std::size_t material;
   double diameter_m;
   std::size_t count;
+  // Whose conductivity, rho c and real modulus its beads carry in the heat (a heat-only key,
+  // populations.NAME.thermal_material; its own material unless given). Its mechanics stay its own.
+  std::size_t thermal_material;
 };
 
 struct WallSpec {
@@ -86,6 +89,9 @@ struct HeatSettings {
   // What a wall contributes to a bead-wall contact's lambda_ij and R_ij (case/models.h).
   WallConductivity wall_conductivity;
   WallRadius wall_radius;
+  // Whose thermal properties each bead carries (case/models.h) and the permutation's seed.
+  ThermalIdentity thermal_identity;
+  std::uint64_t thermal_identity_seed;
   std::vector<HeatVariantSpec> variants; // [[heat.variants]] and --variant, in that order
 };
 
@@ -129,6 +135,8 @@ struct Case {
     return pairs[a * materials.size() + b];
   }
   const Material& material_of(const Population& p) const { return materials[p.material]; }
+  // The material whose thermal properties a population's beads carry (heat only).
+  const Material& thermal_material_of(const Population& p) const { return materials[p.thermal_material]; }
   std::size_t bead_count() const;
 };
 

@@ -436,6 +436,9 @@ void read_populations(TableReader& top, Case& c) {
     const std::int64_t count = r.integer("count");
     if (count < 1 || count > 100'000'000) r.fail("count", "must be in 1..1e8 (got " + std::to_string(count) + ")");
     p.count = static_cast<std::size_t>(count);
+    // A heat-only key: the beads' thermal properties another material's (the counterfactual).
+    p.thermal_material = r.find("thermal_material") ? material_index(c.materials, r.string("thermal_material"), r, "thermal_material")
+                                                    : p.material;
     r.finish();
     c.populations.push_back(p);
   }
@@ -545,6 +548,10 @@ void read_heat(TableReader& top, Case& c) {
   c.heat.softened_modulus_correction = r.boolean_or("softened_modulus_correction", false);
   c.heat.wall_conductivity = r.model("wall_conductivity", wall_conductivities, std::optional{WallConductivity::harmonic});
   c.heat.wall_radius = r.model("wall_radius", wall_radii, std::optional{WallRadius::plane});
+  c.heat.thermal_identity = r.model("thermal_identity", thermal_identities, std::optional{ThermalIdentity::species});
+  const std::int64_t seed = r.integer_or("thermal_identity_seed", 1);
+  if (seed < 0) r.fail("thermal_identity_seed", "must be a whole number >= 0");
+  c.heat.thermal_identity_seed = static_cast<std::uint64_t>(seed);
   if (c.heat.wall_radius != WallRadius::plane && c.heat.conductance_model == ConductanceModel::liggghts)
     throw InputError(file + ": heat.wall_radius: '" + std::string(name_of(wall_radii, c.heat.wall_radius)) +
                      "' applies to the paper's and EDEM's laws (R_ij, R*); the liggghts law takes the overlap circle on the wall's plane");
@@ -655,6 +662,14 @@ void validate(const Case& c, const std::string& file) {
       throw InputError(file + ": materials." + c.material_of(p).name +
                        ".heat_capacity_j_kgk: missing key (needed: population '" + p.name +
                        "' is made of it and heat is enabled)");
+    if (c.heat.enabled && p.thermal_material != p.material && std::isnan(c.thermal_material_of(p).heat_capacity_j_kgk))
+      throw InputError(file + ": materials." + c.thermal_material_of(p).name +
+                       ".heat_capacity_j_kgk: missing key (needed: population '" + p.name +
+                       "' takes its thermal properties (thermal_material) and heat is enabled)");
+    if (c.heat.softened_modulus_correction && std::isnan(c.thermal_material_of(p).real_shear_modulus_pa))
+      throw InputError(file + ": materials." + c.thermal_material_of(p).name +
+                       ".real_shear_modulus_pa: missing key (needed: heat.softened_modulus_correction is on and population '" +
+                       p.name + "' takes its thermal properties)");
     if (c.heat.softened_modulus_correction && std::isnan(c.material_of(p).real_shear_modulus_pa))
       throw InputError(file + ": materials." + c.material_of(p).name +
                        ".real_shear_modulus_pa: missing key (needed: heat.softened_modulus_correction is on and population '" +

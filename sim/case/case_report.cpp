@@ -43,7 +43,8 @@ void print_populations_and_drum(std::ostream& out, const Case& c, const DerivedC
   for (std::size_t i = 0; i < c.populations.size(); ++i) {
     const auto& p = c.populations[i];
     out << "  " << p.name << ": " << p.count << " x " << c.material_of(p).name << " "
-        << g(p.diameter_m * 1e3) << " mm, Rayleigh time " << g(d.rayleigh_time_s[i]) << " s\n";
+        << g(p.diameter_m * 1e3) << " mm, Rayleigh time " << g(d.rayleigh_time_s[i]) << " s"
+        << (p.thermal_material != p.material ? ", its heat as " + c.thermal_material_of(p).name + "'s" : std::string()) << "\n";
   }
   const Drum& dr = c.drum;
   out << "drum: D " << g(2 * dr.inner_radius_m) << " m, depth " << g(dr.depth_m) << " m, "
@@ -64,7 +65,11 @@ void print_models(std::ostream& out, const Case& c) {
       << name_of(conductance_models, c.heat.conductance_model) << " (walls: lambda "
       << name_of(wall_conductivities, c.heat.wall_conductivity) << ", radius " << name_of(wall_radii, c.heat.wall_radius)
       << "), beads start at "
-      << g(c.heat.initial_temperature_k - kelvin_offset) << " C\n";
+      << g(c.heat.initial_temperature_k - kelvin_offset) << " C"
+      << (c.heat.thermal_identity == ThermalIdentity::shuffled
+              ? ", thermal identities shuffled (seed " + std::to_string(c.heat.thermal_identity_seed) + ")"
+              : std::string())
+      << "\n";
   out << "contact: attractive damped normal force "
       << (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept") << ", Coulomb limit on "
       << (c.contact.coulomb_limit == CoulombLimit::total ? "the whole tangential force" : "the tangential spring alone")

@@ -26,7 +26,8 @@ bool heat_only_key(const std::string& key) {
   const std::vector<std::string> k = segments(key);
   if (k.size() == 2 && k[0] == "heat")
     return one_of(k[1], {"conductance_model", "softened_modulus_correction", "initial_temperature_c", "wall_conductivity",
-                         "wall_radius"});
+                         "wall_radius", "thermal_identity", "thermal_identity_seed"});
+  if (k.size() == 3 && k[0] == "populations") return k[2] == "thermal_material";
   if (k.size() == 3 && k[0] == "walls")
     return one_of(k[1], {"cylinder", "baffles", "front", "rear"}) && one_of(k[2], {"thermal", "temperature_c"});
   if (k.size() == 3 && k[0] == "materials")
@@ -36,7 +37,7 @@ bool heat_only_key(const std::string& key) {
 
 const char* heat_only_keys_text() {
   return "heat.conductance_model, heat.softened_modulus_correction, heat.initial_temperature_c, heat.wall_conductivity, "
-         "heat.wall_radius, "
+         "heat.wall_radius, heat.thermal_identity, heat.thermal_identity_seed, populations.NAME.thermal_material, "
          "walls.PART.thermal, walls.PART.temperature_c, materials.NAME.thermal_conductivity_w_mk, "
          "materials.NAME.heat_capacity_j_kgk, materials.NAME.real_shear_modulus_pa";
 }

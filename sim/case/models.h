@@ -31,6 +31,17 @@ inline constexpr std::array<NamedValue<WallRadius>, 3> wall_radii{{
     {WallRadius::drum, "drum", "the cylinder's concave R_d: R_ij = 2 R R_d / (R_d - R), other parts planes"},
 }};
 
+// Whose thermal properties a bead carries (issue 46, the counterfactual): its own population's
+// material's ("species", the default), or a material dealt to it by a seeded permutation of the
+// bed's thermal materials keyed by bead id ("shuffled": each material keeps its bead count, and
+// no bead's thermal identity depends on where the mechanics put it). Either way a bead keeps its
+// own mechanics (size, density, moduli, friction).
+enum class ThermalIdentity { species, shuffled };
+inline constexpr std::array<NamedValue<ThermalIdentity>, 2> thermal_identities{{
+    {ThermalIdentity::species, "species", "each bead the thermal properties of its population's material (or its thermal_material)"},
+    {ThermalIdentity::shuffled, "shuffled", "the bed's thermal materials dealt to its beads by a seeded permutation, each keeping its count"},
+}};
+
 // design.md, tangential: what Coulomb's limit mu_s |F_n| caps (contact/contact_law.h).
 enum class CoulombLimit { total, spring };
 inline constexpr std::array<NamedValue<CoulombLimit>, 2> coulomb_limits{{

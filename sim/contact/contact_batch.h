@@ -137,14 +137,19 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
 // coefficients (heat/conductance.h, contact_conductance), lane by lane: K[l]. One loop for each
 // form of K, so that neither carries the other's branch. Heat models whose bead-bead law and
 // coefficients are the same share one K per contact (HeatChannel::pair_conductance_of).
-inline void pair_conductances(const BeadBeadBatch& b, ConductanceModel model, const double* coefficient, double* k) {
+// With each lane's place in the coefficient table given (a heat model whose classes are not the
+// species: core/heat_model.h, dealt thermal materials); the same arithmetic.
+inline void pair_conductances_at(const BeadBeadBatch& b, ConductanceModel model, const double* coefficient, const std::uint32_t* place,
+                                 double* k) {
   const int n = b.size;
   for_conductance_form(model, [&](ConductanceModel m) {
 #pragma omp simd
     for (int l = 0; l < n; ++l)
-      k[l] = contact_conductance(m, coefficient[b.species_pair[l]], std::sqrt(b.overlap[l]), b.radius_i[l], b.radius_j[l],
-                                 b.overlap[l]);
+      k[l] = contact_conductance(m, coefficient[place[l]], std::sqrt(b.overlap[l]), b.radius_i[l], b.radius_j[l], b.overlap[l]);
   });
+}
+inline void pair_conductances(const BeadBeadBatch& b, ConductanceModel model, const double* coefficient, double* k) {
+  pair_conductances_at(b, model, coefficient, b.species_pair, k);
 }
 
 // The batch's heat flows in one heat model, lane by lane: paper eq. 4 into i, q[l] = K[l] (T_j - T_i),
@@ -217,14 +222,16 @@ inline void evaluate_bead_wall(BeadWallBatch& b, bool cap_whole_tangential_force
 // The batch's heat flows under one heat model: for a wall part at a fixed temperature,
 // contact_heat_flow with R_j infinite (paper eq. 4) with the species-wall coefficient, the bead's
 // temperature in that model and the part's; an adiabatic part gives none.
+// `place`: each lane's place in the coefficient table (b.species_wall, or a class's: pair_conductances_at).
 inline void wall_heat_flows(const BeadWallBatch& b, ConductanceModel model, const double* coefficient, const bool* fixed,
-                            const double* wall_temperature, const double* temperature, double* q) {
+                            const double* wall_temperature, const double* temperature, double* q, const std::uint32_t* place = nullptr) {
   const int n = b.size;
+  const std::uint32_t* const at = place ? place : b.species_wall;
   for_conductance_form(model, [&](ConductanceModel m) {
 #pragma omp simd
     for (int l = 0; l < n; ++l) {
       const auto part = static_cast<std::size_t>(b.part[l]);
-      const double flow = contact_heat_flow(m, coefficient[b.species_wall[l]], b.overlap[l], b.radius[l], HUGE_VAL,
+      const double flow = contact_heat_flow(m, coefficient[at[l]], b.overlap[l], b.radius[l], HUGE_VAL,
                                             temperature[b.bead[l]], wall_temperature[part]);
       q[l] = fixed[part] ? flow : 0.0;
     }

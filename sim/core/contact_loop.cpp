@@ -81,6 +81,10 @@ private:
   void gather_walls(std::size_t i, const BeadMotion& bi, int si);
   void scatter_walls();
   void scatter_wall_heat();
+  // Each lane's place in a heat model's tables when its classes are not the species (dealt
+  // thermal materials, core/heat_model.h): from the beads' species and ids, into lane_place_.
+  void place_pairs_in(const HeatModel& h);
+  void place_walls_in(const HeatModel& h);
 
   const ContactModels& m_;
   const ContactBed& bed_;
@@ -104,6 +108,7 @@ private:
   BeadBeadBatch pairs_;
   BeadWallBatch walls_;
   WallContact wall_contacts_[max_wall_slots];
+  std::uint32_t lane_place_[batch_capacity];
   std::vector<std::array<double, batch_capacity>>& lane_heat_; // each heat channel's flows of a batch (pairs or walls)
   std::vector<std::array<double, batch_capacity>>& lane_conductance_; // per channel that computes its K: the batch's K
 };
@@ -179,7 +184,12 @@ void BlockPass::scatter_pair_heat() {
   for (std::size_t k = 0; k < channels; ++k) {
     const ChannelArrays& c = channels_[k];
     double* const conductance = lane_conductance_[c.pair_conductance_of].data();
-    if (c.pair_conductance_of == k) pair_conductances(pairs_, c.model->conductance, c.model->bead_bead_conductance.data(), conductance);
+    if (c.pair_conductance_of == k && c.model->dealt()) {
+      place_pairs_in(*c.model);
+      pair_conductances_at(pairs_, c.model->conductance, c.model->bead_bead_conductance.data(), lane_place_, conductance);
+    } else if (c.pair_conductance_of == k) {
+      pair_conductances(pairs_, c.model->conductance, c.model->bead_bead_conductance.data(), conductance);
+    }
     pair_heat_flows(pairs_, conductance, c.temperature, lane_heat_[k].data());
   }
   if (channels == 1) scatter_lane_heat<1>(channels);
@@ -252,6 +262,30 @@ void BlockPass::scatter_walls() {
   walls_.size = 0;
 }
 
+// A lane's class pair, class_i * classes + class_j, each class species * materials + the bead's
+// dealt material (looked up by its id: the same on any thread count and rank layout).
+void BlockPass::place_pairs_in(const HeatModel& h) {
+  const std::uint8_t* const dealt = h.dealt_material.data();
+  const std::uint32_t* const id = p_.id.data();
+  for (int l = 0; l < pairs_.size; ++l) {
+    const std::uint32_t i = pairs_.i[l], j = pairs_.j[l];
+    const std::size_t ci = static_cast<std::size_t>(species_[i]) * h.materials + dealt[id[i]];
+    const std::size_t cj = static_cast<std::size_t>(species_[j]) * h.materials + dealt[id[j]];
+    lane_place_[l] = static_cast<std::uint32_t>(ci * h.classes + cj);
+  }
+}
+
+// A wall lane's class and part, class * wall_part_count + part.
+void BlockPass::place_walls_in(const HeatModel& h) {
+  const std::uint8_t* const dealt = h.dealt_material.data();
+  const std::uint32_t* const id = p_.id.data();
+  for (int l = 0; l < walls_.size; ++l) {
+    const std::uint32_t i = walls_.bead[l];
+    const std::size_t ci = static_cast<std::size_t>(species_[i]) * h.materials + dealt[id[i]];
+    lane_place_[l] = static_cast<std::uint32_t>(ci * wall_part_count + static_cast<std::size_t>(walls_.part[l]));
+  }
+}
+
 // Each heat channel's flows of the wall batch (wall_heat_flows) into the bead, its heat from the
 // walls, and the wall part's rate: computed channel by channel, added lane by lane across the
 // channels (each sum in lane order, as for the pairs: scatter_pair_heat).
@@ -259,8 +293,9 @@ void BlockPass::scatter_wall_heat() {
   const std::size_t channels = channels_.size();
   for (std::size_t k = 0; k < channels; ++k) {
     const HeatModel& h = *channels_[k].model;
+    if (h.dealt()) place_walls_in(h);
     wall_heat_flows(walls_, h.conductance, h.bead_wall_conductance.data(), h.wall_fixed.data(), h.wall_temperature_k.data(),
-                    channels_[k].temperature, lane_heat_[k].data());
+                    channels_[k].temperature, lane_heat_[k].data(), h.dealt() ? lane_place_ : nullptr);
   }
   for (int l = 0; l < walls_.size; ++l) {
     const std::uint32_t i = walls_.bead[l];

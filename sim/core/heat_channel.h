@@ -35,7 +35,8 @@ inline void share_pair_conductances(std::vector<HeatChannel>& channels) {
     const HeatModel& m = *channels[k].model;
     std::size_t first = 0;
     while (channels[first].model->conductance != m.conductance ||
-           channels[first].model->bead_bead_conductance != m.bead_bead_conductance)
+           channels[first].model->bead_bead_conductance != m.bead_bead_conductance ||
+           channels[first].model->dealt_material != m.dealt_material || channels[first].model->classes != m.classes)
       ++first; // ends at k at the latest
     channels[k].pair_conductance_of = first;
   }

@@ -6,6 +6,7 @@
 // are those of a run of its own with the same overrides, bit for bit.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,17 +16,33 @@ namespace tumble {
 
 struct HeatModel {
   ConductanceModel conductance = ConductanceModel::paper;
+  // The beads' thermal classes. With no dealt materials (the default, heat.thermal_identity =
+  // "species"), a bead's class is its species: the tables below are per species, each with its
+  // population's thermal material. With heat.thermal_identity = "shuffled" (issue 46), the bead
+  // numbered `id` carries the thermal material dealt_material[id] (a seeded permutation of the
+  // bed's thermal materials over the bead ids, each material keeping its count) and its class is
+  // species * materials + that material: the tables are per class.
+  std::vector<std::uint8_t> dealt_material;
+  std::size_t materials = 0; // the case's materials (a class's stride), with dealt materials
+  std::size_t classes = 0;   // the tables' classes: the species', or species x materials
   // The conductance law's coefficient (heat/conductance.h), times the softened-modulus factor
-  // when the correction is on: per species pair [a * species + b], and per species and wall part
+  // when the correction is on: per class pair [a * classes + b], and per class and wall part
   // [a * wall_part_count + part] (0 on an adiabatic part).
   std::vector<double> bead_bead_conductance, bead_wall_conductance;
   std::array<bool, wall_part_count> wall_fixed{};           // at a fixed temperature (else adiabatic)
   std::array<double, wall_part_count> wall_temperature_k{}; // K on a fixed part (0 on an adiabatic one)
-  std::vector<double> thermal_mass_j_k; // per species, m c (0 for a material without a heat capacity)
+  // Per class, m c: the bead's volume times its thermal material's rho c (0 for a material without
+  // a heat capacity). Under its own material, the bead's mass times c.
+  std::vector<double> thermal_mass_j_k;
   double initial_temperature_k = 0;
 
   bool operator==(const HeatModel&) const = default;
-  double thermal_mass(std::size_t species) const { return thermal_mass_j_k[species]; }
+  bool dealt() const { return !dealt_material.empty(); }
+  // The class of a bead of `species` numbered `id`.
+  std::size_t thermal_class(std::size_t species, std::uint32_t id) const {
+    return dealt() ? species * materials + dealt_material[id] : species;
+  }
+  double thermal_mass(std::size_t species, std::uint32_t id) const { return thermal_mass_j_k[thermal_class(species, id)]; }
 };
 
 // A heat variant resolved: its name, its overrides as given, its model.

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "contact/contact_conductance.h"
+#include "core/random.h"
 
 namespace tumble {
 
@@ -68,6 +69,49 @@ PairTables make_pair_tables(const Case& c) {
   return t;
 }
 
+// The bed's thermal materials dealt to its bead ids (heat.thermal_identity = "shuffled"): the list
+// of every bead's thermal material, population by population, permuted by Fisher-Yates with the
+// seed's own generator (core/random.h: the same on every platform), element id for bead id. It
+// depends on the case alone, so it is the same on any thread count, rank layout and resume.
+std::vector<std::uint8_t> dealt_thermal_materials(const Case& c) {
+  std::vector<std::uint8_t> dealt;
+  for (const Population& p : c.populations) dealt.insert(dealt.end(), p.count, static_cast<std::uint8_t>(p.thermal_material));
+  Random rng(c.heat.thermal_identity_seed);
+  for (std::size_t i = dealt.size(); i > 1; --i) std::swap(dealt[i - 1], dealt[rng.below(i)]);
+  return dealt;
+}
+
+namespace {
+// m c of a bead of population p whose heat is material m's: its volume times m's rho c (under its
+// own material, its mass times c, as ever).
+double thermal_mass_of(const Case& c, const Population& p, std::size_t m) {
+  const Material& t = c.materials[m];
+  if (std::isnan(t.heat_capacity_j_kgk)) return 0.0;
+  if (m == p.material) return species_mass(c, p) * t.heat_capacity_j_kgk;
+  const double r = p.diameter_m / 2;
+  return t.density_kg_m3 * 4.0 / 3.0 * pi * r * r * r * t.heat_capacity_j_kgk;
+}
+
+// The tables of a model whose classes are (species, thermal material) pairs: every pair of the
+// case, used or not (a few materials: the tables stay small).
+void fill_dealt_tables(const Case& c, HeatModel& h) {
+  const std::size_t species = c.populations.size(), materials = c.materials.size();
+  h.dealt_material = dealt_thermal_materials(c);
+  h.materials = materials;
+  h.classes = species * materials;
+  for (std::size_t ca = 0; ca < h.classes; ++ca) {
+    const std::size_t a = ca / materials, ha = ca % materials;
+    h.thermal_mass_j_k.push_back(thermal_mass_of(c, c.populations[a], ha));
+    for (std::size_t cb = 0; cb < h.classes; ++cb)
+      h.bead_bead_conductance.push_back(bead_bead_conductance_coefficient(c, a, ha, cb / materials, cb % materials));
+    for (const auto& part : wall_parts)
+      h.bead_wall_conductance.push_back(h.wall_fixed[static_cast<std::size_t>(part.value)]
+                                            ? bead_wall_conductance_coefficient(c, a, ha, part.value)
+                                            : 0.0);
+  }
+}
+} // namespace
+
 // A wall part without a role in the run (the baffles of a drum without any) counts as adiabatic,
 // so that two models differing only there are the same model.
 HeatModel heat_model_of(const Case& c) {
@@ -80,11 +124,15 @@ HeatModel heat_model_of(const Case& c) {
     h.wall_fixed[p] = w.thermal == WallThermal::fixed && !(part.value == WallPart::baffles && c.drum.baffle_count == 0);
     h.wall_temperature_k[p] = h.wall_fixed[p] ? w.temperature_k : 0.0;
   }
+  if (c.heat.thermal_identity == ThermalIdentity::shuffled) {
+    fill_dealt_tables(c, h);
+    return h;
+  }
   const std::size_t species = c.populations.size();
+  h.classes = species;
   for (std::size_t a = 0; a < species; ++a) {
     const Population& pa = c.populations[a];
-    const double heat_capacity = c.material_of(pa).heat_capacity_j_kgk;
-    h.thermal_mass_j_k.push_back(std::isnan(heat_capacity) ? 0.0 : species_mass(c, pa) * heat_capacity);
+    h.thermal_mass_j_k.push_back(thermal_mass_of(c, pa, pa.thermal_material));
     for (std::size_t b = 0; b < species; ++b) h.bead_bead_conductance.push_back(bead_bead_conductance_coefficient(c, a, b));
     for (const auto& part : wall_parts)
       h.bead_wall_conductance.push_back(h.wall_fixed[static_cast<std::size_t>(part.value)]

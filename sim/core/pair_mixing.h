@@ -15,6 +15,9 @@ PairTables make_pair_tables(const Case& c);
 // The case's heat model (core/heat_model.h): its conductance law mixed per species pair and
 // species-wall pair, its walls' thermal roles, each species' m c, its initial temperature.
 HeatModel heat_model_of(const Case& c);
+// The bed's thermal materials dealt to its bead ids (heat.thermal_identity = "shuffled"): element id
+// the material index bead id carries in the heat; each material keeps its bead count.
+std::vector<std::uint8_t> dealt_thermal_materials(const Case& c);
 
 // `tumble-sim --check`: c per species pair and species-wall pair, and whether the case applies it.
 void print_softened_modulus_factors(std::ostream& out, const Case& c);

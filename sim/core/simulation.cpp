@@ -226,6 +226,19 @@ void Simulation::conduct(const HeatChannel& c, std::size_t begin, std::size_t en
   const double* const thermal_mass = c.model->thermal_mass_j_k.data();
   const std::int32_t* const species = particles_.species.data();
   int not_finite = 0; // the state's check: 0 K < T < 1e30 K, the walls' heat finite
+  if (c.model->dealt()) { // m c per (species, dealt thermal material): core/heat_model.h
+    const std::uint8_t* const dealt = c.model->dealt_material.data();
+    const std::uint32_t* const id = particles_.id.data();
+    const std::size_t materials = c.model->materials;
+#pragma omp simd reduction(| : not_finite)
+    for (std::size_t i = begin; i < end; ++i) {
+      t[i] += dt_heat * q[i] / thermal_mass[static_cast<std::size_t>(species[i]) * materials + dealt[id[i]]];
+      received[i] += dt_heat * from_walls[i];
+      not_finite |= !(t[i] > 0 && t[i] < 1e30) | !(std::fabs(received[i]) < 1e30);
+    }
+    if (not_finite) state_not_finite_.store(true, std::memory_order_relaxed);
+    return;
+  }
   // The arrays are distinct fields (bead_fields.h): no element is read after another is written,
   // so the lanes may go together (each lane the same arithmetic as alone).
 #pragma omp simd reduction(| : not_finite)

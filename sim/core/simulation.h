@@ -71,7 +71,7 @@ public:
   const std::array<double, wall_part_count>& wall_heat(std::size_t c = 0) const { return heat_[c].wall_heat; }
   // m c of the bead at index i in heat channel c's model (J/K).
   double thermal_mass(std::size_t i, std::size_t c = 0) const {
-    return heat_[c].model->thermal_mass(static_cast<std::size_t>(particles_.species[i]));
+    return heat_[c].model->thermal_mass(static_cast<std::size_t>(particles_.species[i]), particles_.id[i]);
   }
   std::size_t contact_count() const { return contacts_; } // this rank's
   std::size_t neighbor_builds() const { return neighbors_.builds(); }

@@ -280,7 +280,7 @@ TEST_CASE("every reader refuses a crafted header, every numeric option a NaN, ev
   CHECK_FALSE(std::filesystem::exists(dir.file("rep")));
 }
 
-TEST_CASE("tumble-sim --variants-file: its lines are --variant's, each checked where it stands; at most 64 variants",
+TEST_CASE("tumble-sim --variants-file: its lines are --variant's, each checked where it stands, at most 64 variants",
           "[e2e][sim][bad-input]") {
   TempDir dir;
   { std::ofstream(dir.file("ok.txt")) << "# readings\n\nedem:heat.conductance_model=edem\n  warm:heat.initial_temperature_c=30  \n"; }

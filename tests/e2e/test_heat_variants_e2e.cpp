@@ -35,10 +35,19 @@ std::string bed(const std::string& log, int threads, double duration = 0.6) {
          " --duration " + std::to_string(duration) + " --out " + log;
 }
 // The variants: another conductance law; the baffles adiabatic, the rear plate heated and the
-// beads' heat capacities and conductivities changed.
+// beads' heat capacities and conductivities changed; the counterfactuals of issue 46, the thermal
+// identities shuffled (the softened-modulus correction on, so that the real moduli are dealt too)
+// and the PP beads' heat taken as CA's.
 const char* const variants = " --variant edem:heat.conductance_model=edem"
                              " --variant walls:walls.baffles.thermal=adiabatic,walls.rear.thermal=fixed,walls.rear.temperature_c=60,"
-                             "materials.CA.heat_capacity_j_kgk=1500,materials.PP.thermal_conductivity_w_mk=0.3";
+                             "materials.CA.heat_capacity_j_kgk=1500,materials.PP.thermal_conductivity_w_mk=0.3"
+                             " --variant shuffled:heat.thermal_identity=shuffled,heat.thermal_identity_seed=7,heat.softened_modulus_correction=true,"
+                             "materials.CA.real_shear_modulus_pa=1e9,materials.PP.real_shear_modulus_pa=4e8"
+                             " --variant all-ca:populations.PP-3.thermal_material=CA";
+const char* const shuffled_alone = " --set heat.thermal_identity=shuffled --set heat.thermal_identity_seed=7"
+                                   " --set heat.softened_modulus_correction=true --set materials.CA.real_shear_modulus_pa=1e9"
+                                   " --set materials.PP.real_shear_modulus_pa=4e8";
+const char* const all_ca_alone = " --set populations.PP-3.thermal_material=CA";
 const char* const edem_alone = " --set heat.conductance_model=edem";
 const char* const walls_alone = " --set walls.baffles.thermal=adiabatic --set walls.rear.thermal=fixed --set walls.rear.temperature_c=60"
                                 " --set materials.CA.heat_capacity_j_kgk=1500 --set materials.PP.thermal_conductivity_w_mk=0.3";
@@ -68,8 +77,10 @@ TEST_CASE("a heat variant is the standalone run with its overrides, bit for bit,
   TempDir dir;
   const std::string one = dir.file("variants1.h5"), two = dir.file("variants2.h5");
   const std::string edem = dir.file("edem.h5"), walls = dir.file("walls.h5"), plain = dir.file("plain.h5");
+  const std::string shuffled = dir.file("shuffled.h5"), all_ca = dir.file("all-ca.h5");
   for (const std::string& command : {bed(one, 1) + variants, bed(two, 2) + variants, bed(edem, 2) + edem_alone,
-                                     bed(walls, 1) + walls_alone, bed(plain, 2)}) {
+                                     bed(walls, 1) + walls_alone, bed(plain, 2), bed(shuffled, 1) + shuffled_alone,
+                                     bed(all_ca, 2) + all_ca_alone}) {
     const auto r = run_command(command);
     INFO(command << "\n" << r.err);
     REQUIRE(r.status == 0);
@@ -78,12 +89,14 @@ TEST_CASE("a heat variant is the standalone run with its overrides, bit for bit,
   check_same_heat(one, "walls", walls);  // both on 1
   check_same_heat(two, "walls", walls);  // variants on 2, alone on 1
   check_same_heat(two, "", plain);       // the run's own heat is not changed by its variants
+  check_same_heat(two, "shuffled", shuffled); // the counterfactuals: variants on 2, alone on 1
+  check_same_heat(one, "all-ca", all_ca);     // and on 1, alone on 2
   const LogReader log(one);
-  REQUIRE(log.header().heat_variants.size() == 2);
+  REQUIRE(log.header().heat_variants.size() == 4);
   CHECK(log.header().heat_variants[1].overrides.size() == 5);
   CHECK(log.header().heat_variants[0].conductance_model == "edem");
   // Each variant balances its own energy (its walls' heat against its beads' heat content).
-  for (const char* v : {"edem", "walls"}) {
+  for (const char* v : {"edem", "walls", "shuffled", "all-ca"}) {
     LogReader r(one);
     r.select_heat_variant(v);
     double given = 0;
@@ -135,7 +148,7 @@ TEST_CASE("a heat variant is the standalone run with its overrides, bit for bit,
     CHECK(none.err == "tumble-analyze: --heat-variant all: " + plain + " has no heat variants\n");
     const auto unknown = run_command(analyze + " " + one + " --heat-variant nope");
     CHECK(unknown.status == 1);
-    CHECK(unknown.err == "tumble-analyze: " + one + ": has no heat variant 'nope' (it has: edem, walls)\n");
+    CHECK(unknown.err == "tumble-analyze: " + one + ": has no heat variant 'nope' (it has: edem, walls, shuffled, all-ca)\n");
   }
 }
 
@@ -152,8 +165,8 @@ TEST_CASE("a run with heat variants killed with SIGKILL and resumed is the unbro
   INFO(resumed.err);
   REQUIRE(resumed.status == 0);
   // The resumed log against the unbroken one, variant by variant.
-  for (const char* v : {"", "edem", "walls"}) check_same_heat(cut, v, whole, v);
-  CHECK(LogReader(cut).header().heat_variants.size() == 2);
+  for (const char* v : {"", "edem", "walls", "shuffled", "all-ca"}) check_same_heat(cut, v, whole, v);
+  CHECK(LogReader(cut).header().heat_variants.size() == 4);
 }
 
 TEST_CASE("bad heat variants get one line each, before anything runs", "[e2e][variants][bad-input]") {
@@ -185,4 +198,18 @@ TEST_CASE("bad heat variants get one line each, before anything runs", "[e2e][va
   const auto ok = run_command(check + variants);
   CHECK(ok.status == 0);
   CHECK(ok.out.find("heat variant walls: walls.baffles.thermal=adiabatic walls.rear.thermal=fixed") != std::string::npos);
+}
+
+TEST_CASE("a shuffle of a one-material bed is the run's own heat, bit for bit", "[e2e][variants][counterfactual]") {
+  TempDir dir;
+  // The demo bed all CA (two populations of one material): dealing CA to every bead changes nothing.
+  const std::string one_material = " --set populations.PP-3.material=CA";
+  const std::string own = dir.file("own.h5"), shuffled = dir.file("shuffled.h5");
+  for (const std::string& command :
+       {bed(own, 2, 0.4) + one_material, bed(shuffled, 1, 0.4) + one_material + " --set heat.thermal_identity=shuffled"}) {
+    const auto r = run_command(command);
+    INFO(command << "\n" << r.err);
+    REQUIRE(r.status == 0);
+  }
+  check_same_heat(shuffled, "", own);
 }

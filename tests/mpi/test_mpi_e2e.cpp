@@ -101,8 +101,12 @@ TEST_CASE("a 2-rank run gives the lone run's statistics, every bead kept", "[e2e
 
 namespace {
 // A heat variant (sim/case/heat_variants.h) riding on the 2-rank runs below.
-const std::string variant = " --variant walls:walls.baffles.thermal=adiabatic,walls.rear.thermal=fixed,walls.rear.temperature_c=60";
-const std::string variant_alone = " --set walls.baffles.thermal=adiabatic --set walls.rear.thermal=fixed --set walls.rear.temperature_c=60";
+// (With the thermal identities shuffled, issue 46: the dealt materials keyed by bead id, the same on
+// every rank.)
+const std::string variant = " --variant walls:walls.baffles.thermal=adiabatic,walls.rear.thermal=fixed,walls.rear.temperature_c=60,"
+                            "heat.thermal_identity=shuffled,heat.thermal_identity_seed=3";
+const std::string variant_alone = " --set walls.baffles.thermal=adiabatic --set walls.rear.thermal=fixed --set walls.rear.temperature_c=60"
+                                  " --set heat.thermal_identity=shuffled --set heat.thermal_identity_seed=3";
 
 } // namespace
 
