@@ -6,7 +6,7 @@ tumble_folder_library(tumble_options options SOURCES options/common_parse.cpp LI
 tumble_folder_library(tumble_grid grid SOURCES grid/control_volumes.cpp LINKS tumble_options tumble_log tumble_common)
 tumble_folder_library(tumble_populations populations SOURCES populations/population_rules.cpp
                       LINKS tumble_options tumble_log tumble_common)
-tumble_folder_library(tumble_indices indices SOURCES indices/segregation_indices.cpp)
+tumble_folder_library(tumble_indices indices SOURCES indices/segregation_indices.cpp indices/position_response.cpp)
 tumble_folder_library(tumble_exposure exposure SOURCES exposure/bead_stats.cpp LINKS tumble_indices tumble_options tumble_log)
 tumble_folder_library(tumble_profiles profiles SOURCES profiles/radial_profile.cpp)
 tumble_folder_library(tumble_maps maps SOURCES maps/field_map.cpp)

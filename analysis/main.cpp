@@ -53,7 +53,7 @@ struct AnalyzeCommand {
   std::vector<std::string> logs;
   tumble::AnalysisOptions o;
   std::string csv, plot, reference = "bed";
-  std::string bead_stats, radial_profile, radial_bin = "5mm", field_map, penetration;
+  std::string bead_stats, radial_profile, radial_bin = "5mm", field_map, penetration, position_response;
   double steady_from_s = 2.0;
   bool radial_per_frame = false, quiet = false, force = false;
   std::string report;
@@ -106,6 +106,11 @@ void add_output_options(CLI::App& app, AnalyzeCommand& c) {
   app.add_option("--field-map", c.field_map,
                  "per cell of --grid, C' of each population and the mean temperature pooled over the frames chosen: "
                  "PREFIX.csv, PREFIX-fraction-<pop>.png, PREFIX-temperature.png");
+  app.add_option("--position-response", c.position_response,
+                 "where the populations sit against how they respond: per frame over --grid's cells, each population's mean "
+                 "temperature less the bed's split exactly into a position part (its share of each cell against the bed's) and "
+                 "a response part (its mean in each cell against the cell's), and the first two populations' difference and the "
+                 "variance between them the same way: PREFIX.csv");
   app.add_option("--penetration", c.penetration,
                  "the penetration model (Schluender and Mollekopf) from the log's own bed beside its mean temperature: "
                  "PREFIX.csv (per frame: wetted arc, contact time, heated area, solid fraction, coordination, the contact "
@@ -143,12 +148,14 @@ tumble::OutputSet index_outputs(const AnalyzeCommand& c) {
 // The per-bead analyses' request and the files they write (option, path).
 tumble::BeadAnalysisRequest bead_request(const AnalyzeCommand& c, std::vector<std::pair<std::string, std::string>>& written) {
   if (c.logs.size() != 1)
-    throw tumble::InputError("--bead-stats, --radial-profile and --field-map take one log (got " + std::to_string(c.logs.size()) + ")");
+    throw tumble::InputError("--bead-stats, --radial-profile, --field-map and --position-response take one log (got " +
+                             std::to_string(c.logs.size()) + ")");
   tumble::BeadAnalysisRequest req;
   req.bead_stats = !c.bead_stats.empty();
   req.radial_profile = !c.radial_profile.empty();
   req.radial_per_frame = c.radial_per_frame;
   req.field_map = !c.field_map.empty();
+  req.position_response = !c.position_response.empty();
   const auto bin = tumble::parse_quantity(c.radial_bin, "length");
   if (!bin || !(*bin > 0) || !std::isfinite(*bin))
     throw tumble::InputError("--radial-bin " + c.radial_bin + ": expected a positive length, e.g. 5mm");
@@ -156,6 +163,7 @@ tumble::BeadAnalysisRequest bead_request(const AnalyzeCommand& c, std::vector<st
   if (req.bead_stats) written.push_back({"--bead-stats", c.bead_stats + ".csv"}), written.push_back({"--bead-stats", c.bead_stats + "-last.png"});
   if (req.radial_profile)
     written.push_back({"--radial-profile", c.radial_profile + ".csv"}), written.push_back({"--radial-profile", c.radial_profile + ".png"});
+  if (req.position_response) written.push_back({"--position-response", c.position_response + ".csv"});
   if (req.field_map) {
     written.push_back({"--field-map", c.field_map + ".csv"});
     for (const auto& p : tumble::field_map_paths(c.field_map, tumble::bead_analysis_population_names(c.logs[0], c.o)))
@@ -215,7 +223,10 @@ void write_bead_analyses(const AnalyzeCommand& c, tumble::OutputSet& outputs, co
                  [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_radial_profile_csv(out, b); });
     write_merged(c.field_map + ".csv", "field map", each, channels, req.field_map,
                  [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_field_map_csv(out, b); });
+    write_merged(c.position_response + ".csv", "position/response split", each, channels, req.position_response,
+                 [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_position_response_csv(out, b); });
   }
+  if (req.position_response && channels.size() == 1) tumble::write_position_response_csv(c.position_response + ".csv", a);
   if (req.bead_stats) {
     if (channels.size() == 1) tumble::write_bead_stats_csv(c.bead_stats + ".csv", a);
     tumble::write_exposure_histogram(c.bead_stats + "-last.png", a);
@@ -334,10 +345,10 @@ int dispatch(AnalyzeCommand& c) {
   if (!c.penetration.empty()) {
     write_penetration(c, outputs, progress);
     if (c.csv.empty() && c.plot.empty() && c.report.empty() && c.bead_stats.empty() && c.radial_profile.empty() &&
-        c.field_map.empty())
+        c.field_map.empty() && c.position_response.empty())
       return 0;
   }
-  if (!c.bead_stats.empty() || !c.radial_profile.empty() || !c.field_map.empty()) {
+  if (!c.bead_stats.empty() || !c.radial_profile.empty() || !c.field_map.empty() || !c.position_response.empty()) {
     write_bead_analyses(c, outputs, progress);
     if (c.csv.empty() && c.plot.empty() && c.report.empty()) return 0;
   }

@@ -68,6 +68,16 @@ void start_results(BeadAnalyses& a, const LogReader& log, const AnalysisOptions&
     m.map = FieldMap(m.grid.cell_count(), a.members.size(), o.min_beads);
     a.field_map = std::move(m);
   }
+  if (req.position_response) {
+    if (a.members.size() < 2)
+      throw InputError("--position-response: " + log.path() + " has one population; the split compares two or more "
+                       "(give --population rules)");
+    PositionResponseResult r;
+    r.grid = ControlVolumes::parse(o.grid, o.grid_frame, o.grid_box, h.drum);
+    r.min_beads = o.min_beads;
+    check_analysis_memory(r.grid.cell_count(), a.members.size(), log.particle_count(), o.grid);
+    a.position_response = std::move(r);
+  }
 }
 
 // One frame's wall exposure per population.
@@ -120,6 +130,12 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
       const double c = std::cos(angles[f]), s = std::sin(angles[f]);
       for (std::size_t i = 0; i < n; ++i) cell[i] = a.field_map->grid.cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
       a.field_map->map.add_frame(cell, temp, a.members);
+    }
+    if (a.position_response) {
+      PositionResponseResult& r = *a.position_response;
+      const double c = std::cos(angles[f]), s = std::sin(angles[f]);
+      for (std::size_t i = 0; i < n; ++i) cell[i] = r.grid.cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
+      r.frames.push_back({f, t, position_response(cell, r.grid.cell_count(), a.members, temp, r.min_beads)});
     }
     ++done;
     if (progress) progress(done, frames.size());
@@ -212,6 +228,41 @@ void write_field_map_csv(std::ostream& out, const BeadAnalyses& a) {
 
 void write_field_map_csv(const std::string& path, const BeadAnalyses& a) {
   write_text_file(path, "field map", [&](std::ostream& out) { write_field_map_csv(out, a); });
+}
+
+// The split per frame: the populations' parts, the first two populations' difference, the
+// variance between them; each column's meaning in the header.
+void write_position_response_csv(std::ostream& out, const BeadAnalyses& a) {
+  const PositionResponseResult& r = *a.position_response;
+  header_comments(out, a);
+  const std::string& pa = a.population_names[0];
+  const std::string& pb = a.population_names[1];
+  out << "# grid: " << r.grid.description() << "; over the beads of the cells holding at least " << r.min_beads
+      << " beads (beads_counted of them; t_mean and every term over those beads)\n"
+      << "# position_P_k = sum_c (w_P,c - w_c) Tbar_c, response_P_k = sum_c w_P,c (Tbar_P,c - Tbar_c): their sum is "
+         "t_mean_P - t_mean (indices/position_response.h)\n"
+      << "# dt_" << pa << "_" << pb << "_k = t_mean_" << pa << " - t_mean_" << pb << " = position_" << pa << "_" << pb
+      << "_k + response_" << pa << "_" << pb << "_k\n"
+      << "# var_between_k2 = var_position_k2 + var_response_k2 + var_cross_k2 (sum_P W_P (Tbar_P - Tbar)^2, W_P = N_P / N)\n";
+  out << "frame,time_s,cells_used,beads_counted,t_mean_c";
+  for (const auto& p : a.population_names)
+    for (const std::string& c : {"counted_" + p, "t_mean_" + p + "_c", "position_" + p + "_k", "response_" + p + "_k"}) out << "," << csv_field(c);
+  for (const std::string& c : {"dt_", "position_", "response_"}) out << "," << csv_field(c + pa + "_" + pb + "_k");
+  out << ",var_between_k2,var_position_k2,var_response_k2,var_cross_k2\n" << std::setprecision(a.csv_digits);
+  for (const auto& f : r.frames) {
+    const PositionResponse& s = f.split;
+    out << f.frame << "," << f.time_s << "," << s.cells_used << "," << s.beads_counted << "," << s.t_mean_k - kelvin_offset;
+    for (const auto& p : s.populations)
+      out << "," << p.counted << "," << p.t_mean_k - kelvin_offset << "," << p.position_k << "," << p.response_k;
+    const auto& A = s.populations[0];
+    const auto& B = s.populations[1];
+    out << "," << A.deviation_k - B.deviation_k << "," << A.position_k - B.position_k << "," << A.response_k - B.response_k;
+    out << "," << s.var_between_k2 << "," << s.var_position_k2 << "," << s.var_response_k2 << "," << s.var_cross_k2 << "\n";
+  }
+}
+
+void write_position_response_csv(const std::string& path, const BeadAnalyses& a) {
+  write_text_file(path, "position/response split", [&](std::ostream& out) { write_position_response_csv(out, a); });
 }
 
 } // namespace tumble

@@ -9,6 +9,7 @@
 
 #include "exposure/bead_stats.h"
 #include "grid/control_volumes.h"
+#include "indices/position_response.h"
 #include "maps/field_map.h"
 #include "pipeline/analyze_logs.h"
 #include "profiles/radial_profile.h"
@@ -21,6 +22,7 @@ struct BeadAnalysisRequest {
   double radial_bin_m = 0.005;
   bool radial_per_frame = false; // one profile per frame instead of one over the frames chosen
   bool field_map = false;
+  bool position_response = false; // where the populations sit against how they respond (indices/position_response.h)
 };
 
 struct BeadStatsResult {
@@ -54,6 +56,17 @@ struct FieldMapResult {
   FieldMap map{0, 0, 1};
 };
 
+struct PositionResponseResult {
+  ControlVolumes grid;
+  std::size_t min_beads = 0;
+  struct Frame {
+    std::size_t frame;
+    double time_s;
+    PositionResponse split;
+  };
+  std::vector<Frame> frames;
+};
+
 struct BeadAnalyses {
   std::string log;
   std::vector<std::string> population_names, population_rules;
@@ -61,6 +74,7 @@ struct BeadAnalyses {
   std::optional<BeadStatsResult> bead_stats;
   std::optional<RadialResult> radial;
   std::optional<FieldMapResult> field_map;
+  std::optional<PositionResponseResult> position_response;
   int csv_digits = 9; // the options' (AnalysisOptions::csv_digits), for the tables below
 };
 
@@ -77,7 +91,9 @@ std::vector<std::string> bead_analysis_population_names(const std::string& log, 
 void write_bead_stats_csv(const std::string& path, const BeadAnalyses& a);
 void write_radial_profile_csv(const std::string& path, const BeadAnalyses& a);
 void write_field_map_csv(const std::string& path, const BeadAnalyses& a);
+void write_position_response_csv(const std::string& path, const BeadAnalyses& a);
 void write_bead_stats_csv(std::ostream& out, const BeadAnalyses& a);
+void write_position_response_csv(std::ostream& out, const BeadAnalyses& a);
 void write_radial_profile_csv(std::ostream& out, const BeadAnalyses& a);
 void write_field_map_csv(std::ostream& out, const BeadAnalyses& a);
 

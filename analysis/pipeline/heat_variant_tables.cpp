@@ -31,10 +31,10 @@ std::vector<std::string> heat_channels_of(const std::vector<std::string>& logs, 
 }
 
 bool mechanical_column(const std::string& name) {
-  static constexpr std::array<std::string_view, 20> exact{
+  static constexpr std::array<std::string_view, 21> exact{
       "log", "frame", "time_s", "beads", "cells_used", "beads_per_cell_mean", "beads_per_cell_min", "first_frame", "last_frame",
-      "from_s", "to_s", "r_from_m", "r_to_m", "beads_per_frame", "cell", "shape", "a0", "a1", "b0", "b1"};
-  static constexpr std::array<std::string_view, 6> prefixes{"count_", "fraction_", "msi_", "t_w_", "n_w_", "\"count_"};
+      "from_s", "to_s", "r_from_m", "r_to_m", "beads_per_frame", "cell", "shape", "a0", "a1", "b0", "b1", "beads_counted"};
+  static constexpr std::array<std::string_view, 8> prefixes{"count_", "fraction_", "msi_", "t_w_", "n_w_", "\"count_", "counted_", "\"counted_"};
   for (std::string_view e : exact)
     if (name == e) return true;
   for (std::string_view p : prefixes)
