@@ -60,12 +60,29 @@ def verdict(fraction, holds=0.9, fails=0.1):
     return "inconclusive"
 
 
-def judge(tables, initial=2.0, measures=None):
+# The claims' thresholds, each the reading of a word of the paper (docs/results.md, the claims'
+# robustness: scripts/claims_robustness.py moves each over a range): "approaches" and "close",
+# MSIs within 15 % of each other; a claim about the frames holds in 90 % of them and fails in 10 %;
+# "significantly above", a ratio over 1.1; "near the end", the last 20 % of the span; "follows
+# closely", an RMS relative difference under 10 % (failing above 30 %); "practically the mean",
+# under 5 % (failing above 20 %); a gap that "grows", a trend over the span above 10 % of its mean.
+THRESHOLDS = dict(close=0.15, holds=0.9, fails=0.1, significant=1.1, tail=0.2, follows=0.1, follows_fails=0.3,
+                  practically=0.05, practically_fails=0.2, grows=0.1)
+
+
+def pct(x):
+    """A fraction as the claims' text states it (0.15: "15")."""
+    return f"{100 * x:g}"
+
+
+def judge(tables, initial=2.0, measures=None, thresholds=None):
     """The six claims on the three beds' tables ((columns, populations) of mono, bi-density,
     bi-size): the opening line and, per claim, (number, claim, verdict, the numbers behind it).
     With a dict as measures, each claim's deciding number goes in it as measures[number] =
-    (value, what it is, +1 if a larger value is nearer the claim holding else -1)."""
+    (value, what it is, +1 if a larger value is nearer the claim holding else -1). thresholds:
+    any of THRESHOLDS's, in place of its value."""
     measures = {} if measures is None else measures
+    th = {**THRESHOLDS, **(thresholds or {})}
     (mono, _), (bd, bd_pops), (bs, bs_pops) = tables
     if len(bd_pops) != 2 or len(bs_pops) != 2:
         raise SystemExit("bi-density and bi-size tables need two populations each (tumble-analyze's default: one per species)")
@@ -80,61 +97,63 @@ def judge(tables, initial=2.0, measures=None):
     opening = (f"Common span t = 0 .. {end:.1f} s; the initial period left out: t < {initial:g} s"
                + (" (under 5 s remain: every claim is inconclusive for now)" if short else "") + ".")
 
-    def claim(n, text, fraction, detail, holds=0.9, fails=0.1):
+    def claim(n, text, fraction, detail, holds=th["holds"], fails=th["fails"]):
         verdicts.append((n, text, "inconclusive" if short else verdict(fraction, holds, fails), detail))
 
     tsi_m, tsi_d, tsi_s = at(mono, "tsi_k"), at(bd, "tsi_k"), at(bs, "tsi_k")
     # 1. TSI largest for the bi-density bed, except for a very short initial period.
     f1 = float(np.mean(((tsi_d > tsi_m) & (tsi_d > tsi_s))[late])) if late.any() else 0.0
-    measures[1] = (f1, "the fraction of frames with the bi-density TSI above both others (holds at 0.9)", +1)
+    measures[1] = (f1, f"the fraction of frames with the bi-density TSI above both others (holds at {th['holds']:g})", +1)
     claim(1, "Except for a very short initial period, TSI is largest for the bi-density bed", f1,
           f"Bi-density TSI above both others in {100 * f1:.0f} % of the frames with t ≥ {initial:g} s "
-          f"(holds ≥ 90 %, does not hold ≤ 10 %); at t = {end:.1f} s: mono {tsi_m[-1]:.3f} K, "
+          f"(holds ≥ {pct(th['holds'])} %, does not hold ≤ {pct(th['fails'])} %); at t = {end:.1f} s: mono {tsi_m[-1]:.3f} K, "
           f"bi-density {tsi_d[-1]:.3f} K, bi-size {tsi_s[-1]:.3f} K.")
 
     # 2. Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI.
     msi_d, msi_s = at(bd, f"msi_{bd_pops[0]}"), at(bs, f"msi_{bs_pops[0]}")
-    close = np.abs(msi_s - msi_d) <= 0.15 * np.maximum(msi_d, 1e-12)
+    close = np.abs(msi_s - msi_d) <= th["close"] * np.maximum(msi_d, 1e-12)
     if close[late].any():
         t_star = float(t[late][np.argmax(close[late])])
         after = t >= t_star
         f2 = float(np.mean((tsi_s < tsi_m)[after]))
-        measures[2] = (f2, "the fraction of frames, once the MSIs are close, with the bi-size TSI below the mono TSI (holds at 0.9)", +1)
+        measures[2] = (f2, f"the fraction of frames, once the MSIs are close, with the bi-size TSI below the mono TSI (holds at {th['holds']:g})", +1)
         claim(2, "Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI", f2,
-              f"The MSIs first come within 15 % of each other at t = {t_star:.1f} s; after that the bi-size TSI is below "
-              f"the mono TSI in {100 * f2:.0f} % of the frames (holds ≥ 90 %, does not hold ≤ 10 %).")
+              f"The MSIs first come within {pct(th['close'])} % of each other at t = {t_star:.1f} s; after that the bi-size TSI is below "
+              f"the mono TSI in {100 * f2:.0f} % of the frames (holds ≥ {pct(th['holds'])} %, does not hold ≤ {pct(th['fails'])} %).")
     else:
         verdicts.append((2, "Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI",
-                         "inconclusive", f"The two MSIs never come within 15 % of each other after {initial:g} s "
+                         "inconclusive", f"The two MSIs never come within {pct(th['close'])} % of each other after {initial:g} s "
                          f"(at {end:.1f} s: bi-size {msi_s[-1]:.3f}, bi-density {msi_d[-1]:.3f})."))
 
     # 3. Near the end, bi-density TSI significantly above bi-size TSI while their MSIs are close.
-    tail = t >= end - 0.2 * end
+    tail = t >= end - th["tail"] * end
     msi_close = float(np.mean(close[tail]))
     ratio = float(np.mean(tsi_d[tail] / np.maximum(tsi_s[tail], 1e-12)))
-    f3 = msi_close if ratio > 1.1 else 0.0
-    measures[3] = (ratio, "the TSI ratio bi-density / bi-size near the end (significant above 1.1, with the MSIs close)", +1)
+    f3 = msi_close if ratio > th["significant"] else 0.0
+    measures[3] = (ratio, f"the TSI ratio bi-density / bi-size near the end (significant above {th['significant']:g}, with the MSIs close)", +1)
     claim(3, "Near the end the bi-density TSI is significantly above the bi-size TSI while their MSIs are close", f3,
-          f"Over the last 20 % of the span (t ≥ {end - 0.2 * end:.1f} s): MSIs within 15 % in {100 * msi_close:.0f} % "
-          f"of the frames, TSI bi-density / bi-size = {ratio:.2f} (significant: above 1.1).")
+          f"Over the last {pct(th['tail'])} % of the span (t ≥ {end - th['tail'] * end:.1f} s): MSIs within {pct(th['close'])} % in "
+          f"{100 * msi_close:.0f} % of the frames, TSI bi-density / bi-size = {ratio:.2f} (significant: above {th['significant']:g}).")
 
     # 4. Bi-size: the small beads' TSI' follows the overall TSI closely.
     # The small beads: the more numerous population (Table 1: 27 905 small against 8 183 large).
     small = bs_pops[0] if float(bs[f"count_{bs_pops[0]}"][0]) > float(bs[f"count_{bs_pops[1]}"][0]) else bs_pops[1]
     tsi_small = at(bs, f"tsi_{small}_k")
     rel4 = float(np.sqrt(np.mean(((tsi_small - tsi_s) / np.maximum(tsi_s, 1e-12))[late] ** 2))) if late.any() else 1.0
-    measures[4] = (rel4, "the RMS relative difference of the small beads' TSI′ from TSI (holds under 0.1)", -1)
-    claim(4, "In the bi-size bed, the small beads' TSI′ follows the overall TSI closely", 1.0 if rel4 < 0.1 else 0.0 if rel4 > 0.3 else 0.5,
+    measures[4] = (rel4, f"the RMS relative difference of the small beads' TSI′ from TSI (holds under {th['follows']:g})", -1)
+    claim(4, "In the bi-size bed, the small beads' TSI′ follows the overall TSI closely",
+          1.0 if rel4 < th["follows"] else 0.0 if rel4 > th["follows_fails"] else 0.5,
           f"RMS relative difference of TSI′ ({small}) from TSI over t ≥ {initial:g} s: {100 * rel4:.1f} % "
-          f"(holds under 10 %, does not hold above 30 %).")
+          f"(holds under {pct(th['follows'])} %, does not hold above {pct(th['follows_fails'])} %).")
 
     # 5. Bi-density: the overall TSI is practically the mean of the two TSI'.
     mean_pop = 0.5 * (at(bd, f"tsi_{bd_pops[0]}_k") + at(bd, f"tsi_{bd_pops[1]}_k"))
     rel5 = float(np.sqrt(np.mean(((mean_pop - tsi_d) / np.maximum(tsi_d, 1e-12))[late] ** 2))) if late.any() else 1.0
-    measures[5] = (rel5, "the RMS relative difference of the mean TSI′ from TSI (holds under 0.05)", -1)
-    claim(5, "In the bi-density bed, the overall TSI is practically the mean of the two TSI′", 1.0 if rel5 < 0.05 else 0.0 if rel5 > 0.2 else 0.5,
+    measures[5] = (rel5, f"the RMS relative difference of the mean TSI′ from TSI (holds under {th['practically']:g})", -1)
+    claim(5, "In the bi-density bed, the overall TSI is practically the mean of the two TSI′",
+          1.0 if rel5 < th["practically"] else 0.0 if rel5 > th["practically_fails"] else 0.5,
           f"RMS relative difference of the mean TSI′ from TSI over t ≥ {initial:g} s: {100 * rel5:.1f} % "
-          f"(holds under 5 %, does not hold above 20 %).")
+          f"(holds under {pct(th['practically'])} %, does not hold above {pct(th['practically_fails'])} %).")
 
     # 6. The bi-size mean temperature rises fastest, and the gap grows with time.
     tm_m, tm_d, tm_s = at(mono, "t_mean_c"), at(bd, "t_mean_c"), at(bs, "t_mean_c")
@@ -144,13 +163,13 @@ def judge(tables, initial=2.0, measures=None):
     # aside), by more than 10 % of its mean over the span.
     gap_start = float(gap[late][0]) if late.any() else float(gap[0])
     slope = float(np.polyfit(t[late], gap[late], 1)[0]) if late.sum() > 2 else 0.0
-    grows = slope * span > 0.1 * abs(float(np.mean(gap[late]))) if late.any() else False
-    measures[6] = (f6 if grows else 0.0, "the fraction of frames with the bi-size bed the warmest, 0 if the gap does not grow (holds at 0.9)", +1)
+    grows = slope * span > th["grows"] * abs(float(np.mean(gap[late]))) if late.any() else False
+    measures[6] = (f6 if grows else 0.0, f"the fraction of frames with the bi-size bed the warmest, 0 if the gap does not grow (holds at {th['holds']:g})", +1)
     claim(6, "The bi-size bed's mean temperature rises fastest, and the gap grows with time", f6 if grows else 0.0,
           f"Bi-size mean temperature above both others in {100 * f6:.0f} % of the frames with t ≥ {initial:g} s; the gap to "
           f"the next bed is {gap_start * 1e3:.1f} mK at {initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.1f} s, its trend "
           f"{slope * 1e3:+.2f} mK/s ({'growing' if grows else 'not growing'}: growing when the trend over the span exceeds "
-          f"10 % of the mean gap).")
+          f"{pct(th['grows'])} % of the mean gap).")
     return opening, verdicts
 
 

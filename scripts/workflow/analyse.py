@@ -237,6 +237,20 @@ def ensemble_answer(a, s):
     python(a, "ensemble_answer.py", args, result(a, a.outputs[0]))
 
 
+def normalised_answer(a, s):
+    args = ["--window", f"{s['window_s']:g}"] + triple_args(a, "--realization", s["realizations"])
+    for bed, run in s.get("cases", {}).items():  # each bed's m c from its run's resolved case
+        args += ["--case", f"{bed}|{os.path.abspath(run + '.h5')}"]
+    if s.get("counterfactual"):
+        args += ["--counterfactual", s["counterfactual"]]
+    python(a, "normalised_answer.py", args, result(a, a.outputs[0]))
+
+
+def claims_robustness(a, s):
+    args = ["--initial", f"{s['initial_s']:g}"] + triple_args(a, "--realization", s["realizations"])
+    python(a, "claims_robustness.py", args, result(a, a.outputs[0]))
+
+
 def reading_claims(a, s):
     args = ["--initial", f"{s['initial_s']:g}"] + (["--until", f"{s['until_s']:g}"] if "until_s" in s else [])
     python(a, "reading_claims.py", args + triple_args(a, "--reading", s["readings"]), result(a, a.outputs[0]))
@@ -319,6 +333,7 @@ def main():
         "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
         "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),
         "reading-claims": lambda: reading_claims(a, s), "answer": lambda: ensemble_answer(a, s),
+        "normalised-answer": lambda: normalised_answer(a, s), "claims-robustness": lambda: claims_robustness(a, s),
         "reading-combinations": lambda: reading_combinations(a, s),
         "penetration-model": lambda: penetration_model(a, s), "exposure-tables": lambda: exposure_tables(a, s),
         "indices-table": lambda: indices_table(a, s),

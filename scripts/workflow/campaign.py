@@ -688,6 +688,29 @@ def analysis_answer(a, runs, by_name, analyses):
     return spec, [], [out], ins
 
 
+def analysis_normalised_answer(a, runs, by_name, analyses):
+    """The question under every normalisation (scripts/normalised_answer.py), with the bi-density
+    tables' counterfactual variant beside it when one is named."""
+    out = a.result_name("out", "normalised-answer.md")
+    realizations, ins, triples_runs = bed_triples(a, "realizations", by_name, analyses)
+    spec = dict(realizations=realizations, window_s=a.positive("window_s", "number", 5.0), cases=triples_runs[0])
+    counterfactual = a.get("counterfactual", "str")
+    if counterfactual is not None:
+        for t in triples_runs:
+            if counterfactual not in [v.split(":", 1)[0] for v in by_name[t["bi-density"]].variants]:
+                a.fail("counterfactual", f"the run '{t['bi-density']}' carries no heat variant '{counterfactual}'")
+        spec["counterfactual"] = counterfactual
+    return spec, [], [out], ins
+
+
+def analysis_claims_robustness(a, runs, by_name, analyses):
+    """Each claim's verdict over its thresholds' ranges, MSI′ smoothed, the beds lined up by time and
+    by frame (scripts/claims_robustness.py)."""
+    out = a.result_name("out", "claims-robustness.md")
+    realizations, ins, _ = bed_triples(a, "realizations", by_name, analyses)
+    return dict(realizations=realizations, initial_s=a.positive("initial_s", "number", 2.0)), [], [out], ins
+
+
 def analysis_reading_claims(a, runs, by_name, analyses):
     """Readings with runs of their own (a mechanical input) beside the case's own, over one span."""
     out = a.result_name("out", "reading-claims.md")
@@ -808,6 +831,8 @@ ANALYSIS_KINDS = {
     "sweep-figure": (analysis_sweep_figure, True),
     "ensemble-stats": (analysis_ensemble_stats, True),
     "answer": (analysis_answer, True),
+    "normalised-answer": (analysis_normalised_answer, True),
+    "claims-robustness": (analysis_claims_robustness, True),
     "ensemble-claims": (analysis_ensemble_claims, True),
     "reading-claims": (analysis_reading_claims, True),
     "reading-combinations": (analysis_reading_combinations, True),

@@ -1,0 +1,236 @@
+#!/usr/bin/env python3
+"""The paper's question under every normalisation (issue 46): does each bi-dispersed bed's thermal
+spread exceed the mono bed's, and does the answer hold however the spread is normalised?
+
+    python3 scripts/normalised_answer.py [--window 5] --realization NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv ...
+        [--case BED|CASE.toml|LOG.h5 ...] [--counterfactual VARIANT]
+
+Each realization is a triple of tumble-analyze index tables with every reading's columns
+(--heat-variant all). Over the frames of the last --window seconds of the tables' common span
+(the frames' own times are stated), per bed, realization and reading:
+- raw: TSI, the spread of the beads' temperatures (paper eq. 7), at equal time;
+- per kelvin at equal time: TSI / ΔT̄, ΔT̄ the count mean's rise from the first frame;
+- per kelvin at equal mean rise: the bi-bed's TSI / ΔT̄ against the mono bed's at the time its
+  ΔT̄ reached the bi-bed's (interpolated linearly in the mono bed's own table, same reading and
+  realization), so that beds heating at different rates are compared at one state of heating;
+- per kelvin of heat taken: TSI / ΔT̄_H, the rise by heat content (the populations' means weighted
+  by count and m c; needs --case for each bed).
+Each normalisation gives the difference bi-bed − mono of the mean over the realizations, with
+their sample sd and the standard error √(sd_b²/n + sd_m²/n), and the range of that difference over
+the thermal readings the tables carry (the run's own and each variant's). The verdict: enhanced
+(reduced) when the difference exceeds twice its standard error and every reading's difference has
+its sign; otherwise not resolved (within 2 SE, or the readings' range straddling zero).
+
+--counterfactual VARIANT (a variant the bi-density tables carry, e.g. shuffled): the same
+trajectories with the beads' thermal materials dealt at random; own − VARIANT of TSI and of ΔT̄ at
+equal time per realization (paired: one trajectory), mean ± sd and SE = sd / √n: what the
+segregation's link to the materials adds to the spread. Prints Markdown: a paragraph, the table.
+"""
+import argparse
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import paper_claims  # noqa: E402
+import penetration_model  # noqa: E402  (a case's or a log's populations' m c)
+
+BEDS = ("mono", "bi-density", "bi-size")
+NORMALISATIONS = (("raw", "TSI at equal time (K)"), ("ratio", "TSI / ΔT̄ at equal time"),
+                  ("rise", "TSI / ΔT̄ at equal mean rise"), ("heat", "TSI / ΔT̄_H at equal time"))
+
+
+def readings_of(path):
+    """The heat variants a table carries (its COLUMN@NAME columns), in order."""
+    with open(path) as f:
+        header = next(line for line in f if not line.startswith("#")).rstrip("\n").split(",")
+    names = []
+    for column in header:
+        if "@" in column and column.split("@", 1)[1] not in names:
+            names.append(column.split("@", 1)[1])
+    return names
+
+
+def rise_series(cols):
+    return cols["t_mean_c"] - cols["t_mean_c"][0]
+
+
+def heat_rise_series(cols, pops, heat_capacity):
+    w = {p: float(cols[f"count_{p}"][0]) * heat_capacity[p] for p in pops}
+    mean = sum(w[p] * cols[f"t_mean_{p}_c"] for p in pops) / sum(w.values())
+    return mean - mean[0]
+
+
+def window_of(cols, t0, t1):
+    t = cols["time_s"]
+    m = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+    if not m.any():
+        raise SystemExit(f"normalised_answer.py: no frame between t = {t0:g} and {t1:g} s")
+    return m
+
+
+def measures(cols, pops, m, heat_capacity=None):
+    """A bed's window means: TSI, ΔT̄, TSI / ΔT̄, and by heat content when its m c is known."""
+    tsi, rise = float(np.mean(cols["tsi_k"][m])), float(np.mean(rise_series(cols)[m]))
+    out = {"raw": tsi, "dT": rise, "ratio": tsi / rise if rise > 0 else math.nan, "heat": math.nan}
+    if heat_capacity is not None:
+        rise_h = float(np.mean(heat_rise_series(cols, pops, heat_capacity)[m]))
+        out["heat"] = tsi / rise_h if rise_h > 0 else math.nan
+    return out
+
+
+def mono_at_rise(cols, rise):
+    """The mono bed's TSI / ΔT̄ when its ΔT̄ reached `rise` (linear between its frames; NaN when it
+    never did or the rise is not positive)."""
+    r = rise_series(cols)
+    if not rise > 0 or r[-1] < rise:
+        return math.nan
+    k = int(np.argmax(r >= rise))
+    if k == 0:
+        return math.nan
+    f = (rise - r[k - 1]) / (r[k] - r[k - 1])
+    tsi = cols["tsi_k"][k - 1] + f * (cols["tsi_k"][k] - cols["tsi_k"][k - 1])
+    return float(tsi / rise)
+
+
+def stats(values):
+    v = np.array(values, dtype=float)
+    return float(v.mean()), float(v.std(ddof=1)) if len(v) > 1 else math.nan
+
+
+def differences(tables, readings, window, heat_capacities):
+    """{reading: {bed: {normalisation: ([bi values], [mono values])}}} over the realizations, and
+    the window's first and last frame times."""
+    end = min(cols["time_s"][-1] for beds in tables.values() for cols, _ in beds[""])
+    out, span = {}, None
+    for reading in readings:
+        per = {bed: {k: ([], []) for k, _ in NORMALISATIONS} for bed in BEDS[1:]}
+        for name in tables:
+            beds = tables[name][reading]
+            (mono_cols, mono_pops) = beds[0]
+            m = window_of(mono_cols, end - window, end)
+            span = (float(mono_cols["time_s"][m][0]), float(mono_cols["time_s"][m][-1]))
+            mono = measures(mono_cols, mono_pops, m, heat_capacities.get("mono"))
+            for bed, (cols, pops) in zip(BEDS[1:], beds[1:]):
+                mb = window_of(cols, end - window, end)
+                bi = measures(cols, pops, mb, heat_capacities.get(bed))
+                for k in ("raw", "ratio", "heat"):
+                    per[bed][k][0].append(bi[k]), per[bed][k][1].append(mono[k])
+                per[bed]["rise"][0].append(bi["ratio"]), per[bed]["rise"][1].append(mono_at_rise(mono_cols, bi["dT"]))
+        out[reading] = per
+    return out, span
+
+
+def verdict(d, se, lo, hi):
+    if math.isnan(d) or math.isnan(se):
+        return "not resolved (one realization)" if math.isnan(se) and not math.isnan(d) else "–"
+    if d > 2 * se and lo > 0:
+        return "enhanced"
+    if d < -2 * se and hi < 0:
+        return "reduced"
+    return "not resolved"
+
+
+def counterfactual_rows(tables, variant, window):
+    """Own − variant of TSI and ΔT̄ at equal time in the bi-density bed, per realization (paired)."""
+    d_tsi, d_rise = [], []
+    for name in tables:
+        cols, pops = tables[name][""][1]
+        alt, _ = tables[name][variant][1]
+        end = min(c["time_s"][-1] for c, _ in tables[name][""])
+        m = window_of(cols, end - window, end)
+        d_tsi.append(float(np.mean(cols["tsi_k"][m]) - np.mean(alt["tsi_k"][m])))
+        d_rise.append(float(np.mean(rise_series(cols)[m]) - np.mean(rise_series(alt)[m])))
+    n = len(d_tsi)
+    rows = []
+    for what, v in (("TSI own − " + variant + " (K)", d_tsi), ("ΔT̄ own − " + variant + " (K)", d_rise)):
+        mean, sd = stats(v)
+        se = sd / math.sqrt(n) if n > 1 else math.nan
+        rows.append(f"| bi-density | counterfactual: {what} | – | – | {mean:+.4f} ± {se:.4f} (sd {sd:.4f}) | – | "
+                    f"{verdict(mean, se, mean, mean)} |")
+    return rows, stats(d_tsi), n
+
+
+def fmt(x, digits):
+    return "–" if math.isnan(x) else f"{x:.{digits}f}"
+
+
+def answer(realizations, window, heat_capacities, counterfactual=None):
+    tables, readings = {}, None
+    for name, paths in realizations:
+        carried = [readings_of(p) for p in paths]
+        common = [r for r in carried[0] if all(r in c for c in carried[1:])]
+        readings = common if readings is None else [r for r in readings if r in common]
+        tables[name] = paths
+    wanted = [""] + [r for r in readings if r != counterfactual]
+    loaded = {name: {r: [paper_claims.read_table(p, r or None) for p in paths] for r in wanted} for name, paths in tables.items()}
+    if counterfactual:  # the bi-density bed's alone carries it
+        for name, paths in tables.items():
+            loaded[name][counterfactual] = [None, paper_claims.read_table(paths[1], counterfactual), None]
+    per, span = differences(loaded, wanted, window, heat_capacities)
+    n = len(realizations)
+    table = ["| bed | normalisation | bi-bed | mono | bi − mono ± SE (sd) | the readings' range of bi − mono | verdict |",
+             "|---|---|---|---|---|---|---|"]
+    verdicts = {}
+    for bed in BEDS[1:]:
+        for key, label in NORMALISATIONS:
+            bi, mono = per[""][bed][key]
+            (mb, sb), (mm, sm) = stats(bi), stats(mono)
+            d = mb - mm
+            se = math.sqrt(sb * sb / n + sm * sm / n) if n > 1 else math.nan
+            by_reading = [stats(per[r][bed][key][0])[0] - stats(per[r][bed][key][1])[0] for r in wanted]
+            by_reading = [x for x in by_reading if not math.isnan(x)]
+            lo, hi = (min(by_reading), max(by_reading)) if by_reading else (math.nan, math.nan)
+            word = verdict(d, se, lo, hi)
+            verdicts[(bed, key)] = word
+            digits = 3 if key == "raw" else 2
+            d_text = "–" if math.isnan(d) else f"{d:+.{digits + 1}f}"
+            table.append(f"| {bed} | {label} | {fmt(mb, 3)} | {fmt(mm, 3)} | {d_text} ± {fmt(se, digits + 1)} "
+                         f"(sd {fmt(sb, digits + 1)}, {fmt(sm, digits + 1)}) | {fmt(lo, digits + 1)} to {fmt(hi, digits + 1)} "
+                         f"({len(by_reading)} readings) | {word} |")
+    cf_text = ""
+    if counterfactual:
+        rows, (d_cf, sd_cf), n_cf = counterfactual_rows(loaded, counterfactual, window)
+        table += rows
+        cf_text = (f" On the same trajectories with the beads' thermal materials dealt at random ({counterfactual}), the "
+                   f"bi-density bed's TSI is {d_cf:+.4f} K {'higher' if d_cf > 0 else 'lower'} with its own identities "
+                   f"(sd {sd_cf:.4f} K over {n_cf} realizations).")
+    agree = {bed: sorted({verdicts[(bed, k)] for k, _ in NORMALISATIONS if verdicts[(bed, k)] != "–"}) for bed in BEDS[1:]}
+    words = "; ".join(f"{bed}: " + ", ".join(f"{label} {verdicts[(bed, k)]}" for k, label in NORMALISATIONS) for bed in BEDS[1:])
+    lines = [f"**The answer under every normalisation.** {n} realization{'s' if n != 1 else ''} of each bed, the frames of "
+             f"t = {span[0]:.3f}–{span[1]:.3f} s, {len(wanted)} thermal readings (the run's own and {len(wanted) - 1} variants). "
+             f"Verdicts: {words}." + "".join(f" The {bed} bed's normalisations " + ("agree." if len(agree[bed]) == 1 else "disagree.")
+                                              for bed in BEDS[1:]) + cf_text, ""]
+    return lines + table
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--realization", action="append", required=True)
+    ap.add_argument("--case", action="append", default=[], help="BED|CASE.toml or BED|LOG.h5: the bed's populations' m c")
+    ap.add_argument("--window", type=float, default=5.0)
+    ap.add_argument("--counterfactual", default=None, help="a heat variant of the bi-density tables (e.g. shuffled)")
+    a = ap.parse_args()
+    if not (a.window > 0 and math.isfinite(a.window)):
+        sys.exit(f"normalised_answer.py: --window {a.window:g}: must be a positive time in s")
+    realizations = paper_claims.bed_triples(a.realization, "--realization", "normalised_answer.py")
+    if a.counterfactual:
+        for name, paths in realizations:
+            if a.counterfactual not in readings_of(paths[1]):
+                sys.exit(f"normalised_answer.py: --counterfactual {a.counterfactual}: the bi-density table of {name} "
+                         f"({paths[1]}) carries no such heat variant")
+    heat_capacities = {}
+    for spec in a.case:
+        bed, sep, path = spec.partition("|")
+        if not sep or bed not in BEDS or not path:
+            sys.exit(f"normalised_answer.py: --case {spec}: expected BED|CASE.toml or BED|LOG.h5, BED one of {', '.join(BEDS)}")
+        if not os.path.isfile(path):
+            sys.exit(f"normalised_answer.py: --case {spec}: {path}: no such file")
+        heat_capacities[bed] = penetration_model.bead_heat_capacities(penetration_model.read_case(path))
+    print("\n".join(answer(realizations, a.window, heat_capacities, a.counterfactual)))
+
+
+if __name__ == "__main__":
+    main()
