@@ -94,6 +94,10 @@ def answer(realizations, window, heat_capacities=None):
     tables = [(name, [paper_claims.read_table(p) for p in paths]) for name, paths in realizations]
     end = min(cols["time_s"][-1] for _, beds in tables for cols, _ in beds)
     t0 = max(0.0, end - window)
+    # The frames' own times over every table (a frame's time is within a step of its nominal one).
+    times = [c["time_s"][(c["time_s"] >= t0 - 1e-9) & (c["time_s"] <= end + 1e-9)] for _, beds in tables for c, _ in beds]
+    times = [t for t in times if len(t)]
+    first, last = (min(float(t[0]) for t in times), max(float(t[-1]) for t in times)) if times else (t0, end)
     per_bed = {bed: [window_measures(cols, pops, t0, end, heat_capacities.get(bed)) for _, beds in tables
                      for b, (cols, pops) in zip(BEDS, beds) if b == bed] for bed in BEDS}
     n = len(tables)
@@ -102,7 +106,7 @@ def answer(realizations, window, heat_capacities=None):
     by_heat = all(bed in heat_capacities for bed in BEDS)
     r = lambda bed: fmt(stats[bed]["ratio"], 2)
     lines = [f"**Does mechanical segregation enhance thermal segregation?** On {n} realization{'s' if n != 1 else ''} "
-             f"of each bed ({', '.join(name for name, _ in tables)}), averaged over t = {t0:.1f}–{end:.1f} s "
+             f"of each bed ({', '.join(name for name, _ in tables)}), averaged over the frames of t = {first:.3f}–{last:.3f} s "
              f"(mean ± sd (min–max) across the realizations):"]
     for bed in ("bi-density", "bi-size"):
         d, se, rel, word = against_mono(stats, n, bed)

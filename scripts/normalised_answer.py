@@ -111,7 +111,9 @@ def differences(tables, readings, window, heat_capacities):
             beds = tables[name][reading]
             (mono_cols, mono_pops) = beds[0]
             m = window_of(mono_cols, end - window, end)
-            span = (float(mono_cols["time_s"][m][0]), float(mono_cols["time_s"][m][-1]))
+            frames = [c["time_s"][window_of(c, end - window, end)] for c, _ in beds]
+            first, last = min(float(f[0]) for f in frames), max(float(f[-1]) for f in frames)
+            span = (first, last) if span is None else (min(span[0], first), max(span[1], last))
             mono = measures(mono_cols, mono_pops, m, heat_capacities.get("mono"))
             for bed, (cols, pops) in zip(BEDS[1:], beds[1:]):
                 mb = window_of(cols, end - window, end)

@@ -52,7 +52,7 @@ with tempfile.TemporaryDirectory() as d:
     p = run("--window", "2", *specs)
     assert p.returncode == 0, p.stderr
     out = p.stdout
-    assert "On 3 realizations of each bed (r1, r2, r3), averaged over t = 8.0–10.0 s" in out, out
+    assert "On 3 realizations of each bed (r1, r2, r3), averaged over the frames of t = 8.000–10.000 s" in out, out
     assert "the bi-size bed's temperatures spread 1.50 ± 0.10 (1.40–1.60) per kelvin" in out, out
     assert "against the mono bed's 1.00 ± 0.10 (0.90–1.10): larger (difference +0.50 ± 0.08, +50 %)" in out, out
     assert "the bi-density bed's temperatures spread 1.05 ± 0.10 (0.95–1.15)" in out, out
