@@ -3,7 +3,7 @@
 spread exceed the mono bed's, and does the answer hold however the spread is normalised?
 
     python3 scripts/normalised_answer.py [--window 5] --realization NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv ...
-        [--case BED|CASE.toml|LOG.h5 ...] [--counterfactual VARIANT]
+        [--case BED|CASE.toml|LOG.h5 ...] [--counterfactual VARIANT] [--split NAME|BI-DENSITY.csv|BI-SIZE.csv ...]
 
 Each realization is a triple of tumble-analyze index tables with every reading's columns
 (--heat-variant all). Over the frames of the last --window seconds of the tables' common span
@@ -24,7 +24,13 @@ its sign; otherwise not resolved (within 2 SE, or the readings' range straddling
 --counterfactual VARIANT (a variant the bi-density tables carry, e.g. shuffled): the same
 trajectories with the beads' thermal materials dealt at random; own − VARIANT of TSI and of ΔT̄ at
 equal time per realization (paired: one trajectory), mean ± sd and SE = sd / √n: what the
-segregation's link to the materials adds to the spread. Prints Markdown: a paragraph, the table.
+segregation's link to the materials adds to the spread.
+
+--split NAME|BI-DENSITY.csv|BI-SIZE.csv (tumble-analyze --position-response tables of a
+realization's bi-beds, every reading's columns): the first two populations' difference of mean
+temperature over the same window split into where they sit (position) and how they respond in
+place (response), mean ± SE over the realizations and the range over the readings. Prints
+Markdown: a paragraph, the table.
 """
 import argparse
 import math
@@ -155,11 +161,42 @@ def counterfactual_rows(tables, variant, window):
     return rows, stats(d_tsi), n
 
 
+def split_rows(splits, window):
+    """Each bi-bed's position and response parts of its populations' difference over the window."""
+    rows = []
+    for k, bed in ((0, "bi-density"), (1, "bi-size")):
+        tables = [paper_claims_columns(paths[k]) for _, paths in splits]
+        end = min(c["time_s"][-1] for c, _ in tables)
+        pair = next(n[len("dt_"):-len("_k")] for n in tables[0][0] if n.startswith("dt_") and "@" not in n)
+        readings = [""] + sorted({n.split("@", 1)[1] for n in tables[0][0] if "@" in n})
+        for part in ("position", "response"):
+            def mean_of(cols, reading):
+                m = window_of(cols, end - window, end)
+                return float(np.mean(cols[f"{part}_{pair}_k" + (f"@{reading}" if reading else "")][m]))
+            own = [mean_of(c, "") for c, _ in tables]
+            mean, sd = stats(own)
+            se = sd / math.sqrt(len(own)) if len(own) > 1 else math.nan
+            by_reading = [stats([mean_of(c, r) for c, _ in tables])[0] for r in readings]
+            rows.append(f"| {bed} | {'where they sit' if part == 'position' else 'how they respond'}: {part} part of "
+                        f"T̄_{pair.replace('_', ' − T̄_', 1)} (K) | – | – | {mean:+.4f} ± {fmt(se, 4)} (sd {fmt(sd, 4)}) | "
+                        f"{min(by_reading):+.4f} to {max(by_reading):+.4f} ({len(readings)} readings) | – |")
+    return rows
+
+
+def paper_claims_columns(path):
+    """A --position-response table as columns (every column, readings' included), and nothing else."""
+    import csv
+    rows = list(csv.DictReader(line for line in open(path) if not line.startswith("#")))
+    if not rows:
+        raise SystemExit(f"normalised_answer.py: {path}: no rows (is it tumble-analyze --position-response's CSV?)")
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}, None
+
+
 def fmt(x, digits):
     return "–" if math.isnan(x) else f"{x:.{digits}f}"
 
 
-def answer(realizations, window, heat_capacities, counterfactual=None):
+def answer(realizations, window, heat_capacities, counterfactual=None, splits=None):
     tables, readings = {}, None
     for name, paths in realizations:
         carried = [readings_of(p) for p in paths]
@@ -199,6 +236,8 @@ def answer(realizations, window, heat_capacities, counterfactual=None):
         cf_text = (f" On the same trajectories with the beads' thermal materials dealt at random ({counterfactual}), the "
                    f"bi-density bed's TSI is {d_cf:+.4f} K {'higher' if d_cf > 0 else 'lower'} with its own identities "
                    f"(sd {sd_cf:.4f} K over {n_cf} realizations).")
+    if splits:
+        table += split_rows(splits, window)
     agree = {bed: sorted({verdicts[(bed, k)] for k, _ in NORMALISATIONS if verdicts[(bed, k)] != "–"}) for bed in BEDS[1:]}
     words = "; ".join(f"{bed}: " + ", ".join(f"{label} {verdicts[(bed, k)]}" for k, label in NORMALISATIONS) for bed in BEDS[1:])
     lines = [f"**The answer under every normalisation.** {n} realization{'s' if n != 1 else ''} of each bed, the frames of "
@@ -214,6 +253,7 @@ def main():
     ap.add_argument("--case", action="append", default=[], help="BED|CASE.toml or BED|LOG.h5: the bed's populations' m c")
     ap.add_argument("--window", type=float, default=5.0)
     ap.add_argument("--counterfactual", default=None, help="a heat variant of the bi-density tables (e.g. shuffled)")
+    ap.add_argument("--split", action="append", default=[], help="NAME|BI-DENSITY.csv|BI-SIZE.csv: --position-response tables")
     a = ap.parse_args()
     if not (a.window > 0 and math.isfinite(a.window)):
         sys.exit(f"normalised_answer.py: --window {a.window:g}: must be a positive time in s")
@@ -231,7 +271,16 @@ def main():
         if not os.path.isfile(path):
             sys.exit(f"normalised_answer.py: --case {spec}: {path}: no such file")
         heat_capacities[bed] = penetration_model.bead_heat_capacities(penetration_model.read_case(path))
-    print("\n".join(answer(realizations, a.window, heat_capacities, a.counterfactual)))
+    splits = []
+    for spec in a.split:
+        parts = spec.split("|")
+        if len(parts) != 3 or not all(parts):
+            sys.exit(f"normalised_answer.py: --split {spec}: expected NAME|BI-DENSITY.csv|BI-SIZE.csv")
+        for path in parts[1:]:
+            if not os.path.isfile(path):
+                sys.exit(f"normalised_answer.py: --split {parts[0]}: {path}: no such file")
+        splits.append((parts[0], parts[1:]))
+    print("\n".join(answer(realizations, a.window, heat_capacities, a.counterfactual, splits)))
 
 
 if __name__ == "__main__":

@@ -120,6 +120,20 @@ def exposure(a, s):
                 "--force", "--quiet")
 
 
+def position_response(a, s):
+    for run in s["runs"]:
+        prefix = result(a, f"{run}-position-response")
+        variant = s["heat_variant"] if s["heat_variant"] != "all" or s["variants_of"][run] else None
+        args = [f"{run}.h5", "--grid", s["grid"], "--digits", "17"] + (["--heat-variant", variant] if variant else [])
+        if "until_s" in s:  # the frames up to until_s (a frame of a segment to it ends within a step of it)
+            import h5py
+            with h5py.File(f"{run}.h5", "r") as f:
+                times = f["particles/beads/position/time"][:]
+            last = int((times <= s["until_s"] + 0.01).sum()) - 1
+            args += ["--frames", f"0:{max(last, 0)}"]
+        program(a, "tumble-analyze", *args, "--position-response", prefix, "--force", "--quiet")
+
+
 def field_map(a, s):
     for run in s["runs"]:
         n, _ = frames_of(a, f"{run}.h5")
@@ -243,6 +257,9 @@ def normalised_answer(a, s):
         args += ["--case", f"{bed}|{os.path.abspath(run + '.h5')}"]
     if s.get("counterfactual"):
         args += ["--counterfactual", s["counterfactual"]]
+    for split in s.get("splits", []):
+        name, *csvs = split.split("|")
+        args += ["--split", "|".join([name] + [result(a, c) for c in csvs])]
     python(a, "normalised_answer.py", args, result(a, a.outputs[0]))
 
 
@@ -327,7 +344,7 @@ def main():
         os.makedirs(os.path.dirname(result(a, o)) or a.results, exist_ok=True)
     {
         "indices": lambda: indices(a, s), "info": lambda: info(a, s), "exposure": lambda: exposure(a, s),
-        "field-map": lambda: field_map(a, s), "images": lambda: images(a, s), "runs-plot": lambda: runs_plot(a, s),
+        "field-map": lambda: field_map(a, s), "position-response": lambda: position_response(a, s), "images": lambda: images(a, s), "runs-plot": lambda: runs_plot(a, s),
         "report": lambda: report(a, s), "claims": lambda: claims(a, s), "runs-table": lambda: runs_table(a, s),
         "heat-variant-table": lambda: heat_variant_table(a, s, campaign),
         "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),

@@ -467,6 +467,17 @@ def analysis_field_map(a, runs, by_name):
     return spec, names, outs, []
 
 
+def analysis_position_response(a, runs, by_name):
+    """Where each run's populations sit against how they respond (tumble-analyze
+    --position-response over the grid, every heat variant's columns beside the run's): RUN-position-response.csv."""
+    names = runs_of(a, runs, per_run=True)
+    spec = dict(runs=names, grid=grid_of(a), heat_variant=a.get("heat_variant", "str"))
+    # heat_variant = "all" reads every variant a run carries: a run without any, its own heat.
+    spec["variants_of"] = {n: bool(by_name[n].variants) for n in names}
+    until_of(a, names, by_name, spec)
+    return spec, names, {n: [f"{n}-position-response.csv"] for n in names}, []
+
+
 def analysis_images(a, runs, by_name):
     names = runs_of(a, runs, per_run=True)
     every = a.positive("every_s", "number", 20.0)
@@ -700,6 +711,17 @@ def analysis_normalised_answer(a, runs, by_name, analyses):
             if counterfactual not in [v.split(":", 1)[0] for v in by_name[t["bi-density"]].variants]:
                 a.fail("counterfactual", f"the run '{t['bi-density']}' carries no heat variant '{counterfactual}'")
         spec["counterfactual"] = counterfactual
+    # split: the bi-beds' position-response tables (an earlier position-response analysis of each).
+    if a.get("split", "bool", False):
+        spec["splits"] = []
+        for name, t in zip([r.split("|", 1)[0] for r in realizations], triples_runs):
+            tables = []
+            for bed in ("bi-density", "bi-size"):
+                if not any(o.kind == "position-response" and t[bed] in o.runs for o in analyses):
+                    no_table(a, "split", f"the run '{t[bed]}' has no position-response analysis before this one")
+                tables.append(f"{t[bed]}-position-response.csv")
+            spec["splits"].append("|".join([name] + tables))
+            ins += tables
     return spec, [], [out], ins
 
 
@@ -821,6 +843,7 @@ ANALYSIS_KINDS = {
     "info": (analysis_info, False),
     "exposure": (analysis_exposure, False),
     "field-map": (analysis_field_map, False),
+    "position-response": (analysis_position_response, False),
     "images": (analysis_images, False),
     "runs-plot": (analysis_runs_plot, False),
     "report": (analysis_report, False),

@@ -46,6 +46,16 @@ with tempfile.TemporaryDirectory() as d:
         table(f"{d}/d{r}.csv", ["CA-3", "PP-3"], 0.01, lambda k: 0.012 * k, alt_scale=0.5, shuffled_offset=0.01)
         table(f"{d}/s{r}.csv", ["CA-2", "CA-3"], 0.02, lambda k: 0.01 + 0.02 * k)
         specs += ["--realization", f"{r}|{d}/m{r}.csv|{d}/d{r}.csv|{d}/s{r}.csv"]
+    # Position-response tables: the bi-density pair's difference 0.3 K where they sit and 0.1 K
+    # how they respond (0.2 K under 'alt'), the bi-size pair's -0.2 K and +0.05 K.
+    for r in ("r1", "r2"):
+        for bed, pair, pos, resp in (("d", "CA-3_PP-3", 0.3, 0.1), ("s", "CA-2_CA-3", -0.2, 0.05)):
+            with open(f"{d}/{bed}{r}-pr.csv", "w") as f:
+                f.write(f"# made up\nframe,time_s,dt_{pair}_k,position_{pair}_k,response_{pair}_k,"
+                        f"dt_{pair}_k@alt,position_{pair}_k@alt,response_{pair}_k@alt\n")
+                for k in range(11):
+                    f.write(f"{k},{k},{pos + resp},{pos},{resp},{pos + 2 * resp},{pos},{2 * resp}\n")
+        specs += ["--split", f"{r}|{d}/d{r}-pr.csv|{d}/s{r}-pr.csv"]
     p = run("--window", "2", "--counterfactual", "shuffled", *specs)
     assert p.returncode == 0, p.stderr
     out = p.stdout
@@ -60,6 +70,9 @@ with tempfile.TemporaryDirectory() as d:
     assert "-0.456 to 0.144 (2 readings)" in rows["TSI / ΔT̄ at equal time"], rows
     assert "| bi-density | counterfactual: TSI own − shuffled (K) | – | – | +0.0100 ± 0.0000" in out, out
     assert "TSI is +0.0100 K higher with its own identities" in out, out
+    assert "| bi-density | where they sit: position part of T̄_CA-3 − T̄_PP-3 (K) | – | – | +0.3000 ± 0.0000" in out, out
+    assert "| bi-density | how they respond: response part of T̄_CA-3 − T̄_PP-3 (K) | – | – | +0.1000 ± 0.0000 (sd 0.0000) | +0.1000 to +0.2000 (2 readings)" in out, out
+    assert "| bi-size | where they sit: position part of T̄_CA-2 − T̄_CA-3 (K) | – | – | -0.2000 ± 0.0000" in out, out
     # No heat contents given: that normalisation has no value and no verdict.
     assert rows["TSI / ΔT̄_H at equal time"].endswith("| – |"), rows
     bad = run("--counterfactual", "nope", *specs)

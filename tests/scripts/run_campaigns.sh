@@ -69,6 +69,14 @@ quick)
       || fail "beds-table.md: $bed's TSI at 0.3 s is not its table's $want K: $(cat "$R/beds-table.md")"
   done
   grep -q 'every claim is inconclusive' "$R/claims.md" || fail "a 0.3 s run must leave every claim inconclusive"
+  # Issue 46: the position/response split of each bi-bed (every reading's columns), the answer
+  # under every normalisation with the split beside it, the claims' robustness.
+  head -n 20 "$R/bi-density-position-response.csv" | grep -q '^frame,.*,position_CA-3_PP-3_k,.*@edem' \
+    || fail "bi-density-position-response.csv lacks the split or its readings' columns"
+  grep -q '^| bi-density | where they sit: position part of' "$R/normalised-answer.md" || fail "normalised-answer.md: no split rows"
+  [ "$(grep -c '^| bi-\(density\|size\) | \(TSI\|where\|how\)' "$R/normalised-answer.md")" = 12 ] \
+    || fail "normalised-answer.md: not four normalisations and two split rows per bi-bed: $(cat "$R/normalised-answer.md")"
+  grep -q '^| 2 | close (nominal 0.15) |' "$R/claims-robustness.md" || fail "claims-robustness.md: no row for claim 2's closeness"
   # The penetration model read each bed's resolved case from its log (the tiny drum: a fill of
   # the paper's 13 %, with the overrides) and set the DEM's rise beside it.
   for bed in mono bi-density bi-size; do
@@ -189,11 +197,11 @@ EOF
   [ -s "$W/sbatch-calls.txt" ] || fail "sbatch was never called"
   grep -q "Submitted job .* with external jobid '10" "$W/cluster.txt" || fail "Snakemake did not take sbatch's job ids"
   # Two runs of two segments; bi-size's own analyses, a job each (info, indices over three grids,
-  # exposure, field map, images, report). Not the tables over several runs (the sensitivity table,
+  # exposure, field map, images, report, position-response). Not the tables over several runs (the sensitivity table,
   # the penetration model, the exposure and indices tables): cut to bi-size, each would be a part
   # of its table under the whole one's name.
   n=$(wc -l < "$W/sbatch-calls.txt")
-  [ "$n" = 12 ] || fail "expected 12 jobs submitted, got $n: $(cat "$W/sbatch-calls.txt")"
+  [ "$n" = 13 ] || fail "expected 13 jobs submitted, got $n: $(cat "$W/sbatch-calls.txt")"
   ! grep -E "job-name=tumble-analysis_[0-9]+_(sensitivity_table|penetration_model|exposure_tables|indices_table)" "$W/sbatch-calls.txt" \
     || fail "a table over several runs was submitted from bi-size alone"
   grep -q -- "--job-name=tumble-run_mono_2ranks_0 --ntasks=2 --cpus-per-task=1 --mem=1000M" "$W/sbatch-calls.txt" \
@@ -219,12 +227,12 @@ bad)
     "run-name|bad-run-name.toml: analyses\[0\].runs: no run 'bi-sise' in the campaign \(did you mean 'bi-size'\?\)|0,/^runs = \[\"mono\", \"bi-density\", \"bi-size\"\]/s//runs = [\"mono\", \"bi-density\", \"bi-sise\"]/"
     "variant|bad-variant.toml: runs: mono: tumble-sim: .*heat.variants\[0\].set: materials.CA.density_kg_m3 is not a heat-only key|s/^variants_file = .*/variants = [\"edem:materials.CA.density_kg_m3=1000\"]/"
     "variants-files|bad-variants-files.toml: runs\[0\].variants_file: no file cases/campaigns/nope.txt \(relative to the repository\)|0,/^variants_file = \(.*\)/s//variants_file = [\1, \"cases\/campaigns\/nope.txt\"]/"
-    "combination-checks|bad-combination-checks.toml: analyses\[17\].checks\[0\]: the run 'bi-size' carries no heat variant|\$a[[analyses]]\nkind = \"reading-combinations\"\nrealizations = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]\nchecks = [\"bi-size\"]"
-    "penetration-variant|bad-penetration-variant.toml: analyses\[17\].heat_variants: the run 'bi-size' carries no heat variant 'edem'|\$a[[analyses]]\nkind = \"penetration-model\"\nruns = [\"bi-size\"]\nheat_variants = [\"edem\"]"
+    "combination-checks|bad-combination-checks.toml: analyses\[20\].checks\[0\]: the run 'bi-size' carries no heat variant|\$a[[analyses]]\nkind = \"reading-combinations\"\nrealizations = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]\nchecks = [\"bi-size\"]"
+    "penetration-variant|bad-penetration-variant.toml: analyses\[20\].heat_variants: the run 'bi-size' carries no heat variant 'edem'|\$a[[analyses]]\nkind = \"penetration-model\"\nruns = [\"bi-size\"]\nheat_variants = [\"edem\"]"
     "case-value|bad-case-value.toml: runs: mono: .*drum.speed_rpm|0,/populations.CA-3.count=870\"\]/s//populations.CA-3.count=870\", \"drum.speed_rpm=-5\"]/"
     "claims|bad-claims.toml: analyses\[11\].mono: missing \(required\)|/^mono = \"mono\"/d"
     "until|bad-until.toml: analyses\[1\].until_s: 1 s: past every run's end \(the longest, 'mono', has duration_s 0.3 s\)|0,/^plot = true/s//until_s = 1/"
-    "readings|bad-readings.toml: analyses\[17\].readings: two or more|\$a[[analyses]]\nkind = \"reading-claims\"\nreadings = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]"
+    "readings|bad-readings.toml: analyses\[20\].readings: two or more|\$a[[analyses]]\nkind = \"reading-claims\"\nreadings = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]"
     "toml|bad-toml.toml: not TOML|=[campaign\ndescription = \"x\n"
     "sweep|bad-sweep.toml: sweeps\[0\].name: 'fill\{fill\}' does not contain \{rpm\}|=[campaign]\ndescription = \"s\"\nduration_s = 1\n[[sweeps]]\nname = \"fill{fill}\"\ncase = \"small-drum.toml\"\n[sweeps.axes.fill]\n\"15\" = []\n[sweeps.axes.rpm]\n\"15\" = []\n"
   )
