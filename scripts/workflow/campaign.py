@@ -979,6 +979,18 @@ def check_path(option, path):
         raise CampaignError(f"{option} {path[:60]!r}...: longer than {MAX_PATH} characters, or a part of it longer than 255")
 
 
+def check_runs_folder(c, runs):
+    """The files a campaign appends to or locks in its runs folder (each run's RUN.out, runs.txt,
+    .campaign.lock): a link or anything but a regular file there is refused before anything runs
+    (it would be written through), one line naming it."""
+    for name in [f"{r.name}.out" for r in c.runs] + ["runs.txt", ".campaign.lock"]:
+        path = os.path.join(runs, name)
+        if os.path.islink(path):
+            raise CampaignError(f"{path}: is a symbolic link; a campaign never writes through one (remove it)")
+        if os.path.lexists(path) and not os.path.isfile(path):
+            raise CampaignError(f"{path}: is not a regular file; a campaign appends only to its own files (remove it)")
+
+
 def main(argv):
     """campaign.py check CAMPAIGN.toml [--runs DIR] [--results DIR] [--duration S] [--only RUN,RUN]:
     the plan as the front end was asked for it, or the one line."""
@@ -1002,6 +1014,7 @@ def main(argv):
                 raise CampaignError(f"--duration {options['--duration']}: expected seconds")
         only = [n for n in (options.get("--only") or "").split(",") if n] or None
         c = load(argv[2], os.path.dirname(os.path.dirname(here)), only=only, duration_s=duration)
+        check_runs_folder(c, options.get("--runs") or os.path.join(os.path.dirname(os.path.dirname(here)), c.runs_folder))
         # The longest name a run's files take in the runs folder, checked against the system's.
         longest = max(len(r.name) for r in c.runs) + len(".h5.ckpt.9999999999999")
         if longest > 255:

@@ -136,11 +136,19 @@ def test_a_planted_link_is_never_written_through(tmp_path, planted):
     precious.write_text("the user's own")
     os.symlink(precious, runs / planted)
     p = campaign(f, "--runs", str(runs), "--results", str(tmp_path / "results"))
-    assert p.returncode != 0, p.stdout + p.stderr
-    assert f"{planted}: is a symbolic link; a campaign never writes through one" in p.stdout + p.stderr
+    assert p.returncode == 2, p.stdout + p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1, p.stderr  # refused before anything runs
+    assert f"{planted}: is a symbolic link; a campaign never writes through one" in p.stderr
     assert precious.read_text() == "the user's own"
     assert os.readlink(runs / planted) == str(precious)
     assert not (runs / "mono.h5").exists()
+
+
+def test_a_variants_file_of_20000_lines_is_one_line_not_a_command_line(tmp_path):
+    variants = tmp_path / "many.txt"
+    variants.write_text("".join(f"v{k}:heat.initial_temperature_c={20 + k * 1e-4:.4f}\n" for k in range(20000)))
+    text = CAMPAIGN.replace('variants = ["edem:heat.conductance_model=edem"]', f'variants_file = "{os.path.relpath(variants, SRC)}"')
+    refused(tmp_path, text, "20000 heat variants with --variant's; at most 64")
 
 
 @needs_root
