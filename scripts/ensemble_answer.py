@@ -141,6 +141,20 @@ def by_heat_text(stats, n, bed, by_heat):
             f"against the mono bed's {fmt(stats['mono']['ratio_h'], 2)}: {word} (difference {d:+.2f}{se_text}, {100 * rel:+.0f} %)")
 
 
+def case_heat_capacities(specs, script):
+    """{bed: {population: m c of a bead}} from --case BED|CASE.toml or BED|LOG.h5 options; a bad one
+    ends the script with one line naming it."""
+    heat_capacities = {}
+    for spec in specs:
+        bed, sep, path = spec.partition("|")
+        if not sep or bed not in BEDS or not path:
+            sys.exit(f"{script}: --case {spec}: expected BED|CASE.toml or BED|LOG.h5, BED one of {', '.join(BEDS)}")
+        if not os.path.isfile(path):
+            sys.exit(f"{script}: --case {spec}: {path}: no such file")
+        heat_capacities[bed] = penetration_model.bead_heat_capacities(penetration_model.read_case(path))
+    return heat_capacities
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--realization", action="append", required=True)
@@ -150,15 +164,7 @@ def main():
     if not a.window > 0:
         sys.exit(f"ensemble_answer.py: --window {a.window:g}: must be a positive time in s")
     realizations = paper_claims.bed_triples(a.realization, "--realization", "ensemble_answer.py")
-    heat_capacities = {}
-    for spec in a.case:
-        bed, sep, path = spec.partition("|")
-        if not sep or bed not in BEDS or not path:
-            sys.exit(f"ensemble_answer.py: --case {spec}: expected BED|CASE.toml or BED|LOG.h5, BED one of {', '.join(BEDS)}")
-        if not os.path.isfile(path):
-            sys.exit(f"ensemble_answer.py: --case {spec}: {path}: no such file")
-        heat_capacities[bed] = penetration_model.bead_heat_capacities(penetration_model.read_case(path))
-    print("\n".join(answer(realizations, a.window, heat_capacities)))
+    print("\n".join(answer(realizations, a.window, case_heat_capacities(a.case, "ensemble_answer.py"))))
 
 
 if __name__ == "__main__":

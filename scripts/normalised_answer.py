@@ -40,8 +40,8 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import ensemble_answer  # noqa: E402  (the --case options' m c)
 import paper_claims  # noqa: E402
-import penetration_model  # noqa: E402  (a case's or a log's populations' m c)
 
 BEDS = ("mono", "bi-density", "bi-size")
 NORMALISATIONS = (("raw", "TSI at equal time (K)"), ("ratio", "TSI / ΔT̄ at equal time"),
@@ -263,14 +263,7 @@ def main():
             if a.counterfactual not in readings_of(paths[1]):
                 sys.exit(f"normalised_answer.py: --counterfactual {a.counterfactual}: the bi-density table of {name} "
                          f"({paths[1]}) carries no such heat variant")
-    heat_capacities = {}
-    for spec in a.case:
-        bed, sep, path = spec.partition("|")
-        if not sep or bed not in BEDS or not path:
-            sys.exit(f"normalised_answer.py: --case {spec}: expected BED|CASE.toml or BED|LOG.h5, BED one of {', '.join(BEDS)}")
-        if not os.path.isfile(path):
-            sys.exit(f"normalised_answer.py: --case {spec}: {path}: no such file")
-        heat_capacities[bed] = penetration_model.bead_heat_capacities(penetration_model.read_case(path))
+    heat_capacities = ensemble_answer.case_heat_capacities(a.case, "normalised_answer.py")
     splits = []
     for spec in a.split:
         parts = spec.split("|")

@@ -125,22 +125,30 @@ def test_any_path_reaches_snakemake_as_it_is(tmp_path, name, results):
 needs_root = pytest.mark.skipif(os.geteuid() != 0, reason="planted links matter as root (CI runs as root)")
 
 
-@needs_root
-@pytest.mark.parametrize("planted", ["mono.out", "runs.txt", ".campaign.lock"])
-def test_a_planted_link_is_never_written_through(tmp_path, planted):
+def planted(tmp_path, names):
+    """A campaign file, its runs folder and the user's file, with links to it at `names` there."""
     f = tmp_path / "c.toml"
     f.write_text(CAMPAIGN)
     runs = tmp_path / "runs"
     runs.mkdir()
     precious = tmp_path / "precious.txt"
     precious.write_text("the user's own")
-    os.symlink(precious, runs / planted)
+    for name in names:
+        os.symlink(precious, runs / name)
+    return f, runs, precious
+
+
+@needs_root
+@pytest.mark.parametrize("planted_at", ["mono.out", "runs.txt", ".campaign.lock"])
+def test_a_planted_link_is_never_written_through(tmp_path, planted_at):
+    f, runs, precious = planted(tmp_path, [planted_at])
+    planted_name = planted_at
     p = campaign(f, "--runs", str(runs), "--results", str(tmp_path / "results"))
     assert p.returncode == 2, p.stdout + p.stderr
     assert len(p.stderr.strip().splitlines()) == 1, p.stderr  # refused before anything runs
-    assert f"{planted}: is a symbolic link; a campaign never writes through one" in p.stderr
+    assert f"{planted_name}: is a symbolic link; a campaign never writes through one" in p.stderr
     assert precious.read_text() == "the user's own"
-    assert os.readlink(runs / planted) == str(precious)
+    assert os.readlink(runs / planted_name) == str(precious)
     assert not (runs / "mono.h5").exists()
 
 
@@ -153,14 +161,7 @@ def test_a_variants_file_of_20000_lines_is_one_line_not_a_command_line(tmp_path)
 
 @needs_root
 def test_links_at_the_files_a_campaign_replaces_are_replaced_not_written_through(tmp_path):
-    f = tmp_path / "c.toml"
-    f.write_text(CAMPAIGN)
-    runs = tmp_path / "runs"
-    runs.mkdir()
-    precious = tmp_path / "precious.txt"
-    precious.write_text("the user's own")
-    for name in ("mono.run.json", "mono.variants.txt"):
-        os.symlink(precious, runs / name)
+    f, runs, precious = planted(tmp_path, ["mono.run.json", "mono.variants.txt"])
     p = campaign(f, "--runs", str(runs), "--results", str(tmp_path / "results"))
     assert p.returncode == 0, p.stdout + p.stderr
     assert precious.read_text() == "the user's own"
