@@ -195,3 +195,23 @@ if(TUMBLE_HAVE_MPI)
   add_dependencies(tumble_mpi_e2e_tests tumble-sim)
   catch_discover_tests(tumble_mpi_e2e_tests TEST_PREFIX "mpi e2e: " PROPERTIES PROCESSORS 2) # (mpirun's settings: in the test)
 endif()
+
+# A sanitized build (scripts/test --sanitize): its Python module is instrumented, and an
+# uninstrumented /usr/bin/python3 can load it only with the sanitizers' runtimes loaded first
+# (ASan must come first; loaded later, its allocator and glibc's free each other's memory). So the
+# tests that run Python (the module's, the scripts', the campaigns', whose analyses import it) get
+# them preloaded; the others (Chromium among them, which a preloaded ASan takes down) do not.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+  set(preload "")
+  foreach(runtime libasan.so libubsan.so)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime} OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+    string(APPEND preload " ${path}")
+  endforeach()
+  string(STRIP "${preload}" preload)
+  get_property(all_tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS all_tests)
+    if(t MATCHES "^(python|campaign):")
+      set_property(TEST "${t}" APPEND PROPERTY ENVIRONMENT "LD_PRELOAD=${preload}")
+    endif()
+  endforeach()
+endif()
