@@ -76,9 +76,9 @@ add_test(NAME "python: scripts/paper_claims.py gives the verdicts synthetic beds
 # The Python module (analysis/python/, when built): its index tables against tumble-analyze's CSV
 # bit for bit on a fresh run, the arrays, errors, a closed log, a growing log, the GIL (pytest).
 if(TUMBLE_HAVE_PYTHON)
-  add_test(NAME "python: the tumble module equals tumble-analyze bit for bit; arrays, errors, a growing log, the GIL"
+  add_test(NAME "python: the tumble module equals tumble-analyze bit for bit, with its arrays, errors, a growing log and the GIL"
            COMMAND ${TUMBLE_PYTHON3} -X dev -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
-  set_tests_properties("python: the tumble module equals tumble-analyze bit for bit; arrays, errors, a growing log, the GIL"
+  set_tests_properties("python: the tumble module equals tumble-analyze bit for bit, with its arrays, errors, a growing log and the GIL"
                        PROPERTIES ENVIRONMENT "TUMBLE_BIN=${CMAKE_BINARY_DIR}/bin;PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
 add_test(NAME "python: scripts/penetration_model.py follows its equations and scalings"
