@@ -666,7 +666,8 @@ void validate(const Case& c, const std::string& file) {
       throw InputError(file + ": materials." + c.thermal_material_of(p).name +
                        ".heat_capacity_j_kgk: missing key (needed: population '" + p.name +
                        "' takes its thermal properties (thermal_material) and heat is enabled)");
-    if (c.heat.softened_modulus_correction && std::isnan(c.thermal_material_of(p).real_shear_modulus_pa))
+    if (c.heat.softened_modulus_correction && p.thermal_material != p.material &&
+        std::isnan(c.thermal_material_of(p).real_shear_modulus_pa))
       throw InputError(file + ": materials." + c.thermal_material_of(p).name +
                        ".real_shear_modulus_pa: missing key (needed: heat.softened_modulus_correction is on and population '" +
                        p.name + "' takes its thermal properties)");
