@@ -191,7 +191,8 @@ def claims(a, s):
            result(a, "claims.md"))
 
 
-def heat_variant_table(a, s, campaign):
+def heat_variant_table(a, s):
+    campaign = a.campaign_loaded
     args = ["--duration", f"{s['duration_s']:g}"]
     with tempfile.TemporaryDirectory(prefix="tumble-variants.") as scratch:  # each run's variants, a line each
         for run, csv in zip(s["runs"], s["csvs"]):
@@ -342,19 +343,8 @@ def main():
         a.outputs = an.per_run[a.run]
     for o in a.outputs:
         os.makedirs(os.path.dirname(result(a, o)) or a.results, exist_ok=True)
-    {
-        "indices": lambda: indices(a, s), "info": lambda: info(a, s), "exposure": lambda: exposure(a, s),
-        "field-map": lambda: field_map(a, s), "position-response": lambda: position_response(a, s), "images": lambda: images(a, s), "runs-plot": lambda: runs_plot(a, s),
-        "report": lambda: report(a, s), "claims": lambda: claims(a, s), "runs-table": lambda: runs_table(a, s),
-        "heat-variant-table": lambda: heat_variant_table(a, s, campaign),
-        "sensitivity-table": lambda: sensitivity_table(a, s), "sweep-figure": lambda: sweep_figure(a, s),
-        "ensemble-stats": lambda: ensemble_stats(a, s), "ensemble-claims": lambda: ensemble_claims(a, s),
-        "reading-claims": lambda: reading_claims(a, s), "answer": lambda: ensemble_answer(a, s),
-        "normalised-answer": lambda: normalised_answer(a, s), "claims-robustness": lambda: claims_robustness(a, s),
-        "reading-combinations": lambda: reading_combinations(a, s),
-        "penetration-model": lambda: penetration_model(a, s), "exposure-tables": lambda: exposure_tables(a, s),
-        "indices-table": lambda: indices_table(a, s),
-    }[an.kind]()
+    a.campaign_loaded = campaign  # (heat_variant_table reads the runs' variants)
+    getattr(sys.modules[__name__], cp.ANALYSIS_KINDS[an.kind].runner)(a, s)
     missing = [o for o in a.outputs if not os.path.exists(result(a, o))]
     if missing:
         sys.exit(f"campaign: analysis {an.index} ({an.kind}) did not write {', '.join(missing)}")

@@ -837,31 +837,41 @@ def analysis_report(a, runs, by_name):
     return spec, names, {n: [f"{n}-report/report.html"] for n in names}, []
 
 
-# One table of the analysis kinds: name -> (reader, whether it reads other analyses' results).
+class Kind:
+    """An analysis kind, declared once: `reader` reads its table of the campaign file (its spec, the
+    runs it reads, the files it writes, the result files it reads: the plan's), `reads_results`
+    whether it reads other analyses' results (the reader then takes the analyses before it), and
+    `runner` names the function of analyse.py that makes its files (the job's)."""
+
+    def __init__(self, reader, reads_results, runner):
+        self.reader, self.reads_results, self.runner = reader, reads_results, runner
+
+
+# The one table of the analysis kinds.
 ANALYSIS_KINDS = {
-    "indices": (analysis_indices, False),
-    "info": (analysis_info, False),
-    "exposure": (analysis_exposure, False),
-    "field-map": (analysis_field_map, False),
-    "position-response": (analysis_position_response, False),
-    "images": (analysis_images, False),
-    "runs-plot": (analysis_runs_plot, False),
-    "report": (analysis_report, False),
-    "runs-table": (analysis_runs_table, False),
-    "claims": (analysis_claims, True),
-    "heat-variant-table": (analysis_heat_variant_table, True),
-    "sensitivity-table": (analysis_sensitivity_table, True),
-    "sweep-figure": (analysis_sweep_figure, True),
-    "ensemble-stats": (analysis_ensemble_stats, True),
-    "answer": (analysis_answer, True),
-    "normalised-answer": (analysis_normalised_answer, True),
-    "claims-robustness": (analysis_claims_robustness, True),
-    "ensemble-claims": (analysis_ensemble_claims, True),
-    "reading-claims": (analysis_reading_claims, True),
-    "reading-combinations": (analysis_reading_combinations, True),
-    "penetration-model": (analysis_penetration_model, True),
-    "exposure-tables": (analysis_exposure_tables, True),
-    "indices-table": (analysis_indices_table, True),
+    "indices": Kind(analysis_indices, False, "indices"),
+    "info": Kind(analysis_info, False, "info"),
+    "exposure": Kind(analysis_exposure, False, "exposure"),
+    "field-map": Kind(analysis_field_map, False, "field_map"),
+    "position-response": Kind(analysis_position_response, False, "position_response"),
+    "images": Kind(analysis_images, False, "images"),
+    "runs-plot": Kind(analysis_runs_plot, False, "runs_plot"),
+    "report": Kind(analysis_report, False, "report"),
+    "runs-table": Kind(analysis_runs_table, False, "runs_table"),
+    "claims": Kind(analysis_claims, True, "claims"),
+    "heat-variant-table": Kind(analysis_heat_variant_table, True, "heat_variant_table"),
+    "sensitivity-table": Kind(analysis_sensitivity_table, True, "sensitivity_table"),
+    "sweep-figure": Kind(analysis_sweep_figure, True, "sweep_figure"),
+    "ensemble-stats": Kind(analysis_ensemble_stats, True, "ensemble_stats"),
+    "answer": Kind(analysis_answer, True, "ensemble_answer"),
+    "normalised-answer": Kind(analysis_normalised_answer, True, "normalised_answer"),
+    "claims-robustness": Kind(analysis_claims_robustness, True, "claims_robustness"),
+    "ensemble-claims": Kind(analysis_ensemble_claims, True, "ensemble_claims"),
+    "reading-claims": Kind(analysis_reading_claims, True, "reading_claims"),
+    "reading-combinations": Kind(analysis_reading_combinations, True, "reading_combinations"),
+    "penetration-model": Kind(analysis_penetration_model, True, "penetration_model"),
+    "exposure-tables": Kind(analysis_exposure_tables, True, "exposure_tables"),
+    "indices-table": Kind(analysis_indices_table, True, "indices_table"),
 }
 
 
@@ -878,7 +888,7 @@ def read_analyses(file, doc, runs, keep=None):
             near = difflib.get_close_matches(kind, ANALYSIS_KINDS, n=1)
             a.fail("kind", f"unknown kind '{kind}'" + (f" (did you mean '{near[0]}'?)" if near else
                                                        f" (known: {', '.join(ANALYSIS_KINDS)})"))
-        reader, reads_results = ANALYSIS_KINDS[kind]
+        reader, reads_results = ANALYSIS_KINDS[kind].reader, ANALYSIS_KINDS[kind].reads_results
         try:
             spec, names, outs, ins = reader(a, runs, by_name, analyses) if reads_results else reader(a, runs, by_name)
         except LeftOut:

@@ -211,3 +211,16 @@ def test_appends_refuse_links_and_special_files(tmp_path):
     publish.append_text(str(tmp_path / "new.out"), "a\n")
     publish.append_text(str(tmp_path / "new.out"), "b\n")
     assert (tmp_path / "new.out").read_text() == "a\nb\n"
+
+
+def test_every_analysis_kind_is_declared_once_with_its_runner():
+    """campaign.ANALYSIS_KINDS is the one table: each kind's reader and the analyse.py function
+    that makes it (taking the job's options and the spec)."""
+    import inspect
+    import analyse
+    import campaign as cp
+    for name, kind in cp.ANALYSIS_KINDS.items():
+        runner = getattr(analyse, kind.runner, None)
+        assert callable(runner), f"{name}: no analyse.{kind.runner}"
+        assert list(inspect.signature(runner).parameters) == ["a", "s"], f"{name}: analyse.{kind.runner} takes (a, s)"
+        assert callable(kind.reader) and isinstance(kind.reads_results, bool), name
