@@ -14,6 +14,7 @@ import argparse
 import csv
 import os
 import sys
+import types
 
 import numpy as np
 
@@ -101,6 +102,19 @@ def judge(tables, initial=2.0, measures=None, thresholds=None):
         verdicts.append((n, text, "inconclusive" if short else verdict(fraction, holds, fails), detail))
 
     tsi_m, tsi_d, tsi_s = at(mono, "tsi_k"), at(bd, "tsi_k"), at(bs, "tsi_k")
+    c = types.SimpleNamespace(mono=mono, bd=bd, bd_pops=bd_pops, bs=bs, bs_pops=bs_pops, t=t, at=at, late=late, initial=initial,
+                              end=end, span=span, th=th, measures=measures, claim=claim, verdicts=verdicts, tsi_m=tsi_m,
+                              tsi_d=tsi_d, tsi_s=tsi_s)
+    claims_of_the_spread(c)
+    claims_of_the_populations(c)
+    return opening, verdicts
+
+
+def claims_of_the_spread(c):
+    """Claims 1-3 (judge's): which bed spreads most, and how the spread follows the MSIs."""
+    (bd, bd_pops, bs, bs_pops, t, at, late, initial, end, th, measures, claim, verdicts, tsi_m, tsi_d, tsi_s) = (
+        c.bd, c.bd_pops, c.bs, c.bs_pops, c.t, c.at, c.late, c.initial, c.end, c.th, c.measures, c.claim, c.verdicts,
+        c.tsi_m, c.tsi_d, c.tsi_s)
     # 1. TSI largest for the bi-density bed, except for a very short initial period.
     f1 = float(np.mean(((tsi_d > tsi_m) & (tsi_d > tsi_s))[late])) if late.any() else 0.0
     measures[1] = (f1, f"the fraction of frames with the bi-density TSI above both others (holds at {th['holds']:g})", +1)
@@ -135,6 +149,12 @@ def judge(tables, initial=2.0, measures=None, thresholds=None):
           f"Over the last {pct(th['tail'])} % of the span (t ≥ {end - th['tail'] * end:.1f} s): MSIs within {pct(th['close'])} % in "
           f"{100 * msi_close:.0f} % of the frames, TSI bi-density / bi-size = {ratio:.2f} (significant: above {th['significant']:g}).")
 
+
+def claims_of_the_populations(c):
+    """Claims 4-6 (judge's): the populations' TSI′ against TSI, and the bi-size bed's mean temperature."""
+    (mono, bd, bd_pops, bs, bs_pops, t, at, late, initial, end, span, th, measures, claim, tsi_d, tsi_s) = (
+        c.mono, c.bd, c.bd_pops, c.bs, c.bs_pops, c.t, c.at, c.late, c.initial, c.end, c.span, c.th, c.measures, c.claim,
+        c.tsi_d, c.tsi_s)
     # 4. Bi-size: the small beads' TSI' follows the overall TSI closely.
     # The small beads: the more numerous population (Table 1: 27 905 small against 8 183 large).
     small = bs_pops[0] if float(bs[f"count_{bs_pops[0]}"][0]) > float(bs[f"count_{bs_pops[1]}"][0]) else bs_pops[1]
@@ -170,7 +190,6 @@ def judge(tables, initial=2.0, measures=None, thresholds=None):
           f"the next bed is {gap_start * 1e3:.1f} mK at {initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.1f} s, its trend "
           f"{slope * 1e3:+.2f} mK/s ({'growing' if grows else 'not growing'}: growing when the trend over the span exceeds "
           f"{pct(th['grows'])} % of the mean gap).")
-    return opening, verdicts
 
 
 def main():

@@ -153,6 +153,75 @@ def check(path, combos, initial):
     return rows
 
 
+def judge_all(tables, choices, initial):
+    """Every combination judged in every realization: the claims (number, text), each deciding
+    number's description {claim: (what, sign)}, and per combination (chosen readings, [(verdict,
+    counts) per claim on the ensemble], {claim: mean measure over the realizations})."""
+    judged, claims, what = [], None, {}
+    for choice in choices:
+        chosen = [r for r in choice if r]
+        per, measured = [], []
+        for t in tables:
+            m = {}
+            per.append(paper_claims.judge(combination_tables(t, chosen), initial, m)[1])
+            measured.append(m)
+        claims = claims or [(n, text) for n, text, _, _ in per[0]]
+        means = {}
+        for n, _ in claims:
+            if all(n in m for m in measured):
+                means[n] = float(np.mean([m[n][0] for m in measured]))
+                what[n] = measured[0][n][1:]
+        judged.append((chosen, [ensemble_claims.ensemble_verdict([p[c][2] for p in per]) for c in range(len(claims))],
+                       means))
+    return claims, what, judged
+
+
+def label(chosen):
+    return " + ".join(chosen) if chosen else OWN
+
+
+def claim_rows(claims, what, judged):
+    """A row per claim: on how many combinations it holds, fails, is inconclusive; its deciding number."""
+    rows = []
+    for c, (n, text) in enumerate(claims):
+        h = sum(vs[c][0] == "holds" for _, vs, _ in judged)
+        nh = sum(vs[c][0] == "does not hold" for _, vs, _ in judged)
+        if n in what:
+            sign = what[n][1]
+            have = [(chosen, m[n]) for chosen, _, m in judged if n in m]
+            near = max(have, key=lambda x: sign * x[1])
+            own = judged[0][2].get(n)
+            number = (f"{what[n][0]}: {'-' if own is None else f'{own:.2f}'}; {near[1]:.2f}, under {label(near[0])}")
+        else:
+            number = "not reached in every realization under any combination"
+        rows.append(f"| {n}. {text} | {h} | {nh} | {len(judged) - h - nh} | {number} |")
+    return rows
+
+
+def summary_lines(claims, judged):
+    holding = [(chosen, sum(v == "holds" for v, _ in vs)) for chosen, vs, _ in judged]
+    best = max(h for _, h in holding)
+    at_best = [chosen for chosen, h in holding if h == best]
+    all_six = [chosen for chosen, h in holding if h == len(claims)]
+    return ["", "Combinations under which all six claims hold on the ensemble: "
+            + ("; ".join(label(x) for x in all_six) if all_six else "none") + ".",
+            "",
+            f"The most claims that hold at once: {best} of {len(claims)}, under {len(at_best)} combination"
+            f"{'s' if len(at_best) != 1 else ''}" + (": " + "; ".join(label(x) for x in at_best) if len(at_best) <= 6 else "")
+            + ("." if at_best else "")]
+
+
+def check_lines(paths, combos, initial):
+    out = ["", "### The estimate checked against combinations run as variants of their own", "",
+           "Largest relative error of the estimate over t ≥ " f"{initial:g} s (rises and spreads):", "",
+           "| table | combination | of | the largest error, per column |", "|---|---|---|---|"]
+    for path in paths:
+        for name, parts, errors in check(path, combos, initial):
+            cells = ", ".join(f"{c} {100 * e:.1f} %" for c, e in errors)
+            out.append(f"| {os.path.basename(path)} | {name} | {' + '.join(parts)} | {cells} |")
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variants", action="append", default=[], help="a file of tumble-sim --variant lines")
@@ -175,24 +244,7 @@ def main():
     tables = [tables_of(paths, singles) for _, paths in realizations]
     choices = list(itertools.product(*[[None] + alts for alts in inputs]))
     k = len(realizations)
-    judged = []  # (chosen readings, [(verdict, counts) per claim], {claim: mean measure over realizations})
-    claims, what = None, {}
-    for choice in choices:
-        chosen = [r for r in choice if r]
-        per, measured = [], []
-        for t in tables:
-            m = {}
-            per.append(paper_claims.judge(combination_tables(t, chosen), a.initial, m)[1])
-            measured.append(m)
-        claims = claims or [(n, text) for n, text, _, _ in per[0]]
-        means = {}
-        for n, _ in claims:
-            if all(n in m for m in measured):
-                means[n] = float(np.mean([m[n][0] for m in measured]))
-                what[n] = measured[0][n][1:]
-        judged.append((chosen, [ensemble_claims.ensemble_verdict([p[c][2] for p in per]) for c in range(len(claims))],
-                       means))
-    label = lambda chosen: " + ".join(chosen) if chosen else OWN
+    claims, what, judged = judge_all(tables, choices, a.initial)
     out = [f"{len(choices)} combinations of {len(singles)} single readings of {len(inputs)} inputs (at most one "
            f"alternative of each; the bed's own and the singles among them), each judged in {k} realization"
            f"{'s' if k != 1 else ''} ({', '.join(n for n, _ in realizations)}) and on the ensemble "
@@ -204,36 +256,9 @@ def main():
            "",
            "| claim | holds on the ensemble under | does not hold under | inconclusive under | its deciding number: the bed's own; the nearest to holding, under |",
            "|---|---|---|---|---|"]
-    for c, (n, text) in enumerate(claims):
-        h = sum(vs[c][0] == "holds" for _, vs, _ in judged)
-        nh = sum(vs[c][0] == "does not hold" for _, vs, _ in judged)
-        if n in what:
-            sign = what[n][1]
-            have = [(chosen, m[n]) for chosen, _, m in judged if n in m]
-            near = max(have, key=lambda x: sign * x[1])
-            own = judged[0][2].get(n)
-            number = (f"{what[n][0]}: {'-' if own is None else f'{own:.2f}'}; {near[1]:.2f}, under {label(near[0])}")
-        else:
-            number = "not reached in every realization under any combination"
-        out.append(f"| {n}. {text} | {h} | {nh} | {len(judged) - h - nh} | {number} |")
-    holding = [(chosen, sum(v == "holds" for v, _ in vs)) for chosen, vs, _ in judged]
-    best = max(h for _, h in holding)
-    at_best = [chosen for chosen, h in holding if h == best]
-    all_six = [chosen for chosen, h in holding if h == len(claims)]
-    out += ["", "Combinations under which all six claims hold on the ensemble: "
-            + ("; ".join(label(x) for x in all_six) if all_six else "none") + ".",
-            "",
-            f"The most claims that hold at once: {best} of {len(claims)}, under {len(at_best)} combination"
-            f"{'s' if len(at_best) != 1 else ''}" + (": " + "; ".join(label(x) for x in at_best) if len(at_best) <= 6 else "")
-            + ("." if at_best else "")]
+    out += claim_rows(claims, what, judged) + summary_lines(claims, judged)
     if a.check:
-        out += ["", "### The estimate checked against combinations run as variants of their own", "",
-                "Largest relative error of the estimate over t ≥ " f"{a.initial:g} s (rises and spreads):", "",
-                "| table | combination | of | the largest error, per column |", "|---|---|---|---|"]
-        for path in a.check:
-            for name, parts, errors in check(path, combos, a.initial):
-                cells = ", ".join(f"{c} {100 * e:.1f} %" for c, e in errors)
-                out.append(f"| {os.path.basename(path)} | {name} | {' + '.join(parts)} | {cells} |")
+        out += check_lines(a.check, combos, a.initial)
     print("\n".join(out))
 
 

@@ -113,9 +113,9 @@ set_tests_properties("python: the campaign scripts write only inside their folde
                      PROPERTIES ENVIRONMENT "TUMBLE_BIN=${CMAKE_BINARY_DIR}/bin;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
                      PROCESSORS 2)
 
-# No function of sim/, analysis/ or render/ over 60 lines (style.md): the scanner checked on
+# No function of sim/, analysis/, render/ (C++) or scripts/ (Python) over 60 lines (style.md): the scanner checked on
 # made-up sources of known lengths, then the tree.
-add_test(NAME "style: no function outside tests runs over 60 lines"
+add_test(NAME "style: no function outside tests runs over 60 lines, C++ or Python"
          COMMAND sh -c "${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/function_lengths.py --self-test && ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/function_lengths.py ${PROJECT_SOURCE_DIR}")
 
 # The campaigns on Snakemake (scripts/campaign, scripts/workflow/) on the built programs and the

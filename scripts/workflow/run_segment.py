@@ -106,6 +106,51 @@ def main():
         fail(str(e))
 
 
+def check_identity(run, log, spec_file, where):
+    """A log there must be this campaign's, made with the run's identity; else the job stops, the log untouched."""
+    if not os.path.exists(log):
+        return
+    identity = run.identity()
+    if not os.path.exists(spec_file):
+        fail(f"run {run.name}: {where}/{log} exists and this campaign did not make it (no {spec_file} beside it); "
+             "move it away or rename the run")
+    with open(spec_file) as f:
+        made = json.load(f)
+    changed = [k for k in identity if made.get(k) != identity[k]]
+    if changed:
+        fail(f"run {run.name}: {where}/{log} was made with another {', '.join(changed)} "
+             f"({'; '.join(f'{k}: {made.get(k)!r} then, {identity[k]!r} now' for k in changed)}); "
+             "move it away or rename the run")
+
+
+def run_command(a, run, command, out, where):
+    """tumble-sim (under the launcher for ranks) with its lines into RUN.out; its summary line and
+    the time its log reached, recorded in runs.txt; the job stops with its last lines if it fails."""
+    if a.ranks > 1:
+        command = shlex.split(os.environ.get("TUMBLE_MPIRUN", "mpirun")) + ["-np", str(a.ranks)] + command
+    print(f"campaign: run {run.name} to {a.end:g} s: {shlex.join(command)}", flush=True)
+    with os.fdopen(open_append(out), "a") as f:
+        f.write(f"# campaign {os.path.basename(a.campaign)}: {shlex.join(command)}\n")
+        f.flush()
+        status = subprocess.run(command, stdout=f, stderr=subprocess.STDOUT).returncode
+    if status != 0:
+        with open(out, errors="replace") as f:
+            last = f.readlines()[-5:]
+        fail(f"run {run.name} failed (tumble-sim exit {status}); its last lines, from {where}/{out}:\n"
+             + "".join("  " + line for line in last).rstrip())
+    with open(out, errors="replace") as f:
+        lines = [line for line in f if line.startswith("tumble-sim: simulated")]
+    summary = lines[-1].strip().removeprefix("tumble-sim: ") if lines else "done"
+    t = reached(a.bin, run.log())
+    if t is None or t < a.end - END_TOLERANCE_S:
+        fail(f"run {run.name}: tumble-sim ended at t = {t} s, short of the segment's {a.end:g} s")
+    commit = subprocess.run(["git", "-C", a.root, "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip() or "unknown"
+    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    append_text("runs.txt", f"{stamp} {run.name} commit {commit}: {shlex.join(command)} => {summary}\n")
+    return summary, t
+
+
 def segment():
     ap = argparse.ArgumentParser()
     for key in ("campaign", "root", "bin", "run", "marker"):
@@ -119,62 +164,28 @@ def segment():
     except cp.CampaignError as e:
         fail(str(e))
     log, spec_file, out = run.log(), f"{run.name}.run.json", f"{run.name}.out"
-    identity = run.identity()
     where = os.getcwd()
     # The files this job appends to, refused before anything runs when a link or no regular file
     # stands at their names (it would be written through).
     for appended in (out, "runs.txt"):
         os.close(open_append(appended))
-
-    if os.path.exists(log):
-        if not os.path.exists(spec_file):
-            fail(f"run {run.name}: {where}/{log} exists and this campaign did not make it (no {spec_file} beside it); "
-                 "move it away or rename the run")
-        with open(spec_file) as f:
-            made = json.load(f)
-        changed = [k for k in identity if made.get(k) != identity[k]]
-        if changed:
-            fail(f"run {run.name}: {where}/{log} was made with another {', '.join(changed)} "
-                 f"({'; '.join(f'{k}: {made.get(k)!r} then, {identity[k]!r} now' for k in changed)}); "
-                 "move it away or rename the run")
+    check_identity(run, log, spec_file, where)
     t = reached(a.bin, log)
     sim = os.path.join(a.bin, "tumble-sim")
     if t is not None and t >= a.end - END_TOLERANCE_S:
         summary = recorded_summary(run.name, a.end) or f"reached t = {t:g} s already"
         t = segment_reached(log, a.end) or t
-        command = None
-    elif os.path.exists(log) and glob.glob(glob.escape(log) + ".ckpt.*"):
-        command = [sim, "--resume", log, "--duration", f"{a.end:g}", "--threads", str(a.threads)]
     else:
-        # A new run, or one of ours that never reached a checkpoint: it starts (again).
-        publish(spec_file, lambda f: json.dump(identity, f, indent=1, sort_keys=True))
-        if run.variants:  # by file: a command line of any number of variants stays short
-            publish(run.variants_file(), lambda f: f.write("".join(v + "\n" for v in run.variants)))
-        command = [sim] + run.sim_arguments(a.root) + ["--out", log, "--duration", f"{a.end:g}", "--threads",
-                                                       str(a.threads)] + (["--force"] if os.path.exists(log) else [])
-    if command is not None:
-        if a.ranks > 1:
-            command = shlex.split(os.environ.get("TUMBLE_MPIRUN", "mpirun")) + ["-np", str(a.ranks)] + command
-        print(f"campaign: run {run.name} to {a.end:g} s: {shlex.join(command)}", flush=True)
-        with os.fdopen(open_append(out), "a") as f:
-            f.write(f"# campaign {os.path.basename(a.campaign)}: {shlex.join(command)}\n")
-            f.flush()
-            status = subprocess.run(command, stdout=f, stderr=subprocess.STDOUT).returncode
-        if status != 0:
-            with open(out, errors="replace") as f:
-                last = f.readlines()[-5:]
-            fail(f"run {run.name} failed (tumble-sim exit {status}); its last lines, from {where}/{out}:\n"
-                 + "".join("  " + line for line in last).rstrip())
-        with open(out, errors="replace") as f:
-            lines = [line for line in f if line.startswith("tumble-sim: simulated")]
-        summary = lines[-1].strip().removeprefix("tumble-sim: ") if lines else "done"
-        t = reached(a.bin, log)
-        if t is None or t < a.end - END_TOLERANCE_S:
-            fail(f"run {run.name}: tumble-sim ended at t = {t} s, short of the segment's {a.end:g} s")
-        commit = subprocess.run(["git", "-C", a.root, "rev-parse", "--short", "HEAD"], capture_output=True,
-                                text=True).stdout.strip() or "unknown"
-        stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
-        append_text("runs.txt", f"{stamp} {run.name} commit {commit}: {shlex.join(command)} => {summary}\n")
+        if os.path.exists(log) and glob.glob(glob.escape(log) + ".ckpt.*"):
+            command = [sim, "--resume", log, "--duration", f"{a.end:g}", "--threads", str(a.threads)]
+        else:
+            # A new run, or one of ours that never reached a checkpoint: it starts (again).
+            publish(spec_file, lambda f: json.dump(run.identity(), f, indent=1, sort_keys=True))
+            if run.variants:  # by file: a command line of any number of variants stays short
+                publish(run.variants_file(), lambda f: f.write("".join(v + "\n" for v in run.variants)))
+            command = [sim] + run.sim_arguments(a.root) + ["--out", log, "--duration", f"{a.end:g}", "--threads",
+                                                           str(a.threads)] + (["--force"] if os.path.exists(log) else [])
+        summary, t = run_command(a, run, command, out, where)
     print(f"campaign: run {run.name}: {summary}")
     publish(a.marker, lambda f: f.write(json.dumps({"run": run.name, "end_s": a.end, "reached_s": t, "summary": summary}) + "\n"))
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Lists the functions of the project's own code (sim/, analysis/, render/)
-that run over a number of lines, longest first, and exits non-zero when any
-does.
+"""Lists the functions of the project's own code (sim/, analysis/, render/ in
+C++; scripts/ in Python) that run over a number of lines, longest first, and
+exits non-zero when any does.
 
     function_lengths.py [--max N] [ROOT]
     function_lengths.py --self-test     the scanner on made-up sources whose lengths are known
@@ -18,6 +18,16 @@ import sys
 
 SOURCE_FOLDERS = ("sim", "analysis", "render")
 SUFFIXES = (".cpp", ".h")
+PYTHON_FOLDERS = ("scripts",)
+
+
+def python_functions(path):
+    """(length, first line, name) of every function and method of a Python file: from its def (its
+    decorators left out) to its last line, both included."""
+    import ast
+    tree = ast.parse(path.read_text(), str(path))
+    return [(node.end_lineno - node.lineno + 1, node.lineno, node.name) for node in ast.walk(tree)
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))]
 
 
 def blank_comments_and_strings(text):
@@ -126,6 +136,11 @@ def long_functions(root, limit):
                 for length, line, signature in functions(path):
                     if length > limit:
                         found.append((length, f"{path.relative_to(root)}:{line}", short_name(signature)))
+    for folder in PYTHON_FOLDERS:
+        for path in sorted((pathlib.Path(root) / folder).rglob("*.py")):
+            for length, line, name in python_functions(path):
+                if length > limit:
+                    found.append((length, f"{path.relative_to(root)}:{line}", name))
     return sorted(found, reverse=True)
 
 
@@ -142,15 +157,19 @@ def self_test():
         "  std::string s = \"}{\"; // }\n" + body(61 - 7) + "  return f(x);\n}\n"
         "int just_60(int x) {\n" + body(58) + "}\n"
         "} // namespace demo\n")
+    python = ("import os\n\n\n@staticmethod\ndef long_py(x):\n" + "".join(f"    x += {k}\n" for k in range(60))
+              + "\n\ndef short_py(x):\n" + "".join(f"    x += {k}\n" for k in range(58)) + "    return x\n")
     with tempfile.TemporaryDirectory() as root:
         (pathlib.Path(root) / "sim").mkdir()
         (pathlib.Path(root) / "sim" / "demo.cpp").write_text(source)
+        (pathlib.Path(root) / "scripts").mkdir()
+        (pathlib.Path(root) / "scripts" / "demo.py").write_text(python)
         found = long_functions(root, 60)
-    expected = [(61, "sim/demo.cpp:7", "long_one")]
+    expected = [(61, "sim/demo.cpp:7", "long_one"), (61, "scripts/demo.py:5", "long_py")]
     if found != expected:
         print(f"self-test failed: found {found}, expected {expected}", file=sys.stderr)
         return 1
-    print("self-test: the scanner finds the 61-line function and only it")
+    print("self-test: the scanner finds the 61-line functions (C++ and Python) and only them")
     return 0
 
 
