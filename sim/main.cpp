@@ -113,7 +113,6 @@ void check_run_outputs(const SimCommand& c) {
     throw tumble::InputError("--out " + log + ": a log cannot be named .xmf (its XDMF sidecar is " + sidecar + ")");
   tumble::check_output_path("--out", log, {c.case_path}, c.run.overwrite);
   tumble::check_output_path("--out (its XDMF sidecar)", sidecar, {c.case_path}, c.run.overwrite);
-  tumble::WriterLock::refuse_if_held(log, "--out " + log);
   for (const auto& e : tumble::list_checkpoints(log))
     if (tumble::same_file(e.path, c.case_path))
       throw tumble::InputError("--out " + log + ": the case " + c.case_path + " has the name of one of its checkpoints; "

@@ -115,6 +115,8 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
   const auto angles = log.drum_angle();
   std::vector<float> xyz, temp;
   std::vector<int> cell(n);
+  // The field map and the position/response split read the one grid of the options (--grid).
+  const ControlVolumes* const grid = a.field_map ? &a.field_map->grid : a.position_response ? &a.position_response->grid : nullptr;
   std::size_t done = 0;
   for (std::size_t f : frames) {
     log.read_position(f, xyz);
@@ -126,17 +128,13 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
       window.add_frame(xyz, temp, a.members);
       if (req.radial_per_frame) a.radial->profiles.push_back({f, f, t, t, window});
     }
-    if (a.field_map) {
+    if (grid) { // each bead's cell, once for the analyses over the grid
       const double c = std::cos(angles[f]), s = std::sin(angles[f]);
-      for (std::size_t i = 0; i < n; ++i) cell[i] = a.field_map->grid.cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
-      a.field_map->map.add_frame(cell, temp, a.members);
+      for (std::size_t i = 0; i < n; ++i) cell[i] = grid->cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
     }
-    if (a.position_response) {
-      PositionResponseResult& r = *a.position_response;
-      const double c = std::cos(angles[f]), s = std::sin(angles[f]);
-      for (std::size_t i = 0; i < n; ++i) cell[i] = r.grid.cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
-      r.frames.push_back({f, t, position_response(cell, r.grid.cell_count(), a.members, temp, r.min_beads)});
-    }
+    if (a.field_map) a.field_map->map.add_frame(cell, temp, a.members);
+    if (a.position_response)
+      a.position_response->frames.push_back({f, t, position_response(cell, grid->cell_count(), a.members, temp, a.position_response->min_beads)});
     ++done;
     if (progress) progress(done, frames.size());
   }
@@ -247,7 +245,7 @@ void write_position_response_csv(std::ostream& out, const BeadAnalyses& a) {
   out << "frame,time_s,cells_used,beads_counted,t_mean_c";
   for (const auto& p : a.population_names)
     for (const std::string& c : {"counted_" + p, "t_mean_" + p + "_c", "position_" + p + "_k", "response_" + p + "_k"}) out << "," << csv_field(c);
-  for (const std::string& c : {"dt_", "position_", "response_"}) out << "," << csv_field(c + pa + "_" + pb + "_k");
+  for (const char* c : {"dt_", "position_", "response_"}) out << "," << csv_field(c + pa + "_" + pb + "_k");
   out << ",var_between_k2,var_position_k2,var_response_k2,var_cross_k2\n" << std::setprecision(a.csv_digits);
   for (const auto& f : r.frames) {
     const PositionResponse& s = f.split;

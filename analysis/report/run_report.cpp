@@ -203,7 +203,18 @@ void write_media(std::ostream& h, const ReportInputs& inputs) {
 } // namespace
 
 void check_report_media(const std::string& path, const std::string& what) {
-  media_type(path, what, read_whole(path, what));
+  // Its first bytes alone (the page reads it whole later): as read_whole checks it, size included.
+  std::string head;
+  try {
+    const OpenedInput in = open_regular_file(path, "image or movie file", std::uintmax_t{1} << 30);
+    head.resize(16);
+    const ssize_t got = ::read(in.fd, head.data(), head.size());
+    ::close(in.fd);
+    head.resize(got > 0 ? static_cast<std::size_t>(got) : 0);
+  } catch (const InputError& e) {
+    throw InputError(what + " " + e.what());
+  }
+  media_type(path, what, head);
 }
 
 std::vector<std::string> report_paths(const std::string& dir) {

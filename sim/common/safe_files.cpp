@@ -195,10 +195,6 @@ WriterLock WriterLock::lock(const std::string& path, const std::string& what) {
   throw InputError(what + ": the file keeps changing under us; is another program replacing it?");
 }
 
-void WriterLock::refuse_if_held(const std::string& path, const std::string& what) {
-  if (locked_by_another(path)) throw being_written(what);
-}
-
 // The files of a log (LOG): LOG itself, its sidecar (LOG with .xmf for its extension), its
 // checkpoints (LOG.ckpt.<step>). `path` is one of a running log's when another process holds
 // the lock of the log it belongs to.

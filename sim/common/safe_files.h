@@ -53,8 +53,6 @@ public:
   ~WriterLock() { release(); }
   // Locks the file `path` names (following no link); `what` starts the error line.
   static WriterLock lock(const std::string& path, const std::string& what);
-  // Refuses, with lock()'s line, a file another process holds the lock on now (taking none).
-  static void refuse_if_held(const std::string& path, const std::string& what);
   void release();
   bool held() const { return fd_ >= 0; }
 

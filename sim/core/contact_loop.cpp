@@ -265,23 +265,21 @@ void BlockPass::scatter_walls() {
 // A lane's class pair, class_i * classes + class_j, each class species * materials + the bead's
 // dealt material (looked up by its id: the same on any thread count and rank layout).
 void BlockPass::place_pairs_in(const HeatModel& h) {
-  const std::uint8_t* const dealt = h.dealt_material.data();
   const std::uint32_t* const id = p_.id.data();
   for (int l = 0; l < pairs_.size; ++l) {
     const std::uint32_t i = pairs_.i[l], j = pairs_.j[l];
-    const std::size_t ci = static_cast<std::size_t>(species_[i]) * h.materials + dealt[id[i]];
-    const std::size_t cj = static_cast<std::size_t>(species_[j]) * h.materials + dealt[id[j]];
+    const std::size_t ci = h.thermal_class(static_cast<std::size_t>(species_[i]), id[i]);
+    const std::size_t cj = h.thermal_class(static_cast<std::size_t>(species_[j]), id[j]);
     lane_place_[l] = static_cast<std::uint32_t>(ci * h.classes + cj);
   }
 }
 
 // A wall lane's class and part, class * wall_part_count + part.
 void BlockPass::place_walls_in(const HeatModel& h) {
-  const std::uint8_t* const dealt = h.dealt_material.data();
   const std::uint32_t* const id = p_.id.data();
   for (int l = 0; l < walls_.size; ++l) {
     const std::uint32_t i = walls_.bead[l];
-    const std::size_t ci = static_cast<std::size_t>(species_[i]) * h.materials + dealt[id[i]];
+    const std::size_t ci = h.thermal_class(static_cast<std::size_t>(species_[i]), id[i]);
     lane_place_[l] = static_cast<std::uint32_t>(ci * wall_part_count + static_cast<std::size_t>(walls_.part[l]));
   }
 }

@@ -92,23 +92,11 @@ double thermal_mass_of(const Case& c, const Population& p, std::size_t m) {
   return t.density_kg_m3 * 4.0 / 3.0 * pi * r * r * r * t.heat_capacity_j_kgk;
 }
 
-// The tables of a model whose classes are (species, thermal material) pairs: every pair of the
-// case, used or not (a few materials: the tables stay small).
-void fill_dealt_tables(const Case& c, HeatModel& h) {
-  const std::size_t species = c.populations.size(), materials = c.materials.size();
-  h.dealt_material = dealt_thermal_materials(c);
-  h.materials = materials;
-  h.classes = species * materials;
-  for (std::size_t ca = 0; ca < h.classes; ++ca) {
-    const std::size_t a = ca / materials, ha = ca % materials;
-    h.thermal_mass_j_k.push_back(thermal_mass_of(c, c.populations[a], ha));
-    for (std::size_t cb = 0; cb < h.classes; ++cb)
-      h.bead_bead_conductance.push_back(bead_bead_conductance_coefficient(c, a, ha, cb / materials, cb % materials));
-    for (const auto& part : wall_parts)
-      h.bead_wall_conductance.push_back(h.wall_fixed[static_cast<std::size_t>(part.value)]
-                                            ? bead_wall_conductance_coefficient(c, a, ha, part.value)
-                                            : 0.0);
-  }
+// A class's species and the material whose heat it carries: with dealt materials every (species,
+// material) pair of the case, used or not (a few materials: the tables stay small); else each
+// species with its population's thermal material.
+std::pair<std::size_t, std::size_t> class_members(const Case& c, const HeatModel& h, std::size_t k) {
+  return h.dealt() ? std::pair{k / h.materials, k % h.materials} : std::pair{k, c.populations[k].thermal_material};
 }
 } // namespace
 
@@ -125,18 +113,20 @@ HeatModel heat_model_of(const Case& c) {
     h.wall_temperature_k[p] = h.wall_fixed[p] ? w.temperature_k : 0.0;
   }
   if (c.heat.thermal_identity == ThermalIdentity::shuffled) {
-    fill_dealt_tables(c, h);
-    return h;
+    h.dealt_material = dealt_thermal_materials(c);
+    h.materials = c.materials.size();
   }
-  const std::size_t species = c.populations.size();
-  h.classes = species;
-  for (std::size_t a = 0; a < species; ++a) {
-    const Population& pa = c.populations[a];
-    h.thermal_mass_j_k.push_back(thermal_mass_of(c, pa, pa.thermal_material));
-    for (std::size_t b = 0; b < species; ++b) h.bead_bead_conductance.push_back(bead_bead_conductance_coefficient(c, a, b));
+  h.classes = h.dealt() ? c.populations.size() * h.materials : c.populations.size();
+  for (std::size_t ka = 0; ka < h.classes; ++ka) {
+    const auto [a, ha] = class_members(c, h, ka);
+    h.thermal_mass_j_k.push_back(thermal_mass_of(c, c.populations[a], ha));
+    for (std::size_t kb = 0; kb < h.classes; ++kb) {
+      const auto [b, hb] = class_members(c, h, kb);
+      h.bead_bead_conductance.push_back(bead_bead_conductance_coefficient(c, a, ha, b, hb));
+    }
     for (const auto& part : wall_parts)
       h.bead_wall_conductance.push_back(h.wall_fixed[static_cast<std::size_t>(part.value)]
-                                            ? bead_wall_conductance_coefficient(c, a, part.value)
+                                            ? bead_wall_conductance_coefficient(c, a, ha, part.value)
                                             : 0.0);
   }
   return h;

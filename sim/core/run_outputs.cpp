@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 #include <cstring>
 #include <random>
 #include <sstream>
@@ -39,12 +40,14 @@ LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOp
   auto power_of_ten_below = [](double x) { return std::pow(10.0, std::floor(std::log10(x) + 1e-9)); };
   auto wall_heat_precision = [&](const HeatModel& model) {
     double smallest_thermal_mass = HUGE_VAL;
-    // (Each class of beads the model has: a species, or a species with a dealt thermal material.)
+    // (Each class of beads the model has: a species, or a species with a dealt thermal material,
+    // counted where that material is dealt at all.)
+    std::vector<bool> dealt(model.materials, false);
+    for (std::uint8_t m : model.dealt_material) dealt[m] = true;
     for (std::size_t k = 0; k < model.classes; ++k) {
       const std::size_t s = model.dealt() ? k / model.materials : k;
+      const bool used = !model.dealt() || dealt[k % model.materials];
       const double mc = model.thermal_mass_j_k[k];
-      const bool used = model.dealt() ? std::count(model.dealt_material.begin(), model.dealt_material.end(), k % model.materials) > 0
-                                      : true;
       if (r.species[s].count > 0 && used && mc > 0) smallest_thermal_mass = std::min(smallest_thermal_mass, mc);
     }
     if (!std::isfinite(smallest_thermal_mass)) smallest_thermal_mass = 1;
