@@ -40,7 +40,8 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import ensemble_answer  # noqa: E402  (the --case options' m c)
+import ensemble_answer  # noqa: E402  (the window's measures, the --case options' m c)
+import ensemble_claims  # noqa: E402  (the readings a table carries)
 import paper_claims  # noqa: E402
 
 BEDS = ("mono", "bi-density", "bi-size")
@@ -48,25 +49,8 @@ NORMALISATIONS = (("raw", "TSI at equal time (K)"), ("ratio", "TSI / ΔT̄ at eq
                   ("rise", "TSI / ΔT̄ at equal mean rise"), ("heat", "TSI / ΔT̄_H at equal time"))
 
 
-def readings_of(path):
-    """The heat variants a table carries (its COLUMN@NAME columns), in order."""
-    with open(path) as f:
-        header = next(line for line in f if not line.startswith("#")).rstrip("\n").split(",")
-    names = []
-    for column in header:
-        if "@" in column and column.split("@", 1)[1] not in names:
-            names.append(column.split("@", 1)[1])
-    return names
-
-
 def rise_series(cols):
     return cols["t_mean_c"] - cols["t_mean_c"][0]
-
-
-def heat_rise_series(cols, pops, heat_capacity):
-    w = {p: float(cols[f"count_{p}"][0]) * heat_capacity[p] for p in pops}
-    mean = sum(w[p] * cols[f"t_mean_{p}_c"] for p in pops) / sum(w.values())
-    return mean - mean[0]
 
 
 def window_of(cols, t0, t1):
@@ -77,14 +61,11 @@ def window_of(cols, t0, t1):
     return m
 
 
-def measures(cols, pops, m, heat_capacity=None):
-    """A bed's window means: TSI, ΔT̄, TSI / ΔT̄, and by heat content when its m c is known."""
-    tsi, rise = float(np.mean(cols["tsi_k"][m])), float(np.mean(rise_series(cols)[m]))
-    out = {"raw": tsi, "dT": rise, "ratio": tsi / rise if rise > 0 else math.nan, "heat": math.nan}
-    if heat_capacity is not None:
-        rise_h = float(np.mean(heat_rise_series(cols, pops, heat_capacity)[m]))
-        out["heat"] = tsi / rise_h if rise_h > 0 else math.nan
-    return out
+def measures(cols, pops, t0, t1, heat_capacity=None):
+    """A bed's window means (ensemble_answer.window_measures): TSI, ΔT̄, TSI / ΔT̄, and by heat
+    content when its m c is known."""
+    w = ensemble_answer.window_measures(cols, pops, t0, t1, heat_capacity)
+    return {"raw": w["tsi"], "dT": w["rise"], "ratio": w["ratio"], "heat": w["ratio_h"]}
 
 
 def mono_at_rise(cols, rise):
@@ -116,14 +97,12 @@ def differences(tables, readings, window, heat_capacities):
         for name in tables:
             beds = tables[name][reading]
             (mono_cols, mono_pops) = beds[0]
-            m = window_of(mono_cols, end - window, end)
             frames = [c["time_s"][window_of(c, end - window, end)] for c, _ in beds]
             first, last = min(float(f[0]) for f in frames), max(float(f[-1]) for f in frames)
             span = (first, last) if span is None else (min(span[0], first), max(span[1], last))
-            mono = measures(mono_cols, mono_pops, m, heat_capacities.get("mono"))
+            mono = measures(mono_cols, mono_pops, end - window, end, heat_capacities.get("mono"))
             for bed, (cols, pops) in zip(BEDS[1:], beds[1:]):
-                mb = window_of(cols, end - window, end)
-                bi = measures(cols, pops, mb, heat_capacities.get(bed))
+                bi = measures(cols, pops, end - window, end, heat_capacities.get(bed))
                 for k in ("raw", "ratio", "heat"):
                     per[bed][k][0].append(bi[k]), per[bed][k][1].append(mono[k])
                 per[bed]["rise"][0].append(bi["ratio"]), per[bed]["rise"][1].append(mono_at_rise(mono_cols, bi["dT"]))
@@ -165,7 +144,7 @@ def split_rows(splits, window):
     """Each bi-bed's position and response parts of its populations' difference over the window."""
     rows = []
     for k, bed in ((0, "bi-density"), (1, "bi-size")):
-        tables = [paper_claims_columns(paths[k]) for _, paths in splits]
+        tables = [read_columns(paths[k]) for _, paths in splits]
         end = min(c["time_s"][-1] for c, _ in tables)
         pair = next(n[len("dt_"):-len("_k")] for n in tables[0][0] if n.startswith("dt_") and "@" not in n)
         readings = [""] + sorted({n.split("@", 1)[1] for n in tables[0][0] if "@" in n})
@@ -183,7 +162,7 @@ def split_rows(splits, window):
     return rows
 
 
-def paper_claims_columns(path):
+def read_columns(path):
     """A --position-response table as columns (every column, readings' included), and nothing else."""
     import csv
     rows = list(csv.DictReader(line for line in open(path) if not line.startswith("#")))
@@ -197,12 +176,9 @@ def fmt(x, digits):
 
 
 def answer(realizations, window, heat_capacities, counterfactual=None, splits=None):
-    tables, readings = {}, None
-    for name, paths in realizations:
-        carried = [readings_of(p) for p in paths]
-        common = [r for r in carried[0] if all(r in c for c in carried[1:])]
-        readings = common if readings is None else [r for r in readings if r in common]
-        tables[name] = paths
+    tables = dict(realizations)
+    # The readings every table carries (their order changes no number: each is one more value).
+    readings = sorted(set.intersection(*[ensemble_claims.variants_of(p) for paths in tables.values() for p in paths]))
     wanted = [""] + [r for r in readings if r != counterfactual]
     loaded = {name: {r: [paper_claims.read_table(p, r or None) for p in paths] for r in wanted} for name, paths in tables.items()}
     if counterfactual:  # the bi-density bed's alone carries it
@@ -260,7 +236,7 @@ def main():
     realizations = paper_claims.bed_triples(a.realization, "--realization", "normalised_answer.py")
     if a.counterfactual:
         for name, paths in realizations:
-            if a.counterfactual not in readings_of(paths[1]):
+            if a.counterfactual not in ensemble_claims.variants_of(paths[1]):
                 sys.exit(f"normalised_answer.py: --counterfactual {a.counterfactual}: the bi-density table of {name} "
                          f"({paths[1]}) carries no such heat variant")
     heat_capacities = ensemble_answer.case_heat_capacities(a.case, "normalised_answer.py")

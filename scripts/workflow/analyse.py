@@ -15,7 +15,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign as cp  # noqa: E402
-from publish import publish  # noqa: E402
+from publish import publish, publish_lines  # noqa: E402
 from run_segment import log_frames  # noqa: E402
 
 
@@ -197,7 +197,7 @@ def heat_variant_table(a, s):
     with tempfile.TemporaryDirectory(prefix="tumble-variants.") as scratch:  # each run's variants, a line each
         for run, csv in zip(s["runs"], s["csvs"]):
             variants = os.path.join(scratch, f"{run}.txt")
-            publish(variants, lambda f: f.write("".join(v + "\n" for v in campaign.run(run).variants)))
+            publish_lines(variants, campaign.run(run).variants)
             args += ["--heat-variants", f"{s['beds'][run]}|{result(a, csv)}|{variants}"]
         python(a, "sensitivity_tables.py", args, result(a, a.outputs[0]))
 
@@ -245,17 +245,18 @@ def ensemble_claims(a, s):
     python(a, "ensemble_claims.py", args, result(a, a.outputs[0]))
 
 
+def case_args(s):
+    """--case BED|LOG.h5 for each bed: its m c from its run's resolved case."""
+    return [x for bed, run in s.get("cases", {}).items() for x in ("--case", f"{bed}|{os.path.abspath(run + '.h5')}")]
+
+
 def ensemble_answer(a, s):
-    args = ["--window", f"{s['window_s']:g}"] + triple_args(a, "--realization", s["realizations"])
-    for bed, run in s.get("cases", {}).items():  # each bed's m c from its run's resolved case
-        args += ["--case", f"{bed}|{os.path.abspath(run + '.h5')}"]
+    args = ["--window", f"{s['window_s']:g}"] + triple_args(a, "--realization", s["realizations"]) + case_args(s)
     python(a, "ensemble_answer.py", args, result(a, a.outputs[0]))
 
 
 def normalised_answer(a, s):
-    args = ["--window", f"{s['window_s']:g}"] + triple_args(a, "--realization", s["realizations"])
-    for bed, run in s.get("cases", {}).items():  # each bed's m c from its run's resolved case
-        args += ["--case", f"{bed}|{os.path.abspath(run + '.h5')}"]
+    args = ["--window", f"{s['window_s']:g}"] + triple_args(a, "--realization", s["realizations"]) + case_args(s)
     if s.get("counterfactual"):
         args += ["--counterfactual", s["counterfactual"]]
     for split in s.get("splits", []):
@@ -277,7 +278,7 @@ def reading_claims(a, s):
 def reading_combinations(a, s):
     with tempfile.TemporaryDirectory(prefix="tumble-variants.") as scratch:  # the variants by file, a line each
         variants = os.path.join(scratch, "variants.txt")
-        publish(variants, lambda f: f.write("".join(v + "\n" for v in s["variants"])))
+        publish_lines(variants, s["variants"])
         args = ["--initial", f"{s['initial_s']:g}", "--variants", variants]
         args += triple_args(a, "--realization", s["realizations"]) + [f"--check={result(a, c)}" for c in s["checks"]]
         python(a, "reading_combinations.py", args, result(a, a.outputs[0]))

@@ -239,6 +239,11 @@ def result_path_problem(path):
     return None
 
 
+def check_name_length(reader, name):
+    if len(name) > MAX_NAME:
+        reader.fail("name", f"'{name[:40]}...': {len(name)} characters; at most {MAX_NAME} (it names the run's files)")
+
+
 def check_override(reader, key, text, index):
     if not re.match(r"^[A-Za-z0-9_.-]+=.+$", text):
         reader.fail(f"{key}[{index}]", f"expected KEY=VALUE (tumble-sim --set), got {text!r}")
@@ -312,8 +317,7 @@ def read_runs(file, root, doc, defaults):
         name = r.get("name", "str", required=True)
         if not NAME_RE.match(name):
             r.fail("name", f"'{name}': letters, digits, '.', '_' and '-' only, not first")
-        if len(name) > MAX_NAME:
-            r.fail("name", f"'{name[:40]}...': {len(name)} characters; at most {MAX_NAME} (it names the run's files)")
+        check_name_length(r, name)
         keys = read_run_keys(r, root, defaults, name)
         r.done()
         runs.append(Run(name, **keys))
@@ -351,8 +355,7 @@ def read_runs(file, root, doc, defaults):
             name = template.format(**chosen)
             if not NAME_RE.match(name):
                 r.fail("name", f"'{name}': letters, digits, '.', '_' and '-' only")
-            if len(name) > MAX_NAME:
-                r.fail("name", f"'{name[:40]}...': {len(name)} characters; at most {MAX_NAME} (it names the run's files)")
+            check_name_length(r, name)
             k = dict(keys)
             k["overrides"] = keys["overrides"] + sets
             runs.append(Run(name, axes=chosen, sweep=i, **k))
@@ -407,7 +410,7 @@ def grid_of(a, default="cartesian:10mm"):
 
 def folder_of(a):
     folder = a.get("folder", "str", "")
-    if folder and (folder.startswith("/") or ".." in folder.split("/") or result_path_problem(folder + "/x")):
+    if folder and (".." in folder.split("/") or result_path_problem(folder + "/x")):
         a.fail("folder", f"'{folder}': a folder inside the results folder")
     return folder
 

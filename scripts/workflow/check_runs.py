@@ -11,7 +11,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign as cp  # noqa: E402
-from publish import publish  # noqa: E402
+from publish import publish_lines  # noqa: E402
 
 
 def main():
@@ -25,7 +25,7 @@ def main():
 
     def check(run):
         variants = os.path.join(scratch, f"{run.name}.variants.txt")
-        publish(variants, lambda f: f.write("".join(v + "\n" for v in run.variants)))
+        publish_lines(variants, run.variants)
         p = subprocess.run([sim, *run.sim_arguments(root, variants), "--check"], capture_output=True, text=True)
         return run, p
 

@@ -78,6 +78,11 @@ def publish(path, write, mode="w"):
         raise
 
 
+def publish_lines(path, lines):
+    """A text file of lines (a run's heat variants for tumble-sim --variants-file, say), the same way."""
+    publish(path, lambda f: f.write("".join(line + "\n" for line in lines)))
+
+
 def publish_figure(path, fig, **savefig):
     """A matplotlib figure, the same way (its format named, as the temporary's suffix is not)."""
     publish(path, lambda f: fig.savefig(f, format=os.path.splitext(path)[1][1:] or "png", **savefig), mode="wb")

@@ -30,7 +30,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign as cp  # noqa: E402
-from publish import FileRuleError, append_text, open_append, publish  # noqa: E402
+from publish import FileRuleError, append_text, open_append, publish, publish_lines  # noqa: E402
 
 
 # A log counts as having reached a segment's end S from its first frame at S - END_TOLERANCE_S
@@ -182,7 +182,7 @@ def segment():
             # A new run, or one of ours that never reached a checkpoint: it starts (again).
             publish(spec_file, lambda f: json.dump(run.identity(), f, indent=1, sort_keys=True))
             if run.variants:  # by file: a command line of any number of variants stays short
-                publish(run.variants_file(), lambda f: f.write("".join(v + "\n" for v in run.variants)))
+                publish_lines(run.variants_file(), run.variants)
             command = [sim] + run.sim_arguments(a.root) + ["--out", log, "--duration", f"{a.end:g}", "--threads",
                                                            str(a.threads)] + (["--force"] if os.path.exists(log) else [])
         summary, t = run_command(a, run, command, out, where)
