@@ -2,7 +2,7 @@
 // gathers a row's touching pairs (and then the bead's wall contacts) into batches, evaluates a
 // batch when it is full, and scatters its results onto both beads; the per-contact physics is in
 // contact/contact_evaluator.h and contact_batch.h, each formula in its function. This file is
-// long (about 420 lines) because the pass's gather and scatter for pairs and walls, for the
+// long (about 450 lines) because the pass's gather and scatter for pairs and walls, for the
 // mechanics and for every heat channel, share one class and its arrays, and the blocks' plan
 // (balance, windows) that makes the sums the same on any thread count sits beside them.
 #include "core/contact_loop.h"

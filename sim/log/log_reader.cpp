@@ -1,8 +1,9 @@
 // The log reader: opens any tumble log (finished, being written, or cut short by a kill) and
-// checks it before anything is sized by it. This file is long (about 620 lines) because the
+// checks it before anything is sized by it. This file is long (about 690 lines) because the
 // checks live beside what they guard: the layout, version and shapes of every series, that the
-// file stores what its header declares, every value a frame read returns, and every stored chunk
-// a resume's copy reads as it is (its size and checksum: read_chunk).
+// file stores what its header declares (and every header number and name, header_problem), every
+// value a frame read returns, and every stored chunk a resume's copy reads as it is (its size and
+// checksum: read_chunk).
 #include "log/log_reader.h"
 
 #include "log/bead_series.h"
