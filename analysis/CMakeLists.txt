@@ -1,26 +1,23 @@
 # The analysis layers, one library per folder (tumble_folder_library, top CMakeLists.txt). Of
-# sim/ they use the log library and common only: the drum, the species and the case come from the
-# log. The penetration model alone also reads the log's stored case (sim/case) and mixes its
-# contact conductances as the simulator does (sim/contact/contact_conductance.h, header-only).
-tumble_folder_library(tumble_options options SOURCES options/common_parse.cpp LINKS tumble_common)
-tumble_folder_library(tumble_grid grid SOURCES grid/control_volumes.cpp LINKS tumble_options tumble_log tumble_common)
-tumble_folder_library(tumble_populations populations SOURCES populations/population_rules.cpp
-                      LINKS tumble_options tumble_log tumble_common)
+# sim/ they use the log library, what a reader selects (sim/selection), the lowest physics
+# (sim/physics: the conductance laws, the thermal model the log records) and common: the drum, the
+# species and the heat come from the log, never from the case (tests/layers/ checks it).
+tumble_folder_library(tumble_grid grid SOURCES grid/control_volumes.cpp LINKS tumble_selection tumble_log tumble_common)
 tumble_folder_library(tumble_indices indices SOURCES indices/segregation_indices.cpp indices/position_response.cpp)
-tumble_folder_library(tumble_exposure exposure SOURCES exposure/bead_stats.cpp LINKS tumble_indices tumble_options tumble_log)
+tumble_folder_library(tumble_exposure exposure SOURCES exposure/bead_stats.cpp LINKS tumble_indices tumble_selection tumble_log)
 tumble_folder_library(tumble_profiles profiles SOURCES profiles/radial_profile.cpp)
 tumble_folder_library(tumble_maps maps SOURCES maps/field_map.cpp)
 tumble_folder_library(tumble_pipeline pipeline SOURCES pipeline/analyze_logs.cpp pipeline/bead_analyses.cpp pipeline/heat_variant_tables.cpp
-                      LINKS tumble_exposure tumble_grid tumble_indices tumble_log tumble_maps tumble_options tumble_populations
+                      LINKS tumble_exposure tumble_grid tumble_indices tumble_log tumble_maps tumble_selection
                             tumble_profiles tumble_common tumble_version)
 tumble_folder_library(tumble_info info SOURCES info/log_info.cpp LINKS tumble_log)
 tumble_folder_library(tumble_penetration penetration SOURCES penetration/penetration_model.cpp
-                      LINKS tumble_pipeline tumble_options tumble_log tumble_contact tumble_case tumble_common tumble_version)
+                      LINKS tumble_pipeline tumble_selection tumble_log tumble_physics tumble_common tumble_version)
 # Figures and the report draw with the graphics library (render/graphics).
 tumble_folder_library(tumble_plots plot SOURCES plot/paper_figures.cpp plot/bead_figures.cpp plot/penetration_figure.cpp
                       LINKS tumble_pipeline tumble_penetration tumble_graphics tumble_common)
 tumble_folder_library(tumble_report report SOURCES report/run_report.cpp
-                      LINKS tumble_plots tumble_pipeline tumble_log tumble_options tumble_common tumble_version)
+                      LINKS tumble_plots tumble_pipeline tumble_log tumble_selection tumble_common tumble_version)
 
 # The analysis layer as a whole, for the tests.
 add_library(tumble_analysis INTERFACE)
@@ -44,7 +41,7 @@ find_package(pybind11 2.6 CONFIG QUIET)
 if(Python_FOUND AND pybind11_FOUND)
   set(TUMBLE_HAVE_PYTHON ON PARENT_SCOPE)
   set(TUMBLE_HAVE_PYTHON ON)
-  foreach(lib tumble_pipeline tumble_exposure tumble_grid tumble_indices tumble_maps tumble_options tumble_populations
+  foreach(lib tumble_pipeline tumble_exposure tumble_grid tumble_indices tumble_maps tumble_selection
               tumble_profiles tumble_log tumble_common)
     set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endforeach()

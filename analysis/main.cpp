@@ -15,7 +15,7 @@
 #include "grid/control_volumes.h"
 #include "info/log_info.h"
 #include "log/log_reader.h"
-#include "options/common_parse.h"
+#include "selection/common_parse.h"
 #include "pipeline/analyze_logs.h"
 #include "pipeline/bead_analyses.h"
 #include "penetration/penetration_model.h"

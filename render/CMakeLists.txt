@@ -5,7 +5,8 @@ tumble_folder_library(tumble_graphics graphics SOURCES graphics/offscreen_contex
 tumble_folder_library(tumble_scene scene SOURCES scene/drum_scene.cpp LINKS tumble_graphics tumble_log tumble_common)
 vtk_module_autoinit(TARGETS tumble_graphics tumble_scene MODULES ${VTK_LIBRARIES})
 
-# tumble-render selects frames and populations as tumble-analyze does (analysis/options, populations).
+# tumble-render selects frames and populations as tumble-analyze does, through the library both
+# stand on (sim/selection); it links nothing of analysis/.
 add_executable(tumble-render main.cpp)
-target_link_libraries(tumble-render PRIVATE tumble_scene tumble_populations tumble_options CLI11::CLI11 tumble_warnings)
+target_link_libraries(tumble-render PRIVATE tumble_scene tumble_selection CLI11::CLI11 tumble_warnings)
 vtk_module_autoinit(TARGETS tumble-render MODULES ${VTK_LIBRARIES})

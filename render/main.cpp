@@ -22,10 +22,10 @@ extern char** environ;
 #include "common/output_path.h"
 #include "common/program.h"
 #include "common/progress_line.h"
-#include "options/common_parse.h"
+#include "selection/common_parse.h"
 #include "log/log_reader.h"
 #include "graphics/offscreen_context.h"
-#include "populations/population_rules.h"
+#include "selection/population_rules.h"
 #include "scene/drum_scene.h"
 #include "common/units.h"
 

@@ -7,20 +7,29 @@ tumble_folder_library(tumble_common common SOURCES common/thread_team.cpp common
                       LINKS Eigen3::Eigen Threads::Threads tumble_version CLI11::CLI11)
 target_compile_options(tumble_common PRIVATE ${TUMBLE_CORE_FLAGS})
 
-# The log library (with the checkpoint files and XDMF): the bottom beside common, linked by sim/,
-# analysis/ and render/.
+# The lowest physics (header-only): the selectable models with their name tables, the conductance
+# laws as pure functions of resolved numbers, and the thermal model a case resolves to, which the
+# log records and the analysis reads (no Case in it).
+tumble_folder_library(tumble_physics physics LINKS tumble_common)
+
+# The log library (with the checkpoint files and XDMF): the bottom beside common and physics,
+# linked by sim/, analysis/ and render/.
 tumble_folder_library(tumble_log log SOURCES log/h5_handle.cpp log/bead_series.cpp log/frame_chunks.cpp log/log_writer.cpp log/log_reader.cpp log/log_copy.cpp log/xdmf.cpp
-                      log/checkpoint_file.cpp LINKS tumble_common ${HDF5_C_LIBRARIES})
+                      log/checkpoint_file.cpp LINKS tumble_physics tumble_common ${HDF5_C_LIBRARIES})
 target_include_directories(tumble_log PUBLIC ${HDF5_INCLUDE_DIRS})
+
+# What a reader of a log selects (tumble-analyze and tumble-render alike): frames, populations
+# by rule, quantities with units. Below both, so that neither program reaches into the other.
+tumble_folder_library(tumble_selection selection SOURCES selection/common_parse.cpp selection/population_rules.cpp
+                      LINKS tumble_log tumble_common)
 
 # The case files: TOML to a validated Case, --check, derived values.
 tumble_folder_library(tumble_case case SOURCES case/case_loader.cpp case/heat_variants.cpp case/toml_shape.cpp case/derived.cpp case/case_report.cpp
                       LINKS tumble_common tumble_log tomlplusplus::tomlplusplus)
 
-# Header-only physics: conductance laws, the drum's walls, the contact laws and evaluator.
-tumble_folder_library(tumble_heat heat LINKS tumble_case)
-tumble_folder_library(tumble_walls walls LINKS tumble_case tumble_common)
-tumble_folder_library(tumble_contact contact LINKS tumble_common tumble_heat tumble_walls)
+# Header-only: the drum's walls, the contact laws and evaluator (neither reads the case).
+tumble_folder_library(tumble_walls walls LINKS tumble_physics tumble_common)
+tumble_folder_library(tumble_contact contact LINKS tumble_common tumble_physics tumble_walls)
 
 tumble_folder_library(tumble_neighbor neighbor SOURCES neighbor/neighbor_list.cpp LINKS tumble_common)
 target_compile_options(tumble_neighbor PRIVATE ${TUMBLE_CORE_FLAGS})
@@ -28,7 +37,7 @@ target_compile_options(tumble_neighbor PRIVATE ${TUMBLE_CORE_FLAGS})
 # The DEM core: the state, the time step, insertion, the run driver, checkpoints.
 tumble_folder_library(tumble_core core SOURCES core/pair_mixing.cpp core/run_parameters.cpp core/simulation.cpp core/contact_loop.cpp core/insertion.cpp core/run.cpp core/run_outputs.cpp
                       core/resume.cpp core/checkpoint.cpp
-                      LINKS tumble_case tumble_log tumble_contact tumble_heat tumble_walls tumble_neighbor tumble_common)
+                      LINKS tumble_case tumble_log tumble_contact tumble_physics tumble_walls tumble_neighbor tumble_common)
 target_compile_options(tumble_core PRIVATE ${TUMBLE_CORE_FLAGS})
 
 add_executable(tumble-sim main.cpp)

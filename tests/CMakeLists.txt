@@ -163,6 +163,32 @@ add_test(NAME "layers: the control probe, including a header of a linked library
 set_tests_properties("layers: the control probe, including a header of a linked library, builds" PROPERTIES
                      RESOURCE_LOCK build_tree)
 
+# The analysis and the renderer stand on the log: probes linked as tumble-analyze and tumble-render
+# are (their CMakeLists.txt), each including a header of a layer they must not reach.
+set(analysis_program_links tumble_report tumble_plots tumble_info tumble_penetration tumble_pipeline)
+foreach(probe analysis_includes_case:tumble_analyze_links:case/case.h analysis_includes_contact:tumble_analyze_links:contact/contact_law.h
+              render_includes_analysis:tumble_render_links:pipeline/analyze_logs.h)
+  string(REPLACE ":" ";" parts ${probe})
+  list(GET parts 0 name)
+  list(GET parts 1 links)
+  list(GET parts 2 header)
+  add_executable(layer_probe_${name} EXCLUDE_FROM_ALL layers/${name}.cpp)
+  if(links STREQUAL "tumble_analyze_links")
+    target_link_libraries(layer_probe_${name} PRIVATE ${analysis_program_links})
+  else()
+    target_link_libraries(layer_probe_${name} PRIVATE tumble_scene tumble_selection)
+  endif()
+  add_test(NAME "layers: ${name} (${header}) does not compile" COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layer_probe_${name})
+  set_tests_properties("layers: ${name} (${header}) does not compile" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "${header}: No such file or directory" RESOURCE_LOCK build_tree)
+endforeach()
+add_executable(layer_probe_analysis_includes_physics EXCLUDE_FROM_ALL layers/analysis_includes_physics.cpp)
+target_link_libraries(layer_probe_analysis_includes_physics PRIVATE ${analysis_program_links})
+add_test(NAME "layers: the analysis' control probe, including the lowest physics and the selection, builds"
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layer_probe_analysis_includes_physics)
+set_tests_properties("layers: the analysis' control probe, including the lowest physics and the selection, builds" PROPERTIES
+                     RESOURCE_LOCK build_tree)
+
 # Benchmarks (scripts/bench), not tests.
 add_executable(log_access_bench bench/log_access_bench.cpp)
 target_link_libraries(log_access_bench PRIVATE tumble_log tumble_warnings)

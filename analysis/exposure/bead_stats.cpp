@@ -5,7 +5,7 @@
 #include <limits>
 #include <numeric>
 
-#include "options/common_parse.h"
+#include "selection/common_parse.h"
 #include "indices/segregation_indices.h"
 
 namespace tumble {

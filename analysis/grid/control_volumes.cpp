@@ -8,7 +8,7 @@
 
 #include "common/error.h"
 #include "common/safe_files.h"
-#include "options/common_parse.h"
+#include "selection/common_parse.h"
 
 namespace tumble {
 namespace {

@@ -1,6 +1,6 @@
 // The penetration model from a log's own bed (penetration/penetration_model.h). This file is long
 // (about 420 lines) because the model's pure formulas, the two measurements of a frame's beads
-// (their overlaps, the wall layer), what it takes from the log's stored case, the per-frame and
+// (their overlaps, the wall layer), what it takes from the log's thermal model, the per-frame and
 // interval measurements, and the two tables it writes all turn on one result struct, and each is
 // short.
 #include "penetration/penetration_model.h"
@@ -11,15 +11,15 @@
 #include <optional>
 #include <sstream>
 
-#include "case/case_loader.h"
 #include "common/error.h"
 #include "common/output_path.h"
 #include "common/text_escape.h"
 #include "common/units.h"
-#include "contact/contact_conductance.h"
+#include "physics/conductance.h"
+#include "physics/heat_model.h"
 #include "indices/segregation_indices.h"
 #include "log/log_reader.h"
-#include "options/common_parse.h"
+#include "selection/common_parse.h"
 #include "pipeline/heat_variant_tables.h"
 #include "tumble/version.h"
 
@@ -118,21 +118,21 @@ template <class F> void for_each_overlap(const std::vector<float>& xyz, const st
 } // namespace
 
 ContactNetwork contact_network(const std::vector<float>& xyz, const std::vector<double>& radius,
-                               const std::vector<std::int32_t>& species_of, const std::vector<double>& pair_coefficient,
+                               const std::vector<std::int32_t>& class_of, const std::vector<double>& pair_coefficient,
                                ConductanceModel law) {
-  const auto species = static_cast<std::size_t>(std::lround(std::sqrt(static_cast<double>(pair_coefficient.size()))));
+  const auto classes = static_cast<std::size_t>(std::lround(std::sqrt(static_cast<double>(pair_coefficient.size()))));
   ContactNetwork net;
   for_each_overlap(xyz, radius, [&](std::size_t i, std::size_t j, double d, double overlap) {
-    const auto a = static_cast<std::size_t>(species_of[i]), b = static_cast<std::size_t>(species_of[j]);
+    const auto a = static_cast<std::size_t>(class_of[i]), b = static_cast<std::size_t>(class_of[j]);
     net.sum_conductance_length2 +=
-        contact_conductance(law, pair_coefficient[a * species + b], std::sqrt(overlap), radius[i], radius[j], overlap) * d * d;
+        contact_conductance(law, pair_coefficient[a * classes + b], std::sqrt(overlap), radius[i], radius[j], overlap) * d * d;
     ++net.contacts;
   });
   return net;
 }
 
 WallLayer cylinder_layer(const std::vector<float>& xyz, const std::vector<double>& radius,
-                         const std::vector<std::int32_t>& species_of, const std::vector<double>& cylinder_coefficient,
+                         const std::vector<std::int32_t>& class_of, const std::vector<double>& cylinder_coefficient,
                          ConductanceModel law, double drum_radius_m) {
   WallLayer layer;
   for (std::size_t i = 0; i < radius.size(); ++i) {
@@ -140,7 +140,7 @@ WallLayer cylinder_layer(const std::vector<float>& xyz, const std::vector<double
     const double overlap = std::hypot(x, y) + r - drum_radius_m; // into the concave cylinder
     if (!(overlap > 0)) continue;
     layer.angles_rad.push_back(std::atan2(y, x));
-    layer.conductance_w_k += contact_conductance(law, cylinder_coefficient[static_cast<std::size_t>(species_of[i])],
+    layer.conductance_w_k += contact_conductance(law, cylinder_coefficient[static_cast<std::size_t>(class_of[i])],
                                                  std::sqrt(overlap), r, HUGE_VAL, overlap);
   }
   return layer;
@@ -148,61 +148,54 @@ WallLayer cylinder_layer(const std::vector<float>& xyz, const std::vector<double
 
 namespace {
 
-// What the model takes from the log's case (its heat channel's own, for a heat variant).
+// What the model takes from the log's thermal model (its heat channel's own, for a heat variant;
+// physics/heat_model.h, as the simulator resolved it and the log recorded it, format 1.3): the
+// conductance law with its coefficients per bead class, the heated parts, each bead's m c.
 struct PenetrationSetup {
   ConductanceModel law = ConductanceModel::paper;
-  std::vector<std::size_t> population_of_species; // the log's species -> the case's population
-  std::vector<double> pair_coefficient;            // [species a * S + b]
-  std::vector<double> cylinder_coefficient;        // [species]
-  std::vector<char> heated;                        // per log wall name
-  std::size_t cylinder = 0;                        // the cylinder's index among the log's wall names
+  std::vector<std::int32_t> class_of;       // per bead, its thermal class
+  std::vector<double> pair_coefficient;     // [class a * classes + b]
+  std::vector<double> cylinder_coefficient; // [class]
+  std::vector<char> heated;                 // per log wall name
+  std::size_t cylinder = 0;                 // the cylinder's index among the log's wall names
   double tw_k = 0, t0_k = 0, radius_m = 0, depth_m = 0, omega = 0;
   std::vector<double> thermal_mass; // per bead, J/K
   double thermal_mass_total = 0;    // M c, J/K
   double bead_volume_m3 = 0;        // the beads' own volume
 };
 
-PenetrationSetup penetration_setup(const LogReader& log, const std::string& channel) {
-  const LogHeader& h = log.header();
+PenetrationSetup penetration_setup(const LogHeader& h, const std::string& log, const std::string& channel) {
   const std::ptrdiff_t v = channel.empty() ? -1 : h.heat_variant_index(channel);
-  const std::string& text = v < 0 ? h.case_text : h.heat_variants[static_cast<std::size_t>(v)].case_text;
-  if (text.empty()) throw InputError("--penetration: " + log.path() + " holds no case text to take the materials from");
-  const Case c = load_case_text(text, log.path() + " (its stored case" + (channel.empty() ? "" : ", heat variant " + channel) + ")");
+  const HeatModel& m = v < 0 ? h.heat_model : h.heat_variants[static_cast<std::size_t>(v)].heat_model;
+  if (m.classes == 0)
+    throw InputError("--penetration: " + log + " is a log of format 1." + std::to_string(h.format_minor_version) +
+                     ", which does not record its thermal model (1.3 does): rerun its case with this tumble-sim");
   PenetrationSetup s;
-  s.law = c.heat.conductance_model;
-  const std::size_t species = h.species.size();
-  for (const auto& sp : h.species) {
-    std::size_t p = 0;
-    while (p < c.populations.size() && c.populations[p].name != sp.name) ++p;
-    if (p == c.populations.size())
-      throw InputError("--penetration: " + log.path() + ": the species " + sp.name + " is no population of its stored case");
-    s.population_of_species.push_back(p);
-  }
-  for (std::size_t a = 0; a < species; ++a) {
-    for (std::size_t b = 0; b < species; ++b)
-      s.pair_coefficient.push_back(bead_bead_conductance_coefficient(c, s.population_of_species[a], s.population_of_species[b]));
-    s.cylinder_coefficient.push_back(bead_wall_conductance_coefficient(c, s.population_of_species[a], WallPart::cylinder));
-  }
+  s.law = m.conductance;
+  const auto cylinder = static_cast<std::size_t>(WallPart::cylinder);
+  s.pair_coefficient = m.bead_bead_conductance;
+  for (std::size_t k = 0; k < m.classes; ++k) s.cylinder_coefficient.push_back(m.bead_wall_conductance[k * wall_part_count + cylinder]);
   bool found_cylinder = false;
   for (std::size_t w = 0; w < h.wall_names.size(); ++w) {
     const std::optional<WallPart> part = value_of(wall_parts, h.wall_names[w]);
-    if (!part) throw InputError("--penetration: " + log.path() + ": unknown wall part '" + h.wall_names[w] + "'");
-    const WallSpec& spec = c.drum.walls[static_cast<std::size_t>(*part)];
-    s.heated.push_back(spec.thermal == WallThermal::fixed && !(*part == WallPart::baffles && c.drum.baffle_count == 0));
+    if (!part) throw InputError("--penetration: " + log + ": unknown wall part '" + h.wall_names[w] + "'");
+    s.heated.push_back(m.wall_fixed[static_cast<std::size_t>(*part)]);
     if (*part == WallPart::cylinder) s.cylinder = w, found_cylinder = true;
   }
   if (!found_cylinder || !s.heated[s.cylinder])
-    throw InputError("--penetration: " + log.path() + ": its cylinder is not heated (the model heats the bed through its wetted cylinder)");
-  s.tw_k = c.drum.walls[static_cast<std::size_t>(WallPart::cylinder)].temperature_k;
-  s.t0_k = c.heat.initial_temperature_k;
-  s.radius_m = c.drum.inner_radius_m, s.depth_m = c.drum.depth_m, s.omega = std::abs(c.drum.speed_rad_s);
-  if (!(s.omega > 0)) throw InputError("--penetration: " + log.path() + ": the drum does not turn (drum.speed_rpm = 0): no passes");
+    throw InputError("--penetration: " + log + ": its cylinder is not heated (the model heats the bed through its wetted cylinder)");
+  s.tw_k = m.wall_temperature_k[cylinder];
+  s.t0_k = m.initial_temperature_k;
+  s.radius_m = h.drum.inner_radius_m, s.depth_m = h.drum.depth_m, s.omega = std::abs(h.drum.speed_rad_s);
+  if (!(s.omega > 0)) throw InputError("--penetration: " + log + ": the drum does not turn (drum.speed_rpm = 0): no passes");
   for (std::size_t i = 0; i < h.radius_m.size(); ++i) {
-    const Population& p = c.populations[s.population_of_species[static_cast<std::size_t>(h.species_of[i])]];
+    const auto species = static_cast<std::size_t>(h.species_of[i]);
+    const std::size_t k = m.thermal_class(species, static_cast<std::uint32_t>(i)); // the log's beads are in id order
     const double r = h.radius_m[i];
-    const double cp = c.material_of(p).heat_capacity_j_kgk;
-    if (!(cp > 0)) throw InputError("--penetration: " + log.path() + ": the population " + p.name + " has no heat capacity");
-    s.thermal_mass.push_back(c.material_of(p).density_kg_m3 * 4.0 / 3.0 * pi * r * r * r * cp);
+    if (!(m.thermal_mass_j_k[k] > 0))
+      throw InputError("--penetration: " + log + ": the species " + h.species[species].name + " has no heat capacity");
+    s.class_of.push_back(static_cast<std::int32_t>(k));
+    s.thermal_mass.push_back(m.thermal_mass_j_k[k]);
     s.thermal_mass_total += s.thermal_mass.back();
     s.bead_volume_m3 += 4.0 / 3.0 * pi * r * r * r;
   }
@@ -220,14 +213,14 @@ PenetrationResult::Mean mean_sd(const std::vector<double>& x) {
 
 // The frame's model inputs from the beads' positions (no history needed).
 void measure_bed(PenetrationFrame& row, const PenetrationSetup& s, const LogHeader& h, const std::vector<float>& xyz) {
-  WallLayer layer = cylinder_layer(xyz, h.radius_m, h.species_of, s.cylinder_coefficient, s.law, s.radius_m);
+  WallLayer layer = cylinder_layer(xyz, h.radius_m, s.class_of, s.cylinder_coefficient, s.law, s.radius_m);
   row.wall_contacts = layer.angles_rad.size();
   row.half_angle_rad = wetted_half_angle(std::move(layer.angles_rad));
   row.contact_time_s = 2 * row.half_angle_rad / s.omega;
   row.cylinder_area_m2 = 2 * row.half_angle_rad * s.radius_m * s.depth_m;
   row.bed_volume_m3 = segment_area(s.radius_m, row.half_angle_rad) * s.depth_m;
   row.solid_fraction = s.bead_volume_m3 / row.bed_volume_m3;
-  const ContactNetwork net = contact_network(xyz, h.radius_m, h.species_of, s.pair_coefficient, s.law);
+  const ContactNetwork net = contact_network(xyz, h.radius_m, s.class_of, s.pair_coefficient, s.law);
   row.coordination = 2.0 * static_cast<double>(net.contacts) / static_cast<double>(h.radius_m.size());
   row.lambda_bed_w_mk = network_conductivity(net.sum_conductance_length2, row.bed_volume_m3);
   row.heat_capacity_j_m3k = s.thermal_mass_total / row.bed_volume_m3;
@@ -305,7 +298,7 @@ PenetrationResult run_penetration_model(const std::string& path, const AnalysisO
   const LogReader log = open_for_heat(path, o.heat_variant);
   if (!log.has_wall_exposure())
     throw InputError("--penetration: " + path + " has no wall exposure (a log of format 1.0): rerun its case");
-  const PenetrationSetup s = penetration_setup(log, o.heat_variant);
+  const PenetrationSetup s = penetration_setup(log.header(), log.path(), o.heat_variant);
   const auto frames = select_frames_every(o.frames, o.every, frames_held(log.frame_count(), o, 0), log.path());
   PenetrationResult r;
   r.log = path, r.heat_variant = o.heat_variant, r.steady_from_s = steady_from_s;

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "case/models.h"
+#include "physics/models.h"
 #include "pipeline/analyze_logs.h"
 
 namespace tumble {
@@ -63,25 +63,26 @@ double fitted_time_constant(const std::vector<double>& t_s, const std::vector<do
 // ---- one frame's beads ------------------------------------------------------------------------
 
 // The bead-bead contacts of a frame (spheres that overlap, delta = R_i + R_j - |x_j - x_i| > 0),
-// each once, with K_c the case's law (heat/conductance.h) from the species pair's coefficient
-// (pair_coefficient[a * species + b], contact/contact_conductance.h): their number and sum K_c |l_c|^2.
+// each once, with K_c the run's law (physics/conductance.h) from the thermal class pair's
+// coefficient (pair_coefficient[a * classes + b], class_of per bead: the log's heat model,
+// physics/heat_model.h): their number and sum K_c |l_c|^2.
 struct ContactNetwork {
   std::size_t contacts = 0;
   double sum_conductance_length2 = 0;
 };
 ContactNetwork contact_network(const std::vector<float>& xyz, const std::vector<double>& radius,
-                               const std::vector<std::int32_t>& species_of, const std::vector<double>& pair_coefficient,
+                               const std::vector<std::int32_t>& class_of, const std::vector<double>& pair_coefficient,
                                ConductanceModel law);
 
 // The beads touching the cylinder of radius R_d about the z axis (delta_w = |x_perp| + R - R_d > 0):
 // their polar angles and the sum of their contact conductances, the wall a plane in the law as in
-// the simulator (cylinder_coefficient per species).
+// the simulator (cylinder_coefficient per thermal class).
 struct WallLayer {
   std::vector<double> angles_rad;
   double conductance_w_k = 0;
 };
 WallLayer cylinder_layer(const std::vector<float>& xyz, const std::vector<double>& radius,
-                         const std::vector<std::int32_t>& species_of, const std::vector<double>& cylinder_coefficient,
+                         const std::vector<std::int32_t>& class_of, const std::vector<double>& cylinder_coefficient,
                          ConductanceModel law, double drum_radius_m);
 
 // ---- from a log -------------------------------------------------------------------------------

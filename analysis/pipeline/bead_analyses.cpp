@@ -9,9 +9,9 @@
 #include "pipeline/heat_variant_tables.h"
 #include "pipeline/memory_estimate.h"
 #include "common/output_path.h"
-#include "options/common_parse.h"
+#include "selection/common_parse.h"
 #include "log/log_reader.h"
-#include "populations/population_rules.h"
+#include "selection/population_rules.h"
 #include "tumble/version.h"
 #include "common/units.h"
 

@@ -12,7 +12,7 @@
 #include "common/output_path.h"
 #include "common/text_escape.h"
 #include "common/safe_files.h"
-#include "options/common_parse.h"
+#include "selection/common_parse.h"
 #include "log/log_reader.h"
 #include "pipeline/bead_analyses.h"
 #include "pipeline/heat_variant_tables.h"

@@ -5,10 +5,15 @@
 #include <string>
 #include <vector>
 
-#include "case/models.h"
+#include "log/log_types.h" // LogStorage: the case's log.mode
+#include "physics/models.h"
 #include "common/units.h"
 
 namespace tumble {
+
+// The log's storage modes are the log library's (log/log_types.h): one enum, one name table.
+using LogMode = LogStorage;
+inline constexpr const auto& log_modes = log_storage_modes;
 
 struct Material {
   std::string name;
@@ -84,12 +89,12 @@ struct HeatSettings {
   ConductanceModel conductance_model;
   double initial_temperature_k;
   // Scale the contact radius used for heat from the simulated to the real modulus
-  // (heat/conductance.h, softened_modulus_factor); off as in the paper.
+  // (physics/conductance.h, softened_modulus_factor); off as in the paper.
   bool softened_modulus_correction;
-  // What a wall contributes to a bead-wall contact's lambda_ij and R_ij (case/models.h).
+  // What a wall contributes to a bead-wall contact's lambda_ij and R_ij (physics/models.h).
   WallConductivity wall_conductivity;
   WallRadius wall_radius;
-  // Whose thermal properties each bead carries (case/models.h) and the permutation's seed.
+  // Whose thermal properties each bead carries (physics/models.h) and the permutation's seed.
   ThermalIdentity thermal_identity;
   std::uint64_t thermal_identity_seed;
   std::vector<HeatVariantSpec> variants; // [[heat.variants]] and --variant, in that order

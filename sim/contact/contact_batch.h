@@ -134,11 +134,11 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
 }
 
 // The batch's contact conductances under one conductance law with the species pairs'
-// coefficients (heat/conductance.h, contact_conductance), lane by lane: K[l]. One loop for each
+// coefficients (physics/conductance.h, contact_conductance), lane by lane: K[l]. One loop for each
 // form of K, so that neither carries the other's branch. Heat models whose bead-bead law and
 // coefficients are the same share one K per contact (HeatChannel::pair_conductance_of).
 // With each lane's place in the coefficient table given (a heat model whose classes are not the
-// species: core/heat_model.h, dealt thermal materials); the same arithmetic.
+// species: physics/heat_model.h, dealt thermal materials); the same arithmetic.
 inline void pair_conductances_at(const BeadBeadBatch& b, ConductanceModel model, const double* coefficient, const std::uint32_t* place,
                                  double* k) {
   const int n = b.size;

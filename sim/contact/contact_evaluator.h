@@ -8,7 +8,7 @@
 
 #include "common/vec3.h"
 #include "contact/contact_law.h"
-#include "heat/conductance.h"
+#include "physics/conductance.h"
 #include "walls/drum_walls.h"
 
 namespace tumble {
@@ -88,7 +88,7 @@ template <class V>
 }
 
 // Paper eq. 4: the heat flow into i through one contact, Q = K (T_j - T_i), K the case's
-// conductance law (heat/conductance.h) from the pair's coefficient; R_j infinite for a wall.
+// conductance law (physics/conductance.h) from the pair's coefficient; R_j infinite for a wall.
 [[gnu::always_inline]] inline double contact_heat_flow(ConductanceModel model, double coefficient, double overlap, double r_i,
                                                        double r_j, double t_i, double t_j) {
   return contact_conductance(model, coefficient, std::sqrt(overlap), r_i, r_j, overlap) * (t_j - t_i);

@@ -82,7 +82,7 @@ private:
   void scatter_walls();
   void scatter_wall_heat();
   // Each lane's place in a heat model's tables when its classes are not the species (dealt
-  // thermal materials, core/heat_model.h): from the beads' species and ids, into lane_place_.
+  // thermal materials, physics/heat_model.h): from the beads' species and ids, into lane_place_.
   void place_pairs_in(const HeatModel& h);
   void place_walls_in(const HeatModel& h);
 

@@ -15,7 +15,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "case/models.h"
+#include "physics/models.h"
 #include "common/drum_geometry.h"
 #include "common/thread_team.h"
 #include "common/vec3.h"

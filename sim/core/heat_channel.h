@@ -1,5 +1,5 @@
 #pragma once
-// A heat channel: one thermal model's state on the beads (core/heat_model.h). Channel 0 is the
+// A heat channel: one thermal model's state on the beads (physics/heat_model.h). Channel 0 is the
 // run's own, in Particles' own fields; each heat variant (case/heat_variants.h) is one more, in
 // per-bead fields registered at run time under the run's names with "@<variant>" (core/
 // bead_fields.h: they migrate, have ghosts, hand sums back, are checkpointed and logged like the
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "case/models.h"
-#include "core/heat_model.h"
+#include "physics/models.h"
+#include "core/heat_variant.h"
 
 namespace tumble {
 

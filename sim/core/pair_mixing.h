@@ -5,14 +5,13 @@
 #include <ostream>
 
 #include "case/case.h"
-#include "core/heat_model.h"
+#include "core/heat_variant.h"
 #include "core/pair_tables.h"
-#include "contact/contact_conductance.h" // softened_modulus_factor, the coefficients
 
 namespace tumble {
 
 PairTables make_pair_tables(const Case& c);
-// The case's heat model (core/heat_model.h): its conductance law mixed per species pair and
+// The case's heat model (physics/heat_model.h): its conductance law mixed per species pair and
 // species-wall pair, its walls' thermal roles, each species' m c, its initial temperature.
 HeatModel heat_model_of(const Case& c);
 // The bed's thermal materials dealt to its bead ids (heat.thermal_identity = "shuffled"): element id

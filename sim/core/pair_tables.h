@@ -1,11 +1,11 @@
 #pragma once
 // Contact parameters mixed once per species pair and per species-wall pair at set-up (LAMMPS
 // GRANULAR's mixing, MercuryDPM's species): the inner loop reads only these tables (the heat's
-// are a heat model's, core/heat_model.h).
+// are a heat model's, physics/heat_model.h).
 #include <array>
 #include <vector>
 
-#include "case/models.h"
+#include "physics/models.h"
 #include "contact/contact_law.h"
 
 namespace tumble {

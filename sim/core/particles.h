@@ -8,7 +8,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "case/models.h"
+#include "physics/models.h"
 #include "common/vec3.h"
 #include "core/bead_fields.h"
 

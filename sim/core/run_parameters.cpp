@@ -68,8 +68,8 @@ void resolve_heat_variants(const Case& c, RunParameters& r) {
     for (const HeatVariant& earlier : r.heat_variants)
       if (variant.model == earlier.model) throw InputError(where + "the same heat model as the variant " + earlier.name);
     const LogHeader h = header_of(own);
-    r.header.heat_variants.push_back(
-        {v.name, v.overrides, h.conductance_model, h.initial_temperature_k, h.wall_temperature_k, 0.0, h.case_text, h.case_values});
+    r.header.heat_variants.push_back({v.name, v.overrides, h.conductance_model, h.initial_temperature_k, h.wall_temperature_k, 0.0,
+                                      h.case_text, h.case_values, variant.model});
     r.heat_variants.push_back(std::move(variant));
   }
 }
@@ -96,6 +96,7 @@ RunParameters resolve_run(const Case& c) {
   r.solid_volume_m3 = d.solid_volume_m3;
   r.schedule = schedule_of(c, d);
   r.header = header_of(c);
+  r.header.heat_model = r.heat; // the log records the thermal model (format 1.3)
   resolve_heat_variants(c, r);
   return r;
 }

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "case/models.h"
+#include "physics/models.h"
 #include "common/drum_geometry.h"
 #include "common/vec3.h"
-#include "core/heat_model.h"
+#include "core/heat_variant.h"
 #include "core/pair_tables.h"
 #include "log/log_types.h"
 

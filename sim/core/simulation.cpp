@@ -226,7 +226,7 @@ void Simulation::conduct(const HeatChannel& c, std::size_t begin, std::size_t en
   const double* const thermal_mass = c.model->thermal_mass_j_k.data();
   const std::int32_t* const species = particles_.species.data();
   int not_finite = 0; // the state's check: 0 K < T < 1e30 K, the walls' heat finite
-  if (c.model->dealt()) { // m c per (species, dealt thermal material): core/heat_model.h
+  if (c.model->dealt()) { // m c per (species, dealt thermal material): physics/heat_model.h
     const std::uint8_t* const dealt = c.model->dealt_material.data();
     const std::uint32_t* const id = particles_.id.data();
     const std::size_t materials = c.model->materials;

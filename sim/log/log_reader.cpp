@@ -191,6 +191,14 @@ struct LogReader::Impl {
       const auto baffles = h5::read_int_attr(d, ls::baffle_count);
       h.drum.baffle_count = baffles < 0 || baffles > max_baffles ? -1 : static_cast<int>(baffles);
       if (h.format_minor_version >= 2 && h5::has_link(t, ls::heat_variant_names)) read_heat_variants(t);
+      if (h.format_minor_version >= ls::heat_model_minor_version) {
+        h.heat_model = read_heat_model(t, ls::tumble);
+        for (HeatVariantInfo& v : h.heat_variants) {
+          const std::string p = std::string(ls::heat_variants) + "/" + v.name;
+          Handle g(H5Gopen2(t, p.c_str(), H5P_DEFAULT));
+          v.heat_model = read_heat_model(g, std::string(ls::tumble) + "/" + p);
+        }
+      }
       if (const std::string problem = header_problem(h); !problem.empty()) fail(problem + " (file corrupted or crafted)");
     } catch (const std::runtime_error& e) {
       if (dynamic_cast<const InputError*>(&e)) throw;
@@ -222,6 +230,63 @@ struct LogReader::Impl {
     }
   }
 
+  // A dataset of exactly `count` values (a table the header sizes: never read by the file's word).
+  template <class T> std::vector<T> read_exact_1d(const std::string& p, hid_t mem_type, std::size_t count) const {
+    Handle d = open_dataset(p);
+    std::vector<hsize_t> dims;
+    try {
+      dims = h5::dims_of(d);
+    } catch (const std::runtime_error&) {
+      fail(p + ": unreadable shape");
+    }
+    if (dims != std::vector<hsize_t>{count}) fail(p + ": holds other than the " + std::to_string(count) + " values its header implies (file corrupted or crafted)");
+    return read_all_1d<T>(p, mem_type, count);
+  }
+
+  // A thermal model as resolved (format 1.3, log_schema.h): the group heat_model in `parent` (at
+  // path `where`), each table of the size its classes give (species, or species x materials with
+  // dealt materials); the dealt materials are read with the beads (read_dealt_materials).
+  HeatModel read_heat_model(hid_t parent, const std::string& where) {
+    const std::string p = where + "/" + ls::heat_model;
+    if (!h5::has_link(parent, ls::heat_model))
+      fail("not a tumble log: " + p + " is missing (format 1." + std::to_string(header.format_minor_version) + " has it)");
+    Handle g(H5Gopen2(parent, ls::heat_model, H5P_DEFAULT));
+    if (!g.valid()) fail("cannot open " + p);
+    HeatModel m;
+    const std::string law = h5::read_string_attr(g, ls::attr_conductance);
+    const auto model = value_of(conductance_models, law);
+    if (!model) fail(p + ": unknown conductance model '" + law + "'");
+    m.conductance = *model;
+    const long long classes = h5::read_int_attr(g, ls::attr_classes), materials = h5::read_int_attr(g, ls::attr_materials);
+    const auto species = static_cast<long long>(header.species.size());
+    if (materials < 0 || materials > 256 || classes != (materials > 0 ? species * materials : species))
+      fail(p + ": " + std::to_string(classes) + " classes and " + std::to_string(materials) + " dealt materials do not fit its " +
+           std::to_string(species) + " species (file corrupted or crafted)");
+    m.classes = static_cast<std::size_t>(classes), m.materials = static_cast<std::size_t>(materials);
+    m.initial_temperature_k = h5::read_double_attr(g, ls::initial_temperature);
+    m.bead_bead_conductance = read_exact_1d<double>(p + "/" + ls::bead_bead_conductance, H5T_NATIVE_DOUBLE, m.classes * m.classes);
+    m.bead_wall_conductance =
+        read_exact_1d<double>(p + "/" + ls::bead_wall_conductance, H5T_NATIVE_DOUBLE, m.classes * wall_part_count);
+    m.thermal_mass_j_k = read_exact_1d<double>(p + "/" + ls::thermal_mass, H5T_NATIVE_DOUBLE, m.classes);
+    const auto fixed = read_exact_1d<std::int32_t>(p + "/" + ls::wall_fixed, H5T_NATIVE_INT32, wall_part_count);
+    const auto temperature = read_exact_1d<double>(p + "/" + ls::wall_temperature, H5T_NATIVE_DOUBLE, wall_part_count);
+    for (std::size_t w = 0; w < wall_part_count; ++w) {
+      if (fixed[w] != 0 && fixed[w] != 1) fail(p + "/" + ls::wall_fixed + ": a value other than 0 or 1 (file corrupted or crafted)");
+      m.wall_fixed[w] = fixed[w] == 1, m.wall_temperature_k[w] = temperature[w];
+    }
+    return m;
+  }
+
+  // A model's dealt thermal materials (format 1.3, with materials > 0): one per bead, each one
+  // of its materials.
+  void read_dealt_materials(HeatModel& m, const std::string& where) {
+    if (m.materials == 0) return;
+    const std::string p = where + "/" + ls::heat_model + "/" + ls::dealt_material;
+    m.dealt_material = read_exact_1d<std::uint8_t>(p, H5T_NATIVE_UINT8, n);
+    for (std::uint8_t k : m.dealt_material)
+      if (k >= m.materials) fail(p + ": a material index beyond its " + std::to_string(m.materials) + " (file corrupted or crafted)");
+  }
+
   // The run group's per-bead radius and species, each value checked.
   void read_bead_constants(const std::string& run) {
     Handle r = open_dataset(run + ls::radius);
@@ -246,6 +311,9 @@ struct LogReader::Impl {
     for (auto sp : header.species_of)
       if (sp < 0 || static_cast<std::size_t>(sp) >= header.species.size())
         fail("species: index " + std::to_string(sp) + " has no species name");
+    read_dealt_materials(header.heat_model, ls::tumble);
+    for (HeatVariantInfo& v : header.heat_variants)
+      read_dealt_materials(v.heat_model, std::string(ls::tumble) + "/" + ls::heat_variants + "/" + v.name);
   }
 
   // Every frame series of the run and settling groups and the observables, checked for shape
@@ -464,6 +532,24 @@ std::string number_problem(const char* what, double v, double lo, double hi, con
   return "";
 }
 
+// A thermal model's numbers (format 1.3; none to check in an older log's): coefficients and m c
+// finite and not negative, temperatures those of a case.
+std::string heat_model_problem(const HeatModel& m, const std::string& what) {
+  constexpr double hottest_k = 3000 + 273.15; // the case loader's bound
+  if (m.classes == 0) return "";
+  std::string p = number_problem((what + ": the initial temperature").c_str(), m.initial_temperature_k, 0, hottest_k, "K", true);
+  const auto each = [&](const std::vector<double>& v, const char* name) {
+    for (double x : v)
+      if (p.empty()) p = number_problem((what + ": " + name).c_str(), x, 0, 1e30, "");
+  };
+  each(m.bead_bead_conductance, "a bead-bead conductance coefficient");
+  each(m.bead_wall_conductance, "a bead-wall conductance coefficient");
+  each(m.thermal_mass_j_k, "a thermal mass");
+  for (std::size_t w = 0; w < wall_part_count && p.empty(); ++w)
+    if (m.wall_fixed[w]) p = number_problem((what + ": a wall temperature").c_str(), m.wall_temperature_k[w], 0, hottest_k, "K", true);
+  return p;
+}
+
 } // namespace
 
 std::string header_problem(const LogHeader& h) {
@@ -498,6 +584,9 @@ std::string header_problem(const LogHeader& h) {
     checks.push_back(number_problem(("heat variant '" + v.name + "': the wall temperature").c_str(), v.wall_temperature_k, 0, hottest_k, "K", true));
   }
   checks.push_back(names_problem(variants, "heat variant", true));
+  checks.push_back(heat_model_problem(h.heat_model, "the heat model"));
+  for (const HeatVariantInfo& v : h.heat_variants)
+    checks.push_back(heat_model_problem(v.heat_model, "heat variant '" + v.name + "': the heat model"));
   for (const std::string& c : checks)
     if (!c.empty()) return c;
   return "";

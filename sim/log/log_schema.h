@@ -23,6 +23,13 @@
 //       heat_variants/<name>/  overrides [strings], case_text, case_values (its own case);
 //                              conductance_model, initial_temperature_k, wall_temperature_k,
 //                              wall_heat_precision_j
+//       heat_model/            the run's thermal model as resolved (format 1.3), and one in each
+//                              heat variant's group: attributes conductance_model, classes,
+//                              materials, initial_temperature_k; bead_bead_conductance
+//                              [classes^2], bead_wall_conductance [classes][wall parts],
+//                              thermal_mass_j_k [classes], wall_fixed int32 [wall parts],
+//                              wall_temperature_k [wall parts], dealt_material uint8 [N] (with
+//                              dealt thermal materials: materials > 0)
 //   A heat variant's per-bead series (temperature, wall_heat_received) and observables
 //   (mean_temperature, wall_heat, energy_residual) are the run's own names with "@<name>".
 //
@@ -37,8 +44,10 @@ namespace tumble::log_schema {
 
 inline constexpr int format_version = 1;
 // Minor versions add fields a reader of the same major version may ignore: 1 = wall exposure,
-// 2 = heat variants. A log without the attribute is 1.0.
-inline constexpr int format_minor_version = 2;
+// 2 = heat variants, 3 = the thermal models as resolved (heat_model). A log without the attribute
+// is 1.0. A log copied from one without heat models stays 1.2 (log/log_writer.cpp).
+inline constexpr int format_minor_version = 3;
+inline constexpr int heat_model_minor_version = 3;
 
 inline constexpr const char* h5md = "/h5md";
 inline constexpr const char* particles = "/particles";
@@ -103,6 +112,14 @@ inline constexpr const char* wall_temperature = "wall_temperature_k";
 inline constexpr const char* heat_variant_names = "heat_variant_names";
 inline constexpr const char* heat_variants = "heat_variants";
 inline constexpr const char* overrides = "overrides";
+inline constexpr const char* heat_model = "heat_model";
+inline constexpr const char* attr_classes = "classes";
+inline constexpr const char* attr_materials = "materials";
+inline constexpr const char* bead_bead_conductance = "bead_bead_conductance";
+inline constexpr const char* bead_wall_conductance = "bead_wall_conductance";
+inline constexpr const char* thermal_mass = "thermal_mass_j_k";
+inline constexpr const char* wall_fixed = "wall_fixed";
+inline constexpr const char* dealt_material = "dealt_material";
 // A heat variant's own series and observables (log_types.h, variant_name).
 inline constexpr std::array<const char*, 2> variant_bead_series{temperature, wall_heat_received};
 

@@ -7,6 +7,7 @@
 
 #include "common/drum_geometry.h"
 #include "common/named_table.h"
+#include "physics/heat_model.h"
 
 namespace tumble {
 
@@ -50,6 +51,7 @@ struct HeatVariantInfo {
   double wall_heat_precision_j = 0; // its wall_heat_received's quantization (its own beads' m c)
   std::string case_text;                // its own case: the run's with its overrides, as TOML
   std::vector<std::string> case_values; // the same flattened, "key = value"
+  HeatModel heat_model;                 // its thermal model as resolved (format 1.3; classes 0 before)
 };
 // A series' or observable's name for a heat variant: "temperature@edem-law"; and back, the
 // quantity and the variant of a name ("" for the run's own).
@@ -94,6 +96,11 @@ struct LogHeader {
   // The run frames' per-bead series beyond position, in order (as read: what the file holds).
   std::vector<BeadSeries> bead_series;
   std::vector<HeatVariantInfo> heat_variants; // (format 1.2; none before)
+  // The run's own thermal model as the simulator resolved it (format 1.3): the conductance law's
+  // coefficients per class pair and class-wall pair, the walls' roles and temperatures, each
+  // class's m c and the dealt materials; what an analysis needs of the heat without the case.
+  // classes == 0 in an older log.
+  HeatModel heat_model;
   // A variant's index by name, or -1.
   std::ptrdiff_t heat_variant_index(const std::string& name) const {
     for (std::size_t k = 0; k < heat_variants.size(); ++k)

@@ -222,6 +222,27 @@ Handle write_checked_1d(hid_t group, const char* name, hid_t file_type, hid_t me
 
 void write_heat_variants(hid_t t, const LogHeader& h);
 
+// A thermal model as resolved (format 1.3, log_schema.h): a group `heat_model` in `parent`.
+void write_heat_model(hid_t parent, const HeatModel& m) {
+  Handle g = check(H5Gcreate2(parent, ls::heat_model, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "heat_model");
+  h5::write_string_attr(g, ls::attr_conductance, std::string(name_of(conductance_models, m.conductance)));
+  h5::write_int_attr(g, ls::attr_classes, static_cast<long long>(m.classes));
+  h5::write_int_attr(g, ls::attr_materials, static_cast<long long>(m.materials));
+  h5::write_double_attr(g, ls::initial_temperature, m.initial_temperature_k);
+  write_checked_1d(g, ls::bead_bead_conductance, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, m.bead_bead_conductance.size(),
+                   m.bead_bead_conductance.data());
+  write_checked_1d(g, ls::bead_wall_conductance, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, m.bead_wall_conductance.size(),
+                   m.bead_wall_conductance.data());
+  write_checked_1d(g, ls::thermal_mass, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, m.thermal_mass_j_k.size(), m.thermal_mass_j_k.data());
+  std::array<std::int32_t, wall_part_count> fixed{};
+  for (std::size_t p = 0; p < wall_part_count; ++p) fixed[p] = m.wall_fixed[p] ? 1 : 0;
+  write_checked_1d(g, ls::wall_fixed, H5T_STD_I32LE, H5T_NATIVE_INT32, fixed.size(), fixed.data());
+  write_checked_1d(g, ls::wall_temperature, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, m.wall_temperature_k.size(),
+                   m.wall_temperature_k.data());
+  if (m.dealt())
+    write_checked_1d(g, ls::dealt_material, H5T_STD_U8LE, H5T_NATIVE_UINT8, m.dealt_material.size(), m.dealt_material.data());
+}
+
 // /parameters/tumble: the format, the header's attributes (log_schema's tables), the case, the
 // species, the walls and the drum.
 void write_parameters(hid_t f, const LogHeader& h) {
@@ -229,7 +250,9 @@ void write_parameters(hid_t f, const LogHeader& h) {
   Handle t = check(H5Gcreate2(p, "tumble", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "tumble");
   h5::write_int_attr(t, ls::attr_format_version, ls::format_version);
   if (h.wall_exposure) { // a log cut back from a 1.0 log stays 1.0: it has no exposure fields
-    h5::write_int_attr(t, ls::attr_format_minor_version, ls::format_minor_version);
+    // A log copied from a 1.2 log (no thermal models) stays 1.2.
+    h5::write_int_attr(t, ls::attr_format_minor_version,
+                       h.heat_model.classes > 0 ? ls::format_minor_version : ls::heat_model_minor_version - 1);
     h5::write_double_attr(t, ls::attr_wall_contact_time_precision, h.wall_contact_time_precision_s);
     h5::write_double_attr(t, ls::attr_wall_heat_precision, h.wall_heat_precision_j);
   }
@@ -255,6 +278,7 @@ void write_parameters(hid_t f, const LogHeader& h) {
   for (const auto& a : ls::drum_numbers) h5::write_double_attr(d, a.name, h.drum.*a.field);
   h5::write_int_attr(d, ls::baffle_count, h.drum.baffle_count);
   if (h.wall_exposure) write_heat_variants(t, h);
+  if (h.wall_exposure && h.heat_model.classes > 0) write_heat_model(t, h.heat_model);
 }
 
 // The heat variants (format 1.2): their names in order, and a group each.
@@ -272,6 +296,7 @@ void write_heat_variants(hid_t t, const LogHeader& h) {
     h5::write_double_attr(g, ls::attr_wall_heat_precision, v.wall_heat_precision_j);
     h5::write_string_dataset(g, ls::case_text, v.case_text);
     h5::write_string_list_dataset(g, ls::case_values, v.case_values);
+    if (h.heat_model.classes > 0) write_heat_model(g, v.heat_model);
   }
 }
 

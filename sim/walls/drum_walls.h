@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "case/models.h"
+#include "physics/models.h"
 #include "common/drum_geometry.h"
 #include "common/vec3.h"
 

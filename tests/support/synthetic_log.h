@@ -21,6 +21,23 @@ inline void set_standard_series(LogHeader& h) {
                                              {"wall_heat_received", false, SeriesShape::scalar, "J", h.wall_heat_precision_j}});
 }
 
+// A thermal model as the simulator records it (format 1.3): per species, the cylinder and baffles
+// held at wall_k, the plates adiabatic.
+inline HeatModel synthetic_heat_model(std::size_t species, double initial_k, double wall_k) {
+  HeatModel m;
+  m.conductance = ConductanceModel::paper;
+  m.classes = species;
+  m.initial_temperature_k = initial_k;
+  for (std::size_t a = 0; a < species; ++a) {
+    m.thermal_mass_j_k.push_back(0.01 * static_cast<double>(a + 1));
+    for (std::size_t b = 0; b < species; ++b) m.bead_bead_conductance.push_back(0.02 + 0.001 * static_cast<double>(a + b));
+    for (std::size_t w = 0; w < wall_part_count; ++w) m.bead_wall_conductance.push_back(w < 2 ? 0.05 : 0.0);
+  }
+  m.wall_fixed = {true, true, false, false};
+  m.wall_temperature_k = {wall_k, wall_k, 0.0, 0.0};
+  return m;
+}
+
 inline LogHeader synthetic_header(std::size_t n, LogStorage storage = LogStorage::lossless,
                                   std::vector<SpeciesInfo> species = {{"A", "A", "CA", 1280}, {"B", "B", "PP", 910}}) {
   LogHeader h;
@@ -41,6 +58,7 @@ inline LogHeader synthetic_header(std::size_t n, LogStorage storage = LogStorage
     h.radius_m.push_back(i % 2 ? 0.0015 : 0.001);
     h.species_of.push_back(static_cast<std::int32_t>(i % h.species.size()));
   }
+  h.heat_model = synthetic_heat_model(h.species.size(), h.initial_temperature_k, h.wall_temperature_k);
   set_standard_series(h);
   return h;
 }
@@ -123,7 +141,8 @@ inline void write_synthetic_variant_log(const std::string& path, std::size_t n, 
                                         LogStorage storage = LogStorage::lossless) {
   LogHeader h = synthetic_header(n, storage);
   h.heat_variants.push_back({"warm", {"heat.initial_temperature_c=26"}, "edem", 299.15, 323.15, h.wall_heat_precision_j,
-                             "[case]\nname = \"synthetic\"\n", {"case.name = synthetic", "walls.cylinder.thermal = \"fixed\""}});
+                             "[case]\nname = \"synthetic\"\n", {"case.name = synthetic", "walls.cylinder.thermal = \"fixed\""},
+                             synthetic_heat_model(h.species.size(), 299.15, 323.15)});
   h.bead_series.push_back({"temperature@warm", false, SeriesShape::scalar, "K", h.temperature_precision_k});
   h.bead_series.push_back({"wall_heat_received@warm", false, SeriesShape::scalar, "J", h.wall_heat_precision_j});
   LogWriter w = LogWriter::create(path, h, true);

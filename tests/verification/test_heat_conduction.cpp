@@ -6,7 +6,7 @@
 #include "case/case_loader.h"
 #include "core/pair_mixing.h"
 #include "core/simulation.h"
-#include "heat/conductance.h"
+#include "physics/conductance.h"
 #include "support/paths.h"
 #include "support/test_case.h"
 
@@ -157,7 +157,7 @@ TEST_CASE("the softened-modulus correction scales conductance by (E*_sim / E*_re
 }
 
 // What a wall brings to a bead-wall contact (heat.wall_conductivity, heat.wall_radius): each
-// reading's coefficient against the default's, by the formulas of heat/conductance.h, on the
+// reading's coefficient against the default's, by the formulas of physics/conductance.h, on the
 // mono bed (CA 0.36 W/mK, 3 mm beads, steel 15 W/mK, R_d = 0.15 m).
 TEST_CASE("the wall's conductivity and radius readings scale the bead-wall coefficient as their formulas say",
           "[verification][heat]") {

@@ -1,4 +1,4 @@
-// The counterfactual thermal identities (issue 46; core/heat_model.h, core/pair_mixing.cpp): a
+// The counterfactual thermal identities (issue 46; physics/heat_model.h, core/pair_mixing.cpp): a
 // shuffle deals the bed's thermal materials to its bead ids, each material keeping its count, the
 // same for the same seed whatever else changes; a bead's m c under another material is its volume
 // times that material's rho c, so a shuffle among beads of one size leaves the bed's heat capacity

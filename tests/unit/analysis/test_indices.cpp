@@ -14,7 +14,7 @@
 #include "indices/segregation_indices.h"
 #include "log/log_reader.h"
 #include "pipeline/analyze_logs.h"
-#include "populations/population_rules.h"
+#include "selection/population_rules.h"
 #include "support/paths.h"
 #include "support/synthetic_log.h"
 #include "support/temp_dir.h"

@@ -83,7 +83,7 @@ TEST_CASE("wall exposure round trip: lossless exact to float32, quantized within
     write_synthetic_log(path, n, frames, storage);
     const LogReader r(path);
     REQUIRE(r.has_wall_exposure());
-    CHECK(r.header().format_minor_version == 2); // the writer writes the current minor version (1.2: heat variants)
+    CHECK(r.header().format_minor_version == 3); // the writer writes the current minor version (1.3: heat models)
     const double t_tol = storage == LogStorage::lossless ? 1e-7 : 0.52 * r.header().wall_contact_time_precision_s;
     const double q_tol = storage == LogStorage::lossless ? 1e-9 : 0.52 * r.header().wall_heat_precision_j;
     std::vector<float> time, heat;
@@ -308,10 +308,11 @@ TEST_CASE("a log with a heat variant: its series, observables and header read as
   const std::string path = dir.file("variant.h5");
   write_synthetic_variant_log(path, 40, 4);
   LogReader r(path);
-  CHECK(r.header().format_minor_version == 2);
+  CHECK(r.header().format_minor_version == 3);
   REQUIRE(r.header().heat_variants.size() == 1);
   const HeatVariantInfo& v = r.header().heat_variants[0];
   CHECK(v.name == "warm");
+  CHECK(v.heat_model == synthetic_heat_model(2, 299.15, 323.15)); // the variant's own thermal model, exactly
   CHECK(v.overrides == std::vector<std::string>{"heat.initial_temperature_c=26"});
   CHECK(v.case_values.size() == 2);
   std::vector<float> own, warm, q_own, q_warm;
@@ -354,5 +355,56 @@ TEST_CASE("a log with a heat variant: its series, observables and header read as
     const LogReader old(test::source_path(fixture));
     CHECK(old.header().heat_variants.empty());
     CHECK(old.frame_count() > 0);
+  }
+}
+
+// Format 1.3: the thermal model the simulator resolved, the run's own and each variant's, read
+// back exactly (dealt materials too); a log without one (copied from a 1.2 log) stays 1.2; a
+// table of another size than the header implies is refused in one line.
+TEST_CASE("the log records the thermal model exactly, dealt materials too, and refuses a table of the wrong size", "[log]") {
+  TempDir dir;
+  const std::size_t n = 30;
+  const std::string plain = dir.file("plain.h5");
+  write_synthetic_log(plain, n, 2);
+  CHECK(LogReader(plain).header().heat_model == synthetic_heat_model(2, 298.15, 323.15));
+
+  const std::string dealt = dir.file("dealt.h5");
+  write_synthetic_log_with(dealt, n, 2, [&](LogHeader& h) {
+    HeatModel& m = h.heat_model;
+    m.materials = 3, m.classes = 2 * 3;
+    m.bead_bead_conductance.assign(36, 0.0), m.bead_wall_conductance.assign(6 * wall_part_count, 0.0);
+    for (std::size_t k = 0; k < 36; ++k) m.bead_bead_conductance[k] = 1e-3 * static_cast<double>(k);
+    m.thermal_mass_j_k = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+    for (std::size_t i = 0; i < n; ++i) m.dealt_material.push_back(static_cast<std::uint8_t>(i % 3));
+  });
+  const LogReader d(dealt);
+  REQUIRE(d.header().heat_model.dealt());
+  CHECK(d.header().heat_model.thermal_class(1, 5) == 1 * 3 + 2);
+  CHECK(d.header().heat_model.bead_bead_conductance[35] == 35e-3);
+
+  const std::string old = dir.file("old.h5"); // a 1.2 log: no thermal model, none required
+  write_synthetic_log_with(old, n, 2, [](LogHeader& h) { h.heat_model = HeatModel{}; });
+  CHECK(LogReader(old).header().format_minor_version == 2);
+  CHECK(LogReader(old).header().heat_model.classes == 0);
+
+  const std::string crafted = dir.file("crafted.h5"); // a class too many for its two species
+  write_synthetic_log_with(crafted, n, 2, [](LogHeader& h) {
+    h.heat_model.classes = 3;
+    h.heat_model.thermal_mass_j_k.push_back(1.0);
+  });
+  try {
+    LogReader r(crafted);
+    FAIL("a heat model of 3 classes over 2 species was read");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find(crafted) == 0);
+    CHECK(std::string(e.what()).find("heat_model") != std::string::npos);
+  }
+  const std::string negative = dir.file("negative.h5"); // a coefficient below zero
+  write_synthetic_log_with(negative, n, 2, [](LogHeader& h) { h.heat_model.bead_bead_conductance[1] = -1.0; });
+  try {
+    LogReader r(negative);
+    FAIL("a negative conductance coefficient was read");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("conductance coefficient") != std::string::npos);
   }
 }

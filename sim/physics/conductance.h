@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "case/models.h"
+#include "physics/models.h"
 
 namespace tumble {
 
@@ -35,7 +35,7 @@ inline double conductance_coefficient(ConductanceModel model, double lambda_i, d
   return law_coefficient(model, harmonic_mean(lambda_i, lambda_j), r_i, r_j);
 }
 
-// What a wall brings to a bead-wall contact's law (case/models.h, heat.wall_conductivity and
+// What a wall brings to a bead-wall contact's law (physics/models.h, heat.wall_conductivity and
 // heat.wall_radius): the contact's conductivity lambda_ij, and the radius R_j put beside the
 // bead's. lambda_ij = 2 lambda_b lambda_w / (lambda_b + lambda_w) (the paper's harmonic mean), the
 // bead's own, or the wall's. The cylinder seen from inside is concave: its radius enters as -R_d,

@@ -1,9 +1,9 @@
-#include "populations/population_rules.h"
+#include "selection/population_rules.h"
 
 #include <sstream>
 
 #include "common/error.h"
-#include "options/common_parse.h"
+#include "selection/common_parse.h"
 
 namespace tumble {
 namespace {

@@ -1,8 +1,9 @@
 #pragma once
-// The selectable models and modes of a case, each an enum class with its one name table.
+// The selectable models and modes of a case, each an enum class with its one name table: the
+// lowest physics library (sim/physics), below the log, which records them, and shared by the
+// simulator and the analysis.
 #include "common/drum_geometry.h" // max_baffles
 #include "common/named_table.h"
-#include "log/log_types.h"
 
 namespace tumble {
 
@@ -54,10 +55,6 @@ inline constexpr std::array<NamedValue<WallThermal>, 2> wall_thermal_modes{{
     {WallThermal::fixed, "fixed", "held at temperature_c"},
     {WallThermal::adiabatic, "adiabatic", "exchanges no heat"},
 }};
-
-// The log's storage modes are the log library's (log/log_types.h): one enum, one name table.
-using LogMode = LogStorage;
-inline constexpr const auto& log_modes = log_storage_modes;
 
 // The drum's wall parts, in the order used everywhere (log's wall-heat columns included).
 enum class WallPart { cylinder, baffles, front, rear };

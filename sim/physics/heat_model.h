@@ -3,14 +3,16 @@
 // what the heat, and only the heat, depends on. The run's own model and each heat variant's
 // (case/heat_variants.h) are made by that one function, and the contact loop and the heat step
 // run every model through the same code (core/heat_channel.h), so that a variant's temperatures
-// are those of a run of its own with the same overrides, bit for bit.
+// are those of a run of its own with the same overrides, bit for bit. It sits in the lowest
+// physics library because the log records it, the run's own and each heat variant's (format 1.3,
+// log/log_schema.h), and the analysis reads it there (analysis/penetration), never the case.
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "case/models.h"
+#include "physics/models.h"
 
 namespace tumble {
 
@@ -25,7 +27,7 @@ struct HeatModel {
   std::vector<std::uint8_t> dealt_material;
   std::size_t materials = 0; // the case's materials (a class's stride), with dealt materials
   std::size_t classes = 0;   // the tables' classes: the species', or species x materials
-  // The conductance law's coefficient (heat/conductance.h), times the softened-modulus factor
+  // The conductance law's coefficient (physics/conductance.h), times the softened-modulus factor
   // when the correction is on: per class pair [a * classes + b], and per class and wall part
   // [a * wall_part_count + part] (0 on an adiabatic part).
   std::vector<double> bead_bead_conductance, bead_wall_conductance;
@@ -43,13 +45,6 @@ struct HeatModel {
     return dealt() ? species * materials + dealt_material[id] : species;
   }
   double thermal_mass(std::size_t species, std::uint32_t id) const { return thermal_mass_j_k[thermal_class(species, id)]; }
-};
-
-// A heat variant resolved: its name, its overrides as given, its model.
-struct HeatVariant {
-  std::string name;
-  std::vector<std::string> overrides;
-  HeatModel model;
 };
 
 } // namespace tumble

@@ -1,4 +1,4 @@
-#include "options/common_parse.h"
+#include "selection/common_parse.h"
 
 #include <cctype>
 #include <cmath>
