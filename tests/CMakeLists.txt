@@ -118,6 +118,15 @@ set_tests_properties("python: the campaign scripts write only inside their folde
 add_test(NAME "style: no function outside tests runs over 60 lines, C++ or Python"
          COMMAND sh -c "${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/function_lengths.py --self-test && ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/function_lengths.py ${PROJECT_SOURCE_DIR}")
 
+# One name per quantity, with docs/notation.md the source: every code name it gives exists (the
+# checker's self-test first: it refuses each kind of missing name). And the changed C++ lines are
+# as .clang-format lays them out (since .clang-format-base; skipped outside a git checkout).
+add_test(NAME "style: every code name docs/notation.md gives exists in the code"
+         COMMAND sh -c "${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/notation_names.py --self-test && ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/notation_names.py ${PROJECT_SOURCE_DIR}")
+add_test(NAME "style: the C++ lines changed since .clang-format-base are as .clang-format lays them out"
+         COMMAND sh -c "${CMAKE_CURRENT_SOURCE_DIR}/scripts/format_check.sh --self-test && ${CMAKE_CURRENT_SOURCE_DIR}/scripts/format_check.sh ${PROJECT_SOURCE_DIR}")
+set_tests_properties("style: the C++ lines changed since .clang-format-base are as .clang-format lays them out" PROPERTIES SKIP_RETURN_CODE 77)
+
 # The campaigns on Snakemake (scripts/campaign, scripts/workflow/) on the built programs and the
 # quick campaign's tiny beds: end to end through scripts/reproduce --quick (every analysis kind,
 # then a rerun that does nothing, then a longer one that only resumes); killed mid-run and rerun

@@ -71,7 +71,7 @@ def test_indices_equal_the_csv_bit_for_bit(run, tmp_path, kwargs, args):
 def test_header_arrays_and_fields(run):
     log = tumble.open(run)
     h = log.header
-    assert h["format"] == "1.2" and h["finished"]
+    assert h["format"] == "1.3" and h["finished"]
     assert [v["name"] for v in h["heat_variants"]] == ["edem"]
     assert [s["name"] for s in h["species"]] == ["CA-3", "PP-3"]
     assert log.parameters["drum.inner_diameter_m"] == 0.1
