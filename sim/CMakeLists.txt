@@ -24,7 +24,7 @@ tumble_folder_library(tumble_selection selection SOURCES selection/common_parse.
                       LINKS tumble_log tumble_common)
 
 # The case files: TOML to a validated Case, --check, derived values.
-tumble_folder_library(tumble_case case SOURCES case/case_loader.cpp case/heat_variants.cpp case/toml_shape.cpp case/derived.cpp case/case_report.cpp
+tumble_folder_library(tumble_case case SOURCES case/case_loader.cpp case/case_keys.cpp case/heat_variants.cpp case/toml_shape.cpp case/derived.cpp case/case_report.cpp
                       LINKS tumble_common tumble_log tomlplusplus::tomlplusplus)
 
 # Header-only: the drum's walls, the contact laws and evaluator (neither reads the case).

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <iostream>
 
+#include "case/case_keys.h"
 #include "case/case_loader.h"
 #include "case/case_report.h"
 #include "case/heat_variants.h"
@@ -33,7 +34,7 @@ struct SimCommand {
   std::string case_path;
   std::vector<std::string> overrides, variants;
   std::string variants_file;
-  bool check = false;
+  bool check = false, case_keys = false;
   std::string resume, duration;
   double rebalance_threshold = 1.1;
   tumble::RunOptions run;
@@ -48,7 +49,12 @@ void add_options(CLI::App& app, SimCommand& c) {
   app.add_option("--variants-file", c.variants_file,
                  "heat variants from a file: one NAME:KEY=VALUE[,KEY=VALUE...] a line (blank lines and # comments skipped), "
                  "added to the case's and --variant's");
-  app.add_flag("--check", c.check, "validate the case and print it resolved, with derived values");
+  app.add_flag(
+      "--check", c.check,
+      "validate the case and print it resolved, with derived values and the defaults it took");
+  app.add_flag("--case-keys", c.case_keys,
+               "print every case key (type, unit, default, bounds, heat-only, doc) as markdown: "
+               "docs/case-keys.md");
   app.add_option("--out", c.run.log_path, "log file to write (HDF5); an .xmf file is written beside it");
   app.add_flag("--force", c.run.overwrite, "overwrite an existing log");
   app.add_option("--duration", c.duration, "simulated seconds after settling (default: the case's)");
@@ -96,6 +102,11 @@ int print_check(const tumble::Case& c, const tumble::RunParameters& resolved) {
     std::cout << "\n";
   }
   if (c.heat.enabled) tumble::print_softened_modulus_factors(std::cout, c);
+  const std::vector<std::string> defaults = tumble::defaults_taken(c.effective_toml);
+  std::cout << "defaults taken (keys the case leaves out, docs/case-keys.md):"
+            << (defaults.empty() ? " none" : "") << "\n";
+  for (const std::string& d : defaults)
+    std::cout << "  " << d << "\n";
   std::cout.flush();
   if (!std::cout)
     throw tumble::InputError("standard output: cannot write the case report (" + std::string(std::strerror(errno ? errno : EIO)) + ")");
@@ -127,6 +138,17 @@ int dispatch(SimCommand& c, const std::function<void()>& decompose) {
   if (c.run.threads > tumble::usable_cpus())
     throw tumble::InputError("--threads " + std::to_string(c.run.threads) + ": this machine lets tumble-sim use " +
                              std::to_string(tumble::usable_cpus()) + " CPUs; give at most that many threads");
+  if (c.case_keys) {
+    if (!c.case_path.empty() || !c.resume.empty() || c.check || !c.run.log_path.empty())
+      throw tumble::InputError(
+          "--case-keys takes no case, --resume, --check or --out: it prints the key table alone");
+    std::cout << tumble::case_keys_markdown();
+    std::cout.flush();
+    if (!std::cout)
+      throw tumble::InputError("standard output: cannot write the key table (" +
+                               std::string(std::strerror(errno ? errno : EIO)) + ")");
+    return 0;
+  }
   if (!c.duration.empty()) c.run.duration_s = tumble::parse_number(c.duration, "--duration", 0, 1e7);
   if (!c.resume.empty()) {
     if (!c.case_path.empty() || !c.overrides.empty() || !c.variants.empty() || !c.variants_file.empty() || c.check || !c.run.log_path.empty() || c.run.overwrite)

@@ -127,6 +127,14 @@ add_test(NAME "style: the C++ lines changed since .clang-format-base are as .cla
          COMMAND sh -c "${CMAKE_CURRENT_SOURCE_DIR}/scripts/format_check.sh --self-test && ${CMAKE_CURRENT_SOURCE_DIR}/scripts/format_check.sh ${PROJECT_SOURCE_DIR}")
 set_tests_properties("style: the C++ lines changed since .clang-format-base are as .clang-format lays them out" PROPERTIES SKIP_RETURN_CODE 77)
 
+# The case keys are declared once (sim/case/case_keys.h): no other file where the case is read
+# writes a key's name (the checker's self-test first), and docs/case-keys.md is the table as
+# tumble-sim --case-keys prints it.
+add_test(NAME "style: a case key's name is written in its record alone"
+         COMMAND sh -c "${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/case_keys_once.py --self-test && ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/case_keys_once.py ${PROJECT_SOURCE_DIR}")
+add_test(NAME "docs: docs/case-keys.md is the key table as tumble-sim --case-keys prints it"
+         COMMAND sh -c "$<TARGET_FILE:tumble-sim> --case-keys | diff -u ${PROJECT_SOURCE_DIR}/docs/case-keys.md - && echo 'docs/case-keys.md: current'")
+
 # The campaigns on Snakemake (scripts/campaign, scripts/workflow/) on the built programs and the
 # quick campaign's tiny beds: end to end through scripts/reproduce --quick (every analysis kind,
 # then a rerun that does nothing, then a longer one that only resumes); killed mid-run and rerun

@@ -19,6 +19,7 @@
 
 #include <toml++/toml.h>
 
+#include "case/case_keys.h"
 #include "case/derived.h"
 #include "case/heat_variants.h"
 #include "case/toml_shape.h"
@@ -28,10 +29,10 @@
 
 namespace tumble {
 namespace {
+namespace keys = case_keys;
 
-// The most any time key may hold (116 days of drum time) and the most steps a run may take:
-// beyond them a value is a typo, and step arithmetic would overflow.
-constexpr double max_time_s = 1e7;
+// The most steps a run may take (the most any time key may hold is the key table's,
+// max_case_time_s): beyond it a value is a typo, and step arithmetic would overflow.
 constexpr double max_steps = 1e12;
 // The largest case file read (a case is a few kB; /dev/zero is not one).
 constexpr std::size_t max_case_bytes = 16u << 20;
@@ -68,6 +69,23 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     }
   }
   return row[b.size()];
+}
+
+// 1e-9 as "1e-9" (fmt's "1e-09" without the exponent's leading zero), for the bounds of a power of
+// ten.
+std::string exponent_text(double v) {
+  std::ostringstream s;
+  s << v;
+  std::string t = s.str();
+  for (const char* e : {"e-0", "e+0"})
+    if (const auto at = t.find(e); at != std::string::npos)
+      t.erase(at + 2, 1);
+  return t;
+}
+
+bool is_power_of_ten(double v) {
+  const double e = std::log10(v);
+  return std::abs(e - std::round(e)) < 1e-9;
 }
 
 std::string fmt(double v) {
@@ -168,6 +186,79 @@ public:
     fail(key, "unknown value '" + s + "' (choose one of: " + names_of(names) + ")");
   }
 
+  // ---- a key through its record (case/case_keys.h): its default when absent, its bounds ----
+
+  // A number: the value, or `derived` (a default the record describes, such as a mean of two
+  // materials'), or the record's default, or a missing key; checked against the record's bounds
+  // (a celsius key comes back in kelvin).
+  double number(const CaseKey& k, std::optional<double> derived = std::nullopt) {
+    const toml::node* n = find(k.name);
+    if (n)
+      return checked(k, as_number(k.name, *n));
+    if (derived)
+      return checked(k, *derived);
+    if (k.has_default_value())
+      return checked(k, k.default_value);
+    return checked(k, as_number(k.name, require(k.name)));
+  }
+  // A number without a default that may be absent (what needs it says so): nullopt then.
+  std::optional<double> optional_number(const CaseKey& k) {
+    if (const auto v = optional_number(k.name))
+      return checked(k, *v);
+    return std::nullopt;
+  }
+  double checked(const CaseKey& k, double v) const {
+    const std::string_view key = k.name;
+    const char* unit = k.unit.data(); // string literals: NUL-terminated
+    switch (k.check) {
+    case KeyCheck::positive:
+      positive(key, v);
+      return std::isfinite(k.hi) ? at_most(key, v, k.hi, unit) : v;
+    case KeyCheck::non_negative:
+      non_negative(key, v);
+      return std::isfinite(k.hi) ? at_most(key, v, k.hi, unit) : v;
+    case KeyCheck::within:
+      return within(key, v, k.lo, k.hi, unit);
+    case KeyCheck::open_range:
+      return in_open_range(key, v, k.lo, k.hi);
+    case KeyCheck::half_open_range:
+      return in_half_open_range(key, v, k.lo, k.hi);
+    case KeyCheck::celsius:
+      return celsius(key, v);
+    case KeyCheck::power_of_ten:
+      positive(key, v);
+      if (!is_power_of_ten(v) || v < k.lo || v > k.hi)
+        fail(key, "must be a power of ten between " + exponent_text(k.lo) + " and " + fmt(k.hi) +
+                      " (got " + fmt(v) + ")");
+      return v;
+    default:
+      return v;
+    }
+  }
+  // An integer: the value or the record's default, in the record's range.
+  std::int64_t integer(const CaseKey& k) {
+    const std::int64_t v = find(k.name) || !k.has_default_value()
+                               ? integer(k.name)
+                               : static_cast<std::int64_t>(k.default_value);
+    if (k.check == KeyCheck::whole_range &&
+        !(static_cast<double>(v) >= k.lo && static_cast<double>(v) <= k.hi))
+      fail(k.name,
+           "must be in " + fmt(k.lo) + ".." + fmt(k.hi) + " (got " + std::to_string(v) + ")");
+    return v;
+  }
+  std::string string(const CaseKey& k) { return string(k.name); }
+  bool boolean(const CaseKey& k) { return boolean_or(k.name, k.default_text == "true"); }
+  // A choice: the value, or the record's default by name, among the model table's names.
+  template <class Enum, std::size_t N>
+  Enum model(const CaseKey& k, const std::array<NamedValue<Enum>, N>& names) {
+    return k.required() ? model(k.name, names)
+                        : model(k.name, names, value_of(names, k.default_text));
+  }
+  const toml::table& table(const CaseKey& k) { return table(k.name); }
+  const toml::table* optional_table(const CaseKey& k) { return optional_table(k.name); }
+  const toml::array& array(const CaseKey& k) { return array(k.name); }
+  const toml::node* find(const CaseKey& k) { return find(k.name); }
+
   // Unknown keys: an error naming the nearest known key.
   void finish() const {
     for (const auto& [k, v] : table_) {
@@ -255,12 +346,23 @@ private:
   std::set<std::string> known_;
 };
 
-bool is_power_of_ten(double v) {
-  const double e = std::log10(v);
-  return std::abs(e - std::round(e)) < 1e-9;
-}
-
 // ---- --set KEY=VALUE -------------------------------------------------------------------------
+
+// A --set value as TOML (a number, a quoted string, true/false, an array) under the key "v"; a
+// bare word is a string, but what reads as a number must be one (1e999 is not).
+toml::table override_value(const std::string& assignment, const std::string& text) {
+  toml::table holder;
+  try {
+    holder = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    char* end = nullptr;
+    std::strtod(text.c_str(), &end);
+    if (!text.empty() && end == text.c_str() + text.size())
+      throw InputError("--set " + assignment + ": " + text + " is not a finite number");
+    holder.insert_or_assign("v", text);
+  }
+  return holder;
+}
 
 void apply_override(toml::table& root, const std::string& assignment, const std::string& file) {
   const auto eq = assignment.find('=');
@@ -268,21 +370,11 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
     throw InputError("--set " + assignment + ": expected KEY=VALUE");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  check_toml_shape(key + " = " + text, "--set " + (assignment.size() > 80 ? assignment.substr(0, 80) + "..." : assignment));
+  check_toml_shape(key + " = " + text,
+                   "--set " +
+                       (assignment.size() > 80 ? assignment.substr(0, 80) + "..." : assignment));
 
-  // The value is TOML (a number, a quoted string, true/false, an array); a bare word is a string.
-  toml::table holder;
-  try {
-    holder = toml::parse("v = " + text);
-  } catch (const toml::parse_error&) {
-    // A bare word is a string, but what reads as a number must be one (1e999 is not).
-    char* end = nullptr;
-    std::strtod(text.c_str(), &end);
-    if (!text.empty() && end == text.c_str() + text.size())
-      throw InputError("--set " + assignment + ": " + text + " is not a finite number");
-    holder.insert_or_assign("v", text);
-  }
-
+  toml::table holder = override_value(assignment, text);
   std::vector<std::string> parts;
   std::stringstream ss(key);
   for (std::string part; std::getline(ss, part, '.');) {
@@ -303,8 +395,9 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
         if (idx < a->size()) child = a->get(idx);
       } else {
         for (auto& elem : *a)
-          if (auto* et = elem.as_table(); et && et->get("name") &&
-                                         et->get("name")->value_or(std::string{}) == part)
+          if (auto* et = elem.as_table();
+              et && et->get(keys::population_name.name) &&
+              et->get(keys::population_name.name)->value_or(std::string{}) == part)
             child = &elem;
       }
       if (!child)
@@ -317,8 +410,9 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
   auto* t = node->as_table();
   if (!t) throw InputError(file + ": --set " + key + ": parent is not a table");
   // A wall made adiabatic drops its temperature, which would mean nothing (and is refused).
-  if (parts.size() == 3 && parts[0] == "walls" && parts[2] == "thermal" && holder.get("v")->value_or(std::string{}) == "adiabatic")
-    t->erase("temperature_c");
+  if (find_case_key(key) == &keys::wall_thermal &&
+      holder.get("v")->value_or(std::string{}) == "adiabatic")
+    t->erase(keys::wall_temperature.name);
   t->insert_or_assign(parts.back(), std::move(*holder.get("v")));
 }
 
@@ -333,112 +427,117 @@ std::size_t material_index(const std::vector<Material>& materials, const std::st
   r.fail(key, "unknown material '" + name + "' (defined: " + known + ")");
 }
 
-// An optional section: its table, or an empty one in which every key takes its default.
-TableReader optional_section(TableReader& top, const char* name) {
+// A section's reader: its table, or for an optional one (case/case_keys.h) an empty table in which
+// every key takes its default when the file has none.
+TableReader section(TableReader& top, const CaseKey& k) {
   static const toml::table empty;
-  const toml::table* t = top.optional_table(name);
+  const std::string name(k.name);
+  if (k.required())
+    return TableReader(top.table(k), name, top.file());
+  const toml::table* t = top.optional_table(k);
   return TableReader(t ? *t : empty, name, top.file());
 }
 
 // [case]: name, seed, gravity.
 void read_case_section(TableReader& top, Case& c) {
-  const std::string& file = top.file();
-  TableReader r(top.table("case"), "case", file);
-  c.name = r.string("name");
+  TableReader r = section(top, keys::case_);
+  c.name = r.string(keys::case_name);
   for (char ch : c.name)
-    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) r.fail("name", "a control character in the case's name");
-  const std::int64_t seed = r.integer_or("seed", 1);
-  if (seed < 0) r.fail("seed", "must not be negative");
-  c.seed = static_cast<std::uint64_t>(seed);
-  c.gravity_m_s2 = r.at_most("gravity_m_s2", r.non_negative("gravity_m_s2", r.number_or("gravity_m_s2", 9.81)), 1000, "m/s2");
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+      r.fail(keys::case_name.name, "a control character in the case's name");
+  c.seed = static_cast<std::uint64_t>(r.integer(keys::case_seed));
+  c.gravity_m_s2 = r.number(keys::case_gravity);
   r.finish();
 }
 
 // [time]: the time step as a fraction of the Rayleigh time, the duration, the frame interval.
 void read_time(TableReader& top, Case& c) {
-  const std::string& file = top.file();
-  TableReader r(top.table("time"), "time", file);
-  c.time.rayleigh_fraction =
-      r.in_half_open_range("rayleigh_fraction", r.number_or("rayleigh_fraction", 0.4), 0, 1);
-  c.time.duration_s = r.at_most("duration_s", r.non_negative("duration_s", r.number("duration_s")), max_time_s, "s");
-  c.time.frame_interval_s =
-      r.at_most("frame_interval_s", r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1)), max_time_s, "s");
+  TableReader r = section(top, keys::time);
+  c.time.rayleigh_fraction = r.number(keys::time_rayleigh_fraction);
+  c.time.duration_s = r.number(keys::time_duration);
+  c.time.frame_interval_s = r.number(keys::time_frame_interval);
   r.finish();
 }
 
 // [settling] (optional): how long the still drum may settle the inserted beads, and when they are settled.
 void read_settling(TableReader& top, Case& c) {
-  TableReader r = optional_section(top, "settling");
-  c.settling.max_time_s = r.at_most("max_time_s", r.positive("max_time_s", r.number_or("max_time_s", 3.0)), max_time_s, "s");
-  c.settling.kinetic_energy_per_bead_j =
-      r.positive("kinetic_energy_per_bead_j", r.number_or("kinetic_energy_per_bead_j", 1e-9));
-  c.settling.frame_interval_s =
-      r.at_most("frame_interval_s", r.positive("frame_interval_s", r.number_or("frame_interval_s", 0.1)), max_time_s, "s");
+  TableReader r = section(top, keys::settling);
+  c.settling.max_time_s = r.number(keys::settling_max_time);
+  c.settling.kinetic_energy_per_bead_j = r.number(keys::settling_kinetic_energy);
+  c.settling.frame_interval_s = r.number(keys::settling_frame_interval);
   r.finish();
 }
 
 // [materials.NAME]: Table 2 per material (E derived from G and nu, as EDEM takes them). First:
-// every other section refers to materials by name.
+// every other section refers to materials by name. The bounds (case/case_keys.h) are physical:
+// from the lightest foams (1 kg/m3) to osmium, soft gels (1e4 Pa) to diamond, aerogels (0.01 W/m K)
+// to diamond (2 200), the lowest heat capacity of a solid (about 100 J/kg K) to hydrogen's 14 300.
 void read_materials(TableReader& top, Case& c) {
   const std::string& file = top.file();
-  const toml::table& mats = top.table("materials");
-  if (mats.size() > max_populations) top.fail("materials", std::to_string(mats.size()) + " materials; at most " + std::to_string(max_populations));
+  const toml::table& mats = top.table(keys::materials);
+  if (mats.size() > max_populations)
+    top.fail(keys::materials.name, std::to_string(mats.size()) + " materials; at most " +
+                                       std::to_string(max_populations));
   for (const auto& [k, v] : mats) {
     const std::string name(k.str());
-    const std::string path = "materials." + name;
+    const std::string path = std::string(keys::materials.name) + "." + name;
     if (!v.is_table()) throw InputError(file + ": " + path + ": expected a table");
     TableReader r(*v.as_table(), path, file);
     Material m;
     m.name = name;
     check_name(name, file, path);
-    // Physical bounds: from the lightest foams (1 kg/m3) to osmium; from soft gels (1e4 Pa) to diamond.
-    m.density_kg_m3 = r.within("density_kg_m3", r.number("density_kg_m3"), 1, 1e5, "kg/m3");
-    m.poisson_ratio = r.in_open_range("poisson_ratio", r.number("poisson_ratio"), 0, 0.5);
-    m.shear_modulus_pa = r.within("shear_modulus_pa", r.number("shear_modulus_pa"), 1e4, 1e13, "Pa");
+    m.density_kg_m3 = r.number(keys::material_density);
+    m.poisson_ratio = r.number(keys::material_poisson_ratio);
+    m.shear_modulus_pa = r.number(keys::material_shear_modulus);
     m.youngs_modulus_pa = 2 * m.shear_modulus_pa * (1 + m.poisson_ratio);
-    m.real_shear_modulus_pa = std::numeric_limits<double>::quiet_NaN(); // resolved in the cross-checks
-    if (auto g = r.optional_number("real_shear_modulus_pa"))
-      m.real_shear_modulus_pa = r.within("real_shear_modulus_pa", *g, 1e4, 1e13, "Pa");
-    // Physical bounds: from aerogels (0.01 W/m K) to diamond (2 200); from the lowest heat
-    // capacity of a solid (about 100 J/kg K) to hydrogen's 14 300.
-    m.thermal_conductivity_w_mk =
-        r.within("thermal_conductivity_w_mk", r.number("thermal_conductivity_w_mk"), 1e-3, 1e4, "W/m K");
-    m.heat_capacity_j_kgk = std::numeric_limits<double>::quiet_NaN();
-    if (auto cp = r.optional_number("heat_capacity_j_kgk")) m.heat_capacity_j_kgk = r.within("heat_capacity_j_kgk", *cp, 10, 1e5, "J/kg K");
-    m.rolling_friction = r.at_most("rolling_friction", r.non_negative("rolling_friction", r.number("rolling_friction")), 10, "");
-    m.restitution = r.in_half_open_range("restitution", r.number("restitution"), 0, 1);
+    // Resolved in the cross-checks (resolve_real_moduli) when absent; likewise a heat capacity is
+    // needed only by a bead material when heat is on (validate).
+    m.real_shear_modulus_pa = r.optional_number(keys::material_real_shear_modulus)
+                                  .value_or(std::numeric_limits<double>::quiet_NaN());
+    m.thermal_conductivity_w_mk = r.number(keys::material_thermal_conductivity);
+    m.heat_capacity_j_kgk = r.optional_number(keys::material_heat_capacity)
+                                .value_or(std::numeric_limits<double>::quiet_NaN());
+    m.rolling_friction = r.number(keys::material_rolling_friction);
+    m.restitution = r.number(keys::material_restitution);
     r.finish();
     c.materials.push_back(m);
   }
-  if (c.materials.empty()) top.fail("materials", "no material defined");
+  if (c.materials.empty())
+    top.fail(keys::materials.name, "no material defined");
 }
 
 // [[populations]]: Table 1, each a name, a material, a diameter and a count.
 void read_populations(TableReader& top, Case& c) {
   const std::string& file = top.file();
-  const toml::array& pops = top.array("populations");
-  if (pops.empty()) top.fail("populations", "no population defined");
+  const std::string_view key = keys::populations.name;
+  const toml::array& pops = top.array(keys::populations);
+  if (pops.empty())
+    top.fail(key, "no population defined");
   if (pops.size() > max_populations)
-    top.fail("populations", std::to_string(pops.size()) + " populations; at most " + std::to_string(max_populations) +
-                                " (each pair of species has its own contact table)");
+    top.fail(key, std::to_string(pops.size()) + " populations; at most " +
+                      std::to_string(max_populations) +
+                      " (each pair of species has its own contact table)");
   std::set<std::string> names;
   for (std::size_t i = 0; i < pops.size(); ++i) {
-    const std::string path = "populations[" + std::to_string(i) + "]";
+    const std::string path = std::string(key) + "[" + std::to_string(i) + "]";
     if (!pops[i].is_table()) throw InputError(file + ": " + path + ": expected a table");
     TableReader r(*pops[i].as_table(), path, file);
     Population p;
-    p.name = r.string("name");
-    if (p.name.empty()) r.fail("name", "must not be empty");
-    check_name(p.name, file, path + ".name");
-    if (!names.insert(p.name).second) r.fail("name", "duplicate population '" + p.name + "'");
-    p.material = material_index(c.materials, r.string("material"), r, "material");
-    p.diameter_m = r.at_most("diameter_m", r.positive("diameter_m", r.number("diameter_m")), 1, "m");
-    const std::int64_t count = r.integer("count");
-    if (count < 1 || count > 100'000'000) r.fail("count", "must be in 1..1e8 (got " + std::to_string(count) + ")");
-    p.count = static_cast<std::size_t>(count);
+    p.name = r.string(keys::population_name);
+    if (p.name.empty())
+      r.fail(keys::population_name.name, "must not be empty");
+    check_name(p.name, file, r.key_path(keys::population_name.name));
+    if (!names.insert(p.name).second)
+      r.fail(keys::population_name.name, "duplicate population '" + p.name + "'");
+    p.material = material_index(c.materials, r.string(keys::population_material), r,
+                                keys::population_material.name);
+    p.diameter_m = r.number(keys::population_diameter);
+    p.count = static_cast<std::size_t>(r.integer(keys::population_count));
     // A heat-only key: the beads' thermal properties another material's (the counterfactual).
-    p.thermal_material = r.find("thermal_material") ? material_index(c.materials, r.string("thermal_material"), r, "thermal_material")
-                                                    : p.material;
+    const CaseKey& thermal = keys::population_thermal_material;
+    p.thermal_material = r.find(thermal)
+                             ? material_index(c.materials, r.string(thermal), r, thermal.name)
+                             : p.material;
     r.finish();
     c.populations.push_back(p);
   }
@@ -446,53 +545,54 @@ void read_populations(TableReader& top, Case& c) {
 
 // [drum]: the drum's size, speed and baffles (design.md, Drum).
 void read_drum(TableReader& top, Case& c) {
-  const std::string& file = top.file();
-  TableReader r(top.table("drum"), "drum", file);
+  TableReader r = section(top, keys::drum);
   Drum& d = c.drum;
-  d.inner_radius_m = r.at_most("inner_diameter_m", r.positive("inner_diameter_m", r.number("inner_diameter_m")), 100, "m") / 2;
-  d.depth_m = r.at_most("depth_m", r.positive("depth_m", r.number("depth_m")), 100, "m");
-  d.speed_rad_s = rad_s_of_rpm(r.at_most("speed_rpm", r.non_negative("speed_rpm", r.number("speed_rpm")), 1e4, "rpm"));
-  const std::int64_t baffles = r.integer("baffle_count");
-  if (baffles < 0 || baffles > max_baffles) r.fail("baffle_count", "must be in 0.." + std::to_string(max_baffles));
-  d.baffle_count = static_cast<int>(baffles);
-  d.baffle_height_m = r.at_most("baffle_height_m", r.non_negative("baffle_height_m", r.number_or("baffle_height_m", 0.0)), 100, "m");
-  d.baffle_thickness_m =
-      r.at_most("baffle_thickness_m", r.non_negative("baffle_thickness_m", r.number_or("baffle_thickness_m", 0.002)), 100, "m");
+  d.inner_radius_m = r.number(keys::drum_inner_diameter) / 2;
+  d.depth_m = r.number(keys::drum_depth);
+  d.speed_rad_s = rad_s_of_rpm(r.number(keys::drum_speed));
+  d.baffle_count = static_cast<int>(r.integer(keys::drum_baffle_count));
+  d.baffle_height_m = r.number(keys::drum_baffle_height);
+  d.baffle_thickness_m = r.number(keys::drum_baffle_thickness);
   if (d.baffle_count > 0) {
-    r.positive("baffle_height_m", d.baffle_height_m);
-    r.positive("baffle_thickness_m", d.baffle_thickness_m);
+    const std::string_view height = keys::drum_baffle_height.name,
+                           thickness = keys::drum_baffle_thickness.name;
+    r.positive(height, d.baffle_height_m);
+    r.positive(thickness, d.baffle_thickness_m);
     if (d.baffle_height_m >= d.inner_radius_m)
-      r.fail("baffle_height_m", "must be smaller than the drum radius");
+      r.fail(height, "must be smaller than the drum radius");
     // Each baffle must leave room beside it: together they take at most half the circumference.
     if (d.baffle_thickness_m * d.baffle_count >= 3.14159 * d.inner_radius_m)
-      r.fail("baffle_thickness_m", "the baffles (" + fmt(d.baffle_thickness_m) + " m each) take more than half the drum's circumference");
+      r.fail(thickness, "the baffles (" + fmt(d.baffle_thickness_m) +
+                            " m each) take more than half the drum's circumference");
   }
-  d.bulk_packing_fraction = r.in_half_open_range(
-      "bulk_packing_fraction", r.number_or("bulk_packing_fraction", 0.6), 0, 0.74);
+  d.bulk_packing_fraction = r.number(keys::drum_bulk_packing);
   r.finish();
 }
 
 // [walls.PART]: each wall part's material and thermal condition (fixed temperature or adiabatic).
 void read_walls(TableReader& top, Case& c) {
   const std::string& file = top.file();
-  TableReader walls(top.table("walls"), "walls", file);
+  TableReader walls(top.table(keys::walls), std::string(keys::walls.name), file);
   for (const auto& part : wall_parts) {
-    const std::string path = "walls." + std::string(part.name);
-    if (part.value == WallPart::baffles && c.drum.baffle_count == 0 &&
-        !walls.find(part.name)) {
+    const std::string path = std::string(keys::walls.name) + "." + std::string(part.name);
+    if (part.value == WallPart::baffles && c.drum.baffle_count == 0 && !walls.find(part.name)) {
       c.drum.walls[static_cast<std::size_t>(part.value)] = {0, WallThermal::adiabatic, 0};
       continue;
     }
     TableReader r(walls.table(part.name), path, file);
     WallSpec w;
-    w.material = material_index(c.materials, r.string("material"), r, "material");
-    w.thermal = r.model("thermal", wall_thermal_modes);
-    const auto t = r.optional_number("temperature_c");
+    w.material =
+        material_index(c.materials, r.string(keys::wall_material), r, keys::wall_material.name);
+    w.thermal = r.model(keys::wall_thermal, wall_thermal_modes);
+    const std::string_view temperature = keys::wall_temperature.name;
+    const auto t = r.optional_number(temperature);
     if (w.thermal == WallThermal::fixed) {
-      if (!t) r.fail("temperature_c", "missing key (needed for a fixed-temperature wall)");
-      w.temperature_k = r.celsius("temperature_c", *t);
+      if (!t)
+        r.fail(temperature, "missing key (needed for a fixed-temperature wall)");
+      w.temperature_k = r.checked(keys::wall_temperature, *t);
     } else {
-      if (t) r.fail("temperature_c", "given for an adiabatic wall");
+      if (t)
+        r.fail(temperature, "given for an adiabatic wall");
       w.temperature_k = std::numeric_limits<double>::quiet_NaN();
     }
     r.finish();
@@ -504,31 +604,42 @@ void read_walls(TableReader& top, Case& c) {
 // [[heat.variants]]: each a name and its overrides (set = ["KEY=VALUE", ...]), heat-only keys;
 // resolved as cases of their own once the run's case is whole (resolve_heat_variants).
 void read_heat_variants(TableReader& heat, Case& c) {
-  const toml::array& list = heat.array("variants");
+  const toml::array& list = heat.array(keys::heat_variants);
+  const std::string where = heat.key_path(keys::heat_variants.name);
   // Each variant costs about a tenth of a run and its own series in every frame: a bound, as on
   // the populations, checked before any is read.
   if (list.size() > max_heat_variants)
-    throw InputError(heat.file() + ": heat.variants: " + std::to_string(list.size()) + " variants (the case's and --variant's); at most " +
+    throw InputError(heat.file() + ": " + where + ": " + std::to_string(list.size()) +
+                     " variants (the case's and --variant's); at most " +
                      std::to_string(max_heat_variants));
   std::set<std::string> names;
+  const std::string_view name_key = keys::heat_variant_name.name,
+                         set_key = keys::heat_variant_set.name;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string path = "heat.variants[" + std::to_string(i) + "]";
+    const std::string path = where + "[" + std::to_string(i) + "]";
     if (!list[i].is_table()) throw InputError(heat.file() + ": " + path + ": expected a table");
     TableReader r(*list[i].as_table(), path, heat.file());
     HeatVariantSpec v;
-    v.name = r.string("name");
-    check_variant_name(v.name, heat.file() + ": " + path + ".name");
-    if (!names.insert(v.name).second) r.fail("name", "the variant name '" + v.name + "' is used twice");
-    const toml::array& set = r.array("set");
-    if (set.empty()) r.fail("set", "no overrides: a variant sets at least one heat key");
+    v.name = r.string(keys::heat_variant_name);
+    check_variant_name(v.name, heat.file() + ": " + r.key_path(name_key));
+    if (!names.insert(v.name).second)
+      r.fail(name_key, "the variant name '" + v.name + "' is used twice");
+    const toml::array& set = r.array(keys::heat_variant_set);
+    if (set.empty())
+      r.fail(set_key, "no overrides: a variant sets at least one heat key");
     for (const auto& o : set) {
-      if (!o.is_string()) r.fail("set", "expected strings \"KEY=VALUE\"");
+      if (!o.is_string())
+        r.fail(set_key, "expected strings \"KEY=VALUE\"");
       const std::string assignment = *o.value<std::string>();
       const std::string key = assignment.substr(0, assignment.find('='));
-      if (assignment.find('=') == std::string::npos) r.fail("set", "'" + assignment + "' is not KEY=VALUE");
+      if (assignment.find('=') == std::string::npos)
+        r.fail(set_key, "'" + assignment + "' is not KEY=VALUE");
       if (!heat_only_key(key))
-        r.fail("set", key + " is not a heat-only key (a variant shares the run's mechanics: it may set only " +
-                          std::string(heat_only_keys_text()) + ")");
+        r.fail(
+            set_key,
+            key +
+                " is not a heat-only key (a variant shares the run's mechanics: it may set only " +
+                heat_only_keys_text() + ")");
       v.overrides.push_back(assignment);
     }
     r.finish();
@@ -537,67 +648,61 @@ void read_heat_variants(TableReader& heat, Case& c) {
 }
 
 // [heat]: the conductance law, the initial temperature, the softened-modulus correction, what a
-// wall contributes to lambda_ij and R_ij.
+// wall contributes to lambda_ij and R_ij, the thermal identities.
 void read_heat(TableReader& top, Case& c) {
   const std::string& file = top.file();
-  TableReader r(top.table("heat"), "heat", file);
-  c.heat.enabled = r.boolean_or("enabled", true);
-  c.heat.conductance_model =
-      r.model("conductance_model", conductance_models, std::optional{ConductanceModel::paper});
-  c.heat.initial_temperature_k = r.celsius("initial_temperature_c", r.number("initial_temperature_c"));
-  c.heat.softened_modulus_correction = r.boolean_or("softened_modulus_correction", false);
-  c.heat.wall_conductivity = r.model("wall_conductivity", wall_conductivities, std::optional{WallConductivity::harmonic});
-  c.heat.wall_radius = r.model("wall_radius", wall_radii, std::optional{WallRadius::plane});
-  c.heat.thermal_identity = r.model("thermal_identity", thermal_identities, std::optional{ThermalIdentity::species});
-  const std::int64_t seed = r.integer_or("thermal_identity_seed", 1);
-  if (seed < 0) r.fail("thermal_identity_seed", "must be a whole number >= 0");
-  c.heat.thermal_identity_seed = static_cast<std::uint64_t>(seed);
+  TableReader r = section(top, keys::heat);
+  c.heat.enabled = r.boolean(keys::heat_enabled);
+  c.heat.conductance_model = r.model(keys::heat_conductance_model, conductance_models);
+  c.heat.initial_temperature_k = r.number(keys::heat_initial_temperature);
+  c.heat.softened_modulus_correction = r.boolean(keys::heat_softened_modulus);
+  c.heat.wall_conductivity = r.model(keys::heat_wall_conductivity, wall_conductivities);
+  c.heat.wall_radius = r.model(keys::heat_wall_radius, wall_radii);
+  c.heat.thermal_identity = r.model(keys::heat_thermal_identity, thermal_identities);
+  c.heat.thermal_identity_seed =
+      static_cast<std::uint64_t>(r.integer(keys::heat_thermal_identity_seed));
   if (c.heat.wall_radius != WallRadius::plane && c.heat.conductance_model == ConductanceModel::liggghts)
-    throw InputError(file + ": heat.wall_radius: '" + std::string(name_of(wall_radii, c.heat.wall_radius)) +
-                     "' applies to the paper's and EDEM's laws (R_ij, R*); the liggghts law takes the overlap circle on the wall's plane");
-  if (r.find("variants")) read_heat_variants(r, c);
+    throw InputError(file + ": " + key_pattern(keys::heat_wall_radius) + ": '" +
+                     std::string(name_of(wall_radii, c.heat.wall_radius)) +
+                     "' applies to the paper's and EDEM's laws (R_ij, R*); the liggghts law takes "
+                     "the overlap circle on the wall's plane");
+  if (r.find(keys::heat_variants))
+    read_heat_variants(r, c);
   r.finish();
 }
 
 // [contact] (optional): the attractive-force clip, the neighbour skin, the re-sort interval.
 void read_contact(TableReader& top, Case& c) {
-  TableReader r = optional_section(top, "contact");
-  c.contact.clip_attractive_normal_force = r.boolean_or("clip_attractive_normal_force", false);
-  c.contact.coulomb_limit = r.model("coulomb_limit", coulomb_limits, std::optional{CoulombLimit::total});
+  TableReader r = section(top, keys::contact);
+  c.contact.clip_attractive_normal_force = r.boolean(keys::contact_clip);
+  c.contact.coulomb_limit = r.model(keys::contact_coulomb_limit, coulomb_limits);
   double min_d = std::numeric_limits<double>::max();
   for (const auto& p : c.populations) min_d = std::min(min_d, p.diameter_m);
   double max_d = 0;
   for (const auto& p : c.populations) max_d = std::max(max_d, p.diameter_m);
   // A skin beyond the largest bead's diameter gains nothing and makes every list quadratic.
-  c.contact.neighbor_skin_m = r.at_most("neighbor_skin_m", r.positive("neighbor_skin_m", r.number_or("neighbor_skin_m", 0.2 * min_d)),
-                                        max_d, "m (the largest bead's diameter)");
-  c.contact.sort_interval_steps = r.integer_or("sort_interval_steps", 1000);
-  if (c.contact.sort_interval_steps < 0 || c.contact.sort_interval_steps > 1000000000)
-    r.fail("sort_interval_steps", "must be between 0 (never) and 1e9 steps");
+  c.contact.neighbor_skin_m = r.at_most(keys::contact_neighbor_skin.name,
+                                        r.number(keys::contact_neighbor_skin, 0.2 * min_d), max_d,
+                                        "m (the largest bead's diameter)");
+  c.contact.sort_interval_steps = r.integer(keys::contact_sort_interval);
   r.finish();
 }
 
 // [log] (optional): how frames are stored and at what precision.
 void read_log(TableReader& top, Case& c) {
-  TableReader r = optional_section(top, "log");
-  c.log.mode = r.model("mode", log_modes, std::optional{LogMode::quantized});
-  c.log.position_precision_m = r.positive("position_precision_m", r.number_or("position_precision_m", 1e-6));
-  c.log.temperature_precision_k =
-      r.positive("temperature_precision_k", r.number_or("temperature_precision_k", 1e-3));
-  for (auto [key, v] : {std::pair{"position_precision_m", c.log.position_precision_m},
-                        std::pair{"temperature_precision_k", c.log.temperature_precision_k}})
-    if (!is_power_of_ten(v) || v < 1e-9 || v > 1e-1)
-      r.fail(key, "must be a power of ten between 1e-9 and 0.1 (got " + fmt(v) + ")");
-  c.log.write_velocities = r.boolean_or("write_velocities", false);
+  TableReader r = section(top, keys::log);
+  c.log.mode = r.model(keys::log_mode, log_modes);
+  c.log.position_precision_m = r.number(keys::log_position_precision);
+  c.log.temperature_precision_k = r.number(keys::log_temperature_precision);
+  c.log.write_velocities = r.boolean(keys::log_write_velocities);
   r.finish();
 }
 
 // [checkpoint] (optional): the checkpoint interval in simulated and in wall-clock time.
 void read_checkpoint(TableReader& top, Case& c) {
-  TableReader r = optional_section(top, "checkpoint");
-  c.checkpoint.interval_s = r.at_most("interval_s", r.non_negative("interval_s", r.number_or("interval_s", 1.0)), max_time_s, "s");
-  c.checkpoint.wall_interval_s =
-      r.at_most("wall_interval_s", r.non_negative("wall_interval_s", r.number_or("wall_interval_s", 600.0)), max_time_s, "s");
+  TableReader r = section(top, keys::checkpoint);
+  c.checkpoint.interval_s = r.number(keys::checkpoint_interval);
+  c.checkpoint.wall_interval_s = r.number(keys::checkpoint_wall_interval);
   r.finish();
 }
 
@@ -607,28 +712,26 @@ void read_interactions(TableReader& top, Case& c) {
   const std::size_t n = c.materials.size();
   std::vector<bool> given(n * n, false);
   c.pairs.assign(n * n, PairProperties{});
-  const toml::array& inter = top.array("interactions");
+  const toml::array& inter = top.array(keys::interactions);
+  const std::string_view pair_key = keys::interaction_materials.name;
   for (std::size_t i = 0; i < inter.size(); ++i) {
-    const std::string path = "interactions[" + std::to_string(i) + "]";
+    const std::string path = std::string(keys::interactions.name) + "[" + std::to_string(i) + "]";
     if (!inter[i].is_table()) throw InputError(file + ": " + path + ": expected a table");
     TableReader r(*inter[i].as_table(), path, file);
-    const toml::array& names = r.array("materials");
+    const toml::array& names = r.array(keys::interaction_materials);
     if (names.size() != 2 || !names[0].is_string() || !names[1].is_string())
-      r.fail("materials", "expected two material names");
-    const std::size_t a = material_index(c.materials, *names[0].value<std::string>(), r, "materials");
-    const std::size_t b = material_index(c.materials, *names[1].value<std::string>(), r, "materials");
+      r.fail(pair_key, "expected two material names");
+    const std::size_t a = material_index(c.materials, *names[0].value<std::string>(), r, pair_key);
+    const std::size_t b = material_index(c.materials, *names[1].value<std::string>(), r, pair_key);
     if (given[a * n + b])
-      r.fail("materials", "pair " + c.materials[a].name + "-" + c.materials[b].name + " given twice");
+      r.fail(pair_key, "pair " + c.materials[a].name + "-" + c.materials[b].name + " given twice");
     PairProperties p;
-    p.static_friction = r.non_negative("static_friction", r.number("static_friction"));
-    p.rolling_friction = r.non_negative(
-        "rolling_friction",
-        r.number_or("rolling_friction",
-                    0.5 * (c.materials[a].rolling_friction + c.materials[b].rolling_friction)));
-    p.restitution = r.in_half_open_range(
-        "restitution",
-        r.number_or("restitution", 0.5 * (c.materials[a].restitution + c.materials[b].restitution)),
-        0, 1);
+    p.static_friction = r.number(keys::interaction_static_friction);
+    p.rolling_friction =
+        r.number(keys::interaction_rolling_friction,
+                 0.5 * (c.materials[a].rolling_friction + c.materials[b].rolling_friction));
+    p.restitution = r.number(keys::interaction_restitution,
+                             0.5 * (c.materials[a].restitution + c.materials[b].restitution));
     r.finish();
     c.pairs[a * n + b] = c.pairs[b * n + a] = p;
     given[a * n + b] = given[b * n + a] = true;
@@ -653,31 +756,41 @@ void read_interactions(TableReader& top, Case& c) {
 }
 
 // What no single section can check alone: the populations' materials against the heat settings,
-// the beads against the drum, the schedule against the time step, the bed against the drum's volume.
+// the beads against the drum, the schedule against the time step, the bed against the drum's
+// volume. A material's key as a message names it: "materials.CA.heat_capacity_j_kgk".
+std::string material_key(const Material& m, const CaseKey& k) {
+  return std::string(keys::materials.name) + "." + m.name + "." + std::string(k.name);
+}
+
 void validate(const Case& c, const std::string& file) {
+  const std::string softened = key_pattern(keys::heat_softened_modulus);
   for (std::size_t i = 0; i < c.populations.size(); ++i) {
     const auto& p = c.populations[i];
-    const std::string path = "populations[" + std::to_string(i) + "]";
+    const std::string path = std::string(keys::populations.name) + "[" + std::to_string(i) + "]";
     if (c.heat.enabled && std::isnan(c.material_of(p).heat_capacity_j_kgk))
-      throw InputError(file + ": materials." + c.material_of(p).name +
-                       ".heat_capacity_j_kgk: missing key (needed: population '" + p.name +
+      throw InputError(file + ": " + material_key(c.material_of(p), keys::material_heat_capacity) +
+                       ": missing key (needed: population '" + p.name +
                        "' is made of it and heat is enabled)");
     if (c.heat.enabled && p.thermal_material != p.material && std::isnan(c.thermal_material_of(p).heat_capacity_j_kgk))
-      throw InputError(file + ": materials." + c.thermal_material_of(p).name +
-                       ".heat_capacity_j_kgk: missing key (needed: population '" + p.name +
-                       "' takes its thermal properties (thermal_material) and heat is enabled)");
+      throw InputError(
+          file + ": " + material_key(c.thermal_material_of(p), keys::material_heat_capacity) +
+          ": missing key (needed: population '" + p.name + "' takes its thermal properties (" +
+          std::string(keys::population_thermal_material.name) + ") and heat is enabled)");
     if (c.heat.softened_modulus_correction && p.thermal_material != p.material &&
         std::isnan(c.thermal_material_of(p).real_shear_modulus_pa))
-      throw InputError(file + ": materials." + c.thermal_material_of(p).name +
-                       ".real_shear_modulus_pa: missing key (needed: heat.softened_modulus_correction is on and population '" +
-                       p.name + "' takes its thermal properties)");
+      throw InputError(file + ": " +
+                       material_key(c.thermal_material_of(p), keys::material_real_shear_modulus) +
+                       ": missing key (needed: " + softened + " is on and population '" + p.name +
+                       "' takes its thermal properties)");
     if (c.heat.softened_modulus_correction && std::isnan(c.material_of(p).real_shear_modulus_pa))
-      throw InputError(file + ": materials." + c.material_of(p).name +
-                       ".real_shear_modulus_pa: missing key (needed: heat.softened_modulus_correction is on and population '" +
-                       p.name + "' is made of it)");
+      throw InputError(file + ": " +
+                       material_key(c.material_of(p), keys::material_real_shear_modulus) +
+                       ": missing key (needed: " + softened + " is on and population '" + p.name +
+                       "' is made of it)");
     if (p.diameter_m >= c.drum.depth_m ||
         p.diameter_m >= c.drum.inner_radius_m - (c.drum.baffle_count > 0 ? c.drum.baffle_height_m : 0.0))
-      throw InputError(file + ": " + path + ".diameter_m: bead of " + fmt(p.diameter_m) +
+      throw InputError(file + ": " + path + "." + std::string(keys::population_diameter.name) +
+                       ": bead of " + fmt(p.diameter_m) +
                        " m does not fit between the drum's walls");
   }
   const DerivedCase d = derive(c);
@@ -735,17 +848,18 @@ Case parse_case(toml::table& root, const std::string& file) {
 void resolve_heat_variants(const toml::table& root, Case& c) {
   const std::string& file = c.source_path;
   if (!c.heat.variants.empty() && !c.heat.enabled)
-    throw InputError(file + ": heat.variants: the run's heat is off (heat.enabled = false); variants ride on it");
+    throw InputError(file + ": " + key_pattern(keys::heat_variants) + ": the run's heat is off (" +
+                     key_pattern(keys::heat_enabled) + " = false); variants ride on it");
   for (HeatVariantSpec& v : c.heat.variants) {
     toml::table own = root;
-    own["heat"].as_table()->erase("variants");
+    own[keys::heat.name].as_table()->erase(keys::heat_variants.name);
     try {
       for (const auto& o : v.overrides) apply_override(own, o, file);
       v.case_text = parse_case(own, file).effective_toml;
     } catch (const InputError& e) {
       std::string why = e.what();
       if (why.rfind(file + ": ", 0) == 0) why = why.substr(file.size() + 2);
-      throw InputError(file + ": heat.variants." + v.name + ": " + why);
+      throw InputError(file + ": " + key_pattern(keys::heat_variants) + "." + v.name + ": " + why);
     }
   }
 }
@@ -755,16 +869,21 @@ void resolve_heat_variants(const toml::table& root, Case& c) {
 void add_variant_options(toml::table& root, const std::vector<std::string>& options, const std::string& origin) {
   for (const auto& o : options) {
     const HeatVariantSpec v = parse_variant_option(o);
-    toml::table* heat = root["heat"].as_table();
-    if (!heat) throw InputError(origin + ": --variant " + v.name + ": the case has no [heat] table");
-    toml::node* list = heat->get("variants");
-    if (!list) list = &heat->insert_or_assign("variants", toml::array{}).first->second;
-    if (!list->is_array()) throw InputError(origin + ": heat.variants: expected an array of tables");
+    toml::table* heat = root[keys::heat.name].as_table();
+    if (!heat)
+      throw InputError(origin + ": --variant " + v.name + ": the case has no [" +
+                       std::string(keys::heat.name) + "] table");
+    toml::node* list = heat->get(keys::heat_variants.name);
+    if (!list)
+      list = &heat->insert_or_assign(keys::heat_variants.name, toml::array{}).first->second;
+    if (!list->is_array())
+      throw InputError(origin + ": " + key_pattern(keys::heat_variants) +
+                       ": expected an array of tables");
     toml::array set;
     for (const auto& a : v.overrides) set.push_back(a);
     toml::table t;
-    t.insert("name", v.name);
-    t.insert("set", std::move(set));
+    t.insert(keys::heat_variant_name.name, v.name);
+    t.insert(keys::heat_variant_set.name, std::move(set));
     list->as_array()->push_back(std::move(t));
   }
 }
@@ -777,21 +896,26 @@ namespace {
 // the bead count and refused up front when the machine cannot hold it.
 void check_schedule(const Case& c, const DerivedCase& d, const std::string& file) {
   const double dt = d.time_step_s;
-  auto at_least_a_step = [&](const char* key, double v) {
+  auto at_least_a_step = [&](const CaseKey& key, double v) {
     if (v > 0 && v < dt)
-      throw InputError(file + ": " + key + ": " + fmt(v) + " s is shorter than the time step " + fmt(dt) + " s");
+      throw InputError(file + ": " + key_pattern(key) + ": " + fmt(v) +
+                       " s is shorter than the time step " + fmt(dt) + " s");
   };
-  at_least_a_step("time.frame_interval_s", c.time.frame_interval_s);
-  at_least_a_step("settling.frame_interval_s", c.settling.frame_interval_s);
-  at_least_a_step("checkpoint.interval_s", c.checkpoint.interval_s);
-  for (const auto& [key, v] : {std::pair{"time.duration_s", c.time.duration_s}, std::pair{"settling.max_time_s", c.settling.max_time_s}})
+  at_least_a_step(keys::time_frame_interval, c.time.frame_interval_s);
+  at_least_a_step(keys::settling_frame_interval, c.settling.frame_interval_s);
+  at_least_a_step(keys::checkpoint_interval, c.checkpoint.interval_s);
+  for (const auto& [key, v] : {std::pair{&keys::time_duration, c.time.duration_s},
+                               std::pair{&keys::settling_max_time, c.settling.max_time_s}})
     if (v / dt > max_steps)
-      throw InputError(file + ": " + key + ": " + fmt(v) + " s is " + fmt(v / dt) + " steps of " + fmt(dt) +
-                       " s, more than the " + fmt(max_steps) + " a run may take");
+      throw InputError(file + ": " + key_pattern(*key) + ": " + fmt(v) + " s is " + fmt(v / dt) +
+                       " steps of " + fmt(dt) + " s, more than the " + fmt(max_steps) +
+                       " a run may take");
   const double bytes = estimated_bytes_per_bead(c) * static_cast<double>(d.bead_count);
   if (exceeds_memory(bytes))
-    throw InputError(file + ": populations: " + std::to_string(d.bead_count) + " beads need about " + fmt(bytes / 1e9) +
-                     " GB of memory; this machine has " + fmt(physical_memory_bytes() / 1e9) + " GB");
+    throw InputError(file + ": " + std::string(keys::populations.name) + ": " +
+                     std::to_string(d.bead_count) + " beads need about " + fmt(bytes / 1e9) +
+                     " GB of memory; this machine has " + fmt(physical_memory_bytes() / 1e9) +
+                     " GB");
 }
 } // namespace
 

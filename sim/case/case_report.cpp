@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "case/case_keys.h"
 #include "case/derived.h"
 
 namespace tumble {
@@ -71,11 +72,16 @@ void print_models(std::ostream& out, const Case& c) {
               : std::string())
       << "\n";
   out << "contact: attractive damped normal force "
-      << (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept") << ", Coulomb limit on "
-      << (c.contact.coulomb_limit == CoulombLimit::total ? "the whole tangential force" : "the tangential spring alone")
-      << " (coulomb_limit = " << name_of(coulomb_limits, c.contact.coulomb_limit) << "), neighbour skin "
+      << (c.contact.clip_attractive_normal_force ? "clipped at zero" : "kept")
+      << ", Coulomb limit on "
+      << (c.contact.coulomb_limit == CoulombLimit::total ? "the whole tangential force"
+                                                         : "the tangential spring alone")
+      << " (" << case_keys::contact_coulomb_limit.name << " = "
+      << name_of(coulomb_limits, c.contact.coulomb_limit) << "), neighbour skin "
       << g(c.contact.neighbor_skin_m) << " m, beads re-sorted in cell order "
-      << (c.contact.sort_interval_steps > 0 ? "every " + std::to_string(c.contact.sort_interval_steps) + " steps" : std::string("never"))
+      << (c.contact.sort_interval_steps > 0
+              ? "every " + std::to_string(c.contact.sort_interval_steps) + " steps"
+              : std::string("never"))
       << "\n";
   out << "log: " << name_of(log_modes, c.log.mode) << ", position precision "
       << g(c.log.position_precision_m) << " m, temperature precision "

@@ -4,42 +4,23 @@
 #include <sstream>
 #include <string_view>
 
+#include "case/case_keys.h"
 #include "common/error.h"
 
 namespace tumble {
 
-namespace {
-bool one_of(std::string_view s, std::initializer_list<std::string_view> names) {
-  for (std::string_view n : names)
-    if (s == n) return true;
-  return false;
-}
-std::vector<std::string> segments(const std::string& key) {
-  std::vector<std::string> out;
-  std::stringstream ss(key);
-  for (std::string part; std::getline(ss, part, '.');) out.push_back(part);
-  return out;
-}
-} // namespace
-
+// The key table says which keys touch only the heat (case/case_keys.h, heat_only).
 bool heat_only_key(const std::string& key) {
-  const std::vector<std::string> k = segments(key);
-  if (k.size() == 2 && k[0] == "heat")
-    return one_of(k[1], {"conductance_model", "softened_modulus_correction", "initial_temperature_c", "wall_conductivity",
-                         "wall_radius", "thermal_identity", "thermal_identity_seed"});
-  if (k.size() == 3 && k[0] == "populations") return k[2] == "thermal_material";
-  if (k.size() == 3 && k[0] == "walls")
-    return one_of(k[1], {"cylinder", "baffles", "front", "rear"}) && one_of(k[2], {"thermal", "temperature_c"});
-  if (k.size() == 3 && k[0] == "materials")
-    return one_of(k[2], {"thermal_conductivity_w_mk", "heat_capacity_j_kgk", "real_shear_modulus_pa"});
-  return false;
+  const CaseKey* k = find_case_key(key);
+  return k && k->heat_only;
 }
 
-const char* heat_only_keys_text() {
-  return "heat.conductance_model, heat.softened_modulus_correction, heat.initial_temperature_c, heat.wall_conductivity, "
-         "heat.wall_radius, heat.thermal_identity, heat.thermal_identity_seed, populations.NAME.thermal_material, "
-         "walls.PART.thermal, walls.PART.temperature_c, materials.NAME.thermal_conductivity_w_mk, "
-         "materials.NAME.heat_capacity_j_kgk, materials.NAME.real_shear_modulus_pa";
+std::string heat_only_keys_text() {
+  std::string out;
+  for (const CaseKey* k : case_keys::all)
+    if (k->heat_only)
+      out += (out.empty() ? "" : ", ") + key_pattern(*k);
+  return out;
 }
 
 void check_variant_name(const std::string& name, const std::string& where) {

@@ -15,12 +15,13 @@ namespace tumble {
 // The most heat variants one run carries (the case's and --variant's together).
 inline constexpr std::size_t max_heat_variants = 64;
 
-// Whether a --set key touches only the heat: the conductance law, the softened-modulus
-// correction and the materials' real (shear) moduli it uses, each wall part's thermal condition
-// and temperature, the materials' conductivities and heat capacities, the initial temperature.
+// Whether a --set key touches only the heat (its record's heat_only, case/case_keys.h): the
+// conductance law, the softened-modulus correction and the materials' real (shear) moduli it
+// uses, each wall part's thermal condition and temperature, the materials' conductivities and
+// heat capacities, the initial temperature, the thermal identities.
 bool heat_only_key(const std::string& key);
 // Those keys, as patterns, for messages.
-const char* heat_only_keys_text();
+std::string heat_only_keys_text();
 
 // A variant's name: 1 to 40 letters, digits, '-', '_' or '.', not starting with '.', and not
 // "all" (tumble-analyze --heat-variant all means every one); names become series names, CSV

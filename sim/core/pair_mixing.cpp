@@ -4,9 +4,10 @@
 #include <iomanip>
 #include <limits>
 
+#include "case/case_keys.h"
 #include "contact/contact_law.h"
-#include "physics/conductance.h"
 #include "core/random.h"
+#include "physics/conductance.h"
 
 namespace tumble {
 
@@ -63,8 +64,10 @@ double bead_wall_conductance_coefficient(const Case& c, std::size_t a, std::size
 } // namespace
 
 void print_softened_modulus_factors(std::ostream& out, const Case& c) {
-  out << "softened-modulus correction of conductance (heat.softened_modulus_correction): "
-      << (c.heat.softened_modulus_correction ? "on" : "off, factors shown for reference") << "\n";
+  out << "softened-modulus correction of conductance ("
+      << key_pattern(case_keys::heat_softened_modulus)
+      << "): " << (c.heat.softened_modulus_correction ? "on" : "off, factors shown for reference")
+      << "\n";
   const std::size_t n = c.populations.size();
   for (std::size_t a = 0; a < n; ++a) {
     const Material& ma = c.material_of(c.populations[a]);

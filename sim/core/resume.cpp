@@ -4,12 +4,13 @@
 #include <filesystem>
 #include <optional>
 
+#include "case/case_keys.h"
 #include "case/case_loader.h"
-#include "core/run_parameters.h"
 #include "common/error.h"
 #include "common/machine.h"
 #include "common/safe_files.h"
 #include "core/checkpoint.h"
+#include "core/run_parameters.h"
 #include "core/run_phases.h"
 #include "log/checkpoint_file.h"
 #include "log/log_copy.h"
@@ -63,8 +64,10 @@ struct FoundCheckpoint {
 [[noreturn]] void no_checkpoint(const std::string& path, const LogReader& old) {
   const Case logged = load_case_text(old.header().case_text, path + " (its stored case)");
   if (logged.checkpoint.interval_s == 0 && logged.checkpoint.wall_interval_s == 0)
-    throw InputError(path + ": no checkpoint beside this log: its case has checkpoint.interval_s and wall_interval_s 0; "
-                            "it cannot be resumed");
+    throw InputError(path + ": no checkpoint beside this log: its case has " +
+                     key_pattern(case_keys::checkpoint_interval) + " and " +
+                     std::string(case_keys::checkpoint_wall_interval.name) +
+                     " 0; it cannot be resumed");
   throw InputError(path + ": no checkpoint beside this log: the run stopped before its first one (written when "
                           "settling ends, at t = 0); it cannot be resumed, run it again");
 }

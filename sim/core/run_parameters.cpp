@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "case/case.h"
+#include "case/case_keys.h"
 #include "case/case_loader.h"
 #include "case/derived.h"
 #include "common/error.h"
@@ -63,7 +64,8 @@ void resolve_heat_variants(const Case& c, RunParameters& r) {
   for (const HeatVariantSpec& v : c.heat.variants) {
     const Case own = load_case_text(v.case_text, c.source_path + " (heat variant " + v.name + ")");
     HeatVariant variant{v.name, v.overrides, heat_model_of(own)};
-    const std::string where = c.source_path + ": heat.variants." + v.name + ": ";
+    const std::string where =
+        c.source_path + ": " + key_pattern(case_keys::heat_variants) + "." + v.name + ": ";
     if (variant.model == r.heat) throw InputError(where + "the same heat model as the run's own (its overrides change nothing)");
     for (const HeatVariant& earlier : r.heat_variants)
       if (variant.model == earlier.model) throw InputError(where + "the same heat model as the variant " + earlier.name);

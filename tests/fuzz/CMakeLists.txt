@@ -28,7 +28,7 @@ target_link_libraries(make_log_seeds PRIVATE log_fuzz_lib)
 # The case loader (toml++ is header-only).
 find_path(TOMLPP_INCLUDE toml++/toml.h REQUIRED)
 find_path(EIGEN_INCLUDE Eigen/Core PATH_SUFFIXES eigen3 REQUIRED)
-add_executable(fuzz_case_loader fuzz_case_loader.cpp ${SIM}/common/safe_files.cpp ${SIM}/case/case_loader.cpp ${SIM}/case/heat_variants.cpp ${SIM}/case/toml_shape.cpp ${SIM}/case/derived.cpp ${SIM}/case/case_report.cpp)
+add_executable(fuzz_case_loader fuzz_case_loader.cpp ${SIM}/common/safe_files.cpp ${SIM}/case/case_loader.cpp ${SIM}/case/case_keys.cpp ${SIM}/case/heat_variants.cpp ${SIM}/case/toml_shape.cpp ${SIM}/case/derived.cpp ${SIM}/case/case_report.cpp)
 target_include_directories(fuzz_case_loader PRIVATE ${SIM} ${TOMLPP_INCLUDE} ${EIGEN_INCLUDE})
 target_compile_options(fuzz_case_loader PRIVATE -g -O1 -fsanitize=address,fuzzer-no-link)
 target_link_options(fuzz_case_loader PRIVATE -fsanitize=address,fuzzer)
