@@ -2,6 +2,7 @@
 # sim/ they use the log library, what a reader selects (sim/selection), the lowest physics
 # (sim/physics: the conductance laws, the thermal model the log records) and common: the drum, the
 # species and the heat come from the log, never from the case (tests/layers/ checks it).
+tumble_folder_library(tumble_table table SOURCES table/result_table.cpp LINKS tumble_common)
 tumble_folder_library(tumble_grid grid SOURCES grid/control_volumes.cpp LINKS tumble_selection tumble_log tumble_common)
 tumble_folder_library(tumble_indices indices SOURCES indices/segregation_indices.cpp indices/position_response.cpp)
 tumble_folder_library(tumble_exposure exposure SOURCES exposure/bead_stats.cpp LINKS tumble_indices tumble_selection tumble_log)
@@ -9,7 +10,7 @@ tumble_folder_library(tumble_profiles profiles SOURCES profiles/radial_profile.c
 tumble_folder_library(tumble_maps maps SOURCES maps/field_map.cpp)
 tumble_folder_library(tumble_pipeline pipeline SOURCES pipeline/analyze_logs.cpp pipeline/bead_analyses.cpp pipeline/heat_variant_tables.cpp
                       LINKS tumble_exposure tumble_grid tumble_indices tumble_log tumble_maps tumble_selection
-                            tumble_profiles tumble_common tumble_version)
+                            tumble_profiles tumble_table tumble_common tumble_version)
 tumble_folder_library(tumble_info info SOURCES info/log_info.cpp LINKS tumble_log)
 tumble_folder_library(tumble_penetration penetration SOURCES penetration/penetration_model.cpp
                       LINKS tumble_pipeline tumble_selection tumble_log tumble_physics tumble_common tumble_version)
@@ -41,7 +42,7 @@ find_package(pybind11 2.6 CONFIG QUIET)
 if(Python_FOUND AND pybind11_FOUND)
   set(TUMBLE_HAVE_PYTHON ON PARENT_SCOPE)
   set(TUMBLE_HAVE_PYTHON ON)
-  foreach(lib tumble_pipeline tumble_exposure tumble_grid tumble_indices tumble_maps tumble_selection
+  foreach(lib tumble_pipeline tumble_table tumble_exposure tumble_grid tumble_indices tumble_maps tumble_selection
               tumble_profiles tumble_log tumble_common)
     set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endforeach()

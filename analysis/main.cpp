@@ -180,23 +180,24 @@ std::vector<std::size_t> frames_now(const std::vector<std::string>& logs) {
   return held;
 }
 
-// A table of each heat channel's analyses as one (--heat-variant all).
-template <class Analyses, class Write>
-std::string merged_table(const std::vector<Analyses>& each, const std::vector<std::string>& channels, Write write) {
-  std::vector<std::string> tables;
-  for (const auto& a : each) {
-    std::ostringstream s;
-    write(s, a);
-    tables.push_back(s.str());
-  }
-  return tumble::merge_heat_channel_tables(tables, channels);
+// A table of each heat channel's analyses as one (--heat-variant all): table(analyses) for each,
+// merged as typed tables (table/result_table.h), as CSV.
+template <class Analyses, class Table>
+std::string merged_table(const std::vector<Analyses>& each,
+                         const std::vector<std::string>& channels, int digits, Table table) {
+  std::vector<tumble::ResultTable> tables;
+  for (const auto& a : each)
+    tables.push_back(table(a));
+  std::ostringstream out;
+  tumble::write_csv(out, tumble::merge_heat_channels(tables, channels), digits);
+  return out.str();
 }
 // The same written whole or not at all.
-template <class Analyses, class Write>
-void write_merged(const std::string& path, const char* what, const std::vector<Analyses>& each, const std::vector<std::string>& channels,
-                  bool wanted, Write write) {
+template <class Analyses, class Table>
+void write_merged(const std::string& path, const char* what, const std::vector<Analyses>& each,
+                  const std::vector<std::string>& channels, bool wanted, int digits, Table table) {
   if (!wanted) return;
-  const std::string merged = merged_table(each, channels, write);
+  const std::string merged = merged_table(each, channels, digits, table);
   tumble::write_text_file(path, what, [&](std::ostream& out) { out << merged; });
 }
 
@@ -217,14 +218,15 @@ void write_bead_analyses(const AnalyzeCommand& c, tumble::OutputSet& outputs, co
   }
   const tumble::BeadAnalyses& a = each.front();
   if (channels.size() > 1) {
-    write_merged(c.bead_stats + ".csv", "bead statistics", each, channels, req.bead_stats,
-                 [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_bead_stats_csv(out, b); });
+    const int digits = a.csv_digits;
+    write_merged(c.bead_stats + ".csv", "bead statistics", each, channels, req.bead_stats, digits,
+                 tumble::bead_stats_table);
     write_merged(c.radial_profile + ".csv", "radial profile", each, channels, req.radial_profile,
-                 [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_radial_profile_csv(out, b); });
-    write_merged(c.field_map + ".csv", "field map", each, channels, req.field_map,
-                 [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_field_map_csv(out, b); });
-    write_merged(c.position_response + ".csv", "position/response split", each, channels, req.position_response,
-                 [](std::ostream& out, const tumble::BeadAnalyses& b) { tumble::write_position_response_csv(out, b); });
+                 digits, tumble::radial_profile_table);
+    write_merged(c.field_map + ".csv", "field map", each, channels, req.field_map, digits,
+                 tumble::field_map_table);
+    write_merged(c.position_response + ".csv", "position/response split", each, channels,
+                 req.position_response, digits, tumble::position_response_table);
   }
   if (req.position_response && channels.size() == 1) tumble::write_position_response_csv(c.position_response + ".csv", a);
   if (req.bead_stats) {
@@ -257,9 +259,12 @@ void write_indices_of_every_heat(const AnalyzeCommand& c, const tumble::Progress
     o.frames_held = held;
     each.push_back(tumble::analyze_logs(c.logs, o, progress));
   }
-  const auto write = [&](std::ostream& out, const std::vector<tumble::LogAnalysis>& r) { tumble::write_csv(out, r, c.o); };
-  if (!c.csv.empty()) return write_merged(c.csv, "CSV", each, channels, true, write);
-  std::cout << merged_table(each, channels, write);
+  const auto table = [&](const std::vector<tumble::LogAnalysis>& r) {
+    return tumble::index_table(r, c.o);
+  };
+  if (!c.csv.empty())
+    return write_merged(c.csv, "CSV", each, channels, true, c.o.csv_digits, table);
+  std::cout << merged_table(each, channels, c.o.csv_digits, table);
   std::cout.flush();
   if (!std::cout) throw tumble::InputError("standard output: cannot write the CSV");
 }

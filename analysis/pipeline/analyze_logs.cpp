@@ -225,61 +225,69 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
   return results;
 }
 
-std::vector<std::string> index_column_names(const std::vector<std::string>& populations) {
-  std::vector<std::string> columns = {"frame", "time_s", "beads", "cells_used", "beads_per_cell_mean", "beads_per_cell_min",
-                                      "t_mean_c", "tsi_k", "var_within_k2", "var_between_k2"};
-  for (const auto& p : populations)
-    for (const std::string& column : {"count_" + p, "fraction_" + p, "msi_" + p, "msi_floor_" + p, "t_mean_" + p + "_c", "tsi_" + p + "_k"})
-      columns.push_back(column);
-  return columns;
+ResultTable index_table(const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
+  std::ostringstream c;
+  c << "# tumble-analyze " << version_string << "\n";
+  for (const auto& a : results) {
+    c << "# log " << a.log << "\n#   grid: " << a.grid_description << "\n";
+    for (std::size_t p = 0; p < a.population_names.size(); ++p)
+      c << "#   population " << a.population_names[p] << ": " << a.population_rules[p] << "\n";
+    c << "#   temperature-variance split over the " << a.variance_split_over << "\n";
+  }
+  c << "# cells count with at least " << o.min_beads
+    << " beads; MSI over those cells (paper eq. 6), <C> the bed's fraction\n";
+  c << "# tsi_<pop>_k: TSI' (paper eq. 8) around the "
+    << (o.tsi_around_population_mean ? "population's own mean"
+                                     : "bed's mean (eq. 8 read literally)")
+    << "\n";
+  c << "# var_within_k2 + var_between_k2 = the bed's temperature variance (dividing by N)\n";
+  // Columns: the populations of the first log name them; every log must have the same names.
+  const auto& names = results.front().population_names;
+  for (const auto& a : results)
+    if (a.population_names != names)
+      throw InputError(a.log + ": its populations (" + std::to_string(a.population_names.size()) +
+                       ") differ from the first log's; give --population rules that fit every log");
+  struct Row {
+    const std::string* log;
+    const FrameRow* row;
+  };
+  std::vector<Row> rows;
+  for (const auto& a : results)
+    for (const auto& r : a.rows)
+      rows.push_back({&a.log, &r});
+  const std::string none;
+  FrameRow blank{};
+  blank.populations.assign(names.size(), PopulationRow{});
+  ResultTable t;
+  t.comments = c.str();
+  constexpr ColumnRole mech = ColumnRole::mechanical, heat = ColumnRole::thermal;
+  add_rows(t, rows, Row{&none, &blank}, [&](TableRow& row, const Row& item) {
+    const FrameRow& r = *item.row;
+    row.text("log", *item.log)
+        .count("frame", static_cast<double>(r.frame))
+        .number("time_s", "s", r.time_s, mech);
+    row.count("beads", static_cast<double>(r.beads))
+        .count("cells_used", static_cast<double>(r.cells_used));
+    row.number("beads_per_cell_mean", "1", r.mean_beads_in_cell, mech)
+        .count("beads_per_cell_min", static_cast<double>(r.min_beads_in_cell));
+    row.number("t_mean_c", "C", r.t_mean_c, heat).number("tsi_k", "K", r.tsi_k, heat);
+    row.number("var_within_k2", "K2", r.var_within_k2, heat)
+        .number("var_between_k2", "K2", r.var_between_k2, heat);
+    for (std::size_t p = 0; p < names.size(); ++p) {
+      const PopulationRow& q = r.populations[p];
+      row.count("count_" + names[p], static_cast<double>(q.count))
+          .number("fraction_" + names[p], "1", q.fraction, mech)
+          .number("msi_" + names[p], "1", q.msi, mech)
+          .number("msi_floor_" + names[p], "1", q.msi_floor, mech)
+          .number("t_mean_" + names[p] + "_c", "C", q.t_mean_c, heat)
+          .number("tsi_" + names[p] + "_k", "K", q.tsi_k, heat);
+    }
+  });
+  return t;
 }
-
-std::vector<double> index_row_values(const FrameRow& r) {
-  std::vector<double> v = {static_cast<double>(r.frame), r.time_s, static_cast<double>(r.beads), static_cast<double>(r.cells_used),
-                           r.mean_beads_in_cell, static_cast<double>(r.min_beads_in_cell), r.t_mean_c, r.tsi_k,
-                           r.var_within_k2, r.var_between_k2};
-  for (const auto& p : r.populations)
-    for (double x : {static_cast<double>(p.count), p.fraction, p.msi, p.msi_floor, p.t_mean_c, p.tsi_k}) v.push_back(x);
-  return v;
-}
-
-// frame, beads, cells_used, beads_per_cell_min, and each population's count.
-bool index_column_is_count(std::size_t c) { return c == 0 || c == 2 || c == 3 || c == 5 || (c >= 10 && (c - 10) % 6 == 0); }
 
 void write_csv(std::ostream& out, const std::vector<LogAnalysis>& results, const AnalysisOptions& o) {
-  {
-    out << "# tumble-analyze " << version_string << "\n";
-    for (const auto& a : results) {
-      out << "# log " << a.log << "\n#   grid: " << a.grid_description << "\n";
-      for (std::size_t p = 0; p < a.population_names.size(); ++p)
-        out << "#   population " << a.population_names[p] << ": " << a.population_rules[p] << "\n";
-      out << "#   temperature-variance split over the " << a.variance_split_over << "\n";
-    }
-    out << "# cells count with at least " << o.min_beads << " beads; MSI over those cells (paper eq. 6), <C> the bed's fraction\n";
-    out << "# tsi_<pop>_k: TSI' (paper eq. 8) around the " << (o.tsi_around_population_mean ? "population's own mean" : "bed's mean (eq. 8 read literally)") << "\n";
-    out << "# var_within_k2 + var_between_k2 = the bed's temperature variance (dividing by N)\n";
-    // Columns: the populations of the first log name them; every log must have the same names.
-    const auto& names = results.front().population_names;
-    for (const auto& a : results)
-      if (a.population_names != names)
-        throw InputError(a.log + ": its populations (" + std::to_string(a.population_names.size()) +
-                         ") differ from the first log's; give --population rules that fit every log");
-    out << "log";
-    for (const std::string& column : index_column_names(names)) out << "," << csv_field(column);
-    out << "\n" << std::setprecision(o.csv_digits);
-    for (const auto& a : results) {
-      for (const auto& r : a.rows) {
-        out << csv_field(a.log);
-        const std::vector<double> values = index_row_values(r);
-        for (std::size_t c = 0; c < values.size(); ++c) {
-          out << ",";
-          if (index_column_is_count(c)) out << static_cast<long long>(values[c]);
-          else out << values[c];
-        }
-        out << "\n";
-      }
-    }
-  }
+  write_csv(out, index_table(results, o), o.csv_digits);
 }
 
 // A file is written beside its target and renamed over it, so a failure leaves no half-CSV.

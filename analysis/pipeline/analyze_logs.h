@@ -1,10 +1,12 @@
 #pragma once
-#include <ostream>
 // The analysis pipeline: for each log and each chosen frame, bin the beads into the control
 // volumes and compute the indices per population. Only position and temperature are read.
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
+
+#include "table/result_table.h"
 
 namespace tumble {
 
@@ -58,12 +60,10 @@ using ProgressFn = std::function<void(std::size_t done, std::size_t total)>;
 std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, const AnalysisOptions& options,
                                       const ProgressFn& progress = {});
 
-// The index table's columns after "log" (the CSV's header and the Python module's names), for
-// the populations named; a row's values in the same order, and which of the columns are counts
-// (written as whole numbers). The CSV and the Python module both build their tables from these.
-std::vector<std::string> index_column_names(const std::vector<std::string>& populations);
-std::vector<double> index_row_values(const FrameRow& row);
-bool index_column_is_count(std::size_t column);
+// The index table (table/result_table.h): the logs' rows, a column each for the log, the frame,
+// the bed's and each population's indices, each with its unit, kind and role; what the CSV and
+// the Python module's Log.indices read. InputError when the logs' populations differ.
+ResultTable index_table(const std::vector<LogAnalysis>& results, const AnalysisOptions& options);
 
 // CSV with '#' header comments (tool version, logs, grid, populations, options) and named columns.
 void write_csv(const std::string& path, const std::vector<LogAnalysis>& results, const AnalysisOptions& options);

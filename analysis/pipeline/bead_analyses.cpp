@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 
 #include "common/error.h"
 #include "common/text_escape.h"
@@ -147,81 +148,148 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
   return a;
 }
 
-void write_bead_stats_csv(std::ostream& out, const BeadAnalyses& a) {
-  const BeadStatsResult& b = *a.bead_stats;
+namespace {
+constexpr ColumnRole mech = ColumnRole::mechanical, heat = ColumnRole::thermal;
+
+std::string comments_of(const BeadAnalyses& a, const std::string& more) {
+  std::ostringstream out;
   header_comments(out, a);
-  out << "# t_w: contact time with the heated walls (";
-  for (std::size_t i = 0; i < b.heated_parts.size(); ++i) out << (i ? ", " : "") << b.heated_parts[i];
-  out << (b.heated_parts_from_case ? ")" : "; the log's case does not say which walls are heated: all parts)")
-      << "; n_w: wall-contact episodes; Q_w: heat from the walls; dT = T - T0; H = m c dT\n";
-  out << "# mean and sd (N-1) per population; heat_from_beads = H - Q_w; wall_share = Q_w / H;"
-         " r, rho: Pearson, Spearman of dT against t_w; slope: least-squares dT per second of t_w\n";
-  out << "# direct_wall_share: sum max(0, min(H, Q_w)) / sum max(0, H) over the bed (docs/notation.md)\n";
-  if (!b.heat_capacity_known) out << "# the log's case values lack a heat capacity: H and the heat columns are NaN\n";
-  out << "frame,time_s,direct_wall_share";
-  for (const auto& p : a.population_names)
-    for (const char* col : {"count", "t_w_mean_s", "t_w_sd_s", "n_w_mean", "n_w_sd", "q_w_mean_j", "q_w_sd_j", "heat_content_j",
-                            "wall_heat_j", "heat_from_beads_j", "wall_share", "pearson_r", "spearman_rho", "slope_k_per_s",
-                            "intercept_k"})
-      out << "," << csv_field(col + ("_" + p));
-  out << "\n" << std::setprecision(a.csv_digits);
-  for (const auto& f : b.frames) {
-    out << f.frame << "," << f.time_s << "," << f.direct_wall_share;
-    for (const auto& r : f.populations)
-      out << "," << r.count << "," << r.contact_time_mean_s << "," << r.contact_time_sd_s << "," << r.episodes_mean << ","
-          << r.episodes_sd << "," << r.wall_heat_mean_j << "," << r.wall_heat_sd_j << "," << r.heat_content_j << ","
-          << r.wall_heat_j << "," << r.heat_from_beads_j << "," << r.wall_share << "," << r.pearson_r << "," << r.spearman_rho
-          << "," << r.slope_k_per_s << "," << r.intercept_k;
-    out << "\n";
-  }
+  return out.str() + more;
+}
+} // namespace
+
+ResultTable bead_stats_table(const BeadAnalyses& a) {
+  const BeadStatsResult& b = *a.bead_stats;
+  std::ostringstream c;
+  c << "# t_w: contact time with the heated walls (";
+  for (std::size_t i = 0; i < b.heated_parts.size(); ++i)
+    c << (i ? ", " : "") << b.heated_parts[i];
+  c << (b.heated_parts_from_case
+            ? ")"
+            : "; the log's case does not say which walls are heated: all parts)")
+    << "; n_w: wall-contact episodes; Q_w: heat from the walls; dT = T - T0; H = m c dT\n";
+  c << "# mean and sd (N-1) per population; heat_from_beads = H - Q_w; wall_share = Q_w / H;"
+       " r, rho: Pearson, Spearman of dT against t_w; slope: least-squares dT per second of t_w\n";
+  c << "# direct_wall_share: sum max(0, min(H, Q_w)) / sum max(0, H) over the bed "
+       "(docs/notation.md)\n";
+  if (!b.heat_capacity_known)
+    c << "# the log's case values lack a heat capacity: H and the heat columns are NaN\n";
+  ResultTable t;
+  t.comments = comments_of(a, c.str());
+  BeadStatsResult::Frame blank{};
+  blank.populations.assign(a.population_names.size(), ExposureRow{});
+  add_rows(t, b.frames, blank, [&](TableRow& row, const BeadStatsResult::Frame& f) {
+    row.count("frame", static_cast<double>(f.frame))
+        .number("time_s", "s", f.time_s, mech)
+        .number("direct_wall_share", "1", f.direct_wall_share, heat);
+    for (std::size_t p = 0; p < a.population_names.size(); ++p) {
+      const ExposureRow& r = f.populations[p];
+      const std::string of = "_" + a.population_names[p];
+      row.count("count" + of, static_cast<double>(r.count))
+          .number("t_w_mean_s" + of, "s", r.contact_time_mean_s, mech)
+          .number("t_w_sd_s" + of, "s", r.contact_time_sd_s, mech)
+          .number("n_w_mean" + of, "1", r.episodes_mean, mech)
+          .number("n_w_sd" + of, "1", r.episodes_sd, mech)
+          .number("q_w_mean_j" + of, "J", r.wall_heat_mean_j, heat)
+          .number("q_w_sd_j" + of, "J", r.wall_heat_sd_j, heat)
+          .number("heat_content_j" + of, "J", r.heat_content_j, heat)
+          .number("wall_heat_j" + of, "J", r.wall_heat_j, heat)
+          .number("heat_from_beads_j" + of, "J", r.heat_from_beads_j, heat)
+          .number("wall_share" + of, "1", r.wall_share, heat)
+          .number("pearson_r" + of, "1", r.pearson_r, heat)
+          .number("spearman_rho" + of, "1", r.spearman_rho, heat)
+          .number("slope_k_per_s" + of, "K/s", r.slope_k_per_s, heat)
+          .number("intercept_k" + of, "K", r.intercept_k, heat);
+    }
+  });
+  return t;
+}
+
+void write_bead_stats_csv(std::ostream& out, const BeadAnalyses& a) {
+  write_csv(out, bead_stats_table(a), a.csv_digits);
 }
 
 void write_bead_stats_csv(const std::string& path, const BeadAnalyses& a) {
   write_text_file(path, "bead statistics", [&](std::ostream& out) { write_bead_stats_csv(out, a); });
 }
 
-void write_radial_profile_csv(std::ostream& out, const BeadAnalyses& a) {
-  header_comments(out, a);
-  out << "# r: distance from the bed's centroid in the cross-section (per frame); counts pooled over the frames of each row's"
-         " window; fraction_<pop> = n_pop / n in the bin\n";
-  out << "first_frame,last_frame,from_s,to_s,r_from_m,r_to_m,beads_per_frame,t_mean_c";
-  for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p) << "," << csv_field("t_mean_" + p + "_c");
-  out << "\n" << std::setprecision(a.csv_digits);
+ResultTable radial_profile_table(const BeadAnalyses& a) {
+  ResultTable t;
+  t.comments = comments_of(a, "# r: distance from the bed's centroid in the cross-section (per "
+                              "frame); counts pooled over the frames of"
+                              " each row's window; fraction_<pop> = n_pop / n in the bin\n");
+  struct Bin {
+    const RadialResult::Profile* profile;
+    std::size_t k;
+  };
+  std::vector<Bin> bins;
   for (const auto& pr : a.radial->profiles) {
-    const RadialProfile& rp = pr.profile;
     std::size_t last = 0; // leave out the empty bins beyond the bed
-    for (std::size_t k = 0; k < rp.bins(); ++k)
-      if (rp.beads_per_frame(k) > 0) last = k + 1;
-    for (std::size_t k = 0; k < last; ++k) {
-      out << pr.first_frame << "," << pr.last_frame << "," << pr.from_s << "," << pr.to_s << "," << k * rp.bin_m() << ","
-          << (k + 1) * rp.bin_m() << "," << rp.beads_per_frame(k) << "," << rp.mean_temperature_k(k) - kelvin_offset;
-      for (std::size_t p = 0; p < a.population_names.size(); ++p)
-        out << "," << rp.fraction(p, k) << "," << rp.mean_temperature_k(p, k) - kelvin_offset;
-      out << "\n";
-    }
+    for (std::size_t k = 0; k < pr.profile.bins(); ++k)
+      if (pr.profile.beads_per_frame(k) > 0)
+        last = k + 1;
+    for (std::size_t k = 0; k < last; ++k)
+      bins.push_back({&pr, k});
   }
+  const RadialResult::Profile none{0, 0, 0, 0, RadialProfile(1.0, 1.0, a.population_names.size())};
+  add_rows(t, bins, Bin{&none, 0}, [&](TableRow& row, const Bin& b) {
+    const RadialResult::Profile& pr = *b.profile;
+    const RadialProfile& rp = pr.profile;
+    row.count("first_frame", static_cast<double>(pr.first_frame))
+        .count("last_frame", static_cast<double>(pr.last_frame));
+    row.number("from_s", "s", pr.from_s, mech).number("to_s", "s", pr.to_s, mech);
+    row.number("r_from_m", "m", static_cast<double>(b.k) * rp.bin_m(), mech)
+        .number("r_to_m", "m", static_cast<double>(b.k + 1) * rp.bin_m(), mech);
+    row.number("beads_per_frame", "1", rp.beads_per_frame(b.k), mech);
+    row.number("t_mean_c", "C", rp.mean_temperature_k(b.k) - kelvin_offset, heat);
+    for (std::size_t p = 0; p < a.population_names.size(); ++p)
+      row.number("fraction_" + a.population_names[p], "1", rp.fraction(p, b.k), mech)
+          .number("t_mean_" + a.population_names[p] + "_c", "C",
+                  rp.mean_temperature_k(p, b.k) - kelvin_offset, heat);
+  });
+  return t;
+}
+
+void write_radial_profile_csv(std::ostream& out, const BeadAnalyses& a) {
+  write_csv(out, radial_profile_table(a), a.csv_digits);
 }
 
 void write_radial_profile_csv(const std::string& path, const BeadAnalyses& a) {
   write_text_file(path, "radial profile", [&](std::ostream& out) { write_radial_profile_csv(out, a); });
 }
 
-void write_field_map_csv(std::ostream& out, const BeadAnalyses& a) {
+ResultTable field_map_table(const BeadAnalyses& a) {
   const FieldMapResult& m = *a.field_map;
-  header_comments(out, a);
-  out << "# grid: " << m.grid.description() << "; pooled over " << m.frames << " frames, t = " << m.from_s << " .. " << m.to_s
-      << " s; a cell without min-beads beads per frame on average has no value\n";
-  out << "# shape: box x0 x1 y0 y1 (m) or sector r0 r1 theta0 theta1 (m, rad); fraction_<pop> = C'_pop (pooled n_pop / n)\n";
-  out << "cell,shape,a0,a1,b0,b1,beads_per_frame,t_mean_c";
-  for (const auto& p : a.population_names) out << "," << csv_field("fraction_" + p);
-  out << "\n" << std::setprecision(a.csv_digits);
-  for (std::size_t k = 0; k < m.map.cells(); ++k) {
-    const CellShape s = m.grid.shape(k);
-    out << k << "," << (s.sector ? "sector" : "box") << "," << s.a0 << "," << s.a1 << "," << s.b0 << "," << s.b1 << ","
-        << m.map.beads_per_frame(k) << "," << m.map.mean_temperature_k(k) - kelvin_offset;
-    for (std::size_t p = 0; p < a.population_names.size(); ++p) out << "," << m.map.fraction(p, k);
-    out << "\n";
-  }
+  std::ostringstream c;
+  c << "# grid: " << m.grid.description() << "; pooled over " << m.frames
+    << " frames, t = " << m.from_s << " .. " << m.to_s
+    << " s; a cell without min-beads beads per frame on average has no value\n";
+  c << "# shape: box x0 x1 y0 y1 (m) or sector r0 r1 theta0 theta1 (m, rad); fraction_<pop> = "
+       "C'_pop (pooled n_pop / n)\n";
+  ResultTable t;
+  t.comments = comments_of(a, c.str());
+  std::vector<std::size_t> cells(m.map.cells());
+  for (std::size_t k = 0; k < cells.size(); ++k)
+    cells[k] = k;
+  add_rows(t, cells, std::size_t{0}, [&](TableRow& row, std::size_t k) {
+    const bool held = k < m.map.cells(); // (a grid has cells: the blank row only names the columns)
+    const double nan = std::nan("");
+    const CellShape s = held ? m.grid.shape(k) : CellShape{};
+    row.count("cell", static_cast<double>(k)).text("shape", s.sector ? "sector" : "box");
+    row.number("a0", "", s.a0, mech)
+        .number("a1", "", s.a1, mech)
+        .number("b0", "", s.b0, mech)
+        .number("b1", "", s.b1, mech);
+    row.number("beads_per_frame", "1", held ? m.map.beads_per_frame(k) : nan, mech)
+        .number("t_mean_c", "C", held ? m.map.mean_temperature_k(k) - kelvin_offset : nan, heat);
+    for (std::size_t p = 0; p < a.population_names.size(); ++p)
+      row.number("fraction_" + a.population_names[p], "1", held ? m.map.fraction(p, k) : nan, mech);
+  });
+  return t;
+}
+
+void write_field_map_csv(std::ostream& out, const BeadAnalyses& a) {
+  write_csv(out, field_map_table(a), a.csv_digits);
 }
 
 void write_field_map_csv(const std::string& path, const BeadAnalyses& a) {
@@ -230,33 +298,53 @@ void write_field_map_csv(const std::string& path, const BeadAnalyses& a) {
 
 // The split per frame: the populations' parts, the first two populations' difference, the
 // variance between them; each column's meaning in the header.
-void write_position_response_csv(std::ostream& out, const BeadAnalyses& a) {
+ResultTable position_response_table(const BeadAnalyses& a) {
   const PositionResponseResult& r = *a.position_response;
-  header_comments(out, a);
   const std::string& pa = a.population_names[0];
   const std::string& pb = a.population_names[1];
-  out << "# grid: " << r.grid.description() << "; over the beads of the cells holding at least " << r.min_beads
-      << " beads (beads_counted of them; t_mean and every term over those beads)\n"
-      << "# position_P_k = sum_c (w_P,c - w_c) Tbar_c, response_P_k = sum_c w_P,c (Tbar_P,c - Tbar_c): their sum is "
-         "t_mean_P - t_mean (indices/position_response.h)\n"
-      << "# dt_" << pa << "_" << pb << "_k = t_mean_" << pa << " - t_mean_" << pb << " = position_" << pa << "_" << pb
-      << "_k + response_" << pa << "_" << pb << "_k\n"
-      << "# var_between_k2 = var_position_k2 + var_response_k2 + var_cross_k2 (sum_P W_P (Tbar_P - Tbar)^2, W_P = N_P / N)\n";
-  out << "frame,time_s,cells_used,beads_counted,t_mean_c";
-  for (const auto& p : a.population_names)
-    for (const std::string& c : {"counted_" + p, "t_mean_" + p + "_c", "position_" + p + "_k", "response_" + p + "_k"}) out << "," << csv_field(c);
-  for (const char* c : {"dt_", "position_", "response_"}) out << "," << csv_field(c + pa + "_" + pb + "_k");
-  out << ",var_between_k2,var_position_k2,var_response_k2,var_cross_k2\n" << std::setprecision(a.csv_digits);
-  for (const auto& f : r.frames) {
+  std::ostringstream c;
+  c << "# grid: " << r.grid.description() << "; over the beads of the cells holding at least "
+    << r.min_beads << " beads (beads_counted of them; t_mean and every term over those beads)\n"
+    << "# position_P_k = sum_c (w_P,c - w_c) Tbar_c, response_P_k = sum_c w_P,c (Tbar_P,c - "
+       "Tbar_c): their sum is "
+       "t_mean_P - t_mean (indices/position_response.h)\n"
+    << "# dt_" << pa << "_" << pb << "_k = t_mean_" << pa << " - t_mean_" << pb << " = position_"
+    << pa << "_" << pb << "_k + response_" << pa << "_" << pb << "_k\n"
+    << "# var_between_k2 = var_position_k2 + var_response_k2 + var_cross_k2 (sum_P W_P (Tbar_P - "
+       "Tbar)^2, W_P = N_P / N)\n";
+  ResultTable t;
+  t.comments = comments_of(a, c.str());
+  PositionResponseResult::Frame blank{};
+  blank.split.populations.assign(a.population_names.size(), PositionResponse::Population{});
+  add_rows(t, r.frames, blank, [&](TableRow& row, const PositionResponseResult::Frame& f) {
     const PositionResponse& s = f.split;
-    out << f.frame << "," << f.time_s << "," << s.cells_used << "," << s.beads_counted << "," << s.t_mean_k - kelvin_offset;
-    for (const auto& p : s.populations)
-      out << "," << p.counted << "," << p.t_mean_k - kelvin_offset << "," << p.position_k << "," << p.response_k;
+    row.count("frame", static_cast<double>(f.frame)).number("time_s", "s", f.time_s, mech);
+    row.count("cells_used", static_cast<double>(s.cells_used))
+        .count("beads_counted", static_cast<double>(s.beads_counted));
+    row.number("t_mean_c", "C", s.t_mean_k - kelvin_offset, heat);
+    for (std::size_t p = 0; p < a.population_names.size(); ++p) {
+      const PositionResponse::Population& q = s.populations[p];
+      const std::string& n = a.population_names[p];
+      row.count("counted_" + n, static_cast<double>(q.counted))
+          .number("t_mean_" + n + "_c", "C", q.t_mean_k - kelvin_offset, heat)
+          .number("position_" + n + "_k", "K", q.position_k, heat)
+          .number("response_" + n + "_k", "K", q.response_k, heat);
+    }
     const auto& A = s.populations[0];
     const auto& B = s.populations[1];
-    out << "," << A.deviation_k - B.deviation_k << "," << A.position_k - B.position_k << "," << A.response_k - B.response_k;
-    out << "," << s.var_between_k2 << "," << s.var_position_k2 << "," << s.var_response_k2 << "," << s.var_cross_k2 << "\n";
-  }
+    row.number("dt_" + pa + "_" + pb + "_k", "K", A.deviation_k - B.deviation_k, heat)
+        .number("position_" + pa + "_" + pb + "_k", "K", A.position_k - B.position_k, heat)
+        .number("response_" + pa + "_" + pb + "_k", "K", A.response_k - B.response_k, heat);
+    row.number("var_between_k2", "K2", s.var_between_k2, heat)
+        .number("var_position_k2", "K2", s.var_position_k2, heat)
+        .number("var_response_k2", "K2", s.var_response_k2, heat)
+        .number("var_cross_k2", "K2", s.var_cross_k2, heat);
+  });
+  return t;
+}
+
+void write_position_response_csv(std::ostream& out, const BeadAnalyses& a) {
+  write_csv(out, position_response_table(a), a.csv_digits);
 }
 
 void write_position_response_csv(const std::string& path, const BeadAnalyses& a) {

@@ -13,6 +13,7 @@
 #include "maps/field_map.h"
 #include "pipeline/analyze_logs.h"
 #include "profiles/radial_profile.h"
+#include "table/result_table.h"
 
 namespace tumble {
 
@@ -85,6 +86,13 @@ BeadAnalyses run_bead_analyses(const std::string& log, const AnalysisOptions& op
 
 // The population names the analyses of `log` will use (for naming output files before the work).
 std::vector<std::string> bead_analysis_population_names(const std::string& log, const AnalysisOptions& options);
+
+// The analyses' tables (table/result_table.h): each column named, with its unit, kind and role,
+// beside its value; what the CSV files, the heat channels' merge and the Python module read.
+ResultTable bead_stats_table(const BeadAnalyses& a);
+ResultTable radial_profile_table(const BeadAnalyses& a);
+ResultTable field_map_table(const BeadAnalyses& a);
+ResultTable position_response_table(const BeadAnalyses& a);
 
 // CSV tables ('#' header comments, named columns), each written whole or not at all; or to a
 // stream.

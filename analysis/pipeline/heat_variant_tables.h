@@ -18,13 +18,7 @@ LogReader open_for_heat(const std::string& path, const std::string& channel);
 // for "all" the run's own then each variant, which every log must have alike.
 std::vector<std::string> heat_channels_of(const std::vector<std::string>& logs, const std::string& option);
 
-// Whether a column of an analysis table is mechanical (the same in every heat channel: frames,
-// times, counts, fractions, MSI, wall contact time and episodes, cells) rather than thermal.
-bool mechanical_column(const std::string& name);
-
-// One table per heat channel (CSV with '#' comments, the same rows in each) as one: the first's
-// comments, a line naming the variants, its columns, then each variant's thermal columns again,
-// named COLUMN@VARIANT. InputError when the tables do not line up (never for tumble's own).
-std::string merge_heat_channel_tables(const std::vector<std::string>& tables, const std::vector<std::string>& channels);
+// The tables of --heat-variant all are merged as typed tables, each column's role declared where
+// its value is given (table/result_table.h, merge_heat_channels).
 
 } // namespace tumble

@@ -161,23 +161,21 @@ py::dict header_of(const LogReader& r) {
   return d;
 }
 
-// The index table (tumble-analyze's CSV, the same code) as a dict of numpy columns in the CSV's
-// order, one row per frame.
-py::dict index_table(const std::vector<LogAnalysis>& results) {
-  const LogAnalysis& a = results.front();
-  const std::vector<std::string> names = index_column_names(a.population_names);
-  std::vector<std::vector<double>> columns(names.size());
-  for (const auto& row : a.rows) {
-    const std::vector<double> values = index_row_values(row);
-    for (std::size_t c = 0; c < names.size(); ++c) columns[c].push_back(values[c]);
-  }
+// A typed result table (table/result_table.h) as numpy columns, straight from the analyses' own
+// values: a count as int64, a number as float64, a word column (a field map's cell shape) as a
+// list of strings; `skip` leaves a column out (Log.indices: the log's name).
+py::dict columns_of(const ResultTable& t, const std::string& skip = "") {
   py::dict out;
-  for (std::size_t c = 0; c < names.size(); ++c) {
-    if (index_column_is_count(c)) {
-      std::vector<std::int64_t> ints(columns[c].begin(), columns[c].end());
-      out[py::str(names[c])] = to_numpy(std::move(ints));
+  for (const ResultColumn& c : t.columns) {
+    if (c.name == skip)
+      continue;
+    if (c.kind == ColumnKind::text) {
+      out[py::str(c.name)] = c.texts;
+    } else if (c.kind == ColumnKind::count) {
+      std::vector<std::int64_t> ints(c.numbers.begin(), c.numbers.end());
+      out[py::str(c.name)] = to_numpy(std::move(ints));
     } else {
-      out[py::str(names[c])] = to_numpy(std::move(columns[c]));
+      out[py::str(c.name)] = to_numpy(std::vector<double>(c.numbers));
     }
   }
   return out;
@@ -288,64 +286,24 @@ py::dict indices_of(const Log& l, const std::string& grid, const std::string& fr
     py::gil_scoped_release free;
     results = analyze_logs({l.path()}, o, report);
   }
-  return index_table(results);
-}
-
-// A table the analyses write as CSV (their writers: one place for the columns), taken back as
-// numpy columns: written at 17 significant digits, every double comes back exactly; a column of
-// words (a field map's cell shape) as a list of strings.
-py::dict columns_of_csv(const std::string& text) {
-  std::istringstream in(text);
-  std::string line, header;
-  while (std::getline(in, line))
-    if (!line.empty() && line[0] != '#') {
-      header = line;
-      break;
-    }
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream ls(l);
-    while (std::getline(ls, cell, ',')) cells.push_back(cell);
-    return cells;
-  };
-  const std::vector<std::string> names = split(header);
-  std::vector<std::vector<std::string>> cells(names.size());
-  while (std::getline(in, line)) {
-    const auto row = split(line);
-    for (std::size_t c = 0; c < names.size() && c < row.size(); ++c) cells[c].push_back(row[c]);
-  }
-  py::dict out;
-  for (std::size_t c = 0; c < names.size(); ++c) {
-    std::vector<double> values;
-    bool numbers = true;
-    for (const auto& v : cells[c]) {
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      numbers = numbers && !v.empty() && end == v.c_str() + v.size();
-      values.push_back(x);
-    }
-    if (numbers) out[py::str(names[c])] = to_numpy(std::move(values));
-    else out[py::str(names[c])] = cells[c];
-  }
-  return out;
+  return columns_of(index_table(results, o), "log");
 }
 
 // Log.bead_stats, .radial_profile, .field_map: one per-bead analysis (pipeline/bead_analyses.h),
 // without the GIL, its table as tumble-analyze writes it.
 py::dict bead_table(const Log& l, AnalysisOptions o, const BeadAnalysisRequest& request,
-                    void (*write)(std::ostream&, const BeadAnalyses&), const std::optional<py::function>& progress) {
+                    ResultTable (*table)(const BeadAnalyses&),
+                    const std::optional<py::function>& progress) {
   o.csv_digits = 17;
   if (o.heat_variant == "all") throw InputError("heat_variant='all': give one variant's name a call");
   l.reader(); // refuses a closed log
   const ProgressFn report = progress_of(progress);
-  std::ostringstream text;
+  ResultTable t;
   {
     py::gil_scoped_release free;
-    const BeadAnalyses a = run_bead_analyses(l.path(), o, request, report);
-    write(text, a);
+    t = table(run_bead_analyses(l.path(), o, request, report));
   }
-  return columns_of_csv(text.str());
+  return columns_of(t);
 }
 
 AnalysisOptions frame_options(const std::vector<std::string>& populations, const std::string& frames, std::size_t every,
@@ -359,7 +317,8 @@ py::dict bead_stats_of(const Log& l, const std::vector<std::string>& populations
                        const std::optional<std::string>& heat_variant, const std::optional<py::function>& progress) {
   BeadAnalysisRequest r;
   r.bead_stats = true;
-  return bead_table(l, frame_options(populations, frames, every, heat_variant), r, &write_bead_stats_csv, progress);
+  return bead_table(l, frame_options(populations, frames, every, heat_variant), r,
+                    &bead_stats_table, progress);
 }
 
 py::dict radial_profile_of(const Log& l, double bin_m, bool per_frame, const std::vector<std::string>& populations,
@@ -368,7 +327,8 @@ py::dict radial_profile_of(const Log& l, double bin_m, bool per_frame, const std
   if (!(bin_m > 0)) throw InputError("radial_profile: bin_m " + std::to_string(bin_m) + ": expected a positive width, m");
   BeadAnalysisRequest r;
   r.radial_profile = true, r.radial_bin_m = bin_m, r.radial_per_frame = per_frame;
-  return bead_table(l, frame_options(populations, frames, every, heat_variant), r, &write_radial_profile_csv, progress);
+  return bead_table(l, frame_options(populations, frames, every, heat_variant), r,
+                    &radial_profile_table, progress);
 }
 
 py::dict field_map_of(const Log& l, const std::string& grid, const std::string& frame_of_reference, const std::string& box,
@@ -379,7 +339,7 @@ py::dict field_map_of(const Log& l, const std::string& grid, const std::string& 
   o.grid = grid, o.grid_frame = frame_of_reference, o.grid_box = box, o.min_beads = min_beads;
   BeadAnalysisRequest r;
   r.field_map = true;
-  return bead_table(l, o, r, &write_field_map_csv, progress);
+  return bead_table(l, o, r, &field_map_table, progress);
 }
 
 // The Log class: the per-bead analyses, each tumble-analyze's table as numpy columns.
