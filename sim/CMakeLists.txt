@@ -31,13 +31,16 @@ tumble_folder_library(tumble_case case SOURCES case/case_loader.cpp case/case_ke
 tumble_folder_library(tumble_walls walls LINKS tumble_physics tumble_common)
 tumble_folder_library(tumble_contact contact LINKS tumble_common tumble_physics tumble_walls)
 
+# The one bead store (header-only): every per-bead array, registered once (state/bead_fields.h).
+tumble_folder_library(tumble_state state LINKS tumble_physics tumble_common)
+
 tumble_folder_library(tumble_neighbor neighbor SOURCES neighbor/neighbor_list.cpp LINKS tumble_common)
 target_compile_options(tumble_neighbor PRIVATE ${TUMBLE_CORE_FLAGS})
 
 # The DEM core: the state, the time step, insertion, the run driver, checkpoints.
 tumble_folder_library(tumble_core core SOURCES core/pair_mixing.cpp core/run_parameters.cpp core/simulation.cpp core/contact_loop.cpp core/insertion.cpp core/run.cpp core/run_outputs.cpp
                       core/resume.cpp core/checkpoint.cpp
-                      LINKS tumble_case tumble_log tumble_contact tumble_physics tumble_walls tumble_neighbor tumble_common)
+                      LINKS tumble_case tumble_log tumble_state tumble_contact tumble_physics tumble_walls tumble_neighbor tumble_common)
 target_compile_options(tumble_core PRIVATE ${TUMBLE_CORE_FLAGS})
 
 add_executable(tumble-sim main.cpp)

@@ -32,7 +32,7 @@ void restore_counters_and_ledgers(Simulation& sim, const CheckpointRecords& r, c
 
 CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_text, std::size_t log_frames,
                                      double duration_s) {
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   CheckpointRecords r;
   r["case_text"] = std::vector<char>(case_text.begin(), case_text.end());
   r["step"] = record_of_value(sim.step_count());
@@ -44,11 +44,12 @@ CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_te
   r["duration"] = record_of_value(duration_s);
   r["contacts"] = record_of_value(static_cast<std::uint64_t>(sim.contact_count()));
   r["next_sort_step"] = record_of_value(sim.next_sort_step());
+  // Every checkpointed field of the store (state/bead_fields.h), the walls' ξ with them as
+  // "wall_history"; then the listed pairs' (record names kept from before "ξ").
   bead_field::for_each(p, [&](const char* name, const auto& v, unsigned sets) {
-    if (sets & bead_field::checkpoint) r[name] = record_of(v);
+    if (sets & bead_field::checkpoint)
+      r[name] = record_of(bead_field::elements_of(v));
   });
-  // ξ of the wall contacts and of the listed pairs (record names kept from before "ξ").
-  r["wall_history"] = record_of(sim.wall_overlaps().tangential_overlap);
   const NeighborList& nl = sim.neighbors();
   r["nl_row_offset"] = record_of(nl.offset_array());
   r["nl_neighbor"] = record_of(nl.partner_array());
@@ -74,7 +75,7 @@ namespace {
 // The neighbour list as it was at the checkpoint, and the contact loop's blocks for it; the
 // list's records freed once taken.
 void restore_neighbor_list(Simulation& sim, CheckpointRecords& r, const std::string& path) {
-  const std::size_t n = sim.particles().size();
+  const std::size_t n = sim.beads().size();
   auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
   auto partners = record_as<std::uint32_t>(r, "nl_neighbor", path);
   auto xi = record_as<Vec3>(r, "nl_history", path);
@@ -98,7 +99,7 @@ void restore_neighbor_list(Simulation& sim, CheckpointRecords& r, const std::str
 } // namespace
 
 void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string& path, bool part_of_bed) {
-  Particles& p = sim.particles();
+  BeadState& p = sim.beads();
   const std::size_t n = p.size();
   if (record_as<std::int32_t>(r, "species", path) != p.species)
     throw InputError(path + ": the checkpoint's beads are not the case's (species differ)");
@@ -113,7 +114,7 @@ void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string&
     if (id.size() != n) throw InputError(path + ": checkpoint bead ids do not match the beads");
     p.id = std::move(id);
   }
-  // Every checkpointed field (core/bead_fields.h) but the two checked above; the wall exposure's
+  // Every checkpointed field (state/bead_fields.h) but the two checked above; the wall exposure's
   // are absent in checkpoints from before it (1.0 logs) and then start at zero.
   bead_field::for_each(p, [&](const char* name, auto& v, unsigned sets) {
     const std::string record(name);
@@ -122,19 +123,17 @@ void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string&
       if (sets & bead_field::since_exposure) return;
       throw InputError(path + ": checkpoint record '" + record + "' is missing");
     }
-    auto values = record_as<std::decay_t<decltype(v[0])>>(r, record, path);
-    if (values.size() != n)
-      throw InputError(path + ": checkpoint record '" + record + "' holds " + std::to_string(values.size()) + " beads, the case " +
-                       std::to_string(n));
-    v = std::move(values);
+    const std::size_t per_bead = bead_field::per_bead(v);
+    auto values = record_as<bead_field::element_of<std::decay_t<decltype(v)>>>(r, record, path);
+    if (values.size() != n * per_bead)
+      throw InputError(path + ": checkpoint record '" + record + "' holds " +
+                       std::to_string(values.size()) + " values, the case's " + std::to_string(n) +
+                       " beads " + std::to_string(n * per_bead) +
+                       (per_bead > 1 ? " (its drum's wall slots differ)" : ""));
+    bead_field::elements_of(v) = std::move(values);
     r.erase(record);
   });
-  auto wall = record_as<Vec3>(r, "wall_history", path);
-  WallOverlaps& walls = sim.wall_overlaps();
-  if (wall.size() != walls.tangential_overlap.size()) throw InputError(path + ": checkpoint wall contacts do not match the drum");
-  walls.tangential_overlap = std::move(wall);
-  r.erase("wall_history");
-  walls.refresh_touching();
+  p.refresh_wall_touching();
   restore_neighbor_list(sim, r, path);
   restore_counters_and_ledgers(sim, r, path);
   sim.restore_contacts(record_value<std::uint64_t>(r, "contacts", path));
@@ -269,7 +268,8 @@ std::vector<NeighborList::Carried> live_contacts(const RankParts& p, const std::
 
 } // namespace
 
-CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path, const Particles& layout) {
+CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path,
+                                    const BeadState& layout) {
   const RankParts p = rank_parts(r, path);
   const std::size_t n = p.beads;
   CheckpointRecords out;
@@ -278,13 +278,17 @@ CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::strin
   if (wall == p.part[0].end()) throw InputError(path + ": checkpoint record 'wall_history' is missing");
   const std::size_t slots = wall->second.size() / sizeof(Vec3) /
                             std::max<std::size_t>(1, record_as<std::uint32_t>(p.part[0], "bead_id", path).size());
-  // Every checkpointed field of the registry (core/bead_fields.h) but the log numbers, made anew.
+  // Every checkpointed field of the registry (state/bead_fields.h) but the log numbers, made anew.
   bead_field::for_each(layout, [&](const char* name, const auto& v, unsigned sets) {
-    if (!(sets & bead_field::checkpoint) || std::string(name) == "bead_id") return;
-    if ((sets & bead_field::since_exposure) && !p.part[0].count(name)) return;
-    out[name] = in_id_order(p, name, sizeof(v[0]), path);
+    if (!(sets & bead_field::checkpoint) || std::string(name) == "bead_id")
+      return;
+    if ((sets & bead_field::since_exposure) && !p.part[0].count(name))
+      return;
+    using V = std::decay_t<decltype(v)>;
+    const std::size_t bytes = bead_field::is_slots<V> ? slots * sizeof(bead_field::element_of<V>)
+                                                      : sizeof(bead_field::element_of<V>);
+    out[name] = in_id_order(p, name, bytes, path);
   });
-  out["wall_history"] = in_id_order(p, "wall_history", slots * sizeof(Vec3), path);
   std::vector<std::uint32_t> identity(n);
   std::iota(identity.begin(), identity.end(), 0u);
   out["bead_id"] = record_of(identity);

@@ -50,6 +50,7 @@ CheckpointRecords rank_records(const CheckpointRecords& r, int rank, const std::
 // the run goes on with the same state, but not bit for bit as it would have). `layout`: the
 // resuming run's beads, whose registry (fields registered at run time included) says which
 // records are per bead.
-CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path, const Particles& layout);
+CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::string& path,
+                                    const BeadState& layout);
 
 } // namespace tumble

@@ -40,16 +40,18 @@ struct ChannelArrays {
 // block's rows (j > i: a later row) into the block's window.
 class BlockPass {
 public:
-  BlockPass(const ContactModels& models, const ContactBed& bed, const ContactStep& step, const BaffleDirections& baffles,
-            std::size_t row_end, ContactLoop::ForeignWindow& far, std::vector<std::array<double, wall_part_count>>& rate,
+  BlockPass(const ContactModels& models, const ContactBed& bed, const ContactStep& step,
+            const BaffleDirections& baffles, std::size_t row_end, ContactLoop::ForeignWindow& far,
+            std::vector<std::array<double, wall_part_count>>& rate,
             std::vector<std::array<double, batch_capacity>>& lane_conductance,
             std::vector<std::array<double, batch_capacity>>& lane_heat)
-      : rate(rate), m_(models), bed_(bed), p_(bed.beads), s_(step), baffles_(baffles), row_end_(row_end), far_(far),
-        force_(p_.force.data()), torque_(p_.torque.data()), roll_(bed.rolling.data()),
-        tangential_overlap_(bed.pairs.tangential_overlaps()), position_(p_.position.data()), radius_(p_.radius.data()),
-        species_(p_.species.data()), row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
-        cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force),
-        lane_heat_(lane_heat), lane_conductance_(lane_conductance) {
+      : rate(rate), m_(models), bed_(bed), p_(bed.beads), s_(step), baffles_(baffles),
+        row_end_(row_end), far_(far), force_(p_.force.data()), torque_(p_.torque.data()),
+        roll_(bed.beads.rolling.data()), tangential_overlap_(bed.pairs.tangential_overlaps()),
+        position_(p_.position.data()), radius_(p_.radius.data()), species_(p_.species.data()),
+        row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
+        cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force), lane_heat_(lane_heat),
+        lane_conductance_(lane_conductance) {
     for (const HeatChannel& c : bed.heat)
       channels_.push_back({c.model, c.temperature->data(), c.heat_flow->data(), c.wall_heat_flow->data(), c.pair_conductance_of});
     rate.assign(channels_.size(), {});
@@ -88,7 +90,7 @@ private:
 
   const ContactModels& m_;
   const ContactBed& bed_;
-  Particles& p_;
+  BeadState& p_;
   const ContactStep& s_;
   const BaffleDirections& baffles_;
   const std::size_t row_end_;
@@ -127,7 +129,8 @@ void BlockPass::clear_rows(std::size_t row_begin, std::size_t window_end, std::p
 void BlockPass::gather_pairs(std::size_t i, const BeadMotion& bi, std::size_t pair_row) {
   const Vec3 xi = position_[i];
   // The wall ξ of a bead that touched a wall are read after its pairs: fetch them now.
-  if (bed_.walls.touching[i]) __builtin_prefetch(bed_.walls.of(i));
+  if (p_.wall_touching[i])
+    __builtin_prefetch(p_.wall_tangential_overlap.of(i));
   for (std::size_t k = row_offset_[i], end = row_offset_[i + 1]; k < end;) {
     const int first = pairs_.size;
     for (; k < end && !pairs_.full(); ++k) {
@@ -219,12 +222,13 @@ void BlockPass::scatter_lane_heat(std::size_t channels) {
 // bead's wall exposure.
 void BlockPass::gather_walls(std::size_t i, const BeadMotion& bi, int si) {
   force_[i] += p_.mass[i] * s_.gravity;
-  for (const ChannelArrays& c : channels_) c.wall_heat_flow[i] = 0;
-  WallOverlaps& walls = bed_.walls;
+  for (const ChannelArrays& c : channels_)
+    c.wall_heat_flow[i] = 0;
   const int found = find_wall_contacts(*m_.drum, baffles_, position_[i], bi.radius, wall_contacts_);
   // Most beads touch no wall, touched none last step and hold no ξ: nothing to do.
-  if (found == 0 && !walls.touching[i] && p_.wall_parts_touching[i] == 0) return;
-  Vec3* const overlaps = walls.of(i);
+  if (found == 0 && !p_.wall_touching[i] && p_.wall_parts_touching[i] == 0)
+    return;
+  Vec3* const overlaps = p_.wall_tangential_overlap.of(i);
   bool touched[max_wall_slots] = {};
   std::uint8_t parts = 0;
   for (int w = 0; w < found; ++w) {
@@ -243,10 +247,10 @@ void BlockPass::gather_walls(std::size_t i, const BeadMotion& bi, int si) {
     p_.wall_parts_touching[i] = parts;
   }
   // A wall contact that has ended forgets its ξ (only a bead that touched one can hold one).
-  if (walls.touching[i])
-    for (int slot = 0; slot < walls.slots; ++slot)
+  if (p_.wall_touching[i])
+    for (std::size_t slot = 0; slot < p_.wall_tangential_overlap.width; ++slot)
       if (!touched[slot]) overlaps[slot].setZero();
-  walls.touching[i] = found > 0;
+  p_.wall_touching[i] = found > 0;
 }
 
 // A wall batch evaluated, and its results onto each bead; the ξ back into their slots; then, with
@@ -330,7 +334,7 @@ void ContactLoop::sum_blocks(ThreadTeam& team, const ContactBed& bed, const Cont
 
 // Each bead of the block: the earlier blocks' windows that cover it, in block order.
 void ContactLoop::add_windows(std::size_t block, const ContactBed& bed, bool heat) const {
-  Particles& p = bed.beads;
+  BeadState& p = bed.beads;
   const std::size_t row_begin = block_row_[block], row_end = block_row_[block + 1];
   for (std::size_t u = 0; u < block; ++u) {
     const ForeignWindow& far = foreign_[u];
@@ -343,7 +347,7 @@ void ContactLoop::add_windows(std::size_t block, const ContactBed& bed, bool hea
       for (std::size_t i = lo; i < hi; ++i) {
         p.force[i] += far.force[at + i - lo];
         p.torque[i] += far.torque[at + i - lo];
-        bed.rolling[i] += far.roll[at + i - lo];
+        bed.beads.rolling[i] += far.roll[at + i - lo];
       }
       if (!heat) continue;
       for (std::size_t k = 0; k < bed.heat.size(); ++k) {
@@ -361,10 +365,11 @@ std::pair<std::size_t, std::size_t> ContactLoop::owned_rows(std::size_t block, s
 
 // Rolling friction: each bead's summed magnitude along -omega, limited once (contact_law.h).
 void ContactLoop::finish_rows(std::size_t row_begin, std::size_t row_end, const ContactBed& bed, double dt) const {
-  Particles& p = bed.beads;
+  BeadState& p = bed.beads;
   for (std::size_t i = row_begin; i < row_end; ++i)
-    if (bed.rolling[i] > 0)
-      p.torque[i] += rolling_torque(bed.rolling[i], spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));
+    if (bed.beads.rolling[i] > 0)
+      p.torque[i] += rolling_torque(bed.beads.rolling[i],
+                                    spin_state(p.angular_velocity[i], p.inverse_inertia[i], dt));
 }
 
 std::size_t ContactLoop::contacts() const {

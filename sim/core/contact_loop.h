@@ -15,16 +15,15 @@
 #include <cstddef>
 #include <vector>
 
-#include "physics/models.h"
 #include "common/drum_geometry.h"
 #include "common/thread_team.h"
 #include "common/vec3.h"
 #include "contact/contact_batch.h"
 #include "core/heat_channel.h"
 #include "core/pair_tables.h"
-#include "core/particles.h"
-#include "core/wall_overlaps.h"
 #include "neighbor/neighbor_list.h"
+#include "physics/models.h"
+#include "state/bead_state.h"
 
 namespace tumble {
 
@@ -38,10 +37,8 @@ struct ContactModels {
 // What one pass changes: the beads' sums, the neighbour list's and the walls' ξ, and each heat
 // channel's heat flows.
 struct ContactBed {
-  Particles& beads;
-  std::vector<double>& rolling; // per bead: summed rolling-torque magnitude
+  BeadState& beads; // with the walls' ξ and this step's rolling sums (state/bead_state.h)
   NeighborList& pairs;
-  WallOverlaps& walls;
   std::size_t owned; // beads [0, owned) have rows; the rest are ghosts
   const std::vector<HeatChannel>& heat;
 };

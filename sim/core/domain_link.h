@@ -3,22 +3,32 @@
 // asks of the other ranks. The core knows only this interface: without one attached, the
 // simulation is the whole bed, as in a serial run.
 //
-// Each rank's Simulation holds its owned beads at [0, owned) and ghosts (copies of the beads of
+// Each rank's bead store holds its owned beads at [0, owned) and ghosts (copies of the beads of
 // other ranks within reach of its sub-domain) after them. Between neighbour-list builds the ghost
-// set is fixed and only its motion and temperature travel (post_ghost_motion, finish_ghost_motion); at a build the beads
-// move to their owners with all their state and contacts (redistribute). The sums a ghost took in
-// the contact loop go back to its owner (send_ghost_sums, add_ghost_sums) before its second half
-// kick; the beads they do not reach take theirs while the sums travel.
+// set is fixed and only its motion and temperature travel (post_ghost_motion, finish_ghost_motion);
+// at a build the beads move to their owners with all their state and contacts (redistribute). The
+// sums a ghost took in the contact loop go back to its owner (send_ghost_sums, add_ghost_sums)
+// before its second half kick; the beads they do not reach take theirs while the sums travel.
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "common/vec3.h"
+#include "neighbor/neighbor_list.h"
+#include "state/bead_state.h"
 
 namespace tumble {
 
-class Simulation;
+// What a decomposition changes of a run at a build: its bead store (state/bead_state.h: the
+// beads, their ownership, every per-bead array), its neighbour list's contacts, and the owned
+// beads' allowances of the next build, asked of the run between the migration and the ghosts.
+// Never the Simulation itself.
+struct DomainBed {
+  BeadState& beads;
+  NeighborList& pairs;
+  std::function<std::vector<double>&()> owned_allowances;
+};
 
 class DomainLink {
 public:
@@ -53,16 +63,16 @@ public:
   // balance), each with its state, wall ξ and contacts; owned beads in cell order; then
   // the ghosts (the allowances of the next build are asked of the simulation in between).
   // `replicated`: every rank holds the whole bed (a fresh or serial start) and keeps its share.
-  virtual void redistribute(Simulation& sim, bool replicated) = 0;
+  virtual void redistribute(DomainBed& bed, bool replicated) = 0;
   // The ghosts' positions, velocities, spins and temperatures from their owners, in two halves:
   // sent without waiting (every rank at every step, after the drift), then (finish_ghost_motion)
   // received into the ghosts, so that the skin check's collective waits in between.
-  virtual void post_ghost_motion(Simulation& sim) = 0;
-  virtual void finish_ghost_motion(Simulation& sim) = 0;
+  virtual void post_ghost_motion(BeadState& beads) = 0;
+  virtual void finish_ghost_motion(BeadState& beads) = 0;
   // The ghosts' force, torque, rolling and heat sums to their owners: sent without waiting,
   // then (add_ghost_sums) received and added to the owners' beads.
-  virtual void send_ghost_sums(Simulation& sim) = 0;
-  virtual void add_ghost_sums(Simulation& sim) = 0;
+  virtual void send_ghost_sums(BeadState& beads) = 0;
+  virtual void add_ghost_sums(BeadState& beads) = 0;
   // The owned beads that are ghosts on another rank (those the sums reach), in index order;
   // fixed between builds.
   virtual const std::vector<std::uint32_t>& sum_receivers() const = 0;
@@ -83,7 +93,7 @@ public:
 
   // The decomposition's own state for a checkpoint (its sub-domains and ghost lists), and back.
   virtual std::vector<double> state() const = 0;
-  virtual void restore_state(const std::vector<double>& state, Simulation& sim) = 0;
+  virtual void restore_state(const std::vector<double>& state, const BeadState& beads) = 0;
   // One line on the decomposition: ranks, rebalances, the owned beads' imbalance, ghosts per step.
   virtual std::string summary() const = 0;
 };

@@ -1,6 +1,6 @@
 #pragma once
 // A heat channel: one thermal model's state on the beads (physics/heat_model.h). Channel 0 is the
-// run's own, in Particles' own fields; each heat variant (case/heat_variants.h) is one more, in
+// run's own, in BeadState' own fields; each heat variant (case/heat_variants.h) is one more, in
 // per-bead fields registered at run time under the run's names with "@<variant>" (core/
 // bead_fields.h: they migrate, have ghosts, hand sums back, are checkpointed and logged like the
 // run's). The contact loop and the heat step walk every channel through the same code; the

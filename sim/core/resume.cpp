@@ -117,7 +117,8 @@ FoundCheckpoint find_checkpoint(const std::string& path, bool say_skips, const D
 void restore_state(Simulation& sim, CheckpointRecords records, const std::string& path, DomainLink* domain, int ranks_then) {
   const int ranks_now = domain ? domain->ranks() : 1;
   const bool own_part = ranks_then > 1 && ranks_then == ranks_now;
-  if (ranks_then > 1 && !own_part) records = whole_bed_records(records, path, sim.particles());
+  if (ranks_then > 1 && !own_part)
+    records = whole_bed_records(records, path, sim.beads());
   else if (own_part) records = rank_records(records, domain->rank(), path);
   const auto species = record_as<std::int32_t>(records, "species", path);
   sim.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", path), {}, true);
@@ -129,7 +130,7 @@ void restore_state(Simulation& sim, CheckpointRecords records, const std::string
   sim.set_heat(sim.parameters().heat_enabled);
   if (own_part) {
     sim.set_owned(static_cast<std::size_t>(owned));
-    domain->restore_state(domain_state, sim);
+    domain->restore_state(domain_state, sim.beads());
     sim.attach(domain, false);
   } else if (domain) {
     // Every rank holds the whole bed: the walls' heat so far is counted once, on rank 0.

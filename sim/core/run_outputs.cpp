@@ -56,7 +56,7 @@ LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOp
   h.wall_contact_time_precision_s = power_of_ten_below(sim.time_step());
   h.wall_heat_precision_j = wall_heat_precision(r.heat);
   for (std::size_t v = 0; v < h.heat_variants.size(); ++v) h.heat_variants[v].wall_heat_precision_j = wall_heat_precision(r.heat_variants[v].model);
-  const Particles& pa = sim.particles();
+  const BeadState& pa = sim.beads();
   if (species_by_id.empty()) {
     pa.in_id_order(pa.radius, h.radius_m);
     pa.in_id_order(pa.species, h.species_of);
@@ -92,11 +92,15 @@ int step_until(Simulation& sim, const std::function<bool()>& done, const std::ve
 
 namespace {
 
-// The fields the run frames log, in the registry's order: visit(name, array, unit).
-template <class Visit> void for_each_logged(const Particles& p, bool velocities, Visit&& visit) {
-  bead_field::for_each_entry(p, [&](const char* name, const auto& v, unsigned sets, const char* unit) {
-    if ((sets & bead_field::frame) || (velocities && (sets & bead_field::frame_velocities))) visit(name, v, unit);
-  });
+// The fields the run frames log, in the registry's order: visit(name, array, unit). (A field of
+// slots, the walls' ξ, is never a frame field.)
+template <class Visit> void for_each_logged(const BeadState& p, bool velocities, Visit&& visit) {
+  bead_field::for_each_entry(
+      p, [&](const char* name, const auto& v, unsigned sets, const char* unit) {
+        if constexpr (!bead_field::is_slots<std::decay_t<decltype(v)>>)
+          if ((sets & bead_field::frame) || (velocities && (sets & bead_field::frame_velocities)))
+            visit(name, v, unit);
+      });
 }
 
 // A field's element as the log stores it: float32 values or uint32 counts, one, three or one per
@@ -146,7 +150,7 @@ template <class T> void gather_bytes(const Simulation& sim, const std::vector<T>
 
 } // namespace
 
-std::vector<BeadSeries> logged_series(const Particles& p, const LogHeader& h) {
+std::vector<BeadSeries> logged_series(const BeadState& p, const LogHeader& h) {
   std::vector<BeadSeries> out;
   for_each_logged(p, h.write_velocities, [&](const char* name, const auto& v, const char* unit) {
     using Element = LoggedElement<std::decay_t<decltype(v[0])>>;
@@ -198,7 +202,7 @@ void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
   // Made for each frame: its memory file, which grows as chunks are rewritten, goes with it.
   ChunkEncoder encoder(layout_);
   if (log_) log_->begin_frame(group);
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   const auto& datasets = layout_.group(group);
   const std::size_t rank = static_cast<std::size_t>(link.rank()), ranks = static_cast<std::size_t>(link.ranks());
   std::vector<ChunkPiece> mine;
@@ -245,7 +249,7 @@ void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
 
 // A lone run's frame: each field in bead-id order, as the log takes it, into `f`.
 void FrameOutput::write_bead_values(LogGroup group, const Simulation& sim, FrameView& f) {
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   sim.in_id_order(p.position, position_);
   f.position = position_.empty() ? nullptr : position_.data()->data();
   if (group == LogGroup::run) {
@@ -269,7 +273,7 @@ void FrameOutput::write_bead_values(LogGroup group, const Simulation& sim, Frame
 }
 
 void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   FrameView f;
   f.step = sim.step_count();
   f.time_s = time;

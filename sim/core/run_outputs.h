@@ -68,7 +68,7 @@ LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOp
 
 // Frames: the simulation's arrays gathered from cell order into the log's bead order and appended:
 // position, and in run frames every per-bead field the registry flags for the log
-// (core/bead_fields.h: frame, frame_velocities when the case logs velocities), in its order;
+// (state/bead_fields.h: frame, frame_velocities when the case logs velocities), in its order;
 // every frame also checks that no bead has left the drum (InputError naming the case). In a
 // decomposed run only rank 0 has the log (`log` null elsewhere) and every rank calls write():
 // no rank gathers the frame; each field goes to the ranks that own its bead-id slabs, which
@@ -95,7 +95,7 @@ private:
 // frame_velocities fields with `velocities`), each quantized in quantized storage to the log's
 // precision for its unit (K: temperature_precision_k, s: wall_contact_time_precision_s, J:
 // wall_heat_precision_j; others kept as float32).
-std::vector<BeadSeries> logged_series(const Particles& p, const LogHeader& h);
+std::vector<BeadSeries> logged_series(const BeadState& p, const LogHeader& h);
 
 // The run's progress: simulated time, rate and time left, on one line (common/progress_line.h);
 // the time left from the rate since this process started (a resumed run starts at done0).

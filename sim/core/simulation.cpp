@@ -43,16 +43,16 @@ ContactModels contact_models_of(const RunParameters& r) {
 Simulation::Simulation(const RunParameters& parameters, int threads)
     : params_(parameters), threads_(std::max(1, threads)), team_(threads_), dt_(params_.schedule.time_step_s),
       contact_loop_(contact_models_of(params_)), sort_interval_(params_.sort_interval_steps) {
-  walls_.slots = wall_slot_count(params_.drum);
+  beads_.wall_tangential_overlap.width = static_cast<std::size_t>(wall_slot_count(params_.drum));
   gravity_ = params_.gravity;
   neighbors_.configure(params_.max_diameter_m(), params_.neighbor_skin_m, &team_);
   add_heat_channels();
 }
 
-// Channel 0 in Particles' own heat fields; each heat variant's in four fields registered now,
-// named as the run's with "@<variant>", in the sets of the run's (core/bead_fields.h).
+// Channel 0 in BeadState' own heat fields; each heat variant's in four fields registered now,
+// named as the run's with "@<variant>", in the sets of the run's (state/bead_fields.h).
 void Simulation::add_heat_channels() {
-  Particles& p = particles_;
+  BeadState& p = beads_;
   heat_.push_back({"", &params_.heat, &p.temperature, &p.heat_flow, &p.wall_heat_received, &p.wall_heat_flow, {}, {}});
   using namespace bead_field;
   for (const HeatVariant& v : params_.heat_variants) {
@@ -69,27 +69,27 @@ void Simulation::add_heat_channels() {
 void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids,
                              bool for_checkpoint) {
   const std::size_t n = position.size();
-  particles_.resize(n);
-  if (!ids.empty()) std::copy(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(std::min(n, ids.size())), particles_.id.begin());
+  beads_.resize(n);
+  if (!ids.empty())
+    std::copy(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(std::min(n, ids.size())),
+              beads_.id.begin());
   for (std::size_t i = 0; i < n; ++i) {
     const int s = species[i];
     const SpeciesParameters& sp = params_.species[static_cast<std::size_t>(s)];
     const double r = sp.radius_m, mass = sp.mass_kg;
-    particles_.species[i] = s;
-    particles_.position[i] = position[i];
-    particles_.radius[i] = r;
-    particles_.mass[i] = mass;
-    particles_.inverse_mass[i] = 1 / mass;
-    particles_.inverse_inertia[i] = 1 / (0.4 * mass * r * r);
+    beads_.species[i] = s;
+    beads_.position[i] = position[i];
+    beads_.radius[i] = r;
+    beads_.mass[i] = mass;
+    beads_.inverse_mass[i] = 1 / mass;
+    beads_.inverse_inertia[i] = 1 / (0.4 * mass * r * r);
     for (const HeatChannel& c : heat_) (*c.temperature)[i] = c.model->initial_temperature_k;
   }
-  walls_.reset(n);
-  rolling_.assign(n, 0.0);
-  owned_ = n;
+  beads_.owned = n; // (resize: no ξ, no wall touched, no rolling sums)
   neighbors_.clear();
   next_sort_step_ = 0; // the first rebuild sorts
   if (for_checkpoint) return;
-  neighbors_.build(particles_.position, particles_.radius);
+  neighbors_.build(beads_.position, beads_.radius);
   compute_forces_and_heat(false);
 }
 
@@ -124,8 +124,8 @@ void Simulation::step() {
 // v += F/m h, omega += tau/I h, then x += v dt, noting each thread's two largest excesses
 // e_i = |x_i - x_i(build)| - a_i over the beads' allowances a_i: one pass over the beads.
 void Simulation::kick_and_drift(double h, double dt) {
-  Particles& p = particles_;
-  const std::size_t n = owned_; // a decomposed run's ghosts move with their owners
+  BeadState& p = beads_;
+  const std::size_t n = beads_.owned; // a decomposed run's ghosts move with their owners
   const std::vector<Vec3>& built = neighbors_.build_positions();
   const std::vector<double>& allowance = neighbors_.allowances();
   const bool built_for_these = built.size() == p.size(), uniform = allowance.size() != p.size();
@@ -187,8 +187,8 @@ bool Simulation::skin_may_be_closed() const {
 // of speed, v_99, get a = skin/2; a faster bead gets a = (skin/2) v / v_99 (capped), so that it
 // is expected to use up its allowance no sooner than the bulk uses up skin/2.
 void Simulation::neighbor_allowances(std::vector<double>& allowance) {
-  const Particles& p = particles_;
-  const std::size_t n = owned_;
+  const BeadState& p = beads_;
+  const std::size_t n = beads_.owned;
   const double base = neighbors_.base_allowance(), cap = neighbors_.max_allowance();
   allowance.assign(n, base);
   if (n < 100 || cap <= base) return;
@@ -207,7 +207,7 @@ void Simulation::neighbor_allowances(std::vector<double>& allowance) {
 // The second half kick of beads [begin, end); with heat on (dt_heat > 0), the heat step of each
 // heat channel.
 void Simulation::kick_and_conduct(std::size_t begin, std::size_t end, double h, double dt_heat) {
-  Particles& p = particles_;
+  BeadState& p = beads_;
   for (std::size_t i = begin; i < end; ++i) {
     p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
     p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
@@ -224,11 +224,11 @@ void Simulation::conduct(const HeatChannel& c, std::size_t begin, std::size_t en
   const double* const q = c.heat_flow->data();
   const double* const from_walls = c.wall_heat_flow->data();
   const double* const thermal_mass = c.model->thermal_mass_j_k.data();
-  const std::int32_t* const species = particles_.species.data();
+  const std::int32_t* const species = beads_.species.data();
   int not_finite = 0; // the state's check: 0 K < T < 1e30 K, the walls' heat finite
   if (c.model->dealt()) { // m c per (species, dealt thermal material): physics/heat_model.h
     const std::uint8_t* const dealt = c.model->dealt_material.data();
-    const std::uint32_t* const id = particles_.id.data();
+    const std::uint32_t* const id = beads_.id.data();
     const std::size_t materials = c.model->materials;
 #pragma omp simd reduction(| : not_finite)
     for (std::size_t i = begin; i < end; ++i) {
@@ -254,12 +254,12 @@ void Simulation::conduct(const HeatChannel& c, std::size_t begin, std::size_t en
 // 0 K), named with the quantity: the run stops there, before the state reaches a frame or a
 // checkpoint, so the last checkpoint stays a good one to go back to.
 void Simulation::stop_at_non_finite_state() const {
-  const Particles& p = particles_;
+  const BeadState& p = beads_;
   std::ptrdiff_t worst = -1;
   std::string what;
   double worst_temperature = 0;
   auto bad = [](const Vec3& v) { return !(v.cwiseAbs().maxCoeff() < 1e30); };
-  for (std::size_t i = 0; i < owned_; ++i) {
+  for (std::size_t i = 0; i < beads_.owned; ++i) {
     std::string q = bad(p.position[i]) ? "position" : bad(p.velocity[i]) ? "velocity" : bad(p.angular_velocity[i]) ? "angular velocity" : "";
     double t = 0;
     for (const HeatChannel& c : heat_) {
@@ -297,9 +297,11 @@ void Simulation::count_wall_heat(double dt_heat) {
 // check's collective and received after it, so that the two waits for the other ranks overlap; at
 // a build the ghosts are then made anew.
 void Simulation::refresh_neighbors() {
-  if (domain_) domain_->post_ghost_motion(*this), profile_.lap(StepPhase::ghost_motion);
+  if (domain_)
+    domain_->post_ghost_motion(beads_), profile_.lap(StepPhase::ghost_motion);
   const bool rebuild_due = skin_may_be_closed();
-  if (domain_) domain_->finish_ghost_motion(*this), profile_.lap(StepPhase::ghost_motion);
+  if (domain_)
+    domain_->finish_ghost_motion(beads_), profile_.lap(StepPhase::ghost_motion);
   if (rebuild_due) refresh_neighbors_now();
 }
 
@@ -309,18 +311,21 @@ void Simulation::refresh_neighbors() {
 // (core/domain_link.h) at every build; the list then holds owned-owned and owned-ghost pairs.
 void Simulation::refresh_neighbors_now(bool replicated) {
   if (domain_) {
-    domain_->redistribute(*this, replicated); // allowance_scratch_: owned beads' and ghosts'
+    DomainBed bed{beads_, neighbors_,
+                  [this]() -> std::vector<double>& { return owned_allowances(); }};
+    domain_->redistribute(bed, replicated); // allowance_scratch_: owned beads' and ghosts'
     profile_.lap(StepPhase::redistribution);
-    const std::size_t n = particles_.size();
-    rolling_.assign(n, 0.0);
-    walls_.refresh_touching();
-    neighbors_.build(particles_.position, particles_.radius, allowance_scratch_, owned_, particles_.id.data());
+    const std::size_t n = beads_.size();
+    beads_.rolling.assign(n, 0.0);
+    beads_.refresh_wall_touching();
+    neighbors_.build(beads_.position, beads_.radius, allowance_scratch_, beads_.owned,
+                     beads_.id.data());
     profile_.lap(StepPhase::list_build);
     return;
   }
   if (sort_interval_ > 0 && step_ >= next_sort_step_) reorder_beads();
   neighbor_allowances(allowance_scratch_);
-  neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
+  neighbors_.build(beads_.position, beads_.radius, allowance_scratch_);
   profile_.lap(StepPhase::list_build);
 }
 
@@ -338,29 +343,28 @@ void Simulation::attach_share(DomainLink* link) {
 void Simulation::sort_beads() {
   reorder_beads();
   neighbor_allowances(allowance_scratch_);
-  neighbors_.build(particles_.position, particles_.radius, allowance_scratch_);
+  neighbors_.build(beads_.position, beads_.radius, allowance_scratch_);
 }
 
 // Cell order for every per-bead array, the wall springs and the list's live contacts; the caller
 // builds the list next.
 void Simulation::reorder_beads() {
-  const std::vector<std::uint32_t> order = neighbors_.spatial_order(particles_.position);
+  const std::vector<std::uint32_t> order = neighbors_.spatial_order(beads_.position);
   const std::size_t n = order.size();
   std::vector<std::uint32_t> new_of_old(n);
   for (std::size_t i = 0; i < n; ++i) new_of_old[order[i]] = static_cast<std::uint32_t>(i);
   permute_beads(order);
-  walls_.refresh_touching();
+  beads_.refresh_wall_touching();
   neighbors_.renumber(new_of_old);
   next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_);
 }
 
 void Simulation::permute_beads(const std::vector<std::uint32_t>& order) {
-  particles_.permute(order);
-  walls_.permute(order);
+  beads_.permute(order);
 }
 
 void Simulation::start_wall_exposure() {
-  Particles& p = particles_;
+  BeadState& p = beads_;
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.wall_contact_time[i].fill(0.0);
     for (std::size_t part = 0; part < wall_part_count; ++part)
@@ -374,7 +378,7 @@ void Simulation::start_wall_exposure() {
 // to their owners before the kick: while the sums travel, every owned bead they do not reach
 // finishes its step, then the ones they do (the same arithmetic bead by bead).
 void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKick* kick) {
-  const ContactBed bed{particles_, rolling_, neighbors_, walls_, owned_, heat_};
+  const ContactBed bed{beads_, neighbors_, beads_.owned, heat_};
   const ContactStep step{dt_, drum_speed_, drum_angle_, gravity_, heat_on_, step_exposure};
   contact_loop_.sum_blocks(team_, bed, step);
   profile_.lap(StepPhase::contacts);
@@ -387,24 +391,24 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
   if (domain_) {
     team_.run_chunks(blocks, add_windows);
     profile_.lap(StepPhase::contacts);
-    domain_->send_ghost_sums(*this);
+    domain_->send_ghost_sums(beads_);
     profile_.lap(StepPhase::ghost_sums);
     const std::vector<std::uint32_t>& receivers = domain_->sum_receivers();
     team_.run_chunks(blocks, [&](std::size_t block) { // each block's rows between the receivers
-      const auto [begin, end] = contact_loop_.owned_rows(block, owned_);
+      const auto [begin, end] = contact_loop_.owned_rows(block, beads_.owned);
       std::size_t i = begin;
       for (auto r = std::lower_bound(receivers.begin(), receivers.end(), begin); r != receivers.end() && *r < end; ++r)
         finish_rows(i, *r), i = *r + 1;
       finish_rows(i, end);
     });
     profile_.lap(StepPhase::kick_and_heat);
-    domain_->add_ghost_sums(*this);
+    domain_->add_ghost_sums(beads_);
     profile_.lap(StepPhase::ghost_sums);
     for (const std::uint32_t i : receivers) finish_rows(i, i + 1);
   } else {
     team_.run_chunks(blocks, [&](std::size_t block) {
       add_windows(block);
-      const auto [begin, end] = contact_loop_.owned_rows(block, owned_);
+      const auto [begin, end] = contact_loop_.owned_rows(block, beads_.owned);
       finish_rows(begin, end);
     });
   }
@@ -416,28 +420,31 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
 // ---- observables -------------------------------------------------------------------------------
 
 double Simulation::kinetic_energy() const {
-  const Particles& p = particles_;
+  const BeadState& p = beads_;
   double e = 0;
-  for (std::size_t i = 0; i < owned_; ++i)
+  for (std::size_t i = 0; i < beads_.owned; ++i)
     e += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() +
          0.5 / p.inverse_inertia[i] * p.angular_velocity[i].squaredNorm();
   return domain_ ? domain_->sum(e) : e;
 }
 
 std::size_t Simulation::bead_count() const {
-  return domain_ ? static_cast<std::size_t>(domain_->sum(static_cast<std::uint64_t>(owned_))) : owned_;
+  return domain_ ? static_cast<std::size_t>(domain_->sum(static_cast<std::uint64_t>(beads_.owned)))
+                 : beads_.owned;
 }
 
 double Simulation::highest_bead() const {
   double y = -HUGE_VAL;
-  for (std::size_t i = 0; i < owned_; ++i) y = std::max(y, particles_.position[i].y());
+  for (std::size_t i = 0; i < beads_.owned; ++i)
+    y = std::max(y, beads_.position[i].y());
   return domain_ ? domain_->max(y) : y;
 }
 
 double Simulation::mean_temperature(std::size_t c) const {
   const std::vector<double>& t = *heat_[c].temperature;
   double s = 0;
-  for (std::size_t i = 0; i < owned_; ++i) s += t[i];
+  for (std::size_t i = 0; i < beads_.owned; ++i)
+    s += t[i];
   if (domain_) s = domain_->sum(s);
   const std::size_t n = bead_count();
   return n ? s / static_cast<double>(n) : 0.0;
@@ -448,7 +455,8 @@ double Simulation::bed_heat_content(std::size_t c) const {
   const std::vector<double>& t = *heat_[c].temperature;
   const double t0 = h.initial_temperature_k;
   double s = 0;
-  for (std::size_t i = 0; i < owned_; ++i) s += thermal_mass(i, c) * (t[i] - t0);
+  for (std::size_t i = 0; i < beads_.owned; ++i)
+    s += thermal_mass(i, c) * (t[i] - t0);
   return domain_ ? domain_->sum(s) : s;
 }
 
@@ -469,15 +477,15 @@ double Simulation::energy_residual(std::size_t c) const {
 }
 
 std::ptrdiff_t Simulation::escaped_bead() const {
-  const Particles& p = particles_;
-  for (std::size_t i = 0; i < owned_; ++i)
+  const BeadState& p = beads_;
+  for (std::size_t i = 0; i < beads_.owned; ++i)
     if (!inside_drum(params_.drum, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(i);
   return -1;
 }
 
 std::int64_t Simulation::escaped_bead_id() const {
   const std::ptrdiff_t b = escaped_bead();
-  const double id = b >= 0 ? static_cast<double>(particles_.id[static_cast<std::size_t>(b)]) : -1.0;
+  const double id = b >= 0 ? static_cast<double>(beads_.id[static_cast<std::size_t>(b)]) : -1.0;
   return static_cast<std::int64_t>(domain_ ? domain_->max(id) : id);
 }
 

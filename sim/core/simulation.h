@@ -17,10 +17,9 @@
 #include "core/heat_channel.h"
 #include "core/pair_tables.h"
 #include "core/run_parameters.h"
-#include "core/particles.h"
 #include "core/step_profile.h"
-#include "core/wall_overlaps.h"
 #include "neighbor/neighbor_list.h"
+#include "state/bead_state.h"
 #include "walls/drum_walls.h"
 
 namespace tumble {
@@ -54,8 +53,8 @@ public:
   // Gravity as a vector (the case gives its magnitude along -y; verification tests turn it).
   void set_gravity(const Vec3& g) { gravity_ = g; }
 
-  Particles& particles() { return particles_; }
-  const Particles& particles() const { return particles_; }
+  BeadState& beads() { return beads_; }
+  const BeadState& beads() const { return beads_; }
   double time_step() const { return dt_; }
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
@@ -71,7 +70,7 @@ public:
   const std::array<double, wall_part_count>& wall_heat(std::size_t c = 0) const { return heat_[c].wall_heat; }
   // m c of the bead at index i in heat channel c's model (J/K).
   double thermal_mass(std::size_t i, std::size_t c = 0) const {
-    return heat_[c].model->thermal_mass(static_cast<std::size_t>(particles_.species[i]), particles_.id[i]);
+    return heat_[c].model->thermal_mass(static_cast<std::size_t>(beads_.species[i]), beads_.id[i]);
   }
   std::size_t contact_count() const { return contacts_; } // this rank's
   std::size_t neighbor_builds() const { return neighbors_.builds(); }
@@ -95,7 +94,7 @@ public:
   std::size_t total_contacts() const;
   std::array<double, wall_part_count> total_wall_heat(std::size_t c = 0) const;
 
-  // The index (in particles(); its log number is particles().id of it) of a bead of this rank
+  // The index (in beads(); its log number is beads().id of it) of a bead of this rank
   // whose centre has left the drum, or -1.
   std::ptrdiff_t escaped_bead() const;
   // The log number of a bead (of any rank) whose centre has left the drum, or -1 (collective).
@@ -110,28 +109,30 @@ public:
   // this step's forces and heat flows anew with the ghosts. Collective.
   void attach_share(DomainLink* link);
   DomainLink* domain() const { return domain_; }
-  std::size_t owned() const { return owned_; } // beads [0, owned) are this rank's
-  void set_owned(std::size_t n) { owned_ = n; }
+  std::size_t owned() const { return beads_.owned; } // beads [0, owned) are this rank's
+  void set_owned(std::size_t n) { beads_.owned = n; }
   // The owned beads' allowances for the next build (the link appends the ghosts').
   std::vector<double>& owned_allowances() {
     neighbor_allowances(allowance_scratch_);
     return allowance_scratch_;
   }
-  std::vector<double>& rolling_sums() { return rolling_; }
-  // Reorders (or, with fewer indices, keeps only) the beads: every per-bead array and the wall
-  // ξ; the new bead i is the old order[i]. The neighbour list is the caller's business.
+  // Reorders (or, with fewer indices, keeps only) the beads: every per-bead array of the store,
+  // the wall ξ with them; the new bead i is the old order[i]. The neighbour list is the caller's.
   void permute_beads(const std::vector<std::uint32_t>& order);
   // The same as the bytes of the values, in bead-id order; with a link, on rank 0 only.
   template <class T> void in_id_order_bytes(const std::vector<T>& field, std::vector<unsigned char>& bytes) const {
-    if (domain_) return domain_->gather_in_id_order(particles_.id, owned_, field.data(), sizeof(T), bytes);
+    if (domain_)
+      return domain_->gather_in_id_order(beads_.id, beads_.owned, field.data(), sizeof(T), bytes);
     bytes.resize(field.size() * sizeof(T));
-    for (std::size_t i = 0; i < field.size(); ++i) std::memcpy(&bytes[particles_.id[i] * sizeof(T)], &field[i], sizeof(T));
+    for (std::size_t i = 0; i < field.size(); ++i)
+      std::memcpy(&bytes[beads_.id[i] * sizeof(T)], &field[i], sizeof(T));
   }
   // A bead's field values in bead-id order (the log's order); with a link, on rank 0 only.
   template <class T> void in_id_order(const std::vector<T>& field, std::vector<T>& out) const {
-    if (!domain_) return particles_.in_id_order(field, out);
+    if (!domain_)
+      return beads_.in_id_order(field, out);
     std::vector<unsigned char> bytes;
-    domain_->gather_in_id_order(particles_.id, owned_, field.data(), sizeof(T), bytes);
+    domain_->gather_in_id_order(beads_.id, beads_.owned, field.data(), sizeof(T), bytes);
     out.resize(bytes.size() / sizeof(T));
     if (!bytes.empty()) std::memcpy(static_cast<void*>(out.data()), bytes.data(), bytes.size());
   }
@@ -143,10 +144,8 @@ public:
   // contact in progress counts as an episode.
   void start_wall_exposure();
 
-  // Checkpoint access (state that is not in Particles).
+  // Checkpoint access (state that is not in BeadState).
   NeighborList& neighbors() { return neighbors_; }
-  WallOverlaps& wall_overlaps() { return walls_; }
-  const WallOverlaps& wall_overlaps() const { return walls_; }
   ContactLoop& contact_loop() { return contact_loop_; }
   // The counters, with heat channel 0's wall heat; every other channel's starts from zero.
   void restore_counters(double time, std::int64_t step, double drum_angle,
@@ -187,12 +186,10 @@ private:
   int threads_;
   ThreadTeam team_;
   double dt_;
-  Particles particles_;
+  BeadState beads_;
   NeighborList neighbors_;
-  WallOverlaps walls_;
   ContactLoop contact_loop_;
-  std::vector<HeatChannel> heat_; // the run's own heat, then each heat variant's
-  std::vector<double> rolling_;     // per bead: summed rolling-torque magnitude this step
+  std::vector<HeatChannel> heat_;                    // the run's own heat, then each heat variant's
   std::vector<std::array<double, 2>> member_excess_; // per chunk: the two largest |x - x_build| - a
   std::atomic<bool> state_not_finite_{false};       // set by any thread that met a non-finite state this step
   [[noreturn]] void stop_at_non_finite_state() const;
@@ -208,7 +205,6 @@ private:
   Vec3 gravity_;
   mutable StepProfile profile_; // laps only: no effect on any result
   DomainLink* domain_ = nullptr;
-  std::size_t owned_ = 0; // the whole bed without a link
 };
 
 } // namespace tumble

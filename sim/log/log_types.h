@@ -29,7 +29,7 @@ struct SpeciesInfo {
 // A per-bead series of the run frames beyond position (/particles/beads/<name>): float32 values
 // or uint32 counts, one, three (x, y, z) or one per wall part a bead, with its unit, quantized in
 // quantized storage to `precision` (0: kept as float32). The simulator says which of its fields
-// are logged (core/bead_fields.h); the log library writes and reads whatever is listed.
+// are logged (state/bead_fields.h); the log library writes and reads whatever is listed.
 enum class SeriesShape { scalar, vector, per_wall }; // [N], [N][3], [N][walls]
 struct BeadSeries {
   std::string name;

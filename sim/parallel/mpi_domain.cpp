@@ -63,12 +63,19 @@ private:
   std::vector<std::uint32_t> key_, value_;
 };
 
-// What travels, per bead, is the registry's (core/bead_fields.h): a migrating bead's `migrate`
+// What travels, per bead, is the registry's (state/bead_fields.h): a migrating bead's `migrate`
 // fields; a ghost at a build its `ghost_build` fields and its allowance; each step a ghost's
-// `ghost_step` fields out and its `sums_back` fields and rolling sum back, added to the owner's.
-std::size_t ghost_record(const Particles& p) { return bead_field::doubles_in(p, bead_field::ghost_build) + 1; }
-std::size_t motion_record(const Particles& p) { return bead_field::doubles_in(p, bead_field::ghost_step); }
-std::size_t sums_record(const Particles& p) { return bead_field::doubles_in(p, bead_field::sums_back) + 1; }
+// `ghost_step` fields out and its `sums_back` fields (the rolling sum among them) back, added to
+// the owner's. No field is packed by hand.
+std::size_t ghost_record(const BeadState& p) {
+  return bead_field::doubles_in(p, bead_field::ghost_build) + 1;
+}
+std::size_t motion_record(const BeadState& p) {
+  return bead_field::doubles_in(p, bead_field::ghost_step);
+}
+std::size_t sums_record(const BeadState& p) {
+  return bead_field::doubles_in(p, bead_field::sums_back);
+}
 
 } // namespace
 
@@ -264,9 +271,8 @@ void MpiDomain::to_slabs(const std::vector<std::uint32_t>& id, std::size_t owned
 // New cuts from the owned beads' positions: all of them up to 2^17 beads in the bed, else every
 // k-th bead by log number (the same sample on every rank; the cuts are then within a few per
 // cent of the exact counts).
-void MpiDomain::make_cuts(const Simulation& sim, bool replicated) {
-  const Particles& p = sim.particles();
-  const std::size_t owned = sim.owned();
+void MpiDomain::make_cuts(const BeadState& p, bool replicated) {
+  const std::size_t owned = p.owned;
   std::vector<Vec3> sample;
   if (replicated) {
     sample.assign(p.position.begin(), p.position.begin() + static_cast<std::ptrdiff_t>(owned));
@@ -304,12 +310,12 @@ void MpiDomain::find_neighbor_ranks() {
     if (r != rank_ && cuts_.box(r).within(mine, halo_)) neighbor_ranks_.push_back(r);
 }
 
-void MpiDomain::redistribute(Simulation& sim, bool replicated) {
+void MpiDomain::redistribute(DomainBed& bed, bool replicated) {
   ++builds_;
   started_ = true;
-  NeighborList& list = sim.neighbors();
-  Particles& p = sim.particles();
-  const std::size_t owned = sim.owned();
+  NeighborList& list = bed.pairs;
+  BeadState& p = bed.beads;
+  const std::size_t owned = p.owned;
   if (halo_ <= 0) { // 2 R_max + 2 a_max: the farthest pair the list can hold
     double r = 0;
     for (std::size_t i = 0; i < owned; ++i) r = std::max(r, p.radius[i]);
@@ -342,15 +348,16 @@ void MpiDomain::redistribute(Simulation& sim, bool replicated) {
   }
   // 2. Rebalance when the owned counts have drifted apart (and at the start).
   if (cuts_.empty() || replicated) { // the first cuts (a fresh start, or the bed split anew)
-    make_cuts(sim, replicated);
+    make_cuts(bed.beads, replicated);
   } else {
     const double n = static_cast<double>(owned), most = max(n), mean = sum(n) / size_;
-    if (mean > 0 && most / mean > threshold_) make_cuts(sim, false), ++rebalances_;
+    if (mean > 0 && most / mean > threshold_)
+      make_cuts(bed.beads, false), ++rebalances_;
   }
   // 3. The beads to their owners, in cell order; 4. the ghosts.
-  migrate(sim, replicated);
-  make_ghosts(sim);
-  const double n = static_cast<double>(sim.owned()), most = max(n), mean = sum(n) / size_;
+  migrate(bed, replicated);
+  make_ghosts(bed);
+  const double n = static_cast<double>(bed.beads.owned), most = max(n), mean = sum(n) / size_;
   imbalance_ = mean > 0 ? most / mean : 1.0;
 }
 
@@ -367,13 +374,14 @@ MpiDomain::contacts_of(std::size_t i) const {
 // permutation keeps the staying beads and the arrivals, in cell order. (At every build: the
 // contact loop's windows of later beads (core/contact_loop.h) would otherwise grow to the end of
 // the arrivals, and measured, the run was slower sorting only every contact.sort_interval_steps.)
-void MpiDomain::migrate(Simulation& sim, bool replicated) {
-  Particles& p = sim.particles();
-  const std::size_t owned = sim.owned();
+void MpiDomain::migrate(DomainBed& bed, bool replicated) {
+  BeadState& p = bed.beads;
+  const std::size_t owned = p.owned;
   std::vector<int> dest(owned);
   for (std::size_t i = 0; i < owned; ++i) dest[i] = cuts_.owner(p.position[i]);
   std::vector<std::vector<double>> out(static_cast<std::size_t>(size_));
-  if (!replicated) pack_leavers(sim, dest, out);
+  if (!replicated)
+    pack_leavers(p, dest, out);
   std::vector<std::uint32_t> keep;
   keep.reserve(owned);
   std::vector<Contact> staying; // the contacts the staying beads carry stay too
@@ -385,28 +393,26 @@ void MpiDomain::migrate(Simulation& sim, bool replicated) {
     }
   carried_.swap(staying);
   const std::size_t here = p.size();
-  const std::size_t end = replicated ? here : unpack_arrivals(sim, exchange_all(out), here);
+  const std::size_t end = replicated ? here : unpack_arrivals(p, exchange_all(out), here);
   for (std::size_t i = here; i < end; ++i) keep.push_back(static_cast<std::uint32_t>(i));
   // Cell order; contacts are by log number, so nothing to renumber.
   std::vector<Vec3> kept_position(keep.size());
   for (std::size_t k = 0; k < keep.size(); ++k) kept_position[k] = p.position[keep[k]];
-  const std::vector<std::uint32_t> order = sim.neighbors().spatial_order(kept_position);
+  const std::vector<std::uint32_t> order = bed.pairs.spatial_order(kept_position);
   std::vector<std::uint32_t> sorted(keep.size());
   for (std::size_t k = 0; k < keep.size(); ++k) sorted[k] = keep[order[k]];
-  sim.permute_beads(sorted); // the leavers and the ghosts are dropped
-  sim.set_owned(keep.size());
+  p.permute(sorted); // the leavers and the ghosts are dropped
+  p.owned = keep.size();
 }
 
-// Packs each leaving bead for its rank: [fields..., wall ξ, contacts, (hi, ξ) per contact].
-void MpiDomain::pack_leavers(const Simulation& sim, const std::vector<int>& dest, std::vector<std::vector<double>>& out) const {
-  const Particles& p = sim.particles();
-  const std::vector<Vec3>& wall_xi = sim.wall_overlaps().tangential_overlap;
-  const std::size_t slots = sim.wall_overlaps().width();
+// Packs each leaving bead for its rank: [the store's migrate fields (its wall ξ among them),
+// contacts, (hi, ξ) per contact].
+void MpiDomain::pack_leavers(const BeadState& p, const std::vector<int>& dest,
+                             std::vector<std::vector<double>>& out) const {
   for (std::size_t i = 0; i < dest.size(); ++i) {
     if (dest[i] == rank_) continue;
     std::vector<double>& b = out[static_cast<std::size_t>(dest[i])];
     bead_field::pack(p, i, bead_field::migrate, b);
-    for (std::size_t s = 0; s < slots; ++s) put(b, wall_xi[i * slots + s]);
     const auto [c0, c1] = contacts_of(i);
     b.push_back(static_cast<double>(c1 - c0));
     for (auto c = c0; c != c1; ++c) b.push_back(double(c->hi)), put(b, c->tangential_overlap);
@@ -430,28 +436,24 @@ std::vector<double> MpiDomain::exchange_all(const std::vector<std::vector<double
   return recvbuf;
 }
 
-// The arrived beads after the first n, with their wall ξ and contacts; the new count.
-std::size_t MpiDomain::unpack_arrivals(Simulation& sim, const std::vector<double>& arrived, std::size_t n) {
-  Particles& p = sim.particles();
-  std::vector<Vec3>& wall_xi = sim.wall_overlaps().tangential_overlap;
-  const std::size_t slots = sim.wall_overlaps().width();
-  // Counted first (a record: the fields, the wall ξ, its contacts' count, then (hi, ξ) each), so
-  // that the arrays grow once.
-  const std::size_t fixed = bead_field::doubles_in(p, bead_field::migrate) + 3 * slots;
+// The arrived beads after the first n, with their contacts; the new count.
+std::size_t MpiDomain::unpack_arrivals(BeadState& p, const std::vector<double>& arrived,
+                                       std::size_t n) {
+  // Counted first (a record: the fields, its contacts' count, then (hi, ξ) each), so that the
+  // arrays grow once.
+  const std::size_t fixed = bead_field::doubles_in(p, bead_field::migrate);
   std::size_t arrivals = 0;
   for (const double* q = arrived.data(); q < arrived.data() + arrived.size(); ++arrivals) {
     q += fixed;
     q += 1 + 4 * static_cast<std::size_t>(*q);
   }
   p.extend(n + arrivals);
-  wall_xi.resize((n + arrivals) * slots, Vec3::Zero());
   const double* q = arrived.data();
   const double* const end = q + arrived.size();
   while (q < end) {
     const std::size_t i = n++;
     ++beads_arrived_;
     bead_field::unpack(p, i, bead_field::migrate, q);
-    for (std::size_t s = 0; s < slots; ++s) wall_xi[i * slots + s] = get3(q);
     const auto contacts = static_cast<std::size_t>(*q++);
     for (std::size_t c = 0; c < contacts; ++c) {
       const auto hi = static_cast<std::uint32_t>(*q++);
@@ -464,10 +466,10 @@ std::size_t MpiDomain::unpack_arrivals(Simulation& sim, const std::vector<double
 
 // Sends each neighbour rank the owned beads within the halo of its box, appends theirs as
 // ghosts, and puts the carried contacts back into the list (as local indices).
-void MpiDomain::make_ghosts(Simulation& sim) {
-  Particles& p = sim.particles();
-  const std::size_t owned = sim.owned(), slots = sim.wall_overlaps().width();
-  std::vector<double>& allowance = sim.owned_allowances(); // owned beads' first
+void MpiDomain::make_ghosts(DomainBed& bed) {
+  BeadState& p = bed.beads;
+  const std::size_t owned = p.owned;
+  std::vector<double>& allowance = bed.owned_allowances(); // owned beads' first
   const std::size_t ranks = neighbor_ranks_.size();
   send_.assign(ranks, {});
   std::vector<Box> boxes;
@@ -482,7 +484,7 @@ void MpiDomain::make_ghosts(Simulation& sim) {
     for (const std::uint32_t i : send_[k]) {
       std::vector<double>& b = out_[k];
       bead_field::pack(p, i, bead_field::ghost_build, b);
-      b.push_back(allowance.size() == owned ? allowance[i] : sim.neighbors().base_allowance());
+      b.push_back(allowance.size() == owned ? allowance[i] : bed.pairs.base_allowance());
     }
   in_.assign(ranks, {});
   exchange(out_, in_);
@@ -490,11 +492,11 @@ void MpiDomain::make_ghosts(Simulation& sim) {
   ghost_begin_.assign(ranks + 1, owned);
   const std::size_t record = ghost_record(p);
   for (std::size_t k = 0; k < ranks; ++k) n += in_[k].size() / record;
-  if (allowance.size() != owned) allowance.assign(owned, sim.neighbors().base_allowance());
+  if (allowance.size() != owned)
+    allowance.assign(owned, bed.pairs.base_allowance());
   // Ghost slots (after the owned beads, which migrate() left alone): motion and mass terms from
   // the owner, the rest zero (never read for a ghost).
   p.extend(n);
-  sim.wall_overlaps().tangential_overlap.resize(n * slots, Vec3::Zero());
   allowance.resize(n);
   std::size_t g = owned;
   for (std::size_t k = 0; k < ranks; ++k) {
@@ -508,13 +510,13 @@ void MpiDomain::make_ghosts(Simulation& sim) {
   ghost_begin_[ranks] = g;
   ghosts_ = n - owned;
   ghost_sum_ += ghosts_;
-  carry_contacts(sim);
+  carry_contacts(bed);
 }
 
 // The carried contacts into the list as local indices (owned beads and ghosts): each pair in
 // the row of its lower index.
-void MpiDomain::carry_contacts(Simulation& sim) const {
-  const Particles& p = sim.particles();
+void MpiDomain::carry_contacts(DomainBed& bed) const {
+  const BeadState& p = bed.beads;
   const std::size_t n = p.size();
   const IndexOfId local(p.id.data(), n);
   std::vector<NeighborList::Carried> contacts;
@@ -525,7 +527,7 @@ void MpiDomain::carry_contacts(Simulation& sim) const {
     const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
     contacts.push_back({std::min(ua, ub), std::max(ua, ub), ua < ub ? c.tangential_overlap : Vec3(-c.tangential_overlap)});
   }
-  sim.neighbors().carry(n, std::move(contacts));
+  bed.pairs.carry(n, std::move(contacts));
 }
 
 void MpiDomain::exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in,
@@ -574,8 +576,7 @@ void MpiDomain::wait_exchange() {
   posted_.clear();
 }
 
-void MpiDomain::post_ghost_motion(Simulation& sim) {
-  Particles& p = sim.particles();
+void MpiDomain::post_ghost_motion(BeadState& p) {
   const std::size_t ranks = neighbor_ranks_.size();
   out_.resize(ranks), in_.resize(ranks);
   const std::size_t motion = motion_record(p);
@@ -589,9 +590,8 @@ void MpiDomain::post_ghost_motion(Simulation& sim) {
   post_exchange(out_, in_, sizes_);
 }
 
-void MpiDomain::finish_ghost_motion(Simulation& sim) {
+void MpiDomain::finish_ghost_motion(BeadState& p) {
   wait_exchange();
-  Particles& p = sim.particles();
   const std::size_t ranks = neighbor_ranks_.size();
   const std::size_t motion = motion_record(p);
   ++ghost_steps_;
@@ -603,35 +603,30 @@ void MpiDomain::finish_ghost_motion(Simulation& sim) {
   }
 }
 
-void MpiDomain::send_ghost_sums(Simulation& sim) {
-  Particles& p = sim.particles();
-  const std::vector<double>& roll = sim.rolling_sums();
+void MpiDomain::send_ghost_sums(BeadState& p) {
   const std::size_t ranks = neighbor_ranks_.size();
   out_.resize(ranks), in_.resize(ranks);
   const std::size_t sums = sums_record(p);
   for (std::size_t k = 0; k < ranks; ++k) {
     out_[k].resize((ghost_begin_[k + 1] - ghost_begin_[k]) * sums);
     double* w = out_[k].data();
-    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g) bead_field::pack_into(p, g, bead_field::sums_back, w), *w++ = roll[g];
+    for (std::size_t g = ghost_begin_[k]; g < ghost_begin_[k + 1]; ++g)
+      bead_field::pack_into(p, g, bead_field::sums_back, w);
   }
   sizes_.resize(ranks);
   for (std::size_t k = 0; k < ranks; ++k) sizes_[k] = send_[k].size() * sums;
   post_exchange(out_, in_, sizes_);
 }
 
-void MpiDomain::add_ghost_sums(Simulation& sim) {
+void MpiDomain::add_ghost_sums(BeadState& p) {
   wait_exchange();
-  Particles& p = sim.particles();
-  std::vector<double>& roll = sim.rolling_sums();
   const std::size_t sums = sums_record(p);
   for (std::size_t k = 0; k < neighbor_ranks_.size(); ++k) {
     if (in_[k].size() != send_[k].size() * sums)
       throw std::runtime_error("rank " + std::to_string(neighbor_ranks_[k]) + " returned the wrong number of ghost sums");
     const double* q = in_[k].data();
-    for (const std::uint32_t i : send_[k]) {
+    for (const std::uint32_t i : send_[k])
       bead_field::unpack_adding(p, i, bead_field::sums_back, q);
-      roll[i] += *q++;
-    }
   }
 }
 
@@ -656,7 +651,7 @@ std::vector<double> MpiDomain::state() const {
   return v;
 }
 
-void MpiDomain::restore_state(const std::vector<double>& v, Simulation& sim) {
+void MpiDomain::restore_state(const std::vector<double>& v, const BeadState& p) {
   std::size_t at = 0;
   auto next = [&] {
     if (at >= v.size()) throw std::runtime_error("the decomposition's saved state is cut short");
@@ -666,7 +661,8 @@ void MpiDomain::restore_state(const std::vector<double>& v, Simulation& sim) {
   rebalances_ = static_cast<std::size_t>(next());
   cuts_ = Bisection::from_flat(v, at);
   const auto ranks = static_cast<std::size_t>(next());
-  neighbor_ranks_.assign(ranks, 0), send_.assign(ranks, {}), ghost_begin_.assign(ranks + 1, sim.owned());
+  neighbor_ranks_.assign(ranks, 0), send_.assign(ranks, {}),
+      ghost_begin_.assign(ranks + 1, p.owned);
   for (std::size_t k = 0; k < ranks; ++k) {
     neighbor_ranks_[k] = static_cast<int>(next());
     ghost_begin_[k] = static_cast<std::size_t>(next());
@@ -676,11 +672,12 @@ void MpiDomain::restore_state(const std::vector<double>& v, Simulation& sim) {
   }
   for (const auto& s : send_)
     for (const std::uint32_t i : s)
-      if (i >= sim.owned()) throw std::runtime_error("the checkpoint's ghost lists name a bead this rank does not own");
+      if (i >= p.owned)
+        throw std::runtime_error("the checkpoint's ghost lists name a bead this rank does not own");
   find_sum_receivers();
-  if (ghost_begin_[ranks] != sim.particles().size())
+  if (ghost_begin_[ranks] != p.size())
     throw std::runtime_error("the checkpoint's ghosts do not match this rank's beads");
-  ghosts_ = sim.particles().size() - sim.owned();
+  ghosts_ = p.size() - p.owned;
 }
 
 std::string MpiDomain::summary() const {

@@ -42,11 +42,11 @@ public:
                        const std::function<void(int, const std::string&)>& on_rank0) override;
 
   std::vector<int> cut_for(const std::vector<Vec3>& positions) override;
-  void redistribute(Simulation& sim, bool replicated) override;
-  void post_ghost_motion(Simulation& sim) override;
-  void finish_ghost_motion(Simulation& sim) override;
-  void send_ghost_sums(Simulation& sim) override;
-  void add_ghost_sums(Simulation& sim) override;
+  void redistribute(DomainBed& bed, bool replicated) override;
+  void post_ghost_motion(BeadState& p) override;
+  void finish_ghost_motion(BeadState& p) override;
+  void send_ghost_sums(BeadState& p) override;
+  void add_ghost_sums(BeadState& p) override;
   const std::vector<std::uint32_t>& sum_receivers() const override { return receivers_; }
   std::string broadcast_bytes(const std::string& from_rank0) override;
   void to_slabs(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field, std::size_t bytes_per_bead,
@@ -54,7 +54,7 @@ public:
   void gather_in_id_order(const std::vector<std::uint32_t>& id, std::size_t owned, const void* field,
                           std::size_t bytes_per_bead, std::vector<unsigned char>& out) override;
   std::vector<double> state() const override;
-  void restore_state(const std::vector<double>& state, Simulation& sim) override;
+  void restore_state(const std::vector<double>& state, const BeadState& p) override;
   std::string summary() const override;
 
   // Measurements (scripts/bench, tests).
@@ -74,14 +74,15 @@ public:
   bool started() const { return started_; }
 
 private:
-  void make_cuts(const Simulation& sim, bool replicated);
+  void make_cuts(const BeadState& p, bool replicated);
   void find_neighbor_ranks();
-  void migrate(Simulation& sim, bool replicated);
-  void pack_leavers(const Simulation& sim, const std::vector<int>& dest, std::vector<std::vector<double>>& out) const;
+  void migrate(DomainBed& bed, bool replicated);
+  void pack_leavers(const BeadState& p, const std::vector<int>& dest,
+                    std::vector<std::vector<double>>& out) const;
   std::vector<double> exchange_all(const std::vector<std::vector<double>>& out);
-  std::size_t unpack_arrivals(Simulation& sim, const std::vector<double>& arrived, std::size_t n);
-  void make_ghosts(Simulation& sim);
-  void carry_contacts(Simulation& sim) const;
+  std::size_t unpack_arrivals(BeadState& p, const std::vector<double>& arrived, std::size_t n);
+  void make_ghosts(DomainBed& bed);
+  void carry_contacts(DomainBed& bed) const;
   // Sends buffers to the neighbour ranks and receives theirs: with `in_sizes` (each step: the
   // sizes follow from the ghost lists) in one round of messages, else sizes first.
   void exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in,

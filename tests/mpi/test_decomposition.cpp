@@ -57,7 +57,7 @@ TestCaseSpec bed_spec() {
 
 void stir(Simulation& sim) {
   Random rng(11);
-  Particles& p = sim.particles();
+  BeadState& p = sim.beads();
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.velocity[i] = Vec3(rng.uniform(-0.2, 0.2), rng.uniform(-0.5, 0.1), rng.uniform(-0.2, 0.2));
     p.angular_velocity[i] = Vec3(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50));
@@ -97,12 +97,12 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
   const double residual_at_start = split.energy_residual(), alone_at_start = alone.energy_residual();
 
   alone.step(), split.step();
-  const auto force = whole(split, split.particles().force), torque = whole(split, split.particles().torque);
+  const auto force = whole(split, split.beads().force), torque = whole(split, split.beads().torque);
   const std::size_t contacts = split.total_contacts();
   if (world_rank() == 0) {
     std::vector<Vec3> f0, t0;
-    alone.particles().in_id_order(alone.particles().force, f0);
-    alone.particles().in_id_order(alone.particles().torque, t0);
+    alone.beads().in_id_order(alone.beads().force, f0);
+    alone.beads().in_id_order(alone.beads().torque, t0);
     double scale = 0, torque_scale = 0;
     for (std::size_t i = 0; i < f0.size(); ++i) scale = std::max(scale, f0[i].norm()), torque_scale = std::max(torque_scale, t0[i].norm());
     INFO("contacts " << contacts << " decomposed, " << alone.contact_count() << " alone; largest force " << scale << " N");
@@ -116,8 +116,8 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
 
   // 400 steps of the turning drum: beads cross between the ranks with their springs.
   for (int s = 0; s < 400; ++s) alone.step(), split.step();
-  const auto x = whole(split, split.particles().position), v = whole(split, split.particles().velocity);
-  const auto temperature = whole(split, split.particles().temperature);
+  const auto x = whole(split, split.beads().position), v = whole(split, split.beads().velocity);
+  const auto temperature = whole(split, split.beads().temperature);
   const double residual = split.energy_residual() - residual_at_start, given = [&] {
     double q = 0;
     for (double w : split.total_wall_heat()) q += std::abs(w);
@@ -128,9 +128,9 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
   if (world_rank() == 0) {
     std::vector<Vec3> x0, v0;
     std::vector<double> t0;
-    alone.particles().in_id_order(alone.particles().position, x0);
-    alone.particles().in_id_order(alone.particles().velocity, v0);
-    alone.particles().in_id_order(alone.particles().temperature, t0);
+    alone.beads().in_id_order(alone.beads().position, x0);
+    alone.beads().in_id_order(alone.beads().velocity, v0);
+    alone.beads().in_id_order(alone.beads().temperature, t0);
     double dt = 0;
     for (std::size_t i = 0; i < t0.size(); ++i) dt = std::max(dt, std::abs(t0[i] - temperature[i]));
     std::printf("after 400 steps: %.0f beads changed rank carrying %.0f contacts; largest difference in x %.3g m, v %.3g m/s, "
@@ -157,22 +157,22 @@ TEST_CASE("a bed inserted on its owners, each rank placing its own beads, is the
   const std::vector<std::int32_t> species_seen = split.insert_beads(&domain);
   CHECK(species_seen == species); // every rank knows the whole bed's species (the log's header)
   // Before the ghosts are made this rank holds its own beads alone, about its share.
-  const std::size_t share = split.particles().size();
+  const std::size_t share = split.beads().size();
   CHECK(share <= 1.1 * static_cast<double>(species.size()) / domain.ranks());
   CHECK(domain.sum(static_cast<std::uint64_t>(share)) == species.size());
   split.attach_share(&domain);
   CHECK(domain.sum(static_cast<double>(domain.beads_arrived())) == 0); // each bead was placed on its owner
   REQUIRE(split.bead_count() == alone.bead_count());
   REQUIRE(domain.ghosts() > 0);
-  const auto x = whole(split, split.particles().position);
-  const auto s = whole(split, split.particles().species);
-  const auto f = whole(split, split.particles().force);
+  const auto x = whole(split, split.beads().position);
+  const auto s = whole(split, split.beads().species);
+  const auto f = whole(split, split.beads().force);
   if (world_rank() == 0) {
     std::vector<Vec3> x0, f0;
     std::vector<std::int32_t> s0;
-    alone.particles().in_id_order(alone.particles().position, x0);
-    alone.particles().in_id_order(alone.particles().species, s0);
-    alone.particles().in_id_order(alone.particles().force, f0);
+    alone.beads().in_id_order(alone.beads().position, x0);
+    alone.beads().in_id_order(alone.beads().species, s0);
+    alone.beads().in_id_order(alone.beads().force, f0);
     CHECK(largest_difference(x, x0) == 0); // the same positions, bit for bit
     CHECK(s == s0);
     CHECK(s0 == species);
@@ -182,10 +182,10 @@ TEST_CASE("a bed inserted on its owners, each rank placing its own beads, is the
   }
   // Falling together: the same beds 300 steps on (round-off apart, as in the case above).
   for (int step = 0; step < 300; ++step) alone.step(), split.step();
-  const auto x1 = whole(split, split.particles().position);
+  const auto x1 = whole(split, split.beads().position);
   if (world_rank() == 0) {
     std::vector<Vec3> x0;
-    alone.particles().in_id_order(alone.particles().position, x0);
+    alone.beads().in_id_order(alone.beads().position, x0);
     CHECK(largest_difference(x1, x0) <= 1e-9);
   }
 }
@@ -225,7 +225,7 @@ TEST_CASE("a decomposed run puts each rank's beads in cell order at every build,
     split.step();
     if (split.neighbors().generation() == generation) continue; // no build this step
     ++builds;
-    const Particles& p = split.particles();
+    const BeadState& p = split.beads();
     const std::vector<Vec3> x(p.position.begin(), p.position.begin() + static_cast<std::ptrdiff_t>(split.owned()));
     const std::vector<std::uint32_t> order = split.neighbors().spatial_order(x);
     for (std::size_t i = 0; i < order.size(); ++i) out_of_order += order[i] != i;
@@ -244,15 +244,16 @@ TEST_CASE("a field registered at run time migrates with its beads and reaches th
   split.insert_beads();
   using namespace bead_field;
   auto tag_of = [](std::uint32_t id) { return std::sqrt(2.0 + id) * 1e-3 + 1.0 / (3.0 + id); };
-  std::vector<double>& tag = split.particles().add_field("test_tag", migrate | ghost_build);
-  for (std::size_t i = 0; i < tag.size(); ++i) tag[i] = tag_of(split.particles().id[i]);
+  std::vector<double>& tag = split.beads().add_field("test_tag", migrate | ghost_build);
+  for (std::size_t i = 0; i < tag.size(); ++i)
+    tag[i] = tag_of(split.beads().id[i]);
   MpiDomain domain(MPI_COMM_WORLD, 1.1);
   split.attach(&domain);
   split.set_drum_speed(4.0);
   for (int s = 0; s < 1500; ++s) split.step();
   const double arrived = domain.sum(static_cast<double>(domain.beads_arrived()));
   // Owned beads and ghosts alike hold their own bead's value.
-  const Particles& p = split.particles();
+  const BeadState& p = split.beads();
   const std::vector<double>& moved = p.extra_fields.at(0).values;
   double wrong = 0;
   for (std::size_t i = 0; i < p.size(); ++i) wrong += moved[i] != tag_of(p.id[i]);
@@ -265,7 +266,7 @@ TEST_CASE("a field registered at run time migrates with its beads and reaches th
   CHECK(split.bead_count() == 1500);
   // Checkpointed on these ranks and taken whole (a resume on another rank count): the field comes
   // back in bead-id order, every bead's own value.
-  split.particles().extra_fields.at(0).sets |= checkpoint;
+  split.beads().extra_fields.at(0).sets |= checkpoint;
   std::optional<TempDir> dir;
   if (domain.rank() == 0) dir.emplace();
   const std::string log = dir ? dir->file("memory.h5") : std::string();
@@ -274,7 +275,7 @@ TEST_CASE("a field registered at run time migrates with its beads and reaches th
     const std::vector<CheckpointEntry> written = list_checkpoints(log);
     REQUIRE(written.size() == 1);
     const CheckpointRecords whole = read_checkpoint(written.front().path, checkpoint_size_bound(1500));
-    Particles layout;
+    BeadState layout;
     layout.add_field("test_tag", checkpoint);
     const CheckpointRecords bed = whole_bed_records(whole, "memory", layout);
     const auto values = record_as<double>(bed, "test_tag", "memory");
@@ -335,7 +336,7 @@ TEST_CASE("a decomposed run's frames, written by bead-id slabs with no rank gath
   // rank (of 2 or 4) encodes slabs and sends them.
   LogHeader h = make_header(run, alone, RunOptions{});
   h.write_velocities = true;
-  h.bead_series = logged_series(alone.particles(), h);
+  h.bead_series = logged_series(alone.beads(), h);
   h.frame_chunk_beads = 400;
   // The logs on rank 0, in a directory only it makes (and removes).
   std::optional<TempDir> dir;
@@ -351,7 +352,7 @@ TEST_CASE("a decomposed run's frames, written by bead-id slabs with no rank gath
   // Falling together, each rank's beads in cell order, not bead-id order; then a frame of the moved beds.
   alone.set_drum_speed(4.0), split.set_drum_speed(4.0);
   for (int step = 0; step < 300; ++step) alone.step(), split.step();
-  const std::vector<std::uint32_t>& ids = split.particles().id;
+  const std::vector<std::uint32_t>& ids = split.beads().id;
   const bool out_of_order = !std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(split.owned()));
   CHECK(domain.any(out_of_order));
   if (domain.rank() == 0) lone_frames.write(LogGroup::run, alone, 1.0);

@@ -9,7 +9,7 @@
 
 namespace tumble::test {
 
-// The per-bead series tumble-sim logs (core/bead_fields.h's frame fields): temperature, the
+// The per-bead series tumble-sim logs (state/bead_fields.h's frame fields): temperature, the
 // velocities with h.write_velocities, the wall exposure; quantized as the simulator quantizes them.
 inline void set_standard_series(LogHeader& h) {
   h.bead_series = {{"temperature", false, SeriesShape::scalar, "K", h.temperature_precision_k}};

@@ -40,7 +40,7 @@ TEST_CASE("a bead at a baffle's inner edge gets the normal from the edge to its 
   sim.refresh();
   const Vec3 expected_normal = Vec3(-1, -1, 0).normalized();
   const double hertz = sim.tables().wall(0, WallPart::baffles).hertz;
-  const Vec3 f = sim.particles().force[0]; // gravity 0 in this case: the contact alone
+  const Vec3 f = sim.beads().force[0]; // gravity 0 in this case: the contact alone
   CHECK(f.norm() == Approx(hertz * std::pow(overlap, 1.5)).epsilon(1e-6));
   CHECK(f.normalized().dot(expected_normal) == Approx(1.0).epsilon(1e-9));
 }
@@ -74,7 +74,7 @@ TEST_CASE("a bead in the corner of baffle and cylinder gets both contacts", "[ve
   const double f_cyl = sim.tables().wall(0, WallPart::cylinder).hertz * std::pow(overlap, 1.5);
   const double f_baf = sim.tables().wall(0, WallPart::baffles).hertz * std::pow(overlap, 1.5);
   const Vec3 expected = f_cyl * cyl.normal + f_baf * baf.normal;
-  CHECK((sim.particles().force[0] - expected).norm() < 1e-9 * expected.norm());
+  CHECK((sim.beads().force[0] - expected).norm() < 1e-9 * expected.norm());
   CHECK(sim.contact_count() == 2);
 }
 
@@ -104,17 +104,18 @@ TEST_CASE("64 baffles: the last baffle's contact keeps its spring in the last sl
   const Vec3 u(std::cos(phi), std::sin(phi), 0), w(-std::sin(phi), std::cos(phi), 0);
   const Vec3 x = (d.inner_radius_m - d.baffle_height_m / 2) * u + (d.baffle_thickness_m / 2 + r - overlap) * w + Vec3(0, 0, 0.02);
   sim.place_beads({0}, {x});
-  sim.particles().velocity[0] = 0.01 * u; // along the baffle: a tangential spring builds up
+  sim.beads().velocity[0] = 0.01 * u; // along the baffle: a tangential spring builds up
   sim.refresh();
   for (int s = 0; s < 5; ++s) sim.step();
   const std::size_t last = static_cast<std::size_t>(slot_first_baffle + k);
-  CHECK(sim.wall_overlaps().tangential_overlap[last].norm() > 0);
-  for (std::size_t s = 0; s < last; ++s) CHECK(sim.wall_overlaps().tangential_overlap[s].norm() == 0);
+  CHECK(sim.beads().wall_tangential_overlap.values[last].norm() > 0);
+  for (std::size_t s = 0; s < last; ++s)
+    CHECK(sim.beads().wall_tangential_overlap.values[s].norm() == 0);
   // Moved away from every wall, the bead forgets the spring.
-  sim.particles().position[0] = Vec3(0, 0, 0.02);
-  sim.particles().velocity[0] = Vec3::Zero();
+  sim.beads().position[0] = Vec3(0, 0, 0.02);
+  sim.beads().velocity[0] = Vec3::Zero();
   sim.step();
-  CHECK(sim.wall_overlaps().tangential_overlap[last].norm() == 0);
+  CHECK(sim.beads().wall_tangential_overlap.values[last].norm() == 0);
 }
 
 TEST_CASE("the cylinder and both plates: slot, overlap, normal into the bead and the contact point, each alone and together",

@@ -1,4 +1,4 @@
-// The per-bead field registry (core/bead_fields.h): a field registered at run time rides along
+// The per-bead field registry (state/bead_fields.h): a field registered at run time rides along
 // wherever the registry's sets say, bit for bit: through re-sorts of the beads and through a
 // checkpoint into a fresh simulation; a field outside the checkpoint set is not stored; a field
 // in the frame set reaches the log as a per-bead series of its own (and its XDMF sidecar), one
@@ -44,13 +44,16 @@ TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit
   Simulation sim(resolve_run(c), 2);
   sim.insert_beads();
   using namespace bead_field;
-  std::vector<double>& tag = sim.particles().add_field("test_tag", migrate | ghost_build | checkpoint);
-  std::vector<double>& scratch = sim.particles().add_field("test_scratch", migrate); // not checkpointed
-  for (std::size_t i = 0; i < tag.size(); ++i) tag[i] = tag_of(sim.particles().id[i]), scratch[i] = 1.0;
-  REQUIRE(doubles_in(sim.particles(), checkpoint) == 3 * 5 + 1 + 1 + 1 + 4 + 4 + 1 + 1 + 1);
+  std::vector<double>& tag = sim.beads().add_field("test_tag", migrate | ghost_build | checkpoint);
+  std::vector<double>& scratch = sim.beads().add_field("test_scratch", migrate); // not checkpointed
+  for (std::size_t i = 0; i < tag.size(); ++i)
+    tag[i] = tag_of(sim.beads().id[i]), scratch[i] = 1.0;
+  // position, velocities, force, torque; temperature, species, id; the exposure; the walls' ξ (7
+  // slots: the cylinder, two plates, four baffles); the tag.
+  REQUIRE(doubles_in(sim.beads(), checkpoint) == 3 * 5 + 1 + 1 + 1 + 4 + 4 + 1 + 1 + 3 * 7 + 1);
   sim.set_drum_speed(30.0 * 2 * M_PI / 60);
   for (int s = 0; s < 600; ++s) sim.step();
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   REQUIRE_FALSE(std::is_sorted(p.id.begin(), p.id.end())); // the beads were re-sorted
   REQUIRE(p.extra_fields.size() == 2);
   const std::vector<double>& moved = p.extra_fields[0].values;
@@ -68,9 +71,9 @@ TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit
     const auto species = record_as<std::int32_t>(records, "species", "memory");
     again.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", "memory"));
   }
-  again.particles().add_field("test_tag", migrate | ghost_build | checkpoint);
+  again.beads().add_field("test_tag", migrate | ghost_build | checkpoint);
   restore_checkpoint(again, records, "memory", false);
-  const Particles& q = again.particles();
+  const BeadState& q = again.beads();
   REQUIRE(q.id == p.id);
   CHECK(q.extra_fields[0].values == p.extra_fields[0].values);
   CHECK(q.position == p.position);
@@ -80,7 +83,7 @@ TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit
   without.erase("test_tag");
   Simulation third(resolve_run(c), 1);
   third.place_beads(std::vector<int>(q.species.begin(), q.species.end()), q.position);
-  third.particles().add_field("test_tag", checkpoint);
+  third.beads().add_field("test_tag", checkpoint);
   CHECK_THROWS_WITH(restore_checkpoint(third, without, "memory", false), "memory: checkpoint record 'test_tag' is missing");
 }
 
@@ -92,12 +95,13 @@ TEST_CASE("a field registered at run time in the frame set reaches the log where
   Simulation sim(params, 1);
   sim.insert_beads();
   using namespace bead_field;
-  std::vector<double>& tag = sim.particles().add_field("test_tag", migrate | checkpoint | frame, "K s");
-  sim.particles().add_field("test_scratch", migrate | checkpoint); // not in the frames
-  for (std::size_t i = 0; i < tag.size(); ++i) tag[i] = tag_of(sim.particles().id[i]);
+  std::vector<double>& tag = sim.beads().add_field("test_tag", migrate | checkpoint | frame, "K s");
+  sim.beads().add_field("test_scratch", migrate | checkpoint); // not in the frames
+  for (std::size_t i = 0; i < tag.size(); ++i)
+    tag[i] = tag_of(sim.beads().id[i]);
   sim.set_drum_speed(30.0 * 2 * M_PI / 60);
   for (int s = 0; s < 300; ++s) sim.step(); // re-sorted: the log must put them back in bead order
-  REQUIRE_FALSE(std::is_sorted(sim.particles().id.begin(), sim.particles().id.end()));
+  REQUIRE_FALSE(std::is_sorted(sim.beads().id.begin(), sim.beads().id.end()));
   {
     RunOptions o;
     o.command_line = "test";
@@ -123,7 +127,7 @@ TEST_CASE("a field registered at run time in the frame set reaches the log where
   CHECK(names == std::vector<std::string>{"temperature", "wall_contact_time", "wall_contact_episodes", "wall_heat_received", "test_tag"});
   std::vector<float> logged;
   r.read_series(static_cast<std::size_t>(k), 1, logged);
-  REQUIRE(logged.size() == sim.particles().size());
+  REQUIRE(logged.size() == sim.beads().size());
   std::size_t wrong = 0;
   for (std::uint32_t id = 0; id < logged.size(); ++id) wrong += logged[id] != static_cast<float>(tag_of(id));
   CHECK(wrong == 0);

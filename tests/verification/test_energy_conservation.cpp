@@ -13,7 +13,7 @@ using namespace tumble::test;
 
 namespace {
 double elastic_energy(const Simulation& sim) {
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   double u = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::size_t j = i + 1; j < p.size(); ++j) {
@@ -42,7 +42,8 @@ TEST_CASE("energy is conserved with e = 1 and no friction in a closed box", "[ve
   Simulation sim(resolve_run(c), 2);
   sim.insert_beads();
   Random rng(3);
-  for (auto& v : sim.particles().velocity) v = Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
+  for (auto& v : sim.beads().velocity)
+    v = Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
   sim.refresh();
   const double e0 = sim.kinetic_energy() + elastic_energy(sim);
   std::int64_t collisions = 0;

@@ -23,7 +23,7 @@ TEST_CASE("two beads at a fixed overlap: the temperature difference decays at th
     Simulation sim(resolve_run(c), 1);
     const double r1 = 0.0015, r2 = 0.001, overlap = 4e-5, z = 0.02;
     sim.place_beads({0, 1}, {Vec3(0, 0, z), Vec3(r1 + r2 - overlap, 0, z)});
-    auto& p = sim.particles();
+    auto& p = sim.beads();
     for (std::size_t i = 0; i < 2; ++i) p.inverse_mass[i] = p.inverse_inertia[i] = 0; // held in place
     p.temperature[0] = 330.0;
     p.temperature[1] = 290.0;
@@ -65,7 +65,7 @@ TEST_CASE("a bead resting on a heated wall follows the analytic curve for its re
   sim.set_gravity(Vec3(0, 0, -9.81));
   sim.refresh();
   for (int s = 0; s < 20000; ++s) sim.step(); // come to rest on the rear plate (heat off)
-  auto& p = sim.particles();
+  auto& p = sim.beads();
   const double weight = p.mass[0] * 9.81;
   const double overlap = std::pow(weight / sim.tables().wall(0, WallPart::rear).hertz, 2.0 / 3.0); // Hertz
   CHECK(r - p.position[0].z() == Approx(overlap).epsilon(1e-3));
@@ -112,7 +112,7 @@ TEST_CASE("a small packed bed between a hot and adiabatic walls: exact balance, 
         worst_residual = std::max(worst_residual, std::abs(sim.energy_residual()) / given);
       }
     }
-    const auto& t = sim.particles().temperature;
+    const auto& t = sim.beads().temperature;
     const double lo = *std::min_element(t.begin(), t.end()), hi = *std::max_element(t.begin(), t.end());
     double given = 0;
     for (double q : sim.wall_heat()) given += q;
@@ -141,7 +141,7 @@ TEST_CASE("the softened-modulus correction scales conductance by (E*_sim / E*_re
     Simulation sim(resolve_run(c), 1);
     const double r = 0.0015, overlap = 4e-5, z = 0.02;
     sim.place_beads({0, 0}, {Vec3(0, 0, z), Vec3(2 * r - overlap, 0, z)});
-    auto& p = sim.particles();
+    auto& p = sim.beads();
     for (std::size_t i = 0; i < 2; ++i) p.inverse_mass[i] = p.inverse_inertia[i] = 0;
     p.temperature[0] = 330.0, p.temperature[1] = 290.0;
     sim.set_heat(true);

@@ -23,7 +23,7 @@ TEST_CASE("insertion places tiny beads in a big drum inside it and without overl
   const Case c = test_case(spec);
   Simulation sim(resolve_run(c), 1);
   sim.insert_beads();
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   REQUIRE(p.size() == 300);
   for (std::size_t i = 0; i < p.size(); ++i) {
     CHECK(inside_drum(sim.drum(), p.position[i], 0.0));
@@ -41,7 +41,7 @@ TEST_CASE("a bi-size bed too dense for the shuffled order goes in with the large
   const Case c = load_case_file(source_path("cases/small-drum.toml"), {"populations.small.count=3360", "populations.large.count=420"});
   Simulation sim(resolve_run(c), 1);
   sim.insert_beads();
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   REQUIRE(p.size() == 3780);
   double height[2] = {0, 0};
   std::size_t count[2] = {0, 0};

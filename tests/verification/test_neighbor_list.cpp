@@ -189,7 +189,7 @@ std::unique_ptr<Simulation> tumbling(const Case& c, int threads, int steps) {
   for (int s = 0; s < steps; ++s) sim->step();
   return sim;
 }
-std::vector<Vec3> by_id(const Particles& p, const std::vector<Vec3>& v) {
+std::vector<Vec3> by_id(const BeadState& p, const std::vector<Vec3>& v) {
   std::vector<Vec3> out;
   p.in_id_order(v, out);
   return out;
@@ -215,13 +215,13 @@ TEST_CASE("re-sorting the beads and per-bead allowances change no physics beyond
              single_run = tumbling(sorted_case, 1, steps);
   const Simulation &sorted = *sorted_run, &unsorted = *unsorted_run, &single = *single_run;
   // The sorted bed really was reordered.
-  const auto& id = sorted.particles().id;
+  const auto& id = sorted.beads().id;
   CHECK(!std::is_sorted(id.begin(), id.end()));
-  CHECK(std::is_sorted(unsorted.particles().id.begin(), unsorted.particles().id.end()));
+  CHECK(std::is_sorted(unsorted.beads().id.begin(), unsorted.beads().id.end()));
   // Beads fall and collide, so round-off differences grow; over 600 steps they stay tiny.
-  const auto a = by_id(sorted.particles(), sorted.particles().position);
-  const auto b = by_id(unsorted.particles(), unsorted.particles().position);
-  const auto c1 = by_id(single.particles(), single.particles().position);
+  const auto a = by_id(sorted.beads(), sorted.beads().position);
+  const auto b = by_id(unsorted.beads(), unsorted.beads().position);
+  const auto c1 = by_id(single.beads(), single.beads().position);
   double worst_sorting = 0, worst_threads = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     worst_sorting = std::max(worst_sorting, (a[i] - b[i]).norm());

@@ -23,11 +23,11 @@ Impact impact(const Case& c, double v, bool wall) {
   const double r = c.populations[0].diameter_m / 2, gap = 1e-5, zc = c.drum.depth_m / 2;
   if (wall) {
     sim.place_beads({0}, {Vec3(0, 0, r + gap)});
-    sim.particles().velocity[0] = Vec3(0, 0, -v);
+    sim.beads().velocity[0] = Vec3(0, 0, -v);
   } else {
     sim.place_beads({0, 0}, {Vec3(-r - gap, 0, zc), Vec3(r + gap, 0, zc)});
-    sim.particles().velocity[0] = Vec3(v / 2, 0, 0);
-    sim.particles().velocity[1] = Vec3(-v / 2, 0, 0);
+    sim.beads().velocity[0] = Vec3(v / 2, 0, 0);
+    sim.beads().velocity[1] = Vec3(-v / 2, 0, 0);
   }
   sim.refresh();
   std::int64_t in_contact = 0;
@@ -38,7 +38,7 @@ Impact impact(const Case& c, double v, bool wall) {
     else if (touched) break;
   }
   REQUIRE(touched);
-  const auto& p = sim.particles();
+  const auto& p = sim.beads();
   const double after = wall ? p.velocity[0].z() : p.velocity[1].x() - p.velocity[0].x();
   return {static_cast<double>(in_contact) * sim.time_step(), after / v};
 }

@@ -29,7 +29,7 @@ TEST_CASE("a sliding sphere starts rolling at t* and decelerates at 5/7 mu_r g",
     sim.set_gravity(Vec3(0, 0, -g));
     // Rest on the plane first (no bounce), then launch.
     for (int s = 0; s < 4000; ++s) sim.step();
-    auto& p = sim.particles();
+    auto& p = sim.beads();
     p.velocity[0] = Vec3(v0, 0, 0);
     p.angular_velocity[0] = Vec3::Zero();
     sim.refresh();
@@ -80,7 +80,7 @@ TEST_CASE("rolling friction from several contacts stops a spin without reversing
   Simulation sim(resolve_run(c), 1);
   const double r = 0.0015, d = 2 * r - 2e-5, z = 0.021;
   sim.place_beads({0, 0, 0, 0, 0}, {Vec3(0, 0, z), Vec3(d, 0, z), Vec3(-d, 0, z), Vec3(0, d, z), Vec3(0, -d, z)});
-  auto& p = sim.particles();
+  auto& p = sim.beads();
   for (std::size_t i = 1; i < 5; ++i) p.inverse_mass[i] = p.inverse_inertia[i] = 0; // held
   p.inverse_mass[0] = 0; // the centre bead may only spin
   p.angular_velocity[0] = Vec3(0, 0, 1e-3);

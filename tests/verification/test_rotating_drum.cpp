@@ -13,7 +13,7 @@ using namespace tumble;
 using namespace tumble::test;
 
 namespace {
-Vec3 centre_of_mass(const Particles& p) {
+Vec3 centre_of_mass(const BeadState& p) {
   Vec3 c = Vec3::Zero();
   double m = 0;
   for (std::size_t i = 0; i < p.size(); ++i) c += p.mass[i] * p.position[i], m += p.mass[i];
@@ -22,7 +22,7 @@ Vec3 centre_of_mass(const Particles& p) {
 
 // Slope angle (degrees) of the bed's free surface: the highest bead per 6 mm column, fitted by
 // least squares over the middle half of the bed's width.
-double surface_angle_deg(const Particles& p) {
+double surface_angle_deg(const BeadState& p) {
   std::map<int, double> top;
   double xmin = 1e9, xmax = -1e9;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -61,8 +61,8 @@ TEST_CASE("rotating drum, small bed: no escape, bed carried along, plausible ang
   sim.insert_beads();
   for (int s = 0; s < 12000; ++s) sim.step(); // settle
   REQUIRE(sim.escaped_bead() < 0);
-  const Vec3 before = centre_of_mass(sim.particles());
-  const double settled_angle = surface_angle_deg(sim.particles());
+  const Vec3 before = centre_of_mass(sim.beads());
+  const double settled_angle = surface_angle_deg(sim.beads());
   sim.set_drum_speed(c.drum.speed_rad_s);
   const double steps_per_second = 1.0 / sim.time_step();
   double angles = 0;
@@ -70,9 +70,10 @@ TEST_CASE("rotating drum, small bed: no escape, bed carried along, plausible ang
   for (int s = 1; s <= static_cast<int>(2.5 * steps_per_second); ++s) {
     sim.step();
     if (s % 500 == 0) REQUIRE(sim.escaped_bead() < 0);
-    if (s > static_cast<int>(1.5 * steps_per_second) && s % 400 == 0) angles += surface_angle_deg(sim.particles()), ++samples;
+    if (s > static_cast<int>(1.5 * steps_per_second) && s % 400 == 0)
+      angles += surface_angle_deg(sim.beads()), ++samples;
   }
-  const Vec3 after = centre_of_mass(sim.particles());
+  const Vec3 after = centre_of_mass(sim.beads());
   const double dynamic_angle = angles / samples;
   INFO("settled surface " << settled_angle << " deg, dynamic angle of repose " << dynamic_angle << " deg, centre of mass x "
                           << before.x() << " -> " << after.x() << " m");

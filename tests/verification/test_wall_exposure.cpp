@@ -58,7 +58,7 @@ TEST_CASE("a bead bouncing on a heated plate: one episode per impact, each as lo
     contact_steps += now;
     touching = now;
   }
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   REQUIRE(impacts == 3);
   CHECK(p.wall_contact_episodes[0][rear] == 3);
   CHECK(p.wall_contact_episodes[0][cylinder] == 0);
@@ -91,7 +91,7 @@ TEST_CASE("a bead resting on the heated cylinder from t = 0: one episode, contac
   sim.start_wall_exposure();
   const int steps = 5000;
   for (int s = 0; s < steps; ++s) sim.step();
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   CHECK(p.wall_contact_episodes[0][cylinder] == 1); // the contact in progress at t = 0
   CHECK(p.wall_contact_time[0][cylinder] == Approx(steps * sim.time_step()).epsilon(1e-12));
   CHECK(p.wall_contact_time[0][rear] == 0);
@@ -118,10 +118,11 @@ TEST_CASE("a small packed bed: the beads' wall heat sums to the walls', heat fro
   sim.set_heat(true);
   sim.start_wall_exposure();
   std::size_t touching_at_start = 0;
-  for (auto bits : sim.particles().wall_parts_touching) touching_at_start += (bits >> cylinder) & 1u;
+  for (auto bits : sim.beads().wall_parts_touching)
+    touching_at_start += (bits >> cylinder) & 1u;
   sim.set_drum_speed(10 * 2 * M_PI / 60);
   for (int s = 0; s < 6000; ++s) sim.step();
-  const Particles& p = sim.particles();
+  const BeadState& p = sim.beads();
   const double walls = std::accumulate(sim.wall_heat().begin(), sim.wall_heat().end(), 0.0);
   double received = 0, from_beads = 0, time = 0;
   std::uint64_t episodes = 0;

@@ -1,10 +1,11 @@
 #pragma once
 // The per-bead fields, listed once (LAMMPS's AtomVec field lists: fields_grow, fields_exchange,
 // fields_border, fields_comm, fields_reverse, fields_restart). Every loop over "all the fields"
-// walks this list: growing and reordering the arrays (Particles), a bead's migration to another
+// walks this list: growing and reordering the arrays (BeadState), a bead's migration to another
 // rank and its ghosts (sim/parallel), its checkpoint records (core/checkpoint). Adding a field is
 // one line here plus its physics; a field left out of a set it belongs to is a one-word fix here,
 // not a silent difference in one of ten hand-written lists.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -15,6 +16,17 @@
 
 namespace tumble::bead_field {
 
+// A per-bead field of a width set at run time: `width` values of T a bead, [bead * width + k]
+// (the wall ξ: one slot per wall a bead may touch, the cylinder, the plates and each baffle).
+template <class T> struct Slots {
+  std::size_t width = 0;
+  std::vector<T> values;
+  T* of(std::size_t bead) { return values.data() + bead * width; }
+  const T* of(std::size_t bead) const { return values.data() + bead * width; }
+};
+template <class V> inline constexpr bool is_slots = false;
+template <class T> inline constexpr bool is_slots<Slots<T>> = true;
+
 // The sets a field is in.
 enum Set : unsigned {
   migrate = 1u << 0,     // a bead's state, carried whole when it moves to another rank
@@ -22,14 +34,15 @@ enum Set : unsigned {
   ghost_step = 1u << 2,  // refreshed on the ghosts every step (their motion and temperature)
   sums_back = 1u << 3,   // a step's sums the ghosts hand back to the owner (added there)
   checkpoint = 1u << 4,  // stored in checkpoints, by its record name
-  since_exposure = 1u << 5, // a checkpoint record absent before the wall exposure (kept as it is then)
-  frame = 1u << 6,          // a per-bead series of every run frame of the log, by its name and unit
+  since_exposure =
+      1u << 5,     // a checkpoint record absent before the wall exposure (kept as it is then)
+  frame = 1u << 6, // a per-bead series of every run frame of the log, by its name and unit
   frame_velocities = 1u << 7, // the same, when the case logs velocities (log.write_velocities)
 };
 
 // Each field: its record name, its array, its sets and its unit (SI; the log's, for a frame
-// field), in one call of visit(name, array, sets, unit). `P` is Particles or const Particles
-// (core/particles.h); its extra_fields (per-bead doubles registered at run time, e.g. by a test)
+// field), in one call of visit(name, array, sets, unit). `P` is BeadState or const BeadState
+// (state/bead_state.h); its extra_fields (per-bead doubles registered at run time, e.g. by a test)
 // come last. The order is the log's order of its frame fields.
 template <class P, class Visit> void for_each_entry(P& p, Visit&& visit) {
   constexpr unsigned motion = migrate | ghost_build | ghost_step | checkpoint;
@@ -46,17 +59,27 @@ template <class P, class Visit> void for_each_entry(P& p, Visit&& visit) {
   visit("heat_flow", p.heat_flow, migrate | sums_back, "W");
   visit("species", p.species, migrate | ghost_build | checkpoint, "1");
   visit("bead_id", p.id, migrate | ghost_build | checkpoint, "1");
-  visit("wall_contact_time", p.wall_contact_time, migrate | checkpoint | since_exposure | frame, "s");
-  visit("wall_contact_episodes", p.wall_contact_episodes, migrate | checkpoint | since_exposure | frame, "1");
-  visit("wall_heat_received", p.wall_heat_received, migrate | checkpoint | since_exposure | frame, "J");
+  visit("wall_contact_time", p.wall_contact_time, migrate | checkpoint | since_exposure | frame,
+        "s");
+  visit("wall_contact_episodes", p.wall_contact_episodes,
+        migrate | checkpoint | since_exposure | frame, "1");
+  visit("wall_heat_received", p.wall_heat_received, migrate | checkpoint | since_exposure | frame,
+        "J");
   visit("wall_heat_flow", p.wall_heat_flow, migrate, "W");
   visit("wall_parts_touching", p.wall_parts_touching, migrate | checkpoint | since_exposure, "1");
-  for (auto& f : p.extra_fields) visit(f.name.c_str(), f.values, f.sets, f.unit.c_str()); // registered at run time
+  visit("wall_history", p.wall_tangential_overlap, migrate | checkpoint,
+        "m"); // ξ per wall slot (its record's old name)
+  visit("wall_touching", p.wall_touching, 0u,
+        "1"); // derived from ξ (BeadState::refresh_wall_touching)
+  visit("rolling", p.rolling, sums_back, "N m"); // this step's summed rolling-torque magnitude
+  for (auto& f : p.extra_fields)
+    visit(f.name.c_str(), f.values, f.sets, f.unit.c_str()); // registered at run time
 }
 
 // The same without the units: visit(name, array, sets).
 template <class P, class Visit> void for_each(P& p, Visit&& visit) {
-  for_each_entry(p, [&](const char* name, auto& v, unsigned sets, const char*) { visit(name, v, sets); });
+  for_each_entry(
+      p, [&](const char* name, auto& v, unsigned sets, const char*) { visit(name, v, sets); });
 }
 
 // ---- one element as doubles (how the MPI layer packs them: every value exact) ----
@@ -80,7 +103,7 @@ template <> struct Packing<Vec3> {
   }
 };
 template <class I>
-  requires std::is_integral_v<I>
+requires std::is_integral_v<I>
 struct Packing<I> { // integers of up to 32 bits are exact as doubles
   static_assert(sizeof(I) <= 4);
   static constexpr std::size_t doubles = 1;
@@ -90,26 +113,72 @@ struct Packing<I> { // integers of up to 32 bits are exact as doubles
 template <class T, std::size_t W> struct Packing<std::array<T, W>> {
   static constexpr std::size_t doubles = W * Packing<T>::doubles;
   static void write(double*& w, const std::array<T, W>& v) {
-    for (const T& x : v) Packing<T>::write(w, x);
+    for (const T& x : v)
+      Packing<T>::write(w, x);
   }
   static std::array<T, W> get(const double*& q) {
     std::array<T, W> v;
-    for (T& x : v) x = Packing<T>::get(q);
+    for (T& x : v)
+      x = Packing<T>::get(q);
     return v;
   }
 };
 
 // The value a new bead's slot starts with.
 template <class T> T zero() {
-  if constexpr (std::is_same_v<T, Vec3>) return Vec3::Zero();
-  else return T{};
+  if constexpr (std::is_same_v<T, Vec3>)
+    return Vec3::Zero();
+  else
+    return T{};
+}
+
+// ---- one field, whatever its form: an array of one element a bead, or Slots ----
+
+template <class V> struct ElementOf { using type = typename V::value_type; };
+template <class T> struct ElementOf<Slots<T>> { using type = T; };
+template <class V> using element_of = typename ElementOf<V>::type;
+
+// The elements one bead holds.
+template <class V> std::size_t per_bead(const V& v) {
+  if constexpr (is_slots<V>)
+    return v.width;
+  else
+    return 1;
+}
+// The field's contiguous elements (per_bead of them a bead).
+template <class V> auto& elements_of(V& v) {
+  if constexpr (is_slots<std::remove_const_t<V>>)
+    return v.values;
+  else
+    return v;
+}
+// n beads, all zero; n beads keeping the first ones, the new ones zero.
+template <class V> void assign_zero(V& v, std::size_t n) {
+  elements_of(v).assign(n * per_bead(v), zero<element_of<V>>());
+}
+template <class V> void resize_zero(V& v, std::size_t n) {
+  elements_of(v).resize(n * per_bead(v), zero<element_of<V>>());
+}
+// The bead at new index i is the one at old index order[i] (fewer indices keep only those). The
+// new array keeps the old one's length as its capacity: a decomposed run's ghosts, put back after
+// the owned beads at every build, then take no reallocation.
+template <class V> void permute(V& v, const std::vector<std::uint32_t>& order) {
+  auto& old = elements_of(v);
+  const std::size_t w = per_bead(v);
+  std::remove_reference_t<decltype(old)> out;
+  out.reserve(std::max(order.size() * w, old.size()));
+  for (const std::uint32_t i : order)
+    out.insert(out.end(), old.begin() + static_cast<std::ptrdiff_t>(i * w),
+               old.begin() + static_cast<std::ptrdiff_t>((i + 1) * w));
+  old.swap(out);
 }
 
 // How many doubles one bead's fields of a set take.
 template <class P> std::size_t doubles_in(const P& p, unsigned set) {
   std::size_t n = 0;
   for_each(p, [&](const char*, const auto& v, unsigned sets) {
-    if (sets & set) n += Packing<std::decay_t<decltype(v[0])>>::doubles;
+    if (sets & set)
+      n += per_bead(v) * Packing<element_of<std::decay_t<decltype(v)>>>::doubles;
   });
   return n;
 }
@@ -118,7 +187,12 @@ template <class P> std::size_t doubles_in(const P& p, unsigned set) {
 // sized for it (doubles_in per bead), as the per-step exchanges pack ...
 template <class P> void pack_into(const P& p, std::size_t i, unsigned set, double*& w) {
   for_each(p, [&](const char*, const auto& v, unsigned sets) {
-    if (sets & set) Packing<std::decay_t<decltype(v[0])>>::write(w, v[i]);
+    if (!(sets & set))
+      return;
+    using T = element_of<std::decay_t<decltype(v)>>;
+    const std::size_t k = per_bead(v);
+    for (std::size_t e = 0; e < k; ++e)
+      Packing<T>::write(w, elements_of(v)[i * k + e]);
   });
 }
 // ... or appended to a growing one (migration, the ghosts at a build).
@@ -130,14 +204,22 @@ template <class P> void pack(const P& p, std::size_t i, unsigned set, std::vecto
 }
 template <class P> void unpack(P& p, std::size_t i, unsigned set, const double*& q) {
   for_each(p, [&](const char*, auto& v, unsigned sets) {
-    if (sets & set) v[i] = Packing<std::decay_t<decltype(v[0])>>::get(q);
+    if (!(sets & set))
+      return;
+    using T = element_of<std::decay_t<decltype(v)>>;
+    const std::size_t k = per_bead(v);
+    for (std::size_t e = 0; e < k; ++e)
+      elements_of(v)[i * k + e] = Packing<T>::get(q);
   });
 }
 // The same for sums: each field of the set added to the bead's own.
 template <class P> void unpack_adding(P& p, std::size_t i, unsigned set, const double*& q) {
   for_each(p, [&](const char*, auto& v, unsigned sets) {
-    if constexpr (std::is_floating_point_v<std::decay_t<decltype(v[0])>> || std::is_same_v<std::decay_t<decltype(v[0])>, Vec3>)
-      if (sets & set) v[i] += Packing<std::decay_t<decltype(v[0])>>::get(q);
+    using V = std::decay_t<decltype(v)>;
+    using T = element_of<V>;
+    if constexpr (!is_slots<V> && (std::is_floating_point_v<T> || std::is_same_v<T, Vec3>))
+      if (sets & set)
+        v[i] += Packing<T>::get(q);
   });
 }
 } // namespace tumble::bead_field
