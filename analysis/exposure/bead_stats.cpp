@@ -125,15 +125,15 @@ ExposureRow exposure_row(const BeadExposure& b, const std::vector<char>& member)
   ExposureRow r;
   r.count = t.size();
   if (t.empty()) {
-    r.contact_time_mean_s = r.contact_time_sd_s = r.episodes_mean = r.episodes_sd = r.wall_heat_mean_j = r.wall_heat_sd_j = nan;
+    r.t_w_mean_s = r.t_w_sd_s = r.n_w_mean = r.n_w_sd = r.q_w_mean_j = r.q_w_sd_j = nan;
     r.heat_content_j = r.wall_heat_j = r.heat_from_beads_j = r.wall_share = nan;
     r.pearson_r = r.spearman_rho = r.slope_k_per_s = r.intercept_k = nan;
     return r;
   }
   const Spread st = spread(t), se = spread(e), sq = spread(q);
-  r.contact_time_mean_s = st.mean, r.contact_time_sd_s = st.std_dev;
-  r.episodes_mean = se.mean, r.episodes_sd = se.std_dev;
-  r.wall_heat_mean_j = sq.mean, r.wall_heat_sd_j = sq.std_dev;
+  r.t_w_mean_s = st.mean, r.t_w_sd_s = st.std_dev;
+  r.n_w_mean = se.mean, r.n_w_sd = se.std_dev;
+  r.q_w_mean_j = sq.mean, r.q_w_sd_j = sq.std_dev;
   r.heat_content_j = std::accumulate(h.begin(), h.end(), 0.0);
   r.wall_heat_j = std::accumulate(q.begin(), q.end(), 0.0);
   r.heat_from_beads_j = r.heat_content_j - r.wall_heat_j;

@@ -56,7 +56,7 @@ BeadExposure bead_exposure(const ExposureSetup& setup, const std::vector<float>&
 // One population in one frame.
 struct ExposureRow {
   std::size_t count = 0;
-  double contact_time_mean_s, contact_time_sd_s, episodes_mean, episodes_sd, wall_heat_mean_j, wall_heat_sd_j;
+  double t_w_mean_s, t_w_sd_s, n_w_mean, n_w_sd, q_w_mean_j, q_w_sd_j;
   double heat_content_j, wall_heat_j, heat_from_beads_j; // sums: H, Q_w, H - Q_w
   double wall_share;                                      // Q_w / H of the population
   double pearson_r, spearman_rho;                         // dT against t_w

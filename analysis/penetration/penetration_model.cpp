@@ -118,30 +118,35 @@ template <class F> void for_each_overlap(const std::vector<float>& xyz, const st
 } // namespace
 
 ContactNetwork contact_network(const std::vector<float>& xyz, const std::vector<double>& radius,
-                               const std::vector<std::int32_t>& class_of, const std::vector<double>& pair_coefficient,
-                               ConductanceModel law) {
+                               const std::vector<std::int32_t>& class_of,
+                               const std::vector<double>& pair_coefficient,
+                               ConductanceModel conductance_model) {
   const auto classes = static_cast<std::size_t>(std::lround(std::sqrt(static_cast<double>(pair_coefficient.size()))));
   ContactNetwork net;
   for_each_overlap(xyz, radius, [&](std::size_t i, std::size_t j, double d, double overlap) {
     const auto a = static_cast<std::size_t>(class_of[i]), b = static_cast<std::size_t>(class_of[j]);
     net.sum_conductance_length2 +=
-        contact_conductance(law, pair_coefficient[a * classes + b], std::sqrt(overlap), radius[i], radius[j], overlap) * d * d;
+        contact_conductance(conductance_model, pair_coefficient[a * classes + b],
+                            std::sqrt(overlap), radius[i], radius[j], overlap) *
+        d * d;
     ++net.contacts;
   });
   return net;
 }
 
 WallLayer cylinder_layer(const std::vector<float>& xyz, const std::vector<double>& radius,
-                         const std::vector<std::int32_t>& class_of, const std::vector<double>& cylinder_coefficient,
-                         ConductanceModel law, double drum_radius_m) {
+                         const std::vector<std::int32_t>& class_of,
+                         const std::vector<double>& cylinder_coefficient,
+                         ConductanceModel conductance_model, double drum_radius_m) {
   WallLayer layer;
   for (std::size_t i = 0; i < radius.size(); ++i) {
     const double x = xyz[3 * i], y = xyz[3 * i + 1], r = radius[i];
     const double overlap = std::hypot(x, y) + r - drum_radius_m; // into the concave cylinder
     if (!(overlap > 0)) continue;
     layer.angles_rad.push_back(std::atan2(y, x));
-    layer.conductance_w_k += contact_conductance(law, cylinder_coefficient[static_cast<std::size_t>(class_of[i])],
-                                                 std::sqrt(overlap), r, HUGE_VAL, overlap);
+    layer.conductance_w_k += contact_conductance(
+        conductance_model, cylinder_coefficient[static_cast<std::size_t>(class_of[i])],
+        std::sqrt(overlap), r, HUGE_VAL, overlap);
   }
   return layer;
 }
@@ -152,7 +157,7 @@ namespace {
 // physics/heat_model.h, as the simulator resolved it and the log recorded it, format 1.3): the
 // conductance law with its coefficients per bead class, the heated parts, each bead's m c.
 struct PenetrationSetup {
-  ConductanceModel law = ConductanceModel::paper;
+  ConductanceModel conductance_model = ConductanceModel::paper;
   std::vector<std::int32_t> class_of;       // per bead, its thermal class
   std::vector<double> pair_coefficient;     // [class a * classes + b]
   std::vector<double> cylinder_coefficient; // [class]
@@ -171,7 +176,7 @@ PenetrationSetup penetration_setup(const LogHeader& h, const std::string& log, c
     throw InputError("--penetration: " + log + " is a log of format 1." + std::to_string(h.format_minor_version) +
                      ", which does not record its thermal model (1.3 does): rerun its case with this tumble-sim");
   PenetrationSetup s;
-  s.law = m.conductance;
+  s.conductance_model = m.conductance_model;
   const auto cylinder = static_cast<std::size_t>(WallPart::cylinder);
   s.pair_coefficient = m.bead_bead_conductance;
   for (std::size_t k = 0; k < m.classes; ++k) s.cylinder_coefficient.push_back(m.bead_wall_conductance[k * wall_part_count + cylinder]);
@@ -213,14 +218,16 @@ PenetrationResult::Mean mean_sd(const std::vector<double>& x) {
 
 // The frame's model inputs from the beads' positions (no history needed).
 void measure_bed(PenetrationFrame& row, const PenetrationSetup& s, const LogHeader& h, const std::vector<float>& xyz) {
-  WallLayer layer = cylinder_layer(xyz, h.radius_m, s.class_of, s.cylinder_coefficient, s.law, s.radius_m);
+  WallLayer layer = cylinder_layer(xyz, h.radius_m, s.class_of, s.cylinder_coefficient,
+                                   s.conductance_model, s.radius_m);
   row.wall_contacts = layer.angles_rad.size();
   row.half_angle_rad = wetted_half_angle(std::move(layer.angles_rad));
   row.contact_time_s = 2 * row.half_angle_rad / s.omega;
   row.cylinder_area_m2 = 2 * row.half_angle_rad * s.radius_m * s.depth_m;
   row.bed_volume_m3 = segment_area(s.radius_m, row.half_angle_rad) * s.depth_m;
   row.solid_fraction = s.bead_volume_m3 / row.bed_volume_m3;
-  const ContactNetwork net = contact_network(xyz, h.radius_m, s.class_of, s.pair_coefficient, s.law);
+  const ContactNetwork net =
+      contact_network(xyz, h.radius_m, s.class_of, s.pair_coefficient, s.conductance_model);
   row.coordination = 2.0 * static_cast<double>(net.contacts) / static_cast<double>(h.radius_m.size());
   row.lambda_bed_w_mk = network_conductivity(net.sum_conductance_length2, row.bed_volume_m3);
   row.heat_capacity_j_m3k = s.thermal_mass_total / row.bed_volume_m3;
@@ -302,7 +309,7 @@ PenetrationResult run_penetration_model(const std::string& path, const AnalysisO
   const auto frames = select_frames_every(o.frames, o.every, frames_held(log.frame_count(), o, 0), log.path());
   PenetrationResult r;
   r.log = path, r.heat_variant = o.heat_variant, r.steady_from_s = steady_from_s;
-  r.conductance_model = std::string(name_of(conductance_models, s.law));
+  r.conductance_model = std::string(name_of(conductance_models, s.conductance_model));
   r.t0_k = s.t0_k, r.tw_k = s.tw_k, r.speed_rad_s = s.omega, r.thermal_mass_j_k = s.thermal_mass_total;
   const std::vector<std::vector<double>> wall_heat = log.wall_heat();
   std::vector<float> xyz, temp;

@@ -71,8 +71,9 @@ struct ContactNetwork {
   double sum_conductance_length2 = 0;
 };
 ContactNetwork contact_network(const std::vector<float>& xyz, const std::vector<double>& radius,
-                               const std::vector<std::int32_t>& class_of, const std::vector<double>& pair_coefficient,
-                               ConductanceModel law);
+                               const std::vector<std::int32_t>& class_of,
+                               const std::vector<double>& pair_coefficient,
+                               ConductanceModel conductance_model);
 
 // The beads touching the cylinder of radius R_d about the z axis (delta_w = |x_perp| + R - R_d > 0):
 // their polar angles and the sum of their contact conductances, the wall a plane in the law as in
@@ -82,8 +83,9 @@ struct WallLayer {
   double conductance_w_k = 0;
 };
 WallLayer cylinder_layer(const std::vector<float>& xyz, const std::vector<double>& radius,
-                         const std::vector<std::int32_t>& class_of, const std::vector<double>& cylinder_coefficient,
-                         ConductanceModel law, double drum_radius_m);
+                         const std::vector<std::int32_t>& class_of,
+                         const std::vector<double>& cylinder_coefficient,
+                         ConductanceModel conductance_model, double drum_radius_m);
 
 // ---- from a log -------------------------------------------------------------------------------
 

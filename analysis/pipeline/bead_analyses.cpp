@@ -186,12 +186,12 @@ ResultTable bead_stats_table(const BeadAnalyses& a) {
       const ExposureRow& r = f.populations[p];
       const std::string of = "_" + a.population_names[p];
       row.count("count" + of, static_cast<double>(r.count))
-          .number("t_w_mean_s" + of, "s", r.contact_time_mean_s, mech)
-          .number("t_w_sd_s" + of, "s", r.contact_time_sd_s, mech)
-          .number("n_w_mean" + of, "1", r.episodes_mean, mech)
-          .number("n_w_sd" + of, "1", r.episodes_sd, mech)
-          .number("q_w_mean_j" + of, "J", r.wall_heat_mean_j, heat)
-          .number("q_w_sd_j" + of, "J", r.wall_heat_sd_j, heat)
+          .number("t_w_mean_s" + of, "s", r.t_w_mean_s, mech)
+          .number("t_w_sd_s" + of, "s", r.t_w_sd_s, mech)
+          .number("n_w_mean" + of, "1", r.n_w_mean, mech)
+          .number("n_w_sd" + of, "1", r.n_w_sd, mech)
+          .number("q_w_mean_j" + of, "J", r.q_w_mean_j, heat)
+          .number("q_w_sd_j" + of, "J", r.q_w_sd_j, heat)
           .number("heat_content_j" + of, "J", r.heat_content_j, heat)
           .number("wall_heat_j" + of, "J", r.wall_heat_j, heat)
           .number("heat_from_beads_j" + of, "J", r.heat_from_beads_j, heat)

@@ -189,9 +189,11 @@ void BlockPass::scatter_pair_heat() {
     double* const conductance = lane_conductance_[c.pair_conductance_of].data();
     if (c.pair_conductance_of == k && c.model->dealt()) {
       place_pairs_in(*c.model);
-      pair_conductances_at(pairs_, c.model->conductance, c.model->bead_bead_conductance.data(), lane_place_, conductance);
+      pair_conductances_at(pairs_, c.model->conductance_model,
+                           c.model->bead_bead_conductance.data(), lane_place_, conductance);
     } else if (c.pair_conductance_of == k) {
-      pair_conductances(pairs_, c.model->conductance, c.model->bead_bead_conductance.data(), conductance);
+      pair_conductances(pairs_, c.model->conductance_model, c.model->bead_bead_conductance.data(),
+                        conductance);
     }
     pair_heat_flows(pairs_, conductance, c.temperature, lane_heat_[k].data());
   }
@@ -296,8 +298,9 @@ void BlockPass::scatter_wall_heat() {
   for (std::size_t k = 0; k < channels; ++k) {
     const HeatModel& h = *channels_[k].model;
     if (h.dealt()) place_walls_in(h);
-    wall_heat_flows(walls_, h.conductance, h.bead_wall_conductance.data(), h.wall_fixed.data(), h.wall_temperature_k.data(),
-                    channels_[k].temperature, lane_heat_[k].data(), h.dealt() ? lane_place_ : nullptr);
+    wall_heat_flows(walls_, h.conductance_model, h.bead_wall_conductance.data(),
+                    h.wall_fixed.data(), h.wall_temperature_k.data(), channels_[k].temperature,
+                    lane_heat_[k].data(), h.dealt() ? lane_place_ : nullptr);
   }
   for (int l = 0; l < walls_.size; ++l) {
     const std::uint32_t i = walls_.bead[l];

@@ -34,9 +34,10 @@ inline void share_pair_conductances(std::vector<HeatChannel>& channels) {
   for (std::size_t k = 0; k < channels.size(); ++k) {
     const HeatModel& m = *channels[k].model;
     std::size_t first = 0;
-    while (channels[first].model->conductance != m.conductance ||
+    while (channels[first].model->conductance_model != m.conductance_model ||
            channels[first].model->bead_bead_conductance != m.bead_bead_conductance ||
-           channels[first].model->dealt_material != m.dealt_material || channels[first].model->classes != m.classes)
+           channels[first].model->dealt_material != m.dealt_material ||
+           channels[first].model->classes != m.classes)
       ++first; // ends at k at the latest
     channels[k].pair_conductance_of = first;
   }

@@ -160,7 +160,7 @@ std::pair<std::size_t, std::size_t> class_members(const Case& c, const HeatModel
 // so that two models differing only there are the same model.
 HeatModel heat_model_of(const Case& c) {
   HeatModel h;
-  h.conductance = c.heat.conductance_model;
+  h.conductance_model = c.heat.conductance_model;
   h.initial_temperature_k = c.heat.initial_temperature_k;
   for (const auto& part : wall_parts) {
     const auto p = static_cast<std::size_t>(part.value);

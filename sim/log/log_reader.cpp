@@ -256,7 +256,7 @@ struct LogReader::Impl {
     const std::string law = h5::read_string_attr(g, ls::attr_conductance);
     const auto model = value_of(conductance_models, law);
     if (!model) fail(p + ": unknown conductance model '" + law + "'");
-    m.conductance = *model;
+    m.conductance_model = *model;
     const long long classes = h5::read_int_attr(g, ls::attr_classes), materials = h5::read_int_attr(g, ls::attr_materials);
     const auto species = static_cast<long long>(header.species.size());
     if (materials < 0 || materials > 256 || classes != (materials > 0 ? species * materials : species))

@@ -225,7 +225,8 @@ void write_heat_variants(hid_t t, const LogHeader& h);
 // A thermal model as resolved (format 1.3, log_schema.h): a group `heat_model` in `parent`.
 void write_heat_model(hid_t parent, const HeatModel& m) {
   Handle g = check(H5Gcreate2(parent, ls::heat_model, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "heat_model");
-  h5::write_string_attr(g, ls::attr_conductance, std::string(name_of(conductance_models, m.conductance)));
+  h5::write_string_attr(g, ls::attr_conductance,
+                        std::string(name_of(conductance_models, m.conductance_model)));
   h5::write_int_attr(g, ls::attr_classes, static_cast<long long>(m.classes));
   h5::write_int_attr(g, ls::attr_materials, static_cast<long long>(m.materials));
   h5::write_double_attr(g, ls::initial_temperature, m.initial_temperature_k);

@@ -17,7 +17,7 @@
 namespace tumble {
 
 struct HeatModel {
-  ConductanceModel conductance = ConductanceModel::paper;
+  ConductanceModel conductance_model = ConductanceModel::paper; // heat.conductance_model
   // The beads' thermal classes. With no dealt materials (the default, heat.thermal_identity =
   // "species"), a bead's class is its species: the tables below are per species, each with its
   // population's thermal material. With heat.thermal_identity = "shuffled" (issue 46), the bead

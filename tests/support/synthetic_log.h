@@ -25,7 +25,7 @@ inline void set_standard_series(LogHeader& h) {
 // held at wall_k, the plates adiabatic.
 inline HeatModel synthetic_heat_model(std::size_t species, double initial_k, double wall_k) {
   HeatModel m;
-  m.conductance = ConductanceModel::paper;
+  m.conductance_model = ConductanceModel::paper;
   m.classes = species;
   m.initial_temperature_k = initial_k;
   for (std::size_t a = 0; a < species; ++a) {

@@ -89,14 +89,14 @@ TEST_CASE("bead statistics on a log of known exposure: exact correlations, slope
   const ExposureRow& rb = b.frames[0].populations[1];
   CHECK(ra.count == n / 2);
   // Species A: even i, t_w = 0.1 (i % 10) takes 0, 0.2, 0.4, 0.6, 0.8 equally: mean 0.4 s.
-  CHECK(ra.contact_time_mean_s == Approx(0.4).epsilon(1e-6));
+  CHECK(ra.t_w_mean_s == Approx(0.4).epsilon(1e-6));
   CHECK(ra.pearson_r == Approx(1.0).epsilon(1e-6));
   CHECK(ra.spearman_rho == Approx(1.0).epsilon(1e-12));
   CHECK(ra.slope_k_per_s == Approx(2.0).epsilon(1e-4));  // float32 temperatures near 300 K
   CHECK(rb.slope_k_per_s == Approx(1.0).epsilon(1e-4));
   CHECK(rb.intercept_k == Approx(0.5).epsilon(1e-3));
   // Episodes: i % 3 over the even i's cycles 0, 2, 1: mean 1 (100 beads: 34 zeros, 33 twos, 33 ones).
-  CHECK(ra.episodes_mean == Approx((33 * 2 + 33 * 1) / 100.0).epsilon(1e-12));
+  CHECK(ra.n_w_mean == Approx((33 * 2 + 33 * 1) / 100.0).epsilon(1e-12));
   // Q_w = 0.3 H for every bead: the populations' wall share is 0.3, heat from beads 0.7 H.
   CHECK(ra.wall_share == Approx(0.3).epsilon(1e-5));
   CHECK(rb.heat_from_beads_j == Approx(0.7 * rb.heat_content_j).epsilon(1e-5));
