@@ -10,6 +10,7 @@
 // sums a ghost took in the contact loop go back to its owner (send_ghost_sums, add_ghost_sums)
 // before its second half kick; the beads they do not reach take theirs while the sums travel.
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -97,5 +98,28 @@ public:
   // One line on the decomposition: ranks, rebalances, the owned beads' imbalance, ghosts per step.
   virtual std::string summary() const = 0;
 };
+
+// A per-bead field of the store in bead-id order (the log's order), as its values' bytes or as
+// values; with a link, gathered on rank 0 only (empty elsewhere).
+template <class T>
+void in_id_order_bytes(const BeadState& beads, DomainLink* link, const std::vector<T>& field,
+                       std::vector<unsigned char>& bytes) {
+  if (link)
+    return link->gather_in_id_order(beads.id, beads.owned, field.data(), sizeof(T), bytes);
+  bytes.resize(field.size() * sizeof(T));
+  for (std::size_t i = 0; i < field.size(); ++i)
+    std::memcpy(&bytes[beads.id[i] * sizeof(T)], &field[i], sizeof(T));
+}
+template <class T>
+void in_id_order(const BeadState& beads, DomainLink* link, const std::vector<T>& field,
+                 std::vector<T>& out) {
+  if (!link)
+    return beads.in_id_order(field, out);
+  std::vector<unsigned char> bytes;
+  link->gather_in_id_order(beads.id, beads.owned, field.data(), sizeof(T), bytes);
+  out.resize(bytes.size() / sizeof(T));
+  if (!bytes.empty())
+    std::memcpy(static_cast<void*>(out.data()), bytes.data(), bytes.size());
+}
 
 } // namespace tumble

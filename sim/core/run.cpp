@@ -132,13 +132,16 @@ int settle(Simulation& sim, FrameOutput& frames, const RunOptions& o) {
     return sim.time() > fall_time && sim.step_count() % 50 == 0 && sim.kinetic_energy() < threshold;
   };
   const std::vector<ScheduledOutput> outputs{
-      {frame_due, [&] { frames.write(LogGroup::settling, sim, sim.time()); }},
+      {frame_due,
+       [&] {
+         frames.write(LogGroup::settling, sim.beads(), sim.domain(), observe(sim, sim.time()));
+       }},
       {every_step, [&] { progress.update(sim.time(), sim.step_count()); }},
   };
-  frames.write(LogGroup::settling, sim, 0.0);
+  frames.write(LogGroup::settling, sim.beads(), sim.domain(), observe(sim, 0.0));
   if (const int sig = step_until(sim, settled, outputs)) return sig;
   progress.finish();
-  frames.write(LogGroup::settling, sim, sim.time());
+  frames.write(LogGroup::settling, sim.beads(), sim.domain(), observe(sim, sim.time()));
   return 0;
 }
 
@@ -149,7 +152,7 @@ void begin_rotation(Simulation& sim, FrameOutput& frames) {
   sim.start_wall_exposure();
   sim.set_drum_speed(r.drum_speed_rad_s);
   sim.set_heat(r.heat_enabled);
-  frames.write(LogGroup::run, sim, 0.0);
+  frames.write(LogGroup::run, sim.beads(), sim.domain(), observe(sim, 0.0));
 }
 
 // The checkpoints of the rotating phase: on their trigger, considered at each frame step (the
@@ -226,7 +229,11 @@ int tumble(Simulation& sim, FrameOutput& frames, LogWriter* log, const RunOption
   RunTally tally;
   const std::uint64_t solo_steps_before = sim.solo_steps();
   const std::vector<ScheduledOutput> outputs{
-      {frame_due, [&] { frames.write(LogGroup::run, sim, static_cast<double>(sim.step_count()) * dt); }},
+      {frame_due,
+       [&] {
+         frames.write(LogGroup::run, sim.beads(), sim.domain(),
+                      observe(sim, static_cast<double>(sim.step_count()) * dt));
+       }},
       {frame_due, [&] { track_residual(sim, tally.worst_residual); }},
       {[&](std::int64_t step) { return checkpoint.due(step); }, [&] { checkpoint.write(); }},
       {every_step, [&] { progress.update(sim.time(), sim.step_count()); }},

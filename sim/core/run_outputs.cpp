@@ -136,15 +136,17 @@ double precision_for(const LogHeader& h, const std::string& name, const std::str
 // A lone run's field in bead-id order, as bytes of its elements (doubles, or uint32 counts),
 // contiguous: placed straight into the bytes, without a copy between (a decomposed run's frames
 // go by slabs instead: write_by_slabs).
-template <class T> void gather_bytes(const Simulation& sim, const std::vector<T>& field, std::vector<unsigned char>& bytes) {
+template <class T>
+void gather_bytes(const BeadState& beads, DomainLink* link, const std::vector<T>& field,
+                  std::vector<unsigned char>& bytes) {
   if constexpr (std::is_integral_v<T> && !std::is_same_v<T, std::uint32_t>) {
     std::vector<T> ordered;
-    sim.in_id_order(field, ordered);
+    in_id_order(beads, link, field, ordered);
     const std::vector<std::uint32_t> counts(ordered.begin(), ordered.end());
     bytes.resize(counts.size() * sizeof(std::uint32_t));
     if (!counts.empty()) std::memcpy(bytes.data(), counts.data(), bytes.size());
   } else {
-    sim.in_id_order_bytes(field, bytes);
+    in_id_order_bytes(beads, link, field, bytes);
   }
 }
 
@@ -196,13 +198,12 @@ ChunkPiece from_piece(const std::string& piece) {
 
 // Each field to its slabs' ranks, every rank's chunks of it encoded there (at the same time on
 // every rank), then every chunk to rank 0, one at a time, and stored as it is.
-void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
-  DomainLink& link = *sim.domain();
+void FrameOutput::write_by_slabs(LogGroup group, const BeadState& p, DomainLink& link) {
   if (layout_.beads == 0) layout_ = FrameChunkLayout::from_bytes(link.broadcast_bytes(log_ ? log_->chunk_layout().to_bytes() : std::string()));
   // Made for each frame: its memory file, which grows as chunks are rewritten, goes with it.
   ChunkEncoder encoder(layout_);
-  if (log_) log_->begin_frame(group);
-  const BeadState& p = sim.beads();
+  if (log_)
+    log_->begin_frame(group);
   const auto& datasets = layout_.group(group);
   const std::size_t rank = static_cast<std::size_t>(link.rank()), ranks = static_cast<std::size_t>(link.ranks());
   std::vector<ChunkPiece> mine;
@@ -214,7 +215,7 @@ void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
     if (d == datasets.size()) throw InputError((log_ ? log_->path() : source_) + ": the log has no series '" + name + "' for this run's frames");
     const std::size_t element = datasets[d].counts ? sizeof(std::uint32_t) : sizeof(double);
     if (bytes_per_bead != bead_width(datasets[d]) * element) throw std::logic_error("frame field " + name + ": not the log's shape");
-    link.to_slabs(p.id, sim.owned(), values, bytes_per_bead, layout_.slab_beads, layout_.beads, slabs);
+    link.to_slabs(p.id, p.owned, values, bytes_per_bead, layout_.slab_beads, layout_.beads, slabs);
     std::size_t at = 0;
     for (std::size_t s = rank; s < layout_.slabs(); s += ranks) {
       const std::size_t n = layout_.beads_in(s);
@@ -231,7 +232,7 @@ void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
   if (group == LogGroup::run) {
     std::vector<std::uint32_t> counts;
     for_each_logged(p, velocities_, [&](const char* name, const auto& v, const char*) {
-      const auto [bytes, size] = logged_bytes(v, sim.owned(), counts);
+      const auto [bytes, size] = logged_bytes(v, p.owned, counts);
       encode(name, bytes, size);
     });
   }
@@ -248,9 +249,9 @@ void FrameOutput::write_by_slabs(LogGroup group, const Simulation& sim) {
 }
 
 // A lone run's frame: each field in bead-id order, as the log takes it, into `f`.
-void FrameOutput::write_bead_values(LogGroup group, const Simulation& sim, FrameView& f) {
-  const BeadState& p = sim.beads();
-  sim.in_id_order(p.position, position_);
+void FrameOutput::write_bead_values(LogGroup group, const BeadState& p, DomainLink* link,
+                                    FrameView& f) {
+  in_id_order(p, link, p.position, position_);
   f.position = position_.empty() ? nullptr : position_.data()->data();
   if (group == LogGroup::run) {
     // Each field into the log's slot of its name (a reopened log lists its series in its own order).
@@ -258,7 +259,7 @@ void FrameOutput::write_bead_values(LogGroup group, const Simulation& sim, Frame
     std::size_t k = 0;
     for_each_logged(p, velocities_, [&](const char* name, const auto& v, const char*) {
       if (series_.size() <= k) series_.emplace_back();
-      gather_bytes(sim, v, series_[k]);
+      gather_bytes(p, link, v, series_[k]);
       std::size_t slot = k;
       if (listed) {
         slot = 0;
@@ -272,37 +273,55 @@ void FrameOutput::write_bead_values(LogGroup group, const Simulation& sim, Frame
   }
 }
 
-void FrameOutput::write(LogGroup group, const Simulation& sim, double time) {
-  const BeadState& p = sim.beads();
-  FrameView f;
-  f.step = sim.step_count();
-  f.time_s = time;
-  f.drum_angle_rad = sim.drum_angle();
-  const bool by_slabs = sim.domain() && sim.domain()->ranks() > 1;
-  if (by_slabs) write_by_slabs(group, sim);
-  else write_bead_values(group, sim, f);
-  f.kinetic_energy_j = sim.kinetic_energy();
-  f.mean_temperature_k = sim.mean_temperature();
-  const auto wall_heat = sim.total_wall_heat();
-  f.wall_heat_j.assign(wall_heat.begin(), wall_heat.end());
-  f.contacts = static_cast<std::int64_t>(sim.total_contacts());
-  f.energy_residual_j = sim.energy_residual();
-  for (std::size_t c = 1; c < sim.heat_channel_count(); ++c) { // collective calls, on every rank
+FrameObservables observe(const Simulation& sim, double time) {
+  FrameObservables o;
+  o.step = sim.step_count();
+  o.time_s = time;
+  o.clock_s = sim.time();
+  o.drum_angle_rad = sim.drum_angle();
+  o.kinetic_energy_j = sim.kinetic_energy();
+  o.contacts = static_cast<std::int64_t>(sim.total_contacts());
+  for (std::size_t c = 0; c < sim.heat_channel_count(); ++c) { // collective calls, on every rank
     const auto q = sim.total_wall_heat(c);
-    f.heat_variants.push_back({sim.mean_temperature(c), std::vector<double>(q.begin(), q.end()), sim.energy_residual(c)});
+    o.heat.push_back(
+        {sim.mean_temperature(c), std::vector<double>(q.begin(), q.end()), sim.energy_residual(c)});
   }
+  o.escaped_id = sim.escaped_bead_id();
+  if (o.escaped_id >= 0)
+    if (const auto b = sim.escaped_bead();
+        b >= 0 && sim.beads().id[static_cast<std::size_t>(b)] == o.escaped_id)
+      o.escaped_here = true, o.escaped_position = sim.beads().position[static_cast<std::size_t>(b)];
+  return o;
+}
+
+void FrameOutput::write(LogGroup group, const BeadState& p, DomainLink* link,
+                        const FrameObservables& o) {
+  FrameView f;
+  f.step = o.step;
+  f.time_s = o.time_s;
+  f.drum_angle_rad = o.drum_angle_rad;
+  const bool by_slabs = link && link->ranks() > 1;
+  if (by_slabs)
+    write_by_slabs(group, p, *link);
+  else
+    write_bead_values(group, p, link, f);
+  f.kinetic_energy_j = o.kinetic_energy_j;
+  f.mean_temperature_k = o.heat.front().mean_temperature_k;
+  f.wall_heat_j = o.heat.front().wall_heat_j;
+  f.contacts = o.contacts;
+  f.energy_residual_j = o.heat.front().energy_residual_j;
+  f.heat_variants.assign(o.heat.begin() + 1, o.heat.end());
   if (log_ && by_slabs) log_->end_frame(group, f);
   else if (log_) log_->append(group, f);
   // The whole bed's fields are not kept between frames.
   position_ = {};
   series_.clear();
-  if (const auto id = sim.escaped_bead_id(); id >= 0) {
+  if (o.escaped_id >= 0) {
     std::ostringstream s;
-    s << source_ << ": bead " << id << " left the drum at t = " << sim.time() << " s";
-    if (const auto b = sim.escaped_bead(); b >= 0 && p.id[static_cast<std::size_t>(b)] == id) {
-      const Vec3& x = p.position[static_cast<std::size_t>(b)];
-      s << " (position " << x.x() << ", " << x.y() << ", " << x.z() << " m)";
-    }
+    s << source_ << ": bead " << o.escaped_id << " left the drum at t = " << o.clock_s << " s";
+    if (o.escaped_here)
+      s << " (position " << o.escaped_position.x() << ", " << o.escaped_position.y() << ", "
+        << o.escaped_position.z() << " m)";
     s << "; the run is stopped (time step too large for the case?)";
     throw InputError(s.str());
   }

@@ -74,15 +74,33 @@ LogHeader make_header(const RunParameters& r, const Simulation& sim, const RunOp
 // no rank gathers the frame; each field goes to the ranks that own its bead-id slabs, which
 // encode their chunks with the log's filters, and rank 0 stores the chunks as they come
 // (log/frame_chunks.h).
+// What a frame records of the whole bed beside the beads' fields: the clock, the observables
+// (every heat channel's), and a bead that left the drum. Made by observe(), collectively.
+struct FrameObservables {
+  std::int64_t step = 0;
+  double time_s = 0, drum_angle_rad = 0, kinetic_energy_j = 0;
+  double clock_s = 0; // the simulation's own time, which a message about the frame names
+  std::int64_t contacts = 0;
+  std::vector<FrameView::HeatObservables> heat; // channel 0 the run's own, then each variant's
+  std::int64_t escaped_id = -1;                 // a bead (log number) whose centre left the drum
+  bool escaped_here = false;                    // ... held on this rank, at escaped_position
+  Vec3 escaped_position = Vec3::Zero();
+};
+// The observables of the frame at `time` (collective: every rank calls it, in the same order).
+FrameObservables observe(const Simulation& sim, double time);
+
+// The frame output takes the bead store, the link of a decomposed run and the observables, never
+// the simulation itself.
 class FrameOutput {
 public:
   FrameOutput(std::string source, LogWriter* log, bool velocities)
       : source_(std::move(source)), log_(log), velocities_(velocities) {}
-  void write(LogGroup group, const Simulation& sim, double time);
+  void write(LogGroup group, const BeadState& beads, DomainLink* link,
+             const FrameObservables& observed);
 
 private:
-  void write_bead_values(LogGroup group, const Simulation& sim, FrameView& f);
-  void write_by_slabs(LogGroup group, const Simulation& sim);
+  void write_bead_values(LogGroup group, const BeadState& beads, DomainLink* link, FrameView& f);
+  void write_by_slabs(LogGroup group, const BeadState& beads, DomainLink& link);
   std::string source_; // the case file, named when a bead leaves the drum
   LogWriter* log_;
   bool velocities_;

@@ -119,24 +119,6 @@ public:
   // Reorders (or, with fewer indices, keeps only) the beads: every per-bead array of the store,
   // the wall ξ with them; the new bead i is the old order[i]. The neighbour list is the caller's.
   void permute_beads(const std::vector<std::uint32_t>& order);
-  // The same as the bytes of the values, in bead-id order; with a link, on rank 0 only.
-  template <class T> void in_id_order_bytes(const std::vector<T>& field, std::vector<unsigned char>& bytes) const {
-    if (domain_)
-      return domain_->gather_in_id_order(beads_.id, beads_.owned, field.data(), sizeof(T), bytes);
-    bytes.resize(field.size() * sizeof(T));
-    for (std::size_t i = 0; i < field.size(); ++i)
-      std::memcpy(&bytes[beads_.id[i] * sizeof(T)], &field[i], sizeof(T));
-  }
-  // A bead's field values in bead-id order (the log's order); with a link, on rank 0 only.
-  template <class T> void in_id_order(const std::vector<T>& field, std::vector<T>& out) const {
-    if (!domain_)
-      return beads_.in_id_order(field, out);
-    std::vector<unsigned char> bytes;
-    domain_->gather_in_id_order(beads_.id, beads_.owned, field.data(), sizeof(T), bytes);
-    out.resize(bytes.size() / sizeof(T));
-    if (!bytes.empty()) std::memcpy(static_cast<void*>(out.data()), bytes.data(), bytes.size());
-  }
-
   // After changing velocities or temperatures from outside (tests): recompute this step's forces.
   void refresh() { compute_forces_and_heat(false); }
 

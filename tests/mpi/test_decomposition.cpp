@@ -69,7 +69,7 @@ void stir(Simulation& sim) {
 
 template <class T> std::vector<T> whole(const Simulation& sim, const std::vector<T>& field) {
   std::vector<T> out;
-  sim.in_id_order(field, out);
+  in_id_order(sim.beads(), sim.domain(), field, out);
   return out;
 }
 
@@ -347,16 +347,20 @@ TEST_CASE("a decomposed run's frames, written by bead-id slabs with no rank gath
     split_log.emplace(LogWriter::create(dir->file("split.h5"), h, false));
   }
   FrameOutput lone_frames("bed", lone_log ? &*lone_log : nullptr, true), split_frames("bed", split_log ? &*split_log : nullptr, true);
-  if (domain.rank() == 0) lone_frames.write(LogGroup::settling, alone, 0.0), lone_frames.write(LogGroup::run, alone, 0.0);
-  split_frames.write(LogGroup::settling, split, 0.0), split_frames.write(LogGroup::run, split, 0.0);
+  if (domain.rank() == 0)
+    lone_frames.write(LogGroup::settling, alone.beads(), alone.domain(), observe(alone, 0.0)),
+        lone_frames.write(LogGroup::run, alone.beads(), alone.domain(), observe(alone, 0.0));
+  split_frames.write(LogGroup::settling, split.beads(), split.domain(), observe(split, 0.0)),
+      split_frames.write(LogGroup::run, split.beads(), split.domain(), observe(split, 0.0));
   // Falling together, each rank's beads in cell order, not bead-id order; then a frame of the moved beds.
   alone.set_drum_speed(4.0), split.set_drum_speed(4.0);
   for (int step = 0; step < 300; ++step) alone.step(), split.step();
   const std::vector<std::uint32_t>& ids = split.beads().id;
   const bool out_of_order = !std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(split.owned()));
   CHECK(domain.any(out_of_order));
-  if (domain.rank() == 0) lone_frames.write(LogGroup::run, alone, 1.0);
-  split_frames.write(LogGroup::run, split, 1.0);
+  if (domain.rank() == 0)
+    lone_frames.write(LogGroup::run, alone.beads(), alone.domain(), observe(alone, 1.0));
+  split_frames.write(LogGroup::run, split.beads(), split.domain(), observe(split, 1.0));
   if (domain.rank() != 0) return;
   lone_log->close(true), split_log->close(true);
   // At rest the two beds are one bed bit for bit: so is every chunk of both frames.

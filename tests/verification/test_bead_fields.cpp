@@ -107,8 +107,8 @@ TEST_CASE("a field registered at run time in the frame set reaches the log where
     o.command_line = "test";
     LogWriter log = LogWriter::create(path, make_header(params, sim, o), false);
     FrameOutput frames(params.source, &log, false);
-    frames.write(LogGroup::run, sim, 0.0);
-    frames.write(LogGroup::run, sim, 0.1);
+    frames.write(LogGroup::run, sim.beads(), sim.domain(), observe(sim, 0.0));
+    frames.write(LogGroup::run, sim.beads(), sim.domain(), observe(sim, 0.1));
     log.close(true);
   }
   const LogReader r(path);
