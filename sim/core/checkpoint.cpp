@@ -12,55 +12,67 @@ namespace tumble {
 
 namespace {
 // Heat channel c's wall heat: "wall_heat" for the run's own, "wall_heat@<variant>" for a variant's.
-std::string wall_heat_record(const Simulation& sim, std::size_t c) {
-  return c == 0 ? std::string("wall_heat") : variant_name("wall_heat", sim.heat_channel(c).name);
+std::string wall_heat_record(const std::string& channel) {
+  return channel.empty() ? std::string("wall_heat") : variant_name("wall_heat", channel);
 }
 bool is_wall_heat_record(const std::string& name) { return quantity_of(name) == "wall_heat"; }
 
-// The clock, the drum's angle and every heat channel's walls' ledger.
-void restore_counters_and_ledgers(Simulation& sim, const CheckpointRecords& r, const std::string& path) {
-  const auto heat = record_value<std::array<double, wall_part_count>>(r, "wall_heat", path);
-  sim.restore_counters(record_value<double>(r, "time", path), record_value<std::int64_t>(r, "step", path),
-                       record_value<double>(r, "drum_angle", path), heat);
-  for (std::size_t c = 1; c < sim.heat_channel_count(); ++c) {
-    const std::string name = wall_heat_record(sim, c);
-    if (!r.count(name)) throw InputError(path + ": checkpoint record '" + name + "' is missing (a heat variant the checkpointed run did not have)");
-    sim.restore_wall_heat(c, record_value<std::array<double, wall_part_count>>(r, name, path));
+// The clock, the drum's angle, every heat channel's walls' ledger (the channels `expected`
+// names), the contacts and the next re-sort (absent in older checkpoints: at the step).
+RunCounters counters_of(const CheckpointRecords& r, const RunCounters& expected,
+                        const std::string& path) {
+  RunCounters c = expected;
+  c.time = record_value<double>(r, "time", path);
+  c.step = record_value<std::int64_t>(r, "step", path);
+  c.drum_angle = record_value<double>(r, "drum_angle", path);
+  c.wall_heat.assign(c.channels.size(), {});
+  for (std::size_t k = 0; k < c.channels.size(); ++k) {
+    const std::string name = wall_heat_record(c.channels[k]);
+    if (k > 0 && !r.count(name))
+      throw InputError(path + ": checkpoint record '" + name +
+                       "' is missing (a heat variant the checkpointed run did not have)");
+    c.wall_heat[k] = record_value<std::array<double, wall_part_count>>(r, name, path);
   }
+  c.contacts = static_cast<std::size_t>(record_value<std::uint64_t>(r, "contacts", path));
+  c.next_sort_step =
+      r.count("next_sort_step") ? record_value<std::int64_t>(r, "next_sort_step", path) : c.step;
+  return c;
 }
 } // namespace
 
-CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_text, std::size_t log_frames,
+CheckpointRecords checkpoint_records(const CheckpointedRun& run, const RunCounters& counters,
+                                     const std::string& case_text, std::size_t log_frames,
                                      double duration_s) {
-  const BeadState& p = sim.beads();
+  const BeadState& p = run.beads;
   CheckpointRecords r;
   r["case_text"] = std::vector<char>(case_text.begin(), case_text.end());
-  r["step"] = record_of_value(sim.step_count());
-  r["time"] = record_of_value(sim.time());
-  r["drum_angle"] = record_of_value(sim.drum_angle());
-  for (std::size_t c = 0; c < sim.heat_channel_count(); ++c) r[wall_heat_record(sim, c)] = record_of_value(sim.wall_heat(c));
+  r["step"] = record_of_value(counters.step);
+  r["time"] = record_of_value(counters.time);
+  r["drum_angle"] = record_of_value(counters.drum_angle);
+  for (std::size_t c = 0; c < counters.channels.size(); ++c)
+    r[wall_heat_record(counters.channels[c])] = record_of_value(counters.wall_heat[c]);
   r["log_frames"] = record_of_value(static_cast<std::uint64_t>(log_frames));
-  r["threads"] = record_of_value(sim.threads());
+  r["threads"] = record_of_value(counters.threads);
   r["duration"] = record_of_value(duration_s);
-  r["contacts"] = record_of_value(static_cast<std::uint64_t>(sim.contact_count()));
-  r["next_sort_step"] = record_of_value(sim.next_sort_step());
+  r["contacts"] = record_of_value(static_cast<std::uint64_t>(counters.contacts));
+  r["next_sort_step"] = record_of_value(counters.next_sort_step);
   // Every checkpointed field of the store (state/bead_fields.h), the walls' ξ with them as
   // "wall_history"; then the listed pairs' (record names kept from before "ξ").
   bead_field::for_each(p, [&](const char* name, const auto& v, unsigned sets) {
     if (sets & bead_field::checkpoint)
       r[name] = record_of(bead_field::elements_of(v));
   });
-  const NeighborList& nl = sim.neighbors();
+  const NeighborList& nl = run.pairs;
   r["nl_row_offset"] = record_of(nl.offset_array());
   r["nl_neighbor"] = record_of(nl.partner_array());
   r["nl_history"] = record_of(nl.tangential_overlap_array());
   r["nl_build_positions"] = record_of(nl.build_positions());
   r["nl_builds"] = record_of_value(static_cast<std::uint64_t>(nl.builds()));
   r["nl_allowance"] = record_of(nl.allowances());
-  r["nl_block_row"] = record_of(sim.contact_loop().block_rows());
-  if (sim.domain()) {
-    r["domain_owned"] = record_of_value(static_cast<std::uint64_t>(sim.owned()));
-    r["domain_state"] = record_of(sim.domain()->state());
+  r["nl_block_row"] = record_of(run.contact_loop.block_rows());
+  if (run.domain) {
+    r["domain_owned"] = record_of_value(static_cast<std::uint64_t>(p.owned));
+    r["domain_state"] = record_of(run.domain->state());
   }
   return r;
 }
@@ -74,8 +86,9 @@ CheckpointInfo checkpoint_info(const CheckpointRecords& r, const std::string& pa
 namespace {
 // The neighbour list as it was at the checkpoint, and the contact loop's blocks for it; the
 // list's records freed once taken.
-void restore_neighbor_list(Simulation& sim, CheckpointRecords& r, const std::string& path) {
-  const std::size_t n = sim.beads().size();
+void restore_neighbor_list(const CheckpointedRun& run, CheckpointRecords& r,
+                           const std::string& path) {
+  const std::size_t n = run.beads.size();
   auto offsets = record_as<std::size_t>(r, "nl_row_offset", path);
   auto partners = record_as<std::uint32_t>(r, "nl_neighbor", path);
   auto xi = record_as<Vec3>(r, "nl_history", path);
@@ -89,17 +102,19 @@ void restore_neighbor_list(Simulation& sim, CheckpointRecords& r, const std::str
   // Empty build positions (a decomposed run's checkpoint taken whole): rebuilt at the next step.
   auto built = record_as<Vec3>(r, "nl_build_positions", path);
   if (!built.empty() && built.size() != n) throw InputError(path + ": checkpoint neighbour build positions do not match the beads");
-  sim.neighbors().restore(std::move(offsets), std::move(partners), std::move(xi), std::move(built),
-                          record_value<std::uint64_t>(r, "nl_builds", path), std::move(allowances));
+  run.pairs.restore(std::move(offsets), std::move(partners), std::move(xi), std::move(built),
+                    record_value<std::uint64_t>(r, "nl_builds", path), std::move(allowances));
   // The contact loop's blocks were balanced by the contacts live at the build, which have
   // changed since: the saved blocks come back, or the sums would be added in another order.
-  sim.contact_loop().restore_blocks(
-      sim.neighbors(), r.count("nl_block_row") ? record_as<std::size_t>(r, "nl_block_row", path) : std::vector<std::size_t>{});
+  run.contact_loop.restore_blocks(run.pairs, r.count("nl_block_row")
+                                                 ? record_as<std::size_t>(r, "nl_block_row", path)
+                                                 : std::vector<std::size_t>{});
 }
 } // namespace
 
-void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string& path, bool part_of_bed) {
-  BeadState& p = sim.beads();
+RunCounters restore_checkpoint(const CheckpointedRun& run, const RunCounters& expected,
+                               CheckpointRecords r, const std::string& path, bool part_of_bed) {
+  BeadState& p = run.beads;
   const std::size_t n = p.size();
   if (record_as<std::int32_t>(r, "species", path) != p.species)
     throw InputError(path + ": the checkpoint's beads are not the case's (species differ)");
@@ -134,10 +149,8 @@ void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string&
     r.erase(record);
   });
   p.refresh_wall_touching();
-  restore_neighbor_list(sim, r, path);
-  restore_counters_and_ledgers(sim, r, path);
-  sim.restore_contacts(record_value<std::uint64_t>(r, "contacts", path));
-  if (r.count("next_sort_step")) sim.restore_next_sort_step(record_value<std::int64_t>(r, "next_sort_step", path));
+  restore_neighbor_list(run, r, path);
+  return counters_of(r, expected, path);
 }
 
 } // namespace tumble

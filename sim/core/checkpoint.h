@@ -7,7 +7,7 @@
 // Random numbers are drawn only at insertion (from case.seed), so no generator state remains.
 #include <string>
 
-#include "core/simulation.h"
+#include "core/run_counters.h"
 #include "log/checkpoint_file.h"
 
 namespace tumble {
@@ -21,14 +21,21 @@ struct CheckpointInfo {
   std::string case_text;
 };
 
-CheckpointRecords checkpoint_records(Simulation& sim, const std::string& case_text, std::size_t log_frames,
+// A run's checkpoint: its counters, every checkpointed field of its bead store, its neighbour
+// list with the contact loop's blocks, and a decomposed run's own state (core/run_counters.h).
+CheckpointRecords checkpoint_records(const CheckpointedRun& run, const RunCounters& counters,
+                                     const std::string& case_text, std::size_t log_frames,
                                      double duration_s);
 CheckpointInfo checkpoint_info(const CheckpointRecords& r, const std::string& path);
 // The simulation must have been made from the same case; throws InputError on a mismatch.
 // `part_of_bed`: the records are one rank's part of a decomposed run (its owned beads and ghosts,
 // whose ids are the bed's).
-// The records are taken by value: each per-bead record is freed once in the state.
-void restore_checkpoint(Simulation& sim, CheckpointRecords r, const std::string& path, bool part_of_bed = false);
+// The records are taken by value: each per-bead record is freed once in the state. The store,
+// the list and the blocks are restored in place; the counters are returned (the heat channels
+// `expected` names, its threads), for Simulation::restore.
+RunCounters restore_checkpoint(const CheckpointedRun& run, const RunCounters& expected,
+                               CheckpointRecords r, const std::string& path,
+                               bool part_of_bed = false);
 
 // ---- decomposed runs (core/domain_link.h) ----
 // One checkpoint file holds every rank's records: the run's counters at the top ("step", "time",

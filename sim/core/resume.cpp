@@ -125,7 +125,8 @@ void restore_state(Simulation& sim, CheckpointRecords records, const std::string
   // Each record is freed as it is taken into the state (the domain's state kept for below).
   const std::uint64_t owned = own_part ? record_value<std::uint64_t>(records, "domain_owned", path) : 0;
   const std::vector<double> domain_state = own_part ? record_as<double>(records, "domain_state", path) : std::vector<double>();
-  restore_checkpoint(sim, std::move(records), path, own_part);
+  sim.restore(
+      restore_checkpoint(sim.checkpointed(), sim.counters(), std::move(records), path, own_part));
   sim.set_drum_speed(sim.parameters().drum_speed_rad_s);
   sim.set_heat(sim.parameters().heat_enabled);
   if (own_part) {

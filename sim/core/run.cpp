@@ -167,7 +167,8 @@ public:
   bool enabled() const { return due_.enabled(); }
   void write() {
     CheckpointRecords records =
-        checkpoint_records(sim_, sim_.parameters().header.case_text, log_ ? log_->frame_count(LogGroup::run) : 0, duration_);
+        checkpoint_records(sim_.checkpointed(), sim_.counters(), sim_.parameters().header.case_text,
+                           log_ ? log_->frame_count(LogGroup::run) : 0, duration_);
     if (sim_.domain())
       write_rank_checkpoint(*sim_.domain(), log_ ? log_->path() : "", log_ ? log_->run_id() : "", sim_.step_count(), std::move(records));
     else if (log_)

@@ -93,6 +93,22 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
   compute_forces_and_heat(false);
 }
 
+RunCounters Simulation::counters() const {
+  RunCounters c;
+  c.time = time_, c.step = step_, c.drum_angle = drum_angle_;
+  for (const HeatChannel& h : heat_)
+    c.channels.push_back(h.name), c.wall_heat.push_back(h.wall_heat);
+  c.threads = threads_, c.contacts = contacts_, c.next_sort_step = next_sort_step_;
+  return c;
+}
+
+void Simulation::restore(const RunCounters& c) {
+  time_ = c.time, step_ = c.step, drum_angle_ = c.drum_angle;
+  for (std::size_t k = 0; k < heat_.size() && k < c.wall_heat.size(); ++k)
+    heat_[k].wall_heat = c.wall_heat[k];
+  contacts_ = c.contacts, next_sort_step_ = c.next_sort_step;
+}
+
 void Simulation::restore_counters(double time, std::int64_t step, double drum_angle,
                                   const std::array<double, wall_part_count>& wall_heat) {
   time_ = time, step_ = step, drum_angle_ = drum_angle;

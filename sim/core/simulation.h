@@ -16,6 +16,7 @@
 #include "core/domain_link.h"
 #include "core/heat_channel.h"
 #include "core/pair_tables.h"
+#include "core/run_counters.h"
 #include "core/run_parameters.h"
 #include "core/step_profile.h"
 #include "neighbor/neighbor_list.h"
@@ -126,18 +127,16 @@ public:
   // contact in progress counts as an episode.
   void start_wall_exposure();
 
-  // Checkpoint access (state that is not in BeadState).
+  // A checkpoint's parts (core/checkpoint.h): the store, the list and the contact loop's blocks,
+  // the link; and the counters beside them, taken and given back whole.
   NeighborList& neighbors() { return neighbors_; }
-  ContactLoop& contact_loop() { return contact_loop_; }
-  // The counters, with heat channel 0's wall heat; every other channel's starts from zero.
+  CheckpointedRun checkpointed() { return {beads_, neighbors_, contact_loop_, domain_}; }
+  RunCounters counters() const;
+  void restore(const RunCounters& counters);
+  // The clock, the drum's angle and heat channel 0's walls' heat; every other channel's starts
+  // from zero, and the next build re-sorts (t = 0; a rank's share of a whole-bed checkpoint).
   void restore_counters(double time, std::int64_t step, double drum_angle,
                         const std::array<double, wall_part_count>& wall_heat);
-  void restore_wall_heat(std::size_t c, const std::array<double, wall_part_count>& wall_heat) { heat_[c].wall_heat = wall_heat; }
-  // Takes back a checkpointed state whole (the particles' arrays set by the caller first).
-  void restore_contacts(std::size_t contacts) { contacts_ = contacts; }
-  // The step at or after which the next neighbour build first re-sorts the beads in cell order.
-  std::int64_t next_sort_step() const { return next_sort_step_; }
-  void restore_next_sort_step(std::int64_t step) { next_sort_step_ = step; }
   // Puts the beads in cell order now (every per-bead array, the wall ξ and the contacts' ξ go
   // with them) and rebuilds the neighbour list.
   void sort_beads();

@@ -270,7 +270,9 @@ TEST_CASE("a field registered at run time migrates with its beads and reaches th
   std::optional<TempDir> dir;
   if (domain.rank() == 0) dir.emplace();
   const std::string log = dir ? dir->file("memory.h5") : std::string();
-  write_rank_checkpoint(domain, log, "test-run", 0, checkpoint_records(split, c.effective_toml, 0, 1.0));
+  write_rank_checkpoint(
+      domain, log, "test-run", 0,
+      checkpoint_records(split.checkpointed(), split.counters(), c.effective_toml, 0, 1.0));
   if (domain.rank() == 0) {
     const std::vector<CheckpointEntry> written = list_checkpoints(log);
     REQUIRE(written.size() == 1);

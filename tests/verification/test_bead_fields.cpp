@@ -63,7 +63,8 @@ TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit
   CHECK(wrong == 0);
 
   // Through a checkpoint into a fresh simulation of the same case.
-  const CheckpointRecords records = checkpoint_records(sim, c.effective_toml, 0, 1.0);
+  const CheckpointRecords records =
+      checkpoint_records(sim.checkpointed(), sim.counters(), c.effective_toml, 0, 1.0);
   CHECK(records.count("test_tag") == 1);
   CHECK(records.count("test_scratch") == 0);
   Simulation again(resolve_run(c), 1);
@@ -72,7 +73,8 @@ TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit
     again.place_beads(std::vector<int>(species.begin(), species.end()), record_as<Vec3>(records, "position", "memory"));
   }
   again.beads().add_field("test_tag", migrate | ghost_build | checkpoint);
-  restore_checkpoint(again, records, "memory", false);
+  again.restore(
+      restore_checkpoint(again.checkpointed(), again.counters(), records, "memory", false));
   const BeadState& q = again.beads();
   REQUIRE(q.id == p.id);
   CHECK(q.extra_fields[0].values == p.extra_fields[0].values);
@@ -84,7 +86,9 @@ TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit
   Simulation third(resolve_run(c), 1);
   third.place_beads(std::vector<int>(q.species.begin(), q.species.end()), q.position);
   third.beads().add_field("test_tag", checkpoint);
-  CHECK_THROWS_WITH(restore_checkpoint(third, without, "memory", false), "memory: checkpoint record 'test_tag' is missing");
+  CHECK_THROWS_WITH(
+      restore_checkpoint(third.checkpointed(), third.counters(), without, "memory", false),
+      "memory: checkpoint record 'test_tag' is missing");
 }
 
 TEST_CASE("a field registered at run time in the frame set reaches the log where it is flagged", "[verification][fields]") {
