@@ -378,43 +378,97 @@ std::string penetration_summary(const PenetrationResult& r) {
   return s.str();
 }
 
+ResultTable penetration_table(const PenetrationResult& r) {
+  std::ostringstream c;
+  write_comments(c, r);
+  ResultTable t;
+  t.comments = c.str();
+  constexpr ColumnRole mech = ColumnRole::mechanical, heat = ColumnRole::thermal;
+  add_rows(t, r.frames, PenetrationFrame{}, [&](TableRow& row, const PenetrationFrame& f) {
+    row.count("frame", static_cast<double>(f.frame)).number("time_s", "s", f.time_s, mech);
+    row.number("t_mean_c", "C", f.mean_temperature_k - kelvin_offset, heat)
+        .number("t_model_c", "C",
+                model_mean_temperature(r.t0_k, r.tw_k, r.tau_model_s, f.time_s) - kelvin_offset,
+                heat)
+        .number("t_renewed_c", "C",
+                model_mean_temperature(r.t0_k, r.tw_k, r.tau_renewed_s, f.time_s) - kelvin_offset,
+                heat);
+    row.number("half_angle_deg", "deg", f.half_angle_rad * 180 / pi, mech)
+        .number("contact_time_s", "s", f.contact_time_s, mech)
+        .number("cylinder_area_m2", "m2", f.cylinder_area_m2, mech)
+        .number("heated_area_m2", "m2", f.heated_area_m2, mech)
+        .number("bed_volume_m3", "m3", f.bed_volume_m3, mech)
+        .number("solid_fraction", "1", f.solid_fraction, mech)
+        .number("coordination", "1", f.coordination, mech);
+    row.number("lambda_bed_w_mk", "W/m K", f.lambda_bed_w_mk, heat)
+        .number("heat_capacity_j_m3k", "J/m3 K", f.heat_capacity_j_m3k, heat)
+        .number("alpha_ws_w_m2k", "W/m2 K", f.alpha_ws, heat)
+        .number("alpha_bed_w_m2k", "W/m2 K", f.alpha_bed, heat)
+        .number("alpha_w_m2k", "W/m2 K", f.alpha, heat);
+    row.count("wall_contacts", static_cast<double>(f.wall_contacts))
+        .number("wall_heat_rate_w", "W", f.wall_heat_rate_w, heat)
+        .number("first_layer_c", "C", f.first_layer_k - kelvin_offset, heat)
+        .number("alpha_ws_dem_w_m2k", "W/m2 K", f.alpha_ws_dem, heat)
+        .number("alpha_dem_w_m2k", "W/m2 K", f.alpha_dem, heat)
+        .number("wall_episode_s", "s", f.wall_episode_s, mech);
+  });
+  return t;
+}
+
 void write_penetration_csv(std::ostream& out, const PenetrationResult& r, int digits) {
-  write_comments(out, r);
-  out << "frame,time_s,t_mean_c,t_model_c,t_renewed_c,half_angle_deg,contact_time_s,cylinder_area_m2,heated_area_m2,bed_volume_m3,"
-         "solid_fraction,coordination,lambda_bed_w_mk,heat_capacity_j_m3k,alpha_ws_w_m2k,alpha_bed_w_m2k,alpha_w_m2k,"
-         "wall_contacts,wall_heat_rate_w,first_layer_c,alpha_ws_dem_w_m2k,alpha_dem_w_m2k,wall_episode_s\n";
-  out << std::setprecision(digits);
-  for (const auto& f : r.frames) {
-    out << f.frame << ',' << f.time_s << ',' << f.mean_temperature_k - kelvin_offset << ','
-        << model_mean_temperature(r.t0_k, r.tw_k, r.tau_model_s, f.time_s) - kelvin_offset << ','
-        << model_mean_temperature(r.t0_k, r.tw_k, r.tau_renewed_s, f.time_s) - kelvin_offset << ',' << f.half_angle_rad * 180 / pi << ','
-        << f.contact_time_s << ',' << f.cylinder_area_m2 << ',' << f.heated_area_m2 << ',' << f.bed_volume_m3 << ','
-        << f.solid_fraction << ',' << f.coordination << ',' << f.lambda_bed_w_mk << ',' << f.heat_capacity_j_m3k << ','
-        << f.alpha_ws << ',' << f.alpha_bed << ',' << f.alpha << ',' << f.wall_contacts << ',' << f.wall_heat_rate_w << ','
-        << f.first_layer_k - kelvin_offset << ',' << f.alpha_ws_dem << ',' << f.alpha_dem << ',' << f.wall_episode_s << '\n';
-  }
+  write_csv(out, penetration_table(r), digits);
+}
+
+ResultTable penetration_summary_table(const PenetrationResult& r) {
+  std::ostringstream c;
+  write_comments(c, r);
+  ResultTable t;
+  t.comments = c.str();
+  constexpr ColumnRole mech = ColumnRole::mechanical, heat = ColumnRole::thermal;
+  const double deg = 180 / pi;
+  const struct {
+    const char* name;
+    const char* unit;
+    const PenetrationResult::Mean* mean;
+    double scale;
+    ColumnRole role;
+  } means[] = {{"half_angle_deg", "deg", &r.half_angle, deg, mech},
+               {"contact_time_s", "s", &r.contact_time, 1.0, mech},
+               {"heated_area_m2", "m2", &r.heated_area, 1.0, mech},
+               {"solid_fraction", "1", &r.solid_fraction, 1.0, mech},
+               {"coordination", "1", &r.coordination, 1.0, mech},
+               {"lambda_bed_w_mk", "W/m K", &r.lambda_bed, 1.0, heat},
+               {"heat_capacity_j_m3k", "J/m3 K", &r.heat_capacity, 1.0, heat},
+               {"alpha_ws_w_m2k", "W/m2 K", &r.alpha_ws, 1.0, heat},
+               {"alpha_bed_w_m2k", "W/m2 K", &r.alpha_bed, 1.0, heat},
+               {"alpha_ws_dem_w_m2k", "W/m2 K", &r.alpha_ws_dem, 1.0, heat},
+               {"alpha_dem_w_m2k", "W/m2 K", &r.alpha_dem, 1.0, heat},
+               {"wall_episode_s", "s", &r.wall_episode, 1.0, mech}};
+  TableRow row(t);
+  row.text("log", r.log)
+      .text("heat", r.heat_variant.empty() ? "own" : r.heat_variant)
+      .text("conductance_model", r.conductance_model);
+  row.number("steady_from_s", "s", r.steady_from_s, mech)
+      .count("steady_frames", static_cast<double>(r.steady_frames));
+  row.number("thermal_mass_j_k", "J/K", r.thermal_mass_j_k, heat)
+      .number("t0_c", "C", r.t0_k - kelvin_offset, heat)
+      .number("tw_c", "C", r.tw_k - kelvin_offset, heat);
+  for (const auto& m : means)
+    row.number(std::string(m.name) + "_mean", m.unit, m.mean->mean * m.scale, m.role)
+        .number(std::string(m.name) + "_sd", m.unit, m.mean->sd * m.scale, m.role);
+  row.number("alpha_w_m2k", "W/m2 K", r.alpha, heat)
+      .number("tau_model_s", "s", r.tau_model_s, heat)
+      .number("tau_dem_s", "s", r.tau_dem_s, heat)
+      .number("tau_dem_alpha_s", "s", r.tau_dem_steady_s, heat)
+      .number("alpha_bed_renewed_w_m2k", "W/m2 K", r.alpha_bed_renewed, heat)
+      .number("alpha_renewed_w_m2k", "W/m2 K", r.alpha_renewed, heat)
+      .number("tau_renewed_s", "s", r.tau_renewed_s, heat);
+  row.end();
+  return t;
 }
 
 void write_penetration_summary_csv(std::ostream& out, const PenetrationResult& r, int digits) {
-  write_comments(out, r);
-  const std::pair<const char*, const PenetrationResult::Mean*> means[] = {
-      {"half_angle_deg", &r.half_angle}, {"contact_time_s", &r.contact_time}, {"heated_area_m2", &r.heated_area},
-      {"solid_fraction", &r.solid_fraction}, {"coordination", &r.coordination}, {"lambda_bed_w_mk", &r.lambda_bed},
-      {"heat_capacity_j_m3k", &r.heat_capacity}, {"alpha_ws_w_m2k", &r.alpha_ws}, {"alpha_bed_w_m2k", &r.alpha_bed},
-      {"alpha_ws_dem_w_m2k", &r.alpha_ws_dem}, {"alpha_dem_w_m2k", &r.alpha_dem}, {"wall_episode_s", &r.wall_episode}};
-  out << "log,heat,conductance_model,steady_from_s,steady_frames,thermal_mass_j_k,t0_c,tw_c";
-  for (const auto& [name, m] : means) out << ',' << name << "_mean," << name << "_sd";
-  out << ",alpha_w_m2k,tau_model_s,tau_dem_s,tau_dem_alpha_s,alpha_bed_renewed_w_m2k,alpha_renewed_w_m2k,tau_renewed_s\n"
-      << std::setprecision(digits);
-  out << csv_field(r.log) << ',' << csv_field(r.heat_variant.empty() ? "own" : r.heat_variant) << ',' << r.conductance_model << ','
-      << r.steady_from_s << ',' << r.steady_frames << ',' << r.thermal_mass_j_k << ',' << r.t0_k - kelvin_offset << ','
-      << r.tw_k - kelvin_offset;
-  for (const auto& [name, m] : means) {
-    const double scale = std::string(name) == "half_angle_deg" ? 180 / pi : 1.0;
-    out << ',' << m->mean * scale << ',' << m->sd * scale;
-  }
-  out << ',' << r.alpha << ',' << r.tau_model_s << ',' << r.tau_dem_s << ',' << r.tau_dem_steady_s << ',' << r.alpha_bed_renewed
-      << ',' << r.alpha_renewed << ',' << r.tau_renewed_s << '\n';
+  write_csv(out, penetration_summary_table(r), digits);
 }
 
 void write_penetration_summary_csv(const std::string& path, const PenetrationResult& r, int digits) {

@@ -23,6 +23,7 @@
 
 #include "physics/models.h"
 #include "pipeline/analyze_logs.h"
+#include "table/result_table.h"
 
 namespace tumble {
 
@@ -129,6 +130,11 @@ struct PenetrationResult {
 // Reads the frames chosen (o.frames, o.every; o.heat_variant: one channel, "" the run's own).
 PenetrationResult run_penetration_model(const std::string& log, const AnalysisOptions& o, double steady_from_s,
                                         const ProgressFn& progress = {});
+
+// The per-frame table and the one-row summary as typed tables (table/result_table.h), which the
+// CSV writers below write.
+ResultTable penetration_table(const PenetrationResult& r);
+ResultTable penetration_summary_table(const PenetrationResult& r);
 
 // The per-frame table ('#' comments: the model, the means, the time constants; the model's T(t)
 // beside the DEM's), written whole or not at all; and the summary lines (time constants).
