@@ -130,7 +130,7 @@ void restore_state(Simulation& sim, CheckpointRecords records, const std::string
   sim.set_drum_speed(sim.parameters().drum_speed_rad_s);
   sim.set_heat(sim.parameters().heat_enabled);
   if (own_part) {
-    sim.set_owned(static_cast<std::size_t>(owned));
+    sim.beads().owned = static_cast<std::size_t>(owned);
     domain->restore_state(domain_state, sim.beads());
     sim.attach(domain, false);
   } else if (domain) {

@@ -369,14 +369,10 @@ void Simulation::reorder_beads() {
   const std::size_t n = order.size();
   std::vector<std::uint32_t> new_of_old(n);
   for (std::size_t i = 0; i < n; ++i) new_of_old[order[i]] = static_cast<std::uint32_t>(i);
-  permute_beads(order);
+  beads_.permute(order);
   beads_.refresh_wall_touching();
   neighbors_.renumber(new_of_old);
   next_sort_step_ = step_ + std::max<std::int64_t>(1, sort_interval_);
-}
-
-void Simulation::permute_beads(const std::vector<std::uint32_t>& order) {
-  beads_.permute(order);
 }
 
 void Simulation::start_wall_exposure() {

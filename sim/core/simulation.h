@@ -60,13 +60,11 @@ public:
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   double drum_angle() const { return drum_angle_; }
-  double drum_speed() const { return drum_speed_; }
   const RunParameters& parameters() const { return params_; }
   const DrumGeometry& drum() const { return params_.drum; }
   const PairTables& tables() const { return params_.tables; }
   // Heat channel 0 is the run's own model, 1.. its heat variants in order (parameters().heat_variants).
   std::size_t heat_channel_count() const { return heat_.size(); }
-  const HeatChannel& heat_channel(std::size_t c) const { return heat_[c]; }
   // J each wall part gave this rank's beads since t = 0, in heat channel c.
   const std::array<double, wall_part_count>& wall_heat(std::size_t c = 0) const { return heat_[c].wall_heat; }
   // m c of the bead at index i in heat channel c's model (J/K).
@@ -111,15 +109,6 @@ public:
   void attach_share(DomainLink* link);
   DomainLink* domain() const { return domain_; }
   std::size_t owned() const { return beads_.owned; } // beads [0, owned) are this rank's
-  void set_owned(std::size_t n) { beads_.owned = n; }
-  // The owned beads' allowances for the next build (the link appends the ghosts').
-  std::vector<double>& owned_allowances() {
-    neighbor_allowances(allowance_scratch_);
-    return allowance_scratch_;
-  }
-  // Reorders (or, with fewer indices, keeps only) the beads: every per-bead array of the store,
-  // the wall ξ with them; the new bead i is the old order[i]. The neighbour list is the caller's.
-  void permute_beads(const std::vector<std::uint32_t>& order);
   // After changing velocities or temperatures from outside (tests): recompute this step's forces.
   void refresh() { compute_forces_and_heat(false); }
 
@@ -142,6 +131,11 @@ public:
   void sort_beads();
 
 private:
+  // The owned beads' allowances for the next build (the link appends the ghosts').
+  std::vector<double>& owned_allowances() {
+    neighbor_allowances(allowance_scratch_);
+    return allowance_scratch_;
+  }
   void place_own_beads(const std::vector<std::int32_t>& species_by_id, std::vector<Vec3> position_by_id, DomainLink* split);
   void kick_and_drift(double h, double dt); // v += F/m h, omega += tau/I h; x += v dt; drum turns
   void refresh_neighbors();                 // rebuild (and re-sort) when two beads may have closed the skin
