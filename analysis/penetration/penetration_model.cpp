@@ -1,5 +1,5 @@
 // The penetration model from a log's own bed (penetration/penetration_model.h). This file is long
-// (about 420 lines) because the model's pure formulas, the two measurements of a frame's beads
+// (about 480 lines) because the model's pure formulas, the two measurements of a frame's beads
 // (their overlaps, the wall layer), what it takes from the log's thermal model, the per-frame and
 // interval measurements, and the two tables it writes all turn on one result struct, and each is
 // short.

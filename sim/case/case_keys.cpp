@@ -136,32 +136,6 @@ const CaseKey* find_case_key(const std::string& dotted) {
   return at;
 }
 
-std::string nearest_case_key(const std::string& dotted) {
-  std::string best;
-  std::size_t best_d = SIZE_MAX;
-  const std::string last = segments_of(dotted).empty() ? dotted : segments_of(dotted).back();
-  for (const CaseKey* k : case_keys::all) {
-    const std::string name(k->name);
-    // The edit distance of the last segments (a misspelt key keeps its section).
-    std::vector<std::size_t> row(name.size() + 1);
-    for (std::size_t j = 0; j <= name.size(); ++j)
-      row[j] = j;
-    for (std::size_t i = 1; i <= last.size(); ++i) {
-      std::size_t diag = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= name.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] =
-            std::min({row[j] + 1, row[j - 1] + 1, diag + (last[i - 1] == name[j - 1] ? 0 : 1)});
-        diag = up;
-      }
-    }
-    if (row[name.size()] < best_d)
-      best_d = row[name.size()], best = key_pattern(*k);
-  }
-  return best_d <= std::max<std::size_t>(2, last.size() / 3) ? best : "";
-}
-
 std::string choices_of(const CaseKey& k) {
   using namespace case_keys;
   if (&k == &wall_thermal)

@@ -174,9 +174,6 @@ std::string key_pattern(const CaseKey& k);
 // "populations.large.count", "populations.0.count", "walls.cylinder.temperature_c"), or nullptr.
 const CaseKey* find_case_key(const std::string& dotted);
 
-// The nearest key pattern to a dotted path that names none, for "did you mean" (or "").
-std::string nearest_case_key(const std::string& dotted);
-
 // The choice key's values and their docs (physics/models.h's tables), "a | b | c".
 std::string choices_of(const CaseKey& k);
 

@@ -1,6 +1,7 @@
-// Case-file loader: TOML -> validated Case. Every key read goes through TableReader, which
-// remembers what it was asked for, so unknown keys are caught with the nearest valid name.
-// This file is long (about 850 lines) because it holds the whole case schema in one place: the
+// Case-file loader: TOML -> validated Case. Every key is read through its record in the key
+// table (case/case_keys.h: its default and bounds) by a TableReader, which remembers what it was
+// asked for, so unknown keys are caught with the nearest valid name.
+// This file is long (about 970 lines) because it holds the whole case schema in one place: the
 // TableReader, one read_* function per section (listed in order by parse_case), validate(Case)
 // for the cross-section checks (schedule, memory, fill), --set and --variant, and the heat
 // variants resolved as cases of their own; each piece is short.

@@ -1,5 +1,5 @@
 // The log reader: opens any tumble log (finished, being written, or cut short by a kill) and
-// checks it before anything is sized by it. This file is long (about 690 lines) because the
+// checks it before anything is sized by it. This file is long (about 780 lines) because the
 // checks live beside what they guard: the layout, version and shapes of every series, that the
 // file stores what its header declares (and every header number and name, header_problem), every
 // value a frame read returns, and every stored chunk a resume's copy reads as it is (its size and
@@ -532,10 +532,11 @@ std::string number_problem(const char* what, double v, double lo, double hi, con
   return "";
 }
 
+constexpr double hottest_k = 3000 + 273.15; // the case loader's bound on a temperature
+
 // A thermal model's numbers (format 1.3; none to check in an older log's): coefficients and m c
 // finite and not negative, temperatures those of a case.
 std::string heat_model_problem(const HeatModel& m, const std::string& what) {
-  constexpr double hottest_k = 3000 + 273.15; // the case loader's bound
   if (m.classes == 0) return "";
   std::string p = number_problem((what + ": the initial temperature").c_str(), m.initial_temperature_k, 0, hottest_k, "K", true);
   const auto each = [&](const std::vector<double>& v, const char* name) {
@@ -553,7 +554,6 @@ std::string heat_model_problem(const HeatModel& m, const std::string& what) {
 } // namespace
 
 std::string header_problem(const LogHeader& h) {
-  constexpr double hottest_k = 3000 + 273.15; // the case loader's bound
   std::vector<std::string> checks = {
       number_problem("the initial temperature", h.initial_temperature_k, 0, hottest_k, "K", true),
       number_problem("the wall temperature", h.wall_temperature_k, 0, hottest_k, "K", true),

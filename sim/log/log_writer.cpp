@@ -1,12 +1,12 @@
 // The log writer. Creation lays out every group and dataset first (SWMR forbids creating objects
 // later), then switches to SWMR-write; each append extends the value datasets, then step and
 // time (a frame exists once they grow), then flushes the file.
-// This file is long (about 600 lines) because creation lays out the whole H5MD tree in one place
+// This file is long (about 630 lines) because creation lays out the whole H5MD tree in one place
 // (write_parameters, create_particle_group for both groups with their linked step/time and the
 // header's per-bead series, create_observables with each heat variant's), reopening must find
 // the same datasets, the heat variants' among them, and a frame is written either whole (append)
-// or as chunks encoded elsewhere (begin_frame, write_chunk, end_frame: log/frame_chunks.h); the header's
-// attribute names and fields are log_schema's tables, shared with the reader.
+// or as chunks encoded elsewhere (begin_frame, write_chunk, end_frame: log/frame_chunks.h); the
+// header's attribute names and fields are log_schema's tables, shared with the reader.
 #include "log/log_writer.h"
 
 #include "log/bead_series.h"

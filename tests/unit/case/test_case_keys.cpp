@@ -32,7 +32,6 @@ TEST_CASE("a --set path names its key in the table, and no path names what is no
   CHECK(key_pattern(case_keys::material_density) == "materials.NAME.density_kg_m3");
   CHECK(key_pattern(case_keys::wall_thermal) == "walls.PART.thermal");
   CHECK(key_pattern(case_keys::heat_variant_set) == "heat.variants[].set");
-  CHECK(nearest_case_key("drum.sped_rpm") == "drum.speed_rpm");
 }
 
 TEST_CASE("every key is declared once, each default within its own bounds and choices",
