@@ -38,7 +38,7 @@ tumble_folder_library(tumble_neighbor neighbor SOURCES neighbor/neighbor_list.cp
 target_compile_options(tumble_neighbor PRIVATE ${TUMBLE_CORE_FLAGS})
 
 # The DEM core: the state, the time step, insertion, the run driver, checkpoints.
-tumble_folder_library(tumble_core core SOURCES core/pair_mixing.cpp core/run_parameters.cpp core/simulation.cpp core/contact_loop.cpp core/insertion.cpp core/run.cpp core/run_outputs.cpp
+tumble_folder_library(tumble_core core SOURCES core/pair_mixing.cpp core/run_parameters.cpp core/simulation.cpp core/bed_observables.cpp core/contact_loop.cpp core/insertion.cpp core/run.cpp core/run_outputs.cpp
                       core/resume.cpp core/checkpoint.cpp
                       LINKS tumble_case tumble_log tumble_state tumble_contact tumble_physics tumble_walls tumble_neighbor tumble_common)
 target_compile_options(tumble_core PRIVATE ${TUMBLE_CORE_FLAGS})

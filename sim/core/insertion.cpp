@@ -21,7 +21,7 @@ double segment_area(double radius, double h) {
 
 // Every bead's species, the populations shuffled: Fisher-Yates with our own generator
 // (std::shuffle's use of it is unspecified).
-std::vector<int> shuffled_species(const RunParameters& r, Random& rng) {
+std::vector<int> shuffled_species(const BedParameters& r, Random& rng) {
   std::vector<int> species;
   for (std::size_t s = 0; s < r.species.size(); ++s) species.insert(species.end(), r.species[s].count, static_cast<int>(s));
   for (std::size_t i = species.size(); i > 1; --i) std::swap(species[i - 1], species[rng.below(i)]);

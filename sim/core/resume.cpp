@@ -135,7 +135,8 @@ void restore_state(Simulation& sim, CheckpointRecords records, const std::string
     sim.attach(domain, false);
   } else if (domain) {
     // Every rank holds the whole bed: the walls' heat so far is counted once, on rank 0.
-    if (domain->rank() != 0) sim.restore_counters(sim.time(), sim.step_count(), sim.drum_angle(), {});
+    if (domain->rank() != 0)
+      sim.restore(restarted(sim.counters(), sim.time(), sim.step_count(), sim.drum_angle()));
     sim.attach(domain, true);
   }
 }
@@ -170,7 +171,7 @@ int resume_run(const RunOptions& o) {
   const CheckpointInfo info = checkpoint_info(found.records, found.path);
   const RunParameters params = resolve_run(load_case_text(info.case_text, path + " (its stored case)"));
   const double duration = o.duration_s >= 0 ? o.duration_s : info.duration_s;
-  if (info.step >= total_steps_of(params.schedule, duration, params.schedule.time_step_s))
+  if (info.step >= total_steps_of(params.schedule, duration, params.time_step_s))
     throw InputError(path + ": the run is finished (t = " + std::to_string(info.time_s) +
                      " s); give a longer --duration to extend it");
   RunOptions resumed = o;
@@ -182,13 +183,13 @@ int resume_run(const RunOptions& o) {
   if (domain) domain->barrier(); // every rank has read the log and its checkpoint before it is cut back
   if (!writes) {
     FrameOutput frames(params.source, nullptr, params.schedule.write_velocities);
-    return tumble(sim, frames, nullptr, resumed, duration);
+    return tumble(sim, {params, frames, nullptr, resumed}, duration);
   }
   LogWriter log = cut_log_back(path, found.keep_frames, o.command_line);
   lock.release(); // the old file's; the new one is the writer's
   say_resuming(path, info, found.keep_frames, resumed.threads, ranks_then, domain);
   FrameOutput frames(params.source, &log, params.schedule.write_velocities);
-  return tumble(sim, frames, &log, resumed, duration);
+  return tumble(sim, {params, frames, &log, resumed}, duration);
 }
 
 } // namespace tumble

@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "core/bed_observables.h"
 #include "core/checkpoint.h"
 #include "core/run_outputs.h"
 #include "core/run_parameters.h"
@@ -99,10 +100,11 @@ void print_step_profile(const Simulation& sim) {
 // The largest |energy residual| so far relative to the heat the walls have exchanged, over every
 // heat channel (the run's own and each heat variant's).
 void track_residual(const Simulation& sim, double& worst) {
-  for (std::size_t c = 0; c < sim.heat_channel_count(); ++c) {
+  for (std::size_t c = 0; c < sim.heat_channels().size(); ++c) {
     double given = 0;
-    for (double q : sim.total_wall_heat(c)) given += std::abs(q);
-    const double residual = sim.energy_residual(c);
+    for (double q : total_wall_heat(sim, c))
+      given += std::abs(q);
+    const double residual = energy_residual(sim, c);
     if (given > 0) worst = std::max(worst, std::abs(residual) / given);
   }
 }
@@ -110,12 +112,15 @@ void track_residual(const Simulation& sim, double& worst) {
 // Settling: the drum still, heat off, until the bed is at rest (kinetic energy under the case's
 // threshold, looked at every 50 steps once the beads have had time to fall) or the time cap; a
 // settling frame every settling frame interval. Returns 0, or the stop signal that interrupted it.
-int settle(Simulation& sim, FrameOutput& frames, const RunOptions& o) {
-  const RunSchedule& s = sim.parameters().schedule;
-  const double highest = std::max(-1e9, sim.highest_bead());
-  const double lowest = -sim.drum().inner_radius_m;
-  const double fall_time = std::sqrt(2 * std::max(0.0, highest - lowest) / std::max(sim.parameters().gravity_m_s2, 1e-9));
-  const std::size_t beads = sim.bead_count();
+int settle(Simulation& sim, const RunDriver& run) {
+  const RunSchedule& s = run.parameters.schedule;
+  const RunOptions& o = run.options;
+  FrameOutput& frames = run.frames;
+  const double highest = std::max(-1e9, highest_bead(sim));
+  const double lowest = -run.parameters.drum.inner_radius_m;
+  const double fall_time =
+      std::sqrt(2 * std::max(0.0, highest - lowest) / std::max(run.parameters.gravity_m_s2, 1e-9));
+  const std::size_t beads = bead_count(sim);
   const double threshold = s.settling_kinetic_energy_per_bead_j * static_cast<double>(beads);
   const PeriodicTrigger frame_due{std::max<std::int64_t>(1, std::llround(s.settling_frame_interval_s / sim.time_step())), -1};
   Progress progress(o.quiet, "settling", s.settling_max_time_s, 0, 0.0);
@@ -123,13 +128,13 @@ int settle(Simulation& sim, FrameOutput& frames, const RunOptions& o) {
   auto settled = [&] {
     if (sim.step_count() == first_step) return false;
     if (sim.time() >= s.settling_max_time_s) {
-      const double energy = sim.kinetic_energy(); // on every rank (a collective call)
+      const double energy = kinetic_energy(sim); // on every rank (a collective call)
       if (!o.quiet)
         std::fprintf(stderr, "tumble-sim: settling stopped at its time cap %.3g s with %.3g J of kinetic energy per bead\n",
                      s.settling_max_time_s, energy / static_cast<double>(beads));
       return true;
     }
-    return sim.time() > fall_time && sim.step_count() % 50 == 0 && sim.kinetic_energy() < threshold;
+    return sim.time() > fall_time && sim.step_count() % 50 == 0 && kinetic_energy(sim) < threshold;
   };
   const std::vector<ScheduledOutput> outputs{
       {frame_due,
@@ -146,13 +151,12 @@ int settle(Simulation& sim, FrameOutput& frames, const RunOptions& o) {
 }
 
 // t = 0: the clocks and the wall exposure start, the drum turns, the walls heat; the first run frame.
-void begin_rotation(Simulation& sim, FrameOutput& frames) {
-  const RunParameters& r = sim.parameters();
-  sim.restore_counters(0.0, 0, 0.0, {});
+void begin_rotation(Simulation& sim, const RunDriver& run) {
+  sim.restore(restarted(sim.counters(), 0.0, 0, 0.0));
   sim.start_wall_exposure();
-  sim.set_drum_speed(r.drum_speed_rad_s);
-  sim.set_heat(r.heat_enabled);
-  frames.write(LogGroup::run, sim.beads(), sim.domain(), observe(sim, 0.0));
+  sim.set_drum_speed(run.parameters.drum_speed_rad_s);
+  sim.set_heat(run.parameters.heat_enabled);
+  run.frames.write(LogGroup::run, sim.beads(), sim.domain(), observe(sim, 0.0));
 }
 
 // The checkpoints of the rotating phase: on their trigger, considered at each frame step (the
@@ -161,13 +165,16 @@ void begin_rotation(Simulation& sim, FrameOutput& frames) {
 // part (core/checkpoint.h), written by rank 0 as each arrives.
 class CheckpointOutput {
 public:
-  CheckpointOutput(Simulation& sim, LogWriter* log, double duration, const PeriodicTrigger& frame_due)
-      : sim_(sim), log_(log), duration_(duration), frame_due_(frame_due),
-        due_(checkpoint_period(sim), frame_due.period, sim.parameters().schedule.checkpoint_wall_interval_s, frame_due.last) {}
+  CheckpointOutput(Simulation& sim, const RunDriver& run, double duration,
+                   const PeriodicTrigger& frame_due)
+      : sim_(sim), log_(run.log), case_text_(run.parameters.header.case_text), duration_(duration),
+        frame_due_(frame_due),
+        due_(checkpoint_period(sim, run.parameters.schedule), frame_due.period,
+             run.parameters.schedule.checkpoint_wall_interval_s, frame_due.last) {}
   bool enabled() const { return due_.enabled(); }
   void write() {
     CheckpointRecords records =
-        checkpoint_records(sim_.checkpointed(), sim_.counters(), sim_.parameters().header.case_text,
+        checkpoint_records(sim_.checkpointed(), sim_.counters(), case_text_,
                            log_ ? log_->frame_count(LogGroup::run) : 0, duration_);
     if (sim_.domain())
       write_rank_checkpoint(*sim_.domain(), log_ ? log_->path() : "", log_ ? log_->run_id() : "", sim_.step_count(), std::move(records));
@@ -183,12 +190,13 @@ public:
   }
 
 private:
-  static std::int64_t checkpoint_period(const Simulation& sim) {
-    const double interval = sim.parameters().schedule.checkpoint_interval_s;
+  static std::int64_t checkpoint_period(const Simulation& sim, const RunSchedule& schedule) {
+    const double interval = schedule.checkpoint_interval_s;
     return interval > 0 ? std::max<std::int64_t>(1, std::llround(interval / sim.time_step())) : 0;
   }
   Simulation& sim_;
   LogWriter* log_;
+  const std::string& case_text_; // the case as TOML after its overrides (the log header's)
   double duration_;
   PeriodicTrigger frame_due_;
   CheckpointTrigger due_;
@@ -218,12 +226,15 @@ std::int64_t total_steps_of(const RunSchedule& s, double duration, double dt) {
 // The rotating, heated phase from the simulation's current step to the duration's end. Outputs:
 // a frame every frame interval with the energy balance, a checkpoint on its trigger, the progress
 // line; then the summary.
-int tumble(Simulation& sim, FrameOutput& frames, LogWriter* log, const RunOptions& o, double duration) {
-  const RunSchedule& s = sim.parameters().schedule;
+int tumble(Simulation& sim, const RunDriver& run, double duration) {
+  const RunSchedule& s = run.parameters.schedule;
+  FrameOutput& frames = run.frames;
+  LogWriter* const log = run.log;
+  const RunOptions& o = run.options;
   const double dt = sim.time_step();
   const std::int64_t first_step = sim.step_count(), total_steps = total_steps_of(s, duration, dt);
   const PeriodicTrigger frame_due{std::max<std::int64_t>(1, std::llround(s.frame_interval_s / dt)), total_steps};
-  CheckpointOutput checkpoint(sim, log, duration, frame_due);
+  CheckpointOutput checkpoint(sim, run, duration, frame_due);
   if (first_step == 0 && checkpoint.enabled()) checkpoint.write();
   Progress progress(o.quiet, "tumbling", duration, first_step, sim.time());
   const auto run_start = Clock::now();
@@ -240,13 +251,13 @@ int tumble(Simulation& sim, FrameOutput& frames, LogWriter* log, const RunOption
       {every_step, [&] { progress.update(sim.time(), sim.step_count()); }},
   };
   catch_stop_signals();
-  sim.reset_step_profile();
+  sim.step_profile().reset();
   if (const int sig = step_until(sim, [&] { return sim.step_count() >= total_steps; }, outputs))
     return stop_rotation(sim, checkpoint, log, o, sig);
   progress.finish();
   if (o.profile) print_step_profile(sim);
   tally.wall_s = seconds_since(run_start);
-  tally.beads = sim.bead_count();
+  tally.beads = bead_count(sim);
   if (!log) return 0;
   log->close(true);
   tally.steps = total_steps - first_step, tally.solo_steps = sim.solo_steps() - solo_steps_before;
@@ -273,9 +284,10 @@ int run_case(const Case& c, const RunOptions& o) {
   if (o.domain) sim.attach_share(o.domain);
   LogWriter* const log_here = log ? &*log : nullptr;
   FrameOutput frames(params.source, log_here, params.schedule.write_velocities);
+  const RunDriver run{params, frames, log_here, o};
   catch_stop_signals();
   const auto wall_start = Clock::now();
-  if (const int sig = settle(sim, frames, o)) {
+  if (const int sig = settle(sim, run)) {
     if (!log) return 128 + sig;
     log->close(false);
     std::fprintf(stderr, "tumble-sim: interrupted by signal %d during settling at t = %.4f s; %s holds no run frame yet\n",
@@ -285,8 +297,8 @@ int run_case(const Case& c, const RunOptions& o) {
   if (!o.quiet)
     std::fprintf(stderr, "tumble-sim: settled in %lld steps (%.1f s wall)\n", static_cast<long long>(sim.step_count()),
                  seconds_since(wall_start));
-  begin_rotation(sim, frames);
-  return tumble(sim, frames, log_here, o, duration);
+  begin_rotation(sim, run);
+  return tumble(sim, run, duration);
 }
 
 } // namespace tumble

@@ -30,6 +30,17 @@ struct RunCounters {
   std::int64_t next_sort_step = 0;
 };
 
+// The counters of a clock started afresh at `time`, `step` and `drum_angle`: every heat channel's
+// walls' heat ledger at zero and the next neighbour-list build re-sorting (t = 0 of a run; a rank's
+// share of a whole-bed checkpoint, whose walls' heat rank 0 alone counts).
+inline RunCounters restarted(RunCounters c, double time, std::int64_t step, double drum_angle) {
+  c.time = time, c.step = step, c.drum_angle = drum_angle;
+  for (auto& q : c.wall_heat)
+    q = {};
+  c.next_sort_step = step;
+  return c;
+}
+
 struct CheckpointedRun {
   BeadState& beads;
   NeighborList& pairs;

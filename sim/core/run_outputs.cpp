@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "common/error.h"
+#include "core/bed_observables.h"
 
 namespace tumble {
 
@@ -279,16 +280,16 @@ FrameObservables observe(const Simulation& sim, double time) {
   o.time_s = time;
   o.clock_s = sim.time();
   o.drum_angle_rad = sim.drum_angle();
-  o.kinetic_energy_j = sim.kinetic_energy();
-  o.contacts = static_cast<std::int64_t>(sim.total_contacts());
-  for (std::size_t c = 0; c < sim.heat_channel_count(); ++c) { // collective calls, on every rank
-    const auto q = sim.total_wall_heat(c);
-    o.heat.push_back(
-        {sim.mean_temperature(c), std::vector<double>(q.begin(), q.end()), sim.energy_residual(c)});
+  o.kinetic_energy_j = kinetic_energy(sim);
+  o.contacts = static_cast<std::int64_t>(total_contacts(sim));
+  for (std::size_t c = 0; c < sim.heat_channels().size(); ++c) { // collective calls, on every rank
+    const auto q = total_wall_heat(sim, c);
+    o.heat.push_back({mean_temperature(sim, c), std::vector<double>(q.begin(), q.end()),
+                      energy_residual(sim, c)});
   }
-  o.escaped_id = sim.escaped_bead_id();
+  o.escaped_id = escaped_bead_id(sim);
   if (o.escaped_id >= 0)
-    if (const auto b = sim.escaped_bead();
+    if (const auto b = escaped_bead(sim);
         b >= 0 && sim.beads().id[static_cast<std::size_t>(b)] == o.escaped_id)
       o.escaped_here = true, o.escaped_position = sim.beads().position[static_cast<std::size_t>(b)];
   return o;

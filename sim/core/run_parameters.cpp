@@ -43,9 +43,8 @@ LogHeader header_of(const Case& c) {
   return h;
 }
 
-RunSchedule schedule_of(const Case& c, const DerivedCase& d) {
+RunSchedule schedule_of(const Case& c) {
   RunSchedule s;
-  s.time_step_s = d.time_step_s;
   s.duration_s = c.time.duration_s;
   s.frame_interval_s = c.time.frame_interval_s;
   s.settling_max_time_s = c.settling.max_time_s;
@@ -96,14 +95,15 @@ RunParameters resolve_run(const Case& c) {
     r.species.push_back({r.tables.radius[s], r.tables.mass[s], c.populations[s].count});
   const DerivedCase d = derive(c);
   r.solid_volume_m3 = d.solid_volume_m3;
-  r.schedule = schedule_of(c, d);
+  r.time_step_s = d.time_step_s;
+  r.schedule = schedule_of(c);
   r.header = header_of(c);
   r.header.heat_model = r.heat; // the log records the thermal model (format 1.3)
   resolve_heat_variants(c, r);
   return r;
 }
 
-double RunParameters::max_diameter_m() const {
+double BedParameters::max_diameter_m() const {
   double d = 0;
   for (const auto& s : species) d = std::max(d, 2 * s.radius_m);
   return d;

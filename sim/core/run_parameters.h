@@ -1,7 +1,9 @@
 #pragma once
 // A run's parameters, resolved once from its case (run_case and resume_run, at the run's edge):
-// the pair tables, the walls, the heat model and its variants, the beds' species, the schedule
-// and the log's header. The simulation, the insertion and the run's outputs read these, never the case.
+// the bed's (BedParameters: the pair tables, the walls, the heat model and its variants, the
+// species, the time step), which the simulation holds, and the run's own beside them (the
+// schedule and the log's header), which the driver holds (core/run.cpp). The simulation, the
+// insertion and the run's outputs read these, never the case.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -26,14 +28,14 @@ struct SpeciesParameters {
 
 // When the run does what, in simulated seconds (0: never).
 struct RunSchedule {
-  double time_step_s;
   double duration_s, frame_interval_s;
   double settling_max_time_s, settling_kinetic_energy_per_bead_j, settling_frame_interval_s;
   double checkpoint_interval_s, checkpoint_wall_interval_s;
   bool write_velocities;
 };
 
-struct RunParameters {
+// What the simulation holds: the bed, its walls, its models and its time step.
+struct BedParameters {
   std::string source;    // the case file, named in messages
   std::uint64_t seed;
   double gravity_m_s2;   // its magnitude
@@ -49,11 +51,17 @@ struct RunParameters {
   std::int64_t sort_interval_steps; // re-sort the beads in cell order this often (0: never)
   std::vector<SpeciesParameters> species;
   double solid_volume_m3; // of the whole bed
-  RunSchedule schedule;
-  LogHeader header; // the log's header as far as the case gives it (the beads' part at insertion);
-                    // its case_text, the case as TOML after its overrides, goes into checkpoints too
+  double time_step_s;
 
   double max_diameter_m() const;
+};
+
+// The bed's parameters and the run's own: when it does what and what its log's header says.
+struct RunParameters : BedParameters {
+  RunSchedule schedule;
+  LogHeader
+      header; // the log's header as far as the case gives it (the beads' part at insertion);
+              // its case_text, the case as TOML after its overrides, goes into checkpoints too
 };
 
 RunParameters resolve_run(const Case& c);

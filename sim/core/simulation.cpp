@@ -32,7 +32,7 @@ inline void keep_two_largest(double e, double& first, double& second) {
 
 namespace {
 // The contact loop's view of the run's models.
-ContactModels contact_models_of(const RunParameters& r) {
+ContactModels contact_models_of(const BedParameters& r) {
   ContactModels m;
   m.tables = &r.tables, m.drum = &r.drum;
   m.clip_attractive_normal_force = r.clip_attractive_normal_force;
@@ -40,9 +40,10 @@ ContactModels contact_models_of(const RunParameters& r) {
 }
 } // namespace
 
-Simulation::Simulation(const RunParameters& parameters, int threads)
-    : params_(parameters), threads_(std::max(1, threads)), team_(threads_), dt_(params_.schedule.time_step_s),
-      contact_loop_(contact_models_of(params_)), sort_interval_(params_.sort_interval_steps) {
+Simulation::Simulation(const BedParameters& parameters, int threads)
+    : params_(parameters), threads_(std::max(1, threads)), team_(threads_),
+      dt_(params_.time_step_s), contact_loop_(contact_models_of(params_)),
+      sort_interval_(params_.sort_interval_steps) {
   beads_.wall_tangential_overlap.width = static_cast<std::size_t>(wall_slot_count(params_.drum));
   gravity_ = params_.gravity;
   neighbors_.configure(params_.max_diameter_m(), params_.neighbor_skin_m, &team_);
@@ -107,14 +108,6 @@ void Simulation::restore(const RunCounters& c) {
   for (std::size_t k = 0; k < heat_.size() && k < c.wall_heat.size(); ++k)
     heat_[k].wall_heat = c.wall_heat[k];
   contacts_ = c.contacts, next_sort_step_ = c.next_sort_step;
-}
-
-void Simulation::restore_counters(double time, std::int64_t step, double drum_angle,
-                                  const std::array<double, wall_part_count>& wall_heat) {
-  time_ = time, step_ = step, drum_angle_ = drum_angle;
-  for (HeatChannel& c : heat_) c.wall_heat = {};
-  heat_[0].wall_heat = wall_heat;
-  next_sort_step_ = step; // the next build re-sorts (a checkpoint restores its own schedule after this)
 }
 
 // ---- the time step -----------------------------------------------------------------------------
@@ -427,78 +420,6 @@ void Simulation::compute_forces_and_heat(bool step_exposure, const SecondHalfKic
   profile_.lap(StepPhase::kick_and_heat);
   contacts_ = contact_loop_.contacts();
   for (std::size_t c = 0; c < heat_.size(); ++c) heat_[c].wall_heat_rate = contact_loop_.wall_heat_rate(c);
-}
-
-// ---- observables -------------------------------------------------------------------------------
-
-double Simulation::kinetic_energy() const {
-  const BeadState& p = beads_;
-  double e = 0;
-  for (std::size_t i = 0; i < beads_.owned; ++i)
-    e += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() +
-         0.5 / p.inverse_inertia[i] * p.angular_velocity[i].squaredNorm();
-  return domain_ ? domain_->sum(e) : e;
-}
-
-std::size_t Simulation::bead_count() const {
-  return domain_ ? static_cast<std::size_t>(domain_->sum(static_cast<std::uint64_t>(beads_.owned)))
-                 : beads_.owned;
-}
-
-double Simulation::highest_bead() const {
-  double y = -HUGE_VAL;
-  for (std::size_t i = 0; i < beads_.owned; ++i)
-    y = std::max(y, beads_.position[i].y());
-  return domain_ ? domain_->max(y) : y;
-}
-
-double Simulation::mean_temperature(std::size_t c) const {
-  const std::vector<double>& t = *heat_[c].temperature;
-  double s = 0;
-  for (std::size_t i = 0; i < beads_.owned; ++i)
-    s += t[i];
-  if (domain_) s = domain_->sum(s);
-  const std::size_t n = bead_count();
-  return n ? s / static_cast<double>(n) : 0.0;
-}
-
-double Simulation::bed_heat_content(std::size_t c) const {
-  const HeatModel& h = *heat_[c].model;
-  const std::vector<double>& t = *heat_[c].temperature;
-  const double t0 = h.initial_temperature_k;
-  double s = 0;
-  for (std::size_t i = 0; i < beads_.owned; ++i)
-    s += thermal_mass(i, c) * (t[i] - t0);
-  return domain_ ? domain_->sum(s) : s;
-}
-
-std::size_t Simulation::total_contacts() const {
-  return domain_ ? static_cast<std::size_t>(domain_->sum(static_cast<std::uint64_t>(contacts_))) : contacts_;
-}
-
-std::array<double, wall_part_count> Simulation::total_wall_heat(std::size_t c) const {
-  std::array<double, wall_part_count> q = heat_[c].wall_heat;
-  if (domain_) domain_->sum_in_place(q.data(), static_cast<int>(q.size()));
-  return q;
-}
-
-double Simulation::energy_residual(std::size_t c) const {
-  double given = 0;
-  for (double q : total_wall_heat(c)) given += q;
-  return bed_heat_content(c) - given;
-}
-
-std::ptrdiff_t Simulation::escaped_bead() const {
-  const BeadState& p = beads_;
-  for (std::size_t i = 0; i < beads_.owned; ++i)
-    if (!inside_drum(params_.drum, p.position[i], 0.0)) return static_cast<std::ptrdiff_t>(i);
-  return -1;
-}
-
-std::int64_t Simulation::escaped_bead_id() const {
-  const std::ptrdiff_t b = escaped_bead();
-  const double id = b >= 0 ? static_cast<double>(beads_.id[static_cast<std::size_t>(b)]) : -1.0;
-  return static_cast<std::int64_t>(domain_ ? domain_->max(id) : id);
 }
 
 } // namespace tumble

@@ -27,8 +27,9 @@ namespace tumble {
 
 class Simulation {
 public:
-  // The run's parameters are copied: the simulation holds what it needs.
-  Simulation(const RunParameters& parameters, int threads);
+  // The bed's parameters are copied: the simulation holds what it needs. The schedule and the
+  // log's header (RunParameters' own part) stay with the run that drives it (core/run.cpp).
+  Simulation(const BedParameters& parameters, int threads);
   Simulation(const Simulation&) = delete; // the contact loop points into it
   Simulation& operator=(const Simulation&) = delete;
 
@@ -50,54 +51,29 @@ public:
   // Drum and heat switches: during settling the drum is still and heat is off.
   void set_drum_speed(double rad_s) { drum_speed_ = rad_s; }
   void set_heat(bool on) { heat_on_ = on; }
-  void set_time(double t) { time_ = t; }
   // Gravity as a vector (the case gives its magnitude along -y; verification tests turn it).
   void set_gravity(const Vec3& g) { gravity_ = g; }
 
+  // The state: the bead store, the heat channels over it (0 the run's own, 1.. its heat variants
+  // in parameters().heat_variants' order), the clock. The bed's observables are functions of
+  // these (core/bed_observables.h).
   BeadState& beads() { return beads_; }
   const BeadState& beads() const { return beads_; }
+  const std::vector<HeatChannel>& heat_channels() const { return heat_; }
+  const BedParameters& parameters() const { return params_; }
   double time_step() const { return dt_; }
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   double drum_angle() const { return drum_angle_; }
-  const RunParameters& parameters() const { return params_; }
-  const DrumGeometry& drum() const { return params_.drum; }
-  const PairTables& tables() const { return params_.tables; }
-  // Heat channel 0 is the run's own model, 1.. its heat variants in order (parameters().heat_variants).
-  std::size_t heat_channel_count() const { return heat_.size(); }
-  // J each wall part gave this rank's beads since t = 0, in heat channel c.
-  const std::array<double, wall_part_count>& wall_heat(std::size_t c = 0) const { return heat_[c].wall_heat; }
-  // m c of the bead at index i in heat channel c's model (J/K).
-  double thermal_mass(std::size_t i, std::size_t c = 0) const {
-    return heat_[c].model->thermal_mass(static_cast<std::size_t>(beads_.species[i]), beads_.id[i]);
-  }
-  std::size_t contact_count() const { return contacts_; } // this rank's
+
+  // How the steps went: this rank's contacts now, the list's builds, the threads, the steps the
+  // team ran on one thread because that was faster (another process had a core), and this rank's
+  // wall time per phase since the profile's last reset (core/step_profile.h).
+  std::size_t contact_count() const { return contacts_; }
   std::size_t neighbor_builds() const { return neighbors_.builds(); }
   int threads() const { return threads_; }
-  // Steps the team ran on one thread because that was faster (another process had a core).
   std::uint64_t solo_steps() const { return team_.solo_steps(); }
-  // This rank's wall time per phase of the steps since the last reset (core/step_profile.h).
-  const StepProfile& step_profile() const { return profile_; }
-  void reset_step_profile() { profile_.reset(); }
-
-  // The observables are the whole bed's: with a DomainLink attached each is a collective call
-  // (every rank calls it, in the same order), summed over the ranks' owned beads.
-  // The heat's in heat channel c (0: the run's own).
-  double kinetic_energy() const;                 // translational + rotational, J
-  double mean_temperature(std::size_t c = 0) const; // K
-  // design.md, Heat: sum m c (T - T0) over the beads minus the heat the walls gave, J.
-  double energy_residual(std::size_t c = 0) const;
-  double bed_heat_content(std::size_t c = 0) const; // sum m c (T - T0), J
-  std::size_t bead_count() const;  // every bead of the bed
-  double highest_bead() const;     // the largest y of a bead centre, m
-  std::size_t total_contacts() const;
-  std::array<double, wall_part_count> total_wall_heat(std::size_t c = 0) const;
-
-  // The index (in beads(); its log number is beads().id of it) of a bead of this rank
-  // whose centre has left the drum, or -1.
-  std::ptrdiff_t escaped_bead() const;
-  // The log number of a bead (of any rank) whose centre has left the drum, or -1 (collective).
-  std::int64_t escaped_bead_id() const;
+  StepProfile& step_profile() const { return profile_; }
 
   // ---- domain decomposition (core/domain_link.h) ----
   // Splits the bed held whole here over the link's ranks (or takes back a restored rank's part
@@ -108,7 +84,6 @@ public:
   // this step's forces and heat flows anew with the ghosts. Collective.
   void attach_share(DomainLink* link);
   DomainLink* domain() const { return domain_; }
-  std::size_t owned() const { return beads_.owned; } // beads [0, owned) are this rank's
   // After changing velocities or temperatures from outside (tests): recompute this step's forces.
   void refresh() { compute_forces_and_heat(false); }
 
@@ -117,15 +92,11 @@ public:
   void start_wall_exposure();
 
   // A checkpoint's parts (core/checkpoint.h): the store, the list and the contact loop's blocks,
-  // the link; and the counters beside them, taken and given back whole.
-  NeighborList& neighbors() { return neighbors_; }
+  // the link; and the counters beside them (the clock, the walls' heat, the re-sort schedule),
+  // taken and given back whole (run_counters.h's restarted() makes a fresh clock of them).
   CheckpointedRun checkpointed() { return {beads_, neighbors_, contact_loop_, domain_}; }
   RunCounters counters() const;
   void restore(const RunCounters& counters);
-  // The clock, the drum's angle and heat channel 0's walls' heat; every other channel's starts
-  // from zero, and the next build re-sorts (t = 0; a rank's share of a whole-bed checkpoint).
-  void restore_counters(double time, std::int64_t step, double drum_angle,
-                        const std::array<double, wall_part_count>& wall_heat);
   // Puts the beads in cell order now (every per-bead array, the wall ξ and the contacts' ξ go
   // with them) and rebuilds the neighbour list.
   void sort_beads();
@@ -157,7 +128,7 @@ private:
   void count_wall_heat(double dt_heat);
   void add_heat_channels();
 
-  const RunParameters params_;
+  const BedParameters params_;
   int threads_;
   ThreadTeam team_;
   double dt_;

@@ -25,7 +25,7 @@ struct BeadState {
   std::vector<double> radius, mass, inverse_mass, inverse_inertia; // I = 2/5 m R^2
   std::vector<double> temperature;                                 // K
   std::vector<double> heat_flow; // W, sum of K_ij (T_j - T_i) this step
-  // (m c is the heat model's, per species: Simulation::thermal_mass)
+  // (m c is the heat model's, per class: thermal_mass in core/bed_observables.h)
   std::vector<std::int32_t> species; // population index
   // The bead's number in the log (its place in every frame). The arrays are kept in spatial
   // (cell) order for the contact loop's caches, so index i is not bead i once they are sorted.

@@ -20,13 +20,14 @@
 #include <optional>
 #include <tuple>
 
+#include "core/bed_observables.h"
 #include "core/checkpoint.h"
-#include "core/run_outputs.h"
-#include "log/log_reader.h"
-#include "support/temp_dir.h"
 #include "core/random.h"
+#include "core/run_outputs.h"
 #include "core/simulation.h"
+#include "log/log_reader.h"
 #include "parallel/mpi_domain.h"
+#include "support/temp_dir.h"
 #include "support/test_case.h"
 
 using namespace tumble;
@@ -91,14 +92,14 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
   stir(alone), stir(split);
   MpiDomain domain(MPI_COMM_WORLD, 1.1);
   split.attach(&domain);
-  REQUIRE(split.bead_count() == alone.bead_count());
+  REQUIRE(bead_count(split) == bead_count(alone));
   REQUIRE(domain.ghosts() > 0);
   // The stirred temperatures are heat content the walls did not give: the balance from here.
-  const double residual_at_start = split.energy_residual(), alone_at_start = alone.energy_residual();
+  const double residual_at_start = energy_residual(split), alone_at_start = energy_residual(alone);
 
   alone.step(), split.step();
   const auto force = whole(split, split.beads().force), torque = whole(split, split.beads().torque);
-  const std::size_t contacts = split.total_contacts();
+  const std::size_t contacts = total_contacts(split);
   if (world_rank() == 0) {
     std::vector<Vec3> f0, t0;
     alone.beads().in_id_order(alone.beads().force, f0);
@@ -118,9 +119,10 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
   for (int s = 0; s < 400; ++s) alone.step(), split.step();
   const auto x = whole(split, split.beads().position), v = whole(split, split.beads().velocity);
   const auto temperature = whole(split, split.beads().temperature);
-  const double residual = split.energy_residual() - residual_at_start, given = [&] {
+  const double residual = energy_residual(split) - residual_at_start, given = [&] {
     double q = 0;
-    for (double w : split.total_wall_heat()) q += std::abs(w);
+    for (double w : total_wall_heat(split))
+      q += std::abs(w);
     return q;
   }();
   const double arrived = domain.sum(static_cast<double>(domain.contacts_arrived()));
@@ -145,7 +147,7 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
     INFO("energy residual " << residual << " J of " << given << " J from the walls");
     CHECK(given > 0);
     CHECK(std::abs(residual) <= 1e-9 * given);
-    CHECK(std::abs(residual - (alone.energy_residual() - alone_at_start)) <= 1e-9 * given);
+    CHECK(std::abs(residual - (energy_residual(alone) - alone_at_start)) <= 1e-9 * given);
   }
 }
 
@@ -162,7 +164,7 @@ TEST_CASE("a bed inserted on its owners, each rank placing its own beads, is the
   CHECK(domain.sum(static_cast<std::uint64_t>(share)) == species.size());
   split.attach_share(&domain);
   CHECK(domain.sum(static_cast<double>(domain.beads_arrived())) == 0); // each bead was placed on its owner
-  REQUIRE(split.bead_count() == alone.bead_count());
+  REQUIRE(bead_count(split) == bead_count(alone));
   REQUIRE(domain.ghosts() > 0);
   const auto x = whole(split, split.beads().position);
   const auto s = whole(split, split.beads().species);
@@ -203,12 +205,13 @@ TEST_CASE("the sub-domains are made anew when the bed shifts", "[mpi]") {
   std::size_t most = 0;
   for (int s = 0; s < 3000; ++s) {
     split.step();
-    most = std::max(most, static_cast<std::size_t>(domain.max(static_cast<double>(split.owned()))));
+    most = std::max(most,
+                    static_cast<std::size_t>(domain.max(static_cast<double>(split.beads().owned))));
   }
   INFO("start imbalance " << start << ", rebalances " << domain.rebalances() << ", now " << domain.imbalance());
   CHECK(domain.rebalances() >= 1);
   CHECK(domain.imbalance() <= 1.1 + 0.05); // rebalanced at a build; beads drift until the next
-  CHECK(split.bead_count() == 1500);       // none lost
+  CHECK(bead_count(split) == 1500);        // none lost
   CHECK(static_cast<double>(most) <= 1.25 * 1500.0 / domain.ranks());
 }
 
@@ -221,13 +224,15 @@ TEST_CASE("a decomposed run puts each rank's beads in cell order at every build,
   split.attach(&domain);
   std::size_t builds = 0, out_of_order = 0;
   for (int s = 0; s < 600; ++s) {
-    const std::size_t generation = split.neighbors().generation();
+    const std::size_t generation = split.checkpointed().pairs.generation();
     split.step();
-    if (split.neighbors().generation() == generation) continue; // no build this step
+    if (split.checkpointed().pairs.generation() == generation)
+      continue; // no build this step
     ++builds;
     const BeadState& p = split.beads();
-    const std::vector<Vec3> x(p.position.begin(), p.position.begin() + static_cast<std::ptrdiff_t>(split.owned()));
-    const std::vector<std::uint32_t> order = split.neighbors().spatial_order(x);
+    const std::vector<Vec3> x(
+        p.position.begin(), p.position.begin() + static_cast<std::ptrdiff_t>(split.beads().owned));
+    const std::vector<std::uint32_t> order = split.checkpointed().pairs.spatial_order(x);
     for (std::size_t i = 0; i < order.size(); ++i) out_of_order += order[i] != i;
   }
   const double arrived = domain.sum(static_cast<double>(domain.beads_arrived()));
@@ -235,7 +240,7 @@ TEST_CASE("a decomposed run puts each rank's beads in cell order at every build,
   CHECK(builds >= 10);
   CHECK(arrived > 0);
   CHECK(out_of_order == 0);
-  CHECK(split.bead_count() == 1500);
+  CHECK(bead_count(split) == 1500);
 }
 
 TEST_CASE("a field registered at run time migrates with its beads and reaches their ghosts, bit for bit", "[mpi]") {
@@ -263,7 +268,7 @@ TEST_CASE("a field registered at run time migrates with its beads and reaches th
   CHECK(arrived > 10);
   CHECK(ghosts > 0);
   CHECK(wrong == 0);
-  CHECK(split.bead_count() == 1500);
+  CHECK(bead_count(split) == 1500);
   // Checkpointed on these ranks and taken whole (a resume on another rank count): the field comes
   // back in bead-id order, every bead's own value.
   split.beads().extra_fields.at(0).sets |= checkpoint;
@@ -358,7 +363,8 @@ TEST_CASE("a decomposed run's frames, written by bead-id slabs with no rank gath
   alone.set_drum_speed(4.0), split.set_drum_speed(4.0);
   for (int step = 0; step < 300; ++step) alone.step(), split.step();
   const std::vector<std::uint32_t>& ids = split.beads().id;
-  const bool out_of_order = !std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(split.owned()));
+  const bool out_of_order =
+      !std::is_sorted(ids.begin(), ids.begin() + static_cast<std::ptrdiff_t>(split.beads().owned));
   CHECK(domain.any(out_of_order));
   if (domain.rank() == 0)
     lone_frames.write(LogGroup::run, alone.beads(), alone.domain(), observe(alone, 1.0));

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/bed_observables.h"
 #include "core/simulation.h"
 #include "support/test_case.h"
 
@@ -16,7 +17,7 @@ TEST_CASE("a bead at a baffle's inner edge gets the normal from the edge to its 
   spec.count = 1;
   const Case c = test_case(spec);
   Simulation sim(resolve_run(c), 1);
-  const DrumGeometry& d = sim.drum();
+  const DrumGeometry& d = sim.parameters().drum;
   const double r = 0.0015, overlap = 1e-5;
   // Baffle 0 lies along +x; its inner edge (a = R - h) has corners at b = +-t/2. Put the bead
   // beyond the corner (a < R - h, b > t/2) on the 45-degree diagonal.
@@ -36,10 +37,10 @@ TEST_CASE("a bead at a baffle's inner edge gets the normal from the edge to its 
   sim.place_beads({0}, {Vec3(-(half + s), a0 - s, 0.02)});
   sim.set_drum_speed(0);
   const double theta = M_PI / 2;
-  sim.restore_counters(0, 0, theta, {});
+  sim.restore(restarted(sim.counters(), 0, 0, theta));
   sim.refresh();
   const Vec3 expected_normal = Vec3(-1, -1, 0).normalized();
-  const double hertz = sim.tables().wall(0, WallPart::baffles).hertz;
+  const double hertz = sim.parameters().tables.wall(0, WallPart::baffles).hertz;
   const Vec3 f = sim.beads().force[0]; // gravity 0 in this case: the contact alone
   CHECK(f.norm() == Approx(hertz * std::pow(overlap, 1.5)).epsilon(1e-6));
   CHECK(f.normalized().dot(expected_normal) == Approx(1.0).epsilon(1e-9));
@@ -51,7 +52,7 @@ TEST_CASE("a bead in the corner of baffle and cylinder gets both contacts", "[ve
   spec.count = 1;
   const Case c = test_case(spec);
   Simulation sim(resolve_run(c), 1);
-  const DrumGeometry& d = sim.drum();
+  const DrumGeometry& d = sim.parameters().drum;
   const double r = 0.0015, overlap = 2e-5;
   // Against baffle 0's +b face (b = t/2 + r - overlap) and the cylinder (r_c = R - r + overlap).
   const double b = d.baffle_thickness_m / 2 + r - overlap;
@@ -71,8 +72,10 @@ TEST_CASE("a bead in the corner of baffle and cylinder gets both contacts", "[ve
   CHECK(cyl.normal.dot(Vec3(-a, -b, 0).normalized()) == Approx(1.0).epsilon(1e-12));
   CHECK(baf.normal.dot(Vec3(0, 1, 0)) == Approx(1.0).epsilon(1e-12));
   // The force is the sum of the two Hertz forces along their normals.
-  const double f_cyl = sim.tables().wall(0, WallPart::cylinder).hertz * std::pow(overlap, 1.5);
-  const double f_baf = sim.tables().wall(0, WallPart::baffles).hertz * std::pow(overlap, 1.5);
+  const double f_cyl =
+      sim.parameters().tables.wall(0, WallPart::cylinder).hertz * std::pow(overlap, 1.5);
+  const double f_baf =
+      sim.parameters().tables.wall(0, WallPart::baffles).hertz * std::pow(overlap, 1.5);
   const Vec3 expected = f_cyl * cyl.normal + f_baf * baf.normal;
   CHECK((sim.beads().force[0] - expected).norm() < 1e-9 * expected.norm());
   CHECK(sim.contact_count() == 2);
@@ -96,7 +99,7 @@ TEST_CASE("64 baffles: the last baffle's contact keeps its spring in the last sl
   spec.count = 1;
   const Case c = test_case(spec);
   Simulation sim(resolve_run(c), 1);
-  const DrumGeometry& d = sim.drum();
+  const DrumGeometry& d = sim.parameters().drum;
   REQUIRE(wall_slot_count(d) == slot_first_baffle + max_baffles);
   // A bead sliding along baffle 63's side, pressed into it.
   const int k = max_baffles - 1;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/bed_observables.h"
 #include "core/random.h"
 #include "core/simulation.h"
 #include "support/test_case.h"
@@ -18,12 +19,18 @@ double elastic_energy(const Simulation& sim) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::size_t j = i + 1; j < p.size(); ++j) {
       const double overlap = p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm();
-      if (overlap > 0) u += 0.4 * sim.tables().pair(p.species[i], p.species[j]).hertz * std::pow(overlap, 2.5);
+      if (overlap > 0)
+        u += 0.4 * sim.parameters().tables.pair(p.species[i], p.species[j]).hertz *
+             std::pow(overlap, 2.5);
     }
     WallContact contacts[8];
-    const int n = find_wall_contacts(sim.drum(), BaffleDirections(sim.drum(), sim.drum_angle()), p.position[i], p.radius[i], contacts);
+    const int n = find_wall_contacts(sim.parameters().drum,
+                                     BaffleDirections(sim.parameters().drum, sim.drum_angle()),
+                                     p.position[i], p.radius[i], contacts);
     for (int c = 0; c < n; ++c)
-      u += 0.4 * sim.tables().wall(p.species[i], wall_part_of_slot(contacts[c].slot)).hertz * std::pow(contacts[c].overlap, 2.5);
+      u += 0.4 *
+           sim.parameters().tables.wall(p.species[i], wall_part_of_slot(contacts[c].slot)).hertz *
+           std::pow(contacts[c].overlap, 2.5);
   }
   return u;
 }
@@ -45,18 +52,18 @@ TEST_CASE("energy is conserved with e = 1 and no friction in a closed box", "[ve
   for (auto& v : sim.beads().velocity)
     v = Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
   sim.refresh();
-  const double e0 = sim.kinetic_energy() + elastic_energy(sim);
+  const double e0 = kinetic_energy(sim) + elastic_energy(sim);
   std::int64_t collisions = 0;
   double worst = 0;
   for (int s = 0; s < 60000; ++s) {
     sim.step();
     if (s % 100 == 0) {
       collisions += static_cast<std::int64_t>(sim.contact_count());
-      worst = std::max(worst, std::abs(sim.kinetic_energy() + elastic_energy(sim) - e0) / e0);
+      worst = std::max(worst, std::abs(kinetic_energy(sim) + elastic_energy(sim) - e0) / e0);
     }
   }
   INFO("contacts seen in samples: " << collisions << ", worst relative drift " << worst);
   CHECK(collisions > 1000);  // many collisions
   CHECK(worst < 5e-4);       // Verlet's bounded error, no drift
-  CHECK(std::abs(sim.kinetic_energy() + elastic_energy(sim) - e0) / e0 < 5e-4);
+  CHECK(std::abs(kinetic_energy(sim) + elastic_energy(sim) - e0) / e0 < 5e-4);
 }

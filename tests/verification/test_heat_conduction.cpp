@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "case/case_loader.h"
+#include "core/bed_observables.h"
 #include "core/pair_mixing.h"
 #include "core/simulation.h"
 #include "physics/conductance.h"
@@ -37,14 +38,16 @@ TEST_CASE("two beads at a fixed overlap: the temperature difference decays at th
       const double d = r1 + r2 - overlap, x = (d * d + r1 * r1 - r2 * r2) / (2 * d);
       k = 2 * lambda * std::sqrt(M_PI * (r1 * r1 - x * x));
     }
-    const double rate = k * (1 / sim.thermal_mass(0) + 1 / sim.thermal_mass(1));
-    const double heat0 = sim.thermal_mass(0) * p.temperature[0] + sim.thermal_mass(1) * p.temperature[1];
+    const double rate = k * (1 / thermal_mass(sim, 0) + 1 / thermal_mass(sim, 1));
+    const double heat0 =
+        thermal_mass(sim, 0) * p.temperature[0] + thermal_mass(sim, 1) * p.temperature[1];
     const int steps = static_cast<int>(1.5 / (rate * sim.time_step())); // 1.5 decay times
     for (int s = 0; s < steps; ++s) sim.step();
     const double t = sim.time();
     INFO(model << ": K = " << k << " W/K, decay time " << 1 / rate << " s");
     CHECK((p.temperature[0] - p.temperature[1]) / 40.0 == Approx(std::exp(-rate * t)).epsilon(1e-3));
-    const double heat1 = sim.thermal_mass(0) * p.temperature[0] + sim.thermal_mass(1) * p.temperature[1];
+    const double heat1 =
+        thermal_mass(sim, 0) * p.temperature[0] + thermal_mass(sim, 1) * p.temperature[1];
     CHECK(std::abs(heat1 - heat0) / heat0 < 1e-13); // the mean is conserved (to round-off)
   }
 }
@@ -67,13 +70,15 @@ TEST_CASE("a bead resting on a heated wall follows the analytic curve for its re
   for (int s = 0; s < 20000; ++s) sim.step(); // come to rest on the rear plate (heat off)
   auto& p = sim.beads();
   const double weight = p.mass[0] * 9.81;
-  const double overlap = std::pow(weight / sim.tables().wall(0, WallPart::rear).hertz, 2.0 / 3.0); // Hertz
+  const double overlap =
+      std::pow(weight / sim.parameters().tables.wall(0, WallPart::rear).hertz, 2.0 / 3.0); // Hertz
   CHECK(r - p.position[0].z() == Approx(overlap).epsilon(1e-3));
   const double lambda = harmonic_mean(36.0, 15.0);
   const double k = 2 * lambda * std::sqrt(2 * r * overlap); // paper eq. 3, R_ij = 2R on a wall
-  const double tau = sim.thermal_mass(0) / k, t_wall = 323.15, t0 = 298.15;
+  const double tau = thermal_mass(sim, 0) / k, t_wall = 323.15, t0 = 298.15;
   sim.set_heat(true);
-  sim.set_time(0);
+  sim.restore(restarted(sim.counters(), 0, sim.step_count(),
+                        sim.drum_angle())); // t = 0 (heat was off: no wall heat yet)
   double worst = 0;
   while (sim.time() < 3 * tau) {
     sim.step();
@@ -82,8 +87,8 @@ TEST_CASE("a bead resting on a heated wall follows the analytic curve for its re
   }
   INFO("tau = " << tau << " s, resting overlap " << overlap << " m");
   CHECK(worst < 2e-3);
-  CHECK(sim.wall_heat()[static_cast<int>(WallPart::rear)] ==
-        Approx(sim.thermal_mass(0) * (p.temperature[0] - t0)).epsilon(1e-9));
+  CHECK(wall_heat(sim)[static_cast<int>(WallPart::rear)] ==
+        Approx(thermal_mass(sim, 0) * (p.temperature[0] - t0)).epsilon(1e-9));
 }
 
 TEST_CASE("a small packed bed between a hot and adiabatic walls: exact balance, maximum principle", "[verification][heat]") {
@@ -108,21 +113,23 @@ TEST_CASE("a small packed bed between a hot and adiabatic walls: exact balance, 
       sim.step();
       if (s % 500 == 499) {
         double given = 0;
-        for (double q : sim.wall_heat()) given += q;
-        worst_residual = std::max(worst_residual, std::abs(sim.energy_residual()) / given);
+        for (double q : wall_heat(sim))
+          given += q;
+        worst_residual = std::max(worst_residual, std::abs(energy_residual(sim)) / given);
       }
     }
     const auto& t = sim.beads().temperature;
     const double lo = *std::min_element(t.begin(), t.end()), hi = *std::max_element(t.begin(), t.end());
     double given = 0;
-    for (double q : sim.wall_heat()) given += q;
+    for (double q : wall_heat(sim))
+      given += q;
     INFO(model << ": heat given " << given << " J, residual " << worst_residual << ", T in [" << lo << ", " << hi << "]");
     CHECK(given > 0);
     CHECK(worst_residual < 1e-9);
     CHECK(lo >= 298.15 - 1e-9);
     CHECK(hi <= 323.15 + 1e-9);
     CHECK(hi > 298.2);  // heat did flow in
-    CHECK(sim.wall_heat()[static_cast<int>(WallPart::front)] == 0); // adiabatic plates
+    CHECK(wall_heat(sim)[static_cast<int>(WallPart::front)] == 0); // adiabatic plates
     CHECK(given != previous_heat); // the models differ: the selection takes effect
     previous_heat = given;
   }

@@ -6,10 +6,11 @@
 #include <cmath>
 
 #include "case/case_loader.h"
+#include "core/bed_observables.h"
 #include "core/simulation.h"
 #include "support/paths.h"
-#include "walls/drum_walls.h"
 #include "support/test_case.h"
+#include "walls/drum_walls.h"
 
 using namespace tumble;
 using namespace tumble::test;
@@ -26,7 +27,7 @@ TEST_CASE("insertion places tiny beads in a big drum inside it and without overl
   const BeadState& p = sim.beads();
   REQUIRE(p.size() == 300);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    CHECK(inside_drum(sim.drum(), p.position[i], 0.0));
+    CHECK(inside_drum(sim.parameters().drum, p.position[i], 0.0));
     for (std::size_t j = i + 1; j < p.size(); ++j) CHECK((p.position[i] - p.position[j]).norm() >= p.radius[i] + p.radius[j]);
   }
 }
@@ -47,7 +48,8 @@ TEST_CASE("a bi-size bed too dense for the shuffled order goes in with the large
   std::size_t count[2] = {0, 0};
   std::size_t outside = 0, overlaps = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!inside_drum(sim.drum(), p.position[i], 0.0)) ++outside;
+    if (!inside_drum(sim.parameters().drum, p.position[i], 0.0))
+      ++outside;
     for (std::size_t j = i + 1; j < p.size(); ++j)
       if ((p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j]) ++overlaps;
     const int s = p.radius[i] > 1.5e-3 ? 1 : 0;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <set>
 
+#include "core/bed_observables.h"
 #include "core/contact_loop.h"
 #include "core/random.h"
 #include "core/simulation.h"
@@ -230,7 +231,9 @@ TEST_CASE("re-sorting the beads and per-bead allowances change no physics beyond
   INFO("largest position difference: sorting " << worst_sorting << " m, threads " << worst_threads << " m");
   CHECK(worst_sorting < 1e-9);
   CHECK(worst_threads == 0.0); // the contact loop's blocks do not depend on the thread count: bit for bit
-  CHECK(std::abs(sorted.kinetic_energy() - unsorted.kinetic_energy()) <= 1e-6 * unsorted.kinetic_energy());
-  CHECK(std::abs(sorted.energy_residual()) < 1e-9 * std::max(1e-30, std::abs(sorted.bed_heat_content())) + 1e-15);
+  CHECK(std::abs(kinetic_energy(sorted) - kinetic_energy(unsorted)) <=
+        1e-6 * kinetic_energy(unsorted));
+  CHECK(std::abs(energy_residual(sorted)) <
+        1e-9 * std::max(1e-30, std::abs(bed_heat_content(sorted))) + 1e-15);
   CHECK(sorted.contact_count() == unsorted.contact_count());
 }

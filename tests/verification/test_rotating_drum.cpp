@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/bed_observables.h"
 #include "core/simulation.h"
 #include "support/test_case.h"
 
@@ -60,7 +61,7 @@ TEST_CASE("rotating drum, small bed: no escape, bed carried along, plausible ang
   Simulation sim(resolve_run(c), 2);
   sim.insert_beads();
   for (int s = 0; s < 12000; ++s) sim.step(); // settle
-  REQUIRE(sim.escaped_bead() < 0);
+  REQUIRE(escaped_bead(sim) < 0);
   const Vec3 before = centre_of_mass(sim.beads());
   const double settled_angle = surface_angle_deg(sim.beads());
   sim.set_drum_speed(c.drum.speed_rad_s);
@@ -69,7 +70,8 @@ TEST_CASE("rotating drum, small bed: no escape, bed carried along, plausible ang
   int samples = 0;
   for (int s = 1; s <= static_cast<int>(2.5 * steps_per_second); ++s) {
     sim.step();
-    if (s % 500 == 0) REQUIRE(sim.escaped_bead() < 0);
+    if (s % 500 == 0)
+      REQUIRE(escaped_bead(sim) < 0);
     if (s > static_cast<int>(1.5 * steps_per_second) && s % 400 == 0)
       angles += surface_angle_deg(sim.beads()), ++samples;
   }

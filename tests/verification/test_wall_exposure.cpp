@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "contact/contact_evaluator.h"
+#include "core/bed_observables.h"
 #include "core/simulation.h"
 #include "support/test_case.h"
 
@@ -72,10 +73,10 @@ TEST_CASE("a bead bouncing on a heated plate: one episode per impact, each as lo
   INFO("Hertz contact " << t_c << " s at " << v << " m/s");
   CHECK(p.wall_contact_time[0][rear] == Approx(3 * t_c).epsilon(0.02));
   // Its only heat came from the plate: the bead's own counter, the plate's, and m c (T - T0) agree.
-  const double content = sim.thermal_mass(0) * (p.temperature[0] - c.heat.initial_temperature_k);
+  const double content = thermal_mass(sim, 0) * (p.temperature[0] - c.heat.initial_temperature_k);
   CHECK(content > 0);
   CHECK(p.wall_heat_received[0] == Approx(content).epsilon(1e-9)); // T - T0: a difference of ~300 K values
-  CHECK(p.wall_heat_received[0] == Approx(sim.wall_heat()[rear]).epsilon(1e-12));
+  CHECK(p.wall_heat_received[0] == Approx(wall_heat(sim)[rear]).epsilon(1e-12));
 }
 
 TEST_CASE("a bead resting on the heated cylinder from t = 0: one episode, contact time t", "[verification][exposure]") {
@@ -95,7 +96,7 @@ TEST_CASE("a bead resting on the heated cylinder from t = 0: one episode, contac
   CHECK(p.wall_contact_episodes[0][cylinder] == 1); // the contact in progress at t = 0
   CHECK(p.wall_contact_time[0][cylinder] == Approx(steps * sim.time_step()).epsilon(1e-12));
   CHECK(p.wall_contact_time[0][rear] == 0);
-  const double content = sim.thermal_mass(0) * (p.temperature[0] - c.heat.initial_temperature_k);
+  const double content = thermal_mass(sim, 0) * (p.temperature[0] - c.heat.initial_temperature_k);
   CHECK(content > 0);
   CHECK(p.wall_heat_received[0] == Approx(content).epsilon(1e-9)); // T - T0 is a difference of ~300 K values
 }
@@ -123,13 +124,14 @@ TEST_CASE("a small packed bed: the beads' wall heat sums to the walls', heat fro
   sim.set_drum_speed(10 * 2 * M_PI / 60);
   for (int s = 0; s < 6000; ++s) sim.step();
   const BeadState& p = sim.beads();
-  const double walls = std::accumulate(sim.wall_heat().begin(), sim.wall_heat().end(), 0.0);
+  const double walls = std::accumulate(wall_heat(sim).begin(), wall_heat(sim).end(), 0.0);
   double received = 0, from_beads = 0, time = 0;
   std::uint64_t episodes = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     received += p.wall_heat_received[i];
     // heat from beads = m c (T - T0) - heat from walls: bead-bead conduction only moves heat.
-    from_beads += sim.thermal_mass(i) * (p.temperature[i] - c.heat.initial_temperature_k) - p.wall_heat_received[i];
+    from_beads += thermal_mass(sim, i) * (p.temperature[i] - c.heat.initial_temperature_k) -
+                  p.wall_heat_received[i];
     time += p.wall_contact_time[i][cylinder];
     episodes += p.wall_contact_episodes[i][cylinder];
   }
