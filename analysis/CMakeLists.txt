@@ -8,7 +8,7 @@ tumble_folder_library(tumble_indices indices SOURCES indices/segregation_indices
 tumble_folder_library(tumble_exposure exposure SOURCES exposure/bead_stats.cpp LINKS tumble_indices tumble_selection tumble_log)
 tumble_folder_library(tumble_profiles profiles SOURCES profiles/radial_profile.cpp)
 tumble_folder_library(tumble_maps maps SOURCES maps/field_map.cpp)
-tumble_folder_library(tumble_pipeline pipeline SOURCES pipeline/analyze_logs.cpp pipeline/bead_analyses.cpp pipeline/heat_variant_tables.cpp
+tumble_folder_library(tumble_pipeline pipeline SOURCES pipeline/frame_loop.cpp pipeline/analyze_logs.cpp pipeline/bead_analyses.cpp pipeline/heat_variant_tables.cpp
                       LINKS tumble_exposure tumble_grid tumble_indices tumble_log tumble_maps tumble_selection
                             tumble_profiles tumble_table tumble_common tumble_version)
 tumble_folder_library(tumble_info info SOURCES info/log_info.cpp LINKS tumble_log)

@@ -300,7 +300,8 @@ void write_indices(const AnalyzeCommand& c, const tumble::ProgressFn& progress) 
   }
   if (!c.csv.empty()) tumble::write_csv(c.csv, results, c.o);
   if (!c.plot.empty())
-    for (const auto& p : tumble::write_paper_figures(c.plot, results, c.o.tsi_around_population_mean))
+    for (const auto& p : tumble::write_paper_figures(c.plot, tumble::index_table(results, c.o),
+                                                     c.o.tsi_around_population_mean))
       std::cerr << "tumble-analyze: wrote " << p << "\n";
   if (c.csv.empty() && c.plot.empty() && c.report.empty()) {
     tumble::write_csv(std::cout, results, c.o);
@@ -318,7 +319,8 @@ void write_penetration(const AnalyzeCommand& c, tumble::OutputSet& outputs, cons
   const tumble::PenetrationResult r = tumble::run_penetration_model(c.logs[0], c.o, c.steady_from_s, progress);
   tumble::write_penetration_csv(c.penetration + ".csv", r, c.o.csv_digits);
   tumble::write_penetration_summary_csv(c.penetration + "-summary.csv", r, c.o.csv_digits);
-  tumble::write_penetration_figure(c.penetration + ".png", r);
+  tumble::write_penetration_figure(c.penetration + ".png", tumble::penetration_table(r),
+                                   tumble::penetration_summary_table(r));
   std::cout << "penetration model of " << r.log << ": " << tumble::penetration_summary(r);
   std::cout.flush();
   if (!std::cout) throw tumble::InputError("standard output: cannot write the summary");

@@ -15,12 +15,13 @@
 #include "common/output_path.h"
 #include "common/text_escape.h"
 #include "common/units.h"
-#include "physics/conductance.h"
-#include "physics/heat_model.h"
 #include "indices/segregation_indices.h"
 #include "log/log_reader.h"
-#include "selection/common_parse.h"
+#include "physics/conductance.h"
+#include "physics/heat_model.h"
+#include "pipeline/frame_loop.h"
 #include "pipeline/heat_variant_tables.h"
+#include "selection/common_parse.h"
 #include "tumble/version.h"
 
 namespace tumble {
@@ -312,32 +313,34 @@ PenetrationResult run_penetration_model(const std::string& path, const AnalysisO
   r.conductance_model = std::string(name_of(conductance_models, s.conductance_model));
   r.t0_k = s.t0_k, r.tw_k = s.tw_k, r.speed_rad_s = s.omega, r.thermal_mass_j_k = s.thermal_mass_total;
   const std::vector<std::vector<double>> wall_heat = log.wall_heat();
-  std::vector<float> xyz, temp;
-  FrameExposure now, before;
+  // The interval from the frame before: its time, its walls' heat and its beads' wall contact.
   std::size_t previous = 0, done = 0;
-  for (std::size_t f : frames) {
-    log.read_position(f, xyz);
-    log.read_temperature(f, temp);
-    log.read_wall_contact_time(f, now.contact);
-    log.read_wall_contact_episodes(f, now.episodes);
+  double previous_s = 0;
+  FrameExposure before;
+  for_each_frame(log, frames, {true, false}, [&](const LoggedFrame& frame) {
+    const std::vector<float>& temp = frame.temperature;
+    FrameExposure now{frame.wall_contact_time, frame.wall_contact_episodes};
     PenetrationFrame row{};
-    row.frame = f, row.time_s = log.times()[f];
+    row.frame = frame.frame, row.time_s = frame.time_s;
     double mct = 0;
-    for (std::size_t i = 0; i < temp.size(); ++i) mct += s.thermal_mass[i] * temp[i];
+    for (std::size_t i = 0; i < temp.size(); ++i)
+      mct += s.thermal_mass[i] * temp[i];
     row.mean_temperature_k = mct / r.thermal_mass_j_k; // by heat capacity: what M c dT/dt balances
-    measure_bed(row, s, log.header(), xyz);
+    measure_bed(row, s, log.header(), frame.position);
     row.heated_area_m2 = row.wall_heat_rate_w = row.first_layer_k = row.alpha_ws_dem = row.alpha_dem = row.wall_episode_s = nan;
     if (done > 0) {
       double heat = 0;
       for (std::size_t w = 0; w < s.heated.size(); ++w)
-        if (s.heated[w]) heat += wall_heat[f][w] - wall_heat[previous][w];
-      add_dem_interval(row, s, now, before, temp, heat, row.time_s - log.times()[previous]);
+        if (s.heated[w])
+          heat += wall_heat[frame.frame][w] - wall_heat[previous][w];
+      add_dem_interval(row, s, now, before, temp, heat, row.time_s - previous_s);
     }
     r.frames.push_back(row);
-    previous = f;
-    std::swap(now, before);
-    if (progress) progress(++done, frames.size());
-  }
+    previous = frame.frame, previous_s = frame.time_s;
+    before = std::move(now);
+    if (progress)
+      progress(++done, frames.size());
+  });
   finish_model(r);
   return r;
 }

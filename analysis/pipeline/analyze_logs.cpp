@@ -2,10 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -13,74 +9,21 @@
 #include <sstream>
 
 #include "common/error.h"
-#include "common/text_escape.h"
-#include "pipeline/heat_variant_tables.h"
-#include "pipeline/memory_estimate.h"
 #include "common/output_path.h"
-#include "selection/common_parse.h"
+#include "common/text_escape.h"
+#include "common/units.h"
 #include "grid/control_volumes.h"
 #include "indices/segregation_indices.h"
 #include "log/log_reader.h"
+#include "pipeline/frame_loop.h"
+#include "pipeline/heat_variant_tables.h"
+#include "pipeline/memory_estimate.h"
+#include "selection/common_parse.h"
 #include "selection/population_rules.h"
 #include "tumble/version.h"
-#include "common/units.h"
 
 namespace tumble {
 namespace {
-
-// Reads the chosen frames' positions and temperatures one ahead, in a thread of its own. Errors
-// in the reader thread are handed over and rethrown by next().
-class FramePrefetcher {
-public:
-  FramePrefetcher(const LogReader& log, const std::vector<std::size_t>& frames)
-      : log_(log), frames_(frames), worker_([this] { run(); }) {}
-  ~FramePrefetcher() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    changed_.notify_all();
-    worker_.join();
-  }
-  void next(std::vector<float>& xyz, std::vector<float>& temp) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [&] { return ready_ || error_; });
-    if (error_) std::rethrow_exception(error_);
-    xyz.swap(xyz_), temp.swap(temp_);
-    ready_ = false;
-    changed_.notify_all();
-  }
-
-private:
-  void run() {
-    std::vector<float> xyz, temp;
-    for (std::size_t f : frames_) {
-      try {
-        log_.read_position(f, xyz);
-        log_.read_temperature(f, temp);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        error_ = std::current_exception();
-        changed_.notify_all();
-        return;
-      }
-      std::unique_lock<std::mutex> lock(mutex_);
-      changed_.wait(lock, [&] { return !ready_ || stop_; });
-      if (stop_) return;
-      xyz_.swap(xyz), temp_.swap(temp);
-      ready_ = true;
-      changed_.notify_all();
-    }
-  }
-  const LogReader& log_;
-  const std::vector<std::size_t>& frames_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::vector<float> xyz_, temp_;
-  bool ready_ = false, stop_ = false;
-  std::exception_ptr error_;
-  std::thread worker_; // last: starts once the rest is set up
-};
 
 // A log to analyse and the frames chosen.
 struct Plan {
@@ -119,13 +62,14 @@ public:
   const std::vector<PopulationSelection>& populations() const { return pops_; }
   bool split_over_populations() const { return is_partition(pops_, n_); }
 
-  FrameRow row(std::size_t f, double angle, const std::vector<float>& xyz, const std::vector<float>& temp) {
-    bin(angle, xyz);
+  FrameRow row(const LoggedFrame& frame) {
+    const std::vector<float>& temp = frame.temperature;
+    bin(frame.drum_angle_rad, frame.position);
     all_.assign(temp.begin(), temp.end());
     const Spread bed = spread(all_);
     FrameRow row{};
-    row.frame = f;
-    row.time_s = log_.times()[f];
+    row.frame = frame.frame;
+    row.time_s = frame.time_s;
     row.beads = n_;
     row.t_mean_c = bed.mean - kelvin_offset;
     row.tsi_k = bed.std_dev;
@@ -209,17 +153,12 @@ std::vector<LogAnalysis> analyze_logs(const std::vector<std::string>& logs, cons
     a.grid_description = grid.description();
     for (const auto& p : indices.populations()) a.population_names.push_back(p.name), a.population_rules.push_back(p.rule);
     a.variance_split_over = indices.split_over_populations() ? "populations" : "species";
-    const auto angles = log.drum_angle();
-    std::vector<float> xyz, temp;
-    // Two stages on two cores: a reader thread decompresses the next frame (HDF5 is serial)
-    // while this thread bins and computes the current one.
-    FramePrefetcher prefetch(log, plan.frames);
-    for (std::size_t f : plan.frames) {
-      prefetch.next(xyz, temp);
-      a.rows.push_back(indices.row(f, angles[f], xyz, temp));
+    for_each_frame(log, plan.frames, {}, [&](const LoggedFrame& frame) {
+      a.rows.push_back(indices.row(frame));
       ++done;
-      if (progress) progress(done, total);
-    }
+      if (progress)
+        progress(done, total);
+    });
     results.push_back(std::move(a));
   }
   return results;

@@ -6,15 +6,16 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/output_path.h"
 #include "common/text_escape.h"
+#include "common/units.h"
+#include "log/log_reader.h"
+#include "pipeline/frame_loop.h"
 #include "pipeline/heat_variant_tables.h"
 #include "pipeline/memory_estimate.h"
-#include "common/output_path.h"
 #include "selection/common_parse.h"
-#include "log/log_reader.h"
 #include "selection/population_rules.h"
 #include "tumble/version.h"
-#include "common/units.h"
 
 namespace tumble {
 namespace {
@@ -82,14 +83,11 @@ void start_results(BeadAnalyses& a, const LogReader& log, const AnalysisOptions&
 }
 
 // One frame's wall exposure per population.
-void add_exposure_frame(BeadAnalyses& a, const LogReader& log, const ExposureSetup& setup, std::size_t f, const std::vector<float>& temp) {
-  std::vector<float> contact_time, wall_heat;
-  std::vector<std::uint32_t> episodes;
-  log.read_wall_contact_time(f, contact_time);
-  log.read_wall_contact_episodes(f, episodes);
-  log.read_wall_heat_received(f, wall_heat);
-  BeadExposure beads = bead_exposure(setup, contact_time, episodes, wall_heat, temp);
-  BeadStatsResult::Frame row{f, log.times()[f], direct_wall_share(beads.heat_content, beads.wall_heat), {}};
+void add_exposure_frame(BeadAnalyses& a, const ExposureSetup& setup, const LoggedFrame& frame) {
+  BeadExposure beads = bead_exposure(setup, frame.wall_contact_time, frame.wall_contact_episodes,
+                                     frame.wall_heat_received, frame.temperature);
+  BeadStatsResult::Frame row{
+      frame.frame, frame.time_s, direct_wall_share(beads.heat_content, beads.wall_heat), {}};
   for (const auto& member : a.members) row.populations.push_back(exposure_row(beads, member));
   a.bead_stats->frames.push_back(std::move(row));
   a.bead_stats->last = std::move(beads);
@@ -113,32 +111,41 @@ BeadAnalyses run_bead_analyses(const std::string& path, const AnalysisOptions& o
   ExposureSetup setup;
   start_results(a, log, o, req, setup);
   RadialProfile window(req.radial_bin_m, 2 * log.header().drum.inner_radius_m, a.members.size());
-  const auto angles = log.drum_angle();
-  std::vector<float> xyz, temp;
   std::vector<int> cell(n);
   // The field map and the position/response split read the one grid of the options (--grid).
   const ControlVolumes* const grid = a.field_map ? &a.field_map->grid : a.position_response ? &a.position_response->grid : nullptr;
   std::size_t done = 0;
-  for (std::size_t f : frames) {
-    log.read_position(f, xyz);
-    log.read_temperature(f, temp);
-    const double t = log.times()[f];
-    if (a.bead_stats) add_exposure_frame(a, log, setup, f, temp);
-    if (a.radial) {
-      if (req.radial_per_frame) window.clear();
-      window.add_frame(xyz, temp, a.members);
-      if (req.radial_per_frame) a.radial->profiles.push_back({f, f, t, t, window});
-    }
-    if (grid) { // each bead's cell, once for the analyses over the grid
-      const double c = std::cos(angles[f]), s = std::sin(angles[f]);
-      for (std::size_t i = 0; i < n; ++i) cell[i] = grid->cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
-    }
-    if (a.field_map) a.field_map->map.add_frame(cell, temp, a.members);
-    if (a.position_response)
-      a.position_response->frames.push_back({f, t, position_response(cell, grid->cell_count(), a.members, temp, a.position_response->min_beads)});
-    ++done;
-    if (progress) progress(done, frames.size());
-  }
+  for_each_frame(log, frames, {a.bead_stats.has_value(), a.bead_stats.has_value()},
+                 [&](const LoggedFrame& frame) {
+                   const std::vector<float>&xyz = frame.position, &temp = frame.temperature;
+                   const std::size_t f = frame.frame;
+                   const double t = frame.time_s;
+                   if (a.bead_stats)
+                     add_exposure_frame(a, setup, frame);
+                   if (a.radial) {
+                     if (req.radial_per_frame)
+                       window.clear();
+                     window.add_frame(xyz, temp, a.members);
+                     if (req.radial_per_frame)
+                       a.radial->profiles.push_back({f, f, t, t, window});
+                   }
+                   if (grid) { // each bead's cell, once for the analyses over the grid
+                     const double c = std::cos(frame.drum_angle_rad),
+                                  s = std::sin(frame.drum_angle_rad);
+                     for (std::size_t i = 0; i < n; ++i)
+                       cell[i] = grid->cell_of(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], c, s);
+                   }
+                   if (a.field_map)
+                     a.field_map->map.add_frame(cell, temp, a.members);
+                   if (a.position_response)
+                     a.position_response->frames.push_back(
+                         {f, t,
+                          position_response(cell, grid->cell_count(), a.members, temp,
+                                            a.position_response->min_beads)});
+                   ++done;
+                   if (progress)
+                     progress(done, frames.size());
+                 });
   if (a.radial && !req.radial_per_frame)
     a.radial->profiles.push_back({frames.front(), frames.back(), log.times()[frames.front()], log.times()[frames.back()], window});
   if (a.field_map) {

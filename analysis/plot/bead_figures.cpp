@@ -151,32 +151,47 @@ void write_exposure_histogram(const std::string& path, const BeadAnalyses& a) {
   write_png(ctx.capture(), path);
 }
 
+// From the radial profile's table (radial_profile_table: one row per bin of each window, the
+// empty bins beyond the bed left out): pooled over a window, that profile; per frame, the first
+// and the last frame's (dashed).
 void write_radial_figure(const std::string& path, const BeadAnalyses& a) {
-  const auto& profiles = a.radial->profiles;
-  // Pooled over a window: that profile; per frame: the first and the last frame's (dashed).
-  std::vector<const RadialResult::Profile*> shown{&profiles.back()};
-  if (profiles.size() > 1) shown.insert(shown.begin(), &profiles.front());
+  const ResultTable table = radial_profile_table(a);
+  const auto &first = column(table, "first_frame").numbers,
+             &last = column(table, "last_frame").numbers;
+  std::vector<std::size_t> starts; // each window's first row
+  for (std::size_t k = 0; k < table.rows(); ++k)
+    if (k == 0 || first[k] != first[k - 1] || last[k] != last[k - 1])
+      starts.push_back(k);
+  starts.push_back(table.rows());
+  std::vector<std::size_t> shown; // the windows drawn: the last, and the first before it
+  if (starts.size() > 1)
+    shown.push_back(starts.size() - 2);
+  if (starts.size() > 2)
+    shown.insert(shown.begin(), 0);
   Panel fractions{"number fraction against distance from the bed's centroid", "r (mm)", "number fraction", {}};
   Panel temperatures{"mean temperature against distance from the bed's centroid", "r (mm)", "mean temperature (C)", {}};
-  for (const auto* pr : shown) {
-    const RadialProfile& rp = pr->profile;
-    const std::string when = pr->from_s == pr->to_s ? "t = " + number(pr->from_s) + " s"
-                                                    : "t = " + number(pr->from_s) + " .. " + number(pr->to_s) + " s";
-    const bool dashed = shown.size() > 1 && pr == shown.front();
-    std::vector<double> r_mm;
-    for (std::size_t k = 0; k < rp.bins(); ++k) r_mm.push_back((k + 0.5) * rp.bin_m() * 1e3);
-    for (std::size_t p = 0; p < a.population_names.size(); ++p) {
-      Series f{a.population_names[p] + ", " + when, r_mm, {}, dashed}, t{a.population_names[p] + ", " + when, r_mm, {}, dashed};
-      for (std::size_t k = 0; k < rp.bins(); ++k) {
-        f.y.push_back(rp.fraction(p, k));
-        t.y.push_back(rp.mean_temperature_k(p, k) - kelvin_offset);
-      }
-      fractions.series.push_back(std::move(f));
-      temperatures.series.push_back(std::move(t));
+  for (std::size_t w : shown) {
+    const std::size_t from = starts[w], to = starts[w + 1];
+    auto rows = [&](const std::string& name) {
+      const auto& v = column(table, name).numbers;
+      return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(from),
+                                 v.begin() + static_cast<std::ptrdiff_t>(to));
+    };
+    const double from_s = column(table, "from_s").numbers[from],
+                 to_s = column(table, "to_s").numbers[from];
+    const std::string when = from_s == to_s
+                                 ? "t = " + number(from_s) + " s"
+                                 : "t = " + number(from_s) + " .. " + number(to_s) + " s";
+    const bool dashed = shown.size() > 1 && w == shown.front();
+    std::vector<double> r_mm = rows("r_from_m");
+    const std::vector<double> r_to = rows("r_to_m");
+    for (std::size_t k = 0; k < r_mm.size(); ++k)
+      r_mm[k] = 0.5 * (r_mm[k] + r_to[k]) * 1e3;
+    for (const std::string& p : a.population_names) {
+      fractions.series.push_back({p + ", " + when, r_mm, rows("fraction_" + p), dashed});
+      temperatures.series.push_back({p + ", " + when, r_mm, rows("t_mean_" + p + "_c"), dashed});
     }
-    Series all{"bed, " + when, r_mm, {}, dashed};
-    for (std::size_t k = 0; k < rp.bins(); ++k) all.y.push_back(rp.mean_temperature_k(k) - kelvin_offset);
-    temperatures.series.push_back(std::move(all));
+    temperatures.series.push_back({"bed, " + when, r_mm, rows("t_mean_c"), dashed});
   }
   write_figure(path, {fractions, temperatures});
 }
@@ -271,22 +286,25 @@ void write_one_map(const std::string& path, const FieldMapResult& m, const std::
 
 } // namespace
 
+// The cells' values from the field map's table (field_map_table), their shapes and the drum from
+// the map's grid.
 void write_field_maps(const std::string& prefix, const BeadAnalyses& a) {
   const FieldMapResult& m = *a.field_map;
+  const ResultTable table = field_map_table(a);
   const auto paths = field_map_paths(prefix, a.population_names);
-  const std::string window = "t = " + number(m.from_s) + " .. " + number(m.to_s) + " s (" + std::to_string(m.frames) + " frames), " +
+  const std::string window = "t = " + number(m.from_s) + " .. " + number(m.to_s) + " s (" +
+                             std::to_string(m.frames) + " frames), " +
                              (m.grid.drum_frame() ? "cells turning with the drum" : "lab frame");
-  std::vector<double> v(m.map.cells());
   for (std::size_t p = 0; p < a.population_names.size(); ++p) {
-    for (std::size_t k = 0; k < v.size(); ++k) v[k] = m.map.fraction(p, k);
+    const std::vector<double>& v = column(table, "fraction_" + a.population_names[p]).numbers;
     write_one_map(paths[p], m, v, "number fraction C' of " + a.population_names[p] + ", " + window, "C' " + a.population_names[p], 0.0,
                   1.0, true);
   }
+  const std::vector<double>& v = column(table, "t_mean_c").numbers;
   double lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    v[k] = m.map.mean_temperature_k(k) - kelvin_offset;
-    if (std::isfinite(v[k])) lo = std::min(lo, v[k]), hi = std::max(hi, v[k]);
-  }
+  for (double t : v)
+    if (std::isfinite(t))
+      lo = std::min(lo, t), hi = std::max(hi, t);
   if (!(hi > lo)) lo = std::isfinite(lo) ? lo - 0.5 : 0, hi = lo + 1;
   write_one_map(paths.back(), m, v, "mean temperature, " + window, "T (C)", lo, hi, false);
 }

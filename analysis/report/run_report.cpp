@@ -235,7 +235,8 @@ std::string write_report(const std::string& dir, const std::vector<LogAnalysis>&
   h << "</table>\n";
   write_last_indices(h, results);
   h << "<h2>Indices against time (the paper's Figs. 1-3)</h2>\n";
-  for (const auto& fig : write_paper_figures((scratch / "fig").string(), results, o.tsi_around_population_mean))
+  for (const auto& fig : write_paper_figures((scratch / "fig").string(), index_table(results, o),
+                                             o.tsi_around_population_mean))
     h << "<p><img alt=\"" << markup_escaped(fs::path(fig).filename().string()) << "\" src=\"" << data_uri(fig, "figure") << "\"></p>\n";
   write_field_map_section(h, results, o, scratch);
   write_media(h, inputs);

@@ -2,6 +2,7 @@
 // the heat channels' merge.
 #include "table/result_table.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <stdexcept>
 
@@ -9,6 +10,60 @@
 #include "common/text_escape.h"
 
 namespace tumble {
+
+const ResultColumn& column(const ResultTable& table, const std::string& name) {
+  for (const ResultColumn& c : table.columns)
+    if (c.name == name)
+      return c;
+  throw std::logic_error("result table: no column '" + name + "'");
+}
+
+bool has_column(const ResultTable& table, const std::string& name) {
+  for (const ResultColumn& c : table.columns)
+    if (c.name == name)
+      return true;
+  return false;
+}
+
+std::vector<std::string> distinct_texts(const ResultTable& table, const std::string& name) {
+  std::vector<std::string> out;
+  for (const std::string& v : column(table, name).texts)
+    if (std::find(out.begin(), out.end(), v) == out.end())
+      out.push_back(v);
+  return out;
+}
+
+ResultTable rows_where(const ResultTable& table, const std::string& name,
+                       const std::string& value) {
+  const std::vector<std::string>& key = column(table, name).texts;
+  ResultTable out;
+  out.comments = table.comments;
+  for (const ResultColumn& c : table.columns) {
+    ResultColumn kept{c.name, c.unit, c.kind, c.role, {}, {}};
+    for (std::size_t r = 0; r < key.size(); ++r) {
+      if (key[r] != value)
+        continue;
+      if (c.kind == ColumnKind::text)
+        kept.texts.push_back(c.texts[r]);
+      else
+        kept.numbers.push_back(c.numbers[r]);
+    }
+    out.columns.push_back(std::move(kept));
+  }
+  return out;
+}
+
+std::vector<std::string> names_between(const ResultTable& table, const std::string& prefix,
+                                       const std::string& suffix) {
+  std::vector<std::string> out;
+  for (const ResultColumn& c : table.columns) {
+    const std::string& n = c.name;
+    if (n.size() > prefix.size() + suffix.size() && n.compare(0, prefix.size(), prefix) == 0 &&
+        n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
+      out.push_back(n.substr(prefix.size(), n.size() - prefix.size() - suffix.size()));
+  }
+  return out;
+}
 
 TableRow::TableRow(ResultTable& table, Mode mode)
     : table_(table), declaring_(mode == declare), making_(table.columns.empty()) {

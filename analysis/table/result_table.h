@@ -68,6 +68,19 @@ void add_rows(ResultTable& table, const std::vector<Item>& items, const Item& bl
   }
 }
 
+// Reading a table (the figures draw from it, as the CSV writer writes it):
+// the column named `name`, or std::logic_error (a bug: the table's maker names its columns).
+const ResultColumn& column(const ResultTable& table, const std::string& name);
+bool has_column(const ResultTable& table, const std::string& name);
+// A text column's distinct values in the order they first appear.
+std::vector<std::string> distinct_texts(const ResultTable& table, const std::string& name);
+// The rows whose text column `name` holds `value`, as a table of their own (the same columns).
+ResultTable rows_where(const ResultTable& table, const std::string& name, const std::string& value);
+// The names NAME of the columns PREFIX + NAME + SUFFIX, in column order (a table's populations
+// from its count_<pop> columns, say).
+std::vector<std::string> names_between(const ResultTable& table, const std::string& prefix,
+                                       const std::string& suffix = "");
+
 // The table as CSV: its comments, the header (each name a CSV field), then each row, a count as a
 // whole number, a number at `digits` significant digits, a word as a CSV field.
 void write_csv(std::ostream& out, const ResultTable& table, int digits);
