@@ -1,6 +1,10 @@
 #include "graphics/figure.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
 
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
@@ -21,6 +25,32 @@
 
 namespace tumble {
 
+double axis_offset(double lo, double hi) {
+  const double span = hi - lo, magnitude = std::max(std::abs(lo), std::abs(hi));
+  if (!(span >= 0) || !std::isfinite(span) || span >= 0.01 * magnitude)
+    return 0.0;
+  const double step = span > 0 ? std::pow(10.0, std::ceil(std::log10(span)))
+                               : std::pow(10.0, std::floor(std::log10(magnitude)));
+  return std::round(lo / step) * step;
+}
+
+namespace {
+// A panel's smallest and largest finite y value (lo > hi when it has none).
+std::pair<double, double> y_range(const Panel& panel) {
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const Series& s : panel.series)
+    for (double y : s.y)
+      if (std::isfinite(y))
+        lo = std::min(lo, y), hi = std::max(hi, y);
+  return {lo, hi};
+}
+std::string offset_text(double offset) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.10g", offset);
+  return buf;
+}
+} // namespace
+
 void write_figure(const std::string& path, const std::vector<Panel>& panels, int width, int height_per_panel) {
   static const unsigned char palette[][3] = {{31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189},
                                              {255, 127, 14}, {140, 86, 75}, {227, 119, 194}, {23, 190, 207}};
@@ -38,7 +68,10 @@ void write_figure(const std::string& path, const std::vector<Panel>& panels, int
     chart->SetTitle(panel.title);
     chart->GetTitleProperties()->SetFontSize(18);
     chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(panel.x_label);
-    chart->GetAxis(vtkAxis::LEFT)->SetTitle(panel.y_label);
+    const auto [lo, hi] = y_range(panel);
+    const double offset = lo <= hi ? axis_offset(lo, hi) : 0.0;
+    chart->GetAxis(vtkAxis::LEFT)
+        ->SetTitle(offset == 0 ? panel.y_label : panel.y_label + " - " + offset_text(offset));
     for (int a : {vtkAxis::BOTTOM, vtkAxis::LEFT}) {
       chart->GetAxis(a)->GetTitleProperties()->SetFontSize(15);
       chart->GetAxis(a)->GetLabelProperties()->SetFontSize(13);
@@ -57,7 +90,7 @@ void write_figure(const std::string& path, const std::vector<Panel>& panels, int
       for (std::size_t i = 0; i < ser.x.size(); ++i) {
         if (!std::isfinite(ser.y[i])) continue; // e.g. MSI where too few cells count
         xs->InsertNextValue(ser.x[i]);
-        ys->InsertNextValue(ser.y[i]);
+        ys->InsertNextValue(ser.y[i] - offset);
       }
       if (xs->GetNumberOfTuples() == 0) continue;
       table->AddColumn(xs);
