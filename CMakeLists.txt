@@ -86,6 +86,7 @@ set(TUMBLE_CORE_FLAGS -march=${TUMBLE_CORE_ISA} -fno-math-errno -fno-trapping-ma
 add_subdirectory(sim)
 add_subdirectory(render)   # before analysis: its graphics library draws the plots too
 add_subdirectory(analysis)
+add_subdirectory(packaging) # install rules, man pages, the Debian package (cmake --build build --target package)
 
 if(TUMBLE_BUILD_TESTS)
   enable_testing()

@@ -135,6 +135,22 @@ add_test(NAME "style: a case key's name is written in its record alone"
 add_test(NAME "docs: docs/case-keys.md is the key table as tumble-sim --case-keys prints it"
          COMMAND sh -c "$<TARGET_FILE:tumble-sim> --case-keys | diff -u ${PROJECT_SOURCE_DIR}/docs/case-keys.md - && echo 'docs/case-keys.md: current'")
 
+# The documentation site: docs/ and the README built by mkdocs with warnings as errors
+# (scripts/site), then every page opened in headless Chromium: every image loads, nothing on the
+# console, no link or resource to a file the site lacks, nothing fetched from outside (the
+# checker's self-test first, on a site broken on each count).
+add_test(NAME "docs: the site builds with no warning and every page loads in headless Chromium, images and links whole"
+         COMMAND sh -c "${TUMBLE_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/site --out ${CMAKE_BINARY_DIR}/site && ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/site_check.py --self-test && ${TUMBLE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/site_check.py ${CMAKE_BINARY_DIR}/site")
+set_tests_properties("docs: the site builds with no warning and every page loads in headless Chromium, images and links whole"
+                     PROPERTIES PROCESSORS 2)
+
+# The Debian package (packaging/): built by CPack from this build, extracted into an empty root,
+# and from there alone the programs' --version and --help, a 0.05 s demo run, an analysis, a
+# render and `import tumble`; every man page renders and names every option --help prints;
+# lintian reports no error.
+add_test(NAME "package: the Debian package works from an empty root, its man pages name every option, lintian finds no error"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/package_check.sh ${CMAKE_BINARY_DIR})
+
 # The campaigns on Snakemake (scripts/campaign, scripts/workflow/) on the built programs and the
 # quick campaign's tiny beds: end to end through scripts/reproduce --quick (every analysis kind,
 # then a rerun that does nothing, then a longer one that only resumes); killed mid-run and rerun

@@ -9,6 +9,7 @@
 // one PYBIND11_MODULE: the Log class's reading, its analyses, the index functions and their
 // docstrings, each bound by a short function of its own; none of it is tumble's logic, which the
 // pipeline and the log reader keep.
+#include <pybind11/eval.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -164,9 +165,11 @@ py::dict header_of(const LogReader& r) {
 // A typed result table (table/result_table.h) as numpy columns, straight from the analyses' own
 // values: a count as int64, a number as float64, a word column (a field map's cell shape) as a
 // list of strings; `skip` leaves a column out (Log.indices: the log's name).
-py::dict columns_of(const ResultTable& t, const std::string& skip = "") {
-  py::dict out;
+py::object columns_of(const ResultTable& t, const std::string& skip = "") {
+  py::dict out, units;
   for (const ResultColumn& c : t.columns) {
+    if (c.name != skip)
+      units[py::str(c.name)] = c.unit;
     if (c.name == skip)
       continue;
     if (c.kind == ColumnKind::text) {
@@ -178,8 +181,34 @@ py::dict columns_of(const ResultTable& t, const std::string& skip = "") {
       out[py::str(c.name)] = to_numpy(std::vector<double>(c.numbers));
     }
   }
-  return out;
+  return py::module_::import("tumble").attr("Table")(out, units);
 }
+
+// tumble.Table: a dict of the columns (what the module's tables have always been), with each
+// column's unit and .to_pandas(); defined in Python so that pandas stays optional at import.
+const char* table_class = R"py(
+class Table(dict):
+    """A tumble table: its columns by name (numpy arrays; a count column int64, a word column a
+    list), in tumble-analyze's CSV order and with its names, units in the names as in the CSV and
+    in .units (column -> unit). .to_pandas() gives it as a pandas DataFrame."""
+
+    def __init__(self, columns, units):
+        super().__init__(columns)
+        self.units = dict(units)
+
+    def to_pandas(self):
+        """The table as a pandas.DataFrame, its columns as in the CSV; indexed by the frame time
+        (time_s) where the table has one, else by the cell (a field map), else by row."""
+        try:
+            import pandas
+        except ImportError as e:
+            raise ImportError("tumble.Table.to_pandas needs pandas (Debian: apt-get install python3-pandas)") from e
+        frame = pandas.DataFrame({name: values for name, values in self.items()}, columns=list(self))
+        for index in ("time_s", "cell"):
+            if index in self:
+                return frame.set_index(index)
+        return frame
+)py";
 
 // progress(done, total) after each frame, with the GIL taken back for the call.
 ProgressFn progress_of(const std::optional<py::function>& progress) {
@@ -267,10 +296,12 @@ py::dict observables_of(const Log& l) {
 }
 
 // Log.indices: the options as tumble-analyze's, the pipeline run without the GIL.
-py::dict indices_of(const Log& l, const std::string& grid, const std::string& frame_of_reference, const std::string& box,
-                    const std::vector<std::string>& populations, const std::string& frames, std::size_t every,
-                    std::size_t min_beads, const std::optional<std::string>& heat_variant, const std::string& tsi_reference,
-                    const std::optional<py::function>& progress) {
+py::object indices_of(const Log& l, const std::string& grid, const std::string& frame_of_reference,
+                      const std::string& box, const std::vector<std::string>& populations,
+                      const std::string& frames, std::size_t every, std::size_t min_beads,
+                      const std::optional<std::string>& heat_variant,
+                      const std::string& tsi_reference,
+                      const std::optional<py::function>& progress) {
   AnalysisOptions o;
   o.grid = grid, o.grid_frame = frame_of_reference, o.grid_box = box, o.populations = populations;
   o.frames = frames, o.every = every, o.min_beads = min_beads, o.heat_variant = heat_variant.value_or("");
@@ -291,9 +322,9 @@ py::dict indices_of(const Log& l, const std::string& grid, const std::string& fr
 
 // Log.bead_stats, .radial_profile, .field_map: one per-bead analysis (pipeline/bead_analyses.h),
 // without the GIL, its table as tumble-analyze writes it.
-py::dict bead_table(const Log& l, AnalysisOptions o, const BeadAnalysisRequest& request,
-                    ResultTable (*table)(const BeadAnalyses&),
-                    const std::optional<py::function>& progress) {
+py::object bead_table(const Log& l, AnalysisOptions o, const BeadAnalysisRequest& request,
+                      ResultTable (*table)(const BeadAnalyses&),
+                      const std::optional<py::function>& progress) {
   o.csv_digits = 17;
   if (o.heat_variant == "all") throw InputError("heat_variant='all': give one variant's name a call");
   l.reader(); // refuses a closed log
@@ -313,17 +344,20 @@ AnalysisOptions frame_options(const std::vector<std::string>& populations, const
   return o;
 }
 
-py::dict bead_stats_of(const Log& l, const std::vector<std::string>& populations, const std::string& frames, std::size_t every,
-                       const std::optional<std::string>& heat_variant, const std::optional<py::function>& progress) {
+py::object bead_stats_of(const Log& l, const std::vector<std::string>& populations,
+                         const std::string& frames, std::size_t every,
+                         const std::optional<std::string>& heat_variant,
+                         const std::optional<py::function>& progress) {
   BeadAnalysisRequest r;
   r.bead_stats = true;
   return bead_table(l, frame_options(populations, frames, every, heat_variant), r,
                     &bead_stats_table, progress);
 }
 
-py::dict radial_profile_of(const Log& l, double bin_m, bool per_frame, const std::vector<std::string>& populations,
-                           const std::string& frames, std::size_t every, const std::optional<std::string>& heat_variant,
-                           const std::optional<py::function>& progress) {
+py::object radial_profile_of(const Log& l, double bin_m, bool per_frame,
+                             const std::vector<std::string>& populations, const std::string& frames,
+                             std::size_t every, const std::optional<std::string>& heat_variant,
+                             const std::optional<py::function>& progress) {
   if (!(bin_m > 0)) throw InputError("radial_profile: bin_m " + std::to_string(bin_m) + ": expected a positive width, m");
   BeadAnalysisRequest r;
   r.radial_profile = true, r.radial_bin_m = bin_m, r.radial_per_frame = per_frame;
@@ -331,10 +365,12 @@ py::dict radial_profile_of(const Log& l, double bin_m, bool per_frame, const std
                     &radial_profile_table, progress);
 }
 
-py::dict field_map_of(const Log& l, const std::string& grid, const std::string& frame_of_reference, const std::string& box,
-                      std::size_t min_beads, const std::vector<std::string>& populations, const std::string& frames,
-                      std::size_t every, const std::optional<std::string>& heat_variant,
-                      const std::optional<py::function>& progress) {
+py::object field_map_of(const Log& l, const std::string& grid,
+                        const std::string& frame_of_reference, const std::string& box,
+                        std::size_t min_beads, const std::vector<std::string>& populations,
+                        const std::string& frames, std::size_t every,
+                        const std::optional<std::string>& heat_variant,
+                        const std::optional<py::function>& progress) {
   AnalysisOptions o = frame_options(populations, frames, every, heat_variant);
   o.grid = grid, o.grid_frame = frame_of_reference, o.grid_box = box, o.min_beads = min_beads;
   BeadAnalysisRequest r;
@@ -492,6 +528,8 @@ PYBIND11_MODULE(tumble, m) {
   make_statics_at_import();
   m.doc() = module_doc;
   m.attr("__version__") = version_string;
+  py::exec(table_class, m.attr("__dict__"));
+  m.attr("Table").attr("__module__") = "tumble";
   auto error = py::register_exception<InputError>(m, "Error", PyExc_ValueError);
   error.doc() = "A bad log, path, grid or option: the message is tumble's one line (file, field, reason).";
   py::class_<Log> log(m, "Log", "A tumble log (HDF5, H5MD layout) opened for reading: tumble.open(path).");

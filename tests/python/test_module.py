@@ -10,6 +10,7 @@ import csv
 import math
 import os
 import subprocess
+import sys
 import threading
 import time
 
@@ -294,3 +295,47 @@ def test_bad_arguments_are_one_error(run):
         tumble.msi([1, 2], [3, 4], float("nan"))
     with pytest.raises(tumble.Error, match="cell 1: population_in_cell 9 is more than its beads_in_cell 4"):
         tumble.msi([1, 9], [3, 4], 0.5)
+
+
+PANDAS_CASES = [("indices", None, "time_s"), ("bead_stats", "--bead-stats", "time_s"),
+                ("radial_profile", "--radial-profile", None), ("field_map", "--field-map", "cell")]
+
+
+@pytest.mark.parametrize("method,option,index", PANDAS_CASES)
+def test_to_pandas_equals_the_csv_bit_for_bit(run, tmp_path, method, option, index):
+    """Every table's DataFrame: the CSV's columns (Log.indices without the log's name), values bit
+    for bit at --digits 17, counts as int64, indexed by the frame time (a field map by its cell)."""
+    import pandas  # scripts/setup.sh installs python3-pandas: the tutorial needs it
+    rows = analyze_csv(run, tmp_path) if option is None else analyze_table(run, tmp_path, option)
+    with tumble.open(run) as log:
+        table = getattr(log, method)()
+    frame = table.to_pandas()
+    assert isinstance(frame, pandas.DataFrame)
+    assert frame.index.name == index
+    flat = frame.reset_index() if index else frame
+    columns = [c for c in rows[0] if c != "log"]
+    assert list(frame.columns) == [c for c in columns if c != index]  # the index's column is the index
+    assert sorted(flat.columns) == sorted(columns)
+    assert len(flat) == len(rows)
+    for column in columns:
+        values = flat[column].tolist()
+        if str(flat[column].dtype) == "int64":
+            assert table.units[column] == "1", column
+        for v, r in zip(values, rows):
+            if isinstance(v, str):
+                assert v == r[column], column
+            else:
+                want = float(r[column])
+                assert (math.isnan(want) and math.isnan(v)) or float(v) == want, (column, v, r[column])
+    assert table.units["time_s" if index == "time_s" else columns[1]] in ("s", "1", "m", "")
+
+
+def test_pandas_is_optional_at_import(run):
+    script = ("import sys; sys.modules['pandas'] = None\n"
+              "import tumble\n"
+              "t = tumble.open(sys.argv[1]).indices(frames='last')\n"
+              "assert t['frame'][0] >= 0\n"
+              "try:\n    t.to_pandas()\nexcept ImportError as e:\n    print(e)\n")
+    r = subprocess.run([sys.executable, "-c", script, run], capture_output=True, text=True, env={**os.environ})
+    assert r.returncode == 0, r.stderr
+    assert "to_pandas needs pandas (Debian: apt-get install python3-pandas)" in r.stdout
