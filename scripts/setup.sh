@@ -13,12 +13,13 @@ BUILD="${TUMBLE_BUILD_DIR:-$ROOT/build}"
 # pybind11-dev, python3-dev and python3-pytest: the Python module (analysis/python/) and its tests;
 # clang-format and git: the suite checks the layout of changed C++ lines (tests/scripts/format_check.sh);
 # mkdocs: the documentation site (scripts/site); python3-pandas: the tables' DataFrames (Table.to_pandas);
-# help2man, man-db, dpkg-dev and lintian: the man pages and the Debian package (packaging/).
+# help2man, man-db, dpkg-dev and lintian: the man pages and the Debian package (packaging/);
+# jupyter-nbconvert and python3-ipykernel: the notebook tutorial (docs/tutorials/first-run.ipynb).
 TUMBLE_PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libhdf5-dev libvtk9-dev
   libosmesa6-dev catch2 libtomlplusplus-dev libcli11-dev clang libclang-rt-14-dev
   ffmpeg libxdmf-dev python3-h5py python3-numpy chromium libopenmpi-dev openmpi-bin snakemake
   python3-matplotlib pybind11-dev python3-dev python3-pytest clang-format git mkdocs python3-pandas
-  help2man man-db dpkg-dev lintian)
+  help2man man-db dpkg-dev lintian jupyter-nbconvert python3-ipykernel)
 
 tumble_install_packages() {
   local missing=()

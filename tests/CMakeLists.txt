@@ -144,6 +144,15 @@ add_test(NAME "docs: the site builds with no warning and every page loads in hea
 set_tests_properties("docs: the site builds with no warning and every page loads in headless Chromium, images and links whole"
                      PROPERTIES PROCESSORS 2)
 
+# The notebook tutorial (docs/tutorials/first-run.ipynb) executed top to bottom by Debian's
+# jupyter-nbconvert on this build's programs and module, its cells asserting what they show;
+# committed without outputs.
+add_test(NAME "docs: the tutorial notebook is committed without outputs and executes top to bottom"
+         COMMAND sh -c "${TUMBLE_PYTHON3} -c \"import json,sys; nb=json.load(open(sys.argv[1])); bad=[i for i,c in enumerate(nb['cells']) if c.get('outputs') or c.get('execution_count')]; sys.exit('first-run.ipynb: cells %s hold outputs: commit it cleared' % bad if bad else 0)\" ${PROJECT_SOURCE_DIR}/docs/tutorials/first-run.ipynb && jupyter nbconvert --to notebook --execute --ExecutePreprocessor.timeout=600 --output-dir ${CMAKE_BINARY_DIR}/tutorial ${PROJECT_SOURCE_DIR}/docs/tutorials/first-run.ipynb")
+set_tests_properties("docs: the tutorial notebook is committed without outputs and executes top to bottom"
+                     PROPERTIES PROCESSORS 2 ENVIRONMENT
+                     "PATH=${CMAKE_BINARY_DIR}/bin:$ENV{PATH};PYTHONPATH=${CMAKE_BINARY_DIR}/python;TUMBLE_CASES=${PROJECT_SOURCE_DIR}/cases;PYDEVD_DISABLE_FILE_VALIDATION=1")
+
 # The Debian package (packaging/): built by CPack from this build, extracted into an empty root,
 # and from there alone the programs' --version and --help, a 0.05 s demo run, an analysis, a
 # render and `import tumble`; every man page renders and names every option --help prints;
