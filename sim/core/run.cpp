@@ -44,6 +44,15 @@ struct RunTally {
   std::uint64_t solo_steps = 0;
   double worst_residual = 0; // the largest |energy residual| relative to the heat the walls exchanged
   std::size_t beads = 0;     // the whole bed
+  // Contacts (touching pairs, each once, and bead-wall contacts) summed over the run frames
+  // written, and those frames: what a rate is of (a bed at rest has more than one that flows).
+  double contacts = 0;
+  std::int64_t frames = 0;
+  double contacts_per_bead() const {
+    return frames > 0 && beads > 0
+               ? contacts / static_cast<double>(frames) / static_cast<double>(beads)
+               : 0.0;
+  }
 };
 
 // The closing line of a run (rank 0 of a decomposed run only).
@@ -51,11 +60,14 @@ void print_summary(const Simulation& sim, const LogWriter& log, const RunOptions
   const double dt = sim.time_step(), n = static_cast<double>(t.beads);
   const std::string ranks = sim.domain() ? std::to_string(sim.domain()->ranks()) + " ranks x " : "";
   std::fprintf(stderr,
-               "tumble-sim: simulated %.4g s in %lld steps of %.3g s, %.1f s wall: %.3g particle-steps/s on %s%d thread%s "
-               "(%zu neighbour-list builds%s); %zu frames in %s; energy balance residual %.2g (relative)\n",
+               "tumble-sim: simulated %.4g s in %lld steps of %.3g s, %.1f s wall: %.3g "
+               "particle-steps/s on %s%d thread%s "
+               "(%zu neighbour-list builds%s; %.2f contacts per bead); %zu frames in %s; energy "
+               "balance residual %.2g (relative)\n",
                static_cast<double>(t.steps) * dt, static_cast<long long>(t.steps), dt, t.wall_s,
-               n * static_cast<double>(t.steps) / std::max(t.wall_s, 1e-9), ranks.c_str(), sim.threads(),
-               sim.threads() == 1 ? "" : "s", sim.neighbor_builds(), busy_note(sim, t.solo_steps, t.steps).c_str(),
+               n * static_cast<double>(t.steps) / std::max(t.wall_s, 1e-9), ranks.c_str(),
+               sim.threads(), sim.threads() == 1 ? "" : "s", sim.neighbor_builds(),
+               busy_note(sim, t.solo_steps, t.steps).c_str(), t.contacts_per_bead(),
                log.frame_count(LogGroup::run), o.log_path.c_str(), t.worst_residual);
   if (sim.domain()) std::fprintf(stderr, "tumble-sim: %s\n", sim.domain()->summary().c_str());
 }
@@ -243,8 +255,9 @@ int tumble(Simulation& sim, const RunDriver& run, double duration) {
   const std::vector<ScheduledOutput> outputs{
       {frame_due,
        [&] {
-         frames.write(LogGroup::run, sim.beads(), sim.domain(),
-                      observe(sim, static_cast<double>(sim.step_count()) * dt));
+         const FrameObservables observed = observe(sim, static_cast<double>(sim.step_count()) * dt);
+         tally.contacts += static_cast<double>(observed.contacts), ++tally.frames;
+         frames.write(LogGroup::run, sim.beads(), sim.domain(), observed);
        }},
       {frame_due, [&] { track_residual(sim, tally.worst_residual); }},
       {[&](std::int64_t step) { return checkpoint.due(step); }, [&] { checkpoint.write(); }},
