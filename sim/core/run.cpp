@@ -48,6 +48,8 @@ struct RunTally {
   // written, and those frames: what a rate is of (a bed at rest has more than one that flows).
   double contacts = 0;
   std::int64_t frames = 0;
+  std::size_t neighbor_builds =
+      0; // in these steps (the list's own count runs from t = 0, across resumes)
   double contacts_per_bead() const {
     return frames > 0 && beads > 0
                ? contacts / static_cast<double>(frames) / static_cast<double>(beads)
@@ -66,7 +68,7 @@ void print_summary(const Simulation& sim, const LogWriter& log, const RunOptions
                "balance residual %.2g (relative)\n",
                static_cast<double>(t.steps) * dt, static_cast<long long>(t.steps), dt, t.wall_s,
                n * static_cast<double>(t.steps) / std::max(t.wall_s, 1e-9), ranks.c_str(),
-               sim.threads(), sim.threads() == 1 ? "" : "s", sim.neighbor_builds(),
+               sim.threads(), sim.threads() == 1 ? "" : "s", t.neighbor_builds,
                busy_note(sim, t.solo_steps, t.steps).c_str(), t.contacts_per_bead(),
                log.frame_count(LogGroup::run), o.log_path.c_str(), t.worst_residual);
   if (sim.domain()) std::fprintf(stderr, "tumble-sim: %s\n", sim.domain()->summary().c_str());
@@ -252,6 +254,7 @@ int tumble(Simulation& sim, const RunDriver& run, double duration) {
   const auto run_start = Clock::now();
   RunTally tally;
   const std::uint64_t solo_steps_before = sim.solo_steps();
+  const std::size_t builds_before = sim.neighbor_builds();
   const std::vector<ScheduledOutput> outputs{
       {frame_due,
        [&] {
@@ -274,6 +277,7 @@ int tumble(Simulation& sim, const RunDriver& run, double duration) {
   if (!log) return 0;
   log->close(true);
   tally.steps = total_steps - first_step, tally.solo_steps = sim.solo_steps() - solo_steps_before;
+  tally.neighbor_builds = sim.neighbor_builds() - builds_before;
   print_summary(sim, *log, o, tally);
   return 0;
 }
