@@ -356,6 +356,15 @@ void write_comments(std::ostream& out, const PenetrationResult& r) {
   for (std::string line; std::getline(summary, line);) out << "# " << line << "\n";
 }
 
+// An empty table of the model's, its comments the CSVs' heading (write_comments).
+ResultTable commented_table(const PenetrationResult& r) {
+  std::ostringstream c;
+  write_comments(c, r);
+  ResultTable t;
+  t.comments = c.str();
+  return t;
+}
+
 } // namespace
 
 std::string penetration_summary(const PenetrationResult& r) {
@@ -382,10 +391,7 @@ std::string penetration_summary(const PenetrationResult& r) {
 }
 
 ResultTable penetration_table(const PenetrationResult& r) {
-  std::ostringstream c;
-  write_comments(c, r);
-  ResultTable t;
-  t.comments = c.str();
+  ResultTable t = commented_table(r);
   constexpr ColumnRole mech = ColumnRole::mechanical, heat = ColumnRole::thermal;
   add_rows(t, r.frames, PenetrationFrame{}, [&](TableRow& row, const PenetrationFrame& f) {
     row.count("frame", static_cast<double>(f.frame)).number("time_s", "s", f.time_s, mech);
@@ -423,10 +429,7 @@ void write_penetration_csv(std::ostream& out, const PenetrationResult& r, int di
 }
 
 ResultTable penetration_summary_table(const PenetrationResult& r) {
-  std::ostringstream c;
-  write_comments(c, r);
-  ResultTable t;
-  t.comments = c.str();
+  ResultTable t = commented_table(r);
   constexpr ColumnRole mech = ColumnRole::mechanical, heat = ColumnRole::thermal;
   const double deg = 180 / pi;
   const struct {

@@ -5,7 +5,7 @@
 //   tumble.msi(...), tumble.tsi(...)        the index functions on plain arrays
 // Errors are tumble.Error (a ValueError) with the programs' one-line messages. Arrays are numpy's
 // own (each owns a buffer the reader filled, moved, not copied): they outlive the log.
-// This file is long (about 500 lines) because it is the module's whole binding, and pybind11 wants
+// This file is long (about 540 lines) because it is the module's whole binding, and pybind11 wants
 // one PYBIND11_MODULE: the Log class's reading, its analyses, the index functions and their
 // docstrings, each bound by a short function of its own; none of it is tumble's logic, which the
 // pipeline and the log reader keep.

@@ -46,6 +46,17 @@ def analyze_csv(log, tmp, *args):
     return rows
 
 
+def assert_column_equals_csv(values, rows, column):
+    """Each value of a column as the CSV's rows hold it: a word the same word, a number the same
+    double bit for bit (the CSV at --digits 17), NaN where the CSV has nan."""
+    for v, r in zip(values, rows):
+        if isinstance(v, str):
+            assert v == r[column], column
+        else:
+            want = float(r[column])
+            assert (math.isnan(want) and math.isnan(v)) or float(v) == want, (column, v, r[column])
+
+
 CASES = [
     ({}, []),
     ({"grid": "cartesian:5mm"}, ["--grid", "cartesian:5mm"]),
@@ -64,9 +75,7 @@ def test_indices_equal_the_csv_bit_for_bit(run, tmp_path, kwargs, args):
     assert list(table) == [c for c in rows[0] if c != "log"]
     for column, values in table.items():
         assert len(values) == len(rows), column
-        for v, r in zip(values, rows):
-            want = float(r[column])
-            assert (math.isnan(want) and math.isnan(v)) or float(v) == want, (column, v, r[column])
+        assert_column_equals_csv(values, rows, column)
 
 
 def test_header_arrays_and_fields(run):
@@ -230,12 +239,7 @@ def test_bead_analyses_equal_the_csv_bit_for_bit(run, tmp_path, method, kwargs, 
     assert list(table) == list(rows[0])
     for column, values in table.items():
         assert len(values) == len(rows), column
-        for v, r in zip(values, rows):
-            if isinstance(v, str):
-                assert v == r[column], column
-            else:
-                want = float(r[column])
-                assert (math.isnan(want) and math.isnan(v)) or float(v) == want, (column, v, r[column])
+        assert_column_equals_csv(values, rows, column)
 
 
 def test_the_bead_analyses_report_progress(run):
@@ -321,12 +325,7 @@ def test_to_pandas_equals_the_csv_bit_for_bit(run, tmp_path, method, option, ind
         values = flat[column].tolist()
         if str(flat[column].dtype) == "int64":
             assert table.units[column] == "1", column
-        for v, r in zip(values, rows):
-            if isinstance(v, str):
-                assert v == r[column], column
-            else:
-                want = float(r[column])
-                assert (math.isnan(want) and math.isnan(v)) or float(v) == want, (column, v, r[column])
+        assert_column_equals_csv(values, rows, column)
     assert table.units["time_s" if index == "time_s" else columns[1]] in ("s", "1", "m", "")
 
 
