@@ -25,11 +25,17 @@ double kinetic_energy(const Simulation& sim) {
   return sim.domain() ? sim.domain()->sum(e) : e;
 }
 
-std::size_t bead_count(const Simulation& sim) {
-  const std::size_t owned = sim.beads().owned;
+namespace {
+// A count of this rank's, summed over the ranks of a decomposed run.
+std::size_t summed_over_ranks(const Simulation& sim, std::size_t mine) {
   return sim.domain()
-             ? static_cast<std::size_t>(sim.domain()->sum(static_cast<std::uint64_t>(owned)))
-             : owned;
+             ? static_cast<std::size_t>(sim.domain()->sum(static_cast<std::uint64_t>(mine)))
+             : mine;
+}
+} // namespace
+
+std::size_t bead_count(const Simulation& sim) {
+  return summed_over_ranks(sim, sim.beads().owned);
 }
 
 double highest_bead(const Simulation& sim) {
@@ -62,10 +68,7 @@ double bed_heat_content(const Simulation& sim, std::size_t c) {
 }
 
 std::size_t total_contacts(const Simulation& sim) {
-  const std::size_t mine = sim.contact_count();
-  return sim.domain()
-             ? static_cast<std::size_t>(sim.domain()->sum(static_cast<std::uint64_t>(mine)))
-             : mine;
+  return summed_over_ranks(sim, sim.contact_count());
 }
 
 std::array<double, wall_part_count> total_wall_heat(const Simulation& sim, std::size_t c) {
