@@ -222,17 +222,22 @@ inline void evaluate_bead_wall(BeadWallBatch& b, bool cap_whole_tangential_force
 // The batch's heat flows under one heat model: for a wall part at a fixed temperature,
 // contact_heat_flow with R_j infinite (paper eq. 4) with the species-wall coefficient, the bead's
 // temperature in that model and the part's; an adiabatic part gives none.
-// `place`: each lane's place in the coefficient table (b.species_wall, or a class's: pair_conductances_at).
-inline void wall_heat_flows(const BeadWallBatch& b, ConductanceModel model, const double* coefficient, const bool* fixed,
-                            const double* wall_temperature, const double* temperature, double* q, const std::uint32_t* place = nullptr) {
+// `place`: each lane's place in the coefficient table (b.species_wall, or a class's:
+// pair_conductances_at); `stride`: the temperatures' bead stride (a heat channel's values among all
+// the channels': Channels).
+inline void wall_heat_flows(const BeadWallBatch& b, ConductanceModel model,
+                            const double* coefficient, const bool* fixed,
+                            const double* wall_temperature, const double* temperature, double* q,
+                            const std::uint32_t* place = nullptr, std::size_t stride = 1) {
   const int n = b.size;
   const std::uint32_t* const at = place ? place : b.species_wall;
   for_conductance_form(model, [&](ConductanceModel m) {
 #pragma omp simd
     for (int l = 0; l < n; ++l) {
       const auto part = static_cast<std::size_t>(b.part[l]);
-      const double flow = contact_heat_flow(m, coefficient[at[l]], b.overlap[l], b.radius[l], HUGE_VAL,
-                                            temperature[b.bead[l]], wall_temperature[part]);
+      const double flow =
+          contact_heat_flow(m, coefficient[at[l]], b.overlap[l], b.radius[l], HUGE_VAL,
+                            temperature[b.bead[l] * stride], wall_temperature[part]);
       q[l] = fixed[part] ? flow : 0.0;
     }
   });

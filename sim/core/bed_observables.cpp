@@ -47,10 +47,10 @@ double highest_bead(const Simulation& sim) {
 }
 
 double mean_temperature(const Simulation& sim, std::size_t c) {
-  const std::vector<double>& t = *sim.heat_channels()[c].temperature;
+  const bead_field::Channels& t = sim.beads().temperature;
   double s = 0;
   for (std::size_t i = 0; i < sim.beads().owned; ++i)
-    s += t[i];
+    s += t.at(i, c);
   if (sim.domain())
     s = sim.domain()->sum(s);
   const std::size_t n = bead_count(sim);
@@ -59,11 +59,11 @@ double mean_temperature(const Simulation& sim, std::size_t c) {
 
 double bed_heat_content(const Simulation& sim, std::size_t c) {
   const HeatChannel& h = sim.heat_channels()[c];
-  const std::vector<double>& t = *h.temperature;
+  const bead_field::Channels& t = sim.beads().temperature;
   const double t0 = h.model->initial_temperature_k;
   double s = 0;
   for (std::size_t i = 0; i < sim.beads().owned; ++i)
-    s += thermal_mass(sim, i, c) * (t[i] - t0);
+    s += thermal_mass(sim, i, c) * (t.at(i, c) - t0);
   return sim.domain() ? sim.domain()->sum(s) : s;
 }
 

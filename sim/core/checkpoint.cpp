@@ -58,8 +58,14 @@ CheckpointRecords checkpoint_records(const CheckpointedRun& run, const RunCounte
   r["next_sort_step"] = record_of_value(counters.next_sort_step);
   // Every checkpointed field of the store (state/bead_fields.h), the walls' ξ with them as
   // "wall_history"; then the listed pairs' (record names kept from before "ξ").
+  // A field of heat channels as one record per channel, "<field>@<variant>" for a variant's.
   bead_field::for_each(p, [&](const char* name, const auto& v, unsigned sets) {
-    if (sets & bead_field::checkpoint)
+    if (!(sets & bead_field::checkpoint))
+      return;
+    if constexpr (bead_field::is_channels<std::decay_t<decltype(v)>>)
+      for (std::size_t c = 0; c < v.width; ++c)
+        r[v.record_name(name, c)] = record_of(v.channel(c));
+    else
       r[name] = record_of(bead_field::elements_of(v));
   });
   const NeighborList& nl = run.pairs;
@@ -110,6 +116,28 @@ void restore_neighbor_list(const CheckpointedRun& run, CheckpointRecords& r,
                                                  ? record_as<std::size_t>(r, "nl_block_row", path)
                                                  : std::vector<std::size_t>{});
 }
+
+// A checkpoint's record of a field of `per_bead` values a bead into `out`, checked against the n
+// beads and taken out of r; false, `out` untouched, when it is absent and may be (a field of the
+// wall exposure, absent from checkpoints before it: it then starts at zero).
+template <class T>
+bool take_record(CheckpointRecords& r, const std::string& record, unsigned sets, std::size_t n,
+                 std::size_t per_bead, const std::string& path, std::vector<T>& out) {
+  if (!r.count(record)) {
+    if (sets & bead_field::since_exposure)
+      return false;
+    throw InputError(path + ": checkpoint record '" + record + "' is missing");
+  }
+  auto values = record_as<T>(r, record, path);
+  if (values.size() != n * per_bead)
+    throw InputError(path + ": checkpoint record '" + record + "' holds " +
+                     std::to_string(values.size()) + " values, the case's " + std::to_string(n) +
+                     " beads " + std::to_string(n * per_bead) +
+                     (per_bead > 1 ? " (its drum's wall slots differ)" : ""));
+  out = std::move(values);
+  r.erase(record);
+  return true;
+}
 } // namespace
 
 RunCounters restore_checkpoint(const CheckpointedRun& run, const RunCounters& expected,
@@ -134,19 +162,15 @@ RunCounters restore_checkpoint(const CheckpointedRun& run, const RunCounters& ex
   bead_field::for_each(p, [&](const char* name, auto& v, unsigned sets) {
     const std::string record(name);
     if (!(sets & bead_field::checkpoint) || record == "species" || record == "bead_id") return;
-    if (!r.count(record)) {
-      if (sets & bead_field::since_exposure) return;
-      throw InputError(path + ": checkpoint record '" + record + "' is missing");
+    using V = std::decay_t<decltype(v)>;
+    if constexpr (bead_field::is_channels<V>) { // one record per heat channel
+      std::vector<double> values;
+      for (std::size_t c = 0; c < v.width; ++c)
+        if (take_record(r, v.record_name(name, c), sets, n, 1, path, values))
+          v.set_channel(c, values);
+    } else {
+      take_record(r, record, sets, n, bead_field::per_bead(v), path, bead_field::elements_of(v));
     }
-    const std::size_t per_bead = bead_field::per_bead(v);
-    auto values = record_as<bead_field::element_of<std::decay_t<decltype(v)>>>(r, record, path);
-    if (values.size() != n * per_bead)
-      throw InputError(path + ": checkpoint record '" + record + "' holds " +
-                       std::to_string(values.size()) + " values, the case's " + std::to_string(n) +
-                       " beads " + std::to_string(n * per_bead) +
-                       (per_bead > 1 ? " (its drum's wall slots differ)" : ""));
-    bead_field::elements_of(v) = std::move(values);
-    r.erase(record);
   });
   p.refresh_wall_touching();
   restore_neighbor_list(run, r, path);
@@ -292,15 +316,21 @@ CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::strin
   const std::size_t slots = wall->second.size() / sizeof(Vec3) /
                             std::max<std::size_t>(1, record_as<std::uint32_t>(p.part[0], "bead_id", path).size());
   // Every checkpointed field of the registry (state/bead_fields.h) but the log numbers, made anew.
+  // (a field of heat channels: one record per channel, one double a bead)
   bead_field::for_each(layout, [&](const char* name, const auto& v, unsigned sets) {
     if (!(sets & bead_field::checkpoint) || std::string(name) == "bead_id")
       return;
-    if ((sets & bead_field::since_exposure) && !p.part[0].count(name))
-      return;
     using V = std::decay_t<decltype(v)>;
-    const std::size_t bytes = bead_field::is_slots<V> ? slots * sizeof(bead_field::element_of<V>)
-                                                      : sizeof(bead_field::element_of<V>);
-    out[name] = in_id_order(p, name, bytes, path);
+    auto merge = [&](const std::string& record, std::size_t bytes) {
+      if (!(sets & bead_field::since_exposure) || p.part[0].count(record))
+        out[record] = in_id_order(p, record, bytes, path);
+    };
+    if constexpr (bead_field::is_channels<V>)
+      for (std::size_t c = 0; c < v.width; ++c)
+        merge(v.record_name(name, c), sizeof(double));
+    else
+      merge(name, bead_field::is_slots<V> ? slots * sizeof(bead_field::element_of<V>)
+                                          : sizeof(bead_field::element_of<V>));
   });
   std::vector<std::uint32_t> identity(n);
   std::iota(identity.begin(), identity.end(), 0u);

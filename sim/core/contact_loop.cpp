@@ -22,17 +22,15 @@ void ContactLoop::ForeignWindow::reset(std::size_t from, std::size_t to, std::pa
   force.assign(size(), Vec3::Zero());
   torque.assign(size(), Vec3::Zero());
   roll.assign(size(), 0.0);
-  if (heat_channels) heat.assign(heat_channels * size(), 0.0);
+  if (heat_channels)
+    heat.assign(heat_channels * size(), 0.0); // [slot * channels + c]
 }
 
 namespace {
 
-// A heat channel's arrays as plain pointers, for one pass.
-struct ChannelArrays {
+// A heat channel's model, for one pass (its values are the beads' heat fields' channel).
+struct ChannelModel {
   const HeatModel* model;
-  const double* temperature;
-  double* heat_flow;
-  double* wall_heat_flow;
   std::size_t pair_conductance_of; // HeatChannel's
 };
 
@@ -43,19 +41,29 @@ public:
   BlockPass(const ContactModels& models, const ContactBed& bed, const ContactStep& step,
             const BaffleDirections& baffles, std::size_t row_end, ContactLoop::ForeignWindow& far,
             std::vector<std::array<double, wall_part_count>>& rate,
-            std::vector<std::array<double, batch_capacity>>& lane_conductance,
+            std::vector<double>& lane_conductance,
             std::vector<std::array<double, batch_capacity>>& lane_heat)
       : rate(rate), m_(models), bed_(bed), p_(bed.beads), s_(step), baffles_(baffles),
         row_end_(row_end), far_(far), force_(p_.force.data()), torque_(p_.torque.data()),
         roll_(bed.beads.rolling.data()), tangential_overlap_(bed.pairs.tangential_overlaps()),
         position_(p_.position.data()), radius_(p_.radius.data()), species_(p_.species.data()),
         row_offset_(bed.pairs.offsets()), partner_(bed.pairs.partners()),
-        cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force), lane_heat_(lane_heat),
+        cap_whole_(m_.tables->bead_bead.front().cap_whole_tangential_force),
+        temperature_(p_.temperature.values.data()), heat_flow_(p_.heat_flow.values.data()),
+        wall_heat_flow_(p_.wall_heat_flow.values.data()), lane_heat_(lane_heat),
         lane_conductance_(lane_conductance) {
     for (const HeatChannel& c : bed.heat)
-      channels_.push_back({c.model, c.temperature->data(), c.heat_flow->data(), c.wall_heat_flow->data(), c.pair_conductance_of});
+      channels_.push_back({c.model, c.pair_conductance_of});
     rate.assign(channels_.size(), {});
-    if (step.heat) lane_conductance_.resize(channels_.size()), lane_heat_.resize(channels_.size());
+    if (step.heat && channels_.size() > 1)
+      prefetch_heat_rows_ = channels_.size() * sizeof(double);
+    if (step.heat && channels_.size() > 1)
+      lane_pair_conductance_.resize(channels_.size() * batch_capacity);
+    for (const ChannelModel& c : channels_)
+      conductance_at_.push_back(static_cast<std::int64_t>(c.pair_conductance_of * batch_capacity));
+    if (step.heat)
+      lane_conductance_.resize(channels_.size() * batch_capacity),
+          lane_heat_.resize(channels_.size());
   }
 
   // The block's rows' sums to zero, and its window (later owned beads [row_end, window_end),
@@ -78,8 +86,7 @@ private:
   void scatter_pairs();
   void add_to_partner(std::uint32_t j, const ContactResult& c);
   void scatter_pair_heat();
-  template <std::size_t Fixed>
-  void scatter_lane_heat(std::size_t channels);
+  void scatter_pair_heat_across_channels();
   void gather_walls(std::size_t i, const BeadMotion& bi, int si);
   void scatter_walls();
   void scatter_wall_heat();
@@ -99,7 +106,7 @@ private:
   Vec3* const force_;
   Vec3* const torque_;
   double* const roll_;
-  std::vector<ChannelArrays> channels_;
+  std::vector<ChannelModel> channels_;
   Vec3* const tangential_overlap_; // each entry belongs to exactly one row, one block
   const Vec3* const position_;
   const double* const radius_;
@@ -111,16 +118,27 @@ private:
   BeadWallBatch walls_;
   WallContact wall_contacts_[max_wall_slots];
   std::uint32_t lane_place_[batch_capacity];
+  // The heat fields, every channel of a bead side by side ([bead * channels + c]: Channels).
+  const double* const temperature_;
+  double* const heat_flow_;
+  double* const wall_heat_flow_;
+  std::size_t prefetch_heat_rows_ = 0; // bytes of a bead's temperatures to fetch ahead (0: none)
+  std::vector<double> lane_pair_conductance_; // with variants: each lane's K in every channel,
+                                              // [lane * channels + c]
+  std::vector<std::int64_t>
+      conductance_at_; // channel c's K of lane l at lane_conductance_[conductance_at_[c] + l]
   std::vector<std::array<double, batch_capacity>>& lane_heat_; // each heat channel's flows of a batch (pairs or walls)
-  std::vector<std::array<double, batch_capacity>>& lane_conductance_; // per channel that computes its K: the batch's K
+  std::vector<double>& lane_conductance_; // [c * batch_capacity + lane]: the batch's K, in each
+                                          // channel that computes its own
 };
 
 void BlockPass::clear_rows(std::size_t row_begin, std::size_t window_end, std::pair<std::size_t, std::size_t> ghosts) {
   far_.reset(row_end_, window_end, ghosts, s_.heat ? channels_.size() : 0);
   std::fill(force_ + row_begin, force_ + row_end_, Vec3::Zero());
   std::fill(torque_ + row_begin, torque_ + row_end_, Vec3::Zero());
+  const std::size_t channels = channels_.size();
   if (s_.heat)
-    for (const ChannelArrays& c : channels_) std::fill(c.heat_flow + row_begin, c.heat_flow + row_end_, 0.0);
+    std::fill(heat_flow_ + row_begin * channels, heat_flow_ + row_end_ * channels, 0.0);
   std::fill(roll_ + row_begin, roll_ + row_end_, 0.0);
 }
 
@@ -143,6 +161,12 @@ void BlockPass::gather_pairs(std::size_t i, const BeadMotion& bi, std::size_t pa
     }
     for (int l = first; l < pairs_.size; ++l) {
       const std::uint32_t j = pairs_.j[l];
+      // With heat variants, the partner's temperatures in every channel are read when the batch
+      // is scattered (scatter_pair_heat_across_channels): fetch their lines now.
+      if (prefetch_heat_rows_)
+        for (std::size_t b = 0; b < prefetch_heat_rows_; b += 64)
+          __builtin_prefetch(reinterpret_cast<const char*>(temperature_ + j * channels_.size()) +
+                             b);
       const std::size_t pair = pair_row + static_cast<std::size_t>(species_[j]);
       pairs_.complete(l, pair, m_.tables->bead_bead[pair], bi.radius, radius_[j], bi.velocity, p_.velocity[j],
                       bi.angular_velocity, p_.angular_velocity[j], tangential_overlap_[pairs_.entry[l]]);
@@ -177,45 +201,63 @@ void BlockPass::add_to_partner(std::uint32_t j, const ContactResult& c) {
   }
 }
 
-// Each heat channel's flows of the batch (pair_heat_flows), q into i and -q into j (or its window);
-// each contact's K computed once for the channels that share it. The flows are computed channel by
-// channel, then scattered lane by lane across the channels: a run of lanes on one bead i then
-// adds into as many independent sums as there are channels, not into one chain (each sum takes
-// its lanes in lane order, as channel by channel did: the same arithmetic).
+// Each heat channel's flows of the batch, q = K_ij (T_j - T_i) into i and -q into j (or its
+// window); each contact's K computed once for the channels that share it, in vector lanes across
+// the batch. The run's own channel alone: its flows across the lanes too (pair_heat_flows), then
+// added lane by lane.
 void BlockPass::scatter_pair_heat() {
   const std::size_t channels = channels_.size();
   for (std::size_t k = 0; k < channels; ++k) {
-    const ChannelArrays& c = channels_[k];
-    double* const conductance = lane_conductance_[c.pair_conductance_of].data();
-    if (c.pair_conductance_of == k && c.model->dealt()) {
+    const ChannelModel& c = channels_[k];
+    if (c.pair_conductance_of != k)
+      continue;
+    double* const conductance = lane_conductance_.data() + k * batch_capacity;
+    if (c.model->dealt()) {
       place_pairs_in(*c.model);
       pair_conductances_at(pairs_, c.model->conductance_model,
                            c.model->bead_bead_conductance.data(), lane_place_, conductance);
-    } else if (c.pair_conductance_of == k) {
+    } else {
       pair_conductances(pairs_, c.model->conductance_model, c.model->bead_bead_conductance.data(),
                         conductance);
     }
-    pair_heat_flows(pairs_, conductance, c.temperature, lane_heat_[k].data());
   }
-  if (channels == 1) scatter_lane_heat<1>(channels);
-  else scatter_lane_heat<0>(channels);
-}
-
-// The batch's flows of `channels` channels (`Fixed` of them when not 0: the run's own alone, its
-// loops then the single channel's) onto i and j, lane by lane.
-template <std::size_t Fixed>
-void BlockPass::scatter_lane_heat(std::size_t channels) {
-  const std::size_t count = Fixed ? Fixed : channels;
-  const std::size_t far_size = far_.size();
-  double* const far_heat = far_.heat.data();
+  if (channels > 1)
+    return scatter_pair_heat_across_channels();
+  double* const q = lane_heat_[0].data();
+  pair_heat_flows(pairs_, lane_conductance_.data(), temperature_, q);
   for (int l = 0; l < pairs_.size; ++l) {
     const std::uint32_t i = pairs_.i[l], j = pairs_.j[l];
-    for (std::size_t k = 0; k < count; ++k) channels_[k].heat_flow[i] += lane_heat_[k][l];
-    if (j < row_end_) {
-      for (std::size_t k = 0; k < count; ++k) channels_[k].heat_flow[j] -= lane_heat_[k][l];
-    } else {
-      const std::size_t w = far_.slot(j);
-      for (std::size_t k = 0; k < count; ++k) far_heat[k * far_size + w] -= lane_heat_[k][l];
+    heat_flow_[i] += q[l];
+    if (j < row_end_)
+      heat_flow_[j] -= q[l];
+    else
+      far_.heat[far_.slot(j)] -= q[l];
+  }
+}
+
+// With heat variants: lane by lane, each contact's flows in every channel in vector lanes (a
+// bead's channels are side by side), each the same arithmetic as pair_heat_flows and added into
+// the same sums in the same lane order as the run's own alone.
+void BlockPass::scatter_pair_heat_across_channels() {
+  const std::size_t channels = channels_.size();
+  double* const conductance = lane_pair_conductance_.data(); // [lane * channels + c]
+  for (std::size_t k = 0; k < channels; ++k) {
+    const double* const of = lane_conductance_.data() + conductance_at_[k];
+    for (int l = 0; l < pairs_.size; ++l)
+      conductance[static_cast<std::size_t>(l) * channels + k] = of[l];
+  }
+  for (int l = 0; l < pairs_.size; ++l) {
+    const std::uint32_t i = pairs_.i[l], j = pairs_.j[l];
+    const double* const k_ij = conductance + static_cast<std::size_t>(l) * channels;
+    const double* const t_i = temperature_ + i * channels;
+    const double* const t_j = temperature_ + j * channels;
+    double* const q_i = heat_flow_ + i * channels;
+    double* const q_j =
+        j < row_end_ ? heat_flow_ + j * channels : far_.heat.data() + far_.slot(j) * channels;
+#pragma omp simd
+    for (std::size_t c = 0; c < channels; ++c) {
+      const double q = k_ij[c] * (t_j[c] - t_i[c]); // paper eq. 4
+      q_i[c] += q, q_j[c] -= q;
     }
   }
 }
@@ -224,13 +266,16 @@ void BlockPass::scatter_lane_heat(std::size_t channels) {
 // bead's wall exposure.
 void BlockPass::gather_walls(std::size_t i, const BeadMotion& bi, int si) {
   force_[i] += p_.mass[i] * s_.gravity;
-  for (const ChannelArrays& c : channels_)
-    c.wall_heat_flow[i] = 0;
   const int found = find_wall_contacts(*m_.drum, baffles_, position_[i], bi.radius, wall_contacts_);
   // Most beads touch no wall, touched none last step and hold no ξ: nothing to do.
   if (found == 0 && !p_.wall_touching[i] && p_.wall_parts_touching[i] == 0)
     return;
   Vec3* const overlaps = p_.wall_tangential_overlap.of(i);
+  // The bead's heat from the walls this step, in every channel: only a bead touching a wall
+  // now has any (wall_touching below; the heat step reads it for those alone).
+  if (found > 0)
+    for (std::size_t c = 0; c < channels_.size(); ++c)
+      wall_heat_flow_[i * channels_.size() + c] = 0;
   bool touched[max_wall_slots] = {};
   std::uint8_t parts = 0;
   for (int w = 0; w < found; ++w) {
@@ -299,15 +344,15 @@ void BlockPass::scatter_wall_heat() {
     const HeatModel& h = *channels_[k].model;
     if (h.dealt()) place_walls_in(h);
     wall_heat_flows(walls_, h.conductance_model, h.bead_wall_conductance.data(),
-                    h.wall_fixed.data(), h.wall_temperature_k.data(), channels_[k].temperature,
-                    lane_heat_[k].data(), h.dealt() ? lane_place_ : nullptr);
+                    h.wall_fixed.data(), h.wall_temperature_k.data(), temperature_ + k,
+                    lane_heat_[k].data(), h.dealt() ? lane_place_ : nullptr, channels);
   }
   for (int l = 0; l < walls_.size; ++l) {
     const std::uint32_t i = walls_.bead[l];
     const auto part = static_cast<std::size_t>(walls_.part[l]);
     for (std::size_t k = 0; k < channels; ++k) {
       const double q = lane_heat_[k][l];
-      channels_[k].heat_flow[i] += q, channels_[k].wall_heat_flow[i] += q;
+      heat_flow_[i * channels + k] += q, wall_heat_flow_[i * channels + k] += q;
       rate[k][part] += q;
     }
   }
@@ -353,11 +398,11 @@ void ContactLoop::add_windows(std::size_t block, const ContactBed& bed, bool hea
         bed.beads.rolling[i] += far.roll[at + i - lo];
       }
       if (!heat) continue;
-      for (std::size_t k = 0; k < bed.heat.size(); ++k) {
-        double* const q = bed.heat[k].heat_flow->data();
-        const double* const from = far.heat.data() + k * far.size() + at;
-        for (std::size_t i = lo; i < hi; ++i) q[i] += from[i - lo];
-      }
+      const std::size_t channels = bed.heat.size(); // every channel of beads [lo, hi), side by side
+      double* const q = p.heat_flow.values.data() + lo * channels;
+      const double* const from = far.heat.data() + at * channels;
+      for (std::size_t x = 0; x < (hi - lo) * channels; ++x)
+        q[x] += from[x];
     }
   }
 }

@@ -82,7 +82,8 @@ public:
   // A block's sums for beads beyond its rows: later owned beads [begin, end), then (a decomposed
   // run) the ghosts it touches, [ghost_begin, ghost_end): two spans, because the ghosts come
   // after every owned bead and one span would reach from the block's rows over all the later
-  // owned beads to them. Heat flows channel after channel.
+  // owned beads to them. Heat flows with every channel of a slot side by side, [slot * channels +
+  // c].
   struct ForeignWindow {
     std::size_t begin = 0, end = 0, ghost_begin = 0, ghost_end = 0;
     std::vector<Vec3> force, torque;
@@ -107,7 +108,8 @@ private:
   std::vector<std::vector<std::array<double, wall_part_count>>> block_heat_rate_; // [block][channel]
   // [block][channel]: a batch's K for the channels that compute it (scratch kept across steps,
   // so that no pass allocates it)
-  std::vector<std::vector<std::array<double, batch_capacity>>> block_lane_conductance_;
+  std::vector<std::vector<double>>
+      block_lane_conductance_; // [block][channel * batch_capacity + lane]
   std::vector<std::vector<std::array<double, batch_capacity>>> block_lane_heat_; // per block: each channel's flows of a batch
   std::vector<std::size_t> block_contacts_;
   std::vector<std::size_t> row_work_; // balance()'s scratch: the rows' cumulative work

@@ -1,10 +1,11 @@
 #pragma once
 // A heat channel: one thermal model's state on the beads (physics/heat_model.h). Channel 0 is the
-// run's own, in BeadState' own fields; each heat variant (case/heat_variants.h) is one more, in
-// per-bead fields registered at run time under the run's names with "@<variant>" (core/
-// bead_fields.h: they migrate, have ghosts, hand sums back, are checkpointed and logged like the
-// run's). The contact loop and the heat step walk every channel through the same code; the
-// mechanics and the wall exposure (contact time and episodes) are shared.
+// run's own; each heat variant (case/heat_variants.h) is one more. The beads' heat fields hold
+// every channel, channel-interleaved (state/bead_fields.h, Channels: BeadState::temperature.at(i,
+// c)); a bead migrates, has ghosts, hands sums back, is checkpointed and logged with all of them,
+// a variant's records and series named as the run's with "@<variant>". The contact loop and the
+// heat step walk the channels through the same code, across them in vector lanes; the mechanics
+// and the wall exposure (contact time and episodes) are shared.
 #include <array>
 #include <string>
 #include <vector>
@@ -17,10 +18,6 @@ namespace tumble {
 struct HeatChannel {
   std::string name; // "" for the run's own, else the variant's
   const HeatModel* model = nullptr;
-  std::vector<double>* temperature = nullptr;        // K
-  std::vector<double>* heat_flow = nullptr;          // W this step, sum of K_ij (T_j - T_i)
-  std::vector<double>* wall_heat_received = nullptr; // J from the walls since t = 0
-  std::vector<double>* wall_heat_flow = nullptr;     // W from the walls this step
   std::array<double, wall_part_count> wall_heat{};      // J the walls gave this rank's beads since t = 0
   std::array<double, wall_part_count> wall_heat_rate{}; // W this step
   // The first channel (this one or an earlier) with this one's bead-bead conductance law and

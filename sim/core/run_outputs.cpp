@@ -93,15 +93,33 @@ int step_until(Simulation& sim, const std::function<bool()>& done, const std::ve
 
 namespace {
 
-// The fields the run frames log, in the registry's order: visit(name, array, unit). (A field of
-// slots, the walls' ξ, is never a frame field.)
+// The fields the run frames log, in the registry's order: visit(name, array, unit); a field of
+// heat channels as its run's own channel there, and after every field each heat variant's
+// channels, variant by variant, as series "<field>@<variant>" (the log's order since the
+// variants were fields of their own). (A field of slots, the walls' ξ, is never a frame field.)
 template <class Visit> void for_each_logged(const BeadState& p, bool velocities, Visit&& visit) {
-  bead_field::for_each_entry(
-      p, [&](const char* name, const auto& v, unsigned sets, const char* unit) {
-        if constexpr (!bead_field::is_slots<std::decay_t<decltype(v)>>)
-          if ((sets & bead_field::frame) || (velocities && (sets & bead_field::frame_velocities)))
-            visit(name, v, unit);
-      });
+  auto logged = [&](unsigned sets) {
+    return (sets & bead_field::frame) || (velocities && (sets & bead_field::frame_velocities));
+  };
+  std::vector<double> channel;
+  bead_field::for_each_entry(p,
+                             [&](const char* name, const auto& v, unsigned sets, const char* unit) {
+                               using V = std::decay_t<decltype(v)>;
+                               if constexpr (bead_field::is_channels<V>) {
+                                 if (logged(sets))
+                                   channel = v.channel(0), visit(name, channel, unit);
+                               } else if constexpr (!bead_field::is_slots<V>) {
+                                 if (logged(sets))
+                                   visit(name, v, unit);
+                               }
+                             });
+  for (std::size_t c = 1; c < p.heat_channel_count(); ++c)
+    bead_field::for_each_entry(
+        p, [&](const char* name, const auto& v, unsigned sets, const char* unit) {
+          if constexpr (bead_field::is_channels<std::decay_t<decltype(v)>>)
+            if (logged(sets))
+              channel = v.channel(c), visit(v.record_name(name, c).c_str(), channel, unit);
+        });
 }
 
 // A field's element as the log stores it: float32 values or uint32 counts, one, three or one per

@@ -51,21 +51,24 @@ Simulation::Simulation(const BedParameters& parameters, int threads)
   add_heat_channels();
 }
 
-// Channel 0 in BeadState' own heat fields; each heat variant's in four fields registered now,
-// named as the run's with "@<variant>", in the sets of the run's (state/bead_fields.h).
+// Channel 0 the run's own, then each heat variant's, in the beads' heat fields (their widths).
 void Simulation::add_heat_channels() {
-  BeadState& p = beads_;
-  heat_.push_back({"", &params_.heat, &p.temperature, &p.heat_flow, &p.wall_heat_received, &p.wall_heat_flow, {}, {}});
-  using namespace bead_field;
-  for (const HeatVariant& v : params_.heat_variants) {
-    HeatChannel c{v.name, &v.model, nullptr, nullptr, nullptr, nullptr, {}, {}};
-    c.temperature = &p.add_field(variant_name("temperature", v.name), migrate | ghost_build | ghost_step | checkpoint | frame, "K");
-    c.heat_flow = &p.add_field(variant_name("heat_flow", v.name), migrate | sums_back, "W");
-    c.wall_heat_received = &p.add_field(variant_name("wall_heat_received", v.name), migrate | checkpoint | since_exposure | frame, "J");
-    c.wall_heat_flow = &p.add_field(variant_name("wall_heat_flow", v.name), migrate, "W");
-    heat_.push_back(std::move(c));
-  }
+  heat_.push_back({"", &params_.heat, {}, {}});
+  std::vector<std::string> names{""};
+  for (const HeatVariant& v : params_.heat_variants)
+    heat_.push_back({v.name, &v.model, {}, {}}), names.push_back(v.name);
+  beads_.name_heat_channels(names);
   share_pair_conductances(heat_);
+  const std::size_t channels = heat_.size(), species = params_.species.size();
+  species_thermal_mass_.assign(species * channels, 0.0);
+  for (std::size_t c = 0; c < channels; ++c) {
+    const HeatModel& m = *heat_[c].model;
+    if (m.dealt())
+      dealt_channels_.push_back(c);
+    else
+      for (std::size_t s = 0; s < species; ++s)
+        species_thermal_mass_[s * channels + c] = m.thermal_mass_j_k[s];
+  }
 }
 
 void Simulation::place_beads(const std::vector<int>& species, const std::vector<Vec3>& position, const std::vector<std::uint32_t>& ids,
@@ -85,7 +88,8 @@ void Simulation::place_beads(const std::vector<int>& species, const std::vector<
     beads_.mass[i] = mass;
     beads_.inverse_mass[i] = 1 / mass;
     beads_.inverse_inertia[i] = 1 / (0.4 * mass * r * r);
-    for (const HeatChannel& c : heat_) (*c.temperature)[i] = c.model->initial_temperature_k;
+    for (std::size_t c = 0; c < heat_.size(); ++c)
+      beads_.temperature.at(i, c) = heat_[c].model->initial_temperature_k;
   }
   beads_.owned = n; // (resize: no ξ, no wall touched, no rolling sums)
   neighbors_.clear();
@@ -214,7 +218,7 @@ void Simulation::neighbor_allowances(std::vector<double>& allowance) {
   }
 }
 
-// The second half kick of beads [begin, end); with heat on (dt_heat > 0), the heat step of each
+// The second half kick of beads [begin, end); with heat on (dt_heat > 0), the heat step in every
 // heat channel.
 void Simulation::kick_and_conduct(std::size_t begin, std::size_t end, double h, double dt_heat) {
   BeadState& p = beads_;
@@ -222,42 +226,95 @@ void Simulation::kick_and_conduct(std::size_t begin, std::size_t end, double h, 
     p.velocity[i] += (h * p.inverse_mass[i]) * p.force[i];
     p.angular_velocity[i] += (h * p.inverse_inertia[i]) * p.torque[i];
   }
-  if (dt_heat > 0)
-    for (const HeatChannel& c : heat_) conduct(c, begin, end, dt_heat);
+  if (dt_heat > 0) {
+    const bool finite = heat_.size() == 1 ? conduct_own(begin, end, dt_heat)
+                                          : conduct_channels(begin, end, dt_heat);
+    if (!finite)
+      state_not_finite_.store(true, std::memory_order_relaxed);
+  }
 }
 
-// Paper eq. 5 explicitly, m_i c_i dT_i/dt = sum_j Q_ij, in one heat channel (m c its model's per
-// species), and the heat each bead got from the walls.
-void Simulation::conduct(const HeatChannel& c, std::size_t begin, std::size_t end, double dt_heat) {
-  double* const t = c.temperature->data();
-  double* const received = c.wall_heat_received->data();
-  const double* const q = c.heat_flow->data();
-  const double* const from_walls = c.wall_heat_flow->data();
-  const double* const thermal_mass = c.model->thermal_mass_j_k.data();
-  const std::int32_t* const species = beads_.species.data();
-  int not_finite = 0; // the state's check: 0 K < T < 1e30 K, the walls' heat finite
-  if (c.model->dealt()) { // m c per (species, dealt thermal material): physics/heat_model.h
-    const std::uint8_t* const dealt = c.model->dealt_material.data();
-    const std::uint32_t* const id = beads_.id.data();
-    const std::size_t materials = c.model->materials;
-#pragma omp simd reduction(| : not_finite)
-    for (std::size_t i = begin; i < end; ++i) {
-      t[i] += dt_heat * q[i] / thermal_mass[static_cast<std::size_t>(species[i]) * materials + dealt[id[i]]];
-      received[i] += dt_heat * from_walls[i];
-      not_finite |= !(t[i] > 0 && t[i] < 1e30) | !(std::fabs(received[i]) < 1e30);
-    }
-    if (not_finite) state_not_finite_.store(true, std::memory_order_relaxed);
-    return;
+// Paper eq. 5 explicitly, m_i c_i dT_i/dt = sum_j Q_ij (m c the channel's model's, per thermal
+// class), and the heat each bead got from the walls: one channel's step of one bead. True while
+// the state is finite (0 K < T < 1e30 K, the walls' heat finite).
+static inline bool conduct_bead(double& t, double& received, double q, double from_walls,
+                                double thermal_mass, double dt_heat) {
+  t += dt_heat * q / thermal_mass;
+  received += dt_heat * from_walls;
+  return (t > 0 && t < 1e30) & (std::fabs(received) < 1e30);
+}
+
+// The run's own channel alone (no heat variants): bead after bead in vector lanes (the fields
+// are distinct arrays: no element is read after another is written). The heat from the walls
+// is this step's for a bead that touches a wall now (BeadState::wall_touching, set by the contact
+// loop), none for the others (received + 0: the same value).
+bool Simulation::conduct_own(std::size_t begin, std::size_t end, double dt_heat) {
+  BeadState& p = beads_;
+  const HeatModel& model = *heat_[0].model;
+  double* const t = p.temperature.values.data();
+  double* const received = p.wall_heat_received.values.data();
+  const double* const q = p.heat_flow.values.data();
+  const double* const from_walls = p.wall_heat_flow.values.data();
+  const double* const thermal_mass = model.thermal_mass_j_k.data();
+  const std::int32_t* const species = p.species.data();
+  const std::uint8_t* const touching = p.wall_touching.data();
+  int finite = 1;
+  if (model.dealt()) { // m c per (species, dealt thermal material): physics/heat_model.h
+    const std::uint8_t* const dealt = model.dealt_material.data();
+    const std::uint32_t* const id = p.id.data();
+    const std::size_t materials = model.materials;
+#pragma omp simd reduction(& : finite)
+    for (std::size_t i = begin; i < end; ++i)
+      finite &= conduct_bead(
+          t[i], received[i], q[i], touching[i] ? from_walls[i] : 0.0,
+          thermal_mass[static_cast<std::size_t>(species[i]) * materials + dealt[id[i]]], dt_heat);
+    return finite;
   }
-  // The arrays are distinct fields (bead_fields.h): no element is read after another is written,
-  // so the lanes may go together (each lane the same arithmetic as alone).
-#pragma omp simd reduction(| : not_finite)
+#pragma omp simd reduction(& : finite)
+  for (std::size_t i = begin; i < end; ++i)
+    finite &= conduct_bead(t[i], received[i], q[i], touching[i] ? from_walls[i] : 0.0,
+                           thermal_mass[species[i]], dt_heat);
+  return finite;
+}
+
+// Every channel, bead by bead, each bead's channels in vector lanes (its values side by side:
+// state/bead_fields.h, Channels): each channel's arithmetic the same as alone (conduct_bead), the
+// heat from the walls only for a bead touching a wall now, as in conduct_own; then the state's
+// check of the temperatures over all of them at once.
+bool Simulation::conduct_channels(std::size_t begin, std::size_t end, double dt_heat) {
+  BeadState& p = beads_;
+  const std::size_t channels = heat_.size();
+  std::vector<double> dealt_mass; // a bead's m c in every channel, when some are dealt
+  double* const t = p.temperature.values.data();
+  double* const received = p.wall_heat_received.values.data();
+  const double* const q = p.heat_flow.values.data();
+  const double* const from_walls = p.wall_heat_flow.values.data();
+  int finite = 1;
   for (std::size_t i = begin; i < end; ++i) {
-    t[i] += dt_heat * q[i] / thermal_mass[species[i]];
-    received[i] += dt_heat * from_walls[i];
-    not_finite |= !(t[i] > 0 && t[i] < 1e30) | !(std::fabs(received[i]) < 1e30);
+    const auto species = static_cast<std::size_t>(p.species[i]);
+    const double* thermal_mass = species_thermal_mass_.data() + species * channels;
+    if (!dealt_channels_.empty()) {
+      dealt_mass.assign(thermal_mass, thermal_mass + channels);
+      for (const std::size_t c : dealt_channels_)
+        dealt_mass[c] = heat_[c].model->thermal_mass(species, p.id[i]);
+      thermal_mass = dealt_mass.data();
+    }
+    const std::size_t at = i * channels;
+#pragma omp simd
+    for (std::size_t c = 0; c < channels; ++c)
+      t[at + c] += dt_heat * q[at + c] / thermal_mass[c]; // paper eq. 5
+    if (!p.wall_touching[i])
+      continue;
+#pragma omp simd reduction(& : finite)
+    for (std::size_t c = 0; c < channels; ++c) {
+      received[at + c] += dt_heat * from_walls[at + c];
+      finite &= std::fabs(received[at + c]) < 1e30;
+    }
   }
-  if (not_finite) state_not_finite_.store(true, std::memory_order_relaxed);
+#pragma omp simd reduction(& : finite)
+  for (std::size_t x = begin * channels; x < end * channels; ++x)
+    finite &= t[x] > 0 && t[x] < 1e30;
+  return finite;
 }
 
 // The first bead (in log order) whose state is not finite (or whose temperature is not above
@@ -272,12 +329,13 @@ void Simulation::stop_at_non_finite_state() const {
   for (std::size_t i = 0; i < beads_.owned; ++i) {
     std::string q = bad(p.position[i]) ? "position" : bad(p.velocity[i]) ? "velocity" : bad(p.angular_velocity[i]) ? "angular velocity" : "";
     double t = 0;
-    for (const HeatChannel& c : heat_) {
-      if (!q.empty()) break;
-      t = (*c.temperature)[i];
-      const std::string in = c.name.empty() ? "" : " in heat variant " + c.name;
-      q = !(t < 1e30) ? "temperature" + in : !(t > 0) ? "temperature" + in + " (at or below 0 K)"
-          : !(std::fabs((*c.wall_heat_received)[i]) < 1e30) ? "heat received from the walls" + in : "";
+    for (std::size_t c = 0; c < heat_.size() && q.empty(); ++c) {
+      t = p.temperature.at(i, c);
+      const std::string in = heat_[c].name.empty() ? "" : " in heat variant " + heat_[c].name;
+      q = !(t < 1e30) ? "temperature" + in
+          : !(t > 0)  ? "temperature" + in + " (at or below 0 K)"
+          : !(std::fabs(p.wall_heat_received.at(i, c)) < 1e30) ? "heat received from the walls" + in
+                                                               : "";
     }
     if (q.empty()) continue;
     if (worst < 0 || p.id[i] < p.id[static_cast<std::size_t>(worst)]) worst = static_cast<std::ptrdiff_t>(i), what = q, worst_temperature = t;
@@ -376,7 +434,7 @@ void Simulation::start_wall_exposure() {
     for (std::size_t part = 0; part < wall_part_count; ++part)
       p.wall_contact_episodes[i][part] = (p.wall_parts_touching[i] >> part) & 1u;
   }
-  for (const HeatChannel& c : heat_) std::fill(c.wall_heat_received->begin(), c.wall_heat_received->end(), 0.0);
+  std::fill(p.wall_heat_received.values.begin(), p.wall_heat_received.values.end(), 0.0);
 }
 
 // The contact loop's phases (core/contact_loop.h), then, in a time step, each block's second

@@ -124,7 +124,8 @@ private:
   };
   void compute_forces_and_heat(bool step_exposure, const SecondHalfKick* kick = nullptr);
   void kick_and_conduct(std::size_t begin, std::size_t end, double h, double dt_heat);
-  void conduct(const HeatChannel& c, std::size_t begin, std::size_t end, double dt_heat);
+  bool conduct_own(std::size_t begin, std::size_t end, double dt_heat);
+  bool conduct_channels(std::size_t begin, std::size_t end, double dt_heat);
   void count_wall_heat(double dt_heat);
   void add_heat_channels();
 
@@ -135,7 +136,11 @@ private:
   BeadState beads_;
   NeighborList neighbors_;
   ContactLoop contact_loop_;
-  std::vector<HeatChannel> heat_;                    // the run's own heat, then each heat variant's
+  std::vector<HeatChannel> heat_; // the run's own heat, then each heat variant's
+  // m c of each species in every channel, [species * channels + c] (a channel of dealt thermal
+  // materials: its m c per bead, looked up by id, in its place), and those channels.
+  std::vector<double> species_thermal_mass_;
+  std::vector<std::size_t> dealt_channels_;
   std::vector<std::array<double, 2>> member_excess_; // per chunk: the two largest |x - x_build| - a
   std::atomic<bool> state_not_finite_{false};       // set by any thread that met a non-finite state this step
   [[noreturn]] void stop_at_non_finite_state() const;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -24,8 +25,45 @@ template <class T> struct Slots {
   T* of(std::size_t bead) { return values.data() + bead * width; }
   const T* of(std::size_t bead) const { return values.data() + bead * width; }
 };
+// A per-bead double in every heat channel (core/heat_channel.h), channel-interleaved:
+// [bead * width + c], channel 0 the run's own and channel c the c-th heat variant's, so that one
+// cache line holds a bead's value in every channel and the contact loop and the heat step run
+// across the channels in vector lanes (issue 48). A bead moves, has ghosts and hands sums back
+// with all its channels; a checkpoint and the log keep one record or series per channel, named
+// as the run's own with "@<variant>" (record_name), as when each channel was a field of its own.
+struct Channels : Slots<double> {
+  std::vector<std::string> channel_names{""}; // "" for the run's own, then each variant's
+  Channels() { width = 1; }
+  void name_channels(const std::vector<std::string>& names) {
+    channel_names = names, width = names.size();
+  }
+  // Bead i's value in channel c.
+  double& at(std::size_t i, std::size_t c = 0) { return values[i * width + c]; }
+  double at(std::size_t i, std::size_t c = 0) const { return values[i * width + c]; }
+  // Channel c's record (or series) name: the field's own for channel 0, else "<field>@<variant>".
+  std::string record_name(const char* field, std::size_t c) const {
+    return channel_names[c].empty() ? std::string(field)
+                                    : std::string(field) + "@" + channel_names[c];
+  }
+  // Channel c of every bead, and back.
+  std::vector<double> channel(std::size_t c) const {
+    const std::size_t n = width ? values.size() / width : 0;
+    std::vector<double> out(n);
+    for (std::size_t i = 0; i < n; ++i)
+      out[i] = values[i * width + c];
+    return out;
+  }
+  void set_channel(std::size_t c, const std::vector<double>& v) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      values[i * width + c] = v[i];
+  }
+};
+
 template <class V> inline constexpr bool is_slots = false;
 template <class T> inline constexpr bool is_slots<Slots<T>> = true;
+template <> inline constexpr bool is_slots<Channels> = true;
+template <class V>
+inline constexpr bool is_channels = std::is_same_v<std::remove_const_t<V>, Channels>;
 
 // The sets a field is in.
 enum Set : unsigned {
@@ -136,6 +174,7 @@ template <class T> T zero() {
 
 template <class V> struct ElementOf { using type = typename V::value_type; };
 template <class T> struct ElementOf<Slots<T>> { using type = T; };
+template <> struct ElementOf<Channels> { using type = double; };
 template <class V> using element_of = typename ElementOf<V>::type;
 
 // The elements one bead holds.
@@ -217,9 +256,14 @@ template <class P> void unpack_adding(P& p, std::size_t i, unsigned set, const d
   for_each(p, [&](const char*, auto& v, unsigned sets) {
     using V = std::decay_t<decltype(v)>;
     using T = element_of<V>;
-    if constexpr (!is_slots<V> && (std::is_floating_point_v<T> || std::is_same_v<T, Vec3>))
+    if constexpr (is_channels<V>) {
+      if (sets & set)
+        for (std::size_t c = 0; c < v.width; ++c)
+          v.at(i, c) += Packing<T>::get(q);
+    } else if constexpr (!is_slots<V> && (std::is_floating_point_v<T> || std::is_same_v<T, Vec3>)) {
       if (sets & set)
         v[i] += Packing<T>::get(q);
+    }
   });
 }
 } // namespace tumble::bead_field

@@ -23,8 +23,10 @@ struct BeadState {
   std::vector<Vec3> position, velocity, angular_velocity;
   std::vector<Vec3> force, torque;                                 // this step's totals
   std::vector<double> radius, mass, inverse_mass, inverse_inertia; // I = 2/5 m R^2
-  std::vector<double> temperature;                                 // K
-  std::vector<double> heat_flow; // W, sum of K_ij (T_j - T_i) this step
+  // The heat, in every heat channel (core/heat_channel.h), channel-interleaved
+  // (bead_field::Channels: at(i) the run's own, at(i, c) heat channel c's).
+  bead_field::Channels temperature; // K
+  bead_field::Channels heat_flow;   // W, sum of K_ij (T_j - T_i) this step
   // (m c is the heat model's, per class: thermal_mass in core/bed_observables.h)
   std::vector<std::int32_t> species; // population index
   // The bead's number in the log (its place in every frame). The arrays are kept in spatial
@@ -35,8 +37,8 @@ struct BeadState {
   std::vector<std::array<double, wall_part_count>> wall_contact_time; // s in contact
   std::vector<std::array<std::uint32_t, wall_part_count>>
       wall_contact_episodes;                     // separate contacts
-  std::vector<double> wall_heat_received;        // J from the walls (all parts)
-  std::vector<double> wall_heat_flow;            // W from the walls this step
+  bead_field::Channels wall_heat_received;       // J from the walls (all parts), per heat channel
+  bead_field::Channels wall_heat_flow;           // W from the walls this step, per heat channel
   std::vector<std::uint8_t> wall_parts_touching; // bit p: touched wall part p last step
 
   // Each bead's tangential overlap ξ with the walls, one slot per wall it may touch (the
@@ -62,6 +64,12 @@ struct BeadState {
       extra_fields; // a deque: add_field's references stay good as more are added
 
   std::size_t size() const { return position.size(); }
+  // The heat channels: "" (the run's own), then each heat variant's name; before resize().
+  void name_heat_channels(const std::vector<std::string>& names) {
+    for (bead_field::Channels* c : {&temperature, &heat_flow, &wall_heat_received, &wall_heat_flow})
+      c->name_channels(names);
+  }
+  std::size_t heat_channel_count() const { return temperature.width; }
   // Every per-bead array to n beads, all zero; the log numbers 0..n-1.
   void resize(std::size_t n) {
     bead_field::for_each(*this,
@@ -101,7 +109,11 @@ struct BeadState {
     return extra_fields.back().values;
   }
 
-  // Copies a per-bead array into bead-id order (the log's order).
+  // Copies a per-bead array (or one heat channel's values) into bead-id order (the log's order).
+  void in_id_order(const bead_field::Channels& internal, std::vector<double>& out,
+                   std::size_t channel = 0) const {
+    in_id_order(internal.channel(channel), out);
+  }
   template <class T> void in_id_order(const std::vector<T>& internal, std::vector<T>& out) const {
     out.resize(internal.size());
     for (std::size_t i = 0; i < internal.size(); ++i)

@@ -62,7 +62,7 @@ void stir(Simulation& sim) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.velocity[i] = Vec3(rng.uniform(-0.2, 0.2), rng.uniform(-0.5, 0.1), rng.uniform(-0.2, 0.2));
     p.angular_velocity[i] = Vec3(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50));
-    p.temperature[i] = 298.15 + rng.uniform(0, 20);
+    p.temperature.at(i) = 298.15 + rng.uniform(0, 20);
   }
   sim.set_heat(true);
   sim.refresh();
@@ -118,7 +118,7 @@ TEST_CASE("a decomposed bed steps as the lone bed: contacts, forces, trajectorie
   // 400 steps of the turning drum: beads cross between the ranks with their springs.
   for (int s = 0; s < 400; ++s) alone.step(), split.step();
   const auto x = whole(split, split.beads().position), v = whole(split, split.beads().velocity);
-  const auto temperature = whole(split, split.beads().temperature);
+  const auto temperature = whole(split, split.beads().temperature.channel(0));
   const double residual = energy_residual(split) - residual_at_start, given = [&] {
     double q = 0;
     for (double w : total_wall_heat(split))

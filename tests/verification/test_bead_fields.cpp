@@ -79,7 +79,7 @@ TEST_CASE("a field registered at run time survives re-sorts and a checkpoint bit
   REQUIRE(q.id == p.id);
   CHECK(q.extra_fields[0].values == p.extra_fields[0].values);
   CHECK(q.position == p.position);
-  CHECK(q.wall_heat_received == p.wall_heat_received);
+  CHECK(q.wall_heat_received.values == p.wall_heat_received.values);
   // A checkpoint that lacks a registered field's record is refused by name.
   CheckpointRecords without = records;
   without.erase("test_tag");

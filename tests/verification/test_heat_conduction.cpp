@@ -26,8 +26,8 @@ TEST_CASE("two beads at a fixed overlap: the temperature difference decays at th
     sim.place_beads({0, 1}, {Vec3(0, 0, z), Vec3(r1 + r2 - overlap, 0, z)});
     auto& p = sim.beads();
     for (std::size_t i = 0; i < 2; ++i) p.inverse_mass[i] = p.inverse_inertia[i] = 0; // held in place
-    p.temperature[0] = 330.0;
-    p.temperature[1] = 290.0;
+    p.temperature.at(0) = 330.0;
+    p.temperature.at(1) = 290.0;
     sim.set_heat(true);
     sim.refresh();
     const double lambda = 0.36;
@@ -40,14 +40,15 @@ TEST_CASE("two beads at a fixed overlap: the temperature difference decays at th
     }
     const double rate = k * (1 / thermal_mass(sim, 0) + 1 / thermal_mass(sim, 1));
     const double heat0 =
-        thermal_mass(sim, 0) * p.temperature[0] + thermal_mass(sim, 1) * p.temperature[1];
+        thermal_mass(sim, 0) * p.temperature.at(0) + thermal_mass(sim, 1) * p.temperature.at(1);
     const int steps = static_cast<int>(1.5 / (rate * sim.time_step())); // 1.5 decay times
     for (int s = 0; s < steps; ++s) sim.step();
     const double t = sim.time();
     INFO(model << ": K = " << k << " W/K, decay time " << 1 / rate << " s");
-    CHECK((p.temperature[0] - p.temperature[1]) / 40.0 == Approx(std::exp(-rate * t)).epsilon(1e-3));
+    CHECK((p.temperature.at(0) - p.temperature.at(1)) / 40.0 ==
+          Approx(std::exp(-rate * t)).epsilon(1e-3));
     const double heat1 =
-        thermal_mass(sim, 0) * p.temperature[0] + thermal_mass(sim, 1) * p.temperature[1];
+        thermal_mass(sim, 0) * p.temperature.at(0) + thermal_mass(sim, 1) * p.temperature.at(1);
     CHECK(std::abs(heat1 - heat0) / heat0 < 1e-13); // the mean is conserved (to round-off)
   }
 }
@@ -83,12 +84,12 @@ TEST_CASE("a bead resting on a heated wall follows the analytic curve for its re
   while (sim.time() < 3 * tau) {
     sim.step();
     const double expected = t_wall - (t_wall - t0) * std::exp(-sim.time() / tau);
-    worst = std::max(worst, std::abs(p.temperature[0] - expected) / (t_wall - t0));
+    worst = std::max(worst, std::abs(p.temperature.at(0) - expected) / (t_wall - t0));
   }
   INFO("tau = " << tau << " s, resting overlap " << overlap << " m");
   CHECK(worst < 2e-3);
   CHECK(wall_heat(sim)[static_cast<int>(WallPart::rear)] ==
-        Approx(thermal_mass(sim, 0) * (p.temperature[0] - t0)).epsilon(1e-9));
+        Approx(thermal_mass(sim, 0) * (p.temperature.at(0) - t0)).epsilon(1e-9));
 }
 
 TEST_CASE("a small packed bed between a hot and adiabatic walls: exact balance, maximum principle", "[verification][heat]") {
@@ -118,7 +119,7 @@ TEST_CASE("a small packed bed between a hot and adiabatic walls: exact balance, 
         worst_residual = std::max(worst_residual, std::abs(energy_residual(sim)) / given);
       }
     }
-    const auto& t = sim.beads().temperature;
+    const std::vector<double> t = sim.beads().temperature.channel(0);
     const double lo = *std::min_element(t.begin(), t.end()), hi = *std::max_element(t.begin(), t.end());
     double given = 0;
     for (double q : wall_heat(sim))
@@ -150,12 +151,13 @@ TEST_CASE("the softened-modulus correction scales conductance by (E*_sim / E*_re
     sim.place_beads({0, 0}, {Vec3(0, 0, z), Vec3(2 * r - overlap, 0, z)});
     auto& p = sim.beads();
     for (std::size_t i = 0; i < 2; ++i) p.inverse_mass[i] = p.inverse_inertia[i] = 0;
-    p.temperature[0] = 330.0, p.temperature[1] = 290.0;
+    p.temperature.at(0) = 330.0, p.temperature.at(1) = 290.0;
     sim.set_heat(true);
     sim.refresh();
     const int steps = 2000;
     for (int s = 0; s < steps; ++s) sim.step();
-    return (1 - std::pow((p.temperature[0] - p.temperature[1]) / 40.0, 1.0 / steps)) / sim.time_step();
+    return (1 - std::pow((p.temperature.at(0) - p.temperature.at(1)) / 40.0, 1.0 / steps)) /
+           sim.time_step();
   };
   const double plain = decay_rate(false), corrected = decay_rate(true);
   CHECK(plain > 0);

@@ -73,10 +73,12 @@ TEST_CASE("a bead bouncing on a heated plate: one episode per impact, each as lo
   INFO("Hertz contact " << t_c << " s at " << v << " m/s");
   CHECK(p.wall_contact_time[0][rear] == Approx(3 * t_c).epsilon(0.02));
   // Its only heat came from the plate: the bead's own counter, the plate's, and m c (T - T0) agree.
-  const double content = thermal_mass(sim, 0) * (p.temperature[0] - c.heat.initial_temperature_k);
+  const double content =
+      thermal_mass(sim, 0) * (p.temperature.at(0) - c.heat.initial_temperature_k);
   CHECK(content > 0);
-  CHECK(p.wall_heat_received[0] == Approx(content).epsilon(1e-9)); // T - T0: a difference of ~300 K values
-  CHECK(p.wall_heat_received[0] == Approx(wall_heat(sim)[rear]).epsilon(1e-12));
+  CHECK(p.wall_heat_received.at(0) ==
+        Approx(content).epsilon(1e-9)); // T - T0: a difference of ~300 K values
+  CHECK(p.wall_heat_received.at(0) == Approx(wall_heat(sim)[rear]).epsilon(1e-12));
 }
 
 TEST_CASE("a bead resting on the heated cylinder from t = 0: one episode, contact time t", "[verification][exposure]") {
@@ -96,9 +98,11 @@ TEST_CASE("a bead resting on the heated cylinder from t = 0: one episode, contac
   CHECK(p.wall_contact_episodes[0][cylinder] == 1); // the contact in progress at t = 0
   CHECK(p.wall_contact_time[0][cylinder] == Approx(steps * sim.time_step()).epsilon(1e-12));
   CHECK(p.wall_contact_time[0][rear] == 0);
-  const double content = thermal_mass(sim, 0) * (p.temperature[0] - c.heat.initial_temperature_k);
+  const double content =
+      thermal_mass(sim, 0) * (p.temperature.at(0) - c.heat.initial_temperature_k);
   CHECK(content > 0);
-  CHECK(p.wall_heat_received[0] == Approx(content).epsilon(1e-9)); // T - T0 is a difference of ~300 K values
+  CHECK(p.wall_heat_received.at(0) ==
+        Approx(content).epsilon(1e-9)); // T - T0 is a difference of ~300 K values
 }
 
 TEST_CASE("a small packed bed: the beads' wall heat sums to the walls', heat from beads sums to zero", "[verification][exposure]") {
@@ -128,10 +132,10 @@ TEST_CASE("a small packed bed: the beads' wall heat sums to the walls', heat fro
   double received = 0, from_beads = 0, time = 0;
   std::uint64_t episodes = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    received += p.wall_heat_received[i];
+    received += p.wall_heat_received.at(i);
     // heat from beads = m c (T - T0) - heat from walls: bead-bead conduction only moves heat.
-    from_beads += thermal_mass(sim, i) * (p.temperature[i] - c.heat.initial_temperature_k) -
-                  p.wall_heat_received[i];
+    from_beads += thermal_mass(sim, i) * (p.temperature.at(i) - c.heat.initial_temperature_k) -
+                  p.wall_heat_received.at(i);
     time += p.wall_contact_time[i][cylinder];
     episodes += p.wall_contact_episodes[i][cylinder];
   }
