@@ -138,18 +138,30 @@ inline void evaluate_bead_bead(BeadBeadBatch& b, bool cap_whole_tangential_force
 // form of K, so that neither carries the other's branch. Heat models whose bead-bead law and
 // coefficients are the same share one K per contact (HeatChannel::pair_conductance_of).
 // With each lane's place in the coefficient table given (a heat model whose classes are not the
-// species: physics/heat_model.h, dealt thermal materials); the same arithmetic.
-inline void pair_conductances_at(const BeadBeadBatch& b, ConductanceModel model, const double* coefficient, const std::uint32_t* place,
-                                 double* k) {
+// species: physics/heat_model.h, dealt thermal materials); the same arithmetic. `sqrt_overlap`:
+// each lane's √δ when the caller has it (the K of several heat models of one batch: one root a
+// contact, the same correctly rounded value).
+inline void pair_conductances_at(const BeadBeadBatch& b, ConductanceModel model,
+                                 const double* coefficient, const std::uint32_t* place, double* k,
+                                 const double* sqrt_overlap = nullptr) {
   const int n = b.size;
   for_conductance_form(model, [&](ConductanceModel m) {
+    if (sqrt_overlap) {
+#pragma omp simd
+      for (int l = 0; l < n; ++l)
+        k[l] = contact_conductance(m, coefficient[place[l]], sqrt_overlap[l], b.radius_i[l],
+                                   b.radius_j[l], b.overlap[l]);
+      return;
+    }
 #pragma omp simd
     for (int l = 0; l < n; ++l)
       k[l] = contact_conductance(m, coefficient[place[l]], std::sqrt(b.overlap[l]), b.radius_i[l], b.radius_j[l], b.overlap[l]);
   });
 }
-inline void pair_conductances(const BeadBeadBatch& b, ConductanceModel model, const double* coefficient, double* k) {
-  pair_conductances_at(b, model, coefficient, b.species_pair, k);
+inline void pair_conductances(const BeadBeadBatch& b, ConductanceModel model,
+                              const double* coefficient, double* k,
+                              const double* sqrt_overlap = nullptr) {
+  pair_conductances_at(b, model, coefficient, b.species_pair, k, sqrt_overlap);
 }
 
 // The batch's heat flows in one heat model, lane by lane: paper eq. 4 into i, q[l] = K[l] (T_j - T_i),

@@ -8,6 +8,7 @@
 #include "core/contact_loop.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "contact/contact_batch.h"
 #include "contact/contact_evaluator.h"
@@ -207,18 +208,25 @@ void BlockPass::add_to_partner(std::uint32_t j, const ContactResult& c) {
 // added lane by lane.
 void BlockPass::scatter_pair_heat() {
   const std::size_t channels = channels_.size();
+  // With heat variants, the lanes' √δ once for every K computed (a K per law and coefficients).
+  double sqrt_overlap[batch_capacity];
+  const double* const roots = channels > 1 ? sqrt_overlap : nullptr;
+  if (roots)
+#pragma omp simd
+    for (int l = 0; l < pairs_.size; ++l)
+      sqrt_overlap[l] = std::sqrt(pairs_.overlap[l]);
   for (std::size_t k = 0; k < channels; ++k) {
     const ChannelModel& c = channels_[k];
     if (c.pair_conductance_of != k)
       continue;
     double* const conductance = lane_conductance_.data() + k * batch_capacity;
+    const double* const coefficient = c.model->bead_bead_conductance.data();
     if (c.model->dealt()) {
       place_pairs_in(*c.model);
-      pair_conductances_at(pairs_, c.model->conductance_model,
-                           c.model->bead_bead_conductance.data(), lane_place_, conductance);
+      pair_conductances_at(pairs_, c.model->conductance_model, coefficient, lane_place_,
+                           conductance, roots);
     } else {
-      pair_conductances(pairs_, c.model->conductance_model, c.model->bead_bead_conductance.data(),
-                        conductance);
+      pair_conductances(pairs_, c.model->conductance_model, coefficient, conductance, roots);
     }
   }
   if (channels > 1)
