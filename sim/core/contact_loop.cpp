@@ -2,7 +2,7 @@
 // gathers a row's touching pairs (and then the bead's wall contacts) into batches, evaluates a
 // batch when it is full, and scatters its results onto both beads; the per-contact physics is in
 // contact/contact_evaluator.h and contact_batch.h, each formula in its function. This file is
-// long (about 450 lines) because the pass's gather and scatter for pairs and walls, for the
+// long (about 510 lines) because the pass's gather and scatter for pairs and walls, for the
 // mechanics and for every heat channel, share one class and its arrays, and the blocks' plan
 // (balance, windows) that makes the sums the same on any thread count sits beside them.
 #include "core/contact_loop.h"
@@ -56,15 +56,15 @@ public:
     for (const HeatChannel& c : bed.heat)
       channels_.push_back({c.model, c.pair_conductance_of});
     rate.assign(channels_.size(), {});
-    if (step.heat && channels_.size() > 1)
-      prefetch_heat_rows_ = channels_.size() * sizeof(double);
-    if (step.heat && channels_.size() > 1)
-      lane_pair_conductance_.resize(channels_.size() * batch_capacity);
-    for (const ChannelModel& c : channels_)
-      conductance_at_.push_back(static_cast<std::int64_t>(c.pair_conductance_of * batch_capacity));
     if (step.heat)
       lane_conductance_.resize(channels_.size() * batch_capacity),
           lane_heat_.resize(channels_.size());
+    if (step.heat && channels_.size() > 1) { // heat variants: scatter_pair_heat_across_channels
+      prefetch_heat_rows_ = channels_.size() * sizeof(double);
+      lane_pair_conductance_.resize(channels_.size() * batch_capacity);
+      for (const ChannelModel& c : channels_)
+        conductance_at_.push_back(c.pair_conductance_of * batch_capacity);
+    }
   }
 
   // The block's rows' sums to zero, and its window (later owned beads [row_end, window_end),
@@ -126,8 +126,8 @@ private:
   std::size_t prefetch_heat_rows_ = 0; // bytes of a bead's temperatures to fetch ahead (0: none)
   std::vector<double> lane_pair_conductance_; // with variants: each lane's K in every channel,
                                               // [lane * channels + c]
-  std::vector<std::int64_t>
-      conductance_at_; // channel c's K of lane l at lane_conductance_[conductance_at_[c] + l]
+  std::vector<std::size_t>
+      conductance_at_; // channel c's K of lane l: lane_conductance_[conductance_at_[c] + l]
   std::vector<std::array<double, batch_capacity>>& lane_heat_; // each heat channel's flows of a batch (pairs or walls)
   std::vector<double>& lane_conductance_; // [c * batch_capacity + lane]: the batch's K, in each
                                           // channel that computes its own
@@ -211,10 +211,11 @@ void BlockPass::scatter_pair_heat() {
   // With heat variants, the lanes' √δ once for every K computed (a K per law and coefficients).
   double sqrt_overlap[batch_capacity];
   const double* const roots = channels > 1 ? sqrt_overlap : nullptr;
-  if (roots)
+  if (roots) {
 #pragma omp simd
     for (int l = 0; l < pairs_.size; ++l)
       sqrt_overlap[l] = std::sqrt(pairs_.overlap[l]);
+  }
   for (std::size_t k = 0; k < channels; ++k) {
     const ChannelModel& c = channels_[k];
     if (c.pair_conductance_of != k)
