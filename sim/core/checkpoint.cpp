@@ -13,7 +13,7 @@ namespace tumble {
 namespace {
 // Heat channel c's wall heat: "wall_heat" for the run's own, "wall_heat@<variant>" for a variant's.
 std::string wall_heat_record(const std::string& channel) {
-  return channel.empty() ? std::string("wall_heat") : variant_name("wall_heat", channel);
+  return channel_name("wall_heat", channel);
 }
 bool is_wall_heat_record(const std::string& name) { return quantity_of(name) == "wall_heat"; }
 
@@ -64,7 +64,7 @@ CheckpointRecords checkpoint_records(const CheckpointedRun& run, const RunCounte
       return;
     if constexpr (bead_field::is_channels<std::decay_t<decltype(v)>>)
       for (std::size_t c = 0; c < v.width; ++c)
-        r[v.record_name(name, c)] = record_of(v.channel(c));
+        r[channel_name(name, v.channel_names[c])] = record_of(v.channel(c));
     else
       r[name] = record_of(bead_field::elements_of(v));
   });
@@ -166,7 +166,7 @@ RunCounters restore_checkpoint(const CheckpointedRun& run, const RunCounters& ex
     if constexpr (bead_field::is_channels<V>) { // one record per heat channel
       std::vector<double> values;
       for (std::size_t c = 0; c < v.width; ++c)
-        if (take_record(r, v.record_name(name, c), sets, n, 1, path, values))
+        if (take_record(r, channel_name(name, v.channel_names[c]), sets, n, 1, path, values))
           v.set_channel(c, values);
     } else {
       take_record(r, record, sets, n, bead_field::per_bead(v), path, bead_field::elements_of(v));
@@ -327,7 +327,7 @@ CheckpointRecords whole_bed_records(const CheckpointRecords& r, const std::strin
     };
     if constexpr (bead_field::is_channels<V>)
       for (std::size_t c = 0; c < v.width; ++c)
-        merge(v.record_name(name, c), sizeof(double));
+        merge(channel_name(name, v.channel_names[c]), sizeof(double));
     else
       merge(name, bead_field::is_slots<V> ? slots * sizeof(bead_field::element_of<V>)
                                           : sizeof(bead_field::element_of<V>));

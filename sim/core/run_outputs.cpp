@@ -11,6 +11,7 @@
 
 #include "common/error.h"
 #include "core/bed_observables.h"
+#include "log/log_types.h"
 
 namespace tumble {
 
@@ -118,7 +119,8 @@ template <class Visit> void for_each_logged(const BeadState& p, bool velocities,
         p, [&](const char* name, const auto& v, unsigned sets, const char* unit) {
           if constexpr (bead_field::is_channels<std::decay_t<decltype(v)>>)
             if (logged(sets))
-              channel = v.channel(c), visit(v.record_name(name, c).c_str(), channel, unit);
+              channel = v.channel(c),
+              visit(channel_name(name, v.channel_names[c]).c_str(), channel, unit);
         });
 }
 

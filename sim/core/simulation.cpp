@@ -236,13 +236,28 @@ void Simulation::kick_and_conduct(std::size_t begin, std::size_t end, double h, 
 }
 
 // Paper eq. 5 explicitly, m_i c_i dT_i/dt = sum_j Q_ij (m c the channel's model's, per thermal
-// class), and the heat each bead got from the walls: one channel's step of one bead. True while
-// the state is finite (0 K < T < 1e30 K, the walls' heat finite).
+// class): a bead's temperature after one heat step.
+static inline double conducted(double t, double q, double thermal_mass, double dt_heat) {
+  return t + dt_heat * q / thermal_mass;
+}
+// The heat a bead has received from the walls since t = 0, after one heat step.
+static inline double received_after(double received, double from_walls, double dt_heat) {
+  return received + dt_heat * from_walls;
+}
+// The state's check of the heat: 0 K < T < 1e30 K; the walls' heat finite.
+static inline bool temperature_finite(double t) {
+  return t > 0 && t < 1e30;
+}
+static inline bool received_finite(double received) {
+  return std::fabs(received) < 1e30;
+}
+
+// One channel's heat step of one bead; true while its state is finite.
 static inline bool conduct_bead(double& t, double& received, double q, double from_walls,
                                 double thermal_mass, double dt_heat) {
-  t += dt_heat * q / thermal_mass;
-  received += dt_heat * from_walls;
-  return (t > 0 && t < 1e30) & (std::fabs(received) < 1e30);
+  t = conducted(t, q, thermal_mass, dt_heat);
+  received = received_after(received, from_walls, dt_heat);
+  return temperature_finite(t) & received_finite(received);
 }
 
 // The run's own channel alone (no heat variants): bead after bead in vector lanes (the fields
@@ -279,7 +294,8 @@ bool Simulation::conduct_own(std::size_t begin, std::size_t end, double dt_heat)
 }
 
 // Every channel, bead by bead, each bead's channels in vector lanes (its values side by side:
-// state/bead_fields.h, Channels): each channel's arithmetic the same as alone (conduct_bead), the
+// state/bead_fields.h, Channels): each channel's arithmetic the same as alone (conducted,
+// received_after), the
 // heat from the walls only for a bead touching a wall now, as in conduct_own; then the state's
 // check of the temperatures over all of them at once.
 bool Simulation::conduct_channels(std::size_t begin, std::size_t end, double dt_heat) {
@@ -303,18 +319,18 @@ bool Simulation::conduct_channels(std::size_t begin, std::size_t end, double dt_
     const std::size_t at = i * channels;
 #pragma omp simd
     for (std::size_t c = 0; c < channels; ++c)
-      t[at + c] += dt_heat * q[at + c] / thermal_mass[c]; // paper eq. 5
+      t[at + c] = conducted(t[at + c], q[at + c], thermal_mass[c], dt_heat);
     if (!p.wall_touching[i])
       continue;
 #pragma omp simd reduction(& : finite)
     for (std::size_t c = 0; c < channels; ++c) {
-      received[at + c] += dt_heat * from_walls[at + c];
-      finite &= std::fabs(received[at + c]) < 1e30;
+      received[at + c] = received_after(received[at + c], from_walls[at + c], dt_heat);
+      finite &= received_finite(received[at + c]);
     }
   }
 #pragma omp simd reduction(& : finite)
   for (std::size_t x = begin * channels; x < end * channels; ++x)
-    finite &= t[x] > 0 && t[x] < 1e30;
+    finite &= temperature_finite(t[x]);
   return finite;
 }
 

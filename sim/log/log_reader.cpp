@@ -43,7 +43,7 @@ struct LogReader::Impl {
   std::string variant;        // the heat variant the heat is read for ("": the run's own)
 
   // The name of a heat series or observable as the selected heat variant has it.
-  std::string heat_name(const char* name) const { return variant.empty() ? name : variant_name(name, variant); }
+  std::string heat_name(const char* name) const { return channel_name(name, variant); }
 
   // The index of the series named so, or fails saying the log lacks it.
   std::size_t series_named(const char* name) const {

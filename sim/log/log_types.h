@@ -56,6 +56,11 @@ struct HeatVariantInfo {
 // A series' or observable's name for a heat variant: "temperature@edem-law"; and back, the
 // quantity and the variant of a name ("" for the run's own).
 inline std::string variant_name(const std::string& name, const std::string& variant) { return name + "@" + variant; }
+// The same in heat channel `channel` ("" the run's own, which keeps the plain name; else a
+// variant's).
+inline std::string channel_name(const std::string& name, const std::string& channel) {
+  return channel.empty() ? name : variant_name(name, channel);
+}
 inline std::string quantity_of(const std::string& name) { return name.substr(0, name.find('@')); }
 inline std::string variant_of(const std::string& name) {
   const auto at = name.find('@');

@@ -30,7 +30,8 @@ template <class T> struct Slots {
 // cache line holds a bead's value in every channel and the contact loop and the heat step run
 // across the channels in vector lanes (issue 48). A bead moves, has ghosts and hands sums back
 // with all its channels; a checkpoint and the log keep one record or series per channel, named
-// as the run's own with "@<variant>" (record_name), as when each channel was a field of its own.
+// as the run's own with "@<variant>" (log/log_types.h, channel_name), as when each channel was a
+// field of its own.
 struct Channels : Slots<double> {
   std::vector<std::string> channel_names{""}; // "" for the run's own, then each variant's
   Channels() { width = 1; }
@@ -40,11 +41,6 @@ struct Channels : Slots<double> {
   // Bead i's value in channel c.
   double& at(std::size_t i, std::size_t c = 0) { return values[i * width + c]; }
   double at(std::size_t i, std::size_t c = 0) const { return values[i * width + c]; }
-  // Channel c's record (or series) name: the field's own for channel 0, else "<field>@<variant>".
-  std::string record_name(const char* field, std::size_t c) const {
-    return channel_names[c].empty() ? std::string(field)
-                                    : std::string(field) + "@" + channel_names[c];
-  }
   // Channel c of every bead, and back.
   std::vector<double> channel(std::size_t c) const {
     const std::size_t n = width ? values.size() / width : 0;
