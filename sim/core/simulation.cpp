@@ -2,7 +2,7 @@
 // number of row blocks taken by whichever thread is free; each block adds into its own rows and
 // its own window for later beads, summed in block order, so a given seed gives bitwise identical
 // runs on any number of threads.
-// This file is long (about 480 lines) because the time step's phases share the state and the
+// This file is long (about 500 lines) because the time step's phases share the state and the
 // thread team: the kick and drift with the skin check, the neighbour refresh and re-sort (or, in
 // a decomposed run, the hooks to the other ranks: core/domain_link.h), the
 // contact loop (its named pieces: gathering a row's touching pairs and a bead's wall contacts
