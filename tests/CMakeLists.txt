@@ -99,6 +99,8 @@ add_test(NAME "python: scripts/sweep_figure.py's final indices, in its CSV and t
          COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep_figure.py)
 add_test(NAME "python: scripts/normalised_answer.py gives each normalisation's answer made-up beds were built for"
          COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_normalised_answer.py)
+add_test(NAME "python: scripts/counterfactual_effect.py gives the own-minus-counterfactual effect made-up tables were built for"
+         COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_counterfactual_effect.py)
 add_test(NAME "python: scripts/claims_robustness.py finds where made-up beds' verdicts turn over each threshold"
          COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims_robustness.py)
 add_test(NAME "python: scripts/exposure_tables.py sums the walls' heat budget as made-up beds were built for"

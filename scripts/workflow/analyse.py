@@ -270,6 +270,15 @@ def claims_robustness(a, s):
     python(a, "claims_robustness.py", args, result(a, a.outputs[0]))
 
 
+def counterfactual_effect(a, s):
+    args = ["--window", f"{s['window_s']:g}"] + [x for t in s["at_s"] for x in ("--at", f"{t:g}")]
+    args += [x for cf in s["counterfactuals"] for x in ("--counterfactual", cf)]
+    for r in s["realizations"]:
+        name, *csvs = r.split("|")
+        args += ["--realization", "|".join([name] + [result(a, c) for c in csvs])]
+    python(a, "counterfactual_effect.py", args, result(a, a.outputs[0]))
+
+
 def reading_claims(a, s):
     args = ["--initial", f"{s['initial_s']:g}"] + (["--until", f"{s['until_s']:g}"] if "until_s" in s else [])
     python(a, "reading_claims.py", args + triple_args(a, "--reading", s["readings"]), result(a, a.outputs[0]))

@@ -728,6 +728,40 @@ def analysis_normalised_answer(a, runs, by_name, analyses):
     return spec, [], [out], ins
 
 
+def analysis_counterfactual_effect(a, runs, by_name, analyses):
+    """What the segregation's link to the thermal materials does to the bi-density bed's spread
+    (scripts/counterfactual_effect.py): own against each counterfactual heat variant the runs
+    carry, at chosen times, on the bi-density realizations alone (so that it waits for no other bed)."""
+    out = a.result_name("out", "counterfactual-effect.md")
+    names = runs_of(a, runs)
+    counterfactuals = a.get("counterfactuals", "strings", required=True)
+    if not counterfactuals:
+        a.fail("counterfactuals", "none")
+    for n in names:
+        carried = [v.split(":", 1)[0] for v in by_name[n].variants]
+        for cf in counterfactuals:
+            if cf not in carried:
+                a.fail("counterfactuals", f"the run '{n}' carries no heat variant '{cf}'")
+    at = a.get("at_s", "str", "")
+    try:
+        ends = [float(x) for x in at.split(",")] if at else []
+    except ValueError:
+        a.fail("at_s", f"expected times in s separated by commas, got {at!r}")
+    if any(not (math.isfinite(t) and t > 0) for t in ends):
+        a.fail("at_s", f"expected positive times in s, got {at!r}")
+    ins = [readings_csv_of(analyses, n, a, "runs") for n in names]
+    realizations = [f"{n}|{c}" for n, c in zip(names, ins)]
+    if a.get("split", "bool", False):
+        for k, n in enumerate(names):
+            if not any(o.kind == "position-response" and n in o.runs for o in analyses):
+                no_table(a, "split", f"the run '{n}' has no position-response analysis before this one")
+            realizations[k] += f"|{n}-position-response.csv"
+            ins.append(f"{n}-position-response.csv")
+    spec = dict(realizations=realizations, counterfactuals=counterfactuals, at_s=ends,
+                window_s=a.positive("window_s", "number", 5.0))
+    return spec, [], [out], ins
+
+
 def analysis_claims_robustness(a, runs, by_name, analyses):
     """Each claim's verdict over its thresholds' ranges, MSI′ smoothed, the beds lined up by time and
     by frame (scripts/claims_robustness.py)."""
@@ -869,6 +903,7 @@ ANALYSIS_KINDS = {
     "answer": Kind(analysis_answer, True, "ensemble_answer"),
     "normalised-answer": Kind(analysis_normalised_answer, True, "normalised_answer"),
     "claims-robustness": Kind(analysis_claims_robustness, True, "claims_robustness"),
+    "counterfactual-effect": Kind(analysis_counterfactual_effect, True, "counterfactual_effect"),
     "ensemble-claims": Kind(analysis_ensemble_claims, True, "ensemble_claims"),
     "reading-claims": Kind(analysis_reading_claims, True, "reading_claims"),
     "reading-combinations": Kind(analysis_reading_combinations, True, "reading_combinations"),

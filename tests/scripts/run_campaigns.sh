@@ -77,6 +77,12 @@ quick)
   [ "$(grep -c '^| bi-\(density\|size\) | \(TSI\|where\|how\)' "$R/normalised-answer.md")" = 12 ] \
     || fail "normalised-answer.md: not four normalisations and two split rows per bi-bed: $(cat "$R/normalised-answer.md")"
   grep -q '^| 2 | close (nominal 0.15) |' "$R/claims-robustness.md" || fail "claims-robustness.md: no row for claim 2's closeness"
+  # The counterfactual: at 0.2 and 0.3 s, each of the four counterfactuals' three measures, and the
+  # position and response parts under the own reading and the shuffled one.
+  [ "$(grep -v 'where they sit\|how they respond' "$R/counterfactual-effect.md" | grep -c '^| 0\.[23] | .*, \(shuffled\|shuffled-s2\|all-ca\|all-pp\) | [-+][0-9]')" = 24 ] \
+    || fail "counterfactual-effect.md: not 2 times x 4 counterfactuals x 3 measures: $(cat "$R/counterfactual-effect.md")"
+  [ "$(grep -c '^| 0\.[23] | \(where they sit\|how they respond\): ' "$R/counterfactual-effect.md")" = 8 ] \
+    || fail "counterfactual-effect.md: no position and response rows for own and shuffled at each time"
   # The penetration model read each bed's resolved case from its log (the tiny drum: a fill of
   # the paper's 13 %, with the overrides) and set the DEM's rise beside it.
   for bed in mono bi-density bi-size; do
@@ -225,14 +231,14 @@ bad)
     "duration|bad-duration.toml: campaign.duration_s: expected a positive number, got -1|s/^duration_s = 0.3/duration_s = -1/"
     "kind|bad-kind.toml: analyses\[1\].kind: unknown kind 'indice' \(did you mean 'indices'\?\)|0,/^kind = \"indices\"/s//kind = \"indice\"/"
     "run-name|bad-run-name.toml: analyses\[0\].runs: no run 'bi-sise' in the campaign \(did you mean 'bi-size'\?\)|0,/^runs = \[\"mono\", \"bi-density\", \"bi-size\"\]/s//runs = [\"mono\", \"bi-density\", \"bi-sise\"]/"
-    "variant|bad-variant.toml: runs: mono: tumble-sim: .*heat.variants\[0\].set: materials.CA.density_kg_m3 is not a heat-only key|s/^variants_file = .*/variants = [\"edem:materials.CA.density_kg_m3=1000\"]/"
+    "variant|bad-variant.toml: runs: mono: tumble-sim: .*heat.variants\[0\].set: materials.CA.density_kg_m3 is not a heat-only key|0,/^variants_file = .*/s//variants = [\"edem:materials.CA.density_kg_m3=1000\"]/"
     "variants-files|bad-variants-files.toml: runs\[0\].variants_file: no file cases/campaigns/nope.txt \(relative to the repository\)|0,/^variants_file = \(.*\)/s//variants_file = [\1, \"cases\/campaigns\/nope.txt\"]/"
-    "combination-checks|bad-combination-checks.toml: analyses\[20\].checks\[0\]: the run 'bi-size' carries no heat variant|\$a[[analyses]]\nkind = \"reading-combinations\"\nrealizations = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]\nchecks = [\"bi-size\"]"
-    "penetration-variant|bad-penetration-variant.toml: analyses\[20\].heat_variants: the run 'bi-size' carries no heat variant 'edem'|\$a[[analyses]]\nkind = \"penetration-model\"\nruns = [\"bi-size\"]\nheat_variants = [\"edem\"]"
+    "combination-checks|bad-combination-checks.toml: analyses\[21\].checks\[0\]: the run 'bi-size' carries no heat variant|\$a[[analyses]]\nkind = \"reading-combinations\"\nrealizations = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]\nchecks = [\"bi-size\"]"
+    "penetration-variant|bad-penetration-variant.toml: analyses\[21\].heat_variants: the run 'bi-size' carries no heat variant 'edem'|\$a[[analyses]]\nkind = \"penetration-model\"\nruns = [\"bi-size\"]\nheat_variants = [\"edem\"]"
     "case-value|bad-case-value.toml: runs: mono: .*drum.speed_rpm|0,/populations.CA-3.count=870\"\]/s//populations.CA-3.count=870\", \"drum.speed_rpm=-5\"]/"
     "claims|bad-claims.toml: analyses\[11\].mono: missing \(required\)|/^mono = \"mono\"/d"
     "until|bad-until.toml: analyses\[1\].until_s: 1 s: past every run's end \(the longest, 'mono', has duration_s 0.3 s\)|0,/^plot = true/s//until_s = 1/"
-    "readings|bad-readings.toml: analyses\[20\].readings: two or more|\$a[[analyses]]\nkind = \"reading-claims\"\nreadings = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]"
+    "readings|bad-readings.toml: analyses\[21\].readings: two or more|\$a[[analyses]]\nkind = \"reading-claims\"\nreadings = [{ name = \"a\", mono = \"mono\", bi_density = \"bi-density\", bi_size = \"bi-size\" }]"
     "toml|bad-toml.toml: not TOML|=[campaign\ndescription = \"x\n"
     "sweep|bad-sweep.toml: sweeps\[0\].name: 'fill\{fill\}' does not contain \{rpm\}|=[campaign]\ndescription = \"s\"\nduration_s = 1\n[[sweeps]]\nname = \"fill{fill}\"\ncase = \"small-drum.toml\"\n[sweeps.axes.fill]\n\"15\" = []\n[sweeps.axes.rpm]\n\"15\" = []\n"
   )
