@@ -120,7 +120,7 @@ def claims_of_the_spread(c):
     measures[1] = (f1, f"the fraction of frames with the bi-density TSI above both others (holds at {th['holds']:g})", +1)
     claim(1, "Except for a very short initial period, TSI is largest for the bi-density bed", f1,
           f"Bi-density TSI above both others in {100 * f1:.0f} % of the frames with t ≥ {initial:g} s "
-          f"(holds ≥ {pct(th['holds'])} %, does not hold ≤ {pct(th['fails'])} %); at t = {end:.1f} s: mono {tsi_m[-1]:.3f} K, "
+          f"(holds ≥ {pct(th['holds'])} %, does not hold ≤ {pct(th['fails'])} %); at t = {end:.3f} s (each bed interpolated to it): mono {tsi_m[-1]:.3f} K, "
           f"bi-density {tsi_d[-1]:.3f} K, bi-size {tsi_s[-1]:.3f} K.")
 
     # 2. Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI.
@@ -137,7 +137,7 @@ def claims_of_the_spread(c):
     else:
         verdicts.append((2, "Once the bi-size MSI approaches the bi-density MSI, the bi-size TSI falls below the mono TSI",
                          "inconclusive", f"The two MSIs never come within {pct(th['close'])} % of each other after {initial:g} s "
-                         f"(at {end:.1f} s: bi-size {msi_s[-1]:.3f}, bi-density {msi_d[-1]:.3f})."))
+                         f"(at {end:.3f} s: bi-size {msi_s[-1]:.3f}, bi-density {msi_d[-1]:.3f})."))
 
     # 3. Near the end, bi-density TSI significantly above bi-size TSI while their MSIs are close.
     tail = t >= end - th["tail"] * end
@@ -187,7 +187,7 @@ def claims_of_the_populations(c):
     measures[6] = (f6 if grows else 0.0, f"the fraction of frames with the bi-size bed the warmest, 0 if the gap does not grow (holds at {th['holds']:g})", +1)
     claim(6, "The bi-size bed's mean temperature rises fastest, and the gap grows with time", f6 if grows else 0.0,
           f"Bi-size mean temperature above both others in {100 * f6:.0f} % of the frames with t ≥ {initial:g} s; the gap to "
-          f"the next bed is {gap_start * 1e3:.1f} mK at {initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.1f} s, its trend "
+          f"the next bed is {gap_start * 1e3:.1f} mK at {initial:g} s and {gap[-1] * 1e3:.1f} mK at {end:.3f} s, its trend "
           f"{slope * 1e3:+.2f} mK/s ({'growing' if grows else 'not growing'}: growing when the trend over the span exceeds "
           f"{pct(th['grows'])} % of the mean gap).")
 
