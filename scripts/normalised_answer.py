@@ -113,6 +113,8 @@ def differences(tables, readings, window, heat_capacities):
 def verdict(d, se, lo, hi):
     if math.isnan(d) or math.isnan(se):
         return "not resolved (one realization)" if math.isnan(se) and not math.isnan(d) else "–"
+    if abs(d) <= 1e-12:  # rounding's size: no difference to call
+        return "not resolved"
     if d > 2 * se and lo > 0:
         return "enhanced"
     if d < -2 * se and hi < 0:
@@ -122,17 +124,20 @@ def verdict(d, se, lo, hi):
 
 def counterfactual_rows(tables, variant, window):
     """Own − variant of TSI and ΔT̄ at equal time in the bi-density bed, per realization (paired)."""
-    d_tsi, d_rise = [], []
+    d_tsi, d_rise, d_ratio = [], [], []
     for name in tables:
         cols, pops = tables[name][""][1]
         alt, _ = tables[name][variant][1]
         end = min(c["time_s"][-1] for c, _ in tables[name][""])
         m = window_of(cols, end - window, end)
-        d_tsi.append(float(np.mean(cols["tsi_k"][m]) - np.mean(alt["tsi_k"][m])))
-        d_rise.append(float(np.mean(rise_series(cols)[m]) - np.mean(rise_series(alt)[m])))
+        own, it = measures(cols, pops, end - window, end), measures(alt, pops, end - window, end)
+        d_tsi.append(own["raw"] - it["raw"])
+        d_rise.append(own["dT"] - it["dT"])
+        d_ratio.append(own["ratio"] - it["ratio"])
     n = len(d_tsi)
     rows = []
-    for what, v in (("TSI own − " + variant + " (K)", d_tsi), ("ΔT̄ own − " + variant + " (K)", d_rise)):
+    for what, v in (("TSI own − " + variant + " (K)", d_tsi), ("ΔT̄ own − " + variant + " (K)", d_rise),
+                    ("TSI / ΔT̄ own − " + variant, d_ratio)):
         mean, sd = stats(v)
         se = sd / math.sqrt(n) if n > 1 else math.nan
         rows.append(f"| bi-density | counterfactual: {what} | – | – | {mean:+.4f} ± {se:.4f} (sd {sd:.4f}) | – | "
@@ -210,7 +215,7 @@ def answer(realizations, window, heat_capacities, counterfactual=None, splits=No
         rows, (d_cf, sd_cf), n_cf = counterfactual_rows(loaded, counterfactual, window)
         table += rows
         cf_text = (f" On the same trajectories with the beads' thermal materials dealt at random ({counterfactual}), the "
-                   f"bi-density bed's TSI is {d_cf:+.4f} K {'higher' if d_cf > 0 else 'lower'} with its own identities "
+                   f"bi-density bed's TSI is {abs(d_cf):.4f} K {'higher' if d_cf > 0 else 'lower'} with its own identities "
                    f"(sd {sd_cf:.4f} K over {n_cf} realizations).")
     if splits:
         table += split_rows(splits, window)

@@ -67,9 +67,13 @@ with tempfile.TemporaryDirectory() as d:
     # Under 'alt' the bi-density bed's ratio is 0.6: below the mono bed's, so the readings straddle zero.
     assert rows["TSI / ΔT̄ at equal time"].endswith("| not resolved |"), rows
     assert rows["TSI at equal time (K)"].endswith("| reduced |"), rows
+    # The bi-size bed is the mono bed here: a difference of rounding's size is no verdict.
+    size_rows = {line.split(" | ")[1]: line for line in out.splitlines() if line.startswith("| bi-size |")}
+    assert size_rows["TSI / ΔT̄ at equal mean rise"].endswith("| not resolved |"), size_rows
     assert "-0.456 to 0.144 (2 readings)" in rows["TSI / ΔT̄ at equal time"], rows
     assert "| bi-density | counterfactual: TSI own − shuffled (K) | – | – | +0.0100 ± 0.0000" in out, out
-    assert "TSI is +0.0100 K higher with its own identities" in out, out
+    assert "TSI is 0.0100 K higher with its own identities" in out, out
+    assert "| bi-density | counterfactual: TSI / ΔT̄ own − shuffled | – | – | +0.1111 ± 0.0000" in out, out
     assert "| bi-density | where they sit: position part of T̄_CA-3 − T̄_PP-3 (K) | – | – | +0.3000 ± 0.0000" in out, out
     assert "| bi-density | how they respond: response part of T̄_CA-3 − T̄_PP-3 (K) | – | – | +0.1000 ± 0.0000 (sd 0.0000) | +0.1000 to +0.2000 (2 readings)" in out, out
     assert "| bi-size | where they sit: position part of T̄_CA-2 − T̄_CA-3 (K) | – | – | -0.2000 ± 0.0000" in out, out
