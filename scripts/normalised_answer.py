@@ -2,12 +2,12 @@
 """The paper's question under every normalisation (issue 46): does each bi-dispersed bed's thermal
 spread exceed the mono bed's, and does the answer hold however the spread is normalised?
 
-    python3 scripts/normalised_answer.py [--window 5] --realization NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv ...
+    python3 scripts/normalised_answer.py [--window 5] [--until T] --realization NAME|MONO.csv|BI-DENSITY.csv|BI-SIZE.csv ...
         [--case BED|CASE.toml|LOG.h5 ...] [--counterfactual VARIANT] [--split NAME|BI-DENSITY.csv|BI-SIZE.csv ...]
 
 Each realization is a triple of tumble-analyze index tables with every reading's columns
 (--heat-variant all). Over the frames of the last --window seconds of the tables' common span
-(the frames' own times are stated), per bed, realization and reading:
+(with --until T, of the tables cut at t <= T; the frames' own times are stated), per bed, realization and reading:
 - raw: TSI, the spread of the beads' temperatures (paper eq. 7), at equal time;
 - per kelvin at equal time: TSI / ΔT̄, ΔT̄ the count mean's rise from the first frame;
 - per kelvin at equal mean rise: the bi-bed's TSI / ΔT̄ against the mono bed's at the time its
@@ -145,12 +145,13 @@ def counterfactual_rows(tables, variant, window):
     return rows, stats(d_tsi), n
 
 
-def split_rows(splits, window):
+def split_rows(splits, window, until=None):
     """Each bi-bed's position and response parts of its populations' difference over the window."""
     rows = []
     for k, bed in ((0, "bi-density"), (1, "bi-size")):
         tables = [read_columns(paths[k]) for _, paths in splits]
-        end = min(c["time_s"][-1] for c, _ in tables)
+        end = min([float(c["time_s"][c["time_s"] <= until + 1e-9][-1]) if until is not None else c["time_s"][-1]
+                   for c, _ in tables])
         pair = next(n[len("dt_"):-len("_k")] for n in tables[0][0] if n.startswith("dt_") and "@" not in n)
         readings = [""] + sorted({n.split("@", 1)[1] for n in tables[0][0] if "@" in n})
         for part in ("position", "response"):
@@ -180,7 +181,16 @@ def fmt(x, digits):
     return "–" if math.isnan(x) else f"{x:.{digits}f}"
 
 
-def answer(realizations, window, heat_capacities, counterfactual=None, splits=None):
+def cut(table, until):
+    """A (columns, populations) table cut to its frames with t <= until (None: as it is)."""
+    if table is None or until is None:
+        return table
+    cols, pops = table
+    m = cols["time_s"] <= until + 1e-9
+    return {k: v[m] for k, v in cols.items()}, pops
+
+
+def answer(realizations, window, heat_capacities, counterfactual=None, splits=None, until=None):
     tables = dict(realizations)
     # The readings every table carries (their order changes no number: each is one more value).
     readings = sorted(set.intersection(*[ensemble_claims.variants_of(p) for paths in tables.values() for p in paths]))
@@ -189,6 +199,7 @@ def answer(realizations, window, heat_capacities, counterfactual=None, splits=No
     if counterfactual:  # the bi-density bed's alone carries it
         for name, paths in tables.items():
             loaded[name][counterfactual] = [None, paper_claims.read_table(paths[1], counterfactual), None]
+    loaded = {name: {r: [cut(t, until) for t in beds] for r, beds in by.items()} for name, by in loaded.items()}
     per, span = differences(loaded, wanted, window, heat_capacities)
     n = len(realizations)
     table = ["| bed | normalisation | bi-bed | mono | bi − mono ± SE (sd) | the readings' range of bi − mono | verdict |",
@@ -218,7 +229,7 @@ def answer(realizations, window, heat_capacities, counterfactual=None, splits=No
                    f"bi-density bed's TSI is {abs(d_cf):.4f} K {'higher' if d_cf > 0 else 'lower'} with its own identities "
                    f"(sd {sd_cf:.4f} K over {n_cf} realizations).")
     if splits:
-        table += split_rows(splits, window)
+        table += split_rows(splits, window, until)
     agree = {bed: sorted({verdicts[(bed, k)] for k, _ in NORMALISATIONS if verdicts[(bed, k)] != "–"}) for bed in BEDS[1:]}
     words = "; ".join(f"{bed}: " + ", ".join(f"{label} {verdicts[(bed, k)]}" for k, label in NORMALISATIONS) for bed in BEDS[1:])
     lines = [f"**The answer under every normalisation.** {n} realization{'s' if n != 1 else ''} of each bed, the frames of "
@@ -233,11 +244,14 @@ def main():
     ap.add_argument("--realization", action="append", required=True)
     ap.add_argument("--case", action="append", default=[], help="BED|CASE.toml or BED|LOG.h5: the bed's populations' m c")
     ap.add_argument("--window", type=float, default=5.0)
+    ap.add_argument("--until", type=float, default=None, help="the tables cut at this time, s (the window ends there)")
     ap.add_argument("--counterfactual", default=None, help="a heat variant of the bi-density tables (e.g. shuffled)")
     ap.add_argument("--split", action="append", default=[], help="NAME|BI-DENSITY.csv|BI-SIZE.csv: --position-response tables")
     a = ap.parse_args()
     if not (a.window > 0 and math.isfinite(a.window)):
         sys.exit(f"normalised_answer.py: --window {a.window:g}: must be a positive time in s")
+    if a.until is not None and not (math.isfinite(a.until) and a.until > a.window):
+        sys.exit(f"normalised_answer.py: --until {a.until:g}: must be a time in s past the window's {a.window:g} s")
     realizations = paper_claims.bed_triples(a.realization, "--realization", "normalised_answer.py")
     if a.counterfactual:
         for name, paths in realizations:
@@ -254,7 +268,7 @@ def main():
             if not os.path.isfile(path):
                 sys.exit(f"normalised_answer.py: --split {parts[0]}: {path}: no such file")
         splits.append((parts[0], parts[1:]))
-    print("\n".join(answer(realizations, a.window, heat_capacities, a.counterfactual, splits)))
+    print("\n".join(answer(realizations, a.window, heat_capacities, a.counterfactual, splits, a.until)))
 
 
 if __name__ == "__main__":
