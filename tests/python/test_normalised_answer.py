@@ -79,6 +79,13 @@ with tempfile.TemporaryDirectory() as d:
     assert "| bi-size | where they sit: position part of T̄_CA-2 − T̄_CA-3 (K) | – | – | -0.2000 ± 0.0000" in out, out
     # No heat contents given: that normalisation has no value and no verdict.
     assert rows["TSI / ΔT̄_H at equal time"].endswith("| – |"), rows
+    # --until: the tables cut there, the window its last 2 s (the bi-density bed's raw TSI at
+    # t = 6-8 s: 0.084 K; the mono bed's 0.15 K).
+    p = run("--window", "2", "--until", "8", *specs)
+    assert p.returncode == 0 and "the frames of t = 6.000–8.000 s" in p.stdout, p.stdout + p.stderr
+    assert "| bi-density | TSI at equal time (K) | 0.084 | 0.150 |" in p.stdout, p.stdout
+    bad = run("--until", "1", *specs)
+    assert bad.returncode != 0 and "--until 1: must be a time in s past the window's 5 s" in bad.stderr, bad.stderr
     bad = run("--counterfactual", "nope", *specs)
     assert bad.returncode == 1 and "--counterfactual nope: the bi-density table of r1" in bad.stderr, bad.stderr
     bad = run("--window", "nan", *specs)
