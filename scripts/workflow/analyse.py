@@ -257,6 +257,8 @@ def ensemble_answer(a, s):
 
 def normalised_answer(a, s):
     args = ["--window", f"{s['window_s']:g}"] + triple_args(a, "--realization", s["realizations"]) + case_args(s)
+    if "until_s" in s:
+        args += ["--until", f"{s['until_s']:g}"]
     if s.get("counterfactual"):
         args += ["--counterfactual", s["counterfactual"]]
     for split in s.get("splits", []):

@@ -708,6 +708,11 @@ def analysis_normalised_answer(a, runs, by_name, analyses):
     out = a.result_name("out", "normalised-answer.md")
     realizations, ins, triples_runs = bed_triples(a, "realizations", by_name, analyses)
     spec = dict(realizations=realizations, window_s=a.positive("window_s", "number", 5.0), cases=triples_runs[0])
+    until = a.positive("until_s", "number")  # the tables cut there (the window its last window_s)
+    if until is not None:
+        if until <= spec["window_s"]:
+            a.fail("until_s", f"{until:g} s: must be past the window's {spec['window_s']:g} s")
+        spec["until_s"] = until
     counterfactual = a.get("counterfactual", "str")
     if counterfactual is not None:
         for t in triples_runs:

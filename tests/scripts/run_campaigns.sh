@@ -74,6 +74,8 @@ quick)
   head -n 20 "$R/bi-density-position-response.csv" | grep -q '^frame,.*,position_CA-3_PP-3_k,.*@edem' \
     || fail "bi-density-position-response.csv lacks the split or its readings' columns"
   grep -q '^| bi-density | where they sit: position part of' "$R/normalised-answer.md" || fail "normalised-answer.md: no split rows"
+  # until_s = 0.25: the tables cut there, the window its last 0.1 s (frames at most 0.25 s).
+  grep -q 'the frames of t = 0\.1[0-9]*–0\.2[0-5][0-9]* s' "$R/normalised-answer.md" || fail "normalised-answer.md: not cut at until_s = 0.25: $(head -n 1 "$R/normalised-answer.md")"
   [ "$(grep -c '^| bi-\(density\|size\) | \(TSI\|where\|how\)' "$R/normalised-answer.md")" = 12 ] \
     || fail "normalised-answer.md: not four normalisations and two split rows per bi-bed: $(cat "$R/normalised-answer.md")"
   grep -q '^| 2 | close (nominal 0.15) |' "$R/claims-robustness.md" || fail "claims-robustness.md: no row for claim 2's closeness"
