@@ -31,6 +31,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import ensemble_answer  # noqa: E402  (a window's TSI, ΔT̄ and TSI / ΔT̄)
 import ensemble_claims  # noqa: E402  (the readings a table carries)
 import paper_claims  # noqa: E402  (an index table under one reading)
 
@@ -56,11 +57,10 @@ def reaches(t, end, what):
         fail(f"--at {end:g}: {what} ends at t = {t[-1]:g} s")
 
 
-def measures(cols, m):
-    """TSI, ΔT̄ and TSI / ΔT̄ of one reading's columns over the frames m."""
-    tsi = float(np.mean(cols["tsi_k"][m]))
-    rise = float(np.mean(cols["t_mean_c"][m]) - cols["t_mean_c"][0])
-    return {"tsi": tsi, "rise": rise, "ratio": tsi / rise if rise > 0 else math.nan}
+def measures(cols, end, window):
+    """TSI, ΔT̄ and TSI / ΔT̄ of one reading's columns over the window (ensemble_answer's)."""
+    w = ensemble_answer.window_measures(cols, [], end - window, end)
+    return {k: w[k] for k in ("tsi", "rise", "ratio")}
 
 
 def stats(values):
@@ -108,9 +108,9 @@ def effect_at(end, window, realizations, counterfactuals):
         reaches(t, end, f"the table of {name}")
         m = window_mask(t, end, window, f"the table of {name}")
         span = (float(t[m][0]), float(t[m][-1])) if span is None else (min(span[0], t[m][0]), max(span[1], t[m][-1]))
-        own = measures(own_cols, m)
+        own = measures(own_cols, end, window)
         for cf in counterfactuals:
-            it = measures(tables[cf][0], m)
+            it = measures(tables[cf][0], end, window)
             for k, _, _ in MEASURES:
                 out[cf][k][0].append(own[k] - it[k]), out[cf][k][1].append(own[k]), out[cf][k][2].append(it[k])
     return out, span

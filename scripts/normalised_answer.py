@@ -129,7 +129,6 @@ def counterfactual_rows(tables, variant, window):
         cols, pops = tables[name][""][1]
         alt, _ = tables[name][variant][1]
         end = min(c["time_s"][-1] for c, _ in tables[name][""])
-        m = window_of(cols, end - window, end)
         own, it = measures(cols, pops, end - window, end), measures(alt, pops, end - window, end)
         d_tsi.append(own["raw"] - it["raw"])
         d_rise.append(own["dT"] - it["dT"])

@@ -108,6 +108,10 @@ class Run:
             args += ["--variants-file", variants_file or self.variants_file()]
         return args
 
+    def variant_names(self):
+        """The names of the heat variants the run carries (each tumble-sim --variant line's NAME)."""
+        return [v.split(":", 1)[0] for v in self.variants]
+
     def variants_file(self):
         """The file of the run's heat variants, a --variant line each (in the runs folder), that
         tumble-sim reads with --variants-file: a command line of any number stays short."""
@@ -716,7 +720,7 @@ def analysis_normalised_answer(a, runs, by_name, analyses):
     counterfactual = a.get("counterfactual", "str")
     if counterfactual is not None:
         for t in triples_runs:
-            if counterfactual not in [v.split(":", 1)[0] for v in by_name[t["bi-density"]].variants]:
+            if counterfactual not in by_name[t["bi-density"]].variant_names():
                 a.fail("counterfactual", f"the run '{t['bi-density']}' carries no heat variant '{counterfactual}'")
         spec["counterfactual"] = counterfactual
     # split: the bi-beds' position-response tables (an earlier position-response analysis of each).
@@ -743,7 +747,7 @@ def analysis_counterfactual_effect(a, runs, by_name, analyses):
     if not counterfactuals:
         a.fail("counterfactuals", "none")
     for n in names:
-        carried = [v.split(":", 1)[0] for v in by_name[n].variants]
+        carried = by_name[n].variant_names()
         for cf in counterfactuals:
             if cf not in carried:
                 a.fail("counterfactuals", f"the run '{n}' carries no heat variant '{cf}'")
@@ -831,7 +835,7 @@ def analysis_penetration_model(a, runs, by_name, analyses):
     wanted = a.get("heat_variants", "strings", [])
     channels = {n: [""] for n in names}
     for n in names:
-        carried = [v.split(":", 1)[0] for v in by_name[n].variants]
+        carried = by_name[n].variant_names()
         for v in (carried if wanted == ["all"] else wanted):
             if v not in carried:
                 a.fail("heat_variants", f"the run '{n}' carries no heat variant '{v}'")
