@@ -148,9 +148,8 @@ def split_rows(splits, window, until=None):
     """Each bi-bed's position and response parts of its populations' difference over the window."""
     rows = []
     for k, bed in ((0, "bi-density"), (1, "bi-size")):
-        tables = [read_columns(paths[k]) for _, paths in splits]
-        end = min([float(c["time_s"][c["time_s"] <= until + 1e-9][-1]) if until is not None else c["time_s"][-1]
-                   for c, _ in tables])
+        tables = [cut(read_columns(paths[k]), until) for _, paths in splits]
+        end = min(c["time_s"][-1] for c, _ in tables)
         pair = next(n[len("dt_"):-len("_k")] for n in tables[0][0] if n.startswith("dt_") and "@" not in n)
         readings = [""] + sorted({n.split("@", 1)[1] for n in tables[0][0] if "@" in n})
         for part in ("position", "response"):
