@@ -1,15 +1,54 @@
 """Where a campaign's runs stand: per run, the time its log has reached (its last frame), the
-segments done, and the run's duration; then the analyses' outputs present. Reads only.
+segments done, and the run's duration; for a run going on now (its RUN.out written in the last
+5 minutes), its pace over the present segment and when it would end at that pace; then the
+analyses' outputs present. Reads only.
 
     status.py CAMPAIGN.toml REPO BIN RUNS RESULTS [--only RUN,RUN] [--duration S]
 """
 import os
+import re
 import signal
 import sys
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign as cp  # noqa: E402
 from run_segment import reached  # noqa: E402
+
+
+# tumble-sim's progress line (core/run_outputs.cpp, Progress::update), over the present segment.
+PROGRESS = re.compile(r"tumbling t = ([0-9.]+) s \(([0-9.]+) %\), ([0-9]+) steps/s, ([0-9]+) s left")
+RUNNING_WITHIN_S = 300
+
+
+def pace(out_path):
+    """(t, simulated seconds per wall second) from a running run's last progress line, or None."""
+    try:
+        if time.time() - os.path.getmtime(out_path) > RUNNING_WITHIN_S:
+            return None
+        with open(out_path, "rb") as f:
+            f.seek(max(0, os.path.getsize(out_path) - 4096))
+            tail = f.read().decode(errors="replace")
+    except OSError:
+        return None
+    found = PROGRESS.findall(tail.replace("\r", "\n"))
+    if not found:
+        return None
+    t, percent, _, left = (float(v) for v in found[-1])
+    if percent <= 0 or left <= 0:
+        return None
+    segment_end = t * 100 / percent
+    return t, (segment_end - t) / left
+
+
+def pace_note(r, out_path):
+    p = pace(out_path)
+    if p is None:
+        return ""
+    t, rate = p
+    hours = (r.duration_s - t) / rate / 3600 if rate > 0 else float("inf")
+    return (f"; running: {rate * 3600:.3g} s of simulated time an hour over this segment, "
+            f"at which pace it ends in about {hours:.2g} h")
 
 
 def main():
@@ -33,8 +72,9 @@ def main():
         done = sum(os.path.exists(os.path.join(runs, r.marker(e))) for e in ends)
         state = "not started" if not os.path.exists(log) else f"t = {t:g} s" if t is not None else "no frame yet"
         finished += done == len(ends)
+        note = "" if done == len(ends) else pace_note(r, os.path.join(runs, f"{r.name}.out"))
         print(f"  {r.name:<{width}}  {state:>14} of {r.duration_s:g} s, {done}/{len(ends)} segments"
-              + ("  (done)" if done == len(ends) else ""))
+              + ("  (done)" if done == len(ends) else note))
     outputs = [o for a in c.analyses for o in a.outputs]
     present = sum(os.path.exists(os.path.join(results, o)) for o in outputs)
     print(f"  {finished}/{len(c.runs)} runs done; {present}/{len(outputs)} analysis outputs present "
