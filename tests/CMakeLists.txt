@@ -106,8 +106,9 @@ add_test(NAME "python: scripts/claims_robustness.py finds where made-up beds' ve
 add_test(NAME "python: scripts/exposure_tables.py sums the walls' heat budget as made-up beds were built for"
          COMMAND ${TUMBLE_PYTHON3} -X dev ${CMAKE_CURRENT_SOURCE_DIR}/python/test_exposure_tables.py)
 
-# scripts/campaign --status's pace of a running run, from its progress line (well under 1 s).
-add_test(NAME "python: campaign --status gives a running run's pace from its last progress line, none for a stale one"
+# scripts/campaign --status's pace of a running run, from its progress line and its checkpoints
+# (well under 1 s).
+add_test(NAME "python: campaign --status gives a running run's pace from its progress line and checkpoints, none for a stale one"
          COMMAND ${TUMBLE_PYTHON3} -X dev -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_campaign_status.py)
 
 # The campaign scripts keep the programs' file rule (issue 45): outputs confined to the campaign's

@@ -1,10 +1,12 @@
 """Where a campaign's runs stand: per run, the time its log has reached (its last frame), the
 segments done, and the run's duration; for a run going on now (its RUN.out written in the last
-5 minutes), its pace over the present segment and when it would end at that pace; then the
-analyses' outputs present. Reads only.
+5 minutes), its pace and when it would end at that pace; then the analyses' outputs present.
+Reads only. The pace is the last progress line's (over the present segment), scaled to the steps
+a wall second between the run's two newest checkpoints where it has two: the pace of late.
 
     status.py CAMPAIGN.toml REPO BIN RUNS RESULTS [--only RUN,RUN] [--duration S]
 """
+import glob
 import os
 import re
 import signal
@@ -21,8 +23,23 @@ PROGRESS = re.compile(r"tumbling t = ([0-9.]+) s \(([0-9.]+) %\), ([0-9]+) steps
 RUNNING_WITHIN_S = 300
 
 
-def pace(out_path):
-    """(t, simulated seconds per wall second) from a running run's last progress line, or None."""
+def recent_steps_per_s(log):
+    """Steps a wall second between the log's two newest checkpoints (LOG.ckpt.STEP), or None."""
+    points = []
+    for path in glob.glob(glob.escape(log) + ".ckpt.*"):
+        try:
+            points.append((int(path.rsplit(".", 1)[1]), os.path.getmtime(path)))
+        except (ValueError, OSError):
+            continue
+    points.sort()
+    if len(points) < 2 or points[-1][1] - points[-2][1] < 1:
+        return None
+    return (points[-1][0] - points[-2][0]) / (points[-1][1] - points[-2][1])
+
+
+def pace(out_path, log=None):
+    """(t, simulated seconds per wall second) from a running run's last progress line, or None;
+    with the log, scaled to its checkpoints' steps per second of late."""
     try:
         if time.time() - os.path.getmtime(out_path) > RUNNING_WITHIN_S:
             return None
@@ -34,20 +51,24 @@ def pace(out_path):
     found = PROGRESS.findall(tail.replace("\r", "\n"))
     if not found:
         return None
-    t, percent, _, left = (float(v) for v in found[-1])
+    t, percent, steps_per_s, left = (float(v) for v in found[-1])
     if percent <= 0 or left <= 0:
         return None
     segment_end = t * 100 / percent
-    return t, (segment_end - t) / left
+    rate = (segment_end - t) / left
+    recent = recent_steps_per_s(log) if log else None
+    if recent and steps_per_s > 0:
+        rate *= recent / steps_per_s  # the same time step: simulated time goes as the steps
+    return t, rate
 
 
-def pace_note(r, out_path):
-    p = pace(out_path)
+def pace_note(r, out_path, log=None):
+    p = pace(out_path, log)
     if p is None:
         return ""
     t, rate = p
     hours = (r.duration_s - t) / rate / 3600 if rate > 0 else float("inf")
-    return (f"; running: {rate * 3600:.3g} s of simulated time an hour over this segment, "
+    return (f"; running: {rate * 3600:.3g} s of simulated time an hour of late, "
             f"at which pace it ends in about {hours:.2g} h")
 
 
@@ -72,7 +93,7 @@ def main():
         done = sum(os.path.exists(os.path.join(runs, r.marker(e))) for e in ends)
         state = "not started" if not os.path.exists(log) else f"t = {t:g} s" if t is not None else "no frame yet"
         finished += done == len(ends)
-        note = "" if done == len(ends) else pace_note(r, os.path.join(runs, f"{r.name}.out"))
+        note = "" if done == len(ends) else pace_note(r, os.path.join(runs, f"{r.name}.out"), log)
         print(f"  {r.name:<{width}}  {state:>14} of {r.duration_s:g} s, {done}/{len(ends)} segments"
               + ("  (done)" if done == len(ends) else note))
     outputs = [o for a in c.analyses for o in a.outputs]

@@ -1,5 +1,6 @@
 """scripts/campaign --status's pace of a running run (scripts/workflow/status.py): read from the
-last progress line of RUN.out, shown only while that file is being written.
+last progress line of RUN.out, scaled to the steps a second between the log's two newest
+checkpoints, shown only while that file is being written.
 
     /usr/bin/python3 -m pytest tests/python/test_campaign_status.py
 """
@@ -26,8 +27,24 @@ def test_pace_is_the_last_progress_lines_simulated_time_per_wall_second(tmp_path
     # 40 % of a segment ending at 10 s, its 6 s left in 12000 s.
     assert t == 4.0 and rate == pytest.approx(6 / 12000, rel=1e-12)
     run = SimpleNamespace(duration_s=120.0)
-    assert "1.8 s of simulated time an hour" in status.pace_note(run, str(out))
+    assert "1.8 s of simulated time an hour of late" in status.pace_note(run, str(out))
     assert "ends in about 64 h" in status.pace_note(run, str(out))  # 116 s at 1.8 s an hour
+
+
+def test_pace_of_late_is_the_checkpoints_steps_a_second_against_the_segments(tmp_path):
+    out, log = tmp_path / "r.out", tmp_path / "r.h5"
+    out.write_text(LINES)  # 12 steps/s over the segment
+    now = time.time()
+    for step, age in ((1000, 500), (3000, 400), (2000, 450)):  # the two newest: 2000 steps in 100 s
+        (tmp_path / f"r.h5.ckpt.{step:012d}").write_bytes(b"")
+        os.utime(tmp_path / f"r.h5.ckpt.{step:012d}", (now - age, now - age))
+    t, rate = status.pace(str(out), str(log))
+    assert t == 4.0 and rate == pytest.approx(6 / 12000 * 20 / 12, rel=1e-9)
+    # One checkpoint, or none: the segment's pace.
+    for step in (1000, 2000):
+        os.remove(tmp_path / f"r.h5.ckpt.{step:012d}")
+    assert status.pace(str(out), str(log))[1] == pytest.approx(6 / 12000, rel=1e-12)
+    assert status.recent_steps_per_s(str(tmp_path / "none.h5")) is None
 
 
 def test_pace_reads_lines_a_terminal_would_overwrite(tmp_path):
