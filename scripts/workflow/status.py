@@ -37,9 +37,10 @@ def recent_steps_per_s(log):
     return (points[-1][0] - points[-2][0]) / (points[-1][1] - points[-2][1])
 
 
-def pace(out_path, log=None):
+def pace(out_path, log=None, segment_ends=()):
     """(t, simulated seconds per wall second) from a running run's last progress line, or None;
-    with the log, scaled to its checkpoints' steps per second of late."""
+    with the log, scaled to its checkpoints' steps per second of late. The segment's end is the
+    first of segment_ends past t, else the line's t over its per cent (printed to 0.1 %)."""
     try:
         if time.time() - os.path.getmtime(out_path) > RUNNING_WITHIN_S:
             return None
@@ -54,7 +55,7 @@ def pace(out_path, log=None):
     t, percent, steps_per_s, left = (float(v) for v in found[-1])
     if percent <= 0 or left <= 0:
         return None
-    segment_end = t * 100 / percent
+    segment_end = min((e for e in segment_ends if e > t), default=t * 100 / percent)
     rate = (segment_end - t) / left
     recent = recent_steps_per_s(log) if log else None
     if recent and steps_per_s > 0:
@@ -63,7 +64,7 @@ def pace(out_path, log=None):
 
 
 def pace_note(r, out_path, log=None):
-    p = pace(out_path, log)
+    p = pace(out_path, log, r.segment_ends())
     if p is None:
         return ""
     t, rate = p

@@ -26,7 +26,12 @@ def test_pace_is_the_last_progress_lines_simulated_time_per_wall_second(tmp_path
     t, rate = status.pace(str(out))
     # 40 % of a segment ending at 10 s, its 6 s left in 12000 s.
     assert t == 4.0 and rate == pytest.approx(6 / 12000, rel=1e-12)
-    run = SimpleNamespace(duration_s=120.0)
+    # The segment's end from the campaign where it is known (the line's per cent is rounded).
+    assert status.pace(str(out), None, (0.0, 10.0, 20.0))[1] == pytest.approx(6 / 12000, rel=1e-12)
+    out.write_text(LINES + "tumbling t = 0.043 s (0.4 %), 90 steps/s, 2306 s left\n")
+    assert status.pace(str(out), None, (10.0, 20.0))[1] == pytest.approx((10 - 0.043) / 2306, rel=1e-12)
+    out.write_text(LINES)
+    run = SimpleNamespace(duration_s=120.0, segment_ends=lambda: [10.0 * k for k in range(1, 13)])
     assert "1.8 s of simulated time an hour of late" in status.pace_note(run, str(out))
     assert "ends in about 64 h" in status.pace_note(run, str(out))  # 116 s at 1.8 s an hour
 
@@ -58,7 +63,7 @@ def test_no_pace_without_a_progress_line_that_says_one(tmp_path, text):
     out = tmp_path / "r.out"
     out.write_text(text)
     assert status.pace(str(out)) is None
-    assert status.pace_note(SimpleNamespace(duration_s=1.0), str(out)) == ""
+    assert status.pace_note(SimpleNamespace(duration_s=1.0, segment_ends=lambda: [1.0]), str(out)) == ""
 
 
 def test_no_pace_for_a_run_not_written_lately_nor_for_a_missing_file(tmp_path):
