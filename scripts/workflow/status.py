@@ -93,10 +93,10 @@ def main():
         ends = r.segment_ends()
         done = sum(os.path.exists(os.path.join(runs, r.marker(e))) for e in ends)
         state = "not started" if not os.path.exists(log) else f"t = {t:g} s" if t is not None else "no frame yet"
-        finished += done == len(ends)
-        note = "" if done == len(ends) else pace_note(r, os.path.join(runs, f"{r.name}.out"), log)
-        print(f"  {r.name:<{width}}  {state:>14} of {r.duration_s:g} s, {done}/{len(ends)} segments"
-              + ("  (done)" if done == len(ends) else note))
+        whole = done == len(ends)
+        finished += whole
+        note = "  (done)" if whole else pace_note(r, os.path.join(runs, f"{r.name}.out"), log)
+        print(f"  {r.name:<{width}}  {state:>14} of {r.duration_s:g} s, {done}/{len(ends)} segments" + note)
     outputs = [o for a in c.analyses for o in a.outputs]
     present = sum(os.path.exists(os.path.join(results, o)) for o in outputs)
     print(f"  {finished}/{len(c.runs)} runs done; {present}/{len(outputs)} analysis outputs present "
